@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(bauvox VERSION 0.1.0
+        DESCRIPTION "Building models with registered volume data, ray-cast in OpenGL"
+        LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+
+option(BAUVOX_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(BAUVOX_SHADERS_FROM_DISK
+       "Developer switch: read shaders from the source tree at run time instead of the embedded copy" OFF)
+
+# Warnings apply to our targets only (third-party headers are included as SYSTEM by their imported targets).
+add_library(bauvox_warnings INTERFACE)
+target_compile_options(bauvox_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(assimp REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB" "/usr/lib/cmake/OpenVDB")
+find_package(OpenVDB REQUIRED)
+
+include(EmbedShaders)
+
+# Layers: each folder is one library; the target_link_libraries calls are the only allowed arrows
+# (docs/design.md). Only app/ links Qt.
+add_subdirectory(core)
+add_subdirectory(importers)
+add_subdirectory(registration)
+add_subdirectory(render)
+add_subdirectory(samples)
+add_subdirectory(app)
+
+if(BAUVOX_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

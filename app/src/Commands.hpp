@@ -1,0 +1,13 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace bauvox::app {
+
+/// `bauvox render SCENE -o OUT.png [--size WxH] [--reference]`. @returns the exit code.
+int runRender(std::vector<std::string> args);
+/// `bauvox samples DIR`.
+int runSamples(std::vector<std::string> args);
+
+}  // namespace bauvox::app

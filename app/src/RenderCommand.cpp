@@ -1,0 +1,63 @@
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "Arguments.hpp"
+#include "Commands.hpp"
+#include "bauvox/core/Image.hpp"
+#include "bauvox/importers/SceneLoader.hpp"
+#include "bauvox/render/EglContext.hpp"
+#include "bauvox/render/FrameSetup.hpp"
+#include "bauvox/render/GlRenderer.hpp"
+#include "bauvox/render/ReferenceRenderer.hpp"
+
+namespace bauvox::app {
+
+namespace {
+constexpr const char* kRenderHelp = R"(usage: bauvox render SCENE.json -o OUT.png [--size WxH] [--reference]
+
+Renders a scene headless (OpenGL 4.5 through EGL, no display needed) and writes a PNG.
+
+  -o, --output FILE   the PNG to write
+  --size WxH          image size (default: the scene's render.size)
+  --reference         use the CPU reference renderer instead of OpenGL
+)";
+}  // namespace
+
+int runRender(std::vector<std::string> raw) {
+    Arguments args(std::move(raw));
+    if (args.flag("help")) {
+        std::fputs(kRenderHelp, stdout);
+        return 0;
+    }
+    const auto output = args.option("output", "o");
+    const auto size = args.option("size");
+    const bool reference = args.flag("reference");
+    const auto positional = args.positionals(1, "SCENE argument");
+    if (!output) throw UsageError("missing -o OUT.png");
+    int width = 0, height = 0;
+    if (size) std::tie(width, height) = parseSize(*size);
+
+    const auto start = std::chrono::steady_clock::now();
+    const SceneData scene = importers::loadSceneFile(positional[0]);
+    const render::FrameSetup frame = render::prepareFrame(scene, width, height);
+    Image image;
+    std::string renderer;
+    if (reference) {
+        image = render::ReferenceRenderer().render(frame);
+        renderer = "CPU reference renderer";
+    } else {
+        render::EglContext context;
+        renderer = context.description();
+        render::GlRenderer gl;
+        gl.render(frame);
+        image = gl.readImage();
+    }
+    writePng(image, *output);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "bauvox: rendered %d x %d with %s in %.2f s\n", frame.width, frame.height, renderer.c_str(), seconds);
+    std::printf("%s\n", std::filesystem::absolute(*output).string().c_str());
+    return 0;
+}
+
+}  // namespace bauvox::app

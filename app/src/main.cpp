@@ -1,0 +1,65 @@
+// bauvox: the command-line entry point. Each subcommand lives in its own *Command.cpp.
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "Arguments.hpp"
+#include "Commands.hpp"
+#include "bauvox/core/Error.hpp"
+
+#ifndef BAUVOX_VERSION
+#define BAUVOX_VERSION "unknown"
+#endif
+
+namespace {
+
+constexpr const char* kUsage = R"(bauvox: building models with registered 3D measurement and simulation data
+
+usage: bauvox <command> [options]      (bauvox <command> --help for each)
+
+commands:
+  render SCENE.json -o OUT.png [--size WxH] [--reference]
+                       render a scene headless to a PNG (OpenGL through EGL, or the CPU reference)
+  samples DIR          write the bundled sample scenes into DIR
+
+options:
+  --help               this text
+  --version            the version
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<std::string> args(argv + 1, argv + argc);
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+        std::fputs(kUsage, args.empty() ? stderr : stdout);
+        return args.empty() ? 2 : 0;
+    }
+    if (args[0] == "--version") {
+        std::printf("bauvox %s\n", BAUVOX_VERSION);
+        return 0;
+    }
+    const std::string command = args[0];
+    args.erase(args.begin());
+    try {
+        if (command == "render") return bauvox::app::runRender(std::move(args));
+        if (command == "samples") return bauvox::app::runSamples(std::move(args));
+        std::fprintf(stderr, "bauvox: error: unknown command \"%s\" (see bauvox --help)\n", command.c_str());
+        return 2;
+    } catch (const bauvox::app::UsageError& e) {
+        std::fprintf(stderr, "bauvox: error: %s (see bauvox %s --help)\n", e.what(), command.c_str());
+        return 2;
+    } catch (const bauvox::Error& e) {
+        std::fprintf(stderr, "bauvox: error: %s\n", e.what());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "bauvox: error: out of memory\n");
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "bauvox: error: internal error: %s\n", e.what());
+        return 3;
+    }
+}

@@ -1,0 +1,21 @@
+# core: the data model (volume, mesh, transfer function, scene + JSON, images). No Qt, no GL.
+add_library(bauvox_core
+    src/Camera.cpp
+    src/Error.cpp
+    src/Image.cpp
+    src/Mesh.cpp
+    src/MeshBuilder.cpp
+    src/RenderMode.cpp
+    src/ScalarType.cpp
+    src/Scene.cpp
+    src/SceneJson.cpp
+    src/SizeLimits.cpp
+    src/TransferFunction.cpp
+    src/Volume.cpp
+)
+add_library(bauvox::core ALIAS bauvox_core)
+target_include_directories(bauvox_core PUBLIC include)
+# GLM is header-only vector math used by the core types' geometry (dvec3, dmat4).
+target_link_libraries(bauvox_core
+    PUBLIC glm::glm
+    PRIVATE nlohmann_json::nlohmann_json PNG::PNG bauvox_warnings)

@@ -1,0 +1,62 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "bauvox/core/Box3.hpp"
+
+namespace bauvox {
+
+/// One named element of a building model: a wall, a slab, a window, the person in the sample room.
+/// Its triangles are the index range [firstIndex, firstIndex + indexCount) of Mesh::indices.
+struct MeshPart {
+    /// Element name ("Wand-Ext-ERDG-1"), or the node name for non-IFC files.
+    std::string name;
+    /// IFC entity class ("IfcWallStandardCase"); empty for non-IFC files.
+    std::string type;
+    /// Name of the IfcBuildingStorey that contains the element; empty when there is none.
+    std::string storey;
+    /// IFC GlobalId where known, otherwise the node path; unique within a mesh.
+    std::string id;
+    /// Diffuse colour of the part's first material, RGBA in [0, 1] (for lists and legends; the
+    /// renderers use the per-vertex Mesh::colours).
+    glm::vec4 colour{0.8f, 0.8f, 0.8f, 1.0f};
+    std::uint32_t firstIndex = 0;
+    std::uint32_t indexCount = 0;
+    /// Hidden parts are neither drawn nor end rays.
+    bool visible = true;
+};
+
+/// The building model: an indexed triangle soup in building coordinates (metres, Z up) with one
+/// normal and one material colour per vertex, split into named parts. Plain data; the renderer
+/// owns the GPU copy.
+///
+/// Surfaces whose material opacity is below kSeeThroughOpacity (glazing) are treated as
+/// see-through: not drawn, and they do not end rays.
+struct Mesh {
+    static constexpr float kSeeThroughOpacity = 0.5f;
+
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;
+    /// Diffuse RGBA of each vertex's material.
+    std::vector<glm::vec4> colours;
+    /// Three indices per triangle, grouped by part.
+    std::vector<std::uint32_t> indices;
+    std::vector<MeshPart> parts;
+
+    std::size_t triangleCount() const noexcept { return indices.size() / 3; }
+    /// Box around every vertex referenced by a visible part (empty for an empty mesh).
+    Box3 bounds() const noexcept;
+    /// Box around every vertex, hidden parts included.
+    Box3 allBounds() const noexcept;
+    /// Distinct storey names in the order they first appear.
+    std::vector<std::string> storeys() const;
+    /// @throws Error if sizes disagree, an index is out of range, or parts overlap or leave the index array.
+    void validate() const;
+};
+
+}  // namespace bauvox

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "bauvox/core/Scene.hpp"
+
+namespace bauvox {
+
+/// The scene format version this build reads and writes ("bauvox_scene": 1).
+inline constexpr int kSceneFormatVersion = 1;
+
+/// Parses a scene document (docs/scene-format.md). Relative file paths are resolved against
+/// @p baseDirectory. Unknown keys are errors, so a typo never silently falls back to a default.
+/// @throws SceneError naming the JSON path and the reason: `volumes[1].mode: unknown mode "boundry"`.
+Scene parseScene(std::string_view json, const std::filesystem::path& baseDirectory);
+
+/// Serialises @p scene; file paths are written relative to @p baseDirectory where possible.
+std::string sceneToJson(const Scene& scene, const std::filesystem::path& baseDirectory);
+
+/// Reads and parses a scene file; paths in it are relative to its folder.
+/// @throws FileError whose message is "FILE: JSON-PATH: reason".
+Scene readSceneFile(const std::filesystem::path& file);
+
+/// Writes @p scene to @p file atomically (written beside it, then renamed).
+/// @throws FileError.
+void writeSceneFile(const Scene& scene, const std::filesystem::path& file);
+
+}  // namespace bauvox

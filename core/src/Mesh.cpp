@@ -1,0 +1,65 @@
+#include "bauvox/core/Mesh.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "bauvox/core/Error.hpp"
+
+namespace bauvox {
+
+namespace {
+Box3 boundsOf(const Mesh& mesh, bool visibleOnly) {
+    Box3 box;
+    for (const MeshPart& part : mesh.parts) {
+        if (visibleOnly && !part.visible) continue;
+        const std::uint32_t end = part.firstIndex + part.indexCount;
+        for (std::uint32_t i = part.firstIndex; i < end && i < mesh.indices.size(); ++i) {
+            const std::uint32_t v = mesh.indices[i];
+            if (v < mesh.positions.size()) box.extend(glm::dvec3(mesh.positions[v]));
+        }
+    }
+    return box;
+}
+}  // namespace
+
+Box3 Mesh::bounds() const noexcept { return boundsOf(*this, true); }
+
+Box3 Mesh::allBounds() const noexcept { return boundsOf(*this, false); }
+
+std::vector<std::string> Mesh::storeys() const {
+    std::vector<std::string> out;
+    for (const MeshPart& part : parts) {
+        if (!part.storey.empty() && std::find(out.begin(), out.end(), part.storey) == out.end()) {
+            out.push_back(part.storey);
+        }
+    }
+    return out;
+}
+
+void Mesh::validate() const {
+    if (normals.size() != positions.size()) {
+        throw Error("mesh has " + std::to_string(positions.size()) + " positions but " +
+                    std::to_string(normals.size()) + " normals");
+    }
+    if (colours.size() != positions.size()) {
+        throw Error("mesh has " + std::to_string(positions.size()) + " positions but " +
+                    std::to_string(colours.size()) + " colours");
+    }
+    if (indices.size() % 3 != 0) throw Error("mesh index count is not a multiple of 3");
+    for (std::uint32_t v : indices) {
+        if (v >= positions.size()) {
+            throw Error("mesh index " + std::to_string(v) + " is out of range (" +
+                        std::to_string(positions.size()) + " vertices)");
+        }
+    }
+    std::uint64_t expectedStart = 0;
+    for (const MeshPart& part : parts) {
+        if (part.firstIndex != expectedStart || part.indexCount % 3 != 0) {
+            throw Error("mesh part \"" + part.name + "\" does not continue the index array in whole triangles");
+        }
+        expectedStart += part.indexCount;
+    }
+    if (expectedStart != indices.size()) throw Error("mesh parts do not cover the index array");
+}
+
+}  // namespace bauvox

@@ -1,0 +1,461 @@
+#include "bauvox/core/SceneJson.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "bauvox/core/Error.hpp"
+
+namespace bauvox {
+
+namespace {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+namespace fs = std::filesystem;
+
+/// A JSON value together with its path in the document, so every error can say where it is.
+class Node {
+public:
+    Node(const json& value, std::string path) : value_(value), path_(std::move(path)) {}
+
+    const json& value() const { return value_; }
+    const std::string& path() const { return path_; }
+
+    [[noreturn]] void fail(const std::string& reason) const { throw SceneError(path_, reason); }
+
+    void expectObject() const {
+        if (!value_.is_object()) fail("expected an object, got " + typeName());
+    }
+
+    /// Every key must be one of @p known; a typo is reported with the list of valid keys.
+    void allowOnly(std::initializer_list<std::string_view> known) const {
+        expectObject();
+        for (const auto& [key, unused] : value_.items()) {
+            if (std::find(known.begin(), known.end(), key) == known.end()) {
+                std::string list;
+                for (auto k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+                Node(unused, member(key)).fail("unknown key \"" + key + "\" (known: " + list + ")");
+            }
+        }
+    }
+
+    std::optional<Node> find(std::string_view key) const {
+        const auto it = value_.find(key);
+        if (it == value_.end()) return std::nullopt;
+        return Node(*it, member(key));
+    }
+
+    Node at(std::string_view key) const {
+        auto child = find(key);
+        if (!child) Node(value_, member(key)).fail("missing");
+        return *child;
+    }
+
+    std::vector<Node> elements(std::size_t minCount = 0) const {
+        if (!value_.is_array()) fail("expected an array, got " + typeName());
+        if (value_.size() < minCount) {
+            fail("expected at least " + std::to_string(minCount) + " elements, got " + std::to_string(value_.size()));
+        }
+        std::vector<Node> out;
+        for (std::size_t i = 0; i < value_.size(); ++i) out.emplace_back(value_[i], path_ + "[" + std::to_string(i) + "]");
+        return out;
+    }
+
+    double number() const {
+        if (!value_.is_number()) fail("expected a number, got " + typeName());
+        const double v = value_.get<double>();
+        if (!std::isfinite(v)) fail("expected a finite number");
+        return v;
+    }
+
+    double number(double lo, double hi) const {
+        const double v = number();
+        if (v < lo || v > hi) fail("must be between " + format(lo) + " and " + format(hi) + ", got " + format(v));
+        return v;
+    }
+
+    long long integer(long long lo, long long hi) const {
+        if (!value_.is_number_integer()) fail("expected an integer, got " + typeName());
+        const long long v = value_.get<long long>();
+        if (v < lo || v > hi) fail("must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + std::to_string(v));
+        return v;
+    }
+
+    std::string string() const {
+        if (!value_.is_string()) fail("expected a string, got " + typeName());
+        return value_.get<std::string>();
+    }
+
+    bool boolean() const {
+        if (!value_.is_boolean()) fail("expected true or false, got " + typeName());
+        return value_.get<bool>();
+    }
+
+    std::vector<double> numbers(std::size_t count) const {
+        if (!value_.is_array() || value_.size() != count) {
+            fail("expected an array of " + std::to_string(count) + " numbers");
+        }
+        std::vector<double> out;
+        for (const Node& e : elements()) out.push_back(e.number());
+        return out;
+    }
+
+    glm::dvec3 vec3() const {
+        const auto v = numbers(3);
+        return {v[0], v[1], v[2]};
+    }
+
+    static std::string format(double v) {
+        std::ostringstream s;
+        s << v;
+        return s.str();
+    }
+
+private:
+    std::string member(std::string_view key) const {
+        return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+    }
+    std::string typeName() const {
+        if (value_.is_number()) return "a number";
+        if (value_.is_string()) return "a string";
+        if (value_.is_boolean()) return "a boolean";
+        if (value_.is_null()) return "null";
+        if (value_.is_array()) return "an array";
+        return "an object";
+    }
+
+    const json& value_;
+    std::string path_;
+};
+
+fs::path resolvePath(const Node& node, const fs::path& base) {
+    const std::string text = node.string();
+    if (text.empty()) node.fail("file path is empty");
+    fs::path p(text);
+    if (p.is_relative()) p = base / p;
+    return p.lexically_normal();
+}
+
+std::string relativePath(const fs::path& file, const fs::path& base) {
+    if (file.is_relative() || base.empty()) return file.generic_string();
+    const fs::path absBase = fs::absolute(base).lexically_normal();
+    const fs::path rel = file.lexically_normal().lexically_relative(absBase);
+    return rel.empty() ? file.generic_string() : rel.generic_string();
+}
+
+std::string joinNames(std::span<const std::string_view> names) {
+    std::string out;
+    for (auto n : names) out += (out.empty() ? "" : ", ") + std::string(n);
+    return out;
+}
+
+// ---------------------------------------------------------------- reading
+
+TransferFunction parseTransferFunction(const Node& node) {
+    node.allowOnly({"preset", "colour", "opacity"});
+    const auto preset = node.find("preset");
+    const auto colour = node.find("colour");
+    const auto opacity = node.find("opacity");
+    if (preset && colour) node.fail("give either \"preset\" or \"colour\", not both");
+    if (!preset && !colour) node.fail("needs a \"preset\" or \"colour\" knots");
+
+    std::vector<ColourKnot> colourKnots;
+    std::vector<OpacityKnot> opacityKnots{{0.0, 0.0}, {1.0, 1.0}};
+    if (preset) {
+        const std::string name = preset->string();
+        const auto names = TransferFunction::presetNames();
+        if (std::find(names.begin(), names.end(), name) == names.end()) {
+            preset->fail("unknown preset \"" + name + "\" (known: " + joinNames(names) + ")");
+        }
+        colourKnots = TransferFunction::preset(name).colourKnots();
+    } else {
+        for (const Node& k : colour->elements(1)) {
+            const auto v = k.numbers(4);
+            colourKnots.push_back({v[0], {v[1], v[2], v[3]}});
+        }
+    }
+    if (opacity) {
+        opacityKnots.clear();
+        for (const Node& k : opacity->elements(1)) {
+            const auto v = k.numbers(2);
+            opacityKnots.push_back({v[0], v[1]});
+        }
+    }
+    try {
+        return TransferFunction(std::move(colourKnots), std::move(opacityKnots));
+    } catch (const SceneError&) {
+        throw;
+    } catch (const Error& e) {
+        node.fail(e.what());
+    }
+}
+
+glm::dmat4 parseMatrix(const Node& node) {
+    const auto v = node.numbers(16);
+    glm::dmat4 m;
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) m[c][r] = v[static_cast<std::size_t>(r * 4 + c)];  // row-major in JSON
+    }
+    if (!isInvertibleAffine(m)) node.fail("must be an invertible affine matrix (row-major, last row 0 0 0 1)");
+    return m;
+}
+
+VolumeLayer parseLayer(const Node& node, const fs::path& base) {
+    node.allowOnly({"name", "file", "grid", "time_step", "visible", "mode", "value_range",
+                    "transfer_function", "transform", "accumulation"});
+    VolumeLayer layer;
+    const Node name = node.at("name");
+    layer.name = name.string();
+    if (layer.name.empty()) name.fail("must not be empty");
+    layer.file = resolvePath(node.at("file"), base);
+    if (auto n = node.find("grid")) layer.grid = n->string();
+    if (auto n = node.find("time_step")) layer.timeStep = static_cast<std::size_t>(n->integer(0, 1'000'000));
+    if (auto n = node.find("visible")) layer.visible = n->boolean();
+    if (auto n = node.find("mode")) {
+        const std::string mode = n->string();
+        const auto parsed = renderModeFromName(mode);
+        if (!parsed) {
+            std::vector<std::string_view> names;
+            for (RenderMode m : allRenderModes()) names.push_back(renderModeName(m));
+            n->fail("unknown mode \"" + mode + "\" (known: " + joinNames(names) + ")");
+        }
+        layer.mode = *parsed;
+    }
+    if (auto n = node.find("value_range")) {
+        const auto v = n->numbers(2);
+        if (!(v[0] < v[1])) n->fail("must be [min, max] with min < max");
+        layer.valueRange = std::array<double, 2>{v[0], v[1]};
+    }
+    if (auto n = node.find("transfer_function")) layer.transferFunction = parseTransferFunction(*n);
+    if (auto n = node.find("transform")) layer.transform = parseMatrix(*n);
+    if (auto n = node.find("accumulation")) {
+        n->allowOnly({"scale"});
+        if (auto s = n->find("scale")) {
+            layer.accumulation.scale = s->number();
+            if (!(layer.accumulation.scale > 0.0)) s->fail("must be positive");
+        }
+    }
+    return layer;
+}
+
+Camera parseCamera(const Node& node) {
+    node.allowOnly({"position", "target", "up", "fov_y_deg", "near", "far"});
+    Camera camera;
+    camera.position = node.at("position").vec3();
+    camera.target = node.at("target").vec3();
+    if (auto n = node.find("up")) camera.up = n->vec3();
+    if (auto n = node.find("fov_y_deg")) camera.fovYDegrees = n->number(1.0, 170.0);
+    if (auto n = node.find("near")) camera.nearPlane = n->number();
+    if (auto n = node.find("far")) camera.farPlane = n->number();
+    const glm::dvec3 forward = camera.target - camera.position;
+    if (glm::length(forward) < 1e-9) node.at("target").fail("must differ from the position");
+    if (glm::length(glm::cross(forward, camera.up)) < 1e-9 * glm::length(forward) * glm::length(camera.up)) {
+        node.fail("\"up\" must not be zero or parallel to the view direction");
+    }
+    if (!(camera.nearPlane > 0.0 && camera.nearPlane < camera.farPlane)) node.fail("needs 0 < near < far");
+    return camera;
+}
+
+Light parseLight(const Node& node) {
+    node.allowOnly({"direction", "ambient", "diffuse", "headlight"});
+    Light light;
+    if (auto n = node.find("direction")) {
+        light.direction = n->vec3();
+        if (glm::length(light.direction) < 1e-12) n->fail("must not be the zero vector");
+    }
+    if (auto n = node.find("ambient")) light.ambient = n->number(0.0, 1.0);
+    if (auto n = node.find("diffuse")) light.diffuse = n->number(0.0, 1.0);
+    if (auto n = node.find("headlight")) light.headlight = n->boolean();
+    return light;
+}
+
+RenderSettings parseRender(const Node& node) {
+    node.allowOnly({"size", "step", "background"});
+    RenderSettings render;
+    if (auto n = node.find("size")) {
+        const auto items = n->elements();
+        if (items.size() != 2) n->fail("expected [width, height]");
+        render.width = static_cast<int>(items[0].integer(1, 16384));
+        render.height = static_cast<int>(items[1].integer(1, 16384));
+    }
+    if (auto n = node.find("step")) render.stepSize = n->number(0.0, 1e6);
+    if (auto n = node.find("background")) {
+        render.background = n->vec3();
+        for (int i = 0; i < 3; ++i) {
+            if (render.background[i] < 0.0 || render.background[i] > 1.0) n->fail("components must be in [0, 1]");
+        }
+    }
+    return render;
+}
+
+// ---------------------------------------------------------------- writing
+
+ordered_json toJson(const glm::dvec3& v) { return ordered_json::array({v.x, v.y, v.z}); }
+
+ordered_json toJson(const TransferFunction& tf) {
+    ordered_json out = ordered_json::object();
+    const std::string preset = tf.presetName();
+    if (!preset.empty()) {
+        out["preset"] = preset;
+    } else {
+        ordered_json colour = ordered_json::array();
+        for (const ColourKnot& k : tf.colourKnots()) colour.push_back({k.position, k.rgb.r, k.rgb.g, k.rgb.b});
+        out["colour"] = colour;
+    }
+    ordered_json opacity = ordered_json::array();
+    for (const OpacityKnot& k : tf.opacityKnots()) opacity.push_back({k.position, k.alpha});
+    out["opacity"] = opacity;
+    return out;
+}
+
+ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
+    ordered_json out = ordered_json::object();
+    out["name"] = layer.name;
+    out["file"] = relativePath(layer.file, base);
+    if (!layer.grid.empty()) out["grid"] = layer.grid;
+    if (layer.timeStep != 0) out["time_step"] = layer.timeStep;
+    out["visible"] = layer.visible;
+    out["mode"] = std::string(renderModeName(layer.mode));
+    if (layer.valueRange) out["value_range"] = {(*layer.valueRange)[0], (*layer.valueRange)[1]};
+    out["transfer_function"] = toJson(layer.transferFunction);
+    if (layer.transform != glm::dmat4(1.0)) {
+        ordered_json m = ordered_json::array();
+        for (int r = 0; r < 4; ++r) {
+            for (int c = 0; c < 4; ++c) m.push_back(layer.transform[c][r]);
+        }
+        out["transform"] = m;
+    }
+    out["accumulation"] = {{"scale", layer.accumulation.scale}};
+    return out;
+}
+
+std::size_t lineOf(std::string_view text, std::size_t byte, std::size_t& column) {
+    std::size_t line = 1;
+    column = 1;
+    for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            column = 1;
+        } else {
+            ++column;
+        }
+    }
+    return line;
+}
+
+}  // namespace
+
+Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
+    json document;
+    try {
+        document = json::parse(text.begin(), text.end());
+    } catch (const json::parse_error& e) {
+        std::size_t column = 0;
+        const std::size_t line = lineOf(text, e.byte == 0 ? 0 : e.byte - 1, column);
+        std::string reason = e.what();
+        if (const auto p = reason.find("parse error"); p != std::string::npos) reason = reason.substr(p);
+        throw SceneError("", "invalid JSON at line " + std::to_string(line) + ", column " +
+                                 std::to_string(column) + ": " + reason);
+    }
+    const Node root(document, "");
+    root.allowOnly({"bauvox_scene", "name", "model", "volumes", "camera", "light", "render"});
+    const Node version = root.at("bauvox_scene");
+    const long long v = version.integer(1, 1'000'000);
+    if (v > kSceneFormatVersion) {
+        version.fail("format version " + std::to_string(v) + " is newer than this bauvox reads (" +
+                     std::to_string(kSceneFormatVersion) + ")");
+    }
+    Scene scene;
+    if (auto n = root.find("name")) scene.name = n->string();
+    if (auto n = root.find("model")) {
+        n->allowOnly({"file", "hidden_parts"});
+        ModelSettings model;
+        model.file = resolvePath(n->at("file"), baseDirectory);
+        if (auto h = n->find("hidden_parts")) {
+            for (const Node& e : h->elements()) model.hiddenParts.push_back(e.string());
+        }
+        scene.model = std::move(model);
+    }
+    if (auto n = root.find("volumes")) {
+        std::set<std::string> names;
+        for (const Node& e : n->elements()) {
+            VolumeLayer layer = parseLayer(e, baseDirectory);
+            if (!names.insert(layer.name).second) e.at("name").fail("duplicate layer name \"" + layer.name + "\"");
+            scene.volumes.push_back(std::move(layer));
+        }
+    }
+    if (auto n = root.find("camera")) scene.camera = parseCamera(*n);
+    if (auto n = root.find("light")) scene.light = parseLight(*n);
+    if (auto n = root.find("render")) scene.render = parseRender(*n);
+    return scene;
+}
+
+std::string sceneToJson(const Scene& scene, const fs::path& baseDirectory) {
+    ordered_json out = ordered_json::object();
+    out["bauvox_scene"] = kSceneFormatVersion;
+    if (!scene.name.empty()) out["name"] = scene.name;
+    if (scene.model) {
+        ordered_json model = ordered_json::object();
+        model["file"] = relativePath(scene.model->file, baseDirectory);
+        if (!scene.model->hiddenParts.empty()) model["hidden_parts"] = scene.model->hiddenParts;
+        out["model"] = model;
+    }
+    ordered_json volumes = ordered_json::array();
+    for (const VolumeLayer& layer : scene.volumes) volumes.push_back(toJson(layer, baseDirectory));
+    out["volumes"] = volumes;
+    if (scene.camera) {
+        const Camera& c = *scene.camera;
+        out["camera"] = {{"position", toJson(c.position)}, {"target", toJson(c.target)}, {"up", toJson(c.up)},
+                         {"fov_y_deg", c.fovYDegrees}, {"near", c.nearPlane}, {"far", c.farPlane}};
+    }
+    out["light"] = {{"direction", toJson(scene.light.direction)}, {"ambient", scene.light.ambient},
+                    {"diffuse", scene.light.diffuse}, {"headlight", scene.light.headlight}};
+    out["render"] = {{"size", {scene.render.width, scene.render.height}}, {"step", scene.render.stepSize},
+                     {"background", toJson(scene.render.background)}};
+    return out.dump(2) + "\n";
+}
+
+Scene readSceneFile(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw FileError(file, "cannot open scene file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw FileError(file, "read error");
+    try {
+        return parseScene(text.str(), fs::absolute(file).parent_path());
+    } catch (const SceneError& e) {
+        throw FileError(file, e.what());
+    }
+}
+
+void writeSceneFile(const Scene& scene, const fs::path& file) {
+    const std::string text = sceneToJson(scene, fs::absolute(file).parent_path());
+    fs::path temporary = file;
+    temporary += ".part";
+    {
+        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+        if (!out) throw FileError(file, "cannot open for writing");
+        out << text;
+        out.flush();
+        if (!out) {
+            out.close();
+            fs::remove(temporary);
+            throw FileError(file, "write failed");
+        }
+    }
+    std::error_code ec;
+    fs::rename(temporary, file, ec);
+    if (ec) {
+        fs::remove(temporary);
+        throw FileError(file, "cannot move the written file into place: " + ec.message());
+    }
+}
+
+}  // namespace bauvox

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "bauvox/core/Progress.hpp"
+#include "bauvox/core/Volume.hpp"
+
+namespace bauvox::importers {
+
+/// What one grid of a .vdb file holds (from its metadata; the voxels are not read).
+struct VdbGridInfo {
+    std::string name;
+    /// OpenVDB value type ("float", "double", "int32", "int64", "bool", ...).
+    std::string valueType;
+    std::uint64_t activeVoxelCount = 0;
+    /// Inclusive index bounding box of the active voxels: min x, y, z, max x, y, z.
+    std::array<std::int64_t, 6> indexBox{};
+    glm::dvec3 voxelSize{1.0};
+    /// Time step this grid holds in a bauvox time series, or -1.
+    int timeStep = -1;
+};
+
+/// Lists the grids of a .vdb file. @throws FileError.
+std::vector<VdbGridInfo> listVdbGrids(const std::filesystem::path& file);
+
+/// Reads grid @p gridName (empty: the first grid) of a .vdb file into a dense Volume.
+///
+/// bauvox's own files (written by writeVdb) come back bit-exact: scalar type, dims, transforms,
+/// name, unit, time steps. For other files the volume spans the grid's active bounding box, inactive
+/// voxels take the background value, and the grid transform becomes the index -> local map (the
+/// local -> building transform is identity). A bauvox time series (grids `<name>.t0000`,
+/// `<name>.t0001`, ...) is read as one volume with several time steps when @p gridName is `<name>`.
+///
+/// @throws FileError (missing grid, unsupported value type, non-affine transform, too large).
+std::shared_ptr<Volume> readVdb(const std::filesystem::path& file, const std::string& gridName = {},
+                                const ProgressCallback& progress = {});
+
+/// Writes @p volumes (each with all its time steps) to one .vdb file, atomically. Each volume's
+/// name() is its grid name and must be unique and non-empty. @p sourceFile is recorded as metadata.
+/// @throws FileError.
+void writeVdb(const std::filesystem::path& file, std::span<const Volume* const> volumes,
+              const std::string& sourceFile = {}, const ProgressCallback& progress = {});
+
+}  // namespace bauvox::importers

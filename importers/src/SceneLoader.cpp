@@ -1,0 +1,45 @@
+#include "bauvox/importers/SceneLoader.hpp"
+
+#include <memory>
+#include <string>
+
+#include "bauvox/core/Error.hpp"
+#include "bauvox/core/SceneJson.hpp"
+#include "bauvox/importers/MeshImporter.hpp"
+#include "bauvox/importers/VolumeReader.hpp"
+
+namespace bauvox::importers {
+
+SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
+    SceneData data;
+    data.scene = scene;
+    const double steps = 1.0 + static_cast<double>(scene.volumes.size());
+    if (scene.model) {
+        Mesh mesh = loadMesh(scene.model->file, {.upAxis = std::nullopt, .progress = {}});
+        for (MeshPart& part : mesh.parts) {
+            for (const std::string& pattern : scene.model->hiddenParts) {
+                if (partMatches(part, pattern)) part.visible = false;
+            }
+        }
+        data.mesh = std::make_shared<const Mesh>(std::move(mesh));
+    }
+    reportProgress(progress, 1.0 / steps, "loading");
+    for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
+        const VolumeLayer& layer = scene.volumes[i];
+        auto volume = readVolume(layer.file, {.grid = layer.grid, .progress = {}});
+        if (layer.timeStep >= volume->timeStepCount()) {
+            throw FileError(layer.file, "layer \"" + layer.name + "\" asks for time step " +
+                                            std::to_string(layer.timeStep) + " but the volume has " +
+                                            std::to_string(volume->timeStepCount()));
+        }
+        data.volumes.push_back(std::move(volume));
+        reportProgress(progress, static_cast<double>(i + 2) / steps, "loading");
+    }
+    return data;
+}
+
+SceneData loadSceneFile(const std::filesystem::path& file, const ProgressCallback& progress) {
+    return loadSceneData(readSceneFile(file), progress);
+}
+
+}  // namespace bauvox::importers

@@ -1,0 +1,99 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "bauvox/core/Camera.hpp"
+#include "bauvox/core/Mesh.hpp"
+#include "bauvox/core/RenderMode.hpp"
+#include "bauvox/core/Scene.hpp"
+#include "bauvox/core/Volume.hpp"
+
+namespace bauvox::render {
+
+/// Most volume layers drawn in one pass.
+inline constexpr int kMaxLayers = 8;
+/// Entries of each layer's sampled transfer function table.
+inline constexpr int kTransferTableSize = 256;
+/// Most samples along one ray through one layer; prepareFrame widens the step to stay below it.
+inline constexpr int kMaxSamplesPerRay = 16384;
+/// Ray distance written where no mesh was hit.
+inline constexpr float kNoHit = 1e30f;
+
+/// The primary ray through each pixel, shared by both renderers. Pixel (x, y) counts from the
+/// bottom-left (GL window coordinates); its centre is (x + 0.5, y + 0.5).
+struct PixelRays {
+    glm::vec3 eye{0.0f};
+    glm::vec3 right{1, 0, 0}, up{0, 1, 0}, forward{0, 0, -1};
+    float tanHalfFovY = 0.5f;
+    float aspect = 1.0f;
+    int width = 1, height = 1;
+
+    /// Unit direction of the ray through window position @p fragX, @p fragY (pixel centres at +0.5).
+    glm::vec3 direction(float fragX, float fragY) const noexcept;
+};
+
+/// Everything a renderer needs about one volume layer, derived once per frame from the scene so
+/// the GL and CPU renderers start from identical numbers.
+struct LayerSetup {
+    std::string name;
+    std::shared_ptr<const Volume> volume;
+    std::size_t timeStep = 0;
+    RenderMode mode = RenderMode::Maximum;
+    /// Building position -> continuous grid index (samples at integer indices).
+    glm::mat4 buildingToIndex{1.0f};
+    /// Grid dimensions as floats; the layer's box in index space is [0, dims - 1].
+    glm::vec3 dims{1.0f};
+    /// Transfer-function domain in data units: TF(0) at rangeMin, TF(1) at rangeMax (rangeMin < rangeMax).
+    float rangeMin = 0.0f, rangeMax = 1.0f;
+    /// Accumulation mode: the TF sees accumulationScale * integral(value dt).
+    float accumulationScale = 1.0f;
+    /// kTransferTableSize RGBA entries, entry i at normalised value i / (size - 1).
+    std::vector<glm::vec4> transferTable;
+};
+
+/// How the mesh is lit.
+struct MeshLighting {
+    /// Unit direction towards the light (ignored when headlight).
+    glm::vec3 towardsLight{0, 0, 1};
+    float ambient = 0.3f;
+    float diffuse = 0.7f;
+    bool headlight = false;
+};
+
+/// One frame, ready to draw.
+struct FrameSetup {
+    int width = 1, height = 1;
+    Camera camera;
+    /// World -> clip, for rasterising the mesh; consistent with `rays`.
+    glm::mat4 viewProjection{1.0f};
+    PixelRays rays;
+    /// Distance between samples along a ray, building metres.
+    float stepSize = 0.01f;
+    glm::vec3 background{1.0f};
+    MeshLighting lighting;
+    /// May be null (a scene without a building model).
+    std::shared_ptr<const Mesh> mesh;
+    /// One flag per mesh part: drawn (1) or hidden (0), from the part and the scene's hidden_parts.
+    std::vector<std::uint8_t> partVisible;
+    /// The visible layers, in scene order.
+    std::vector<LayerSetup> layers;
+};
+
+/// Derives a frame from a loaded scene at @p width x @p height (0: the scene's render size).
+/// Without a scene camera the view frames the model and volumes from the south-west, above.
+/// @throws Error if more than kMaxLayers layers are visible or a layer uses a mode this build
+///         cannot render yet.
+FrameSetup prepareFrame(const SceneData& scene, int width = 0, int height = 0);
+
+/// The modes the renderers implement in this build.
+bool isRenderModeSupported(RenderMode mode) noexcept;
+
+}  // namespace bauvox::render

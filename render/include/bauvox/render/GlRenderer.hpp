@@ -1,0 +1,56 @@
+#pragma once
+
+#include <memory>
+
+#include "bauvox/core/Image.hpp"
+#include "bauvox/render/FrameSetup.hpp"
+
+namespace bauvox::render {
+
+/// GPU time of the two passes of the last frame, in milliseconds (0 when timing is off).
+struct PassTimings {
+    double meshMs = 0.0;
+    double volumeMs = 0.0;
+};
+
+/// The OpenGL 4.5 renderer. Pass 1 draws the building mesh into an off-screen framebuffer
+/// (colour plus the eye distance of each pixel); pass 2 ray-casts the volume layers over it,
+/// ending every ray at the mesh. It works in whatever 4.5 core context is current (an
+/// EglContext headless, or the viewer's widget) and owns the GPU copies of meshes and volumes,
+/// uploading them once and reusing them while the same objects are drawn.
+///
+/// Not thread-safe; use it on the thread whose context is current, and destroy it while that
+/// context is still current.
+class GlRenderer {
+public:
+    /// Compiles the shaders. Precondition: an OpenGL 4.5 core context is current.
+    /// @throws Error with the shader log if a program does not build.
+    GlRenderer();
+    ~GlRenderer();
+    GlRenderer(const GlRenderer&) = delete;
+    GlRenderer& operator=(const GlRenderer&) = delete;
+
+    /// Draws @p frame into the renderer's own framebuffer (resized to the frame).
+    /// @throws Error on a GL error or if a volume exceeds the GPU's 3D texture size.
+    void render(const FrameSetup& frame);
+
+    /// The last frame's pixels, top row first.
+    Image readImage() const;
+
+    /// The GL framebuffer name holding the last frame's colour (attachment 0), for blitting.
+    unsigned resultFramebuffer() const noexcept;
+
+    /// Turns GPU timer queries on or off (they make render() wait for the GPU).
+    void setTimingEnabled(bool enabled) noexcept;
+    PassTimings lastTimings() const noexcept;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// Renders @p frame once in a fresh headless context: the path of `bauvox render`.
+/// @throws GlUnavailable when no context can be made, Error otherwise.
+Image renderHeadless(const FrameSetup& frame);
+
+}  // namespace bauvox::render

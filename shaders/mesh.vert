@@ -1,0 +1,19 @@
+#version 450 core
+// Pass 1: the building mesh. Positions and normals are in building coordinates.
+
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_colour;
+
+layout(location = 0) uniform mat4 u_viewProjection;
+
+out vec3 v_position;
+out vec3 v_normal;
+out vec4 v_colour;
+
+void main() {
+    v_position = a_position;
+    v_normal = a_normal;
+    v_colour = a_colour;
+    gl_Position = u_viewProjection * vec4(a_position, 1.0);
+}

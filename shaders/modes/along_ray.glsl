@@ -1,0 +1,28 @@
+// Modes 1 and 2 of the prototype and their siblings: accumulation (the integral of the value
+// along the segment), maximum, minimum and average, each followed by the transfer function.
+// Mirrors ReferenceRenderer::integrateLayer. NaN samples carry no data and are skipped.
+
+/// Returns the TF colour and opacity; alpha 0 when no sample had data.
+vec4 integrateAlongRay(int i, Segment s) {
+    int mode = u_layers[i].info.x;
+    float len = s.t1 - s.t0;
+    int n = min(max(1, int(ceil(len / u_step))), MAX_SAMPLES);
+    float sum = 0.0;
+    float weightSum = 0.0;
+    const float largest = 3.402823e38;
+    float extreme = mode == MODE_MINIMUM ? largest : -largest;
+    for (int k = 0; k < n; ++k) {
+        float t, w;
+        sampleLayout(s.t0, len, k, n, t, w);
+        float v = sampleLayer(i, s.origin + t * s.direction);
+        if (isnan(v)) continue;
+        sum += v * w;
+        weightSum += w;
+        extreme = mode == MODE_MINIMUM ? min(extreme, v) : max(extreme, v);
+    }
+    if (!(weightSum > 0.0)) return vec4(0.0);
+    float value = extreme;
+    if (mode == MODE_ACCUMULATION) value = sum * u_layers[i].valueMap.w;
+    else if (mode == MODE_AVERAGE) value = sum / weightSum;
+    return transfer(i, value);
+}
