@@ -31,6 +31,7 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB" "/usr/lib/cmake/OpenVDB")
 find_package(OpenVDB REQUIRED)
+# FindOpenVDB switches BUILD_SHARED_LIBS on for everyone; our libraries are static (declared so).
 
 include(EmbedShaders)
 

@@ -1,5 +1,5 @@
 # core: the data model (volume, mesh, transfer function, scene + JSON, images). No Qt, no GL.
-add_library(bauvox_core
+add_library(bauvox_core STATIC
     src/Camera.cpp
     src/Error.cpp
     src/Image.cpp

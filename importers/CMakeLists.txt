@@ -1,6 +1,6 @@
 # importers: file formats -> core types (building models through Assimp, volumes through OpenVDB).
 # No GL, no Qt.
-add_library(bauvox_importers
+add_library(bauvox_importers STATIC
     src/MeshImporter.cpp
     src/SceneLoader.cpp
     src/VdbFile.cpp

@@ -1,6 +1,6 @@
 # render: the OpenGL 4.5 renderer (headless through EGL, or in the viewer's context) and the CPU
 # reference renderer with the same equations. No Qt.
-add_library(bauvox_render
+add_library(bauvox_render STATIC
     src/EglContext.cpp
     src/FrameSetup.cpp
     src/GlRenderer.cpp

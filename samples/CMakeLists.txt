@@ -1,6 +1,6 @@
 # samples: the generators of the bundled sample scenes (deterministic, written through the real
 # model and volume writers).
-add_library(bauvox_samples
+add_library(bauvox_samples STATIC
     src/ObjWriter.cpp
     src/VentilatedRoom.cpp
 )

@@ -1,2 +1,60 @@
+# GoogleTest suites mirroring the source tree: tests/<module>/<Thing>Test.cpp.
+# GL tests live in their own binary (label "gl") and skip, saying why, only when no OpenGL 4.5
+# context can be made at all.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# Real public sample files beside the repository (../shared/data); never copied into it.
+get_filename_component(BAUVOX_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+add_library(bauvox_test_support STATIC support/TestSupport.cpp)
+target_include_directories(bauvox_test_support PUBLIC support)
+target_link_libraries(bauvox_test_support PUBLIC bauvox::core GTest::gtest PRIVATE bauvox_warnings)
+target_compile_definitions(bauvox_test_support PUBLIC
+    BAUVOX_SHARED_DATA_DIR="${BAUVOX_SHARED_DATA_DIR}"
+    BAUVOX_BINARY="$<TARGET_FILE:bauvox>")
+
+# bauvox_add_test(NAME <binary> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
+function(bauvox_add_test)
+    cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+    add_executable(${ARG_NAME} ${ARG_SOURCES})
+    target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} bauvox_test_support GTest::gtest_main bauvox_warnings)
+    gtest_discover_tests(${ARG_NAME}
+        WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+        PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 600
+        DISCOVERY_TIMEOUT 60)
+endfunction()
+
+bauvox_add_test(NAME core_tests LABELS core
+    SOURCES
+        core/ImageTest.cpp
+        core/MeshTest.cpp
+        core/SceneJsonTest.cpp
+        core/SizeLimitsTest.cpp
+        core/TransferFunctionTest.cpp
+        core/VolumeTest.cpp
+    LIBS bauvox::core)
+
+bauvox_add_test(NAME importers_tests LABELS importers
+    SOURCES
+        importers/MeshImporterTest.cpp
+        importers/SceneLoaderTest.cpp
+        importers/VdbFileTest.cpp
+    LIBS bauvox::importers bauvox::samples)
+
+bauvox_add_test(NAME render_tests LABELS render
+    SOURCES
+        render/FrameSetupTest.cpp
+        render/ReferenceRendererTest.cpp
+    LIBS bauvox::render bauvox::samples)
+
+bauvox_add_test(NAME render_gl_tests LABELS gl
+    SOURCES
+        render/GlRendererTest.cpp
+    LIBS bauvox::render bauvox::importers bauvox::samples)
+
+bauvox_add_test(NAME app_tests LABELS app
+    SOURCES
+        app/CommandLineTest.cpp
+    LIBS bauvox::core)
+add_dependencies(app_tests bauvox)

@@ -336,6 +336,39 @@ ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
     return out;
 }
 
+/// Pretty-prints like dump(2), but keeps arrays of plain values on one line ("position": [1, 2, 3])
+/// so knots and matrices stay readable.
+void format(const ordered_json& value, int indent, std::string& out) {
+    const auto flat = [](const ordered_json& a) {
+        return std::all_of(a.begin(), a.end(), [](const ordered_json& e) { return e.is_primitive(); });
+    };
+    const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
+    if (value.is_object() && !value.empty()) {
+        out += "{\n";
+        std::size_t i = 0;
+        for (const auto& [key, item] : value.items()) {
+            out += pad + ordered_json(key).dump() + ": ";
+            format(item, indent + 2, out);
+            out += ++i < value.size() ? ",\n" : "\n";
+        }
+        out += std::string(static_cast<std::size_t>(indent), ' ') + "}";
+    } else if (value.is_array() && !value.empty() && !flat(value)) {
+        out += "[\n";
+        for (std::size_t i = 0; i < value.size(); ++i) {
+            out += pad;
+            format(value[i], indent + 2, out);
+            out += i + 1 < value.size() ? ",\n" : "\n";
+        }
+        out += std::string(static_cast<std::size_t>(indent), ' ') + "]";
+    } else if (value.is_array()) {
+        out += "[";
+        for (std::size_t i = 0; i < value.size(); ++i) out += (i ? ", " : "") + value[i].dump();
+        out += "]";
+    } else {
+        out += value.dump();
+    }
+}
+
 std::size_t lineOf(std::string_view text, std::size_t byte, std::size_t& column) {
     std::size_t line = 1;
     column = 1;
@@ -419,7 +452,9 @@ std::string sceneToJson(const Scene& scene, const fs::path& baseDirectory) {
                     {"diffuse", scene.light.diffuse}, {"headlight", scene.light.headlight}};
     out["render"] = {{"size", {scene.render.width, scene.render.height}}, {"step", scene.render.stepSize},
                      {"background", toJson(scene.render.background)}};
-    return out.dump(2) + "\n";
+    std::string text;
+    format(out, 0, text);
+    return text + "\n";
 }
 
 Scene readSceneFile(const fs::path& file) {

@@ -234,7 +234,7 @@ Mesh loadMesh(const fs::path& file, const MeshImportOptions& options) {
         g.part.firstIndex = static_cast<std::uint32_t>(mesh.indices.size());
         g.part.indexCount = static_cast<std::uint32_t>(g.indices.size());
         // Ids must be unique even when a file repeats a node name.
-        if (const int n = idUses[g.part.id]++; n > 0) g.part.id += "#" + std::to_string(n);
+        if (const int n = idUses[g.part.id]++; n > 0) g.part.id.append("#").append(std::to_string(n));
         mesh.positions.insert(mesh.positions.end(), g.positions.begin(), g.positions.end());
         mesh.normals.insert(mesh.normals.end(), g.normals.begin(), g.normals.end());
         mesh.colours.insert(mesh.colours.end(), g.colours.begin(), g.colours.end());

@@ -89,8 +89,19 @@ template <class GridPtr> void fillGrid(GridPtr& grid, const Volume& volume, std:
         for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<ValueT>(src[i]);
     });
     openvdb::tools::Dense<ValueT, openvdb::tools::LayoutXYZ> dense(box, values.data());
-    // Tolerance 0: only voxels exactly equal to the background (0) become inactive; they read back as 0.
+    // Tolerance 0: only voxels equal to the background (0) become inactive; they read back as 0.
     openvdb::tools::copyFromDense(dense, *grid, ValueT(0));
+    if constexpr (std::is_floating_point_v<ValueT>) {
+        // copyFromDense's approximate comparison counts NaN ("no data") as background; store it explicitly.
+        auto accessor = grid->getAccessor();
+        for (std::size_t i = 0; i < values.size(); ++i) {
+            if (std::isnan(values[i])) {
+                const auto x = static_cast<int>(i % d[0]), y = static_cast<int>((i / d[0]) % d[1]),
+                           z = static_cast<int>(i / (d[0] * d[1]));
+                accessor.setValueOn(openvdb::Coord(x, y, z), values[i]);
+            }
+        }
+    }
 }
 
 template <class GridT, class T>

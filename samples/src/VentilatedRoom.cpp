@@ -186,23 +186,23 @@ Mesh buildMesh() {
     b.addBox({-kWall, -kWall, -kWall}, {L + kWall, W + kWall, 0.0f});
     b.beginPart("Ceiling", kCeilingColour, "IfcSlab");
     b.addBox({-kWall, -kWall, H}, {L + kWall, W + kWall, H + kWall});
-    b.beginPart("Wall West", kWallColour, "IfcWall");
+    b.beginPart("Wall-West", kWallColour, "IfcWall");
     b.addBox({-kWall, 0.0f, 0.0f}, {0.0f, W, H});
-    b.beginPart("Wall South", kWallColour, "IfcWall");
+    b.beginPart("Wall-South", kWallColour, "IfcWall");
     b.addBox({-kWall, -kWall, 0.0f}, {L + kWall, 0.0f, H});
-    b.beginPart("Wall East", kWallColour, "IfcWall");
+    b.beginPart("Wall-East", kWallColour, "IfcWall");
     addWallWithOpening(b, 0, L, +1.0f, W, kIntake);
-    b.beginPart("Wall North", kWallColour, "IfcWall");
+    b.beginPart("Wall-North", kWallColour, "IfcWall");
     addWallWithOpening(b, 1, W, +1.0f, L + kWall, kExhaust);
 
-    b.beginPart("Air Intake", kGrilleColour, "IfcAirTerminal");
+    b.beginPart("Air-Intake", kGrilleColour, "IfcAirTerminal");
     addGrille(b, 0, L, kIntake, 5);
-    b.beginPart("Air Intake Duct", kDuctColour, "IfcDuctSegment");
+    b.beginPart("Air-Intake-Duct", kDuctColour, "IfcDuctSegment");
     b.addBox({L + kWall, static_cast<float>(kIntake.lo0) - 0.05f, static_cast<float>(kIntake.z0) - 0.05f},
              {L + kWall + 0.05f, static_cast<float>(kIntake.hi0) + 0.05f, static_cast<float>(kIntake.z1) + 0.05f});
     b.beginPart("Exhaust", kGrilleColour, "IfcAirTerminal");
     addGrille(b, 1, W, kExhaust, 4);
-    b.beginPart("Exhaust Duct", kDuctColour, "IfcDuctSegment");
+    b.beginPart("Exhaust-Duct", kDuctColour, "IfcDuctSegment");
     b.addBox({static_cast<float>(kExhaust.lo0) - 0.05f, W + kWall, static_cast<float>(kExhaust.z0) - 0.05f},
              {static_cast<float>(kExhaust.hi0) + 0.05f, W + kWall + 0.05f, static_cast<float>(kExhaust.z1) + 0.05f});
 
@@ -213,14 +213,14 @@ Mesh buildMesh() {
         for (float y : {1.94f, 2.34f}) b.addCylinder({x, y, 0.0f}, {x, y, 0.42f}, 0.018f, 12);
     }
 
-    b.beginPart("Person Shirt", kShirtColour, "IfcBuildingElementProxy");
+    b.beginPart("Person-Shirt", kShirtColour, "IfcBuildingElementProxy");
     b.addEllipsoid(glm::vec3(kTorsoCentre), glm::vec3(kTorsoRadii), 28, 16);
     for (float side : {-1.0f, 1.0f}) {
         const glm::vec3 shoulder{2.5f + side * 0.2f, 2.22f, 1.06f}, elbow{2.5f + side * 0.23f, 2.08f, 0.80f};
         b.addCylinder(shoulder, elbow, 0.045f, 14);
         b.addSphere(shoulder, 0.05f, 14, 8);
     }
-    b.beginPart("Person Skin", kSkinColour, "IfcBuildingElementProxy");
+    b.beginPart("Person-Skin", kSkinColour, "IfcBuildingElementProxy");
     b.addSphere(glm::vec3(kHeadCentre), static_cast<float>(kHeadRadius), 28, 16);
     b.addCylinder({2.5f, 2.21f, 1.12f}, {2.5f, 2.21f, 1.24f}, 0.045f, 14);  // neck
     for (float side : {-1.0f, 1.0f}) {
@@ -229,7 +229,7 @@ Mesh buildMesh() {
         b.addSphere(elbow, 0.045f, 12, 8);
         b.addSphere(wrist, 0.045f, 12, 8);
     }
-    b.beginPart("Person Trousers", kTrousersColour, "IfcBuildingElementProxy");
+    b.beginPart("Person-Trousers", kTrousersColour, "IfcBuildingElementProxy");
     for (float side : {-1.0f, 1.0f}) {
         const float x = 2.5f + side * 0.09f;
         b.addCylinder({x, 2.22f, 0.55f}, {x, 1.78f, 0.55f}, 0.075f, 16);   // thigh

@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "TestSupport.hpp"
+#include "bauvox/core/Image.hpp"
+
+using namespace bauvox;
+namespace fs = std::filesystem;
+
+TEST(CommandLine, SamplesThenRenderGiveANonTrivialPicture) {
+    test::TempDir dir;
+    const auto samples = test::runBauvox({"samples", dir.path().string()});
+    ASSERT_EQ(samples.exitCode, 0) << samples.err;
+    const fs::path scene = dir / "ventilated-room" / "scene.json";
+    EXPECT_NE(samples.out.find(scene.string()), std::string::npos) << samples.out;
+    ASSERT_TRUE(fs::exists(scene));
+
+    for (bool reference : {false, true}) {
+        const fs::path png = dir / (reference ? "cpu.png" : "gl.png");
+        std::vector<std::string> args{"render", scene.string(), "-o", png.string(), "--size", "160x120"};
+        if (reference) args.push_back("--reference");
+        const auto render = test::runBauvox(args);
+        ASSERT_EQ(render.exitCode, 0) << render.err;
+        EXPECT_NE(render.out.find(png.string()), std::string::npos) << "prints the PNG's path: " << render.out;
+        const Image image = readPng(png);
+        EXPECT_EQ(image.width, 160);
+        EXPECT_EQ(image.height, 120);
+        EXPECT_GT(test::distinctColours(image), 1000u) << "not blank, not uniform";
+    }
+    EXPECT_LE(test::compareImages(readPng(dir / "gl.png"), readPng(dir / "cpu.png")).meanAbs, 1.5);
+}
+
+TEST(CommandLine, ErrorsSayWhatAndExitNonZero) {
+    test::TempDir dir;
+    const auto missing = test::runBauvox({"render", (dir / "nope.json").string(), "-o", (dir / "x.png").string()});
+    EXPECT_EQ(missing.exitCode, 1);
+    EXPECT_EQ(missing.err.rfind("bauvox: error: " + (dir / "nope.json").string() + ": ", 0), 0u) << missing.err;
+
+    const auto noOutput = test::runBauvox({"render", "scene.json"});
+    EXPECT_EQ(noOutput.exitCode, 2);
+    EXPECT_NE(noOutput.err.find("missing -o"), std::string::npos) << noOutput.err;
+
+    const auto badSize = test::runBauvox({"render", "scene.json", "-o", "x.png", "--size", "12by4"});
+    EXPECT_EQ(badSize.exitCode, 2);
+    EXPECT_NE(badSize.err.find("--size"), std::string::npos) << badSize.err;
+
+    const auto unknownOption = test::runBauvox({"samples", dir.path().string(), "--frobnicate"});
+    EXPECT_EQ(unknownOption.exitCode, 2);
+    EXPECT_NE(unknownOption.err.find("unknown option --frobnicate"), std::string::npos) << unknownOption.err;
+
+    const auto unknownCommand = test::runBauvox({"fly"});
+    EXPECT_EQ(unknownCommand.exitCode, 2);
+    EXPECT_NE(unknownCommand.err.find("unknown command"), std::string::npos);
+}
+
+TEST(CommandLine, HelpAndVersion) {
+    const auto help = test::runBauvox({"--help"});
+    EXPECT_EQ(help.exitCode, 0);
+    EXPECT_NE(help.out.find("render SCENE.json"), std::string::npos);
+    const auto version = test::runBauvox({"--version"});
+    EXPECT_EQ(version.exitCode, 0);
+    EXPECT_EQ(version.out.rfind("bauvox ", 0), 0u);
+    const auto renderHelp = test::runBauvox({"render", "--help"});
+    EXPECT_EQ(renderHelp.exitCode, 0);
+    EXPECT_NE(renderHelp.out.find("--reference"), std::string::npos);
+}

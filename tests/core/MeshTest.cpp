@@ -1,0 +1,82 @@
+#include <gtest/gtest.h>
+
+#include "bauvox/core/Error.hpp"
+#include "bauvox/core/MeshBuilder.hpp"
+#include "bauvox/core/Scene.hpp"
+
+using namespace bauvox;
+
+TEST(Mesh, BuilderMakesNamedPartsWithOutwardNormals) {
+    MeshBuilder b;
+    b.beginPart("box", {1, 0, 0, 1}, "IfcSlab");
+    b.addBox({0, 0, 0}, {2, 3, 4});
+    b.beginPart("ball", {0, 1, 0, 1});
+    b.addSphere({10, 0, 0}, 1.0f, 16, 8);
+    const Mesh m = b.build();
+    ASSERT_EQ(m.parts.size(), 2u);
+    EXPECT_EQ(m.parts[0].indexCount, 36u);
+    EXPECT_EQ(m.parts[0].type, "IfcSlab");
+    EXPECT_EQ(m.parts[1].firstIndex, 36u);
+    const Box3 bounds = m.bounds();
+    EXPECT_NEAR(bounds.min.x, 0.0, 1e-6);
+    EXPECT_NEAR(bounds.max.x, 11.0, 1e-6);
+    EXPECT_NEAR(bounds.max.z, 4.0, 1e-6);
+    // Each box face's normal points away from the box centre; the triangle winding agrees.
+    for (std::uint32_t i = 0; i < 36; i += 3) {
+        const glm::vec3 a = m.positions[m.indices[i]], b2 = m.positions[m.indices[i + 1]], c = m.positions[m.indices[i + 2]];
+        const glm::vec3 centroid = (a + b2 + c) / 3.0f;
+        const glm::vec3 n = m.normals[m.indices[i]];
+        EXPECT_GT(glm::dot(n, centroid - glm::vec3(1, 1.5, 2)), 0.0f);
+        EXPECT_GT(glm::dot(glm::cross(b2 - a, c - a), n), 0.0f);
+    }
+    EXPECT_EQ(m.colours[m.indices[40]], glm::vec4(0, 1, 0, 1));
+}
+
+TEST(Mesh, HiddenPartsLeaveTheBounds) {
+    MeshBuilder b;
+    b.beginPart("near", {1, 1, 1, 1});
+    b.addBox({0, 0, 0}, {1, 1, 1});
+    b.beginPart("far", {1, 1, 1, 1});
+    b.addBox({100, 0, 0}, {101, 1, 1});
+    Mesh m = b.build();
+    m.parts[1].visible = false;
+    EXPECT_NEAR(m.bounds().max.x, 1.0, 1e-6);
+    EXPECT_NEAR(m.allBounds().max.x, 101.0, 1e-6);
+}
+
+TEST(Mesh, ValidateCatchesInconsistentData) {
+    MeshBuilder b;
+    b.beginPart("p", {1, 1, 1, 1});
+    b.addBox({0, 0, 0}, {1, 1, 1});
+    Mesh m = b.build();
+    Mesh bad = m;
+    bad.indices[5] = 1000;
+    EXPECT_THROW(bad.validate(), Error);
+    bad = m;
+    bad.normals.pop_back();
+    EXPECT_THROW(bad.validate(), Error);
+    bad = m;
+    bad.parts[0].indexCount -= 3;
+    EXPECT_THROW(bad.validate(), Error);
+}
+
+TEST(Mesh, StoreysAreListedOnceInOrder) {
+    Mesh m;
+    for (const char* storey : {"EG", "OG", "EG", ""}) {
+        MeshPart p;
+        p.storey = storey;
+        m.parts.push_back(p);
+    }
+    EXPECT_EQ(m.storeys(), (std::vector<std::string>{"EG", "OG"}));
+}
+
+TEST(Mesh, HiddenPartPatternsMatchIdNameOrType) {
+    MeshPart p;
+    p.id = "3rPX_Juz59peXXY6wDJl18";
+    p.name = "Wand-Ext-ERDG-1";
+    p.type = "IfcWallStandardCase";
+    EXPECT_TRUE(partMatches(p, "3rPX_Juz59peXXY6wDJl18"));
+    EXPECT_TRUE(partMatches(p, "Wand-Ext-ERDG-1"));
+    EXPECT_TRUE(partMatches(p, "IfcWallStandardCase"));
+    EXPECT_FALSE(partMatches(p, "IfcWall"));
+}

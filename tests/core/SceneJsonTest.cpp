@@ -1,0 +1,169 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "TestSupport.hpp"
+#include "bauvox/core/Error.hpp"
+#include "bauvox/core/SceneJson.hpp"
+
+using namespace bauvox;
+namespace fs = std::filesystem;
+
+namespace {
+
+Scene fullScene(const fs::path& base) {
+    Scene s;
+    s.name = "round trip";
+    s.model = ModelSettings{base / "models" / "house.ifc", {"IfcWindow", "Wall 3"}};
+    VolumeLayer a;
+    a.name = "air velocity";
+    a.file = base / "data" / "cfd.vdb";
+    a.grid = "air_velocity";
+    a.timeStep = 2;
+    a.mode = RenderMode::Accumulation;
+    a.valueRange = std::array<double, 2>{0.0, 0.75};
+    a.transferFunction = TransferFunction({{0.0, {0.1, 0.2, 0.3}}, {0.5, {0.9, 0.8, 0.7}}, {1.0, {1, 1, 1}}},
+                                          {{0.0, 0.0}, {0.3, 0.25}, {1.0, 1.0}});
+    a.transform[3] = glm::dvec4(1.5, -2.0, 0.25, 1.0);
+    a.transform[0][0] = 2.0;
+    a.accumulation.scale = 0.125;
+    VolumeLayer b;
+    b.name = "temperature";
+    b.file = base / "data" / "cfd.vdb";
+    b.visible = false;
+    b.mode = RenderMode::CrossSection;
+    b.transferFunction = TransferFunction::preset("cool-warm");
+    s.volumes = {a, b};
+    Camera camera;
+    camera.position = {1, 2, 3};
+    camera.target = {4, 5, 1};
+    camera.fovYDegrees = 55;
+    camera.nearPlane = 0.1;
+    camera.farPlane = 80;
+    s.camera = camera;
+    s.light.direction = {0.0, 0.5, 1.0};
+    s.light.ambient = 0.2;
+    s.light.diffuse = 0.6;
+    s.light.headlight = true;
+    s.render.width = 320;
+    s.render.height = 200;
+    s.render.stepSize = 0.02;
+    s.render.background = {0.1, 0.2, 0.3};
+    return s;
+}
+
+/// The reason parseScene gives for @p json (which must be invalid).
+std::string errorOf(const std::string& json) {
+    try {
+        parseScene(json, "/base");
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+const std::string kMinimalLayer = R"({"name": "a", "file": "a.vdb"})";
+
+std::string withLayers(const std::string& layers) {
+    return R"({"bauvox_scene": 1, "volumes": [)" + layers + "]}";
+}
+
+}  // namespace
+
+TEST(SceneJson, RoundTripKeepsEveryField) {
+    const Scene original = fullScene("/projects/room");
+    const std::string text = sceneToJson(original, "/projects/room");
+    EXPECT_NE(text.find("\"file\": \"data/cfd.vdb\""), std::string::npos) << "paths are written relative:\n" << text;
+    const Scene parsed = parseScene(text, "/projects/room");
+    EXPECT_EQ(parsed, original) << text;
+}
+
+TEST(SceneJson, FileRoundTripResolvesPathsAgainstTheSceneFolder) {
+    test::TempDir dir;
+    const Scene original = fullScene(dir.path());
+    writeSceneFile(original, dir / "scene.json");
+    EXPECT_FALSE(fs::exists(dir / "scene.json.part"));
+    const Scene read = readSceneFile(dir / "scene.json");
+    EXPECT_EQ(read, original);
+    EXPECT_EQ(read.volumes[0].file, dir.path() / "data" / "cfd.vdb");
+}
+
+TEST(SceneJson, MinimalSceneGetsDefaults) {
+    const Scene s = parseScene(withLayers(kMinimalLayer), "/base");
+    ASSERT_EQ(s.volumes.size(), 1u);
+    EXPECT_EQ(s.volumes[0].file, fs::path("/base/a.vdb"));
+    EXPECT_EQ(s.volumes[0].mode, RenderMode::Maximum);
+    EXPECT_TRUE(s.volumes[0].visible);
+    EXPECT_FALSE(s.volumes[0].valueRange.has_value());
+    EXPECT_FALSE(s.camera.has_value());
+    EXPECT_FALSE(s.model.has_value());
+    EXPECT_EQ(s.render.width, 640);
+}
+
+TEST(SceneJson, UnknownModeNamesThePathAndTheMode) {
+    const std::string e = errorOf(withLayers(kMinimalLayer + R"(, {"name": "b", "file": "b.vdb", "mode": "boundry"})"));
+    EXPECT_EQ(e.rfind(R"(volumes[1].mode: unknown mode "boundry")", 0), 0u) << e;
+    EXPECT_NE(e.find("boundary"), std::string::npos) << "lists the known modes: " << e;
+}
+
+TEST(SceneJson, EveryModeNameParses) {
+    for (RenderMode m : allRenderModes()) {
+        const std::string json = withLayers(R"({"name": "a", "file": "a.vdb", "mode": ")" + std::string(renderModeName(m)) + "\"}");
+        EXPECT_EQ(parseScene(json, "/").volumes[0].mode, m);
+    }
+}
+
+TEST(SceneJson, ReportsEachKindOfError) {
+    EXPECT_EQ(errorOf(R"({"volumes": []})"), "bauvox_scene: missing");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 7})").rfind("bauvox_scene: format version 7 is newer", 0), 0u);
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": "1"})"), "bauvox_scene: expected an integer, got a string");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "volums": []})").rfind(R"(volums: unknown key "volums")", 0), 0u);
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a"})")), "volumes[0].file: missing");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "", "file": "a.vdb"})")), "volumes[0].name: must not be empty");
+    EXPECT_EQ(errorOf(withLayers(kMinimalLayer + "," + kMinimalLayer)), R"(volumes[1].name: duplicate layer name "a")");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "value_range": [2, 1]})")),
+              "volumes[0].value_range: must be [min, max] with min < max");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "value_range": [0, "x"]})")),
+              "volumes[0].value_range[1]: expected a number, got a string");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "transform": [1, 0, 0]})")),
+              "volumes[0].transform: expected an array of 16 numbers");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "transform": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,1,1]})")),
+              "volumes[0].transform: must be an invertible affine matrix (row-major, last row 0 0 0 1)");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "transfer_function": {"preset": "rainbow"}})"))
+                  .rfind(R"(volumes[0].transfer_function.preset: unknown preset "rainbow")", 0),
+              0u);
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "transfer_function": {"colour": [[0, 0, 0, 0], [0.5, 2, 0, 0]]}})")),
+              "volumes[0].transfer_function: colour knot 1: components must be in [0, 1]");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "accumulation": {"scale": -1}})")),
+              "volumes[0].accumulation.scale: must be positive");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "camera": {"position": [0, 0, 0], "target": [0, 0, 0]}})"),
+              "camera.target: must differ from the position");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "camera": {"position": [0, 0, 0], "target": [0, 0, 1]}})"),
+              "camera: \"up\" must not be zero or parallel to the view direction");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "render": {"size": [0, 10]}})"),
+              "render.size[0]: must be between 1 and 16384, got 0");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "light": {"ambient": 1.5}})"), "light.ambient: must be between 0 and 1, got 1.5");
+}
+
+TEST(SceneJson, SyntaxErrorsGiveLineAndColumn) {
+    const std::string e = errorOf("{\n  \"bauvox_scene\": 1,\n  \"volumes\": [,]\n}");
+    EXPECT_EQ(e.rfind("invalid JSON at line 3, column ", 0), 0u) << e;
+}
+
+TEST(SceneJson, FileErrorsNameTheFile) {
+    test::TempDir dir;
+    try {
+        readSceneFile(dir / "missing.json");
+        FAIL();
+    } catch (const FileError& e) {
+        EXPECT_EQ(e.file(), dir / "missing.json");
+    }
+    std::ofstream(dir / "bad.json") << withLayers(R"({"name": "a", "file": "a.vdb", "mode": "boundry"})");
+    try {
+        readSceneFile(dir / "bad.json");
+        FAIL();
+    } catch (const FileError& e) {
+        const std::string expected = (dir / "bad.json").string() + R"(: volumes[0].mode: unknown mode "boundry")";
+        EXPECT_EQ(std::string(e.what()).rfind(expected, 0), 0u) << e.what();
+    }
+}

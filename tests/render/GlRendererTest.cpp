@@ -1,0 +1,160 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "RenderTestScenes.hpp"
+#include "bauvox/core/Error.hpp"
+#include "bauvox/importers/SceneLoader.hpp"
+#include "bauvox/render/EglContext.hpp"
+#include "bauvox/render/FrameSetup.hpp"
+#include "bauvox/render/GlRenderer.hpp"
+#include "bauvox/render/ReferenceRenderer.hpp"
+#include "bauvox/samples/Samples.hpp"
+
+using namespace bauvox;
+using namespace bauvox::render;
+
+namespace {
+
+/// One headless context and renderer for the whole suite; tests skip only when no OpenGL 4.5
+/// context can be made at all, and say why.
+class GlRendererTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        try {
+            context_ = std::make_unique<EglContext>();
+            renderer_ = std::make_unique<GlRenderer>();
+            std::printf("[ GL       ] %s (EGL %s)\n", context_->description().c_str(), context_->platform().c_str());
+        } catch (const GlUnavailable& e) {
+            unavailable_ = e.what();
+        }
+    }
+    static void TearDownTestSuite() {
+        renderer_.reset();
+        context_.reset();
+    }
+    void SetUp() override {
+        if (!unavailable_.empty()) GTEST_SKIP() << "no OpenGL 4.5 context: " << unavailable_;
+    }
+
+    static Image renderGl(const FrameSetup& f) {
+        renderer_->render(f);
+        return renderer_->readImage();
+    }
+
+    static inline std::unique_ptr<EglContext> context_;
+    static inline std::unique_ptr<GlRenderer> renderer_;
+    static inline std::string unavailable_;
+};
+
+void expectMatchesReference(const Image& gl, const FrameSetup& f, double meanTolerance, int maxTolerance) {
+    const Image cpu = ReferenceRenderer().render(f);
+    const test::ImageDifference d = test::compareImages(gl, cpu);
+    EXPECT_LE(d.meanAbs, meanTolerance) << "mean abs difference GL vs CPU (0..255)";
+    EXPECT_LE(d.maxAbs, maxTolerance) << "largest channel difference GL vs CPU";
+}
+
+}  // namespace
+
+TEST_F(GlRendererTest, AccumulationOfAConstantSlabIsDensityTimesThickness) {
+    // Integral 0.5 * 2 m = 1.0 on a grayscale TF over [0, 2]: mid grey on the central ray.
+    const FrameSetup f = prepareFrame(test::slabScene(RenderMode::Accumulation, 2.0, 0.03));
+    const Image image = renderGl(f);
+    EXPECT_NEAR(test::greyAt(image, 32, 32), 0.5, 1.0 / 255.0);
+    EXPECT_NEAR(test::greyAt(image, 0, 0), 0.0, 1e-9);  // outside the slab: the black background
+    expectMatchesReference(image, f, 0.5, 2);
+}
+
+TEST_F(GlRendererTest, MaximumReturnsTheKnownMaximum) {
+    SceneData s = test::slabScene(RenderMode::Maximum, 10.0, 0.02);
+    s.volumes[0] = test::plateauVolume();
+    const FrameSetup f = prepareFrame(s);
+    const Image image = renderGl(f);
+    EXPECT_NEAR(test::greyAt(image, 32, 32), 0.7, 1.0 / 255.0);
+    expectMatchesReference(image, f, 0.5, 2);
+}
+
+TEST_F(GlRendererTest, MinimumAndAverageMatchTheReference) {
+    SceneData s = test::slabScene(RenderMode::Minimum, 10.0, 0.02);
+    s.volumes[0] = test::plateauVolume();
+    for (RenderMode mode : {RenderMode::Minimum, RenderMode::Average}) {
+        s.scene.volumes[0].mode = mode;
+        const FrameSetup f = prepareFrame(s);
+        expectMatchesReference(renderGl(f), f, 0.5, 2);
+    }
+}
+
+TEST_F(GlRendererTest, AWallInFrontHidesTheVolume) {
+    SceneData s = test::slabScene(RenderMode::Accumulation, 2.0, 0.01);
+    s.mesh = test::wallAt(-2.0f);
+    s.scene.model = ModelSettings{"wall.obj", {}};
+    s.scene.light.headlight = true;
+    FrameSetup f = prepareFrame(s);
+    Image image = renderGl(f);
+    EXPECT_NEAR(test::greyAt(image, 32, 32), 0.5, 1.0 / 255.0);  // the wall's grey, not the volume's
+    expectMatchesReference(image, f, 0.5, 3);
+    // A wall inside the slab ends the rays halfway: 0.5 * 0.99 m over [0, 2] plus nothing of the wall
+    // shows through... except that an opaque TF covers it: the pixel is the TF grey of the half integral.
+    s.mesh = test::wallAt(0.0f);
+    f = prepareFrame(s);
+    image = renderGl(f);
+    EXPECT_NEAR(test::greyAt(image, 32, 32), 0.5 * 0.99 / 2.0, 1.5 / 255.0);
+    expectMatchesReference(image, f, 0.5, 3);
+}
+
+TEST_F(GlRendererTest, EveryUploadFormatMatchesTheReference) {
+    // 8- and 16-bit volumes go up as normalised textures, the rest as float.
+    for (ScalarType type : {ScalarType::UInt8, ScalarType::UInt16, ScalarType::Int16, ScalarType::Int32, ScalarType::Float64}) {
+        SCOPED_TRACE(std::string(scalarTypeName(type)));
+        auto v = std::make_shared<Volume>(Dims3{16, 12, 10}, type);
+        v->setSpacing(glm::dvec3(0.125));
+        v->setOrigin({-1.0, -0.75, -0.6});
+        visitScalarType(type, [&]<class T>(T) {
+            auto values = v->mutableValues<T>();
+            for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<T>((i * 7919) % 200);
+        });
+        SceneData s = test::makeScene({test::probeLayer("v", RenderMode::Average, 0.0, 200.0)}, {v}, nullptr,
+                                      {-3.0, -2.0, 1.5}, {0, 0, 0}, 0.02);
+        s.scene.volumes[0].transferFunction = TransferFunction::preset("viridis");
+        const FrameSetup f = prepareFrame(s);
+        expectMatchesReference(renderGl(f), f, 0.75, 8);
+    }
+}
+
+TEST_F(GlRendererTest, MergedLayersMatchTheReference) {
+    auto a = test::plateauVolume();
+    auto b = test::constantVolume({11, 31, 11}, 0.6f, 0.1, {-0.5, -1.5, -0.5});
+    VolumeLayer la = test::probeLayer("a", RenderMode::Maximum, 0.0, 8.0);
+    la.transferFunction = TransferFunction::preset("jet");
+    VolumeLayer lb = test::probeLayer("b", RenderMode::Accumulation, 0.0, 2.0);
+    lb.transferFunction = TransferFunction::preset("cool-warm");
+    lb.transferFunction.setOpacityKnots({{0.0, 0.0}, {1.0, 0.6}});
+    const SceneData s = test::makeScene({la, lb}, {a, b}, test::wallAt(1.2f), {-4, -2.5, 1.5}, {0, 0, 0}, 0.02, 96);
+    const FrameSetup f = prepareFrame(s);
+    expectMatchesReference(renderGl(f), f, 1.0, 12);
+}
+
+TEST_F(GlRendererTest, SampleSceneMatchesTheReferenceAt128) {
+    test::TempDir dir;
+    const SceneData data = importers::loadSceneFile(samples::writeSamples(dir.path())[0]);
+    const FrameSetup f = prepareFrame(data, 128, 128);
+    const Image gl = renderGl(f);
+    const Image cpu = ReferenceRenderer().render(f);
+    const test::ImageDifference d = test::compareImages(gl, cpu);
+    // Stated tolerance: mean absolute error at most 1/255 per channel; a few silhouette pixels may
+    // differ more (rasterisation vs. ray tracing at exact edges), but no more than 1% of them.
+    EXPECT_LE(d.meanAbs, 1.0);
+    EXPECT_LE(d.fractionOver8, 0.01);
+    EXPECT_GT(test::distinctColours(gl), 1000u) << "the picture is not blank or uniform";
+    std::printf("[ GL/CPU   ] sample scene 128x128: mean %.3f, max %d, %.2f%% of pixels off by > 8\n", d.meanAbs,
+                d.maxAbs, 100.0 * d.fractionOver8);
+}
+
+TEST_F(GlRendererTest, ResizingAndReuseGiveTheSameImage) {
+    const FrameSetup small = prepareFrame(test::slabScene(RenderMode::Accumulation, 2.0, 0.03), 32, 32);
+    const FrameSetup large = prepareFrame(test::slabScene(RenderMode::Accumulation, 2.0, 0.03), 64, 48);
+    const Image first = renderGl(small);
+    EXPECT_EQ(renderGl(large).width, 64);
+    EXPECT_EQ(renderGl(small).rgba, first.rgba);
+}
