@@ -268,9 +268,10 @@ Scene scene(const fs::path& folder) {
     velocity.file = folder / "room_cfd.vdb";
     velocity.grid = "air_velocity";
     velocity.mode = RenderMode::Maximum;
-    velocity.valueRange = std::array<double, 2>{0.0, 0.6};
+    velocity.valueRange = std::array<double, 2>{0.0, 0.8};
     velocity.transferFunction = TransferFunction::preset("jet");
-    velocity.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.17, 0.0}, {0.45, 0.55}, {1.0, 0.9}});
+    // Still air (below 0.1 m/s) is transparent; the plume (about 0.25 m/s) shows faintly, the jet strongly.
+    velocity.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.12, 0.0}, {0.3, 0.35}, {0.6, 0.7}, {1.0, 0.9}});
     s.volumes.push_back(velocity);
 
     VolumeLayer temp;
@@ -284,14 +285,14 @@ Scene scene(const fs::path& folder) {
     s.volumes.push_back(temp);
 
     Camera camera;
-    camera.position = {0.35, 0.30, 2.35};
-    camera.target = {3.05, 2.55, 0.85};
+    camera.position = {0.30, 0.30, 2.00};
+    camera.target = {3.30, 2.50, 1.20};
     camera.up = {0.0, 0.0, 1.0};
-    camera.fovYDegrees = 62.0;
+    camera.fovYDegrees = 66.0;
     camera.nearPlane = 0.05;
     camera.farPlane = 20.0;
     s.camera = camera;
-    s.light.direction = {0.35, -0.45, 1.0};
+    s.light.direction = {-0.4, -0.5, 0.75};  // from behind the viewer's shoulder, above
     s.light.ambient = 0.35;
     s.light.diffuse = 0.65;
     s.render.width = 800;

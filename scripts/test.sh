@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# README command (2): installs the Debian packages, builds everything and runs every test.
+# GL tests run headless through EGL (Mesa llvmpipe without a GPU); the viewer tests, where built,
+# run under xvfb-run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+bash scripts/build.sh
+build_dir=${BUILD_DIR:-build}
+cd "$build_dir"
+ctest --output-on-failure --parallel "${JOBS:-$(nproc)}" --timeout 900
