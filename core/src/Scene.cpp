@@ -6,4 +6,11 @@ bool partMatches(const MeshPart& part, const std::string& pattern) noexcept {
     return pattern == part.id || pattern == part.name || (!part.type.empty() && pattern == part.type);
 }
 
+bool clipAppliesToLayer(const std::vector<std::string>& layers, const std::string& layerName) noexcept {
+    for (const std::string& l : layers) {
+        if (l == "*" || l == layerName) return true;
+    }
+    return false;
+}
+
 }  // namespace bauvox

@@ -207,9 +207,120 @@ glm::dmat4 parseMatrix(const Node& node) {
     return m;
 }
 
+/// Material keys, shared by surfaces and the model's material.
+void parseMaterialKeys(const Node& node, Material& m) {
+    if (auto n = node.find("colour")) {
+        m.colour = n->vec3();
+        for (int i = 0; i < 3; ++i) {
+            if (m.colour[i] < 0.0 || m.colour[i] > 1.0) n->fail("components must be in [0, 1]");
+        }
+    }
+    if (auto n = node.find("opacity")) m.opacity = n->number(0.0, 1.0);
+    if (auto n = node.find("ambient")) m.ambient = n->number(0.0, 1.0);
+    if (auto n = node.find("diffuse")) m.diffuse = n->number(0.0, 1.0);
+    if (auto n = node.find("specular")) m.specular = n->number(0.0, 1.0);
+    if (auto n = node.find("shininess")) m.shininess = n->number(1.0, 1024.0);
+}
+
+SurfaceSettings parseSurface(const Node& node) {
+    node.allowOnly({"threshold", "colour", "opacity", "ambient", "diffuse", "specular", "shininess"});
+    SurfaceSettings s;
+    if (auto n = node.find("threshold")) s.threshold = n->number();
+    parseMaterialKeys(node, s.material);
+    return s;
+}
+
+std::array<CutPlane, 3> parseCuts(const Node& node) {
+    node.allowOnly({"x", "y", "z"});
+    std::array<CutPlane, 3> cuts;
+    const char* axes[3] = {"x", "y", "z"};
+    for (int a = 0; a < 3; ++a) {
+        if (auto n = node.find(axes[a])) {
+            n->allowOnly({"enabled", "position"});
+            CutPlane& c = cuts[static_cast<std::size_t>(a)];
+            c.enabled = true;
+            if (auto e = n->find("enabled")) c.enabled = e->boolean();
+            if (auto p = n->find("position")) c.position = p->number();
+        }
+    }
+    return cuts;
+}
+
+std::vector<LayerCondition> parseConditions(const Node& node) {
+    std::vector<LayerCondition> out;
+    for (const Node& e : node.elements()) {
+        e.allowOnly({"layer", "range", "outside"});
+        LayerCondition c;
+        c.layer = e.at("layer").string();
+        const Node range = e.at("range");
+        const auto v = range.numbers(2);
+        if (!(v[0] <= v[1])) range.fail("must be [min, max] with min <= max");
+        c.min = v[0];
+        c.max = v[1];
+        if (auto o = e.find("outside")) {
+            const std::string what = o->string();
+            if (what != "hide" && what != "show") o->fail("must be \"hide\" or \"show\", got \"" + what + "\"");
+            c.passOutside = what == "show";
+        }
+        out.push_back(std::move(c));
+    }
+    return out;
+}
+
+glm::dvec3 parseNonZero(const Node& node) {
+    const glm::dvec3 v = node.vec3();
+    if (glm::length(v) < 1e-12) node.fail("must not be the zero vector");
+    return v;
+}
+
+std::vector<std::string> parseNames(const Node& node) {
+    std::vector<std::string> out;
+    for (const Node& e : node.elements()) out.push_back(e.string());
+    return out;
+}
+
+void parseBoxCorners(const Node& node, glm::dvec3& lo, glm::dvec3& hi) {
+    lo = node.at("min").vec3();
+    hi = node.at("max").vec3();
+    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) node.fail("needs min < max on every axis");
+}
+
+Clipping parseClipping(const Node& node) {
+    node.allowOnly({"planes", "box"});
+    Clipping clipping;
+    if (auto planes = node.find("planes")) {
+        for (const Node& e : planes->elements()) {
+            e.allowOnly({"enabled", "point", "normal", "model", "layers"});
+            ClipPlane p;
+            if (auto n = e.find("enabled")) p.enabled = n->boolean();
+            p.point = e.at("point").vec3();
+            p.normal = parseNonZero(e.at("normal"));
+            if (auto n = e.find("model")) p.clipsModel = n->boolean();
+            if (auto n = e.find("layers")) p.layers = parseNames(*n);
+            clipping.planes.push_back(std::move(p));
+        }
+    }
+    if (auto box = node.find("box")) {
+        box->allowOnly({"enabled", "min", "max", "remove", "model", "layers"});
+        ClipBox b;
+        if (auto n = box->find("enabled")) b.enabled = n->boolean();
+        parseBoxCorners(*box, b.min, b.max);
+        if (auto n = box->find("remove")) {
+            const std::string what = n->string();
+            if (what != "inside" && what != "outside") n->fail("must be \"inside\" or \"outside\", got \"" + what + "\"");
+            b.removeInside = what == "inside";
+        }
+        if (auto n = box->find("model")) b.clipsModel = n->boolean();
+        if (auto n = box->find("layers")) b.layers = parseNames(*n);
+        clipping.box = std::move(b);
+    }
+    return clipping;
+}
+
 VolumeLayer parseLayer(const Node& node, const fs::path& base) {
-    node.allowOnly({"name", "file", "grid", "time_step", "visible", "mode", "value_range",
-                    "transfer_function", "transform", "accumulation"});
+    node.allowOnly({"name", "file", "grid", "time_step", "visible", "mode", "value_range", "transfer_function",
+                    "transform", "accumulation", "surface", "opaque_surface", "max_hits", "cross_section", "cloud",
+                    "subset", "conditions"});
     VolumeLayer layer;
     const Node name = node.at("name");
     layer.name = name.string();
@@ -242,6 +353,22 @@ VolumeLayer parseLayer(const Node& node, const fs::path& base) {
             if (!(layer.accumulation.scale > 0.0)) s->fail("must be positive");
         }
     }
+    if (auto n = node.find("surface")) layer.surface = parseSurface(*n);
+    if (auto n = node.find("opaque_surface")) layer.opaqueSurface = parseSurface(*n);
+    if (auto n = node.find("max_hits")) layer.maxHits = static_cast<int>(n->integer(1, 64));
+    if (auto n = node.find("cross_section")) layer.cuts = parseCuts(*n);
+    if (auto n = node.find("cloud")) {
+        n->allowOnly({"lighting", "reference_step"});
+        if (auto l = n->find("lighting")) layer.cloud.lighting = l->boolean();
+        if (auto r = n->find("reference_step")) layer.cloud.referenceStep = r->number(0.0, 1e6);
+    }
+    if (auto n = node.find("subset")) {
+        n->allowOnly({"min", "max"});
+        SubsetBox box;
+        parseBoxCorners(*n, box.min, box.max);
+        layer.subset = box;
+    }
+    if (auto n = node.find("conditions")) layer.conditions = parseConditions(*n);
     return layer;
 }
 
@@ -277,7 +404,7 @@ Light parseLight(const Node& node) {
 }
 
 RenderSettings parseRender(const Node& node) {
-    node.allowOnly({"size", "step", "background"});
+    node.allowOnly({"size", "step", "background", "compositing"});
     RenderSettings render;
     if (auto n = node.find("size")) {
         const auto items = n->elements();
@@ -292,7 +419,51 @@ RenderSettings parseRender(const Node& node) {
             if (render.background[i] < 0.0 || render.background[i] > 1.0) n->fail("components must be in [0, 1]");
         }
     }
+    if (auto n = node.find("compositing")) {
+        const std::string what = n->string();
+        if (what != "merge" && what != "interleaved") n->fail("must be \"merge\" or \"interleaved\", got \"" + what + "\"");
+        render.compositing = what == "merge" ? Compositing::Merge : Compositing::Interleaved;
+    }
     return render;
+}
+
+/// Conditions and clips name layers: each name must exist (conditions: another layer).
+void checkLayerReferences(const Node& root, const Scene& scene) {
+    std::set<std::string> names;
+    for (const VolumeLayer& l : scene.volumes) names.insert(l.name);
+    const auto known = [&](const std::string& n) { return n == "*" || names.count(n) > 0; };
+    if (auto volumes = root.find("volumes")) {
+        const auto layers = volumes->elements();
+        for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
+            const auto& conditions = scene.volumes[i].conditions;
+            for (std::size_t c = 0; c < conditions.size(); ++c) {
+                const Node ref = layers[i].at("conditions").elements()[c].at("layer");
+                if (conditions[c].layer == scene.volumes[i].name) ref.fail("a layer cannot be conditioned on itself");
+                if (conditions[c].layer == "*" || !names.count(conditions[c].layer)) {
+                    ref.fail("unknown layer \"" + conditions[c].layer + "\"");
+                }
+            }
+        }
+    }
+    if (auto clipping = root.find("clipping")) {
+        if (auto planes = clipping->find("planes")) {
+            const auto nodes = planes->elements();
+            for (std::size_t p = 0; p < scene.clipping.planes.size(); ++p) {
+                for (std::size_t k = 0; k < scene.clipping.planes[p].layers.size(); ++k) {
+                    if (!known(scene.clipping.planes[p].layers[k])) {
+                        nodes[p].at("layers").elements()[k].fail("unknown layer \"" + scene.clipping.planes[p].layers[k] + "\"");
+                    }
+                }
+            }
+        }
+        if (scene.clipping.box) {
+            for (std::size_t k = 0; k < scene.clipping.box->layers.size(); ++k) {
+                if (!known(scene.clipping.box->layers[k])) {
+                    clipping->at("box").at("layers").elements()[k].fail("unknown layer \"" + scene.clipping.box->layers[k] + "\"");
+                }
+            }
+        }
+    }
 }
 
 // ---------------------------------------------------------------- writing
@@ -315,6 +486,20 @@ ordered_json toJson(const TransferFunction& tf) {
     return out;
 }
 
+ordered_json toJson(const SurfaceSettings& s) {
+    ordered_json out = ordered_json::object();
+    if (s.threshold) out["threshold"] = *s.threshold;
+    out["colour"] = toJson(s.material.colour);
+    out["opacity"] = s.material.opacity;
+    out["ambient"] = s.material.ambient;
+    out["diffuse"] = s.material.diffuse;
+    out["specular"] = s.material.specular;
+    out["shininess"] = s.material.shininess;
+    return out;
+}
+
+ordered_json boxToJson(const glm::dvec3& lo, const glm::dvec3& hi) { return {{"min", toJson(lo)}, {"max", toJson(hi)}}; }
+
 ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
     ordered_json out = ordered_json::object();
     out["name"] = layer.name;
@@ -333,6 +518,35 @@ ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
         out["transform"] = m;
     }
     out["accumulation"] = {{"scale", layer.accumulation.scale}};
+    // The parameters of the other modes are written when they differ from the defaults, so
+    // switching modes keeps them without making every file long.
+    const VolumeLayer defaults;
+    if (layer.surface != defaults.surface) out["surface"] = toJson(layer.surface);
+    if (layer.opaqueSurface != defaults.opaqueSurface) out["opaque_surface"] = toJson(layer.opaqueSurface);
+    if (layer.maxHits != defaults.maxHits) out["max_hits"] = layer.maxHits;
+    if (layer.cuts != defaults.cuts) {
+        ordered_json cuts = ordered_json::object();
+        const char* axes[3] = {"x", "y", "z"};
+        for (std::size_t a = 0; a < 3; ++a) {
+            const CutPlane& c = layer.cuts[a];
+            if (c == CutPlane{}) continue;
+            ordered_json plane = {{"enabled", c.enabled}};
+            if (c.position) plane["position"] = *c.position;
+            cuts[axes[a]] = plane;
+        }
+        out["cross_section"] = cuts;
+    }
+    if (layer.cloud != defaults.cloud) {
+        out["cloud"] = {{"lighting", layer.cloud.lighting}, {"reference_step", layer.cloud.referenceStep}};
+    }
+    if (layer.subset) out["subset"] = boxToJson(layer.subset->min, layer.subset->max);
+    if (!layer.conditions.empty()) {
+        ordered_json conditions = ordered_json::array();
+        for (const LayerCondition& c : layer.conditions) {
+            conditions.push_back({{"layer", c.layer}, {"range", {c.min, c.max}}, {"outside", c.passOutside ? "show" : "hide"}});
+        }
+        out["conditions"] = conditions;
+    }
     return out;
 }
 
@@ -398,7 +612,7 @@ Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
                                  std::to_string(column) + ": " + reason);
     }
     const Node root(document, "");
-    root.allowOnly({"bauvox_scene", "name", "model", "volumes", "camera", "light", "render"});
+    root.allowOnly({"bauvox_scene", "name", "model", "volumes", "camera", "light", "clipping", "render"});
     const Node version = root.at("bauvox_scene");
     const long long v = version.integer(1, 1'000'000);
     if (v > kSceneFormatVersion) {
@@ -408,11 +622,14 @@ Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
     Scene scene;
     if (auto n = root.find("name")) scene.name = n->string();
     if (auto n = root.find("model")) {
-        n->allowOnly({"file", "hidden_parts"});
+        n->allowOnly({"file", "hidden_parts", "material"});
         ModelSettings model;
         model.file = resolvePath(n->at("file"), baseDirectory);
-        if (auto h = n->find("hidden_parts")) {
-            for (const Node& e : h->elements()) model.hiddenParts.push_back(e.string());
+        if (auto h = n->find("hidden_parts")) model.hiddenParts = parseNames(*h);
+        if (auto m = n->find("material")) {
+            m->allowOnly({"colour", "ambient", "diffuse", "specular", "shininess"});
+            parseMaterialKeys(*m, model.material);
+            model.overrideColour = m->find("colour").has_value();
         }
         scene.model = std::move(model);
     }
@@ -426,7 +643,9 @@ Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
     }
     if (auto n = root.find("camera")) scene.camera = parseCamera(*n);
     if (auto n = root.find("light")) scene.light = parseLight(*n);
+    if (auto n = root.find("clipping")) scene.clipping = parseClipping(*n);
     if (auto n = root.find("render")) scene.render = parseRender(*n);
+    checkLayerReferences(root, scene);
     return scene;
 }
 
@@ -438,6 +657,16 @@ std::string sceneToJson(const Scene& scene, const fs::path& baseDirectory) {
         ordered_json model = ordered_json::object();
         model["file"] = relativePath(scene.model->file, baseDirectory);
         if (!scene.model->hiddenParts.empty()) model["hidden_parts"] = scene.model->hiddenParts;
+        const Material& m = scene.model->material;
+        if (m != ModelSettings{}.material || scene.model->overrideColour) {
+            ordered_json material = ordered_json::object();
+            if (scene.model->overrideColour) material["colour"] = toJson(m.colour);
+            material["ambient"] = m.ambient;
+            material["diffuse"] = m.diffuse;
+            material["specular"] = m.specular;
+            material["shininess"] = m.shininess;
+            model["material"] = material;
+        }
         out["model"] = model;
     }
     ordered_json volumes = ordered_json::array();
@@ -450,8 +679,26 @@ std::string sceneToJson(const Scene& scene, const fs::path& baseDirectory) {
     }
     out["light"] = {{"direction", toJson(scene.light.direction)}, {"ambient", scene.light.ambient},
                     {"diffuse", scene.light.diffuse}, {"headlight", scene.light.headlight}};
+    if (scene.clipping != Clipping{}) {
+        ordered_json clipping = ordered_json::object();
+        if (!scene.clipping.planes.empty()) {
+            ordered_json planes = ordered_json::array();
+            for (const ClipPlane& p : scene.clipping.planes) {
+                planes.push_back({{"enabled", p.enabled}, {"point", toJson(p.point)}, {"normal", toJson(p.normal)},
+                                  {"model", p.clipsModel}, {"layers", p.layers}});
+            }
+            clipping["planes"] = planes;
+        }
+        if (const auto& b = scene.clipping.box) {
+            clipping["box"] = {{"enabled", b->enabled}, {"min", toJson(b->min)}, {"max", toJson(b->max)},
+                               {"remove", b->removeInside ? "inside" : "outside"}, {"model", b->clipsModel},
+                               {"layers", b->layers}};
+        }
+        out["clipping"] = clipping;
+    }
     out["render"] = {{"size", {scene.render.width, scene.render.height}}, {"step", scene.render.stepSize},
-                     {"background", toJson(scene.render.background)}};
+                     {"background", toJson(scene.render.background)},
+                     {"compositing", scene.render.compositing == Compositing::Merge ? "merge" : "interleaved"}};
     std::string text;
     format(out, 0, text);
     return text + "\n";

@@ -33,7 +33,24 @@ Scene fullScene(const fs::path& base) {
     b.visible = false;
     b.mode = RenderMode::CrossSection;
     b.transferFunction = TransferFunction::preset("cool-warm");
+    b.surface.threshold = 21.5;
+    b.surface.material = Material{{0.2, 0.4, 0.6}, 0.35, 0.9, 0.8, 0.5, 64.0};
+    b.opaqueSurface.threshold = 24.0;
+    b.opaqueSurface.material.colour = {1.0, 0.0, 0.0};
+    b.maxHits = 5;
+    b.cuts[0] = CutPlane{true, 2.5};
+    b.cuts[2] = CutPlane{false, 1.25};
+    b.cloud = CloudSettings{false, 0.05};
+    b.subset = SubsetBox{{0.5, 0.5, 0.0}, {4.0, 3.0, 2.5}};
+    b.conditions = {LayerCondition{"air velocity", 0.1, 0.4, false}, LayerCondition{"air velocity", 0.0, 2.0, true}};
     s.volumes = {a, b};
+    s.model->material.specular = 0.25;
+    s.model->material.colour = {0.5, 0.5, 0.5};
+    s.model->overrideColour = true;
+    s.clipping.planes = {ClipPlane{true, {2.5, 0, 0}, {1, 0, 0}, true, {"*"}},
+                         ClipPlane{false, {0, 0, 1.5}, {0, 0, -1}, false, {"temperature"}}};
+    s.clipping.box = ClipBox{true, {0, 0, 0}, {2, 2, 3}, false, true, {"air velocity"}};
+    s.render.compositing = Compositing::Interleaved;
     Camera camera;
     camera.position = {1, 2, 3};
     camera.target = {4, 5, 1};
@@ -143,6 +160,42 @@ TEST(SceneJson, ReportsEachKindOfError) {
     EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "render": {"size": [0, 10]}})"),
               "render.size[0]: must be between 1 and 16384, got 0");
     EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "light": {"ambient": 1.5}})"), "light.ambient: must be between 0 and 1, got 1.5");
+}
+
+TEST(SceneJson, ReportsErrorsInModeParametersClippingAndConditions) {
+    const std::string two = kMinimalLayer + R"(, {"name": "b", "file": "b.vdb")";
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "conditions": [{"layer": "c", "range": [0, 1]}]})")),
+              R"(volumes[1].conditions[0].layer: unknown layer "c")");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "conditions": [{"layer": "b", "range": [0, 1]}]})")),
+              "volumes[1].conditions[0].layer: a layer cannot be conditioned on itself");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "conditions": [{"layer": "a", "range": [2, 1]}]})")),
+              "volumes[1].conditions[0].range: must be [min, max] with min <= max");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "conditions": [{"layer": "a", "range": [0, 1], "outside": "maybe"}]})")),
+              R"(volumes[1].conditions[0].outside: must be "hide" or "show", got "maybe")");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "subset": {"min": [0, 0, 0], "max": [1, 0, 1]}})")),
+              "volumes[1].subset: needs min < max on every axis");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "cross_section": {"w": {}}})")).rfind(R"(volumes[1].cross_section.w: unknown key "w")", 0), 0u);
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "surface": {"shininess": 0.5}})")),
+              "volumes[1].surface.shininess: must be between 1 and 1024, got 0.5");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "max_hits": 0})")), "volumes[1].max_hits: must be between 1 and 64, got 0");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "volumes": [)" + kMinimalLayer +
+                      R"(], "clipping": {"planes": [{"point": [0, 0, 0], "normal": [0, 0, 0]}]}})"),
+              "clipping.planes[0].normal: must not be the zero vector");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "volumes": [)" + kMinimalLayer +
+                      R"(], "clipping": {"planes": [{"point": [0, 0, 0], "normal": [1, 0, 0], "layers": ["x"]}]}})"),
+              R"(clipping.planes[0].layers[0]: unknown layer "x")");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "clipping": {"box": {"min": [0, 0, 0], "max": [1, 1, 1], "remove": "all"}}})"),
+              R"(clipping.box.remove: must be "inside" or "outside", got "all")");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "render": {"compositing": "over"}})"),
+              R"(render.compositing: must be "merge" or "interleaved", got "over")");
+}
+
+TEST(SceneJson, DefaultModeParametersAreNotWritten) {
+    const Scene s = parseScene(withLayers(kMinimalLayer), "/base");
+    const std::string text = sceneToJson(s, "/base");
+    for (const char* key : {"surface", "opaque_surface", "cross_section", "cloud", "subset", "conditions", "clipping"}) {
+        EXPECT_EQ(text.find(std::string("\"") + key + "\""), std::string::npos) << key << " in\n" << text;
+    }
 }
 
 TEST(SceneJson, SyntaxErrorsGiveLineAndColumn) {

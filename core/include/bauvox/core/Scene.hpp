@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -27,6 +28,69 @@ struct AccumulationSettings {
     bool operator==(const AccumulationSettings&) const = default;
 };
 
+/// How a lit surface reflects the scene's light (Blinn-Phong). Colours and coefficients in [0, 1].
+/// Shading: colour * (light.ambient * ambient + light.diffuse * diffuse * max(n.l, 0))
+///          + light.diffuse * specular * max(n.h, 0)^shininess.
+struct Material {
+    glm::dvec3 colour{0.9, 0.9, 0.9};
+    /// Opacity of a transparent surface (transparent boundaries); opaque surfaces ignore it.
+    double opacity = 1.0;
+    double ambient = 1.0;
+    double diffuse = 1.0;
+    double specular = 0.3;
+    /// Blinn-Phong exponent, >= 1.
+    double shininess = 32.0;
+    bool operator==(const Material&) const = default;
+};
+
+/// A threshold surface of the boundary modes: where the value crosses `threshold` (data units).
+struct SurfaceSettings {
+    /// nullopt: the middle of the layer's value range (three quarters for the opaque surface).
+    std::optional<double> threshold;
+    Material material;
+    bool operator==(const SurfaceSettings&) const = default;
+};
+
+/// One axis-aligned cut plane of the cross-section mode, in the volume's local frame.
+struct CutPlane {
+    bool enabled = false;
+    /// Local coordinate of the plane along its axis, metres; nullopt: the middle of the box.
+    std::optional<double> position;
+    bool operator==(const CutPlane&) const = default;
+};
+
+/// Parameters of the cloud mode (emission-absorption with gradient lighting).
+struct CloudSettings {
+    /// Light the samples with the layer's surface material (ambient, diffuse, specular), using the
+    /// normalised gradient as normal.
+    bool lighting = true;
+    /// The path length (building metres) over which a sample's TF opacity applies; opacities are
+    /// corrected for the actual step so the picture does not change with it. 0: the layer's
+    /// smallest voxel spacing.
+    double referenceStep = 0.0;
+    bool operator==(const CloudSettings&) const = default;
+};
+
+/// A condition between layers: this layer is shown only where layer `layer` has a value in
+/// [min, max] (that layer's data units), sampled at the same building point.
+struct LayerCondition {
+    /// Name of the other layer (it need not be visible).
+    std::string layer;
+    double min = 0.0;
+    double max = 1.0;
+    /// What the condition says outside the other layer's box or where it has no data (NaN):
+    /// false hides (the default), true shows.
+    bool passOutside = false;
+    bool operator==(const LayerCondition&) const = default;
+};
+
+/// The Min/Max subset of a layer: an axis-aligned box in the volume's local frame (metres).
+struct SubsetBox {
+    glm::dvec3 min{0.0};
+    glm::dvec3 max{0.0};
+    bool operator==(const SubsetBox&) const = default;
+};
+
 /// One volume layer of a scene: which data, where it sits, and how it is shown.
 struct VolumeLayer {
     /// Display name, unique within the scene ("air velocity").
@@ -47,6 +111,20 @@ struct VolumeLayer {
     /// adjustment). Identity by default.
     glm::dmat4 transform{1.0};
     AccumulationSettings accumulation;
+    /// Boundary: its threshold surface (opaque). Transparent boundary: the same surface, composited
+    /// with material.opacity. Transparent-opaque boundary: the transparent one of the two.
+    SurfaceSettings surface;
+    /// Transparent-opaque boundary: the opaque surface.
+    SurfaceSettings opaqueSurface;
+    /// Transparent boundary (and the transparent part of transparent-opaque): most surfaces shaded per ray.
+    int maxHits = 8;
+    /// Cross-section: the X, Y and Z cut planes.
+    std::array<CutPlane, 3> cuts;
+    CloudSettings cloud;
+    /// Only this part of the volume is drawn; nullopt: all of it.
+    std::optional<SubsetBox> subset;
+    /// All must hold for a sample to be shown (AND).
+    std::vector<LayerCondition> conditions;
 
     bool operator==(const VolumeLayer&) const = default;
 };
@@ -56,7 +134,52 @@ struct ModelSettings {
     std::filesystem::path file;
     /// Parts not drawn: matched against each part's id, name or IFC type.
     std::vector<std::string> hiddenParts;
+    /// How the model reflects light; its colour is ignored (the file's colours are kept) unless
+    /// `overrideColour` is set. Defaults give plain Lambert shading.
+    Material material{{0.8, 0.8, 0.8}, 1.0, 1.0, 1.0, 0.0, 32.0};
+    bool overrideColour = false;
     bool operator==(const ModelSettings&) const = default;
+};
+
+/// A clip plane: removes the half-space its normal points into, from the model and/or layers.
+struct ClipPlane {
+    bool enabled = true;
+    glm::dvec3 point{0.0};
+    /// Points into the removed side; need not be unit, must not be zero.
+    glm::dvec3 normal{1.0, 0.0, 0.0};
+    /// Cuts the building model (a cutaway view).
+    bool clipsModel = true;
+    /// Names of the layers it cuts; "*" means every layer.
+    std::vector<std::string> layers;
+    bool operator==(const ClipPlane&) const = default;
+};
+
+/// A clip box (building frame, axis-aligned): removes what is inside it (a cutaway) or outside it.
+struct ClipBox {
+    bool enabled = true;
+    glm::dvec3 min{0.0};
+    glm::dvec3 max{0.0};
+    /// True: removes the inside; false: keeps only the inside.
+    bool removeInside = true;
+    bool clipsModel = true;
+    std::vector<std::string> layers;
+    bool operator==(const ClipBox&) const = default;
+};
+
+/// Model and layer clipping of a scene.
+struct Clipping {
+    std::vector<ClipPlane> planes;
+    std::optional<ClipBox> box;
+    bool operator==(const Clipping&) const = default;
+};
+
+/// How the unbounded layers' contributions are combined.
+enum class Compositing : std::uint8_t {
+    /// Each layer integrated on its own, combined with VoluViz's order-free merge operator.
+    Merge,
+    /// As Merge, except that cloud layers are composited together sample by sample in depth
+    /// order, so overlapping clouds occlude each other.
+    Interleaved,
 };
 
 /// One directional light (plus ambient) that lights the mesh and, in later modes, the volumes.
@@ -79,6 +202,7 @@ struct RenderSettings {
     double stepSize = 0.0;
     /// Colour where no mesh is hit, RGB in [0, 1].
     glm::dvec3 background{1.0, 1.0, 1.0};
+    Compositing compositing = Compositing::Merge;
     bool operator==(const RenderSettings&) const = default;
 };
 
@@ -91,6 +215,7 @@ struct Scene {
     /// nullopt: frame the model (or the volumes) automatically.
     std::optional<Camera> camera;
     Light light;
+    Clipping clipping;
     RenderSettings render;
 
     bool operator==(const Scene&) const = default;
@@ -106,5 +231,8 @@ struct SceneData {
 
 /// True if a mesh part matches a hidden-part pattern: equal to its id, name or IFC type.
 bool partMatches(const MeshPart& part, const std::string& pattern) noexcept;
+
+/// True if a clip's layer list names @p layerName or "*".
+bool clipAppliesToLayer(const std::vector<std::string>& layers, const std::string& layerName) noexcept;
 
 }  // namespace bauvox
