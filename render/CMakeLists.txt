@@ -3,6 +3,7 @@
 add_library(bauvox_render STATIC
     src/EglContext.cpp
     src/FrameSetup.cpp
+    src/Gradient.cpp
     src/GlRenderer.cpp
     src/ReferenceRenderer.cpp
     src/ShaderLibrary.cpp
@@ -19,9 +20,14 @@ set(BAUVOX_SHADER_FILES
     mesh.frag
     mesh.vert
     modes/along_ray.glsl
+    modes/boundary.glsl
+    modes/cloud.glsl
+    modes/cross_section.glsl
     raycast.frag
     raycast/frame.glsl
     raycast/layers.glsl
+    raycast/masks.glsl
+    raycast/shading.glsl
 )
 bauvox_embed_shaders(TARGET bauvox_render ROOT "${PROJECT_SOURCE_DIR}/shaders" FILES ${BAUVOX_SHADER_FILES})
 if(BAUVOX_SHADERS_FROM_DISK)

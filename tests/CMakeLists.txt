@@ -45,11 +45,13 @@ bauvox_add_test(NAME importers_tests LABELS importers
 bauvox_add_test(NAME render_tests LABELS render
     SOURCES
         render/FrameSetupTest.cpp
+        render/ReferenceModesTest.cpp
         render/ReferenceRendererTest.cpp
     LIBS bauvox::render bauvox::samples)
 
 bauvox_add_test(NAME render_gl_tests LABELS gl
     SOURCES
+        render/GlModesTest.cpp
         render/GlRendererTest.cpp
     LIBS bauvox::render bauvox::importers bauvox::samples)
 

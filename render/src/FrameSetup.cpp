@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -18,13 +19,8 @@ glm::vec3 PixelRays::direction(float fragX, float fragY) const noexcept {
 }
 
 bool isRenderModeSupported(RenderMode mode) noexcept {
-    switch (mode) {
-        case RenderMode::Accumulation:
-        case RenderMode::Maximum:
-        case RenderMode::Minimum:
-        case RenderMode::Average: return true;
-        default: return false;
-    }
+    const auto all = allRenderModes();
+    return std::find(all.begin(), all.end(), mode) != all.end();
 }
 
 namespace {
@@ -32,12 +28,53 @@ namespace {
 Box3 sceneBounds(const SceneData& data) {
     Box3 box;
     if (data.mesh) box.extend(data.mesh->bounds());
-    for (std::size_t i = 0; i < data.volumes.size(); ++i) {
+    for (std::size_t i = 0; i < data.volumes.size() && i < data.scene.volumes.size(); ++i) {
         const Volume& v = *data.volumes[i];
-        Box3 b = v.localBounds().transformed(data.scene.volumes[i].transform * v.localToBuilding());
-        box.extend(b);
+        box.extend(v.localBounds().transformed(data.scene.volumes[i].transform * v.localToBuilding()));
     }
     return box;
+}
+
+SurfaceSetup surfaceSetup(const SurfaceSettings& s, double defaultThreshold) {
+    SurfaceSetup out;
+    out.threshold = static_cast<float>(s.threshold.value_or(defaultThreshold));
+    out.colour = glm::vec3(s.material.colour);
+    out.opacity = static_cast<float>(s.material.opacity);
+    out.terms = glm::vec4(static_cast<float>(s.material.ambient), static_cast<float>(s.material.diffuse),
+                          static_cast<float>(s.material.specular), static_cast<float>(s.material.shininess));
+    return out;
+}
+
+bool modeNeedsGradient(const VolumeLayer& layer) {
+    switch (layer.mode) {
+        case RenderMode::Boundary:
+        case RenderMode::TransparentBoundary:
+        case RenderMode::TransparentOpaqueBoundary: return true;
+        case RenderMode::Cloud: return layer.cloud.lighting;
+        default: return false;
+    }
+}
+
+ClipSetup clipSetup(const Clipping& clipping) {
+    if (clipping.planes.size() > static_cast<std::size_t>(kMaxClipPlanes)) {
+        throw Error("more than " + std::to_string(kMaxClipPlanes) + " clip planes");
+    }
+    ClipSetup out;
+    for (const ClipPlane& p : clipping.planes) {
+        // Disabled planes keep their slot (so layer masks index planes by position) but remove nothing.
+        const glm::dvec3 n = glm::normalize(p.normal);
+        out.planes.push_back(p.enabled ? glm::vec4(glm::vec3(n), static_cast<float>(-glm::dot(n, p.point)))
+                                       : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f));
+        out.planeClipsModel.push_back(p.enabled && p.clipsModel ? 1 : 0);
+    }
+    if (clipping.box && clipping.box->enabled) {
+        out.boxEnabled = true;
+        out.boxMin = glm::vec3(clipping.box->min);
+        out.boxMax = glm::vec3(clipping.box->max);
+        out.boxRemovesInside = clipping.box->removeInside;
+        out.boxClipsModel = clipping.box->clipsModel;
+    }
+    return out;
 }
 
 }  // namespace
@@ -49,6 +86,7 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
     frame.height = height > 0 ? height : scene.render.height;
     frame.camera = scene.camera ? *scene.camera : Camera::framing(sceneBounds(data), glm::dvec3(1.0, 1.2, -0.8));
     frame.background = glm::vec3(scene.render.background);
+    frame.compositing = scene.render.compositing;
     frame.mesh = data.mesh;
     if (data.mesh) {
         for (const MeshPart& part : data.mesh->parts) {
@@ -59,6 +97,14 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
             frame.partVisible.push_back(visible ? 1 : 0);
         }
     }
+    if (scene.model) {
+        const Material& m = scene.model->material;
+        frame.meshMaterial.terms = glm::vec4(static_cast<float>(m.ambient), static_cast<float>(m.diffuse),
+                                             static_cast<float>(m.specular), static_cast<float>(m.shininess));
+        frame.meshMaterial.overrideColour = scene.model->overrideColour;
+        frame.meshMaterial.colour = glm::vec3(m.colour);
+    }
+    frame.clipping = clipSetup(scene.clipping);
 
     const double aspect = static_cast<double>(frame.width) / static_cast<double>(frame.height);
     frame.viewProjection = glm::mat4(frame.camera.projectionMatrix(aspect) * frame.camera.viewMatrix());
@@ -79,26 +125,48 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
     frame.lighting.diffuse = static_cast<float>(scene.light.diffuse);
     frame.lighting.headlight = scene.light.headlight;
 
+    // Which scene layers the frame needs: the visible ones, then the invisible ones that a visible
+    // layer's condition samples.
+    const std::size_t count = std::min(scene.volumes.size(), data.volumes.size());
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < count; ++i) {
+        if (scene.volumes[i].visible) order.push_back(i);
+    }
+    const std::size_t drawnCount = order.size();
+    const auto sceneIndexOf = [&](const std::string& name) -> std::size_t {
+        for (std::size_t i = 0; i < count; ++i) {
+            if (scene.volumes[i].name == name) return i;
+        }
+        throw Error("a condition names unknown layer \"" + name + "\"");
+    };
+    for (std::size_t k = 0; k < drawnCount; ++k) {
+        for (const LayerCondition& c : scene.volumes[order[k]].conditions) {
+            const std::size_t source = sceneIndexOf(c.layer);
+            if (std::find(order.begin(), order.end(), source) == order.end()) order.push_back(source);
+        }
+    }
+    if (order.size() > static_cast<std::size_t>(kMaxLayers)) {
+        throw Error("a frame can show at most " + std::to_string(kMaxLayers) + " volume layers (visible ones plus the layers their conditions sample), this scene needs " + std::to_string(order.size()));
+    }
+
     double smallestSpacing = std::numeric_limits<double>::infinity();
     double largestDiagonal = 0.0;
-    for (std::size_t i = 0; i < scene.volumes.size() && i < data.volumes.size(); ++i) {
-        const VolumeLayer& layer = scene.volumes[i];
-        if (!layer.visible) continue;
-        if (!isRenderModeSupported(layer.mode)) {
-            throw Error("layer \"" + layer.name + "\": mode \"" + std::string(renderModeName(layer.mode)) +
-                        "\" is not implemented in this build (available: accumulation, maximum, minimum, average)");
-        }
-        if (static_cast<int>(frame.layers.size()) == kMaxLayers) {
-            throw Error("more than " + std::to_string(kMaxLayers) + " visible volume layers");
-        }
-        const Volume& volume = *data.volumes[i];
-        const glm::dmat4 indexToBuilding = layer.transform * volume.indexToBuilding();
+    std::size_t conditionCount = 0;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        const VolumeLayer& layer = scene.volumes[order[k]];
+        const Volume& volume = *data.volumes[order[k]];
+        const glm::dmat4 localToBuilding = layer.transform * volume.localToBuilding();
+        const glm::dmat4 indexToBuilding = localToBuilding * volume.indexToLocal();
+        const glm::dmat4 buildingToIndex = glm::inverse(indexToBuilding);
         LayerSetup setup;
         setup.name = layer.name;
-        setup.volume = data.volumes[i];
+        setup.volume = data.volumes[order[k]];
         setup.timeStep = layer.timeStep;
         setup.mode = layer.mode;
-        setup.buildingToIndex = glm::mat4(glm::inverse(indexToBuilding));
+        setup.drawn = k < drawnCount;
+        setup.buildingToIndex = glm::mat4(buildingToIndex);
+        setup.buildingToLocal = glm::mat4(glm::inverse(localToBuilding));
+        setup.normalMatrix = glm::mat3(glm::transpose(glm::dmat3(buildingToIndex)));
         setup.dims = glm::vec3(static_cast<float>(volume.dims()[0]), static_cast<float>(volume.dims()[1]),
                                static_cast<float>(volume.dims()[2]));
         double lo = 0.0, hi = 1.0;
@@ -113,11 +181,47 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         setup.rangeMax = static_cast<float>(hi);
         setup.accumulationScale = static_cast<float>(layer.accumulation.scale);
         setup.transferTable = layer.transferFunction.sampleTable(kTransferTableSize);
-
-        for (int c = 0; c < 3; ++c) smallestSpacing = std::min(smallestSpacing, glm::length(glm::dvec3(indexToBuilding[c])));
-        const glm::dvec3 diagonal = glm::dmat3(indexToBuilding) * glm::dvec3(setup.dims - 1.0f);
-        largestDiagonal = std::max(largestDiagonal, glm::length(diagonal));
+        setup.surface = surfaceSetup(layer.surface, lo + 0.5 * (hi - lo));
+        setup.opaqueSurface = surfaceSetup(layer.opaqueSurface, lo + 0.75 * (hi - lo));
+        setup.maxHits = layer.maxHits;
+        const Box3 local = volume.localBounds();
+        for (std::size_t a = 0; a < 3; ++a) {
+            setup.cutEnabled[a] = layer.cuts[a].enabled;
+            setup.cutPosition[static_cast<int>(a)] = static_cast<float>(layer.cuts[a].position.value_or(local.center()[static_cast<int>(a)]));
+        }
+        if (layer.subset) {
+            setup.hasSubset = true;
+            setup.subsetMin = glm::vec3(layer.subset->min);
+            setup.subsetMax = glm::vec3(layer.subset->max);
+        }
+        double layerSpacing = std::numeric_limits<double>::infinity();
+        for (int c = 0; c < 3; ++c) layerSpacing = std::min(layerSpacing, glm::length(glm::dvec3(indexToBuilding[c])));
+        setup.cloudLighting = layer.cloud.lighting;
+        setup.cloudReferenceStep = static_cast<float>(layer.cloud.referenceStep > 0.0 ? layer.cloud.referenceStep : layerSpacing);
+        setup.needsGradient = setup.drawn && modeNeedsGradient(layer);
+        if (setup.drawn) {
+            for (const LayerCondition& c : layer.conditions) {
+                const std::size_t source = sceneIndexOf(c.layer);
+                const auto position = std::find(order.begin(), order.end(), source) - order.begin();
+                setup.conditions.push_back({static_cast<int>(position), static_cast<float>(c.min), static_cast<float>(c.max), c.passOutside});
+            }
+            conditionCount += setup.conditions.size();
+            for (std::size_t p = 0; p < scene.clipping.planes.size(); ++p) {
+                if (scene.clipping.planes[p].enabled && clipAppliesToLayer(scene.clipping.planes[p].layers, layer.name)) {
+                    setup.clipMask |= 1u << p;
+                }
+            }
+            if (frame.clipping.boxEnabled && clipAppliesToLayer(scene.clipping.box->layers, layer.name)) {
+                setup.clipMask |= ClipSetup::kBoxBit;
+            }
+            smallestSpacing = std::min(smallestSpacing, layerSpacing);
+            const glm::dvec3 diagonal = glm::dmat3(indexToBuilding) * glm::dvec3(setup.dims - 1.0f);
+            largestDiagonal = std::max(largestDiagonal, glm::length(diagonal));
+        }
         frame.layers.push_back(std::move(setup));
+    }
+    if (conditionCount > static_cast<std::size_t>(kMaxConditions)) {
+        throw Error("more than " + std::to_string(kMaxConditions) + " conditions in one frame");
     }
 
     double step = scene.render.stepSize > 0.0 ? scene.render.stepSize

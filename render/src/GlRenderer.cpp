@@ -15,6 +15,7 @@
 #include "ShaderLibrary.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/render/EglContext.hpp"
+#include "bauvox/render/Gradient.hpp"
 #include "gl/Handle.hpp"
 #include "gl/ProgramBuilder.hpp"
 
@@ -25,18 +26,53 @@ namespace {
 /// std140 mirror of `Layer` in shaders/raycast/layers.glsl.
 struct GlLayer {
     glm::mat4 buildingToIndex;
+    glm::mat4 buildingToLocal;
+    glm::mat4 normalMatrix;
     glm::vec4 dims;
     glm::vec4 valueMap;
     glm::ivec4 info;
+    glm::ivec4 conditionRange;
+    glm::vec4 subsetMin, subsetMax;
+    glm::vec4 cutPosition;
+    glm::ivec4 cutEnabled;
+    glm::vec4 thresholds;
+    glm::vec4 surfaceColour, surfaceTerms;
+    glm::vec4 opaqueColour, opaqueTerms;
 };
-static_assert(sizeof(GlLayer) == 112, "GlLayer must match the std140 layout of Layer");
+static_assert(sizeof(GlLayer) == 3 * 64 + 13 * 16, "GlLayer must match the std140 layout of Layer");
+
+/// std140 mirror of ClipBlock in shaders/raycast/masks.glsl.
+struct GlClip {
+    glm::vec4 planes[kMaxClipPlanes];
+    glm::ivec4 planeInfo[kMaxClipPlanes];
+    glm::vec4 boxMin, boxMax;
+    glm::ivec4 boxInfo;
+    glm::ivec4 counts;
+};
+
+/// std140 mirror of `Condition` in shaders/raycast/masks.glsl.
+struct GlCondition {
+    glm::ivec4 info;
+    glm::vec4 range;
+};
+
+// Bits of Layer.info.y.
+constexpr int kLayerDrawn = 1, kLayerLighting = 2, kLayerSubset = 4;
 
 /// The #defines every shader sees: limits and the RenderMode numbers (MODE_ACCUMULATION, ...).
 std::string sharedDefines() {
     std::string d = "#define MAX_LAYERS " + std::to_string(kMaxLayers) + "\n" +
                     "#define TRANSFER_TABLE_SIZE " + std::to_string(kTransferTableSize) + "\n" +
                     "#define MAX_SAMPLES " + std::to_string(kMaxSamplesPerRay) + "\n" +
-                    "#define SEE_THROUGH_OPACITY " + std::to_string(Mesh::kSeeThroughOpacity) + "\n";
+                    "#define SEE_THROUGH_OPACITY " + std::to_string(Mesh::kSeeThroughOpacity) + "\n" +
+                    "#define MAX_CLIP_PLANES " + std::to_string(kMaxClipPlanes) + "\n" +
+                    "#define MAX_CONDITIONS " + std::to_string(kMaxConditions) + "\n" +
+                    "#define NO_HIT " + std::to_string(kNoHit) + "\n" +
+                    "#define LAYER_DRAWN " + std::to_string(kLayerDrawn) + "\n" +
+                    "#define LAYER_LIGHTING " + std::to_string(kLayerLighting) + "\n" +
+                    "#define LAYER_SUBSET " + std::to_string(kLayerSubset) + "\n" +
+                    "#define COMPOSITING_MERGE " + std::to_string(static_cast<int>(Compositing::Merge)) + "\n" +
+                    "#define COMPOSITING_INTERLEAVED " + std::to_string(static_cast<int>(Compositing::Interleaved)) + "\n";
     for (RenderMode mode : allRenderModes()) {
         std::string name(renderModeName(mode));
         for (char& c : name) c = c == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -57,6 +93,8 @@ struct VolumeTexture {
     gl::Texture texture;
     /// Multiplies the filtered texel to give the data value (normalised integer formats).
     float valueScale = 1.0f;
+    /// The gradient, made when a lit mode first needs it.
+    gl::Texture gradient;
 };
 
 VolumeTexture uploadVolume(const std::shared_ptr<const Volume>& volume, std::size_t step) {
@@ -116,6 +154,25 @@ VolumeTexture uploadVolume(const std::shared_ptr<const Volume>& volume, std::siz
     return out;
 }
 
+/// The GPU copy of a time step's gradient (computeGradient) as a half-float RGBA texture.
+gl::Texture uploadGradient(const Volume& volume, std::size_t step) {
+    const std::vector<glm::vec3> gradient = computeGradient(volume, step);
+    const Dims3& d = volume.dims();
+    const auto nx = static_cast<GLsizei>(d[0]), ny = static_cast<GLsizei>(d[1]), nz = static_cast<GLsizei>(d[2]);
+    gl::Texture tex = gl::createTexture(GL_TEXTURE_3D);
+    glTextureStorage3D(tex.id(), 1, GL_RGBA16F, nx, ny, nz);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    const std::size_t slice = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    for (GLsizei z = 0; z < nz; ++z) {
+        glTextureSubImage3D(tex.id(), 0, 0, 0, z, nx, ny, 1, GL_RGB, GL_FLOAT, gradient.data() + static_cast<std::size_t>(z) * slice);
+    }
+    glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) glTextureParameteri(tex.id(), wrap, GL_CLAMP_TO_EDGE);
+    gl::checkGlError("uploading a gradient texture");
+    return tex;
+}
+
 /// The GPU copy of a mesh: one vertex array, drawn part by part.
 struct MeshBuffers {
     std::shared_ptr<const Mesh> keepAlive;
@@ -163,12 +220,14 @@ struct GlRenderer::Impl {
     gl::Program meshProgram;
     gl::Program raycastProgram;
     gl::VertexArray emptyVao;
-    gl::Buffer layerBlock;
+    gl::Buffer layerBlock, clipBlock, conditionBlock;
     gl::Texture transferTables;
+    /// Bound to the gradient samplers of layers without a gradient (every sampler needs a texture).
+    gl::Texture dummyGradient;
 
     // Off-screen targets, recreated when the frame size changes.
     int width = 0, height = 0;
-    gl::Texture meshColour, meshDistance, meshDepth, result;
+    gl::Texture meshColour, meshDistance, meshDepth, result, resultDistance, resultDepth;
     gl::Framebuffer meshTarget, resultTarget;
 
     MeshBuffers mesh;
@@ -186,6 +245,8 @@ struct GlRenderer::Impl {
         meshDistance = makeTarget(GL_R32F, w, h);
         meshDepth = makeTarget(GL_DEPTH_COMPONENT32F, w, h);
         result = makeTarget(GL_RGBA8, w, h);
+        resultDistance = makeTarget(GL_R32F, w, h);
+        resultDepth = makeTarget(GL_DEPTH_COMPONENT32F, w, h);
         meshTarget = gl::createFramebuffer();
         glNamedFramebufferTexture(meshTarget.id(), GL_COLOR_ATTACHMENT0, meshColour.id(), 0);
         glNamedFramebufferTexture(meshTarget.id(), GL_COLOR_ATTACHMENT1, meshDistance.id(), 0);
@@ -194,6 +255,9 @@ struct GlRenderer::Impl {
         glNamedFramebufferDrawBuffers(meshTarget.id(), 2, buffers);
         resultTarget = gl::createFramebuffer();
         glNamedFramebufferTexture(resultTarget.id(), GL_COLOR_ATTACHMENT0, result.id(), 0);
+        glNamedFramebufferTexture(resultTarget.id(), GL_COLOR_ATTACHMENT1, resultDistance.id(), 0);
+        glNamedFramebufferTexture(resultTarget.id(), GL_DEPTH_ATTACHMENT, resultDepth.id(), 0);
+        glNamedFramebufferDrawBuffers(resultTarget.id(), 2, buffers);
         for (GLuint fbo : {meshTarget.id(), resultTarget.id()}) {
             if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
                 throw Error("off-screen framebuffer " + std::to_string(w) + " x " + std::to_string(h) + " is incomplete");
@@ -215,7 +279,26 @@ struct GlRenderer::Impl {
                 kept.emplace(key, uploadVolume(layer.volume, layer.timeStep));
             }
         }
+        for (const LayerSetup& layer : frame.layers) {
+            VolumeTexture& tex = kept.at({layer.volume.get(), layer.timeStep});
+            if (layer.needsGradient && !tex.gradient) tex.gradient = uploadGradient(*layer.volume, layer.timeStep);
+        }
         volumes = std::move(kept);
+    }
+
+    void uploadClipping(const FrameSetup& frame) {
+        GlClip clip{};
+        const ClipSetup& c = frame.clipping;
+        for (std::size_t p = 0; p < c.planes.size(); ++p) {
+            clip.planes[p] = c.planes[p];
+            clip.planeInfo[p] = glm::ivec4(c.planeClipsModel[p], 0, 0, 0);
+        }
+        clip.boxMin = glm::vec4(c.boxMin, 0.0f);
+        clip.boxMax = glm::vec4(c.boxMax, 0.0f);
+        clip.boxInfo = glm::ivec4(c.boxEnabled ? 1 : 0, c.boxRemovesInside ? 1 : 0, c.boxClipsModel ? 1 : 0, 0);
+        clip.counts = glm::ivec4(static_cast<int>(c.planes.size()), 0, 0, 0);
+        glNamedBufferSubData(clipBlock.id(), 0, sizeof(clip), &clip);
+        glBindBufferBase(GL_UNIFORM_BUFFER, 1, clipBlock.id());
     }
 
     void drawMesh(const FrameSetup& frame) {
@@ -237,6 +320,9 @@ struct GlRenderer::Impl {
         glUniform3fv(1, 1, glm::value_ptr(frame.rays.eye));
         glUniform3fv(2, 1, glm::value_ptr(frame.lighting.towardsLight));
         glUniform3f(3, frame.lighting.ambient, frame.lighting.diffuse, frame.lighting.headlight ? 1.0f : 0.0f);
+        glUniform4fv(4, 1, glm::value_ptr(frame.meshMaterial.terms));
+        glUniform4f(5, frame.meshMaterial.colour.r, frame.meshMaterial.colour.g, frame.meshMaterial.colour.b,
+                    frame.meshMaterial.overrideColour ? 1.0f : 0.0f);
         std::vector<GLsizei> counts;
         std::vector<const void*> offsets;
         for (std::size_t i = 0; i < frame.mesh->parts.size(); ++i) {
@@ -252,22 +338,50 @@ struct GlRenderer::Impl {
 
     void drawVolumes(const FrameSetup& frame) {
         std::array<GlLayer, kMaxLayers> block{};
+        std::array<GlCondition, kMaxConditions> conditions{};
         std::vector<glm::vec4> tables(static_cast<std::size_t>(kTransferTableSize * kMaxLayers), glm::vec4(0.0f));
+        int conditionCount = 0;
         for (std::size_t i = 0; i < frame.layers.size(); ++i) {
             const LayerSetup& l = frame.layers[i];
             const VolumeTexture& tex = volumes.at({l.volume.get(), l.timeStep});
-            block[i].buildingToIndex = l.buildingToIndex;
-            block[i].dims = glm::vec4(l.dims, 0.0f);
-            block[i].valueMap = glm::vec4(tex.valueScale, l.rangeMin, 1.0f / (l.rangeMax - l.rangeMin), l.accumulationScale);
-            block[i].info = glm::ivec4(static_cast<int>(l.mode), 0, 0, 0);
+            GlLayer& g = block[i];
+            g.buildingToIndex = l.buildingToIndex;
+            g.buildingToLocal = l.buildingToLocal;
+            g.normalMatrix = glm::mat4(l.normalMatrix);
+            g.dims = glm::vec4(l.dims, l.cloudReferenceStep);
+            g.valueMap = glm::vec4(tex.valueScale, l.rangeMin, 1.0f / (l.rangeMax - l.rangeMin), l.accumulationScale);
+            const int flags = (l.drawn ? kLayerDrawn : 0) | (l.cloudLighting ? kLayerLighting : 0) | (l.hasSubset ? kLayerSubset : 0);
+            g.info = glm::ivec4(static_cast<int>(l.mode), flags, static_cast<int>(l.clipMask), l.maxHits);
+            g.conditionRange = glm::ivec4(conditionCount, static_cast<int>(l.conditions.size()), 0, 0);
+            for (const ConditionSetup& c : l.conditions) {
+                conditions[static_cast<std::size_t>(conditionCount++)] = {glm::ivec4(c.source, c.passOutside ? 1 : 0, 0, 0),
+                                                                          glm::vec4(c.min, c.max, 0.0f, 0.0f)};
+            }
+            g.subsetMin = glm::vec4(l.subsetMin, 0.0f);
+            g.subsetMax = glm::vec4(l.subsetMax, 0.0f);
+            g.cutPosition = glm::vec4(l.cutPosition, 0.0f);
+            g.cutEnabled = glm::ivec4(l.cutEnabled[0], l.cutEnabled[1], l.cutEnabled[2], 0);
+            g.thresholds = glm::vec4(l.surface.threshold, l.opaqueSurface.threshold, 0.0f, 0.0f);
+            g.surfaceColour = glm::vec4(l.surface.colour, l.surface.opacity);
+            g.surfaceTerms = l.surface.terms;
+            g.opaqueColour = glm::vec4(l.opaqueSurface.colour, l.opaqueSurface.opacity);
+            g.opaqueTerms = l.opaqueSurface.terms;
             std::copy(l.transferTable.begin(), l.transferTable.end(), tables.begin() + static_cast<std::ptrdiff_t>(i * kTransferTableSize));
             glBindTextureUnit(3 + static_cast<GLuint>(i), tex.texture.id());
+            glBindTextureUnit(3 + kMaxLayers + static_cast<GLuint>(i), tex.gradient ? tex.gradient.id() : dummyGradient.id());
+        }
+        for (std::size_t i = frame.layers.size(); i < static_cast<std::size_t>(kMaxLayers); ++i) {
+            glBindTextureUnit(3 + kMaxLayers + static_cast<GLuint>(i), dummyGradient.id());
         }
         glNamedBufferSubData(layerBlock.id(), 0, sizeof(block), block.data());
+        glNamedBufferSubData(conditionBlock.id(), 0, sizeof(conditions), conditions.data());
         glTextureSubImage2D(transferTables.id(), 0, 0, 0, kTransferTableSize, kMaxLayers, GL_RGBA, GL_FLOAT, tables.data());
 
         glBindFramebuffer(GL_FRAMEBUFFER, resultTarget.id());
         glViewport(0, 0, width, height);
+        // The pass writes every pixel's depth (gl_FragDepth); the test must be on for the write.
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_ALWAYS);
         glUseProgram(raycastProgram.id());
         glUniform3fv(0, 1, glm::value_ptr(frame.rays.eye));
         glUniform3fv(1, 1, glm::value_ptr(frame.rays.right));
@@ -277,12 +391,19 @@ struct GlRenderer::Impl {
         glUniform2f(5, frame.rays.tanHalfFovY, frame.rays.aspect);
         glUniform1f(6, frame.stepSize);
         glUniform1i(7, static_cast<GLint>(frame.layers.size()));
+        glUniform3fv(8, 1, glm::value_ptr(frame.lighting.towardsLight));
+        glUniform3f(9, frame.lighting.ambient, frame.lighting.diffuse, frame.lighting.headlight ? 1.0f : 0.0f);
+        glUniform1i(10, static_cast<GLint>(frame.compositing));
+        glUniformMatrix4fv(11, 1, GL_FALSE, glm::value_ptr(frame.viewProjection));
         glBindBufferBase(GL_UNIFORM_BUFFER, 0, layerBlock.id());
+        glBindBufferBase(GL_UNIFORM_BUFFER, 2, conditionBlock.id());
         glBindTextureUnit(0, meshColour.id());
         glBindTextureUnit(1, meshDistance.id());
         glBindTextureUnit(2, transferTables.id());
         glBindVertexArray(emptyVao.id());
         glDrawArrays(GL_TRIANGLES, 0, 3);
+        glDepthFunc(GL_LESS);
+        glDisable(GL_DEPTH_TEST);
     }
 };
 
@@ -290,8 +411,20 @@ GlRenderer::GlRenderer() : impl_(std::make_unique<Impl>()) {
     impl_->meshProgram = buildFromLibrary("mesh.vert", "mesh.frag");
     impl_->raycastProgram = buildFromLibrary("fullscreen.vert", "raycast.frag");
     impl_->emptyVao = gl::createVertexArray();
+    GLint units = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &units);
+    if (units < 3 + 2 * kMaxLayers) {
+        throw Error("the GPU offers " + std::to_string(units) + " fragment texture units; bauvox needs " +
+                    std::to_string(3 + 2 * kMaxLayers) + " for " + std::to_string(kMaxLayers) + " layers");
+    }
     impl_->layerBlock = gl::createBuffer();
     glNamedBufferStorage(impl_->layerBlock.id(), sizeof(GlLayer) * kMaxLayers, nullptr, GL_DYNAMIC_STORAGE_BIT);
+    impl_->clipBlock = gl::createBuffer();
+    glNamedBufferStorage(impl_->clipBlock.id(), sizeof(GlClip), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    impl_->conditionBlock = gl::createBuffer();
+    glNamedBufferStorage(impl_->conditionBlock.id(), sizeof(GlCondition) * kMaxConditions, nullptr, GL_DYNAMIC_STORAGE_BIT);
+    impl_->dummyGradient = gl::createTexture(GL_TEXTURE_3D);
+    glTextureStorage3D(impl_->dummyGradient.id(), 1, GL_RGBA16F, 1, 1, 1);
     impl_->transferTables = gl::createTexture(GL_TEXTURE_2D);
     glTextureStorage2D(impl_->transferTables.id(), 1, GL_RGBA32F, kTransferTableSize, kMaxLayers);
     glTextureParameteri(impl_->transferTables.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -308,6 +441,7 @@ void GlRenderer::render(const FrameSetup& frame) {
     Impl& r = *impl_;
     r.resize(frame.width, frame.height);
     r.syncResources(frame);
+    r.uploadClipping(frame);
     if (r.timing) glBeginQuery(GL_TIME_ELAPSED, r.queries[0].id());
     r.drawMesh(frame);
     if (r.timing) {
@@ -341,6 +475,20 @@ Image GlRenderer::readImage() const {
         std::memcpy(image.pixel(0, r.height - 1 - y), rows.data() + static_cast<std::size_t>(y) * stride, stride);
     }
     return image;
+}
+
+std::vector<float> GlRenderer::readDistances() const {
+    const Impl& r = *impl_;
+    std::vector<float> rows(static_cast<std::size_t>(r.width) * static_cast<std::size_t>(r.height));
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glGetTextureImage(r.resultDistance.id(), 0, GL_RED, GL_FLOAT, static_cast<GLsizei>(rows.size() * sizeof(float)), rows.data());
+    gl::checkGlError("reading the distances back");
+    std::vector<float> out(rows.size());
+    const auto w = static_cast<std::size_t>(r.width);
+    for (int y = 0; y < r.height; ++y) {
+        std::memcpy(out.data() + static_cast<std::size_t>(r.height - 1 - y) * w, rows.data() + static_cast<std::size_t>(y) * w, w * sizeof(float));
+    }
+    return out;
 }
 
 unsigned GlRenderer::resultFramebuffer() const noexcept { return impl_->resultTarget.id(); }

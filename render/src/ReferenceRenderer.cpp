@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <thread>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
+#include <glm/vector_relational.hpp>
 
+#include "bauvox/render/Gradient.hpp"
 #include "bauvox/render/RayMath.hpp"
 
 namespace bauvox::render {
@@ -31,6 +34,24 @@ struct Aabb {
         hi = glm::max(hi, b.hi);
     }
 };
+
+/// raycast/masks.glsl: true if clip plane c (or the box, c == kMaxClipPlanes) removes pos.
+bool clipRemoves(const ClipSetup& clip, int c, const glm::vec3& pos) {
+    if (c < kMaxClipPlanes) {
+        const glm::vec4& plane = clip.planes[static_cast<std::size_t>(c)];
+        return glm::dot(glm::vec3(plane), pos) + plane.w > 0.0f;
+    }
+    const bool inside = glm::all(glm::greaterThanEqual(pos, clip.boxMin)) && glm::all(glm::lessThanEqual(pos, clip.boxMax));
+    return clip.boxRemovesInside ? inside : !inside;
+}
+
+/// raycast/masks.glsl: true if the model is clipped away at pos.
+bool modelClipped(const ClipSetup& clip, const glm::vec3& pos) {
+    for (std::size_t c = 0; c < clip.planes.size(); ++c) {
+        if (clip.planeClipsModel[c] && clipRemoves(clip, static_cast<int>(c), pos)) return true;
+    }
+    return clip.boxEnabled && clip.boxClipsModel && clipRemoves(clip, kMaxClipPlanes, pos);
+}
 
 bool hitsBox(const Aabb& box, const glm::vec3& o, const glm::vec3& inv, float tMax) {
     const glm::vec3 a = (box.lo - o) * inv, b = (box.hi - o) * inv;
@@ -145,7 +166,7 @@ ReferenceRenderer::MeshHit ReferenceRenderer::traceMesh(const Prepared& p, const
             const float v = glm::dot(d, r) * invDet;
             if (v < 0.0f || u + v > 1.0f) continue;
             const float t = glm::dot(e2, r) * invDet;
-            if (t > tNear && t < best) {
+            if (t > tNear && t < best && !modelClipped(p.frame.clipping, o + t * d)) {
                 best = t;
                 bestTriangle = i;
                 bestU = u;
@@ -159,19 +180,26 @@ ReferenceRenderer::MeshHit ReferenceRenderer::traceMesh(const Prepared& p, const
     const auto& tri = p.triangles[bestTriangle];
     const float w = 1.0f - bestU - bestV;
     glm::vec3 n = glm::normalize(w * p.mesh->normals[tri[0]] + bestU * p.mesh->normals[tri[1]] + bestV * p.mesh->normals[tri[2]]);
-    const glm::vec3 albedo = glm::vec3(w * p.mesh->colours[tri[0]] + bestU * p.mesh->colours[tri[1]] + bestV * p.mesh->colours[tri[2]]);
-    // Same lighting as shaders/mesh.frag: two-sided Lambert plus ambient.
+    const MeshMaterial& m = p.frame.meshMaterial;
+    const glm::vec3 albedo = m.overrideColour ? m.colour
+                                              : glm::vec3(w * p.mesh->colours[tri[0]] + bestU * p.mesh->colours[tri[1]] + bestV * p.mesh->colours[tri[2]]);
+    // Same shading as shaders/mesh.frag: two-sided Blinn-Phong with the model's material.
     if (glm::dot(n, d) > 0.0f) n = -n;
     const MeshLighting& l = p.frame.lighting;
     const glm::vec3 towardsLight = l.headlight ? -d : l.towardsLight;
-    const float lambert = std::max(glm::dot(n, towardsLight), 0.0f);
+    const float diffuse = std::max(glm::dot(n, towardsLight), 0.0f);
+    const float specular = m.terms.z > 0.0f ? std::pow(std::max(glm::dot(n, glm::normalize(towardsLight - d)), 0.0f), m.terms.w) : 0.0f;
     result.hit = true;
     result.distance = best;
-    result.colour = glm::clamp(albedo * (l.ambient + l.diffuse * lambert), 0.0f, 1.0f);
+    result.colour = glm::clamp(albedo * (l.ambient * m.terms.x + l.diffuse * m.terms.y * diffuse) + glm::vec3(l.diffuse * m.terms.z * specular),
+                               0.0f, 1.0f);
     return result;
 }
 
 // ------------------------------------------------------------------ volumes
+//
+// Each function below mirrors the GLSL function of the same name in shaders/ line by line; keep
+// them in step.
 
 Prepared ReferenceRenderer::prepare(const FrameSetup& frame) {
     Prepared p;
@@ -186,14 +214,16 @@ Prepared ReferenceRenderer::prepare(const FrameSetup& frame) {
             for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(src[i]);
         });
         p.voxels.push_back(std::move(values));
+        p.gradients.push_back(layer.needsGradient ? computeGradient(v, layer.timeStep) : std::vector<glm::vec3>{});
     }
     return p;
 }
 
 namespace {
 
-/// Trilinear interpolation at continuous index @p q (inside [0, dims - 1]); samples at integer indices.
-float sampleTrilinear(const std::vector<float>& v, const glm::vec3& dims, glm::vec3 q) {
+/// Trilinear interpolation at continuous index @p q (clamped to [0, dims - 1]); samples at integer
+/// indices, as GL's linear filtering of texture coordinate (q + 0.5) / dims.
+template <class T> T sampleTrilinear(const std::vector<T>& v, const glm::vec3& dims, glm::vec3 q) {
     const int nx = static_cast<int>(dims.x), ny = static_cast<int>(dims.y), nz = static_cast<int>(dims.z);
     q = glm::clamp(q, glm::vec3(0.0f), dims - 1.0f);
     const int x0 = std::min(static_cast<int>(q.x), std::max(nx - 2, 0));
@@ -204,75 +234,376 @@ float sampleTrilinear(const std::vector<float>& v, const glm::vec3& dims, glm::v
     const auto at = [&](int x, int y, int z) {
         return v[static_cast<std::size_t>(x) + static_cast<std::size_t>(nx) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(z))];
     };
-    const float c00 = at(x0, y0, z0) * (1 - fx) + at(x1, y0, z0) * fx;
-    const float c10 = at(x0, y1, z0) * (1 - fx) + at(x1, y1, z0) * fx;
-    const float c01 = at(x0, y0, z1) * (1 - fx) + at(x1, y0, z1) * fx;
-    const float c11 = at(x0, y1, z1) * (1 - fx) + at(x1, y1, z1) * fx;
-    const float c0 = c00 * (1 - fy) + c10 * fy;
-    const float c1 = c01 * (1 - fy) + c11 * fy;
-    return c0 * (1 - fz) + c1 * fz;
+    const T c00 = at(x0, y0, z0) * (1 - fx) + at(x1, y0, z0) * fx;
+    const T c10 = at(x0, y1, z0) * (1 - fx) + at(x1, y1, z0) * fx;
+    const T c01 = at(x0, y0, z1) * (1 - fx) + at(x1, y0, z1) * fx;
+    const T c11 = at(x0, y1, z1) * (1 - fx) + at(x1, y1, z1) * fx;
+    return (c00 * (1 - fy) + c10 * fy) * (1 - fz) + (c01 * (1 - fy) + c11 * fy) * fz;
 }
+
+using LayerResult = ReferenceRenderer::LayerResult;
+using BoundedHit = ReferenceRenderer::BoundedHit;
+
+/// The state of one ray through one layer (the GLSL `Segment` plus what the functions share).
+struct Segment {
+    glm::vec3 origin{0.0f};     // eye in index space
+    glm::vec3 direction{0.0f};  // ray direction in index space
+    float t0 = 0.0f, t1 = 0.0f;
+};
+
+struct RayContext {
+    const Prepared& p;
+    const glm::vec3 eye;
+    const glm::vec3 d;
+
+    const LayerSetup& layer(std::size_t i) const { return p.frame.layers[i]; }
+    float step() const { return p.frame.stepSize; }
+
+    float sampleLayer(std::size_t i, const glm::vec3& q) const { return sampleTrilinear(p.voxels[i], layer(i).dims, q); }
+    glm::vec3 sampleGradient(std::size_t i, const glm::vec3& q) const { return sampleTrilinear(p.gradients[i], layer(i).dims, q); }
+    glm::vec4 transfer(std::size_t i, float v) const {
+        const LayerSetup& l = layer(i);
+        return lookupTransfer(l.transferTable, (v - l.rangeMin) / (l.rangeMax - l.rangeMin));
+    }
+
+    bool layerSegment(std::size_t i, float tEnd, Segment& s) const {
+        const LayerSetup& l = layer(i);
+        s.origin = glm::vec3(l.buildingToIndex * glm::vec4(eye, 1.0f));
+        s.direction = glm::mat3(l.buildingToIndex) * d;
+        float a = 0, b = 0;
+        intersectBox(s.origin, s.direction, glm::vec3(0.0f), l.dims - 1.0f, a, b);
+        s.t0 = std::max(a, 0.0f);
+        s.t1 = std::min(b, tEnd);
+        if (l.hasSubset) {
+            intersectBox(glm::vec3(l.buildingToLocal * glm::vec4(eye, 1.0f)), glm::mat3(l.buildingToLocal) * d,
+                         l.subsetMin, l.subsetMax, a, b);
+            s.t0 = std::max(s.t0, a);
+            s.t1 = std::min(s.t1, b);
+        }
+        return s.t1 > s.t0;
+    }
+
+    // raycast/masks.glsl
+    bool sampleKept(std::size_t i, const glm::vec3& pos) const {
+        const LayerSetup& l = layer(i);
+        if (l.clipMask != 0) {
+            for (int c = 0; c <= kMaxClipPlanes; ++c) {
+                if ((l.clipMask & (1u << c)) != 0 && clipRemoves(p.frame.clipping, c, pos)) return false;
+            }
+        }
+        for (const ConditionSetup& c : l.conditions) {
+            const auto j = static_cast<std::size_t>(c.source);
+            const glm::vec3 q = glm::vec3(layer(j).buildingToIndex * glm::vec4(pos, 1.0f));
+            const bool outside = glm::any(glm::lessThan(q, glm::vec3(0.0f))) || glm::any(glm::greaterThan(q, layer(j).dims - 1.0f));
+            const float v = outside ? 0.0f : sampleLayer(j, q);
+            const bool pass = (outside || std::isnan(v)) ? c.passOutside : (v >= c.min && v <= c.max);
+            if (!pass) return false;
+        }
+        return true;
+    }
+
+    // raycast/shading.glsl
+    glm::vec3 towardsLight() const {
+        return p.frame.lighting.headlight ? -d : p.frame.lighting.towardsLight;
+    }
+
+    glm::vec3 shadeSurface(const glm::vec3& colour, const glm::vec4& terms, const glm::vec3& normal) const {
+        glm::vec3 n = normal;
+        if (glm::dot(n, d) > 0.0f) n = -n;
+        const glm::vec3 l = towardsLight();
+        const glm::vec3 h = glm::normalize(l - d);
+        const float diffuse = std::max(glm::dot(n, l), 0.0f);
+        const float specular = terms.z > 0.0f ? std::pow(std::max(glm::dot(n, h), 0.0f), terms.w) : 0.0f;
+        const MeshLighting& light = p.frame.lighting;
+        return glm::clamp(colour * (light.ambient * terms.x + light.diffuse * terms.y * diffuse) +
+                              glm::vec3(light.diffuse * terms.z * specular),
+                          0.0f, 1.0f);
+    }
+
+    glm::vec3 layerNormal(std::size_t i, const glm::vec3& q) const {
+        const glm::vec3 g = layer(i).normalMatrix * sampleGradient(i, q);
+        const float len = glm::length(g);
+        return len > 1e-20f ? -g / len : -d;
+    }
+
+    // modes/along_ray.glsl
+    LayerResult integrateAlongRay(std::size_t i, const Segment& s) const {
+        LayerResult result;
+        const LayerSetup& l = layer(i);
+        const float len = s.t1 - s.t0;
+        const int n = std::min(sampleCount(len, step()), kMaxSamplesPerRay);
+        float sum = 0.0f, weightSum = 0.0f;
+        const float largest = std::numeric_limits<float>::max();
+        float extreme = l.mode == RenderMode::Minimum ? largest : -largest;
+        for (int k = 0; k < n; ++k) {
+            const float w = k == n - 1 ? len - static_cast<float>(n - 1) * step() : step();
+            const float t = s.t0 + static_cast<float>(k) * step() + 0.5f * w;
+            if (!sampleKept(i, eye + t * d)) continue;
+            const float v = sampleLayer(i, s.origin + t * s.direction);
+            if (std::isnan(v)) continue;
+            sum += v * w;
+            weightSum += w;
+            extreme = l.mode == RenderMode::Minimum ? std::min(extreme, v) : std::max(extreme, v);
+        }
+        if (!(weightSum > 0.0f)) return result;
+        result.value = extreme;
+        if (l.mode == RenderMode::Accumulation) result.value = sum * l.accumulationScale;
+        if (l.mode == RenderMode::Average) result.value = sum / weightSum;
+        result.rgba = transfer(i, result.value);
+        result.contributes = true;
+        return result;
+    }
+
+    // modes/boundary.glsl
+    float boundaryT(const Segment& s, int k, int n) const {
+        return k == n ? s.t1 : s.t0 + static_cast<float>(k) * step();
+    }
+
+    bool firstRisingCrossing(std::size_t i, const Segment& s, float threshold, bool refine, float& tHit) const {
+        const int n = std::min(sampleCount(s.t1 - s.t0, step()), kMaxSamplesPerRay);
+        bool previous = false;
+        float prevV = 0.0f, prevT = 0.0f;
+        for (int k = 0; k <= n; ++k) {
+            const float t = boundaryT(s, k, n);
+            if (!sampleKept(i, eye + t * d)) {
+                previous = false;
+                continue;
+            }
+            const float v = sampleLayer(i, s.origin + t * s.direction);
+            if (std::isnan(v)) {
+                previous = false;
+                continue;
+            }
+            if (v >= threshold) {
+                tHit = previous && refine ? prevT + (t - prevT) * ((threshold - prevV) / (v - prevV)) : t;
+                return true;
+            }
+            previous = true;
+            prevV = v;
+            prevT = t;
+        }
+        return false;
+    }
+
+    LayerResult transparentSurfaces(std::size_t i, const Segment& s, const SurfaceSetup& surface) const {
+        LayerResult result;
+        const int n = std::min(sampleCount(s.t1 - s.t0, step()), kMaxSamplesPerRay);
+        glm::vec3 sum(0.0f);
+        float transmittance = 1.0f;
+        bool previous = false;
+        float prevV = 0.0f, prevT = 0.0f;
+        for (int k = 0; k <= n && result.hits < layer(i).maxHits; ++k) {
+            const float t = boundaryT(s, k, n);
+            if (!sampleKept(i, eye + t * d)) {
+                previous = false;
+                continue;
+            }
+            const float v = sampleLayer(i, s.origin + t * s.direction);
+            if (std::isnan(v)) {
+                previous = false;
+                continue;
+            }
+            if (previous && ((prevV < surface.threshold) != (v < surface.threshold))) {
+                const float tc = prevT + (t - prevT) * ((surface.threshold - prevV) / (v - prevV));
+                const glm::vec3 c = shadeSurface(surface.colour, surface.terms, layerNormal(i, s.origin + tc * s.direction));
+                sum += transmittance * surface.opacity * c;
+                transmittance *= 1.0f - surface.opacity;
+                ++result.hits;
+            }
+            previous = true;
+            prevV = v;
+            prevT = t;
+        }
+        const float alpha = 1.0f - transmittance;
+        if (alpha > 0.0f) {
+            result.contributes = true;
+            result.rgba = glm::vec4(sum / alpha, alpha);
+        }
+        return result;
+    }
+
+    // modes/cross_section.glsl
+    BoundedHit crossSectionHit(std::size_t i, const Segment& s) const {
+        BoundedHit hit;
+        const LayerSetup& l = layer(i);
+        const glm::vec3 o = glm::vec3(l.buildingToLocal * glm::vec4(eye, 1.0f));
+        const glm::vec3 dl = glm::mat3(l.buildingToLocal) * d;
+        float tHit = s.t1;
+        for (int a = 0; a < 3; ++a) {
+            if (!l.cutEnabled[static_cast<std::size_t>(a)] || std::abs(dl[a]) < 1e-12f) continue;
+            const float t = (l.cutPosition[a] - o[a]) / dl[a];
+            if (t < s.t0 || t > s.t1 || (hit.hit && t >= tHit)) continue;
+            if (!sampleKept(i, eye + t * d)) continue;
+            const float v = sampleLayer(i, s.origin + t * s.direction);
+            if (std::isnan(v)) continue;
+            tHit = t;
+            hit.hit = true;
+            hit.distance = t;
+            hit.value = v;
+            hit.colour = glm::vec3(transfer(i, v));
+        }
+        return hit;
+    }
+
+    // modes/cloud.glsl
+    static constexpr float kCloudOpaque = 0.995f;
+
+    glm::vec4 cloudSample(std::size_t i, const Segment& s, float t, float w) const {
+        if (!sampleKept(i, eye + t * d)) return glm::vec4(0.0f);
+        const glm::vec3 q = s.origin + t * s.direction;
+        const float v = sampleLayer(i, q);
+        if (std::isnan(v)) return glm::vec4(0.0f);
+        const glm::vec4 tf = transfer(i, v);
+        if (tf.a <= 0.0f) return glm::vec4(0.0f);
+        const float a = 1.0f - std::pow(1.0f - std::min(tf.a, 1.0f), w / layer(i).cloudReferenceStep);
+        glm::vec3 c(tf);
+        if (layer(i).cloudLighting) {
+            const float weight = std::clamp(glm::length(sampleGradient(i, q)) * 50.0f, 0.0f, 1.0f);
+            const glm::vec3 lit = shadeSurface(c, layer(i).surface.terms, layerNormal(i, q));
+            c = c + (lit - c) * weight;
+        }
+        return glm::vec4(c * a, a);
+    }
+
+    LayerResult integrateCloud(std::size_t i, const Segment& s) const {
+        LayerResult result;
+        const float len = s.t1 - s.t0;
+        const int n = std::min(sampleCount(len, step()), kMaxSamplesPerRay);
+        glm::vec3 sum(0.0f);
+        float transmittance = 1.0f;
+        for (int k = 0; k < n && transmittance > 1.0f - kCloudOpaque; ++k) {
+            const float w = k == n - 1 ? len - static_cast<float>(n - 1) * step() : step();
+            const float t = s.t0 + static_cast<float>(k) * step() + 0.5f * w;
+            const glm::vec4 c = cloudSample(i, s, t, w);
+            sum += transmittance * glm::vec3(c);
+            transmittance *= 1.0f - c.a;
+        }
+        const float alpha = 1.0f - transmittance;
+        if (alpha > 0.0f) {
+            result.contributes = true;
+            result.rgba = glm::vec4(sum / alpha, alpha);
+        }
+        return result;
+    }
+
+    LayerResult integrateInterleavedClouds(float tEnd) const {
+        LayerResult result;
+        std::vector<Segment> segments(p.frame.layers.size());
+        std::vector<char> present(p.frame.layers.size(), 0);
+        float t0 = std::numeric_limits<float>::max(), t1 = -std::numeric_limits<float>::max();
+        for (std::size_t i = 0; i < p.frame.layers.size(); ++i) {
+            present[i] = layer(i).drawn && layer(i).mode == RenderMode::Cloud && layerSegment(i, tEnd, segments[i]);
+            if (present[i]) {
+                t0 = std::min(t0, segments[i].t0);
+                t1 = std::max(t1, segments[i].t1);
+            }
+        }
+        if (!(t1 > t0)) return result;
+        const float len = t1 - t0;
+        const int n = std::min(sampleCount(len, step()), kMaxSamplesPerRay);
+        glm::vec3 sum(0.0f);
+        float transmittance = 1.0f;
+        for (int k = 0; k < n && transmittance > 1.0f - kCloudOpaque; ++k) {
+            const float w = k == n - 1 ? len - static_cast<float>(n - 1) * step() : step();
+            const float t = t0 + static_cast<float>(k) * step() + 0.5f * w;
+            glm::vec3 weighted(0.0f);
+            float alphaSum = 0.0f, keep = 1.0f;
+            for (std::size_t i = 0; i < segments.size(); ++i) {
+                if (!present[i] || t < segments[i].t0 || t > segments[i].t1) continue;
+                const glm::vec4 c = cloudSample(i, segments[i], t, w);
+                weighted += glm::vec3(c);
+                alphaSum += c.a;
+                keep *= 1.0f - c.a;
+            }
+            const float a = 1.0f - keep;
+            if (a <= 0.0f) continue;
+            sum += transmittance * (weighted / alphaSum) * a;
+            transmittance *= keep;
+        }
+        const float alpha = 1.0f - transmittance;
+        if (alpha > 0.0f) {
+            result.contributes = true;
+            result.rgba = glm::vec4(sum / alpha, alpha);
+        }
+        return result;
+    }
+};
+
+bool isBoundedOnly(RenderMode m) { return m == RenderMode::Boundary || m == RenderMode::CrossSection; }
 
 }  // namespace
 
 ReferenceRenderer::LayerResult ReferenceRenderer::integrateLayer(const Prepared& p, std::size_t index,
                                                                   const glm::vec3& d, float tEnd) {
-    // Mirrors shaders/raycast/layers.glsl (layerSegment) and shaders/modes/*.glsl.
-    LayerResult result;
-    const LayerSetup& layer = p.frame.layers[index];
-    const glm::vec3 o = glm::vec3(layer.buildingToIndex * glm::vec4(p.frame.rays.eye, 1.0f));
-    const glm::vec3 di = glm::mat3(layer.buildingToIndex) * d;
-    float t0 = 0, t1 = 0;
-    intersectBox(o, di, glm::vec3(0.0f), layer.dims - 1.0f, t0, t1);
-    t0 = std::max(t0, 0.0f);
-    t1 = std::min(t1, tEnd);
-    if (!(t1 > t0)) return result;
-
-    const float step = p.frame.stepSize;
-    const float length = t1 - t0;
-    const int n = std::min(sampleCount(length, step), kMaxSamplesPerRay);
-    float sum = 0.0f, weightSum = 0.0f;
-    float extreme = layer.mode == RenderMode::Minimum ? std::numeric_limits<float>::infinity()
-                                                      : -std::numeric_limits<float>::infinity();
-    for (int k = 0; k < n; ++k) {
-        const bool last = k == n - 1;
-        const float w = last ? length - static_cast<float>(n - 1) * step : step;
-        const float t = t0 + static_cast<float>(k) * step + 0.5f * w;
-        const float value = sampleTrilinear(p.voxels[index], layer.dims, o + t * di);
-        if (std::isnan(value)) continue;  // NaN: no data here
-        sum += value * w;
-        weightSum += w;
-        extreme = layer.mode == RenderMode::Minimum ? std::min(extreme, value) : std::max(extreme, value);
+    const RayContext ray{p, p.frame.rays.eye, d};
+    const LayerSetup& l = ray.layer(index);
+    Segment s;
+    if (isBoundedOnly(l.mode) || !ray.layerSegment(index, tEnd, s)) return {};
+    switch (l.mode) {
+        case RenderMode::TransparentBoundary:
+        case RenderMode::TransparentOpaqueBoundary: return ray.transparentSurfaces(index, s, l.surface);
+        case RenderMode::Cloud: return ray.integrateCloud(index, s);
+        default: return ray.integrateAlongRay(index, s);
     }
-    if (!(weightSum > 0.0f)) return result;
-    switch (layer.mode) {
-        case RenderMode::Accumulation: result.value = sum * layer.accumulationScale; break;
-        case RenderMode::Average: result.value = sum / weightSum; break;
-        default: result.value = extreme; break;
-    }
-    const float x = (result.value - layer.rangeMin) / (layer.rangeMax - layer.rangeMin);
-    result.rgba = lookupTransfer(layer.transferTable, x);
-    result.contributes = true;
-    return result;
 }
 
-glm::vec3 ReferenceRenderer::shadePixel(const Prepared& p, float fragX, float fragY) {
+ReferenceRenderer::BoundedHit ReferenceRenderer::boundedHit(const Prepared& p, std::size_t index,
+                                                             const glm::vec3& d, float tEnd, bool refine) {
+    const RayContext ray{p, p.frame.rays.eye, d};
+    const LayerSetup& l = ray.layer(index);
+    Segment s;
+    if (!isBounded(l.mode) || !ray.layerSegment(index, tEnd, s)) return {};
+    if (l.mode == RenderMode::CrossSection) return ray.crossSectionHit(index, s);
+    const bool opaque = l.mode == RenderMode::TransparentOpaqueBoundary;
+    const SurfaceSetup& surface = opaque ? l.opaqueSurface : l.surface;
+    BoundedHit hit;
+    float t = 0.0f;
+    if (!ray.firstRisingCrossing(index, s, surface.threshold, refine, t)) return hit;
+    const glm::vec3 q = s.origin + t * s.direction;
+    hit.hit = true;
+    hit.distance = t;
+    hit.value = ray.sampleLayer(index, q);
+    hit.normal = ray.layerNormal(index, q);
+    hit.colour = ray.shadeSurface(surface.colour, surface.terms, hit.normal);
+    return hit;
+}
+
+ReferenceRenderer::LayerResult ReferenceRenderer::interleavedClouds(const Prepared& p, const glm::vec3& d, float tEnd) {
+    return RayContext{p, p.frame.rays.eye, d}.integrateInterleavedClouds(tEnd);
+}
+
+ReferenceRenderer::PixelResult ReferenceRenderer::tracePixel(const Prepared& p, float fragX, float fragY) {
+    // Mirrors main() in shaders/raycast.frag.
     const glm::vec3 d = p.frame.rays.direction(fragX, fragY);
     const MeshHit mesh = traceMesh(p, d);
-    // Unbounded layers, each integrated up to the mesh, combined by VoluViz's merge operator:
-    // A = 1 - prod(1 - a_i), C = sum(c_i a_i) / sum(a_i), then C over what lies behind.
+    float tEnd = mesh.distance;
+    glm::vec3 behind = mesh.colour;
+    for (std::size_t i = 0; i < p.frame.layers.size(); ++i) {
+        if (!p.frame.layers[i].drawn || !isBounded(p.frame.layers[i].mode)) continue;
+        const BoundedHit hit = boundedHit(p, i, d, tEnd);
+        if (hit.hit && hit.distance < tEnd) {
+            tEnd = hit.distance;
+            behind = hit.colour;
+        }
+    }
+    const bool interleaved = p.frame.compositing == Compositing::Interleaved;
     glm::vec3 weighted(0.0f);
     float alphaSum = 0.0f, transmittance = 1.0f;
-    for (std::size_t i = 0; i < p.frame.layers.size(); ++i) {
-        const LayerResult r = integrateLayer(p, i, d, mesh.distance);
-        if (!r.contributes) continue;
+    const auto merge = [&](const LayerResult& r) {
+        if (!r.contributes) return;
         weighted += glm::vec3(r.rgba) * r.rgba.a;
         alphaSum += r.rgba.a;
         transmittance *= 1.0f - r.rgba.a;
+    };
+    for (std::size_t i = 0; i < p.frame.layers.size(); ++i) {
+        const LayerSetup& l = p.frame.layers[i];
+        if (!l.drawn || isBoundedOnly(l.mode) || (interleaved && l.mode == RenderMode::Cloud)) continue;
+        merge(integrateLayer(p, i, d, tEnd));
     }
+    if (interleaved) merge(interleavedClouds(p, d, tEnd));
     const float alpha = 1.0f - transmittance;
     const glm::vec3 colour = alphaSum > 0.0f ? weighted / alphaSum : glm::vec3(0.0f);
-    return colour * alpha + mesh.colour * (1.0f - alpha);
+    return {colour * alpha + behind * (1.0f - alpha), tEnd};
 }
 
 Image ReferenceRenderer::render(const FrameSetup& frame) const {
@@ -285,7 +616,7 @@ Image ReferenceRenderer::render(const FrameSetup& frame) const {
             for (int row = static_cast<int>(t); row < frame.height; row += static_cast<int>(threads)) {
                 const int yGl = frame.height - 1 - row;  // image rows run top to bottom, GL's bottom to top
                 for (int x = 0; x < frame.width; ++x) {
-                    const glm::vec3 c = shadePixel(p, static_cast<float>(x) + 0.5f, static_cast<float>(yGl) + 0.5f);
+                    const glm::vec3 c = tracePixel(p, static_cast<float>(x) + 0.5f, static_cast<float>(yGl) + 0.5f).colour;
                     std::uint8_t* px = image.pixel(x, row);
                     for (int k = 0; k < 3; ++k) {
                         px[k] = static_cast<std::uint8_t>(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 255.0f));

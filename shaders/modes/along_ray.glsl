@@ -1,12 +1,11 @@
 // Modes 1 and 2 of the prototype and their siblings: accumulation (the integral of the value
 // along the segment), maximum, minimum and average, each followed by the transfer function.
-// Mirrors ReferenceRenderer::integrateLayer. NaN samples carry no data and are skipped.
+// Mirrors integrateAlongRay in ReferenceRenderer.cpp. NaN and hidden samples carry no data.
 
-/// Returns the TF colour and opacity; alpha 0 when no sample had data.
-vec4 integrateAlongRay(int i, Segment s) {
+vec4 integrateAlongRay(int i, Segment s, vec3 direction) {
     int mode = u_layers[i].info.x;
     float len = s.t1 - s.t0;
-    int n = min(max(1, int(ceil(len / u_step))), MAX_SAMPLES);
+    int n = sampleCount(len);
     float sum = 0.0;
     float weightSum = 0.0;
     const float largest = 3.402823e38;
@@ -14,6 +13,7 @@ vec4 integrateAlongRay(int i, Segment s) {
     for (int k = 0; k < n; ++k) {
         float t, w;
         sampleLayout(s.t0, len, k, n, t, w);
+        if (!sampleKept(i, u_eye + t * direction)) continue;
         float v = sampleLayer(i, s.origin + t * s.direction);
         if (isnan(v)) continue;
         sum += v * w;

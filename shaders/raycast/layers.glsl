@@ -1,11 +1,24 @@
 // The volume layers: their uniforms, their textures and the ray segment through each one.
-// The C++ mirror is GlLayerBlock in render/src/GlRenderer.cpp (std140).
+// The C++ mirror is GlLayer in render/src/GlRenderer.cpp (std140); the CPU mirror is
+// render/src/ReferenceRenderer.cpp.
 
 struct Layer {
     mat4 buildingToIndex;  // building position -> continuous grid index
-    vec4 dims;             // xyz: grid dimensions
+    mat4 buildingToLocal;  // building position -> the volume's local frame (cuts, subset)
+    mat4 normalMatrix;     // mat3: index-space gradient -> building-space gradient
+    vec4 dims;             // xyz: grid dimensions, w: cloud reference step (m)
     vec4 valueMap;         // x: texel -> data value, y: TF domain min, z: 1 / (max - min), w: accumulation scale
-    ivec4 info;            // x: render mode (MODE_*)
+    ivec4 info;            // x: mode (MODE_*), y: flags (LAYER_*), z: clip mask, w: max hits
+    ivec4 conditionRange;  // x: first condition, y: condition count
+    vec4 subsetMin;        // local frame
+    vec4 subsetMax;
+    vec4 cutPosition;      // local frame, per axis
+    ivec4 cutEnabled;
+    vec4 thresholds;       // x: surface threshold, y: opaque surface threshold (data units)
+    vec4 surfaceColour;    // rgb, a: opacity
+    vec4 surfaceTerms;     // ambient, diffuse, specular, shininess
+    vec4 opaqueColour;
+    vec4 opaqueTerms;
 };
 
 layout(std140, binding = 0) uniform LayerBlock {
@@ -14,9 +27,12 @@ layout(std140, binding = 0) uniform LayerBlock {
 
 layout(binding = 2) uniform sampler2D u_transferFunctions;  // one row per layer
 layout(binding = 3) uniform sampler3D u_volumes[MAX_LAYERS];
+layout(binding = 3 + MAX_LAYERS) uniform sampler3D u_gradients[MAX_LAYERS];
 
-/// The part of a ray that lies in one layer's box, in the layer's index space. t is the building
-/// distance along the unit ray, so it is shared by all layers.
+bool layerHas(int i, int flag) { return (u_layers[i].info.y & flag) != 0; }
+
+/// The part of a ray that lies in one layer's box (and its subset box), in the layer's index
+/// space. t is the building distance along the unit ray, so it is shared by all layers.
 struct Segment {
     vec3 origin;     // eye in index space
     vec3 direction;  // ray direction in index space (not unit)
@@ -28,18 +44,31 @@ vec3 safeDirection(vec3 d) {
     return vec3(abs(d.x) < eps ? eps : d.x, abs(d.y) < eps ? eps : d.y, abs(d.z) < eps ? eps : d.z);
 }
 
-/// Mirrors intersectBox() and the clamp to [0, tEnd] in ReferenceRenderer::integrateLayer.
+/// Entry and exit of o + t d through the box [lo, hi] (mirrors intersectBox()).
+vec2 intersectBox(vec3 o, vec3 d, vec3 lo, vec3 hi) {
+    vec3 inv = 1.0 / safeDirection(d);
+    vec3 a = (lo - o) * inv;
+    vec3 b = (hi - o) * inv;
+    vec3 tmin = min(a, b);
+    vec3 tmax = max(a, b);
+    return vec2(max(max(tmin.x, tmin.y), tmin.z), min(min(tmax.x, tmax.y), tmax.z));
+}
+
+/// Mirrors ReferenceRenderer's layerSegment: box, then subset box, clamped to [0, tEnd].
 bool layerSegment(int i, vec3 eye, vec3 direction, float tEnd, out Segment s) {
     mat4 m = u_layers[i].buildingToIndex;
     s.origin = (m * vec4(eye, 1.0)).xyz;
     s.direction = mat3(m) * direction;
-    vec3 inv = 1.0 / safeDirection(s.direction);
-    vec3 a = (vec3(0.0) - s.origin) * inv;
-    vec3 b = (u_layers[i].dims.xyz - 1.0 - s.origin) * inv;
-    vec3 tmin = min(a, b);
-    vec3 tmax = max(a, b);
-    s.t0 = max(max(max(tmin.x, tmin.y), tmin.z), 0.0);
-    s.t1 = min(min(min(tmax.x, tmax.y), tmax.z), tEnd);
+    vec2 box = intersectBox(s.origin, s.direction, vec3(0.0), u_layers[i].dims.xyz - 1.0);
+    s.t0 = max(box.x, 0.0);
+    s.t1 = min(box.y, tEnd);
+    if (layerHas(i, LAYER_SUBSET)) {
+        mat4 l = u_layers[i].buildingToLocal;
+        vec2 sub = intersectBox((l * vec4(eye, 1.0)).xyz, mat3(l) * direction, u_layers[i].subsetMin.xyz,
+                                u_layers[i].subsetMax.xyz);
+        s.t0 = max(s.t0, sub.x);
+        s.t1 = min(s.t1, sub.y);
+    }
     return s.t1 > s.t0;
 }
 
@@ -47,6 +76,12 @@ bool layerSegment(int i, vec3 eye, vec3 direction, float tEnd, out Segment s) {
 float sampleLayer(int i, vec3 q) {
     vec3 dims = u_layers[i].dims.xyz;
     return texture(u_volumes[i], (q + 0.5) / dims).r * u_layers[i].valueMap.x;
+}
+
+/// The index-space gradient of the normalised value at q (precomputed central differences).
+vec3 sampleGradient(int i, vec3 q) {
+    vec3 dims = u_layers[i].dims.xyz;
+    return texture(u_gradients[i], (q + 0.5) / dims).xyz;
 }
 
 /// The transfer function of layer i at data value v (mirrors lookupTransfer()).
@@ -61,4 +96,9 @@ vec4 transfer(int i, float v) {
 void sampleLayout(float t0, float len, int k, int n, out float t, out float w) {
     w = (k == n - 1) ? len - float(n - 1) * u_step : u_step;
     t = t0 + float(k) * u_step + 0.5 * w;
+}
+
+/// Samples along a segment: ceil(length / step), at least 1, at most MAX_SAMPLES.
+int sampleCount(float len) {
+    return min(max(1, int(ceil(len / u_step))), MAX_SAMPLES);
 }

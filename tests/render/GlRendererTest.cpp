@@ -15,47 +15,9 @@
 using namespace bauvox;
 using namespace bauvox::render;
 
-namespace {
+#include "GlTestFixture.hpp"
 
-/// One headless context and renderer for the whole suite; tests skip only when no OpenGL 4.5
-/// context can be made at all, and say why.
-class GlRendererTest : public ::testing::Test {
-protected:
-    static void SetUpTestSuite() {
-        try {
-            context_ = std::make_unique<EglContext>();
-            renderer_ = std::make_unique<GlRenderer>();
-            std::printf("[ GL       ] %s (EGL %s)\n", context_->description().c_str(), context_->platform().c_str());
-        } catch (const GlUnavailable& e) {
-            unavailable_ = e.what();
-        }
-    }
-    static void TearDownTestSuite() {
-        renderer_.reset();
-        context_.reset();
-    }
-    void SetUp() override {
-        if (!unavailable_.empty()) GTEST_SKIP() << "no OpenGL 4.5 context: " << unavailable_;
-    }
-
-    static Image renderGl(const FrameSetup& f) {
-        renderer_->render(f);
-        return renderer_->readImage();
-    }
-
-    static inline std::unique_ptr<EglContext> context_;
-    static inline std::unique_ptr<GlRenderer> renderer_;
-    static inline std::string unavailable_;
-};
-
-void expectMatchesReference(const Image& gl, const FrameSetup& f, double meanTolerance, int maxTolerance) {
-    const Image cpu = ReferenceRenderer().render(f);
-    const test::ImageDifference d = test::compareImages(gl, cpu);
-    EXPECT_LE(d.meanAbs, meanTolerance) << "mean abs difference GL vs CPU (0..255)";
-    EXPECT_LE(d.maxAbs, maxTolerance) << "largest channel difference GL vs CPU";
-}
-
-}  // namespace
+using bauvox::test::GlRendererTest;
 
 TEST_F(GlRendererTest, AccumulationOfAConstantSlabIsDensityTimesThickness) {
     // Integral 0.5 * 2 m = 1.0 on a grayscale TF over [0, 2]: mid grey on the central ray.
@@ -63,7 +25,7 @@ TEST_F(GlRendererTest, AccumulationOfAConstantSlabIsDensityTimesThickness) {
     const Image image = renderGl(f);
     EXPECT_NEAR(test::greyAt(image, 32, 32), 0.5, 1.0 / 255.0);
     EXPECT_NEAR(test::greyAt(image, 0, 0), 0.0, 1e-9);  // outside the slab: the black background
-    expectMatchesReference(image, f, 0.5, 2);
+    test::expectMatchesReference(image, f, 0.5, 2);
 }
 
 TEST_F(GlRendererTest, MaximumReturnsTheKnownMaximum) {
@@ -72,7 +34,7 @@ TEST_F(GlRendererTest, MaximumReturnsTheKnownMaximum) {
     const FrameSetup f = prepareFrame(s);
     const Image image = renderGl(f);
     EXPECT_NEAR(test::greyAt(image, 32, 32), 0.7, 1.0 / 255.0);
-    expectMatchesReference(image, f, 0.5, 2);
+    test::expectMatchesReference(image, f, 0.5, 2);
 }
 
 TEST_F(GlRendererTest, MinimumAndAverageMatchTheReference) {
@@ -81,7 +43,7 @@ TEST_F(GlRendererTest, MinimumAndAverageMatchTheReference) {
     for (RenderMode mode : {RenderMode::Minimum, RenderMode::Average}) {
         s.scene.volumes[0].mode = mode;
         const FrameSetup f = prepareFrame(s);
-        expectMatchesReference(renderGl(f), f, 0.5, 2);
+        test::expectMatchesReference(renderGl(f), f, 0.5, 2);
     }
 }
 
@@ -93,14 +55,14 @@ TEST_F(GlRendererTest, AWallInFrontHidesTheVolume) {
     FrameSetup f = prepareFrame(s);
     Image image = renderGl(f);
     EXPECT_NEAR(test::greyAt(image, 32, 32), 0.5, 1.0 / 255.0);  // the wall's grey, not the volume's
-    expectMatchesReference(image, f, 0.5, 3);
+    test::expectMatchesReference(image, f, 0.5, 3);
     // A wall inside the slab ends the rays halfway: 0.5 * 0.99 m over [0, 2] plus nothing of the wall
     // shows through... except that an opaque TF covers it: the pixel is the TF grey of the half integral.
     s.mesh = test::wallAt(0.0f);
     f = prepareFrame(s);
     image = renderGl(f);
     EXPECT_NEAR(test::greyAt(image, 32, 32), 0.5 * 0.99 / 2.0, 1.5 / 255.0);
-    expectMatchesReference(image, f, 0.5, 3);
+    test::expectMatchesReference(image, f, 0.5, 3);
 }
 
 TEST_F(GlRendererTest, EveryUploadFormatMatchesTheReference) {
@@ -118,7 +80,7 @@ TEST_F(GlRendererTest, EveryUploadFormatMatchesTheReference) {
                                       {-3.0, -2.0, 1.5}, {0, 0, 0}, 0.02);
         s.scene.volumes[0].transferFunction = TransferFunction::preset("viridis");
         const FrameSetup f = prepareFrame(s);
-        expectMatchesReference(renderGl(f), f, 0.75, 8);
+        test::expectMatchesReference(renderGl(f), f, 0.75, 8);
     }
 }
 
@@ -132,7 +94,7 @@ TEST_F(GlRendererTest, MergedLayersMatchTheReference) {
     lb.transferFunction.setOpacityKnots({{0.0, 0.0}, {1.0, 0.6}});
     const SceneData s = test::makeScene({la, lb}, {a, b}, test::wallAt(1.2f), {-4, -2.5, 1.5}, {0, 0, 0}, 0.02, 96);
     const FrameSetup f = prepareFrame(s);
-    expectMatchesReference(renderGl(f), f, 1.0, 12);
+    test::expectMatchesReference(renderGl(f), f, 1.0, 12);
 }
 
 TEST_F(GlRendererTest, SampleSceneMatchesTheReferenceAt128) {

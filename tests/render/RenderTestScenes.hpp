@@ -35,3 +35,42 @@ inline std::shared_ptr<const Mesh> wallAt(float x) {
 }
 
 }  // namespace bauvox::test
+
+namespace bauvox::test {
+
+/// A field f(p) sampled on 41^3 points, 0.05 m apart, over the box [-1, 1]^3 (building = local).
+template <class F> std::shared_ptr<Volume> fieldVolume(F&& f, const std::string& name = "field") {
+    auto v = constantVolume({41, 41, 41}, 0.0f, 0.05, glm::dvec3(-1.0));
+    auto values = v->mutableValues<float>();
+    for (std::uint64_t z = 0; z < 41; ++z)
+        for (std::uint64_t y = 0; y < 41; ++y)
+            for (std::uint64_t x = 0; x < 41; ++x) {
+                const glm::dvec3 p = glm::dvec3(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)) * 0.05 - 1.0;
+                values[v->linearIndex(x, y, z)] = static_cast<float>(f(p));
+            }
+    v->setName(name);
+    return v;
+}
+
+/// 0.8 - |p|: positive inside the sphere of radius 0.8 about the origin.
+inline std::shared_ptr<Volume> sphereVolume(double radius = 0.8) {
+    return fieldVolume([radius](const glm::dvec3& p) { return radius - glm::length(p); }, "sphere");
+}
+
+/// A layer in a lit surface mode with the given threshold and a plain white material.
+inline VolumeLayer surfaceLayer(const std::string& name, RenderMode mode, double threshold, double opacity = 1.0) {
+    VolumeLayer layer = probeLayer(name, mode, -1.0, 1.0);
+    layer.surface.threshold = threshold;
+    layer.surface.material = Material{{1.0, 1.0, 1.0}, opacity, 0.3, 0.7, 0.0, 32.0};
+    return layer;
+}
+
+/// The ray parameter where eye + t d enters the sphere |p| = r about the origin (or -1).
+inline double raySphere(const glm::dvec3& eye, const glm::dvec3& d, double r) {
+    const double b = glm::dot(eye, d);
+    const double c = glm::dot(eye, eye) - r * r;
+    const double disc = b * b - c;
+    return disc < 0.0 ? -1.0 : -b - std::sqrt(disc);
+}
+
+}  // namespace bauvox::test

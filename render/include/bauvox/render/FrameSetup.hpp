@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -26,6 +27,39 @@ inline constexpr int kTransferTableSize = 256;
 inline constexpr int kMaxSamplesPerRay = 16384;
 /// Ray distance written where no mesh was hit.
 inline constexpr float kNoHit = 1e30f;
+/// Most clip planes in a scene.
+inline constexpr int kMaxClipPlanes = 6;
+/// Most conditions over all layers of a frame.
+inline constexpr int kMaxConditions = 32;
+
+/// A threshold surface, ready to shade: threshold in data units, material as in core's Material.
+struct SurfaceSetup {
+    float threshold = 0.5f;
+    glm::vec3 colour{0.9f};
+    float opacity = 1.0f;
+    /// ambient, diffuse, specular, shininess.
+    glm::vec4 terms{1.0f, 1.0f, 0.3f, 32.0f};
+};
+
+/// A condition of a layer on another: `source` indexes FrameSetup::layers.
+struct ConditionSetup {
+    int source = 0;
+    float min = 0.0f, max = 1.0f;
+    bool passOutside = false;
+};
+
+/// The scene's clipping in building coordinates. A plane removes p where dot(n, p) + d > 0.
+struct ClipSetup {
+    std::vector<glm::vec4> planes;
+    std::vector<std::uint8_t> planeClipsModel;
+    bool boxEnabled = false;
+    glm::vec3 boxMin{0.0f}, boxMax{0.0f};
+    bool boxRemovesInside = true;
+    bool boxClipsModel = false;
+
+    /// Bit of the clip box in a layer's clip mask (planes use bits 0..kMaxClipPlanes-1).
+    static constexpr std::uint32_t kBoxBit = 1u << kMaxClipPlanes;
+};
 
 /// The primary ray through each pixel, shared by both renderers. Pixel (x, y) counts from the
 /// bottom-left (GL window coordinates); its centre is (x + 0.5, y + 0.5).
@@ -57,6 +91,40 @@ struct LayerSetup {
     float accumulationScale = 1.0f;
     /// kTransferTableSize RGBA entries, entry i at normalised value i / (size - 1).
     std::vector<glm::vec4> transferTable;
+
+    /// False for a layer that is only here because a drawn layer's condition samples it.
+    bool drawn = true;
+    /// Building position -> the volume's local frame (cut planes and subset box live there).
+    glm::mat4 buildingToLocal{1.0f};
+    /// Index-space gradient -> building-space gradient (the transpose of buildingToIndex's linear part).
+    glm::mat3 normalMatrix{1.0f};
+    /// The boundary surface (and the transparent one of transparent-opaque boundary).
+    SurfaceSetup surface;
+    /// The opaque surface of transparent-opaque boundary.
+    SurfaceSetup opaqueSurface;
+    int maxHits = 8;
+    /// Cross-section planes, local frame.
+    std::array<bool, 3> cutEnabled{false, false, false};
+    glm::vec3 cutPosition{0.0f};
+    /// The Min/Max subset, local frame.
+    bool hasSubset = false;
+    glm::vec3 subsetMin{0.0f}, subsetMax{0.0f};
+    bool cloudLighting = true;
+    /// Path length the TF opacity refers to in cloud mode, building metres (> 0).
+    float cloudReferenceStep = 1.0f;
+    std::vector<ConditionSetup> conditions;
+    /// Which clips cut this layer: bit p for clip plane p, ClipSetup::kBoxBit for the box.
+    std::uint32_t clipMask = 0;
+    /// Whether the renderers need the precomputed gradient of this layer (lit modes).
+    bool needsGradient = false;
+};
+
+/// The model's own material.
+struct MeshMaterial {
+    /// ambient, diffuse, specular, shininess.
+    glm::vec4 terms{1.0f, 1.0f, 0.0f, 32.0f};
+    bool overrideColour = false;
+    glm::vec3 colour{0.8f};
 };
 
 /// How the mesh is lit.
@@ -79,18 +147,22 @@ struct FrameSetup {
     float stepSize = 0.01f;
     glm::vec3 background{1.0f};
     MeshLighting lighting;
+    MeshMaterial meshMaterial;
+    ClipSetup clipping;
+    Compositing compositing = Compositing::Merge;
     /// May be null (a scene without a building model).
     std::shared_ptr<const Mesh> mesh;
     /// One flag per mesh part: drawn (1) or hidden (0), from the part and the scene's hidden_parts.
     std::vector<std::uint8_t> partVisible;
-    /// The visible layers, in scene order.
+    /// The visible layers in scene order, then the invisible ones that conditions sample (drawn = false).
     std::vector<LayerSetup> layers;
 };
 
 /// Derives a frame from a loaded scene at @p width x @p height (0: the scene's render size).
 /// Without a scene camera the view frames the model and volumes from the south-west, above.
-/// @throws Error if more than kMaxLayers layers are visible or a layer uses a mode this build
-///         cannot render yet.
+/// @throws Error if more than kMaxLayers layers are needed (visible plus condition sources), more
+///         than kMaxClipPlanes planes or kMaxConditions conditions are given, or a condition names
+///         an unknown layer.
 FrameSetup prepareFrame(const SceneData& scene, int width = 0, int height = 0);
 
 /// The modes the renderers implement in this build.

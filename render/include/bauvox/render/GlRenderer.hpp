@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "bauvox/core/Image.hpp"
 #include "bauvox/render/FrameSetup.hpp"
@@ -36,6 +37,11 @@ public:
 
     /// The last frame's pixels, top row first.
     Image readImage() const;
+
+    /// The last frame's distance of the nearest opaque surface per pixel (the mesh or a bounded
+    /// layer's hit; kNoHit where there is none), building metres along each pixel's ray, top row
+    /// first. For picking and tests.
+    std::vector<float> readDistances() const;
 
     /// The GL framebuffer name holding the last frame's colour (attachment 0), for blitting.
     unsigned resultFramebuffer() const noexcept;

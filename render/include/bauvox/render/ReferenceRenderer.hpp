@@ -31,15 +31,37 @@ public:
         glm::vec3 colour{0.0f};
     };
 
-    /// What one layer contributes along one ray segment.
+    /// What one unbounded layer contributes along one ray up to tEnd.
     struct LayerResult {
-        /// False when the ray misses the layer's box before tEnd or every sample is NaN.
+        /// False when the ray misses the layer before tEnd or no sample contributes.
         bool contributes = false;
-        /// The mode's scalar before the transfer function, in data units: the integral (times
-        /// accumulationScale) for accumulation, the maximum, minimum or mean otherwise.
+        /// Accumulation, maximum, minimum, average: the mode's scalar before the transfer
+        /// function, in data units (the integral times accumulationScale, the extreme, the mean).
         float value = 0.0f;
-        /// The transfer function's colour and opacity for `value`.
+        /// Colour and opacity (not premultiplied).
         glm::vec4 rgba{0.0f};
+        /// Transparent boundaries: how many surfaces were shaded.
+        int hits = 0;
+    };
+
+    /// Where a bounded layer (boundary, cross-section, the opaque surface of transparent-opaque
+    /// boundary) stops the ray.
+    struct BoundedHit {
+        bool hit = false;
+        float distance = kNoHit;
+        /// The shaded colour (boundary) or the TF colour of the value (cross-section).
+        glm::vec3 colour{0.0f};
+        /// Outward unit surface normal in building coordinates (boundary modes).
+        glm::vec3 normal{0.0f};
+        /// The data value sampled at the hit.
+        float value = 0.0f;
+    };
+
+    /// The final colour of a pixel and the distance of its nearest opaque surface (mesh or
+    /// bounded hit; kNoHit when there is none).
+    struct PixelResult {
+        glm::vec3 colour{0.0f};
+        float distance = kNoHit;
     };
 
     /// Per-frame state: the mesh's ray-tracing hierarchy and float copies of the layers' voxels.
@@ -58,6 +80,8 @@ public:
         std::vector<Node> nodes;
         /// Per layer: the shown time step's values as float, x fastest.
         std::vector<std::vector<float>> voxels;
+        /// Per layer: the index-space gradient (computeGradient) where the layer needs one, else empty.
+        std::vector<std::vector<glm::vec3>> gradients;
 
     private:
         friend class ReferenceRenderer;
@@ -68,11 +92,23 @@ public:
     static Prepared prepare(const FrameSetup& frame);
     /// The mesh along the unit ray eye + t * direction.
     static MeshHit traceMesh(const Prepared& prepared, const glm::vec3& direction);
-    /// Layer @p layerIndex along eye + t * direction for t up to @p tEnd.
+    /// The unbounded contribution of layer @p layerIndex along eye + t * direction for t up to
+    /// @p tEnd (for transparent-opaque boundary: its transparent surface). Bounded-only modes
+    /// (boundary, cross-section) contribute nothing here.
     static LayerResult integrateLayer(const Prepared& prepared, std::size_t layerIndex,
                                       const glm::vec3& direction, float tEnd);
-    /// The final colour of the pixel whose centre is at window position (fragX, fragY).
-    static glm::vec3 shadePixel(const Prepared& prepared, float fragX, float fragY);
+    /// The hit of a bounded layer before @p tEnd. With @p refine false the threshold crossing is
+    /// not interpolated (the first sample at or above it), to measure what refinement gains.
+    static BoundedHit boundedHit(const Prepared& prepared, std::size_t layerIndex, const glm::vec3& direction,
+                                 float tEnd, bool refine = true);
+    /// Every cloud layer composited together in depth order (Compositing::Interleaved).
+    static LayerResult interleavedClouds(const Prepared& prepared, const glm::vec3& direction, float tEnd);
+    /// The pixel whose centre is at window position (fragX, fragY).
+    static PixelResult tracePixel(const Prepared& prepared, float fragX, float fragY);
+    /// tracePixel's colour.
+    static glm::vec3 shadePixel(const Prepared& prepared, float fragX, float fragY) {
+        return tracePixel(prepared, fragX, fragY).colour;
+    }
 };
 
 }  // namespace bauvox::render

@@ -1,0 +1,23 @@
+// Mode 5: axis-aligned cut planes in the volume's local frame; the nearest enabled plane inside the
+// (subset) box shows the transfer function's colour of the value there, opaque and unlit.
+// Mirrors crossSectionHit in ReferenceRenderer.cpp.
+
+bool crossSectionHit(int i, Segment s, vec3 direction, out float tHit, out vec3 colour) {
+    mat4 l = u_layers[i].buildingToLocal;
+    vec3 o = (l * vec4(u_eye, 1.0)).xyz;
+    vec3 d = mat3(l) * direction;
+    bool found = false;
+    tHit = s.t1;
+    for (int a = 0; a < 3; ++a) {
+        if (u_layers[i].cutEnabled[a] == 0 || abs(d[a]) < 1e-12) continue;
+        float t = (u_layers[i].cutPosition[a] - o[a]) / d[a];
+        if (t < s.t0 || t > s.t1 || (found && t >= tHit)) continue;
+        if (!sampleKept(i, u_eye + t * direction)) continue;
+        float v = sampleLayer(i, s.origin + t * s.direction);
+        if (isnan(v)) continue;
+        tHit = t;
+        colour = transfer(i, v).rgb;
+        found = true;
+    }
+    return found;
+}

@@ -1,0 +1,136 @@
+// Every render mode, conditions, clipping and compositing on the GPU, compared per pixel with the
+// CPU reference at 96 x 96, with a stated tolerance per mode (0..255 units):
+//   along-ray modes, cross-section: mean <= 0.5, max <= 3
+//   boundary modes, cloud:          mean <= 1.0, at most 2% of pixels off by more than 8 (silhouettes
+//                                   and grazing hits, where GL's lower-precision filtering weights
+//                                   can move a threshold crossing by a sample)
+
+#include <gtest/gtest.h>
+
+#include "GlTestFixture.hpp"
+#include "RenderTestScenes.hpp"
+
+using namespace bauvox;
+using namespace bauvox::render;
+using bauvox::test::GlRendererTest;
+
+namespace {
+
+/// A lit sphere scene over a wall, viewed obliquely, for the surface modes.
+SceneData sphereScene(const VolumeLayer& layer, std::shared_ptr<const Volume> volume) {
+    SceneData s = test::makeScene({layer}, {std::move(volume)}, test::wallAt(1.2f), {-4, -2.5, 1.5}, {0, 0, 0}, 0.01, 96);
+    s.scene.light.direction = {-0.3, -0.6, 0.7};
+    return s;
+}
+
+}  // namespace
+
+TEST_F(GlRendererTest, BoundaryMatchesTheReference) {
+    VolumeLayer layer = test::surfaceLayer("sphere", RenderMode::Boundary, 0.0);
+    layer.surface.material = Material{{0.9, 0.6, 0.3}, 1.0, 0.3, 0.8, 0.5, 24.0};
+    const FrameSetup f = prepareFrame(sphereScene(layer, test::sphereVolume()));
+    test::expectMatchesReference(renderGl(f), f, 1.0, 0, 0.02);
+}
+
+TEST_F(GlRendererTest, BoundaryDistancesMatchTheReference) {
+    const FrameSetup f = prepareFrame(sphereScene(test::surfaceLayer("sphere", RenderMode::Boundary, 0.0), test::sphereVolume()));
+    renderer_->render(f);
+    const std::vector<float> gl = renderer_->readDistances();
+    const auto p = ReferenceRenderer::prepare(f);
+    int compared = 0, close = 0;
+    for (int row = 0; row < f.height; row += 3) {
+        for (int x = 0; x < f.width; x += 3) {
+            const float cpu = ReferenceRenderer::tracePixel(p, x + 0.5f, f.height - 1 - row + 0.5f).distance;
+            const float g = gl[static_cast<std::size_t>(row * f.width + x)];
+            ++compared;
+            close += (cpu >= kNoHit && g >= kNoHit) || std::abs(cpu - g) < 2e-3f ? 1 : 0;
+        }
+    }
+    EXPECT_GE(close, compared * 98 / 100) << close << " of " << compared << " distances agree within 2 mm";
+}
+
+TEST_F(GlRendererTest, TransparentBoundaryMatchesTheReference) {
+    auto shell = test::fieldVolume([](const glm::dvec3& q) { return glm::length(q); });
+    VolumeLayer layer = test::surfaceLayer("shell", RenderMode::TransparentBoundary, 0.6, 0.45);
+    layer.surface.material.specular = 0.4;
+    const FrameSetup f = prepareFrame(sphereScene(layer, shell));
+    test::expectMatchesReference(renderGl(f), f, 1.0, 0, 0.02);
+}
+
+TEST_F(GlRendererTest, TransparentOpaqueBoundaryMatchesTheReference) {
+    auto field = test::fieldVolume([](const glm::dvec3& q) { return 1.0 - glm::length(q); });
+    VolumeLayer layer = test::surfaceLayer("both", RenderMode::TransparentOpaqueBoundary, 0.2, 0.4);
+    layer.opaqueSurface.threshold = 0.6;
+    layer.opaqueSurface.material = Material{{1.0, 0.2, 0.1}, 1.0, 0.3, 0.7, 0.3, 16.0};
+    const FrameSetup f = prepareFrame(sphereScene(layer, field));
+    test::expectMatchesReference(renderGl(f), f, 1.0, 0, 0.02);
+}
+
+TEST_F(GlRendererTest, CrossSectionMatchesTheReferenceAndTheAnalyticValue) {
+    const auto linear = [](const glm::dvec3& q) { return 2.0 * q.x + 3.0 * q.y - q.z + 1.0; };
+    VolumeLayer layer = test::probeLayer("linear", RenderMode::CrossSection, -5.0, 7.0);
+    layer.cuts[0] = CutPlane{true, 0.3};
+    layer.cuts[2] = CutPlane{true, -0.4};
+    const FrameSetup f = prepareFrame(sphereScene(layer, test::fieldVolume(linear)));
+    const Image image = renderGl(f);
+    test::expectMatchesReference(image, f, 0.5, 3);
+    // The central pixel: the analytic value on the nearest plane, through the grayscale TF.
+    const auto hit = ReferenceRenderer::boundedHit(ReferenceRenderer::prepare(f), 0, f.rays.direction(48.5f, 48.5f), kNoHit);
+    ASSERT_TRUE(hit.hit);
+    const glm::dvec3 point = glm::dvec3(f.rays.eye) + static_cast<double>(hit.distance) * glm::dvec3(f.rays.direction(48.5f, 48.5f));
+    EXPECT_NEAR(test::greyAt(image, 48, 47), (linear(point) + 5.0) / 12.0, 1.5 / 255.0);
+}
+
+TEST_F(GlRendererTest, CloudMatchesTheReference) {
+    auto blob = test::fieldVolume([](const glm::dvec3& q) { return std::exp(-2.0 * glm::dot(q, q)); });
+    VolumeLayer layer = test::probeLayer("blob", RenderMode::Cloud, 0.0, 1.0);
+    layer.transferFunction = TransferFunction::preset("viridis");
+    layer.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.3, 0.02}, {1.0, 0.3}});
+    layer.surface.material = Material{{1, 1, 1}, 1.0, 0.4, 0.8, 0.3, 16.0};
+    for (bool lighting : {false, true}) {
+        layer.cloud = CloudSettings{lighting, 0.05};
+        const FrameSetup f = prepareFrame(sphereScene(layer, blob));
+        test::expectMatchesReference(renderGl(f), f, 1.0, 0, 0.02);
+    }
+}
+
+TEST_F(GlRendererTest, ConditionsAndClippingMatchTheReference) {
+    auto a = test::sphereVolume();
+    auto b = test::fieldVolume([](const glm::dvec3& q) { return q.z; }, "height");
+    VolumeLayer la = test::surfaceLayer("sphere", RenderMode::Boundary, 0.0);
+    la.conditions = {LayerCondition{"height", -0.5, 0.4, false}};
+    VolumeLayer lb = test::probeLayer("height", RenderMode::Maximum, -1.0, 1.0);
+    lb.visible = false;
+    SceneData s = test::makeScene({la, lb}, {a, b}, test::wallAt(1.2f), {-4, -2.5, 1.5}, {0, 0, 0}, 0.01, 96);
+    s.scene.clipping.planes = {ClipPlane{true, {0, 0, 0}, {-0.3, -1, 0}, false, {"sphere"}}};
+    s.scene.clipping.box = ClipBox{true, {0.5, -0.8, -2.0}, {2.0, 0.8, 2.0}, true, true, {}};
+    const FrameSetup f = prepareFrame(s);
+    test::expectMatchesReference(renderGl(f), f, 1.0, 0, 0.02);
+}
+
+TEST_F(GlRendererTest, InterleavedCloudsMatchTheReference) {
+    auto front = test::fieldVolume([](const glm::dvec3& q) { return std::exp(-4.0 * glm::dot(q + glm::dvec3(0.3, 0, 0), q + glm::dvec3(0.3, 0, 0))); });
+    auto back = test::fieldVolume([](const glm::dvec3& q) { return std::exp(-4.0 * glm::dot(q - glm::dvec3(0.3, 0, 0), q - glm::dvec3(0.3, 0, 0))); });
+    VolumeLayer red = test::probeLayer("red", RenderMode::Cloud, 0.0, 1.0);
+    red.transferFunction = TransferFunction({{0.0, {1, 0.2, 0}}}, {{0.0, 0.0}, {1.0, 0.4}});
+    red.cloud = CloudSettings{false, 0.05};
+    VolumeLayer blue = red;
+    blue.name = "blue";
+    blue.transferFunction = TransferFunction({{0.0, {0, 0.3, 1}}}, {{0.0, 0.0}, {1.0, 0.4}});
+    SceneData s = test::makeScene({red, blue}, {front, back}, nullptr, {-4, -1.5, 1.0}, {0, 0, 0}, 0.01, 96);
+    s.scene.render.compositing = Compositing::Interleaved;
+    const FrameSetup f = prepareFrame(s);
+    test::expectMatchesReference(renderGl(f), f, 1.0, 0, 0.02);
+}
+
+TEST_F(GlRendererTest, MeshMaterialAndClippedModelMatchTheReference) {
+    SceneData s = test::slabScene(RenderMode::Maximum, 1.0, 0.02);
+    s.mesh = test::wallAt(-2.0f);
+    s.scene.model = ModelSettings{"wall.obj", {}};
+    s.scene.model->material = Material{{0.2, 0.7, 0.3}, 1.0, 0.5, 0.9, 0.6, 12.0};
+    s.scene.model->overrideColour = true;
+    s.scene.clipping.planes = {ClipPlane{true, {0, 0, 0.5}, {0, 0.2, 1}, true, {}}};
+    s.scene.light.direction = {-1.0, 0.3, 0.4};
+    const FrameSetup f = prepareFrame(s);
+    test::expectMatchesReference(renderGl(f), f, 0.5, 3);
+}

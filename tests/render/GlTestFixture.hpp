@@ -1,0 +1,63 @@
+#pragma once
+
+// The GL test fixture: one headless context and renderer per suite; tests skip only when no
+// OpenGL 4.5 context can be made at all, and say why.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "TestSupport.hpp"
+#include "bauvox/render/EglContext.hpp"
+#include "bauvox/render/FrameSetup.hpp"
+#include "bauvox/render/GlRenderer.hpp"
+#include "bauvox/render/ReferenceRenderer.hpp"
+
+namespace bauvox::test {
+
+class GlRendererTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        try {
+            context_ = std::make_unique<render::EglContext>();
+            renderer_ = std::make_unique<render::GlRenderer>();
+            std::printf("[ GL       ] %s (EGL %s)\n", context_->description().c_str(), context_->platform().c_str());
+        } catch (const render::GlUnavailable& e) {
+            unavailable_ = e.what();
+        }
+    }
+    static void TearDownTestSuite() {
+        renderer_.reset();
+        context_.reset();
+    }
+    void SetUp() override {
+        if (!unavailable_.empty()) GTEST_SKIP() << "no OpenGL 4.5 context: " << unavailable_;
+    }
+
+    static Image renderGl(const render::FrameSetup& f) {
+        renderer_->render(f);
+        return renderer_->readImage();
+    }
+
+    static inline std::unique_ptr<render::EglContext> context_;
+    static inline std::unique_ptr<render::GlRenderer> renderer_;
+    static inline std::string unavailable_;
+};
+
+/// Renders @p f with the CPU reference and checks the GL image against it.
+inline ImageDifference expectMatchesReference(const Image& gl, const render::FrameSetup& f, double meanTolerance,
+                                              int maxTolerance, double fractionOver8 = 0.0) {
+    const Image cpu = render::ReferenceRenderer().render(f);
+    const ImageDifference d = compareImages(gl, cpu);
+    EXPECT_LE(d.meanAbs, meanTolerance) << "mean abs difference GL vs CPU (0..255)";
+    if (fractionOver8 > 0.0) {
+        EXPECT_LE(d.fractionOver8, fractionOver8) << "share of pixels off by more than 8/255";
+    } else {
+        EXPECT_LE(d.maxAbs, maxTolerance) << "largest channel difference GL vs CPU";
+    }
+    return d;
+}
+
+}  // namespace bauvox::test
