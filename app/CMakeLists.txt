@@ -2,10 +2,13 @@
 # The only target allowed to link Qt.
 add_executable(bauvox
     src/Arguments.cpp
+    src/BenchCommand.cpp
     src/RenderCommand.cpp
     src/SamplesCommand.cpp
+    src/SceneOverrides.cpp
     src/main.cpp
 )
 target_compile_definitions(bauvox PRIVATE BAUVOX_VERSION="${PROJECT_VERSION}")
-target_link_libraries(bauvox PRIVATE bauvox::core bauvox::importers bauvox::render bauvox::samples bauvox_warnings)
+target_link_libraries(bauvox PRIVATE bauvox::core bauvox::importers bauvox::render bauvox::samples
+    nlohmann_json::nlohmann_json bauvox_warnings)
 set_target_properties(bauvox PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")

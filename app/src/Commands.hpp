@@ -7,6 +7,8 @@ namespace bauvox::app {
 
 /// `bauvox render SCENE -o OUT.png [--size WxH] [--reference]`. @returns the exit code.
 int runRender(std::vector<std::string> args);
+/// `bauvox bench SCENE [--size WxH] [--frames N]`: a benchmark printing one JSON line.
+int runBench(std::vector<std::string> args);
 /// `bauvox samples DIR`.
 int runSamples(std::vector<std::string> args);
 

@@ -4,6 +4,8 @@
 
 #include "Arguments.hpp"
 #include "Commands.hpp"
+#include "SceneOverrides.hpp"
+#include "bauvox/core/SceneJson.hpp"
 #include "bauvox/core/Image.hpp"
 #include "bauvox/importers/SceneLoader.hpp"
 #include "bauvox/render/EglContext.hpp"
@@ -14,13 +16,15 @@
 namespace bauvox::app {
 
 namespace {
-constexpr const char* kRenderHelp = R"(usage: bauvox render SCENE.json -o OUT.png [--size WxH] [--reference]
+constexpr const char* kRenderHelp = R"(usage: bauvox render SCENE.json -o OUT.png [--size WxH] [--reference] [overrides]
 
 Renders a scene headless (OpenGL 4.5 through EGL, no display needed) and writes a PNG.
 
   -o, --output FILE   the PNG to write
   --size WxH          image size (default: the scene's render.size)
   --reference         use the CPU reference renderer instead of OpenGL
+
+overrides, for quick looks (the scene file is not changed):
 )";
 }  // namespace
 
@@ -28,18 +32,22 @@ int runRender(std::vector<std::string> raw) {
     Arguments args(std::move(raw));
     if (args.flag("help")) {
         std::fputs(kRenderHelp, stdout);
+        std::fputs(SceneOverrides::help(), stdout);
         return 0;
     }
     const auto output = args.option("output", "o");
     const auto size = args.option("size");
     const bool reference = args.flag("reference");
+    const SceneOverrides overrides = SceneOverrides::parse(args);
     const auto positional = args.positionals(1, "SCENE argument");
     if (!output) throw UsageError("missing -o OUT.png");
     int width = 0, height = 0;
     if (size) std::tie(width, height) = parseSize(*size);
 
     const auto start = std::chrono::steady_clock::now();
-    const SceneData scene = importers::loadSceneFile(positional[0]);
+    Scene description = readSceneFile(positional[0]);
+    overrides.apply(description);
+    const SceneData scene = importers::loadSceneData(description);
     const render::FrameSetup frame = render::prepareFrame(scene, width, height);
     Image image;
     std::string renderer;

@@ -21,8 +21,10 @@ constexpr const char* kUsage = R"(bauvox: building models with registered 3D mea
 usage: bauvox <command> [options]      (bauvox <command> --help for each)
 
 commands:
-  render SCENE.json -o OUT.png [--size WxH] [--reference]
+  render SCENE.json -o OUT.png [--size WxH] [--reference] [--layer NAME --mode MODE ...]
                        render a scene headless to a PNG (OpenGL through EGL, or the CPU reference)
+  bench SCENE.json [--size WxH] [--frames N]
+                       benchmark: render N frames orbiting the camera, print one JSON line
   samples DIR          write the bundled sample scenes into DIR
 
 options:
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
     try {
         if (command == "render") return bauvox::app::runRender(std::move(args));
         if (command == "samples") return bauvox::app::runSamples(std::move(args));
+        if (command == "bench") return bauvox::app::runBench(std::move(args));
         std::fprintf(stderr, "bauvox: error: unknown command \"%s\" (see bauvox --help)\n", command.c_str());
         return 2;
     } catch (const bauvox::app::UsageError& e) {

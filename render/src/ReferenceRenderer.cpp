@@ -267,20 +267,7 @@ struct RayContext {
     }
 
     bool layerSegment(std::size_t i, float tEnd, Segment& s) const {
-        const LayerSetup& l = layer(i);
-        s.origin = glm::vec3(l.buildingToIndex * glm::vec4(eye, 1.0f));
-        s.direction = glm::mat3(l.buildingToIndex) * d;
-        float a = 0, b = 0;
-        intersectBox(s.origin, s.direction, glm::vec3(0.0f), l.dims - 1.0f, a, b);
-        s.t0 = std::max(a, 0.0f);
-        s.t1 = std::min(b, tEnd);
-        if (l.hasSubset) {
-            intersectBox(glm::vec3(l.buildingToLocal * glm::vec4(eye, 1.0f)), glm::mat3(l.buildingToLocal) * d,
-                         l.subsetMin, l.subsetMax, a, b);
-            s.t0 = std::max(s.t0, a);
-            s.t1 = std::min(s.t1, b);
-        }
-        return s.t1 > s.t0;
+        return render::layerSegment(layer(i), eye, d, tEnd, s.t0, s.t1, s.origin, s.direction);
     }
 
     // raycast/masks.glsl

@@ -4,8 +4,11 @@
 #include <cmath>
 
 #include <glm/common.hpp>
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+
+#include "bauvox/render/FrameSetup.hpp"
 
 // Small pieces of ray-casting math written once for the CPU reference renderer; the GLSL in
 // shaders/raycast/ mirrors them line by line. Change both together.
@@ -28,6 +31,26 @@ inline void intersectBox(const glm::vec3& o, const glm::vec3& d, const glm::vec3
     const glm::vec3 tmax = glm::max(a, b);
     t0 = std::max(std::max(tmin.x, tmin.y), tmin.z);
     t1 = std::min(std::min(tmax.x, tmax.y), tmax.z);
+}
+
+/// The part [t0, t1] of the unit ray eye + t d that lies in @p layer's box and subset box,
+/// clamped to [0, tEnd]; false when empty. (shaders/raycast/layers.glsl: layerSegment.)
+/// @p originIndex / @p directionIndex receive the ray in the layer's index space.
+inline bool layerSegment(const LayerSetup& layer, const glm::vec3& eye, const glm::vec3& d, float tEnd, float& t0,
+                         float& t1, glm::vec3& originIndex, glm::vec3& directionIndex) noexcept {
+    originIndex = glm::vec3(layer.buildingToIndex * glm::vec4(eye, 1.0f));
+    directionIndex = glm::mat3(layer.buildingToIndex) * d;
+    float a = 0.0f, b = 0.0f;
+    intersectBox(originIndex, directionIndex, glm::vec3(0.0f), layer.dims - 1.0f, a, b);
+    t0 = std::max(a, 0.0f);
+    t1 = std::min(b, tEnd);
+    if (layer.hasSubset) {
+        intersectBox(glm::vec3(layer.buildingToLocal * glm::vec4(eye, 1.0f)), glm::mat3(layer.buildingToLocal) * d,
+                     layer.subsetMin, layer.subsetMax, a, b);
+        t0 = std::max(t0, a);
+        t1 = std::min(t1, b);
+    }
+    return t1 > t0;
 }
 
 /// Number of samples covering a segment of @p length with step @p step: samples sit at the middle

@@ -1,0 +1,142 @@
+// `bauvox bench`: a benchmark, not a test. Renders N frames of a scene with the camera orbiting
+// slowly about its target and prints one JSON line with the timings.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "Arguments.hpp"
+#include "Commands.hpp"
+#include "SceneOverrides.hpp"
+#include "bauvox/core/SceneJson.hpp"
+#include "bauvox/importers/SceneLoader.hpp"
+#include "bauvox/render/EglContext.hpp"
+#include "bauvox/render/FrameSetup.hpp"
+#include "bauvox/render/GlRenderer.hpp"
+#include "bauvox/render/RayStatistics.hpp"
+
+namespace bauvox::app {
+
+namespace {
+
+constexpr const char* kBenchHelp = R"(usage: bauvox bench SCENE.json [--size WxH] [--frames N] [--warmup K] [--azimuth DEG] [overrides]
+
+Renders N frames headless with the camera orbiting about its target by DEG degrees per frame
+(default 1) after K untimed warm-up frames (default 2; the first uploads the volumes), and prints
+one JSON line:
+  {"size":[w,h],"frames":n,"ms_median":..,"ms_min":..,"fps":..,"msamples_per_s":..,
+   "passes":{"mesh":ms,"volume":ms},"first_ms":..,"renderer":"..."}
+ms_* are wall-clock times per frame including glFinish; passes are GPU timer medians; fps is
+1000 / ms_median; msamples_per_s counts the volume samples along the rays (up to the mesh or the
+nearest bounded hit) per second at the median frame time.
+
+  --size WxH      image size (default: the scene's render.size)
+  --frames N      timed frames (default 16)
+  --warmup K      untimed frames first (default 2)
+  --azimuth DEG   orbit per frame, degrees (default 1)
+)";
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+int parseCount(const std::optional<std::string>& text, int fallback, const char* option, int lo) {
+    if (!text) return fallback;
+    try {
+        std::size_t used = 0;
+        const int v = std::stoi(*text, &used);
+        if (used != text->size() || v < lo || v > 100000) throw std::invalid_argument("range");
+        return v;
+    } catch (const std::exception&) {
+        throw UsageError(std::string(option) + " wants a whole number >= " + std::to_string(lo) + ", got \"" + *text + "\"");
+    }
+}
+
+/// The camera turned by @p degrees about the vertical axis through its target.
+Camera orbited(const Camera& base, double degrees) {
+    Camera c = base;
+    const glm::dmat4 turn = glm::rotate(glm::dmat4(1.0), glm::radians(degrees), glm::dvec3(0, 0, 1));
+    c.position = base.target + glm::dvec3(turn * glm::dvec4(base.position - base.target, 0.0));
+    return c;
+}
+
+}  // namespace
+
+int runBench(std::vector<std::string> raw) {
+    Arguments args(std::move(raw));
+    if (args.flag("help")) {
+        std::fputs(kBenchHelp, stdout);
+        std::fputs(SceneOverrides::help(), stdout);
+        return 0;
+    }
+    const auto size = args.option("size");
+    const int frames = parseCount(args.option("frames"), 16, "--frames", 1);
+    const int warmup = parseCount(args.option("warmup"), 2, "--warmup", 1);
+    const auto azimuthText = args.option("azimuth");
+    const SceneOverrides overrides = SceneOverrides::parse(args);
+    const auto positional = args.positionals(1, "SCENE argument");
+    double azimuth = 1.0;
+    if (azimuthText) {
+        try {
+            azimuth = std::stod(*azimuthText);
+        } catch (const std::exception&) {
+            throw UsageError("--azimuth wants a number of degrees");
+        }
+    }
+    int width = 0, height = 0;
+    if (size) std::tie(width, height) = parseSize(*size);
+
+    Scene description = readSceneFile(positional[0]);
+    overrides.apply(description);
+    SceneData scene = importers::loadSceneData(description);
+    const render::FrameSetup base = render::prepareFrame(scene, width, height);
+    scene.scene.camera = base.camera;  // a framed camera stays fixed while orbiting
+
+    render::EglContext context;
+    render::GlRenderer renderer;
+    renderer.setTimingEnabled(true);
+    using Clock = std::chrono::steady_clock;
+    double firstMs = 0.0;
+    for (int k = 0; k < warmup; ++k) {
+        const auto t = Clock::now();
+        renderer.render(base);
+        renderer.readImage();  // waits for the GPU
+        if (k == 0) firstMs = std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+    }
+    std::vector<double> wall, mesh, volume;
+    std::uint64_t samples = 0;
+    for (int k = 0; k < frames; ++k) {
+        scene.scene.camera = orbited(base.camera, azimuth * (k + 1));
+        const render::FrameSetup frame = render::prepareFrame(scene, base.width, base.height);
+        const auto t = Clock::now();
+        renderer.render(frame);  // with timing on, this waits for the GPU's queries (a finish)
+        wall.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+        mesh.push_back(renderer.lastTimings().meshMs);
+        volume.push_back(renderer.lastTimings().volumeMs);
+        samples += render::countRaySamples(frame, renderer.readDistances());
+    }
+    const double msMedian = median(wall);
+    nlohmann::ordered_json out;
+    out["size"] = {base.width, base.height};
+    out["frames"] = frames;
+    out["ms_median"] = msMedian;
+    out["ms_min"] = *std::min_element(wall.begin(), wall.end());
+    out["fps"] = 1000.0 / msMedian;
+    out["msamples_per_s"] = static_cast<double>(samples) / frames / (msMedian * 1e-3) / 1e6;
+    out["passes"] = {{"mesh", median(mesh)}, {"volume", median(volume)}};
+    out["first_ms"] = firstMs;
+    out["layers"] = base.layers.size();
+    out["renderer"] = context.description();
+    std::printf("%s\n", out.dump().c_str());
+    return 0;
+}
+
+}  // namespace bauvox::app

@@ -1,0 +1,112 @@
+#include "SceneOverrides.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "bauvox/core/Error.hpp"
+
+namespace bauvox::app {
+
+namespace {
+
+double parseNumber(const std::string& text, const char* option) {
+    double v = 0.0;
+    const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc{} || p != text.data() + text.size() || !std::isfinite(v)) {
+        throw UsageError(std::string(option) + " wants a number, got \"" + text + "\"");
+    }
+    return v;
+}
+
+}  // namespace
+
+SceneOverrides SceneOverrides::parse(Arguments& args) {
+    SceneOverrides o;
+    o.layer = args.option("layer");
+    o.mode = args.option("mode");
+    o.threshold = args.option("threshold");
+    o.range = args.option("range");
+    o.colormap = args.option("colormap");
+    o.cut = args.option("cut");
+    o.step = args.option("step");
+    return o;
+}
+
+const char* SceneOverrides::help() {
+    return R"(  --layer NAME        the layer the following options change (needed with several layers)
+  --mode MODE         accumulation, maximum, minimum, average, boundary, transparent-boundary,
+                      cross-section, transparent-opaque-boundary, cloud
+  --threshold V       surface threshold, data units
+  --range LO,HI       transfer-function value range, data units
+  --colormap PRESET   grayscale, viridis, cool-warm, jet (keeps the opacity)
+  --cut AXIS=POS,...  cross-section planes in local metres, e.g. x=2.5,z=1.2 (the others off)
+  --step S            sample step along the rays, metres
+)";
+}
+
+void SceneOverrides::apply(Scene& scene) const {
+    if (step) {
+        scene.render.stepSize = parseNumber(*step, "--step");
+        if (scene.render.stepSize <= 0.0) throw UsageError("--step must be positive");
+    }
+    const bool layerOptions = mode || threshold || range || colormap || cut;
+    if (!layerOptions) {
+        if (layer) throw UsageError("--layer needs one of --mode, --threshold, --range, --colormap, --cut");
+        return;
+    }
+    VolumeLayer* target = nullptr;
+    if (layer) {
+        for (VolumeLayer& l : scene.volumes) {
+            if (l.name == *layer) target = &l;
+        }
+        if (!target) {
+            std::string names;
+            for (const VolumeLayer& l : scene.volumes) names += (names.empty() ? "" : ", ") + l.name;
+            throw UsageError("no layer named \"" + *layer + "\" (layers: " + names + ")");
+        }
+    } else if (scene.volumes.size() == 1) {
+        target = &scene.volumes[0];
+    } else {
+        throw UsageError("the scene has " + std::to_string(scene.volumes.size()) + " layers: say which with --layer NAME");
+    }
+    target->visible = true;
+    if (mode) {
+        const auto m = renderModeFromName(*mode);
+        if (!m) throw UsageError("unknown mode \"" + *mode + "\"");
+        target->mode = *m;
+    }
+    if (threshold) target->surface.threshold = parseNumber(*threshold, "--threshold");
+    if (range) {
+        const auto comma = range->find(',');
+        if (comma == std::string::npos) throw UsageError("--range wants LO,HI");
+        const double lo = parseNumber(range->substr(0, comma), "--range");
+        const double hi = parseNumber(range->substr(comma + 1), "--range");
+        if (!(lo < hi)) throw UsageError("--range wants LO < HI");
+        target->valueRange = std::array<double, 2>{lo, hi};
+    }
+    if (colormap) {
+        try {
+            const TransferFunction preset = TransferFunction::preset(*colormap);
+            target->transferFunction = TransferFunction(preset.colourKnots(), target->transferFunction.opacityKnots());
+        } catch (const Error& e) {
+            throw UsageError(std::string("--colormap: ") + e.what());
+        }
+    }
+    if (cut) {
+        target->cuts = {};
+        std::size_t start = 0;
+        while (start < cut->size()) {
+            const std::size_t end = std::min(cut->find(',', start), cut->size());
+            const std::string item = cut->substr(start, end - start);
+            const auto eq = item.find('=');
+            const std::string axis = item.substr(0, eq);
+            if (eq == std::string::npos || (axis != "x" && axis != "y" && axis != "z")) {
+                throw UsageError("--cut wants AXIS=POSITION items (x, y or z), got \"" + item + "\"");
+            }
+            target->cuts[static_cast<std::size_t>(axis[0] - 'x')] = CutPlane{true, parseNumber(item.substr(eq + 1), "--cut")};
+            start = end + 1;
+        }
+    }
+}
+
+}  // namespace bauvox::app

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "Arguments.hpp"
+#include "bauvox/core/Scene.hpp"
+
+namespace bauvox::app {
+
+/// Command-line overrides of a scene for quick looks (`bauvox render` and `bauvox bench`):
+///   --layer NAME        the layer the options below change (needed when the scene has several)
+///   --mode MODE         its render mode
+///   --threshold V       its surface threshold (data units)
+///   --range LO,HI       its transfer-function value range
+///   --colormap PRESET   its transfer-function colours (the opacity is kept)
+///   --cut AXIS=POS,...  its cross-section planes, e.g. "x=2.5,z=1.2" (local metres); others off
+///   --step S            the global sample step (metres)
+struct SceneOverrides {
+    std::optional<std::string> layer, mode, threshold, range, colormap, cut, step;
+
+    /// Consumes the options from @p args.
+    static SceneOverrides parse(Arguments& args);
+    /// Applies them. @throws UsageError naming the bad option value or unknown layer.
+    void apply(Scene& scene) const;
+    /// The help text of the options.
+    static const char* help();
+};
+
+}  // namespace bauvox::app
