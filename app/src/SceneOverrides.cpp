@@ -29,6 +29,7 @@ SceneOverrides SceneOverrides::parse(Arguments& args) {
     o.colormap = args.option("colormap");
     o.cut = args.option("cut");
     o.step = args.option("step");
+    o.only = args.option("only");
     return o;
 }
 
@@ -41,6 +42,7 @@ const char* SceneOverrides::help() {
   --colormap PRESET   grayscale, viridis, cool-warm, jet (keeps the opacity)
   --cut AXIS=POS,...  cross-section planes in local metres, e.g. x=2.5,z=1.2 (the others off)
   --step S            sample step along the rays, metres
+  --only NAME         show only this layer
 )";
 }
 
@@ -48,6 +50,14 @@ void SceneOverrides::apply(Scene& scene) const {
     if (step) {
         scene.render.stepSize = parseNumber(*step, "--step");
         if (scene.render.stepSize <= 0.0) throw UsageError("--step must be positive");
+    }
+    if (only) {
+        bool found = false;
+        for (VolumeLayer& l : scene.volumes) {
+            l.visible = l.name == *only;
+            found = found || l.visible;
+        }
+        if (!found) throw UsageError("--only: no layer named \"" + *only + "\"");
     }
     const bool layerOptions = mode || threshold || range || colormap || cut;
     if (!layerOptions) {

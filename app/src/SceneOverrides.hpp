@@ -16,8 +16,9 @@ namespace bauvox::app {
 ///   --colormap PRESET   its transfer-function colours (the opacity is kept)
 ///   --cut AXIS=POS,...  its cross-section planes, e.g. "x=2.5,z=1.2" (local metres); others off
 ///   --step S            the global sample step (metres)
+///   --only NAME         shows only this layer (hides the others)
 struct SceneOverrides {
-    std::optional<std::string> layer, mode, threshold, range, colormap, cut, step;
+    std::optional<std::string> layer, mode, threshold, range, colormap, cut, step, only;
 
     /// Consumes the options from @p args.
     static SceneOverrides parse(Arguments& args);

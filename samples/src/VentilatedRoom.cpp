@@ -272,16 +272,32 @@ Scene scene(const fs::path& folder) {
     velocity.transferFunction = TransferFunction::preset("jet");
     // Still air (below 0.1 m/s) is transparent; the plume (about 0.25 m/s) shows faintly, the jet strongly.
     velocity.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.12, 0.0}, {0.3, 0.35}, {0.6, 0.7}, {1.0, 0.9}});
+    // Parameters of the other modes, so switching modes shows something sensible at once: the
+    // 0.2 m/s iso-surface (jet, plume, exhaust) and, for transparent-opaque, a 0.5 m/s core.
+    velocity.surface.threshold = 0.2;
+    velocity.surface.material = Material{{0.35, 0.62, 1.0}, 0.45, 1.0, 1.0, 0.35, 30.0};
+    velocity.opaqueSurface.threshold = 0.5;
+    velocity.opaqueSurface.material = Material{{0.95, 0.55, 0.25}, 1.0, 1.0, 1.0, 0.4, 30.0};
+    velocity.cloud.referenceStep = 0.5;  // the TF's opacity is per half metre of air
     s.volumes.push_back(velocity);
 
     VolumeLayer temp;
     temp.name = "temperature";
     temp.file = folder / "room_cfd.vdb";
     temp.grid = "temperature";
-    temp.visible = false;
-    temp.mode = RenderMode::Average;
-    temp.valueRange = std::array<double, 2>{17.0, 26.0};
+    temp.mode = RenderMode::CrossSection;
+    temp.valueRange = std::array<double, 2>{18.0, 26.0};
     temp.transferFunction = TransferFunction::preset("cool-warm");
+    // Comfortable air (about 21 to 23 degrees) is transparent in the integrating modes; the cold
+    // supply air and the warm plume show.
+    temp.transferFunction.setOpacityKnots({{0.0, 0.85}, {0.4, 0.0}, {0.6, 0.0}, {1.0, 0.85}});
+    // The false-colour section through the seated person (seed figure 12), limited by the Min/Max
+    // subset to the middle of the room.
+    temp.cuts[1] = CutPlane{true, 2.22};
+    temp.subset = SubsetBox{{0.8, 0.0, 0.0}, {4.2, kWidth, 2.5}};
+    temp.surface.threshold = 24.0;
+    temp.surface.material = Material{{0.95, 0.45, 0.3}, 0.5, 1.0, 1.0, 0.3, 30.0};
+    temp.cloud.referenceStep = 0.5;
     s.volumes.push_back(temp);
 
     Camera camera;
@@ -292,9 +308,9 @@ Scene scene(const fs::path& folder) {
     camera.nearPlane = 0.05;
     camera.farPlane = 20.0;
     s.camera = camera;
-    s.light.direction = {-0.4, -0.5, 0.75};  // from behind the viewer's shoulder, above
-    s.light.ambient = 0.35;
-    s.light.diffuse = 0.65;
+    s.light.direction = {-0.55, -0.65, 0.5};  // from behind the viewer's shoulder, above
+    s.light.ambient = 0.45;
+    s.light.diffuse = 0.6;
     s.render.width = 800;
     s.render.height = 600;
     s.render.background = {1.0, 1.0, 1.0};
