@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "TestSupport.hpp"
@@ -52,6 +53,40 @@ TEST(CommandLine, ErrorsSayWhatAndExitNonZero) {
     const auto unknownCommand = test::runBauvox({"fly"});
     EXPECT_EQ(unknownCommand.exitCode, 2);
     EXPECT_NE(unknownCommand.err.find("unknown command"), std::string::npos);
+}
+
+TEST(CommandLine, OverridesSwitchALayersModeForAQuickLook) {
+    test::TempDir dir;
+    ASSERT_EQ(test::runBauvox({"samples", dir.path().string()}).exitCode, 0);
+    const std::string scene = (dir / "ventilated-room" / "scene.json").string();
+    const auto maximum = test::runBauvox({"render", scene, "-o", (dir / "max.png").string(), "--size", "96x72",
+                                          "--only", "air velocity"});
+    ASSERT_EQ(maximum.exitCode, 0) << maximum.err;
+    const auto boundary = test::runBauvox({"render", scene, "-o", (dir / "iso.png").string(), "--size", "96x72",
+                                           "--only", "air velocity", "--layer", "air velocity", "--mode", "boundary",
+                                           "--threshold", "0.2"});
+    ASSERT_EQ(boundary.exitCode, 0) << boundary.err;
+    EXPECT_GT(test::compareImages(readPng(dir / "max.png"), readPng(dir / "iso.png")).meanAbs, 2.0)
+        << "the mode override changed the picture";
+    const auto unknown = test::runBauvox({"render", scene, "-o", (dir / "x.png").string(), "--layer", "humidity", "--mode", "cloud"});
+    EXPECT_EQ(unknown.exitCode, 2);
+    EXPECT_NE(unknown.err.find("no layer named \"humidity\" (layers: air velocity, temperature)"), std::string::npos) << unknown.err;
+    const auto ambiguous = test::runBauvox({"render", scene, "-o", (dir / "x.png").string(), "--mode", "cloud"});
+    EXPECT_EQ(ambiguous.exitCode, 2);
+    EXPECT_NE(ambiguous.err.find("--layer NAME"), std::string::npos) << ambiguous.err;
+}
+
+TEST(CommandLine, BenchPrintsOneJsonLineWithTheDocumentedKeys) {
+    test::TempDir dir;
+    ASSERT_EQ(test::runBauvox({"samples", dir.path().string()}).exitCode, 0);
+    const auto bench = test::runBauvox({"bench", (dir / "ventilated-room" / "scene.json").string(), "--size", "64x48",
+                                        "--frames", "2", "--warmup", "1"});
+    ASSERT_EQ(bench.exitCode, 0) << bench.err;
+    ASSERT_EQ(std::count(bench.out.begin(), bench.out.end(), '\n'), 1) << bench.out;
+    for (const char* key : {"\"size\":[64,48]", "\"frames\":2", "\"ms_median\":", "\"ms_min\":", "\"fps\":",
+                            "\"msamples_per_s\":", "\"passes\":{\"mesh\":", "\"volume\":"}) {
+        EXPECT_NE(bench.out.find(key), std::string::npos) << key << " in " << bench.out;
+    }
 }
 
 TEST(CommandLine, HelpAndVersion) {
