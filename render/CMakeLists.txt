@@ -5,6 +5,7 @@ add_library(bauvox_render STATIC
     src/FrameSetup.cpp
     src/Gradient.cpp
     src/GlRenderer.cpp
+    src/RaycastProgram.cpp
     src/RayStatistics.cpp
     src/ReferenceRenderer.cpp
     src/ShaderLibrary.cpp

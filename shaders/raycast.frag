@@ -27,70 +27,80 @@ layout(binding = 1) uniform sampler2D u_meshDistance;
 layout(location = 0) out vec4 o_colour;
 layout(location = 1) out float o_distance;
 
+/// The merge operator's running sums over the unbounded contributions.
+struct Merge {
+    vec3 weighted;  // sum of c_i a_i
+    float alphaSum;
+    float transmittance;  // prod(1 - a_i)
+};
+
+void merge(inout Merge m, vec4 c) {
+    m.weighted += c.rgb * c.a;
+    m.alphaSum += c.a;
+    m.transmittance *= 1.0 - c.a;
+}
+
+// The per-layer steps the generated code calls. Every `i`, `mode`, `opaque`, `masked` and `lighting`
+// argument there is a literal, so each layer is compiled for its own mode with constant sampler indices.
+
+void boundedBoundary(int i, vec3 direction, inout float tEnd, inout vec3 behind, bool opaque, bool masked) {
+    Segment s;
+    if (!layerSegment(i, u_eye, direction, tEnd, s)) return;
+    float threshold = opaque ? u_layers[i].thresholds.y : u_layers[i].thresholds.x;
+    float tHit;
+    if (firstRisingCrossing(i, s, direction, threshold, masked, tHit) && tHit < tEnd) {
+        vec4 colour = opaque ? u_layers[i].opaqueColour : u_layers[i].surfaceColour;
+        vec4 terms = opaque ? u_layers[i].opaqueTerms : u_layers[i].surfaceTerms;
+        tEnd = tHit;
+        behind = shadeSurface(colour.rgb, terms, layerNormal(i, s.origin + tHit * s.direction, direction), direction);
+    }
+}
+
+void boundedCrossSection(int i, vec3 direction, inout float tEnd, inout vec3 behind, bool masked) {
+    Segment s;
+    if (!layerSegment(i, u_eye, direction, tEnd, s)) return;
+    float tHit;
+    vec3 colour;
+    if (crossSectionHit(i, s, direction, masked, tHit, colour) && tHit < tEnd) {
+        tEnd = tHit;
+        behind = colour;
+    }
+}
+
+vec4 alongRayLayer(int i, vec3 direction, float tEnd, int mode, bool masked) {
+    Segment s;
+    return layerSegment(i, u_eye, direction, tEnd, s) ? integrateAlongRay(i, s, direction, mode, masked) : vec4(0.0);
+}
+
+vec4 transparentLayer(int i, vec3 direction, float tEnd, bool masked) {
+    Segment s;
+    if (!layerSegment(i, u_eye, direction, tEnd, s)) return vec4(0.0);
+    return transparentSurfaces(i, s, direction, u_layers[i].thresholds.x, u_layers[i].surfaceColour,
+                               u_layers[i].surfaceTerms, masked);
+}
+
+vec4 cloudLayer(int i, vec3 direction, float tEnd, bool masked, bool lighting) {
+    Segment s;
+    return layerSegment(i, u_eye, direction, tEnd, s) ? integrateCloud(i, s, direction, masked, lighting) : vec4(0.0);
+}
+
+// Generated per frame configuration (RaycastProgram.cpp):
+//   void boundedLayers(vec3 direction, inout float tEnd, inout vec3 behind);  step 1
+//   void unboundedLayers(vec3 direction, float tEnd, inout Merge m);          step 2
+#pragma bauvox insert layers
+
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     vec3 behind = texelFetch(u_meshColour, pixel, 0).rgb;
     float tEnd = texelFetch(u_meshDistance, pixel, 0).r;
     vec3 direction = pixelRayDirection(gl_FragCoord.xy);
 
-    // 1. Bounded hits.
-    for (int i = 0; i < u_layerCount; ++i) {
-        if (!layerHas(i, LAYER_DRAWN)) continue;
-        int mode = u_layers[i].info.x;
-        if (mode != MODE_BOUNDARY && mode != MODE_CROSS_SECTION && mode != MODE_TRANSPARENT_OPAQUE_BOUNDARY) continue;
-        Segment s;
-        if (!layerSegment(i, u_eye, direction, tEnd, s)) continue;
-        float tHit;
-        if (mode == MODE_CROSS_SECTION) {
-            vec3 colour;
-            if (crossSectionHit(i, s, direction, tHit, colour) && tHit < tEnd) {
-                tEnd = tHit;
-                behind = colour;
-            }
-            continue;
-        }
-        bool opaque = mode == MODE_TRANSPARENT_OPAQUE_BOUNDARY;
-        float threshold = opaque ? u_layers[i].thresholds.y : u_layers[i].thresholds.x;
-        if (firstRisingCrossing(i, s, direction, threshold, tHit) && tHit < tEnd) {
-            vec4 colour = opaque ? u_layers[i].opaqueColour : u_layers[i].surfaceColour;
-            vec4 terms = opaque ? u_layers[i].opaqueTerms : u_layers[i].surfaceTerms;
-            tEnd = tHit;
-            behind = shadeSurface(colour.rgb, terms, layerNormal(i, s.origin + tHit * s.direction, direction), direction);
-        }
-    }
+    boundedLayers(direction, tEnd, behind);
+    Merge m = Merge(vec3(0.0), 0.0, 1.0);
+    unboundedLayers(direction, tEnd, m);
 
-    // 2. Unbounded contributions up to tEnd, merged.
-    vec3 weighted = vec3(0.0);
-    float alphaSum = 0.0;
-    float transmittance = 1.0;
-    bool interleaved = u_compositing == COMPOSITING_INTERLEAVED;
-    for (int i = 0; i < u_layerCount; ++i) {
-        if (!layerHas(i, LAYER_DRAWN)) continue;
-        int mode = u_layers[i].info.x;
-        if (mode == MODE_BOUNDARY || mode == MODE_CROSS_SECTION || (mode == MODE_CLOUD && interleaved)) continue;
-        Segment s;
-        if (!layerSegment(i, u_eye, direction, tEnd, s)) continue;
-        vec4 c;
-        if (mode == MODE_TRANSPARENT_BOUNDARY || mode == MODE_TRANSPARENT_OPAQUE_BOUNDARY) {
-            c = transparentSurfaces(i, s, direction, u_layers[i].thresholds.x, u_layers[i].surfaceColour,
-                                    u_layers[i].surfaceTerms);
-        } else if (mode == MODE_CLOUD) {
-            c = integrateCloud(i, s, direction);
-        } else {
-            c = integrateAlongRay(i, s, direction);
-        }
-        weighted += c.rgb * c.a;
-        alphaSum += c.a;
-        transmittance *= 1.0 - c.a;
-    }
-    if (interleaved) {
-        vec4 c = integrateInterleavedClouds(direction, tEnd);
-        weighted += c.rgb * c.a;
-        alphaSum += c.a;
-        transmittance *= 1.0 - c.a;
-    }
-    float alpha = 1.0 - transmittance;
-    vec3 colour = alphaSum > 0.0 ? weighted / alphaSum : vec3(0.0);
+    float alpha = 1.0 - m.transmittance;
+    vec3 colour = m.alphaSum > 0.0 ? m.weighted / m.alphaSum : vec3(0.0);
     o_colour = vec4(colour * alpha + behind * (1.0 - alpha), 1.0);
 
     // The nearest opaque surface (mesh or bounded hit): its distance, and its depth for the depth test.

@@ -229,6 +229,13 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
     // Keep every ray segment below kMaxSamplesPerRay samples, so the shader's loop bound never truncates.
     step = std::max(step, largestDiagonal / (kMaxSamplesPerRay - 1));
     frame.stepSize = static_cast<float>(step);
+    // A cloud layer's TF opacity refers to its reference step; store it corrected for this frame's
+    // step, 1 - (1 - a)^(step / reference), so a sample needs no pow() (only the shorter last one).
+    for (LayerSetup& layer : frame.layers) {
+        if (layer.mode != RenderMode::Cloud) continue;
+        const float exponent = frame.stepSize / layer.cloudReferenceStep;
+        for (glm::vec4& entry : layer.transferTable) entry.a = 1.0f - std::pow(1.0f - std::min(entry.a, 1.0f), exponent);
+    }
     return frame;
 }
 

@@ -12,6 +12,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "GlFunctions.hpp"
+#include "RaycastProgram.hpp"
 #include "ShaderLibrary.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/render/EglContext.hpp"
@@ -81,10 +82,11 @@ std::string sharedDefines() {
     return d;
 }
 
-gl::Program buildFromLibrary(const std::string& vertex, const std::string& fragment) {
+gl::Program buildFromLibrary(const std::string& vertex, const std::string& fragment,
+                             const std::map<std::string, std::string>& insertions = {}) {
     const std::string defines = sharedDefines();
     return gl::buildProgram({{GL_VERTEX_SHADER, vertex, ShaderLibrary::load(vertex, defines)},
-                             {GL_FRAGMENT_SHADER, fragment, ShaderLibrary::load(fragment, defines)}});
+                             {GL_FRAGMENT_SHADER, fragment, ShaderLibrary::load(fragment, defines, insertions)}});
 }
 
 /// The GPU copy of one time step of a volume.
@@ -218,7 +220,8 @@ gl::Texture makeTarget(GLenum format, int width, int height) {
 
 struct GlRenderer::Impl {
     gl::Program meshProgram;
-    gl::Program raycastProgram;
+    /// Ray-casting programs by their generated layer code (generateLayerCode): one per frame configuration.
+    std::map<std::string, gl::Program> raycastPrograms;
     gl::VertexArray emptyVao;
     gl::Buffer layerBlock, clipBlock, conditionBlock;
     gl::Texture transferTables;
@@ -336,6 +339,17 @@ struct GlRenderer::Impl {
         glDisable(GL_DEPTH_TEST);
     }
 
+    GLuint raycastProgram(const FrameSetup& frame) {
+        std::string code = generateLayerCode(frame);
+        auto it = raycastPrograms.find(code);
+        if (it == raycastPrograms.end()) {
+            // Configurations come and go as the user switches modes; keep the cache small.
+            if (raycastPrograms.size() >= 32) raycastPrograms.clear();
+            it = raycastPrograms.emplace(code, buildFromLibrary("fullscreen.vert", "raycast.frag", {{"layers", code}})).first;
+        }
+        return it->second.id();
+    }
+
     void drawVolumes(const FrameSetup& frame) {
         std::array<GlLayer, kMaxLayers> block{};
         std::array<GlCondition, kMaxConditions> conditions{};
@@ -382,7 +396,7 @@ struct GlRenderer::Impl {
         // The pass writes every pixel's depth (gl_FragDepth); the test must be on for the write.
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_ALWAYS);
-        glUseProgram(raycastProgram.id());
+        glUseProgram(raycastProgram(frame));
         glUniform3fv(0, 1, glm::value_ptr(frame.rays.eye));
         glUniform3fv(1, 1, glm::value_ptr(frame.rays.right));
         glUniform3fv(2, 1, glm::value_ptr(frame.rays.up));
@@ -390,10 +404,8 @@ struct GlRenderer::Impl {
         glUniform2f(4, static_cast<float>(width), static_cast<float>(height));
         glUniform2f(5, frame.rays.tanHalfFovY, frame.rays.aspect);
         glUniform1f(6, frame.stepSize);
-        glUniform1i(7, static_cast<GLint>(frame.layers.size()));
         glUniform3fv(8, 1, glm::value_ptr(frame.lighting.towardsLight));
         glUniform3f(9, frame.lighting.ambient, frame.lighting.diffuse, frame.lighting.headlight ? 1.0f : 0.0f);
-        glUniform1i(10, static_cast<GLint>(frame.compositing));
         glUniformMatrix4fv(11, 1, GL_FALSE, glm::value_ptr(frame.viewProjection));
         glBindBufferBase(GL_UNIFORM_BUFFER, 0, layerBlock.id());
         glBindBufferBase(GL_UNIFORM_BUFFER, 2, conditionBlock.id());
@@ -409,7 +421,9 @@ struct GlRenderer::Impl {
 
 GlRenderer::GlRenderer() : impl_(std::make_unique<Impl>()) {
     impl_->meshProgram = buildFromLibrary("mesh.vert", "mesh.frag");
-    impl_->raycastProgram = buildFromLibrary("fullscreen.vert", "raycast.frag");
+    // The ray-casting program is built per frame configuration; build the empty one now so a
+    // broken shader shows at once.
+    impl_->raycastProgram(FrameSetup{});
     impl_->emptyVao = gl::createVertexArray();
     GLint units = 0;
     glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &units);

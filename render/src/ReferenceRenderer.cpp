@@ -442,7 +442,8 @@ struct RayContext {
         if (std::isnan(v)) return glm::vec4(0.0f);
         const glm::vec4 tf = transfer(i, v);
         if (tf.a <= 0.0f) return glm::vec4(0.0f);
-        const float a = 1.0f - std::pow(1.0f - std::min(tf.a, 1.0f), w / layer(i).cloudReferenceStep);
+        // The table's opacity is per full step already (prepareFrame); correct the shorter last sample.
+        const float a = w == step() ? tf.a : 1.0f - std::pow(1.0f - std::min(tf.a, 1.0f), w / step());
         glm::vec3 c(tf);
         if (layer(i).cloudLighting) {
             const float weight = std::clamp(glm::length(sampleGradient(i, q)) * 50.0f, 0.0f, 1.0f);

@@ -41,10 +41,28 @@ void ShaderLibrary::expand(const std::string& path, std::set<std::string>& seen,
     }
 }
 
-std::string ShaderLibrary::load(const std::string& path, const std::string& defines) {
+std::string ShaderLibrary::load(const std::string& path, const std::string& defines,
+                                const std::map<std::string, std::string>& insertions) {
     std::set<std::string> seen;
+    std::string expanded;
+    expand(path, seen, expanded);
     std::string body;
-    expand(path, seen, body);
+    std::istringstream lines(expanded);
+    std::string line;
+    const std::string marker = "#pragma bauvox insert ";
+    std::size_t used = 0;
+    while (std::getline(lines, line)) {
+        if (line.rfind(marker, 0) == 0) {
+            const auto it = insertions.find(line.substr(marker.size()));
+            if (it == insertions.end()) throw Error("shader " + path + ": nothing to insert for \"" + line + "\"");
+            body += it->second;
+            ++used;
+        } else {
+            body += line;
+        }
+        body += '\n';
+    }
+    if (used != insertions.size()) throw Error("shader " + path + " lacks an insertion point the renderer fills");
     // #version must stay the first line; the defines follow it.
     const auto versionEnd = body.find('\n');
     if (body.rfind("#version", 0) != 0 || versionEnd == std::string::npos) {

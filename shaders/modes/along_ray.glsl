@@ -2,8 +2,9 @@
 // along the segment), maximum, minimum and average, each followed by the transfer function.
 // Mirrors integrateAlongRay in ReferenceRenderer.cpp. NaN and hidden samples carry no data.
 
-vec4 integrateAlongRay(int i, Segment s, vec3 direction) {
-    int mode = u_layers[i].info.x;
+/// `mode` and `masked` are compile-time constants at every call (the generated per-frame code),
+/// so each layer's loop is compiled for its own mode, with the mask tests only where needed.
+vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked) {
     float len = s.t1 - s.t0;
     int n = sampleCount(len);
     float sum = 0.0;
@@ -13,8 +14,8 @@ vec4 integrateAlongRay(int i, Segment s, vec3 direction) {
     for (int k = 0; k < n; ++k) {
         float t, w;
         sampleLayout(s.t0, len, k, n, t, w);
-        if (!sampleKept(i, u_eye + t * direction)) continue;
-        float v = sampleLayer(i, s.origin + t * s.direction);
+        if (masked && !sampleKept(i, u_eye + t * direction)) continue;
+        float v = sampleAt(i, s, t);
         if (isnan(v)) continue;
         sum += v * w;
         weightSum += w;

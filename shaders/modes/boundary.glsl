@@ -6,18 +6,18 @@
 
 /// The first place along the segment where the value reaches `threshold` from below; a segment
 /// that starts at or above the threshold is hit at its start (the box or clip face caps it).
-bool firstRisingCrossing(int i, Segment s, vec3 direction, float threshold, out float tHit) {
+bool firstRisingCrossing(int i, Segment s, vec3 direction, float threshold, bool masked, out float tHit) {
     float len = s.t1 - s.t0;
     int n = sampleCount(len);
     bool previous = false;
     float prevV = 0.0, prevT = 0.0;
     for (int k = 0; k <= n; ++k) {
         float t = k == n ? s.t1 : s.t0 + float(k) * u_step;
-        if (!sampleKept(i, u_eye + t * direction)) {
+        if (masked && !sampleKept(i, u_eye + t * direction)) {
             previous = false;
             continue;
         }
-        float v = sampleLayer(i, s.origin + t * s.direction);
+        float v = sampleAt(i, s, t);
         if (isnan(v)) {
             previous = false;
             continue;
@@ -36,7 +36,7 @@ bool firstRisingCrossing(int i, Segment s, vec3 direction, float threshold, out 
 /// Every crossing of `threshold` (rising and falling) along the segment, shaded with the given
 /// material and composited front to back with its opacity; at most maxHits. Returns the
 /// contribution as colour and opacity (not premultiplied).
-vec4 transparentSurfaces(int i, Segment s, vec3 direction, float threshold, vec4 colour, vec4 terms) {
+vec4 transparentSurfaces(int i, Segment s, vec3 direction, float threshold, vec4 colour, vec4 terms, bool masked) {
     float len = s.t1 - s.t0;
     int n = sampleCount(len);
     int maxHits = u_layers[i].info.w;
@@ -47,11 +47,11 @@ vec4 transparentSurfaces(int i, Segment s, vec3 direction, float threshold, vec4
     float prevV = 0.0, prevT = 0.0;
     for (int k = 0; k <= n && hits < maxHits; ++k) {
         float t = k == n ? s.t1 : s.t0 + float(k) * u_step;
-        if (!sampleKept(i, u_eye + t * direction)) {
+        if (masked && !sampleKept(i, u_eye + t * direction)) {
             previous = false;
             continue;
         }
-        float v = sampleLayer(i, s.origin + t * s.direction);
+        float v = sampleAt(i, s, t);
         if (isnan(v)) {
             previous = false;
             continue;

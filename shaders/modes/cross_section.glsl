@@ -2,7 +2,7 @@
 // (subset) box shows the transfer function's colour of the value there, opaque and unlit.
 // Mirrors crossSectionHit in ReferenceRenderer.cpp.
 
-bool crossSectionHit(int i, Segment s, vec3 direction, out float tHit, out vec3 colour) {
+bool crossSectionHit(int i, Segment s, vec3 direction, bool masked, out float tHit, out vec3 colour) {
     mat4 l = u_layers[i].buildingToLocal;
     vec3 o = (l * vec4(u_eye, 1.0)).xyz;
     vec3 d = mat3(l) * direction;
@@ -12,8 +12,8 @@ bool crossSectionHit(int i, Segment s, vec3 direction, out float tHit, out vec3 
         if (u_layers[i].cutEnabled[a] == 0 || abs(d[a]) < 1e-12) continue;
         float t = (u_layers[i].cutPosition[a] - o[a]) / d[a];
         if (t < s.t0 || t > s.t1 || (found && t >= tHit)) continue;
-        if (!sampleKept(i, u_eye + t * direction)) continue;
-        float v = sampleLayer(i, s.origin + t * s.direction);
+        if (masked && !sampleKept(i, u_eye + t * direction)) continue;
+        float v = sampleAt(i, s, t);
         if (isnan(v)) continue;
         tHit = t;
         colour = transfer(i, v).rgb;

@@ -7,10 +7,8 @@ layout(location = 3) uniform vec3 u_forward;
 layout(location = 4) uniform vec2 u_viewport;     // width, height in pixels
 layout(location = 5) uniform vec2 u_projection;   // tan(fovY / 2), aspect
 layout(location = 6) uniform float u_step;        // building metres between samples
-layout(location = 7) uniform int u_layerCount;
 layout(location = 8) uniform vec3 u_towardsLight; // unit, building frame
 layout(location = 9) uniform vec3 u_lightTerms;   // light ambient, light diffuse, headlight (0 or 1)
-layout(location = 10) uniform int u_compositing;  // COMPOSITING_MERGE or COMPOSITING_INTERLEAVED
 layout(location = 11) uniform mat4 u_viewProjection;
 
 vec3 pixelRayDirection(vec2 fragCoord) {

@@ -36,6 +36,8 @@ bool layerHas(int i, int flag) { return (u_layers[i].info.y & flag) != 0; }
 struct Segment {
     vec3 origin;     // eye in index space
     vec3 direction;  // ray direction in index space (not unit)
+    vec3 tcOrigin;     // the same ray in texture coordinates: (index + 0.5) / dims ...
+    vec3 tcDirection;  // ... so a sample costs one multiply-add
     float t0, t1;
 };
 
@@ -69,7 +71,15 @@ bool layerSegment(int i, vec3 eye, vec3 direction, float tEnd, out Segment s) {
         s.t0 = max(s.t0, sub.x);
         s.t1 = min(s.t1, sub.y);
     }
+    vec3 invDims = 1.0 / u_layers[i].dims.xyz;
+    s.tcOrigin = (s.origin + 0.5) * invDims;
+    s.tcDirection = s.direction * invDims;
     return s.t1 > s.t0;
+}
+
+/// The data value of layer i at distance t along the segment's ray (trilinear).
+float sampleAt(int i, Segment s, float t) {
+    return texture(u_volumes[i], s.tcOrigin + t * s.tcDirection).r * u_layers[i].valueMap.x;
 }
 
 /// The data value at continuous grid index q (samples at integer indices, trilinear).

@@ -89,7 +89,8 @@ struct LayerSetup {
     float rangeMin = 0.0f, rangeMax = 1.0f;
     /// Accumulation mode: the TF sees accumulationScale * integral(value dt).
     float accumulationScale = 1.0f;
-    /// kTransferTableSize RGBA entries, entry i at normalised value i / (size - 1).
+    /// kTransferTableSize RGBA entries, entry i at normalised value i / (size - 1). For cloud
+    /// layers the opacity is already corrected from the reference step to the frame's step.
     std::vector<glm::vec4> transferTable;
 
     /// False for a layer that is only here because a drawn layer's condition samples it.

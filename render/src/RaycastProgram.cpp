@@ -1,0 +1,108 @@
+#include "RaycastProgram.hpp"
+
+#include <cctype>
+#include <vector>
+
+namespace bauvox::render {
+
+namespace {
+
+std::string modeMacro(RenderMode mode) {
+    std::string name(renderModeName(mode));
+    for (char& c : name) c = c == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return "MODE_" + name;
+}
+
+const char* literal(bool b) { return b ? "true" : "false"; }
+
+bool isMasked(const LayerSetup& layer) { return layer.clipMask != 0 || !layer.conditions.empty(); }
+
+/// The interleaved march over the cloud layers @p clouds (indices into the frame's layers).
+std::string interleavedClouds(const FrameSetup& frame, const std::vector<int>& clouds) {
+    std::string code = "vec4 interleavedClouds(vec3 direction, float tEnd) {\n";
+    for (int i : clouds) {
+        const std::string n = std::to_string(i);
+        code += "    Segment s" + n + ";\n    bool p" + n + " = layerSegment(" + n + ", u_eye, direction, tEnd, s" + n + ");\n";
+    }
+    code += "    float t0 = 3.402823e38, t1 = -3.402823e38;\n";
+    for (int i : clouds) {
+        const std::string n = std::to_string(i);
+        code += "    if (p" + n + ") {\n        t0 = min(t0, s" + n + ".t0);\n        t1 = max(t1, s" + n + ".t1);\n    }\n";
+    }
+    code += R"(    if (!(t1 > t0)) return vec4(0.0);
+    float len = t1 - t0;
+    int n = sampleCount(len);
+    vec3 sum = vec3(0.0);
+    float transmittance = 1.0;
+    for (int k = 0; k < n && transmittance > 1.0 - CLOUD_OPAQUE; ++k) {
+        float t, w;
+        sampleLayout(t0, len, k, n, t, w);
+        CloudStep c = CloudStep(vec3(0.0), 0.0, 1.0);
+)";
+    for (int i : clouds) {
+        const std::string n = std::to_string(i);
+        const LayerSetup& l = frame.layers[static_cast<std::size_t>(i)];
+        code += "        if (p" + n + " && t >= s" + n + ".t0 && t <= s" + n + ".t1) addCloudSample(c, cloudSample(" + n +
+                ", s" + n + ", direction, t, w, " + literal(isMasked(l)) + ", " + literal(l.cloudLighting) + "));\n";
+    }
+    code += R"(        float a = 1.0 - c.keep;
+        if (a <= 0.0) continue;
+        sum += transmittance * (c.weighted / c.alphaSum) * a;
+        transmittance *= c.keep;
+    }
+    float alpha = 1.0 - transmittance;
+    return alpha > 0.0 ? vec4(sum / alpha, alpha) : vec4(0.0);
+}
+
+)";
+    return code;
+}
+
+}  // namespace
+
+std::string generateLayerCode(const FrameSetup& frame) {
+    std::string bounded, unbounded;
+    std::vector<int> interleaved;
+    for (std::size_t k = 0; k < frame.layers.size(); ++k) {
+        const LayerSetup& l = frame.layers[k];
+        if (!l.drawn) continue;
+        const std::string i = std::to_string(k);
+        const char* masked = literal(isMasked(l));
+        switch (l.mode) {
+            case RenderMode::Boundary:
+                bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, false, " + masked + ");\n";
+                break;
+            case RenderMode::TransparentOpaqueBoundary:
+                bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, true, " + masked + ");\n";
+                unbounded += "    merge(m, transparentLayer(" + i + ", direction, tEnd, " + masked + "));\n";
+                break;
+            case RenderMode::CrossSection:
+                bounded += "    boundedCrossSection(" + i + ", direction, tEnd, behind, " + masked + ");\n";
+                break;
+            case RenderMode::TransparentBoundary:
+                unbounded += "    merge(m, transparentLayer(" + i + ", direction, tEnd, " + masked + "));\n";
+                break;
+            case RenderMode::Cloud:
+                if (frame.compositing == Compositing::Interleaved) {
+                    interleaved.push_back(static_cast<int>(k));
+                } else {
+                    unbounded += "    merge(m, cloudLayer(" + i + ", direction, tEnd, " + masked + ", " +
+                                 literal(l.cloudLighting) + "));\n";
+                }
+                break;
+            default:
+                unbounded += "    merge(m, alongRayLayer(" + i + ", direction, tEnd, " + modeMacro(l.mode) + ", " + masked + "));\n";
+                break;
+        }
+    }
+    std::string code;
+    if (!interleaved.empty()) {
+        code += interleavedClouds(frame, interleaved);
+        unbounded += "    merge(m, interleavedClouds(direction, tEnd));\n";
+    }
+    code += "void boundedLayers(vec3 direction, inout float tEnd, inout vec3 behind) {\n" + bounded + "}\n\n";
+    code += "void unboundedLayers(vec3 direction, float tEnd, inout Merge m) {\n" + unbounded + "}\n";
+    return code;
+}
+
+}  // namespace bauvox::render

@@ -1,0 +1,16 @@
+#pragma once
+
+#include <string>
+
+#include "bauvox/render/FrameSetup.hpp"
+
+namespace bauvox::render {
+
+/// The GLSL that raycast.frag's `#pragma bauvox insert layers` becomes for one frame: the two
+/// passes over the drawn layers written out layer by layer, each call with literal arguments (layer
+/// index, mode, whether masks apply, lighting), so the compiler builds a loop per layer for exactly
+/// its mode with constant sampler indices: what VoluViz does by compiling its scene graph to GLSL.
+/// Frames with the same configuration give the same text, which keys the renderer's program cache.
+std::string generateLayerCode(const FrameSetup& frame);
+
+}  // namespace bauvox::render
