@@ -27,7 +27,7 @@ namespace {
 
 constexpr const char* kBenchHelp = R"(usage: bauvox bench SCENE.json [--size WxH] [--frames N] [--warmup K] [--azimuth DEG] [overrides]
 
-Renders N frames headless with the camera orbiting about its target by DEG degrees per frame
+Renders N frames headless with the camera orbiting about its up axis through its target by DEG degrees per frame
 (default 1) after K untimed warm-up frames (default 2; the first uploads the volumes), and prints
 one JSON line:
   {"size":[w,h],"frames":n,"ms_median":..,"ms_min":..,"fps":..,"msamples_per_s":..,
@@ -60,10 +60,10 @@ int parseCount(const std::optional<std::string>& text, int fallback, const char*
     }
 }
 
-/// The camera turned by @p degrees about the vertical axis through its target.
+/// The camera turned by @p degrees about its up vector through its target (VTK's Azimuth).
 Camera orbited(const Camera& base, double degrees) {
     Camera c = base;
-    const glm::dmat4 turn = glm::rotate(glm::dmat4(1.0), glm::radians(degrees), glm::dvec3(0, 0, 1));
+    const glm::dmat4 turn = glm::rotate(glm::dmat4(1.0), glm::radians(degrees), glm::normalize(base.up));
     c.position = base.target + glm::dvec3(turn * glm::dvec4(base.position - base.target, 0.0));
     return c;
 }
