@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package bauvox needs to build, test and run (Debian 12 "bookworm").
 # Idempotent: packages already present are skipped by apt. Nothing is downloaded from elsewhere.
+# With --bench it also installs what bench/compare_vtk.py needs (VTK 9.1's Python bindings, numpy).
 set -euo pipefail
 
 packages=(
@@ -17,6 +18,10 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
 )
+
+if [ "${1:-}" = "--bench" ]; then
+  packages+=(python3-vtk9 python3-numpy)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
