@@ -289,6 +289,13 @@ struct RayContext {
         return true;
     }
 
+    bool keptValue(std::size_t i, const Segment& s, float t, float& v) const {
+        v = 0.0f;
+        if (!sampleKept(i, eye + t * d)) return false;
+        v = sampleLayer(i, s.origin + t * s.direction);
+        return !std::isnan(v);
+    }
+
     // raycast/shading.glsl
     glm::vec3 towardsLight() const {
         return p.frame.lighting.headlight ? -d : p.frame.lighting.towardsLight;
@@ -325,9 +332,8 @@ struct RayContext {
         for (int k = 0; k < n; ++k) {
             const float w = k == n - 1 ? len - static_cast<float>(n - 1) * step() : step();
             const float t = s.t0 + static_cast<float>(k) * step() + 0.5f * w;
-            if (!sampleKept(i, eye + t * d)) continue;
-            const float v = sampleLayer(i, s.origin + t * s.direction);
-            if (std::isnan(v)) continue;
+            float v = 0.0f;
+            if (!keptValue(i, s, t, v)) continue;
             sum += v * w;
             weightSum += w;
             extreme = l.mode == RenderMode::Minimum ? std::min(extreme, v) : std::max(extreme, v);
@@ -352,12 +358,8 @@ struct RayContext {
         float prevV = 0.0f, prevT = 0.0f;
         for (int k = 0; k <= n; ++k) {
             const float t = boundaryT(s, k, n);
-            if (!sampleKept(i, eye + t * d)) {
-                previous = false;
-                continue;
-            }
-            const float v = sampleLayer(i, s.origin + t * s.direction);
-            if (std::isnan(v)) {
+            float v = 0.0f;
+            if (!keptValue(i, s, t, v)) {
                 previous = false;
                 continue;
             }
@@ -381,12 +383,8 @@ struct RayContext {
         float prevV = 0.0f, prevT = 0.0f;
         for (int k = 0; k <= n && result.hits < layer(i).maxHits; ++k) {
             const float t = boundaryT(s, k, n);
-            if (!sampleKept(i, eye + t * d)) {
-                previous = false;
-                continue;
-            }
-            const float v = sampleLayer(i, s.origin + t * s.direction);
-            if (std::isnan(v)) {
+            float v = 0.0f;
+            if (!keptValue(i, s, t, v)) {
                 previous = false;
                 continue;
             }
@@ -420,9 +418,8 @@ struct RayContext {
             if (!l.cutEnabled[static_cast<std::size_t>(a)] || std::abs(dl[a]) < 1e-12f) continue;
             const float t = (l.cutPosition[a] - o[a]) / dl[a];
             if (t < s.t0 || t > s.t1 || (hit.hit && t >= tHit)) continue;
-            if (!sampleKept(i, eye + t * d)) continue;
-            const float v = sampleLayer(i, s.origin + t * s.direction);
-            if (std::isnan(v)) continue;
+            float v = 0.0f;
+            if (!keptValue(i, s, t, v)) continue;
             tHit = t;
             hit.hit = true;
             hit.distance = t;
@@ -436,10 +433,9 @@ struct RayContext {
     static constexpr float kCloudOpaque = 0.995f;
 
     glm::vec4 cloudSample(std::size_t i, const Segment& s, float t, float w) const {
-        if (!sampleKept(i, eye + t * d)) return glm::vec4(0.0f);
+        float v = 0.0f;
+        if (!keptValue(i, s, t, v)) return glm::vec4(0.0f);
         const glm::vec3 q = s.origin + t * s.direction;
-        const float v = sampleLayer(i, q);
-        if (std::isnan(v)) return glm::vec4(0.0f);
         const glm::vec4 tf = transfer(i, v);
         if (tf.a <= 0.0f) return glm::vec4(0.0f);
         // The table's opacity is per full step already (prepareFrame); correct the shorter last sample.

@@ -14,9 +14,8 @@ vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked) 
     for (int k = 0; k < n; ++k) {
         float t, w;
         sampleLayout(s.t0, len, k, n, t, w);
-        if (masked && !sampleKept(i, u_eye + t * direction)) continue;
-        float v = sampleAt(i, s, t);
-        if (isnan(v)) continue;
+        float v;
+        if (!keptValue(i, s, direction, t, masked, v)) continue;
         sum += v * w;
         weightSum += w;
         extreme = mode == MODE_MINIMUM ? min(extreme, v) : max(extreme, v);

@@ -13,12 +13,8 @@ bool firstRisingCrossing(int i, Segment s, vec3 direction, float threshold, bool
     float prevV = 0.0, prevT = 0.0;
     for (int k = 0; k <= n; ++k) {
         float t = k == n ? s.t1 : s.t0 + float(k) * u_step;
-        if (masked && !sampleKept(i, u_eye + t * direction)) {
-            previous = false;
-            continue;
-        }
-        float v = sampleAt(i, s, t);
-        if (isnan(v)) {
+        float v;
+        if (!keptValue(i, s, direction, t, masked, v)) {
             previous = false;
             continue;
         }
@@ -47,12 +43,8 @@ vec4 transparentSurfaces(int i, Segment s, vec3 direction, float threshold, vec4
     float prevV = 0.0, prevT = 0.0;
     for (int k = 0; k <= n && hits < maxHits; ++k) {
         float t = k == n ? s.t1 : s.t0 + float(k) * u_step;
-        if (masked && !sampleKept(i, u_eye + t * direction)) {
-            previous = false;
-            continue;
-        }
-        float v = sampleAt(i, s, t);
-        if (isnan(v)) {
+        float v;
+        if (!keptValue(i, s, direction, t, masked, v)) {
             previous = false;
             continue;
         }

@@ -12,9 +12,8 @@ const float CLOUD_OPAQUE = 0.995;  // early ray termination
 
 /// One cloud sample of layer i at distance t weighted by path length w: premultiplied colour and opacity.
 vec4 cloudSample(int i, Segment s, vec3 direction, float t, float w, bool masked, bool lighting) {
-    if (masked && !sampleKept(i, u_eye + t * direction)) return vec4(0.0);
-    float v = sampleAt(i, s, t);
-    if (isnan(v)) return vec4(0.0);
+    float v;
+    if (!keptValue(i, s, direction, t, masked, v)) return vec4(0.0);
     vec4 tf = transfer(i, v);
     if (tf.a <= 0.0) return vec4(0.0);
     float a = w == u_step ? tf.a : 1.0 - pow(1.0 - min(tf.a, 1.0), w / u_step);

@@ -12,9 +12,8 @@ bool crossSectionHit(int i, Segment s, vec3 direction, bool masked, out float tH
         if (u_layers[i].cutEnabled[a] == 0 || abs(d[a]) < 1e-12) continue;
         float t = (u_layers[i].cutPosition[a] - o[a]) / d[a];
         if (t < s.t0 || t > s.t1 || (found && t >= tHit)) continue;
-        if (masked && !sampleKept(i, u_eye + t * direction)) continue;
-        float v = sampleAt(i, s, t);
-        if (isnan(v)) continue;
+        float v;
+        if (!keptValue(i, s, direction, t, masked, v)) continue;
         tHit = t;
         colour = transfer(i, v).rgb;
         found = true;

@@ -56,4 +56,13 @@ bool sampleKept(int i, vec3 p) {
     }
     return true;
 }
+
+/// The data value of layer i at distance t along segment s, in `v`; false when the sample is
+/// hidden (masks) or has no data (NaN). `masked` is a literal at every call site.
+bool keptValue(int i, Segment s, vec3 direction, float t, bool masked, out float v) {
+    v = 0.0;
+    if (masked && !sampleKept(i, u_eye + t * direction)) return false;
+    v = sampleAt(i, s, t);
+    return !isnan(v);
+}
 #endif
