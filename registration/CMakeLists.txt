@@ -1,6 +1,13 @@
 # registration: control points -> transforms with residuals (Eigen). No GL, no Qt.
-# The estimators arrive with the measurement issue; the target exists so the layering is in place.
-add_library(bauvox_registration INTERFACE)
+add_library(bauvox_registration STATIC
+    src/ControlPointReader.cpp
+    src/ControlPointRegistration.cpp
+    src/Estimation.cpp
+    src/Location.cpp
+)
 add_library(bauvox::registration ALIAS bauvox_registration)
-target_include_directories(bauvox_registration INTERFACE include)
-target_link_libraries(bauvox_registration INTERFACE bauvox::core Eigen3::Eigen)
+target_include_directories(bauvox_registration PUBLIC include)
+# Eigen is public: the estimators take and return Eigen matrices.
+target_link_libraries(bauvox_registration
+    PUBLIC bauvox::core Eigen3::Eigen
+    PRIVATE bauvox_warnings)

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/JsonNode.hpp"
 
 namespace bauvox {
 
@@ -20,120 +21,8 @@ using nlohmann::json;
 using nlohmann::ordered_json;
 namespace fs = std::filesystem;
 
-/// A JSON value together with its path in the document, so every error can say where it is.
-class Node {
-public:
-    Node(const json& value, std::string path) : value_(value), path_(std::move(path)) {}
-
-    const json& value() const { return value_; }
-    const std::string& path() const { return path_; }
-
-    [[noreturn]] void fail(const std::string& reason) const { throw SceneError(path_, reason); }
-
-    void expectObject() const {
-        if (!value_.is_object()) fail("expected an object, got " + typeName());
-    }
-
-    /// Every key must be one of @p known; a typo is reported with the list of valid keys.
-    void allowOnly(std::initializer_list<std::string_view> known) const {
-        expectObject();
-        for (const auto& [key, unused] : value_.items()) {
-            if (std::find(known.begin(), known.end(), key) == known.end()) {
-                std::string list;
-                for (auto k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-                Node(unused, member(key)).fail("unknown key \"" + key + "\" (known: " + list + ")");
-            }
-        }
-    }
-
-    std::optional<Node> find(std::string_view key) const {
-        const auto it = value_.find(key);
-        if (it == value_.end()) return std::nullopt;
-        return Node(*it, member(key));
-    }
-
-    Node at(std::string_view key) const {
-        auto child = find(key);
-        if (!child) Node(value_, member(key)).fail("missing");
-        return *child;
-    }
-
-    std::vector<Node> elements(std::size_t minCount = 0) const {
-        if (!value_.is_array()) fail("expected an array, got " + typeName());
-        if (value_.size() < minCount) {
-            fail("expected at least " + std::to_string(minCount) + " elements, got " + std::to_string(value_.size()));
-        }
-        std::vector<Node> out;
-        for (std::size_t i = 0; i < value_.size(); ++i) out.emplace_back(value_[i], path_ + "[" + std::to_string(i) + "]");
-        return out;
-    }
-
-    double number() const {
-        if (!value_.is_number()) fail("expected a number, got " + typeName());
-        const double v = value_.get<double>();
-        if (!std::isfinite(v)) fail("expected a finite number");
-        return v;
-    }
-
-    double number(double lo, double hi) const {
-        const double v = number();
-        if (v < lo || v > hi) fail("must be between " + format(lo) + " and " + format(hi) + ", got " + format(v));
-        return v;
-    }
-
-    long long integer(long long lo, long long hi) const {
-        if (!value_.is_number_integer()) fail("expected an integer, got " + typeName());
-        const long long v = value_.get<long long>();
-        if (v < lo || v > hi) fail("must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + std::to_string(v));
-        return v;
-    }
-
-    std::string string() const {
-        if (!value_.is_string()) fail("expected a string, got " + typeName());
-        return value_.get<std::string>();
-    }
-
-    bool boolean() const {
-        if (!value_.is_boolean()) fail("expected true or false, got " + typeName());
-        return value_.get<bool>();
-    }
-
-    std::vector<double> numbers(std::size_t count) const {
-        if (!value_.is_array() || value_.size() != count) {
-            fail("expected an array of " + std::to_string(count) + " numbers");
-        }
-        std::vector<double> out;
-        for (const Node& e : elements()) out.push_back(e.number());
-        return out;
-    }
-
-    glm::dvec3 vec3() const {
-        const auto v = numbers(3);
-        return {v[0], v[1], v[2]};
-    }
-
-    static std::string format(double v) {
-        std::ostringstream s;
-        s << v;
-        return s.str();
-    }
-
-private:
-    std::string member(std::string_view key) const {
-        return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
-    }
-    std::string typeName() const {
-        if (value_.is_number()) return "a number";
-        if (value_.is_string()) return "a string";
-        if (value_.is_boolean()) return "a boolean";
-        if (value_.is_null()) return "null";
-        if (value_.is_array()) return "an array";
-        return "an object";
-    }
-
-    const json& value_;
-    std::string path_;
-};
+/// Every reader error names the JSON path of the offending value (bauvox/core/JsonNode.hpp).
+using Node = JsonNode;
 
 fs::path resolvePath(const Node& node, const fs::path& base) {
     const std::string text = node.string();
@@ -317,10 +206,45 @@ Clipping parseClipping(const Node& node) {
     return clipping;
 }
 
+LayerRegistration parseRegistrationNode(const Node& node) {
+    node.allowOnly({"model", "control_points"});
+    LayerRegistration registration;
+    if (auto n = node.find("model")) {
+        const std::string name = n->string();
+        const auto model = registrationModelFromName(name);
+        if (!model) {
+            std::vector<std::string_view> names;
+            for (RegistrationModel m : allRegistrationModels()) names.push_back(registrationModelName(m));
+            n->fail("unknown model \"" + name + "\" (known: " + joinNames(names) + ")");
+        }
+        registration.model = *model;
+    }
+    const Node points = node.at("control_points");
+    const std::size_t needed = minimumControlPoints(registration.model);
+    const auto elements = points.elements();
+    if (elements.size() < needed) {
+        points.fail("the " + std::string(registrationModelName(registration.model)) + " model needs at least " +
+                    std::to_string(needed) + " control points, got " + std::to_string(elements.size()));
+    }
+    std::set<std::string> names;
+    for (const Node& e : elements) {
+        e.allowOnly({"name", "local", "building"});
+        ControlPoint point;
+        const Node name = e.at("name");
+        point.name = name.string();
+        if (point.name.empty()) name.fail("must not be empty");
+        if (!names.insert(point.name).second) name.fail("duplicate control point name \"" + point.name + "\"");
+        point.local = e.at("local").vec3();
+        point.building = e.at("building").vec3();
+        registration.points.push_back(std::move(point));
+    }
+    return registration;
+}
+
 VolumeLayer parseLayer(const Node& node, const fs::path& base) {
     node.allowOnly({"name", "file", "grid", "time_step", "visible", "mode", "value_range", "transfer_function",
                     "transform", "accumulation", "surface", "opaque_surface", "max_hits", "cross_section", "cloud",
-                    "subset", "conditions"});
+                    "subset", "conditions", "registration"});
     VolumeLayer layer;
     const Node name = node.at("name");
     layer.name = name.string();
@@ -369,6 +293,7 @@ VolumeLayer parseLayer(const Node& node, const fs::path& base) {
         layer.subset = box;
     }
     if (auto n = node.find("conditions")) layer.conditions = parseConditions(*n);
+    if (auto n = node.find("registration")) layer.registration = parseRegistrationNode(*n);
     return layer;
 }
 
@@ -500,6 +425,14 @@ ordered_json toJson(const SurfaceSettings& s) {
 
 ordered_json boxToJson(const glm::dvec3& lo, const glm::dvec3& hi) { return {{"min", toJson(lo)}, {"max", toJson(hi)}}; }
 
+ordered_json toJson(const LayerRegistration& registration) {
+    ordered_json points = ordered_json::array();
+    for (const ControlPoint& p : registration.points) {
+        points.push_back({{"name", p.name}, {"local", toJson(p.local)}, {"building", toJson(p.building)}});
+    }
+    return {{"model", std::string(registrationModelName(registration.model))}, {"control_points", points}};
+}
+
 ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
     ordered_json out = ordered_json::object();
     out["name"] = layer.name;
@@ -547,6 +480,7 @@ ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
         }
         out["conditions"] = conditions;
     }
+    if (layer.registration) out["registration"] = toJson(*layer.registration);
     return out;
 }
 
@@ -583,34 +517,10 @@ void format(const ordered_json& value, int indent, std::string& out) {
     }
 }
 
-std::size_t lineOf(std::string_view text, std::size_t byte, std::size_t& column) {
-    std::size_t line = 1;
-    column = 1;
-    for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-        if (text[i] == '\n') {
-            ++line;
-            column = 1;
-        } else {
-            ++column;
-        }
-    }
-    return line;
-}
-
 }  // namespace
 
 Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
-    json document;
-    try {
-        document = json::parse(text.begin(), text.end());
-    } catch (const json::parse_error& e) {
-        std::size_t column = 0;
-        const std::size_t line = lineOf(text, e.byte == 0 ? 0 : e.byte - 1, column);
-        std::string reason = e.what();
-        if (const auto p = reason.find("parse error"); p != std::string::npos) reason = reason.substr(p);
-        throw SceneError("", "invalid JSON at line " + std::to_string(line) + ", column " +
-                                 std::to_string(column) + ": " + reason);
-    }
+    const json document = parseJsonDocument(text);
     const Node root(document, "");
     root.allowOnly({"bauvox_scene", "name", "model", "volumes", "camera", "light", "clipping", "render"});
     const Node version = root.at("bauvox_scene");
@@ -701,6 +611,17 @@ std::string sceneToJson(const Scene& scene, const fs::path& baseDirectory) {
                      {"compositing", scene.render.compositing == Compositing::Merge ? "merge" : "interleaved"}};
     std::string text;
     format(out, 0, text);
+    return text + "\n";
+}
+
+LayerRegistration parseRegistration(std::string_view text) {
+    const json document = parseJsonDocument(text);
+    return parseRegistrationNode(Node(document, ""));
+}
+
+std::string registrationToJson(const LayerRegistration& registration) {
+    std::string text;
+    format(toJson(registration), 0, text);
     return text + "\n";
 }
 

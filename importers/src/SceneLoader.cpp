@@ -7,6 +7,10 @@
 #include "bauvox/core/SceneJson.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
+#include "bauvox/registration/ControlPointRegistration.hpp"
+#include "bauvox/registration/Estimation.hpp"
+#include "bauvox/registration/GlmConversion.hpp"
+#include "bauvox/registration/RegistrationError.hpp"
 
 namespace bauvox::importers {
 
@@ -32,6 +36,17 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
                                             std::to_string(layer.timeStep) + " but the volume has " +
                                             std::to_string(volume->timeStepCount()));
         }
+        if (layer.registration) {
+            // The control points place the volume: their estimate replaces the file's own transform.
+            Eigen::Matrix3Xd local, building;
+            registration::toMatrices(layer.registration->points, local, building);
+            try {
+                volume->setLocalToBuilding(
+                    registration::toGlm(registration::estimateTransform(local, building, layer.registration->model)));
+            } catch (const registration::RegistrationError& e) {
+                throw SceneError("volumes[" + std::to_string(i) + "].registration", e.what());
+            }
+        }
         data.volumes.push_back(std::move(volume));
         reportProgress(progress, static_cast<double>(i + 2) / steps, "loading");
     }
@@ -39,7 +54,12 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
 }
 
 SceneData loadSceneFile(const std::filesystem::path& file, const ProgressCallback& progress) {
-    return loadSceneData(readSceneFile(file), progress);
+    Scene scene = readSceneFile(file);
+    try {
+        return loadSceneData(scene, progress);
+    } catch (const SceneError& e) {
+        throw FileError(file, e.what());
+    }
 }
 
 }  // namespace bauvox::importers

@@ -13,6 +13,7 @@
 #include <glm/vec3.hpp>
 
 #include "bauvox/core/Camera.hpp"
+#include "bauvox/core/LayerRegistration.hpp"
 #include "bauvox/core/Mesh.hpp"
 #include "bauvox/core/RenderMode.hpp"
 #include "bauvox/core/TransferFunction.hpp"
@@ -125,6 +126,9 @@ struct VolumeLayer {
     std::optional<SubsetBox> subset;
     /// All must hold for a sample to be shown (AND).
     std::vector<LayerCondition> conditions;
+    /// Control points that place the volume: when set, the local -> building transform estimated
+    /// from them replaces the file's own; `transform` still applies after it.
+    std::optional<LayerRegistration> registration;
 
     bool operator==(const VolumeLayer&) const = default;
 };

@@ -19,6 +19,14 @@ Scene parseScene(std::string_view json, const std::filesystem::path& baseDirecto
 /// Serialises @p scene; file paths are written relative to @p baseDirectory where possible.
 std::string sceneToJson(const Scene& scene, const std::filesystem::path& baseDirectory);
 
+/// Parses a control-point document: the `registration` object of a scene layer on its own,
+/// `{"model": "similarity", "control_points": [{"name": "A", "local": [x, y, z], "building": [x, y, z]}, ...]}`.
+/// @throws SceneError naming the JSON path (too few points for the model, duplicate names, ...).
+LayerRegistration parseRegistration(std::string_view json);
+
+/// Serialises @p registration in the form parseRegistration reads.
+std::string registrationToJson(const LayerRegistration& registration);
+
 /// Reads and parses a scene file; paths in it are relative to its folder.
 /// @throws FileError whose message is "FILE: JSON-PATH: reason".
 Scene readSceneFile(const std::filesystem::path& file);

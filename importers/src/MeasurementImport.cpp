@@ -1,0 +1,118 @@
+#include "bauvox/importers/MeasurementImport.hpp"
+
+#include <cstdio>
+#include <fstream>
+
+#include "bauvox/core/DelimitedText.hpp"
+#include "bauvox/core/Error.hpp"
+#include "bauvox/importers/DztFile.hpp"
+#include "bauvox/importers/GprMaxFile.hpp"
+#include "bauvox/importers/GprSurvey.hpp"
+
+namespace bauvox::importers {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool isSurveyFile(const fs::path& file) {
+    if (delimited::lowerCase(file.extension().string()) != ".json") return false;
+    std::ifstream in(file, std::ios::binary);
+    std::string head(4096, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    return head.find("\"bauvox_gpr_survey\"") != std::string::npos;
+}
+
+std::string format(const char* pattern, auto... values) {
+    char text[512];
+    std::snprintf(text, sizeof text, pattern, values...);
+    return text;
+}
+
+std::string describe(const Volume& v) {
+    return format("%llu x %llu x %llu voxels", static_cast<unsigned long long>(v.dims()[0]),
+                  static_cast<unsigned long long>(v.dims()[1]), static_cast<unsigned long long>(v.dims()[2]));
+}
+
+MeasurementImport fromSurvey(const GprSurvey& survey, const ProgressCallback& progress) {
+    const GprVolumeResult built = buildGprVolume(survey, progress);
+    MeasurementImport out;
+    out.volume = built.volume;
+    out.report.push_back(format("georadar: %zu line(s), velocity %.4f m/ns, line spacing %.4f m -> %s of %.4g x %.4g x %.4g m",
+                                survey.lines.size(), built.velocity, built.lineSpacing, describe(*built.volume).c_str(),
+                                built.volume->spacing().x, built.volume->spacing().y, built.volume->spacing().z));
+    double minZero = 1e300, maxZero = -1e300;
+    for (double t : built.timeZeroNs) {
+        minZero = std::min(minZero, t);
+        maxZero = std::max(maxZero, t);
+    }
+    if (survey.processing.timeZero) out.report.push_back(format("time zero %.3f..%.3f ns", minZero, maxZero));
+    return out;
+}
+
+}  // namespace
+
+bool isMeasurementFile(const fs::path& file) {
+    const std::string ext = delimited::lowerCase(file.extension().string());
+    return hasPointCloudExtension(file) || ext == ".dzt" || isSurveyFile(file) || isGprMaxOutput(file);
+}
+
+MeasurementImport importMeasurement(const fs::path& file, const MeasurementImportOptions& options) {
+    const std::string ext = delimited::lowerCase(file.extension().string());
+    if (!fs::exists(file)) throw FileError(file, "no such file");
+    if (isSurveyFile(file)) return fromSurvey(readGprSurvey(file), options.progress);
+
+    const bool gprMax = isGprMaxOutput(file);
+    if (ext == ".dzt" || gprMax) {
+        GprSurvey survey;
+        survey.name = file.stem().string();
+        survey.velocity = options.velocity;
+        survey.relativePermittivity = options.relativePermittivity;
+        survey.processing = options.processing;
+        GprLine line;
+        line.file = file;
+        double spacing = 0.0;
+        std::size_t traces = 0;
+        if (gprMax) {
+            const GprProfile p = readGprMax(file);
+            spacing = p.traceSpacing;
+            traces = p.traceCount;
+        } else {
+            const DztHeader h = readDztHeader(file);
+            spacing = h.scansPerMetre > 0.0 ? 1.0 / h.scansPerMetre : 0.0;
+            traces = static_cast<std::size_t>(h.traceCount);
+        }
+        if (!(spacing > 0.0)) {
+            throw FileError(file, "the trace spacing is unknown: describe the line in a survey.json with its start and end");
+        }
+        survey.traceSpacing = spacing;
+        line.end = {spacing * static_cast<double>(traces > 1 ? traces - 1 : 1), 0.0, 0.0};
+        survey.lines.push_back(line);
+        return fromSurvey(survey, options.progress);
+    }
+    if (hasPointCloudExtension(file)) {
+        PointCloudReadOptions read;
+        read.columns = options.columns;
+        read.progress = options.progress;
+        const PointCloudFile cloud = readPointCloud(file, read);
+        ResampleOptions resample = options.resample;
+        resample.progress = options.progress;
+        const ResampleResult r = resamplePointCloud(cloud.cloud, resample);
+        MeasurementImport out;
+        out.volume = r.volume;
+        out.volume->setName(r.field);
+        out.report.push_back(format("read %zu points (%s, %llu invalid dropped)", cloud.cloud.size(), cloud.format.c_str(),
+                                    static_cast<unsigned long long>(cloud.invalidPoints)));
+        out.report.push_back(format("resampled field \"%s\" with the %s kernel, radius %.6g, voxel %.6g (median point spacing %.6g) -> %s",
+                                    r.field.c_str(), std::string(resampleKernelName(resample.kernel)).c_str(), r.radius,
+                                    r.voxelSize, r.medianSpacing, describe(*r.volume).c_str()));
+        out.report.push_back(format("coverage %.2f %% (%llu of %llu voxels have a point within the radius; the rest are empty)",
+                                    100.0 * r.coverage, static_cast<unsigned long long>(r.filledVoxels),
+                                    static_cast<unsigned long long>(r.volume->voxelCount())));
+        return out;
+    }
+    throw FileError(file, "not a measurement bauvox imports (point clouds: .pcd .ply .las .xyz .csv .txt; georadar: survey .json, .DZT, gprMax .h5)");
+}
+
+}  // namespace bauvox::importers
