@@ -27,9 +27,12 @@ endfunction()
 
 bauvox_add_test(NAME core_tests LABELS core
     SOURCES
+        core/DelimitedTextTest.cpp
         core/ImageTest.cpp
         core/MeshTest.cpp
+        core/PointCloudTest.cpp
         core/SceneJsonTest.cpp
+        core/SceneRegistrationJsonTest.cpp
         core/SizeLimitsTest.cpp
         core/TransferFunctionTest.cpp
         core/VolumeTest.cpp
@@ -41,6 +44,27 @@ bauvox_add_test(NAME importers_tests LABELS importers
         importers/SceneLoaderTest.cpp
         importers/VdbFileTest.cpp
     LIBS bauvox::importers bauvox::samples)
+
+# Measurements: point clouds, georadar, the scene's control points, and the bad-input harness.
+# HDF5 directly, to write malformed gprMax files.
+find_package(HDF5 REQUIRED COMPONENTS C)
+bauvox_add_test(NAME measurement_tests LABELS importers
+    SOURCES
+        importers/DztFileTest.cpp
+        importers/GprMaxFileTest.cpp
+        importers/GprProcessingTest.cpp
+        importers/GprSurveyTest.cpp
+        importers/MeasurementFuzzTest.cpp
+        importers/PointCloudReaderTest.cpp
+        importers/PointCloudResamplerTest.cpp
+        importers/SceneRegistrationTest.cpp
+    LIBS bauvox::importers bauvox::registration hdf5::hdf5)
+
+bauvox_add_test(NAME registration_tests LABELS registration
+    SOURCES
+        registration/ControlPointReaderTest.cpp
+        registration/EstimationTest.cpp
+    LIBS bauvox::registration)
 
 bauvox_add_test(NAME render_tests LABELS render
     SOURCES
