@@ -19,6 +19,7 @@ add_library(bauvox_importers STATIC
     src/pointcloud/LasReader.cpp
     src/pointcloud/PcdReader.cpp
     src/pointcloud/PlyReader.cpp
+    src/pointcloud/PlyWriter.cpp
     src/pointcloud/PointCloudReader.cpp
     src/pointcloud/PointCloudResampler.cpp
     src/pointcloud/TextPointReader.cpp

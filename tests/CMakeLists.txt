@@ -60,6 +60,11 @@ bauvox_add_test(NAME measurement_tests LABELS importers
         importers/SceneRegistrationTest.cpp
     LIBS bauvox::importers bauvox::registration hdf5::hdf5)
 
+bauvox_add_test(NAME samples_tests LABELS samples
+    SOURCES
+        samples/ConcreteSpecimenTest.cpp
+    LIBS bauvox::samples bauvox::importers bauvox::registration)
+
 bauvox_add_test(NAME registration_tests LABELS registration
     SOURCES
         registration/ControlPointReaderTest.cpp

@@ -1,5 +1,6 @@
 #include "Arguments.hpp"
 
+#include <algorithm>
 #include <charconv>
 
 namespace bauvox::app {
@@ -44,6 +45,11 @@ std::vector<std::string> Arguments::positionals(std::size_t count, std::string_v
         throw UsageError(args_.size() < count ? "missing " + std::string(what) : "unexpected argument " + args_[count]);
     }
     return args_;
+}
+
+std::vector<std::string> Arguments::positionals(std::size_t min, std::size_t max, std::string_view what) {
+    const std::size_t count = std::clamp(args_.size(), min, max);
+    return positionals(count, what);
 }
 
 std::pair<int, int> parseSize(const std::string& text) {

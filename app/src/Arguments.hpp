@@ -29,6 +29,9 @@ public:
     /// The remaining arguments, which must all be positional; expects exactly @p count of them.
     /// @throws UsageError naming the first unknown option or the count mismatch.
     std::vector<std::string> positionals(std::size_t count, std::string_view what);
+    /// As positionals(count, what), for commands with optional positional arguments: expects
+    /// between @p min and @p max of them.
+    std::vector<std::string> positionals(std::size_t min, std::size_t max, std::string_view what);
 
 private:
     std::vector<std::string> args_;

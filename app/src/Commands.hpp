@@ -11,5 +11,9 @@ int runRender(std::vector<std::string> args);
 int runBench(std::vector<std::string> args);
 /// `bauvox samples DIR`.
 int runSamples(std::vector<std::string> args);
+/// `bauvox import IN -o OUT.vdb [...]` (measurements: point clouds and georadar).
+int runImport(std::vector<std::string> args);
+/// `bauvox register [VOLUME] --points CP.csv [--model M] [-o OUT.vdb] [--json]`.
+int runRegister(std::vector<std::string> args);
 
 }  // namespace bauvox::app

@@ -26,6 +26,9 @@ commands:
   bench SCENE.json [--size WxH] [--frames N]
                        benchmark: render N frames orbiting the camera, print one JSON line
   samples DIR          write the bundled sample scenes into DIR
+  import IN -o OUT.vdb convert a measurement (point cloud, GPR survey or profile) into a volume
+  register [VOLUME] --points CP.csv [--model rigid|similarity|affine] [-o OUT.vdb] [--json]
+                       control points -> transform, with residuals; writes the registered volume
 
 options:
   --help               this text
@@ -50,6 +53,8 @@ int main(int argc, char** argv) {
         if (command == "render") return bauvox::app::runRender(std::move(args));
         if (command == "samples") return bauvox::app::runSamples(std::move(args));
         if (command == "bench") return bauvox::app::runBench(std::move(args));
+        if (command == "import") return bauvox::app::runImport(std::move(args));
+        if (command == "register") return bauvox::app::runRegister(std::move(args));
         std::fprintf(stderr, "bauvox: error: unknown command \"%s\" (see bauvox --help)\n", command.c_str());
         return 2;
     } catch (const bauvox::app::UsageError& e) {

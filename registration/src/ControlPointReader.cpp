@@ -1,12 +1,14 @@
 #include "bauvox/registration/ControlPointReader.hpp"
 
 #include <array>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "bauvox/core/AtomicFile.hpp"
 #include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/JsonNode.hpp"
@@ -113,6 +115,25 @@ std::vector<ControlPoint> parseControlPointCsv(std::string_view text, const fs::
     if (!haveHeader) throw FileError(file, "is empty: expected a header row and one row per control point");
     if (points.empty()) throw FileError(file, "has a header but no control points");
     return points;
+}
+
+void writeControlPointsCsv(const fs::path& file, std::span<const ControlPoint> points) {
+    writeFileAtomically(file, [&](std::ostream& out) {
+        out << "name,local_x,local_y,local_z,building_x,building_y,building_z\n";
+        char line[512];
+        for (const ControlPoint& p : points) {
+            const bool needsQuotes = p.name.find_first_of(",\"") != std::string::npos;
+            std::string name = p.name;
+            if (needsQuotes) {
+                name.clear();
+                for (char c : p.name) name += c == '"' ? std::string("\"\"") : std::string(1, c);
+                name = "\"" + name + "\"";
+            }
+            std::snprintf(line, sizeof line, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p.local.x, p.local.y, p.local.z,
+                          p.building.x, p.building.y, p.building.z);
+            out << name << line;
+        }
+    });
 }
 
 ControlPointFile readControlPoints(const fs::path& file) {

@@ -334,11 +334,13 @@ fs::path write(const fs::path& folder) {
 namespace bauvox::samples {
 
 std::vector<SampleInfo> availableSamples() {
-    return {{"ventilated-room", "a ventilated room with a seated person: air velocity and temperature"}};
+    return {{"ventilated-room", "a ventilated room with a seated person: air velocity and temperature"},
+            {"concrete-specimen", "a concrete test specimen with rebar and pipes: georadar and ultrasound, registered by control points"}};
 }
 
 std::vector<std::filesystem::path> writeSamples(const std::filesystem::path& directory) {
-    return {ventilated_room::write(directory / "ventilated-room")};
+    return {ventilated_room::write(directory / "ventilated-room"),
+            concrete_specimen::write(directory / "concrete-specimen")};
 }
 
 }  // namespace bauvox::samples

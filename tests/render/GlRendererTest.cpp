@@ -120,3 +120,18 @@ TEST_F(GlRendererTest, ResizingAndReuseGiveTheSameImage) {
     EXPECT_EQ(renderGl(large).width, 64);
     EXPECT_EQ(renderGl(small).rgba, first.rgba);
 }
+
+TEST_F(GlRendererTest, ConcreteSpecimenMatchesTheReference) {
+    // Two registered layers (georadar in metres, ultrasound in millimetres) over the rebar mesh.
+    test::TempDir dir;
+    const SceneData data = importers::loadSceneFile(samples::concrete_specimen::write(dir / "concrete-specimen"));
+    const FrameSetup f = prepareFrame(data, 160, 120);
+    const Image gl = renderGl(f);
+    const Image cpu = ReferenceRenderer().render(f);
+    const test::ImageDifference d = test::compareImages(gl, cpu);
+    EXPECT_LE(d.meanAbs, 1.0);
+    EXPECT_LE(d.fractionOver8, 0.01);
+    EXPECT_GT(test::distinctColours(gl), 1000u);
+    std::printf("[ GL/CPU   ] concrete specimen 160x120: mean %.3f, max %d, %.2f%% of pixels off by > 8\n", d.meanAbs,
+                d.maxAbs, 100.0 * d.fractionOver8);
+}

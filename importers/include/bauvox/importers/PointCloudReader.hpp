@@ -66,3 +66,11 @@ PointCloudInfo describePointCloud(const std::filesystem::path& file, const Point
 std::string pointCloudInfoJson(const PointCloudInfo& info);
 
 }  // namespace bauvox::importers
+
+namespace bauvox::importers {
+
+/// Writes @p cloud as binary little-endian PLY: x, y, z as double (no precision lost), every
+/// field as a float property of the same name. Written atomically. @throws FileError.
+void writePly(const std::filesystem::path& file, const PointCloud& cloud);
+
+}  // namespace bauvox::importers

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -31,6 +32,10 @@ struct ControlPointFile {
 ///         a value that is not a number, a duplicate or empty name, more than kMaxControlPoints),
 ///         for JSON the line (syntax) or JSON path (content).
 ControlPointFile readControlPoints(const std::filesystem::path& file);
+
+/// Writes @p points as the CSV readControlPoints reads (full double precision), atomically.
+/// @throws FileError.
+void writeControlPointsCsv(const std::filesystem::path& file, std::span<const ControlPoint> points);
 
 /// Parses CSV text as readControlPoints does; @p file names the source in errors.
 std::vector<ControlPoint> parseControlPointCsv(std::string_view text, const std::filesystem::path& file);

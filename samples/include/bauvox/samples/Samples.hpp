@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -44,6 +45,53 @@ Scene scene(const std::filesystem::path& folder);
 std::filesystem::path write(const std::filesystem::path& folder);
 
 }  // namespace ventilated_room
+
+/// The seed's concrete test specimen: a 1.5 x 1.0 x 0.3 m block on a lab floor with two layers of
+/// reinforcement near the top, one near the bottom and two pipes; scanned by georadar (parallel
+/// profile lines on the top face, GSSI DZT files + survey.json) and by ultrasound tomography
+/// (irregular reflectivity points in millimetres), each in its own local frame and registered by
+/// control points at the block's corners.
+namespace concrete_specimen {
+
+/// The block, building coordinates (metres): x 2.0..3.5, y 1.5..2.5, z 0..0.3.
+inline constexpr double kMinX = 2.0, kMinY = 1.5, kLength = 1.5, kWidth = 1.0, kThickness = 0.3;
+/// Relative permittivity of the concrete (wave velocity c / 3 = 0.0999 m/ns).
+inline constexpr double kPermittivity = 9.0;
+
+/// One straight reinforcing bar or pipe: axis from @p a to @p b, building coordinates.
+struct Inclusion {
+    std::string name;
+    glm::dvec3 a, b;
+    double radius;
+    /// GPR reflection coefficient (sign = polarity) and ultrasound reflectivity.
+    double radarReflection;
+    double ultrasoundReflection;
+};
+
+/// Every bar and pipe in the block.
+std::vector<Inclusion> inclusions();
+/// Floor, block (part "Concrete-Block"), bars ("Rebar-...") and pipes ("Pipe-...").
+Mesh buildMesh();
+/// Local GPR survey frame -> building: origin at the block's top north-west corner, x along
+/// building -y (the profile lines), y along building +x, z up.
+glm::dmat4 gprToBuilding();
+/// Local ultrasound frame (millimetres) -> building: origin at the top south-east corner, x along
+/// building -x, y along +y, z down (depth).
+glm::dmat4 ultrasoundToBuilding();
+/// The block's eight corners in the GPR frame and in the building (surveyed with 1.5 mm noise),
+/// named by position ("NW-top", "SE-bottom", ...).
+std::vector<ControlPoint> gprControlPoints();
+/// The same corners in the ultrasound frame (millimetres).
+std::vector<ControlPoint> ultrasoundControlPoints();
+/// The scene (paths relative to the sample folder). @p gprRange and @p ultrasoundRange are the
+/// value ranges the transfer functions span.
+Scene scene(const std::filesystem::path& folder, std::array<double, 2> gprRange, std::array<double, 2> ultrasoundRange);
+/// Writes the sample into @p folder: specimen.obj, gpr/line_NN.dzt + gpr/survey.json, gpr.vdb,
+/// ultrasound.ply, ultrasound.vdb, the two control-point CSV files and scene.json.
+/// @returns the scene file.
+std::filesystem::path write(const std::filesystem::path& folder);
+
+}  // namespace concrete_specimen
 
 /// Writes @p mesh as Wavefront OBJ with a companion MTL file (one material per part, named after
 /// the part), Z up. Written atomically. @throws FileError.
