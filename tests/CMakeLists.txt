@@ -87,5 +87,6 @@ bauvox_add_test(NAME render_gl_tests LABELS gl
 bauvox_add_test(NAME app_tests LABELS app
     SOURCES
         app/CommandLineTest.cpp
+        app/MeasurementCommandsTest.cpp
     LIBS bauvox::core)
 add_dependencies(app_tests bauvox)
