@@ -9,3 +9,4 @@ trap 'rm -rf "$tmp"' EXIT
 "$bauvox" samples "$tmp" > /dev/null
 mkdir -p docs/images
 "$bauvox" render "$tmp/ventilated-room/scene.json" -o docs/images/ventilated-room.png --size 800x600
+"$bauvox" render "$tmp/concrete-specimen/scene.json" -o docs/images/concrete-specimen.png --size 800x600

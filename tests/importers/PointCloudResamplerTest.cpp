@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <random>
 
 #include "bauvox/core/Error.hpp"
@@ -60,9 +62,9 @@ Errors compareInterior(const Volume& v, const glm::dvec3& offset, double margin)
 }  // namespace
 
 TEST(PointCloudResampler, ReproducesAnAnalyticFieldWithBothKernels) {
-    // 40000 random points in a unit cube (spacing ~0.03): the field's gradient is at most ~3.2,
-    // so averaging over a 0.08 radius errs by a few hundredths. Bounds measured, with margin
-    // (docs/resampling.md lists the measured figures).
+    // 40000 random points in a unit cube (spacing ~0.03), a field whose gradient reaches ~3.2.
+    // Measured: mean |error| 0.0047 (Shepard) / 0.0053 (Gaussian), largest 0.026; the bounds are
+    // twice that (docs/resampling.md).
     const PointCloud cloud = randomCloud(40000, glm::dvec3(0.0), 1);
     ResampleOptions options;
     options.voxelSize = 0.05;
@@ -74,9 +76,11 @@ TEST(PointCloudResampler, ReproducesAnAnalyticFieldWithBothKernels) {
         EXPECT_EQ(r.volume->dims(), (Dims3{21, 21, 21}));
         const Errors e = compareInterior(*r.volume, glm::dvec3(0.0), 0.1);
         EXPECT_GT(e.compared, 3000u);
-        EXPECT_LT(e.meanAbs, 0.03) << resampleKernelName(kernel);
-        EXPECT_LT(e.maxAbs, 0.12) << resampleKernelName(kernel);
+        EXPECT_LT(e.meanAbs, 0.011) << resampleKernelName(kernel);
+        EXPECT_LT(e.maxAbs, 0.053) << resampleKernelName(kernel);
         EXPECT_DOUBLE_EQ(r.coverage, 1.0) << "every voxel of a filled cube has a point within 0.08";
+        std::printf("[ figures  ] %s, 40000 points, voxel 0.05, radius 0.08: mean |error| %.4f, max %.4f over %llu interior voxels\n",
+                    std::string(resampleKernelName(kernel)).c_str(), e.meanAbs, e.maxAbs, static_cast<unsigned long long>(e.compared));
     }
 }
 
@@ -133,7 +137,9 @@ TEST(PointCloudResampler, KeepsGeoreferencedOffsetsExact) {
     const ResampleResult r = resamplePointCloud(cloud, options);
     EXPECT_EQ(r.volume->origin(), cloud.bounds().min);
     const Errors e = compareInterior(*r.volume, offset, 0.1);
-    EXPECT_LT(e.meanAbs, 0.03);  // the same as without the offset: nothing was lost to float rounding
+    EXPECT_LT(e.meanAbs, 0.011);  // the same as without the offset: nothing was lost to float rounding
+    EXPECT_LT(e.maxAbs, 0.053);
+    std::printf("[ figures  ] shepard with a 637 km offset: mean |error| %.4f, max %.4f\n", e.meanAbs, e.maxAbs);
 }
 
 TEST(PointCloudResampler, ShepardReturnsAPointsValueAtThePoint) {

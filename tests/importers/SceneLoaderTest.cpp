@@ -11,7 +11,7 @@ using namespace bauvox;
 TEST(SceneLoader, LoadsTheVentilatedRoomSample) {
     test::TempDir dir;
     const auto scenes = samples::writeSamples(dir.path());
-    ASSERT_EQ(scenes.size(), 1u);
+    ASSERT_EQ(scenes.size(), samples::availableSamples().size());  // the ventilated room comes first
     const SceneData data = importers::loadSceneFile(scenes[0]);
     ASSERT_TRUE(data.mesh);
     ASSERT_EQ(data.volumes.size(), 2u);

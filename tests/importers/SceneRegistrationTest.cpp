@@ -39,7 +39,7 @@ TEST(SceneRegistration, ControlPointsReplaceTheFilesTransformAndTheManualAdjustm
     const auto toBuilding = [](glm::dvec3 mm) { return glm::dvec3(5.0 - 0.001 * mm.y, 2.0 + 0.001 * mm.x, 0.001 * mm.z); };
     std::vector<ControlPoint> points;
     for (const glm::dvec3 mm : {glm::dvec3(0, 0, 0), glm::dvec3(30, 0, 0), glm::dvec3(0, 30, 0), glm::dvec3(30, 30, 30)}) {
-        points.push_back({"P" + std::to_string(points.size()), mm, toBuilding(mm)});
+        points.push_back({std::string("P").append(std::to_string(points.size())), mm, toBuilding(mm)});
     }
     const Scene scene = sceneWithControlPoints(dir, points);
     writeSceneFile(scene, dir / "scene.json");
@@ -54,7 +54,7 @@ TEST(SceneRegistration, ControlPointsReplaceTheFilesTransformAndTheManualAdjustm
 TEST(SceneRegistration, DegenerateControlPointsNameTheSceneAndTheLayer) {
     test::TempDir dir;
     std::vector<ControlPoint> line;
-    for (int i = 0; i < 4; ++i) line.push_back({"P" + std::to_string(i), {i * 10.0, 0, 0}, {i * 0.01, 0, 0}});
+    for (int i = 0; i < 4; ++i) line.push_back({std::string("P").append(std::to_string(i)), {i * 10.0, 0, 0}, {i * 0.01, 0, 0}});
     writeSceneFile(sceneWithControlPoints(dir, line), dir / "scene.json");
     try {
         importers::loadSceneFile(dir / "scene.json");

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -43,7 +45,7 @@ Eigen::Matrix3Xd apply(const Eigen::Matrix4d& m, const Eigen::Matrix3Xd& p) {
 std::vector<ControlPoint> pairs(const Eigen::Matrix3Xd& local, const Eigen::Matrix3Xd& building) {
     std::vector<ControlPoint> out;
     for (Eigen::Index i = 0; i < local.cols(); ++i) {
-        out.push_back({"P" + std::to_string(i), {local(0, i), local(1, i), local(2, i)}, {building(0, i), building(1, i), building(2, i)}});
+        out.push_back({std::string("P").append(std::to_string(i)), {local(0, i), local(1, i), local(2, i)}, {building(0, i), building(1, i), building(2, i)}});
     }
     return out;
 }
@@ -83,13 +85,16 @@ TEST(Estimation, NoisyDataStaysWithinTheNoise) {
     const Eigen::Matrix3Xd building = apply(truth, local) + noise(local.cols(), sigma, 7);
     for (RegistrationModel model : allRegistrationModels()) {
         const RegistrationResult r = registerControlPoints(pairs(local, building), model);
-        // RMS residual of a least-squares fit is below the noise (the fit absorbs some of it)...
-        EXPECT_LT(r.rms, 1.5 * sigma) << registrationModelName(model);
-        EXPECT_GT(r.rms, 0.2 * sigma) << registrationModelName(model);
+        // The RMS residual of a least-squares fit stays below the RMS of the 3D noise, sqrt(3) sigma
+        // (the fit absorbs some of it: 7 or 12 parameters from 30 coordinates)...
+        EXPECT_LT(r.rms, std::sqrt(3.0) * sigma) << registrationModelName(model);
+        EXPECT_GT(r.rms, 0.5 * sigma) << registrationModelName(model);
         // ...and the estimated transform moves every point within a few sigma of the truth.
         const Eigen::Matrix3Xd error = apply(r.matrix, local) - apply(truth, local);
         EXPECT_LT(error.colwise().norm().maxCoeff(), 3.0 * sigma) << registrationModelName(model);
         for (const PointResidual& p : r.points) EXPECT_FALSE(p.suspect) << p.name << " flagged on pure noise";
+        std::printf("[ figures  ] %-10s 10 points, sigma 2 mm: RMS residual %.2f mm, largest point error vs truth %.2f mm\n",
+                    std::string(registrationModelName(model)).c_str(), 1000.0 * r.rms, 1000.0 * error.colwise().norm().maxCoeff());
     }
 }
 
@@ -187,6 +192,12 @@ TEST(Estimation, LeaveOneOutFlagsTheMisPickedPoint) {
         EXPECT_EQ(r.points[i].suspect, i == 5) << r.points[i].name << " loo " << r.points[i].leaveOneOut;
     }
     EXPECT_NEAR(r.points[5].leaveOneOut, std::hypot(0.06, 0.03), 0.01);
+    double othersMax = 0.0;
+    for (std::size_t i = 0; i < r.points.size(); ++i) {
+        if (i != 5) othersMax = std::max(othersMax, r.points[i].leaveOneOut);
+    }
+    std::printf("[ figures  ] mis-picked point (67 mm off): residual %.1f mm, leave-one-out %.1f mm; others' leave-one-out at most %.1f mm\n",
+                1000.0 * r.points[5].residual, 1000.0 * r.points[5].leaveOneOut, 1000.0 * othersMax);
     // With exact data nothing is suspect, however small the residuals are relative to each other.
     const RegistrationResult exact = registerControlPoints(pairs(local, apply(truth, local)), RegistrationModel::Rigid);
     for (const PointResidual& p : exact.points) EXPECT_FALSE(p.suspect);

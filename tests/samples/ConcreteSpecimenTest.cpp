@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include <glm/gtc/matrix_inverse.hpp>
 
@@ -83,6 +84,7 @@ TEST_F(ConcreteSpecimen, GeoradarReflectionsSitOnTheUpperBars) {
     // half holds the pipes and the bottom bars, whose reflections are stronger than some bars'.)
     const std::array<double, 2> range = *data_->scene.volumes[0].valueRange;
     int checked = 0;
+    double worst = 0.0, worstRatio = 0.0;
     for (const concrete_specimen::Inclusion& bar : concrete_specimen::inclusions()) {
         if (bar.name != "Rebar-Top-X") continue;
         const double top = bar.a.z + bar.radius;
@@ -100,10 +102,14 @@ TEST_F(ConcreteSpecimen, GeoradarReflectionsSitOnTheUpperBars) {
             const double halfway = bar.a.y + (bar.a.y < 2.3 ? 0.1 : -0.1);
             const double between = sampleAt(*data_, 0, {x, halfway, top});
             EXPECT_LT(between, 0.35 * best) << "between the bars at y = " << halfway;
+            worst = std::max(worst, std::abs(bestZ - top));
+            worstRatio = std::max(worstRatio, between / best);
             ++checked;
         }
     }
     EXPECT_EQ(checked, 15);
+    std::printf("[ figures  ] georadar peak vs bar top: largest offset %.1f mm over 15 places; between bars at most %.0f %% of the peak\n",
+                1000.0 * worst, 100.0 * worstRatio);
 }
 
 TEST_F(ConcreteSpecimen, UltrasoundShowsThePipes) {
