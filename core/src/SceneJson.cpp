@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bauvox/core/AtomicFile.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/JsonNode.hpp"
 
@@ -640,25 +641,7 @@ Scene readSceneFile(const fs::path& file) {
 
 void writeSceneFile(const Scene& scene, const fs::path& file) {
     const std::string text = sceneToJson(scene, fs::absolute(file).parent_path());
-    fs::path temporary = file;
-    temporary += ".part";
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (!out) throw FileError(file, "cannot open for writing");
-        out << text;
-        out.flush();
-        if (!out) {
-            out.close();
-            fs::remove(temporary);
-            throw FileError(file, "write failed");
-        }
-    }
-    std::error_code ec;
-    fs::rename(temporary, file, ec);
-    if (ec) {
-        fs::remove(temporary);
-        throw FileError(file, "cannot move the written file into place: " + ec.message());
-    }
+    writeFileAtomically(file, [&](std::ostream& out) { out << text; });
 }
 
 }  // namespace bauvox

@@ -80,4 +80,43 @@ private:
     std::size_t pos_ = 0;
 };
 
+/// Splits a byte buffer that belongs to @p file into lines at '\n', counting them; each line comes
+/// back without surrounding blanks or a Windows '\r'.
+class LineCursor {
+public:
+    /// Lines longer than @p maxLength bytes are refused (a binary file read as text).
+    LineCursor(std::span<const char> data, const std::filesystem::path& file, std::size_t maxLength = std::size_t{1} << 20)
+        : data_(data), file_(&file), maxLength_(maxLength) {}
+
+    /// The next line into @p line; false at the end of the data.
+    /// @throws FileError "line N is longer than ... bytes".
+    bool next(std::string_view& line) {
+        if (pos_ >= data_.size()) return false;
+        const char* begin = data_.data() + pos_;
+        const auto* newline = static_cast<const char*>(std::memchr(begin, '\n', data_.size() - pos_));
+        const std::size_t length = newline ? static_cast<std::size_t>(newline - begin) : data_.size() - pos_;
+        ++number_;
+        if (length > maxLength_) {
+            throw FileError(*file_, "line " + std::to_string(number_) + " is longer than " + std::to_string(maxLength_) + " bytes");
+        }
+        pos_ += length + (newline ? 1 : 0);
+        std::string_view text(begin, length);
+        while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
+        while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) text.remove_suffix(1);
+        line = text;
+        return true;
+    }
+    /// The number of the line last returned (1-based).
+    std::size_t lineNumber() const noexcept { return number_; }
+    /// Offset of the first byte after the line last returned.
+    std::size_t position() const noexcept { return pos_; }
+
+private:
+    std::span<const char> data_;
+    const std::filesystem::path* file_;
+    std::size_t maxLength_;
+    std::size_t pos_ = 0;
+    std::size_t number_ = 0;
+};
+
 }  // namespace bauvox::importers::detail

@@ -10,11 +10,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path writeText(const fs::path& file, const std::string& text) {
-    std::ofstream(file, std::ios::binary) << text;
-    return file;
-}
-
 const char* kHeader = "name,local_x,local_y,local_z,building_x,building_y,building_z\n";
 
 /// Corners of a 1 x 1 x 1 m cube, local millimetres -> building metres shifted by (10, 20, 0).
@@ -34,7 +29,7 @@ std::string cubeControlPoints(bool misPick) {
 
 TEST(MeasurementCommands, RegisterPrintsResidualsAndJsonWithoutAVolume) {
     test::TempDir dir;
-    const fs::path cp = writeText(dir / "cp.csv", cubeControlPoints(false));
+    const fs::path cp = test::writeFile(dir / "cp.csv", cubeControlPoints(false));
     const auto table = test::runBauvox({"register", "--points", cp.string()});
     ASSERT_EQ(table.exitCode, 0) << table.err;
     EXPECT_NE(table.out.find("residual [m]"), std::string::npos) << table.out;
@@ -52,7 +47,7 @@ TEST(MeasurementCommands, RegisterPrintsResidualsAndJsonWithoutAVolume) {
 
 TEST(MeasurementCommands, RegisterFlagsAMisPickedPoint) {
     test::TempDir dir;
-    const fs::path cp = writeText(dir / "cp.csv", cubeControlPoints(true));
+    const fs::path cp = test::writeFile(dir / "cp.csv", cubeControlPoints(true));
     const auto r = test::runBauvox({"register", "--points", cp.string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.out.find("SUSPECT"), std::string::npos) << r.out;
@@ -65,14 +60,14 @@ TEST(MeasurementCommands, ImportThenRegisterWritesAPlacedVolume) {
     for (int i = 0; i <= 20; ++i) {
         for (int j = 0; j <= 20; ++j) xyz += std::to_string(50 * i) + " " + std::to_string(50 * j) + " 500 " + std::to_string(i + j) + "\n";
     }
-    const fs::path cloud = writeText(dir / "scan.xyz", xyz);
+    const fs::path cloud = test::writeFile(dir / "scan.xyz", xyz);
     const auto import = test::runBauvox({"import", cloud.string(), "-o", (dir / "scan.vdb").string(), "--field", "column4",
                                          "--voxel-size", "100", "--radius", "80"});
     ASSERT_EQ(import.exitCode, 0) << import.err;
     EXPECT_NE(import.err.find("coverage 100.00 %"), std::string::npos) << import.err;
     EXPECT_NE(import.out.find((dir / "scan.vdb").string()), std::string::npos);
 
-    const fs::path cp = writeText(dir / "cp.csv", cubeControlPoints(false));
+    const fs::path cp = test::writeFile(dir / "cp.csv", cubeControlPoints(false));
     const auto reg = test::runBauvox({"register", (dir / "scan.vdb").string(), "--points", cp.string(), "-o",
                                       (dir / "placed.vdb").string(), "--json"});
     ASSERT_EQ(reg.exitCode, 0) << reg.err;
@@ -100,7 +95,7 @@ TEST(MeasurementCommands, ImportsAGeoradarProfileAndExplainsBadInput) {
     EXPECT_EQ(badKernel.exitCode, 2);
     EXPECT_NE(badKernel.err.find("--kernel is shepard or gaussian"), std::string::npos);
 
-    const fs::path line = writeText(dir / "line.csv", std::string(kHeader) + "A,0,0,0,0,0,0\nB,1,1,1,1,1,1\nC,2,2,2,2,2,2\n");
+    const fs::path line = test::writeFile(dir / "line.csv", std::string(kHeader) + "A,0,0,0,0,0,0\nB,1,1,1,1,1,1\nC,2,2,2,2,2,2\n");
     const auto collinear = test::runBauvox({"register", "--points", line.string()});
     EXPECT_EQ(collinear.exitCode, 1);
     EXPECT_EQ(collinear.err.rfind("bauvox: error: " + line.string() + ": the control points are collinear", 0), 0u) << collinear.err;

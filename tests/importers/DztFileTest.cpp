@@ -14,17 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string readBytes(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
-
-fs::path writeBytes(const test::TempDir& dir, const std::string& name, const std::string& bytes) {
-    const fs::path p = dir / name;
-    std::ofstream(p, std::ios::binary) << bytes;
-    return p;
-}
-
 std::string errorOf(const fs::path& file) {
     try {
         readDzt(file);
@@ -116,23 +105,23 @@ TEST(DztFile, WritesAndReadsBackTwoInterleavedChannels) {
 
 TEST(DztFile, BadHeadersAndTruncationGiveClearErrors) {
     test::TempDir dir;
-    const std::string real = readBytes(test::sharedData("gpr/gssi_single/FILE____032.DZT"));
+    const std::string real = test::readFile(test::sharedData("gpr/gssi_single/FILE____032.DZT"));
     const auto patched = [&](std::size_t at, std::uint16_t value) {
         std::string s = real;
         std::memcpy(s.data() + at, &value, 2);
         return s;
     };
-    const fs::path truncated = writeBytes(dir, "a.dzt", real.substr(0, real.size() - 100));
+    const fs::path truncated = test::writeFile(dir / "a.dzt", real.substr(0, real.size() - 100));
     EXPECT_EQ(errorOf(truncated), truncated.string() + ": truncated: 1064860 data bytes are not whole traces of 1024 bytes "
                                                        "(512 samples x 2 bytes x 1 channels)");
-    EXPECT_NE(errorOf(writeBytes(dir, "b.dzt", real.substr(0, 500))).find("shorter than a DZT header"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "c.dzt", patched(6, 12))).find("rh_bits = 12"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "d.dzt", patched(4, 0))).find("rh_nsamp = 0"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "e.dzt", patched(52, 60))).find("rh_nchan = 60"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "f.dzt", real.substr(0, 1024))).find("no traces"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "b.dzt", real.substr(0, 500))).find("shorter than a DZT header"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "c.dzt", patched(6, 12))).find("rh_bits = 12"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "d.dzt", patched(4, 0))).find("rh_nsamp = 0"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "e.dzt", patched(52, 60))).find("rh_nchan = 60"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "f.dzt", real.substr(0, 1024))).find("no traces"), std::string::npos);
     std::string range = real;
     const float badRange = -1.0f;
     std::memcpy(range.data() + 26, &badRange, 4);
-    EXPECT_NE(errorOf(writeBytes(dir, "g.dzt", range)).find("rhf_range"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "g.dzt", range)).find("rhf_range"), std::string::npos);
     EXPECT_NE(errorOf(dir / "missing.dzt").find("no such file"), std::string::npos);
 }

@@ -94,14 +94,11 @@ TEST(GprMaxFile, MalformedFilesGiveClearErrors) {
     EXPECT_NE(errorOf(makeFile(dir / "b.h5", 20, 3, -1.0, 20)).find("\"dt\""), std::string::npos);
     EXPECT_NE(errorOf(makeFile(dir / "c.h5", 20, 3, 1e-11, 20, false)).find("dataset /rxs/rx1/Ez not found"), std::string::npos);
     EXPECT_NE(errorOf(makeFile(dir / "d.h5", 20, 3, 1e-11, 20), "Ex").find("/rxs/rx1/Ex is missing"), std::string::npos);
-    const fs::path notHdf5 = dir / "e.h5";
-    std::ofstream(notHdf5) << "not an hdf5 file";
+    const fs::path notHdf5 = test::writeFile(dir / "e.h5", "not an hdf5 file");
     EXPECT_NE(errorOf(notHdf5).find("not an HDF5 file"), std::string::npos);
     // Truncated: the real file cut in half.
     const fs::path real = test::sharedData("gpr/gprmax_synthetic/cylinder_Bscan_2D.h5");
-    std::ifstream in(real, std::ios::binary);
-    std::string bytes{std::istreambuf_iterator<char>(in), {}};
-    const fs::path half = dir / "half.h5";
-    std::ofstream(half, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    const std::string bytes = test::readFile(real);
+    const fs::path half = test::writeFile(dir / "half.h5", bytes.substr(0, bytes.size() / 2));
     EXPECT_NE(errorOf(half).find(half.string() + ": "), std::string::npos) << errorOf(half);
 }

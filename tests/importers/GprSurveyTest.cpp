@@ -42,11 +42,6 @@ GprProfile barProfile() {
     return p;
 }
 
-fs::path writeText(const fs::path& file, const std::string& text) {
-    std::ofstream(file, std::ios::binary) << text;
-    return file;
-}
-
 /// Five lines at y = 0, 0.05, ... 0.2, alternately scanned forwards and backwards.
 fs::path writeSurvey(const test::TempDir& dir, const std::string& extra = "") {
     DztHeader h;
@@ -67,7 +62,7 @@ fs::path writeSurvey(const test::TempDir& dir, const std::string& extra = "") {
         const std::string a = "[0, " + std::to_string(y) + "]", b = "[0.8, " + std::to_string(y) + "]";
         lines += std::string(i ? ",\n" : "") + "{\"file\": \"" + name + "\", \"start\": " + (i % 2 ? b : a) + ", \"end\": " + (i % 2 ? a : b) + "}";
     }
-    return writeText(dir / "survey.json", "{\"bauvox_gpr_survey\": 1, \"name\": \"bars\", \"velocity\": 0.1, " + extra +
+    return test::writeFile(dir / "survey.json", "{\"bauvox_gpr_survey\": 1, \"name\": \"bars\", \"velocity\": 0.1, " + extra +
                                              "\"grid\": {\"along\": 0.01, \"depth\": 0.005, \"max_depth\": 0.25},\n"
                                              "\"processing\": {\"migration\": {\"aperture\": 0.15}, \"envelope\": true, \"gain\": \"none\"},\n"
                                              "\"lines\": [" + lines + "]}");
@@ -132,7 +127,7 @@ TEST(GprSurvey, InterpolatesBetweenLinesOnAFinerCrossGrid) {
 TEST(GprSurvey, BadSurveysGiveClearErrors) {
     test::TempDir dir;
     writeSurvey(dir);
-    const auto survey = [&](const std::string& body) { return writeText(dir / "bad.json", body); };
+    const auto survey = [&](const std::string& body) { return test::writeFile(dir / "bad.json", body); };
     EXPECT_NE(errorOf(survey(R"({"bauvox_gpr_survey": 1, "lines": []})")).find("lines: expected at least 1 elements"), std::string::npos);
     EXPECT_NE(errorOf(survey(R"({"bauvox_gpr_survey": 1, "lines": [{"file": "line0.dzt", "start": [0], "end": [1, 0]}]})"))
                   .find("lines[0].start: expected an array of 3 numbers"), std::string::npos);

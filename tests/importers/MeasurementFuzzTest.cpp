@@ -23,11 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string readBytes(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
-
 /// xorshift64*: deterministic on every platform.
 struct Random {
     std::uint64_t state;
@@ -95,13 +90,13 @@ void readCloud(const fs::path& f) { importers::readPointCloud(f); }
 
 TEST_F(MeasurementFuzz, PointCloudReadersSurviveTruncationAndCorruption) {
     for (const char* name : {"bunny.pcd", "simple.las", "bunny.ply"}) {
-        const std::string original = readBytes(test::sharedData(std::string("pointcloud/") + name));
+        const std::string original = test::readFile(test::sharedData(std::string("pointcloud/") + name));
         const Outcome o = fuzz(dir, name, original, readCloud, 40, 150);
         EXPECT_GT(o.refused, 0) << name;
     }
     // The compressed office scan and the large LAS: fewer, they are bigger.
-    fuzz(dir, "office1.pcd", readBytes(test::sharedData("pointcloud/office1.pcd")), readCloud, 12, 40);
-    fuzz(dir, "autzen.las", readBytes(test::sharedData("pointcloud/autzen_trim.las")), readCloud, 8, 30, true);
+    fuzz(dir, "office1.pcd", test::readFile(test::sharedData("pointcloud/office1.pcd")), readCloud, 12, 40);
+    fuzz(dir, "autzen.las", test::readFile(test::sharedData("pointcloud/autzen_trim.las")), readCloud, 8, 30, true);
     fuzz(dir, "points.csv", "x,y,z,intensity\n1,2,3,4\n5,6,7,8\n9,10,11,12\n", readCloud, 20, 200);
     fuzz(dir, "scan.ply",
          "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
@@ -110,9 +105,9 @@ TEST_F(MeasurementFuzz, PointCloudReadersSurviveTruncationAndCorruption) {
 }
 
 TEST_F(MeasurementFuzz, GeoradarReadersSurviveTruncationAndCorruption) {
-    const std::string dzt = readBytes(test::sharedData("gpr/gssi_single/FILE____032.DZT"));
+    const std::string dzt = test::readFile(test::sharedData("gpr/gssi_single/FILE____032.DZT"));
     fuzz(dir, "line.dzt", dzt, [](const fs::path& f) { importers::readDzt(f); }, 30, 200, true);
-    const std::string h5 = readBytes(test::sharedData("gpr/gprmax_synthetic/cylinder_Bscan_2D.h5"));
+    const std::string h5 = test::readFile(test::sharedData("gpr/gprmax_synthetic/cylinder_Bscan_2D.h5"));
     fuzz(dir, "bscan.h5", h5, [](const fs::path& f) { importers::readGprMax(f); }, 30, 60, true);
     const std::string survey = R"({"bauvox_gpr_survey": 1, "velocity": 0.1, "grid": {"along": 0.01},
         "processing": {"migration": true, "envelope": true},

@@ -15,12 +15,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path writeBytes(const test::TempDir& dir, const std::string& name, const std::string& bytes) {
-    const fs::path p = dir / name;
-    std::ofstream(p, std::ios::binary) << bytes;
-    return p;
-}
-
 template <class T> void put(std::string& out, T value, std::endian order = std::endian::little) {
     char raw[sizeof(T)];
     std::memcpy(raw, &value, sizeof(T));
@@ -155,7 +149,7 @@ TEST(PointCloudReader, DescribeGivesTheInfoJson) {
 TEST(PointCloudReader, ReadsEveryLasPointFormatWithScaleAndOffset) {
     test::TempDir dir;
     for (unsigned format = 0; format <= 10; ++format) {
-        const fs::path file = writeBytes(dir, std::string("f").append(std::to_string(format)).append(".las"), lasFile(format, 5, format == 3 ? 4 : 0));
+        const fs::path file = test::writeFile(dir / std::string("f").append(std::to_string(format)).append(".las"), lasFile(format, 5, format == 3 ? 4 : 0));
         const PointCloudFile read = readPointCloud(file);
         ASSERT_EQ(read.cloud.size(), 5u) << format;
         EXPECT_NEAR(read.cloud.positions()[4].x, 500000.004, 1e-9) << format;
@@ -183,20 +177,20 @@ TEST(PointCloudReader, LasBadHeadersGiveClearErrors) {
     test::TempDir dir;
     std::string lying = lasFile(1, 10);
     putAt<std::uint64_t>(lying, 247, 1'000'000'000'000ull);  // absurd count
-    EXPECT_NE(errorOf(writeBytes(dir, "lying.las", lying)).find("truncated: the header announces 1000000000000 points"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "lying.las", lying)).find("truncated: the header announces 1000000000000 points"), std::string::npos);
     std::string shortRecord = lasFile(3, 2);
     putAt<std::uint16_t>(shortRecord, 105, 20);
-    EXPECT_NE(errorOf(writeBytes(dir, "short.las", shortRecord)).find("point record length 20 is shorter than point format 3 needs (34)"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "short.las", shortRecord)).find("point record length 20 is shorter than point format 3 needs (34)"), std::string::npos);
     std::string badFormat = lasFile(1, 2);
     badFormat[104] = 11;
-    EXPECT_NE(errorOf(writeBytes(dir, "fmt.las", badFormat)).find("point data format 11 is not defined"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "fmt.las", badFormat)).find("point data format 11 is not defined"), std::string::npos);
     std::string zeroScale = lasFile(1, 2);
     putAt<double>(zeroScale, 131, 0.0);
-    EXPECT_NE(errorOf(writeBytes(dir, "scale.las", zeroScale)).find("scale or offset"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "scale.las", zeroScale)).find("scale or offset"), std::string::npos);
     std::string version = lasFile(1, 2);
     version[25] = 9;
-    EXPECT_NE(errorOf(writeBytes(dir, "version.las", version)).find("LAS version 1.9 is not supported"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "stub.las", "LASF\x01")).find("truncated"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "version.las", version)).find("LAS version 1.9 is not supported"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "stub.las", "LASF\x01")).find("truncated"), std::string::npos);
 }
 
 TEST(PointCloudReader, ReadsPcdAsciiBinaryAndCompressedAlike) {
@@ -234,7 +228,7 @@ TEST(PointCloudReader, ReadsPcdAsciiBinaryAndCompressedAlike) {
 
     for (const auto& [name, bytes] : {std::pair{std::string("a.pcd"), ascii}, {std::string("b.pcd"), header + "DATA binary\n" + binary},
                                       {std::string("c.pcd"), compressed}}) {
-        const PointCloudFile read = readPointCloud(writeBytes(dir, name, bytes));
+        const PointCloudFile read = readPointCloud(test::writeFile(dir / name, bytes));
         ASSERT_EQ(read.cloud.size(), 2u) << name;
         EXPECT_EQ(read.invalidPoints, 1u) << name;
         EXPECT_EQ(read.cloud.columnNames(),
@@ -252,24 +246,24 @@ TEST(PointCloudReader, ReadsPcdAsciiBinaryAndCompressedAlike) {
 TEST(PointCloudReader, PcdBadHeadersGiveClearErrors) {
     test::TempDir dir;
     const std::string start = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
-    EXPECT_NE(errorOf(writeBytes(dir, "a.pcd", start + "WIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n")).find("POINTS 3 does not equal WIDTH x HEIGHT = 4"),
+    EXPECT_NE(errorOf(test::writeFile(dir / "a.pcd", start + "WIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n")).find("POINTS 3 does not equal WIDTH x HEIGHT = 4"),
               std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "b.pcd", start + "WIDTH 5000000000\nHEIGHT 5000000000\nDATA binary\n")).find("WIDTH x HEIGHT"),
+    EXPECT_NE(errorOf(test::writeFile(dir / "b.pcd", start + "WIDTH 5000000000\nHEIGHT 5000000000\nDATA binary\n")).find("WIDTH x HEIGHT"),
               std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "c.pcd", start + "WIDTH 1000\nPOINTS 1000\nDATA binary\n" + std::string(24, '\0'))).find("truncated"),
+    EXPECT_NE(errorOf(test::writeFile(dir / "c.pcd", start + "WIDTH 1000\nPOINTS 1000\nDATA binary\n" + std::string(24, '\0'))).find("truncated"),
               std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "d.pcd", start + "WIDTH 2\nPOINTS 2\nDATA ascii\n1 2 3\n1 2 x\n")).find("data row 2: value 3: \"x\" is not a number"),
+    EXPECT_NE(errorOf(test::writeFile(dir / "d.pcd", start + "WIDTH 2\nPOINTS 2\nDATA ascii\n1 2 3\n1 2 x\n")).find("data row 2: value 3: \"x\" is not a number"),
               std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "e.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nDATA ascii\n")).find("SIZE 3 is invalid"),
+    EXPECT_NE(errorOf(test::writeFile(dir / "e.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nDATA ascii\n")).find("SIZE 3 is invalid"),
               std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "f.pcd", "VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n")).find("needs the fields x, y and z"),
+    EXPECT_NE(errorOf(test::writeFile(dir / "f.pcd", "VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n")).find("needs the fields x, y and z"),
               std::string::npos);
     std::string corrupt = start + "WIDTH 2\nPOINTS 2\nDATA binary_compressed\n";
     put<std::uint32_t>(corrupt, 3);
     put<std::uint32_t>(corrupt, 24);
     corrupt += std::string("\x40\x00\x00", 3);  // a back reference before any output
-    EXPECT_NE(errorOf(writeBytes(dir, "g.pcd", corrupt)).find("LZF data is corrupt"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "h.pcd", start + "WIDTH 1\n")).find("no DATA line"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "g.pcd", corrupt)).find("LZF data is corrupt"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "h.pcd", start + "WIDTH 1\n")).find("no DATA line"), std::string::npos);
 }
 
 TEST(PointCloudReader, ReadsPlyInAllThreeEncodings) {
@@ -297,14 +291,14 @@ TEST(PointCloudReader, ReadsPlyInAllThreeEncodings) {
             put<float>(body, i == 0 ? 0.5f : 0.25f, order);
         }
         const std::string file = header(order == std::endian::little ? "binary_little_endian" : "binary_big_endian") + body;
-        const PointCloudFile read = readPointCloud(writeBytes(dir, order == std::endian::little ? "le.ply" : "be.ply", file));
+        const PointCloudFile read = readPointCloud(test::writeFile(dir / (order == std::endian::little ? "le.ply" : "be.ply"), file));
         ASSERT_EQ(read.cloud.size(), 2u);
         EXPECT_EQ(read.cloud.positions()[0].x, 500000.125);
         EXPECT_EQ(read.cloud.positions()[1].z, 4.0);
         EXPECT_EQ(read.cloud.field("red")->values[0], 200.0);
         EXPECT_EQ(read.cloud.field("intensity")->values[1], 0.25);
     }
-    const PointCloudFile read = readPointCloud(writeBytes(dir, "a.ply", ascii));
+    const PointCloudFile read = readPointCloud(test::writeFile(dir / "a.ply", ascii));
     ASSERT_EQ(read.cloud.size(), 2u);
     EXPECT_EQ(read.cloud.columnNames(), (std::vector<std::string>{"x", "y", "z", "red", "intensity"}));
     EXPECT_EQ(read.cloud.positions()[1].x, 500001.5);
@@ -313,51 +307,51 @@ TEST(PointCloudReader, ReadsPlyInAllThreeEncodings) {
 TEST(PointCloudReader, PlyBadInputGivesClearErrors) {
     test::TempDir dir;
     const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
-    EXPECT_NE(errorOf(writeBytes(dir, "a.ply", head + std::string(12, '\0'))).find("truncated: 1000000000000 vertices"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "b.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n4 5 abc\n"))
+    EXPECT_NE(errorOf(test::writeFile(dir / "a.ply", head + std::string(12, '\0'))).find("truncated: 1000000000000 vertices"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "b.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n4 5 abc\n"))
                   .find("line 9: vertex 1 property z: \"abc\" is not a number"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "c.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n"))
+    EXPECT_NE(errorOf(test::writeFile(dir / "c.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n"))
                   .find("truncated"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "d.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n")).find("unknown property type \"float128\""),
+    EXPECT_NE(errorOf(test::writeFile(dir / "d.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n")).find("unknown property type \"float128\""),
               std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "e.ply", "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int i\nend_header\n3 0 1 2\n")).find("has no vertex element"),
+    EXPECT_NE(errorOf(test::writeFile(dir / "e.ply", "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int i\nend_header\n3 0 1 2\n")).find("has no vertex element"),
               std::string::npos);
     const std::string lists = "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list uint int i\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
     std::string hugeList = lists;
     put<std::uint32_t>(hugeList, 4000000000u);
-    EXPECT_NE(errorOf(writeBytes(dir, "f.ply", hugeList)).find("list length"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "g.ply", "ply\nformat ascii 1.0\nelement vertex 1\n")).find("no end_header"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "f.ply", hugeList)).find("list length"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "g.ply", "ply\nformat ascii 1.0\nelement vertex 1\n")).find("no end_header"), std::string::npos);
 }
 
 TEST(PointCloudReader, ReadsTextWithHeaderDelimiterAndColumnMapping) {
     test::TempDir dir;
-    const PointCloudFile csv = readPointCloud(writeBytes(dir, "a.csv", "X,Y,Z,Intensity\n636001.761,848935.203,406.26,12\n1,2,3,4\n"));
+    const PointCloudFile csv = readPointCloud(test::writeFile(dir / "a.csv", "X,Y,Z,Intensity\n636001.761,848935.203,406.26,12\n1,2,3,4\n"));
     ASSERT_EQ(csv.cloud.size(), 2u);
     EXPECT_EQ(csv.cloud.positions()[0].x, 636001.761);
     EXPECT_EQ(csv.cloud.columnNames(), (std::vector<std::string>{"x", "y", "z", "intensity"}));
 
-    const PointCloudFile xyz = readPointCloud(writeBytes(dir, "b.xyz", "# scan\n1 2 3 0.5 9\n4\t5 6 0.25 8\n"));
+    const PointCloudFile xyz = readPointCloud(test::writeFile(dir / "b.xyz", "# scan\n1 2 3 0.5 9\n4\t5 6 0.25 8\n"));
     EXPECT_EQ(xyz.cloud.columnNames(), (std::vector<std::string>{"x", "y", "z", "column4", "column5"}));
     EXPECT_EQ(xyz.cloud.field("column4")->values[1], 0.25);
 
     PointCloudReadOptions mapping;
     mapping.columns = {"value", "x", "-", "y", "z"};
-    const PointCloudFile mapped = readPointCloud(writeBytes(dir, "c.txt", "7;1;99;2;3\n8;4;99;5;6\n"), mapping);
+    const PointCloudFile mapped = readPointCloud(test::writeFile(dir / "c.txt", "7;1;99;2;3\n8;4;99;5;6\n"), mapping);
     EXPECT_EQ(mapped.cloud.positions()[1], glm::dvec3(4, 5, 6));
     EXPECT_EQ(mapped.cloud.columnNames(), (std::vector<std::string>{"x", "y", "z", "value"}));
 
-    const PointCloudFile cloudCompare = readPointCloud(writeBytes(dir, "d.txt", "//X,Y,Z,Scalar\n1,2,3,4\n"));
+    const PointCloudFile cloudCompare = readPointCloud(test::writeFile(dir / "d.txt", "//X,Y,Z,Scalar\n1,2,3,4\n"));
     EXPECT_NE(cloudCompare.cloud.field("scalar"), nullptr);
 }
 
 TEST(PointCloudReader, TextErrorsNameTheLine) {
     test::TempDir dir;
-    const fs::path bad = writeBytes(dir, "a.xyz", "1 2 3\n4 5 6\n7 8 nine\n");
+    const fs::path bad = test::writeFile(dir / "a.xyz", "1 2 3\n4 5 6\n7 8 nine\n");
     EXPECT_EQ(errorOf(bad), bad.string() + ": line 3: column 3 (\"z\"): \"nine\" is not a number");
-    EXPECT_NE(errorOf(writeBytes(dir, "b.xyz", "1 2 3\n4 5\n")).find("line 2: has 2 columns, expected at least 3"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "c.csv", "a,b,c\n1,2,3\n")).find("names no x, y and z"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "d.csv", "# only a comment\n")).find("has no points"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "e.csv", "")).find("file is empty"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "b.xyz", "1 2 3\n4 5\n")).find("line 2: has 2 columns, expected at least 3"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "c.csv", "a,b,c\n1,2,3\n")).find("names no x, y and z"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "d.csv", "# only a comment\n")).find("has no points"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "e.csv", "")).find("file is empty"), std::string::npos);
     EXPECT_NE(errorOf(dir / "missing.pcd").find("no such file"), std::string::npos);
-    EXPECT_NE(errorOf(writeBytes(dir, "f.e57", "x")).find("unsupported point cloud format"), std::string::npos);
+    EXPECT_NE(errorOf(test::writeFile(dir / "f.e57", "x")).find("unsupported point cloud format"), std::string::npos);
 }

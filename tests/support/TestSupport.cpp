@@ -36,6 +36,16 @@ fs::path sharedData(const std::string& relative) {
     return p;
 }
 
+fs::path writeFile(const fs::path& file, const std::string& bytes) {
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+    return file;
+}
+
+std::string readFile(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
 std::shared_ptr<Volume> constantVolume(const Dims3& dims, float value, double spacing, const glm::dvec3& origin) {
     auto v = std::make_shared<Volume>(dims, ScalarType::Float32);
     for (float& x : v->mutableValues<float>()) x = value;

@@ -31,6 +31,12 @@ private:
 /// ../shared/data/<relative>. The test fails (never skips) when the file is missing: CI has it.
 std::filesystem::path sharedData(const std::string& relative);
 
+/// Writes @p bytes to @p file (replacing it) and returns the path: fixtures for reader tests.
+std::filesystem::path writeFile(const std::filesystem::path& file, const std::string& bytes);
+
+/// The whole content of @p file (empty when it cannot be read).
+std::string readFile(const std::filesystem::path& file);
+
 /// A float32 volume of @p dims filled with @p value; spacing 1, origin 0 unless given.
 std::shared_ptr<Volume> constantVolume(const Dims3& dims, float value, double spacing = 1.0,
                                        const glm::dvec3& origin = glm::dvec3(0.0));

@@ -51,17 +51,12 @@ std::uint64_t parseCount(const fs::path& file, std::size_t line, const std::stri
 PcdHeader parseHeader(const fs::path& file, std::span<const char> bytes) {
     PcdHeader h;
     std::vector<std::string> sizes, types, counts;
-    std::size_t pos = 0, line = 0;
+    LineCursor lines(bytes, file);
     bool haveData = false;
     while (!haveData) {
-        if (pos >= bytes.size()) throw FileError(file, "truncated header: no DATA line");
-        const auto* begin = bytes.data() + pos;
-        const auto* nl = static_cast<const char*>(std::memchr(begin, '\n', bytes.size() - pos));
-        const std::size_t len = nl ? static_cast<std::size_t>(nl - begin) : bytes.size() - pos;
-        if (len > 1u << 20) throw FileError(file, "header line " + std::to_string(line + 1) + " is absurdly long");
-        const std::string_view text = delimited::trimLine({begin, len});
-        pos += len + (nl ? 1 : 0);
-        ++line;
+        std::string_view text;
+        if (!lines.next(text)) throw FileError(file, "truncated header: no DATA line");
+        const std::size_t line = lines.lineNumber();
         if (text.empty() || text.front() == '#') continue;
         auto words = delimited::splitFields(text, delimited::kWhitespace);
         const std::string key = delimited::lowerCase(words[0]);
@@ -98,7 +93,7 @@ PcdHeader parseHeader(const fs::path& file, std::span<const char> bytes) {
             throw FileError(file, "header line " + std::to_string(line) + ": unknown PCD header entry \"" + key + "\"");
         }
     }
-    h.dataOffset = pos;
+    h.dataOffset = lines.position();
     if (h.fields.empty()) throw FileError(file, "the header has no FIELDS");
     if (sizes.size() != h.fields.size() || types.size() != h.fields.size()) {
         throw FileError(file, "FIELDS, SIZE and TYPE disagree in length (" + std::to_string(h.fields.size()) + ", " +
@@ -246,22 +241,17 @@ PointCloudFile readPcd(const fs::path& file, std::span<const char> bytes, const 
         }
         // An ascii point takes at least two bytes per value: reserve no more than the file can hold.
         builder.reserve(std::min<std::uint64_t>(h.points, data.size() / (2 * tokens) + 1));
-        std::size_t pos = 0, line = 0;
+        LineCursor rows(data, file);
         std::uint64_t done = 0;
         std::vector<double> row(tokens);
         while (done < h.points) {
-            if (pos >= data.size()) {
+            std::string_view text;
+            if (!rows.next(text)) {
                 throw FileError(file, "truncated: the header announces " + std::to_string(h.points) + " points, the data has " + std::to_string(done));
             }
-            const auto* begin = data.data() + pos;
-            const auto* nl = static_cast<const char*>(std::memchr(begin, '\n', data.size() - pos));
-            const std::size_t len = nl ? static_cast<std::size_t>(nl - begin) : data.size() - pos;
-            pos += len + (nl ? 1 : 0);
-            ++line;
-            const std::string_view text = delimited::trimLine({begin, len});
             if (text.empty()) continue;
             const auto words = delimited::splitFields(text, delimited::kWhitespace);
-            const std::string where = "data row " + std::to_string(line) + ": ";
+            const std::string where = "data row " + std::to_string(rows.lineNumber()) + ": ";
             if (words.size() != tokens) {
                 throw FileError(file, where + "has " + std::to_string(words.size()) + " values, the header declares " + std::to_string(tokens));
             }

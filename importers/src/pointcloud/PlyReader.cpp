@@ -143,17 +143,12 @@ PointCloudFile readPly(const fs::path& file, std::span<const char> bytes, const 
     // ---- header
     std::vector<PlyElement> elements;
     std::optional<PlyFormat> format;
-    std::size_t pos = 0, line = 0;
+    LineCursor lines(bytes, file, std::size_t{1} << 16);
     bool ended = false;
     while (!ended) {
-        if (pos >= bytes.size()) throw FileError(file, "truncated header: no end_header line");
-        const auto* begin = bytes.data() + pos;
-        const auto* nl = static_cast<const char*>(std::memchr(begin, '\n', bytes.size() - pos));
-        const std::size_t len = nl ? static_cast<std::size_t>(nl - begin) : bytes.size() - pos;
-        if (len > 1u << 16) throw FileError(file, "header line " + std::to_string(line + 1) + " is absurdly long");
-        pos += len + (nl ? 1 : 0);
-        ++line;
-        const std::string_view text = delimited::trimLine({begin, len});
+        std::string_view text;
+        if (!lines.next(text)) throw FileError(file, "truncated header: no end_header line");
+        const std::size_t line = lines.lineNumber();
         const auto words = delimited::splitFields(text, delimited::kWhitespace);
         const std::string where = "header line " + std::to_string(line) + ": ";
         if (line == 1) {
@@ -227,6 +222,7 @@ PointCloudFile readPly(const fs::path& file, std::span<const char> bytes, const 
     CloudBuilder builder(file, names);
     std::vector<double> row(vertex.properties.size());
     std::vector<double> values(names.size());
+    const std::size_t pos = lines.position();
     const std::span<const char> data = bytes.subspan(pos);
     const auto emit = [&]() {
         for (std::size_t f = 0; f < fieldProperty.size(); ++f) values[f] = row[fieldProperty[f]];
@@ -236,7 +232,7 @@ PointCloudFile readPly(const fs::path& file, std::span<const char> bytes, const 
     };
 
     if (*format == PlyFormat::Ascii) {
-        TokenReader tokens(data, line + 1, file);
+        TokenReader tokens(data, lines.lineNumber() + 1, file);
         for (auto e = elements.begin(); e != elements.end(); ++e) {
             const bool isVertex = e == vertexIt;
             if (isVertex) builder.reserve(std::min<std::uint64_t>(e->count, tokens.remaining() / (2 * std::max<std::size_t>(1, e->properties.size())) + 1));

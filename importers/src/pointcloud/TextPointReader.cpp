@@ -5,6 +5,7 @@
 #include <array>
 #include <cstring>
 
+#include "../ByteCursor.hpp"
 #include "CloudBuilder.hpp"
 #include "bauvox/core/DelimitedText.hpp"
 
@@ -19,30 +20,23 @@ struct Line {
     std::size_t number;
 };
 
-/// Iterates over the non-comment lines of @p data.
+/// Iterates over the lines of @p data that are neither blank nor comments.
 class LineReader {
 public:
-    explicit LineReader(std::span<const char> data) : data_(data) {}
+    LineReader(std::span<const char> data, const fs::path& file) : lines_(data, file) {}
     bool next(Line& out) {
-        while (pos_ < data_.size()) {
-            const auto* begin = data_.data() + pos_;
-            const auto* nl = static_cast<const char*>(std::memchr(begin, '\n', data_.size() - pos_));
-            const std::size_t len = nl ? static_cast<std::size_t>(nl - begin) : data_.size() - pos_;
-            pos_ += len + (nl ? 1 : 0);
-            ++number_;
-            const std::string_view text = delimited::trimLine({begin, len});
+        std::string_view text;
+        while (lines_.next(text)) {
             if (delimited::isCommentOrBlank(text)) continue;
-            out = {text, number_};
+            out = {text, lines_.lineNumber()};
             return true;
         }
         return false;
     }
-    std::size_t position() const noexcept { return pos_; }
+    std::size_t position() const noexcept { return lines_.position(); }
 
 private:
-    std::span<const char> data_;
-    std::size_t pos_ = 0;
-    std::size_t number_ = 0;
+    LineCursor lines_;
 };
 
 bool allNumbers(const std::vector<std::string>& fields) {
@@ -55,7 +49,7 @@ bool allNumbers(const std::vector<std::string>& fields) {
 }  // namespace
 
 PointCloudFile readTextPoints(const fs::path& file, std::span<const char> bytes, const PointCloudReadOptions& options) {
-    LineReader lines(bytes);
+    LineReader lines(bytes, file);
     Line first;
     if (!lines.next(first)) throw FileError(file, "has no points");
     const char delimiter = delimited::detectDelimiter(first.text);
