@@ -49,6 +49,7 @@ constexpr int kUltrasoundPoints = 60000;
 constexpr double kUltrasoundDeadZoneMm = 15.0;  // the transducers see nothing this close
 
 constexpr double kBarRadius = 0.008;  // 16 mm bars
+constexpr double kGprThreshold = 0.55;  // of the display range: the georadar boundary surface
 constexpr double kTopCover = 0.045;
 
 /// Deterministic pseudo-random numbers (xorshift64*), the same on every platform.
@@ -291,9 +292,13 @@ Scene scene(const fs::path& folder, std::array<double, 2> gprRange, std::array<d
     VolumeLayer gpr;
     gpr.name = "georadar";
     gpr.file = folder / "gpr.vdb";
-    gpr.mode = RenderMode::Maximum;
+    // The seed's "georadar boundary shader" and its "white rods": a lit surface where the
+    // reflection amplitude crosses 55 % of the display range, enveloping each reflector.
+    gpr.mode = RenderMode::Boundary;
     gpr.valueRange = gprRange;
-    // The seed's "white rods": bright where the reflection is strong, nothing elsewhere.
+    gpr.surface.threshold = gprRange[0] + kGprThreshold * (gprRange[1] - gprRange[0]);
+    gpr.surface.material.colour = {0.95, 0.95, 0.97};
+    // For switching to maximum: the same reflections as bright rods, nothing below the threshold.
     gpr.transferFunction = TransferFunction({{0.0, {0.55, 0.62, 0.75}}, {1.0, {1.0, 1.0, 1.0}}},
                                             {{0.0, 0.0}, {0.35, 0.0}, {0.6, 0.55}, {1.0, 0.95}});
     gpr.registration = LayerRegistration{RegistrationModel::Similarity, gprControlPoints()};

@@ -131,7 +131,7 @@ TEST_F(GlRendererTest, ConcreteSpecimenMatchesTheReference) {
     const test::ImageDifference d = test::compareImages(gl, cpu);
     EXPECT_LE(d.meanAbs, 1.0);
     EXPECT_LE(d.fractionOver8, 0.01);
-    EXPECT_GT(test::distinctColours(gl), 1000u);
+    EXPECT_GT(test::distinctColours(gl), 500u) << "not blank or uniform";
     std::printf("[ GL/CPU   ] concrete specimen 160x120: mean %.3f, max %d, %.2f%% of pixels off by > 8\n", d.meanAbs,
                 d.maxAbs, 100.0 * d.fractionOver8);
 }

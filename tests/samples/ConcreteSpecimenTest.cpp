@@ -98,10 +98,13 @@ TEST_F(ConcreteSpecimen, GeoradarReflectionsSitOnTheUpperBars) {
                 }
             }
             EXPECT_NEAR(bestZ, top, 0.01) << "bar at y = " << bar.a.y << ", x = " << x;
-            EXPECT_GT((best - range[0]) / (range[1] - range[0]), 0.6) << "shown bright: above the opacity ramp's knee";
+            ASSERT_TRUE(data_->scene.volumes[0].surface.threshold);
+            EXPECT_GT(best, *data_->scene.volumes[0].surface.threshold) << "inside the boundary surface the scene draws";
+            EXPECT_GT((best - range[0]) / (range[1] - range[0]), 0.6);
             const double halfway = bar.a.y + (bar.a.y < 2.3 ? 0.1 : -0.1);
             const double between = sampleAt(*data_, 0, {x, halfway, top});
             EXPECT_LT(between, 0.35 * best) << "between the bars at y = " << halfway;
+            EXPECT_LT(between, *data_->scene.volumes[0].surface.threshold) << "outside the surface between the bars";
             worst = std::max(worst, std::abs(bestZ - top));
             worstRatio = std::max(worstRatio, between / best);
             ++checked;
