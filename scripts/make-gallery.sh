@@ -35,6 +35,9 @@ shot cross-section     "$room" "${temperature[@]}" --mode cross-section
 shot transparent-opaque-boundary "$room" "${velocity[@]}" --mode transparent-opaque-boundary
 shot cloud             "$room" "${velocity[@]}" --mode cloud
 shot sample-default    "$room"
-if [ -f "$tmp/concrete-specimen/scene.json" ]; then
-    shot concrete-specimen "$tmp/concrete-specimen/scene.json"
-fi
+specimen="$tmp/concrete-specimen/scene.json"
+shot concrete-specimen "$specimen"
+shot concrete-georadar-cross-section "$specimen" --only georadar --layer georadar --mode cross-section --cut y,z
+shot concrete-ultrasound-boundary "$specimen" --only ultrasound --layer ultrasound --mode boundary
+shot concrete-ultrasound-cloud "$specimen" --only ultrasound --layer ultrasound --mode cloud
+shot concrete-georadar-transparent-boundary "$specimen" --only georadar --layer georadar --mode transparent-boundary

@@ -40,7 +40,8 @@ const char* SceneOverrides::help() {
   --threshold V       surface threshold, data units
   --range LO,HI       transfer-function value range, data units
   --colormap PRESET   grayscale, viridis, cool-warm, jet (keeps the opacity)
-  --cut AXIS=POS,...  cross-section planes in local metres, e.g. x=2.5,z=1.2 (the others off)
+  --cut AXIS[=POS],.. cross-section planes in local metres, e.g. x=2.5,z (z: through the middle;
+                      the others off)
   --step S            sample step along the rays, metres
   --only NAME         show only this layer
 )";
@@ -110,10 +111,13 @@ void SceneOverrides::apply(Scene& scene) const {
             const std::string item = cut->substr(start, end - start);
             const auto eq = item.find('=');
             const std::string axis = item.substr(0, eq);
-            if (eq == std::string::npos || (axis != "x" && axis != "y" && axis != "z")) {
-                throw UsageError("--cut wants AXIS=POSITION items (x, y or z), got \"" + item + "\"");
+            if (axis != "x" && axis != "y" && axis != "z") {
+                throw UsageError("--cut wants AXIS or AXIS=POSITION items (x, y or z), got \"" + item + "\"");
             }
-            target->cuts[static_cast<std::size_t>(axis[0] - 'x')] = CutPlane{true, parseNumber(item.substr(eq + 1), "--cut")};
+            // Without a position the plane goes through the middle of the volume.
+            const std::optional<double> position =
+                eq == std::string::npos ? std::nullopt : std::optional<double>(parseNumber(item.substr(eq + 1), "--cut"));
+            target->cuts[static_cast<std::size_t>(axis[0] - 'x')] = CutPlane{true, position};
             start = end + 1;
         }
     }

@@ -14,7 +14,7 @@ namespace bauvox::app {
 ///   --threshold V       its surface threshold (data units)
 ///   --range LO,HI       its transfer-function value range
 ///   --colormap PRESET   its transfer-function colours (the opacity is kept)
-///   --cut AXIS=POS,...  its cross-section planes, e.g. "x=2.5,z=1.2" (local metres); others off
+///   --cut AXIS[=POS],.. its cross-section planes, e.g. "x=2.5,z" (local metres; z alone: the middle); others off
 ///   --step S            the global sample step (metres)
 ///   --only NAME         shows only this layer (hides the others)
 struct SceneOverrides {
