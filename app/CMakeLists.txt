@@ -1,5 +1,39 @@
-# app: the `bauvox` executable (command line; the Qt viewer joins it in its own issue).
-# The only target allowed to link Qt.
+# app: the `bauvox` executable (command line and the Qt viewer). The only folder allowed to use Qt.
+find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGLWidgets Concurrent)
+
+# The viewer as a library, so the viewer tests drive the very same widgets.
+add_library(bauvox_viewer STATIC
+    src/viewer/BackgroundTask.cpp
+    src/viewer/CameraNavigator.cpp
+    src/viewer/ImportDialog.cpp
+    src/viewer/LayerPlacement.cpp
+    src/viewer/MainWindow.cpp
+    src/viewer/PanelArea.cpp
+    src/viewer/ParameterGroup.cpp
+    src/viewer/RenderView.cpp
+    src/viewer/SceneDocument.cpp
+    src/viewer/SceneTree.cpp
+    src/viewer/ValueProbe.cpp
+    src/viewer/panels/ColourPanel.cpp
+    src/viewer/panels/GlobalPanels.cpp
+    src/viewer/panels/LayerPanels.cpp
+    src/viewer/panels/ModelPanel.cpp
+    src/viewer/panels/ScenePanel.cpp
+    src/viewer/widgets/ColourButton.cpp
+    src/viewer/widgets/ColourLegend.cpp
+    src/viewer/widgets/ColourMath.cpp
+    src/viewer/widgets/LegendTicks.cpp
+    src/viewer/widgets/NumberSlider.cpp
+    src/viewer/widgets/TransferFunctionEditor.cpp
+)
+add_library(bauvox::viewer ALIAS bauvox_viewer)
+set_target_properties(bauvox_viewer PROPERTIES AUTOMOC ON)
+target_include_directories(bauvox_viewer PUBLIC src)
+target_compile_definitions(bauvox_viewer PRIVATE BAUVOX_VERSION="${PROJECT_VERSION}")
+target_link_libraries(bauvox_viewer
+    PUBLIC Qt6::Widgets Qt6::OpenGLWidgets bauvox::core bauvox::importers bauvox::render
+    PRIVATE Qt6::Concurrent bauvox_warnings)
+
 add_executable(bauvox
     src/Arguments.cpp
     src/BenchCommand.cpp
@@ -9,9 +43,10 @@ add_executable(bauvox
     src/SamplesCommand.cpp
     src/SceneOverrides.cpp
     src/TerminalProgress.cpp
+    src/ViewCommand.cpp
     src/main.cpp
 )
 target_compile_definitions(bauvox PRIVATE BAUVOX_VERSION="${PROJECT_VERSION}")
-target_link_libraries(bauvox PRIVATE bauvox::core bauvox::importers bauvox::registration bauvox::render bauvox::samples
+target_link_libraries(bauvox PRIVATE bauvox::core bauvox::importers bauvox::registration bauvox::render bauvox::samples bauvox::viewer
     nlohmann_json::nlohmann_json bauvox_warnings)
 set_target_properties(bauvox PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")

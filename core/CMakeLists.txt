@@ -4,6 +4,7 @@ add_library(bauvox_core STATIC
     src/Camera.cpp
     src/DelimitedText.cpp
     src/Error.cpp
+    src/Histogram.cpp
     src/Image.cpp
     src/JsonNode.cpp
     src/LayerRegistration.cpp

@@ -15,5 +15,10 @@ int runSamples(std::vector<std::string> args);
 int runImport(std::vector<std::string> args);
 /// `bauvox register [VOLUME] --points CP.csv [--model M] [-o OUT.vdb] [--json]`.
 int runRegister(std::vector<std::string> args);
+/// `bauvox view [SCENE] [--screenshot FILE.png] [--size WxH]`: the Qt viewer.
+int runView(std::vector<std::string> args);
+/// True when a window system is reachable (an X11 or Wayland display, or a Qt platform chosen
+/// explicitly), so the viewer can open.
+bool displayAvailable();
 
 }  // namespace bauvox::app

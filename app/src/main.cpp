@@ -29,6 +29,8 @@ commands:
   import IN -o OUT.vdb convert a measurement (point cloud, GPR survey or profile) into a volume
   register [VOLUME] --points CP.csv [--model rigid|similarity|affine] [-o OUT.vdb] [--json]
                        control points -> transform, with residuals; writes the registered volume
+  view [SCENE.json] [--screenshot FILE.png] [--size WxH]
+                       open the viewer (bauvox with no command does too, when there is a display)
 
 options:
   --help               this text
@@ -39,6 +41,7 @@ options:
 
 int main(int argc, char** argv) {
     std::vector<std::string> args(argv + 1, argv + argc);
+    if (args.empty() && bauvox::app::displayAvailable()) args.push_back("view");
     if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
         std::fputs(kUsage, args.empty() ? stderr : stdout);
         return args.empty() ? 2 : 0;
@@ -55,6 +58,7 @@ int main(int argc, char** argv) {
         if (command == "bench") return bauvox::app::runBench(std::move(args));
         if (command == "import") return bauvox::app::runImport(std::move(args));
         if (command == "register") return bauvox::app::runRegister(std::move(args));
+        if (command == "view") return bauvox::app::runView(std::move(args));
         std::fprintf(stderr, "bauvox: error: unknown command \"%s\" (see bauvox --help)\n", command.c_str());
         return 2;
     } catch (const bauvox::app::UsageError& e) {

@@ -518,18 +518,31 @@ void format(const ordered_json& value, int indent, std::string& out) {
     }
 }
 
+/// A document's format version: an integer this build reads (1 .. @p supported).
+void checkFormatVersion(const Node& version, int supported) {
+    const long long v = version.integer(1, 1'000'000);
+    if (v > supported) {
+        version.fail("format version " + std::to_string(v) + " is newer than this bauvox reads (" + std::to_string(supported) + ")");
+    }
+}
+
+/// The whole of a text file. @throws FileError ("cannot open <what>", "read error").
+std::string readTextFile(const fs::path& file, const char* what) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw FileError(file, std::string("cannot open ") + what);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw FileError(file, "read error");
+    return text.str();
+}
+
 }  // namespace
 
 Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
     const json document = parseJsonDocument(text);
     const Node root(document, "");
     root.allowOnly({"bauvox_scene", "name", "model", "volumes", "camera", "light", "clipping", "render"});
-    const Node version = root.at("bauvox_scene");
-    const long long v = version.integer(1, 1'000'000);
-    if (v > kSceneFormatVersion) {
-        version.fail("format version " + std::to_string(v) + " is newer than this bauvox reads (" +
-                     std::to_string(kSceneFormatVersion) + ")");
-    }
+    checkFormatVersion(root.at("bauvox_scene"), kSceneFormatVersion);
     Scene scene;
     if (auto n = root.find("name")) scene.name = n->string();
     if (auto n = root.find("model")) {
@@ -627,13 +640,9 @@ std::string registrationToJson(const LayerRegistration& registration) {
 }
 
 Scene readSceneFile(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw FileError(file, "cannot open scene file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw FileError(file, "read error");
+    const std::string text = readTextFile(file, "scene file");
     try {
-        return parseScene(text.str(), fs::absolute(file).parent_path());
+        return parseScene(text, fs::absolute(file).parent_path());
     } catch (const SceneError& e) {
         throw FileError(file, e.what());
     }
@@ -641,6 +650,37 @@ Scene readSceneFile(const fs::path& file) {
 
 void writeSceneFile(const Scene& scene, const fs::path& file) {
     const std::string text = sceneToJson(scene, fs::absolute(file).parent_path());
+    writeFileAtomically(file, [&](std::ostream& out) { out << text; });
+}
+
+TransferFunction parseColourTable(std::string_view text) {
+    const json document = parseJsonDocument(text);
+    const Node root(document, "");
+    root.allowOnly({"bauvox_colour_table", "transfer_function"});
+    checkFormatVersion(root.at("bauvox_colour_table"), kColourTableFormatVersion);
+    return parseTransferFunction(root.at("transfer_function"));
+}
+
+std::string colourTableToJson(const TransferFunction& tf) {
+    ordered_json out = ordered_json::object();
+    out["bauvox_colour_table"] = kColourTableFormatVersion;
+    out["transfer_function"] = toJson(tf);
+    std::string text;
+    format(out, 0, text);
+    return text + "\n";
+}
+
+TransferFunction readColourTableFile(const fs::path& file) {
+    const std::string text = readTextFile(file, "colour table");
+    try {
+        return parseColourTable(text);
+    } catch (const SceneError& e) {
+        throw FileError(file, e.what());
+    }
+}
+
+void writeColourTableFile(const TransferFunction& tf, const fs::path& file) {
+    const std::string text = colourTableToJson(tf);
     writeFileAtomically(file, [&](std::ostream& out) { out << text; });
 }
 

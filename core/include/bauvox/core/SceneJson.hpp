@@ -35,4 +35,22 @@ Scene readSceneFile(const std::filesystem::path& file);
 /// @throws FileError.
 void writeSceneFile(const Scene& scene, const std::filesystem::path& file);
 
+/// The colour-table file version this build reads and writes ("bauvox_colour_table": 1).
+inline constexpr int kColourTableFormatVersion = 1;
+
+/// Parses a colour-table document: `{"bauvox_colour_table": 1, "transfer_function": {...}}`, the
+/// inner object exactly as a layer's `transfer_function` in a scene (docs/scene-format.md).
+/// @throws SceneError naming the JSON path and the reason.
+TransferFunction parseColourTable(std::string_view json);
+
+/// Serialises @p tf as a colour-table document.
+std::string colourTableToJson(const TransferFunction& tf);
+
+/// Reads a colour-table file (the viewer's "save/load colour table").
+/// @throws FileError whose message is "FILE: JSON-PATH: reason".
+TransferFunction readColourTableFile(const std::filesystem::path& file);
+
+/// Writes @p tf to @p file as a colour-table document, atomically. @throws FileError.
+void writeColourTableFile(const TransferFunction& tf, const std::filesystem::path& file);
+
 }  // namespace bauvox

@@ -1,0 +1,604 @@
+#include "viewer/MainWindow.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDialogButtonBox>
+#include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QPainter>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSettings>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QStatusBar>
+#include <QStyle>
+#include <QToolBar>
+#include <QUndoStack>
+#include <QVBoxLayout>
+
+#include "bauvox/core/Error.hpp"
+#include "bauvox/core/Image.hpp"
+#include "bauvox/core/SceneJson.hpp"
+#include "bauvox/importers/MeshImporter.hpp"
+#include "bauvox/importers/VolumeReader.hpp"
+#include "viewer/PanelArea.hpp"
+#include "viewer/RenderView.hpp"
+#include "viewer/SceneDocument.hpp"
+#include "viewer/SceneTree.hpp"
+#include "viewer/panels/ModelPanel.hpp"
+
+namespace bauvox::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kMaxRecentFiles = 8;
+const char* const kRecentKey = "recentScenes";
+
+/// A toolbar icon drawn from a short text (the platform theme has no icons for "look along X").
+QIcon letterIcon(const QString& text, const QColor& colour) {
+    QPixmap pixmap(32, 32);
+    pixmap.fill(Qt::transparent);
+    QPainter p(&pixmap);
+    p.setRenderHint(QPainter::Antialiasing);
+    p.setPen(QPen(colour.darker(130), 2));
+    p.setBrush(colour.lighter(170));
+    p.drawRoundedRect(QRectF(2, 2, 28, 28), 6, 6);
+    QFont f = p.font();
+    f.setBold(true);
+    f.setPixelSize(text.size() > 1 ? 12 : 18);
+    p.setFont(f);
+    p.setPen(colour.darker(180));
+    p.drawText(QRectF(0, 0, 32, 32), Qt::AlignCenter, text);
+    return QIcon(pixmap);
+}
+
+/// Camera icon for the snapshot action.
+QIcon snapshotIcon() {
+    QPixmap pixmap(32, 32);
+    pixmap.fill(Qt::transparent);
+    QPainter p(&pixmap);
+    p.setRenderHint(QPainter::Antialiasing);
+    p.setPen(QPen(QColor(60, 60, 60), 2));
+    p.setBrush(QColor(200, 200, 210));
+    p.drawRoundedRect(QRectF(3, 9, 26, 18), 4, 4);
+    p.drawRect(QRectF(11, 5, 10, 5));
+    p.setBrush(QColor(90, 120, 180));
+    p.drawEllipse(QPointF(16, 18), 6, 6);
+    return QIcon(pixmap);
+}
+
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new SceneDocument(this)) {
+    setAcceptDrops(true);
+    view_ = new RenderView(*document_, this);
+    setCentralWidget(view_);
+
+    tree_ = new SceneTree(*document_);
+    panels_ = new PanelArea(*document_, view_);
+    auto* controls = new QSplitter(Qt::Vertical);
+    controls->addWidget(tree_);
+    controls->addWidget(panels_);
+    controls->setStretchFactor(0, 1);
+    controls->setStretchFactor(1, 3);
+    controls->setSizes({220, 560});
+    auto* dock = new QDockWidget(tr("Scene"), this);
+    dock->setObjectName(QStringLiteral("sceneDock"));
+    dock->setWidget(controls);
+    dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+    dock->setMinimumWidth(380);
+    addDockWidget(Qt::RightDockWidgetArea, dock);
+
+    connect(tree_, &SceneTree::groupSelected, panels_, &PanelArea::showGroup);
+    if (auto* model = qobject_cast<ModelPanel*>(panels_->panel(ParameterGroup::Model))) {
+        connect(model, &ModelPanel::loadModelRequested, this, [this] {
+            const QString file = QFileDialog::getOpenFileName(this, tr("Load a building model"), QString(),
+                                                              tr("Building models (*.ifc *.obj *.gltf *.glb *.ply *.stl *.fbx *.dae);;All files (*)"));
+            if (file.isEmpty()) return;
+            ImportRequest r;
+            r.kind = ImportRequest::Kind::BuildingModel;
+            r.file = file.toStdString();
+            startImport(r);
+        });
+    }
+
+    probeLabel_ = new QLabel(this);
+    probeLabel_->setMinimumWidth(200);
+    frameLabel_ = new QLabel(this);
+    progress_ = new QProgressBar(this);
+    progress_->setRange(0, 1000);
+    progress_->setMaximumWidth(200);
+    progress_->setTextVisible(false);
+    progress_->hide();
+    statusBar()->addWidget(probeLabel_, 1);
+    statusBar()->addPermanentWidget(progress_);
+    statusBar()->addPermanentWidget(frameLabel_);
+    connect(view_, &RenderView::probeTextChanged, probeLabel_, &QLabel::setText);
+    connect(view_, &RenderView::frameRendered, this, [this](double ms, bool full, int reduction) {
+        QString text = tr("%1 ms/frame (%2 frames/s)").arg(ms, 0, 'f', ms < 10 ? 1 : 0).arg(1000.0 / std::max(ms, 1e-3), 0, 'f', 1);
+        if (!full && reduction > 1) text += tr(" · reduced ×%1").arg(reduction);
+        frameLabel_->setText(text);
+    });
+
+    connect(document_, &SceneDocument::modifiedChanged, this, &MainWindow::updateTitle);
+    connect(document_, &SceneDocument::sceneChanged, this, [this] {
+        // An undo may bring back a layer whose file is not loaded yet (or the scene named a new one).
+        if (!document_->missingVolumes().empty() || document_->missingMesh()) QMetaObject::invokeMethod(this, &MainWindow::loadMissingData, Qt::QueuedConnection);
+        updateTitle();
+    });
+
+    createActions();
+    resize(1280, 800);
+    updateTitle();
+}
+
+MainWindow::~MainWindow() {
+    for (auto& task : tasks_) {
+        if (task) {
+            task->cancel();
+            task->wait();
+        }
+    }
+}
+
+void MainWindow::setErrorReporter(std::function<void(const QString&, const QString&)> reporter) { reporter_ = std::move(reporter); }
+
+void MainWindow::reportError(const QString& title, const QString& message) {
+    if (reporter_) reporter_(title, message);
+    else QMessageBox::warning(this, title, message);
+}
+
+void MainWindow::createActions() {
+    QStyle* s = style();
+    // ------------------------------------------------------------ File
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* newAction = file->addAction(s->standardIcon(QStyle::SP_FileIcon), tr("&New scene"), this, [this] {
+        if (maybeSave()) newScene();
+    });
+    newAction->setShortcut(QKeySequence::New);
+    QAction* openAction = file->addAction(s->standardIcon(QStyle::SP_DialogOpenButton), tr("&Open scene…"), this, [this] {
+        if (!maybeSave()) return;
+        const QString f = QFileDialog::getOpenFileName(this, tr("Open a scene"), QString(), tr("bauvox scenes (*.json);;All files (*)"));
+        if (!f.isEmpty()) openScene(f.toStdString());
+    });
+    openAction->setShortcut(QKeySequence::Open);
+    recentMenu_ = file->addMenu(tr("Open &recent"));
+    updateRecentMenu();
+    QAction* saveAction = file->addAction(s->standardIcon(QStyle::SP_DialogSaveButton), tr("&Save scene"), this, &MainWindow::save);
+    saveAction->setShortcut(QKeySequence::Save);
+    QAction* saveAsAction = file->addAction(tr("Save scene &as…"), this, [this] {
+        QString f = QFileDialog::getSaveFileName(this, tr("Save the scene"), QString(), tr("bauvox scenes (*.json)"));
+        if (f.isEmpty()) return;
+        if (!f.endsWith(QStringLiteral(".json"))) f += QStringLiteral(".json");
+        saveAs(f.toStdString());
+    });
+    saveAsAction->setShortcut(QKeySequence::SaveAs);
+    file->addSeparator();
+    QAction* modelAction = file->addAction(letterIcon(QStringLiteral("M"), QColor(150, 120, 80)), tr("Load building &model…"), this, [this] {
+        const QString f = QFileDialog::getOpenFileName(this, tr("Load a building model"), QString(),
+                                                       tr("Building models (*.ifc *.obj *.gltf *.glb *.ply *.stl *.fbx *.dae);;All files (*)"));
+        if (f.isEmpty()) return;
+        ImportRequest r;
+        r.kind = ImportRequest::Kind::BuildingModel;
+        r.file = f.toStdString();
+        startImport(r);
+    });
+    modelAction->setShortcut(Qt::CTRL | Qt::Key_M);
+    QAction* importAction = file->addAction(letterIcon(QStringLiteral("V+"), QColor(60, 140, 90)), tr("&Import volume…"), this,
+                                            [this] { openImportDialog(); });
+    importAction->setShortcut(Qt::CTRL | Qt::Key_I);
+    file->addSeparator();
+    QAction* snapshotAction = file->addAction(snapshotIcon(), tr("Snapshot to &PNG…"), this, &MainWindow::openSnapshotDialog);
+    snapshotAction->setShortcut(Qt::CTRL | Qt::SHIFT | Qt::Key_P);
+    file->addSeparator();
+    QAction* quitAction = file->addAction(tr("&Quit"), this, &QWidget::close);
+    quitAction->setShortcut(QKeySequence::Quit);
+
+    // ------------------------------------------------------------ Edit
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = document_->undoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setShortcut(QKeySequence::Undo);
+    undo->setIcon(s->standardIcon(QStyle::SP_ArrowBack));
+    QAction* redo = document_->undoStack()->createRedoAction(this, tr("&Redo"));
+    redo->setShortcuts({QKeySequence::Redo, QKeySequence(Qt::CTRL | Qt::Key_Y)});
+    redo->setIcon(s->standardIcon(QStyle::SP_ArrowForward));
+    edit->addAction(undo);
+    edit->addAction(redo);
+    edit->addSeparator();
+    edit->addAction(tr("Remove the selected layer"), this, [this] {
+        if (const auto g = tree_->selectedGroup(); g && isLayerGroup(g->first)) tree_->removeLayer(g->second);
+    });
+
+    // ------------------------------------------------------------ View
+    QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
+    QAction* reset = viewMenu->addAction(s->standardIcon(QStyle::SP_BrowserReload), tr("&Reset view"), view_, &RenderView::resetView);
+    reset->setShortcut(Qt::Key_Home);
+    viewMenu->addAction(tr("View &all"), view_, &RenderView::viewAll)->setShortcut(Qt::CTRL | Qt::Key_0);
+    viewMenu->addSeparator();
+    QAction* axisActions[3];
+    const QColor axisColours[3] = {QColor(200, 60, 60), QColor(60, 160, 70), QColor(60, 90, 210)};
+    for (int axis = 0; axis < 3; ++axis) {
+        const QString name = QString(QChar('X' + axis));
+        axisActions[axis] = viewMenu->addAction(letterIcon(name, axisColours[axis]), tr("Look along %1 (again: from the other side)").arg(name),
+                                                view_, [this, axis] { view_->viewAlongAxis(axis); });
+        axisActions[axis]->setShortcut(QKeySequence(Qt::Key_X + axis));
+        // Only while the view has focus, so typing "x" in a panel's field stays typing.
+        axisActions[axis]->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+        view_->addAction(axisActions[axis]);
+    }
+    viewMenu->addSeparator();
+    QAction* reduced = viewMenu->addAction(tr("Reduced quality while interacting"));
+    reduced->setCheckable(true);
+    reduced->setChecked(view_->reducedWhileInteracting());
+    connect(reduced, &QAction::toggled, view_, &RenderView::setReducedWhileInteracting);
+
+    // ------------------------------------------------------------ Help
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("Mouse and &keys"), this, &MainWindow::showControls)->setShortcut(QKeySequence::HelpContents);
+    help->addAction(tr("&About bauvox"), this, [this] {
+        QMessageBox::about(this, tr("About bauvox"),
+                           tr("<b>bauvox</b> %1<br>Building models with registered 3D measurement and simulation data, "
+                              "ray-cast in OpenGL 4.5.")
+                               .arg(QStringLiteral(BAUVOX_VERSION)));
+    });
+
+    QToolBar* bar = addToolBar(tr("Main"));
+    bar->setObjectName(QStringLiteral("mainToolbar"));
+    bar->setIconSize(QSize(24, 24));
+    bar->addAction(openAction);
+    bar->addAction(saveAction);
+    bar->addAction(snapshotAction);
+    bar->addSeparator();
+    bar->addAction(undo);
+    bar->addAction(redo);
+    bar->addSeparator();
+    bar->addAction(modelAction);
+    bar->addAction(importAction);
+    bar->addSeparator();
+    bar->addAction(reset);
+    for (QAction* a : axisActions) bar->addAction(a);
+}
+
+void MainWindow::showControls() {
+    QMessageBox::information(
+        this, tr("Mouse and keys"),
+        tr("<table>"
+           "<tr><td><b>Left drag</b></td><td>orbit about the centre of the view</td></tr>"
+           "<tr><td><b>Middle drag</b></td><td>pan</td></tr>"
+           "<tr><td><b>Right drag, wheel</b></td><td>zoom</td></tr>"
+           "<tr><td><b>X, Y, Z</b></td><td>look along an axis; again: from the other side</td></tr>"
+           "<tr><td><b>Home</b></td><td>reset the view; Ctrl+0 shows everything</td></tr>"
+           "<tr><td><b>Ctrl (hold)</b></td><td>show the light; Ctrl + left drag turns it</td></tr>"
+           "<tr><td><b>Transfer function</b></td><td>click: add a knot and drag it; right-click: remove; "
+           "double-click a colour knot: choose its colour</td></tr>"
+           "<tr><td><b>Files</b></td><td>drop a scene, a model or a volume onto the window</td></tr>"
+           "</table>"));
+}
+
+void MainWindow::updateTitle() {
+    const Scene& scene = document_->scene();
+    QString name = document_->filePath().empty() ? tr("untitled") : QString::fromStdString(document_->filePath().filename().string());
+    if (!scene.name.empty()) name = QString::fromStdString(scene.name) + QStringLiteral(" — ") + name;
+    setWindowTitle(name + QStringLiteral("[*] — bauvox"));
+    setWindowModified(document_->isModified());
+}
+
+QStringList MainWindow::recentFiles() const { return QSettings().value(kRecentKey).toStringList(); }
+
+void MainWindow::addRecentFile(const fs::path& file) {
+    QStringList files = recentFiles();
+    const QString path = QString::fromStdString(fs::absolute(file).lexically_normal().string());
+    files.removeAll(path);
+    files.prepend(path);
+    while (files.size() > kMaxRecentFiles) files.removeLast();
+    QSettings().setValue(kRecentKey, files);
+    updateRecentMenu();
+}
+
+void MainWindow::updateRecentMenu() {
+    if (!recentMenu_) return;
+    recentMenu_->clear();
+    const QStringList files = recentFiles();
+    for (const QString& f : files) {
+        recentMenu_->addAction(f, this, [this, f] {
+            if (maybeSave()) openScene(f.toStdString());
+        });
+    }
+    recentMenu_->setEnabled(!files.isEmpty());
+}
+
+bool MainWindow::maybeSave() {
+    if (!document_->isModified()) return true;
+    const auto answer = QMessageBox::question(this, tr("Unsaved changes"), tr("The scene has unsaved changes. Save them first?"),
+                                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    if (answer == QMessageBox::Cancel) return false;
+    if (answer == QMessageBox::Save) return save();
+    return true;
+}
+
+void MainWindow::newScene() { document_->reset(Scene{}, {}); }
+
+bool MainWindow::openScene(const fs::path& file) {
+    Scene scene;
+    try {
+        scene = readSceneFile(file);  // small JSON: read at once; the files it names load in the background
+    } catch (const Error& e) {
+        reportError(tr("Open scene"), QString::fromStdString(e.what()));
+        return false;
+    }
+    document_->reset(std::move(scene), fs::absolute(file).lexically_normal());
+    addRecentFile(file);
+    loadMissingData();
+    return true;
+}
+
+bool MainWindow::save() {
+    if (document_->filePath().empty()) {
+        QString f = QFileDialog::getSaveFileName(this, tr("Save the scene"), QString(), tr("bauvox scenes (*.json)"));
+        if (f.isEmpty()) return false;
+        if (!f.endsWith(QStringLiteral(".json"))) f += QStringLiteral(".json");
+        return saveAs(f.toStdString());
+    }
+    return saveAs(document_->filePath());
+}
+
+bool MainWindow::saveAs(const fs::path& file) {
+    try {
+        document_->save(fs::absolute(file).lexically_normal());
+    } catch (const Error& e) {
+        reportError(tr("Save scene"), QString::fromStdString(e.what()));
+        return false;
+    }
+    addRecentFile(file);
+    updateTitle();
+    statusBar()->showMessage(tr("Saved %1").arg(QString::fromStdString(file.string())), 4000);
+    return true;
+}
+
+bool MainWindow::isBusy() const {
+    const bool running = std::any_of(tasks_.begin(), tasks_.end(), [](const QPointer<BackgroundTask>& t) { return !t.isNull(); });
+    return running || !document_->missingVolumes().empty() || document_->missingMesh().has_value();
+}
+
+void MainWindow::trackTask(BackgroundTask* task) {
+    std::erase_if(tasks_, [](const QPointer<BackgroundTask>& t) { return t.isNull(); });
+    tasks_.emplace_back(task);
+    progress_->setValue(0);
+    progress_->show();
+    connect(task, &BackgroundTask::progress, this, [this, task](double fraction, const QString& stage) {
+        progress_->setValue(static_cast<int>(fraction * 1000.0));
+        progress_->setToolTip(task->title() + QStringLiteral(" — ") + stage);
+    });
+    connect(task, &BackgroundTask::finished, this, [this, task] {
+        std::erase_if(tasks_, [task](const QPointer<BackgroundTask>& t) { return t.isNull() || t == task; });
+        if (tasks_.empty()) progress_->hide();
+        QMetaObject::invokeMethod(this, [this] {
+            if (!isBusy()) emit idle();
+        }, Qt::QueuedConnection);
+    });
+}
+
+void MainWindow::loadMissingData() {
+    if (loading_) {
+        loadAgain_ = true;
+        return;
+    }
+    const std::vector<VolumeKey> volumes = document_->missingVolumes();
+    const std::optional<fs::path> mesh = document_->missingMesh();
+    if (volumes.empty() && !mesh) {
+        if (!isBusy()) emit idle();
+        return;
+    }
+    struct Result {
+        std::shared_ptr<const Mesh> mesh;
+        std::string meshError;
+        std::vector<std::pair<VolumeKey, std::shared_ptr<const Volume>>> loaded;
+        std::vector<std::pair<VolumeKey, std::string>> failed;
+    };
+    auto result = std::make_shared<Result>();
+    const auto work = [volumes, mesh, result](const ProgressCallback& progress) {
+        const double total = static_cast<double>(volumes.size() + (mesh ? 1 : 0));
+        double done = 0.0;
+        const auto part = [&](const std::string& stage) -> ProgressCallback {
+            return [&, stage](double f, std::string_view) { return progress((done + f) / total, stage); };
+        };
+        if (mesh) {
+            try {
+                result->mesh = std::make_shared<const Mesh>(importers::loadMesh(*mesh, {.upAxis = std::nullopt, .progress = part("reading " + mesh->filename().string())}));
+            } catch (const Cancelled&) {
+                throw;
+            } catch (const std::exception& e) {
+                result->meshError = e.what();
+            }
+            done += 1.0;
+        }
+        for (const VolumeKey& key : volumes) {
+            reportProgress(progress, done / total, "reading " + key.file.filename().string());
+            try {
+                result->loaded.emplace_back(key, importers::readVolume(key.file, {.grid = key.grid, .progress = part("reading " + key.file.filename().string())}));
+            } catch (const Cancelled&) {
+                throw;
+            } catch (const std::exception& e) {
+                result->failed.emplace_back(key, e.what());
+            }
+            done += 1.0;
+        }
+    };
+    loading_ = true;
+    auto* task = new BackgroundTask(tr("Loading the scene's files"), work, reporter_ ? nullptr : this);
+    trackTask(task);
+    const auto handOver = [this, result, volumes, mesh](bool cancelled) {
+        if (mesh) {
+            if (result->mesh) document_->addMesh(*mesh, result->mesh);
+            else document_->setMeshError(*mesh, QString::fromStdString(result->meshError.empty() ? "loading was cancelled" : result->meshError));
+        }
+        for (auto& [key, v] : result->loaded) document_->addVolume(key, v);
+        for (auto& [key, error] : result->failed) document_->setVolumeError(key, QString::fromStdString(error));
+        QStringList errors;
+        if (!result->meshError.empty()) errors << QString::fromStdString(result->meshError);
+        for (auto& [key, error] : result->failed) errors << QString::fromStdString(error);
+        if (cancelled) {
+            for (const VolumeKey& key : volumes) {
+                if (!document_->volume(key) && document_->volumeError(key).isEmpty()) document_->setVolumeError(key, tr("loading was cancelled"));
+            }
+        }
+        if (!errors.isEmpty()) reportError(tr("Loading the scene"), errors.join(QStringLiteral("\n")));
+    };
+    connect(task, &BackgroundTask::succeeded, this, [handOver] { handOver(false); });
+    connect(task, &BackgroundTask::cancelled, this, [handOver] { handOver(true); });
+    connect(task, &BackgroundTask::failed, this, [this](const QString& message) { reportError(tr("Loading the scene"), message); });
+    connect(task, &BackgroundTask::finished, this, [this] {
+        loading_ = false;
+        if (loadAgain_) {
+            loadAgain_ = false;
+            loadMissingData();
+        }
+    });
+}
+
+void MainWindow::startImport(const ImportRequest& request) {
+    const fs::path file = fs::absolute(request.file).lexically_normal();
+    if (request.kind == ImportRequest::Kind::BuildingModel) {
+        auto mesh = std::make_shared<std::shared_ptr<const Mesh>>();
+        const auto upAxis = request.upAxis;
+        auto* task = new BackgroundTask(tr("Loading %1").arg(QString::fromStdString(file.filename().string())),
+                                        [file, upAxis, mesh](const ProgressCallback& progress) {
+                                            *mesh = std::make_shared<const Mesh>(importers::loadMesh(file, {.upAxis = upAxis, .progress = progress}));
+                                        },
+                                        reporter_ ? nullptr : this);
+        trackTask(task);
+        connect(task, &BackgroundTask::succeeded, this, [this, file, mesh] {
+            document_->addMesh(file, *mesh);
+            document_->edit(tr("Load building model"), [&](Scene& s) { s.model = ModelSettings{file, {}}; });
+            tree_->selectGroup(ParameterGroup::Model);
+        });
+        connect(task, &BackgroundTask::failed, this, [this](const QString& m) { reportError(tr("Load building model"), m); });
+        return;
+    }
+    auto volume = std::make_shared<std::shared_ptr<const Volume>>();
+    const std::string grid = request.grid;
+    auto* task = new BackgroundTask(tr("Importing %1").arg(QString::fromStdString(file.filename().string())),
+                                    [file, grid, volume](const ProgressCallback& progress) {
+                                        *volume = importers::readVolume(file, {.grid = grid, .progress = progress});
+                                    },
+                                    reporter_ ? nullptr : this);
+    trackTask(task);
+    connect(task, &BackgroundTask::succeeded, this, [this, request, file, volume] {
+        VolumeLayer layer;
+        layer.name = request.layerName;
+        layer.file = file;
+        layer.grid = request.grid;
+        layer.mode = request.mode;
+        document_->addVolume(volumeKeyOf(layer), *volume);
+        document_->edit(tr("Import %1").arg(QString::fromStdString(layer.name)), [&](Scene& s) { s.volumes.push_back(layer); });
+        tree_->selectGroup(ParameterGroup::Shader, document_->scene().volumes.size() - 1);
+    });
+    connect(task, &BackgroundTask::failed, this, [this](const QString& m) { reportError(tr("Import volume"), m); });
+}
+
+void MainWindow::openImportDialog(const fs::path& file) {
+    std::vector<std::string> names;
+    for (const VolumeLayer& l : document_->scene().volumes) names.push_back(l.name);
+    ImportDialog dialog(names, this);
+    if (!file.empty()) dialog.setFile(file);
+    if (dialog.exec() == QDialog::Accepted) startImport(dialog.request());
+}
+
+bool MainWindow::saveSnapshot(const fs::path& file, int width, int height) {
+    try {
+        writePng(view_->renderImage(width, height), file);
+    } catch (const Error& e) {
+        reportError(tr("Snapshot"), QString::fromStdString(e.what()));
+        return false;
+    }
+    statusBar()->showMessage(tr("Snapshot written to %1").arg(QString::fromStdString(file.string())), 5000);
+    return true;
+}
+
+void MainWindow::openSnapshotDialog() {
+    QDialog dialog(this);
+    dialog.setWindowTitle(tr("Snapshot to PNG"));
+    auto* form = new QFormLayout(&dialog);
+    auto* path = new QLineEdit(&dialog);
+    const fs::path base = document_->filePath().empty() ? fs::current_path() / "snapshot.png" : document_->filePath().parent_path() / (document_->filePath().stem().string() + ".png");
+    path->setText(QString::fromStdString(base.string()));
+    auto* browse = new QPushButton(tr("Browse…"), &dialog);
+    auto* row = new QHBoxLayout;
+    row->addWidget(path, 1);
+    row->addWidget(browse);
+    form->addRow(tr("File"), row);
+    connect(browse, &QPushButton::clicked, &dialog, [&] {
+        const QString f = QFileDialog::getSaveFileName(&dialog, tr("Snapshot file"), path->text(), tr("PNG images (*.png)"));
+        if (!f.isEmpty()) path->setText(f);
+    });
+    auto* width = new QSpinBox(&dialog);
+    auto* height = new QSpinBox(&dialog);
+    for (QSpinBox* b : {width, height}) {
+        b->setRange(1, 16384);
+        b->setSuffix(tr(" px"));
+    }
+    width->setValue(view_->width());
+    height->setValue(view_->height());
+    auto* sizeRow = new QHBoxLayout;
+    sizeRow->addWidget(width);
+    sizeRow->addWidget(new QLabel(QStringLiteral("×"), &dialog));
+    sizeRow->addWidget(height);
+    auto* sceneSize = new QPushButton(tr("scene's size"), &dialog);
+    sizeRow->addWidget(sceneSize);
+    connect(sceneSize, &QPushButton::clicked, &dialog, [&] {
+        width->setValue(document_->scene().render.width);
+        height->setValue(document_->scene().render.height);
+    });
+    form->addRow(tr("Size"), sizeRow);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Save | QDialogButtonBox::Cancel, &dialog);
+    form->addRow(buttons);
+    connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+    if (dialog.exec() != QDialog::Accepted) return;
+    QString f = path->text().trimmed();
+    if (!f.endsWith(QStringLiteral(".png"), Qt::CaseInsensitive)) f += QStringLiteral(".png");
+    saveSnapshot(f.toStdString(), width->value(), height->value());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+    if (!maybeSave()) {
+        event->ignore();
+        return;
+    }
+    for (auto& task : tasks_) {
+        if (task) task->cancel();
+    }
+    event->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+    if (event->mimeData()->hasUrls()) event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+    for (const QUrl& url : event->mimeData()->urls()) {
+        if (!url.isLocalFile()) continue;
+        const fs::path file = url.toLocalFile().toStdString();
+        if (file.extension() == ".json") {
+            if (maybeSave()) openScene(file);
+        } else {
+            openImportDialog(file);
+        }
+    }
+    event->acceptProposedAction();
+}
+
+}  // namespace bauvox::app

@@ -1,0 +1,104 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <vector>
+
+#include <QMainWindow>
+#include <QPointer>
+#include <QStringList>
+
+#include "viewer/BackgroundTask.hpp"
+#include "viewer/ImportDialog.hpp"
+
+class QAction;
+class QLabel;
+class QMenu;
+class QProgressBar;
+
+namespace bauvox::app {
+
+class PanelArea;
+class RenderView;
+class SceneDocument;
+class SceneTree;
+
+/// The viewer's main window, laid out as the seed's prototype: menu bar, icon toolbar and status
+/// bar (frame time, the value of every layer under the cursor, progress of background work), the
+/// 3D view, and at the right the control area: the scene tree above the panel of the selected
+/// parameter group.
+///
+/// Files are read on worker threads (scene data, imports) behind a cancellable progress dialog;
+/// saving is atomic; closing with unsaved changes asks first.
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    explicit MainWindow(QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    SceneDocument& document() noexcept { return *document_; }
+    RenderView* view() const noexcept { return view_; }
+    SceneTree* tree() const noexcept { return tree_; }
+    PanelArea* panels() const noexcept { return panels_; }
+
+    /// Where errors go: a message box by default; tests and `--screenshot` collect them instead.
+    void setErrorReporter(std::function<void(const QString& title, const QString& message)> reporter);
+
+    /// Opens scene @p file (no unsaved-changes prompt) and starts loading its files.
+    /// @returns false (error reported) if the scene file cannot be read.
+    bool openScene(const std::filesystem::path& file);
+    /// Replaces the document by an empty scene (no prompt).
+    void newScene();
+    /// Saves to the document's file, or asks for one. @returns false if not saved.
+    bool save();
+    /// Saves to @p file. @returns false (error reported) on failure.
+    bool saveAs(const std::filesystem::path& file);
+    /// Starts an import in the background; the layer (or model) is added when it has been read.
+    void startImport(const ImportRequest& request);
+    /// Renders @p width x @p height at full quality and writes a PNG. @returns false (error
+    /// reported) on failure.
+    bool saveSnapshot(const std::filesystem::path& file, int width, int height);
+
+    /// True while background work runs or scene files still wait to be read.
+    bool isBusy() const;
+    /// Recently opened or saved scene files, newest first.
+    QStringList recentFiles() const;
+
+signals:
+    /// Background work finished and nothing waits to be loaded.
+    void idle();
+
+protected:
+    void closeEvent(QCloseEvent* event) override;
+    void dragEnterEvent(QDragEnterEvent* event) override;
+    void dropEvent(QDropEvent* event) override;
+
+private:
+    void createActions();
+    void updateTitle();
+    void updateRecentMenu();
+    void addRecentFile(const std::filesystem::path& file);
+    /// Asks whether to save unsaved changes. @returns false if the user cancelled.
+    bool maybeSave();
+    void loadMissingData();
+    void trackTask(BackgroundTask* task);
+    void reportError(const QString& title, const QString& message);
+    void openImportDialog(const std::filesystem::path& file = {});
+    void openSnapshotDialog();
+    void showControls();
+
+    SceneDocument* document_;
+    RenderView* view_;
+    SceneTree* tree_;
+    PanelArea* panels_;
+    QLabel* probeLabel_;
+    QLabel* frameLabel_;
+    QProgressBar* progress_;
+    QMenu* recentMenu_ = nullptr;
+    std::vector<QPointer<BackgroundTask>> tasks_;
+    bool loading_ = false;
+    bool loadAgain_ = false;
+    std::function<void(const QString&, const QString&)> reporter_;
+};
+
+}  // namespace bauvox::app

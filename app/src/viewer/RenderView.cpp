@@ -1,0 +1,415 @@
+#include "viewer/RenderView.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QOpenGLContext>
+#include <QOpenGLExtraFunctions>
+#include <QPainter>
+#include <QWheelEvent>
+
+#include <glm/geometric.hpp>
+
+#include "bauvox/core/Error.hpp"
+#include "bauvox/render/GlRenderer.hpp"
+#include "viewer/CameraNavigator.hpp"
+#include "viewer/SceneDocument.hpp"
+
+namespace bauvox::app {
+
+namespace {
+
+/// Radians of orbit per pixel dragged.
+constexpr double kOrbitPerPixel = 0.008;
+/// Degrees the light turns per pixel dragged.
+constexpr double kLightDegreesPerPixel = 0.5;
+/// How long the view must be still before the full-quality frame is drawn.
+constexpr int kStillMilliseconds = 250;
+
+}  // namespace
+
+RenderView::RenderView(SceneDocument& document, QWidget* parent) : QOpenGLWidget(parent), document_(document) {
+    setFocusPolicy(Qt::StrongFocus);
+    setMouseTracking(true);
+    setMinimumSize(160, 120);
+    stillTimer_.setSingleShot(true);
+    stillTimer_.setInterval(kStillMilliseconds);
+    connect(&stillTimer_, &QTimer::timeout, this, [this] {
+        if (drag_ != Drag::None) {
+            stillTimer_.start();  // still holding the mouse: stay reduced until released
+            return;
+        }
+        interacting_ = false;
+        update();
+    });
+    probeTimer_.setSingleShot(true);
+    probeTimer_.setInterval(40);
+    connect(&probeTimer_, &QTimer::timeout, this, &RenderView::updateProbe);
+
+    connect(&document_, &SceneDocument::sceneChanged, this, [this](bool interactive) {
+        if (interactive) interacted();
+        probeStale_ = true;
+        update();
+    });
+    connect(&document_, &SceneDocument::dataChanged, this, [this] {
+        probeStale_ = true;
+        framedCamera_.reset();
+        update();
+    });
+    connect(&document_, &SceneDocument::documentReset, this, [this] {
+        homeCamera_ = document_.scene().camera;
+        framedCamera_.reset();
+    });
+    homeCamera_ = document_.scene().camera;
+}
+
+RenderView::~RenderView() {
+    // The renderer's GL objects belong to this widget's context.
+    if (renderer_) {
+        makeCurrent();
+        renderer_.reset();
+        doneCurrent();
+    }
+}
+
+void RenderView::initializeGL() {
+    try {
+        const QSurfaceFormat f = context()->format();
+        if (f.majorVersion() < 4 || (f.majorVersion() == 4 && f.minorVersion() < 5)) {
+            throw Error("the view needs OpenGL 4.5, the display offers " + std::to_string(f.majorVersion()) + "." +
+                        std::to_string(f.minorVersion()));
+        }
+        renderer_ = std::make_unique<render::GlRenderer>();
+        renderError_.clear();
+    } catch (const Error& e) {
+        renderer_.reset();
+        renderError_ = QString::fromStdString(e.what());
+    }
+}
+
+Box3 RenderView::sceneBounds() const {
+    Box3 box;
+    if (const auto mesh = document_.mesh()) box.extend(mesh->bounds());
+    for (std::size_t i = 0; i < document_.scene().volumes.size(); ++i) {
+        if (const auto v = document_.layerVolume(i)) {
+            box.extend(v->localBounds().transformed(document_.scene().volumes[i].transform * v->localToBuilding()));
+        }
+    }
+    return box;
+}
+
+Camera RenderView::currentCamera() const {
+    if (document_.scene().camera) return *document_.scene().camera;
+    if (framedCamera_) return *framedCamera_;
+    // The framing prepareFrame chooses; hidden layers make it independent of their modes.
+    SceneData sceneData = document_.renderData();
+    for (VolumeLayer& layer : sceneData.scene.volumes) layer.visible = false;
+    return render::prepareFrame(sceneData, std::max(1, width()), std::max(1, height())).camera;
+}
+
+void RenderView::resetView() {
+    if (homeCamera_) {
+        document_.setCamera(*homeCamera_);
+    } else {
+        viewAll();
+    }
+}
+
+void RenderView::viewAll() {
+    SceneData sceneData = document_.renderData();
+    for (VolumeLayer& layer : sceneData.scene.volumes) layer.visible = false;
+    sceneData.scene.camera.reset();
+    Camera framed = render::prepareFrame(sceneData, std::max(1, width()), std::max(1, height())).camera;
+    if (document_.scene().camera) framed.fovYDegrees = document_.scene().camera->fovYDegrees;
+    document_.setCamera(navigation::fitClipPlanes(framed, sceneBounds()));
+}
+
+void RenderView::viewAlongAxis(int axis) {
+    document_.setCamera(navigation::fitClipPlanes(navigation::alongAxis(currentCamera(), axis), sceneBounds()));
+}
+
+void RenderView::setReducedWhileInteracting(bool on) {
+    reducedWhileInteracting_ = on;
+    update();
+}
+
+void RenderView::interacted() {
+    interacting_ = true;
+    stillTimer_.start();
+}
+
+int RenderView::reductionFactor() const {
+    // Pixels fall with the square of the factor and samples per ray linearly: the cube root of the
+    // wanted speed-up. The first frames (nothing measured yet) use 2.
+    if (lastFullFrameMs_ <= 0.0) return 2;
+    const double speedUp = lastFullFrameMs_ / kInteractiveFrameMs;
+    return std::clamp(static_cast<int>(std::ceil(std::cbrt(speedUp))), 1, 8);
+}
+
+void RenderView::paintGL() {
+    const auto start = std::chrono::steady_clock::now();
+    QOpenGLExtraFunctions* gl = context()->extraFunctions();
+    const qreal dpr = devicePixelRatioF();
+    const int w = std::max(1, static_cast<int>(std::lround(width() * dpr)));
+    const int h = std::max(1, static_cast<int>(std::lround(height() * dpr)));
+    const glm::dvec3 background = document_.scene().render.background;
+    const int factor = interacting_ && reducedWhileInteracting_ ? reductionFactor() : 1;
+
+    // The renderer's GL calls run inside native painting, so QPainter knows to restore its own
+    // state before the overlay is drawn.
+    QPainter painter(this);
+    painter.beginNativePainting();
+    std::optional<render::FrameSetup> frame;
+    if (renderer_) {
+        try {
+            SceneData sceneData = document_.renderData();
+            frame = render::prepareFrame(sceneData, std::max(1, w / factor), std::max(1, h / factor));
+            if (!sceneData.scene.camera) framedCamera_ = frame->camera;
+            frame->stepSize *= static_cast<float>(factor);
+            renderer_->render(*frame);
+            gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, renderer_->resultFramebuffer());
+            gl->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
+            gl->glBlitFramebuffer(0, 0, frame->width, frame->height, 0, 0, w, h, GL_COLOR_BUFFER_BIT,
+                                  factor > 1 ? GL_LINEAR : GL_NEAREST);
+            renderError_.clear();
+        } catch (const Error& e) {
+            frame.reset();
+            renderError_ = QString::fromStdString(e.what());
+        }
+    }
+    gl->glBindFramebuffer(GL_FRAMEBUFFER, defaultFramebufferObject());
+    gl->glViewport(0, 0, w, h);
+    if (!frame) {
+        gl->glClearColor(static_cast<float>(background.r), static_cast<float>(background.g),
+                         static_cast<float>(background.b), 1.0f);
+        gl->glClear(GL_COLOR_BUFFER_BIT);
+    }
+    gl->glFinish();  // honest frame times (the adaptive reduction depends on them)
+    painter.endNativePainting();
+
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    lastFrameMs_ = ms;
+    lastFrameFull_ = frame && factor == 1;
+    if (lastFrameFull_) lastFullFrameMs_ = ms;
+    ++frameCount_;
+    paintOverlay(painter, frame ? *frame : render::FrameSetup{});
+    emit frameRendered(ms, lastFrameFull_, factor);
+}
+
+void RenderView::paintOverlay(QPainter& p, const render::FrameSetup& frame) {
+    p.setRenderHint(QPainter::Antialiasing);
+    const glm::dvec3 bg = document_.scene().render.background;
+    const bool darkBackground = 0.299 * bg.r + 0.587 * bg.g + 0.114 * bg.b < 0.5;
+    const QColor ink = darkBackground ? QColor(230, 230, 230) : QColor(40, 40, 40);
+
+    if (!renderError_.isEmpty()) {
+        p.setPen(QColor(180, 20, 20));
+        p.drawText(rect().adjusted(12, 12, -12, -12), Qt::AlignCenter | Qt::TextWordWrap, renderError_);
+        return;
+    }
+
+    // Axis triad, bottom left: the building axes as the camera sees them.
+    const glm::dvec3 forward = glm::dvec3(frame.rays.forward);
+    const glm::dvec3 right = glm::dvec3(frame.rays.right);
+    const glm::dvec3 up = glm::dvec3(frame.rays.up);
+    const QPointF origin(34, height() - 34);
+    const double length = 24.0;
+    const char* names[3] = {"X", "Y", "Z"};
+    const QColor colours[3] = {QColor(200, 40, 40), QColor(30, 150, 40), QColor(40, 70, 210)};
+    for (int axis = 0; axis < 3; ++axis) {
+        glm::dvec3 a(0.0);
+        a[axis] = 1.0;
+        const QPointF tip = origin + QPointF(glm::dot(a, right), -glm::dot(a, up)) * length;
+        p.setPen(QPen(colours[axis], 2.0));
+        p.drawLine(origin, tip);
+        p.drawText(tip + QPointF(glm::dot(a, right) * 8.0 - 4.0, -glm::dot(a, up) * 8.0 + 4.0), names[axis]);
+    }
+
+    // The light, while Ctrl is held or the light is being turned: a sun on a sphere around the view's
+    // centre, its position the light's direction as the camera sees it (grey when behind).
+    if (ctrlHeld_ || drag_ == Drag::Light) {
+        const Light& light = document_.scene().light;
+        const glm::dvec3 d = light.headlight ? -forward : glm::normalize(light.direction);
+        const QPointF centre(width() / 2.0, height() / 2.0);
+        const double radius = std::min(width(), height()) * 0.35;
+        p.setPen(QPen(ink, 1.0, Qt::DashLine));
+        p.setBrush(Qt::NoBrush);
+        p.drawEllipse(centre, radius, radius);
+        const QPointF sun = centre + QPointF(glm::dot(d, right), -glm::dot(d, up)) * radius;
+        const bool front = glm::dot(d, forward) < 0.0;
+        p.setPen(QPen(ink, 1.5));
+        p.drawLine(centre, sun);
+        p.setBrush(front ? QColor(255, 200, 40) : QColor(150, 150, 150));
+        p.drawEllipse(sun, 9.0, 9.0);
+        p.setPen(ink);
+        p.drawText(QRectF(centre.x() - 200, centre.y() + radius + 6, 400, 20), Qt::AlignCenter,
+                   light.headlight ? tr("headlight (the light sits at the camera)") : tr("light: Ctrl + drag to turn it"));
+    }
+}
+
+void RenderView::mousePressEvent(QMouseEvent* event) {
+    lastMouse_ = event->position().toPoint();
+    if (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ControlModifier)) {
+        drag_ = Drag::Light;
+    } else if (event->button() == Qt::LeftButton) {
+        drag_ = Drag::Orbit;
+    } else if (event->button() == Qt::MiddleButton) {
+        drag_ = Drag::Pan;
+    } else if (event->button() == Qt::RightButton) {
+        drag_ = Drag::Zoom;
+    }
+    if (drag_ != Drag::None) interacted();
+    event->accept();
+}
+
+void RenderView::mouseMoveEvent(QMouseEvent* event) {
+    const QPoint pos = event->position().toPoint();
+    const QPoint delta = pos - lastMouse_;
+    lastMouse_ = pos;
+    if (drag_ == Drag::None) {
+        probePos_ = pos;
+        probeTimer_.start();
+        return;
+    }
+    if (delta.isNull()) return;
+    interacted();
+    const double h = std::max(1, height());
+    switch (drag_) {
+        case Drag::Orbit:
+            document_.setCamera(navigation::fitClipPlanes(
+                navigation::orbit(currentCamera(), -delta.x() * kOrbitPerPixel, delta.y() * kOrbitPerPixel), sceneBounds()));
+            break;
+        case Drag::Pan:
+            document_.setCamera(navigation::fitClipPlanes(navigation::pan(currentCamera(), delta.x() / h, delta.y() / h),
+                                                          sceneBounds()));
+            break;
+        case Drag::Zoom:
+            document_.setCamera(
+                navigation::fitClipPlanes(navigation::zoom(currentCamera(), std::exp(delta.y() * 0.005)), sceneBounds()));
+            break;
+        case Drag::Light: {
+            double azimuth = 0.0, elevation = 0.0;
+            navigation::anglesFromDirection(document_.scene().light.direction, azimuth, elevation);
+            azimuth -= delta.x() * kLightDegreesPerPixel;
+            elevation = std::clamp(elevation - delta.y() * kLightDegreesPerPixel, -89.0, 89.0);
+            const glm::dvec3 direction = navigation::directionFromAngles(azimuth, elevation);
+            document_.edit(
+                tr("Turn the light"),
+                [&](Scene& s) {
+                    s.light.direction = direction;
+                    s.light.headlight = false;
+                },
+                QStringLiteral("light-direction"), true);
+            break;
+        }
+        case Drag::None: break;
+    }
+    event->accept();
+}
+
+void RenderView::mouseReleaseEvent(QMouseEvent* event) {
+    if (drag_ == Drag::Light) document_.sealMerging();
+    drag_ = Drag::None;
+    stillTimer_.start();
+    event->accept();
+}
+
+void RenderView::wheelEvent(QWheelEvent* event) {
+    const double steps = event->angleDelta().y() / 120.0;
+    if (steps == 0.0) return;
+    interacted();
+    document_.setCamera(navigation::fitClipPlanes(navigation::zoom(currentCamera(), std::pow(0.85, steps)), sceneBounds()));
+    event->accept();
+}
+
+void RenderView::keyPressEvent(QKeyEvent* event) {
+    if (event->key() == Qt::Key_Control) {
+        ctrlHeld_ = true;
+        update();
+    }
+    const bool plain = (event->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::ShiftModifier)) == 0;
+    if (plain) {
+        switch (event->key()) {
+            case Qt::Key_X: viewAlongAxis(0); return;
+            case Qt::Key_Y: viewAlongAxis(1); return;
+            case Qt::Key_Z: viewAlongAxis(2); return;
+            case Qt::Key_Home: resetView(); return;
+            default: break;
+        }
+    }
+    QOpenGLWidget::keyPressEvent(event);
+}
+
+void RenderView::keyReleaseEvent(QKeyEvent* event) {
+    if (event->key() == Qt::Key_Control) {
+        ctrlHeld_ = false;
+        update();
+    }
+    QOpenGLWidget::keyReleaseEvent(event);
+}
+
+void RenderView::leaveEvent(QEvent* event) {
+    probeTimer_.stop();
+    probePos_ = QPoint(-1, -1);
+    emit probeTextChanged(QString());
+    QOpenGLWidget::leaveEvent(event);
+}
+
+std::optional<ValueProbe::Result> RenderView::probeAt(QPoint pos) {
+    if (pos.x() < 0 || pos.y() < 0 || pos.x() >= width() || pos.y() >= height()) return std::nullopt;
+    try {
+        if (probeStale_ || !probe_.ready()) {
+            std::vector<std::size_t> indices;
+            SceneData sceneData = document_.renderData(&indices);
+            sceneData.scene.camera = currentCamera();
+            probe_.update(sceneData, indices, std::max(1, width()), std::max(1, height()));
+            probeStale_ = false;
+        }
+    } catch (const Error&) {
+        return std::nullopt;
+    }
+    return probe_.probe(static_cast<float>(pos.x()) + 0.5f, static_cast<float>(height() - pos.y()) - 0.5f);
+}
+
+void RenderView::updateProbe() {
+    const auto result = probeAt(probePos_);
+    if (!result) {
+        emit probeTextChanged(QString());
+        return;
+    }
+    QStringList parts;
+    if (result->meshPoint) {
+        const glm::dvec3 p = *result->meshPoint;
+        parts << tr("model at x %1  y %2  z %3 m").arg(p.x, 0, 'f', 2).arg(p.y, 0, 'f', 2).arg(p.z, 0, 'f', 2);
+    }
+    for (const ValueProbe::LayerValue& v : result->layers) {
+        QString text = QString::fromStdString(v.name) + ": " +
+                       (v.hit ? QString::fromStdString(ValueProbe::formatValue(v.value, v.unit)) : QStringLiteral("–"));
+        if (v.hit) text += QStringLiteral(" (%1)").arg(QString::fromUtf8(renderModeName(v.mode).data()));
+        if (!v.visible) text += tr(" [hidden]");
+        parts << text;
+    }
+    emit probeTextChanged(parts.join(QStringLiteral("   |   ")));
+}
+
+Image RenderView::renderImage(int width, int height) {
+    makeCurrent();
+    struct Done {
+        RenderView* view;
+        ~Done() { view->doneCurrent(); }
+    } done{this};
+    if (!renderer_) throw Error("no OpenGL 4.5 renderer: " + renderError_.toStdString());
+    SceneData sceneData = document_.renderData();
+    sceneData.scene.camera = currentCamera();
+    const render::FrameSetup frame = render::prepareFrame(sceneData, width, height);
+    renderer_->render(frame);
+    Image image = renderer_->readImage();
+    context()->extraFunctions()->glBindFramebuffer(GL_FRAMEBUFFER, defaultFramebufferObject());
+    update();
+    return image;
+}
+
+}  // namespace bauvox::app

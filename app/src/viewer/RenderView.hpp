@@ -1,0 +1,129 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <QElapsedTimer>
+#include <QOpenGLWidget>
+#include <QPoint>
+#include <QTimer>
+
+#include "bauvox/core/Camera.hpp"
+#include "bauvox/core/Image.hpp"
+#include "bauvox/render/FrameSetup.hpp"
+#include "viewer/ValueProbe.hpp"
+
+namespace bauvox::render {
+class GlRenderer;
+}
+
+class QPainter;
+
+namespace bauvox::app {
+
+class SceneDocument;
+
+/// The 3D perspective view: draws the document's scene with the render library's GlRenderer in
+/// this widget's OpenGL 4.5 core context (the renderer draws into its own framebuffer, which is
+/// blitted into the widget's), and turns mouse and keys into navigation:
+///
+/// - left drag orbits, middle drag pans, right drag and the wheel zoom;
+/// - X, Y, Z look along that axis (twice: from the other side); Home resets the view;
+/// - Ctrl + left drag turns the light (an overlay shows its direction while Ctrl is held).
+///
+/// While the user drags (the view or a panel's slider) frames are drawn at reduced quality: the
+/// resolution and the number of samples per ray both divided by a factor chosen from the last
+/// full-quality frame time, so interaction stays near kInteractiveFrameMs; the full-quality frame
+/// follows once things are still (VoluViz's "reduced" option).
+class RenderView : public QOpenGLWidget {
+    Q_OBJECT
+public:
+    /// Frame time aimed at while interacting, in milliseconds.
+    static constexpr double kInteractiveFrameMs = 60.0;
+
+    explicit RenderView(SceneDocument& document, QWidget* parent = nullptr);
+    ~RenderView() override;
+
+    /// The camera the view shows: the scene's, or the automatic framing when the scene has none.
+    Camera currentCamera() const;
+    /// The view saved with the scene when it was opened (or framing everything when it had none).
+    void resetView();
+    /// Frames the model and every loaded volume.
+    void viewAll();
+    /// Looks along axis 0/1/2 (x/y/z); again: from the opposite side.
+    void viewAlongAxis(int axis);
+
+    /// Reduced quality while interacting (on by default).
+    void setReducedWhileInteracting(bool on);
+    bool reducedWhileInteracting() const noexcept { return reducedWhileInteracting_; }
+
+    /// Renders the scene at @p width x @p height at full quality into an image (the snapshot),
+    /// independent of the widget's size. @throws Error if the renderer is unavailable or fails.
+    Image renderImage(int width, int height);
+
+    /// The last frame's duration in milliseconds, and whether it was drawn at full quality.
+    double lastFrameMs() const noexcept { return lastFrameMs_; }
+    bool lastFrameFullQuality() const noexcept { return lastFrameFull_; }
+    /// Number of frames drawn since creation (tests wait on it).
+    int frameCount() const noexcept { return frameCount_; }
+    /// Why the last frame could not be drawn (shown in the view as well), or empty.
+    const QString& renderError() const noexcept { return renderError_; }
+
+    /// The values under window position @p pos (logical pixels, origin top-left).
+    std::optional<ValueProbe::Result> probeAt(QPoint pos);
+
+signals:
+    /// A frame was drawn; @p fullQuality false while interacting.
+    void frameRendered(double milliseconds, bool fullQuality, int reduction);
+    /// The text describing the values under the mouse cursor changed (empty: cursor left).
+    void probeTextChanged(const QString& text);
+
+protected:
+    void initializeGL() override;
+    void paintGL() override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
+    void keyReleaseEvent(QKeyEvent* event) override;
+    void leaveEvent(QEvent* event) override;
+
+private:
+    enum class Drag { None, Orbit, Pan, Zoom, Light };
+
+    /// Marks the start or continuation of an interaction: reduced frames until it has been still.
+    void interacted();
+    void paintOverlay(QPainter& painter, const render::FrameSetup& frame);
+    void updateProbe();
+    /// The scene's bounds (model and loaded volumes), building coordinates.
+    Box3 sceneBounds() const;
+    int reductionFactor() const;
+
+    SceneDocument& document_;
+    std::unique_ptr<render::GlRenderer> renderer_;
+    QString renderError_;
+
+    std::optional<Camera> framedCamera_;
+    std::optional<Camera> homeCamera_;
+
+    Drag drag_ = Drag::None;
+    QPoint lastMouse_;
+    bool interacting_ = false;
+    bool reducedWhileInteracting_ = true;
+    bool ctrlHeld_ = false;
+    QTimer stillTimer_;
+
+    double lastFrameMs_ = 0.0;
+    double lastFullFrameMs_ = 0.0;
+    bool lastFrameFull_ = false;
+    int frameCount_ = 0;
+
+    ValueProbe probe_;
+    bool probeStale_ = true;
+    QPoint probePos_{-1, -1};
+    QTimer probeTimer_;
+};
+
+}  // namespace bauvox::app

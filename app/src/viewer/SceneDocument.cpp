@@ -1,0 +1,258 @@
+#include "viewer/SceneDocument.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <set>
+
+#include <QUndoCommand>
+
+#include "bauvox/core/SceneJson.hpp"
+
+namespace bauvox::app {
+
+namespace {
+
+/// Edits closer together than this with the same key merge into one undo step.
+constexpr auto kMergeWindow = std::chrono::milliseconds(1200);
+
+/// The undo command id shared by all mergeable scene edits (Qt merges only equal ids).
+constexpr int kMergeableId = 0x5ce7e;
+
+}  // namespace
+
+/// One undo step: the scene before and after an edit (Scenes are small value types, so whole
+/// snapshots are simpler and safer than per-field inverse operations).
+class SceneEditCommand : public QUndoCommand {
+public:
+    SceneEditCommand(SceneDocument& document, Scene before, Scene after, const QString& text, QString mergeKey)
+        : QUndoCommand(text), document_(document), before_(std::move(before)), after_(std::move(after)),
+          mergeKey_(std::move(mergeKey)) {}
+
+    void undo() override { document_.applyFromUndo(before_); }
+    void redo() override {
+        // QUndoStack::push calls redo(); the document already holds `after_` then, and applying
+        // it again is harmless (an equal scene emits no extra change).
+        document_.applyFromUndo(after_);
+    }
+    int id() const override { return mergeKey_.isEmpty() ? -1 : kMergeableId; }
+    bool mergeWith(const QUndoCommand* other) override {
+        const auto* o = static_cast<const SceneEditCommand*>(other);
+        if (!document_.mergeAllowed_ || o->mergeKey_ != mergeKey_) return false;
+        after_ = o->after_;
+        return true;
+    }
+
+private:
+    SceneDocument& document_;
+    Scene before_;
+    Scene after_;
+    QString mergeKey_;
+};
+
+VolumeKey volumeKeyOf(const VolumeLayer& layer) { return {layer.file.lexically_normal(), layer.grid}; }
+
+std::array<double, 2> effectiveValueRange(const VolumeLayer& layer, const ValueRange& dataRange) {
+    if (layer.valueRange) return *layer.valueRange;
+    if (!dataRange.valid()) return {0.0, 1.0};
+    return {dataRange.min, dataRange.max > dataRange.min ? dataRange.max : dataRange.min + 1.0};
+}
+
+SceneDocument::SceneDocument(QObject* parent) : QObject(parent) {
+    connect(&undo_, &QUndoStack::cleanChanged, this, [this] { emitModifiedIfChanged(); });
+}
+
+SceneDocument::~SceneDocument() {
+    // The commands refer to this document; drop them before the members they use go away.
+    undo_.clear();
+}
+
+bool SceneDocument::isModified() const { return cameraModified_ || !undo_.isClean(); }
+
+void SceneDocument::emitModifiedIfChanged() {
+    const bool modified = isModified();
+    if (modified != lastModified_) {
+        lastModified_ = modified;
+        emit modifiedChanged(modified);
+    }
+}
+
+void SceneDocument::reset(Scene scene, std::filesystem::path file) {
+    undo_.clear();
+    scene_ = std::move(scene);
+    filePath_ = std::move(file);
+    cameraModified_ = false;
+    lastMergeKey_.clear();
+    // Keep only the loaded files the new scene refers to.
+    std::set<VolumeKey> used;
+    for (const VolumeLayer& layer : scene_.volumes) used.insert(volumeKeyOf(layer));
+    std::erase_if(volumes_, [&](const auto& entry) { return !used.count(entry.first); });
+    volumeErrors_.clear();
+    meshErrors_.clear();
+    const std::filesystem::path model = scene_.model ? scene_.model->file.lexically_normal() : std::filesystem::path();
+    std::erase_if(meshes_, [&](const auto& entry) { return entry.first != model; });
+    rangeCache_.clear();
+    undo_.setClean();
+    lastModified_ = !isModified();  // force the signal so windows update their title
+    emitModifiedIfChanged();
+    emit documentReset();
+    emit sceneChanged(false);
+    emit dataChanged();
+}
+
+bool SceneDocument::edit(const QString& text, const std::function<void(Scene&)>& change, const QString& mergeKey,
+                         bool interactive) {
+    Scene next = scene_;
+    change(next);
+    if (next == scene_) return false;
+    const auto now = std::chrono::steady_clock::now();
+    const bool merge = !mergeKey.isEmpty() && mergeKey == lastMergeKey_ && now - lastEditTime_ < kMergeWindow;
+    Scene before = scene_;
+    scene_ = next;
+    lastEditTime_ = now;
+    mergeAllowed_ = merge;  // consulted by SceneEditCommand::mergeWith during push
+    undo_.push(new SceneEditCommand(*this, std::move(before), std::move(next), text, mergeKey));
+    mergeAllowed_ = false;
+    lastMergeKey_ = mergeKey;
+    emit sceneChanged(interactive);
+    emitModifiedIfChanged();
+    return true;
+}
+
+bool SceneDocument::editLayer(std::size_t index, const QString& text, const std::function<void(VolumeLayer&)>& change,
+                              const QString& mergeKey, bool interactive) {
+    if (index >= scene_.volumes.size()) return false;
+    return edit(
+        text, [&](Scene& s) { change(s.volumes[index]); }, mergeKey.isEmpty() ? QString() : mergeKey + "@" + QString::number(index),
+        interactive);
+}
+
+void SceneDocument::applyFromUndo(const Scene& scene) {
+    if (scene == scene_) return;
+    // Undo/redo restores parameters, not the view: keep the camera the user has now.
+    const std::optional<Camera> camera = scene_.camera;
+    scene_ = scene;
+    scene_.camera = camera;
+    lastMergeKey_.clear();
+    emit sceneChanged(false);
+    emitModifiedIfChanged();
+}
+
+void SceneDocument::setCamera(const Camera& camera) {
+    if (scene_.camera && *scene_.camera == camera) return;
+    scene_.camera = camera;
+    cameraModified_ = true;
+    emit cameraChanged();
+    emit sceneChanged(true);
+    emitModifiedIfChanged();
+}
+
+void SceneDocument::save(const std::filesystem::path& file) {
+    writeSceneFile(scene_, file);
+    filePath_ = file;
+    cameraModified_ = false;
+    undo_.setClean();
+    lastModified_ = !isModified();
+    emitModifiedIfChanged();
+}
+
+std::shared_ptr<const Volume> SceneDocument::volume(const VolumeKey& key) const {
+    const auto it = volumes_.find(key);
+    return it == volumes_.end() ? nullptr : it->second;
+}
+
+std::shared_ptr<const Volume> SceneDocument::layerVolume(std::size_t index) const {
+    return index < scene_.volumes.size() ? volume(volumeKeyOf(scene_.volumes[index])) : nullptr;
+}
+
+std::shared_ptr<const Mesh> SceneDocument::mesh() const {
+    if (!scene_.model) return nullptr;
+    const auto it = meshes_.find(scene_.model->file.lexically_normal());
+    return it == meshes_.end() ? nullptr : it->second;
+}
+
+ValueRange SceneDocument::dataRange(const Volume& volume, std::size_t step) const {
+    const auto key = std::make_pair(&volume, step);
+    if (const auto it = rangeCache_.find(key); it != rangeCache_.end()) return it->second;
+    const ValueRange range = step < volume.timeStepCount() ? volume.valueRange(step) : ValueRange{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    rangeCache_.emplace(key, range);
+    return range;
+}
+
+std::array<double, 2> SceneDocument::layerValueRange(std::size_t index) const {
+    if (index >= scene_.volumes.size()) return {0.0, 1.0};
+    const VolumeLayer& layer = scene_.volumes[index];
+    const auto v = layerVolume(index);
+    if (!v) return layer.valueRange.value_or(std::array<double, 2>{0.0, 1.0});
+    return effectiveValueRange(layer, dataRange(*v, layer.timeStep));
+}
+
+QString SceneDocument::volumeError(const VolumeKey& key) const {
+    const auto it = volumeErrors_.find(key);
+    return it == volumeErrors_.end() ? QString() : it->second;
+}
+
+QString SceneDocument::meshError() const {
+    if (!scene_.model) return {};
+    const auto it = meshErrors_.find(scene_.model->file.lexically_normal());
+    return it == meshErrors_.end() ? QString() : it->second;
+}
+
+void SceneDocument::addVolume(const VolumeKey& key, std::shared_ptr<const Volume> volume) {
+    volumes_[key] = std::move(volume);
+    volumeErrors_.erase(key);
+    emit dataChanged();
+}
+
+void SceneDocument::addMesh(const std::filesystem::path& file, std::shared_ptr<const Mesh> mesh) {
+    meshes_[file.lexically_normal()] = std::move(mesh);
+    meshErrors_.erase(file.lexically_normal());
+    emit dataChanged();
+}
+
+void SceneDocument::setVolumeError(const VolumeKey& key, const QString& error) {
+    volumeErrors_[key] = error;
+    emit dataChanged();
+}
+
+void SceneDocument::setMeshError(const std::filesystem::path& file, const QString& error) {
+    meshErrors_[file.lexically_normal()] = error;
+    emit dataChanged();
+}
+
+std::vector<VolumeKey> SceneDocument::missingVolumes() const {
+    std::vector<VolumeKey> out;
+    for (const VolumeLayer& layer : scene_.volumes) {
+        const VolumeKey key = volumeKeyOf(layer);
+        if (volumes_.count(key) || volumeErrors_.count(key)) continue;
+        if (std::find(out.begin(), out.end(), key) == out.end()) out.push_back(key);
+    }
+    return out;
+}
+
+std::optional<std::filesystem::path> SceneDocument::missingMesh() const {
+    if (!scene_.model) return std::nullopt;
+    const auto file = scene_.model->file.lexically_normal();
+    if (meshes_.count(file) || meshErrors_.count(file)) return std::nullopt;
+    return file;
+}
+
+SceneData SceneDocument::renderData(std::vector<std::size_t>* layerIndices) const {
+    SceneData data;
+    data.scene = scene_;
+    data.scene.volumes.clear();
+    data.mesh = mesh();
+    if (layerIndices) layerIndices->clear();
+    for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
+        const VolumeLayer& layer = scene_.volumes[i];
+        const auto v = volume(volumeKeyOf(layer));
+        if (!v || layer.timeStep >= v->timeStepCount()) continue;
+        VolumeLayer resolved = layer;
+        resolved.valueRange = effectiveValueRange(layer, dataRange(*v, layer.timeStep));
+        data.scene.volumes.push_back(std::move(resolved));
+        data.volumes.push_back(v);
+        if (layerIndices) layerIndices->push_back(i);
+    }
+    return data;
+}
+
+}  // namespace bauvox::app

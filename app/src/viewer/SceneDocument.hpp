@@ -1,0 +1,154 @@
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <QObject>
+#include <QString>
+#include <QUndoStack>
+
+#include "bauvox/core/Mesh.hpp"
+#include "bauvox/core/Scene.hpp"
+#include "bauvox/core/Volume.hpp"
+
+namespace bauvox::app {
+
+/// Identifies one loaded volume: the file and the grid in it (as a layer names them).
+struct VolumeKey {
+    std::filesystem::path file;
+    std::string grid;
+    auto operator<=>(const VolumeKey&) const = default;
+};
+
+/// The key of @p layer's volume.
+VolumeKey volumeKeyOf(const VolumeLayer& layer);
+
+/// The data range a layer's transfer function spans: its own value range, or else @p dataRange
+/// (the volume's finite range of the shown time step), widened to [v, v + 1] when the volume is
+/// constant and [0, 1] when it holds no finite value: the rule prepareFrame applies.
+std::array<double, 2> effectiveValueRange(const VolumeLayer& layer, const ValueRange& dataRange);
+
+/// The scene being viewed and edited: the model the panels, the tree and the 3D view share.
+///
+/// Every parameter change goes through edit(), which records an undo step (consecutive changes of
+/// the same control within a short time merge into one, so dragging a slider is one step). The
+/// camera is part of the scene file but not of the undo history: moving the view is not an edit
+/// one wants to undo, yet it marks the document modified so the view is not lost on close.
+///
+/// The files a scene refers to are loaded by the caller (in the background) and handed over with
+/// addVolume()/addMesh(); the document keeps them by file for the session, so undoing and redoing
+/// an import or a file change never reloads.
+class SceneDocument : public QObject {
+    Q_OBJECT
+public:
+    explicit SceneDocument(QObject* parent = nullptr);
+    ~SceneDocument() override;
+
+    const Scene& scene() const noexcept { return scene_; }
+    /// The scene file, empty for a new scene that was never saved.
+    const std::filesystem::path& filePath() const noexcept { return filePath_; }
+    /// True when there are changes since the last load or save.
+    bool isModified() const;
+    QUndoStack* undoStack() noexcept { return &undo_; }
+
+    /// Replaces everything by @p scene read from @p file (empty: a new scene); clears the undo
+    /// history and the modified flag. Loaded files are kept only if the new scene uses them.
+    void reset(Scene scene, std::filesystem::path file);
+
+    /// Applies @p change to a copy of the scene and, if that differs, records it as one undo step
+    /// named @p text. Calls with the same non-empty @p mergeKey less than a second apart merge into
+    /// one step. @p interactive marks a change made while dragging (the view may render it at reduced
+    /// quality). Returns true when the scene changed.
+    bool edit(const QString& text, const std::function<void(Scene&)>& change, const QString& mergeKey = {},
+              bool interactive = false);
+    /// edit() on layer @p index (ignored if out of range).
+    bool editLayer(std::size_t index, const QString& text, const std::function<void(VolumeLayer&)>& change,
+                   const QString& mergeKey = {}, bool interactive = false);
+    /// Ends merging: the next edit starts a new undo step even with the same key.
+    void sealMerging() noexcept { lastMergeKey_.clear(); }
+
+    /// Sets the camera without an undo step (see the class comment).
+    void setCamera(const Camera& camera);
+
+    /// Writes the scene to @p file atomically and makes it the document's file.
+    /// @throws FileError.
+    void save(const std::filesystem::path& file);
+
+    // ------------------------------------------------------------------ loaded data
+
+    /// The loaded volume for @p key, or null.
+    std::shared_ptr<const Volume> volume(const VolumeKey& key) const;
+    /// The loaded volume of layer @p index, or null (not loaded, failed, or no such layer).
+    std::shared_ptr<const Volume> layerVolume(std::size_t index) const;
+    /// The loaded building model of the scene, or null.
+    std::shared_ptr<const Mesh> mesh() const;
+    /// The finite value range of time step @p step of @p volume, computed once and cached.
+    ValueRange dataRange(const Volume& volume, std::size_t step) const;
+    /// effectiveValueRange() of layer @p index; [0, 1] when its volume is not loaded.
+    std::array<double, 2> layerValueRange(std::size_t index) const;
+    /// Why loading @p key failed, or empty.
+    QString volumeError(const VolumeKey& key) const;
+    /// Why loading the model failed, or empty.
+    QString meshError() const;
+
+    /// Hands over a loaded volume / model (emits dataChanged).
+    void addVolume(const VolumeKey& key, std::shared_ptr<const Volume> volume);
+    void addMesh(const std::filesystem::path& file, std::shared_ptr<const Mesh> mesh);
+    /// Records that loading failed, so it is reported instead of retried.
+    void setVolumeError(const VolumeKey& key, const QString& error);
+    void setMeshError(const std::filesystem::path& file, const QString& error);
+
+    /// Volumes the scene names that are neither loaded nor failed.
+    std::vector<VolumeKey> missingVolumes() const;
+    /// The model file if the scene names one that is neither loaded nor failed.
+    std::optional<std::filesystem::path> missingMesh() const;
+
+    /// What the renderers draw: the scene with only the layers whose volumes are loaded (and whose
+    /// time step exists), each with its value range resolved. @p layerIndices (optional) receives
+    /// the scene index of each kept layer.
+    SceneData renderData(std::vector<std::size_t>* layerIndices = nullptr) const;
+
+signals:
+    /// reset() replaced the whole scene (a new, opened or reverted document); sceneChanged follows.
+    void documentReset();
+    /// The scene changed (an edit, undo/redo, reset, or the camera). @p interactive: during a drag.
+    void sceneChanged(bool interactive);
+    /// Only the camera changed (also followed by sceneChanged).
+    void cameraChanged();
+    /// A volume or the model finished loading (or failed).
+    void dataChanged();
+    /// The modified flag or the file changed.
+    void modifiedChanged(bool modified);
+
+private:
+    friend class SceneEditCommand;
+    void applyFromUndo(const Scene& scene);
+    void emitModifiedIfChanged();
+
+    Scene scene_;
+    std::filesystem::path filePath_;
+    QUndoStack undo_;
+    bool cameraModified_ = false;
+    bool lastModified_ = false;
+    QString lastMergeKey_;
+    bool mergeAllowed_ = false;
+    std::chrono::steady_clock::time_point lastEditTime_{};
+
+    std::map<VolumeKey, std::shared_ptr<const Volume>> volumes_;
+    std::map<VolumeKey, QString> volumeErrors_;
+    std::map<std::filesystem::path, std::shared_ptr<const Mesh>> meshes_;
+    std::map<std::filesystem::path, QString> meshErrors_;
+    /// Cached finite value range per (volume, time step): prepareFrame would scan the voxels
+    /// every frame for layers without a value range.
+    mutable std::map<std::pair<const Volume*, std::size_t>, ValueRange> rangeCache_;
+};
+
+}  // namespace bauvox::app

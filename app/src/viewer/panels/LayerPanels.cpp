@@ -1,0 +1,326 @@
+#include "viewer/panels/LayerPanels.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QSpinBox>
+#include <QStandardItemModel>
+
+#include "bauvox/render/FrameSetup.hpp"
+#include "viewer/LayerPlacement.hpp"
+#include "viewer/SceneDocument.hpp"
+#include "viewer/widgets/NumberSlider.hpp"
+
+namespace bauvox::app {
+
+QString renderModeLabel(RenderMode mode) {
+    switch (mode) {
+        case RenderMode::Accumulation: return QObject::tr("Accumulation");
+        case RenderMode::Maximum: return QObject::tr("Maximum");
+        case RenderMode::Minimum: return QObject::tr("Minimum");
+        case RenderMode::Average: return QObject::tr("Average");
+        case RenderMode::Boundary: return QObject::tr("Boundary");
+        case RenderMode::TransparentBoundary: return QObject::tr("Transparent boundary");
+        case RenderMode::CrossSection: return QObject::tr("Cross-section");
+        case RenderMode::TransparentOpaqueBoundary: return QObject::tr("Transparent-opaque boundary");
+        case RenderMode::Cloud: return QObject::tr("Cloud");
+    }
+    return {};
+}
+
+// ------------------------------------------------------------------ Shader
+
+ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(document, ParameterGroup::Shader, parent) {
+    auto* form = new QFormLayout;
+    content()->addLayout(form);
+    name_ = new QLineEdit(this);
+    form->addRow(tr("Name"), name_);
+    connect(name_, &QLineEdit::editingFinished, this, [this] {
+        const std::string name = name_->text().trimmed().toStdString();
+        const VolumeLayer* l = layer();
+        if (!l || name == l->name) return;
+        const auto& layers = document_.scene().volumes;
+        const bool taken = std::any_of(layers.begin(), layers.end(), [&](const VolumeLayer& other) { return other.name == name; });
+        if (name.empty() || taken) {
+            name_->setText(QString::fromStdString(l->name));  // names must be unique and non-empty
+            return;
+        }
+        editLayer(tr("Rename layer"), [&](VolumeLayer& v) { v.name = name; });
+    });
+
+    visible_ = new QCheckBox(tr("shown"), this);
+    form->addRow(tr("Visible"), visible_);
+    connect(visible_, &QCheckBox::toggled, this, [this](bool on) {
+        editLayer(on ? tr("Show layer") : tr("Hide layer"), [&](VolumeLayer& v) { v.visible = on; });
+    });
+
+    mode_ = new QComboBox(this);
+    auto* model = new QStandardItemModel(mode_);
+    for (RenderMode m : allRenderModes()) {
+        auto* item = new QStandardItem(renderModeLabel(m));
+        item->setData(static_cast<int>(m), Qt::UserRole);
+        if (!render::isRenderModeSupported(m)) {
+            item->setEnabled(false);
+            item->setToolTip(tr("This build's renderer does not draw this mode yet"));
+        }
+        model->appendRow(item);
+    }
+    mode_->setModel(model);
+    form->addRow(tr("Mode"), mode_);
+    connect(mode_, &QComboBox::currentIndexChanged, this, [this](int index) {
+        if (index < 0) return;
+        const auto m = static_cast<RenderMode>(mode_->itemData(index, Qt::UserRole).toInt());
+        editLayer(tr("Render mode"), [&](VolumeLayer& v) { v.mode = m; });
+    });
+
+    dataRange_ = new QCheckBox(tr("the data's range"), this);
+    form->addRow(tr("Value range"), dataRange_);
+    min_ = new NumberSlider(this);
+    max_ = new NumberSlider(this);
+    form->addRow(tr("from"), min_);
+    form->addRow(tr("to"), max_);
+    connect(dataRange_, &QCheckBox::toggled, this, [this](bool automatic) {
+        const std::array<double, 2> range{min_->value(), max_->value()};
+        editLayer(tr("Value range"), [&](VolumeLayer& v) {
+            if (automatic) v.valueRange.reset();
+            else v.valueRange = range;
+        });
+    });
+    connect(min_, &NumberSlider::valueEdited, this, [this](double, bool dragging) { editRange(dragging); });
+    connect(max_, &NumberSlider::valueEdited, this, [this](double, bool dragging) { editRange(dragging); });
+
+    timeStep_ = new QSpinBox(this);
+    time_ = new QLabel(this);
+    auto* timeRow = new QHBoxLayout;
+    timeRow->addWidget(timeStep_);
+    timeRow->addWidget(time_, 1);
+    form->addRow(tr("Time step"), timeRow);
+    connect(timeStep_, &QSpinBox::valueChanged, this, [this](int step) {
+        editLayer(tr("Time step"), [&](VolumeLayer& v) { v.timeStep = static_cast<std::size_t>(step); }, QStringLiteral("time"));
+    });
+
+    scale_ = new QDoubleSpinBox(this);
+    scale_->setDecimals(4);
+    scale_->setRange(1e-4, 1e6);
+    scale_->setKeyboardTracking(false);
+    scale_->setSuffix(tr(" 1/m"));
+    scale_->setToolTip(tr("The transfer function sees scale × the integral of the value along the ray (value × metres)"));
+    scaleLabel_ = new QLabel(tr("Accumulation scale"), this);
+    form->addRow(scaleLabel_, scale_);
+    connect(scale_, &QDoubleSpinBox::valueChanged, this, [this](double s) {
+        editLayer(tr("Accumulation scale"), [&](VolumeLayer& v) { v.accumulation.scale = s; }, QStringLiteral("accumulation"));
+    });
+
+    info_ = new QLabel(this);
+    info_->setWordWrap(true);
+    info_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    content()->addWidget(info_);
+}
+
+void ShaderPanel::editRange(bool dragging) {
+    double lo = min_->value(), hi = max_->value();
+    // The transfer function needs min < max: the end being moved stops just short of the other.
+    if (!(lo < hi)) {
+        const double gap = std::max(std::abs(hi) * 1e-6, 1e-9);
+        if (sender() == min_) lo = hi - gap;
+        else hi = lo + gap;
+    }
+    const std::array<double, 2> range{lo, hi};
+    editLayer(tr("Value range"), [&](VolumeLayer& v) { v.valueRange = range; }, QStringLiteral("range"), dragging);
+}
+
+void ShaderPanel::showValues() {
+    const VolumeLayer* l = layer();
+    setEnabled(l != nullptr);
+    if (!l) return;
+    name_->setText(QString::fromStdString(l->name));
+    visible_->setChecked(l->visible);
+    for (int i = 0; i < mode_->count(); ++i) {
+        if (mode_->itemData(i, Qt::UserRole).toInt() == static_cast<int>(l->mode)) mode_->setCurrentIndex(i);
+    }
+    const auto volume = document_.layerVolume(layerIndex());
+    const std::array<double, 2> shown = document_.layerValueRange(layerIndex());
+    double lo = shown[0], hi = shown[1];
+    if (volume) {
+        const ValueRange range = document_.dataRange(*volume, std::min(l->timeStep, volume->timeStepCount() - 1));
+        if (range.valid()) {
+            lo = std::min(lo, range.min);
+            hi = std::max(hi, range.max);
+        }
+    }
+    const double pad = (hi - lo) * 0.1 + 1e-9;
+    const double span = hi - lo + 2 * pad;
+    const int decimals = std::clamp(static_cast<int>(std::ceil(3.0 - std::log10(span))), 0, 8);
+    for (NumberSlider* s : {min_, max_}) {
+        s->setDecimals(decimals);
+        s->setRange(lo - pad, hi + pad);
+        s->setSingleStep(span / 100.0);
+        s->setSuffix(volume && !volume->unit().empty() ? QStringLiteral(" ") + QString::fromStdString(volume->unit()) : QString());
+    }
+    min_->setValue(shown[0]);
+    max_->setValue(shown[1]);
+    dataRange_->setChecked(!l->valueRange.has_value());
+
+    const std::size_t steps = volume ? volume->timeStepCount() : 1;
+    timeStep_->setRange(0, static_cast<int>(steps) - 1);
+    timeStep_->setValue(static_cast<int>(l->timeStep));
+    timeStep_->setEnabled(steps > 1);
+    time_->setText(volume && l->timeStep < volume->times().size()
+                       ? tr("t = %1 s of %2 steps").arg(volume->times()[l->timeStep]).arg(steps)
+                       : tr("%n step(s)", nullptr, static_cast<int>(steps)));
+
+    const bool accumulation = l->mode == RenderMode::Accumulation;
+    scale_->setValue(l->accumulation.scale);
+    scale_->setVisible(accumulation);
+    scaleLabel_->setVisible(accumulation);
+
+    QString info = tr("File: %1").arg(QString::fromStdString(l->file.filename().string()));
+    if (!l->grid.empty()) info += tr(" · grid %1").arg(QString::fromStdString(l->grid));
+    if (volume) {
+        const auto& d = volume->dims();
+        const auto& s = volume->spacing();
+        info += tr("\n%1 × %2 × %3 voxels of %4, spacing %5 × %6 × %7 m")
+                    .arg(d[0])
+                    .arg(d[1])
+                    .arg(d[2])
+                    .arg(QString::fromUtf8(scalarTypeName(volume->scalarType()).data()))
+                    .arg(s.x, 0, 'g', 4)
+                    .arg(s.y, 0, 'g', 4)
+                    .arg(s.z, 0, 'g', 4);
+        const ValueRange range = document_.dataRange(*volume, std::min(l->timeStep, steps - 1));
+        if (range.valid()) {
+            info += tr("\ndata from %1 to %2 %3").arg(range.min, 0, 'g', 5).arg(range.max, 0, 'g', 5).arg(QString::fromStdString(volume->unit()));
+        } else {
+            info += tr("\nthe shown step holds no data");
+        }
+    } else if (const QString error = document_.volumeError(volumeKeyOf(*l)); !error.isEmpty()) {
+        info += QStringLiteral("\n") + error;
+    } else {
+        info += tr("\n(loading…)");
+    }
+    if (!render::isRenderModeSupported(l->mode)) {
+        info += tr("\nThis build cannot draw the %1 mode yet; the layer is left out of the view.").arg(renderModeLabel(l->mode));
+    }
+    info_->setText(info);
+}
+
+// ------------------------------------------------------------------ Location
+
+LocationPanel::LocationPanel(SceneDocument& document, QWidget* parent) : ScenePanel(document, ParameterGroup::Location, parent) {
+    auto* grid = new QGridLayout;
+    content()->addLayout(grid);
+    const QStringList rows{tr("Move"), tr("Rotate"), tr("Scale")};
+    const QStringList axes{QStringLiteral("x"), QStringLiteral("y"), QStringLiteral("z")};
+    for (int a = 0; a < 3; ++a) grid->addWidget(new QLabel(axes[a], this), 0, a + 1, Qt::AlignHCenter);
+    for (int r = 0; r < 3; ++r) {
+        grid->addWidget(new QLabel(rows[r], this), r + 1, 0);
+        for (int a = 0; a < 3; ++a) {
+            auto* box = new QDoubleSpinBox(this);
+            box->setKeyboardTracking(false);
+            box->setAccelerated(true);
+            if (r == 0) {
+                box->setRange(-1e5, 1e5);
+                box->setDecimals(3);
+                box->setSingleStep(0.05);
+                box->setSuffix(QStringLiteral(" m"));
+            } else if (r == 1) {
+                box->setRange(-360.0, 360.0);
+                box->setDecimals(2);
+                box->setSingleStep(1.0);
+                box->setSuffix(QStringLiteral("°"));
+                box->setWrapping(true);
+            } else {
+                box->setRange(1e-4, 1e4);
+                box->setDecimals(4);
+                box->setSingleStep(0.01);
+            }
+            fields_[r * 3 + a] = box;
+            grid->addWidget(box, r + 1, a + 1);
+            const int index = r * 3 + a;
+            connect(box, &QDoubleSpinBox::valueChanged, this, [this, index] { commit(index); });
+        }
+    }
+    uniform_ = new QCheckBox(tr("uniform scale"), this);
+    uniform_->setChecked(true);
+    grid->addWidget(uniform_, 4, 1, 1, 3);
+    reset_ = new QPushButton(tr("Reset placement"), this);
+    grid->addWidget(reset_, 5, 1, 1, 3);
+    connect(reset_, &QPushButton::clicked, this, [this] {
+        editLayer(tr("Reset placement"), [](VolumeLayer& v) { v.transform = glm::dmat4(1.0); });
+    });
+    matrix_ = new QLabel(this);
+    matrix_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    QFont mono = matrix_->font();
+    mono.setFamily(QStringLiteral("monospace"));
+    matrix_->setFont(mono);
+    content()->addWidget(matrix_);
+    addNote(tr("Applied after the volume's registration (its file's local → building transform). Rotation and scale "
+               "turn about the volume's centre; rotations apply about x, then y, then z."));
+}
+
+glm::dvec3 LocationPanel::pivot() const {
+    const auto volume = document_.layerVolume(layerIndex());
+    if (!volume) return glm::dvec3(0.0);
+    return glm::dvec3(volume->localToBuilding() * glm::dvec4(volume->localBounds().center(), 1.0));
+}
+
+void LocationPanel::commit(int changedField) {
+    if (refreshing() || !layer()) return;
+    if (uniform_->isChecked() && changedField >= 6) {
+        // Keep the three factors equal: the edited one sets the others.
+        const double s = fields_[changedField]->value();
+        for (int i = 6; i < 9; ++i) {
+            const QSignalBlocker block(fields_[i]);
+            fields_[i]->setValue(s);
+        }
+    }
+    Placement p;
+    for (int a = 0; a < 3; ++a) {
+        p.translation[a] = fields_[a]->value();
+        p.rotationDegrees[a] = fields_[3 + a]->value();
+        p.scale[a] = fields_[6 + a]->value();
+    }
+    const glm::dmat4 transform = composePlacement(p, pivot());
+    editLayer(tr("Move the layer"), [&](VolumeLayer& v) { v.transform = transform; }, QStringLiteral("location"));
+}
+
+void LocationPanel::showValues() {
+    const VolumeLayer* l = layer();
+    setEnabled(l != nullptr);
+    if (!l) return;
+    const auto placement = decomposePlacement(l->transform, pivot());
+    for (QDoubleSpinBox* box : fields_) box->setEnabled(placement.has_value());
+    if (placement) {
+        for (int a = 0; a < 3; ++a) {
+            fields_[a]->setValue(placement->translation[a]);
+            fields_[3 + a]->setValue(placement->rotationDegrees[a]);
+            fields_[6 + a]->setValue(placement->scale[a]);
+        }
+    }
+    QString text = placement ? tr("Transform (row-major):\n") : tr("The transform has shear or a mirror and is shown as it is;\n"
+                                                                   "Reset placement replaces it.\n");
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) text += QStringLiteral("%1 ").arg(l->transform[c][r], 9, 'f', 4);
+        text += QStringLiteral("\n");
+    }
+    matrix_->setText(text.trimmed());
+}
+
+// ------------------------------------------------------------------ groups still to come
+
+PendingPanel::PendingPanel(SceneDocument& document, ParameterGroup group, const QString& explanation, QWidget* parent)
+    : ScenePanel(document, group, parent) {
+    addNote(explanation);
+}
+
+}  // namespace bauvox::app

@@ -1,0 +1,200 @@
+#include "viewer/panels/ModelPanel.hpp"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include <QComboBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QTreeWidget>
+
+#include "viewer/SceneDocument.hpp"
+
+namespace bauvox::app {
+
+namespace {
+constexpr int kPartIndexRole = Qt::UserRole + 1;
+}
+
+std::vector<std::string> hiddenPartPatterns(const Mesh& mesh, const std::vector<bool>& hidden,
+                                            const std::vector<std::string>& previous) {
+    std::vector<std::string> patterns;
+    // Patterns that match nothing in this mesh stay (they are not ours to drop).
+    for (const std::string& p : previous) {
+        const bool matchesSome = std::any_of(mesh.parts.begin(), mesh.parts.end(), [&](const MeshPart& part) { return partMatches(part, p); });
+        if (!matchesSome) patterns.push_back(p);
+    }
+    std::map<std::string, std::pair<std::size_t, std::size_t>> byType;  // type -> (parts, hidden parts)
+    for (std::size_t i = 0; i < mesh.parts.size(); ++i) {
+        if (mesh.parts[i].type.empty()) continue;
+        auto& counts = byType[mesh.parts[i].type];
+        ++counts.first;
+        if (i < hidden.size() && hidden[i]) ++counts.second;
+    }
+    std::set<std::string> wholeTypes;
+    for (const auto& [type, counts] : byType) {
+        // A class pattern only when it hides exactly the class (no name or id elsewhere equals it).
+        if (counts.first == 0 || counts.first != counts.second) continue;
+        bool exact = true;
+        for (std::size_t i = 0; i < mesh.parts.size() && exact; ++i) {
+            if (partMatches(mesh.parts[i], type) && mesh.parts[i].type != type) exact = false;
+        }
+        if (exact) wholeTypes.insert(type);
+    }
+    for (const std::string& type : wholeTypes) patterns.push_back(type);
+    for (std::size_t i = 0; i < mesh.parts.size(); ++i) {
+        if (i < hidden.size() && hidden[i] && !wholeTypes.count(mesh.parts[i].type)) patterns.push_back(mesh.parts[i].id);
+    }
+    return patterns;
+}
+
+ModelPanel::ModelPanel(SceneDocument& document, QWidget* parent) : ScenePanel(document, ParameterGroup::Model, parent) {
+    auto* form = new QFormLayout;
+    content()->addLayout(form);
+    file_ = new QLabel(this);
+    file_->setWordWrap(true);
+    file_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    auto* load = new QPushButton(tr("Load model…"), this);
+    form->addRow(tr("File"), file_);
+    form->addRow(QString(), load);
+    connect(load, &QPushButton::clicked, this, &ModelPanel::loadModelRequested);
+
+    groupBy_ = new QComboBox(this);
+    groupBy_->addItems({tr("by storey"), tr("by class")});
+    form->addRow(tr("Parts"), groupBy_);
+    connect(groupBy_, &QComboBox::currentIndexChanged, this, [this] { rebuildTree(); });
+
+    tree_ = new QTreeWidget(this);
+    tree_->setHeaderHidden(true);
+    tree_->setMinimumHeight(220);
+    tree_->setUniformRowHeights(true);
+    content()->addWidget(tree_, 1);
+    connect(tree_, &QTreeWidget::itemChanged, this, [this] {
+        if (!updatingTree_) commitTimer_.start();
+    });
+    // Checking a storey changes every part under it: one edit for all of them.
+    commitTimer_.setSingleShot(true);
+    commitTimer_.setInterval(0);
+    connect(&commitTimer_, &QTimer::timeout, this, &ModelPanel::commitChecks);
+
+    auto* buttons = new QHBoxLayout;
+    auto* showAll = new QPushButton(tr("Show all"), this);
+    buttons->addWidget(showAll);
+    buttons->addStretch(1);
+    content()->addLayout(buttons);
+    connect(showAll, &QPushButton::clicked, this, [this] {
+        editScene(tr("Show all parts"), [](Scene& s) {
+            if (s.model) s.model->hiddenParts.clear();
+        });
+    });
+    summary_ = addNote(QString());
+}
+
+void ModelPanel::showValues() {
+    const Scene& scene = document_.scene();
+    if (!scene.model) {
+        file_->setText(tr("no building model"));
+    } else {
+        QString text = QString::fromStdString(scene.model->file.filename().string());
+        if (const QString error = document_.meshError(); !error.isEmpty()) text += QStringLiteral("\n") + error;
+        else if (!document_.mesh()) text += tr(" (loading…)");
+        file_->setText(text);
+        file_->setToolTip(QString::fromStdString(scene.model->file.string()));
+    }
+    if (document_.mesh().get() != shownMesh_ || groupBy_->currentIndex() != shownGrouping_) rebuildTree();
+    else updateChecks();
+}
+
+void ModelPanel::rebuildTree() {
+    updatingTree_ = true;
+    tree_->clear();
+    const auto mesh = document_.mesh();
+    shownMesh_ = mesh.get();
+    shownGrouping_ = groupBy_->currentIndex();
+    if (mesh) {
+        const bool byStorey = shownGrouping_ == 0;
+        std::map<std::string, QTreeWidgetItem*> groups;
+        std::vector<std::string> order;
+        for (std::size_t i = 0; i < mesh->parts.size(); ++i) {
+            const MeshPart& part = mesh->parts[i];
+            const std::string key = byStorey ? part.storey : part.type;
+            auto it = groups.find(key);
+            if (it == groups.end()) {
+                auto* group = new QTreeWidgetItem(tree_);
+                group->setText(0, key.empty() ? (byStorey ? tr("(no storey)") : tr("(no class)")) : QString::fromStdString(key));
+                group->setFlags(group->flags() | Qt::ItemIsUserCheckable | Qt::ItemIsAutoTristate);
+                group->setData(0, kPartIndexRole, -1);
+                it = groups.emplace(key, group).first;
+            }
+            auto* item = new QTreeWidgetItem(it->second);
+            QString text = QString::fromStdString(part.name.empty() ? part.id : part.name);
+            const std::string& detail = byStorey ? part.type : part.storey;
+            if (!detail.empty()) text += QStringLiteral("  (") + QString::fromStdString(detail) + QStringLiteral(")");
+            item->setText(0, text);
+            item->setToolTip(0, QString::fromStdString(part.id));
+            item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
+            item->setData(0, kPartIndexRole, static_cast<int>(i));
+            item->setCheckState(0, Qt::Checked);
+        }
+        for (auto& [key, group] : groups) group->setText(0, group->text(0) + QStringLiteral("  [%1]").arg(group->childCount()));
+    }
+    updatingTree_ = false;
+    updateChecks();
+}
+
+void ModelPanel::updateChecks() {
+    const auto mesh = document_.mesh();
+    const Scene& scene = document_.scene();
+    std::size_t hiddenCount = 0;
+    updatingTree_ = true;
+    for (int g = 0; g < tree_->topLevelItemCount(); ++g) {
+        QTreeWidgetItem* group = tree_->topLevelItem(g);
+        for (int c = 0; c < group->childCount(); ++c) {
+            QTreeWidgetItem* item = group->child(c);
+            const auto& part = mesh->parts[static_cast<std::size_t>(item->data(0, kPartIndexRole).toInt())];
+            bool visible = true;
+            if (scene.model) {
+                for (const std::string& p : scene.model->hiddenParts) visible = visible && !partMatches(part, p);
+            }
+            if (!visible) ++hiddenCount;
+            const Qt::CheckState state = visible ? Qt::Checked : Qt::Unchecked;
+            if (item->checkState(0) != state) item->setCheckState(0, state);
+        }
+    }
+    updatingTree_ = false;
+    if (mesh) {
+        summary_->setText(tr("%1 of %2 parts shown. Hidden parts neither draw nor end rays; they are saved as "
+                             "\"hidden_parts\" (part ids, or an IFC class when a whole class is hidden).")
+                              .arg(mesh->parts.size() - hiddenCount)
+                              .arg(mesh->parts.size()));
+    } else {
+        summary_->setText(QString());
+    }
+}
+
+void ModelPanel::commitChecks() {
+    const auto mesh = document_.mesh();
+    if (!mesh || !document_.scene().model) return;
+    std::vector<bool> hidden(mesh->parts.size(), false);
+    for (int g = 0; g < tree_->topLevelItemCount(); ++g) {
+        QTreeWidgetItem* group = tree_->topLevelItem(g);
+        for (int c = 0; c < group->childCount(); ++c) {
+            QTreeWidgetItem* item = group->child(c);
+            hidden[static_cast<std::size_t>(item->data(0, kPartIndexRole).toInt())] = item->checkState(0) != Qt::Checked;
+        }
+    }
+    const auto patterns = hiddenPartPatterns(*mesh, hidden, document_.scene().model->hiddenParts);
+    editScene(tr("Show or hide model parts"), [&](Scene& s) { s.model->hiddenParts = patterns; });
+}
+
+ModelClippingPanel::ModelClippingPanel(SceneDocument& document, QWidget* parent)
+    : ScenePanel(document, ParameterGroup::ModelClipping, parent) {
+    addNote(tr("Clip planes and clip boxes are not part of this build's renderer yet. To look inside the building "
+               "now, hide storeys, roofs or walls in the Model group."));
+}
+
+}  // namespace bauvox::app

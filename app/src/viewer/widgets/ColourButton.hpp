@@ -1,0 +1,25 @@
+#pragma once
+
+#include <QColor>
+#include <QToolButton>
+
+namespace bauvox::app {
+
+/// A button showing a colour swatch; clicking opens the colour dialog.
+class ColourButton : public QToolButton {
+    Q_OBJECT
+public:
+    explicit ColourButton(QWidget* parent = nullptr);
+    /// Shows @p colour without emitting colourPicked.
+    void setColour(const QColor& colour);
+    QColor colour() const noexcept { return colour_; }
+
+signals:
+    /// The user picked a colour in the dialog.
+    void colourPicked(const QColor& colour);
+
+private:
+    QColor colour_{Qt::white};
+};
+
+}  // namespace bauvox::app
