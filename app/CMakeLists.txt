@@ -5,6 +5,7 @@ find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGLWidgets Concurrent)
 add_library(bauvox_viewer STATIC
     src/viewer/BackgroundTask.cpp
     src/viewer/CameraNavigator.cpp
+    src/viewer/ClipPlaneTools.cpp
     src/viewer/ImportDialog.cpp
     src/viewer/LayerPlacement.cpp
     src/viewer/MainWindow.cpp
@@ -14,16 +15,20 @@ add_library(bauvox_viewer STATIC
     src/viewer/SceneDocument.cpp
     src/viewer/SceneTree.cpp
     src/viewer/ValueProbe.cpp
+    src/viewer/panels/ClippingPanel.cpp
     src/viewer/panels/ColourPanel.cpp
     src/viewer/panels/GlobalPanels.cpp
     src/viewer/panels/LayerPanels.cpp
+    src/viewer/panels/ModePanels.cpp
     src/viewer/panels/ModelPanel.cpp
     src/viewer/panels/ScenePanel.cpp
     src/viewer/widgets/ColourButton.cpp
     src/viewer/widgets/ColourLegend.cpp
     src/viewer/widgets/ColourMath.cpp
+    src/viewer/widgets/LayerChecklist.cpp
     src/viewer/widgets/LegendTicks.cpp
     src/viewer/widgets/NumberSlider.cpp
+    src/viewer/widgets/SurfaceEditor.cpp
     src/viewer/widgets/TransferFunctionEditor.cpp
 )
 add_library(bauvox::viewer ALIAS bauvox_viewer)

@@ -27,7 +27,9 @@ endfunction()
 
 bauvox_add_test(NAME core_tests LABELS core
     SOURCES
+        core/ColourTableTest.cpp
         core/DelimitedTextTest.cpp
+        core/HistogramTest.cpp
         core/ImageTest.cpp
         core/MeshTest.cpp
         core/PointCloudTest.cpp
@@ -90,3 +92,28 @@ bauvox_add_test(NAME app_tests LABELS app
         app/MeasurementCommandsTest.cpp
     LIBS bauvox::core)
 add_dependencies(app_tests bauvox)
+
+# The viewer (Qt). Its pure parts need no window; the widget tests run under a virtual X server
+# (tests/support/run-with-xvfb.sh, the launcher of every test in that binary) with OpenGL through
+# Mesa (llvmpipe without a GPU), and drive the same MainWindow `bauvox view` opens.
+bauvox_add_test(NAME viewer_unit_tests LABELS viewer
+    SOURCES
+        app/ViewerGeometryTest.cpp
+        app/ViewerPiecesTest.cpp
+    LIBS bauvox::viewer)
+
+add_executable(viewer_tests
+    app/MainWindowTest.cpp
+    app/PanelsTest.cpp
+    app/SceneDocumentTest.cpp
+    app/TransferFunctionEditorTest.cpp
+    support/QtTestMain.cpp)
+find_package(Qt6 REQUIRED COMPONENTS Test)
+target_link_libraries(viewer_tests PRIVATE bauvox::viewer bauvox::samples bauvox_test_support Qt6::Test GTest::gtest bauvox_warnings)
+set_target_properties(viewer_tests PROPERTIES AUTOMOC ON
+    CROSSCOMPILING_EMULATOR "${CMAKE_CURRENT_SOURCE_DIR}/support/run-with-xvfb.sh")
+gtest_discover_tests(viewer_tests
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+    PROPERTIES LABELS "viewer;gl" TIMEOUT 600
+    DISCOVERY_TIMEOUT 120)
+add_dependencies(viewer_tests bauvox)

@@ -94,7 +94,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Sce
     controls->addWidget(panels_);
     controls->setStretchFactor(0, 1);
     controls->setStretchFactor(1, 3);
-    controls->setSizes({220, 560});
+    controls->setSizes({300, 500});
     auto* dock = new QDockWidget(tr("Scene"), this);
     dock->setObjectName(QStringLiteral("sceneDock"));
     dock->setWidget(controls);
@@ -240,6 +240,22 @@ void MainWindow::createActions() {
         view_->addAction(axisActions[axis]);
     }
     viewMenu->addSeparator();
+    const QString clipNames[3] = {QStringLiteral("X"), QStringLiteral("Y"), QStringLiteral("Z")};
+    for (int axis = 0; axis < 3; ++axis) {
+        QAction* a = viewMenu->addAction(tr("Align the clip plane with %1").arg(clipNames[axis]), view_, [this, axis] { view_->alignClipPlane(axis); });
+        a->setShortcut(QKeySequence(Qt::SHIFT | (Qt::Key_X + axis)));
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+        view_->addAction(a);
+    }
+    QAction* resetClip = viewMenu->addAction(tr("Reset the clip plane"), view_, &RenderView::resetClipPlane);
+    resetClip->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_R));
+    resetClip->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    view_->addAction(resetClip);
+    viewMenu->addSeparator();
+    QAction* axes = viewMenu->addAction(tr("Show the axes"));
+    axes->setCheckable(true);
+    axes->setChecked(view_->axesShown());
+    connect(axes, &QAction::toggled, view_, &RenderView::setAxesShown);
     QAction* reduced = viewMenu->addAction(tr("Reduced quality while interacting"));
     reduced->setCheckable(true);
     reduced->setChecked(view_->reducedWhileInteracting());
@@ -282,6 +298,8 @@ void MainWindow::showControls() {
            "<tr><td><b>X, Y, Z</b></td><td>look along an axis; again: from the other side</td></tr>"
            "<tr><td><b>Home</b></td><td>reset the view; Ctrl+0 shows everything</td></tr>"
            "<tr><td><b>Ctrl (hold)</b></td><td>show the light; Ctrl + left drag turns it</td></tr>"
+           "<tr><td><b>Shift (hold)</b></td><td>show the clip plane; Shift + left drag turns it, Shift + middle drag "
+           "slides it; Shift + X, Y, Z aligns it (again: flipped); Shift + R resets it</td></tr>"
            "<tr><td><b>Transfer function</b></td><td>click: add a knot and drag it; right-click: remove; "
            "double-click a colour knot: choose its colour</td></tr>"
            "<tr><td><b>Files</b></td><td>drop a scene, a model or a volume onto the window</td></tr>"
@@ -589,16 +607,22 @@ void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
 }
 
 void MainWindow::dropEvent(QDropEvent* event) {
+    std::vector<fs::path> files;
     for (const QUrl& url : event->mimeData()->urls()) {
-        if (!url.isLocalFile()) continue;
-        const fs::path file = url.toLocalFile().toStdString();
+        if (url.isLocalFile()) files.emplace_back(url.toLocalFile().toStdString());
+    }
+    event->acceptProposedAction();
+    openFiles(files);
+}
+
+void MainWindow::openFiles(const std::vector<fs::path>& files) {
+    for (const fs::path& file : files) {
         if (file.extension() == ".json") {
             if (maybeSave()) openScene(file);
         } else {
             openImportDialog(file);
         }
     }
-    event->acceptProposedAction();
 }
 
 }  // namespace bauvox::app

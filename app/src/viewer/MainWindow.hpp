@@ -59,6 +59,10 @@ public:
     /// reported) on failure.
     bool saveSnapshot(const std::filesystem::path& file, int width, int height);
 
+    /// What dropping @p files on the window does: a scene (.json) is opened (after asking about
+    /// unsaved changes), anything else goes to the import dialog.
+    void openFiles(const std::vector<std::filesystem::path>& files);
+
     /// True while background work runs or scene files still wait to be read.
     bool isBusy() const;
     /// Recently opened or saved scene files, newest first.

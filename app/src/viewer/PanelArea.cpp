@@ -2,9 +2,11 @@
 
 #include <QStackedWidget>
 
+#include "viewer/panels/ClippingPanel.hpp"
 #include "viewer/panels/ColourPanel.hpp"
 #include "viewer/panels/GlobalPanels.hpp"
 #include "viewer/panels/LayerPanels.hpp"
+#include "viewer/panels/ModePanels.hpp"
 #include "viewer/panels/ModelPanel.hpp"
 
 namespace bauvox::app {
@@ -21,23 +23,14 @@ PanelArea::PanelArea(SceneDocument& document, RenderView* view, QWidget* parent)
     add(new VolumeRenderingPanel(document, view));
     add(new LightPanel(document));
     add(new ModelPanel(document));
-    add(new ModelClippingPanel(document));
+    add(new ClippingPanel(document, view));
     add(new ShaderPanel(document));
     add(new LocationPanel(document));
     add(new ColourPanel(document));
-    add(new PendingPanel(document, ParameterGroup::MinMax,
-                         tr("A subset (Min/Max) box per layer is not part of this build's renderer yet. Meanwhile the "
-                            "value range in the Shader group and the opacity in the Colour group hide what lies "
-                            "outside the values of interest.")));
-    add(new PendingPanel(document, ParameterGroup::Surface,
-                         tr("Surface materials and thresholds belong to the boundary modes, which this build's renderer "
-                            "does not draw yet (their entries in the mode list are disabled).")));
-    add(new PendingPanel(document, ParameterGroup::Cuts,
-                         tr("Cross-section positions belong to the cross-section mode, which this build's renderer does "
-                            "not draw yet.")));
-    add(new PendingPanel(document, ParameterGroup::Condition,
-                         tr("Conditions (showing a layer only where another layer's value lies in a range) are not part "
-                            "of this build's renderer yet.")));
+    add(new MinMaxPanel(document));
+    add(new SurfacePanel(document));
+    add(new CutsPanel(document));
+    add(new ConditionPanel(document));
     add(new PendingPanel(document, ParameterGroup::Registration,
                          tr("Registration by control points needs the registration library, which this build does not "
                             "include yet. The Location group places a layer by hand.")));

@@ -16,6 +16,7 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/render/GlRenderer.hpp"
 #include "viewer/CameraNavigator.hpp"
+#include "viewer/ClipPlaneTools.hpp"
 #include "viewer/SceneDocument.hpp"
 
 namespace bauvox::app {
@@ -90,16 +91,7 @@ void RenderView::initializeGL() {
     }
 }
 
-Box3 RenderView::sceneBounds() const {
-    Box3 box;
-    if (const auto mesh = document_.mesh()) box.extend(mesh->bounds());
-    for (std::size_t i = 0; i < document_.scene().volumes.size(); ++i) {
-        if (const auto v = document_.layerVolume(i)) {
-            box.extend(v->localBounds().transformed(document_.scene().volumes[i].transform * v->localToBuilding()));
-        }
-    }
-    return box;
-}
+Box3 RenderView::sceneBounds() const { return document_.bounds(); }
 
 Camera RenderView::currentCamera() const {
     if (document_.scene().camera) return *document_.scene().camera;
@@ -133,6 +125,11 @@ void RenderView::viewAlongAxis(int axis) {
 
 void RenderView::setReducedWhileInteracting(bool on) {
     reducedWhileInteracting_ = on;
+    update();
+}
+
+void RenderView::setAxesShown(bool shown) {
+    axesShown_ = shown;
     update();
 }
 
@@ -211,21 +208,43 @@ void RenderView::paintOverlay(QPainter& p, const render::FrameSetup& frame) {
         return;
     }
 
-    // Axis triad, bottom left: the building axes as the camera sees them.
     const glm::dvec3 forward = glm::dvec3(frame.rays.forward);
     const glm::dvec3 right = glm::dvec3(frame.rays.right);
     const glm::dvec3 up = glm::dvec3(frame.rays.up);
-    const QPointF origin(34, height() - 34);
-    const double length = 24.0;
-    const char* names[3] = {"X", "Y", "Z"};
-    const QColor colours[3] = {QColor(200, 40, 40), QColor(30, 150, 40), QColor(40, 70, 210)};
-    for (int axis = 0; axis < 3; ++axis) {
-        glm::dvec3 a(0.0);
-        a[axis] = 1.0;
-        const QPointF tip = origin + QPointF(glm::dot(a, right), -glm::dot(a, up)) * length;
-        p.setPen(QPen(colours[axis], 2.0));
-        p.drawLine(origin, tip);
-        p.drawText(tip + QPointF(glm::dot(a, right) * 8.0 - 4.0, -glm::dot(a, up) * 8.0 + 4.0), names[axis]);
+    if (axesShown_) {
+        // Axis triad, bottom left: the building axes as the camera sees them.
+        const QPointF origin(40, height() - 40);
+        const double length = 24.0;
+        const char* names[3] = {"X", "Y", "Z"};
+        const QColor colours[3] = {QColor(200, 40, 40), QColor(30, 150, 40), QColor(40, 70, 210)};
+        for (int axis = 0; axis < 3; ++axis) {
+            glm::dvec3 a(0.0);
+            a[axis] = 1.0;
+            const QPointF tip = origin + QPointF(glm::dot(a, right), -glm::dot(a, up)) * length;
+            p.setPen(QPen(colours[axis], 2.0));
+            p.drawLine(origin, tip);
+            p.drawText(tip + QPointF(glm::dot(a, right) * 9.0 - 4.0, -glm::dot(a, up) * 9.0 + 5.0), names[axis]);
+        }
+    }
+
+    // The first clip plane, while Shift is held or it is being moved: its outline across the scene.
+    const auto& planes = document_.scene().clipping.planes;
+    if ((shiftHeld_ || drag_ == Drag::TurnClip || drag_ == Drag::SlideClip) && !planes.empty()) {
+        const auto polygon = clip_tools::sectionPolygon(planes.front(), sceneBounds());
+        QPolygonF outline;
+        for (const glm::dvec3& corner : polygon) {
+            const glm::vec4 clip = frame.viewProjection * glm::vec4(glm::vec3(corner), 1.0f);
+            if (clip.w <= 1e-6f) continue;
+            outline << QPointF((clip.x / clip.w * 0.5 + 0.5) * width(), (0.5 - clip.y / clip.w * 0.5) * height());
+        }
+        if (outline.size() >= 3) {
+            p.setPen(QPen(QColor(230, 120, 20), 2.0, Qt::DashLine));
+            p.setBrush(QColor(230, 120, 20, planes.front().enabled ? 40 : 15));
+            p.drawPolygon(outline);
+        }
+        p.setPen(ink);
+        p.drawText(QRectF(0, 8, width(), 20), Qt::AlignHCenter,
+                   tr("clip plane: Shift + drag turns, Shift + middle drag slides, Shift + X/Y/Z aligns"));
     }
 
     // The light, while Ctrl is held or the light is being turned: a sun on a sphere around the view's
@@ -252,8 +271,13 @@ void RenderView::paintOverlay(QPainter& p, const render::FrameSetup& frame) {
 
 void RenderView::mousePressEvent(QMouseEvent* event) {
     lastMouse_ = event->position().toPoint();
+    const bool shift = (event->modifiers() & Qt::ShiftModifier) != 0;
     if (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ControlModifier)) {
         drag_ = Drag::Light;
+    } else if (shift && event->button() == Qt::LeftButton) {
+        drag_ = Drag::TurnClip;
+    } else if (shift && event->button() == Qt::MiddleButton) {
+        drag_ = Drag::SlideClip;
     } else if (event->button() == Qt::LeftButton) {
         drag_ = Drag::Orbit;
     } else if (event->button() == Qt::MiddleButton) {
@@ -305,13 +329,52 @@ void RenderView::mouseMoveEvent(QMouseEvent* event) {
                 QStringLiteral("light-direction"), true);
             break;
         }
+        case Drag::TurnClip:
+            editClipPlane(tr("Turn the clip plane"), [&](const ClipPlane& p) {
+                return clip_tools::turn(p, -delta.x() * kOrbitPerPixel, -delta.y() * kOrbitPerPixel, currentCamera(), sceneBounds());
+            }, true);
+            break;
+        case Drag::SlideClip: {
+            const Box3 bounds = sceneBounds();
+            const double size = bounds.empty() ? 1.0 : glm::length(bounds.size());
+            editClipPlane(tr("Slide the clip plane"), [&](const ClipPlane& p) { return clip_tools::slide(p, -delta.y() / h * size); }, true);
+            break;
+        }
         case Drag::None: break;
     }
     event->accept();
 }
 
+void RenderView::editClipPlane(const QString& text, const std::function<ClipPlane(const ClipPlane&)>& change, bool dragging) {
+    const Box3 bounds = sceneBounds();
+    const Camera camera = currentCamera();
+    document_.edit(
+        text,
+        [&](Scene& s) {
+            if (s.clipping.planes.empty()) s.clipping.planes.push_back(clip_tools::facingCamera(bounds, camera));
+            s.clipping.planes.front() = change(s.clipping.planes.front());
+            s.clipping.planes.front().enabled = true;
+        },
+        dragging ? QStringLiteral("clip-plane-drag") : QString(), dragging);
+}
+
+void RenderView::alignClipPlane(int axis) {
+    editClipPlane(tr("Align the clip plane"), [&](const ClipPlane& p) { return clip_tools::alignWithAxis(p, axis); }, false);
+}
+
+void RenderView::resetClipPlane() {
+    const Box3 bounds = sceneBounds();
+    const Camera camera = currentCamera();
+    editClipPlane(tr("Reset the clip plane"), [&](const ClipPlane& p) {
+        ClipPlane reset = clip_tools::facingCamera(bounds, camera);
+        reset.clipsModel = p.clipsModel;
+        reset.layers = p.layers;
+        return reset;
+    }, false);
+}
+
 void RenderView::mouseReleaseEvent(QMouseEvent* event) {
-    if (drag_ == Drag::Light) document_.sealMerging();
+    if (drag_ == Drag::Light || drag_ == Drag::TurnClip || drag_ == Drag::SlideClip) document_.sealMerging();
     drag_ = Drag::None;
     stillTimer_.start();
     event->accept();
@@ -330,6 +393,19 @@ void RenderView::keyPressEvent(QKeyEvent* event) {
         ctrlHeld_ = true;
         update();
     }
+    if (event->key() == Qt::Key_Shift) {
+        shiftHeld_ = true;
+        update();
+    }
+    if ((event->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::ShiftModifier)) == Qt::ShiftModifier) {
+        switch (event->key()) {
+            case Qt::Key_X: alignClipPlane(0); return;
+            case Qt::Key_Y: alignClipPlane(1); return;
+            case Qt::Key_Z: alignClipPlane(2); return;
+            case Qt::Key_R: resetClipPlane(); return;
+            default: break;
+        }
+    }
     const bool plain = (event->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::ShiftModifier)) == 0;
     if (plain) {
         switch (event->key()) {
@@ -346,6 +422,10 @@ void RenderView::keyPressEvent(QKeyEvent* event) {
 void RenderView::keyReleaseEvent(QKeyEvent* event) {
     if (event->key() == Qt::Key_Control) {
         ctrlHeld_ = false;
+        update();
+    }
+    if (event->key() == Qt::Key_Shift) {
+        shiftHeld_ = false;
         update();
     }
     QOpenGLWidget::keyReleaseEvent(event);
@@ -381,17 +461,11 @@ void RenderView::updateProbe() {
         return;
     }
     QStringList parts;
-    if (result->meshPoint) {
-        const glm::dvec3 p = *result->meshPoint;
-        parts << tr("model at x %1  y %2  z %3 m").arg(p.x, 0, 'f', 2).arg(p.y, 0, 'f', 2).arg(p.z, 0, 'f', 2);
+    if (result->surfacePoint) {
+        const glm::dvec3 p = *result->surfacePoint;
+        parts << tr("x %1  y %2  z %3 m").arg(p.x, 0, 'f', 2).arg(p.y, 0, 'f', 2).arg(p.z, 0, 'f', 2);
     }
-    for (const ValueProbe::LayerValue& v : result->layers) {
-        QString text = QString::fromStdString(v.name) + ": " +
-                       (v.hit ? QString::fromStdString(ValueProbe::formatValue(v.value, v.unit)) : QStringLiteral("–"));
-        if (v.hit) text += QStringLiteral(" (%1)").arg(QString::fromUtf8(renderModeName(v.mode).data()));
-        if (!v.visible) text += tr(" [hidden]");
-        parts << text;
-    }
+    for (const ValueProbe::LayerValue& v : result->layers) parts << QString::fromStdString(ValueProbe::describe(v));
     emit probeTextChanged(parts.join(QStringLiteral("   |   ")));
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -30,7 +31,10 @@ class SceneDocument;
 ///
 /// - left drag orbits, middle drag pans, right drag and the wheel zoom;
 /// - X, Y, Z look along that axis (twice: from the other side); Home resets the view;
-/// - Ctrl + left drag turns the light (an overlay shows its direction while Ctrl is held).
+/// - Ctrl + left drag turns the light (an overlay shows its direction while Ctrl is held);
+/// - Shift + left drag turns the first clip plane, Shift + middle drag slides it, Shift + X/Y/Z
+///   aligns it with an axis (twice: flipped), Shift + R resets it (an outline shows it while Shift
+///   is held); the first Shift + drag makes a plane if the scene has none.
 ///
 /// While the user drags (the view or a panel's slider) frames are drawn at reduced quality: the
 /// resolution and the number of samples per ray both divided by a factor chosen from the last
@@ -54,6 +58,14 @@ public:
     /// Looks along axis 0/1/2 (x/y/z); again: from the opposite side.
     void viewAlongAxis(int axis);
 
+    /// Clip plane tools on the scene's first clip plane (made facing the camera if there is none).
+    void alignClipPlane(int axis);
+    void resetClipPlane();
+
+    /// The axis triad in the corner (on by default; tests compare the bare image).
+    void setAxesShown(bool shown);
+    bool axesShown() const noexcept { return axesShown_; }
+
     /// Reduced quality while interacting (on by default).
     void setReducedWhileInteracting(bool on);
     bool reducedWhileInteracting() const noexcept { return reducedWhileInteracting_; }
@@ -65,6 +77,8 @@ public:
     /// The last frame's duration in milliseconds, and whether it was drawn at full quality.
     double lastFrameMs() const noexcept { return lastFrameMs_; }
     bool lastFrameFullQuality() const noexcept { return lastFrameFull_; }
+    /// True while frames are drawn at reduced quality (an interaction and a moment after it).
+    bool isInteracting() const noexcept { return interacting_ && reducedWhileInteracting_; }
     /// Number of frames drawn since creation (tests wait on it).
     int frameCount() const noexcept { return frameCount_; }
     /// Why the last frame could not be drawn (shown in the view as well), or empty.
@@ -91,7 +105,7 @@ protected:
     void leaveEvent(QEvent* event) override;
 
 private:
-    enum class Drag { None, Orbit, Pan, Zoom, Light };
+    enum class Drag { None, Orbit, Pan, Zoom, Light, TurnClip, SlideClip };
 
     /// Marks the start or continuation of an interaction: reduced frames until it has been still.
     void interacted();
@@ -100,6 +114,9 @@ private:
     /// The scene's bounds (model and loaded volumes), building coordinates.
     Box3 sceneBounds() const;
     int reductionFactor() const;
+    /// Applies @p change to the first clip plane (made first if there is none), as one undo step
+    /// per drag.
+    void editClipPlane(const QString& text, const std::function<ClipPlane(const ClipPlane&)>& change, bool dragging);
 
     SceneDocument& document_;
     std::unique_ptr<render::GlRenderer> renderer_;
@@ -112,7 +129,9 @@ private:
     QPoint lastMouse_;
     bool interacting_ = false;
     bool reducedWhileInteracting_ = true;
+    bool axesShown_ = true;
     bool ctrlHeld_ = false;
+    bool shiftHeld_ = false;
     QTimer stillTimer_;
 
     double lastFrameMs_ = 0.0;

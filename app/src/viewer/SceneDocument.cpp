@@ -186,6 +186,15 @@ std::array<double, 2> SceneDocument::layerValueRange(std::size_t index) const {
     return effectiveValueRange(layer, dataRange(*v, layer.timeStep));
 }
 
+Box3 SceneDocument::bounds() const {
+    Box3 box;
+    if (const auto m = mesh()) box.extend(m->bounds());
+    for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
+        if (const auto v = layerVolume(i)) box.extend(v->localBounds().transformed(scene_.volumes[i].transform * v->localToBuilding()));
+    }
+    return box;
+}
+
 QString SceneDocument::volumeError(const VolumeKey& key) const {
     const auto it = volumeErrors_.find(key);
     return it == volumeErrors_.end() ? QString() : it->second;
@@ -251,6 +260,14 @@ SceneData SceneDocument::renderData(std::vector<std::size_t>* layerIndices) cons
         data.scene.volumes.push_back(std::move(resolved));
         data.volumes.push_back(v);
         if (layerIndices) layerIndices->push_back(i);
+    }
+    // A condition on a layer whose file is still loading (or failed) cannot be evaluated: it is
+    // left out until that layer is there, rather than failing the whole frame.
+    for (VolumeLayer& layer : data.scene.volumes) {
+        std::erase_if(layer.conditions, [&](const LayerCondition& c) {
+            return std::none_of(data.scene.volumes.begin(), data.scene.volumes.end(),
+                                [&](const VolumeLayer& other) { return other.name == c.layer; });
+        });
     }
     return data;
 }

@@ -94,6 +94,9 @@ public:
     ValueRange dataRange(const Volume& volume, std::size_t step) const;
     /// effectiveValueRange() of layer @p index; [0, 1] when its volume is not loaded.
     std::array<double, 2> layerValueRange(std::size_t index) const;
+    /// The box around the model (its shown parts) and every loaded layer, building coordinates;
+    /// empty when nothing is loaded.
+    Box3 bounds() const;
     /// Why loading @p key failed, or empty.
     QString volumeError(const VolumeKey& key) const;
     /// Why loading the model failed, or empty.
@@ -112,8 +115,8 @@ public:
     std::optional<std::filesystem::path> missingMesh() const;
 
     /// What the renderers draw: the scene with only the layers whose volumes are loaded (and whose
-    /// time step exists), each with its value range resolved. @p layerIndices (optional) receives
-    /// the scene index of each kept layer.
+    /// time step exists), each with its value range resolved, and conditions only on kept layers.
+    /// @p layerIndices (optional) receives the scene index of each kept layer.
     SceneData renderData(std::vector<std::size_t>* layerIndices = nullptr) const;
 
 signals:

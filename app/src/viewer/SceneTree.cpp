@@ -136,7 +136,14 @@ std::optional<std::pair<ParameterGroup, std::size_t>> SceneTree::selectedGroup()
 void SceneTree::removeLayer(std::size_t index) {
     if (index >= document_.scene().volumes.size()) return;
     const QString name = QString::fromStdString(document_.scene().volumes[index].name);
-    document_.edit(tr("Remove layer %1").arg(name), [&](Scene& s) { s.volumes.erase(s.volumes.begin() + static_cast<std::ptrdiff_t>(index)); });
+    const std::string removed = document_.scene().volumes[index].name;
+    document_.edit(tr("Remove layer %1").arg(name), [&](Scene& s) {
+        s.volumes.erase(s.volumes.begin() + static_cast<std::ptrdiff_t>(index));
+        // Conditions on it and clips naming it would point at nothing.
+        for (VolumeLayer& v : s.volumes) std::erase_if(v.conditions, [&](const LayerCondition& c) { return c.layer == removed; });
+        for (ClipPlane& p : s.clipping.planes) std::erase(p.layers, removed);
+        if (s.clipping.box) std::erase(s.clipping.box->layers, removed);
+    });
 }
 
 void SceneTree::moveLayer(std::size_t index, int delta) {

@@ -21,6 +21,8 @@ void ValueProbe::update(const SceneData& data, const std::vector<std::size_t>& s
         }
         VolumeLayer shown = layer;
         shown.visible = true;
+        // The compositing modes have no single value per ray: probe them as maximum layers.
+        if (layer.mode == RenderMode::TransparentBoundary || layer.mode == RenderMode::Cloud) shown.mode = RenderMode::Maximum;
         probeData.scene.volumes.push_back(std::move(shown));
         probeData.volumes.push_back(data.volumes[i]);
         LayerValue t;
@@ -28,16 +30,22 @@ void ValueProbe::update(const SceneData& data, const std::vector<std::size_t>& s
         t.name = layer.name;
         t.mode = layer.mode;
         t.visible = layer.visible;
+        t.kind = isBounded(layer.mode) ? Kind::AtHit
+                 : (layer.mode == RenderMode::TransparentBoundary || layer.mode == RenderMode::Cloud) ? Kind::MaximumAlongRay
+                                                                                                      : Kind::AlongRay;
         t.unit = data.volumes[i]->unit();
         templates.push_back(std::move(t));
     }
     render::FrameSetup frame = render::prepareFrame(probeData, width, height);
     Key key;
-    for (const render::LayerSetup& l : frame.layers) key.volumes.emplace_back(l.volume.get(), l.timeStep);
+    for (const render::LayerSetup& l : frame.layers) {
+        key.volumes.emplace_back(l.volume.get(), l.timeStep);
+        key.gradients.push_back(l.needsGradient);
+    }
     key.mesh = frame.mesh.get();
     key.partVisible = frame.partVisible;
     if (prepared_ && key == key_) {
-        // Same voxels and triangles: only the view and the parameters changed.
+        // Same voxels, gradients and triangles: only the view and the parameters changed.
         prepared_->frame = std::move(frame);
     } else {
         prepared_ = render::ReferenceRenderer::prepare(frame);
@@ -47,16 +55,37 @@ void ValueProbe::update(const SceneData& data, const std::vector<std::size_t>& s
 }
 
 ValueProbe::Result ValueProbe::probe(float fragX, float fragY) const {
+    using render::ReferenceRenderer;
     Result result;
-    const render::ReferenceRenderer::Prepared& p = *prepared_;
+    const ReferenceRenderer::Prepared& p = *prepared_;
     const glm::vec3 d = p.frame.rays.direction(fragX, fragY);
-    const auto mesh = render::ReferenceRenderer::traceMesh(p, d);
-    if (mesh.hit) result.meshPoint = glm::dvec3(p.frame.rays.eye + mesh.distance * d);
-    for (std::size_t i = 0; i < p.frame.layers.size() && i < templates_.size(); ++i) {
+    const std::size_t count = std::min(p.frame.layers.size(), templates_.size());
+    // The ray ends where the view's ray ends: at the mesh or the nearest shown bounded layer.
+    const auto mesh = ReferenceRenderer::traceMesh(p, d);
+    float tEnd = mesh.distance;
+    std::vector<ReferenceRenderer::BoundedHit> hits(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        if (!isBounded(p.frame.layers[i].mode)) continue;
+        hits[i] = ReferenceRenderer::boundedHit(p, i, d, mesh.distance);
+        if (templates_[i].visible && hits[i].hit) tEnd = std::min(tEnd, hits[i].distance);
+    }
+    if (tEnd < render::kNoHit) result.surfacePoint = glm::dvec3(p.frame.rays.eye + tEnd * d);
+    for (std::size_t i = 0; i < count; ++i) {
         LayerValue v = templates_[i];
-        const auto layer = render::ReferenceRenderer::integrateLayer(p, i, d, mesh.distance);
-        v.hit = layer.contributes;
-        v.value = layer.value;
+        const RenderMode mode = p.frame.layers[i].mode;
+        if (mode == RenderMode::TransparentOpaqueBoundary) {
+            // Its opaque surface if the ray reaches it, else the transparent one's crossings.
+            v.hit = hits[i].hit && hits[i].distance <= tEnd + 1e-4f;
+            v.value = hits[i].value;
+        } else if (isBounded(mode)) {
+            v.hit = hits[i].hit && hits[i].distance <= tEnd + 1e-4f;
+            v.value = hits[i].value;
+        } else {
+            const auto layer = ReferenceRenderer::integrateLayer(p, i, d, tEnd);
+            v.hit = layer.contributes;
+            v.value = layer.value;
+            v.surfaces = layer.hits;
+        }
         result.layers.push_back(std::move(v));
     }
     return result;
@@ -66,6 +95,23 @@ std::string ValueProbe::formatValue(double value, const std::string& unit) {
     char text[64];
     std::snprintf(text, sizeof text, "%.3g", value);
     return unit.empty() ? std::string(text) : std::string(text) + " " + unit;
+}
+
+std::string ValueProbe::describe(const LayerValue& v) {
+    std::string text = v.name + " ";
+    if (!v.hit) {
+        text += "–";
+    } else {
+        switch (v.kind) {
+            case Kind::AlongRay: text += formatValue(v.value, v.unit) + " (" + std::string(renderModeName(v.mode)) + ")"; break;
+            case Kind::AtHit:
+                text += formatValue(v.value, v.unit) + (v.mode == RenderMode::CrossSection ? " on the cut" : " at the surface");
+                break;
+            case Kind::MaximumAlongRay: text += "max " + formatValue(v.value, v.unit) + " along the ray"; break;
+        }
+    }
+    if (!v.visible) text += " [hidden]";
+    return text;
 }
 
 }  // namespace bauvox::app

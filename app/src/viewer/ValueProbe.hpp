@@ -13,12 +13,21 @@
 
 namespace bauvox::app {
 
-/// What lies under one pixel: the building point of the mesh there and, for every loaded layer,
-/// the value its mode computes along that pixel's ray (the maximum for a maximum layer, and so on),
-/// in data units. Computed with the CPU reference renderer's equations on the same frame the view
-/// shows, so the numbers are exactly those the colours come from.
+/// What lies under one pixel: the building point of the nearest opaque surface there and, for every
+/// loaded layer, a value in data units: what the layer's mode computes along the pixel's ray for
+/// the modes that reduce a ray to one value (the maximum of a maximum layer, and so on), the value
+/// at the layer's own hit for boundary and cross-section, and the maximum along the ray for the
+/// compositing modes (transparent boundary, cloud). Computed with the CPU reference renderer's
+/// equations on the frame the view shows (conditions and clipping included), so the numbers are
+/// those the colours come from.
 class ValueProbe {
 public:
+    /// What a probed value is.
+    enum class Kind {
+        AlongRay,         ///< the mode's scalar along the ray (accumulation, maximum, minimum, average)
+        AtHit,            ///< sampled where the layer's boundary or cut plane meets the ray
+        MaximumAlongRay,  ///< the compositing modes: the largest value along the ray
+    };
     struct LayerValue {
         /// Index of the layer in the scene.
         std::size_t sceneIndex = 0;
@@ -28,11 +37,15 @@ public:
         /// False where the ray misses the layer's box (before the mesh) or meets only "no data".
         bool hit = false;
         double value = 0.0;
+        Kind kind = Kind::AlongRay;
+        /// Transparent boundaries: how many surfaces the ray crosses.
+        int surfaces = 0;
         std::string unit;
     };
     struct Result {
-        /// The building point of the mesh under the pixel, if the ray meets it.
-        std::optional<glm::dvec3> meshPoint;
+        /// The building point of the nearest opaque surface (the mesh or a shown layer's boundary
+        /// or cut plane) under the pixel, if the ray meets one.
+        std::optional<glm::dvec3> surfacePoint;
         std::vector<LayerValue> layers;
     };
 
@@ -52,16 +65,22 @@ public:
 
     /// Formats @p value for display: 3 significant digits, with @p unit ("0.423 m/s").
     static std::string formatValue(double value, const std::string& unit);
+    /// The probe's line for one layer: "air velocity 0.423 m/s (maximum)", "… –" where nothing is hit.
+    static std::string describe(const LayerValue& value);
 
 private:
     struct Key {
         std::vector<std::pair<const Volume*, std::size_t>> volumes;
         const Mesh* mesh = nullptr;
         std::vector<std::uint8_t> partVisible;
+        /// Which layers carry a gradient (it depends on the mode).
+        std::vector<bool> gradients;
         bool operator==(const Key&) const = default;
     };
     std::optional<render::ReferenceRenderer::Prepared> prepared_;
     Key key_;
+    /// Per probed layer: its real mode (the probe frame runs compositing modes as maximum).
+    std::vector<RenderMode> realModes_;
     std::vector<LayerValue> templates_;
 };
 

@@ -1,6 +1,7 @@
 #include "viewer/panels/GlobalPanels.hpp"
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -61,6 +62,14 @@ VolumeRenderingPanel::VolumeRenderingPanel(SceneDocument& document, RenderView* 
         if (view_) view_->setReducedWhileInteracting(on);
     });
 
+    compositing_ = new QComboBox(this);
+    compositing_->addItems({tr("merge (each layer on its own, order-free)"), tr("interleaved clouds (in depth order)")});
+    compositing_->setToolTip(tr("How the layers along a ray are combined; interleaved lets overlapping clouds hide each other"));
+    form->addRow(tr("Compositing"), compositing_);
+    connect(compositing_, &QComboBox::activated, this, [this](int i) {
+        editScene(tr("Compositing"), [&](Scene& s) { s.render.compositing = i == 1 ? Compositing::Interleaved : Compositing::Merge; });
+    });
+
     background_ = new ColourButton(this);
     form->addRow(tr("Background"), background_);
     connect(background_, &ColourButton::colourPicked, this, [this](const QColor& c) {
@@ -102,6 +111,7 @@ void VolumeRenderingPanel::showValues() {
     else step_->setValue(scene.render.stepSize * 1000.0);
     stepNote_->setText(tr("in use: %1 mm").arg(used * 1000.0, 0, 'f', 1));
     background_->setColour(toQColor(scene.render.background));
+    compositing_->setCurrentIndex(scene.render.compositing == Compositing::Interleaved ? 1 : 0);
     width_->setValue(scene.render.width);
     height_->setValue(scene.render.height);
     if (view_) reduced_->setChecked(view_->reducedWhileInteracting());

@@ -3,6 +3,7 @@
 #include "viewer/panels/ScenePanel.hpp"
 
 class QCheckBox;
+class QComboBox;
 class QLabel;
 class QSpinBox;
 
@@ -33,6 +34,7 @@ private:
     QLabel* stepNote_;
     QCheckBox* reduced_;
     ColourButton* background_;
+    QComboBox* compositing_;
     QSpinBox* width_;
     QSpinBox* height_;
 };

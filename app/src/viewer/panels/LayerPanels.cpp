@@ -55,7 +55,18 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
             name_->setText(QString::fromStdString(l->name));  // names must be unique and non-empty
             return;
         }
-        editLayer(tr("Rename layer"), [&](VolumeLayer& v) { v.name = name; });
+        const std::string old = l->name;
+        // Conditions and clips name layers: they follow the rename.
+        editScene(tr("Rename layer"), [&](Scene& s) {
+            s.volumes[layerIndex()].name = name;
+            for (VolumeLayer& v : s.volumes) {
+                for (LayerCondition& c : v.conditions) {
+                    if (c.layer == old) c.layer = name;
+                }
+            }
+            for (ClipPlane& p : s.clipping.planes) std::replace(p.layers.begin(), p.layers.end(), old, name);
+            if (s.clipping.box) std::replace(s.clipping.box->layers.begin(), s.clipping.box->layers.end(), old, name);
+        });
     });
 
     visible_ = new QCheckBox(tr("shown"), this);
@@ -121,6 +132,26 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
         editLayer(tr("Accumulation scale"), [&](VolumeLayer& v) { v.accumulation.scale = s; }, QStringLiteral("accumulation"));
     });
 
+    cloudLighting_ = new QCheckBox(tr("lit by the gradient (Surface material)"), this);
+    form->addRow(QString(), cloudLighting_);
+    connect(cloudLighting_, &QCheckBox::toggled, this, [this](bool on) {
+        editLayer(tr("Cloud lighting"), [&](VolumeLayer& v) { v.cloud.lighting = on; });
+    });
+    cloudStep_ = new QDoubleSpinBox(this);
+    cloudStep_->setRange(0.0, 100.0);
+    cloudStep_->setDecimals(4);
+    cloudStep_->setSingleStep(0.005);
+    cloudStep_->setSuffix(tr(" m"));
+    cloudStep_->setSpecialValueText(tr("the voxel spacing"));
+    cloudStep_->setKeyboardTracking(false);
+    cloudStep_->setToolTip(tr("The path length the transfer function's opacity refers to; the picture does not change with "
+                              "the step width"));
+    cloudStepLabel_ = new QLabel(tr("Opacity per"), this);
+    form->addRow(cloudStepLabel_, cloudStep_);
+    connect(cloudStep_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        editLayer(tr("Cloud opacity length"), [&](VolumeLayer& l) { l.cloud.referenceStep = v; }, QStringLiteral("cloud-step"));
+    });
+
     info_ = new QLabel(this);
     info_->setWordWrap(true);
     info_->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -183,6 +214,12 @@ void ShaderPanel::showValues() {
     scale_->setValue(l->accumulation.scale);
     scale_->setVisible(accumulation);
     scaleLabel_->setVisible(accumulation);
+    const bool cloud = l->mode == RenderMode::Cloud;
+    cloudLighting_->setChecked(l->cloud.lighting);
+    cloudStep_->setValue(l->cloud.referenceStep);
+    for (QWidget* w : {static_cast<QWidget*>(cloudLighting_), static_cast<QWidget*>(cloudStep_), static_cast<QWidget*>(cloudStepLabel_)}) {
+        w->setVisible(cloud);
+    }
 
     QString info = tr("File: %1").arg(QString::fromStdString(l->file.filename().string()));
     if (!l->grid.empty()) info += tr(" · grid %1").arg(QString::fromStdString(l->grid));

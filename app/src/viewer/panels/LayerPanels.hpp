@@ -47,6 +47,9 @@ private:
     QLabel* time_;
     QDoubleSpinBox* scale_;
     QLabel* scaleLabel_;
+    QCheckBox* cloudLighting_;
+    QDoubleSpinBox* cloudStep_;
+    QLabel* cloudStepLabel_;
     QLabel* info_;
 };
 

@@ -5,7 +5,9 @@
 #include <set>
 
 #include <QComboBox>
+#include <QCheckBox>
 #include <QFormLayout>
+#include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -13,6 +15,8 @@
 #include <QTreeWidget>
 
 #include "viewer/SceneDocument.hpp"
+#include "viewer/widgets/ColourButton.hpp"
+#include "viewer/widgets/NumberSlider.hpp"
 
 namespace bauvox::app {
 
@@ -92,6 +96,48 @@ ModelPanel::ModelPanel(SceneDocument& document, QWidget* parent) : ScenePanel(do
         });
     });
     summary_ = addNote(QString());
+
+    auto* material = new QGroupBox(tr("Material"), this);
+    auto* materialForm = new QFormLayout(material);
+    overrideColour_ = new QCheckBox(tr("one colour for the whole model"), material);
+    colour_ = new ColourButton(material);
+    auto* colourRow = new QHBoxLayout;
+    colourRow->addWidget(overrideColour_);
+    colourRow->addWidget(colour_);
+    colourRow->addStretch(1);
+    materialForm->addRow(tr("Colour"), colourRow);
+    const QString names[4] = {tr("Ambient"), tr("Diffuse"), tr("Specular"), tr("Shininess")};
+    for (int i = 0; i < 4; ++i) {
+        material_[i] = new NumberSlider(material);
+        material_[i]->setRange(i == 3 ? 1.0 : 0.0, i == 3 ? 256.0 : 1.0);
+        material_[i]->setDecimals(i == 3 ? 0 : 2);
+        material_[i]->setSingleStep(i == 3 ? 1.0 : 0.05);
+        materialForm->addRow(names[i], material_[i]);
+        connect(material_[i], &NumberSlider::valueEdited, this, [this, i](double v, bool dragging) {
+            editScene(
+                tr("Model material"),
+                [&](Scene& s) {
+                    if (!s.model) return;
+                    Material& m = s.model->material;
+                    double* fields[4] = {&m.ambient, &m.diffuse, &m.specular, &m.shininess};
+                    *fields[i] = v;
+                },
+                QStringLiteral("model-material-%1").arg(i), dragging);
+        });
+    }
+    content()->addWidget(material);
+    connect(overrideColour_, &QCheckBox::toggled, this, [this](bool on) {
+        editScene(tr("Model colour"), [&](Scene& s) {
+            if (s.model) s.model->overrideColour = on;
+        });
+    });
+    connect(colour_, &ColourButton::colourPicked, this, [this](const QColor& c) {
+        editScene(tr("Model colour"), [&](Scene& s) {
+            if (!s.model) return;
+            s.model->material.colour = {c.redF(), c.greenF(), c.blueF()};
+            s.model->overrideColour = true;
+        });
+    });
 }
 
 void ModelPanel::showValues() {
@@ -107,6 +153,14 @@ void ModelPanel::showValues() {
     }
     if (document_.mesh().get() != shownMesh_ || groupBy_->currentIndex() != shownGrouping_) rebuildTree();
     else updateChecks();
+    const Material m = scene.model ? scene.model->material : ModelSettings{}.material;
+    overrideColour_->setChecked(scene.model && scene.model->overrideColour);
+    colour_->setColour(QColor::fromRgbF(static_cast<float>(m.colour.r), static_cast<float>(m.colour.g), static_cast<float>(m.colour.b)));
+    const double values[4] = {m.ambient, m.diffuse, m.specular, m.shininess};
+    for (int i = 0; i < 4; ++i) {
+        material_[i]->setValue(values[i]);
+        material_[i]->setEnabled(scene.model.has_value());
+    }
 }
 
 void ModelPanel::rebuildTree() {
@@ -189,12 +243,6 @@ void ModelPanel::commitChecks() {
     }
     const auto patterns = hiddenPartPatterns(*mesh, hidden, document_.scene().model->hiddenParts);
     editScene(tr("Show or hide model parts"), [&](Scene& s) { s.model->hiddenParts = patterns; });
-}
-
-ModelClippingPanel::ModelClippingPanel(SceneDocument& document, QWidget* parent)
-    : ScenePanel(document, ParameterGroup::ModelClipping, parent) {
-    addNote(tr("Clip planes and clip boxes are not part of this build's renderer yet. To look inside the building "
-               "now, hide storeys, roofs or walls in the Model group."));
 }
 
 }  // namespace bauvox::app

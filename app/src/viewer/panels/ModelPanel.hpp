@@ -6,6 +6,7 @@
 
 #include "viewer/panels/ScenePanel.hpp"
 
+class QCheckBox;
 class QComboBox;
 class QLabel;
 class QPushButton;
@@ -13,6 +14,9 @@ class QTreeWidget;
 class QTreeWidgetItem;
 
 namespace bauvox::app {
+
+class ColourButton;
+class NumberSlider;
 
 /// The hidden-part patterns that hide exactly the parts of @p mesh flagged in @p hidden (one flag
 /// per part): an IFC class name where every part of that class is hidden, the part ids of the
@@ -23,7 +27,8 @@ std::vector<std::string> hiddenPartPatterns(const Mesh& mesh, const std::vector<
 
 /// "Model": the building model's file and its parts in a tree, grouped by storey or by IFC class,
 /// with a check box each: unchecking hides a part (it neither draws nor ends rays), so a storey or
-/// the roof can be taken away to look inside (the cutaway of the seed's daylight example).
+/// the roof can be taken away to look inside (the cutaway of the seed's daylight example); and the
+/// model's material (its shading, optionally one colour for the whole model).
 class ModelPanel : public ScenePanel {
     Q_OBJECT
 public:
@@ -49,20 +54,13 @@ private:
     QComboBox* groupBy_;
     QTreeWidget* tree_;
     QLabel* summary_;
+    QCheckBox* overrideColour_;
+    ColourButton* colour_;
+    NumberSlider* material_[4];
     const Mesh* shownMesh_ = nullptr;
     int shownGrouping_ = -1;
     bool updatingTree_ = false;
     QTimer commitTimer_;
-};
-
-/// "Model Clipping": clip planes and a clip box that cut the building model open.
-class ModelClippingPanel : public ScenePanel {
-    Q_OBJECT
-public:
-    explicit ModelClippingPanel(SceneDocument& document, QWidget* parent = nullptr);
-
-protected:
-    void showValues() override {}
 };
 
 }  // namespace bauvox::app

@@ -9,23 +9,25 @@ namespace bauvox::app {
 std::vector<double> niceTicks(double min, double max, int maxCount) {
     std::vector<double> ticks;
     if (!std::isfinite(min) || !std::isfinite(max) || !(min < max) || maxCount < 2) return ticks;
-    const double rough = (max - min) / (maxCount - 1);
-    const double magnitude = std::pow(10.0, std::floor(std::log10(rough)));
-    double step = magnitude * 10.0;
-    for (double m : {1.0, 2.0, 5.0, 10.0}) {
-        if (magnitude * m >= rough) {
-            step = magnitude * m;
-            break;
+    // The smallest step of 1, 2 or 5 times a power of ten that gives at most maxCount ticks.
+    int exponent = static_cast<int>(std::floor(std::log10((max - min) / maxCount))) - 1;
+    for (;; ++exponent) {
+        for (int multiplier : {1, 2, 5}) {
+            // Tick k is k * multiplier * 10^exponent; dividing by 10^-exponent (an exact integer power)
+            // gives the double nearest to the decimal number, so 0.6 is 0.6 and not 0.6000000000000001.
+            const double power = std::pow(10.0, std::abs(exponent));
+            const auto value = [&](long long k) {
+                const double n = static_cast<double>(k * multiplier);
+                return exponent >= 0 ? n * power : n / power;
+            };
+            const double step = value(1);
+            const auto first = static_cast<long long>(std::ceil(min / step - 1e-9));
+            const auto last = static_cast<long long>(std::floor(max / step + 1e-9));
+            if (last - first + 1 > maxCount) continue;
+            for (long long k = first; k <= last; ++k) ticks.push_back(value(k));
+            return ticks;
         }
     }
-    const double first = std::ceil(min / step - 1e-9) * step;
-    for (int i = 0;; ++i) {
-        double v = first + i * step;
-        if (v > max + step * 1e-9) break;
-        if (std::abs(v) < step * 1e-9) v = 0.0;  // no "-0" or "1e-17" at zero
-        ticks.push_back(v);
-    }
-    return ticks;
 }
 
 std::string formatTick(double value, double step) {

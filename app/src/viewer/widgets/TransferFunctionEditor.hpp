@@ -34,6 +34,7 @@ public:
     const TransferFunction& transferFunction() const noexcept { return tf_; }
     /// The histogram drawn behind the curves (its bins span the TF's domain), or none.
     void setHistogram(std::optional<Histogram> histogram);
+    const std::optional<Histogram>& histogram() const noexcept { return histogram_; }
     void setLogScale(bool on);
     void setColourSpace(ColourSpace space);
     ColourSpace colourSpace() const noexcept { return space_; }

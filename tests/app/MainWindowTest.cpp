@@ -1,0 +1,249 @@
+// The main window's file handling: open, save and reload, import through the importer dialog on a
+// real file, background work and cancelling it, drag and drop, snapshots, the values under the
+// cursor, and `bauvox view --screenshot`.
+
+#include <QComboBox>
+#include <QLineEdit>
+
+#include <atomic>
+#include <fstream>
+#include <chrono>
+#include <thread>
+
+#include "ViewerFixture.hpp"
+#include "bauvox/core/SceneJson.hpp"
+#include "viewer/BackgroundTask.hpp"
+#include "viewer/ImportDialog.hpp"
+
+using namespace bauvox;
+namespace fs = std::filesystem;
+
+class MainWindowTest : public test::ViewerTest {};
+
+TEST_F(MainWindowTest, SaveThenReloadGivesTheSameScene) {
+    openSample();
+    EXPECT_FALSE(document().isModified());
+    // Change a few things the way the panels do, then move the camera.
+    document().editLayer(0, "mode", [](VolumeLayer& v) { v.mode = RenderMode::Boundary; });
+    document().edit("clip", [](Scene& s) { s.clipping.planes.push_back(ClipPlane{}); });
+    view()->viewAlongAxis(2);
+    EXPECT_TRUE(document().isModified());
+    EXPECT_TRUE(window_->isWindowModified());
+
+    test::TempDir dir;
+    const fs::path file = dir / "elsewhere" / "saved.json";
+    fs::create_directories(file.parent_path());
+    ASSERT_TRUE(window_->saveAs(file)) << errors_.join("\n").toStdString();
+    EXPECT_FALSE(document().isModified());
+    EXPECT_FALSE(fs::exists(file.string() + ".part")) << "written beside, then renamed";
+    const Scene saved = document().scene();
+    EXPECT_EQ(readSceneFile(file), saved) << "the file holds exactly the document's scene";
+    EXPECT_EQ(window_->recentFiles().value(0), QString::fromStdString(fs::absolute(file).lexically_normal().string()));
+
+    // A second window opening the saved file shows the same scene and the same picture.
+    const Image shown = viewImage();
+    app::MainWindow other;
+    other.setErrorReporter([this](const QString&, const QString& m) { errors_ << m; });
+    other.resize(window_->size());
+    other.view()->setAxesShown(false);
+    other.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&other));
+    ASSERT_TRUE(other.openScene(file));
+    ASSERT_TRUE(QTest::qWaitFor([&] { return !other.isBusy(); }, 60000));
+    EXPECT_EQ(other.document().scene(), saved);
+    EXPECT_LT(test::compareImages(test::toImage(other.view()->grabFramebuffer()), shown).meanAbs, 0.01);
+    EXPECT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    other.document().reset(Scene{}, {});
+}
+
+TEST_F(MainWindowTest, AnUnreadableSceneIsReportedAndChangesNothing) {
+    openSample();
+    const Scene before = document().scene();
+    test::TempDir dir;
+    std::ofstream(dir / "bad.json") << "{\"bauvox_scene\": 1, \"volumes\": [{\"name\": \"x\", \"file\": \"a.vdb\", \"mode\": \"boundry\"}]}";
+    EXPECT_FALSE(window_->openScene(dir / "bad.json"));
+    ASSERT_EQ(errors_.size(), 1);
+    EXPECT_TRUE(errors_[0].contains(QStringLiteral("bad.json"))) << errors_[0].toStdString();
+    EXPECT_TRUE(errors_[0].contains(QStringLiteral("volumes[0].mode"))) << errors_[0].toStdString();
+    EXPECT_EQ(document().scene(), before);
+}
+
+TEST_F(MainWindowTest, AMissingVolumeFileIsReportedAndTheRestIsShown) {
+    test::TempDir dir;
+    Scene scene = readSceneFile(sampleScene());
+    scene.volumes[0].file = dir / "gone.vdb";
+    writeSceneFile(scene, dir / "scene.json");
+    ASSERT_TRUE(window_->openScene(dir / "scene.json"));
+    waitUntilIdle();
+    ASSERT_FALSE(errors_.isEmpty());
+    EXPECT_TRUE(errors_.join("\n").contains(QStringLiteral("gone.vdb")));
+    EXPECT_FALSE(document().volumeError(app::volumeKeyOf(document().scene().volumes[0])).isEmpty());
+    EXPECT_TRUE(document().layerVolume(1)) << "the other layer is loaded";
+    expectViewMatchesReference();
+}
+
+TEST_F(MainWindowTest, TheImportDialogLoadsARealIfcModelInTheBackground) {
+    openSample();
+    const fs::path ifc = test::sharedData("ifc/AC14-FZK-Haus.ifc");
+    app::ImportDialog dialog({"air velocity", "temperature"}, window_.get());
+    dialog.setFile(ifc);
+    const app::ImportRequest request = dialog.request();
+    EXPECT_EQ(request.kind, app::ImportRequest::Kind::BuildingModel) << "an .ifc file is a building model";
+    window_->startImport(request);
+    EXPECT_TRUE(window_->isBusy()) << "the import runs in the background";
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    ASSERT_TRUE(document().scene().model);
+    EXPECT_EQ(document().scene().model->file, fs::absolute(ifc).lexically_normal());
+    ASSERT_TRUE(document().mesh());
+    EXPECT_GT(document().mesh()->parts.size(), 50u);
+    EXPECT_FALSE(document().mesh()->storeys().empty()) << "IFC storeys for the Model group";
+    // One undo step brings the room back.
+    document().undoStack()->undo();
+    EXPECT_EQ(document().scene().model->file.filename(), "room.obj");
+}
+
+TEST_F(MainWindowTest, TheImportDialogListsTheGridsOfAVolumeAndAddsALayer) {
+    openSample();
+    const fs::path vdb = sampleFolder() / "room_cfd.vdb";
+    app::ImportDialog dialog({"air velocity", "temperature"}, window_.get());
+    dialog.setFile(vdb);
+    EXPECT_EQ(dialog.kindCombo()->currentIndex(), 0) << "a volume";
+    ASSERT_EQ(dialog.gridCombo()->count(), 2);
+    dialog.gridCombo()->setCurrentIndex(dialog.gridCombo()->findText(QStringLiteral("temperature")));
+    const app::ImportRequest request = dialog.request();
+    EXPECT_EQ(request.grid, "temperature");
+    EXPECT_EQ(request.layerName, "temperature 2") << "names stay unique";
+    window_->startImport(request);
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    ASSERT_EQ(document().scene().volumes.size(), 3u);
+    EXPECT_EQ(document().scene().volumes[2].name, "temperature 2");
+    ASSERT_TRUE(document().layerVolume(2));
+    EXPECT_EQ(document().layerVolume(2)->unit(), document().layerVolume(1)->unit());
+    const auto selected = window_->tree()->selectedGroup();
+    ASSERT_TRUE(selected);
+    EXPECT_EQ(selected->first, app::ParameterGroup::Shader);
+    EXPECT_EQ(selected->second, 2u) << "the new layer's panel is shown";
+    expectViewMatchesReference();
+}
+
+TEST_F(MainWindowTest, ImportErrorsNameTheFile) {
+    openSample();
+    test::TempDir dir;
+    std::ofstream(dir / "noise.vdb") << "this is not an OpenVDB file";
+    app::ImportRequest request;
+    request.file = dir / "noise.vdb";
+    request.layerName = "noise";
+    window_->startImport(request);
+    waitUntilIdle();
+    ASSERT_EQ(errors_.size(), 1);
+    EXPECT_TRUE(errors_[0].contains(QStringLiteral("noise.vdb"))) << errors_[0].toStdString();
+    EXPECT_EQ(document().scene().volumes.size(), 2u) << "nothing was added";
+}
+
+TEST(BackgroundTask, CancellingStopsTheWorkAndSaysSo) {
+    std::atomic<int> reports{0};
+    bool cancelled = false, succeeded = false, finished = false;
+    auto* task = new app::BackgroundTask(QStringLiteral("counting"), [&](const ProgressCallback& progress) {
+        for (int i = 0; i < 100000; ++i) {
+            reportProgress(progress, i / 100000.0, "counting");
+            ++reports;
+            std::this_thread::sleep_for(std::chrono::microseconds(50));
+        }
+    }, nullptr);
+    QObject::connect(task, &app::BackgroundTask::cancelled, [&] { cancelled = true; });
+    QObject::connect(task, &app::BackgroundTask::succeeded, [&] { succeeded = true; });
+    QObject::connect(task, &app::BackgroundTask::finished, [&] { finished = true; });
+    ASSERT_TRUE(QTest::qWaitFor([&] { return reports > 10; }, 10000));
+    task->cancel();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return finished; }, 10000));
+    EXPECT_TRUE(cancelled);
+    EXPECT_FALSE(succeeded);
+    EXPECT_LT(reports.load(), 100000);
+}
+
+TEST(BackgroundTask, ErrorsArriveOnTheGuiThread) {
+    QString message;
+    bool finished = false;
+    auto* task = new app::BackgroundTask(QStringLiteral("failing"), [](const ProgressCallback&) {
+        throw FileError("some/file.vdb", "truncated");
+    }, nullptr);
+    QObject::connect(task, &app::BackgroundTask::failed, [&](const QString& m) { message = m; });
+    QObject::connect(task, &app::BackgroundTask::finished, [&] { finished = true; });
+    ASSERT_TRUE(QTest::qWaitFor([&] { return finished; }, 10000));
+    EXPECT_EQ(message, QStringLiteral("some/file.vdb: truncated"));
+}
+
+TEST_F(MainWindowTest, DroppingASceneFileOpensIt) {
+    EXPECT_TRUE(window_->acceptDrops());
+    window_->openFiles({sampleScene()});
+    waitUntilIdle();
+    EXPECT_EQ(document().filePath(), fs::absolute(sampleScene()).lexically_normal());
+    EXPECT_EQ(document().scene().volumes.size(), 2u);
+}
+
+TEST_F(MainWindowTest, SnapshotsAreWrittenAtTheChosenSize) {
+    openSample();
+    test::TempDir dir;
+    ASSERT_TRUE(window_->saveSnapshot(dir / "shot.png", 320, 200)) << errors_.join("\n").toStdString();
+    const Image shot = readPng(dir / "shot.png");
+    EXPECT_EQ(shot.width, 320);
+    EXPECT_EQ(shot.height, 200);
+    // The snapshot is the full-quality render of the view's camera at that size.
+    SceneData data = document().renderData();
+    data.scene.camera = view()->currentCamera();
+    const Image reference = render::ReferenceRenderer().render(render::prepareFrame(data, 320, 200));
+    const auto d = test::compareImages(shot, reference);
+    EXPECT_LE(d.meanAbs, 1.0);
+    EXPECT_LE(d.fractionOver8, 0.02);
+    // The view is still fine afterwards (the renderer's targets went back to its size).
+    expectViewMatchesReference();
+}
+
+TEST_F(MainWindowTest, TheStatusBarReadsEveryLayerUnderTheCursor) {
+    openSample();
+    viewImage();
+    // The middle of the view looks at the plume above the person, through the temperature cut.
+    const auto probe = view()->probeAt(view()->rect().center());
+    ASSERT_TRUE(probe);
+    ASSERT_TRUE(probe->surfacePoint) << "the ray ends on the cut plane or a wall";
+    ASSERT_EQ(probe->layers.size(), 2u);
+    for (const auto& v : probe->layers) {
+        SCOPED_TRACE(v.name);
+        const auto volume = document().layerVolume(v.sceneIndex);
+        ASSERT_TRUE(volume);
+        EXPECT_EQ(v.unit, volume->unit());
+        if (v.hit) {
+            const ValueRange r = volume->valueRange(0);
+            EXPECT_GE(v.value, r.min - 1e-6);
+            EXPECT_LE(v.value, r.max + 1e-6);
+        }
+    }
+    const auto& temperature = probe->layers[1];
+    EXPECT_EQ(temperature.kind, app::ValueProbe::Kind::AtHit);
+    EXPECT_TRUE(temperature.hit) << "the y cut crosses the middle of the view";
+    const std::string line = app::ValueProbe::describe(temperature);
+    EXPECT_EQ(line.rfind("temperature ", 0), 0u) << line;
+    EXPECT_NE(line.find(document().layerVolume(1)->unit()), std::string::npos) << line;
+    EXPECT_NE(line.find("on the cut"), std::string::npos) << line;
+}
+
+TEST_F(MainWindowTest, ViewCommandWritesAScreenshotOfTheWindow) {
+    test::TempDir dir;
+    const fs::path png = dir / "window.png";
+    const auto result = test::runBauvox({"view", sampleScene().string(), "--screenshot", png.string(), "--size", "720x450"});
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    EXPECT_NE(result.out.find(png.string()), std::string::npos) << result.out;
+    const Image shot = readPng(png);
+    EXPECT_EQ(shot.width, 720);
+    EXPECT_EQ(shot.height, 450);
+    EXPECT_GT(test::distinctColours(shot), 500u) << "the window with the rendered room";
+
+    const auto bad = test::runBauvox({"view", (dir / "nope.json").string(), "--screenshot", (dir / "x.png").string()});
+    EXPECT_EQ(bad.exitCode, 1);
+    EXPECT_NE(bad.err.find("nope.json"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir / "x.png"));
+    const auto wrongType = test::runBauvox({"view", "--screenshot", (dir / "x.jpg").string()});
+    EXPECT_EQ(wrongType.exitCode, 2);
+}

@@ -1,0 +1,287 @@
+// The parameter-group panels driven through their widgets: each test changes one thing the way a
+// user would and checks that the scene model changed, that the view changed, and that the view
+// still shows what the CPU reference renderer draws for the new scene.
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QListWidget>
+#include <QPushButton>
+#include <QTreeWidget>
+
+#include <glm/trigonometric.hpp>
+
+#include "ViewerFixture.hpp"
+#include "viewer/panels/ClippingPanel.hpp"
+#include "viewer/panels/ColourPanel.hpp"
+#include "viewer/panels/GlobalPanels.hpp"
+#include "viewer/panels/LayerPanels.hpp"
+#include "viewer/panels/ModePanels.hpp"
+#include "viewer/panels/ModelPanel.hpp"
+#include "viewer/widgets/NumberSlider.hpp"
+#include "viewer/widgets/SurfaceEditor.hpp"
+#include "viewer/widgets/TransferFunctionEditor.hpp"
+
+using namespace bauvox;
+using app::ParameterGroup;
+
+namespace {
+
+/// Picks the entry of @p combo whose item data is @p mode, as choosing it in the list does.
+void chooseMode(QComboBox* combo, RenderMode mode) {
+    for (int i = 0; i < combo->count(); ++i) {
+        if (combo->itemData(i, Qt::UserRole).toInt() == static_cast<int>(mode)) {
+            combo->setCurrentIndex(i);
+            return;
+        }
+    }
+    ADD_FAILURE() << "mode not in the list";
+}
+
+/// Types @p value into a number slider's box, as a user does (Enter commits it).
+void typeValue(app::NumberSlider* slider, double value) { slider->spinBox()->setValue(value); }
+
+}  // namespace
+
+class PanelsTest : public test::ViewerTest {};
+
+TEST_F(PanelsTest, TheOpenedSampleLooksLikeTheReferenceRender) {
+    openSample();
+    const Image shown = expectViewMatchesReference();
+    EXPECT_GT(test::distinctColours(shown), 500u) << "not blank, not uniform";
+}
+
+TEST_F(PanelsTest, SwitchingAModeChangesSceneAndView) {
+    openSample();
+    const std::size_t velocity = layerIndex("air velocity");
+    const Image before = viewImage();
+    auto* shader = qobject_cast<app::ShaderPanel*>(select(ParameterGroup::Shader, velocity));
+    ASSERT_NE(shader, nullptr);
+    chooseMode(shader->modeCombo(), RenderMode::Boundary);
+    EXPECT_EQ(document().scene().volumes[velocity].mode, RenderMode::Boundary);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 2.0) << "the boundary surface replaces the maximum projection";
+
+    // Every mode is offered and each one renders as the reference does.
+    for (RenderMode mode : {RenderMode::Accumulation, RenderMode::TransparentBoundary, RenderMode::Cloud,
+                            RenderMode::TransparentOpaqueBoundary}) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        chooseMode(shader->modeCombo(), mode);
+        EXPECT_EQ(document().scene().volumes[velocity].mode, mode);
+        expectViewMatchesReference();
+    }
+}
+
+TEST_F(PanelsTest, HidingALayerByItsTreeCheckBoxRemovesItFromTheView) {
+    openSample();
+    const std::size_t velocity = layerIndex("air velocity");
+    const Image before = viewImage();
+    QTreeWidgetItem* item = window_->tree()->itemFor(ParameterGroup::Shader, velocity);
+    ASSERT_NE(item, nullptr);
+    item->setCheckState(0, Qt::Unchecked);
+    EXPECT_FALSE(document().scene().volumes[velocity].visible);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 1.0);
+}
+
+TEST_F(PanelsTest, TheValueRangeSlidersRemapTheColours) {
+    openSample();
+    const std::size_t velocity = layerIndex("air velocity");
+    const Image before = viewImage();
+    auto* shader = qobject_cast<app::ShaderPanel*>(select(ParameterGroup::Shader, velocity));
+    typeValue(shader->rangeMaxSlider(), 0.4);
+    ASSERT_TRUE(document().scene().volumes[velocity].valueRange);
+    EXPECT_DOUBLE_EQ((*document().scene().volumes[velocity].valueRange)[1], 0.4);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 1.0);
+}
+
+TEST_F(PanelsTest, TheBoundaryThresholdMovesTheSurface) {
+    openSample();
+    const std::size_t velocity = layerIndex("air velocity");
+    auto* shader = qobject_cast<app::ShaderPanel*>(select(ParameterGroup::Shader, velocity));
+    chooseMode(shader->modeCombo(), RenderMode::Boundary);
+    const Image before = viewImage();
+    auto* surface = qobject_cast<app::SurfacePanel*>(select(ParameterGroup::Surface, velocity));
+    ASSERT_NE(surface, nullptr);
+    ASSERT_TRUE(surface->surfaceEditor()->isVisibleTo(surface));
+    typeValue(surface->surfaceEditor()->thresholdSlider(), 0.45);
+    ASSERT_TRUE(document().scene().volumes[velocity].surface.threshold);
+    EXPECT_DOUBLE_EQ(*document().scene().volumes[velocity].surface.threshold, 0.45);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 0.5) << "a higher threshold shrinks the jet's surface";
+}
+
+TEST_F(PanelsTest, MovingACrossSectionMovesTheCut) {
+    openSample();
+    const std::size_t temperature = layerIndex("temperature");
+    ASSERT_EQ(document().scene().volumes[temperature].mode, RenderMode::CrossSection);
+    const Image before = viewImage();
+    auto* cuts = qobject_cast<app::CutsPanel*>(select(ParameterGroup::Cuts, temperature));
+    ASSERT_NE(cuts, nullptr);
+    EXPECT_TRUE(cuts->enabledCheck(1)->isChecked()) << "the sample cuts along y";
+    typeValue(cuts->positionSlider(1), 1.2);
+    ASSERT_TRUE(document().scene().volumes[temperature].cuts[1].position);
+    EXPECT_DOUBLE_EQ(*document().scene().volumes[temperature].cuts[1].position, 1.2);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 1.0);
+    // A second plane, switched on by its box.
+    cuts->enabledCheck(0)->setChecked(true);
+    EXPECT_TRUE(document().scene().volumes[temperature].cuts[0].enabled);
+    expectViewMatchesReference();
+}
+
+TEST_F(PanelsTest, AConditionGatesOneLayerByAnothersRange) {
+    openSample();
+    const std::size_t velocity = layerIndex("air velocity");
+    const Image before = viewImage();
+    auto* condition = qobject_cast<app::ConditionPanel*>(select(ParameterGroup::Condition, velocity));
+    ASSERT_NE(condition, nullptr);
+    ASSERT_TRUE(condition->addButton()->isEnabled());
+    condition->addButton()->click();
+    ASSERT_EQ(document().scene().volumes[velocity].conditions.size(), 1u);
+    EXPECT_EQ(document().scene().volumes[velocity].conditions[0].layer, "temperature");
+    // Adding starts with the other layer's whole range: nothing changes yet.
+    EXPECT_LT(changeBetween(before, viewImage()), 0.05);
+    // Only where the air is warmer than 23 degrees: the plume over the person, not the cool jet.
+    typeValue(condition->minSlider(0), 23.0);
+    EXPECT_DOUBLE_EQ(document().scene().volumes[velocity].conditions[0].min, 23.0);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 1.0);
+}
+
+TEST_F(PanelsTest, AClipPlaneCutsTheModelOpen) {
+    openSample();
+    const Image before = viewImage();
+    auto* clipping = qobject_cast<app::ClippingPanel*>(select(ParameterGroup::ModelClipping));
+    ASSERT_NE(clipping, nullptr);
+    clipping->addPlaneButton()->click();
+    ASSERT_EQ(document().scene().clipping.planes.size(), 1u);
+    EXPECT_TRUE(document().scene().clipping.planes[0].clipsModel);
+    // Remove everything above 2 m: the ceiling goes, the floor stays.
+    clipping->planeOrientation()->setCurrentIndex(4);
+    clipping->planeOrientation()->activated(4);
+    EXPECT_NEAR(document().scene().clipping.planes[0].normal.z, 1.0, 1e-9);
+    typeValue(clipping->planeOffsetSlider(), 2.0);
+    EXPECT_NEAR(glm::dot(document().scene().clipping.planes[0].point, glm::dvec3(0, 0, 1)), 2.0, 1e-9);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 1.0);
+}
+
+TEST_F(PanelsTest, ShiftKeysAlignTheClipPlaneAndPressingTwiceFlipsIt) {
+    openSample();
+    view()->setFocus();
+    QTest::keyClick(view(), Qt::Key_Z, Qt::ShiftModifier);
+    ASSERT_EQ(document().scene().clipping.planes.size(), 1u) << "the first Shift key makes a plane";
+    EXPECT_NEAR(document().scene().clipping.planes[0].normal.z, 1.0, 1e-9);
+    QTest::keyClick(view(), Qt::Key_Z, Qt::ShiftModifier);
+    EXPECT_NEAR(document().scene().clipping.planes[0].normal.z, -1.0, 1e-9) << "twice: the other side";
+    expectViewMatchesReference();
+}
+
+TEST_F(PanelsTest, ShiftDragTurnsTheClipPlane) {
+    openSample();
+    view()->setFocus();
+    QTest::keyClick(view(), Qt::Key_X, Qt::ShiftModifier);
+    const glm::dvec3 before = document().scene().clipping.planes.at(0).normal;
+    const QPoint c = view()->rect().center();
+    QTest::mousePress(view(), Qt::LeftButton, Qt::ShiftModifier, c);
+    QMouseEvent move(QEvent::MouseMove, QPointF(c + QPoint(40, 0)), view()->mapToGlobal(QPointF(c + QPoint(40, 0))), Qt::NoButton,
+                     Qt::LeftButton, Qt::ShiftModifier);
+    QCoreApplication::sendEvent(view(), &move);
+    QTest::mouseRelease(view(), Qt::LeftButton, Qt::ShiftModifier, c + QPoint(40, 0));
+    const glm::dvec3 after = document().scene().clipping.planes.at(0).normal;
+    EXPECT_LT(glm::dot(before, after), 0.99) << "the normal turned";
+    EXPECT_NEAR(glm::length(after), 1.0, 1e-9);
+    expectViewMatchesReference();
+}
+
+TEST_F(PanelsTest, HidingAPartOfTheModelInTheTree) {
+    openSample();
+    const Image before = viewImage();
+    auto* model = qobject_cast<app::ModelPanel*>(select(ParameterGroup::Model));
+    ASSERT_NE(model, nullptr);
+    QTreeWidgetItem* wall = nullptr;
+    for (QTreeWidgetItemIterator it(model->tree()); *it; ++it) {
+        if ((*it)->text(0).startsWith(QStringLiteral("Wall-East"))) wall = *it;
+    }
+    ASSERT_NE(wall, nullptr);
+    wall->setCheckState(0, Qt::Unchecked);
+    ASSERT_TRUE(QTest::qWaitFor([&] { return document().scene().model && !document().scene().model->hiddenParts.empty(); }, 2000));
+    ASSERT_EQ(document().scene().model->hiddenParts.size(), 1u);
+    const auto& parts = document().mesh()->parts;
+    const auto east = std::find_if(parts.begin(), parts.end(), [](const MeshPart& p) { return p.name == "Wall-East"; });
+    ASSERT_NE(east, parts.end());
+    EXPECT_EQ(document().scene().model->hiddenParts[0], east->id);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 1.0) << "the east wall is gone: the view sees through";
+}
+
+TEST_F(PanelsTest, TheLightPanelTurnsTheLight) {
+    openSample();
+    const Image before = viewImage();
+    auto* light = qobject_cast<app::LightPanel*>(select(ParameterGroup::Light));
+    ASSERT_NE(light, nullptr);
+    const glm::dvec3 was = document().scene().light.direction;
+    typeValue(light->azimuthSlider(), light->azimuthSlider()->value() + 120.0);
+    EXPECT_LT(glm::dot(glm::normalize(was), glm::normalize(document().scene().light.direction)), 0.9);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 1.0);
+}
+
+TEST_F(PanelsTest, TheLocationPanelMovesALayer) {
+    openSample();
+    const std::size_t velocity = layerIndex("air velocity");
+    const Image before = viewImage();
+    auto* location = qobject_cast<app::LocationPanel*>(select(ParameterGroup::Location, velocity));
+    ASSERT_NE(location, nullptr);
+    location->field(2)->setValue(-0.6);  // 0.6 m down
+    EXPECT_NEAR(document().scene().volumes[velocity].transform[3][2], -0.6, 1e-9);
+    location->field(5)->setValue(30.0);  // and turned 30 degrees about z
+    const auto& m = document().scene().volumes[velocity].transform;
+    EXPECT_NEAR(std::atan2(m[0][1], m[0][0]), glm::radians(30.0), 1e-9);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 1.0);
+}
+
+TEST_F(PanelsTest, TheMinMaxBoxCropsALayer) {
+    openSample();
+    const std::size_t velocity = layerIndex("air velocity");
+    const Image before = viewImage();
+    auto* minMax = qobject_cast<app::MinMaxPanel*>(select(ParameterGroup::MinMax, velocity));
+    ASSERT_NE(minMax, nullptr);
+    minMax->enabledCheck()->setChecked(true);
+    ASSERT_TRUE(document().scene().volumes[velocity].subset);
+    EXPECT_LT(changeBetween(before, viewImage()), 0.05) << "the whole box first";
+    typeValue(minMax->boundSlider(3), 2.5);  // max x: the jet's far half goes
+    EXPECT_DOUBLE_EQ(document().scene().volumes[velocity].subset->max.x, 2.5);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 1.0);
+}
+
+TEST_F(PanelsTest, TheStepWidthIsGlobal) {
+    openSample();
+    auto* rendering = qobject_cast<app::VolumeRenderingPanel*>(select(ParameterGroup::VolumeRendering));
+    ASSERT_NE(rendering, nullptr);
+    EXPECT_TRUE(rendering->automaticStep()->isChecked());
+    rendering->automaticStep()->setChecked(false);
+    typeValue(rendering->stepSlider(), 80.0);
+    EXPECT_DOUBLE_EQ(document().scene().render.stepSize, 0.08);
+    expectViewMatchesReference();
+}
+
+TEST_F(PanelsTest, UndoAndRedoRestoreParameterChanges) {
+    openSample();
+    const Scene original = document().scene();
+    const std::size_t velocity = layerIndex("air velocity");
+    auto* shader = qobject_cast<app::ShaderPanel*>(select(ParameterGroup::Shader, velocity));
+    chooseMode(shader->modeCombo(), RenderMode::Cloud);
+    const Scene changed = document().scene();
+    EXPECT_TRUE(document().isModified());
+    document().undoStack()->undo();
+    EXPECT_EQ(document().scene(), original);
+    EXPECT_EQ(shader->modeCombo()->currentData(Qt::UserRole).toInt(), static_cast<int>(RenderMode::Maximum)) << "the panel follows";
+    document().undoStack()->redo();
+    EXPECT_EQ(document().scene(), changed);
+    expectViewMatchesReference();
+}

@@ -1,0 +1,116 @@
+// Small pieces of the viewer with no window: legend ticks, colour conversion, hidden-part
+// patterns, import kind guessing, value formatting.
+
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include "viewer/ImportDialog.hpp"
+#include "viewer/ValueProbe.hpp"
+#include "viewer/panels/ModelPanel.hpp"
+#include "viewer/widgets/ColourMath.hpp"
+#include "viewer/widgets/LegendTicks.hpp"
+
+using namespace bauvox;
+using namespace bauvox::app;
+
+TEST(LegendTicks, NiceNumbersInsideTheRange) {
+    EXPECT_EQ(niceTicks(0.0, 0.8, 5), (std::vector<double>{0.0, 0.2, 0.4, 0.6, 0.8}));
+    EXPECT_EQ(niceTicks(17.0, 26.0, 5), (std::vector<double>{18.0, 20.0, 22.0, 24.0, 26.0}));
+    const auto many = niceTicks(-3.7, 1234.5, 8);
+    ASSERT_FALSE(many.empty());
+    EXPECT_LE(many.size(), 8u);
+    EXPECT_GE(many.front(), -3.7);
+    EXPECT_LE(many.back(), 1234.5);
+    for (std::size_t i = 1; i < many.size(); ++i) EXPECT_NEAR(many[i] - many[i - 1], 200.0, 1e-9);
+    EXPECT_EQ(niceTicks(-0.3, 0.3, 3), (std::vector<double>{-0.2, 0.0, 0.2})) << "zero is exactly zero";
+    EXPECT_TRUE(niceTicks(1.0, 1.0, 5).empty());
+    EXPECT_TRUE(niceTicks(0.0, std::nan(""), 5).empty());
+}
+
+TEST(LegendTicks, LabelsShowTheDigitsTheSpacingNeeds) {
+    EXPECT_EQ(formatTick(0.4, 0.2), "0.4");
+    EXPECT_EQ(formatTick(20.0, 2.0), "20");
+    EXPECT_EQ(formatTick(0.05, 0.05), "0.05");
+    EXPECT_EQ(formatTick(2e-6, 1e-6), "2e-06");
+    EXPECT_EQ(formatTick(3e7, 1e7), "3e+07");
+}
+
+TEST(ColourMath, HsvRoundTripsAndKnownColours) {
+    EXPECT_EQ(rgbToHsv({1, 0, 0}), glm::dvec3(0, 1, 1));
+    EXPECT_NEAR(rgbToHsv({0, 1, 0}).x, 1.0 / 3.0, 1e-12);
+    EXPECT_EQ(rgbToHsv({0.5, 0.5, 0.5}), glm::dvec3(0, 0, 0.5)) << "greys have hue 0";
+    for (const glm::dvec3 c : {glm::dvec3(0.2, 0.7, 0.4), glm::dvec3(0.9, 0.1, 0.6), glm::dvec3(0.3, 0.3, 0.8), glm::dvec3(1, 1, 0)}) {
+        EXPECT_LT(glm::length(hsvToRgb(rgbToHsv(c)) - c), 1e-12);
+    }
+}
+
+namespace {
+
+Mesh modelWithClasses() {
+    Mesh m;
+    const auto part = [](std::string name, std::string type, std::string id) {
+        MeshPart p;
+        p.name = std::move(name);
+        p.type = std::move(type);
+        p.id = std::move(id);
+        return p;
+    };
+    m.parts = {part("Wall 1", "IfcWall", "w1"), part("Wall 2", "IfcWall", "w2"), part("Window", "IfcWindow", "n1"),
+               part("Roof", "IfcRoof", "r1"), part("Slab", "IfcSlab", "s1")};
+    return m;
+}
+
+std::vector<bool> hiddenBy(const Mesh& m, const std::vector<std::string>& patterns) {
+    std::vector<bool> hidden;
+    for (const MeshPart& p : m.parts) {
+        hidden.push_back(std::any_of(patterns.begin(), patterns.end(), [&](const std::string& s) { return partMatches(p, s); }));
+    }
+    return hidden;
+}
+
+}  // namespace
+
+TEST(HiddenPartPatterns, HideExactlyTheFlaggedPartsUsingClassesWhereWhole) {
+    const Mesh m = modelWithClasses();
+    const std::vector<bool> hidden{true, true, false, true, false};
+    const auto patterns = hiddenPartPatterns(m, hidden, {});
+    EXPECT_EQ(hiddenBy(m, patterns), hidden);
+    EXPECT_EQ(patterns, (std::vector<std::string>{"IfcRoof", "IfcWall"})) << "whole classes by name";
+    const std::vector<bool> oneWall{false, true, false, false, false};
+    EXPECT_EQ(hiddenPartPatterns(m, oneWall, {}), std::vector<std::string>{"w2"});
+    EXPECT_TRUE(hiddenPartPatterns(m, std::vector<bool>(5, false), {"IfcWall"}).empty()) << "showing all drops the class";
+}
+
+TEST(HiddenPartPatterns, KeepPatternsThatMatchNoPart) {
+    const Mesh m = modelWithClasses();
+    const auto patterns = hiddenPartPatterns(m, {false, false, true, false, false}, {"IfcFurniture", "w1"});
+    EXPECT_EQ(patterns, (std::vector<std::string>{"IfcFurniture", "IfcWindow"}));
+}
+
+TEST(ImportDialog, BuildingModelsAreToldFromVolumesByExtension) {
+    EXPECT_TRUE(looksLikeBuildingModel("house.IFC"));
+    EXPECT_TRUE(looksLikeBuildingModel("room.obj"));
+    EXPECT_TRUE(looksLikeBuildingModel("model.glb"));
+    EXPECT_FALSE(looksLikeBuildingModel("cfd.vdb"));
+    EXPECT_FALSE(looksLikeBuildingModel("scan.nrrd"));
+    EXPECT_FALSE(looksLikeBuildingModel("no-extension"));
+}
+
+TEST(ValueProbe, DescribesEachKindOfValue) {
+    ValueProbe::LayerValue v;
+    v.name = "air velocity";
+    v.unit = "m/s";
+    v.hit = true;
+    v.value = 0.4234;
+    v.mode = RenderMode::Maximum;
+    EXPECT_EQ(ValueProbe::describe(v), "air velocity 0.423 m/s (maximum)");
+    v.kind = ValueProbe::Kind::AtHit;
+    v.mode = RenderMode::Boundary;
+    EXPECT_EQ(ValueProbe::describe(v), "air velocity 0.423 m/s at the surface");
+    v.kind = ValueProbe::Kind::MaximumAlongRay;
+    v.visible = false;
+    EXPECT_EQ(ValueProbe::describe(v), "air velocity max 0.423 m/s along the ray [hidden]");
+    v.hit = false;
+    EXPECT_EQ(ValueProbe::describe(v), "air velocity – [hidden]");
+}
