@@ -117,3 +117,8 @@ gtest_discover_tests(viewer_tests
     PROPERTIES LABELS "viewer;gl" TIMEOUT 600
     DISCOVERY_TIMEOUT 120)
 add_dependencies(viewer_tests bauvox)
+
+# Not a test: drives the viewer through docs/viewer.md's tasks and saves the window after each
+# (scripts/make-docs-images.sh).
+add_executable(viewer_tour app/ViewerTour.cpp)
+target_link_libraries(viewer_tour PRIVATE bauvox::viewer bauvox::samples bauvox_test_support Qt6::Test bauvox_warnings)

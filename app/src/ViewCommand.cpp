@@ -4,7 +4,6 @@
 
 #include <QApplication>
 #include <QElapsedTimer>
-#include <QPainter>
 #include <QPixmap>
 #include <QSaveFile>
 #include <QSurfaceFormat>
@@ -112,13 +111,7 @@ int runView(std::vector<std::string> raw) {
             return;
         }
         poll.stop();
-        // QWidget::grab() draws the view's GL image but not what QPainter adds over it in paintGL;
-        // the view's own framebuffer has both, so it is laid over the grabbed window.
-        QImage image = window.grab().toImage();
-        {
-            QPainter painter(&image);
-            painter.drawImage(QRect(view->mapTo(&window, QPoint(0, 0)), view->size()), view->grabFramebuffer());
-        }
+        const QImage image = window.grabWindow();
         QSaveFile file(QString::fromStdString(*screenshot));
         if (!file.open(QIODevice::WriteOnly) || !image.save(&file, "PNG") || !file.commit()) {
             std::fprintf(stderr, "bauvox: error: %s: cannot write the screenshot\n", screenshot->c_str());

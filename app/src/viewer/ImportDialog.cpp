@@ -140,7 +140,7 @@ void ImportDialog::fileChanged() {
                 if (std::find(listed.begin(), listed.end(), name) == listed.end()) listed.push_back(name);
             }
             for (const std::string& name : listed) grid_->addItem(QString::fromStdString(name));
-            info_->setText(tr("%n grid(s) in the file.", nullptr, static_cast<int>(listed.size())));
+            info_->setText(listed.size() == 1 ? tr("One grid in the file.") : tr("%1 grids in the file.").arg(listed.size()));
         } catch (const Error& e) {
             info_->setText(QString::fromStdString(e.what()));
         }

@@ -386,6 +386,15 @@ bool MainWindow::saveAs(const fs::path& file) {
     return true;
 }
 
+QImage MainWindow::grabWindow() {
+    // QWidget::grab() draws the view's GL image but not what QPainter adds over it in paintGL; the
+    // view's own framebuffer has both, so it is laid over the grabbed window.
+    QImage image = grab().toImage();
+    QPainter painter(&image);
+    painter.drawImage(QRect(view_->mapTo(this, QPoint(0, 0)), view_->size()), view_->grabFramebuffer());
+    return image;
+}
+
 bool MainWindow::isBusy() const {
     const bool running = std::any_of(tasks_.begin(), tasks_.end(), [](const QPointer<BackgroundTask>& t) { return !t.isNull(); });
     return running || !document_->missingVolumes().empty() || document_->missingMesh().has_value();

@@ -4,6 +4,7 @@
 #include <functional>
 #include <vector>
 
+#include <QImage>
 #include <QMainWindow>
 #include <QPointer>
 #include <QStringList>
@@ -62,6 +63,9 @@ public:
     /// What dropping @p files on the window does: a scene (.json) is opened (after asking about
     /// unsaved changes), anything else goes to the import dialog.
     void openFiles(const std::vector<std::filesystem::path>& files);
+
+    /// A picture of the whole window as it is on screen, the view included.
+    QImage grabWindow();
 
     /// True while background work runs or scene files still wait to be read.
     bool isBusy() const;

@@ -53,6 +53,8 @@ RenderView::RenderView(SceneDocument& document, QWidget* parent) : QOpenGLWidget
     connect(&document_, &SceneDocument::sceneChanged, this, [this](bool interactive) {
         if (interactive) interacted();
         probeStale_ = true;
+        // The values under a resting cursor change with the scene: read them again.
+        if (probePos_.x() >= 0 && drag_ == Drag::None) probeTimer_.start();
         update();
     });
     connect(&document_, &SceneDocument::dataChanged, this, [this] {
@@ -167,6 +169,9 @@ void RenderView::paintGL() {
             if (!sceneData.scene.camera) framedCamera_ = frame->camera;
             frame->stepSize *= static_cast<float>(factor);
             renderer_->render(*frame);
+            // The renderer uploads tightly packed rows; Qt's own uploads (glyphs) expect GL's default.
+            gl->glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+            gl->glPixelStorei(GL_PACK_ALIGNMENT, 4);
             gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, renderer_->resultFramebuffer());
             gl->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
             gl->glBlitFramebuffer(0, 0, frame->width, frame->height, 0, 0, w, h, GL_COLOR_BUFFER_BIT,
@@ -481,6 +486,8 @@ Image RenderView::renderImage(int width, int height) {
     const render::FrameSetup frame = render::prepareFrame(sceneData, width, height);
     renderer_->render(frame);
     Image image = renderer_->readImage();
+    context()->extraFunctions()->glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    context()->extraFunctions()->glPixelStorei(GL_PACK_ALIGNMENT, 4);
     context()->extraFunctions()->glBindFramebuffer(GL_FRAMEBUFFER, defaultFramebufferObject());
     update();
     return image;

@@ -73,10 +73,13 @@ ValueProbe::Result ValueProbe::probe(float fragX, float fragY) const {
     for (std::size_t i = 0; i < count; ++i) {
         LayerValue v = templates_[i];
         const RenderMode mode = p.frame.layers[i].mode;
-        if (mode == RenderMode::TransparentOpaqueBoundary) {
-            // Its opaque surface if the ray reaches it, else the transparent one's crossings.
-            v.hit = hits[i].hit && hits[i].distance <= tEnd + 1e-4f;
-            v.value = hits[i].value;
+        if (mode == RenderMode::TransparentOpaqueBoundary && !(hits[i].hit && hits[i].distance <= tEnd + 1e-4f)) {
+            // Short of its opaque surface: how many transparent surfaces the ray crosses.
+            const auto layer = ReferenceRenderer::integrateLayer(p, i, d, tEnd);
+            v.kind = Kind::Crossings;
+            v.surfaces = layer.hits;
+            v.hit = layer.hits > 0;
+            v.value = p.frame.layers[i].surface.threshold;
         } else if (isBounded(mode)) {
             v.hit = hits[i].hit && hits[i].distance <= tEnd + 1e-4f;
             v.value = hits[i].value;
@@ -108,6 +111,9 @@ std::string ValueProbe::describe(const LayerValue& v) {
                 text += formatValue(v.value, v.unit) + (v.mode == RenderMode::CrossSection ? " on the cut" : " at the surface");
                 break;
             case Kind::MaximumAlongRay: text += "max " + formatValue(v.value, v.unit) + " along the ray"; break;
+            case Kind::Crossings:
+                text += std::to_string(v.surfaces) + (v.surfaces == 1 ? " surface" : " surfaces") + " at " + formatValue(v.value, v.unit);
+                break;
         }
     }
     if (!v.visible) text += " [hidden]";

@@ -27,6 +27,7 @@ public:
         AlongRay,         ///< the mode's scalar along the ray (accumulation, maximum, minimum, average)
         AtHit,            ///< sampled where the layer's boundary or cut plane meets the ray
         MaximumAlongRay,  ///< the compositing modes: the largest value along the ray
+        Crossings,        ///< transparent-opaque boundary short of its opaque surface: surfaces crossed
     };
     struct LayerValue {
         /// Index of the layer in the scene.

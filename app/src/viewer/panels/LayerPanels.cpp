@@ -208,7 +208,7 @@ void ShaderPanel::showValues() {
     timeStep_->setEnabled(steps > 1);
     time_->setText(volume && l->timeStep < volume->times().size()
                        ? tr("t = %1 s of %2 steps").arg(volume->times()[l->timeStep]).arg(steps)
-                       : tr("%n step(s)", nullptr, static_cast<int>(steps)));
+                       : (steps == 1 ? tr("one step") : tr("%1 steps").arg(steps)));
 
     const bool accumulation = l->mode == RenderMode::Accumulation;
     scale_->setValue(l->accumulation.scale);

@@ -358,7 +358,8 @@ void ConditionPanel::showValues() {
     add_->setEnabled(!otherLayers().empty());
     summary_->setText(otherLayers().empty() ? tr("Conditions need a second layer in the scene.")
                       : l->conditions.empty() ? tr("No condition: the layer is shown everywhere.")
-                                              : tr("%n condition(s), all must hold.", nullptr, static_cast<int>(l->conditions.size())));
+                      : l->conditions.size() == 1 ? tr("One condition.")
+                                                  : tr("%1 conditions, all must hold.").arg(l->conditions.size()));
 }
 
 }  // namespace bauvox::app

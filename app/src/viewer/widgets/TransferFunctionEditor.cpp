@@ -17,8 +17,10 @@ namespace {
 
 constexpr double kLeft = 24.0, kRight = 10.0, kTop = 4.0;
 constexpr double kCombinedHeight = 20.0;
-constexpr double kColourChannelHeight = 44.0;
-constexpr double kAlphaHeight = 96.0;
+constexpr double kColourChannelHeight = 34.0;
+constexpr double kAlphaHeight = 84.0;
+/// The line under the channels where the values under the mouse are read out.
+constexpr double kReadoutHeight = 16.0;
 constexpr double kGap = 7.0;
 constexpr double kKnotRadius = 4.5;
 /// How close (pixels) a press must be to a knot to grab it.
@@ -56,7 +58,7 @@ TransferFunctionEditor::TransferFunctionEditor(QWidget* parent)
 }
 
 QSize TransferFunctionEditor::sizeHint() const {
-    return {320, static_cast<int>(channelRect(kAlphaChannel).bottom() + 6)};
+    return {320, static_cast<int>(channelRect(kAlphaChannel).bottom() + kReadoutHeight + 4)};
 }
 
 QSize TransferFunctionEditor::minimumSizeHint() const { return {200, sizeHint().height()}; }
@@ -217,13 +219,14 @@ void TransferFunctionEditor::paintEvent(QPaintEvent*) {
         const double value = domainMin_ + x * (domainMax_ - domainMin_);
         const glm::dvec4 c = tf_.evaluate(x);
         const double y = hoverChannel == kAlphaChannel ? c.a : channelValue(hoverChannel, glm::dvec3(c));
-        const QString readout = QStringLiteral("%1%2  %3 %4")
+        const QString readout = QStringLiteral("%1%2   %3 = %4")
                                     .arg(value, 0, 'g', 4)
                                     .arg(unit_.empty() ? QString() : QStringLiteral(" ") + QString::fromStdString(unit_))
                                     .arg(channelName(hoverChannel))
                                     .arg(y, 0, 'f', 2);
+        const QRectF line(kLeft, channelRect(kAlphaChannel).bottom() + 2, width() - kLeft - kRight, kReadoutHeight);
         p.setPen(text);
-        p.drawText(r.adjusted(4, 2, -4, -2), Qt::AlignRight | Qt::AlignTop, readout);
+        p.drawText(line, Qt::AlignLeft | Qt::AlignVCenter, readout);
     }
 }
 
