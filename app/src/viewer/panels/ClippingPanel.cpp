@@ -30,14 +30,6 @@ namespace {
 
 const glm::dvec3 kOrientations[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 
-void configureLength(NumberSlider* s, double lo, double hi) {
-    const double span = std::max(hi - lo, 1e-6);
-    s->setDecimals(std::clamp(static_cast<int>(std::ceil(3.0 - std::log10(span))), 0, 6));
-    s->setRange(lo, hi);
-    s->setSingleStep(span / 100.0);
-    s->setSuffix(QStringLiteral(" m"));
-}
-
 }  // namespace
 
 ClippingPanel::ClippingPanel(SceneDocument& document, RenderView* view, QWidget* parent)
@@ -226,7 +218,7 @@ void ClippingPanel::showValues() {
         }
         auto [lo, hi] = clip_tools::offsetRange(n, bounds);
         const double d = clip_tools::offset(p);
-        configureLength(offset_, std::min(lo, d), std::max(hi, d));
+        offset_->setSpan(std::min(lo, d), std::max(hi, d), QStringLiteral(" m"));
         offset_->setValue(d);
         planeModel_->setChecked(p.clipsModel);
         planeLayers_->setLayers(layerNames(), p.layers);
@@ -240,7 +232,7 @@ void ClippingPanel::showValues() {
             const double v = i < 3 ? b.min[a] : b.max[a];
             const double lo = bounds.empty() ? v - 1.0 : bounds.min[a] - 0.05 * bounds.size()[a];
             const double hi = bounds.empty() ? v + 1.0 : bounds.max[a] + 0.05 * bounds.size()[a];
-            configureLength(boxBounds_[i], std::min(lo, v), std::max(hi, v));
+            boxBounds_[i]->setSpan(std::min(lo, v), std::max(hi, v), QStringLiteral(" m"));
             boxBounds_[i]->setValue(v);
         }
         boxRemove_->setCurrentIndex(b.removeInside ? 0 : 1);

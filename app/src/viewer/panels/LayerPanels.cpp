@@ -190,14 +190,7 @@ void ShaderPanel::showValues() {
         }
     }
     const double pad = (hi - lo) * 0.1 + 1e-9;
-    const double span = hi - lo + 2 * pad;
-    const int decimals = std::clamp(static_cast<int>(std::ceil(3.0 - std::log10(span))), 0, 8);
-    for (NumberSlider* s : {min_, max_}) {
-        s->setDecimals(decimals);
-        s->setRange(lo - pad, hi + pad);
-        s->setSingleStep(span / 100.0);
-        s->setSuffix(volume && !volume->unit().empty() ? QStringLiteral(" ") + QString::fromStdString(volume->unit()) : QString());
-    }
+    for (NumberSlider* s : {min_, max_}) s->setSpan(lo - pad, hi + pad, unitSuffix(volume ? volume->unit() : std::string()));
     min_->setValue(shown[0]);
     max_->setValue(shown[1]);
     dataRange_->setChecked(!l->valueRange.has_value());

@@ -24,21 +24,6 @@ namespace {
 
 const char* const kAxisNames[3] = {"X", "Y", "Z"};
 
-/// Decimals that show @p span in about four significant digits.
-int decimalsFor(double span) { return std::clamp(static_cast<int>(std::ceil(3.0 - std::log10(std::max(span, 1e-12)))), 0, 8); }
-
-void configureLength(NumberSlider* s, double lo, double hi) {
-    const double span = hi - lo;
-    s->setDecimals(decimalsFor(span));
-    s->setRange(lo, hi);
-    s->setSingleStep(span / 100.0);
-    s->setSuffix(QStringLiteral(" m"));
-}
-
-QString unitSuffix(const std::shared_ptr<const Volume>& v) {
-    return v && !v->unit().empty() ? QStringLiteral(" ") + QString::fromStdString(v->unit()) : QString();
-}
-
 }  // namespace
 
 // ------------------------------------------------------------------ Surface
@@ -141,7 +126,7 @@ void CutsPanel::showValues() {
         const CutPlane& cut = l->cuts[static_cast<std::size_t>(a)];
         const double lo = bounds.empty() ? 0.0 : bounds.min[a], hi = bounds.empty() ? 1.0 : bounds.max[a];
         const double shown = cut.position.value_or(0.5 * (lo + hi));
-        configureLength(position_[a], std::min(lo, shown), std::max(hi > lo ? hi : lo + 1.0, shown));
+        position_[a]->setSpan(std::min(lo, shown), std::max(hi > lo ? hi : lo + 1.0, shown), QStringLiteral(" m"));
         position_[a]->setValue(shown);
         enabled_[a]->setChecked(cut.enabled);
     }
@@ -207,7 +192,7 @@ void MinMaxPanel::showValues() {
         const int a = i % 3;
         const double lo = bounds.empty() ? 0.0 : bounds.min[a], hi = bounds.empty() ? 1.0 : bounds.max[a];
         const double shown = l->subset ? (i < 3 ? l->subset->min[a] : l->subset->max[a]) : (i < 3 ? lo : hi);
-        configureLength(bounds_[i], std::min(lo, shown), std::max(hi > lo ? hi : lo + 1.0, shown));
+        bounds_[i]->setSpan(std::min(lo, shown), std::max(hi > lo ? hi : lo + 1.0, shown), QStringLiteral(" m"));
         bounds_[i]->setValue(shown);
         bounds_[i]->setEnabled(l->subset.has_value());
     }
@@ -345,12 +330,7 @@ void ConditionPanel::showValues() {
             }
         }
         const double lo = std::min({range[0], c.min}), hi = std::max({range[1], c.max, lo + 1e-9});
-        for (NumberSlider* s : {r.min, r.max}) {
-            s->setDecimals(decimalsFor(hi - lo));
-            s->setRange(lo, hi);
-            s->setSingleStep((hi - lo) / 100.0);
-            s->setSuffix(unitSuffix(source));
-        }
+        for (NumberSlider* s : {r.min, r.max}) s->setSpan(lo, hi, unitSuffix(source ? source->unit() : std::string()));
         r.min->setValue(c.min);
         r.max->setValue(c.max);
         r.outside->setCurrentIndex(c.passOutside ? 1 : 0);

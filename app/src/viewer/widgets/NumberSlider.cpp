@@ -53,6 +53,16 @@ void NumberSlider::setRange(double min, double max) {
     updating_ = false;
 }
 
+void NumberSlider::setSpan(double min, double max, const QString& suffix) {
+    const double span = std::max(max - min, 1e-12);
+    setDecimals(std::clamp(static_cast<int>(std::ceil(3.0 - std::log10(span))), 0, 8));
+    setRange(min, max);
+    setSingleStep(span / 100.0);
+    setSuffix(suffix);
+}
+
+QString unitSuffix(const std::string& unit) { return unit.empty() ? QString() : QStringLiteral(" ") + QString::fromStdString(unit); }
+
 void NumberSlider::setDecimals(int decimals) { spin_->setDecimals(decimals); }
 void NumberSlider::setSingleStep(double step) { spin_->setSingleStep(step); }
 void NumberSlider::setSuffix(const QString& suffix) { spin_->setSuffix(suffix); }

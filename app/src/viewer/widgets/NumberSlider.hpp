@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 #include <QWidget>
 
 class QDoubleSpinBox;
@@ -17,6 +19,10 @@ public:
 
     /// The slider spans [min, max]; the spin box accepts the same range.
     void setRange(double min, double max);
+    /// setRange(@p min, @p max) with decimals for about four significant digits of the span, a step
+    /// of a hundredth of it, and @p suffix (" m", " m/s"): how a panel shows a quantity whose range
+    /// comes from the data.
+    void setSpan(double min, double max, const QString& suffix);
     void setDecimals(int decimals);
     void setSingleStep(double step);
     void setSuffix(const QString& suffix);
@@ -42,5 +48,8 @@ private:
     QDoubleSpinBox* spin_;
     bool updating_ = false;
 };
+
+/// " unit" for a spin box suffix, or nothing for an empty unit.
+QString unitSuffix(const std::string& unit);
 
 }  // namespace bauvox::app

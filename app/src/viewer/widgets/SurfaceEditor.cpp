@@ -86,12 +86,8 @@ void SurfaceEditor::setSurface(const SurfaceSettings& surface, const std::array<
     surface_ = surface;
     range_ = range;
     const double span = range[1] - range[0];
-    const int decimals = std::clamp(static_cast<int>(std::ceil(3.0 - std::log10(std::max(span, 1e-12)))), 0, 8);
-    threshold_->setDecimals(decimals);
     const double shown = surface.threshold.value_or(range[0] + fraction_ * span);
-    threshold_->setRange(std::min(range[0], shown), std::max(range[1], shown));
-    threshold_->setSingleStep(span / 100.0);
-    threshold_->setSuffix(unit.empty() ? QString() : QStringLiteral(" ") + QString::fromStdString(unit));
+    threshold_->setSpan(std::min(range[0], shown), std::max(range[1], shown), unitSuffix(unit));
     threshold_->setValue(shown);
     threshold_->setEnabled(surface.threshold.has_value());
     automatic_->setChecked(!surface.threshold.has_value());
