@@ -21,6 +21,7 @@ add_library(bauvox_viewer STATIC
     src/viewer/panels/LayerPanels.cpp
     src/viewer/panels/ModePanels.cpp
     src/viewer/panels/ModelPanel.cpp
+    src/viewer/panels/RegistrationPanel.cpp
     src/viewer/panels/ScenePanel.cpp
     src/viewer/widgets/ColourButton.cpp
     src/viewer/widgets/ColourLegend.cpp
@@ -36,7 +37,7 @@ set_target_properties(bauvox_viewer PROPERTIES AUTOMOC ON)
 target_include_directories(bauvox_viewer PUBLIC src)
 target_compile_definitions(bauvox_viewer PRIVATE BAUVOX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bauvox_viewer
-    PUBLIC Qt6::Widgets Qt6::OpenGLWidgets bauvox::core bauvox::importers bauvox::render
+    PUBLIC Qt6::Widgets Qt6::OpenGLWidgets bauvox::core bauvox::importers bauvox::registration bauvox::render
     PRIVATE Qt6::Concurrent bauvox_warnings)
 
 add_executable(bauvox

@@ -105,6 +105,7 @@ bauvox_add_test(NAME viewer_unit_tests LABELS viewer
 add_executable(viewer_tests
     app/MainWindowTest.cpp
     app/PanelsTest.cpp
+    app/RegistrationPanelTest.cpp
     app/SceneDocumentTest.cpp
     app/TransferFunctionEditorTest.cpp
     support/QtTestMain.cpp)

@@ -14,6 +14,7 @@
 #include "bauvox/core/SceneJson.hpp"
 #include "viewer/BackgroundTask.hpp"
 #include "viewer/ImportDialog.hpp"
+#include "bauvox/importers/VolumeReader.hpp"
 
 using namespace bauvox;
 namespace fs = std::filesystem;
@@ -85,7 +86,7 @@ TEST_F(MainWindowTest, AMissingVolumeFileIsReportedAndTheRestIsShown) {
 TEST_F(MainWindowTest, TheImportDialogLoadsARealIfcModelInTheBackground) {
     openSample();
     const fs::path ifc = test::sharedData("ifc/AC14-FZK-Haus.ifc");
-    app::ImportDialog dialog({"air velocity", "temperature"}, window_.get());
+    app::ImportDialog dialog({"air velocity", "temperature"}, {}, window_.get());
     dialog.setFile(ifc);
     const app::ImportRequest request = dialog.request();
     EXPECT_EQ(request.kind, app::ImportRequest::Kind::BuildingModel) << "an .ifc file is a building model";
@@ -106,7 +107,7 @@ TEST_F(MainWindowTest, TheImportDialogLoadsARealIfcModelInTheBackground) {
 TEST_F(MainWindowTest, TheImportDialogListsTheGridsOfAVolumeAndAddsALayer) {
     openSample();
     const fs::path vdb = sampleFolder() / "room_cfd.vdb";
-    app::ImportDialog dialog({"air velocity", "temperature"}, window_.get());
+    app::ImportDialog dialog({"air velocity", "temperature"}, {}, window_.get());
     dialog.setFile(vdb);
     EXPECT_EQ(dialog.kindCombo()->currentIndex(), 0) << "a volume";
     ASSERT_EQ(dialog.gridCombo()->count(), 2);
@@ -126,6 +127,53 @@ TEST_F(MainWindowTest, TheImportDialogListsTheGridsOfAVolumeAndAddsALayer) {
     EXPECT_EQ(selected->first, app::ParameterGroup::Shader);
     EXPECT_EQ(selected->second, 2u) << "the new layer's panel is shown";
     expectViewMatchesReference();
+}
+
+TEST_F(MainWindowTest, APointCloudIsResampledWrittenAndShown) {
+    openSample();
+    test::TempDir dir;
+    const fs::path cloud = test::sharedData("pointcloud/bunny.pcd");
+    EXPECT_EQ(app::guessImportKind(cloud), app::ImportRequest::Kind::Measurement);
+    EXPECT_EQ(app::guessImportKind(test::sharedData("pointcloud/bunny.ply")), app::ImportRequest::Kind::BuildingModel)
+        << "this PLY has faces";
+    app::ImportDialog dialog({"air velocity", "temperature"}, dir.path(), window_.get());
+    dialog.setFile(cloud);
+    EXPECT_EQ(dialog.kindCombo()->currentIndex(), 1) << "a point cloud";
+    EXPECT_EQ(dialog.outputEdit()->text().toStdString(), (dir / "bunny.vdb").string()) << "written beside the scene";
+    const app::ImportRequest request = dialog.request();
+    EXPECT_EQ(request.layerName, "bunny");
+    window_->startImport(request);
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    ASSERT_EQ(document().scene().volumes.size(), 3u);
+    const VolumeLayer& layer = document().scene().volumes[2];
+    EXPECT_EQ(layer.file, dir / "bunny.vdb");
+    ASSERT_TRUE(fs::exists(dir / "bunny.vdb"));
+    const auto shown = document().layerVolume(2);
+    ASSERT_TRUE(shown);
+    // The written file holds the volume the layer shows.
+    const auto reread = importers::readVolume(layer.file, {.grid = layer.grid, .progress = {}});
+    EXPECT_EQ(reread->dims(), shown->dims());
+    EXPECT_GT(shown->voxelCount(), 1000u);
+    expectViewMatchesReference();
+}
+
+TEST_F(MainWindowTest, ARealGeoradarProfileBecomesALayer) {
+    openSample();
+    test::TempDir dir;
+    app::ImportRequest request;
+    request.kind = app::ImportRequest::Kind::Measurement;
+    request.file = test::sharedData("gpr/gssi_single/FILE____032.DZT");
+    request.layerName = "dune profile";
+    request.output = dir / "dune.vdb";
+    window_->startImport(request);
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    ASSERT_EQ(document().scene().volumes.size(), 3u);
+    const auto volume = document().layerVolume(2);
+    ASSERT_TRUE(volume);
+    EXPECT_EQ(volume->dims()[0] * volume->dims()[1] * volume->dims()[2], volume->voxelCount());
+    EXPECT_GE(std::max({volume->dims()[0], volume->dims()[1], volume->dims()[2]}), 512u) << "a trace's 512 samples or the 1040 traces";
 }
 
 TEST_F(MainWindowTest, ImportErrorsNameTheFile) {

@@ -11,6 +11,7 @@
 #include <QMouseEvent>
 #include <QPushButton>
 #include <QSaveFile>
+#include <QStatusBar>
 #include <QStandardPaths>
 #include <QSurfaceFormat>
 #include <QTest>
@@ -33,6 +34,7 @@
 #include "viewer/panels/LayerPanels.hpp"
 #include "viewer/panels/ModePanels.hpp"
 #include "viewer/panels/ModelPanel.hpp"
+#include "viewer/panels/RegistrationPanel.hpp"
 #include "viewer/widgets/NumberSlider.hpp"
 #include "viewer/widgets/TransferFunctionEditor.hpp"
 
@@ -216,6 +218,7 @@ int main(int argc, char** argv) {
     // 7. The snapshot: the same view rendered at 800 x 600, whatever the window's size.
     if (!window.saveSnapshot(out / "viewer-snapshot.png", 800, 600)) fail("snapshot failed");
     std::printf("%s\n", (out / "viewer-snapshot.png").string().c_str());
+    window.statusBar()->clearMessage();
 
     // 8. A real building: the FZK-Haus, its upper storey and roof hidden in the Model group.
     doc.reset(Scene{}, {});
@@ -232,6 +235,14 @@ int main(int argc, char** argv) {
     QTest::qWait(100);
     window.view()->viewAll();
     tour.shoot("viewer-model");
+
+    // 9. Registration: the concrete specimen's georadar, placed by control points at the block's corners.
+    if (!window.openScene(samples / "concrete-specimen" / "scene.json")) fail("cannot open the specimen");
+    tour.waitIdle();
+    tour.select<app::RegistrationPanel>(ParameterGroup::Registration, tour.layer("georadar"));
+    window.tree()->collapseItem(window.tree()->itemFor(ParameterGroup::Shader, tour.layer("ultrasound")));
+    tour.hover(0.5, 0.5);
+    tour.shoot("viewer-registration");
 
     doc.reset(Scene{}, {});
     std::error_code ec;

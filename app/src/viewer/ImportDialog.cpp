@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <charconv>
+#include <fstream>
 
+#include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QDialogButtonBox>
 #include <QFileDialog>
 #include <QFormLayout>
@@ -23,6 +27,41 @@
 
 namespace bauvox::app {
 
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lowerExtension(const std::filesystem::path& file) {
+    std::string ext = file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+/// True if a PLY file's header declares faces (a mesh); false for a point cloud or no PLY header.
+bool plyHasFaces(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::string line;
+    for (int i = 0; i < 200 && std::getline(in, line); ++i) {
+        if (line.rfind("end_header", 0) == 0) break;
+        if (line.rfind("element face ", 0) == 0) {
+            unsigned long long faces = 0;
+            const char* first = line.data() + 13;
+            std::from_chars(first, line.data() + line.size(), faces);  // garbage or overflow: 0
+            return faces > 0;
+        }
+    }
+    return false;
+}
+
+}  // namespace
+
+ImportRequest::Kind guessImportKind(const std::filesystem::path& file) {
+    if (lowerExtension(file) == ".ply") return plyHasFaces(file) ? ImportRequest::Kind::BuildingModel : ImportRequest::Kind::Measurement;
+    if (looksLikeBuildingModel(file)) return ImportRequest::Kind::BuildingModel;
+    if (importers::isMeasurementFile(file)) return ImportRequest::Kind::Measurement;
+    return ImportRequest::Kind::Volume;
+}
+
 bool looksLikeBuildingModel(const std::filesystem::path& file) {
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -31,8 +70,8 @@ bool looksLikeBuildingModel(const std::filesystem::path& file) {
     return std::any_of(kModelExtensions.begin(), kModelExtensions.end(), [&](const char* e) { return ext == e; });
 }
 
-ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, QWidget* parent)
-    : QDialog(parent), existing_(existingNames) {
+ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, std::filesystem::path outputDirectory, QWidget* parent)
+    : QDialog(parent), existing_(existingNames), outputDirectory_(std::move(outputDirectory)) {
     setWindowTitle(tr("Import"));
     auto* layout = new QVBoxLayout(this);
     auto* form = new QFormLayout;
@@ -53,7 +92,8 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, QWidge
     connect(file_, &QLineEdit::editingFinished, this, &ImportDialog::fileChanged);
 
     kind_ = new QComboBox(this);
-    kind_->addItem(tr("Volume (measurement or simulation)"));
+    kind_->addItem(tr("Volume (simulation or tomography grid)"));
+    kind_->addItem(tr("Point cloud or georadar (resampled into a volume)"));
     kind_->addItem(tr("Building model"));
     form->addRow(tr("Import as"), kind_);
 
@@ -64,8 +104,8 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, QWidge
     grid_ = new QComboBox(volumePage);
     grid_->setEditable(true);
     grid_->setToolTip(tr("Grid, dataset or array in the file; empty: the file's first"));
-    name_ = new QLineEdit(volumePage);
-    mode_ = new QComboBox(volumePage);
+    name_ = new QLineEdit(this);
+    mode_ = new QComboBox(this);
     auto* modes = new QStandardItemModel(mode_);
     for (RenderMode m : allRenderModes()) {
         auto* item = new QStandardItem(renderModeLabel(m));
@@ -79,9 +119,53 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, QWidge
         if (!g.isEmpty()) name_->setText(QString::fromStdString(uniqueName(g.toStdString())));
     });
     volumeForm->addRow(tr("Grid"), grid_);
-    volumeForm->addRow(tr("Layer name"), name_);
-    volumeForm->addRow(tr("Mode"), mode_);
+    form->addRow(tr("Layer name"), name_);
+    form->addRow(tr("Mode"), mode_);
     options_->addWidget(volumePage);
+
+    auto* measurementPage = new QWidget;
+    auto* measurementForm = new QFormLayout(measurementPage);
+    measurementForm->setContentsMargins(0, 0, 0, 0);
+    field_ = new QLineEdit(measurementPage);
+    field_->setPlaceholderText(tr("the first field (point density without one)"));
+    columns_ = new QLineEdit(measurementPage);
+    columns_->setPlaceholderText(tr("text files: e.g. x,y,z,value (default: the header row)"));
+    voxelSize_ = new QDoubleSpinBox(measurementPage);
+    radius_ = new QDoubleSpinBox(measurementPage);
+    for (QDoubleSpinBox* b : {voxelSize_, radius_}) {
+        b->setRange(0.0, 1e6);
+        b->setDecimals(4);
+        b->setSingleStep(0.01);
+        b->setSpecialValueText(tr("automatic"));
+    }
+    kernel_ = new QComboBox(measurementPage);
+    kernel_->addItem(tr("inverse distance (Shepard)"), static_cast<int>(importers::ResampleKernel::Shepard));
+    kernel_->addItem(tr("Gaussian"), static_cast<int>(importers::ResampleKernel::Gaussian));
+    velocity_ = new QDoubleSpinBox(measurementPage);
+    velocity_->setRange(0.0, 0.3);
+    velocity_->setDecimals(4);
+    velocity_->setSingleStep(0.005);
+    velocity_->setSuffix(tr(" m/ns"));
+    velocity_->setSpecialValueText(tr("from the file's permittivity"));
+    envelope_ = new QCheckBox(tr("amplitude envelope"), measurementPage);
+    output_ = new QLineEdit(measurementPage);
+    auto* outputBrowse = new QPushButton(tr("Browse…"), measurementPage);
+    auto* outputRow = new QHBoxLayout;
+    outputRow->addWidget(output_, 1);
+    outputRow->addWidget(outputBrowse);
+    connect(outputBrowse, &QPushButton::clicked, this, [this] {
+        const QString f = QFileDialog::getSaveFileName(this, tr("Write the volume to"), output_->text(), tr("OpenVDB (*.vdb)"));
+        if (!f.isEmpty()) output_->setText(f.endsWith(QStringLiteral(".vdb")) ? f : f + QStringLiteral(".vdb"));
+    });
+    measurementForm->addRow(tr("Point field"), field_);
+    measurementForm->addRow(tr("Columns"), columns_);
+    measurementForm->addRow(tr("Voxel size"), voxelSize_);
+    measurementForm->addRow(tr("Search radius"), radius_);
+    measurementForm->addRow(tr("Kernel"), kernel_);
+    measurementForm->addRow(tr("GPR wave speed"), velocity_);
+    measurementForm->addRow(tr("GPR traces"), envelope_);
+    measurementForm->addRow(tr("Volume file"), outputRow);
+    options_->addWidget(measurementPage);
 
     auto* modelPage = new QWidget;
     auto* modelForm = new QFormLayout(modelPage);
@@ -93,6 +177,13 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, QWidge
     options_->addWidget(modelPage);
     layout->addWidget(options_);
     connect(kind_, &QComboBox::currentIndexChanged, options_, &QStackedWidget::setCurrentIndex);
+    // Layer name and mode are the new layer's, for volumes and measurements alike.
+    const auto showLayerRows = [this, form](int index) {
+        form->setRowVisible(name_, index != 2);
+        form->setRowVisible(mode_, index != 2);
+    };
+    connect(kind_, &QComboBox::currentIndexChanged, this, showLayerRows);
+    showLayerRows(kind_->currentIndex());
 
     info_ = new QLabel(this);
     info_->setWordWrap(true);
@@ -120,17 +211,19 @@ void ImportDialog::setFile(const std::filesystem::path& file) {
     fileChanged();
 }
 
-void ImportDialog::setKind(ImportRequest::Kind kind) { kind_->setCurrentIndex(kind == ImportRequest::Kind::Volume ? 0 : 1); }
+void ImportDialog::setKind(ImportRequest::Kind kind) {
+    kind_->setCurrentIndex(kind == ImportRequest::Kind::Volume ? 0 : kind == ImportRequest::Kind::Measurement ? 1 : 2);
+}
 
 void ImportDialog::fileChanged() {
     const std::filesystem::path file = file_->text().trimmed().toStdString();
     if (file.empty()) return;
-    setKind(looksLikeBuildingModel(file) ? ImportRequest::Kind::BuildingModel : ImportRequest::Kind::Volume);
+    setKind(guessImportKind(file));
     grid_->clear();
     info_->clear();
-    std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".vdb") {
+    const fs::path folder = outputDirectory_.empty() ? fs::absolute(file).parent_path() : outputDirectory_;
+    output_->setText(QString::fromStdString((folder / (file.stem().string() + ".vdb")).string()));
+    if (lowerExtension(file) == ".vdb") {
         // The grids of an OpenVDB file are listed from its header alone (fast).
         try {
             std::vector<std::string> listed;
@@ -151,11 +244,20 @@ void ImportDialog::fileChanged() {
 
 ImportRequest ImportDialog::request() const {
     ImportRequest r;
-    r.kind = kind_->currentIndex() == 0 ? ImportRequest::Kind::Volume : ImportRequest::Kind::BuildingModel;
+    const int kind = kind_->currentIndex();
+    r.kind = kind == 0 ? ImportRequest::Kind::Volume : kind == 1 ? ImportRequest::Kind::Measurement : ImportRequest::Kind::BuildingModel;
     r.file = file_->text().trimmed().toStdString();
     r.grid = grid_->currentText().trimmed().toStdString();
     r.layerName = uniqueName(name_->text().trimmed().toStdString());
     r.mode = static_cast<RenderMode>(mode_->currentData(Qt::UserRole).toInt());
+    r.measurement.resample.field = field_->text().trimmed().toStdString();
+    for (const QString& c : columns_->text().split(QLatin1Char(','), Qt::SkipEmptyParts)) r.measurement.columns.push_back(c.trimmed().toStdString());
+    r.measurement.resample.voxelSize = voxelSize_->value();
+    r.measurement.resample.radius = radius_->value();
+    r.measurement.resample.kernel = static_cast<importers::ResampleKernel>(kernel_->currentData().toInt());
+    if (velocity_->value() > 0.0) r.measurement.velocity = velocity_->value();
+    r.measurement.processing.envelope = envelope_->isChecked();
+    r.output = output_->text().trimmed().toStdString();
     if (upAxis_->currentIndex() == 1) r.upAxis = importers::UpAxis::Z;
     if (upAxis_->currentIndex() == 2) r.upAxis = importers::UpAxis::Y;
     return r;

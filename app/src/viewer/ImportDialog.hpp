@@ -7,10 +7,13 @@
 #include <QDialog>
 
 #include "bauvox/core/RenderMode.hpp"
+#include "bauvox/importers/MeasurementImport.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 
+class QCheckBox;
 class QComboBox;
 class QDialogButtonBox;
+class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
 class QStackedWidget;
@@ -19,14 +22,20 @@ namespace bauvox::app {
 
 /// What the user asked to import.
 struct ImportRequest {
-    enum class Kind { Volume, BuildingModel };
+    /// A volume file; a measurement that becomes a volume (point cloud, GPR survey or profile);
+    /// a building model.
+    enum class Kind { Volume, Measurement, BuildingModel };
     Kind kind = Kind::Volume;
     std::filesystem::path file;
-    /// Volumes: the grid/dataset/array to read (empty: the file's first), the new layer's name
-    /// and mode.
+    /// Volumes: the grid/dataset/array to read (empty: the file's first). Volumes and
+    /// measurements: the new layer's name and mode.
     std::string grid;
     std::string layerName;
     RenderMode mode = RenderMode::Maximum;
+    /// Measurements: how to resample or build the volume (importMeasurement; its progress is set
+    /// by the import), and the .vdb file the volume is written to (scenes name files).
+    importers::MeasurementImportOptions measurement;
+    std::filesystem::path output;
     /// Building models: the file's up axis (nullopt: by format).
     std::optional<importers::UpAxis> upAxis;
 };
@@ -35,14 +44,22 @@ struct ImportRequest {
 /// volume. Ambiguous extensions (.ply) count as models.
 bool looksLikeBuildingModel(const std::filesystem::path& file);
 
+/// The kind an import of @p file most likely is: a building model by extension, a PLY with faces
+/// as a model and without as a point cloud, a measurement when the importers say so
+/// (importers::isMeasurementFile), otherwise a volume.
+ImportRequest::Kind guessImportKind(const std::filesystem::path& file);
+
 /// The importer options dialog: the file, whether it is a volume or a building model, and the
 /// options of each (grid and layer name and mode; up axis). The work itself is done by the main
 /// window in the background.
 class ImportDialog : public QDialog {
     Q_OBJECT
 public:
-    /// @p existingNames: layer names already in the scene (the proposed name avoids them).
-    ImportDialog(const std::vector<std::string>& existingNames, QWidget* parent = nullptr);
+    /// @p existingNames: layer names already in the scene (the proposed name avoids them);
+    /// @p outputDirectory: where a measurement's volume is written unless the user says otherwise
+    /// (empty: beside the input file).
+    ImportDialog(const std::vector<std::string>& existingNames, std::filesystem::path outputDirectory = {},
+                 QWidget* parent = nullptr);
 
     /// Fills in @p file and guesses the kind and the options from it.
     void setFile(const std::filesystem::path& file);
@@ -53,12 +70,15 @@ public:
     QComboBox* kindCombo() const noexcept { return kind_; }
     QComboBox* gridCombo() const noexcept { return grid_; }
     QLineEdit* nameEdit() const noexcept { return name_; }
+    QLineEdit* outputEdit() const noexcept { return output_; }
+    QDoubleSpinBox* voxelSizeBox() const noexcept { return voxelSize_; }
 
 private:
     void fileChanged();
     std::string uniqueName(const std::string& base) const;
 
     std::vector<std::string> existing_;
+    std::filesystem::path outputDirectory_;
     QLineEdit* file_;
     QComboBox* kind_;
     QStackedWidget* options_;
@@ -66,6 +86,14 @@ private:
     QLineEdit* name_;
     QComboBox* mode_;
     QComboBox* upAxis_;
+    QLineEdit* field_;
+    QLineEdit* columns_;
+    QDoubleSpinBox* voxelSize_;
+    QDoubleSpinBox* radius_;
+    QComboBox* kernel_;
+    QDoubleSpinBox* velocity_;
+    QCheckBox* envelope_;
+    QLineEdit* output_;
     QLabel* info_;
     QDialogButtonBox* buttons_;
 };

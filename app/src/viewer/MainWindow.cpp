@@ -30,7 +30,9 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/Image.hpp"
 #include "bauvox/core/SceneJson.hpp"
+#include "bauvox/importers/MeasurementImport.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
+#include "bauvox/importers/VdbFile.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
 #include "viewer/PanelArea.hpp"
 #include "viewer/RenderView.hpp"
@@ -515,6 +517,50 @@ void MainWindow::startImport(const ImportRequest& request) {
         connect(task, &BackgroundTask::failed, this, [this](const QString& m) { reportError(tr("Load building model"), m); });
         return;
     }
+    if (request.kind == ImportRequest::Kind::Measurement) {
+        // Point clouds and georadar become a volume (importMeasurement), written to a .vdb file
+        // because a scene names the files its layers show.
+        const fs::path output = fs::absolute(request.output.empty() ? fs::path(file).replace_extension(".vdb") : request.output).lexically_normal();
+        if (output == file) {
+            reportError(tr("Import"), QString::fromStdString(output.string()) + tr(": the volume file would replace the input"));
+            return;
+        }
+        struct Imported {
+            std::shared_ptr<const Volume> volume;
+            std::vector<std::string> report;
+        };
+        auto imported = std::make_shared<Imported>();
+        importers::MeasurementImportOptions options = request.measurement;
+        const std::string grid = request.layerName;
+        auto* task = new BackgroundTask(
+            tr("Importing %1").arg(QString::fromStdString(file.filename().string())),
+            [file, output, options, grid, imported](const ProgressCallback& progress) mutable {
+                options.progress = [&](double f, std::string_view stage) { return progress(0.9 * f, stage); };
+                importers::MeasurementImport result = importers::importMeasurement(file, options);
+                result.volume->setName(grid);
+                const Volume* volumes[] = {result.volume.get()};
+                importers::writeVdb(output, volumes, file.string(), [&](double f, std::string_view) { return progress(0.9 + 0.1 * f, "writing"); });
+                imported->volume = std::move(result.volume);
+                imported->report = std::move(result.report);
+            },
+            reporter_ ? nullptr : this);
+        trackTask(task);
+        connect(task, &BackgroundTask::succeeded, this, [this, request, output, grid, imported] {
+            VolumeLayer layer;
+            layer.name = request.layerName;
+            layer.file = output;
+            layer.grid = grid;
+            layer.mode = request.mode;
+            document_->addVolume(volumeKeyOf(layer), imported->volume);
+            document_->edit(tr("Import %1").arg(QString::fromStdString(layer.name)), [&](Scene& s) { s.volumes.push_back(layer); });
+            tree_->selectGroup(ParameterGroup::Shader, document_->scene().volumes.size() - 1);
+            QStringList lines;
+            for (const std::string& line : imported->report) lines << QString::fromStdString(line);
+            statusBar()->showMessage(lines.join(QStringLiteral("; ")), 10000);
+        });
+        connect(task, &BackgroundTask::failed, this, [this](const QString& m) { reportError(tr("Import"), m); });
+        return;
+    }
     auto volume = std::make_shared<std::shared_ptr<const Volume>>();
     const std::string grid = request.grid;
     auto* task = new BackgroundTask(tr("Importing %1").arg(QString::fromStdString(file.filename().string())),
@@ -539,7 +585,8 @@ void MainWindow::startImport(const ImportRequest& request) {
 void MainWindow::openImportDialog(const fs::path& file) {
     std::vector<std::string> names;
     for (const VolumeLayer& l : document_->scene().volumes) names.push_back(l.name);
-    ImportDialog dialog(names, this);
+    // A measurement's volume goes beside the scene (or, for an unsaved scene, beside the input).
+    ImportDialog dialog(names, document_->filePath().empty() ? fs::path() : document_->filePath().parent_path(), this);
     if (!file.empty()) dialog.setFile(file);
     if (dialog.exec() == QDialog::Accepted) startImport(dialog.request());
 }

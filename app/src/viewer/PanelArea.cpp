@@ -8,6 +8,7 @@
 #include "viewer/panels/LayerPanels.hpp"
 #include "viewer/panels/ModePanels.hpp"
 #include "viewer/panels/ModelPanel.hpp"
+#include "viewer/panels/RegistrationPanel.hpp"
 
 namespace bauvox::app {
 
@@ -31,9 +32,7 @@ PanelArea::PanelArea(SceneDocument& document, RenderView* view, QWidget* parent)
     add(new SurfacePanel(document));
     add(new CutsPanel(document));
     add(new ConditionPanel(document));
-    add(new PendingPanel(document, ParameterGroup::Registration,
-                         tr("Registration by control points needs the registration library, which this build does not "
-                            "include yet. The Location group places a layer by hand.")));
+    add(new RegistrationPanel(document, view));
     showGroup(ParameterGroup::VolumeRendering);
 }
 

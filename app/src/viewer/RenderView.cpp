@@ -232,6 +232,13 @@ void RenderView::paintOverlay(QPainter& p, const render::FrameSetup& frame) {
         }
     }
 
+    if (pick_) {
+        const QRectF band(0, height() - 30, width(), 24);
+        p.fillRect(band, QColor(255, 255, 255, 200));
+        p.setPen(QColor(20, 20, 20));
+        p.drawText(band, Qt::AlignCenter, pickPrompt_ + tr("  (Esc: cancel)"));
+    }
+
     // The first clip plane, while Shift is held or it is being moved: its outline across the scene.
     const auto& planes = document_.scene().clipping.planes;
     if ((shiftHeld_ || drag_ == Drag::TurnClip || drag_ == Drag::SlideClip) && !planes.empty()) {
@@ -274,8 +281,24 @@ void RenderView::paintOverlay(QPainter& p, const render::FrameSetup& frame) {
     }
 }
 
+void RenderView::requestPick(const QString& prompt, std::function<void(const ValueProbe::Result&)> picked) {
+    pick_ = std::move(picked);
+    pickPrompt_ = prompt;
+    setCursor(Qt::CrossCursor);
+    setFocus();
+    update();
+}
+
+void RenderView::cancelPick() {
+    pick_ = nullptr;
+    pickPrompt_.clear();
+    unsetCursor();
+    update();
+}
+
 void RenderView::mousePressEvent(QMouseEvent* event) {
     lastMouse_ = event->position().toPoint();
+    pressPosition_ = lastMouse_;
     const bool shift = (event->modifiers() & Qt::ShiftModifier) != 0;
     if (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ControlModifier)) {
         drag_ = Drag::Light;
@@ -379,6 +402,16 @@ void RenderView::resetClipPlane() {
 }
 
 void RenderView::mouseReleaseEvent(QMouseEvent* event) {
+    const QPoint pos = event->position().toPoint();
+    if (pick_ && event->button() == Qt::LeftButton && (pos - pressPosition_).manhattanLength() <= 4) {
+        // A click, not a drag: hand over what lies under it.
+        drag_ = Drag::None;
+        const auto picked = std::move(pick_);
+        cancelPick();
+        if (const auto result = probeAt(pos)) picked(*result);
+        event->accept();
+        return;
+    }
     if (drag_ == Drag::Light || drag_ == Drag::TurnClip || drag_ == Drag::SlideClip) document_.sealMerging();
     drag_ = Drag::None;
     stillTimer_.start();
@@ -401,6 +434,10 @@ void RenderView::keyPressEvent(QKeyEvent* event) {
     if (event->key() == Qt::Key_Shift) {
         shiftHeld_ = true;
         update();
+    }
+    if (event->key() == Qt::Key_Escape && pick_) {
+        cancelPick();
+        return;
     }
     if ((event->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::ShiftModifier)) == Qt::ShiftModifier) {
         switch (event->key()) {

@@ -87,6 +87,12 @@ public:
     /// The values under window position @p pos (logical pixels, origin top-left).
     std::optional<ValueProbe::Result> probeAt(QPoint pos);
 
+    /// Picking: the next left click in the view (without dragging) calls @p picked with what lies
+    /// under it, instead of orbiting; Escape or another request cancels. @p prompt is shown in the view.
+    void requestPick(const QString& prompt, std::function<void(const ValueProbe::Result&)> picked);
+    void cancelPick();
+    bool isPicking() const noexcept { return static_cast<bool>(pick_); }
+
 signals:
     /// A frame was drawn; @p fullQuality false while interacting.
     void frameRendered(double milliseconds, bool fullQuality, int reduction);
@@ -138,6 +144,10 @@ private:
     double lastFullFrameMs_ = 0.0;
     bool lastFrameFull_ = false;
     int frameCount_ = 0;
+
+    std::function<void(const ValueProbe::Result&)> pick_;
+    QString pickPrompt_;
+    QPoint pressPosition_;
 
     ValueProbe probe_;
     bool probeStale_ = true;

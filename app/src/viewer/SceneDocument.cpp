@@ -6,7 +6,13 @@
 
 #include <QUndoCommand>
 
+#include <glm/matrix.hpp>
+
+#include "bauvox/core/Error.hpp"
 #include "bauvox/core/SceneJson.hpp"
+#include "bauvox/registration/ControlPointRegistration.hpp"
+#include "bauvox/registration/Estimation.hpp"
+#include "bauvox/registration/GlmConversion.hpp"
 
 namespace bauvox::app {
 
@@ -50,6 +56,18 @@ private:
 };
 
 VolumeKey volumeKeyOf(const VolumeLayer& layer) { return {layer.file.lexically_normal(), layer.grid}; }
+
+namespace {
+
+/// The transform @p registration's points determine. @throws Error (RegistrationError) when they
+/// determine none.
+glm::dmat4 estimatedLocalToBuilding(const LayerRegistration& registration) {
+    Eigen::Matrix3Xd local, building;
+    registration::toMatrices(registration.points, local, building);
+    return registration::toGlm(registration::estimateTransform(local, building, registration.model));
+}
+
+}  // namespace
 
 std::array<double, 2> effectiveValueRange(const VolumeLayer& layer, const ValueRange& dataRange) {
     if (layer.valueRange) return *layer.valueRange;
@@ -186,11 +204,35 @@ std::array<double, 2> SceneDocument::layerValueRange(std::size_t index) const {
     return effectiveValueRange(layer, dataRange(*v, layer.timeStep));
 }
 
+glm::dmat4 SceneDocument::layerLocalToBuilding(std::size_t index) const {
+    const auto v = layerVolume(index);
+    if (!v) return glm::dmat4(1.0);
+    const VolumeLayer& layer = scene_.volumes[index];
+    if (layer.registration) {
+        try {
+            return estimatedLocalToBuilding(*layer.registration);
+        } catch (const Error&) {
+            // Reported by registrationError(); the file's placement is shown meanwhile.
+        }
+    }
+    return v->localToBuilding();
+}
+
+QString SceneDocument::registrationError(std::size_t index) const {
+    if (index >= scene_.volumes.size() || !scene_.volumes[index].registration) return {};
+    try {
+        estimatedLocalToBuilding(*scene_.volumes[index].registration);
+    } catch (const Error& e) {
+        return QString::fromStdString(e.what());
+    }
+    return {};
+}
+
 Box3 SceneDocument::bounds() const {
     Box3 box;
     if (const auto m = mesh()) box.extend(m->bounds());
     for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
-        if (const auto v = layerVolume(i)) box.extend(v->localBounds().transformed(scene_.volumes[i].transform * v->localToBuilding()));
+        if (const auto v = layerVolume(i)) box.extend(v->localBounds().transformed(scene_.volumes[i].transform * layerLocalToBuilding(i)));
     }
     return box;
 }
@@ -257,6 +299,12 @@ SceneData SceneDocument::renderData(std::vector<std::size_t>* layerIndices) cons
         if (!v || layer.timeStep >= v->timeStepCount()) continue;
         VolumeLayer resolved = layer;
         resolved.valueRange = effectiveValueRange(layer, dataRange(*v, layer.timeStep));
+        if (layer.registration) {
+            // The renderers place a volume by its own local -> building transform; the control
+            // points' estimate takes its place through the layer transform (no copy of the voxels):
+            // transform * estimate * inverse(file's) * file's = transform * estimate.
+            resolved.transform = layer.transform * layerLocalToBuilding(i) * glm::inverse(v->localToBuilding());
+        }
         data.scene.volumes.push_back(std::move(resolved));
         data.volumes.push_back(v);
         if (layerIndices) layerIndices->push_back(i);

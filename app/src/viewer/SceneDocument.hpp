@@ -94,6 +94,13 @@ public:
     ValueRange dataRange(const Volume& volume, std::size_t step) const;
     /// effectiveValueRange() of layer @p index; [0, 1] when its volume is not loaded.
     std::array<double, 2> layerValueRange(std::size_t index) const;
+    /// Where layer @p index's local frame sits in the building before its manual `transform`: the
+    /// transform estimated from its control points when it has a registration that determines
+    /// one, else the volume file's own. Identity when the volume is not loaded.
+    glm::dmat4 layerLocalToBuilding(std::size_t index) const;
+    /// Why layer @p index's control points determine no transform (too few, degenerate), or empty.
+    QString registrationError(std::size_t index) const;
+
     /// The box around the model (its shown parts) and every loaded layer, building coordinates;
     /// empty when nothing is loaded.
     Box3 bounds() const;

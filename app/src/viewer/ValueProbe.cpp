@@ -1,9 +1,12 @@
 #include "viewer/ValueProbe.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include <glm/geometric.hpp>
+
+#include "bauvox/render/RayMath.hpp"
 
 namespace bauvox::app {
 
@@ -88,6 +91,18 @@ ValueProbe::Result ValueProbe::probe(float fragX, float fragY) const {
             v.hit = layer.contributes;
             v.value = layer.value;
             v.surfaces = layer.hits;
+        }
+        if (isBounded(mode) && hits[i].hit) {
+            v.layerPoint = glm::dvec3(p.frame.rays.eye + hits[i].distance * d);
+        } else {
+            // Entry into the box [0, dims - 1] in index space, where t is still the building distance.
+            const render::LayerSetup& l = p.frame.layers[i];
+            const glm::vec3 o = glm::vec3(l.buildingToIndex * glm::vec4(p.frame.rays.eye, 1.0f));
+            const glm::vec3 di = glm::vec3(l.buildingToIndex * glm::vec4(d, 0.0f));
+            float t0 = 0.0f, t1 = 0.0f;
+            render::intersectBox(o, di, glm::vec3(0.0f), l.dims - 1.0f, t0, t1);
+            t0 = std::max(t0, 0.0f);
+            if (t0 <= t1 && t0 < tEnd) v.layerPoint = glm::dvec3(p.frame.rays.eye + t0 * d);
         }
         result.layers.push_back(std::move(v));
     }

@@ -41,6 +41,10 @@ public:
         Kind kind = Kind::AlongRay;
         /// Transparent boundaries: how many surfaces the ray crosses.
         int surfaces = 0;
+        /// Where the ray meets the layer, building coordinates: its boundary or cut for the bounded
+        /// modes, otherwise where it enters the layer's box (none if that lies beyond the ray's end).
+        /// Registration picks a layer's local control points here.
+        std::optional<glm::dvec3> layerPoint;
         std::string unit;
     };
     struct Result {

@@ -301,7 +301,7 @@ LocationPanel::LocationPanel(SceneDocument& document, QWidget* parent) : ScenePa
 glm::dvec3 LocationPanel::pivot() const {
     const auto volume = document_.layerVolume(layerIndex());
     if (!volume) return glm::dvec3(0.0);
-    return glm::dvec3(volume->localToBuilding() * glm::dvec4(volume->localBounds().center(), 1.0));
+    return glm::dvec3(document_.layerLocalToBuilding(layerIndex()) * glm::dvec4(volume->localBounds().center(), 1.0));
 }
 
 void LocationPanel::commit(int changedField) {
@@ -344,13 +344,6 @@ void LocationPanel::showValues() {
         text += QStringLiteral("\n");
     }
     matrix_->setText(text.trimmed());
-}
-
-// ------------------------------------------------------------------ groups still to come
-
-PendingPanel::PendingPanel(SceneDocument& document, ParameterGroup group, const QString& explanation, QWidget* parent)
-    : ScenePanel(document, group, parent) {
-    addNote(explanation);
 }
 
 }  // namespace bauvox::app

@@ -76,16 +76,4 @@ private:
     QPushButton* reset_;
 };
 
-/// A group this build's renderer does not support yet (subset box, surface material and
-/// thresholds, cross-section positions, conditions, registration from the GUI): says so and what
-/// to use meanwhile.
-class PendingPanel : public ScenePanel {
-    Q_OBJECT
-public:
-    PendingPanel(SceneDocument& document, ParameterGroup group, const QString& explanation, QWidget* parent = nullptr);
-
-protected:
-    void showValues() override {}
-};
-
 }  // namespace bauvox::app
