@@ -14,8 +14,21 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 
 option(BAUVOX_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(BAUVOX_FUZZ "Build the libFuzzer harnesses in tests/fuzz (needs clang; instruments every target)" OFF)
 option(BAUVOX_SHADERS_FROM_DISK
        "Developer switch: read shaders from the source tree at run time instead of the embedded copy" OFF)
+
+if(BAUVOX_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+        message(FATAL_ERROR "BAUVOX_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+    endif()
+    # Coverage for libFuzzer plus AddressSanitizer and UndefinedBehaviorSanitizer, on everything
+    # built here; UB aborts so that the fuzzer records it.
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                        -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/tests/fuzz/sanitizer-ignorelist.txt
+                        -fno-omit-frame-pointer -g)
+    add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings apply to our targets only (third-party headers are included as SYSTEM by their imported targets).
 add_library(bauvox_warnings INTERFACE)
@@ -25,6 +38,7 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
@@ -47,4 +61,7 @@ add_subdirectory(app)
 if(BAUVOX_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
+endif()
+if(BAUVOX_FUZZ)
+    add_subdirectory(tests/fuzz)
 endif()

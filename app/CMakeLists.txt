@@ -4,11 +4,13 @@ add_executable(bauvox
     src/Arguments.cpp
     src/BenchCommand.cpp
     src/ImportCommand.cpp
+    src/InfoCommand.cpp
+    src/ProgressBar.cpp
     src/RegisterCommand.cpp
     src/RenderCommand.cpp
     src/SamplesCommand.cpp
     src/SceneOverrides.cpp
-    src/TerminalProgress.cpp
+    src/VolumeSelection.cpp
     src/main.cpp
 )
 target_compile_definitions(bauvox PRIVATE BAUVOX_VERSION="${PROJECT_VERSION}")

@@ -1,21 +1,40 @@
-# importers: file formats -> core types (building models through Assimp, volumes through OpenVDB,
-# point clouds resampled with PCL's kd-tree, georadar from GSSI DZT and gprMax HDF5). No GL, no Qt.
+# importers: file formats -> core types (building models through Assimp; volumes: OpenVDB, HDF5,
+# Fluent CFF, NRRD, MetaImage, VTK legacy and XML, raw + JSON sidecar; point clouds resampled with
+# PCL's kd-tree; georadar from GSSI DZT and gprMax HDF5; scene loading). No GL, no Qt.
+# (HDF5 is found at the top level: the tests write HDF5 fixtures too.)
 
 # Only PCL's common/kdtree/search modules: its io and registration modules pull in VTK and Qt.
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search)
-find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_library(bauvox_importers STATIC
     src/ByteCursor.cpp
+    src/FluentCffFile.cpp
+    src/Hdf5File.cpp
+    src/Hdf5Support.cpp
     src/MeasurementImport.cpp
     src/MeshImporter.cpp
+    src/MetaImageFile.cpp
+    src/NrrdFile.cpp
+    src/RawVolumeFile.cpp
     src/SceneLoader.cpp
     src/VdbFile.cpp
-    src/VolumeReader.cpp
+    src/VolumeImporter.cpp
+    src/VolumeWriter.cpp
+    src/VtiFile.cpp
+    src/VtkCommon.cpp
+    src/VtkLegacyFile.cpp
     src/gpr/DztFile.cpp
     src/gpr/GprMaxFile.cpp
     src/gpr/GprProcessing.cpp
     src/gpr/GprSurvey.cpp
+    src/io/Base64.cpp
+    src/io/Compression.cpp
+    src/io/DataFiles.cpp
+    src/io/InputFile.cpp
+    src/io/MappedFile.cpp
+    src/io/Resample.cpp
+    src/io/SampleType.cpp
+    src/io/TextParsing.cpp
     src/pointcloud/LasReader.cpp
     src/pointcloud/PcdReader.cpp
     src/pointcloud/PlyReader.cpp
@@ -25,11 +44,11 @@ add_library(bauvox_importers STATIC
     src/pointcloud/TextPointReader.cpp
 )
 add_library(bauvox::importers ALIAS bauvox_importers)
-target_include_directories(bauvox_importers PUBLIC include)
+target_include_directories(bauvox_importers PUBLIC include PRIVATE src)
 target_include_directories(bauvox_importers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(bauvox_importers PRIVATE ${PCL_DEFINITIONS})
 # registration: the scene loader places layers by their control points.
 target_link_libraries(bauvox_importers
     PUBLIC bauvox::core
-    PRIVATE bauvox::registration assimp::assimp OpenVDB::openvdb ${PCL_LIBRARIES} hdf5::hdf5 Eigen3::Eigen
-            Threads::Threads bauvox_warnings)
+    PRIVATE bauvox::registration assimp::assimp OpenVDB::openvdb ${PCL_LIBRARIES} hdf5::hdf5 ZLIB::ZLIB
+            nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads bauvox_warnings)

@@ -40,14 +40,21 @@ bauvox_add_test(NAME core_tests LABELS core
 
 bauvox_add_test(NAME importers_tests LABELS importers
     SOURCES
+        importers/FluentCffFileTest.cpp
+        importers/Hdf5FileTest.cpp
         importers/MeshImporterTest.cpp
+        importers/MetaImageFileTest.cpp
+        importers/NrrdFileTest.cpp
+        importers/RawVolumeFileTest.cpp
         importers/SceneLoaderTest.cpp
         importers/VdbFileTest.cpp
-    LIBS bauvox::importers bauvox::samples)
+        importers/VolumeImporterTest.cpp
+        importers/VtkFileTest.cpp
+    # The fixtures are written through the libraries' own APIs (HDF5, OpenVDB, zlib).
+    LIBS bauvox::importers bauvox::samples hdf5::hdf5 OpenVDB::openvdb ZLIB::ZLIB)
 
 # Measurements: point clouds, georadar, the scene's control points, and the bad-input harness.
 # HDF5 directly, to write malformed gprMax files.
-find_package(HDF5 REQUIRED COMPONENTS C)
 bauvox_add_test(NAME measurement_tests LABELS importers
     SOURCES
         importers/DztFileTest.cpp
@@ -87,6 +94,10 @@ bauvox_add_test(NAME render_gl_tests LABELS gl
 bauvox_add_test(NAME app_tests LABELS app
     SOURCES
         app/CommandLineTest.cpp
+        app/InfoImportCommandTest.cpp
         app/MeasurementCommandsTest.cpp
-    LIBS bauvox::core)
+        app/ProgressBarTest.cpp
+        ${PROJECT_SOURCE_DIR}/app/src/ProgressBar.cpp
+    LIBS bauvox::core nlohmann_json::nlohmann_json hdf5::hdf5)
+target_include_directories(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
 add_dependencies(app_tests bauvox)

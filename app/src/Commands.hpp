@@ -11,7 +11,10 @@ int runRender(std::vector<std::string> args);
 int runBench(std::vector<std::string> args);
 /// `bauvox samples DIR`.
 int runSamples(std::vector<std::string> args);
-/// `bauvox import IN -o OUT.vdb [...]` (measurements: point clouds and georadar).
+/// `bauvox info FILE [--json]`: what a file holds.
+int runInfo(std::vector<std::string> args);
+/// `bauvox import IN -o OUT.vdb|.h5 [...]`: volume files (HDF5, VDB, NRRD, ...) and measurements
+/// (point clouds, georadar) into a bauvox volume file.
 int runImport(std::vector<std::string> args);
 /// `bauvox register [VOLUME] --points CP.csv [--model M] [-o OUT.vdb] [--json]`.
 int runRegister(std::vector<std::string> args);

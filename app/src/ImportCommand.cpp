@@ -1,26 +1,47 @@
+// `bauvox import IN -o OUT.vdb|OUT.h5`: a volume file of any supported format, or a measurement
+// (point cloud, georadar survey or profile), into a bauvox volume file.
+
+#include <charconv>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "Arguments.hpp"
 #include "Commands.hpp"
-#include "TerminalProgress.hpp"
+#include "ProgressBar.hpp"
+#include "VolumeSelection.hpp"
 #include "bauvox/core/DelimitedText.hpp"
+#include "bauvox/core/Error.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
-#include "bauvox/importers/VdbFile.hpp"
+#include "bauvox/importers/VolumeImporter.hpp"
+#include "bauvox/importers/VolumeWriter.hpp"
 
 namespace bauvox::app {
 
+namespace fs = std::filesystem;
+
 namespace {
 
-constexpr const char* kImportHelp = R"(usage: bauvox import IN -o OUT.vdb [options]
+constexpr const char* kImportHelp = R"(usage: bauvox import IN -o OUT.vdb|OUT.h5 [options]
 
-Converts a measurement into a volume in its own local frame (register it with bauvox register or a
-scene layer's "registration"):
+Converts a volume file or a measurement into bauvox's volume file, OpenVDB (.vdb) or HDF5 (.h5),
+written atomically; the input's path is recorded in it.
+
+volume files: OpenVDB .vdb, HDF5 .h5, ANSYS Fluent CFF .cas.h5/.dat.h5 (2-D), NRRD .nrrd/.nhdr,
+MetaImage .mhd/.mha, legacy VTK .vtk, VTK XML ImageData .vti, raw + JSON sidecar (docs/formats.md)
+  --dataset PATH         HDF5: the dataset or numbered series group (default: the first 3-D one)
+  --grid NAME            OpenVDB: the grid (default: the first)
+  --array NAME           VTK: the point-data array, Fluent: the cell field; NAME[k] for one component
+  --time K               only time step K (default: every step)
+
+measurements, in their own local frame (register them with bauvox register or a scene layer's
+"registration"):
   point clouds   .pcd .ply .las .xyz .csv .txt .pts .asc   resampled onto a regular grid (PCL kd-tree)
   georadar       survey.json (parallel profile lines), a single GSSI .DZT profile, gprMax .h5 output
-
-  -o, --output FILE      the .vdb to write
-  --name NAME            grid name (default: the field, or the survey's name)
+                 (gprMax output with --dataset is read as plain HDF5 instead)
 point clouds:
   --field NAME           the scalar field to resample (default: the first; "density" without fields)
   --columns x,y,z,...    text files: the name of each column ("-" skips one)
@@ -35,12 +56,66 @@ single GPR profiles (survey.json carries these itself):
   --permittivity E       relative permittivity (default: the file's)
   --envelope             keep the amplitude envelope
   --migrate              Kirchhoff migration before the envelope
+
+  -o, --output FILE      the .vdb or .h5 to write
+  --name NAME            the volume's name (default: the dataset, grid, array or field, or the survey's name)
 )";
 
 double parsePositive(const std::string& text, const char* option) {
     const auto v = delimited::parseNumber(text);
     if (!v || !(*v > 0.0)) throw UsageError(std::string(option) + " wants a positive number, got \"" + text + "\"");
     return *v;
+}
+
+std::size_t parseTimeStep(const std::string& text) {
+    std::size_t k = 0;
+    const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), k);
+    if (text.empty() || ec != std::errc{} || p != text.data() + text.size()) {
+        throw UsageError("--time wants a time step number 0, 1, ..., got \"" + text + "\"");
+    }
+    return k;
+}
+
+/// The measurement options; @p given is set when any of them appeared on the command line.
+importers::MeasurementImportOptions parseMeasurementOptions(Arguments& args, bool& given) {
+    importers::MeasurementImportOptions options;
+    given = false;
+    const auto take = [&](const char* name) {
+        auto v = args.option(name);
+        given = given || v.has_value();
+        return v;
+    };
+    if (auto v = take("field")) options.resample.field = *v;
+    if (auto v = take("columns")) {
+        options.columns = delimited::splitFields(*v, ',');
+        for (std::string& c : options.columns) c = delimited::lowerCase(c);
+    }
+    if (auto v = take("voxel-size")) options.resample.voxelSize = parsePositive(*v, "--voxel-size");
+    if (auto v = take("radius")) options.resample.radius = parsePositive(*v, "--radius");
+    if (auto v = take("kernel")) {
+        const auto kernel = importers::resampleKernelFromName(*v);
+        if (!kernel) throw UsageError("--kernel is shepard or gaussian, got \"" + *v + "\"");
+        options.resample.kernel = *kernel;
+    }
+    if (auto v = take("power")) options.resample.shepardPower = parsePositive(*v, "--power");
+    if (auto v = take("sigma")) options.resample.gaussianSigma = parsePositive(*v, "--sigma");
+    if (auto v = take("threads")) options.resample.threads = static_cast<unsigned>(parsePositive(*v, "--threads"));
+    if (auto v = take("velocity")) options.velocity = parsePositive(*v, "--velocity");
+    if (auto v = take("permittivity")) options.relativePermittivity = parsePositive(*v, "--permittivity");
+    if (options.velocity && options.relativePermittivity) throw UsageError("give --velocity or --permittivity, not both");
+    options.processing.envelope = args.flag("envelope");
+    options.processing.migration = args.flag("migrate");
+    given = given || options.processing.envelope || options.processing.migration;
+    return options;
+}
+
+void summarise(const fs::path& input, const std::string& kind, const Volume& volume, double seconds) {
+    const Dims3& d = volume.dims();
+    const ValueRange range = volume.valueRange();
+    std::fprintf(stderr, "bauvox: imported %s (%s) as \"%s\": %llu x %llu x %llu %s, %zu time step(s), range [%g, %g] in %.2f s\n",
+                 input.string().c_str(), kind.c_str(), volume.name().c_str(), static_cast<unsigned long long>(d[0]),
+                 static_cast<unsigned long long>(d[1]), static_cast<unsigned long long>(d[2]),
+                 std::string(scalarTypeName(volume.scalarType())).c_str(), volume.timeStepCount(), range.min, range.max, seconds);
 }
 
 }  // namespace
@@ -53,43 +128,51 @@ int runImport(std::vector<std::string> raw) {
     }
     const auto output = args.option("output", "o");
     const auto name = args.option("name");
-    importers::MeasurementImportOptions options;
-    if (auto v = args.option("field")) options.resample.field = *v;
-    if (auto v = args.option("columns")) {
-        options.columns = delimited::splitFields(*v, ',');
-        for (std::string& c : options.columns) c = delimited::lowerCase(c);
+    const VolumeSelection selection = parseVolumeSelection(args);
+    const auto time = args.option("time");
+    bool measurementOptions = false;
+    importers::MeasurementImportOptions measurement = parseMeasurementOptions(args, measurementOptions);
+    const fs::path input = args.positionals(1, "IN argument")[0];
+    if (!output) throw UsageError("missing -o OUT.vdb (or OUT.h5)");
+    if (!importers::isWritableVolumeFile(*output)) throw UsageError("the output must end in .vdb or .h5, got \"" + *output + "\"");
+    if (name && (name->empty() || name->find('/') != std::string::npos)) throw UsageError("--name must be non-empty and without '/'");
+    std::optional<std::size_t> timeStep;
+    if (time) timeStep = parseTimeStep(*time);
+
+    const auto start = std::chrono::steady_clock::now();
+    ProgressBar bar(stderr, ProgressBar::interactive(stderr));
+    std::shared_ptr<Volume> volume;
+    std::string kind;
+    std::vector<std::string> report;
+    // A measurement unless a volume option asks for the file as a volume (gprMax output is both).
+    const bool asMeasurement = selection.empty() && !timeStep && fs::exists(input) && importers::isMeasurementFile(input);
+    if (asMeasurement) {
+        measurement.progress = bar.callback(0.0, 0.8);
+        importers::MeasurementImport imported = importers::importMeasurement(input, measurement);
+        volume = std::move(imported.volume);
+        report = std::move(imported.report);
+        kind = "measurement";
+    } else {
+        if (measurementOptions) throw UsageError("point-cloud and georadar options do not apply to volume files");
+        const importers::VolumeImporter& importer = importers::volumeImporterFor(input);
+        const std::string part = selectionFor(importer, selection);
+        volume = importer.read(input, {.grid = part, .timeStep = timeStep, .progress = bar.callback(0.0, 0.6)});
+        kind = importer.displayName();
     }
-    if (auto v = args.option("voxel-size")) options.resample.voxelSize = parsePositive(*v, "--voxel-size");
-    if (auto v = args.option("radius")) options.resample.radius = parsePositive(*v, "--radius");
-    if (auto v = args.option("kernel")) {
-        const auto kernel = importers::resampleKernelFromName(*v);
-        if (!kernel) throw UsageError("--kernel is shepard or gaussian, got \"" + *v + "\"");
-        options.resample.kernel = *kernel;
+    if (name) volume->setName(*name);
+    if (volume->name().empty() || volume->name().find('/') != std::string::npos) {
+        std::string fixed = volume->name().empty() ? input.stem().string() : volume->name();
+        for (char& c : fixed) {
+            if (c == '/') c = '_';
+        }
+        volume->setName(fixed);
     }
-    if (auto v = args.option("power")) options.resample.shepardPower = parsePositive(*v, "--power");
-    if (auto v = args.option("sigma")) options.resample.gaussianSigma = parsePositive(*v, "--sigma");
-    if (auto v = args.option("threads")) options.resample.threads = static_cast<unsigned>(parsePositive(*v, "--threads"));
-    if (auto v = args.option("velocity")) options.velocity = parsePositive(*v, "--velocity");
-    if (auto v = args.option("permittivity")) options.relativePermittivity = parsePositive(*v, "--permittivity");
-    if (options.velocity && options.relativePermittivity) throw UsageError("give --velocity or --permittivity, not both");
-    options.processing.envelope = args.flag("envelope");
-    options.processing.migration = args.flag("migrate");
-    const auto positional = args.positionals(1, "IN argument");
-    if (!output) throw UsageError("missing -o OUT.vdb");
-    if (delimited::lowerCase(std::filesystem::path(*output).extension().string()) != ".vdb") {
-        throw UsageError("the output must be a .vdb file, got \"" + *output + "\"");
-    }
-    const std::filesystem::path input = positional[0];
-    if (!importers::isMeasurementFile(input) && std::filesystem::exists(input)) {
-        throw FileError(input, "not a measurement this command imports (see bauvox import --help)");
-    }
-    options.progress = terminalProgress();
-    const importers::MeasurementImport imported = importers::importMeasurement(input, options);
-    if (name) imported.volume->setName(*name);
-    const Volume* volumes[] = {imported.volume.get()};
-    importers::writeVdb(*output, volumes, std::filesystem::absolute(input).string());
-    for (const std::string& line : imported.report) std::fprintf(stderr, "bauvox: %s\n", line.c_str());
-    std::printf("%s\n", std::filesystem::absolute(*output).string().c_str());
+    const Volume* list[] = {volume.get()};
+    importers::writeVolumes(*output, list, fs::absolute(input).string(), bar.callback(asMeasurement ? 0.8 : 0.6, 1.0));
+    bar.finish();
+    for (const std::string& line : report) std::fprintf(stderr, "bauvox: %s\n", line.c_str());
+    summarise(input, kind, *volume, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::printf("%s\n", fs::absolute(*output).string().c_str());
     return 0;
 }
 

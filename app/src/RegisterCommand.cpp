@@ -98,7 +98,7 @@ int runRegister(std::vector<std::string> raw) {
     }
 
     if (!positional.empty()) {
-        auto volume = importers::readVolume(positional[0], {.grid = grid.value_or(""), .progress = {}});
+        auto volume = importers::readVolume(positional[0], {.grid = grid.value_or(""), .timeStep = std::nullopt, .progress = {}});
         glm::dmat4 placed = registration::toGlm(result.matrix);
         if (adjusted) {
             volume->setLocalToBuilding(placed);

@@ -26,7 +26,9 @@ commands:
   bench SCENE.json [--size WxH] [--frames N]
                        benchmark: render N frames orbiting the camera, print one JSON line
   samples DIR          write the bundled sample scenes into DIR
-  import IN -o OUT.vdb convert a measurement (point cloud, GPR survey or profile) into a volume
+  info FILE [--json]   what a file holds (volume, building model, HDF5 tree)
+  import IN -o OUT.vdb convert a volume file (HDF5, VDB, Fluent, NRRD, MetaImage, VTK, raw) or a
+                       measurement (point cloud, GPR survey or profile) into a .vdb or .h5 volume
   register [VOLUME] --points CP.csv [--model rigid|similarity|affine] [-o OUT.vdb] [--json]
                        control points -> transform, with residuals; writes the registered volume
 
@@ -55,6 +57,7 @@ int main(int argc, char** argv) {
         if (command == "bench") return bauvox::app::runBench(std::move(args));
         if (command == "import") return bauvox::app::runImport(std::move(args));
         if (command == "register") return bauvox::app::runRegister(std::move(args));
+        if (command == "info") return bauvox::app::runInfo(std::move(args));
         std::fprintf(stderr, "bauvox: error: unknown command \"%s\" (see bauvox --help)\n", command.c_str());
         return 2;
     } catch (const bauvox::app::UsageError& e) {

@@ -192,6 +192,11 @@ std::optional<IfcNodeName> parseIfcNodeName(std::string_view nodeName) {
     return out;
 }
 
+bool isMeshFile(const fs::path& file) {
+    const std::string ext = lowerExtension(file);
+    return !ext.empty() && Assimp::Importer().IsExtensionSupported(ext);
+}
+
 Mesh loadMesh(const fs::path& file, const MeshImportOptions& options) {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) throw FileError(file, "no such file");

@@ -30,7 +30,7 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
     reportProgress(progress, 1.0 / steps, "loading");
     for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
         const VolumeLayer& layer = scene.volumes[i];
-        auto volume = readVolume(layer.file, {.grid = layer.grid, .progress = {}});
+        auto volume = readVolume(layer.file, {.grid = layer.grid, .timeStep = std::nullopt, .progress = {}});
         if (layer.timeStep >= volume->timeStepCount()) {
             throw FileError(layer.file, "layer \"" + layer.name + "\" asks for time step " +
                                             std::to_string(layer.timeStep) + " but the volume has " +

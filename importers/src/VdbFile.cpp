@@ -1,5 +1,7 @@
 #include "bauvox/importers/VdbFile.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -10,6 +12,7 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
 
+#include "Importers.hpp"
 #include "bauvox/core/Error.hpp"
 
 namespace bauvox::importers {
@@ -24,6 +27,11 @@ constexpr const char* kMetaScalarType = "bauvox_scalar_type";
 constexpr const char* kMetaIndexMin = "bauvox_index_min";
 constexpr const char* kMetaDims = "bauvox_dims";
 constexpr const char* kMetaLocalToBuilding = "local_to_building";
+// The grid transform, as OpenVDB stores and rebuilds it, can differ from the volume's spacing and
+// origin in the last bits; these keep them exactly.
+constexpr const char* kMetaSpacing = "bauvox_spacing";
+constexpr const char* kMetaOrigin = "bauvox_origin";
+constexpr const char* kMetaDirection = "bauvox_direction";
 constexpr const char* kMetaUnit = "unit";
 constexpr const char* kMetaValueRange = "value_range";
 constexpr const char* kMetaSourceFile = "source_file";
@@ -75,6 +83,20 @@ template <class F> void withGridTypeFor(ScalarType type, F&& f) {
     }
 }
 
+/// z-slabs of at most about 16 MiB (in the larger of the two value types), a multiple of a leaf
+/// node's 8 voxels thick so that no leaf straddles two slabs, cover the box.
+template <class F> void forEachSlab(const openvdb::CoordBBox& box, std::size_t bytesPerVoxel, F&& f) {
+    const openvdb::Coord extent = box.dim();
+    const std::uint64_t sliceBytes = static_cast<std::uint64_t>(extent[0]) * static_cast<std::uint64_t>(extent[1]) * bytesPerVoxel;
+    std::uint64_t thickness = std::max<std::uint64_t>(1, (std::uint64_t{16} << 20) / std::max<std::uint64_t>(sliceBytes, 1));
+    thickness = std::max<std::uint64_t>(8, thickness / 8 * 8);
+    for (std::int64_t z0 = box.min()[2]; z0 <= box.max()[2]; z0 += static_cast<std::int64_t>(thickness)) {
+        const std::int64_t z1 = std::min<std::int64_t>(box.max()[2], z0 + static_cast<std::int64_t>(thickness) - 1);
+        f(openvdb::CoordBBox(openvdb::Coord(box.min()[0], box.min()[1], static_cast<int>(z0)),
+                             openvdb::Coord(box.max()[0], box.max()[1], static_cast<int>(z1))));
+    }
+}
+
 template <class GridPtr> void fillGrid(GridPtr& grid, const Volume& volume, std::size_t step) {
     using GridT = typename GridPtr::element_type;
     using ValueT = typename GridT::ValueType;
@@ -82,41 +104,63 @@ template <class GridPtr> void fillGrid(GridPtr& grid, const Volume& volume, std:
     const openvdb::CoordBBox box(openvdb::Coord(0, 0, 0),
                                  openvdb::Coord(static_cast<int>(d[0] - 1), static_cast<int>(d[1] - 1),
                                                 static_cast<int>(d[2] - 1)));
-    // Convert to the grid's value type in x-fastest order (bauvox's layout is OpenVDB's LayoutXYZ).
-    std::vector<ValueT> values(static_cast<std::size_t>(volume.voxelCount()));
     visitScalarType(volume.scalarType(), [&]<class T>(T) {
         const auto src = volume.values<T>(step);
-        for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<ValueT>(src[i]);
-    });
-    openvdb::tools::Dense<ValueT, openvdb::tools::LayoutXYZ> dense(box, values.data());
-    // Tolerance 0: only voxels equal to the background (0) become inactive; they read back as 0.
-    openvdb::tools::copyFromDense(dense, *grid, ValueT(0));
-    if constexpr (std::is_floating_point_v<ValueT>) {
-        // copyFromDense's approximate comparison counts NaN ("no data") as background; store it explicitly.
-        auto accessor = grid->getAccessor();
-        for (std::size_t i = 0; i < values.size(); ++i) {
-            if (std::isnan(values[i])) {
-                const auto x = static_cast<int>(i % d[0]), y = static_cast<int>((i / d[0]) % d[1]),
-                           z = static_cast<int>(i / (d[0] * d[1]));
-                accessor.setValueOn(openvdb::Coord(x, y, z), values[i]);
+        const std::size_t slice = static_cast<std::size_t>(d[0] * d[1]);
+        std::vector<ValueT> converted;
+        forEachSlab(box, std::max(sizeof(T), sizeof(ValueT)), [&](const openvdb::CoordBBox& slab) {
+            // bauvox's layout is OpenVDB's LayoutXYZ (x fastest), so a z-slab is one contiguous run.
+            const std::size_t first = static_cast<std::size_t>(slab.min()[2]) * slice;
+            const std::size_t count = static_cast<std::size_t>(slab.dim()[2]) * slice;
+            ValueT* values = nullptr;
+            if constexpr (std::is_same_v<T, ValueT>) {
+                // Dense only reads here (copyFromDense); the cast lets it wrap the volume's own data.
+                values = const_cast<ValueT*>(src.data() + first);
+            } else {
+                converted.resize(count);
+                for (std::size_t i = 0; i < count; ++i) converted[i] = static_cast<ValueT>(src[first + i]);
+                values = converted.data();
+            }
+            openvdb::tools::Dense<ValueT, openvdb::tools::LayoutXYZ> dense(slab, values);
+            // Tolerance 0: only voxels equal to the background (0) become inactive; they read back as 0.
+            openvdb::tools::copyFromDense(dense, *grid, ValueT(0));
+        });
+        if constexpr (std::is_floating_point_v<T>) {
+            // copyFromDense's approximate comparison counts NaN ("no data") as background; store it explicitly.
+            auto accessor = grid->getAccessor();
+            for (std::size_t i = 0; i < src.size(); ++i) {
+                if (std::isnan(src[i])) {
+                    const auto x = static_cast<int>(i % d[0]), y = static_cast<int>((i / d[0]) % d[1]),
+                               z = static_cast<int>(i / (d[0] * d[1]));
+                    accessor.setValueOn(openvdb::Coord(x, y, z), static_cast<ValueT>(src[i]));
+                }
             }
         }
-    }
+    });
 }
 
 template <class GridT, class T>
-void copyGridToVolume(const GridT& grid, const openvdb::CoordBBox& box, Volume& volume, std::size_t step) {
+void copyGridToVolume(const GridT& grid, const openvdb::CoordBBox& box, Volume& volume, std::size_t step,
+                      const ProgressCallback& progress, double from, double to) {
     using ValueT = typename GridT::ValueType;
     const auto out = volume.mutableValues<T>(step);
-    if constexpr (std::is_same_v<ValueT, T>) {
-        openvdb::tools::Dense<ValueT, openvdb::tools::LayoutXYZ> dense(box, out.data());
-        openvdb::tools::copyToDense(grid, dense);
-    } else {
-        openvdb::tools::Dense<ValueT, openvdb::tools::LayoutXYZ> dense(box);
-        openvdb::tools::copyToDense(grid, dense);
-        const ValueT* src = dense.data();
-        for (std::size_t i = 0; i < out.size(); ++i) out[i] = static_cast<T>(src[i]);
-    }
+    const openvdb::Coord extent = box.dim();
+    const std::size_t slice = static_cast<std::size_t>(extent[0]) * static_cast<std::size_t>(extent[1]);
+    forEachSlab(box, std::max(sizeof(T), sizeof(ValueT)), [&](const openvdb::CoordBBox& slab) {
+        const std::size_t first = static_cast<std::size_t>(slab.min()[2] - box.min()[2]) * slice;
+        const std::size_t count = static_cast<std::size_t>(slab.dim()[2]) * slice;
+        if constexpr (std::is_same_v<ValueT, T>) {
+            openvdb::tools::Dense<ValueT, openvdb::tools::LayoutXYZ> dense(slab, out.data() + first);
+            openvdb::tools::copyToDense(grid, dense);
+        } else {
+            openvdb::tools::Dense<ValueT, openvdb::tools::LayoutXYZ> dense(slab);  // one slab, converted below
+            openvdb::tools::copyToDense(grid, dense);
+            const ValueT* src = dense.data();
+            for (std::size_t i = 0; i < count; ++i) out[first + i] = static_cast<T>(src[i]);
+        }
+        const double done = static_cast<double>(slab.max()[2] - box.min()[2] + 1) / static_cast<double>(extent[2]);
+        reportProgress(progress, from + (to - from) * done, "reading grids");
+    });
 }
 
 /// The ScalarType a grid's voxels are read into.
@@ -133,58 +177,145 @@ std::optional<ScalarType> scalarTypeFor(const openvdb::GridBase& grid) {
 }
 
 void readGridInto(const fs::path& file, const openvdb::GridBase& grid, const openvdb::CoordBBox& box, Volume& volume,
-                  std::size_t step) {
+                  std::size_t step, const ProgressCallback& progress, double from, double to) {
     const bool ok = visitScalarType(volume.scalarType(), [&]<class T>(T) {
-        if (grid.isType<openvdb::FloatGrid>()) copyGridToVolume<openvdb::FloatGrid, T>(static_cast<const openvdb::FloatGrid&>(grid), box, volume, step);
-        else if (grid.isType<openvdb::DoubleGrid>()) copyGridToVolume<openvdb::DoubleGrid, T>(static_cast<const openvdb::DoubleGrid&>(grid), box, volume, step);
-        else if (grid.isType<openvdb::Int32Grid>()) copyGridToVolume<openvdb::Int32Grid, T>(static_cast<const openvdb::Int32Grid&>(grid), box, volume, step);
-        else if (grid.isType<openvdb::Int64Grid>()) copyGridToVolume<openvdb::Int64Grid, T>(static_cast<const openvdb::Int64Grid&>(grid), box, volume, step);
-        else if (grid.isType<openvdb::BoolGrid>()) copyGridToVolume<openvdb::BoolGrid, T>(static_cast<const openvdb::BoolGrid&>(grid), box, volume, step);
-        else return false;
-        return true;
+        const auto copy = [&]<class GridT>(const GridT*) {
+            if (!grid.isType<GridT>()) return false;
+            copyGridToVolume<GridT, T>(static_cast<const GridT&>(grid), box, volume, step, progress, from, to);
+            return true;
+        };
+        return copy(static_cast<const openvdb::FloatGrid*>(nullptr)) || copy(static_cast<const openvdb::DoubleGrid*>(nullptr)) ||
+               copy(static_cast<const openvdb::Int32Grid*>(nullptr)) || copy(static_cast<const openvdb::Int64Grid*>(nullptr)) ||
+               copy(static_cast<const openvdb::BoolGrid*>(nullptr));
     });
     if (!ok) throw FileError(file, "grid \"" + grid.getName() + "\" has unsupported value type " + grid.valueType());
+}
+
+/// Runs @p body, turning what OpenVDB throws on a bad file (its own exceptions, stream failures,
+/// absurd allocations from a corrupt header) into a FileError naming @p file.
+template <class F> auto guardOpenVdb(const fs::path& file, const char* doing, F&& body) {
+    try {
+        return body();
+    } catch (const Error&) {
+        throw;
+    } catch (const openvdb::Exception& e) {
+        throw FileError(file, std::string(doing) + ": " + e.what());
+    } catch (const std::bad_alloc&) {
+        throw FileError(file, std::string(doing) + ": out of memory (a corrupt size in the file?)");
+    } catch (const std::exception& e) {
+        throw FileError(file, std::string(doing) + ": " + e.what());
+    }
+}
+
+void requireRegularFile(const fs::path& file) {
+    std::error_code ec;
+    if (!fs::exists(file, ec)) throw FileError(file, "no such file");
+    if (!fs::is_regular_file(file, ec)) throw FileError(file, "is not a regular file");
+    if (fs::file_size(file, ec) == 0) throw FileError(file, "file is empty");
+}
+
+/// The volume's geometry from the grid transform: spacing, direction and the origin of @p box.min().
+void applyTransform(const fs::path& file, const openvdb::GridBase& grid, const openvdb::CoordBBox& box, Volume& volume) {
+    const auto map = grid.transform().baseMap()->getAffineMap();
+    if (!grid.transform().isLinear() || !map) {
+        throw FileError(file, "grid \"" + grid.getName() + "\" has a non-linear (frustum) transform");
+    }
+    const glm::dmat4 indexToLocal = fromVdb(map->getMat4());
+    const glm::dvec3 minIndex(box.min()[0], box.min()[1], box.min()[2]);
+    glm::dvec3 spacing;
+    glm::dmat3 direction;
+    for (int c = 0; c < 3; ++c) {
+        const glm::dvec3 axis(indexToLocal[c]);
+        spacing[c] = glm::length(axis);
+        direction[c] = spacing[c] > 0 ? axis / spacing[c] : axis;
+    }
+    glm::dvec3 origin(indexToLocal * glm::dvec4(minIndex, 1.0));
+    const auto exactSpacing = meta<openvdb::Vec3d>(grid, kMetaSpacing);
+    const auto exactOrigin = meta<openvdb::Vec3d>(grid, kMetaOrigin);
+    const auto exactDirection = meta<openvdb::Mat4d>(grid, kMetaDirection);
+    if (exactSpacing && exactOrigin && exactDirection) {
+        spacing = {(*exactSpacing)[0], (*exactSpacing)[1], (*exactSpacing)[2]};
+        origin = {(*exactOrigin)[0], (*exactOrigin)[1], (*exactOrigin)[2]};
+        direction = glm::dmat3(fromVdb(*exactDirection));
+    }
+    try {
+        volume.setSpacing(spacing);
+        volume.setDirection(direction);
+        volume.setOrigin(origin);
+        if (auto m = meta<openvdb::Mat4d>(grid, kMetaLocalToBuilding)) volume.setLocalToBuilding(fromVdb(*m));
+    } catch (const FileError&) {
+        throw;
+    } catch (const Error& e) {
+        throw FileError(file, "grid \"" + grid.getName() + "\": " + e.what());
+    }
+}
+
+/// The index box a grid's volume spans: bauvox's own recorded box, else the active voxels' box.
+openvdb::CoordBBox volumeBox(const fs::path& file, const openvdb::GridBase& grid) {
+    const auto indexMin = meta<openvdb::Vec3i>(grid, kMetaIndexMin);
+    const auto dims = meta<openvdb::Vec3i>(grid, kMetaDims);
+    openvdb::CoordBBox box;
+    if (indexMin && dims) {
+        for (int c = 0; c < 3; ++c) {
+            const std::int64_t end = static_cast<std::int64_t>((*indexMin)[c]) + (*dims)[c] - 1;
+            if ((*dims)[c] <= 0 || end > std::numeric_limits<int>::max()) {
+                throw FileError(file, "grid \"" + grid.getName() + "\" has invalid bauvox_dims");
+            }
+        }
+        box = openvdb::CoordBBox(openvdb::Coord(*indexMin), openvdb::Coord(*indexMin + *dims - openvdb::Vec3i(1)));
+    } else {
+        box = grid.evalActiveVoxelBoundingBox();
+    }
+    if (box.empty()) throw FileError(file, "grid \"" + grid.getName() + "\" has no active voxels");
+    return box;
 }
 
 }  // namespace
 
 std::vector<VdbGridInfo> listVdbGrids(const fs::path& file) {
     initialiseOpenVdb();
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) throw FileError(file, "no such file");
-    std::vector<VdbGridInfo> out;
-    try {
+    requireRegularFile(file);
+    return guardOpenVdb(file, "cannot read OpenVDB file", [&] {
+        std::vector<VdbGridInfo> out;
         openvdb::io::File vdb(file.string());
         vdb.open(false);
         const auto grids = vdb.readAllGridMetadata();
-        vdb.close();
         for (const auto& grid : *grids) {
             VdbGridInfo info;
             info.name = grid->getName();
             info.valueType = grid->valueType();
-            if (auto count = meta<openvdb::Int64>(*grid, openvdb::GridBase::META_FILE_VOXEL_COUNT)) {
-                info.activeVoxelCount = static_cast<std::uint64_t>(*count);
-            }
+            const auto count = meta<openvdb::Int64>(*grid, openvdb::GridBase::META_FILE_VOXEL_COUNT);
             const auto lo = meta<openvdb::Vec3i>(*grid, openvdb::GridBase::META_FILE_BBOX_MIN);
             const auto hi = meta<openvdb::Vec3i>(*grid, openvdb::GridBase::META_FILE_BBOX_MAX);
-            if (lo && hi) info.indexBox = {(*lo)[0], (*lo)[1], (*lo)[2], (*hi)[0], (*hi)[1], (*hi)[2]};
+            if (count && lo && hi) {
+                info.activeVoxelCount = static_cast<std::uint64_t>(*count);
+                info.indexBox = {(*lo)[0], (*lo)[1], (*lo)[2], (*hi)[0], (*hi)[1], (*hi)[2]};
+            } else {
+                // Written without per-grid statistics: read the grid to count.
+                const auto full = vdb.readGrid(grid->getName());
+                info.activeVoxelCount = full->activeVoxelCount();
+                const openvdb::CoordBBox box = full->evalActiveVoxelBoundingBox();
+                if (!box.empty()) info.indexBox = {box.min()[0], box.min()[1], box.min()[2], box.max()[0], box.max()[1], box.max()[2]};
+            }
             const openvdb::Vec3d vs = grid->voxelSize();
             info.voxelSize = {vs[0], vs[1], vs[2]};
             if (auto step = meta<openvdb::Int32>(*grid, kMetaTimeStep)) info.timeStep = *step;
             out.push_back(std::move(info));
         }
-    } catch (const openvdb::Exception& e) {
-        throw FileError(file, std::string("cannot read OpenVDB file: ") + e.what());
-    }
-    return out;
+        vdb.close();
+        return out;
+    });
 }
 
 std::shared_ptr<Volume> readVdb(const fs::path& file, const std::string& gridName, const ProgressCallback& progress) {
+    return readVdb(file, VdbReadOptions{.grid = gridName, .timeStep = std::nullopt, .progress = progress});
+}
+
+std::shared_ptr<Volume> readVdb(const fs::path& file, const VdbReadOptions& options) {
     initialiseOpenVdb();
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) throw FileError(file, "no such file");
-    reportProgress(progress, 0.0, "reading grids");
-    try {
+    requireRegularFile(file);
+    reportProgress(options.progress, 0.0, "reading grids");
+    return guardOpenVdb(file, "cannot read OpenVDB file", [&] {
         openvdb::io::File vdb(file.string());
         vdb.open(false);
         const auto metadata = vdb.readAllGridMetadata();
@@ -192,7 +323,7 @@ std::shared_ptr<Volume> readVdb(const fs::path& file, const std::string& gridNam
 
         // Which grids form the volume: the grid named `name`, or the steps `<name>.tNNNN` of a time
         // series. Without a name: the first grid, or the whole series the first grid belongs to.
-        std::string name = gridName;
+        std::string name = options.grid;
         if (name.empty()) {
             const auto& first = *(*metadata)[0];
             const auto step = meta<openvdb::Int32>(first, kMetaTimeStep);
@@ -222,71 +353,46 @@ std::shared_ptr<Volume> readVdb(const fs::path& file, const std::string& gridNam
             for (const auto& g : *metadata) known += (known.empty() ? "" : ", ") + g->getName();
             throw FileError(file, "no grid named \"" + name + "\" (grids: " + known + ")");
         }
+        if (options.timeStep) {
+            if (*options.timeStep >= gridNames.size()) {
+                throw FileError(file, "grid \"" + name + "\" has " + std::to_string(gridNames.size()) +
+                                          " time step(s); step " + std::to_string(*options.timeStep) + " does not exist");
+            }
+            gridNames = {gridNames[*options.timeStep]};
+        }
 
         std::shared_ptr<Volume> volume;
         std::vector<double> times;
         openvdb::CoordBBox box;
+        const double count = static_cast<double>(gridNames.size());
         for (std::size_t s = 0; s < gridNames.size(); ++s) {
             const openvdb::GridBase::Ptr grid = vdb.readGrid(gridNames[s]);
             if (s == 0) {
                 const auto type = scalarTypeFor(*grid);
                 if (!type) throw FileError(file, "grid \"" + gridNames[s] + "\" has unsupported value type " + grid->valueType());
-                const auto indexMin = meta<openvdb::Vec3i>(*grid, kMetaIndexMin);
-                const auto dims = meta<openvdb::Vec3i>(*grid, kMetaDims);
-                if (indexMin && dims) {
-                    if ((*dims)[0] <= 0 || (*dims)[1] <= 0 || (*dims)[2] <= 0) {
-                        throw FileError(file, "grid \"" + gridNames[s] + "\" has invalid bauvox_dims");
-                    }
-                    box = openvdb::CoordBBox(openvdb::Coord(*indexMin), openvdb::Coord(*indexMin + *dims - openvdb::Vec3i(1)));
-                } else {
-                    box = grid->evalActiveVoxelBoundingBox();
-                }
-                if (box.empty()) throw FileError(file, "grid \"" + gridNames[s] + "\" has no active voxels");
+                box = volumeBox(file, *grid);
                 const openvdb::Coord extent = box.dim();
                 const Dims3 d{static_cast<std::uint64_t>(extent[0]), static_cast<std::uint64_t>(extent[1]),
                               static_cast<std::uint64_t>(extent[2])};
                 try {
                     volume = std::make_shared<Volume>(d, *type, gridNames.size());
                 } catch (const LimitError& e) {
-                    throw FileError(file, e.what());
+                    throw FileError(file, "grid \"" + gridNames[s] + "\": active bounding box " + e.what());
                 }
-                // Index -> local: the grid transform, shifted so that volume index 0 is box.min().
-                const auto map = grid->transform().baseMap()->getAffineMap();
-                if (!grid->transform().isLinear() || !map) {
-                    throw FileError(file, "grid \"" + gridNames[s] + "\" has a non-linear (frustum) transform");
-                }
-                const glm::dmat4 indexToLocal = fromVdb(map->getMat4());
-                const glm::dvec3 minIndex(box.min()[0], box.min()[1], box.min()[2]);
-                glm::dvec3 spacing;
-                glm::dmat3 direction;
-                for (int c = 0; c < 3; ++c) {
-                    const glm::dvec3 axis(indexToLocal[c]);
-                    spacing[c] = glm::length(axis);
-                    direction[c] = spacing[c] > 0 ? axis / spacing[c] : axis;
-                }
-                try {
-                    volume->setSpacing(spacing);
-                    volume->setDirection(direction);
-                    volume->setOrigin(glm::dvec3(indexToLocal * glm::dvec4(minIndex, 1.0)));
-                    if (auto m = meta<openvdb::Mat4d>(*grid, kMetaLocalToBuilding)) volume->setLocalToBuilding(fromVdb(*m));
-                } catch (const FileError&) {
-                    throw;
-                } catch (const Error& e) {
-                    throw FileError(file, "grid \"" + gridNames[s] + "\": " + e.what());
-                }
+                applyTransform(file, *grid, box, *volume);
                 volume->setName(name);
                 if (auto unit = meta<std::string>(*grid, kMetaUnit)) volume->setUnit(*unit);
+            } else if (scalarTypeFor(*grid) != volume->scalarType()) {
+                throw FileError(file, "time step grid \"" + gridNames[s] + "\" has another value type than step 0");
             }
             if (auto t = meta<double>(*grid, kMetaTime)) times.push_back(*t);
-            readGridInto(file, *grid, box, *volume, s);
-            reportProgress(progress, static_cast<double>(s + 1) / static_cast<double>(gridNames.size()), "reading grids");
+            readGridInto(file, *grid, box, *volume, s, options.progress, static_cast<double>(s) / count,
+                         static_cast<double>(s + 1) / count);
         }
         vdb.close();
-        if (times.size() == gridNames.size() && gridNames.size() > 1) volume->setTimes(std::move(times));
+        if (times.size() == gridNames.size() && (gridNames.size() > 1 || options.timeStep)) volume->setTimes(std::move(times));
         return volume;
-    } catch (const openvdb::Exception& e) {
-        throw FileError(file, std::string("cannot read OpenVDB file: ") + e.what());
-    }
+    });
 }
 
 void writeVdb(const fs::path& file, std::span<const Volume* const> volumes, const std::string& sourceFile,
@@ -320,6 +426,10 @@ void writeVdb(const fs::path& file, std::span<const Volume* const> volumes, cons
                                                                                   static_cast<int>(v->dims()[1]),
                                                                                   static_cast<int>(v->dims()[2]))));
                 grid->insertMeta(kMetaLocalToBuilding, openvdb::Mat4DMetadata(toVdb(v->localToBuilding())));
+                const glm::dvec3 s = v->spacing(), o = v->origin();
+                grid->insertMeta(kMetaSpacing, openvdb::Vec3DMetadata(openvdb::Vec3d(s.x, s.y, s.z)));
+                grid->insertMeta(kMetaOrigin, openvdb::Vec3DMetadata(openvdb::Vec3d(o.x, o.y, o.z)));
+                grid->insertMeta(kMetaDirection, openvdb::Mat4DMetadata(toVdb(glm::dmat4(v->direction()))));
                 if (!v->unit().empty()) grid->insertMeta(kMetaUnit, openvdb::StringMetadata(v->unit()));
                 if (range.valid()) grid->insertMeta(kMetaValueRange, openvdb::Vec2DMetadata(openvdb::Vec2d(range.min, range.max)));
                 if (!sourceFile.empty()) grid->insertMeta(kMetaSourceFile, openvdb::StringMetadata(sourceFile));
@@ -352,6 +462,44 @@ void writeVdb(const fs::path& file, std::span<const Volume* const> volumes, cons
         throw FileError(file, "cannot move the written file into place: " + ec.message());
     }
     reportProgress(progress, 1.0, "writing");
+}
+
+}  // namespace bauvox::importers
+
+namespace bauvox::importers {
+
+namespace {
+
+class VdbImporter final : public VolumeImporter {
+public:
+    std::string_view format() const noexcept override { return "vdb"; }
+    std::string_view displayName() const noexcept override { return "OpenVDB"; }
+    std::span<const std::string_view> extensions() const noexcept override { return kExtensions; }
+    std::string_view selector() const noexcept override { return "grid"; }
+    bool sniff(std::string_view head) const noexcept override {
+        // OpenVDB files start with the 64-bit little-endian magic number 0x56444220 ("VDB ").
+        static constexpr std::string_view kMagic("\x20\x42\x44\x56\0\0\0\0", 8);
+        return head.starts_with(kMagic);
+    }
+    std::string_view signatureDescription() const noexcept override { return "has no OpenVDB magic number"; }
+    std::shared_ptr<Volume> read(const fs::path& file, const VolumeReadOptions& options) const override {
+        return readVdb(file, VdbReadOptions{.grid = options.grid, .timeStep = options.timeStep, .progress = options.progress});
+    }
+    VolumeFileContents contents(const fs::path& file) const override {
+        VolumeFileContents c;
+        c.grids = listVdbGrids(file);
+        return c;
+    }
+
+private:
+    static constexpr std::array<std::string_view, 1> kExtensions{".vdb"};
+};
+
+}  // namespace
+
+const VolumeImporter& detail::vdbImporter() {
+    static const VdbImporter importer;
+    return importer;
 }
 
 }  // namespace bauvox::importers

@@ -33,6 +33,10 @@ struct MeshImportOptions {
 /// @throws FileError if the file is missing, Assimp cannot read it, or it holds no triangles.
 Mesh loadMesh(const std::filesystem::path& file, const MeshImportOptions& options = {});
 
+/// True if the installed Assimp reads files with @p file's extension (a cheap check: the file
+/// is not opened).
+bool isMeshFile(const std::filesystem::path& file);
+
 /// The parts of an IFC node name `<IfcClass>_<Name>_<GlobalId>`; nullopt if @p nodeName is not one.
 struct IfcNodeName {
     std::string type;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -28,18 +29,36 @@ struct VdbGridInfo {
     int timeStep = -1;
 };
 
-/// Lists the grids of a .vdb file. @throws FileError.
+/// Lists the grids of a .vdb file (from the file's per-grid statistics; grids written without
+/// them are read to count their active voxels). @throws FileError.
 std::vector<VdbGridInfo> listVdbGrids(const std::filesystem::path& file);
+
+/// Options for readVdb.
+struct VdbReadOptions {
+    /// Grid name, or the name `<name>` of a bauvox time series (`<name>.t0000`, ...); empty: the
+    /// first grid (with its whole series if it is a step of one).
+    std::string grid;
+    /// Read only this step of a time series; nullopt: all of them.
+    std::optional<std::size_t> timeStep;
+    /// Reports progress; returning false cancels with Cancelled.
+    ProgressCallback progress;
+};
 
 /// Reads grid @p gridName (empty: the first grid) of a .vdb file into a dense Volume.
 ///
 /// bauvox's own files (written by writeVdb) come back bit-exact: scalar type, dims, transforms,
 /// name, unit, time steps. For other files the volume spans the grid's active bounding box, inactive
 /// voxels take the background value, and the grid transform becomes the index -> local map (the
-/// local -> building transform is identity). A bauvox time series (grids `<name>.t0000`,
-/// `<name>.t0001`, ...) is read as one volume with several time steps when @p gridName is `<name>`.
+/// local -> building transform is identity). float, double, int32, int64 (as float64) and bool (as
+/// uint8) grids are read. A bauvox time series (grids `<name>.t0000`, `<name>.t0001`, ...) is read
+/// as one volume with several time steps when the grid asked for is `<name>`.
 ///
-/// @throws FileError (missing grid, unsupported value type, non-affine transform, too large).
+/// Memory: the volume itself plus at most a 16 MiB slab for type conversion.
+/// @throws FileError (missing grid, unsupported value type, non-affine transform, active box over
+///         the memory limit, corrupt file); Cancelled.
+std::shared_ptr<Volume> readVdb(const std::filesystem::path& file, const VdbReadOptions& options);
+
+/// readVdb with only a grid name.
 std::shared_ptr<Volume> readVdb(const std::filesystem::path& file, const std::string& gridName = {},
                                 const ProgressCallback& progress = {});
 

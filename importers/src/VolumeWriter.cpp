@@ -1,0 +1,23 @@
+#include "bauvox/importers/VolumeWriter.hpp"
+
+#include "bauvox/core/Error.hpp"
+#include "bauvox/importers/Hdf5File.hpp"
+#include "bauvox/importers/VdbFile.hpp"
+#include "io/TextParsing.hpp"
+
+namespace bauvox::importers {
+
+bool isWritableVolumeFile(const std::filesystem::path& file) {
+    const std::string ext = io::toLower(file.extension().string());
+    return ext == ".vdb" || ext == ".h5" || ext == ".hdf5";
+}
+
+void writeVolumes(const std::filesystem::path& file, std::span<const Volume* const> volumes, const std::string& sourceFile,
+                  const ProgressCallback& progress) {
+    const std::string ext = io::toLower(file.extension().string());
+    if (ext == ".vdb") return writeVdb(file, volumes, sourceFile, progress);
+    if (ext == ".h5" || ext == ".hdf5") return writeHdf5(file, volumes, sourceFile, progress);
+    throw FileError(file, "cannot write volumes as \"" + ext + "\" (bauvox writes .vdb and .h5)");
+}
+
+}  // namespace bauvox::importers

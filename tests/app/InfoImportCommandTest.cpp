@@ -1,0 +1,243 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include <hdf5.h>
+#include <nlohmann/json.hpp>
+
+#include "TestSupport.hpp"
+#include "bauvox/core/Image.hpp"
+
+using namespace bauvox;
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+json infoJson(const fs::path& file, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"info", file.string(), "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = test::runBauvox(args);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one JSON object on one line";
+    return json::parse(r.out);
+}
+
+/// What `bauvox info --json` must say about each real volume file (../shared/data/SOURCES.md).
+struct Expected {
+    const char* file;
+    const char* format;
+    std::vector<std::uint64_t> dims;  // empty: resampled, checked by range only
+    const char* type;
+    double min, max, tolerance;
+};
+
+const std::vector<Expected> kRealFiles{
+    {"volume/headsq/quarter.nhdr", "nrrd", {64, 64, 93}, "int16", 0, 3926, 0},
+    {"volume/metaimage/HeadMRVolume.mhd", "metaimage", {48, 62, 42}, "uint8", 0, 255, 0},
+    {"volume/vtk/ironProt.vtk", "vtk", {68, 68, 68}, "uint8", 0, 255, 0},
+    {"volume/vtk/hydrogen.vti", "vti", {64, 64, 64}, "float32", 0, 1, 0},
+    {"volume/hdf5/PMA_1x1x1.h5", "hdf5", {33, 64, 140}, "int16", -1, 3, 0},
+    {"cfd/kitchen.vtk", "vtk", {}, "float32", -0.0323, 0.1707, 1e-4},
+    {"cfd/office.binary.vtk", "vtk", {}, "float32", -3.87, 0.72, 0.01},
+    {"cfd/fluent_room/room.dat.h5", "fluent-cff", {264, 264, 2}, "float32", 283.148, 288.0, 0.001},
+};
+
+}  // namespace
+
+TEST(InfoCommand, DescribesEveryRealVolumeFile) {
+    for (const Expected& e : kRealFiles) {
+        SCOPED_TRACE(e.file);
+        const json j = infoJson(test::sharedData(e.file));
+        EXPECT_EQ(j["kind"], "volume");
+        EXPECT_EQ(j["format"], e.format);
+        if (!e.dims.empty()) {
+            EXPECT_EQ(j["dims"].get<std::vector<std::uint64_t>>(), e.dims);
+        }
+        EXPECT_EQ(j["scalar_type"], e.type);
+        EXPECT_NEAR(j["range"][0].get<double>(), e.min, e.tolerance);
+        EXPECT_NEAR(j["range"][1].get<double>(), e.max, e.tolerance);
+        EXPECT_EQ(j["timesteps"], 1);
+        EXPECT_EQ(j["spacing"].size(), 3u);
+        EXPECT_EQ(j["origin"].size(), 3u);
+    }
+    const json pma = infoJson(test::sharedData("volume/hdf5/PMA_1x1x1.h5"));
+    EXPECT_EQ(pma["dataset"], "/data");
+    ASSERT_EQ(pma["datasets"].size(), 1u);
+    EXPECT_EQ(pma["datasets"][0]["path"], "/data");
+    EXPECT_EQ(pma["datasets"][0]["shape"], json::array({140, 64, 33}));
+    EXPECT_EQ(pma["datasets"][0]["type"], "int16");
+    EXPECT_EQ(pma["spacing"], json::array({0.001, 0.001, 0.001}));
+    const json kitchen = infoJson(test::sharedData("cfd/kitchen.vtk"), {"--array", "velocity"});
+    EXPECT_EQ(kitchen["array"], "velocity");
+    EXPECT_EQ(kitchen["arrays"].size(), 20u);  // velocity, p1 ... c17 and the four bit masks
+    EXPECT_NEAR(kitchen["bounds"][1][0].get<double>(), 7.0, 1e-6);
+}
+
+TEST(InfoCommand, DescribesHdf5TreesModelsAndVdbGrids) {
+    // An HDF5 file without a dataset that reads as a volume (1-D residual histories): its tree.
+    test::TempDir dir;
+    {
+        const hid_t f = H5Fcreate((dir / "residuals.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+        const hsize_t n = 5;
+        const hid_t space = H5Screate_simple(1, &n, nullptr);
+        const double values[5] = {1, 0.5, 0.25, 0.125, 0.0625};
+        const hid_t d = H5Dcreate2(f, "continuity", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values);
+        H5Dclose(d);
+        H5Sclose(space);
+        H5Fclose(f);
+    }
+    const json tree = infoJson(dir / "residuals.h5");
+    EXPECT_EQ(tree["kind"], "hdf5");
+    EXPECT_EQ(tree["format"], "hdf5");
+    ASSERT_EQ(tree["datasets"].size(), 1u);
+    EXPECT_EQ(tree["datasets"][0]["shape"], json::array({5}));
+    EXPECT_FALSE(tree.contains("dims"));
+    // Asked for, the 1-D dataset is a 5 x 1 x 1 volume.
+    EXPECT_EQ(infoJson(dir / "residuals.h5", {"--dataset", "continuity"})["dims"], json::array({5, 1, 1}));
+    // The Fluent case and its data: a 2-D unstructured room, rasterised.
+    for (const char* file : {"cfd/fluent_room/room.cas.h5", "cfd/fluent_room/room.dat.h5"}) {
+        SCOPED_TRACE(file);
+        const json j = infoJson(test::sharedData(file));
+        EXPECT_EQ(j["kind"], "volume");
+        EXPECT_EQ(j["format"], "fluent-cff");
+        EXPECT_EQ(j["array"], "SV_T");
+        EXPECT_EQ(j["dims"][2], 2);
+        EXPECT_EQ(j["arrays"].size(), 12u);
+        EXPECT_NEAR(j["range"][0].get<double>(), 283.15, 0.01);  // K
+        EXPECT_NEAR(j["range"][1].get<double>(), 288.0, 0.01);
+    }
+    const json bscan = infoJson(test::sharedData("gpr/gprmax_synthetic/cylinder_Bscan_2D.h5"));
+    EXPECT_EQ(bscan["kind"], "volume");
+    EXPECT_EQ(bscan["dataset"], "/rxs/rx1/Ex");
+    EXPECT_EQ(bscan["dims"], json::array({64, 637, 1}));
+    const json mesh = infoJson(test::sharedData("ifc/AC14-FZK-Haus.ifc"));
+    EXPECT_EQ(mesh["kind"], "mesh");
+    EXPECT_EQ(mesh["format"], "ifc");
+    EXPECT_GT(mesh["parts"].get<int>(), 50);
+    EXPECT_GT(mesh["triangles"].get<int>(), 30000);
+    EXPECT_EQ(mesh["storeys"], json::array({"0.Erdgeschoss", "1.Dachgeschoss"}));
+    EXPECT_EQ(mesh["bounds"].size(), 2u);
+
+    ASSERT_EQ(test::runBauvox({"samples", dir.path().string()}).exitCode, 0);
+    const json vdb = infoJson(dir / "ventilated-room" / "room_cfd.vdb");
+    EXPECT_EQ(vdb["kind"], "volume");
+    EXPECT_EQ(vdb["grid"], "air_velocity");
+    ASSERT_EQ(vdb["grids"].size(), 2u);
+    EXPECT_EQ(vdb["grids"][1]["name"], "temperature");
+    EXPECT_EQ(vdb["grids"][1]["type"], "float");
+    EXPECT_EQ(vdb["grids"][1]["index_bbox"][0].size(), 3u);
+    EXPECT_GT(vdb["grids"][1]["active_voxels"].get<std::uint64_t>(), 1000u);
+    const auto text = test::runBauvox({"info", (dir / "ventilated-room" / "room_cfd.vdb").string(), "--grid", "temperature"});
+    EXPECT_EQ(text.exitCode, 0) << text.err;
+    EXPECT_NE(text.out.find("scalar_type: float32"), std::string::npos) << text.out;
+    EXPECT_NE(text.out.find("name:        temperature"), std::string::npos) << text.out;
+}
+
+TEST(ImportCommand, ConvertsEveryRealFileToVdbAndH5WithTheSameContent) {
+    test::TempDir dir;
+    for (const Expected& e : kRealFiles) {
+        SCOPED_TRACE(e.file);
+        const json original = infoJson(test::sharedData(e.file));
+        for (const char* ext : {".vdb", ".h5"}) {
+            const fs::path out = dir / (fs::path(e.file).stem().string() + ext);
+            const auto r = test::runBauvox({"import", test::sharedData(e.file).string(), "-o", out.string()});
+            ASSERT_EQ(r.exitCode, 0) << r.err;
+            EXPECT_NE(r.out.find(out.string()), std::string::npos) << "prints the output path";
+            EXPECT_NE(r.err.find("bauvox: imported"), std::string::npos) << r.err;
+            const json back = infoJson(out);
+            EXPECT_EQ(back["format"], std::string(ext).substr(1) == "h5" ? "hdf5" : "vdb");
+            for (const char* key : {"dims", "spacing", "origin", "scalar_type", "range", "timesteps"}) {
+                EXPECT_EQ(back[key], original[key]) << key << " " << ext;
+            }
+        }
+    }
+    // A chosen array and a chosen time step; the name is given.
+    const fs::path w = dir / "w.vdb";
+    const auto r = test::runBauvox({"import", test::sharedData("cfd/kitchen.vtk").string(), "--array", "velocity[2]", "--time", "0",
+                                    "--name", "vertical_velocity", "-o", w.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(infoJson(w)["grid"], "vertical_velocity");
+}
+
+TEST(ImportCommand, ErrorsSayWhatIsWrong) {
+    test::TempDir dir;
+    std::ofstream(dir / "random.nrrd") << "\x01\x02 random bytes";
+    std::ofstream(dir / "empty.vti");
+    const struct {
+        std::vector<std::string> args;
+        int exitCode;
+        std::string message;
+    } cases[] = {
+        {{"import", (dir / "random.nrrd").string(), "-o", (dir / "x.vdb").string()}, 1,
+         "bauvox: error: " + (dir / "random.nrrd").string() + ": not a valid NRRD file"},
+        {{"import", (dir / "empty.vti").string(), "-o", (dir / "x.vdb").string()}, 1,
+         "bauvox: error: " + (dir / "empty.vti").string() + ": file is empty"},
+        {{"import", (dir / "nope.h5").string(), "-o", (dir / "x.vdb").string()}, 1,
+         "bauvox: error: " + (dir / "nope.h5").string() + ": no such file"},
+        {{"import", test::sharedData("volume/hdf5/PMA_1x1x1.h5").string(), "--dataset", "/missing", "-o", (dir / "x.vdb").string()}, 1,
+         "no dataset /missing (datasets: /data)"},
+        {{"import", test::sharedData("volume/hdf5/PMA_1x1x1.h5").string(), "--grid", "data", "-o", (dir / "x.vdb").string()}, 2,
+         "--grid does not apply to HDF5 files; they take --dataset"},
+        {{"import", test::sharedData("volume/headsq/quarter.nhdr").string(), "--array", "a", "-o", (dir / "x.vdb").string()}, 2,
+         "NRRD files hold one volume; --array does not apply"},
+        {{"import", test::sharedData("volume/headsq/quarter.nhdr").string(), "-o", (dir / "x.png").string()}, 2,
+         "the output must end in .vdb or .h5"},
+        {{"import", test::sharedData("volume/headsq/quarter.nhdr").string(), "--time", "-1", "-o", (dir / "x.vdb").string()}, 2,
+         "--time wants a time step number"},
+        {{"import", test::sharedData("volume/headsq/quarter.nhdr").string()}, 2, "missing -o"},
+        {{"info", (dir / "notes.txt").string()}, 1, "no such file"},
+        {{"info", test::sharedData("volume/vtk/ironProt.vtk").string(), "--grid", "g", "--array", "a"}, 2,
+         "give only one of --dataset, --grid and --array"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.args[1]);
+        const auto r = test::runBauvox(c.args);
+        EXPECT_EQ(r.exitCode, c.exitCode) << r.err;
+        EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+        EXPECT_EQ(r.err.find("HDF5-DIAG"), std::string::npos) << "HDF5's own error printing is silenced";
+    }
+    EXPECT_FALSE(fs::exists(dir / "x.vdb"));
+}
+
+TEST(ImportCommand, AnImportedCfdVolumeRendersInsideAScene) {
+    test::TempDir dir;
+    const auto r = test::runBauvox({"import", test::sharedData("cfd/office.binary.vtk").string(), "-o", (dir / "office.vdb").string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    // A floor slab under the 4.5 x 4.5 x 2.5 m office, and the pressure field's maximum along each ray.
+    std::ofstream(dir / "floor.obj") << "v 0 0 0\nv 4.5 0 0\nv 4.5 4.5 0\nv 0 4.5 0\nf 1 2 3\nf 1 3 4\n";
+    const auto scene = [&](bool withVolume) {
+        json s = {{"bauvox_scene", 1},
+                  {"model", {{"file", "floor.obj"}}},
+                  {"camera", {{"position", {-3.0, -4.0, 5.0}}, {"target", {2.25, 2.25, 1.0}}}},
+                  {"render", {{"size", {96, 72}}, {"background", {1, 1, 1}}}}};
+        s["volumes"] = json::array();
+        if (withVolume) {
+            s["volumes"].push_back({{"name", "pressure"}, {"file", "office.vdb"}, {"mode", "maximum"},
+                                    {"transfer_function", {{"preset", "cool-warm"}, {"opacity", {{0.0, 0.8}, {1.0, 0.8}}}}}});
+        }
+        return s.dump();
+    };
+    std::ofstream(dir / "with.json") << scene(true);
+    std::ofstream(dir / "without.json") << scene(false);
+    for (const char* name : {"with", "without"}) {
+        const auto render = test::runBauvox({"render", (dir / (std::string(name) + ".json")).string(), "-o",
+                                             (dir / (std::string(name) + ".png")).string(), "--reference"});
+        ASSERT_EQ(render.exitCode, 0) << render.err;
+    }
+    const Image with = readPng(dir / "with.png"), without = readPng(dir / "without.png");
+    EXPECT_GT(test::distinctColours(with), 200u);
+    // The volume covers the middle of the picture: there it is coloured (cool-warm), while the
+    // picture without it shows the grey floor or the white background.
+    const test::ImageDifference d = test::compareImages(with, without);
+    EXPECT_GT(d.meanAbs, 10.0);
+    const auto saturation = [](const Image& image, int x, int y) {
+        const std::uint8_t* p = image.pixel(x, y);
+        return std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]});
+    };
+    EXPECT_GT(saturation(with, 48, 36), 60);
+    EXPECT_LT(saturation(without, 48, 36), 5);
+}
