@@ -14,6 +14,7 @@
 
 #include "Hdf5Support.hpp"
 #include "Importers.hpp"
+#include "bauvox/core/AtomicFile.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "io/Allocate.hpp"
@@ -561,47 +562,33 @@ void writeHdf5(const fs::path& file, std::span<const Volume* const> volumes, con
         if (!names.insert(v->name()).second) throw FileError(file, "two volumes are named \"" + v->name() + "\"");
         total += v->timeStepCount();
     }
-    fs::path temporary = file;
-    temporary += ".part";
-    try {
-        {
-            const Hid fapl = noLockingAccess(file);
-            const Hid out = checked(file, H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
-                                    "create the file");
-            const Hid root = checked(file, H5Gopen2(out.get(), "/", H5P_DEFAULT), H5Gclose, "open the root group");
-            writeNumbers(file, root.get(), "bauvox_format", std::array{1.0});
-            std::size_t done = 0;
-            for (const Volume* v : volumes) {
-                if (v->timeStepCount() == 1) {
-                    writeStep(file, out.get(), v->name().c_str(), *v, 0, sourceFile, progress,
-                              static_cast<double>(done) / static_cast<double>(total), static_cast<double>(done + 1) / static_cast<double>(total));
-                    ++done;
-                    continue;
-                }
-                const Hid group = checked(file, H5Gcreate2(out.get(), v->name().c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                                          H5Gclose, "create group " + v->name());
-                writeVolumeAttributes(file, group.get(), *v, sourceFile);
-                for (std::size_t s = 0; s < v->timeStepCount(); ++s) {
-                    char stepName[32];
-                    std::snprintf(stepName, sizeof stepName, "t%04zu", s);
-                    writeStep(file, group.get(), stepName, *v, s, {}, progress, static_cast<double>(done) / static_cast<double>(total),
-                              static_cast<double>(done + 1) / static_cast<double>(total));
-                    ++done;
-                }
+    writePathAtomically(file, [&](const fs::path& temporary) {
+        const Hid fapl = noLockingAccess(file);
+        const Hid out = checked(file, H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
+                                "create the file");
+        const Hid root = checked(file, H5Gopen2(out.get(), "/", H5P_DEFAULT), H5Gclose, "open the root group");
+        writeNumbers(file, root.get(), "bauvox_format", std::array{1.0});
+        std::size_t done = 0;
+        for (const Volume* v : volumes) {
+            if (v->timeStepCount() == 1) {
+                writeStep(file, out.get(), v->name().c_str(), *v, 0, sourceFile, progress,
+                          static_cast<double>(done) / static_cast<double>(total), static_cast<double>(done + 1) / static_cast<double>(total));
+                ++done;
+                continue;
             }
-            check(file, H5Fflush(out.get(), H5F_SCOPE_GLOBAL), "flush the file");
+            const Hid group = checked(file, H5Gcreate2(out.get(), v->name().c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                                      H5Gclose, "create group " + v->name());
+            writeVolumeAttributes(file, group.get(), *v, sourceFile);
+            for (std::size_t s = 0; s < v->timeStepCount(); ++s) {
+                char stepName[32];
+                std::snprintf(stepName, sizeof stepName, "t%04zu", s);
+                writeStep(file, group.get(), stepName, *v, s, {}, progress, static_cast<double>(done) / static_cast<double>(total),
+                          static_cast<double>(done + 1) / static_cast<double>(total));
+                ++done;
+            }
         }
-    } catch (...) {
-        std::error_code ec;
-        fs::remove(temporary, ec);
-        throw;
-    }
-    std::error_code ec;
-    fs::rename(temporary, file, ec);
-    if (ec) {
-        fs::remove(temporary, ec);
-        throw FileError(file, "cannot move the written file into place: " + ec.message());
-    }
+        check(file, H5Fflush(out.get(), H5F_SCOPE_GLOBAL), "flush the file");
+    });
 }
 
 namespace {

@@ -40,6 +40,7 @@ public:
     Hid& operator=(const Hid&) = delete;
     hid_t get() const noexcept { return id_; }
     bool valid() const noexcept { return id_ >= 0; }
+    explicit operator bool() const noexcept { return valid(); }
 
 private:
     void reset() noexcept {

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "Importers.hpp"
+#include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
 #include "io/Allocate.hpp"
 #include "io/DataFiles.hpp"
@@ -66,7 +67,7 @@ MetaHeader parseHeader(const fs::path& file, InputFile& in) {
         if (eq == std::string_view::npos) {
             throw FileError(file, "header line " + std::to_string(lineNumber) + " " + quoteText(line) + " is not a \"Key = Value\" line");
         }
-        const std::string key = toLower(trim(line.substr(0, eq)));
+        const std::string key = delimited::lowerCase(trim(line.substr(0, eq)));
         const std::string value(trim(line.substr(eq + 1)));
         if (key.empty()) throw FileError(file, "header line " + std::to_string(lineNumber) + " has no key");
         if (header.fields.count(key) != 0) throw FileError(file, "header key \"" + std::string(trim(line.substr(0, eq))) + "\" appears twice");
@@ -97,7 +98,7 @@ const std::string& required(const fs::path& file, const MetaHeader& h, const std
 }
 
 bool parseBool(const fs::path& file, const char* key, const std::string& value) {
-    const std::string v = toLower(value);
+    const std::string v = delimited::lowerCase(value);
     if (v == "true" || v == "1" || v == "yes") return true;
     if (v == "false" || v == "0" || v == "no") return false;
     throw FileError(file, std::string(key) + ": " + quoteText(value) + " is neither True nor False");
@@ -108,7 +109,7 @@ std::shared_ptr<Volume> read(const fs::path& file, const MetaImageReadOptions& o
     if (in.size() == 0) throw FileError(file, "file is empty");
     const MetaHeader h = parseHeader(file, in);
 
-    if (const std::string* object = field(h, "objecttype"); object && toLower(*object) != "image") {
+    if (const std::string* object = field(h, "objecttype"); object && delimited::lowerCase(*object) != "image") {
         throw FileError(file, "ObjectType " + quoteText(*object) + " is not an image");
     }
     const std::uint64_t ndims = parseCount(file, "NDims", required(file, h, "ndims", "NDims"));
@@ -191,7 +192,7 @@ std::shared_ptr<Volume> read(const fs::path& file, const MetaImageReadOptions& o
         return files;
     };
     std::vector<std::string> names;
-    if (words.size() == 1 && toLower(words[0]) == "local") {
+    if (words.size() == 1 && delimited::lowerCase(words[0]) == "local") {
         pieces.push_back({file, static_cast<std::int64_t>(h.dataOffset) + std::max<std::int64_t>(headerSize, 0), 0});
         if (headerSize == -1) pieces.back().byteSkip = -1;
     } else if (!words.empty() && words[0] == "LIST") {

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "Importers.hpp"
+#include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
 #include "io/Allocate.hpp"
 #include "io/DataFiles.hpp"
@@ -30,7 +31,7 @@ std::optional<SampleType> nrrdType(std::string_view name) {
     std::string n;
     for (const auto w : splitWords(name)) {
         if (!n.empty()) n += ' ';
-        n += toLower(w);
+        n += delimited::lowerCase(w);
     }
     static const std::map<std::string, SampleType, std::less<>> types{
         {"signed char", SampleType::Int8},       {"int8", SampleType::Int8},       {"int8_t", SampleType::Int8},
@@ -63,7 +64,7 @@ struct NrrdHeader {
 };
 
 std::string canonicalField(std::string name) {
-    name = toLower(name);
+    name = delimited::lowerCase(name);
     static const std::map<std::string, std::string> aliases{
         {"datafile", "data file"}, {"byteskip", "byte skip"}, {"lineskip", "line skip"},
         {"spacedimension", "space dimension"}, {"spacedirections", "space directions"}, {"spaceorigin", "space origin"},
@@ -169,7 +170,7 @@ std::size_t spaceDimension(const fs::path& file, const NrrdHeader& h) {
         return static_cast<std::size_t>(d);
     }
     if (const std::string* space = field(h, "space")) {
-        const std::string s = toLower(*space);
+        const std::string s = delimited::lowerCase(*space);
         if (s.find("time") != std::string::npos) throw FileError(file, "space \"" + *space + "\" with time is not supported");
         return 3;
     }
@@ -193,7 +194,7 @@ std::shared_ptr<Volume> read(const fs::path& file, const NrrdReadOptions& option
     const auto type = nrrdType(typeName);
     if (!type) throw FileError(file, "type: " + quoteText(typeName) + " is not supported");
 
-    const std::string encodingName = toLower(requiredField(file, h, "encoding"));
+    const std::string encodingName = delimited::lowerCase(requiredField(file, h, "encoding"));
     Encoding encoding;
     if (encodingName == "raw") encoding = Encoding::Raw;
     else if (encodingName == "gzip" || encodingName == "gz") encoding = Encoding::Zlib;
@@ -202,7 +203,7 @@ std::shared_ptr<Volume> read(const fs::path& file, const NrrdReadOptions& option
 
     Endian order = kNativeEndian;
     if (const std::string* endian = field(h, "endian")) {
-        const std::string e = toLower(*endian);
+        const std::string e = delimited::lowerCase(*endian);
         if (e == "little") order = Endian::Little;
         else if (e == "big") order = Endian::Big;
         else throw FileError(file, "endian: " + quoteText(*endian) + " is neither little nor big");

@@ -13,6 +13,7 @@
 #include <openvdb/tools/Dense.h>
 
 #include "Importers.hpp"
+#include "bauvox/core/AtomicFile.hpp"
 #include "bauvox/core/Error.hpp"
 
 namespace bauvox::importers {
@@ -442,25 +443,18 @@ void writeVdb(const fs::path& file, std::span<const Volume* const> volumes, cons
             reportProgress(progress, 0.8 * static_cast<double>(++done) / static_cast<double>(total), "building grids");
         }
     }
-    fs::path temporary = file;
-    temporary += ".part";
-    try {
-        openvdb::io::File out(temporary.string());
-        out.setCompression(openvdb::io::COMPRESS_ACTIVE_MASK |
-                           (openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
-                                                                         : openvdb::io::COMPRESS_ZIP));
-        out.write(grids);
-        out.close();
-    } catch (const openvdb::Exception& e) {
-        fs::remove(temporary);
-        throw FileError(file, std::string("cannot write OpenVDB file: ") + e.what());
-    }
-    std::error_code ec;
-    fs::rename(temporary, file, ec);
-    if (ec) {
-        fs::remove(temporary);
-        throw FileError(file, "cannot move the written file into place: " + ec.message());
-    }
+    writePathAtomically(file, [&](const fs::path& temporary) {
+        try {
+            openvdb::io::File out(temporary.string());
+            out.setCompression(openvdb::io::COMPRESS_ACTIVE_MASK |
+                               (openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
+                                                                             : openvdb::io::COMPRESS_ZIP));
+            out.write(grids);
+            out.close();
+        } catch (const openvdb::Exception& e) {
+            throw FileError(file, std::string("cannot write OpenVDB file: ") + e.what());
+        }
+    });
     reportProgress(progress, 1.0, "writing");
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "Importers.hpp"
+#include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
 #include "io/Allocate.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
@@ -36,7 +37,7 @@ const VolumeImporter* findVolumeImporter(const fs::path& file) {
     for (const VolumeImporter* importer : volumeImporters()) {
         if (importer->recognises(file, head)) return importer;
     }
-    const std::string ext = io::toLower(file.extension().string());
+    const std::string ext = delimited::lowerCase(file.extension().string());
     for (const VolumeImporter* importer : volumeImporters()) {
         const auto exts = importer->extensions();
         if (std::find(exts.begin(), exts.end(), ext) == exts.end()) continue;

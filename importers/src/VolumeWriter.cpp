@@ -1,5 +1,6 @@
 #include "bauvox/importers/VolumeWriter.hpp"
 
+#include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/importers/Hdf5File.hpp"
 #include "bauvox/importers/VdbFile.hpp"
@@ -8,13 +9,13 @@
 namespace bauvox::importers {
 
 bool isWritableVolumeFile(const std::filesystem::path& file) {
-    const std::string ext = io::toLower(file.extension().string());
+    const std::string ext = delimited::lowerCase(file.extension().string());
     return ext == ".vdb" || ext == ".h5" || ext == ".hdf5";
 }
 
 void writeVolumes(const std::filesystem::path& file, std::span<const Volume* const> volumes, const std::string& sourceFile,
                   const ProgressCallback& progress) {
-    const std::string ext = io::toLower(file.extension().string());
+    const std::string ext = delimited::lowerCase(file.extension().string());
     if (ext == ".vdb") return writeVdb(file, volumes, sourceFile, progress);
     if (ext == ".h5" || ext == ".hdf5") return writeHdf5(file, volumes, sourceFile, progress);
     throw FileError(file, "cannot write volumes as \"" + ext + "\" (bauvox writes .vdb and .h5)");

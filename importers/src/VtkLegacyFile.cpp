@@ -8,6 +8,7 @@
 
 #include "Importers.hpp"
 #include "VtkCommon.hpp"
+#include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/VtkFile.hpp"
@@ -39,7 +40,7 @@ std::optional<SampleType> legacyType(std::string_view name) {
         {"vtktypeuint8", SampleType::UInt8}, {"vtktypeint8", SampleType::Int8},
         {"vtktypefloat32", SampleType::Float32}, {"vtktypefloat64", SampleType::Float64},
     };
-    const auto it = types.find(toLower(name));
+    const auto it = types.find(delimited::lowerCase(name));
     if (it == types.end()) return std::nullopt;
     return it->second;
 }
@@ -98,7 +99,7 @@ public:
         tokens_.restOfLine();
         tokens_.restOfLine();  // title
         // Blank lines may follow the title (as in VTK's own old data files).
-        const std::string mode = toLower(tokens_.next());
+        const std::string mode = delimited::lowerCase(tokens_.next());
         tokens_.restOfLine();
         if (mode == "binary") vtk_.binary = true;
         else if (mode != "ascii") throw FileError(file_, "line 3 must be ASCII or BINARY, got " + quoteText(mode));
@@ -107,10 +108,10 @@ public:
             const auto line = nextLine();
             if (!line) break;
             const std::vector<std::string_view>& w = *line;
-            const std::string key = toLower(w[0]);
+            const std::string key = delimited::lowerCase(w[0]);
             if (key == "dataset") {
                 need(w, 2, "DATASET type");
-                vtk_.dataset = toLower(w[1]);
+                vtk_.dataset = delimited::lowerCase(w[1]);
                 if (vtk_.dataset != "structured_points" && vtk_.dataset != "structured_grid" && vtk_.dataset != "rectilinear_grid") {
                     throw FileError(file_, "DATASET " + std::string(w[1]) +
                                                " is not a grid bauvox reads (STRUCTURED_POINTS, STRUCTURED_GRID, RECTILINEAR_GRID)");
@@ -155,8 +156,8 @@ public:
                     const auto arrayLine = nextLine();
                     if (!arrayLine) throw FileError(file_, "truncated: FIELD " + std::string(w[1]) + " ends after " + std::to_string(a) + " arrays");
                     const auto& f = *arrayLine;
-                    if (toLower(f[0]) == "null_array") continue;
-                    if (toLower(f[0]) == "metadata") {
+                    if (delimited::lowerCase(f[0]) == "null_array") continue;
+                    if (delimited::lowerCase(f[0]) == "metadata") {
                         skipMetadata();
                         --a;
                         continue;
@@ -177,7 +178,7 @@ public:
                 // The optional LOOKUP_TABLE line names the table; its data is elsewhere.
                 const std::size_t mark = tokens_.position();
                 const auto next = nextLine();
-                if (!(next && toLower((*next)[0]) == "lookup_table" && next->size() == 2)) tokens_.seek(mark);
+                if (!(next && delimited::lowerCase((*next)[0]) == "lookup_table" && next->size() == 2)) tokens_.seek(mark);
                 if (section == Section::Points && !vtk_.firstScalars) vtk_.firstScalars = vtk_.pointArrays.size();
                 addArray(section == Section::Points, decodeName(w[1]), w[2], static_cast<int>(comps), sectionCount(section), "scalars");
             } else if (key == "vectors" || key == "normals") {

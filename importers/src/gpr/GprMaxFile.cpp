@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "Hdf5Support.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 
@@ -19,32 +20,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Owns an HDF5 identifier and closes it with the matching function.
-class Handle {
-public:
-    using Close = herr_t (*)(hid_t);
-    Handle(hid_t id, Close close) noexcept : id_(id), close_(close) {}
-    ~Handle() {
-        if (id_ >= 0) close_(id_);
-    }
-    Handle(const Handle&) = delete;
-    Handle& operator=(const Handle&) = delete;
-    hid_t get() const noexcept { return id_; }
-    explicit operator bool() const noexcept { return id_ >= 0; }
-
-private:
-    hid_t id_;
-    Close close_;
-};
-
-/// HDF5 prints its error stack to stderr by default; bauvox reports errors itself.
-void silenceHdf5() {
-    static const bool once = [] {
-        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-        return true;
-    }();
-    (void)once;
-}
+// HDF5 identifiers that close themselves, and HDF5's own error printing switched off: shared with
+// the HDF5 volume reader (Hdf5Support.hpp).
+using Handle = hdf5::Hid;
+using hdf5::silenceHdf5;
 
 bool hasHdf5Signature(const fs::path& file) {
     std::ifstream in(file, std::ios::binary);

@@ -41,14 +41,6 @@ std::string_view trim(std::string_view text) noexcept {
     return text;
 }
 
-std::string toLower(std::string_view text) {
-    std::string out(text);
-    for (char& c : out) {
-        if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-    }
-    return out;
-}
-
 std::vector<std::string_view> splitWords(std::string_view text) {
     std::vector<std::string_view> words;
     TokenReader reader(text);

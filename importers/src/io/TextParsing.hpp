@@ -14,9 +14,6 @@ namespace bauvox::importers::io {
 /// @p text without leading and trailing whitespace.
 std::string_view trim(std::string_view text) noexcept;
 
-/// ASCII lower case.
-std::string toLower(std::string_view text);
-
 /// The whitespace-separated words of @p text.
 std::vector<std::string_view> splitWords(std::string_view text);
 

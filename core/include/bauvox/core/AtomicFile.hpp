@@ -13,4 +13,10 @@ namespace bauvox {
 ///         throws, after removing the partial file.
 void writeFileAtomically(const std::filesystem::path& file, const std::function<void(std::ostream&)>& write);
 
+/// The same for writers that need a path rather than a stream (libraries that open the file
+/// themselves: OpenVDB, HDF5): @p write creates `FILE.part`, which then replaces @p file.
+/// @throws FileError naming @p file (rename failed); whatever @p write throws, after removing the
+///         partial file.
+void writePathAtomically(const std::filesystem::path& file, const std::function<void(const std::filesystem::path& temporary)>& write);
+
 }  // namespace bauvox
