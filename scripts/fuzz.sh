@@ -2,6 +2,8 @@
 # Builds the libFuzzer harnesses with clang into FUZZ_BUILD_DIR (default build-fuzz/) and runs each
 # for SECONDS (default 120) on its seed corpus. Findings land in $FUZZ_BUILD_DIR/fuzz/artifacts/<name>/.
 # Usage: scripts/fuzz.sh [SECONDS] [HARNESS...]   (harnesses: nrrd metaimage vtk_legacy vti raw_sidecar hdf5 vdb)
+# FUZZ_FLAGS adds libFuzzer flags, e.g. FUZZ_FLAGS="-fork=1 -ignore_crashes=1" to keep going past
+# the known crashes inside libhdf5 and OpenVDB (docs/fuzzing.md).
 # See docs/fuzzing.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,5 +27,5 @@ for h in "${harnesses[@]}"; do
     # -timeout: one input taking 10 s is a hang; -rss_limit_mb: a huge allocation is a finding.
     "$build_dir/tests/fuzz/fuzz_$h" "$work/corpus/$h" "$seeds" "${dict[@]}" -max_total_time="$seconds" \
         -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -artifact_prefix="$work/artifacts/$h/" \
-        -print_final_stats=1 2>&1 | tail -n 25
+        -print_final_stats=1 ${FUZZ_FLAGS:-} 2>&1 | tail -n 25
 done
