@@ -44,12 +44,14 @@ add_executable(bauvox
     src/Arguments.cpp
     src/BenchCommand.cpp
     src/ImportCommand.cpp
+    src/InfoCommand.cpp
+    src/ProgressBar.cpp
     src/RegisterCommand.cpp
     src/RenderCommand.cpp
     src/SamplesCommand.cpp
     src/SceneOverrides.cpp
-    src/TerminalProgress.cpp
     src/ViewCommand.cpp
+    src/VolumeSelection.cpp
     src/main.cpp
 )
 target_compile_definitions(bauvox PRIVATE BAUVOX_VERSION="${PROJECT_VERSION}")

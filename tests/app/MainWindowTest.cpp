@@ -152,7 +152,7 @@ TEST_F(MainWindowTest, APointCloudIsResampledWrittenAndShown) {
     const auto shown = document().layerVolume(2);
     ASSERT_TRUE(shown);
     // The written file holds the volume the layer shows.
-    const auto reread = importers::readVolume(layer.file, {.grid = layer.grid, .progress = {}});
+    const auto reread = importers::readVolume(layer.file, {.grid = layer.grid, .timeStep = std::nullopt, .progress = {}});
     EXPECT_EQ(reread->dims(), shown->dims());
     EXPECT_GT(shown->voxelCount(), 1000u);
     expectViewMatchesReference();

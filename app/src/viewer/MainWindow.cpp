@@ -457,7 +457,7 @@ void MainWindow::loadMissingData() {
         for (const VolumeKey& key : volumes) {
             reportProgress(progress, done / total, "reading " + key.file.filename().string());
             try {
-                result->loaded.emplace_back(key, importers::readVolume(key.file, {.grid = key.grid, .progress = part("reading " + key.file.filename().string())}));
+                result->loaded.emplace_back(key, importers::readVolume(key.file, {.grid = key.grid, .timeStep = std::nullopt, .progress = part("reading " + key.file.filename().string())}));
             } catch (const Cancelled&) {
                 throw;
             } catch (const std::exception& e) {
@@ -565,7 +565,7 @@ void MainWindow::startImport(const ImportRequest& request) {
     const std::string grid = request.grid;
     auto* task = new BackgroundTask(tr("Importing %1").arg(QString::fromStdString(file.filename().string())),
                                     [file, grid, volume](const ProgressCallback& progress) {
-                                        *volume = importers::readVolume(file, {.grid = grid, .progress = progress});
+                                        *volume = importers::readVolume(file, {.grid = grid, .timeStep = std::nullopt, .progress = progress});
                                     },
                                     reporter_ ? nullptr : this);
     trackTask(task);
