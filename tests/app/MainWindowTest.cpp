@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "ViewerFixture.hpp"
+#include "bauvox/core/Error.hpp"
 #include "bauvox/core/SceneJson.hpp"
 #include "viewer/BackgroundTask.hpp"
 #include "viewer/ImportDialog.hpp"
@@ -126,6 +127,50 @@ TEST_F(MainWindowTest, TheImportDialogListsTheGridsOfAVolumeAndAddsALayer) {
     ASSERT_TRUE(selected);
     EXPECT_EQ(selected->first, app::ParameterGroup::Shader);
     EXPECT_EQ(selected->second, 2u) << "the new layer's panel is shown";
+    expectViewMatchesReference();
+}
+
+TEST_F(MainWindowTest, TheImportDialogListsTheArraysAndDatasetsOfRealFiles) {
+    // A CFD room export (legacy VTK): its point-data arrays; the chosen one becomes the layer.
+    const fs::path cfd = test::sharedData("cfd/kitchen.vtk");
+    app::ImportDialog dialog({"air velocity", "temperature"}, {}, window_.get());
+    dialog.setFile(cfd);
+    EXPECT_EQ(dialog.kindCombo()->currentIndex(), 0) << "a volume";
+    EXPECT_GE(dialog.gridCombo()->findText(QStringLiteral("velocity")), 0);
+    EXPECT_GE(dialog.gridCombo()->findText(QStringLiteral("p1")), 0);
+    EXPECT_GT(dialog.gridCombo()->count(), 2);
+
+    // An HDF5 file: its numeric datasets by path, the default first.
+    const app::VolumePartList h5 = app::listVolumeParts(test::sharedData("volume/hdf5/PMA_1x1x1.h5"));
+    EXPECT_EQ(h5.selector, "dataset");
+    ASSERT_EQ(h5.names.size(), 1u);
+    EXPECT_EQ(h5.names[0], "/data");
+    // A single-volume format has no parts to choose.
+    const app::VolumePartList mha = app::listVolumeParts(test::sharedData("volume/metaimage/HeadMRVolume.mhd"));
+    EXPECT_TRUE(mha.selector.empty());
+    EXPECT_TRUE(mha.names.empty());
+    // Not a volume: the error names the file.
+    try {
+        app::listVolumeParts(test::sharedData("volume/hdf5/PMA_materials.txt"));
+        ADD_FAILURE() << "a text file listed as a volume";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("PMA_materials.txt"), std::string::npos) << e.what();
+    }
+
+    openSample();
+    dialog.gridCombo()->setCurrentIndex(dialog.gridCombo()->findText(QStringLiteral("velocity")));
+    const app::ImportRequest request = dialog.request();
+    EXPECT_EQ(request.grid, "velocity");
+    window_->startImport(request);
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    ASSERT_EQ(document().scene().volumes.size(), 3u);
+    EXPECT_EQ(document().scene().volumes[2].file, cfd);
+    EXPECT_EQ(document().scene().volumes[2].grid, "velocity");
+    const auto shown = document().layerVolume(2);
+    ASSERT_TRUE(shown);
+    EXPECT_EQ(shown->dims(), (Dims3{109, 93, 65}));
+    EXPECT_GT(shown->valueRange().max, 0.0) << "the speed of the velocity vectors";
     expectViewMatchesReference();
 }
 

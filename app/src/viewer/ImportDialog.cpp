@@ -21,7 +21,10 @@
 #include <QVBoxLayout>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/importers/Hdf5File.hpp"
 #include "bauvox/importers/VdbFile.hpp"
+#include "bauvox/importers/VolumeImporter.hpp"
+#include "bauvox/importers/VtkFile.hpp"
 #include "bauvox/render/FrameSetup.hpp"
 #include "viewer/panels/LayerPanels.hpp"
 
@@ -36,6 +39,13 @@ std::string lowerExtension(const std::filesystem::path& file) {
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return ext;
 }
+
+constexpr std::array<const char*, 12> kModelExtensions{".obj", ".ifc", ".gltf", ".glb", ".ply", ".stl",
+                                                     ".fbx", ".dae", ".3ds", ".off", ".x3d", ".blend"};
+/// What importers::isMeasurementFile accepts by extension (survey.json files and gprMax HDF5 are
+/// recognised by content and sit under the volume patterns).
+constexpr std::array<const char*, 10> kMeasurementExtensions{".pcd", ".ply", ".las", ".laz", ".xyz", ".csv",
+                                                           ".txt", ".pts", ".asc", ".dzt"};
 
 /// True if a PLY file's header declares faces (a mesh); false for a point cloud or no PLY header.
 bool plyHasFaces(const std::filesystem::path& file) {
@@ -55,6 +65,38 @@ bool plyHasFaces(const std::filesystem::path& file) {
 
 }  // namespace
 
+VolumePartList listVolumeParts(const std::filesystem::path& file) {
+    const importers::VolumeImporter& importer = importers::volumeImporterFor(file);
+    VolumePartList parts;
+    parts.selector = importer.selector();
+    if (parts.selector.empty()) return parts;
+    const importers::VolumeFileContents contents = importer.contents(file);
+    const auto add = [&](const std::string& name) {
+        if (!name.empty() && std::find(parts.names.begin(), parts.names.end(), name) == parts.names.end()) parts.names.push_back(name);
+    };
+    for (const importers::VdbGridInfo& g : contents.grids) {
+        // A bauvox time series (name.t0000, ...) is one volume named after its prefix.
+        add(g.timeStep >= 0 ? g.name.substr(0, g.name.rfind(".t")) : g.name);
+    }
+    if (contents.hdf5) {
+        const importers::Hdf5Tree& tree = *contents.hdf5;
+        add(tree.defaultVolume);
+        std::vector<std::string> inSeries;
+        for (const importers::Hdf5Series& series : tree.series) {
+            add(series.group);
+            for (const std::string& step : series.steps) inSeries.push_back(series.group + (series.group.ends_with('/') ? "" : "/") + step);
+        }
+        for (const importers::Hdf5Dataset& d : tree.datasets) {
+            // Numeric datasets of two or more axes read as volumes; a series' steps come with it.
+            if (!d.numeric || d.shape.size() < 2) continue;
+            if (std::find(inSeries.begin(), inSeries.end(), d.path) != inSeries.end()) continue;
+            add(d.path);
+        }
+    }
+    for (const importers::VtkArrayInfo& a : contents.arrays) add(a.name);
+    return parts;
+}
+
 ImportRequest::Kind guessImportKind(const std::filesystem::path& file) {
     if (lowerExtension(file) == ".ply") return plyHasFaces(file) ? ImportRequest::Kind::BuildingModel : ImportRequest::Kind::Measurement;
     if (looksLikeBuildingModel(file)) return ImportRequest::Kind::BuildingModel;
@@ -63,11 +105,26 @@ ImportRequest::Kind guessImportKind(const std::filesystem::path& file) {
 }
 
 bool looksLikeBuildingModel(const std::filesystem::path& file) {
-    std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    static constexpr std::array<const char*, 12> kModelExtensions{".obj", ".ifc", ".gltf", ".glb", ".ply", ".stl",
-                                                                  ".fbx", ".dae", ".3ds", ".off", ".x3d", ".blend"};
+    const std::string ext = lowerExtension(file);
     return std::any_of(kModelExtensions.begin(), kModelExtensions.end(), [&](const char* e) { return ext == e; });
+}
+
+QString importFileFilter() {
+    const auto patterns = [](auto&& extensions) {
+        QStringList list;
+        for (const auto& ext : extensions) list << QStringLiteral("*") + QString::fromUtf8(std::string_view(ext).data(), static_cast<qsizetype>(std::string_view(ext).size()));
+        return list;
+    };
+    QStringList volumes;
+    for (const importers::VolumeImporter* importer : importers::volumeImporters()) volumes << patterns(importer->extensions());
+    volumes << QStringLiteral("*.json");  // raw-data sidecars
+    const QStringList measurements = patterns(kMeasurementExtensions);
+    const QStringList models = patterns(kModelExtensions);
+    volumes.removeDuplicates();
+    QStringList all = volumes + measurements + models;
+    all.removeDuplicates();
+    return ImportDialog::tr("Everything bauvox imports (%1);;Volumes (%2);;Point clouds and georadar (%3);;Building models (%4);;All files (*)")
+        .arg(all.join(' '), volumes.join(' '), measurements.join(' '), models.join(' '));
 }
 
 ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, std::filesystem::path outputDirectory, QWidget* parent)
@@ -84,9 +141,7 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, std::f
     fileRow->addWidget(browse);
     form->addRow(tr("File"), fileRow);
     connect(browse, &QPushButton::clicked, this, [this] {
-        const QString f = QFileDialog::getOpenFileName(this, tr("Import a file"), file_->text(),
-                                                       tr("Volumes and models (*.vdb *.h5 *.hdf5 *.nrrd *.nhdr *.mhd *.mha *.vtk "
-                                                          "*.vti *.raw *.obj *.ifc *.gltf *.glb *.ply *.stl);;All files (*)"));
+        const QString f = QFileDialog::getOpenFileName(this, tr("Import a file"), file_->text(), importFileFilter());
         if (!f.isEmpty()) setFile(f.toStdString());
     });
     connect(file_, &QLineEdit::editingFinished, this, &ImportDialog::fileChanged);
@@ -118,7 +173,8 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, std::f
     connect(grid_, &QComboBox::currentTextChanged, this, [this](const QString& g) {
         if (!g.isEmpty()) name_->setText(QString::fromStdString(uniqueName(g.toStdString())));
     });
-    volumeForm->addRow(tr("Grid"), grid_);
+    gridLabel_ = new QLabel(tr("Grid"), volumePage);
+    volumeForm->addRow(gridLabel_, grid_);
     form->addRow(tr("Layer name"), name_);
     form->addRow(tr("Mode"), mode_);
     options_->addWidget(volumePage);
@@ -223,17 +279,23 @@ void ImportDialog::fileChanged() {
     info_->clear();
     const fs::path folder = outputDirectory_.empty() ? fs::absolute(file).parent_path() : outputDirectory_;
     output_->setText(QString::fromStdString((folder / (file.stem().string() + ".vdb")).string()));
-    if (lowerExtension(file) == ".vdb") {
-        // The grids of an OpenVDB file are listed from its header alone (fast).
+    if (guessImportKind(file) == ImportRequest::Kind::Volume) {
+        // The grids, datasets or arrays a layer can show, from the file's header (fast); the
+        // file's default volume first.
         try {
-            std::vector<std::string> listed;
-            for (const auto& g : importers::listVdbGrids(file)) {
-                // A bauvox time series (name.t0000, ...) is one volume named after its prefix.
-                std::string name = g.timeStep >= 0 ? g.name.substr(0, g.name.rfind(".t")) : g.name;
-                if (std::find(listed.begin(), listed.end(), name) == listed.end()) listed.push_back(name);
+            const VolumePartList parts = listVolumeParts(file);
+            for (const std::string& name : parts.names) grid_->addItem(QString::fromStdString(name));
+            if (!parts.selector.empty()) {
+                QString label = QString::fromStdString(std::string(parts.selector));
+                label[0] = label[0].toUpper();
+                gridLabel_->setText(label);
             }
-            for (const std::string& name : listed) grid_->addItem(QString::fromStdString(name));
-            info_->setText(listed.size() == 1 ? tr("One grid in the file.") : tr("%1 grids in the file.").arg(listed.size()));
+            if (!parts.selector.empty()) {
+                info_->setText(tr("%1 %2%3 in the file.")
+                                   .arg(parts.names.size())
+                                   .arg(QString::fromStdString(std::string(parts.selector)))
+                                   .arg(parts.names.size() == 1 ? QString() : QStringLiteral("s")));
+            }
         } catch (const Error& e) {
             info_->setText(QString::fromStdString(e.what()));
         }

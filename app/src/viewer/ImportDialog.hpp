@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <QDialog>
 
@@ -44,10 +46,27 @@ struct ImportRequest {
 /// volume. Ambiguous extensions (.ply) count as models.
 bool looksLikeBuildingModel(const std::filesystem::path& file);
 
+/// The open-file dialog's filter: every extension the importers read, then one entry per kind.
+QString importFileFilter();
+
 /// The kind an import of @p file most likely is: a building model by extension, a PLY with faces
 /// as a model and without as a point cloud, a measurement when the importers say so
 /// (importers::isMeasurementFile), otherwise a volume.
 ImportRequest::Kind guessImportKind(const std::filesystem::path& file);
+
+/// The parts of a volume file one layer can show, for the import dialog's list.
+struct VolumePartList {
+    /// What a part is called in this format ("grid", "dataset", "array"); empty when the format
+    /// holds one volume (NRRD, MetaImage, raw).
+    std::string_view selector;
+    /// Grid names (a bauvox time series once, by its prefix), HDF5 dataset paths and numbered
+    /// series groups, or VTK point-data arrays; the file's default volume first for HDF5.
+    std::vector<std::string> names;
+};
+
+/// Lists the parts of @p file from its header, without reading the voxels.
+/// @throws FileError when the file is unreadable or not a volume file.
+VolumePartList listVolumeParts(const std::filesystem::path& file);
 
 /// The importer options dialog: the file, whether it is a volume or a building model, and the
 /// options of each (grid and layer name and mode; up axis). The work itself is done by the main
@@ -83,6 +102,7 @@ private:
     QComboBox* kind_;
     QStackedWidget* options_;
     QComboBox* grid_;
+    QLabel* gridLabel_;
     QLineEdit* name_;
     QComboBox* mode_;
     QComboBox* upAxis_;
