@@ -451,9 +451,24 @@ GlRenderer::GlRenderer() : impl_(std::make_unique<Impl>()) {
 
 GlRenderer::~GlRenderer() = default;
 
-void GlRenderer::render(const FrameSetup& frame) {
+void GlRenderer::render(const FrameSetup& frame) { renderRows(frame, 0, frame.height); }
+
+void GlRenderer::renderRows(const FrameSetup& frame, int firstRow, int rowCount) {
     Impl& r = *impl_;
     r.resize(frame.width, frame.height);
+    // Clears and both passes honour the scissor box, so only the band's pixels are touched (and
+    // paid for: the ray caster runs per fragment).
+    const bool band = firstRow > 0 || firstRow + rowCount < frame.height;
+    struct ScissorOff {
+        bool on;
+        ~ScissorOff() {
+            if (on) glDisable(GL_SCISSOR_TEST);
+        }
+    } scissorOff{band};
+    if (band) {
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(0, std::max(0, firstRow), frame.width, std::max(0, rowCount));
+    }
     r.syncResources(frame);
     r.uploadClipping(frame);
     if (r.timing) glBeginQuery(GL_TIME_ELAPSED, r.queries[0].id());

@@ -53,7 +53,7 @@ TEST_F(MainWindowTest, SaveThenReloadGivesTheSameScene) {
     ASSERT_TRUE(other.openScene(file));
     ASSERT_TRUE(QTest::qWaitFor([&] { return !other.isBusy(); }, 60000));
     EXPECT_EQ(other.document().scene(), saved);
-    EXPECT_LT(test::compareImages(test::toImage(other.view()->grabFramebuffer()), shown).meanAbs, 0.01);
+    EXPECT_LT(test::compareImages(test::toImage(other.view()->grabCompleteFrame()), shown).meanAbs, 0.01);
     EXPECT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
     other.document().reset(Scene{}, {});
 }

@@ -7,6 +7,7 @@
 #include <QDoubleSpinBox>
 #include <QListWidget>
 #include <QPushButton>
+#include <QTimer>
 #include <QTreeWidget>
 
 #include <glm/trigonometric.hpp>
@@ -49,6 +50,40 @@ TEST_F(PanelsTest, TheOpenedSampleLooksLikeTheReferenceRender) {
     openSample();
     const Image shown = expectViewMatchesReference();
     EXPECT_GT(test::distinctColours(shown), 500u) << "not blank, not uniform";
+}
+
+TEST_F(PanelsTest, TheFullQualityFrameIsDrawnInBandsWithEventsServedBetween) {
+    openSample();
+    app::RenderView* v = view();
+    v->setBandTargetMs(1.0);  // any real frame takes several bands
+    viewImage();              // one complete frame measured: the band count follows from it
+    document().edit(QStringLiteral("background"), [](Scene& s) { s.render.background = glm::dvec3(0.25, 0.3, 0.35); });
+    const int before = v->frameCount();
+    // A zero-interval timer runs whenever the event loop does: it must see the frame unfinished.
+    bool sawUnfinished = false;
+    QTimer watcher;
+    QObject::connect(&watcher, &QTimer::timeout, [&] {
+        if (v->frameCount() > before && !v->lastFrameFullQuality()) sawUnfinished = true;
+    });
+    watcher.start(0);
+    ASSERT_TRUE(QTest::qWaitFor([&] { return v->frameCount() > before && v->lastFrameFullQuality(); }, 60000));
+    watcher.stop();
+    EXPECT_GT(v->bandCount(), 1);
+    EXPECT_GE(v->frameCount() - before, v->bandCount()) << "one paint per band";
+    EXPECT_TRUE(sawUnfinished) << "the event loop ran between bands";
+
+    // Showing the finished frame again renders nothing, and it equals the frame drawn at once.
+    const int painted = v->frameCount();
+    const double frameMs = v->lastFrameMs();
+    const Image progressive = test::toImage(v->grabCompleteFrame());
+    EXPECT_EQ(v->frameCount(), painted + 1);
+    EXPECT_EQ(v->lastFrameMs(), frameMs) << "no new rendering time: nothing was rendered";
+    EXPECT_TRUE(v->lastFrameFullQuality());
+    v->setProgressive(false);
+    const Image whole = viewImage();
+    EXPECT_EQ(v->bandCount(), 1);
+    EXPECT_EQ(progressive.rgba, whole.rgba);
+    expectViewMatchesReference();
 }
 
 TEST_F(PanelsTest, SwitchingAModeChangesSceneAndView) {

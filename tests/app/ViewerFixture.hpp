@@ -86,7 +86,7 @@ protected:
         // frame is drawn at full quality.
         EXPECT_TRUE(QTest::qWaitFor([&] { return !interacting(); }, 5000));
         QCoreApplication::processEvents();
-        const QImage grabbed = view()->grabFramebuffer();
+        const QImage grabbed = view()->grabCompleteFrame();
         EXPECT_TRUE(view()->lastFrameFullQuality()) << view()->renderError().toStdString();
         EXPECT_TRUE(view()->renderError().isEmpty()) << view()->renderError().toStdString();
         return toImage(grabbed);

@@ -121,6 +121,28 @@ TEST_F(GlRendererTest, ResizingAndReuseGiveTheSameImage) {
     EXPECT_EQ(renderGl(small).rgba, first.rgba);
 }
 
+TEST_F(GlRendererTest, BandsDrawnOneAfterAnotherGiveTheWholeFrame) {
+    // The viewer's progressive frame: uneven bands, bottom to top, over a different frame left in
+    // the framebuffer, give exactly the frame drawn at once.
+    test::TempDir dir;
+    const SceneData data = importers::loadSceneFile(samples::writeSamples(dir.path())[0]);
+    const FrameSetup f = prepareFrame(data, 96, 80);
+    const Image whole = renderGl(f);
+    SceneData other = data;
+    for (VolumeLayer& layer : other.scene.volumes) layer.visible = false;  // only the room
+    renderGl(prepareFrame(other, 96, 80));
+    // Only the first band drawn: the rest still shows the other frame.
+    renderer_->renderRows(f, 0, 31);
+    const Image partial = renderer_->readImage();
+    EXPECT_NE(partial.rgba, whole.rgba);
+    EXPECT_EQ(std::vector<std::uint8_t>(partial.rgba.end() - 96 * 4 * 31, partial.rgba.end()),
+              std::vector<std::uint8_t>(whole.rgba.end() - 96 * 4 * 31, whole.rgba.end()))
+        << "the band (the bottom 31 rows, the last of the top-first image) is the frame's";
+    renderer_->renderRows(f, 31, 30);
+    renderer_->renderRows(f, 61, 19);
+    EXPECT_EQ(renderer_->readImage().rgba, whole.rgba);
+}
+
 TEST_F(GlRendererTest, ConcreteSpecimenMatchesTheReference) {
     // Two registered layers (georadar in metres, ultrasound in millimetres) over the rebar mesh.
     test::TempDir dir;

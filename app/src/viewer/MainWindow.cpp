@@ -393,7 +393,7 @@ QImage MainWindow::grabWindow() {
     // view's own framebuffer has both, so it is laid over the grabbed window.
     QImage image = grab().toImage();
     QPainter painter(&image);
-    painter.drawImage(QRect(view_->mapTo(this, QPoint(0, 0)), view_->size()), view_->grabFramebuffer());
+    painter.drawImage(QRect(view_->mapTo(this, QPoint(0, 0)), view_->size()), view_->grabCompleteFrame());
     return image;
 }
 

@@ -8,6 +8,7 @@
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLExtraFunctions>
+#include <QOpenGLFramebufferObject>
 #include <QPainter>
 #include <QWheelEvent>
 
@@ -52,12 +53,14 @@ RenderView::RenderView(SceneDocument& document, QWidget* parent) : QOpenGLWidget
 
     connect(&document_, &SceneDocument::sceneChanged, this, [this](bool interactive) {
         if (interactive) interacted();
+        invalidateFrame();
         probeStale_ = true;
         // The values under a resting cursor change with the scene: read them again.
         if (probePos_.x() >= 0 && drag_ == Drag::None) probeTimer_.start();
         update();
     });
     connect(&document_, &SceneDocument::dataChanged, this, [this] {
+        invalidateFrame();
         probeStale_ = true;
         framedCamera_.reset();
         update();
@@ -65,15 +68,17 @@ RenderView::RenderView(SceneDocument& document, QWidget* parent) : QOpenGLWidget
     connect(&document_, &SceneDocument::documentReset, this, [this] {
         homeCamera_ = document_.scene().camera;
         framedCamera_.reset();
+        invalidateFrame();
     });
     homeCamera_ = document_.scene().camera;
 }
 
 RenderView::~RenderView() {
     // The renderer's GL objects belong to this widget's context.
-    if (renderer_) {
+    if (renderer_ || composite_) {
         makeCurrent();
         renderer_.reset();
+        composite_.reset();
         doneCurrent();
     }
 }
@@ -148,8 +153,59 @@ int RenderView::reductionFactor() const {
     return std::clamp(static_cast<int>(std::ceil(std::cbrt(speedUp))), 1, 8);
 }
 
+void RenderView::invalidateFrame() {
+    compositeComplete_ = false;
+    nextBand_ = 0;
+}
+
+void RenderView::resizeGL(int, int) { invalidateFrame(); }
+
+void RenderView::setProgressive(bool on) {
+    progressive_ = on;
+    invalidateFrame();
+    update();
+}
+
+void RenderView::setBandTargetMs(double ms) { bandTargetMs_ = std::max(1.0, ms); }
+
+QImage RenderView::grabCompleteFrame() {
+    completeNextPaint_ = true;
+    QImage image = grabFramebuffer();  // paints (all remaining bands) before it reads
+    completeNextPaint_ = false;
+    return image;
+}
+
+bool RenderView::renderBands(const render::FrameSetup& frame, bool complete, double& renderMs) {
+    const int w = frame.width;
+    const int h = frame.height;
+    if (nextBand_ == 0) {
+        // A new frame: as many bands as the last full frame took band times (a guess of four
+        // before anything was measured).
+        const double estimate = lastFullFrameMs_ > 0.0 ? lastFullFrameMs_ : 4.0 * bandTargetMs_;
+        bandCount_ = progressive_ ? std::clamp(static_cast<int>(std::ceil(estimate / bandTargetMs_)), 1, std::clamp(h, 1, 64)) : 1;
+        progressMs_ = 0.0;
+    }
+    QOpenGLExtraFunctions* gl = context()->extraFunctions();
+    do {
+        // Band k covers the k-th n-th of the rows from the top (GL rows count from the bottom).
+        const int top = h - h * nextBand_ / bandCount_;
+        const int bottom = h - h * (nextBand_ + 1) / bandCount_;
+        const auto start = std::chrono::steady_clock::now();
+        renderer_->renderRows(frame, bottom, top - bottom);
+        gl->glFinish();  // honest band times (the band count depends on them)
+        progressMs_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, renderer_->resultFramebuffer());
+        gl->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, composite_->handle());
+        gl->glBlitFramebuffer(0, bottom, w, top, 0, bottom, w, top, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        ++nextBand_;
+    } while (complete && nextBand_ < bandCount_);
+    renderMs = progressMs_;
+    if (nextBand_ < bandCount_) return false;
+    nextBand_ = 0;
+    return true;
+}
+
 void RenderView::paintGL() {
-    const auto start = std::chrono::steady_clock::now();
     QOpenGLExtraFunctions* gl = context()->extraFunctions();
     const qreal dpr = devicePixelRatioF();
     const int w = std::max(1, static_cast<int>(std::lround(width() * dpr)));
@@ -162,23 +218,50 @@ void RenderView::paintGL() {
     QPainter painter(this);
     painter.beginNativePainting();
     std::optional<render::FrameSetup> frame;
+    bool complete = false;    // the composite holds the finished full-quality frame
+    double renderMs = -1.0;   // rendering time of what this paint finished; < 0: nothing
     if (renderer_) {
         try {
+            if (!composite_ || composite_->size() != QSize(w, h)) {
+                composite_ = std::make_unique<QOpenGLFramebufferObject>(w, h);
+                gl->glBindFramebuffer(GL_FRAMEBUFFER, composite_->handle());
+                gl->glClearColor(static_cast<float>(background.r), static_cast<float>(background.g),
+                                 static_cast<float>(background.b), 1.0f);
+                gl->glClear(GL_COLOR_BUFFER_BIT);
+                invalidateFrame();
+            }
             SceneData sceneData = document_.renderData();
             frame = render::prepareFrame(sceneData, std::max(1, w / factor), std::max(1, h / factor));
             if (!sceneData.scene.camera) framedCamera_ = frame->camera;
-            frame->stepSize *= static_cast<float>(factor);
-            renderer_->render(*frame);
+            if (factor > 1) {
+                // Interacting: the whole reduced frame at once, stretched over the view.
+                frame->stepSize *= static_cast<float>(factor);
+                const auto start = std::chrono::steady_clock::now();
+                renderer_->render(*frame);
+                gl->glFinish();
+                renderMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+                gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, renderer_->resultFramebuffer());
+                gl->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, composite_->handle());
+                gl->glBlitFramebuffer(0, 0, frame->width, frame->height, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+                invalidateFrame();
+            } else if (compositeComplete_) {
+                complete = true;  // nothing the renderer sees changed: show the frame again
+            } else {
+                complete = renderBands(*frame, completeNextPaint_, renderMs);
+                compositeComplete_ = complete;
+                // The next band after the events that queued up meanwhile.
+                if (!complete) QTimer::singleShot(0, this, [this] { update(); });
+            }
             // The renderer uploads tightly packed rows; Qt's own uploads (glyphs) expect GL's default.
             gl->glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
             gl->glPixelStorei(GL_PACK_ALIGNMENT, 4);
-            gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, renderer_->resultFramebuffer());
+            gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, composite_->handle());
             gl->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
-            gl->glBlitFramebuffer(0, 0, frame->width, frame->height, 0, 0, w, h, GL_COLOR_BUFFER_BIT,
-                                  factor > 1 ? GL_LINEAR : GL_NEAREST);
+            gl->glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
             renderError_.clear();
         } catch (const Error& e) {
             frame.reset();
+            invalidateFrame();
             renderError_ = QString::fromStdString(e.what());
         }
     }
@@ -189,16 +272,16 @@ void RenderView::paintGL() {
                          static_cast<float>(background.b), 1.0f);
         gl->glClear(GL_COLOR_BUFFER_BIT);
     }
-    gl->glFinish();  // honest frame times (the adaptive reduction depends on them)
     painter.endNativePainting();
 
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    lastFrameMs_ = ms;
-    lastFrameFull_ = frame && factor == 1;
-    if (lastFrameFull_) lastFullFrameMs_ = ms;
+    lastFrameFull_ = frame && complete;
+    if (renderMs >= 0.0) {
+        lastFrameMs_ = renderMs;
+        if (complete) lastFullFrameMs_ = renderMs;
+    }
     ++frameCount_;
     paintOverlay(painter, frame ? *frame : render::FrameSetup{});
-    emit frameRendered(ms, lastFrameFull_, factor);
+    if (renderMs >= 0.0 && (factor > 1 || complete)) emit frameRendered(renderMs, complete, factor);
 }
 
 void RenderView::paintOverlay(QPainter& p, const render::FrameSetup& frame) {

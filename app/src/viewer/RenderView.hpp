@@ -20,6 +20,7 @@ class GlRenderer;
 }
 
 class QPainter;
+class QOpenGLFramebufferObject;
 
 namespace bauvox::app {
 
@@ -40,11 +41,19 @@ class SceneDocument;
 /// resolution and the number of samples per ray both divided by a factor chosen from the last
 /// full-quality frame time, so interaction stays near kInteractiveFrameMs; the full-quality frame
 /// follows once things are still (VoluViz's "reduced" option).
+///
+/// The full-quality frame is drawn progressively: in horizontal bands from the top, one band per
+/// paint, each sized from the last full frame's time so that a paint stays near
+/// kProgressiveBandMs and mouse, keys and panels are served between bands; until a band is drawn
+/// its rows keep the previous (reduced) picture. Paints that change nothing the renderer sees
+/// (the Ctrl/Shift overlays, a grab) show the finished frame again without rendering.
 class RenderView : public QOpenGLWidget {
     Q_OBJECT
 public:
     /// Frame time aimed at while interacting, in milliseconds.
     static constexpr double kInteractiveFrameMs = 60.0;
+    /// Rendering time aimed at per band of the progressive full-quality frame, in milliseconds.
+    static constexpr double kProgressiveBandMs = 80.0;
 
     explicit RenderView(SceneDocument& document, QWidget* parent = nullptr);
     ~RenderView() override;
@@ -70,11 +79,24 @@ public:
     void setReducedWhileInteracting(bool on);
     bool reducedWhileInteracting() const noexcept { return reducedWhileInteracting_; }
 
+    /// Progressive full-quality frames (on by default); off draws each full frame in one paint.
+    void setProgressive(bool on);
+    bool progressive() const noexcept { return progressive_; }
+    /// The rendering time aimed at per band (default kProgressiveBandMs; tests make it small).
+    void setBandTargetMs(double ms);
+    /// Bands the current (or last) progressive frame is drawn in.
+    int bandCount() const noexcept { return bandCount_; }
+
+    /// The widget's framebuffer with the full-quality frame complete: the remaining bands of a
+    /// progressive frame are drawn at once. For snapshots of the window and tests.
+    QImage grabCompleteFrame();
+
     /// Renders the scene at @p width x @p height at full quality into an image (the snapshot),
     /// independent of the widget's size. @throws Error if the renderer is unavailable or fails.
     Image renderImage(int width, int height);
 
-    /// The last frame's duration in milliseconds, and whether it was drawn at full quality.
+    /// The last frame's duration in milliseconds (a progressive frame: all its bands' rendering),
+    /// and whether the view now shows the complete full-quality frame.
     double lastFrameMs() const noexcept { return lastFrameMs_; }
     bool lastFrameFullQuality() const noexcept { return lastFrameFull_; }
     /// True while frames are drawn at reduced quality (an interaction and a moment after it).
@@ -102,6 +124,7 @@ signals:
 protected:
     void initializeGL() override;
     void paintGL() override;
+    void resizeGL(int w, int h) override;
     void mousePressEvent(QMouseEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void mouseReleaseEvent(QMouseEvent* event) override;
@@ -120,6 +143,12 @@ private:
     /// The scene's bounds (model and loaded volumes), building coordinates.
     Box3 sceneBounds() const;
     int reductionFactor() const;
+    /// Forgets the shown frame: the next paint renders (called whenever the scene, its data or
+    /// the size change).
+    void invalidateFrame();
+    /// Draws the next band of the full-quality frame (or all remaining ones when @p complete)
+    /// into the composite; true when the frame is complete. @throws Error from the renderer.
+    bool renderBands(const render::FrameSetup& frame, bool complete, double& renderMs);
     /// Applies @p change to the first clip plane (made first if there is none), as one undo step
     /// per drag.
     void editClipPlane(const QString& text, const std::function<ClipPlane(const ClipPlane&)>& change, bool dragging);
@@ -139,6 +168,17 @@ private:
     bool ctrlHeld_ = false;
     bool shiftHeld_ = false;
     QTimer stillTimer_;
+
+    // The picture shown, kept apart from the widget's framebuffer so overlays can be redrawn over
+    // it and a progressive frame can be finished band by band over the reduced one.
+    std::unique_ptr<QOpenGLFramebufferObject> composite_;
+    bool compositeComplete_ = false;  // holds the finished full-quality frame of the current scene
+    bool progressive_ = true;
+    double bandTargetMs_ = kProgressiveBandMs;
+    int bandCount_ = 1;
+    int nextBand_ = 0;                // next band of the frame in progress; 0: none in progress
+    double progressMs_ = 0.0;         // rendering time of the bands drawn so far
+    bool completeNextPaint_ = false;
 
     double lastFrameMs_ = 0.0;
     double lastFullFrameMs_ = 0.0;

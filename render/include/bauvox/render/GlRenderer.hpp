@@ -35,6 +35,13 @@ public:
     /// @throws Error on a GL error or if a volume exceeds the GPU's 3D texture size.
     void render(const FrameSetup& frame);
 
+    /// Draws only GL rows [@p firstRow, @p firstRow + @p rowCount) of @p frame (row 0 at the
+    /// bottom) and leaves the rest of the framebuffer as the previous call left it, so a frame can
+    /// be drawn in bands across several calls (the viewer's progressive full-quality frame). The
+    /// bands of one frame together give exactly render(frame)'s pixels, provided the frame's size
+    /// does not change between them (a new size reallocates the framebuffer).
+    void renderRows(const FrameSetup& frame, int firstRow, int rowCount);
+
     /// The last frame's pixels, top row first.
     Image readImage() const;
 
