@@ -40,7 +40,7 @@ void merge(inout Merge m, vec4 c) {
     m.transmittance *= 1.0 - c.a;
 }
 
-// The per-layer steps the generated code calls. Every `i`, `mode`, `opaque`, `masked` and `lighting`
+// The per-layer steps the generated code calls. Every `i`, `mode`, `opaque`, `masked`, `lighting` and `skipEmpty`
 // argument there is a literal, so each layer is compiled for its own mode with constant sampler indices.
 
 void boundedBoundary(int i, vec3 direction, inout float tEnd, inout vec3 behind, bool opaque, bool masked) {
@@ -67,9 +67,9 @@ void boundedCrossSection(int i, vec3 direction, inout float tEnd, inout vec3 beh
     }
 }
 
-vec4 alongRayLayer(int i, vec3 direction, float tEnd, int mode, bool masked) {
+vec4 alongRayLayer(int i, vec3 direction, float tEnd, int mode, bool masked, bool skipEmpty) {
     Segment s;
-    return layerSegment(i, u_eye, direction, tEnd, s) ? integrateAlongRay(i, s, direction, mode, masked) : vec4(0.0);
+    return layerSegment(i, u_eye, direction, tEnd, s) ? integrateAlongRay(i, s, direction, mode, masked, skipEmpty) : vec4(0.0);
 }
 
 vec4 transparentLayer(int i, vec3 direction, float tEnd, bool masked) {
@@ -79,9 +79,9 @@ vec4 transparentLayer(int i, vec3 direction, float tEnd, bool masked) {
                                u_layers[i].surfaceTerms, masked);
 }
 
-vec4 cloudLayer(int i, vec3 direction, float tEnd, bool masked, bool lighting) {
+vec4 cloudLayer(int i, vec3 direction, float tEnd, bool masked, bool lighting, bool skipEmpty) {
     Segment s;
-    return layerSegment(i, u_eye, direction, tEnd, s) ? integrateCloud(i, s, direction, masked, lighting) : vec4(0.0);
+    return layerSegment(i, u_eye, direction, tEnd, s) ? integrateCloud(i, s, direction, masked, lighting, skipEmpty) : vec4(0.0);
 }
 
 // Generated per frame configuration (RaycastProgram.cpp):

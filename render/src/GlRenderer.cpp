@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <glm/common.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "GlFunctions.hpp"
@@ -60,9 +63,14 @@ struct GlCondition {
 // Bits of Layer.info.y.
 constexpr int kLayerDrawn = 1, kLayerLighting = 2, kLayerSubset = 4;
 
+/// Side of the blocks, in grid cells, whose value ranges let the maximum and minimum modes skip
+/// samples that cannot change the result. Mirrors SKIP_BLOCK in shaders/modes/along_ray.glsl.
+constexpr int kSkipBlock = 8;
+
 /// The #defines every shader sees: limits and the RenderMode numbers (MODE_ACCUMULATION, ...).
 std::string sharedDefines() {
     std::string d = "#define MAX_LAYERS " + std::to_string(kMaxLayers) + "\n" +
+                    "#define SKIP_BLOCK " + std::to_string(kSkipBlock) + ".0\n" +
                     "#define TRANSFER_TABLE_SIZE " + std::to_string(kTransferTableSize) + "\n" +
                     "#define MAX_SAMPLES " + std::to_string(kMaxSamplesPerRay) + "\n" +
                     "#define SEE_THROUGH_OPACITY " + std::to_string(Mesh::kSeeThroughOpacity) + "\n" +
@@ -97,7 +105,101 @@ struct VolumeTexture {
     float valueScale = 1.0f;
     /// The gradient, made when a lit mode first needs it.
     gl::Texture gradient;
+    /// The value range of each block of kSkipBlock^3 cells, made when a maximum or minimum layer
+    /// first needs it (empty-space skipping, see blockRanges).
+    gl::Texture blocks;
+    /// The same ranges on the CPU (to decide whether skipping pays under a transfer function).
+    std::vector<glm::vec2> blockValues;
 };
+
+/// Minimum and maximum data value over the voxels each trilinear sample in block b (the cells
+/// [b kSkipBlock, (b + 1) kSkipBlock] on each axis) can reach, widened by one voxel on every side so
+/// that rounding at a block's faces never matters; NaN voxels are ignored (a block of only NaN has
+/// the empty range +inf, -inf). Row-major like the volume, blocks along x fastest.
+std::vector<glm::vec2> blockRanges(const Volume& volume, std::size_t step, const std::array<int, 3>& blocks) {
+    const Dims3& d = volume.dims();
+    std::vector<glm::vec2> out(static_cast<std::size_t>(blocks[0]) * static_cast<std::size_t>(blocks[1]) *
+                                   static_cast<std::size_t>(blocks[2]),
+                               glm::vec2(std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()));
+    visitScalarType(volume.scalarType(), [&]<class T>(T) {
+        const auto values = volume.values<T>(step);
+        const std::size_t nx = d[0], ny = d[1], nz = d[2];
+        const auto range = [&](int b, std::size_t n, std::size_t& first, std::size_t& last) {
+            const long lo = static_cast<long>(b) * kSkipBlock - 1;
+            const long hi = static_cast<long>(b + 1) * kSkipBlock + 1;
+            first = static_cast<std::size_t>(std::max(0L, lo));
+            last = static_cast<std::size_t>(std::min(static_cast<long>(n) - 1, hi));
+        };
+        for (int bz = 0; bz < blocks[2]; ++bz) {
+            std::size_t z0, z1;
+            range(bz, nz, z0, z1);
+            for (int by = 0; by < blocks[1]; ++by) {
+                std::size_t y0, y1;
+                range(by, ny, y0, y1);
+                for (int bx = 0; bx < blocks[0]; ++bx) {
+                    std::size_t x0, x1;
+                    range(bx, nx, x0, x1);
+                    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+                    for (std::size_t z = z0; z <= z1; ++z) {
+                        for (std::size_t y = y0; y <= y1; ++y) {
+                            const T* row = values.data() + (z * ny + y) * nx;
+                            for (std::size_t x = x0; x <= x1; ++x) {
+                                const auto v = static_cast<float>(row[x]);
+                                if (v == v) {  // not NaN
+                                    lo = std::min(lo, v);
+                                    hi = std::max(hi, v);
+                                }
+                            }
+                        }
+                    }
+                    out[(static_cast<std::size_t>(bz) * static_cast<std::size_t>(blocks[1]) + static_cast<std::size_t>(by)) *
+                            static_cast<std::size_t>(blocks[0]) + static_cast<std::size_t>(bx)] = glm::vec2(lo, hi);
+                }
+            }
+        }
+    });
+    return out;
+}
+
+/// The block value ranges of a time step (blockRanges) into @p out, and as an RG32F texture
+/// (texelFetch only).
+void uploadBlockRanges(const Volume& volume, std::size_t step, VolumeTexture& out) {
+    const Dims3& d = volume.dims();
+    std::array<int, 3> blocks{};
+    for (int a = 0; a < 3; ++a) {
+        blocks[static_cast<std::size_t>(a)] = std::max<int>(1, static_cast<int>((d[static_cast<std::size_t>(a)] - 1 + kSkipBlock - 1) / kSkipBlock));
+    }
+    out.blockValues = blockRanges(volume, step, blocks);
+    const std::vector<glm::vec2>& ranges = out.blockValues;
+    gl::Texture tex = gl::createTexture(GL_TEXTURE_3D);
+    glTextureStorage3D(tex.id(), 1, GL_RG32F, blocks[0], blocks[1], blocks[2]);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage3D(tex.id(), 0, 0, 0, 0, blocks[0], blocks[1], blocks[2], GL_RG, GL_FLOAT, ranges.data());
+    glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl::checkGlError("uploading block value ranges");
+    out.blocks = std::move(tex);
+}
+
+/// Cloud layers skip empty space when at least this share of the volume's blocks is transparent
+/// under the layer's transfer function; below it the check per sample costs more than it saves
+/// (measured on llvmpipe: about a third more time per sample when nothing is skipped).
+constexpr double kSkipWorthwhileShare = 0.25;
+
+/// The share of @p tex's blocks that @p layer's transfer table makes fully transparent (the CPU
+/// mirror of transparentRange in shaders/raycast/layers.glsl; @p opaqueFrom is the layer's row).
+double transparentBlockShare(const VolumeTexture& tex, const LayerSetup& layer, const float* opaqueFrom) {
+    if (tex.blockValues.empty()) return 0.0;
+    const float scale = 1.0f / (layer.rangeMax - layer.rangeMin);
+    std::size_t transparent = 0;
+    for (const glm::vec2& range : tex.blockValues) {
+        const glm::vec2 x = glm::clamp((range - layer.rangeMin) * scale, 0.0f, 1.0f) * static_cast<float>(kTransferTableSize - 1);
+        const int first = static_cast<int>(std::floor(x.x));
+        const int last = static_cast<int>(std::ceil(x.y));
+        if (opaqueFrom[first] > static_cast<float>(last)) ++transparent;
+    }
+    return static_cast<double>(transparent) / static_cast<double>(tex.blockValues.size());
+}
 
 VolumeTexture uploadVolume(const std::shared_ptr<const Volume>& volume, std::size_t step) {
     GLint maxSize = 0;
@@ -225,6 +327,9 @@ struct GlRenderer::Impl {
     gl::VertexArray emptyVao;
     gl::Buffer layerBlock, clipBlock, conditionBlock;
     gl::Texture transferTables;
+    gl::Texture opaqueFromTables;
+    std::vector<bool> skippingUsed;
+    bool emptySpaceSkipping = true;
     /// Bound to the gradient samplers of layers without a gradient (every sampler needs a texture).
     gl::Texture dummyGradient;
 
@@ -285,6 +390,8 @@ struct GlRenderer::Impl {
         for (const LayerSetup& layer : frame.layers) {
             VolumeTexture& tex = kept.at({layer.volume.get(), layer.timeStep});
             if (layer.needsGradient && !tex.gradient) tex.gradient = uploadGradient(*layer.volume, layer.timeStep);
+            const bool skips = layer.mode == RenderMode::Maximum || layer.mode == RenderMode::Minimum || layer.mode == RenderMode::Cloud;
+            if (skips && !tex.blocks) uploadBlockRanges(*layer.volume, layer.timeStep, tex);
         }
         volumes = std::move(kept);
     }
@@ -339,8 +446,8 @@ struct GlRenderer::Impl {
         glDisable(GL_DEPTH_TEST);
     }
 
-    GLuint raycastProgram(const FrameSetup& frame) {
-        std::string code = generateLayerCode(frame);
+    GLuint raycastProgram(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace = {}) {
+        std::string code = generateLayerCode(frame, skipEmptySpace);
         auto it = raycastPrograms.find(code);
         if (it == raycastPrograms.end()) {
             // Configurations come and go as the user switches modes; keep the cache small.
@@ -383,20 +490,44 @@ struct GlRenderer::Impl {
             std::copy(l.transferTable.begin(), l.transferTable.end(), tables.begin() + static_cast<std::ptrdiff_t>(i * kTransferTableSize));
             glBindTextureUnit(3 + static_cast<GLuint>(i), tex.texture.id());
             glBindTextureUnit(3 + kMaxLayers + static_cast<GLuint>(i), tex.gradient ? tex.gradient.id() : dummyGradient.id());
+            glBindTextureUnit(3 + 2 * kMaxLayers + static_cast<GLuint>(i), tex.blocks ? tex.blocks.id() : dummyGradient.id());
         }
         for (std::size_t i = frame.layers.size(); i < static_cast<std::size_t>(kMaxLayers); ++i) {
             glBindTextureUnit(3 + kMaxLayers + static_cast<GLuint>(i), dummyGradient.id());
+            glBindTextureUnit(3 + 2 * kMaxLayers + static_cast<GLuint>(i), dummyGradient.id());
         }
         glNamedBufferSubData(layerBlock.id(), 0, sizeof(block), block.data());
         glNamedBufferSubData(conditionBlock.id(), 0, sizeof(conditions), conditions.data());
         glTextureSubImage2D(transferTables.id(), 0, 0, 0, kTransferTableSize, kMaxLayers, GL_RGBA, GL_FLOAT, tables.data());
+        // For empty-space skipping: per entry, the first entry from there on that is not transparent.
+        std::vector<float> opaqueFrom(static_cast<std::size_t>(kTransferTableSize * kMaxLayers), static_cast<float>(kTransferTableSize));
+        for (std::size_t i = 0; i < frame.layers.size(); ++i) {
+            float next = static_cast<float>(kTransferTableSize);
+            for (int j = kTransferTableSize - 1; j >= 0; --j) {
+                const std::size_t at = i * kTransferTableSize + static_cast<std::size_t>(j);
+                if (tables[at].a > 0.0f) next = static_cast<float>(j);
+                opaqueFrom[at] = next;
+            }
+        }
+        glTextureSubImage2D(opaqueFromTables.id(), 0, 0, 0, kTransferTableSize, kMaxLayers, GL_RED, GL_FLOAT, opaqueFrom.data());
+        std::vector<bool> skipEmptySpace(frame.layers.size(), false);
+        for (std::size_t i = 0; i < frame.layers.size() && emptySpaceSkipping; ++i) {
+            const LayerSetup& l = frame.layers[i];
+            if (l.mode == RenderMode::Maximum || l.mode == RenderMode::Minimum) {
+                skipEmptySpace[i] = true;  // pays on every volume measured (docs/performance.md)
+            } else if (l.mode == RenderMode::Cloud) {
+                const VolumeTexture& tex = volumes.at({l.volume.get(), l.timeStep});
+                skipEmptySpace[i] = transparentBlockShare(tex, l, opaqueFrom.data() + i * kTransferTableSize) >= kSkipWorthwhileShare;
+            }
+        }
 
         glBindFramebuffer(GL_FRAMEBUFFER, resultTarget.id());
         glViewport(0, 0, width, height);
         // The pass writes every pixel's depth (gl_FragDepth); the test must be on for the write.
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_ALWAYS);
-        glUseProgram(raycastProgram(frame));
+        glUseProgram(raycastProgram(frame, skipEmptySpace));
+        skippingUsed = std::move(skipEmptySpace);
         glUniform3fv(0, 1, glm::value_ptr(frame.rays.eye));
         glUniform3fv(1, 1, glm::value_ptr(frame.rays.right));
         glUniform3fv(2, 1, glm::value_ptr(frame.rays.up));
@@ -412,6 +543,7 @@ struct GlRenderer::Impl {
         glBindTextureUnit(0, meshColour.id());
         glBindTextureUnit(1, meshDistance.id());
         glBindTextureUnit(2, transferTables.id());
+        glBindTextureUnit(3 + 3 * kMaxLayers, opaqueFromTables.id());
         glBindVertexArray(emptyVao.id());
         glDrawArrays(GL_TRIANGLES, 0, 3);
         glDepthFunc(GL_LESS);
@@ -427,9 +559,9 @@ GlRenderer::GlRenderer() : impl_(std::make_unique<Impl>()) {
     impl_->emptyVao = gl::createVertexArray();
     GLint units = 0;
     glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &units);
-    if (units < 3 + 2 * kMaxLayers) {
+    if (units < 4 + 3 * kMaxLayers) {
         throw Error("the GPU offers " + std::to_string(units) + " fragment texture units; bauvox needs " +
-                    std::to_string(3 + 2 * kMaxLayers) + " for " + std::to_string(kMaxLayers) + " layers");
+                    std::to_string(4 + 3 * kMaxLayers) + " for " + std::to_string(kMaxLayers) + " layers");
     }
     impl_->layerBlock = gl::createBuffer();
     glNamedBufferStorage(impl_->layerBlock.id(), sizeof(GlLayer) * kMaxLayers, nullptr, GL_DYNAMIC_STORAGE_BIT);
@@ -439,12 +571,15 @@ GlRenderer::GlRenderer() : impl_(std::make_unique<Impl>()) {
     glNamedBufferStorage(impl_->conditionBlock.id(), sizeof(GlCondition) * kMaxConditions, nullptr, GL_DYNAMIC_STORAGE_BIT);
     impl_->dummyGradient = gl::createTexture(GL_TEXTURE_3D);
     glTextureStorage3D(impl_->dummyGradient.id(), 1, GL_RGBA16F, 1, 1, 1);
-    impl_->transferTables = gl::createTexture(GL_TEXTURE_2D);
+    impl_->transferTables = gl::createTexture(GL_TEXTURE_1D_ARRAY);  // one table per layer: filtered along the table only
     glTextureStorage2D(impl_->transferTables.id(), 1, GL_RGBA32F, kTransferTableSize, kMaxLayers);
     glTextureParameteri(impl_->transferTables.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTextureParameteri(impl_->transferTables.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTextureParameteri(impl_->transferTables.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(impl_->transferTables.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    impl_->opaqueFromTables = gl::createTexture(GL_TEXTURE_1D_ARRAY);
+    glTextureStorage2D(impl_->opaqueFromTables.id(), 1, GL_R32F, kTransferTableSize, kMaxLayers);
+    glTextureParameteri(impl_->opaqueFromTables.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(impl_->opaqueFromTables.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     for (gl::Query& q : impl_->queries) q = gl::createQuery(GL_TIME_ELAPSED);
     gl::checkGlError("creating the renderer");
 }
@@ -521,6 +656,10 @@ std::vector<float> GlRenderer::readDistances() const {
 }
 
 unsigned GlRenderer::resultFramebuffer() const noexcept { return impl_->resultTarget.id(); }
+
+const std::vector<bool>& GlRenderer::lastEmptySpaceSkipping() const noexcept { return impl_->skippingUsed; }
+
+void GlRenderer::setEmptySpaceSkipping(bool enabled) noexcept { impl_->emptySpaceSkipping = enabled; }
 
 void GlRenderer::setTimingEnabled(bool enabled) noexcept { impl_->timing = enabled; }
 

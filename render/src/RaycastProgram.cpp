@@ -60,7 +60,7 @@ std::string interleavedClouds(const FrameSetup& frame, const std::vector<int>& c
 
 }  // namespace
 
-std::string generateLayerCode(const FrameSetup& frame) {
+std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace) {
     std::string bounded, unbounded;
     std::vector<int> interleaved;
     for (std::size_t k = 0; k < frame.layers.size(); ++k) {
@@ -86,13 +86,17 @@ std::string generateLayerCode(const FrameSetup& frame) {
                 if (frame.compositing == Compositing::Interleaved) {
                     interleaved.push_back(static_cast<int>(k));
                 } else {
+                    const bool skip = k < skipEmptySpace.size() && skipEmptySpace[k];
                     unbounded += "    merge(m, cloudLayer(" + i + ", direction, tEnd, " + masked + ", " +
-                                 literal(l.cloudLighting) + "));\n";
+                                 literal(l.cloudLighting) + ", " + literal(skip) + "));\n";
                 }
                 break;
-            default:
-                unbounded += "    merge(m, alongRayLayer(" + i + ", direction, tEnd, " + modeMacro(l.mode) + ", " + masked + "));\n";
+            default: {
+                const bool skip = k < skipEmptySpace.size() && skipEmptySpace[k];
+                unbounded += "    merge(m, alongRayLayer(" + i + ", direction, tEnd, " + modeMacro(l.mode) + ", " + masked + ", " +
+                             literal(skip) + "));\n";
                 break;
+            }
         }
     }
     std::string code;

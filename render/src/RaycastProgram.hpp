@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "bauvox/render/FrameSetup.hpp"
 
@@ -11,6 +12,10 @@ namespace bauvox::render {
 /// index, mode, whether masks apply, lighting), so the compiler builds a loop per layer for exactly
 /// its mode with constant sampler indices: what VoluViz does by compiling its scene graph to GLSL.
 /// Frames with the same configuration give the same text, which keys the renderer's program cache.
-std::string generateLayerCode(const FrameSetup& frame);
+///
+/// @p skipEmptySpace[k] (missing: false) compiles layer k (cloud, maximum, minimum) with empty-space
+/// skipping: a check per sample of the block's value range, which pays off for clouds only where the
+/// transfer function leaves enough of the volume transparent, so the renderer decides per frame.
+std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace = {});
 
 }  // namespace bauvox::render

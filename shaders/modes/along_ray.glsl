@@ -4,16 +4,30 @@
 
 /// `mode` and `masked` are compile-time constants at every call (the generated per-frame code),
 /// so each layer's loop is compiled for its own mode, with the mask tests only where needed.
-vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked) {
+/// `skipEmpty` (a literal, maximum and minimum only): leave out blocks that cannot beat the extreme.
+vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked, bool skipEmpty) {
     float len = s.t1 - s.t0;
     int n = sampleCount(len);
     float sum = 0.0;
     float weightSum = 0.0;
     const float largest = 3.402823e38;
     float extreme = mode == MODE_MINIMUM ? largest : -largest;
+    const bool skips = skipEmpty && (mode == MODE_MAXIMUM || mode == MODE_MINIMUM);
+    vec3 inverseDirection = 1.0 / safeDirection(s.direction);
+    ivec3 blocks = skips ? textureSize(u_blockRanges[i], 0) : ivec3(1);
     for (int k = 0; k < n; ++k) {
         float t, w;
         sampleLayout(s.t0, len, k, n, t, w);
+        if (skips) {
+            // Empty-space skipping: a block where no sample can beat the running extreme is left
+            // out (the result is the same; the CPU reference samples everything).
+            ivec3 block = skipBlockAt(s, blocks, t);
+            vec2 range = texelFetch(u_blockRanges[i], block, 0).xy;
+            if (mode == MODE_MAXIMUM ? range.y <= extreme : range.x >= extreme) {
+                k = lastSampleInBlock(s, inverseDirection, block, k, n);
+                continue;
+            }
+        }
         float v;
         if (!keptValue(i, s, direction, t, masked, v)) continue;
         sum += v * w;

@@ -28,14 +28,25 @@ vec4 cloudSample(int i, Segment s, vec3 direction, float t, float w, bool masked
     return vec4(c * a, a);
 }
 
-vec4 integrateCloud(int i, Segment s, vec3 direction, bool masked, bool lighting) {
+/// `skipEmpty` (a literal): leave out blocks the transfer function makes transparent.
+vec4 integrateCloud(int i, Segment s, vec3 direction, bool masked, bool lighting, bool skipEmpty) {
     float len = s.t1 - s.t0;
     int n = sampleCount(len);
     vec3 sum = vec3(0.0);
     float transmittance = 1.0;
+    vec3 inverseDirection = 1.0 / safeDirection(s.direction);
+    ivec3 blocks = skipEmpty ? textureSize(u_blockRanges[i], 0) : ivec3(1);
     for (int k = 0; k < n && transmittance > 1.0 - CLOUD_OPAQUE; ++k) {
         float t, w;
         sampleLayout(s.t0, len, k, n, t, w);
+        // Empty-space skipping: blocks the transfer function makes transparent add nothing.
+        if (skipEmpty) {
+            ivec3 block = skipBlockAt(s, blocks, t);
+            if (transparentRange(i, texelFetch(u_blockRanges[i], block, 0).xy)) {
+                k = lastSampleInBlock(s, inverseDirection, block, k, n);
+                continue;
+            }
+        }
         vec4 c = cloudSample(i, s, direction, t, w, masked, lighting);
         sum += transmittance * c.rgb;
         transmittance *= 1.0 - c.a;

@@ -25,9 +25,15 @@ layout(std140, binding = 0) uniform LayerBlock {
     Layer u_layers[MAX_LAYERS];
 };
 
-layout(binding = 2) uniform sampler2D u_transferFunctions;  // one row per layer
+layout(binding = 2) uniform sampler1DArray u_transferFunctions;  // one table per layer (array layer i)
 layout(binding = 3) uniform sampler3D u_volumes[MAX_LAYERS];
 layout(binding = 3 + MAX_LAYERS) uniform sampler3D u_gradients[MAX_LAYERS];
+// Per block of SKIP_BLOCK^3 cells: the smallest and largest data value any sample in it can take
+// (blockRanges in GlRenderer.cpp). Bound only for the modes that skip (maximum, minimum).
+layout(binding = 3 + 2 * MAX_LAYERS) uniform sampler3D u_blockRanges[MAX_LAYERS];
+// Per layer (array layer i) and transfer-table entry j: the first entry at or after j whose opacity
+// is not zero (TRANSFER_TABLE_SIZE if none), so a range of entries is transparent in one fetch.
+layout(binding = 3 + 3 * MAX_LAYERS) uniform sampler1DArray u_opaqueFrom;
 
 bool layerHas(int i, int flag) { return (u_layers[i].info.y & flag) != 0; }
 
@@ -98,7 +104,7 @@ vec3 sampleGradient(int i, vec3 q) {
 vec4 transfer(int i, float v) {
     float x = clamp((v - u_layers[i].valueMap.y) * u_layers[i].valueMap.z, 0.0, 1.0);
     float u = (x * float(TRANSFER_TABLE_SIZE - 1) + 0.5) / float(TRANSFER_TABLE_SIZE);
-    return texture(u_transferFunctions, vec2(u, (float(i) + 0.5) / float(MAX_LAYERS)));
+    return texture(u_transferFunctions, vec2(u, float(i)));
 }
 
 /// Sample k of n along a segment of the given length: its distance and weight. Samples sit in the
@@ -111,4 +117,32 @@ void sampleLayout(float t0, float len, int k, int n, out float t, out float w) {
 /// Samples along a segment: ceil(length / step), at least 1, at most MAX_SAMPLES.
 int sampleCount(float len) {
     return min(max(1, int(ceil(len / u_step))), MAX_SAMPLES);
+}
+
+// Empty-space skipping (maximum, minimum, cloud): the ray is walked in blocks of SKIP_BLOCK^3 cells
+// whose value range tells whether any of their samples can matter.
+
+/// The block holding the sample at distance t (`blocks`: the size of the range grid).
+ivec3 skipBlockAt(Segment s, ivec3 blocks, float t) {
+    return clamp(ivec3((s.origin + t * s.direction) * (1.0 / SKIP_BLOCK)), ivec3(0), blocks - 1);
+}
+
+/// The index of the last sample before the first one beyond @p block's exit, for a loop that
+/// continues with k + 1. Samples sit at t0 + (k + 0.5) step; the last one of the segment (its
+/// step is shorter) is always taken, and the loop always moves on by at least one sample.
+int lastSampleInBlock(Segment s, vec3 inverseDirection, ivec3 block, int k, int n) {
+    vec3 lo = vec3(block) * SKIP_BLOCK;
+    vec3 far = max((lo - s.origin) * inverseDirection, (lo + SKIP_BLOCK - s.origin) * inverseDirection);
+    float tExit = min(min(far.x, far.y), far.z);
+    int next = int(floor((tExit - s.t0) * (1.0 / u_step) - 0.5)) + 1;
+    return max(k, min(next, n - 1) - 1);
+}
+
+/// True if layer i's transfer function is fully transparent over the data values [range.x, range.y]
+/// (an empty range, a block of only NaN, is transparent too).
+bool transparentRange(int i, vec2 range) {
+    vec2 x = clamp((range - u_layers[i].valueMap.y) * u_layers[i].valueMap.z, 0.0, 1.0) * float(TRANSFER_TABLE_SIZE - 1);
+    int first = int(floor(x.x));
+    int last = int(ceil(x.y));
+    return texelFetch(u_opaqueFrom, ivec2(first, i), 0).r > float(last);
 }

@@ -94,6 +94,62 @@ TEST_F(GlRendererTest, CloudMatchesTheReference) {
     }
 }
 
+TEST_F(GlRendererTest, EmptySpaceSkippingChangesNothing) {
+    // Cloud: a blob whose transfer function is transparent below 0.3, so the outer blocks are
+    // skipped; lit and unlit, several steps (block exits fall between samples differently).
+    auto blob = test::fieldVolume([](const glm::dvec3& q) { return std::exp(-6.0 * glm::dot(q - glm::dvec3(0.2, 0, 0), q - glm::dvec3(0.2, 0, 0))); });
+    VolumeLayer cloud = test::probeLayer("blob", RenderMode::Cloud, 0.0, 1.0);
+    cloud.transferFunction = TransferFunction::preset("viridis");
+    cloud.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.3, 0.0}, {0.32, 0.4}, {1.0, 0.5}});  // a sharp edge
+    cloud.surface.material = Material{{1, 1, 1}, 1.0, 0.4, 0.8, 0.3, 16.0};
+    for (bool lighting : {false, true}) {
+        for (double step : {0.01, 0.023}) {
+            cloud.cloud = CloudSettings{lighting, 0.05};
+            SceneData s = sphereScene(cloud, blob);
+            s.scene.render.stepSize = step;
+            const FrameSetup f = prepareFrame(s);
+            const Image gl = renderGl(f);
+            ASSERT_EQ(renderer_->lastEmptySpaceSkipping().size(), 1u);
+            EXPECT_TRUE(renderer_->lastEmptySpaceSkipping()[0]) << "most blocks are transparent: skipping is on";
+            EXPECT_EQ(gl.rgba, renderGlWithoutSkipping(f).rgba) << "skipping leaves out only samples that add nothing";
+            test::expectMatchesReference(gl, f, 1.0, 0, 0.02);
+            EXPECT_GT(test::distinctColours(gl), 50u);
+        }
+    }
+    // A wall of data starting one voxel past the third block (index 25 -> 26, x = 0.25 -> 0.3): a
+    // ray skipping even a little too far past that block loses the wall's front.
+    auto wall = test::fieldVolume([](const glm::dvec3& q) { return q.x >= 0.3 - 1e-9 ? 1.0 : 0.0; });
+    cloud.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.1, 0.6}, {1.0, 0.6}});
+    {
+        const FrameSetup f = prepareFrame(sphereScene(cloud, wall));
+        const Image gl = renderGl(f);
+        EXPECT_TRUE(renderer_->lastEmptySpaceSkipping()[0]);
+        EXPECT_EQ(gl.rgba, renderGlWithoutSkipping(f).rgba);
+        test::expectMatchesReference(gl, f, 1.0, 0, 0.02);
+    }
+    // A transfer function opaque everywhere: nothing to skip, so no check per sample.
+    cloud.transferFunction.setOpacityKnots({{0.0, 0.01}, {1.0, 0.3}});
+    renderGl(prepareFrame(sphereScene(cloud, blob)));
+    EXPECT_FALSE(renderer_->lastEmptySpaceSkipping()[0]);
+
+    // Maximum and minimum: a faint bright spot far behind a large dim one, and a dark dip, so rays
+    // skip the blocks that cannot beat what they have and must still find the spot.
+    auto spots = test::fieldVolume([](const glm::dvec3& q) {
+        return 0.6 * std::exp(-4.0 * glm::dot(q, q)) + 0.9 * std::exp(-40.0 * glm::dot(q - glm::dvec3(0.6, 0.5, -0.3), q - glm::dvec3(0.6, 0.5, -0.3))) -
+               0.5 * std::exp(-30.0 * glm::dot(q + glm::dvec3(0.5, 0.4, 0.2), q + glm::dvec3(0.5, 0.4, 0.2)));
+    });
+    for (RenderMode mode : {RenderMode::Maximum, RenderMode::Minimum}) {
+        VolumeLayer layer = test::probeLayer("spots", mode, -0.5, 1.0);
+        layer.transferFunction = TransferFunction::preset("jet");
+        const FrameSetup f = prepareFrame(sphereScene(layer, spots));
+        const Image gl = renderGl(f);
+        EXPECT_TRUE(renderer_->lastEmptySpaceSkipping()[0]);
+        EXPECT_EQ(gl.rgba, renderGlWithoutSkipping(f).rgba) << "skipping leaves out only samples that cannot win";
+        test::expectMatchesReference(gl, f, 0.5, 3);
+        EXPECT_GT(test::distinctColours(gl), 50u);
+    }
+}
+
 TEST_F(GlRendererTest, ConditionsAndClippingMatchTheReference) {
     auto a = test::sphereVolume();
     auto b = test::fieldVolume([](const glm::dvec3& q) { return q.z; }, "height");

@@ -41,6 +41,14 @@ protected:
         return renderer_->readImage();
     }
 
+    /// The frame drawn with empty-space skipping off (then on again), to show skipping changes nothing.
+    static Image renderGlWithoutSkipping(const render::FrameSetup& f) {
+        renderer_->setEmptySpaceSkipping(false);
+        Image image = renderGl(f);
+        renderer_->setEmptySpaceSkipping(true);
+        return image;
+    }
+
     static inline std::unique_ptr<render::EglContext> context_;
     static inline std::unique_ptr<render::GlRenderer> renderer_;
     static inline std::string unavailable_;

@@ -53,6 +53,14 @@ public:
     /// The GL framebuffer name holding the last frame's colour (attachment 0), for blitting.
     unsigned resultFramebuffer() const noexcept;
 
+    /// Empty-space skipping (on by default): maximum and minimum layers leave out blocks of the
+    /// volume that cannot beat a ray's running extreme, cloud layers blocks their transfer function
+    /// makes transparent (chosen per frame: only when at least a quarter of the blocks are). The
+    /// picture is the same either way; off is for comparisons.
+    void setEmptySpaceSkipping(bool enabled) noexcept;
+    /// Per layer of the last frame: whether it was drawn with empty-space skipping.
+    const std::vector<bool>& lastEmptySpaceSkipping() const noexcept;
+
     /// Turns GPU timer queries on or off (they make render() wait for the GPU).
     void setTimingEnabled(bool enabled) noexcept;
     PassTimings lastTimings() const noexcept;
