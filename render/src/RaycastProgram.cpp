@@ -43,7 +43,7 @@ std::string interleavedClouds(const FrameSetup& frame, const std::vector<int>& c
         const std::string n = std::to_string(i);
         const LayerSetup& l = frame.layers[static_cast<std::size_t>(i)];
         code += "        if (p" + n + " && t >= s" + n + ".t0 && t <= s" + n + ".t1) addCloudSample(c, cloudSample(" + n +
-                ", s" + n + ", direction, t, w, " + literal(isMasked(l)) + ", " + literal(l.cloudLighting) + "));\n";
+                ", s" + n + ", direction, t, w, " + literal(isMasked(l)) + ", " + literal(l.cloudLighting) + ", false));\n";
     }
     code += R"(        float a = 1.0 - c.keep;
         if (a <= 0.0) continue;

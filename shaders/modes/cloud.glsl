@@ -10,13 +10,15 @@
 
 const float CLOUD_OPAQUE = 0.995;  // early ray termination
 
-/// One cloud sample of layer i at distance t weighted by path length w: premultiplied colour and opacity.
-vec4 cloudSample(int i, Segment s, vec3 direction, float t, float w, bool masked, bool lighting) {
+/// One cloud sample of layer i at distance t weighted by path length w: premultiplied colour and
+/// opacity. `fullStep` (a literal) says w is u_step: no pow() then, which matters because a GPU
+/// without real branches (llvmpipe) would otherwise evaluate the pow for every sample.
+vec4 cloudSample(int i, Segment s, vec3 direction, float t, float w, bool masked, bool lighting, bool fullStep) {
     float v;
     if (!keptValue(i, s, direction, t, masked, v)) return vec4(0.0);
     vec4 tf = transfer(i, v);
     if (tf.a <= 0.0) return vec4(0.0);
-    float a = w == u_step ? tf.a : 1.0 - pow(1.0 - min(tf.a, 1.0), w / u_step);
+    float a = fullStep || w == u_step ? tf.a : 1.0 - pow(1.0 - min(tf.a, 1.0), w / u_step);
     vec3 c = tf.rgb;
     if (lighting) {
         vec3 q = s.origin + t * s.direction;
@@ -36,9 +38,9 @@ vec4 integrateCloud(int i, Segment s, vec3 direction, bool masked, bool lighting
     float transmittance = 1.0;
     vec3 inverseDirection = 1.0 / safeDirection(s.direction);
     ivec3 blocks = skipEmpty ? textureSize(u_blockRanges[i], 0) : ivec3(1);
-    for (int k = 0; k < n && transmittance > 1.0 - CLOUD_OPAQUE; ++k) {
-        float t, w;
-        sampleLayout(s.t0, len, k, n, t, w);
+    // Every sample but the last spans a whole step (sampleLayout); the last one follows the loop.
+    for (int k = 0; k < n - 1 && transmittance > 1.0 - CLOUD_OPAQUE; ++k) {
+        float t = s.t0 + float(k) * u_step + 0.5 * u_step;
         // Empty-space skipping: blocks the transfer function makes transparent add nothing.
         if (skipEmpty) {
             ivec3 block = skipBlockAt(s, blocks, t);
@@ -47,7 +49,14 @@ vec4 integrateCloud(int i, Segment s, vec3 direction, bool masked, bool lighting
                 continue;
             }
         }
-        vec4 c = cloudSample(i, s, direction, t, w, masked, lighting);
+        vec4 c = cloudSample(i, s, direction, t, u_step, masked, lighting, true);
+        sum += transmittance * c.rgb;
+        transmittance *= 1.0 - c.a;
+    }
+    if (transmittance > 1.0 - CLOUD_OPAQUE) {
+        float t, w;
+        sampleLayout(s.t0, len, n - 1, n, t, w);
+        vec4 c = cloudSample(i, s, direction, t, w, masked, lighting, false);
         sum += transmittance * c.rgb;
         transmittance *= 1.0 - c.a;
     }
