@@ -40,6 +40,9 @@ nearest bounded hit) per second at the median frame time.
   --frames N      timed frames (default 16)
   --warmup K      untimed frames first (default 2)
   --azimuth DEG   orbit per frame, degrees (default 1)
+  --no-skipping   turn empty-space skipping off (the picture is the same; for comparisons)
+
+"empty_space_skipping" lists, per layer, whether its rays skipped empty blocks in the last frame.
 )";
 
 double median(std::vector<double> v) {
@@ -81,6 +84,7 @@ int runBench(std::vector<std::string> raw) {
     const int frames = parseCount(args.option("frames"), 16, "--frames", 1);
     const int warmup = parseCount(args.option("warmup"), 2, "--warmup", 1);
     const auto azimuthText = args.option("azimuth");
+    const bool noSkipping = args.flag("no-skipping");
     const SceneOverrides overrides = SceneOverrides::parse(args);
     const auto positional = args.positionals(1, "SCENE argument");
     double azimuth = 1.0;
@@ -103,6 +107,7 @@ int runBench(std::vector<std::string> raw) {
     render::EglContext context;
     render::GlRenderer renderer;
     renderer.setTimingEnabled(true);
+    renderer.setEmptySpaceSkipping(!noSkipping);
     using Clock = std::chrono::steady_clock;
     double firstMs = 0.0;
     for (int k = 0; k < warmup; ++k) {
@@ -134,6 +139,7 @@ int runBench(std::vector<std::string> raw) {
     out["passes"] = {{"mesh", median(mesh)}, {"volume", median(volume)}};
     out["first_ms"] = firstMs;
     out["layers"] = base.layers.size();
+    out["empty_space_skipping"] = renderer.lastEmptySpaceSkipping();
     out["renderer"] = context.description();
     std::printf("%s\n", out.dump().c_str());
     return 0;

@@ -2,6 +2,10 @@
 // along the segment), maximum, minimum and average, each followed by the transfer function.
 // Mirrors integrateAlongRay in ReferenceRenderer.cpp. NaN and hidden samples carry no data.
 
+/// Samples per block check in the maximum and minimum loops: on a GPU without real branches
+/// (llvmpipe) the check costs about a third of a sample, so it is made once per group of samples.
+const int SAMPLES_PER_CHECK = 4;
+
 /// `mode` and `masked` are compile-time constants at every call (the generated per-frame code),
 /// so each layer's loop is compiled for its own mode, with the mask tests only where needed.
 /// `skipEmpty` (a literal, maximum and minimum only): leave out blocks that cannot beat the extreme.
@@ -12,27 +16,46 @@ vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked, 
     float weightSum = 0.0;
     const float largest = 3.402823e38;
     float extreme = mode == MODE_MINIMUM ? largest : -largest;
-    const bool skips = skipEmpty && (mode == MODE_MAXIMUM || mode == MODE_MINIMUM);
-    vec3 inverseDirection = 1.0 / safeDirection(s.direction);
-    ivec3 blocks = skips ? textureSize(u_blockRanges[i], 0) : ivec3(1);
-    for (int k = 0; k < n; ++k) {
-        float t, w;
-        sampleLayout(s.t0, len, k, n, t, w);
-        if (skips) {
-            // Empty-space skipping: a block where no sample can beat the running extreme is left
-            // out (the result is the same; the CPU reference samples everything).
+    if (skipEmpty && (mode == MODE_MAXIMUM || mode == MODE_MINIMUM)) {
+        // Empty-space skipping: a block where no sample can beat the running extreme is left out
+        // (the result is the same; the CPU reference samples everything). Samples k < n - 1 span
+        // whole steps (sampleLayout); the shorter last one follows the loop.
+        vec3 inverseDirection = 1.0 / safeDirection(s.direction);
+        ivec3 blocks = textureSize(u_blockRanges[i], 0);
+        int k = 0;
+        while (k < n - 1) {
+            float t = s.t0 + float(k) * u_step + 0.5 * u_step;
             ivec3 block = skipBlockAt(s, blocks, t);
             vec2 range = texelFetch(u_blockRanges[i], block, 0).xy;
             if (mode == MODE_MAXIMUM ? range.y <= extreme : range.x >= extreme) {
-                k = lastSampleInBlock(s, inverseDirection, block, k, n);
+                k = lastSampleInBlock(s, inverseDirection, block, k, n) + 1;
                 continue;
             }
+            for (int j = 0; j < SAMPLES_PER_CHECK; ++j) {
+                float v;
+                if (k + j < n - 1 && keptValue(i, s, direction, s.t0 + float(k + j) * u_step + 0.5 * u_step, masked, v)) {
+                    weightSum += u_step;
+                    extreme = mode == MODE_MINIMUM ? min(extreme, v) : max(extreme, v);
+                }
+            }
+            k += SAMPLES_PER_CHECK;
         }
-        float v;
-        if (!keptValue(i, s, direction, t, masked, v)) continue;
-        sum += v * w;
-        weightSum += w;
-        extreme = mode == MODE_MINIMUM ? min(extreme, v) : max(extreme, v);
+        float t, w, v;
+        sampleLayout(s.t0, len, n - 1, n, t, w);
+        if (keptValue(i, s, direction, t, masked, v)) {
+            weightSum += w;
+            extreme = mode == MODE_MINIMUM ? min(extreme, v) : max(extreme, v);
+        }
+    } else {
+        for (int k = 0; k < n; ++k) {
+            float t, w;
+            sampleLayout(s.t0, len, k, n, t, w);
+            float v;
+            if (!keptValue(i, s, direction, t, masked, v)) continue;
+            sum += v * w;
+            weightSum += w;
+            extreme = mode == MODE_MINIMUM ? min(extreme, v) : max(extreme, v);
+        }
     }
     if (!(weightSum > 0.0)) return vec4(0.0);
     float value = extreme;
