@@ -186,6 +186,13 @@ void uploadBlockRanges(const Volume& volume, std::size_t step, VolumeTexture& ou
 /// (measured on llvmpipe: about a third more time per sample when nothing is skipped).
 constexpr double kSkipWorthwhileShare = 0.25;
 
+/// Maximum and minimum layers skip on volumes of at least this many voxels: the blocks that cannot
+/// beat a ray's extreme come after it has met the volume's high values, so the saving grows with the
+/// length of the rays while the check costs the same per sample. Measured on llvmpipe at 512 x 512
+/// (docs/performance.md): 10-15% faster on a 256^3 volume, about 5% on 128^3, 10% slower on the
+/// ventilated room's 99 x 79 x 59.
+constexpr std::uint64_t kSkipWorthwhileVoxels = 2'000'000;
+
 /// The share of @p tex's blocks that @p layer's transfer table makes fully transparent (the CPU
 /// mirror of transparentRange in shaders/raycast/layers.glsl; @p opaqueFrom is the layer's row).
 double transparentBlockShare(const VolumeTexture& tex, const LayerSetup& layer, const float* opaqueFrom) {
@@ -514,7 +521,7 @@ struct GlRenderer::Impl {
         for (std::size_t i = 0; i < frame.layers.size() && emptySpaceSkipping; ++i) {
             const LayerSetup& l = frame.layers[i];
             if (l.mode == RenderMode::Maximum || l.mode == RenderMode::Minimum) {
-                skipEmptySpace[i] = true;  // pays on every volume measured (docs/performance.md)
+                skipEmptySpace[i] = l.volume->voxelCount() >= kSkipWorthwhileVoxels;
             } else if (l.mode == RenderMode::Cloud) {
                 const VolumeTexture& tex = volumes.at({l.volume.get(), l.timeStep});
                 skipEmptySpace[i] = transparentBlockShare(tex, l, opaqueFrom.data() + i * kTransferTableSize) >= kSkipWorthwhileShare;

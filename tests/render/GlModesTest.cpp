@@ -134,10 +134,19 @@ TEST_F(GlRendererTest, EmptySpaceSkippingChangesNothing) {
 
     // Maximum and minimum: a faint bright spot far behind a large dim one, and a dark dip, so rays
     // skip the blocks that cannot beat what they have and must still find the spot.
-    auto spots = test::fieldVolume([](const glm::dvec3& q) {
-        return 0.6 * std::exp(-4.0 * glm::dot(q, q)) + 0.9 * std::exp(-40.0 * glm::dot(q - glm::dvec3(0.6, 0.5, -0.3), q - glm::dvec3(0.6, 0.5, -0.3))) -
-               0.5 * std::exp(-30.0 * glm::dot(q + glm::dvec3(0.5, 0.4, 0.2), q + glm::dvec3(0.5, 0.4, 0.2)));
-    });
+    // 129^3 voxels: maximum and minimum skip only on volumes of 2 million voxels or more.
+    auto spots = test::constantVolume({129, 129, 129}, 0.0f, 2.0 / 128.0, glm::dvec3(-1.0));
+    {
+        auto values = spots->mutableValues<float>();
+        for (std::uint64_t z = 0; z < 129; ++z)
+            for (std::uint64_t y = 0; y < 129; ++y)
+                for (std::uint64_t x = 0; x < 129; ++x) {
+                    const glm::dvec3 q = glm::dvec3(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)) * (2.0 / 128.0) - 1.0;
+                    const glm::dvec3 a = q - glm::dvec3(0.6, 0.5, -0.3), b = q + glm::dvec3(0.5, 0.4, 0.2);
+                    values[spots->linearIndex(x, y, z)] = static_cast<float>(0.6 * std::exp(-4.0 * glm::dot(q, q)) + 0.9 * std::exp(-40.0 * glm::dot(a, a)) -
+                                                                            0.5 * std::exp(-30.0 * glm::dot(b, b)));
+                }
+    }
     for (RenderMode mode : {RenderMode::Maximum, RenderMode::Minimum}) {
         VolumeLayer layer = test::probeLayer("spots", mode, -0.5, 1.0);
         layer.transferFunction = TransferFunction::preset("jet");

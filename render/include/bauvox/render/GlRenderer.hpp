@@ -54,9 +54,10 @@ public:
     unsigned resultFramebuffer() const noexcept;
 
     /// Empty-space skipping (on by default): maximum and minimum layers leave out blocks of the
-    /// volume that cannot beat a ray's running extreme, cloud layers blocks their transfer function
-    /// makes transparent (chosen per frame: only when at least a quarter of the blocks are). The
-    /// picture is the same either way; off is for comparisons.
+    /// volume that cannot beat a ray's running extreme (on volumes of 2 million voxels or more),
+    /// cloud layers blocks their transfer function makes transparent (chosen per frame: only when
+    /// at least a quarter of the blocks are). The picture is the same either way; off is for
+    /// comparisons.
     void setEmptySpaceSkipping(bool enabled) noexcept;
     /// Per layer of the last frame: whether it was drawn with empty-space skipping.
     const std::vector<bool>& lastEmptySpaceSkipping() const noexcept;
