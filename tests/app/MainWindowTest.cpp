@@ -3,6 +3,10 @@
 // cursor, and `bauvox view --screenshot`.
 
 #include <QComboBox>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMimeData>
+#include <QUrl>
 #include <QLineEdit>
 
 #include <atomic>
@@ -270,7 +274,16 @@ TEST(BackgroundTask, ErrorsArriveOnTheGuiThread) {
 
 TEST_F(MainWindowTest, DroppingASceneFileOpensIt) {
     EXPECT_TRUE(window_->acceptDrops());
-    window_->openFiles({sampleScene()});
+    // The events a file manager's drag and drop delivers: enter (accepted for files), then drop.
+    QMimeData mime;
+    mime.setUrls({QUrl::fromLocalFile(QString::fromStdString(sampleScene().string()))});
+    const QPoint at(window_->width() / 3, window_->height() / 2);
+    QDragEnterEvent enter(at, Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(window_.get(), &enter);
+    EXPECT_TRUE(enter.isAccepted()) << "a dragged file is welcome";
+    QDropEvent drop(QPointF(at), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(window_.get(), &drop);
+    EXPECT_TRUE(drop.isAccepted());
     waitUntilIdle();
     EXPECT_EQ(document().filePath(), fs::absolute(sampleScene()).lexically_normal());
     EXPECT_EQ(document().scene().volumes.size(), 2u);
