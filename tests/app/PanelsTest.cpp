@@ -8,11 +8,13 @@
 #include <QListWidget>
 #include <QPushButton>
 #include <QTimer>
+#include <QToolButton>
 #include <QTreeWidget>
 
 #include <glm/trigonometric.hpp>
 
 #include "ViewerFixture.hpp"
+#include "bauvox/importers/VdbFile.hpp"
 #include "viewer/panels/ClippingPanel.hpp"
 #include "viewer/panels/ColourPanel.hpp"
 #include "viewer/panels/GlobalPanels.hpp"
@@ -320,3 +322,60 @@ TEST_F(PanelsTest, UndoAndRedoRestoreParameterChanges) {
     EXPECT_EQ(document().scene(), changed);
     expectViewMatchesReference();
 }
+
+TEST_F(PanelsTest, PlayingATimeSeriesStepsThroughItInALoopAndStops) {
+    openSample();
+    // A three-step series inside the room: a blob moving along x from step to step.
+    test::TempDir dir;
+    Volume series({24, 20, 16}, ScalarType::Float32, 3);
+    for (std::size_t step = 0; step < 3; ++step) {
+        const auto values = series.mutableValues<float>(step);
+        for (std::uint64_t z = 0; z < 16; ++z)
+            for (std::uint64_t y = 0; y < 20; ++y)
+                for (std::uint64_t x = 0; x < 24; ++x) {
+                    const double dx = static_cast<double>(x) - 5.0 - 6.0 * static_cast<double>(step), dy = static_cast<double>(y) - 10.0,
+                                 dz = static_cast<double>(z) - 8.0;
+                    values[series.linearIndex(x, y, z)] = static_cast<float>(std::exp(-(dx * dx + dy * dy + dz * dz) / 8.0));
+                }
+    }
+    series.setName("series");
+    series.setSpacing(glm::dvec3(0.1));
+    series.setOrigin(glm::dvec3(1.0, 1.0, 0.5));
+    series.setTimes({0.0, 60.0, 120.0});
+    const Volume* volumes[] = {&series};
+    importers::writeVdb(dir.path() / "series.vdb", volumes, "test");
+    app::ImportRequest request;
+    request.file = dir.path() / "series.vdb";
+    request.grid = "series";
+    request.layerName = "series";
+    request.mode = RenderMode::Maximum;
+    window_->startImport(request);
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    const std::size_t layer = layerIndex("series");
+    auto* shader = qobject_cast<app::ShaderPanel*>(select(ParameterGroup::Shader, layer));
+    ASSERT_NE(shader, nullptr);
+    EXPECT_EQ(shader->timeStepBox()->maximum(), 2);
+    ASSERT_TRUE(shader->playButton()->isEnabled());
+    const Image first = viewImage();
+
+    shader->playButton()->setChecked(true);
+    std::vector<std::size_t> seen{document().scene().volumes[layer].timeStep};
+    EXPECT_TRUE(QTest::qWaitFor([&] {
+        const std::size_t step = document().scene().volumes[layer].timeStep;
+        if (step != seen.back()) seen.push_back(step);
+        return seen.size() >= 5;
+    }, 20 * app::ShaderPanel::kPlayIntervalMs));
+    shader->playButton()->setChecked(false);
+    EXPECT_EQ(seen, (std::vector<std::size_t>{0, 1, 2, 0, 1})) << "step by step, in a loop";
+    const std::size_t stopped = document().scene().volumes[layer].timeStep;
+    QTest::qWait(3 * app::ShaderPanel::kPlayIntervalMs);
+    EXPECT_EQ(document().scene().volumes[layer].timeStep, stopped) << "stopped";
+    EXPECT_EQ(shader->timeStepBox()->value(), static_cast<int>(stopped)) << "the box follows";
+    EXPECT_GT(changeBetween(first, viewImage()), 0.1) << "the view shows the other step";
+    expectViewMatchesReference();
+    // The played steps are one undo step.
+    document().undoStack()->undo();
+    EXPECT_EQ(document().scene().volumes[layer].timeStep, 0u);
+}
+

@@ -15,6 +15,9 @@
 #include <QSignalBlocker>
 #include <QSpinBox>
 #include <QStandardItemModel>
+#include <QStyle>
+#include <QTimer>
+#include <QToolButton>
 
 #include "bauvox/render/FrameSetup.hpp"
 #include "viewer/LayerPlacement.hpp"
@@ -111,13 +114,40 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
     connect(max_, &NumberSlider::valueEdited, this, [this](double, bool dragging) { editRange(dragging); });
 
     timeStep_ = new QSpinBox(this);
+    play_ = new QToolButton(this);
+    play_->setCheckable(true);
+    play_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
+    play_->setToolTip(tr("Play the time steps in a loop"));
+    playTimer_ = new QTimer(this);
+    playTimer_->setInterval(kPlayIntervalMs);
     time_ = new QLabel(this);
     auto* timeRow = new QHBoxLayout;
     timeRow->addWidget(timeStep_);
+    timeRow->addWidget(play_);
     timeRow->addWidget(time_, 1);
     form->addRow(tr("Time step"), timeRow);
     connect(timeStep_, &QSpinBox::valueChanged, this, [this](int step) {
         editLayer(tr("Time step"), [&](VolumeLayer& v) { v.timeStep = static_cast<std::size_t>(step); }, QStringLiteral("time"));
+    });
+    connect(play_, &QToolButton::toggled, this, [this](bool playing) {
+        play_->setIcon(style()->standardIcon(playing ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+        if (playing) {
+            playTimer_->start();
+        } else {
+            playTimer_->stop();
+            document_.sealMerging();  // the played steps are one undo step
+        }
+    });
+    connect(playTimer_, &QTimer::timeout, this, [this] {
+        const int steps = timeStep_->maximum() + 1;
+        if (steps < 2 || !timeStep_->isEnabled()) {
+            play_->setChecked(false);
+            return;
+        }
+        const int next = (timeStep_->value() + 1) % steps;
+        // Interactive edits: the view draws at reduced quality while the steps go by.
+        editLayer(tr("Play the time steps"), [&](VolumeLayer& v) { v.timeStep = static_cast<std::size_t>(next); },
+                  QStringLiteral("time"), true);
     });
 
     scale_ = new QDoubleSpinBox(this);
@@ -199,6 +229,8 @@ void ShaderPanel::showValues() {
     timeStep_->setRange(0, static_cast<int>(steps) - 1);
     timeStep_->setValue(static_cast<int>(l->timeStep));
     timeStep_->setEnabled(steps > 1);
+    play_->setEnabled(steps > 1);
+    if (steps < 2) play_->setChecked(false);
     time_->setText(volume && l->timeStep < volume->times().size()
                        ? tr("t = %1 s of %2 steps").arg(volume->times()[l->timeStep]).arg(steps)
                        : (steps == 1 ? tr("one step") : tr("%1 steps").arg(steps)));

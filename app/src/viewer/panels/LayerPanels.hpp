@@ -9,6 +9,8 @@ class QLabel;
 class QLineEdit;
 class QPushButton;
 class QSpinBox;
+class QTimer;
+class QToolButton;
 
 namespace bauvox::app {
 
@@ -30,6 +32,12 @@ public:
     NumberSlider* rangeMaxSlider() const noexcept { return max_; }
     QCheckBox* dataRangeCheck() const noexcept { return dataRange_; }
     QCheckBox* visibleCheck() const noexcept { return visible_; }
+    QSpinBox* timeStepBox() const noexcept { return timeStep_; }
+    /// Plays the time steps in a loop (VoluViz's animation), kPlayIntervalMs per step.
+    QToolButton* playButton() const noexcept { return play_; }
+
+    /// Time between steps while playing, in milliseconds.
+    static constexpr int kPlayIntervalMs = 500;
 
 protected:
     void showValues() override;
@@ -44,6 +52,8 @@ private:
     NumberSlider* min_;
     NumberSlider* max_;
     QSpinBox* timeStep_;
+    QToolButton* play_;
+    QTimer* playTimer_;
     QLabel* time_;
     QDoubleSpinBox* scale_;
     QLabel* scaleLabel_;
