@@ -64,7 +64,7 @@ struct GlCondition {
 constexpr int kLayerDrawn = 1, kLayerLighting = 2, kLayerSubset = 4;
 
 /// Side of the blocks, in grid cells, whose value ranges let the maximum and minimum modes skip
-/// samples that cannot change the result. Mirrors SKIP_BLOCK in shaders/modes/along_ray.glsl.
+/// samples that cannot change the result; the shaders see it as SKIP_BLOCK (shaders/raycast/layers.glsl).
 constexpr int kSkipBlock = 8;
 
 /// The #defines every shader sees: limits and the RenderMode numbers (MODE_ACCUMULATION, ...).

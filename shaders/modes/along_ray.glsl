@@ -24,7 +24,7 @@ vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked, 
         ivec3 blocks = textureSize(u_blockRanges[i], 0);
         int k = 0;
         while (k < n - 1) {
-            float t = s.t0 + float(k) * u_step + 0.5 * u_step;
+            float t = fullStepSample(s.t0, k);
             ivec3 block = skipBlockAt(s, blocks, t);
             vec2 range = texelFetch(u_blockRanges[i], block, 0).xy;
             if (mode == MODE_MAXIMUM ? range.y <= extreme : range.x >= extreme) {
@@ -33,7 +33,7 @@ vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked, 
             }
             for (int j = 0; j < SAMPLES_PER_CHECK; ++j) {
                 float v;
-                if (k + j < n - 1 && keptValue(i, s, direction, s.t0 + float(k + j) * u_step + 0.5 * u_step, masked, v)) {
+                if (k + j < n - 1 && keptValue(i, s, direction, fullStepSample(s.t0, k + j), masked, v)) {
                     weightSum += u_step;
                     extreme = mode == MODE_MINIMUM ? min(extreme, v) : max(extreme, v);
                 }

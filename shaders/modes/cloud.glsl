@@ -40,7 +40,7 @@ vec4 integrateCloud(int i, Segment s, vec3 direction, bool masked, bool lighting
     ivec3 blocks = skipEmpty ? textureSize(u_blockRanges[i], 0) : ivec3(1);
     // Every sample but the last spans a whole step (sampleLayout); the last one follows the loop.
     for (int k = 0; k < n - 1 && transmittance > 1.0 - CLOUD_OPAQUE; ++k) {
-        float t = s.t0 + float(k) * u_step + 0.5 * u_step;
+        float t = fullStepSample(s.t0, k);
         // Empty-space skipping: blocks the transfer function makes transparent add nothing.
         if (skipEmpty) {
             ivec3 block = skipBlockAt(s, blocks, t);

@@ -29,7 +29,7 @@ layout(binding = 2) uniform sampler1DArray u_transferFunctions;  // one table pe
 layout(binding = 3) uniform sampler3D u_volumes[MAX_LAYERS];
 layout(binding = 3 + MAX_LAYERS) uniform sampler3D u_gradients[MAX_LAYERS];
 // Per block of SKIP_BLOCK^3 cells: the smallest and largest data value any sample in it can take
-// (blockRanges in GlRenderer.cpp). Bound only for the modes that skip (maximum, minimum).
+// (blockRanges in GlRenderer.cpp). Bound only for the modes that skip (maximum, minimum, cloud).
 layout(binding = 3 + 2 * MAX_LAYERS) uniform sampler3D u_blockRanges[MAX_LAYERS];
 // Per layer (array layer i) and transfer-table entry j: the first entry at or after j whose opacity
 // is not zero (TRANSFER_TABLE_SIZE if none), so a range of entries is transparent in one fetch.
@@ -112,6 +112,12 @@ vec4 transfer(int i, float v) {
 void sampleLayout(float t0, float len, int k, int n, out float t, out float w) {
     w = (k == n - 1) ? len - float(n - 1) * u_step : u_step;
     t = t0 + float(k) * u_step + 0.5 * w;
+}
+
+/// Where sample k < n - 1 sits (a whole step; sampleLayout's t for those, to the last bit), for the
+/// loops that take the shorter last sample apart.
+float fullStepSample(float t0, int k) {
+    return t0 + float(k) * u_step + 0.5 * u_step;
 }
 
 /// Samples along a segment: ceil(length / step), at least 1, at most MAX_SAMPLES.
