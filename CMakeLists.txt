@@ -32,7 +32,9 @@ endif()
 
 # Warnings apply to our targets only (third-party headers are included as SYSTEM by their imported targets).
 add_library(bauvox_warnings INTERFACE)
-target_compile_options(bauvox_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# -Wswitch-enum as an error: a switch over an enum lists every enumerator (no default: catch-all), so
+# a new render mode, kernel or scalar type that a switch forgets does not compile.
+target_compile_options(bauvox_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror=switch-enum)
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

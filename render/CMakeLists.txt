@@ -5,10 +5,14 @@ add_library(bauvox_render STATIC
     src/FrameSetup.cpp
     src/Gradient.cpp
     src/GlRenderer.cpp
+    src/PassPrograms.cpp
+    src/RaycastPass.cpp
     src/RaycastProgram.cpp
     src/RayStatistics.cpp
     src/ReferenceRenderer.cpp
+    src/ShaderInterface.cpp
     src/ShaderLibrary.cpp
+    src/VolumeTextureCache.cpp
     src/gl/ProgramBuilder.cpp
 )
 add_library(bauvox::render ALIAS bauvox_render)

@@ -9,14 +9,14 @@ in vec3 v_position;
 in vec3 v_normal;
 in vec4 v_colour;
 
-layout(location = 1) uniform vec3 u_eye;
-layout(location = 2) uniform vec3 u_towardsLight;
-layout(location = 3) uniform vec3 u_lightTerms;      // light ambient, light diffuse, headlight (0 or 1)
-layout(location = 4) uniform vec4 u_materialTerms;   // ambient, diffuse, specular, shininess
-layout(location = 5) uniform vec4 u_overrideColour;  // rgb, a: 1 to use it instead of the vertex colour
+layout(location = LOC_MESH_EYE) uniform vec3 u_eye;
+layout(location = LOC_MESH_TOWARDS_LIGHT) uniform vec3 u_towardsLight;
+layout(location = LOC_MESH_LIGHT_TERMS) uniform vec3 u_lightTerms;      // light ambient, light diffuse, headlight (0 or 1)
+layout(location = LOC_MESH_MATERIAL_TERMS) uniform vec4 u_materialTerms;   // ambient, diffuse, specular, shininess
+layout(location = LOC_MESH_OVERRIDE_COLOUR) uniform vec4 u_overrideColour;  // rgb, a: 1 to use it instead of the vertex colour
 
-layout(location = 0) out vec4 o_colour;
-layout(location = 1) out float o_distance;
+layout(location = OUT_COLOUR) out vec4 o_colour;
+layout(location = OUT_DISTANCE) out float o_distance;
 
 void main() {
     // Glazing and other see-through surfaces are neither drawn nor end rays; nor are clipped parts.

@@ -1,11 +1,11 @@
 #version 450 core
 // Pass 1: the building mesh. Positions and normals are in building coordinates.
 
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec4 a_colour;
+layout(location = ATTRIB_POSITION) in vec3 a_position;
+layout(location = ATTRIB_NORMAL) in vec3 a_normal;
+layout(location = ATTRIB_COLOUR) in vec4 a_colour;
 
-layout(location = 0) uniform mat4 u_viewProjection;
+layout(location = LOC_MESH_VIEW_PROJECTION) uniform mat4 u_viewProjection;
 
 out vec3 v_position;
 out vec3 v_normal;

@@ -21,11 +21,11 @@
 #include "modes/cross_section.glsl"
 #include "modes/cloud.glsl"
 
-layout(binding = 0) uniform sampler2D u_meshColour;
-layout(binding = 1) uniform sampler2D u_meshDistance;
+layout(binding = UNIT_MESH_COLOUR) uniform sampler2D u_meshColour;
+layout(binding = UNIT_MESH_DISTANCE) uniform sampler2D u_meshDistance;
 
-layout(location = 0) out vec4 o_colour;
-layout(location = 1) out float o_distance;
+layout(location = OUT_COLOUR) out vec4 o_colour;
+layout(location = OUT_DISTANCE) out float o_distance;
 
 /// The merge operator's running sums over the unbounded contributions.
 struct Merge {
@@ -40,7 +40,7 @@ void merge(inout Merge m, vec4 c) {
     m.transmittance *= 1.0 - c.a;
 }
 
-// The per-layer steps the generated code calls. Every `i`, `mode`, `opaque`, `masked`, `lighting` and `skipEmpty`
+// The per-layer steps the generated code calls. Every `i`, `reduction`, `opaque`, `masked`, `lighting` and `skipEmpty`
 // argument there is a literal, so each layer is compiled for its own mode with constant sampler indices.
 
 void boundedBoundary(int i, vec3 direction, inout float tEnd, inout vec3 behind, bool opaque, bool masked) {
@@ -67,9 +67,9 @@ void boundedCrossSection(int i, vec3 direction, inout float tEnd, inout vec3 beh
     }
 }
 
-vec4 alongRayLayer(int i, vec3 direction, float tEnd, int mode, bool masked, bool skipEmpty) {
+vec4 alongRayLayer(int i, vec3 direction, float tEnd, int reduction, bool masked, bool skipEmpty) {
     Segment s;
-    return layerSegment(i, u_eye, direction, tEnd, s) ? integrateAlongRay(i, s, direction, mode, masked, skipEmpty) : vec4(0.0);
+    return layerSegment(i, u_eye, direction, tEnd, s) ? integrateAlongRay(i, s, direction, reduction, masked, skipEmpty) : vec4(0.0);
 }
 
 vec4 transparentLayer(int i, vec3 direction, float tEnd, bool masked) {

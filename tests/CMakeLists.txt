@@ -32,7 +32,9 @@ bauvox_add_test(NAME core_tests LABELS core
         core/HistogramTest.cpp
         core/ImageTest.cpp
         core/MeshTest.cpp
+        core/LayerResolutionTest.cpp
         core/PointCloudTest.cpp
+        core/RenderModeTest.cpp
         core/SceneJsonTest.cpp
         core/SceneRegistrationJsonTest.cpp
         core/SizeLimitsTest.cpp

@@ -48,6 +48,7 @@ int runRender(std::vector<std::string> raw) {
     Scene description = readSceneFile(positional[0]);
     overrides.apply(description);
     const SceneData scene = importers::loadSceneData(description);
+    reportResolvedDefaults(scene);
     const render::FrameSetup frame = render::prepareFrame(scene, width, height);
     Image image;
     std::string renderer;

@@ -2,8 +2,10 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/LayerResolution.hpp"
 
 namespace bauvox::app {
 
@@ -119,6 +121,23 @@ void SceneOverrides::apply(Scene& scene) const {
                 eq == std::string::npos ? std::nullopt : std::optional<double>(parseNumber(item.substr(eq + 1), "--cut"));
             target->cuts[static_cast<std::size_t>(axis[0] - 'x')] = CutPlane{true, position};
             start = end + 1;
+        }
+    }
+}
+
+void reportResolvedDefaults(const SceneData& data) {
+    for (std::size_t i = 0; i < data.scene.volumes.size() && i < data.volumes.size(); ++i) {
+        const VolumeLayer& layer = data.scene.volumes[i];
+        if (!layer.visible) continue;
+        const ResolvedLayer r = resolveLayer(data, i);
+        if (r.automaticCutAxis) {
+            const char axis = static_cast<char>('x' + *r.automaticCutAxis);
+            std::fprintf(stderr, "bauvox: layer \"%s\" has no cut plane enabled: cutting it through the middle across its thinnest axis (%c = %g m)\n",
+                         layer.name.c_str(), axis, r.cutPosition[*r.automaticCutAxis]);
+        }
+        if (traits(layer.mode).uses(kSettingAccumulation) && r.accumulationScaleAutomatic) {
+            std::fprintf(stderr, "bauvox: layer \"%s\": accumulation scale %g 1/m (automatic: the mean along the longest path, %g m, maps the value range)\n",
+                         layer.name.c_str(), r.accumulationScale, 1.0 / r.accumulationScale);
         }
     }
 }

@@ -28,4 +28,9 @@ struct SceneOverrides {
     static const char* help();
 };
 
+/// Tells on stderr which defaults the scene left open for its visible layers and how they were
+/// resolved where a user would otherwise wonder (a cross-section without a cut, an automatic
+/// accumulation scale), one "bauvox: ..." line each.
+void reportResolvedDefaults(const SceneData& data);
+
 }  // namespace bauvox::app

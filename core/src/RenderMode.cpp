@@ -1,48 +1,34 @@
 #include "bauvox/core/RenderMode.hpp"
 
-#include <array>
-#include <utility>
-
 namespace bauvox {
 
 namespace {
-constexpr std::array<std::pair<RenderMode, std::string_view>, 9> kModes{{
-    {RenderMode::Accumulation, "accumulation"},
-    {RenderMode::Maximum, "maximum"},
-    {RenderMode::Minimum, "minimum"},
-    {RenderMode::Average, "average"},
-    {RenderMode::Boundary, "boundary"},
-    {RenderMode::TransparentBoundary, "transparent-boundary"},
-    {RenderMode::CrossSection, "cross-section"},
-    {RenderMode::TransparentOpaqueBoundary, "transparent-opaque-boundary"},
-    {RenderMode::Cloud, "cloud"},
-}};
-constexpr std::array<RenderMode, 9> kAll{RenderMode::Accumulation, RenderMode::Maximum,
-                                         RenderMode::Minimum, RenderMode::Average,
-                                         RenderMode::Boundary, RenderMode::TransparentBoundary,
-                                         RenderMode::CrossSection, RenderMode::TransparentOpaqueBoundary,
-                                         RenderMode::Cloud};
+
+/// The table is indexed by the enum: each entry must sit at its mode's number.
+constexpr bool tableInEnumOrder() {
+    for (std::size_t i = 0; i < kRenderModeTraits.size(); ++i) {
+        if (static_cast<std::size_t>(kRenderModeTraits[i].mode) != i) return false;
+    }
+    return true;
+}
+static_assert(tableInEnumOrder(), "kRenderModeTraits must list the modes in enum order");
+
+constexpr std::array<RenderMode, kRenderModeTraits.size()> allModes() {
+    std::array<RenderMode, kRenderModeTraits.size()> out{};
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = kRenderModeTraits[i].mode;
+    return out;
+}
+constexpr std::array<RenderMode, kRenderModeTraits.size()> kAll = allModes();
+
 }  // namespace
 
-std::string_view renderModeName(RenderMode mode) noexcept {
-    for (const auto& [m, name] : kModes) {
-        if (m == mode) return name;
-    }
-    return "unknown";
-}
-
 std::optional<RenderMode> renderModeFromName(std::string_view name) noexcept {
-    for (const auto& [m, n] : kModes) {
-        if (n == name) return m;
+    for (const RenderModeTraits& t : kRenderModeTraits) {
+        if (t.name == name) return t.mode;
     }
     return std::nullopt;
 }
 
 std::span<const RenderMode> allRenderModes() noexcept { return kAll; }
-
-bool isBounded(RenderMode mode) noexcept {
-    return mode == RenderMode::Boundary || mode == RenderMode::CrossSection ||
-           mode == RenderMode::TransparentOpaqueBoundary;
-}
 
 }  // namespace bauvox

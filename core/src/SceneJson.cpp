@@ -275,7 +275,7 @@ VolumeLayer parseLayer(const Node& node, const fs::path& base) {
         n->allowOnly({"scale"});
         if (auto s = n->find("scale")) {
             layer.accumulation.scale = s->number();
-            if (!(layer.accumulation.scale > 0.0)) s->fail("must be positive");
+            if (!(*layer.accumulation.scale > 0.0)) s->fail("must be positive");
         }
     }
     if (auto n = node.find("surface")) layer.surface = parseSurface(*n);
@@ -451,7 +451,8 @@ ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
         }
         out["transform"] = m;
     }
-    out["accumulation"] = {{"scale", layer.accumulation.scale}};
+    // Without a scale the accumulation is scaled automatically (resolveLayer), so none is written.
+    if (layer.accumulation.scale) out["accumulation"] = {{"scale", *layer.accumulation.scale}};
     // The parameters of the other modes are written when they differ from the defaults, so
     // switching modes keeps them without making every file long.
     const VolumeLayer defaults;

@@ -77,12 +77,35 @@ double Volume::valueAt(std::uint64_t x, std::uint64_t y, std::uint64_t z, std::s
     return visitScalarType(type_, [&]<class T>(T) { return static_cast<double>(values<T>(step)[i]); });
 }
 
+std::optional<ValueRange> Volume::RangeCache::find(std::size_t step) const noexcept {
+    const std::lock_guard lock(mutex_);
+    return step < ranges_.size() ? ranges_[step] : std::nullopt;
+}
+
+void Volume::RangeCache::store(std::size_t step, const ValueRange& range) const noexcept {
+    const std::lock_guard lock(mutex_);
+    try {
+        if (ranges_.size() <= step) ranges_.resize(step + 1);
+        ranges_[step] = range;
+    } catch (const std::bad_alloc&) {
+        // Not cached: the range is computed again next time.
+    }
+}
+
+void Volume::RangeCache::forget(std::optional<std::size_t> step) noexcept {
+    const std::lock_guard lock(mutex_);
+    if (!step) ranges_.clear();
+    else if (*step < ranges_.size()) ranges_[*step].reset();
+}
+
 ValueRange Volume::valueRange(std::size_t step) const noexcept {
+    if (const auto cached = rangeCache_.find(step)) return *cached;
     double lo = std::numeric_limits<double>::infinity();
     double hi = -std::numeric_limits<double>::infinity();
     visitScalarType(type_, [&]<class T>(T) { extendRange(values<T>(step), lo, hi); });
-    if (!(lo <= hi)) return {std::nan(""), std::nan("")};
-    return {lo, hi};
+    const ValueRange range = lo <= hi ? ValueRange{lo, hi} : ValueRange{std::nan(""), std::nan("")};
+    rangeCache_.store(step, range);
+    return range;
 }
 
 ValueRange Volume::valueRange() const noexcept {

@@ -119,7 +119,9 @@ void describeDataset(Walker& w, hid_t dataset, const std::string& path) {
                 break;
             }
             case H5D_COMPACT: d.layout = "compact"; break;
-            default: d.layout = "virtual"; break;
+            case H5D_VIRTUAL: d.layout = "virtual"; break;
+            case H5D_LAYOUT_ERROR:
+            case H5D_NLAYOUTS: d.layout = "unknown"; break;
         }
     }
     d.attributes = readAttributes(dataset);

@@ -91,8 +91,10 @@ std::string typeName(hid_t type, bool* numeric) {
         case H5T_VLEN: return "vlen";
         case H5T_BITFIELD: return "bitfield";
         case H5T_TIME: return "time";
-        default: return "unknown";
+        case H5T_NO_CLASS:
+        case H5T_NCLASSES: return "unknown";
     }
+    return "unknown";
 }
 
 std::vector<std::uint64_t> shapeOf(hid_t space) {

@@ -1,6 +1,7 @@
 #include "bauvox/importers/SceneLoader.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "bauvox/core/Error.hpp"
@@ -8,8 +9,6 @@
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
 #include "bauvox/registration/ControlPointRegistration.hpp"
-#include "bauvox/registration/Estimation.hpp"
-#include "bauvox/registration/GlmConversion.hpp"
 #include "bauvox/registration/RegistrationError.hpp"
 
 namespace bauvox::importers {
@@ -36,18 +35,18 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
                                             std::to_string(layer.timeStep) + " but the volume has " +
                                             std::to_string(volume->timeStepCount()));
         }
+        std::optional<glm::dmat4> placement;
         if (layer.registration) {
-            // The control points place the volume: their estimate replaces the file's own transform.
-            Eigen::Matrix3Xd local, building;
-            registration::toMatrices(layer.registration->points, local, building);
+            // The control points place the volume in place of the file's own transform (which
+            // stays as read: resolveLayer applies the placement).
             try {
-                volume->setLocalToBuilding(
-                    registration::toGlm(registration::estimateTransform(local, building, layer.registration->model)));
+                placement = registration::estimateLocalToBuilding(*layer.registration);
             } catch (const registration::RegistrationError& e) {
                 throw SceneError("volumes[" + std::to_string(i) + "].registration", e.what());
             }
         }
         data.volumes.push_back(std::move(volume));
+        data.placements.push_back(placement);
         reportProgress(progress, static_cast<double>(i + 2) / steps, "loading");
     }
     return data;

@@ -80,7 +80,11 @@ template <class F> void withGridTypeFor(ScalarType type, F&& f) {
         case ScalarType::Float32: return f(openvdb::FloatGrid::create(0.0f));
         case ScalarType::Float64: return f(openvdb::DoubleGrid::create(0.0));
         case ScalarType::UInt32: return f(openvdb::Int64Grid::create(0));
-        default: return f(openvdb::Int32Grid::create(0));
+        case ScalarType::UInt8:
+        case ScalarType::Int8:
+        case ScalarType::UInt16:
+        case ScalarType::Int16:
+        case ScalarType::Int32: return f(openvdb::Int32Grid::create(0));
     }
 }
 

@@ -60,8 +60,14 @@ ScalarType reducedType(io::SampleType type) noexcept {
         case io::SampleType::UInt64:
         case io::SampleType::Int64:
         case io::SampleType::Float64: return ScalarType::Float64;
-        default: return ScalarType::Float32;
+        case io::SampleType::UInt8:
+        case io::SampleType::Int8:
+        case io::SampleType::UInt16:
+        case io::SampleType::Int16:
+        case io::SampleType::Float32:
+        case io::SampleType::Bit: return ScalarType::Float32;
     }
+    return ScalarType::Float32;
 }
 
 void pushBinaryValues(std::span<const std::byte> bytes, io::SampleType type, io::Endian order, std::uint64_t count,

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bauvox/registration/Estimation.hpp"
+#include "bauvox/registration/GlmConversion.hpp"
 #include "bauvox/registration/RegistrationError.hpp"
 
 namespace bauvox::registration {
@@ -56,6 +57,12 @@ void toMatrices(std::span<const ControlPoint> points, Eigen::Matrix3Xd& local, E
         local.col(i) << p.local.x, p.local.y, p.local.z;
         building.col(i) << p.building.x, p.building.y, p.building.z;
     }
+}
+
+glm::dmat4 estimateLocalToBuilding(const LayerRegistration& registration) {
+    Eigen::Matrix3Xd local, building;
+    toMatrices(registration.points, local, building);
+    return toGlm(estimateTransform(local, building, registration.model));
 }
 
 RegistrationResult registerControlPoints(std::span<const ControlPoint> points, RegistrationModel model,

@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/LayerResolution.hpp"
 
 namespace bauvox::render {
 
@@ -18,26 +19,20 @@ glm::vec3 PixelRays::direction(float fragX, float fragY) const noexcept {
     return glm::normalize(forward + (nx * tanHalfFovY * aspect) * right + (ny * tanHalfFovY) * up);
 }
 
-bool isRenderModeSupported(RenderMode mode) noexcept {
-    const auto all = allRenderModes();
-    return std::find(all.begin(), all.end(), mode) != all.end();
-}
-
 namespace {
 
 Box3 sceneBounds(const SceneData& data) {
     Box3 box;
     if (data.mesh) box.extend(data.mesh->bounds());
     for (std::size_t i = 0; i < data.volumes.size() && i < data.scene.volumes.size(); ++i) {
-        const Volume& v = *data.volumes[i];
-        box.extend(v.localBounds().transformed(data.scene.volumes[i].transform * v.localToBuilding()));
+        box.extend(data.volumes[i]->localBounds().transformed(resolveLayer(data, i).localToBuilding));
     }
     return box;
 }
 
-SurfaceSetup surfaceSetup(const SurfaceSettings& s, double defaultThreshold) {
+SurfaceSetup surfaceSetup(const SurfaceSettings& s, double threshold) {
     SurfaceSetup out;
-    out.threshold = static_cast<float>(s.threshold.value_or(defaultThreshold));
+    out.threshold = static_cast<float>(threshold);
     out.colour = glm::vec3(s.material.colour);
     out.opacity = static_cast<float>(s.material.opacity);
     out.terms = glm::vec4(static_cast<float>(s.material.ambient), static_cast<float>(s.material.diffuse),
@@ -46,13 +41,12 @@ SurfaceSetup surfaceSetup(const SurfaceSettings& s, double defaultThreshold) {
 }
 
 bool modeNeedsGradient(const VolumeLayer& layer) {
-    switch (layer.mode) {
-        case RenderMode::Boundary:
-        case RenderMode::TransparentBoundary:
-        case RenderMode::TransparentOpaqueBoundary: return true;
-        case RenderMode::Cloud: return layer.cloud.lighting;
-        default: return false;
+    switch (traits(layer.mode).gradient) {
+        case GradientUse::Never: return false;
+        case GradientUse::Always: return true;
+        case GradientUse::WhenCloudLit: return layer.cloud.lighting;
     }
+    return false;
 }
 
 ClipSetup clipSetup(const Clipping& clipping) {
@@ -155,40 +149,29 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
     for (std::size_t k = 0; k < order.size(); ++k) {
         const VolumeLayer& layer = scene.volumes[order[k]];
         const Volume& volume = *data.volumes[order[k]];
-        const glm::dmat4 localToBuilding = layer.transform * volume.localToBuilding();
-        const glm::dmat4 indexToBuilding = localToBuilding * volume.indexToLocal();
+        const ResolvedLayer resolved = resolveLayer(data, order[k]);
+        const glm::dmat4 indexToBuilding = resolved.localToBuilding * volume.indexToLocal();
         const glm::dmat4 buildingToIndex = glm::inverse(indexToBuilding);
         LayerSetup setup;
         setup.name = layer.name;
         setup.volume = data.volumes[order[k]];
-        setup.timeStep = layer.timeStep;
+        setup.timeStep = resolved.timeStep;
         setup.mode = layer.mode;
         setup.drawn = k < drawnCount;
         setup.buildingToIndex = glm::mat4(buildingToIndex);
-        setup.buildingToLocal = glm::mat4(glm::inverse(localToBuilding));
+        setup.buildingToLocal = glm::mat4(glm::inverse(resolved.localToBuilding));
         setup.normalMatrix = glm::mat3(glm::transpose(glm::dmat3(buildingToIndex)));
         setup.dims = glm::vec3(static_cast<float>(volume.dims()[0]), static_cast<float>(volume.dims()[1]),
                                static_cast<float>(volume.dims()[2]));
-        double lo = 0.0, hi = 1.0;
-        if (layer.valueRange) {
-            lo = (*layer.valueRange)[0];
-            hi = (*layer.valueRange)[1];
-        } else if (const ValueRange r = volume.valueRange(layer.timeStep); r.valid()) {
-            lo = r.min;
-            hi = r.max > r.min ? r.max : r.min + 1.0;
-        }
-        setup.rangeMin = static_cast<float>(lo);
-        setup.rangeMax = static_cast<float>(hi);
-        setup.accumulationScale = static_cast<float>(layer.accumulation.scale);
+        setup.rangeMin = static_cast<float>(resolved.valueRange[0]);
+        setup.rangeMax = static_cast<float>(resolved.valueRange[1]);
+        setup.accumulationScale = static_cast<float>(resolved.accumulationScale);
         setup.transferTable = layer.transferFunction.sampleTable(kTransferTableSize);
-        setup.surface = surfaceSetup(layer.surface, lo + 0.5 * (hi - lo));
-        setup.opaqueSurface = surfaceSetup(layer.opaqueSurface, lo + 0.75 * (hi - lo));
+        setup.surface = surfaceSetup(layer.surface, resolved.surfaceThreshold);
+        setup.opaqueSurface = surfaceSetup(layer.opaqueSurface, resolved.opaqueSurfaceThreshold);
         setup.maxHits = layer.maxHits;
-        const Box3 local = volume.localBounds();
-        for (std::size_t a = 0; a < 3; ++a) {
-            setup.cutEnabled[a] = layer.cuts[a].enabled;
-            setup.cutPosition[static_cast<int>(a)] = static_cast<float>(layer.cuts[a].position.value_or(local.center()[static_cast<int>(a)]));
-        }
+        setup.cutEnabled = resolved.cutEnabled;
+        setup.cutPosition = glm::vec3(resolved.cutPosition);
         if (layer.subset) {
             setup.hasSubset = true;
             setup.subsetMin = glm::vec3(layer.subset->min);
@@ -232,7 +215,7 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
     // A cloud layer's TF opacity refers to its reference step; store it corrected for this frame's
     // step, 1 - (1 - a)^(step / reference), so a sample needs no pow() (only the shorter last one).
     for (LayerSetup& layer : frame.layers) {
-        if (layer.mode != RenderMode::Cloud) continue;
+        if (traits(layer.mode).unbounded != UnboundedKernel::Cloud) continue;
         const float exponent = frame.stepSize / layer.cloudReferenceStep;
         for (glm::vec4& entry : layer.transferTable) entry.a = 1.0f - std::pow(1.0f - std::min(entry.a, 1.0f), exponent);
     }

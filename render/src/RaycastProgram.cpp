@@ -1,17 +1,12 @@
 #include "RaycastProgram.hpp"
 
-#include <cctype>
+#include "ShaderInterface.hpp"
+
 #include <vector>
 
 namespace bauvox::render {
 
 namespace {
-
-std::string modeMacro(RenderMode mode) {
-    std::string name(renderModeName(mode));
-    for (char& c : name) c = c == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    return "MODE_" + name;
-}
 
 const char* literal(bool b) { return b ? "true" : "false"; }
 
@@ -66,37 +61,41 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
     for (std::size_t k = 0; k < frame.layers.size(); ++k) {
         const LayerSetup& l = frame.layers[k];
         if (!l.drawn) continue;
+        const RenderModeTraits& mode = traits(l.mode);
         const std::string i = std::to_string(k);
         const char* masked = literal(isMasked(l));
-        switch (l.mode) {
-            case RenderMode::Boundary:
+        const char* skip = literal(k < skipEmptySpace.size() && skipEmptySpace[k]);
+        // Each kernel is one GLSL function in raycast.frag; a new kernel must be added here (and to
+        // ReferenceRenderer), which -Wswitch-enum enforces.
+        switch (mode.bounded) {
+            case BoundedKernel::None: break;
+            case BoundedKernel::SurfaceCrossing:
                 bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, false, " + masked + ");\n";
                 break;
-            case RenderMode::TransparentOpaqueBoundary:
+            case BoundedKernel::OpaqueSurfaceCrossing:
                 bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, true, " + masked + ");\n";
-                unbounded += "    merge(m, transparentLayer(" + i + ", direction, tEnd, " + masked + "));\n";
                 break;
-            case RenderMode::CrossSection:
+            case BoundedKernel::CutPlanes:
                 bounded += "    boundedCrossSection(" + i + ", direction, tEnd, behind, " + masked + ");\n";
                 break;
-            case RenderMode::TransparentBoundary:
+        }
+        switch (mode.unbounded) {
+            case UnboundedKernel::None: break;
+            case UnboundedKernel::AlongRay:
+                unbounded += "    merge(m, alongRayLayer(" + i + ", direction, tEnd, " + std::string(shader::reductionMacro(mode.reduction)) +
+                             ", " + masked + ", " + skip + "));\n";
+                break;
+            case UnboundedKernel::TransparentSurfaces:
                 unbounded += "    merge(m, transparentLayer(" + i + ", direction, tEnd, " + masked + "));\n";
                 break;
-            case RenderMode::Cloud:
+            case UnboundedKernel::Cloud:
                 if (frame.compositing == Compositing::Interleaved) {
                     interleaved.push_back(static_cast<int>(k));
                 } else {
-                    const bool skip = k < skipEmptySpace.size() && skipEmptySpace[k];
                     unbounded += "    merge(m, cloudLayer(" + i + ", direction, tEnd, " + masked + ", " +
-                                 literal(l.cloudLighting) + ", " + literal(skip) + "));\n";
+                                 literal(l.cloudLighting) + ", " + skip + "));\n";
                 }
                 break;
-            default: {
-                const bool skip = k < skipEmptySpace.size() && skipEmptySpace[k];
-                unbounded += "    merge(m, alongRayLayer(" + i + ", direction, tEnd, " + modeMacro(l.mode) + ", " + masked + ", " +
-                             literal(skip) + "));\n";
-                break;
-            }
         }
     }
     std::string code;

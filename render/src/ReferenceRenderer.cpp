@@ -324,11 +324,13 @@ struct RayContext {
     LayerResult integrateAlongRay(std::size_t i, const Segment& s) const {
         LayerResult result;
         const LayerSetup& l = layer(i);
+        const AlongRayReduction reduction = traits(l.mode).reduction;
+        const bool minimum = reduction == AlongRayReduction::Minimum;
         const float len = s.t1 - s.t0;
         const int n = std::min(sampleCount(len, step()), kMaxSamplesPerRay);
         float sum = 0.0f, weightSum = 0.0f;
         const float largest = std::numeric_limits<float>::max();
-        float extreme = l.mode == RenderMode::Minimum ? largest : -largest;
+        float extreme = minimum ? largest : -largest;
         for (int k = 0; k < n; ++k) {
             const float w = k == n - 1 ? len - static_cast<float>(n - 1) * step() : step();
             const float t = s.t0 + static_cast<float>(k) * step() + 0.5f * w;
@@ -336,12 +338,16 @@ struct RayContext {
             if (!keptValue(i, s, t, v)) continue;
             sum += v * w;
             weightSum += w;
-            extreme = l.mode == RenderMode::Minimum ? std::min(extreme, v) : std::max(extreme, v);
+            extreme = minimum ? std::min(extreme, v) : std::max(extreme, v);
         }
         if (!(weightSum > 0.0f)) return result;
-        result.value = extreme;
-        if (l.mode == RenderMode::Accumulation) result.value = sum * l.accumulationScale;
-        if (l.mode == RenderMode::Average) result.value = sum / weightSum;
+        switch (reduction) {
+            case AlongRayReduction::None:
+            case AlongRayReduction::Maximum:
+            case AlongRayReduction::Minimum: result.value = extreme; break;
+            case AlongRayReduction::Integral: result.value = sum * l.accumulationScale; break;
+            case AlongRayReduction::Mean: result.value = sum / weightSum; break;
+        }
         result.rgba = transfer(i, result.value);
         result.contributes = true;
         return result;
@@ -476,7 +482,7 @@ struct RayContext {
         std::vector<char> present(p.frame.layers.size(), 0);
         float t0 = std::numeric_limits<float>::max(), t1 = -std::numeric_limits<float>::max();
         for (std::size_t i = 0; i < p.frame.layers.size(); ++i) {
-            present[i] = layer(i).drawn && layer(i).mode == RenderMode::Cloud && layerSegment(i, tEnd, segments[i]);
+            present[i] = layer(i).drawn && traits(layer(i).mode).unbounded == UnboundedKernel::Cloud && layerSegment(i, tEnd, segments[i]);
             if (present[i]) {
                 t0 = std::min(t0, segments[i].t0);
                 t1 = std::max(t1, segments[i].t1);
@@ -513,7 +519,10 @@ struct RayContext {
     }
 };
 
-bool isBoundedOnly(RenderMode m) { return m == RenderMode::Boundary || m == RenderMode::CrossSection; }
+/// True if layer @p l is composited with the other clouds sample by sample (interleaved compositing).
+bool interleavedCloud(const FrameSetup& frame, const LayerSetup& l) {
+    return frame.compositing == Compositing::Interleaved && traits(l.mode).unbounded == UnboundedKernel::Cloud;
+}
 
 }  // namespace
 
@@ -521,25 +530,33 @@ ReferenceRenderer::LayerResult ReferenceRenderer::integrateLayer(const Prepared&
                                                                   const glm::vec3& d, float tEnd) {
     const RayContext ray{p, p.frame.rays.eye, d};
     const LayerSetup& l = ray.layer(index);
+    const UnboundedKernel kernel = traits(l.mode).unbounded;
     Segment s;
-    if (isBoundedOnly(l.mode) || !ray.layerSegment(index, tEnd, s)) return {};
-    switch (l.mode) {
-        case RenderMode::TransparentBoundary:
-        case RenderMode::TransparentOpaqueBoundary: return ray.transparentSurfaces(index, s, l.surface);
-        case RenderMode::Cloud: return ray.integrateCloud(index, s);
-        default: return ray.integrateAlongRay(index, s);
+    if (kernel == UnboundedKernel::None || !ray.layerSegment(index, tEnd, s)) return {};
+    switch (kernel) {
+        case UnboundedKernel::None: return {};
+        case UnboundedKernel::AlongRay: return ray.integrateAlongRay(index, s);
+        case UnboundedKernel::TransparentSurfaces: return ray.transparentSurfaces(index, s, l.surface);
+        case UnboundedKernel::Cloud: return ray.integrateCloud(index, s);
     }
+    return {};
 }
 
 ReferenceRenderer::BoundedHit ReferenceRenderer::boundedHit(const Prepared& p, std::size_t index,
                                                              const glm::vec3& d, float tEnd, bool refine) {
     const RayContext ray{p, p.frame.rays.eye, d};
     const LayerSetup& l = ray.layer(index);
+    const BoundedKernel kernel = traits(l.mode).bounded;
     Segment s;
-    if (!isBounded(l.mode) || !ray.layerSegment(index, tEnd, s)) return {};
-    if (l.mode == RenderMode::CrossSection) return ray.crossSectionHit(index, s);
-    const bool opaque = l.mode == RenderMode::TransparentOpaqueBoundary;
-    const SurfaceSetup& surface = opaque ? l.opaqueSurface : l.surface;
+    if (kernel == BoundedKernel::None || !ray.layerSegment(index, tEnd, s)) return {};
+    const SurfaceSetup* surfaceOf = nullptr;
+    switch (kernel) {
+        case BoundedKernel::None: return {};
+        case BoundedKernel::CutPlanes: return ray.crossSectionHit(index, s);
+        case BoundedKernel::SurfaceCrossing: surfaceOf = &l.surface; break;
+        case BoundedKernel::OpaqueSurfaceCrossing: surfaceOf = &l.opaqueSurface; break;
+    }
+    const SurfaceSetup& surface = *surfaceOf;
     BoundedHit hit;
     float t = 0.0f;
     if (!ray.firstRisingCrossing(index, s, surface.threshold, refine, t)) return hit;
@@ -581,7 +598,7 @@ ReferenceRenderer::PixelResult ReferenceRenderer::tracePixel(const Prepared& p, 
     };
     for (std::size_t i = 0; i < p.frame.layers.size(); ++i) {
         const LayerSetup& l = p.frame.layers[i];
-        if (!l.drawn || isBoundedOnly(l.mode) || (interleaved && l.mode == RenderMode::Cloud)) continue;
+        if (!l.drawn || !traits(l.mode).isUnbounded() || interleavedCloud(p.frame, l)) continue;
         merge(integrateLayer(p, i, d, tEnd));
     }
     if (interleaved) merge(interleavedClouds(p, d, tEnd));

@@ -6,17 +6,18 @@
 /// (llvmpipe) the check costs about a third of a sample, so it is made once per group of samples.
 const int SAMPLES_PER_CHECK = 4;
 
-/// `mode` and `masked` are compile-time constants at every call (the generated per-frame code),
-/// so each layer's loop is compiled for its own mode, with the mask tests only where needed.
+/// `reduction` (REDUCE_*, the mode's AlongRayReduction) and `masked` are compile-time constants at
+/// every call (the generated per-frame code), so each layer's loop is compiled for its own mode,
+/// with the mask tests only where needed.
 /// `skipEmpty` (a literal, maximum and minimum only): leave out blocks that cannot beat the extreme.
-vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked, bool skipEmpty) {
+vec4 integrateAlongRay(int i, Segment s, vec3 direction, int reduction, bool masked, bool skipEmpty) {
     float len = s.t1 - s.t0;
     int n = sampleCount(len);
     float sum = 0.0;
     float weightSum = 0.0;
     const float largest = 3.402823e38;
-    float extreme = mode == MODE_MINIMUM ? largest : -largest;
-    if (skipEmpty && (mode == MODE_MAXIMUM || mode == MODE_MINIMUM)) {
+    float extreme = reduction == REDUCE_MINIMUM ? largest : -largest;
+    if (skipEmpty && (reduction == REDUCE_MAXIMUM || reduction == REDUCE_MINIMUM)) {
         // Empty-space skipping: a block where no sample can beat the running extreme is left out
         // (the result is the same; the CPU reference samples everything). Samples k < n - 1 span
         // whole steps (sampleLayout); the shorter last one follows the loop.
@@ -27,7 +28,7 @@ vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked, 
             float t = fullStepSample(s.t0, k);
             ivec3 block = skipBlockAt(s, blocks, t);
             vec2 range = texelFetch(u_blockRanges[i], block, 0).xy;
-            if (mode == MODE_MAXIMUM ? range.y <= extreme : range.x >= extreme) {
+            if (reduction == REDUCE_MAXIMUM ? range.y <= extreme : range.x >= extreme) {
                 k = lastSampleInBlock(s, inverseDirection, block, k, n) + 1;
                 continue;
             }
@@ -35,7 +36,7 @@ vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked, 
                 float v;
                 if (k + j < n - 1 && keptValue(i, s, direction, fullStepSample(s.t0, k + j), masked, v)) {
                     weightSum += u_step;
-                    extreme = mode == MODE_MINIMUM ? min(extreme, v) : max(extreme, v);
+                    extreme = reduction == REDUCE_MINIMUM ? min(extreme, v) : max(extreme, v);
                 }
             }
             k += SAMPLES_PER_CHECK;
@@ -44,7 +45,7 @@ vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked, 
         sampleLayout(s.t0, len, n - 1, n, t, w);
         if (keptValue(i, s, direction, t, masked, v)) {
             weightSum += w;
-            extreme = mode == MODE_MINIMUM ? min(extreme, v) : max(extreme, v);
+            extreme = reduction == REDUCE_MINIMUM ? min(extreme, v) : max(extreme, v);
         }
     } else {
         for (int k = 0; k < n; ++k) {
@@ -54,12 +55,12 @@ vec4 integrateAlongRay(int i, Segment s, vec3 direction, int mode, bool masked, 
             if (!keptValue(i, s, direction, t, masked, v)) continue;
             sum += v * w;
             weightSum += w;
-            extreme = mode == MODE_MINIMUM ? min(extreme, v) : max(extreme, v);
+            extreme = reduction == REDUCE_MINIMUM ? min(extreme, v) : max(extreme, v);
         }
     }
     if (!(weightSum > 0.0)) return vec4(0.0);
     float value = extreme;
-    if (mode == MODE_ACCUMULATION) value = sum * u_layers[i].valueMap.w;
-    else if (mode == MODE_AVERAGE) value = sum / weightSum;
+    if (reduction == REDUCE_INTEGRAL) value = sum * u_layers[i].valueMap.w;
+    else if (reduction == REDUCE_MEAN) value = sum / weightSum;
     return transfer(i, value);
 }

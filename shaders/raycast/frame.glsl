@@ -1,15 +1,15 @@
 // Per-frame uniforms of the ray caster and the primary ray (mirrors PixelRays::direction).
 
-layout(location = 0) uniform vec3 u_eye;
-layout(location = 1) uniform vec3 u_right;
-layout(location = 2) uniform vec3 u_up;
-layout(location = 3) uniform vec3 u_forward;
-layout(location = 4) uniform vec2 u_viewport;     // width, height in pixels
-layout(location = 5) uniform vec2 u_projection;   // tan(fovY / 2), aspect
-layout(location = 6) uniform float u_step;        // building metres between samples
-layout(location = 8) uniform vec3 u_towardsLight; // unit, building frame
-layout(location = 9) uniform vec3 u_lightTerms;   // light ambient, light diffuse, headlight (0 or 1)
-layout(location = 11) uniform mat4 u_viewProjection;
+layout(location = LOC_RAYCAST_EYE) uniform vec3 u_eye;
+layout(location = LOC_RAYCAST_RIGHT) uniform vec3 u_right;
+layout(location = LOC_RAYCAST_UP) uniform vec3 u_up;
+layout(location = LOC_RAYCAST_FORWARD) uniform vec3 u_forward;
+layout(location = LOC_RAYCAST_VIEWPORT) uniform vec2 u_viewport;     // width, height in pixels
+layout(location = LOC_RAYCAST_PROJECTION) uniform vec2 u_projection;   // tan(fovY / 2), aspect
+layout(location = LOC_RAYCAST_STEP) uniform float u_step;        // building metres between samples
+layout(location = LOC_RAYCAST_TOWARDS_LIGHT) uniform vec3 u_towardsLight; // unit, building frame
+layout(location = LOC_RAYCAST_LIGHT_TERMS) uniform vec3 u_lightTerms;   // light ambient, light diffuse, headlight (0 or 1)
+layout(location = LOC_RAYCAST_VIEW_PROJECTION) uniform mat4 u_viewProjection;
 
 vec3 pixelRayDirection(vec2 fragCoord) {
     vec2 ndc = fragCoord / u_viewport * 2.0 - 1.0;

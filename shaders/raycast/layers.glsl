@@ -8,7 +8,7 @@ struct Layer {
     mat4 normalMatrix;     // mat3: index-space gradient -> building-space gradient
     vec4 dims;             // xyz: grid dimensions, w: cloud reference step (m)
     vec4 valueMap;         // x: texel -> data value, y: TF domain min, z: 1 / (max - min), w: accumulation scale
-    ivec4 info;            // x: mode (MODE_*), y: flags (LAYER_*), z: clip mask, w: max hits
+    ivec4 info;            // x: the RenderMode's number (for debugging), y: flags (LAYER_*), z: clip mask, w: max hits
     ivec4 conditionRange;  // x: first condition, y: condition count
     vec4 subsetMin;        // local frame
     vec4 subsetMax;
@@ -21,19 +21,19 @@ struct Layer {
     vec4 opaqueTerms;
 };
 
-layout(std140, binding = 0) uniform LayerBlock {
+layout(std140, binding = BINDING_LAYERS) uniform LayerBlock {
     Layer u_layers[MAX_LAYERS];
 };
 
-layout(binding = 2) uniform sampler1DArray u_transferFunctions;  // one table per layer (array layer i)
-layout(binding = 3) uniform sampler3D u_volumes[MAX_LAYERS];
-layout(binding = 3 + MAX_LAYERS) uniform sampler3D u_gradients[MAX_LAYERS];
+layout(binding = UNIT_TRANSFER_TABLES) uniform sampler1DArray u_transferFunctions;  // one table per layer (array layer i)
+layout(binding = UNIT_VOLUMES) uniform sampler3D u_volumes[MAX_LAYERS];
+layout(binding = UNIT_GRADIENTS) uniform sampler3D u_gradients[MAX_LAYERS];
 // Per block of SKIP_BLOCK^3 cells: the smallest and largest data value any sample in it can take
 // (blockRanges in GlRenderer.cpp). Bound only for the modes that skip (maximum, minimum, cloud).
-layout(binding = 3 + 2 * MAX_LAYERS) uniform sampler3D u_blockRanges[MAX_LAYERS];
+layout(binding = UNIT_BLOCK_RANGES) uniform sampler3D u_blockRanges[MAX_LAYERS];
 // Per layer (array layer i) and transfer-table entry j: the first entry at or after j whose opacity
 // is not zero (TRANSFER_TABLE_SIZE if none), so a range of entries is transparent in one fetch.
-layout(binding = 3 + 3 * MAX_LAYERS) uniform sampler1DArray u_opaqueFrom;
+layout(binding = UNIT_OPAQUE_FROM) uniform sampler1DArray u_opaqueFrom;
 
 bool layerHas(int i, int flag) { return (u_layers[i].info.y & flag) != 0; }
 

@@ -1,7 +1,7 @@
 // What hides a sample: clip planes and the clip box (for the model and for chosen layers), and the
 // conditions between layers. Mirrors ClipSetup / sampleKept in render/src/ReferenceRenderer.cpp.
 
-layout(std140, binding = 1) uniform ClipBlock {
+layout(std140, binding = BINDING_CLIP) uniform ClipBlock {
     vec4 u_clipPlanes[MAX_CLIP_PLANES];  // xyz: normal (into the removed side), w: d; removed where dot(n, p) + d > 0
     ivec4 u_clipPlaneInfo[MAX_CLIP_PLANES];  // x: cuts the model
     vec4 u_clipBoxMin;
@@ -31,7 +31,7 @@ struct Condition {
     vec4 range;   // x: min, y: max (the source layer's data units)
 };
 
-layout(std140, binding = 2) uniform ConditionBlock {
+layout(std140, binding = BINDING_CONDITIONS) uniform ConditionBlock {
     Condition u_conditions[MAX_CONDITIONS];
 };
 

@@ -101,8 +101,9 @@ TEST(SceneDocument, RenderDataHoldsOnlyLoadedLayersWithResolvedRanges) {
     const SceneData data = doc.renderData(&indices);
     ASSERT_EQ(data.scene.volumes.size(), 1u);
     EXPECT_EQ(indices, std::vector<std::size_t>{0});
-    ASSERT_TRUE(data.scene.volumes[0].valueRange);
-    EXPECT_EQ(*data.scene.volumes[0].valueRange, (std::array<double, 2>{1.0, 3.0})) << "the data's range";
+    EXPECT_FALSE(data.scene.volumes[0].valueRange) << "the layer goes to the renderer as the scene has it";
+    EXPECT_EQ(resolveLayer(data, 0).valueRange, (std::array<double, 2>{1.0, 3.0})) << "the data's range";
+    EXPECT_EQ(doc.layerValueRange(0), (std::array<double, 2>{1.0, 3.0})) << "the panels see the same";
     EXPECT_TRUE(data.scene.volumes[0].conditions.empty()) << "b is not loaded yet: its condition waits";
     EXPECT_EQ(doc.scene().volumes[0].conditions.size(), 1u) << "the document keeps it";
     doc.setVolumeError(app::volumeKeyOf(s.volumes[1]), "b.vdb: truncated");
@@ -110,11 +111,3 @@ TEST(SceneDocument, RenderDataHoldsOnlyLoadedLayersWithResolvedRanges) {
     EXPECT_EQ(doc.volumeError(app::volumeKeyOf(s.volumes[1])), QStringLiteral("b.vdb: truncated"));
 }
 
-TEST(SceneDocument, EffectiveRangesFollowPrepareFramesRule) {
-    VolumeLayer layer;
-    EXPECT_EQ(app::effectiveValueRange(layer, ValueRange{2.0, 5.0}), (std::array<double, 2>{2.0, 5.0}));
-    EXPECT_EQ(app::effectiveValueRange(layer, ValueRange{2.0, 2.0}), (std::array<double, 2>{2.0, 3.0})) << "constant data";
-    EXPECT_EQ(app::effectiveValueRange(layer, ValueRange{std::nan(""), std::nan("")}), (std::array<double, 2>{0.0, 1.0}));
-    layer.valueRange = std::array<double, 2>{-1.0, 1.0};
-    EXPECT_EQ(app::effectiveValueRange(layer, ValueRange{2.0, 5.0}), (std::array<double, 2>{-1.0, 1.0}));
-}

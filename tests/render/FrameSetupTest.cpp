@@ -63,7 +63,7 @@ TEST(FrameSetup, ValueRangeDefaultsToTheVolumes) {
     EXPECT_EQ(f.layers[0].rangeMax, 7.0f);
 }
 
-TEST(FrameSetup, RefusesTooManyLayersAndUnimplementedModes) {
+TEST(FrameSetup, RefusesTooManyLayersAndPreparesEveryMode) {
     SceneData s = test::slabScene(RenderMode::Maximum, 1.0, 0.01);
     for (int i = 1; i <= kMaxLayers; ++i) {
         s.scene.volumes.push_back(test::probeLayer("layer " + std::to_string(i), RenderMode::Maximum, 0, 1));
@@ -74,15 +74,8 @@ TEST(FrameSetup, RefusesTooManyLayersAndUnimplementedModes) {
     s.volumes.resize(1);
     for (RenderMode mode : allRenderModes()) {
         s.scene.volumes[0].mode = mode;
-        if (isRenderModeSupported(mode)) {
-            EXPECT_NO_THROW(prepareFrame(s)) << renderModeName(mode);
-        } else {
-            try {
-                prepareFrame(s);
-                ADD_FAILURE() << renderModeName(mode) << " is not supported but was accepted";
-            } catch (const Error& e) {
-                EXPECT_NE(std::string(e.what()).find(renderModeName(mode)), std::string::npos) << e.what();
-            }
-        }
+        const FrameSetup frame = prepareFrame(s);
+        ASSERT_EQ(frame.layers.size(), 1u) << renderModeName(mode);
+        EXPECT_EQ(frame.layers[0].needsGradient, traits(mode).gradient != GradientUse::Never) << renderModeName(mode);
     }
 }

@@ -62,6 +62,8 @@ VolumeLayer probeLayer(const std::string& name, RenderMode mode, double rangeMin
     layer.mode = mode;
     layer.valueRange = std::array<double, 2>{rangeMin, rangeMax};
     layer.transferFunction = TransferFunction({{0.0, {0, 0, 0}}, {1.0, {1, 1, 1}}}, {{0.0, 1.0}, {1.0, 1.0}});
+    // Accumulation reads back the integral itself, not the automatic mean along the longest path.
+    layer.accumulation.scale = 1.0;
     return layer;
 }
 

@@ -42,7 +42,8 @@ std::shared_ptr<Volume> constantVolume(const Dims3& dims, float value, double sp
                                        const glm::dvec3& origin = glm::dvec3(0.0));
 
 /// A layer over @p volume in @p mode with a grayscale TF whose opacity is 1 everywhere, mapping
-/// [rangeMin, rangeMax] to black..white, so a pixel's grey level reads back the mode's value.
+/// [rangeMin, rangeMax] to black..white, so a pixel's grey level reads back the mode's value
+/// (accumulation scale 1: the integral).
 VolumeLayer probeLayer(const std::string& name, RenderMode mode, double rangeMin, double rangeMax);
 
 /// A scene of @p layers over @p volumes (and @p mesh, may be null), camera at @p eye looking at

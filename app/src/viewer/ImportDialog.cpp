@@ -165,7 +165,6 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, std::f
     for (RenderMode m : allRenderModes()) {
         auto* item = new QStandardItem(renderModeLabel(m));
         item->setData(static_cast<int>(m), Qt::UserRole);
-        item->setEnabled(render::isRenderModeSupported(m));
         modes->appendRow(item);
     }
     mode_->setModel(modes);

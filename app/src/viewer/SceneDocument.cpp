@@ -11,8 +11,6 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SceneJson.hpp"
 #include "bauvox/registration/ControlPointRegistration.hpp"
-#include "bauvox/registration/Estimation.hpp"
-#include "bauvox/registration/GlmConversion.hpp"
 
 namespace bauvox::app {
 
@@ -57,24 +55,6 @@ private:
 
 VolumeKey volumeKeyOf(const VolumeLayer& layer) { return {layer.file.lexically_normal(), layer.grid}; }
 
-namespace {
-
-/// The transform @p registration's points determine. @throws Error (RegistrationError) when they
-/// determine none.
-glm::dmat4 estimatedLocalToBuilding(const LayerRegistration& registration) {
-    Eigen::Matrix3Xd local, building;
-    registration::toMatrices(registration.points, local, building);
-    return registration::toGlm(registration::estimateTransform(local, building, registration.model));
-}
-
-}  // namespace
-
-std::array<double, 2> effectiveValueRange(const VolumeLayer& layer, const ValueRange& dataRange) {
-    if (layer.valueRange) return *layer.valueRange;
-    if (!dataRange.valid()) return {0.0, 1.0};
-    return {dataRange.min, dataRange.max > dataRange.min ? dataRange.max : dataRange.min + 1.0};
-}
-
 SceneDocument::SceneDocument(QObject* parent) : QObject(parent) {
     connect(&undo_, &QUndoStack::cleanChanged, this, [this] { emitModifiedIfChanged(); });
 }
@@ -108,7 +88,6 @@ void SceneDocument::reset(Scene scene, std::filesystem::path file) {
     meshErrors_.clear();
     const std::filesystem::path model = scene_.model ? scene_.model->file.lexically_normal() : std::filesystem::path();
     std::erase_if(meshes_, [&](const auto& entry) { return entry.first != model; });
-    rangeCache_.clear();
     undo_.setClean();
     lastModified_ = !isModified();  // force the signal so windows update their title
     emitModifiedIfChanged();
@@ -189,39 +168,42 @@ std::shared_ptr<const Mesh> SceneDocument::mesh() const {
 }
 
 ValueRange SceneDocument::dataRange(const Volume& volume, std::size_t step) const {
-    const auto key = std::make_pair(&volume, step);
-    if (const auto it = rangeCache_.find(key); it != rangeCache_.end()) return it->second;
-    const ValueRange range = step < volume.timeStepCount() ? volume.valueRange(step) : ValueRange{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
-    rangeCache_.emplace(key, range);
-    return range;
+    if (step < volume.timeStepCount()) return volume.valueRange(step);
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+}
+
+std::optional<glm::dmat4> SceneDocument::registeredPlacement(std::size_t index) const {
+    if (index >= scene_.volumes.size() || !scene_.volumes[index].registration) return std::nullopt;
+    try {
+        return registration::estimateLocalToBuilding(*scene_.volumes[index].registration);
+    } catch (const Error&) {
+        // Reported by registrationError(); the file's placement is shown meanwhile.
+        return std::nullopt;
+    }
+}
+
+std::optional<ResolvedLayer> SceneDocument::resolvedLayer(std::size_t index) const {
+    const auto v = layerVolume(index);
+    if (!v || scene_.volumes[index].timeStep >= v->timeStepCount()) return std::nullopt;
+    return resolveLayer(scene_.volumes[index], *v, registeredPlacement(index));
 }
 
 std::array<double, 2> SceneDocument::layerValueRange(std::size_t index) const {
-    if (index >= scene_.volumes.size()) return {0.0, 1.0};
-    const VolumeLayer& layer = scene_.volumes[index];
-    const auto v = layerVolume(index);
-    if (!v) return layer.valueRange.value_or(std::array<double, 2>{0.0, 1.0});
-    return effectiveValueRange(layer, dataRange(*v, layer.timeStep));
+    if (const auto r = resolvedLayer(index)) return r->valueRange;
+    if (index < scene_.volumes.size() && scene_.volumes[index].valueRange) return *scene_.volumes[index].valueRange;
+    return {0.0, 1.0};
 }
 
 glm::dmat4 SceneDocument::layerLocalToBuilding(std::size_t index) const {
     const auto v = layerVolume(index);
     if (!v) return glm::dmat4(1.0);
-    const VolumeLayer& layer = scene_.volumes[index];
-    if (layer.registration) {
-        try {
-            return estimatedLocalToBuilding(*layer.registration);
-        } catch (const Error&) {
-            // Reported by registrationError(); the file's placement is shown meanwhile.
-        }
-    }
-    return v->localToBuilding();
+    return registeredPlacement(index).value_or(v->localToBuilding());
 }
 
 QString SceneDocument::registrationError(std::size_t index) const {
     if (index >= scene_.volumes.size() || !scene_.volumes[index].registration) return {};
     try {
-        estimatedLocalToBuilding(*scene_.volumes[index].registration);
+        registration::estimateLocalToBuilding(*scene_.volumes[index].registration);
     } catch (const Error& e) {
         return QString::fromStdString(e.what());
     }
@@ -232,7 +214,8 @@ Box3 SceneDocument::bounds() const {
     Box3 box;
     if (const auto m = mesh()) box.extend(m->bounds());
     for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
-        if (const auto v = layerVolume(i)) box.extend(v->localBounds().transformed(scene_.volumes[i].transform * layerLocalToBuilding(i)));
+        const auto v = layerVolume(i);
+        if (v) box.extend(v->localBounds().transformed(scene_.volumes[i].transform * layerLocalToBuilding(i)));
     }
     return box;
 }
@@ -297,16 +280,9 @@ SceneData SceneDocument::renderData(std::vector<std::size_t>* layerIndices) cons
         const VolumeLayer& layer = scene_.volumes[i];
         const auto v = volume(volumeKeyOf(layer));
         if (!v || layer.timeStep >= v->timeStepCount()) continue;
-        VolumeLayer resolved = layer;
-        resolved.valueRange = effectiveValueRange(layer, dataRange(*v, layer.timeStep));
-        if (layer.registration) {
-            // The renderers place a volume by its own local -> building transform; the control
-            // points' estimate takes its place through the layer transform (no copy of the voxels):
-            // transform * estimate * inverse(file's) * file's = transform * estimate.
-            resolved.transform = layer.transform * layerLocalToBuilding(i) * glm::inverse(v->localToBuilding());
-        }
-        data.scene.volumes.push_back(std::move(resolved));
+        data.scene.volumes.push_back(layer);
         data.volumes.push_back(v);
+        data.placements.push_back(registeredPlacement(i));
         if (layerIndices) layerIndices->push_back(i);
     }
     // A condition on a layer whose file is still loading (or failed) cannot be evaluated: it is

@@ -16,6 +16,7 @@
 #include <QUndoStack>
 
 #include "bauvox/core/Mesh.hpp"
+#include "bauvox/core/LayerResolution.hpp"
 #include "bauvox/core/Scene.hpp"
 #include "bauvox/core/Volume.hpp"
 
@@ -30,11 +31,6 @@ struct VolumeKey {
 
 /// The key of @p layer's volume.
 VolumeKey volumeKeyOf(const VolumeLayer& layer);
-
-/// The data range a layer's transfer function spans: its own value range, or else @p dataRange
-/// (the volume's finite range of the shown time step), widened to [v, v + 1] when the volume is
-/// constant and [0, 1] when it holds no finite value: the rule prepareFrame applies.
-std::array<double, 2> effectiveValueRange(const VolumeLayer& layer, const ValueRange& dataRange);
 
 /// The scene being viewed and edited: the model the panels, the tree and the 3D view share.
 ///
@@ -90,9 +86,14 @@ public:
     std::shared_ptr<const Volume> layerVolume(std::size_t index) const;
     /// The loaded building model of the scene, or null.
     std::shared_ptr<const Mesh> mesh() const;
-    /// The finite value range of time step @p step of @p volume, computed once and cached.
+    /// The finite value range of time step @p step of @p volume (NaN when there is no such step;
+    /// the volume caches it).
     ValueRange dataRange(const Volume& volume, std::size_t step) const;
-    /// effectiveValueRange() of layer @p index; [0, 1] when its volume is not loaded.
+    /// What layer @p index means as drawn (resolveLayer: value range, thresholds, placement, ...);
+    /// nullopt when its volume is not loaded or has no such time step.
+    std::optional<ResolvedLayer> resolvedLayer(std::size_t index) const;
+    /// The transfer function's domain of layer @p index (resolvedLayer); the layer's own range, or
+    /// [0, 1], when its volume is not loaded.
     std::array<double, 2> layerValueRange(std::size_t index) const;
     /// Where layer @p index's local frame sits in the building before its manual `transform`: the
     /// transform estimated from its control points when it has a registration that determines
@@ -156,9 +157,9 @@ private:
     std::map<VolumeKey, QString> volumeErrors_;
     std::map<std::filesystem::path, std::shared_ptr<const Mesh>> meshes_;
     std::map<std::filesystem::path, QString> meshErrors_;
-    /// Cached finite value range per (volume, time step): prepareFrame would scan the voxels
-    /// every frame for layers without a value range.
-    mutable std::map<std::pair<const Volume*, std::size_t>, ValueRange> rangeCache_;
+
+    /// The control points' placement of layer @p index (nullopt: none, or they determine none).
+    std::optional<glm::dmat4> registeredPlacement(std::size_t index) const;
 };
 
 }  // namespace bauvox::app

@@ -19,23 +19,27 @@ void ValueProbe::update(const SceneData& data, const std::vector<std::size_t>& s
     std::vector<LayerValue> templates;
     for (std::size_t i = 0; i < data.scene.volumes.size() && i < data.volumes.size(); ++i) {
         const VolumeLayer& layer = data.scene.volumes[i];
-        if (!render::isRenderModeSupported(layer.mode) || templates.size() == static_cast<std::size_t>(render::kMaxLayers)) {
-            continue;
-        }
+        if (templates.size() == static_cast<std::size_t>(render::kMaxLayers)) continue;
         VolumeLayer shown = layer;
         shown.visible = true;
-        // The compositing modes have no single value per ray: probe them as maximum layers.
-        if (layer.mode == RenderMode::TransparentBoundary || layer.mode == RenderMode::Cloud) shown.mode = RenderMode::Maximum;
+        LayerValue t;
+        switch (traits(layer.mode).probe) {
+            case ProbeKind::ModeValue: t.kind = Kind::AlongRay; break;
+            case ProbeKind::ValueAtHit:
+            case ProbeKind::ValueAtHitElseCrossings: t.kind = Kind::AtHit; break;
+            case ProbeKind::MaximumAlongRay:
+                // The compositing modes have no single value per ray: probe them as maximum layers.
+                shown.mode = RenderMode::Maximum;
+                t.kind = Kind::MaximumAlongRay;
+                break;
+        }
         probeData.scene.volumes.push_back(std::move(shown));
         probeData.volumes.push_back(data.volumes[i]);
-        LayerValue t;
+        probeData.placements.push_back(i < data.placements.size() ? data.placements[i] : std::nullopt);
         t.sceneIndex = i < sceneIndices.size() ? sceneIndices[i] : i;
         t.name = layer.name;
         t.mode = layer.mode;
         t.visible = layer.visible;
-        t.kind = isBounded(layer.mode) ? Kind::AtHit
-                 : (layer.mode == RenderMode::TransparentBoundary || layer.mode == RenderMode::Cloud) ? Kind::MaximumAlongRay
-                                                                                                      : Kind::AlongRay;
         t.unit = data.volumes[i]->unit();
         templates.push_back(std::move(t));
     }
@@ -76,7 +80,8 @@ ValueProbe::Result ValueProbe::probe(float fragX, float fragY) const {
     for (std::size_t i = 0; i < count; ++i) {
         LayerValue v = templates_[i];
         const RenderMode mode = p.frame.layers[i].mode;
-        if (mode == RenderMode::TransparentOpaqueBoundary && !(hits[i].hit && hits[i].distance <= tEnd + 1e-4f)) {
+        const bool crossingsShortOfHit = traits(mode).probe == ProbeKind::ValueAtHitElseCrossings;
+        if (crossingsShortOfHit && !(hits[i].hit && hits[i].distance <= tEnd + 1e-4f)) {
             // Short of its opaque surface: how many transparent surfaces the ray crosses.
             const auto layer = ReferenceRenderer::integrateLayer(p, i, d, tEnd);
             v.kind = Kind::Crossings;
@@ -123,7 +128,7 @@ std::string ValueProbe::describe(const LayerValue& v) {
         switch (v.kind) {
             case Kind::AlongRay: text += formatValue(v.value, v.unit) + " (" + std::string(renderModeName(v.mode)) + ")"; break;
             case Kind::AtHit:
-                text += formatValue(v.value, v.unit) + (v.mode == RenderMode::CrossSection ? " on the cut" : " at the surface");
+                text += formatValue(v.value, v.unit) + (traits(v.mode).uses(kSettingCuts) ? " on the cut" : " at the surface");
                 break;
             case Kind::MaximumAlongRay: text += "max " + formatValue(v.value, v.unit) + " along the ray"; break;
             case Kind::Crossings:

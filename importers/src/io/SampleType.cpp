@@ -63,8 +63,16 @@ std::string_view sampleTypeName(SampleType type) noexcept {
         case SampleType::UInt64: return "uint64";
         case SampleType::Int64: return "int64";
         case SampleType::Bit: return "bit";
-        default: return scalarTypeName(volumeTypeFor(type));
+        case SampleType::UInt8:
+        case SampleType::Int8:
+        case SampleType::UInt16:
+        case SampleType::Int16:
+        case SampleType::UInt32:
+        case SampleType::Int32:
+        case SampleType::Float32:
+        case SampleType::Float64: return scalarTypeName(volumeTypeFor(type));
     }
+    return "unknown";
 }
 
 std::uint64_t sourceByteCount(SampleType type, std::uint64_t count) {

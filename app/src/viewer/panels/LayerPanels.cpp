@@ -19,7 +19,6 @@
 #include <QTimer>
 #include <QToolButton>
 
-#include "bauvox/render/FrameSetup.hpp"
 #include "viewer/LayerPlacement.hpp"
 #include "viewer/SceneDocument.hpp"
 #include "viewer/widgets/NumberSlider.hpp"
@@ -27,18 +26,8 @@
 namespace bauvox::app {
 
 QString renderModeLabel(RenderMode mode) {
-    switch (mode) {
-        case RenderMode::Accumulation: return QObject::tr("Accumulation");
-        case RenderMode::Maximum: return QObject::tr("Maximum");
-        case RenderMode::Minimum: return QObject::tr("Minimum");
-        case RenderMode::Average: return QObject::tr("Average");
-        case RenderMode::Boundary: return QObject::tr("Boundary");
-        case RenderMode::TransparentBoundary: return QObject::tr("Transparent boundary");
-        case RenderMode::CrossSection: return QObject::tr("Cross-section");
-        case RenderMode::TransparentOpaqueBoundary: return QObject::tr("Transparent-opaque boundary");
-        case RenderMode::Cloud: return QObject::tr("Cloud");
-    }
-    return {};
+    const std::string_view label = traits(mode).label;
+    return QString::fromUtf8(label.data(), static_cast<qsizetype>(label.size()));
 }
 
 // ------------------------------------------------------------------ Shader
@@ -83,10 +72,6 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
     for (RenderMode m : allRenderModes()) {
         auto* item = new QStandardItem(renderModeLabel(m));
         item->setData(static_cast<int>(m), Qt::UserRole);
-        if (!render::isRenderModeSupported(m)) {
-            item->setEnabled(false);
-            item->setToolTip(tr("This build's renderer does not draw this mode yet"));
-        }
         model->appendRow(item);
     }
     mode_->setModel(model);
@@ -150,6 +135,15 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
                   QStringLiteral("time"), true);
     });
 
+    scaleAutomatic_ = new QCheckBox(tr("automatic (the mean along the longest path maps the value range)"), this);
+    connect(scaleAutomatic_, &QCheckBox::toggled, this, [this](bool automatic) {
+        const double shown = scale_->value();
+        editLayer(tr("Accumulation scale"), [&](VolumeLayer& v) {
+            if (automatic) v.accumulation.scale.reset();
+            else v.accumulation.scale = shown;
+        });
+    });
+    form->addRow(QString(), scaleAutomatic_);
     scale_ = new QDoubleSpinBox(this);
     scale_->setDecimals(4);
     scale_->setRange(1e-4, 1e6);
@@ -235,11 +229,16 @@ void ShaderPanel::showValues() {
                        ? tr("t = %1 s of %2 steps").arg(volume->times()[l->timeStep]).arg(steps)
                        : (steps == 1 ? tr("one step") : tr("%1 steps").arg(steps)));
 
-    const bool accumulation = l->mode == RenderMode::Accumulation;
-    scale_->setValue(l->accumulation.scale);
+    const RenderModeTraits& mode = traits(l->mode);
+    const bool accumulation = mode.uses(kSettingAccumulation);
+    const auto resolved = document_.resolvedLayer(layerIndex());
+    scale_->setValue(resolved ? resolved->accumulationScale : l->accumulation.scale.value_or(1.0));
+    scale_->setEnabled(l->accumulation.scale.has_value());
+    scaleAutomatic_->setChecked(!l->accumulation.scale.has_value());
     scale_->setVisible(accumulation);
     scaleLabel_->setVisible(accumulation);
-    const bool cloud = l->mode == RenderMode::Cloud;
+    scaleAutomatic_->setVisible(accumulation);
+    const bool cloud = mode.uses(kSettingCloud);
     cloudLighting_->setChecked(l->cloud.lighting);
     cloudStep_->setValue(l->cloud.referenceStep);
     for (QWidget* w : {static_cast<QWidget*>(cloudLighting_), static_cast<QWidget*>(cloudStep_), static_cast<QWidget*>(cloudStepLabel_)}) {
@@ -269,9 +268,6 @@ void ShaderPanel::showValues() {
         info += QStringLiteral("\n") + error;
     } else {
         info += tr("\n(loading…)");
-    }
-    if (!render::isRenderModeSupported(l->mode)) {
-        info += tr("\nThis build cannot draw the %1 mode yet; the layer is left out of the view.").arg(renderModeLabel(l->mode));
     }
     info_->setText(info);
 }

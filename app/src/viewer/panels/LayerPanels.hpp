@@ -56,6 +56,7 @@ private:
     QTimer* playTimer_;
     QLabel* time_;
     QDoubleSpinBox* scale_;
+    QCheckBox* scaleAutomatic_;
     QLabel* scaleLabel_;
     QCheckBox* cloudLighting_;
     QDoubleSpinBox* cloudStep_;

@@ -34,8 +34,8 @@ SurfacePanel::SurfacePanel(SceneDocument& document, QWidget* parent) : ScenePane
     content()->addWidget(switchMode_);
     connect(switchMode_, &QPushButton::clicked, this,
             [this] { editLayer(tr("Render mode"), [](VolumeLayer& v) { v.mode = RenderMode::Boundary; }); });
-    surface_ = new SurfaceEditor(tr("Surface"), 0.5, true, this);
-    opaque_ = new SurfaceEditor(tr("Opaque surface"), 0.75, false, this);
+    surface_ = new SurfaceEditor(tr("Surface"), kAutomaticSurfaceFraction, true, this);
+    opaque_ = new SurfaceEditor(tr("Opaque surface"), kAutomaticOpaqueSurfaceFraction, false, this);
     content()->addWidget(surface_);
     content()->addWidget(opaque_);
     connect(surface_, &SurfaceEditor::edited, this, [this](const SurfaceSettings& s, bool dragging) {
@@ -60,28 +60,28 @@ void SurfacePanel::showValues() {
     setEnabled(l != nullptr);
     if (!l) return;
     const auto range = document_.layerValueRange(layerIndex());
+    const auto thresholds = resolveSurfaceThresholds(*l, range);
     const auto volume = document_.layerVolume(layerIndex());
     const std::string unit = volume ? volume->unit() : std::string();
-    const RenderMode m = l->mode;
-    const bool boundary = m == RenderMode::Boundary || m == RenderMode::TransparentBoundary ||
-                          m == RenderMode::TransparentOpaqueBoundary;
-    surface_->setSurface(l->surface, range, unit);
-    opaque_->setSurface(l->opaqueSurface, range, unit);
-    surface_->setTitle(m == RenderMode::TransparentOpaqueBoundary ? tr("Transparent surface") : tr("Surface"));
-    surface_->setOpacityShown(m == RenderMode::TransparentBoundary || m == RenderMode::TransparentOpaqueBoundary);
-    opaque_->setVisible(m == RenderMode::TransparentOpaqueBoundary);
-    const bool transparent = m == RenderMode::TransparentBoundary || m == RenderMode::TransparentOpaqueBoundary;
+    const RenderModeTraits& mode = traits(l->mode);
+    const bool boundary = mode.uses(kSettingSurfaceThreshold);
+    const bool transparent = mode.uses(kSettingSurfaceOpacity);
+    surface_->setSurface(l->surface, range, unit, thresholds[0]);
+    opaque_->setSurface(l->opaqueSurface, range, unit, thresholds[1]);
+    surface_->setTitle(mode.uses(kSettingOpaqueSurface) ? tr("Transparent surface") : tr("Surface"));
+    surface_->setOpacityShown(transparent);
+    opaque_->setVisible(mode.uses(kSettingOpaqueSurface));
     maxHits_->setValue(l->maxHits);
-    maxHits_->setVisible(transparent);
-    maxHitsLabel_->setVisible(transparent);
+    maxHits_->setVisible(mode.uses(kSettingMaxHits));
+    maxHitsLabel_->setVisible(mode.uses(kSettingMaxHits));
     if (boundary) {
         note_->setText(tr("Where the value crosses the threshold, the surface is lit with this material."));
-    } else if (m == RenderMode::Cloud) {
-        note_->setText(tr("The cloud mode lights its samples with this material (ambient, diffuse, specular)."));
+    } else if (mode.uses(kSettingSurfaceMaterial)) {
+        note_->setText(tr("The %1 mode lights its samples with this material (ambient, diffuse, specular).").arg(renderModeLabel(l->mode)));
     } else {
-        note_->setText(tr("Surfaces are drawn by the boundary modes; this layer is shown as %1.").arg(renderModeLabel(m)));
+        note_->setText(tr("Surfaces are drawn by the boundary modes; this layer is shown as %1.").arg(renderModeLabel(l->mode)));
     }
-    switchMode_->setVisible(!boundary && m != RenderMode::Cloud);
+    switchMode_->setVisible(!mode.uses(kSettingSurfaceMaterial));
 }
 
 // ------------------------------------------------------------------ Cuts
@@ -121,18 +121,24 @@ void CutsPanel::showValues() {
     setEnabled(l != nullptr);
     if (!l) return;
     const auto volume = document_.layerVolume(layerIndex());
+    const auto resolved = document_.resolvedLayer(layerIndex());
     const Box3 bounds = volume ? volume->localBounds() : Box3{};
     for (int a = 0; a < 3; ++a) {
         const CutPlane& cut = l->cuts[static_cast<std::size_t>(a)];
         const double lo = bounds.empty() ? 0.0 : bounds.min[a], hi = bounds.empty() ? 1.0 : bounds.max[a];
-        const double shown = cut.position.value_or(0.5 * (lo + hi));
+        const double shown = resolved ? resolved->cutPosition[a] : cut.position.value_or(0.5 * (lo + hi));
         position_[a]->setSpan(std::min(lo, shown), std::max(hi > lo ? hi : lo + 1.0, shown), QStringLiteral(" m"));
         position_[a]->setValue(shown);
         enabled_[a]->setChecked(cut.enabled);
     }
-    const bool crossSection = l->mode == RenderMode::CrossSection;
-    note_->setText(crossSection ? tr("Each enabled cut plane shows the layer's colours where it crosses the volume.")
-                                : tr("Cut planes are drawn by the cross-section mode; this layer is shown as %1.").arg(renderModeLabel(l->mode)));
+    const bool crossSection = traits(l->mode).uses(kSettingCuts);
+    QString note = crossSection ? tr("Each enabled cut plane shows the layer's colours where it crosses the volume.")
+                                : tr("Cut planes are drawn by the cross-section mode; this layer is shown as %1.").arg(renderModeLabel(l->mode));
+    if (crossSection && resolved && resolved->automaticCutAxis) {
+        note += tr(" No cut is enabled: the layer is cut through its middle across its thinnest axis (%1).")
+                    .arg(QString::fromLatin1(kAxisNames[*resolved->automaticCutAxis]));
+    }
+    note_->setText(note);
     switchMode_->setVisible(!crossSection);
 }
 

@@ -13,7 +13,7 @@
 namespace bauvox::app {
 
 SurfaceEditor::SurfaceEditor(const QString& title, double automaticFraction, bool withOpacity, QWidget* parent)
-    : QGroupBox(title, parent), fraction_(automaticFraction) {
+    : QGroupBox(title, parent) {
     auto* form = new QFormLayout(this);
     automatic_ = new QCheckBox(tr("automatic (%1% of the value range)").arg(automaticFraction * 100.0, 0, 'f', 0), this);
     threshold_ = new NumberSlider(this);
@@ -81,12 +81,12 @@ void SurfaceEditor::emitEdit(bool dragging) {
     if (!updating_) emit edited(surface_, dragging);
 }
 
-void SurfaceEditor::setSurface(const SurfaceSettings& surface, const std::array<double, 2>& range, const std::string& unit) {
+void SurfaceEditor::setSurface(const SurfaceSettings& surface, const std::array<double, 2>& range, const std::string& unit,
+                               double automaticThreshold) {
     updating_ = true;
     surface_ = surface;
     range_ = range;
-    const double span = range[1] - range[0];
-    const double shown = surface.threshold.value_or(range[0] + fraction_ * span);
+    const double shown = surface.threshold.value_or(automaticThreshold);
     threshold_->setSpan(std::min(range[0], shown), std::max(range[1], shown), unitSuffix(unit));
     threshold_->setValue(shown);
     threshold_->setEnabled(surface.threshold.has_value());

@@ -20,8 +20,10 @@ public:
     /// @p withOpacity: whether the surface is composited (transparent) and so has an opacity.
     SurfaceEditor(const QString& title, double automaticFraction, bool withOpacity, QWidget* parent = nullptr);
 
-    /// Shows @p surface for a layer whose value range is @p range, in @p unit (emits nothing).
-    void setSurface(const SurfaceSettings& surface, const std::array<double, 2>& range, const std::string& unit);
+    /// Shows @p surface for a layer whose value range is @p range, in @p unit; @p automaticThreshold
+    /// is where the surface lies without a threshold of its own (resolveLayer). Emits nothing.
+    void setSurface(const SurfaceSettings& surface, const std::array<double, 2>& range, const std::string& unit,
+                    double automaticThreshold);
     void setOpacityShown(bool shown);
 
     NumberSlider* thresholdSlider() const noexcept { return threshold_; }
@@ -33,7 +35,6 @@ signals:
 private:
     void emitEdit(bool dragging);
 
-    double fraction_;
     SurfaceSettings surface_;
     std::array<double, 2> range_{0.0, 1.0};
     bool updating_ = false;

@@ -24,8 +24,9 @@ namespace bauvox {
 /// Parameters of the accumulation mode.
 struct AccumulationSettings {
     /// The transfer function sees scale * (integral of the value along the ray segment, in value x
-    /// metres). Unit 1/m; a scale of 1/L shows the mean value over a path of L metres.
-    double scale = 1.0;
+    /// metres). Unit 1/m; a scale of 1/L shows the mean value over a path of L metres. nullopt:
+    /// automatic, 1 / the longest path through the layer (resolveLayer).
+    std::optional<double> scale;
     bool operator==(const AccumulationSettings&) const = default;
 };
 
@@ -119,7 +120,8 @@ struct VolumeLayer {
     SurfaceSettings opaqueSurface;
     /// Transparent boundary (and the transparent part of transparent-opaque): most surfaces shaded per ray.
     int maxHits = 8;
-    /// Cross-section: the X, Y and Z cut planes.
+    /// Cross-section: the X, Y and Z cut planes. With none enabled, the layer is cut through the
+    /// middle across its shortest axis (resolveLayer).
     std::array<CutPlane, 3> cuts;
     CloudSettings cloud;
     /// Only this part of the volume is drawn; nullopt: all of it.
@@ -231,6 +233,10 @@ struct SceneData {
     Scene scene;
     std::shared_ptr<const Mesh> mesh;
     std::vector<std::shared_ptr<const Volume>> volumes;
+    /// placements[i]: the local -> building transform that scene.volumes[i]'s control points
+    /// determine, in place of the file's own; nullopt (or missing) when the layer has none. The
+    /// volume's own transform is never overwritten: resolveLayer applies this.
+    std::vector<std::optional<glm::dmat4>> placements;
 };
 
 /// True if a mesh part matches a hidden-part pattern: equal to its id, name or IFC type.

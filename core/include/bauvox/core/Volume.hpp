@@ -3,6 +3,8 @@
 #include <cassert>
 #include <cstddef>
 #include <cstdint>
+#include <mutex>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -60,8 +62,10 @@ public:
         assert(step < steps_.size());
         return steps_[step];
     }
+    /// Writable bytes of @p step; forgets the step's cached value range (the caller changes the values).
     std::span<std::byte> mutableBytes(std::size_t step = 0) noexcept {
         assert(step < steps_.size());
+        rangeCache_.forget(step);
         return steps_[step];
     }
 
@@ -80,9 +84,10 @@ public:
     /// The value of voxel (x, y, z) of @p step, converted to double. Precondition: inside dims.
     double valueAt(std::uint64_t x, std::uint64_t y, std::uint64_t z, std::size_t step = 0) const noexcept;
 
-    /// Finite min/max over every time step; NaN voxels are ignored. O(voxels), not cached.
+    /// Finite min/max over every time step; NaN voxels are ignored.
     ValueRange valueRange() const noexcept;
-    /// Finite min/max of one time step.
+    /// Finite min/max of one time step. O(voxels) the first time, then cached until the step's
+    /// values are written through mutableBytes/mutableValues. Safe to call from several threads.
     ValueRange valueRange(std::size_t step) const noexcept;
 
     /// Distance between samples along each local axis, in metres (building units). Positive.
@@ -125,6 +130,26 @@ private:
     /// The box [0, n-1] on each axis in continuous index space.
     Box3 indexBounds() const noexcept;
 
+    /// The value range of each step once computed. A copy of a volume starts with an empty cache
+    /// (the mutex is not copyable, and the copy may be changed independently).
+    class RangeCache {
+    public:
+        RangeCache() = default;
+        RangeCache(const RangeCache&) noexcept {}
+        RangeCache& operator=(const RangeCache&) noexcept {
+            forget();
+            return *this;
+        }
+        std::optional<ValueRange> find(std::size_t step) const noexcept;
+        void store(std::size_t step, const ValueRange& range) const noexcept;
+        /// Forgets @p step (every step when omitted).
+        void forget(std::optional<std::size_t> step = std::nullopt) noexcept;
+
+    private:
+        mutable std::mutex mutex_;
+        mutable std::vector<std::optional<ValueRange>> ranges_;
+    };
+
     Dims3 dims_;
     ScalarType type_;
     std::uint64_t voxelCount_;
@@ -136,6 +161,7 @@ private:
     std::string name_;
     std::string unit_;
     std::vector<double> times_;
+    RangeCache rangeCache_;
 };
 
 /// True if @p m is an affine transform (last row 0 0 0 1) with finite entries and a

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <glm/mat4x4.hpp>
 
 #include "bauvox/core/LayerRegistration.hpp"
 
@@ -60,6 +61,11 @@ std::string registrationResultJson(const RegistrationResult& result);
 
 /// @p result as a plain-text table for the terminal (one line per point, then RMS and scale).
 std::string residualTable(const RegistrationResult& result);
+
+/// The local -> building transform a scene layer's control points determine (its model, its
+/// points): what places the layer in place of its file's own transform.
+/// @throws RegistrationError (too few or degenerate points).
+glm::dmat4 estimateLocalToBuilding(const LayerRegistration& registration);
 
 /// The control points' local and building coordinates as 3 x n matrices (columns in order).
 void toMatrices(std::span<const ControlPoint> points, Eigen::Matrix3Xd& local, Eigen::Matrix3Xd& building);

@@ -166,7 +166,4 @@ struct FrameSetup {
 ///         an unknown layer.
 FrameSetup prepareFrame(const SceneData& scene, int width = 0, int height = 0);
 
-/// The modes the renderers implement in this build.
-bool isRenderModeSupported(RenderMode mode) noexcept;
-
 }  // namespace bauvox::render

@@ -1,0 +1,63 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <optional>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "bauvox/core/Scene.hpp"
+#include "bauvox/core/Volume.hpp"
+
+namespace bauvox {
+
+/// Where in the value range a boundary surface lies when the scene gives no threshold.
+inline constexpr double kAutomaticSurfaceFraction = 0.5;
+/// The same for the opaque surface of the transparent-opaque boundary (above the transparent one).
+inline constexpr double kAutomaticOpaqueSurfaceFraction = 0.75;
+
+/// What a scene layer means once its volume is loaded: every default the scene leaves open,
+/// decided once here for the headless renderer, the viewer and the probe alike (docs/scene-format.md
+/// says the same rules).
+struct ResolvedLayer {
+    /// The time step shown (< the volume's step count).
+    std::size_t timeStep = 0;
+    /// The transfer function's domain, lo < hi: the layer's value_range, else the data range of
+    /// the step (widened to lo + 1 when constant), else [0, 1] (a step without data).
+    std::array<double, 2> valueRange{0.0, 1.0};
+    /// The boundary threshold (data units): the layer's, else kAutomaticSurfaceFraction of the range.
+    double surfaceThreshold = 0.5;
+    /// The opaque threshold: the layer's, else kAutomaticOpaqueSurfaceFraction of the range.
+    double opaqueSurfaceThreshold = 0.75;
+    /// Local -> building of the volume before the layer's own transform: the control points'
+    /// estimate when the layer has them, else the file's.
+    glm::dmat4 placement{1.0};
+    /// Local -> building as drawn: layer.transform * placement.
+    glm::dmat4 localToBuilding{1.0};
+    /// The accumulation scale (1/m): the layer's, else 1 / the longest path through the layer's box
+    /// (its diagonal in building metres), so that the mean value along that path maps to the range.
+    double accumulationScale = 1.0;
+    bool accumulationScaleAutomatic = false;
+    /// The cross-section planes in the local frame (positions default to the box's middle). A
+    /// cross-section layer with no enabled plane gets one through the middle, perpendicular to the
+    /// box's shortest axis (automaticCutAxis says which).
+    std::array<bool, 3> cutEnabled{false, false, false};
+    glm::dvec3 cutPosition{0.0};
+    std::optional<int> automaticCutAxis;
+};
+
+/// The surface and opaque-surface thresholds of @p layer over the transfer-function domain
+/// @p valueRange: its own, else kAutomaticSurfaceFraction / kAutomaticOpaqueSurfaceFraction of it.
+std::array<double, 2> resolveSurfaceThresholds(const VolumeLayer& layer, const std::array<double, 2>& valueRange);
+
+/// Resolves @p layer over its loaded @p volume. @p registeredPlacement is the local -> building
+/// transform its control points determine (nullopt: the layer has none, the file's own applies).
+/// Precondition: layer.timeStep < volume.timeStepCount().
+ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume,
+                           const std::optional<glm::dmat4>& registeredPlacement = std::nullopt);
+
+/// The resolution of scene layer @p index of @p data (its placement from data.placements).
+ResolvedLayer resolveLayer(const SceneData& data, std::size_t index);
+
+}  // namespace bauvox

@@ -1,0 +1,84 @@
+#include "bauvox/core/LayerResolution.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+namespace bauvox {
+
+namespace {
+
+/// The axis (0, 1, 2) along which the volume's box is thinnest, in building metres.
+int shortestAxis(const Volume& volume, const glm::dmat4& localToBuilding) {
+    const glm::dmat3 indexToBuilding(localToBuilding * volume.indexToLocal());
+    int best = 0;
+    double shortest = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+        const double n = static_cast<double>(volume.dims()[static_cast<std::size_t>(a)]);
+        const double length = glm::length(indexToBuilding[a]) * std::max(n - 1.0, 0.0);
+        if (length < shortest) {
+            shortest = length;
+            best = a;
+        }
+    }
+    return best;
+}
+
+}  // namespace
+
+std::array<double, 2> resolveSurfaceThresholds(const VolumeLayer& layer, const std::array<double, 2>& valueRange) {
+    const double lo = valueRange[0], span = valueRange[1] - valueRange[0];
+    return {layer.surface.threshold.value_or(lo + kAutomaticSurfaceFraction * span),
+            layer.opaqueSurface.threshold.value_or(lo + kAutomaticOpaqueSurfaceFraction * span)};
+}
+
+ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume, const std::optional<glm::dmat4>& registeredPlacement) {
+    ResolvedLayer r;
+    r.timeStep = layer.timeStep;
+    if (layer.valueRange) {
+        r.valueRange = *layer.valueRange;
+    } else if (const ValueRange data = volume.valueRange(layer.timeStep); data.valid()) {
+        r.valueRange = {data.min, data.max > data.min ? data.max : data.min + 1.0};
+    }
+    const auto thresholds = resolveSurfaceThresholds(layer, r.valueRange);
+    r.surfaceThreshold = thresholds[0];
+    r.opaqueSurfaceThreshold = thresholds[1];
+
+    r.placement = registeredPlacement.value_or(volume.localToBuilding());
+    r.localToBuilding = layer.transform * r.placement;
+
+    if (layer.accumulation.scale) {
+        r.accumulationScale = *layer.accumulation.scale;
+    } else {
+        const glm::dvec3 diagonal = glm::dmat3(r.localToBuilding * volume.indexToLocal()) *
+                                    (glm::dvec3(volume.dims()[0], volume.dims()[1], volume.dims()[2]) - 1.0);
+        const double longest = glm::length(diagonal);
+        r.accumulationScale = longest > 0.0 ? 1.0 / longest : 1.0;
+        r.accumulationScaleAutomatic = true;
+    }
+
+    const Box3 local = volume.localBounds();
+    for (int a = 0; a < 3; ++a) {
+        const CutPlane& cut = layer.cuts[static_cast<std::size_t>(a)];
+        r.cutEnabled[static_cast<std::size_t>(a)] = cut.enabled;
+        r.cutPosition[a] = cut.position.value_or(local.center()[a]);
+    }
+    const bool anyCut = std::any_of(r.cutEnabled.begin(), r.cutEnabled.end(), [](bool on) { return on; });
+    if (traits(layer.mode).uses(kSettingCuts) && !anyCut) {
+        const int axis = shortestAxis(volume, r.localToBuilding);
+        r.cutEnabled[static_cast<std::size_t>(axis)] = true;
+        r.cutPosition[axis] = local.center()[axis];
+        r.automaticCutAxis = axis;
+    }
+    return r;
+}
+
+ResolvedLayer resolveLayer(const SceneData& data, std::size_t index) {
+    const std::optional<glm::dmat4> placement = index < data.placements.size() ? data.placements[index] : std::nullopt;
+    return resolveLayer(data.scene.volumes[index], *data.volumes[index], placement);
+}
+
+}  // namespace bauvox

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <vector>
+
+#include "PassPrograms.hpp"
+#include "VolumeTextureCache.hpp"
+#include "bauvox/render/FrameSetup.hpp"
+#include "gl/Handle.hpp"
+
+namespace bauvox::render {
+
+/// The ray-casting pass: a full-screen triangle running raycast.frag over the layers of a frame,
+/// reading the mesh pass's colour and ray distance. Owns the uniform blocks, the transfer tables
+/// and the per-configuration programs, and decides per frame which layers skip empty space.
+class RaycastPass {
+public:
+    /// Creates the buffers and tables and builds the program of the empty configuration, so a
+    /// broken shader shows at once. @throws Error (shader log, or too few texture units).
+    RaycastPass();
+
+    /// The clip planes and box of @p frame (the mesh pass reads them too).
+    void uploadClipping(const FrameSetup& frame);
+
+    /// Draws @p frame's layers into the bound framebuffer. @p meshColour and @p meshDistance are
+    /// the mesh pass's targets; @p skipping allows empty-space skipping where it pays.
+    void draw(const FrameSetup& frame, const VolumeTextureCache& textures, GLuint meshColour, GLuint meshDistance,
+              bool skipping);
+
+    /// Per layer of the last frame drawn: whether it was compiled with empty-space skipping.
+    const std::vector<bool>& lastSkipping() const noexcept { return skippingUsed_; }
+
+private:
+    RaycastProgramCache programs_;
+    gl::VertexArray emptyVao_;
+    gl::Buffer layerBlock_, clipBlock_, conditionBlock_;
+    gl::Texture transferTables_;
+    gl::Texture opaqueFromTables_;
+    /// Bound to the gradient and block samplers of layers without them (every sampler needs a texture).
+    gl::Texture dummyTexture_;
+    std::vector<bool> skippingUsed_;
+};
+
+}  // namespace bauvox::render

@@ -1,0 +1,80 @@
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "bauvox/core/RenderMode.hpp"
+#include "bauvox/render/FrameSetup.hpp"
+
+/// The numbers the C++ side and the GLSL side must agree on: uniform locations, texture units,
+/// uniform-buffer bindings, flag bits and limits. Each is declared here once, as a C++ constant,
+/// and handed to every shader as a #define of the same name (shaderDefines()), so the shaders
+/// write `layout(location = LOC_RAYCAST_EYE)` and the C++ `glUniform3fv(shader::kRaycastEye, ...)`.
+namespace bauvox::render::shader {
+
+// Uniform locations of the ray-casting program (shaders/raycast/frame.glsl).
+inline constexpr int kRaycastEye = 0;
+inline constexpr int kRaycastRight = 1;
+inline constexpr int kRaycastUp = 2;
+inline constexpr int kRaycastForward = 3;
+inline constexpr int kRaycastViewport = 4;
+inline constexpr int kRaycastProjection = 5;
+inline constexpr int kRaycastStep = 6;
+inline constexpr int kRaycastTowardsLight = 8;
+inline constexpr int kRaycastLightTerms = 9;
+inline constexpr int kRaycastViewProjection = 11;
+
+// Uniform locations of the mesh program (shaders/mesh.vert, shaders/mesh.frag).
+inline constexpr int kMeshViewProjection = 0;
+inline constexpr int kMeshEye = 1;
+inline constexpr int kMeshTowardsLight = 2;
+inline constexpr int kMeshLightTerms = 3;
+inline constexpr int kMeshMaterialTerms = 4;
+inline constexpr int kMeshOverrideColour = 5;
+
+// Vertex attributes of the mesh program (shaders/mesh.vert).
+inline constexpr int kAttribPosition = 0;
+inline constexpr int kAttribNormal = 1;
+inline constexpr int kAttribColour = 2;
+
+// Fragment outputs of both programs: the colour and the ray distance targets (draw buffers 0 and 1).
+inline constexpr int kOutColour = 0;
+inline constexpr int kOutDistance = 1;
+
+// Texture units of the ray-casting program (shaders/raycast.frag, shaders/raycast/layers.glsl).
+inline constexpr int kUnitMeshColour = 0;
+inline constexpr int kUnitMeshDistance = 1;
+inline constexpr int kUnitTransferTables = 2;
+/// Layer i's volume is on unit kUnitVolumes + i, its gradient on kUnitGradients + i, its block
+/// value ranges on kUnitBlockRanges + i.
+inline constexpr int kUnitVolumes = 3;
+inline constexpr int kUnitGradients = kUnitVolumes + kMaxLayers;
+inline constexpr int kUnitBlockRanges = kUnitGradients + kMaxLayers;
+inline constexpr int kUnitOpaqueFrom = kUnitBlockRanges + kMaxLayers;
+/// Texture units the ray caster needs in all.
+inline constexpr int kTextureUnitCount = kUnitOpaqueFrom + 1;
+
+// Uniform-buffer bindings.
+inline constexpr int kBindingLayers = 0;      ///< LayerBlock (raycast/layers.glsl), GlLayer[kMaxLayers]
+inline constexpr int kBindingClip = 1;        ///< ClipBlock (raycast/masks.glsl), GlClip
+inline constexpr int kBindingConditions = 2;  ///< ConditionBlock (raycast/masks.glsl), GlCondition[kMaxConditions]
+
+// Bits of Layer.info.y.
+inline constexpr int kLayerDrawn = 1;
+inline constexpr int kLayerLighting = 2;
+inline constexpr int kLayerSubset = 4;
+
+/// Side of the blocks, in grid cells, whose value ranges let the maximum and minimum modes skip
+/// samples that cannot change the result (SKIP_BLOCK in the shaders).
+inline constexpr int kSkipBlock = 8;
+
+/// The GLSL constant of an along-ray reduction ("REDUCE_MAXIMUM"); the argument integrateAlongRay
+/// (shaders/modes/along_ray.glsl) switches on.
+std::string_view reductionMacro(AlongRayReduction reduction) noexcept;
+
+/// The #define lines every shader gets after its #version: every constant above under its GLSL
+/// name (LOC_*, UNIT_*, BINDING_*, LAYER_*), the reductions (REDUCE_*) and the limits
+/// (MAX_LAYERS, TRANSFER_TABLE_SIZE, ...).
+std::string shaderDefines();
+
+}  // namespace bauvox::render::shader

@@ -1,0 +1,129 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "bauvox/core/LayerResolution.hpp"
+
+using namespace bauvox;
+
+namespace {
+
+/// A float volume of @p dims with spacing @p spacing whose voxel i holds @p value(i).
+Volume rampVolume(const Dims3& dims, const glm::dvec3& spacing, float first, float last) {
+    Volume v(dims, ScalarType::Float32);
+    v.setSpacing(spacing);
+    auto values = v.mutableValues<float>();
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        values[i] = first + (last - first) * static_cast<float>(i) / static_cast<float>(values.size() - 1);
+    }
+    return v;
+}
+
+}  // namespace
+
+TEST(LayerResolution, ValueRangeIsTheLayersElseTheDatasElseUnit) {
+    VolumeLayer layer;
+    Volume v = rampVolume({4, 3, 2}, glm::dvec3(1.0), 2.0f, 5.0f);
+    EXPECT_EQ(resolveLayer(layer, v).valueRange, (std::array<double, 2>{2.0, 5.0}));
+    layer.valueRange = std::array<double, 2>{-1.0, 1.0};
+    EXPECT_EQ(resolveLayer(layer, v).valueRange, (std::array<double, 2>{-1.0, 1.0}));
+    layer.valueRange.reset();
+    Volume constant = rampVolume({2, 2, 2}, glm::dvec3(1.0), 2.0f, 2.0f);
+    EXPECT_EQ(resolveLayer(layer, constant).valueRange, (std::array<double, 2>{2.0, 3.0})) << "constant data";
+    Volume empty({2, 2, 2}, ScalarType::Float32);
+    for (float& x : empty.mutableValues<float>()) x = std::nanf("");
+    EXPECT_EQ(resolveLayer(layer, empty).valueRange, (std::array<double, 2>{0.0, 1.0})) << "no data at all";
+}
+
+TEST(LayerResolution, ValueRangeFollowsWritesToTheVolume) {
+    VolumeLayer layer;
+    Volume v = rampVolume({2, 2, 2}, glm::dvec3(1.0), 0.0f, 1.0f);
+    EXPECT_EQ(resolveLayer(layer, v).valueRange, (std::array<double, 2>{0.0, 1.0}));
+    v.mutableValues<float>()[0] = -4.0f;  // the cached range must be forgotten
+    EXPECT_EQ(resolveLayer(layer, v).valueRange, (std::array<double, 2>{-4.0, 1.0}));
+}
+
+TEST(LayerResolution, AutomaticThresholdsSitAtTheirFractionsOfTheRange) {
+    VolumeLayer layer;
+    layer.valueRange = std::array<double, 2>{10.0, 20.0};
+    Volume v = rampVolume({2, 2, 2}, glm::dvec3(1.0), 0.0f, 1.0f);
+    ResolvedLayer r = resolveLayer(layer, v);
+    EXPECT_DOUBLE_EQ(r.surfaceThreshold, 10.0 + kAutomaticSurfaceFraction * 10.0);
+    EXPECT_DOUBLE_EQ(r.opaqueSurfaceThreshold, 10.0 + kAutomaticOpaqueSurfaceFraction * 10.0);
+    layer.surface.threshold = 12.0;
+    layer.opaqueSurface.threshold = 19.0;
+    r = resolveLayer(layer, v);
+    EXPECT_DOUBLE_EQ(r.surfaceThreshold, 12.0);
+    EXPECT_DOUBLE_EQ(r.opaqueSurfaceThreshold, 19.0);
+    EXPECT_EQ(resolveSurfaceThresholds(layer, {0.0, 1.0}), (std::array<double, 2>{12.0, 19.0}));
+}
+
+TEST(LayerResolution, RegistrationReplacesTheFilesPlacementAndTheLayerTransformFollows) {
+    Volume v = rampVolume({2, 2, 2}, glm::dvec3(1.0), 0.0f, 1.0f);
+    const glm::dmat4 file = glm::translate(glm::dmat4(1.0), glm::dvec3(100.0, 0.0, 0.0));
+    v.setLocalToBuilding(file);
+    VolumeLayer layer;
+    layer.transform = glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, 0.0, 3.0));
+    ResolvedLayer r = resolveLayer(layer, v);
+    EXPECT_EQ(r.placement, file);
+    EXPECT_EQ(r.localToBuilding, layer.transform * file);
+    const glm::dmat4 registered = glm::scale(glm::dmat4(1.0), glm::dvec3(2.0));
+    r = resolveLayer(layer, v, registered);
+    EXPECT_EQ(r.placement, registered);
+    EXPECT_EQ(r.localToBuilding, layer.transform * registered);
+    EXPECT_EQ(v.localToBuilding(), file) << "the volume's own transform is never overwritten";
+
+    SceneData data;
+    data.scene.volumes.push_back(layer);
+    data.volumes.push_back(std::make_shared<const Volume>(v));
+    EXPECT_EQ(resolveLayer(data, 0).placement, file) << "no placements: the file's";
+    data.placements.push_back(registered);
+    EXPECT_EQ(resolveLayer(data, 0).placement, registered);
+}
+
+TEST(LayerResolution, AutomaticAccumulationScaleMapsTheMeanAlongTheLongestPath) {
+    // 5 x 3 x 2 samples with spacing (0.5, 1, 2): the box is 2 x 2 x 2 m, its diagonal sqrt(12) m;
+    // the layer transform doubles it.
+    Volume v = rampVolume({5, 3, 2}, glm::dvec3(0.5, 1.0, 2.0), 0.0f, 1.0f);
+    VolumeLayer layer;
+    layer.mode = RenderMode::Accumulation;
+    ResolvedLayer r = resolveLayer(layer, v);
+    EXPECT_TRUE(r.accumulationScaleAutomatic);
+    EXPECT_NEAR(r.accumulationScale, 1.0 / std::sqrt(12.0), 1e-12);
+    layer.transform = glm::scale(glm::dmat4(1.0), glm::dvec3(2.0));
+    EXPECT_NEAR(resolveLayer(layer, v).accumulationScale, 1.0 / (2.0 * std::sqrt(12.0)), 1e-12);
+    layer.accumulation.scale = 0.25;
+    r = resolveLayer(layer, v);
+    EXPECT_FALSE(r.accumulationScaleAutomatic);
+    EXPECT_DOUBLE_EQ(r.accumulationScale, 0.25);
+}
+
+TEST(LayerResolution, CrossSectionWithoutCutsIsCutAcrossItsThinnestAxis) {
+    // 1.5 m x 0.2 m x 0.9 m in the local frame: y is thinnest.
+    Volume v = rampVolume({16, 3, 10}, glm::dvec3(0.1, 0.1, 0.1), 0.0f, 1.0f);
+    v.setOrigin(glm::dvec3(1.0, 2.0, 3.0));
+    VolumeLayer layer;
+    layer.mode = RenderMode::CrossSection;
+    ResolvedLayer r = resolveLayer(layer, v);
+    ASSERT_TRUE(r.automaticCutAxis);
+    EXPECT_EQ(*r.automaticCutAxis, 1);
+    EXPECT_EQ(r.cutEnabled, (std::array<bool, 3>{false, true, false}));
+    EXPECT_NEAR(r.cutPosition.y, 2.1, 1e-12) << "the middle of the box";
+    // The thinnest axis is measured in building metres: stretch y by 10 and z becomes thinnest.
+    layer.transform = glm::scale(glm::dmat4(1.0), glm::dvec3(1.0, 10.0, 1.0));
+    r = resolveLayer(layer, v);
+    ASSERT_TRUE(r.automaticCutAxis);
+    EXPECT_EQ(*r.automaticCutAxis, 2);
+    // An enabled cut is kept as it is, with the middle as its default position.
+    layer.cuts[0] = CutPlane{true, std::nullopt};
+    r = resolveLayer(layer, v);
+    EXPECT_FALSE(r.automaticCutAxis);
+    EXPECT_EQ(r.cutEnabled, (std::array<bool, 3>{true, false, false}));
+    EXPECT_NEAR(r.cutPosition.x, 1.75, 1e-12);
+    // Other modes get no cut.
+    layer.cuts = {};
+    layer.mode = RenderMode::Maximum;
+    EXPECT_FALSE(resolveLayer(layer, v).automaticCutAxis);
+}
