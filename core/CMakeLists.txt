@@ -8,6 +8,7 @@ add_library(bauvox_core STATIC
     src/Image.cpp
     src/JsonNode.cpp
     src/LayerRegistration.cpp
+    src/MessageText.cpp
     src/Mesh.cpp
     src/MeshBuilder.cpp
     src/PointCloud.cpp

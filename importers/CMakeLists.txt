@@ -8,6 +8,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search)
 
 add_library(bauvox_importers STATIC
     src/ByteCursor.cpp
+    src/FileKind.cpp
     src/FluentCffFile.cpp
     src/Hdf5File.cpp
     src/Hdf5Support.cpp

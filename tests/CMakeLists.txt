@@ -32,6 +32,7 @@ bauvox_add_test(NAME core_tests LABELS core
         core/HistogramTest.cpp
         core/ImageTest.cpp
         core/MeshTest.cpp
+        core/MessageTextTest.cpp
         core/PointCloudTest.cpp
         core/SceneJsonTest.cpp
         core/SceneRegistrationJsonTest.cpp
@@ -42,6 +43,7 @@ bauvox_add_test(NAME core_tests LABELS core
 
 bauvox_add_test(NAME importers_tests LABELS importers
     SOURCES
+        importers/FileKindTest.cpp
         importers/FluentCffFileTest.cpp
         importers/Hdf5FileTest.cpp
         importers/MeshImporterTest.cpp

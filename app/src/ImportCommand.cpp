@@ -15,6 +15,7 @@
 #include "VolumeSelection.hpp"
 #include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/importers/FileKind.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
 #include "bauvox/importers/VolumeWriter.hpp"
@@ -109,6 +110,24 @@ importers::MeasurementImportOptions parseMeasurementOptions(Arguments& args, boo
     return options;
 }
 
+/// Whether `import` turns @p input (of kind @p kind) into a volume as a measurement rather than
+/// reading it as a volume file: a measurement unless volume options ask for the file as a volume
+/// (gprMax output is both). Building models are refused: import writes volumes.
+bool importsAsMeasurement(const fs::path& input, const importers::FileKind& kind, bool volumeOptions) {
+    using importers::FileUse;
+    if (volumeOptions) {
+        if (!kind.allows(FileUse::Volume)) {
+            throw UsageError("--dataset, --grid, --array and --time apply to volume files; " + input.string() + " is a " +
+                             std::string(kind.label));
+        }
+        return false;
+    }
+    if (kind.allows(FileUse::Measurement)) return true;
+    if (kind.allows(FileUse::Volume)) return false;
+    throw FileError(input, "is a " + std::string(kind.label) +
+                               ": bauvox import writes volumes; a building model is shown as a scene's \"model\" (or loaded in the viewer)");
+}
+
 void summarise(const fs::path& input, const std::string& kind, const Volume& volume, double seconds) {
     const Dims3& d = volume.dims();
     const ValueRange range = volume.valueRange();
@@ -140,15 +159,16 @@ int runImport(std::vector<std::string> raw) {
     if (time) timeStep = parseTimeStep(*time);
 
     const auto start = std::chrono::steady_clock::now();
+    const importers::FileKind& fileKind = importers::fileKindOf(input);
+    const bool asMeasurement = importsAsMeasurement(input, fileKind, !selection.empty() || timeStep.has_value());
     ProgressBar bar(stderr, ProgressBar::interactive(stderr));
     std::shared_ptr<Volume> volume;
     std::string kind;
     std::vector<std::string> report;
-    // A measurement unless a volume option asks for the file as a volume (gprMax output is both).
-    const bool asMeasurement = selection.empty() && !timeStep && fs::exists(input) && importers::isMeasurementFile(input);
     if (asMeasurement) {
-        measurement.progress = bar.callback(0.0, 0.8);
-        importers::MeasurementImport imported = importers::importMeasurement(input, measurement);
+        measurement.progress = bar.callback();
+        importers::MeasurementImport imported =
+            importers::importMeasurementToVolumeFile(input, {.file = *output, .volumeName = name.value_or(""), .source = {}}, measurement);
         volume = std::move(imported.volume);
         report = std::move(imported.report);
         kind = "measurement";
@@ -158,17 +178,10 @@ int runImport(std::vector<std::string> raw) {
         const std::string part = selectionFor(importer, selection);
         volume = importer.read(input, {.grid = part, .timeStep = timeStep, .progress = bar.callback(0.0, 0.6)});
         kind = importer.displayName();
+        volume->setName(importers::storableVolumeName(name.value_or(volume->name()), input));
+        const Volume* list[] = {volume.get()};
+        importers::writeVolumes(*output, list, fs::absolute(input).string(), bar.callback(0.6, 1.0));
     }
-    if (name) volume->setName(*name);
-    if (volume->name().empty() || volume->name().find('/') != std::string::npos) {
-        std::string fixed = volume->name().empty() ? input.stem().string() : volume->name();
-        for (char& c : fixed) {
-            if (c == '/') c = '_';
-        }
-        volume->setName(fixed);
-    }
-    const Volume* list[] = {volume.get()};
-    importers::writeVolumes(*output, list, fs::absolute(input).string(), bar.callback(asMeasurement ? 0.8 : 0.6, 1.0));
     bar.finish();
     for (const std::string& line : report) std::fprintf(stderr, "bauvox: %s\n", line.c_str());
     summarise(input, kind, *volume, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

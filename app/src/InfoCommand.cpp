@@ -1,6 +1,6 @@
-// `bauvox info FILE [--json]`: what a file holds. Each kind of file (volume, point cloud, mesh)
-// is one entry of kKinds: a cheap test whether it reads the file, and a
-// function that describes it as one JSON object. The text output is the same object, laid out.
+// `bauvox info FILE [--json]`: what a file holds. The importers decide what kind of file it is
+// (importers::classifyFile, the same answer `bauvox import` and the viewer get); here each kind
+// is described as one JSON object. The text output is the same object, laid out.
 
 #include <cmath>
 #include <cstdio>
@@ -15,6 +15,11 @@
 #include "ProgressBar.hpp"
 #include "VolumeSelection.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
+#include "bauvox/importers/DztFile.hpp"
+#include "bauvox/importers/FileKind.hpp"
+#include "bauvox/importers/GprMaxFile.hpp"
+#include "bauvox/importers/GprSurvey.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/PointCloudReader.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
@@ -30,10 +35,13 @@ constexpr const char* kInfoHelp = R"(usage: bauvox info FILE [--json] [--dataset
 
 Says what a file holds: a volume (dims, spacing, origin, scalar type, value range, time steps, and
 the grids / datasets / arrays to choose from), a point cloud (count, bounds, fields), a building
-model (parts, triangles, bounds, storeys) or an HDF5 tree without a volume.
+model (parts, triangles, bounds, storeys), an HDF5 tree without a volume, a georadar profile (GSSI
+DZT header and marks; gprMax receivers and components) or a georadar survey.json (its lines and
+the grid `bauvox import` would make of them; docs/georadar.md).
 
   --json              print one JSON object (stable keys; see docs/formats.md)
-  --dataset PATH      HDF5: the dataset (or numbered series group) to describe
+  --dataset PATH      HDF5: the dataset (or numbered series group) to describe; gprMax output is
+                      then described as the HDF5 volume it also is
   --grid NAME         OpenVDB: the grid
   --array NAME        VTK: the point-data array, Fluent: the cell field (NAME[k] for one component)
 )";
@@ -43,6 +51,10 @@ struct InfoRequest {
     VolumeSelection selection;
     ProgressCallback progress;
 };
+
+/// JSON text of @p j; bytes of a file's names that are not UTF-8 become U+FFFD instead of an
+/// exception.
+std::string dumped(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
 
 json vec3(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
 
@@ -128,8 +140,6 @@ void addContents(json& j, const importers::VolumeFileContents& c) {
     }
 }
 
-bool acceptsVolume(const fs::path& file) { return importers::findVolumeImporter(file) != nullptr; }
-
 json describeVolume(const fs::path& file, const InfoRequest& request) {
     const importers::VolumeImporter& importer = importers::volumeImporterFor(file);
     const std::string selection = selectionFor(importer, request.selection);
@@ -170,7 +180,6 @@ json describeVolume(const fs::path& file, const InfoRequest& request) {
 }
 
 json describeMesh(const fs::path& file, const InfoRequest& request) {
-    if (!request.selection.empty()) throw UsageError("--dataset, --grid and --array apply to volume files");
     const Mesh mesh = importers::loadMesh(file, {.upAxis = std::nullopt, .progress = request.progress});
     json j;
     j["kind"] = "mesh";
@@ -186,27 +195,128 @@ json describeMesh(const fs::path& file, const InfoRequest& request) {
     return j;
 }
 
-json describePoints(const fs::path& file, const InfoRequest& request) {
-    if (!request.selection.empty()) throw UsageError("--dataset, --grid and --array apply to volume files");
+json describePoints(const fs::path& file) {
     return json::parse(importers::pointCloudInfoJson(importers::describePointCloud(file)));
 }
 
-/// One kind of file info knows. To add a kind, add its two functions and one line to kKinds.
-struct InfoKind {
-    /// Cheap check (extension, magic bytes) whether this kind reads @p file; may throw FileError
-    /// for a file that claims the kind but is broken.
-    bool (*accepts)(const fs::path& file);
-    /// The JSON object `bauvox info --json` prints, starting with "kind" and "format".
-    json (*describe)(const fs::path& file, const InfoRequest& request);
-};
+json describeDzt(const fs::path& file) {
+    const importers::DztHeader h = importers::readDztHeader(file);
+    const std::vector<std::uint64_t> marks = importers::readDztMarks(file, h);
+    json j;
+    j["kind"] = "gpr-profile";
+    j["format"] = "dzt";
+    j["samples"] = h.samplesPerTrace;
+    j["bits"] = h.bitsPerSample;
+    j["channels"] = h.channels;
+    j["traces"] = h.traceCount;
+    j["time_window_ns"] = h.rangeNs;
+    j["sample_interval_ns"] = h.rangeNs / static_cast<double>(h.samplesPerTrace);
+    j["position_ns"] = h.positionNs;
+    j["scans_per_second"] = h.scansPerSecond;
+    j["scans_per_metre"] = h.scansPerMetre;
+    j["trace_spacing"] = h.scansPerMetre > 0.0 ? json(1.0 / h.scansPerMetre) : json(nullptr);
+    j["length"] = h.scansPerMetre > 0.0 ? json(static_cast<double>(h.traceCount - 1) / h.scansPerMetre) : json(nullptr);
+    j["metres_per_mark"] = h.metresPerMark;
+    j["relative_permittivity"] = h.relativePermittivity > 0.0 ? json(h.relativePermittivity) : json(nullptr);
+    if (h.relativePermittivity > 0.0) {
+        const double velocity = importers::velocityFromPermittivity(h.relativePermittivity);
+        j["velocity"] = velocity;
+        j["depth_window"] = velocity * h.rangeNs / 2.0;
+    }
+    j["antennas"] = h.antennas;
+    j["created"] = h.created.empty() ? json(nullptr) : json(h.created);
+    j["marks"] = marks.size();
+    j["mark_traces"] = marks;
+    j["data_offset"] = h.dataOffset;
+    return j;
+}
 
-// Order matters: volumes are recognised by their bytes; point clouds go before meshes, since some
-// extensions (.ply) can be either.
-constexpr InfoKind kKinds[] = {
-    {acceptsVolume, describeVolume},
-    {importers::hasPointCloudExtension, describePoints},
-    {importers::isMeshFile, describeMesh},
-};
+json describeGprMax(const fs::path& file) {
+    const importers::GprMaxContents c = importers::readGprMaxContents(file);
+    json j;
+    j["kind"] = "gpr-profile";
+    j["format"] = "gprmax";
+    j["version"] = c.version.empty() ? json(nullptr) : json(c.version);
+    j["iterations"] = c.iterations;
+    j["dt_s"] = c.dtSeconds;
+    j["sample_interval_ns"] = c.dtSeconds * 1e9;
+    j["time_window_ns"] = c.dtSeconds * 1e9 * static_cast<double>(c.iterations);
+    j["cell_size"] = json::array({c.cellSize[0], c.cellSize[1], c.cellSize[2]});
+    j["cells"] = json::array({c.cells[0], c.cells[1], c.cells[2]});
+    j["trace_spacing"] = c.traceSpacing > 0.0 ? json(c.traceSpacing) : json(nullptr);
+    json receivers = json::array();
+    for (const importers::GprMaxReceiver& rx : c.receivers) {
+        json e;
+        e["name"] = rx.name;
+        e["position"] = rx.position ? json::array({(*rx.position)[0], (*rx.position)[1], (*rx.position)[2]}) : json(nullptr);
+        json components = json::array();
+        for (const importers::GprMaxComponent& component : rx.components) components.push_back(component.name);
+        e["components"] = components;
+        // gprMax writes every component of a receiver with one shape.
+        e["samples"] = rx.components.empty() ? 0 : rx.components.front().samples;
+        e["traces"] = rx.components.empty() ? 0 : rx.components.front().traces;
+        receivers.push_back(e);
+    }
+    j["receivers"] = receivers;
+    return j;
+}
+
+json describeSurvey(const fs::path& file) {
+    const importers::GprSurvey survey = importers::readGprSurvey(file);
+    std::vector<importers::GprLineShape> shapes;
+    for (const importers::GprLine& line : survey.lines) shapes.push_back(importers::readGprLineShape(line));
+    const importers::GprGridPlan plan = importers::planGprGrid(survey, shapes);
+    json j;
+    j["kind"] = "gpr-survey";
+    j["format"] = "survey-json";
+    j["name"] = survey.name;
+    j["velocity"] = plan.velocity;
+    json lines = json::array();
+    for (std::size_t i = 0; i < survey.lines.size(); ++i) {
+        const importers::GprLine& line = survey.lines[i];
+        json e;
+        e["file"] = line.file.string();
+        e["start"] = vec3(line.start);
+        e["end"] = vec3(line.end);
+        e["traces"] = shapes[i].traceCount;
+        e["samples"] = shapes[i].samplesPerTrace;
+        e["sample_interval_ns"] = shapes[i].sampleIntervalNs;
+        lines.push_back(e);
+    }
+    j["lines"] = lines;
+    j["line_spacing"] = plan.lineSpacing;
+    j["dims"] = plan.dims;
+    j["spacing"] = vec3(plan.spacing);
+    j["origin"] = vec3(plan.origin);
+    j["direction"] = json::array({vec3(plan.direction[0]), vec3(plan.direction[1]), vec3(plan.direction[2])});
+    j["extent"] = vec3(plan.spacing * glm::dvec3(plan.dims[0] - 1, plan.dims[1] - 1, plan.dims[2] - 1));
+    return j;
+}
+
+/// The description of @p file, of kind @p kind. Volume options ask for a file that is also a
+/// volume (gprMax output is HDF5) as that volume.
+json describeFile(const fs::path& file, const importers::FileKind& kind, const InfoRequest& request) {
+    using importers::FileKindId;
+    if (!request.selection.empty()) {
+        if (!kind.allows(importers::FileUse::Volume)) {
+            throw UsageError("--dataset, --grid and --array apply to volume files; " + file.string() + " is a " + std::string(kind.label));
+        }
+        return describeVolume(file, request);
+    }
+    switch (kind.id) {
+        case FileKindId::GprSurvey: return describeSurvey(file);
+        case FileKindId::GprMax: return describeGprMax(file);
+        case FileKindId::Dzt: return describeDzt(file);
+        case FileKindId::Volume: return describeVolume(file, request);
+        case FileKindId::PointCloud: return describePoints(file);
+        case FileKindId::PlyMesh:
+        case FileKindId::BuildingModel: return describeMesh(file, request);
+    }
+    throw std::logic_error("describeFile: unhandled file kind");
+}
+
+/// A string from a file, as the text output shows it: escaped (a name may hold control bytes).
+std::string shown(const json& v) { return v.is_string() ? escapeForMessage(v.get<std::string>(), 200) : dumped(v); }
 
 /// The text form: the JSON object's keys, one a line; lists of objects one entry a line.
 void printText(const fs::path& file, const json& j) {
@@ -217,12 +327,12 @@ void printText(const fs::path& file, const json& j) {
             for (const json& e : value) {
                 std::string line;
                 for (const auto& [k, v] : e.items()) {
-                    line += (line.empty() ? "" : ", ") + k + " " + (v.is_string() ? v.get<std::string>() : v.dump());
+                    line += (line.empty() ? "" : ", ") + k + " " + shown(v);
                 }
                 std::printf("    - %s\n", line.c_str());
             }
         } else {
-            std::printf("  %-12s %s\n", (key + ":").c_str(), value.is_string() ? value.get<std::string>().c_str() : value.dump().c_str());
+            std::printf("  %-12s %s\n", (key + ":").c_str(), shown(value).c_str());
         }
     }
 }
@@ -239,20 +349,14 @@ int runInfo(std::vector<std::string> raw) {
     InfoRequest request;
     request.selection = parseVolumeSelection(args);
     const fs::path file = args.positionals(1, "FILE argument")[0];
+    const importers::FileKind& kind = importers::fileKindOf(file);
     ProgressBar bar(stderr, ProgressBar::interactive(stderr));
     request.progress = bar.callback();
-    for (const InfoKind& kind : kKinds) {
-        if (!kind.accepts(file)) continue;
-        const json j = kind.describe(file, request);
-        bar.finish();
-        if (asJson) std::printf("%s\n", j.dump().c_str());
-        else printText(file, j);
-        return 0;
-    }
-    std::error_code ec;
-    if (!fs::exists(file, ec)) throw FileError(file, "no such file");
-    throw FileError(file, "not a file bauvox reads (volumes: " + importers::supportedVolumeExtensions() +
-                              "; point clouds: .pcd .ply .las .xyz .csv .txt .pts .asc; building models: whatever Assimp reads, e.g. .ifc, .obj, .gltf)");
+    const json j = describeFile(file, kind, request);
+    bar.finish();
+    if (asJson) std::printf("%s\n", dumped(j).c_str());
+    else printText(file, j);
+    return 0;
 }
 
 }  // namespace bauvox::app

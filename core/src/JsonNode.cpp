@@ -1,4 +1,5 @@
 #include "bauvox/core/JsonNode.hpp"
+#include "bauvox/core/MessageText.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -24,7 +25,7 @@ void JsonNode::allowOnly(std::initializer_list<std::string_view> known) const {
         if (std::find(known.begin(), known.end(), key) == known.end()) {
             std::string list;
             for (auto k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-            JsonNode(unused, member(key)).fail("unknown key \"" + key + "\" (known: " + list + ")");
+            JsonNode(unused, member(key)).fail("unknown key " + quoteForMessage(key) + " (known: " + list + ")");
         }
     }
 }

@@ -1,4 +1,5 @@
 #include "bauvox/core/Mesh.hpp"
+#include "bauvox/core/MessageText.hpp"
 
 #include <algorithm>
 #include <string>
@@ -55,7 +56,7 @@ void Mesh::validate() const {
     std::uint64_t expectedStart = 0;
     for (const MeshPart& part : parts) {
         if (part.firstIndex != expectedStart || part.indexCount % 3 != 0) {
-            throw Error("mesh part \"" + part.name + "\" does not continue the index array in whole triangles");
+            throw Error("mesh part " + quoteForMessage(part.name) + " does not continue the index array in whole triangles");
         }
         expectedStart += part.indexCount;
     }

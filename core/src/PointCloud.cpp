@@ -1,3 +1,4 @@
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/PointCloud.hpp"
 
 #include <cmath>
@@ -17,10 +18,10 @@ PointCloud::PointCloud(std::vector<glm::dvec3> positions) : positions_(std::move
 
 void PointCloud::addField(std::string name, std::vector<double> values) {
     if (name.empty()) throw Error("a point field needs a name");
-    if (name == "x" || name == "y" || name == "z") throw Error("\"" + name + "\" is a coordinate, not a field");
-    if (field(name) != nullptr) throw Error("point field \"" + name + "\" given twice");
+    if (name == "x" || name == "y" || name == "z") throw Error(quoteForMessage(name) + " is a coordinate, not a field");
+    if (field(name) != nullptr) throw Error("point field " + quoteForMessage(name) + " given twice");
     if (values.size() != positions_.size()) {
-        throw Error("point field \"" + name + "\" has " + std::to_string(values.size()) + " values for " +
+        throw Error("point field " + quoteForMessage(name) + " has " + std::to_string(values.size()) + " values for " +
                     std::to_string(positions_.size()) + " points");
     }
     fields_.push_back({std::move(name), std::move(values)});

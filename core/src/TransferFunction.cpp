@@ -1,3 +1,4 @@
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/TransferFunction.hpp"
 
 #include <algorithm>
@@ -99,7 +100,7 @@ TransferFunction TransferFunction::preset(std::string_view name) {
     if (colours.empty()) {
         std::string known;
         for (auto n : kPresetNames) known += (known.empty() ? "" : ", ") + std::string(n);
-        throw Error("unknown transfer function preset \"" + std::string(name) + "\" (known: " + known + ")");
+        throw Error("unknown transfer function preset " + quoteForMessage(std::string(name)) + " (known: " + known + ")");
     }
     return TransferFunction(std::move(colours), {{0.0, 0.0}, {1.0, 1.0}});
 }

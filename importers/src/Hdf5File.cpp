@@ -16,6 +16,7 @@
 #include "Importers.hpp"
 #include "bauvox/core/AtomicFile.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "io/Allocate.hpp"
 #include "io/TextParsing.hpp"
@@ -161,7 +162,7 @@ void walkGroup(Walker& w, hid_t group, const std::string& path, int depth) {
         },
         &ctx);
     if (ctx.error) std::rethrow_exception(ctx.error);
-    if (status < 0) throw FileError(w.file, "cannot list group " + path + ": " + hdf5Error());
+    if (status < 0) throw FileError(w.file, "cannot list group " + escapeForMessage(path) + ": " + hdf5Error());
 }
 
 /// Name = prefix + number: "t0001" -> ("t", 1), "step_3" -> ("step_", 3).
@@ -273,11 +274,11 @@ void applyAttributes(const fs::path& file, hid_t handle, const std::string& path
         auto v = nearestAttribute(file, handle, path, [&](hid_t o) { return numericAttribute(o, name); });
         if (!v) return std::nullopt;
         if (v->size() != count) {
-            throw FileError(file, "attribute " + std::string(name) + " of " + path + " (or a parent) has " +
+            throw FileError(file, "attribute " + quoteForMessage(name) + " of " + escapeForMessage(path) + " (or a parent) has " +
                                       std::to_string(v->size()) + " values, expected " + std::to_string(count));
         }
         for (const double x : *v) {
-            if (!std::isfinite(x)) throw FileError(file, "attribute " + std::string(name) + " of " + path + " is not finite");
+            if (!std::isfinite(x)) throw FileError(file, "attribute " + quoteForMessage(name) + " of " + escapeForMessage(path) + " is not finite");
         }
         return v;
     };
@@ -309,7 +310,7 @@ void applyAttributes(const fs::path& file, hid_t handle, const std::string& path
         try {
             volume.setLocalToBuilding(l);
         } catch (const Error& e) {
-            throw FileError(file, "attribute local_to_building of " + path + ": " + e.what());
+            throw FileError(file, "attribute local_to_building of " + escapeForMessage(path) + ": " + e.what());
         }
     }
     if (auto u = nearestAttribute(file, handle, path, [&](hid_t o) { return stringAttribute(o, "unit"); })) volume.setUnit(*u);
@@ -325,7 +326,7 @@ void applyAttributes(const fs::path& file, hid_t handle, const std::string& path
 void readDatasetInto(const fs::path& file, hid_t dataset, const std::string& path, hid_t memType,
                      const std::vector<std::uint64_t>& shape, std::optional<std::uint64_t> fileStep, Volume& volume,
                      std::size_t step, const ProgressCallback& progress, double from, double to) {
-    const Hid fileSpace = checked(file, H5Dget_space(dataset), H5Sclose, "get the dataspace of " + path);
+    const Hid fileSpace = checked(file, H5Dget_space(dataset), H5Sclose, "get the dataspace of " + escapeForMessage(path));
     const std::size_t rank = shape.size();
     const std::size_t first = fileStep ? 1 : 0;  // the leading time dimension of a 4-D dataset
     std::vector<hsize_t> start(rank, 0), count(shape.begin(), shape.end());
@@ -344,10 +345,10 @@ void readDatasetInto(const fs::path& file, hid_t dataset, const std::string& pat
         start[first] = s0;
         count[first] = n;
         check(file, H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
-              "select part of " + path);
+              "select part of " + escapeForMessage(path));
         const Hid memSpace = checked(file, H5Screate_simple(static_cast<int>(rank), count.data(), nullptr), H5Sclose, "create a dataspace");
         check(file, H5Dread(dataset, memType, memSpace.get(), fileSpace.get(), H5P_DEFAULT, dst + s0 * perUnit),
-              "read dataset " + path);
+              "read dataset " + escapeForMessage(path));
         reportProgress(progress, from + (to - from) * static_cast<double>(s0 + n) / static_cast<double>(slowest), "reading");
     }
 }
@@ -375,7 +376,7 @@ std::string listForMessage(const Hdf5Tree& tree) {
             names += ", ...";
             break;
         }
-        names += (names.empty() ? "" : ", ") + d.path;
+        names += (names.empty() ? "" : ", ") + escapeForMessage(d.path);
     }
     return names.empty() ? "no numeric datasets" : "datasets: " + names;
 }
@@ -396,11 +397,11 @@ std::shared_ptr<Volume> read(const fs::path& file, const Hdf5ReadOptions& option
     const auto series = std::find_if(tree.series.begin(), tree.series.end(), [&](const Hdf5Series& s) { return s.group == path; });
     const auto dataset = std::find_if(tree.datasets.begin(), tree.datasets.end(), [&](const Hdf5Dataset& d) { return d.path == path; });
     if (dataset != tree.datasets.end()) {
-        if (!dataset->numeric) throw FileError(file, "dataset " + path + " has type " + dataset->type + ", not a number type bauvox reads");
+        if (!dataset->numeric) throw FileError(file, "dataset " + escapeForMessage(path) + " has type " + dataset->type + ", not a number type bauvox reads");
         if (!usableShape(dataset->shape)) {
             std::string s;
             for (const auto d : dataset->shape) s += (s.empty() ? "" : " x ") + std::to_string(d);
-            throw FileError(file, "dataset " + path + " has shape (" + (s.empty() ? "scalar" : s) +
+            throw FileError(file, "dataset " + escapeForMessage(path) + " has shape (" + (s.empty() ? "scalar" : s) +
                                       "); bauvox reads 1-D to 4-D datasets without empty dimensions");
         }
         stepPaths = {path};
@@ -409,14 +410,14 @@ std::shared_ptr<Volume> read(const fs::path& file, const Hdf5ReadOptions& option
         stepPaths = series->steps;
         shape = series->shape;
     } else if (std::any_of(tree.groups.begin(), tree.groups.end(), [&](const Hdf5Group& g) { return g.path == path; })) {
-        throw FileError(file, path + " is a group, not a dataset or a numbered series (" + listForMessage(tree) + ")");
+        throw FileError(file, escapeForMessage(path) + " is a group, not a dataset or a numbered series (" + listForMessage(tree) + ")");
     } else {
-        throw FileError(file, "no dataset " + path + " (" + listForMessage(tree) + ")");
+        throw FileError(file, "no dataset " + escapeForMessage(path) + " (" + listForMessage(tree) + ")");
     }
     const bool fourD = shape.size() == 4;
     const std::size_t fileSteps = fourD ? static_cast<std::size_t>(shape[0]) : stepPaths.size();
     if (options.timeStep && *options.timeStep >= fileSteps) {
-        throw FileError(file, path + " has " + std::to_string(fileSteps) + " time step(s); step " +
+        throw FileError(file, escapeForMessage(path) + " has " + std::to_string(fileSteps) + " time step(s); step " +
                                   std::to_string(*options.timeStep) + " does not exist");
     }
     const std::vector<std::uint64_t> spatial(shape.begin() + (fourD ? 1 : 0), shape.end());
@@ -557,9 +558,9 @@ void writeHdf5(const fs::path& file, std::span<const Volume* const> volumes, con
     for (const Volume* v : volumes) {
         if (v->name().empty()) throw FileError(file, "every volume written to an .h5 file needs a name");
         if (v->name().find('/') != std::string::npos || v->name() == "." || v->name() == "..") {
-            throw FileError(file, "volume name \"" + v->name() + "\" cannot be an HDF5 dataset name");
+            throw FileError(file, "volume name " + quoteForMessage(v->name()) + " cannot be an HDF5 dataset name");
         }
-        if (!names.insert(v->name()).second) throw FileError(file, "two volumes are named \"" + v->name() + "\"");
+        if (!names.insert(v->name()).second) throw FileError(file, "two volumes are named " + quoteForMessage(v->name()));
         total += v->timeStepCount();
     }
     writePathAtomically(file, [&](const fs::path& temporary) {

@@ -110,7 +110,8 @@ std::string readString(hid_t attribute, hid_t fileType, hid_t space) {
     std::string out;
     if (H5Tis_variable_str(fileType) > 0) {
         Hid mem(H5Tcopy(H5T_C_S1), H5Tclose);
-        if (!mem.valid() || H5Tset_size(mem.get(), H5T_VARIABLE) < 0) return {};
+        // In the file's character set: HDF5 does not convert UTF-8 (h5py's strings) to ASCII.
+        if (!mem.valid() || H5Tset_size(mem.get(), H5T_VARIABLE) < 0 || H5Tset_cset(mem.get(), H5Tget_cset(fileType)) < 0) return {};
         std::vector<char*> values(static_cast<std::size_t>(points), nullptr);
         if (H5Aread(attribute, mem.get(), values.data()) >= 0) {
             if (values[0] != nullptr) out = values[0];
@@ -121,7 +122,7 @@ std::string readString(hid_t attribute, hid_t fileType, hid_t space) {
         if (size == 0 || size > (std::size_t{1} << 16)) return {};
         // One byte more than stored: a NUL-terminated memory string keeps all `size` characters.
         Hid mem(H5Tcopy(H5T_C_S1), H5Tclose);
-        if (!mem.valid() || H5Tset_size(mem.get(), size + 1) < 0) return {};
+        if (!mem.valid() || H5Tset_size(mem.get(), size + 1) < 0 || H5Tset_cset(mem.get(), H5Tget_cset(fileType)) < 0) return {};
         std::vector<char> buffer((size + 1) * static_cast<std::size_t>(points) + 1, '\0');
         if (H5Aread(attribute, mem.get(), buffer.data()) >= 0) out.assign(buffer.data(), strnlen(buffer.data(), size));
     }

@@ -1,28 +1,19 @@
 #include "bauvox/importers/MeasurementImport.hpp"
 
 #include <cstdio>
-#include <fstream>
 
-#include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/importers/DztFile.hpp"
+#include "bauvox/importers/FileKind.hpp"
 #include "bauvox/importers/GprMaxFile.hpp"
 #include "bauvox/importers/GprSurvey.hpp"
+#include "bauvox/importers/VolumeWriter.hpp"
 
 namespace bauvox::importers {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-bool isSurveyFile(const fs::path& file) {
-    if (delimited::lowerCase(file.extension().string()) != ".json") return false;
-    std::ifstream in(file, std::ios::binary);
-    std::string head(4096, '\0');
-    in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(in.gcount()));
-    return head.find("\"bauvox_gpr_survey\"") != std::string::npos;
-}
 
 std::string format(const char* pattern, auto... values) {
     char text[512];
@@ -51,68 +42,88 @@ MeasurementImport fromSurvey(const GprSurvey& survey, const ProgressCallback& pr
     return out;
 }
 
-}  // namespace
-
-bool isMeasurementFile(const fs::path& file) {
-    const std::string ext = delimited::lowerCase(file.extension().string());
-    return hasPointCloudExtension(file) || ext == ".dzt" || isSurveyFile(file) || isGprMaxOutput(file);
+/// A single profile (.DZT or gprMax) as a one-line survey along local x from the origin.
+GprSurvey singleLineSurvey(const fs::path& file, bool gprMax, const MeasurementImportOptions& options) {
+    GprSurvey survey;
+    survey.name = file.stem().string();
+    survey.velocity = options.velocity;
+    survey.relativePermittivity = options.relativePermittivity;
+    survey.processing = options.processing;
+    GprLine line;
+    line.file = file;
+    double spacing = 0.0;
+    std::size_t traces = 0;
+    if (gprMax) {
+        const GprProfile p = readGprMax(file);
+        spacing = p.traceSpacing;
+        traces = p.traceCount;
+    } else {
+        const DztHeader h = readDztHeader(file);
+        spacing = h.scansPerMetre > 0.0 ? 1.0 / h.scansPerMetre : 0.0;
+        traces = static_cast<std::size_t>(h.traceCount);
+    }
+    if (!(spacing > 0.0)) {
+        throw FileError(file, "the trace spacing is unknown: describe the line in a survey.json with its start and end");
+    }
+    survey.traceSpacing = spacing;
+    line.end = {spacing * static_cast<double>(traces > 1 ? traces - 1 : 1), 0.0, 0.0};
+    survey.lines.push_back(line);
+    return survey;
 }
 
-MeasurementImport importMeasurement(const fs::path& file, const MeasurementImportOptions& options) {
-    const std::string ext = delimited::lowerCase(file.extension().string());
-    if (!fs::exists(file)) throw FileError(file, "no such file");
-    if (isSurveyFile(file)) return fromSurvey(readGprSurvey(file), options.progress);
+MeasurementImport fromPointCloud(const fs::path& file, const MeasurementImportOptions& options) {
+    PointCloudReadOptions read;
+    read.columns = options.columns;
+    read.progress = options.progress;
+    const PointCloudFile cloud = readPointCloud(file, read);
+    ResampleOptions resample = options.resample;
+    resample.progress = options.progress;
+    const ResampleResult r = resamplePointCloud(cloud.cloud, resample);
+    MeasurementImport out;
+    out.volume = r.volume;
+    out.volume->setName(r.field);
+    out.report.push_back(format("read %zu points (%s, %llu invalid dropped)", cloud.cloud.size(), cloud.format.c_str(),
+                                static_cast<unsigned long long>(cloud.invalidPoints)));
+    out.report.push_back(format("resampled field \"%s\" with the %s kernel, radius %.6g, voxel %.6g (median point spacing %.6g) -> %s",
+                                r.field.c_str(), std::string(resampleKernelName(resample.kernel)).c_str(), r.radius,
+                                r.voxelSize, r.medianSpacing, describe(*r.volume).c_str()));
+    out.report.push_back(format("coverage %.2f %% (%llu of %llu voxels have a point within the radius; the rest are empty)",
+                                100.0 * r.coverage, static_cast<unsigned long long>(r.filledVoxels),
+                                static_cast<unsigned long long>(r.volume->voxelCount())));
+    return out;
+}
 
-    const bool gprMax = isGprMaxOutput(file);
-    if (ext == ".dzt" || gprMax) {
-        GprSurvey survey;
-        survey.name = file.stem().string();
-        survey.velocity = options.velocity;
-        survey.relativePermittivity = options.relativePermittivity;
-        survey.processing = options.processing;
-        GprLine line;
-        line.file = file;
-        double spacing = 0.0;
-        std::size_t traces = 0;
-        if (gprMax) {
-            const GprProfile p = readGprMax(file);
-            spacing = p.traceSpacing;
-            traces = p.traceCount;
-        } else {
-            const DztHeader h = readDztHeader(file);
-            spacing = h.scansPerMetre > 0.0 ? 1.0 / h.scansPerMetre : 0.0;
-            traces = static_cast<std::size_t>(h.traceCount);
-        }
-        if (!(spacing > 0.0)) {
-            throw FileError(file, "the trace spacing is unknown: describe the line in a survey.json with its start and end");
-        }
-        survey.traceSpacing = spacing;
-        line.end = {spacing * static_cast<double>(traces > 1 ? traces - 1 : 1), 0.0, 0.0};
-        survey.lines.push_back(line);
-        return fromSurvey(survey, options.progress);
+}  // namespace
+
+MeasurementImport importMeasurement(const fs::path& file, const MeasurementImportOptions& options) {
+    const FileKind& kind = fileKindOf(file);
+    switch (kind.id) {
+        case FileKindId::GprSurvey: return fromSurvey(readGprSurvey(file), options.progress);
+        case FileKindId::GprMax: return fromSurvey(singleLineSurvey(file, true, options), options.progress);
+        case FileKindId::Dzt: return fromSurvey(singleLineSurvey(file, false, options), options.progress);
+        case FileKindId::PointCloud:
+        case FileKindId::PlyMesh: return fromPointCloud(file, options);
+        case FileKindId::Volume:
+        case FileKindId::BuildingModel: break;
     }
-    if (hasPointCloudExtension(file)) {
-        PointCloudReadOptions read;
-        read.columns = options.columns;
-        read.progress = options.progress;
-        const PointCloudFile cloud = readPointCloud(file, read);
-        ResampleOptions resample = options.resample;
-        resample.progress = options.progress;
-        const ResampleResult r = resamplePointCloud(cloud.cloud, resample);
-        MeasurementImport out;
-        out.volume = r.volume;
-        out.volume->setName(r.field);
-        out.report.push_back(format("read %zu points (%s, %llu invalid dropped)", cloud.cloud.size(), cloud.format.c_str(),
-                                    static_cast<unsigned long long>(cloud.invalidPoints)));
-        out.report.push_back(format("resampled field \"%s\" with the %s kernel, radius %.6g, voxel %.6g (median point spacing %.6g) -> %s",
-                                    r.field.c_str(), std::string(resampleKernelName(resample.kernel)).c_str(), r.radius,
-                                    r.voxelSize, r.medianSpacing, describe(*r.volume).c_str()));
-        out.report.push_back(format("coverage %.2f %% (%llu of %llu voxels have a point within the radius; the rest are empty)",
-                                    100.0 * r.coverage, static_cast<unsigned long long>(r.filledVoxels),
-                                    static_cast<unsigned long long>(r.volume->voxelCount())));
-        return out;
-    }
-    throw FileError(file, "not a measurement bauvox imports (point clouds: .pcd .ply .las .xyz .csv .txt; georadar: survey .json, .DZT, gprMax .h5)");
+    std::string accepted;
+    for (const std::string& ext : extensionsFor(FileUse::Measurement)) accepted += (accepted.empty() ? "" : " ") + ext;
+    throw FileError(file, "is a " + std::string(kind.label) + ", not a measurement (point clouds and georadar: " + accepted + ")");
+}
+
+MeasurementImport importMeasurementToVolumeFile(const fs::path& file, const VolumeFileTarget& target,
+                                                const MeasurementImportOptions& options) {
+    std::error_code ec;
+    if (fs::equivalent(file, target.file, ec)) throw FileError(target.file, "the volume file would replace the input");
+    MeasurementImportOptions importing = options;
+    importing.progress = [&](double f, std::string_view stage) { return !options.progress || options.progress(0.9 * f, stage); };
+    MeasurementImport imported = importMeasurement(file, importing);
+    imported.volume->setName(storableVolumeName(target.volumeName.empty() ? imported.volume->name() : target.volumeName, file));
+    const Volume* volumes[] = {imported.volume.get()};
+    const std::string source = target.source.empty() ? fs::absolute(file).string() : target.source;
+    writeVolumes(target.file, volumes, source,
+                 [&](double f, std::string_view) { return !options.progress || options.progress(0.9 + 0.1 * f, "writing"); });
+    return imported;
 }
 
 }  // namespace bauvox::importers

@@ -197,6 +197,22 @@ bool isMeshFile(const fs::path& file) {
     return !ext.empty() && Assimp::Importer().IsExtensionSupported(ext);
 }
 
+std::vector<std::string> meshFileExtensions() {
+    std::string list;  // "*.3ds;*.obj;..."
+    Assimp::Importer().GetExtensionList(list);
+    std::vector<std::string> out;
+    for (std::size_t start = 0; start < list.size();) {
+        std::size_t end = list.find(';', start);
+        if (end == std::string::npos) end = list.size();
+        std::string ext = list.substr(start, end - start);
+        if (ext.starts_with('*')) ext.erase(0, 1);
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        if (ext.size() > 1 && ext[0] == '.' && std::find(out.begin(), out.end(), ext) == out.end()) out.push_back(ext);
+        start = end + 1;
+    }
+    return out;
+}
+
 Mesh loadMesh(const fs::path& file, const MeshImportOptions& options) {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) throw FileError(file, "no such file");

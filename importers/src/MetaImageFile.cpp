@@ -12,6 +12,7 @@
 #include "Importers.hpp"
 #include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "io/Allocate.hpp"
 #include "io/DataFiles.hpp"
 #include "io/InputFile.hpp"
@@ -65,12 +66,12 @@ MetaHeader parseHeader(const fs::path& file, InputFile& in) {
         if (line.empty()) continue;
         const auto eq = line.find('=');
         if (eq == std::string_view::npos) {
-            throw FileError(file, "header line " + std::to_string(lineNumber) + " " + quoteText(line) + " is not a \"Key = Value\" line");
+            throw FileError(file, "header line " + std::to_string(lineNumber) + " " + quoteForMessage(line) + " is not a \"Key = Value\" line");
         }
         const std::string key = delimited::lowerCase(trim(line.substr(0, eq)));
         const std::string value(trim(line.substr(eq + 1)));
         if (key.empty()) throw FileError(file, "header line " + std::to_string(lineNumber) + " has no key");
-        if (header.fields.count(key) != 0) throw FileError(file, "header key \"" + std::string(trim(line.substr(0, eq))) + "\" appears twice");
+        if (header.fields.count(key) != 0) throw FileError(file, "header key " + quoteForMessage(std::string(trim(line.substr(0, eq)))) + " appears twice");
         header.fields[key] = value;
         if (key == "elementdatafile") {
             header.dataOffset = reader.position();
@@ -101,7 +102,7 @@ bool parseBool(const fs::path& file, const char* key, const std::string& value) 
     const std::string v = delimited::lowerCase(value);
     if (v == "true" || v == "1" || v == "yes") return true;
     if (v == "false" || v == "0" || v == "no") return false;
-    throw FileError(file, std::string(key) + ": " + quoteText(value) + " is neither True nor False");
+    throw FileError(file, std::string(key) + ": " + quoteForMessage(value) + " is neither True nor False");
 }
 
 std::shared_ptr<Volume> read(const fs::path& file, const MetaImageReadOptions& options) {
@@ -110,7 +111,7 @@ std::shared_ptr<Volume> read(const fs::path& file, const MetaImageReadOptions& o
     const MetaHeader h = parseHeader(file, in);
 
     if (const std::string* object = field(h, "objecttype"); object && delimited::lowerCase(*object) != "image") {
-        throw FileError(file, "ObjectType " + quoteText(*object) + " is not an image");
+        throw FileError(file, "ObjectType " + quoteForMessage(*object) + " is not an image");
     }
     const std::uint64_t ndims = parseCount(file, "NDims", required(file, h, "ndims", "NDims"));
     if (ndims < 2 || ndims > 3) throw FileError(file, "NDims " + std::to_string(ndims) + " is not supported (2 or 3)");
@@ -123,7 +124,7 @@ std::shared_ptr<Volume> read(const fs::path& file, const MetaImageReadOptions& o
     }
     const std::string& typeName = required(file, h, "elementtype", "ElementType");
     const auto type = metaType(typeName);
-    if (!type) throw FileError(file, "ElementType " + quoteText(typeName) + " is not supported");
+    if (!type) throw FileError(file, "ElementType " + quoteForMessage(typeName) + " is not supported");
     if (const std::string* channels = field(h, "elementnumberofchannels")) {
         if (parseCount(file, "ElementNumberOfChannels", *channels) != 1) {
             throw FileError(file, "ElementNumberOfChannels " + *channels + " is not supported (only 1)");

@@ -12,6 +12,7 @@
 #include "Importers.hpp"
 #include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "io/Allocate.hpp"
 #include "io/DataFiles.hpp"
 #include "io/InputFile.hpp"
@@ -106,12 +107,12 @@ NrrdHeader parseHeader(const fs::path& file, InputFile& in) {
         if (line.find(":=") != std::string_view::npos) continue;  // key/value pairs carry no geometry
         const auto colon = line.find(": ");
         if (colon == std::string_view::npos) {
-            throw FileError(file, "header line " + std::to_string(lineNumber) + " " + quoteText(line) +
+            throw FileError(file, "header line " + std::to_string(lineNumber) + " " + quoteForMessage(line) +
                                       " is not a \"field: value\" line");
         }
         const std::string name = canonicalField(std::string(trim(line.substr(0, colon))));
         const std::string value(trim(line.substr(colon + 2)));
-        if (header.fields.count(name) != 0) throw FileError(file, "field \"" + name + "\" appears twice");
+        if (header.fields.count(name) != 0) throw FileError(file, "field " + quoteForMessage(name) + " appears twice");
         header.fields[name] = value;
         if (name == "data file" && splitWords(value).size() >= 1 && splitWords(value)[0] == "LIST") inList = true;
     }
@@ -125,7 +126,7 @@ const std::string* field(const NrrdHeader& h, const std::string& name) {
 
 const std::string& requiredField(const fs::path& file, const NrrdHeader& h, const std::string& name) {
     const std::string* v = field(h, name);
-    if (v == nullptr) throw FileError(file, "required field \"" + name + "\" is missing");
+    if (v == nullptr) throw FileError(file, "required field " + quoteForMessage(name) + " is missing");
     return *v;
 }
 
@@ -135,7 +136,7 @@ std::optional<std::vector<double>> parseVector(const fs::path& file, std::string
     text = trim(text);
     if (text == "none") return std::nullopt;
     if (text.size() < 2 || text.front() != '(' || text.back() != ')') {
-        throw FileError(file, std::string(fieldName) + ": " + quoteText(text) + " is not a vector \"(x,y,z)\"");
+        throw FileError(file, std::string(fieldName) + ": " + quoteForMessage(text) + " is not a vector \"(x,y,z)\"");
     }
     std::string inner(text.substr(1, text.size() - 2));
     for (char& c : inner) {
@@ -171,7 +172,7 @@ std::size_t spaceDimension(const fs::path& file, const NrrdHeader& h) {
     }
     if (const std::string* space = field(h, "space")) {
         const std::string s = delimited::lowerCase(*space);
-        if (s.find("time") != std::string::npos) throw FileError(file, "space \"" + *space + "\" with time is not supported");
+        if (s.find("time") != std::string::npos) throw FileError(file, "space " + quoteForMessage(*space) + " with time is not supported");
         return 3;
     }
     return 0;
@@ -192,21 +193,21 @@ std::shared_ptr<Volume> read(const fs::path& file, const NrrdReadOptions& option
     }
     const std::string& typeName = requiredField(file, h, "type");
     const auto type = nrrdType(typeName);
-    if (!type) throw FileError(file, "type: " + quoteText(typeName) + " is not supported");
+    if (!type) throw FileError(file, "type: " + quoteForMessage(typeName) + " is not supported");
 
     const std::string encodingName = delimited::lowerCase(requiredField(file, h, "encoding"));
     Encoding encoding;
     if (encodingName == "raw") encoding = Encoding::Raw;
     else if (encodingName == "gzip" || encodingName == "gz") encoding = Encoding::Zlib;
     else if (encodingName == "ascii" || encodingName == "text" || encodingName == "txt") encoding = Encoding::Ascii;
-    else throw FileError(file, "encoding: " + quoteText(encodingName) + " is not supported (raw, gzip, ascii)");
+    else throw FileError(file, "encoding: " + quoteForMessage(encodingName) + " is not supported (raw, gzip, ascii)");
 
     Endian order = kNativeEndian;
     if (const std::string* endian = field(h, "endian")) {
         const std::string e = delimited::lowerCase(*endian);
         if (e == "little") order = Endian::Little;
         else if (e == "big") order = Endian::Big;
-        else throw FileError(file, "endian: " + quoteText(*endian) + " is neither little nor big");
+        else throw FileError(file, "endian: " + quoteForMessage(*endian) + " is neither little nor big");
     } else if (sampleSize(*type) > 1 && encoding != Encoding::Ascii) {
         throw FileError(file, "required field \"endian\" is missing (needed for " + std::string(sampleTypeName(*type)) + " samples)");
     }
@@ -256,7 +257,7 @@ std::shared_ptr<Volume> read(const fs::path& file, const NrrdReadOptions& option
         for (std::size_t a = dropped; a < dimension; ++a) {
             const double s = parseDouble(file, "spacings", words[a]);
             if (std::isnan(s)) continue;  // a non-spatial axis
-            if (!std::isfinite(s) || s == 0) throw FileError(file, "spacings: " + quoteText(words[a]) + " is not a usable spacing");
+            if (!std::isfinite(s) || s == 0) throw FileError(file, "spacings: " + quoteForMessage(words[a]) + " is not a usable spacing");
             spacing[a - dropped] = std::abs(s);
             if (s < 0) direction[a - dropped] = -direction[a - dropped];
         }

@@ -11,6 +11,7 @@
 
 #include "Importers.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "io/Allocate.hpp"
 #include "io/Compression.hpp"
 #include "io/InputFile.hpp"
@@ -98,7 +99,7 @@ RawSidecar readRawSidecar(const fs::path& sidecar) {
     if (!doc.contains("scalar_type")) fail(sidecar, "scalar_type", "is required");
     const std::string typeName = text(sidecar, doc, "scalar_type");
     const auto type = scalarTypeFromName(typeName);
-    if (!type) fail(sidecar, "scalar_type", quoteText(typeName) + " is not one of uint8, int8, uint16, int16, uint32, int32, float32, float64");
+    if (!type) fail(sidecar, "scalar_type", quoteForMessage(typeName) + " is not one of uint8, int8, uint16, int16, uint32, int32, float32, float64");
     s.scalarType = *type;
     if (doc.contains("endianness")) {
         const std::string e = text(sidecar, doc, "endianness");
@@ -254,7 +255,7 @@ public:
     bool hasSignature() const noexcept override { return false; }
     std::string_view signatureDescription() const noexcept override { return "is not a JSON sidecar with \"bauvox_raw\": 1"; }
     std::shared_ptr<Volume> read(const fs::path& file, const VolumeReadOptions& options) const override {
-        if (!options.grid.empty()) throw FileError(file, "a raw volume holds one volume; there is nothing named \"" + options.grid + "\" to choose");
+        if (!options.grid.empty()) throw FileError(file, "a raw volume holds one volume; there is nothing named " + quoteForMessage(options.grid) + " to choose");
         return readRawVolume(file, {.timeStep = options.timeStep, .progress = options.progress});
     }
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SceneJson.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
@@ -32,7 +33,7 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
         const VolumeLayer& layer = scene.volumes[i];
         auto volume = readVolume(layer.file, {.grid = layer.grid, .timeStep = std::nullopt, .progress = {}});
         if (layer.timeStep >= volume->timeStepCount()) {
-            throw FileError(layer.file, "layer \"" + layer.name + "\" asks for time step " +
+            throw FileError(layer.file, "layer " + quoteForMessage(layer.name) + " asks for time step " +
                                             std::to_string(layer.timeStep) + " but the volume has " +
                                             std::to_string(volume->timeStepCount()));
         }

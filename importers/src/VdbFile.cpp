@@ -15,6 +15,7 @@
 #include "Importers.hpp"
 #include "bauvox/core/AtomicFile.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 
 namespace bauvox::importers {
 
@@ -189,7 +190,7 @@ void readGridInto(const fs::path& file, const openvdb::GridBase& grid, const ope
                copy(static_cast<const openvdb::Int32Grid*>(nullptr)) || copy(static_cast<const openvdb::Int64Grid*>(nullptr)) ||
                copy(static_cast<const openvdb::BoolGrid*>(nullptr));
     });
-    if (!ok) throw FileError(file, "grid \"" + grid.getName() + "\" has unsupported value type " + grid.valueType());
+    if (!ok) throw FileError(file, "grid " + quoteForMessage(grid.getName()) + " has unsupported value type " + grid.valueType());
 }
 
 /// Runs @p body, turning what OpenVDB throws on a bad file (its own exceptions, stream failures,
@@ -219,7 +220,7 @@ void requireRegularFile(const fs::path& file) {
 void applyTransform(const fs::path& file, const openvdb::GridBase& grid, const openvdb::CoordBBox& box, Volume& volume) {
     const auto map = grid.transform().baseMap()->getAffineMap();
     if (!grid.transform().isLinear() || !map) {
-        throw FileError(file, "grid \"" + grid.getName() + "\" has a non-linear (frustum) transform");
+        throw FileError(file, "grid " + quoteForMessage(grid.getName()) + " has a non-linear (frustum) transform");
     }
     const glm::dmat4 indexToLocal = fromVdb(map->getMat4());
     const glm::dvec3 minIndex(box.min()[0], box.min()[1], box.min()[2]);
@@ -247,7 +248,7 @@ void applyTransform(const fs::path& file, const openvdb::GridBase& grid, const o
     } catch (const FileError&) {
         throw;
     } catch (const Error& e) {
-        throw FileError(file, "grid \"" + grid.getName() + "\": " + e.what());
+        throw FileError(file, "grid " + quoteForMessage(grid.getName()) + ": " + e.what());
     }
 }
 
@@ -260,14 +261,14 @@ openvdb::CoordBBox volumeBox(const fs::path& file, const openvdb::GridBase& grid
         for (int c = 0; c < 3; ++c) {
             const std::int64_t end = static_cast<std::int64_t>((*indexMin)[c]) + (*dims)[c] - 1;
             if ((*dims)[c] <= 0 || end > std::numeric_limits<int>::max()) {
-                throw FileError(file, "grid \"" + grid.getName() + "\" has invalid bauvox_dims");
+                throw FileError(file, "grid " + quoteForMessage(grid.getName()) + " has invalid bauvox_dims");
             }
         }
         box = openvdb::CoordBBox(openvdb::Coord(*indexMin), openvdb::Coord(*indexMin + *dims - openvdb::Vec3i(1)));
     } else {
         box = grid.evalActiveVoxelBoundingBox();
     }
-    if (box.empty()) throw FileError(file, "grid \"" + grid.getName() + "\" has no active voxels");
+    if (box.empty()) throw FileError(file, "grid " + quoteForMessage(grid.getName()) + " has no active voxels");
     return box;
 }
 
@@ -345,18 +346,18 @@ std::shared_ptr<Volume> readVdb(const fs::path& file, const VdbReadOptions& opti
         }
         if (gridNames.empty() && !steps.empty()) {
             if (steps.begin()->first != 0 || steps.rbegin()->first != static_cast<int>(steps.size()) - 1) {
-                throw FileError(file, "time series \"" + name + "\" has missing steps");
+                throw FileError(file, "time series " + quoteForMessage(name) + " has missing steps");
             }
             for (const auto& [step, n] : steps) gridNames.push_back(n);
         }
         if (gridNames.empty()) {
             std::string known;
-            for (const auto& g : *metadata) known += (known.empty() ? "" : ", ") + g->getName();
-            throw FileError(file, "no grid named \"" + name + "\" (grids: " + known + ")");
+            for (const auto& g : *metadata) known += (known.empty() ? "" : ", ") + escapeForMessage(g->getName());
+            throw FileError(file, "no grid named " + quoteForMessage(name) + " (grids: " + known + ")");
         }
         if (options.timeStep) {
             if (*options.timeStep >= gridNames.size()) {
-                throw FileError(file, "grid \"" + name + "\" has " + std::to_string(gridNames.size()) +
+                throw FileError(file, "grid " + quoteForMessage(name) + " has " + std::to_string(gridNames.size()) +
                                           " time step(s); step " + std::to_string(*options.timeStep) + " does not exist");
             }
             gridNames = {gridNames[*options.timeStep]};
@@ -370,7 +371,7 @@ std::shared_ptr<Volume> readVdb(const fs::path& file, const VdbReadOptions& opti
             const openvdb::GridBase::Ptr grid = vdb.readGrid(gridNames[s]);
             if (s == 0) {
                 const auto type = scalarTypeFor(*grid);
-                if (!type) throw FileError(file, "grid \"" + gridNames[s] + "\" has unsupported value type " + grid->valueType());
+                if (!type) throw FileError(file, "grid " + quoteForMessage(gridNames[s]) + " has unsupported value type " + grid->valueType());
                 box = volumeBox(file, *grid);
                 const openvdb::Coord extent = box.dim();
                 const Dims3 d{static_cast<std::uint64_t>(extent[0]), static_cast<std::uint64_t>(extent[1]),
@@ -378,13 +379,13 @@ std::shared_ptr<Volume> readVdb(const fs::path& file, const VdbReadOptions& opti
                 try {
                     volume = std::make_shared<Volume>(d, *type, gridNames.size());
                 } catch (const LimitError& e) {
-                    throw FileError(file, "grid \"" + gridNames[s] + "\": active bounding box " + e.what());
+                    throw FileError(file, "grid " + quoteForMessage(gridNames[s]) + ": active bounding box " + e.what());
                 }
                 applyTransform(file, *grid, box, *volume);
                 volume->setName(name);
                 if (auto unit = meta<std::string>(*grid, kMetaUnit)) volume->setUnit(*unit);
             } else if (scalarTypeFor(*grid) != volume->scalarType()) {
-                throw FileError(file, "time step grid \"" + gridNames[s] + "\" has another value type than step 0");
+                throw FileError(file, "time step grid " + quoteForMessage(gridNames[s]) + " has another value type than step 0");
             }
             if (auto t = meta<double>(*grid, kMetaTime)) times.push_back(*t);
             readGridInto(file, *grid, box, *volume, s, options.progress, static_cast<double>(s) / count,
@@ -402,10 +403,10 @@ void writeVdb(const fs::path& file, std::span<const Volume* const> volumes, cons
     std::set<std::string> names;
     for (const Volume* v : volumes) {
         if (v->name().empty()) throw FileError(file, "every volume written to a .vdb needs a name");
-        if (!names.insert(v->name()).second) throw FileError(file, "two volumes are named \"" + v->name() + "\"");
+        if (!names.insert(v->name()).second) throw FileError(file, "two volumes are named " + quoteForMessage(v->name()));
         for (std::uint64_t d : v->dims()) {
             if (d > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
-                throw FileError(file, "volume \"" + v->name() + "\" is too large for OpenVDB's 32-bit index space");
+                throw FileError(file, "volume " + quoteForMessage(v->name()) + " is too large for OpenVDB's 32-bit index space");
             }
         }
     }

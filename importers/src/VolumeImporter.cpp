@@ -7,8 +7,9 @@
 #include "Importers.hpp"
 #include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
-#include "io/Allocate.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
+#include "io/Allocate.hpp"
 #include "io/InputFile.hpp"
 #include "io/TextParsing.hpp"
 
@@ -60,7 +61,7 @@ const VolumeImporter& volumeImporterFor(const fs::path& file) {
     const VolumeImporter* importer = findVolumeImporter(file);
     if (importer == nullptr) {
         const std::string ext = file.extension().string();
-        throw FileError(file, "unsupported volume format " + (ext.empty() ? std::string("(no extension)") : "\"" + ext + "\"") +
+        throw FileError(file, "unsupported volume format " + (ext.empty() ? std::string("(no extension)") : quoteForMessage(ext)) +
                                   " (supported: " + supportedVolumeExtensions() + ")");
     }
     return *importer;
@@ -74,8 +75,8 @@ namespace detail {
 
 void requireSingleVolume(const fs::path& file, std::string_view format, const VolumeReadOptions& options) {
     if (!options.grid.empty()) {
-        throw FileError(file, "a " + std::string(format) + " file holds one volume; there is nothing named \"" + options.grid +
-                                  "\" to choose");
+        throw FileError(file, "a " + std::string(format) + " file holds one volume; there is nothing named " + quoteForMessage(options.grid) +
+                                  " to choose");
     }
     if (options.timeStep && *options.timeStep != 0) {
         throw FileError(file, "a " + std::string(format) + " file has one time step; step " + std::to_string(*options.timeStep) +

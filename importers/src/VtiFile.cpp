@@ -8,6 +8,7 @@
 #include "Importers.hpp"
 #include "VtkCommon.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/VtkFile.hpp"
 #include "io/Allocate.hpp"
@@ -227,19 +228,19 @@ VtiFile parseVti(const fs::path& file, std::string_view text) {
             sawFile = true;
             const std::string* type = attribute(*tag, "type");
             if (!type || *type != "ImageData") {
-                throw FileError(file, "VTK XML file of type \"" + (type ? *type : std::string()) + "\" is not ImageData (.vti)");
+                throw FileError(file, "VTK XML file of type " + quoteForMessage((type ? *type : std::string())) + " is not ImageData (.vti)");
             }
             if (const std::string* order = attribute(*tag, "byte_order")) {
                 if (*order == "BigEndian") vti.order = Endian::Big;
-                else if (*order != "LittleEndian") throw FileError(file, "byte_order \"" + *order + "\" is neither LittleEndian nor BigEndian");
+                else if (*order != "LittleEndian") throw FileError(file, "byte_order " + quoteForMessage(*order) + " is neither LittleEndian nor BigEndian");
             }
             if (const std::string* header = attribute(*tag, "header_type")) {
                 if (*header == "UInt64") vti.header64 = true;
-                else if (*header != "UInt32") throw FileError(file, "header_type \"" + *header + "\" is neither UInt32 nor UInt64");
+                else if (*header != "UInt32") throw FileError(file, "header_type " + quoteForMessage(*header) + " is neither UInt32 nor UInt64");
             }
             if (const std::string* compressor = attribute(*tag, "compressor")) {
                 if (*compressor == "vtkZLibDataCompressor") vti.compressed = true;
-                else if (!compressor->empty()) throw FileError(file, "compressor \"" + *compressor + "\" is not supported (only vtkZLibDataCompressor)");
+                else if (!compressor->empty()) throw FileError(file, "compressor " + quoteForMessage(*compressor) + " is not supported (only vtkZLibDataCompressor)");
             }
         } else if (tag->name == "ImageData") {
             if (!sawFile) throw FileError(file, "<ImageData> outside <VTKFile>");
@@ -270,7 +271,7 @@ VtiFile parseVti(const fs::path& file, std::string_view text) {
             p.extent = parseExtent(file, "Piece Extent", *extent);
             for (std::size_t a = 0; a < 3; ++a) {
                 if (p.extent[2 * a] < vti.wholeExtent[2 * a] || p.extent[2 * a + 1] > vti.wholeExtent[2 * a + 1]) {
-                    throw FileError(file, "Piece Extent \"" + *extent + "\" lies outside the WholeExtent");
+                    throw FileError(file, "Piece Extent " + quoteForMessage(*extent) + " lies outside the WholeExtent");
                 }
             }
             vti.pieces.push_back(std::move(p));
@@ -288,21 +289,21 @@ VtiFile parseVti(const fs::path& file, std::string_view text) {
                 if (!typeName) throw FileError(file, "<DataArray> without a type");
                 const auto type = xmlType(*typeName);
                 const std::string arrayName = name ? *name : "array" + std::to_string(piece->arrays.size());
-                if (!type) throw FileError(file, "DataArray \"" + arrayName + "\": type \"" + *typeName + "\" is not supported");
+                if (!type) throw FileError(file, "DataArray " + quoteForMessage(arrayName) + ": type " + quoteForMessage(*typeName) + " is not supported");
                 a.type = *type;
                 std::uint64_t comps = 1;
                 if (const std::string* c = attribute(*tag, "NumberOfComponents")) comps = parseCount(file, "NumberOfComponents", *c);
-                if (comps < 1 || comps > 1024) throw FileError(file, "DataArray \"" + arrayName + "\": " + std::to_string(comps) + " components");
+                if (comps < 1 || comps > 1024) throw FileError(file, "DataArray " + quoteForMessage(arrayName) + ": " + std::to_string(comps) + " components");
                 a.info = {arrayName, std::string(sampleTypeName(*type)), static_cast<int>(comps), "point_data"};
                 const std::string* format = attribute(*tag, "format");
                 const std::string f = format ? *format : "ascii";
                 if (f == "ascii") a.format = ArrayFormat::Ascii;
                 else if (f == "binary") a.format = ArrayFormat::Binary;
                 else if (f == "appended") a.format = ArrayFormat::Appended;
-                else throw FileError(file, "DataArray \"" + arrayName + "\": format \"" + f + "\" is not ascii, binary or appended");
+                else throw FileError(file, "DataArray " + quoteForMessage(arrayName) + ": format " + quoteForMessage(f) + " is not ascii, binary or appended");
                 if (a.format == ArrayFormat::Appended) {
                     const std::string* offset = attribute(*tag, "offset");
-                    if (!offset) throw FileError(file, "DataArray \"" + arrayName + "\": appended without an offset");
+                    if (!offset) throw FileError(file, "DataArray " + quoteForMessage(arrayName) + ": appended without an offset");
                     a.offset = parseCount(file, "DataArray offset", *offset);
                 }
             }
@@ -318,7 +319,7 @@ VtiFile parseVti(const fs::path& file, std::string_view text) {
             const std::string* encoding = attribute(*tag, "encoding");
             const std::string e = encoding ? *encoding : "raw";
             if (e == "base64") vti.appendedBase64 = true;
-            else if (e != "raw") throw FileError(file, "AppendedData encoding \"" + e + "\" is neither raw nor base64");
+            else if (e != "raw") throw FileError(file, "AppendedData encoding " + quoteForMessage(e) + " is neither raw nor base64");
             const std::size_t underscore = text.find('_', tag->end);
             if (underscore == std::string_view::npos) throw FileError(file, "AppendedData has no '_' before its data");
             vti.appendedBase = underscore + 1;
@@ -453,7 +454,7 @@ void decodeBinary(const fs::path& file, const std::string& what, ByteSource& sou
 /// Decodes an array of a piece into @p out: count values of volumeTypeFor(type), native order.
 void decodeArray(const fs::path& file, std::string_view text, const VtiFile& vti, const XmlArray& a, std::uint64_t count,
                  std::span<std::byte> out) {
-    const std::string what = "DataArray \"" + a.info.name + "\"";
+    const std::string what = "DataArray " + quoteForMessage(a.info.name);
     if (a.format == ArrayFormat::Ascii) {
         TokenReader tokens(text.substr(0, a.contentEnd), a.contentBegin);
         parseAsciiSamples(file, what, tokens, volumeTypeFor(a.type), out, count);
@@ -514,9 +515,9 @@ std::shared_ptr<Volume> readImageData(const fs::path& file, const VtkReadOptions
     for (std::size_t p = 0; p < vti.pieces.size(); ++p) {
         const XmlPiece& piece = vti.pieces[p];
         const auto it = std::find_if(piece.arrays.begin(), piece.arrays.end(), [&](const XmlArray& a) { return a.info.name == chosen.name; });
-        if (it == piece.arrays.end()) throw FileError(file, "Piece " + std::to_string(p) + " has no array \"" + chosen.name + "\"");
+        if (it == piece.arrays.end()) throw FileError(file, "Piece " + std::to_string(p) + " has no array " + quoteForMessage(chosen.name));
         if (it->type != type || it->info.components != chosen.components) {
-            throw FileError(file, "array \"" + chosen.name + "\" differs in type between pieces");
+            throw FileError(file, "array " + quoteForMessage(chosen.name) + " differs in type between pieces");
         }
         const Dims3 pd = extentDims(piece.extent);
         const std::uint64_t tuples = checkedVoxelCount(pd);
@@ -527,7 +528,7 @@ std::shared_ptr<Volume> readImageData(const fs::path& file, const VtkReadOptions
         } else {
             // Decode the piece, then fold components and place its rows into the volume.
             const std::uint64_t bytes = checkedMultiply(values, scalarSize(volumeTypeFor(type)), "array size");
-            namingLimits(file, [&] { checkAllocation(bytes, "DataArray \"" + chosen.name + "\" of piece " + std::to_string(p)); });
+            namingLimits(file, [&] { checkAllocation(bytes, "DataArray " + quoteForMessage(chosen.name) + " of piece " + std::to_string(p)); });
             std::vector<std::byte> decoded(static_cast<std::size_t>(bytes));
             decodeArray(file, text, vti, *it, values, decoded);
             std::vector<double> reduced;

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 
 namespace bauvox::importers::detail {
 
@@ -41,13 +42,13 @@ std::size_t chooseArray(const std::filesystem::path& file, const std::vector<Vtk
         const auto it = std::find_if(arrays.begin(), arrays.end(), [&](const VtkArrayInfo& a) { return a.name == selection.name; });
         if (it == arrays.end()) {
             std::string names;
-            for (const VtkArrayInfo& a : arrays) names += (names.empty() ? "" : ", ") + a.name;
-            throw FileError(file, "no point-data array named \"" + selection.name + "\" (arrays: " + names + ")");
+            for (const VtkArrayInfo& a : arrays) names += (names.empty() ? "" : ", ") + escapeForMessage(a.name);
+            throw FileError(file, "no point-data array named " + quoteForMessage(selection.name) + " (arrays: " + names + ")");
         }
         index = static_cast<std::size_t>(it - arrays.begin());
     }
     if (selection.component >= arrays[index].components) {
-        throw FileError(file, "array \"" + arrays[index].name + "\" has " + std::to_string(arrays[index].components) +
+        throw FileError(file, "array " + quoteForMessage(arrays[index].name) + " has " + std::to_string(arrays[index].components) +
                                   " component(s); component " + std::to_string(selection.component) + " does not exist");
     }
     return index;

@@ -10,6 +10,7 @@
 #include "VtkCommon.hpp"
 #include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/VtkFile.hpp"
 #include "io/Allocate.hpp"
@@ -95,14 +96,14 @@ public:
     LegacyParser(const fs::path& file, std::string_view text) : file_(file), text_(text), tokens_(text) {}
 
     LegacyFile parse() {
-        if (!text_.starts_with(kMagic)) throw FileError(file_, "not a legacy VTK file: it does not start with \"" + std::string(kMagic) + "\"");
+        if (!text_.starts_with(kMagic)) throw FileError(file_, "not a legacy VTK file: it does not start with " + quoteForMessage(std::string(kMagic)));
         tokens_.restOfLine();
         tokens_.restOfLine();  // title
         // Blank lines may follow the title (as in VTK's own old data files).
         const std::string mode = delimited::lowerCase(tokens_.next());
         tokens_.restOfLine();
         if (mode == "binary") vtk_.binary = true;
-        else if (mode != "ascii") throw FileError(file_, "line 3 must be ASCII or BINARY, got " + quoteText(mode));
+        else if (mode != "ascii") throw FileError(file_, "line 3 must be ASCII or BINARY, got " + quoteForMessage(mode));
         Section section = Section::Dataset;
         while (true) {
             const auto line = nextLine();
@@ -165,16 +166,16 @@ public:
                     need(f, 4, "field array: name components tuples type");
                     const std::uint64_t comps = parseCount(file_, "field array components", f[1]);
                     const std::uint64_t tuples = parseCount(file_, "field array tuples", f[2]);
-                    if (comps == 0 || comps > 1024) throw FileError(file_, "field array " + quoteText(f[0]) + ": " + std::to_string(comps) + " components");
+                    if (comps == 0 || comps > 1024) throw FileError(file_, "field array " + quoteForMessage(f[0]) + ": " + std::to_string(comps) + " components");
                     addArray(section == Section::Points, decodeName(f[0]), f[3], static_cast<int>(comps), tuples, "field");
                 }
             } else if (section == Section::Dataset) {
-                throw FileError(file_, "unexpected " + quoteText(w[0]) + " in the dataset header");
+                throw FileError(file_, "unexpected " + quoteForMessage(w[0]) + " in the dataset header");
             } else if (key == "scalars") {
                 need(w, 3, "SCALARS name type [components]");
                 std::uint64_t comps = 1;
                 if (w.size() >= 4) comps = parseCount(file_, "SCALARS components", w[3]);
-                if (comps < 1 || comps > 4) throw FileError(file_, "SCALARS " + quoteText(w[1]) + ": " + std::to_string(comps) + " components (1 to 4)");
+                if (comps < 1 || comps > 4) throw FileError(file_, "SCALARS " + quoteForMessage(w[1]) + ": " + std::to_string(comps) + " components (1 to 4)");
                 // The optional LOOKUP_TABLE line names the table; its data is elsewhere.
                 const std::size_t mark = tokens_.position();
                 const auto next = nextLine();
@@ -207,7 +208,7 @@ public:
                 need(w, 3, "GLOBAL_IDS name type");
                 addArray(false, decodeName(w[1]), w[2], 1, sectionCount(section), key);
             } else {
-                throw FileError(file_, "unsupported keyword " + quoteText(w[0]));
+                throw FileError(file_, "unsupported keyword " + quoteForMessage(w[0]));
             }
         }
         if (vtk_.dataset.empty()) throw FileError(file_, "no DATASET line");
@@ -225,7 +226,7 @@ private:
     }
 
     void need(const std::vector<std::string_view>& w, std::size_t n, const char* form) {
-        if (w.size() < n) throw FileError(file_, "expected \"" + std::string(form) + "\", got " + quoteText(std::string(w[0])));
+        if (w.size() < n) throw FileError(file_, "expected " + quoteForMessage(std::string(form)) + ", got " + quoteForMessage(std::string(w[0])));
     }
 
     std::uint64_t sectionCount(Section section) const {
@@ -234,7 +235,7 @@ private:
 
     DataRef dataRef(std::string_view typeName, std::uint64_t values, const std::string& what) {
         const auto type = legacyType(typeName);
-        if (!type) throw FileError(file_, what + ": data type " + quoteText(typeName) + " is not supported");
+        if (!type) throw FileError(file_, what + ": data type " + quoteForMessage(typeName) + " is not supported");
         DataRef ref{*type, values, tokens_.position()};
         skipData(ref, what);
         return ref;
@@ -260,7 +261,7 @@ private:
 
     void addArray(bool pointData, const std::string& name, std::string_view typeName, int components, std::uint64_t tuples,
                   const std::string& kind) {
-        const DataRef ref = dataRef(typeName, checkedMultiply(tuples, static_cast<std::uint64_t>(components), name), "array \"" + name + "\"");
+        const DataRef ref = dataRef(typeName, checkedMultiply(tuples, static_cast<std::uint64_t>(components), name), "array " + quoteForMessage(name));
         if (!pointData) return;
         LegacyArray a;
         a.info = {name, std::string(sampleTypeName(ref.type)), components, kind};
@@ -336,7 +337,7 @@ std::shared_ptr<Volume> readLegacy(const fs::path& file, const VtkReadOptions& o
     const detail::ArraySelection selection = detail::parseArraySelection(options.array);
     const std::size_t index = detail::chooseArray(file, infos, selection, vtk.firstScalars.value_or(0));
     const LegacyArray& array = vtk.pointArrays[index];
-    const std::string what = "array \"" + array.info.name + "\"";
+    const std::string what = "array " + quoteForMessage(array.info.name);
     reportProgress(options.progress, 0.3, "reading");
 
     // Grid coordinates per axis (STRUCTURED_POINTS: implied by origin and spacing).

@@ -12,6 +12,7 @@
 #include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/JsonNode.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SceneJson.hpp"
 
 namespace bauvox::registration {
@@ -66,7 +67,7 @@ std::vector<ControlPoint> parseControlPointCsv(std::string_view text, const fs::
                 for (std::size_t i = 0; i < names.size(); ++i) {
                     if (delimited::lowerCase(names[i]) == kColumns[c]) {
                         if (found != names.size()) {
-                            throw FileError(file, where + "column \"" + std::string(kColumns[c]) + "\" appears twice");
+                            throw FileError(file, where + "column " + quoteForMessage(std::string(kColumns[c])) + " appears twice");
                         }
                         found = i;
                     }
@@ -96,14 +97,14 @@ std::vector<ControlPoint> parseControlPointCsv(std::string_view text, const fs::
             }
             const auto v = delimited::parseNumber(field);
             if (!v) {
-                throw FileError(file, where + std::string(kColumns[c]) + ": \"" + field + "\" is not a number");
+                throw FileError(file, where + std::string(kColumns[c]) + ": " + quoteForMessage(field) + " is not a number");
             }
             values[c - 1] = *v;
         }
         point.local = {values[0], values[1], values[2]};
         point.building = {values[3], values[4], values[5]};
         if (const auto it = firstLine.find(point.name); it != firstLine.end()) {
-            throw FileError(file, where + "control point \"" + point.name + "\" is already given on line " +
+            throw FileError(file, where + "control point " + quoteForMessage(point.name) + " is already given on line " +
                                       std::to_string(it->second));
         }
         firstLine.emplace(point.name, lineNumber);
@@ -127,7 +128,7 @@ void writeControlPointsCsv(const fs::path& file, std::span<const ControlPoint> p
             if (needsQuotes) {
                 name.clear();
                 for (char c : p.name) name += c == '"' ? std::string("\"\"") : std::string(1, c);
-                name = "\"" + name + "\"";
+                name = quoteForMessage(name);
             }
             std::snprintf(line, sizeof line, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p.local.x, p.local.y, p.local.z,
                           p.building.x, p.building.y, p.building.z);

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/registration/Estimation.hpp"
 #include "bauvox/registration/RegistrationError.hpp"
 
@@ -63,7 +64,7 @@ RegistrationResult registerControlPoints(std::span<const ControlPoint> points, R
     std::set<std::string> names;
     for (const ControlPoint& p : points) {
         if (p.name.empty()) throw RegistrationError("a control point has no name");
-        if (!names.insert(p.name).second) throw RegistrationError("control point \"" + p.name + "\" is given twice");
+        if (!names.insert(p.name).second) throw RegistrationError("control point " + quoteForMessage(p.name) + " is given twice");
     }
     Eigen::Matrix3Xd local, building;
     toMatrices(points, local, building);

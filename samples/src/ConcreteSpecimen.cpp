@@ -23,7 +23,6 @@
 #include "bauvox/importers/DztFile.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
 #include "bauvox/importers/PointCloudReader.hpp"
-#include "bauvox/importers/VdbFile.hpp"
 #include "bauvox/registration/ControlPointReader.hpp"
 #include "bauvox/samples/Samples.hpp"
 
@@ -337,10 +336,9 @@ fs::path write(const fs::path& folder) {
 
     // Georadar: the DZT lines and survey.json, then through the importer into gpr.vdb.
     const fs::path survey = writeGprSurvey(folder / "gpr");
-    importers::MeasurementImportOptions options;
-    const importers::MeasurementImport gpr = importers::importMeasurement(survey, options);
-    const Volume* gprVolumes[] = {gpr.volume.get()};
-    importers::writeVdb(folder / "gpr.vdb", gprVolumes, "bauvox samples: concrete specimen, synthetic georadar survey gpr/survey.json");
+    const importers::MeasurementImport gpr = importers::importMeasurementToVolumeFile(
+        survey, {.file = folder / "gpr.vdb", .volumeName = {}, .source = "bauvox samples: concrete specimen, synthetic georadar survey gpr/survey.json"},
+        {});
 
     // Ultrasound: irregular points in millimetres (PLY), resampled with the Gaussian kernel.
     importers::writePly(folder / "ultrasound.ply", ultrasoundPoints());
@@ -349,11 +347,10 @@ fs::path write(const fs::path& folder) {
     us.resample.kernel = importers::ResampleKernel::Gaussian;
     us.resample.voxelSize = 20.0;  // mm
     us.resample.radius = 40.0;
-    const importers::MeasurementImport ultrasound = importers::importMeasurement(folder / "ultrasound.ply", us);
-    ultrasound.volume->setName("ultrasound");
-    ultrasound.volume->setUnit("");
-    const Volume* usVolumes[] = {ultrasound.volume.get()};
-    importers::writeVdb(folder / "ultrasound.vdb", usVolumes, "bauvox samples: concrete specimen, synthetic ultrasound points ultrasound.ply");
+    const importers::MeasurementImport ultrasound = importers::importMeasurementToVolumeFile(
+        folder / "ultrasound.ply",
+        {.file = folder / "ultrasound.vdb", .volumeName = "ultrasound", .source = "bauvox samples: concrete specimen, synthetic ultrasound points ultrasound.ply"},
+        us);
 
     // Control points at the block's corners, in each instrument's frame.
     registration::writeControlPointsCsv(folder / "gpr_control_points.csv", gprControlPoints());

@@ -110,7 +110,8 @@ TEST(InfoCommand, DescribesHdf5TreesModelsAndVdbGrids) {
         EXPECT_NEAR(j["range"][0].get<double>(), 283.15, 0.01);  // K
         EXPECT_NEAR(j["range"][1].get<double>(), 288.0, 0.01);
     }
-    const json bscan = infoJson(test::sharedData("gpr/gprmax_synthetic/cylinder_Bscan_2D.h5"));
+    // gprMax output is described as georadar; asked for a dataset, as the HDF5 volume it also is.
+    const json bscan = infoJson(test::sharedData("gpr/gprmax_synthetic/cylinder_Bscan_2D.h5"), {"--dataset", "/rxs/rx1/Ex"});
     EXPECT_EQ(bscan["kind"], "volume");
     EXPECT_EQ(bscan["dataset"], "/rxs/rx1/Ex");
     EXPECT_EQ(bscan["dims"], json::array({64, 637, 1}));
@@ -135,6 +136,116 @@ TEST(InfoCommand, DescribesHdf5TreesModelsAndVdbGrids) {
     EXPECT_EQ(text.exitCode, 0) << text.err;
     EXPECT_NE(text.out.find("scalar_type: float32"), std::string::npos) << text.out;
     EXPECT_NE(text.out.find("name:        temperature"), std::string::npos) << text.out;
+}
+
+TEST(InfoCommand, DescribesEveryGeoradarFileImportTakes) {
+    // The real GSSI profile: its header and marks.
+    const fs::path dzt = test::sharedData("gpr/gssi_single/FILE____032.DZT");
+    const json profile = infoJson(dzt);
+    EXPECT_EQ(profile["kind"], "gpr-profile");
+    EXPECT_EQ(profile["format"], "dzt");
+    EXPECT_EQ(profile["samples"], 512);
+    EXPECT_EQ(profile["bits"], 16);
+    EXPECT_EQ(profile["channels"], 1);
+    EXPECT_EQ(profile["traces"], 1040);
+    EXPECT_DOUBLE_EQ(profile["time_window_ns"].get<double>(), 48.0);
+    EXPECT_DOUBLE_EQ(profile["relative_permittivity"].get<double>(), 6.0);
+    EXPECT_NEAR(profile["velocity"].get<double>(), 0.1224, 1e-4);
+    EXPECT_DOUBLE_EQ(profile["trace_spacing"].get<double>(), 0.02);
+    EXPECT_NEAR(profile["length"].get<double>(), 20.78, 1e-9);
+    EXPECT_EQ(profile["antennas"], json::array({"400MHz"}));
+    EXPECT_EQ(profile["created"].get<std::string>().substr(0, 10), "2017-03-21");
+    EXPECT_EQ(profile["marks"], 11);
+    EXPECT_EQ(profile["mark_traces"][1], 100);
+    const auto text = test::runBauvox({"info", dzt.string()});
+    ASSERT_EQ(text.exitCode, 0) << text.err;
+    EXPECT_NE(text.out.find("antennas:    [\"400MHz\"]"), std::string::npos) << text.out;
+    EXPECT_NE(text.out.find("marks:       11"), std::string::npos) << text.out;
+
+    // gprMax output: its receivers and components.
+    const json bscan = infoJson(test::sharedData("gpr/gprmax_synthetic/cylinder_Bscan_2D.h5"));
+    EXPECT_EQ(bscan["kind"], "gpr-profile");
+    EXPECT_EQ(bscan["format"], "gprmax");
+    EXPECT_EQ(bscan["version"], "4.0.0b0");
+    EXPECT_EQ(bscan["iterations"], 637);
+    EXPECT_NEAR(bscan["time_window_ns"].get<double>(), 3.005, 0.001);
+    EXPECT_DOUBLE_EQ(bscan["trace_spacing"].get<double>(), 0.002);
+    ASSERT_EQ(bscan["receivers"].size(), 1u);
+    EXPECT_EQ(bscan["receivers"][0]["name"], "rx1");
+    EXPECT_EQ(bscan["receivers"][0]["components"], json::array({"Ex", "Ey", "Ez", "Hx", "Hy", "Hz"}));
+    EXPECT_EQ(bscan["receivers"][0]["samples"], 637);
+    EXPECT_EQ(bscan["receivers"][0]["traces"], 64);
+
+    // A survey of two parallel runs of the real profile, 1 m apart: its lines and the grid that
+    // `bauvox import` then makes, voxel for voxel the same.
+    test::TempDir dir;
+    const fs::path survey = test::writeFile(dir / "survey.json", R"({"bauvox_gpr_survey": 1, "name": "dune",
+        "grid": {"along": 0.1, "across": 0.25, "depth": 0.05},
+        "lines": [{"file": ")" + dzt.string() + R"(", "start": [0, 0], "end": [20.78, 0]},
+                  {"file": ")" + dzt.string() + R"(", "start": [20.78, 1], "end": [0, 1]}]})");
+    const json planned = infoJson(survey);
+    EXPECT_EQ(planned["kind"], "gpr-survey");
+    EXPECT_EQ(planned["name"], "dune");
+    ASSERT_EQ(planned["lines"].size(), 2u);
+    EXPECT_EQ(planned["lines"][1]["traces"], 1040);
+    EXPECT_EQ(planned["lines"][1]["start"], json::array({20.78, 1.0, 0.0}));
+    EXPECT_DOUBLE_EQ(planned["line_spacing"].get<double>(), 1.0);
+    EXPECT_NEAR(planned["velocity"].get<double>(), 0.1224, 1e-4) << "from the files' permittivity";
+    EXPECT_EQ(planned["dims"][1], 5) << "1 m across at 0.25 m";
+    const auto imported = test::runBauvox({"import", survey.string(), "-o", (dir / "dune.vdb").string()});
+    ASSERT_EQ(imported.exitCode, 0) << imported.err;
+    const json built = infoJson(dir / "dune.vdb");
+    EXPECT_EQ(built["dims"], planned["dims"]);
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(built["spacing"][a].get<double>(), planned["spacing"][a].get<double>(), 1e-12);
+        EXPECT_NEAR(built["origin"][a].get<double>(), planned["origin"][a].get<double>(), 1e-9);
+    }
+}
+
+TEST(ErrorMessages, FileContentIsEscapedOnTheWayToStderr) {
+    // A volume whose grid name is then damaged into control bytes and broken UTF-8 of the same
+    // length: OpenVDB reads the file, and every message that quotes the name escapes it.
+    test::TempDir dir;
+    const fs::path good = dir / "damaged.vdb";
+    ASSERT_EQ(test::runBauvox({"import", test::sharedData("volume/headsq/quarter.nhdr").string(), "--name", "GRIDNAME", "-o", good.string()})
+                  .exitCode,
+              0);
+    std::string bytes = test::readFile(good);
+    const std::string damaged("\x1b[2J\x07\xff\xfe\x01", 8);
+    int replaced = 0;
+    for (std::size_t at = bytes.find("GRIDNAME"); at != std::string::npos; at = bytes.find("GRIDNAME", at + 8), ++replaced) {
+        bytes.replace(at, 8, damaged);
+    }
+    ASSERT_GT(replaced, 0);
+    test::writeFile(good, bytes);
+    const std::string shown = R"(\x1B[2J\x07\xFF\xFE\x01)";
+
+    const auto missing = test::runBauvox({"info", good.string(), "--grid", "temperature"});
+    EXPECT_EQ(missing.exitCode, 1);
+    EXPECT_NE(missing.err.find("no grid named \"temperature\" (grids: " + shown + ")"), std::string::npos) << missing.err;
+    EXPECT_EQ(missing.err.find('\x1b'), std::string::npos) << "no terminal escape reaches stderr";
+    EXPECT_EQ(missing.err.find('\xff'), std::string::npos) << "stderr stays valid UTF-8";
+
+    // Asked for by its damaged name, the grid is read.
+    const auto asked = test::runBauvox({"info", good.string(), "--grid", damaged});
+    EXPECT_EQ(asked.exitCode, 0) << asked.err;
+    // The description itself: JSON stays valid (bytes that are not UTF-8 replaced), the text
+    // form shows the escapes.
+    const auto description = test::runBauvox({"info", good.string(), "--json"});
+    ASSERT_EQ(description.exitCode, 0) << description.err;
+    EXPECT_TRUE(json::accept(description.out)) << description.out;
+    const auto text = test::runBauvox({"info", good.string()});
+    ASSERT_EQ(text.exitCode, 0) << text.err;
+    EXPECT_NE(text.out.find("grid:        " + shown), std::string::npos) << text.out;
+    EXPECT_EQ(text.out.find('\x1b'), std::string::npos);
+
+    // A text header key made of control bytes, through a reader's own message.
+    const fs::path nrrd = test::writeFile(dir / "bad.nrrd", std::string("NRRD0004\n\x1b]0;owned\x07: 3\n\x1b]0;owned\x07: 3\n\n"));
+    const auto header = test::runBauvox({"info", nrrd.string()});
+    EXPECT_EQ(header.exitCode, 1);
+    EXPECT_NE(header.err.find("field \"\\x1B]0;owned\\x07\" appears twice"), std::string::npos) << header.err;
+    EXPECT_EQ(header.err.find('\x1b'), std::string::npos) << header.err;
+    EXPECT_EQ(header.err.find('\x07'), std::string::npos) << header.err;
 }
 
 TEST(ImportCommand, ConvertsEveryRealFileToVdbAndH5WithTheSameContent) {

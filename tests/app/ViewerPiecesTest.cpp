@@ -5,6 +5,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "TestSupport.hpp"
 #include "viewer/ImportDialog.hpp"
 #include "viewer/ValueProbe.hpp"
 #include "viewer/panels/ModelPanel.hpp"
@@ -88,13 +89,32 @@ TEST(HiddenPartPatterns, KeepPatternsThatMatchNoPart) {
     EXPECT_EQ(patterns, (std::vector<std::string>{"IfcFurniture", "IfcWindow"}));
 }
 
-TEST(ImportDialog, BuildingModelsAreToldFromVolumesByExtension) {
-    EXPECT_TRUE(looksLikeBuildingModel("house.IFC"));
-    EXPECT_TRUE(looksLikeBuildingModel("room.obj"));
-    EXPECT_TRUE(looksLikeBuildingModel("model.glb"));
-    EXPECT_FALSE(looksLikeBuildingModel("cfd.vdb"));
-    EXPECT_FALSE(looksLikeBuildingModel("scan.nrrd"));
-    EXPECT_FALSE(looksLikeBuildingModel("no-extension"));
+TEST(ImportDialog, KindsAndFiltersComeFromTheImportersClassification) {
+    using Kind = ImportRequest::Kind;
+    EXPECT_EQ(guessImportKind(test::sharedData("ifc/AC14-FZK-Haus.ifc")), Kind::BuildingModel);
+    EXPECT_EQ(guessImportKind(test::sharedData("pointcloud/bunny.ply")), Kind::BuildingModel) << "a PLY with faces";
+    EXPECT_EQ(guessImportKind(test::sharedData("pointcloud/bunny.pcd")), Kind::Measurement);
+    EXPECT_EQ(guessImportKind(test::sharedData("gpr/gssi_single/FILE____032.DZT")), Kind::Measurement);
+    EXPECT_EQ(guessImportKind(test::sharedData("gpr/gprmax_synthetic/cylinder_Bscan_2D.h5")), Kind::Measurement);
+    EXPECT_EQ(guessImportKind(test::sharedData("volume/hdf5/PMA_1x1x1.h5")), Kind::Volume) << "HDF5 that is not gprMax output";
+    EXPECT_EQ(guessImportKind(test::sharedData("volume/headsq/quarter.nhdr")), Kind::Volume);
+    EXPECT_EQ(guessImportKind("no-such-file.obj"), Kind::Volume) << "unreadable: the volume page reports why";
+
+    // Every extension the importers list for a use is in the dialog's filter for it, and only there.
+    const QString all = importFileFilter().section(QStringLiteral(";;"), 0, 0);
+    for (const Kind use : {Kind::Volume, Kind::Measurement, Kind::BuildingModel}) {
+        const QString filter = fileFilterFor(use);
+        const auto extensions = importers::extensionsFor(use);
+        ASSERT_FALSE(extensions.empty());
+        for (const std::string& ext : extensions) {
+            const QString pattern = QStringLiteral("*") + QString::fromStdString(ext);
+            EXPECT_TRUE(filter.contains(pattern + QLatin1Char(' ')) || filter.contains(pattern + QLatin1Char(')'))) << ext;
+            EXPECT_TRUE(all.contains(pattern)) << ext;
+        }
+    }
+    EXPECT_TRUE(fileFilterFor(Kind::Measurement).contains(QStringLiteral("*.dzt")));
+    EXPECT_FALSE(fileFilterFor(Kind::Volume).contains(QStringLiteral("*.dzt")));
+    EXPECT_TRUE(fileFilterFor(Kind::BuildingModel).contains(QStringLiteral("*.ifc")));
 }
 
 TEST(ValueProbe, DescribesEachKindOfValue) {

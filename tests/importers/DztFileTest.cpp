@@ -103,6 +103,34 @@ TEST(DztFile, WritesAndReadsBackTwoInterleavedChannels) {
     }
 }
 
+TEST(DztFile, MarksAreTheTracesWhoseSecondWordIsSet) {
+    // The real profile: a mark every 100 traces (every 2 m at 50 scans per metre).
+    const fs::path real = test::sharedData("gpr/gssi_single/FILE____032.DZT");
+    EXPECT_EQ(readDztMarks(real, readDztHeader(real)),
+              (std::vector<std::uint64_t>{0, 100, 200, 300, 400, 500, 600, 700, 800, 900, 1000}));
+
+    // bauvox's writer marks nothing; setting a trace's second word marks it.
+    test::TempDir dir;
+    GprProfile p;
+    p.samplesPerTrace = 16;
+    p.traceCount = 8;
+    p.amplitudes.assign(16 * 8, 1000.0f);
+    DztHeader h;
+    h.samplesPerTrace = 16;
+    h.rangeNs = 4.0;
+    const fs::path file = dir / "line.dzt";
+    writeDzt(file, h, std::span<const GprProfile>(&p, 1));
+    const DztHeader written = readDztHeader(file);
+    EXPECT_TRUE(readDztMarks(file, written).empty());
+    {
+        std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+        const std::uint16_t mark = 0x6400;
+        f.seekp(static_cast<std::streamoff>(written.dataOffset + 5 * 16 * 2 + 2));
+        f.write(reinterpret_cast<const char*>(&mark), 2);
+    }
+    EXPECT_EQ(readDztMarks(file, written), (std::vector<std::uint64_t>{5}));
+}
+
 TEST(DztFile, BadHeadersAndTruncationGiveClearErrors) {
     test::TempDir dir;
     const std::string real = test::readFile(test::sharedData("gpr/gssi_single/FILE____032.DZT"));

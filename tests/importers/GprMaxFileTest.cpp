@@ -63,6 +63,33 @@ std::string errorOf(const fs::path& file, const std::string& component = "Ez") {
 
 }  // namespace
 
+TEST(GprMaxFile, ListsReceiversAndComponentsWithoutReadingTraces) {
+    const GprMaxContents c = readGprMaxContents(test::sharedData("gpr/gprmax_synthetic/cylinder_Bscan_2D.h5"));
+    EXPECT_EQ(c.version, "4.0.0b0");
+    EXPECT_EQ(c.iterations, 637u);
+    EXPECT_NEAR(c.dtSeconds, 4.71731e-12, 1e-17);
+    EXPECT_EQ(c.cellSize, (std::array<double, 3>{0.002, 0.002, 0.002}));
+    EXPECT_EQ(c.cells, (std::array<double, 3>{120, 105, 1}));
+    EXPECT_DOUBLE_EQ(c.traceSpacing, 0.002);
+    ASSERT_EQ(c.receivers.size(), 1u);
+    EXPECT_EQ(c.receivers[0].name, "rx1");
+    std::vector<std::string> names;
+    for (const GprMaxComponent& component : c.receivers[0].components) {
+        names.push_back(component.name);
+        EXPECT_EQ(component.samples, 637u);
+        EXPECT_EQ(component.traces, 64u);
+    }
+    EXPECT_EQ(names, (std::vector<std::string>{"Ex", "Ey", "Ez", "Hx", "Hy", "Hz"}));
+
+    // Not gprMax output: a plain HDF5 volume.
+    try {
+        readGprMaxContents(test::sharedData("volume/hdf5/PMA_1x1x1.h5"));
+        FAIL() << "a plain HDF5 file was listed as gprMax output";
+    } catch (const FileError& e) {
+        EXPECT_NE(std::string(e.what()).find("not gprMax output"), std::string::npos) << e.what();
+    }
+}
+
 TEST(GprMaxFile, ReadsTheSyntheticCylinderBscan) {
     const fs::path file = test::sharedData("gpr/gprmax_synthetic/cylinder_Bscan_2D.h5");
     EXPECT_TRUE(isGprMaxOutput(file));

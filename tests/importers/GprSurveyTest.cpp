@@ -7,6 +7,7 @@
 #include "TestSupport.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/importers/DztFile.hpp"
+#include "bauvox/importers/FileKind.hpp"
 #include "bauvox/importers/GprSurvey.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
 
@@ -112,6 +113,34 @@ TEST(GprSurvey, ParallelLinesBecomeAVolumeWithTheReflectorAtItsDepth) {
     EXPECT_NEAR(glm::dvec3(v.indexToLocal() * glm::dvec4(0, 0, 0, 1)).z, -0.25, 1e-12);
 }
 
+TEST(GprSurvey, TheGridPlannedFromTheHeadersIsTheGridBuilt) {
+    test::TempDir dir;
+    GprSurvey survey = readGprSurvey(writeSurvey(dir));
+    for (const double across : {0.0, 0.025}) {
+        SCOPED_TRACE(across);
+        survey.acrossSpacing = across;
+        const GprGridPlan plan = planGprGrid(survey);  // headers only
+        const GprVolumeResult built = buildGprVolume(survey);
+        EXPECT_EQ(plan.dims, built.volume->dims());
+        EXPECT_EQ(plan.spacing, built.volume->spacing());
+        EXPECT_EQ(plan.origin, built.volume->origin());
+        EXPECT_EQ(plan.direction, built.volume->direction());
+        EXPECT_EQ(plan.velocity, built.velocity);
+        EXPECT_EQ(plan.lineSpacing, built.lineSpacing);
+        ASSERT_EQ(plan.lines.size(), 5u);
+        for (std::size_t i = 1; i < plan.lines.size(); ++i) EXPECT_GT(plan.lines[i].across, plan.lines[i - 1].across);
+        EXPECT_LT(plan.lines[1].step, 0.0) << "line 1 is scanned backwards";
+    }
+    // A line file that is not there is named before anything is read.
+    survey.lines[3].file = dir / "lost.dzt";
+    try {
+        planGprGrid(survey);
+        FAIL();
+    } catch (const FileError& e) {
+        EXPECT_EQ(std::string(e.what()), (dir / "lost.dzt").string() + ": no such file");
+    }
+}
+
 TEST(GprSurvey, InterpolatesBetweenLinesOnAFinerCrossGrid) {
     test::TempDir dir;
     GprSurvey survey = readGprSurvey(writeSurvey(dir));
@@ -150,7 +179,7 @@ TEST(GprSurvey, BadSurveysGiveClearErrors) {
 
 TEST(MeasurementImport, ASingleDztProfileBecomesAOneLineVolume) {
     const fs::path file = test::sharedData("gpr/gssi_single/FILE____032.DZT");
-    EXPECT_TRUE(isMeasurementFile(file));
+    EXPECT_TRUE(fileKindOf(file).allows(FileUse::Measurement));
     MeasurementImportOptions options;
     options.processing.envelope = true;
     const MeasurementImport imported = importMeasurement(file, options);
@@ -165,7 +194,7 @@ TEST(MeasurementImport, ASingleDztProfileBecomesAOneLineVolume) {
 
 TEST(MeasurementImport, GprMaxNeedsAVelocity) {
     const fs::path file = test::sharedData("gpr/gprmax_synthetic/cylinder_Bscan_2D.h5");
-    EXPECT_TRUE(isMeasurementFile(file));
+    EXPECT_TRUE(fileKindOf(file).allows(FileUse::Measurement));
     EXPECT_THROW(importMeasurement(file, {}), Error);
     MeasurementImportOptions options;
     options.relativePermittivity = 6.0;

@@ -1,10 +1,6 @@
 #include "viewer/ImportDialog.hpp"
 
 #include <algorithm>
-#include <array>
-#include <cctype>
-#include <charconv>
-#include <fstream>
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -34,33 +30,26 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string lowerExtension(const std::filesystem::path& file) {
-    std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
+using importers::FileUse;
+
+/// The uses in the order of the "Import as" combo box.
+constexpr FileUse kKindOfIndex[] = {FileUse::Volume, FileUse::Measurement, FileUse::BuildingModel};
+
+int kindIndex(FileUse use) { return static_cast<int>(std::find(std::begin(kKindOfIndex), std::end(kKindOfIndex), use) - std::begin(kKindOfIndex)); }
+
+QString kindLabel(FileUse use) {
+    switch (use) {
+        case FileUse::Volume: return ImportDialog::tr("Volume (simulation or tomography grid)");
+        case FileUse::Measurement: return ImportDialog::tr("Point cloud or georadar (resampled into a volume)");
+        case FileUse::BuildingModel: return ImportDialog::tr("Building model");
+    }
+    return {};
 }
 
-constexpr std::array<const char*, 12> kModelExtensions{".obj", ".ifc", ".gltf", ".glb", ".ply", ".stl",
-                                                     ".fbx", ".dae", ".3ds", ".off", ".x3d", ".blend"};
-/// What importers::isMeasurementFile accepts by extension (survey.json files and gprMax HDF5 are
-/// recognised by content and sit under the volume patterns).
-constexpr std::array<const char*, 10> kMeasurementExtensions{".pcd", ".ply", ".las", ".laz", ".xyz", ".csv",
-                                                           ".txt", ".pts", ".asc", ".dzt"};
-
-/// True if a PLY file's header declares faces (a mesh); false for a point cloud or no PLY header.
-bool plyHasFaces(const std::filesystem::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::string line;
-    for (int i = 0; i < 200 && std::getline(in, line); ++i) {
-        if (line.rfind("end_header", 0) == 0) break;
-        if (line.rfind("element face ", 0) == 0) {
-            unsigned long long faces = 0;
-            const char* first = line.data() + 13;
-            std::from_chars(first, line.data() + line.size(), faces);  // garbage or overflow: 0
-            return faces > 0;
-        }
-    }
-    return false;
+QStringList patternsFor(FileUse use) {
+    QStringList list;
+    for (const std::string& ext : importers::extensionsFor(use)) list << QStringLiteral("*") + QString::fromStdString(ext);
+    return list;
 }
 
 }  // namespace
@@ -98,29 +87,28 @@ VolumePartList listVolumeParts(const std::filesystem::path& file) {
 }
 
 ImportRequest::Kind guessImportKind(const std::filesystem::path& file) {
-    if (lowerExtension(file) == ".ply") return plyHasFaces(file) ? ImportRequest::Kind::BuildingModel : ImportRequest::Kind::Measurement;
-    if (looksLikeBuildingModel(file)) return ImportRequest::Kind::BuildingModel;
-    if (importers::isMeasurementFile(file)) return ImportRequest::Kind::Measurement;
-    return ImportRequest::Kind::Volume;
+    try {
+        if (const importers::FileKind* kind = importers::classifyFile(file)) return kind->primaryUse;
+    } catch (const Error&) {
+        // Unreadable: the volume page's read names the problem.
+    }
+    return FileUse::Volume;
 }
 
-bool looksLikeBuildingModel(const std::filesystem::path& file) {
-    const std::string ext = lowerExtension(file);
-    return std::any_of(kModelExtensions.begin(), kModelExtensions.end(), [&](const char* e) { return ext == e; });
+QString fileFilterFor(ImportRequest::Kind use) {
+    const QString patterns = patternsFor(use).join(' ');
+    switch (use) {
+        case FileUse::Volume: return ImportDialog::tr("Volumes (%1);;All files (*)").arg(patterns);
+        case FileUse::Measurement: return ImportDialog::tr("Point clouds and georadar (%1);;All files (*)").arg(patterns);
+        case FileUse::BuildingModel: return ImportDialog::tr("Building models (%1);;All files (*)").arg(patterns);
+    }
+    return QStringLiteral("All files (*)");
 }
 
 QString importFileFilter() {
-    const auto patterns = [](auto&& extensions) {
-        QStringList list;
-        for (const auto& ext : extensions) list << QStringLiteral("*") + QString::fromUtf8(std::string_view(ext).data(), static_cast<qsizetype>(std::string_view(ext).size()));
-        return list;
-    };
-    QStringList volumes;
-    for (const importers::VolumeImporter* importer : importers::volumeImporters()) volumes << patterns(importer->extensions());
-    volumes << QStringLiteral("*.json");  // raw-data sidecars
-    const QStringList measurements = patterns(kMeasurementExtensions);
-    const QStringList models = patterns(kModelExtensions);
-    volumes.removeDuplicates();
+    const QStringList volumes = patternsFor(FileUse::Volume);
+    const QStringList measurements = patternsFor(FileUse::Measurement);
+    const QStringList models = patternsFor(FileUse::BuildingModel);
     QStringList all = volumes + measurements + models;
     all.removeDuplicates();
     return ImportDialog::tr("Everything bauvox imports (%1);;Volumes (%2);;Point clouds and georadar (%3);;Building models (%4);;All files (*)")
@@ -147,9 +135,7 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, std::f
     connect(file_, &QLineEdit::editingFinished, this, &ImportDialog::fileChanged);
 
     kind_ = new QComboBox(this);
-    kind_->addItem(tr("Volume (simulation or tomography grid)"));
-    kind_->addItem(tr("Point cloud or georadar (resampled into a volume)"));
-    kind_->addItem(tr("Building model"));
+    for (const FileUse use : kKindOfIndex) kind_->addItem(kindLabel(use));
     form->addRow(tr("Import as"), kind_);
 
     options_ = new QStackedWidget(this);
@@ -235,8 +221,8 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, std::f
     connect(kind_, &QComboBox::currentIndexChanged, options_, &QStackedWidget::setCurrentIndex);
     // Layer name and mode are the new layer's, for volumes and measurements alike.
     const auto showLayerRows = [this, form](int index) {
-        form->setRowVisible(name_, index != 2);
-        form->setRowVisible(mode_, index != 2);
+        form->setRowVisible(name_, index != kindIndex(FileUse::BuildingModel));
+        form->setRowVisible(mode_, index != kindIndex(FileUse::BuildingModel));
     };
     connect(kind_, &QComboBox::currentIndexChanged, this, showLayerRows);
     showLayerRows(kind_->currentIndex());
@@ -267,19 +253,28 @@ void ImportDialog::setFile(const std::filesystem::path& file) {
     fileChanged();
 }
 
-void ImportDialog::setKind(ImportRequest::Kind kind) {
-    kind_->setCurrentIndex(kind == ImportRequest::Kind::Volume ? 0 : kind == ImportRequest::Kind::Measurement ? 1 : 2);
-}
+void ImportDialog::setKind(ImportRequest::Kind kind) { kind_->setCurrentIndex(kindIndex(kind)); }
 
 void ImportDialog::fileChanged() {
     const std::filesystem::path file = file_->text().trimmed().toStdString();
     if (file.empty()) return;
-    setKind(guessImportKind(file));
     grid_->clear();
     info_->clear();
+    // The importers say what the file is and what it can become; the other choices are disabled.
+    const importers::FileKind* kind = nullptr;
+    try {
+        kind = importers::classifyFile(file);
+        if (!kind) info_->setText(tr("bauvox does not recognise this file."));
+    } catch (const Error& e) {
+        info_->setText(QString::fromStdString(e.what()));
+    }
+    if (auto* kinds = qobject_cast<QStandardItemModel*>(kind_->model())) {
+        for (const FileUse use : kKindOfIndex) kinds->item(kindIndex(use))->setEnabled(!kind || kind->allows(use));
+    }
+    setKind(kind ? kind->primaryUse : FileUse::Volume);
     const fs::path folder = outputDirectory_.empty() ? fs::absolute(file).parent_path() : outputDirectory_;
     output_->setText(QString::fromStdString((folder / (file.stem().string() + ".vdb")).string()));
-    if (guessImportKind(file) == ImportRequest::Kind::Volume) {
+    if (kind && kind->primaryUse == FileUse::Volume) {
         // The grids, datasets or arrays a layer can show, from the file's header (fast); the
         // file's default volume first.
         try {
@@ -306,8 +301,7 @@ void ImportDialog::fileChanged() {
 
 ImportRequest ImportDialog::request() const {
     ImportRequest r;
-    const int kind = kind_->currentIndex();
-    r.kind = kind == 0 ? ImportRequest::Kind::Volume : kind == 1 ? ImportRequest::Kind::Measurement : ImportRequest::Kind::BuildingModel;
+    r.kind = kKindOfIndex[std::clamp(kind_->currentIndex(), 0, 2)];
     r.file = file_->text().trimmed().toStdString();
     r.grid = grid_->currentText().trimmed().toStdString();
     r.layerName = uniqueName(name_->text().trimmed().toStdString());

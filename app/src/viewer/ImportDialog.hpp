@@ -9,6 +9,7 @@
 #include <QDialog>
 
 #include "bauvox/core/RenderMode.hpp"
+#include "bauvox/importers/FileKind.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 
@@ -25,8 +26,8 @@ namespace bauvox::app {
 /// What the user asked to import.
 struct ImportRequest {
     /// A volume file; a measurement that becomes a volume (point cloud, GPR survey or profile);
-    /// a building model.
-    enum class Kind { Volume, Measurement, BuildingModel };
+    /// a building model: the importers' uses of a file.
+    using Kind = importers::FileUse;
     Kind kind = Kind::Volume;
     std::filesystem::path file;
     /// Volumes: the grid/dataset/array to read (empty: the file's first). Volumes and
@@ -42,16 +43,15 @@ struct ImportRequest {
     std::optional<importers::UpAxis> upAxis;
 };
 
-/// True if @p file looks like a building model (by extension: what Assimp reads) rather than a
-/// volume. Ambiguous extensions (.ply) count as models.
-bool looksLikeBuildingModel(const std::filesystem::path& file);
-
-/// The open-file dialog's filter: every extension the importers read, then one entry per kind.
+/// The open-file dialog's filter: every extension the importers read, then one entry per use
+/// (importers::extensionsFor).
 QString importFileFilter();
 
-/// The kind an import of @p file most likely is: a building model by extension, a PLY with faces
-/// as a model and without as a point cloud, a measurement when the importers say so
-/// (importers::isMeasurementFile), otherwise a volume.
+/// A filter of the files that allow @p use only ("Building models (*.ifc ...);;All files (*)").
+QString fileFilterFor(ImportRequest::Kind use);
+
+/// What importing @p file does by default: the primary use of its kind (importers::classifyFile);
+/// Volume for a file of no kind or one that cannot be read (the volume read then says why).
 ImportRequest::Kind guessImportKind(const std::filesystem::path& file);
 
 /// The parts of a volume file one layer can show, for the import dialog's list.

@@ -32,7 +32,6 @@
 #include "bauvox/core/SceneJson.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
-#include "bauvox/importers/VdbFile.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
 #include "viewer/PanelArea.hpp"
 #include "viewer/RenderView.hpp"
@@ -108,7 +107,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Sce
     if (auto* model = qobject_cast<ModelPanel*>(panels_->panel(ParameterGroup::Model))) {
         connect(model, &ModelPanel::loadModelRequested, this, [this] {
             const QString file = QFileDialog::getOpenFileName(this, tr("Load a building model"), QString(),
-                                                              tr("Building models (*.ifc *.obj *.gltf *.glb *.ply *.stl *.fbx *.dae);;All files (*)"));
+                                                              fileFilterFor(ImportRequest::Kind::BuildingModel));
             if (file.isEmpty()) return;
             ImportRequest r;
             r.kind = ImportRequest::Kind::BuildingModel;
@@ -191,7 +190,7 @@ void MainWindow::createActions() {
     file->addSeparator();
     QAction* modelAction = file->addAction(letterIcon(QStringLiteral("M"), QColor(150, 120, 80)), tr("Load building &model…"), this, [this] {
         const QString f = QFileDialog::getOpenFileName(this, tr("Load a building model"), QString(),
-                                                       tr("Building models (*.ifc *.obj *.gltf *.glb *.ply *.stl *.fbx *.dae);;All files (*)"));
+                                                       fileFilterFor(ImportRequest::Kind::BuildingModel));
         if (f.isEmpty()) return;
         ImportRequest r;
         r.kind = ImportRequest::Kind::BuildingModel;
@@ -518,38 +517,25 @@ void MainWindow::startImport(const ImportRequest& request) {
         return;
     }
     if (request.kind == ImportRequest::Kind::Measurement) {
-        // Point clouds and georadar become a volume (importMeasurement), written to a .vdb file
-        // because a scene names the files its layers show.
+        // Point clouds and georadar become a volume written to a .vdb file (a scene names the
+        // files its layers show), by the importers' one measurement-to-volume-file path.
         const fs::path output = fs::absolute(request.output.empty() ? fs::path(file).replace_extension(".vdb") : request.output).lexically_normal();
-        if (output == file) {
-            reportError(tr("Import"), QString::fromStdString(output.string()) + tr(": the volume file would replace the input"));
-            return;
-        }
-        struct Imported {
-            std::shared_ptr<const Volume> volume;
-            std::vector<std::string> report;
-        };
-        auto imported = std::make_shared<Imported>();
+        auto imported = std::make_shared<importers::MeasurementImport>();
         importers::MeasurementImportOptions options = request.measurement;
-        const std::string grid = request.layerName;
+        const importers::VolumeFileTarget target{.file = output, .volumeName = request.layerName, .source = file.string()};
         auto* task = new BackgroundTask(
             tr("Importing %1").arg(QString::fromStdString(file.filename().string())),
-            [file, output, options, grid, imported](const ProgressCallback& progress) mutable {
-                options.progress = [&](double f, std::string_view stage) { return progress(0.9 * f, stage); };
-                importers::MeasurementImport result = importers::importMeasurement(file, options);
-                result.volume->setName(grid);
-                const Volume* volumes[] = {result.volume.get()};
-                importers::writeVdb(output, volumes, file.string(), [&](double f, std::string_view) { return progress(0.9 + 0.1 * f, "writing"); });
-                imported->volume = std::move(result.volume);
-                imported->report = std::move(result.report);
+            [file, target, options, imported](const ProgressCallback& progress) mutable {
+                options.progress = progress;
+                *imported = importers::importMeasurementToVolumeFile(file, target, options);
             },
             reporter_ ? nullptr : this);
         trackTask(task);
-        connect(task, &BackgroundTask::succeeded, this, [this, request, output, grid, imported] {
+        connect(task, &BackgroundTask::succeeded, this, [this, request, output, imported] {
             VolumeLayer layer;
             layer.name = request.layerName;
             layer.file = output;
-            layer.grid = grid;
+            layer.grid = imported->volume->name();
             layer.mode = request.mode;
             document_->addVolume(volumeKeyOf(layer), imported->volume);
             document_->edit(tr("Import %1").arg(QString::fromStdString(layer.name)), [&](Scene& s) { s.volumes.push_back(layer); });

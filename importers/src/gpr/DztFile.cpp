@@ -141,6 +141,23 @@ DztHeader readDztHeader(const fs::path& file) {
     return parseHeader(file, head, size);
 }
 
+std::vector<std::uint64_t> readDztMarks(const fs::path& file, const DztHeader& header) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw FileError(file, "cannot open");
+    const std::uint64_t width = header.bitsPerSample / 8;
+    const std::uint64_t traceBytes = static_cast<std::uint64_t>(header.samplesPerTrace) * width * header.channels;
+    std::vector<std::uint64_t> marks;
+    char word[4] = {};
+    for (std::uint64_t t = 0; t < header.traceCount; ++t) {
+        in.seekg(static_cast<std::streamoff>(header.dataOffset + t * traceBytes + width));
+        if (!in.read(word, static_cast<std::streamsize>(width))) {
+            throw FileError(file, "cannot read trace " + std::to_string(t) + " (truncated while reading)");
+        }
+        if (std::any_of(word, word + width, [](char c) { return c != 0; })) marks.push_back(t);
+    }
+    return marks;
+}
+
 DztFile readDzt(const fs::path& file, const ProgressCallback& progress) {
     const std::vector<char> bytes = detail::readWholeFile(file);
     DztFile out;
@@ -230,6 +247,11 @@ void writeDzt(const fs::path& file, const DztHeader& header, std::span<const Gpr
                     const auto word = static_cast<std::uint16_t>(v + 32768);
                     std::memcpy(trace.data() + 2 * s, &word, 2);
                 }
+                // The trace header words as GSSI units write them: a trace counter, and no mark.
+                const auto counter = static_cast<std::uint16_t>(t & 0xFFFFu);
+                const std::uint16_t noMark = 0;
+                std::memcpy(trace.data(), &counter, 2);
+                std::memcpy(trace.data() + 2, &noMark, 2);
                 out.write(trace.data(), static_cast<std::streamsize>(trace.size()));
             }
         }

@@ -6,12 +6,14 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
 
 #include "Hdf5Support.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 
 namespace bauvox::importers {
@@ -35,26 +37,102 @@ bool hasHdf5Signature(const fs::path& file) {
 
 /// A numeric attribute of the root group with @p count elements, converted to double.
 std::vector<double> readAttribute(hid_t root, const char* name, std::size_t count, const fs::path& file) {
-    if (H5Aexists(root, name) <= 0) throw FileError(file, "attribute \"" + std::string(name) + "\" is missing (not gprMax output?)");
+    if (H5Aexists(root, name) <= 0) throw FileError(file, "attribute " + quoteForMessage(std::string(name)) + " is missing (not gprMax output?)");
     const Handle attribute(H5Aopen(root, name, H5P_DEFAULT), H5Aclose);
-    if (!attribute) throw FileError(file, "attribute \"" + std::string(name) + "\" cannot be opened");
+    if (!attribute) throw FileError(file, "attribute " + quoteForMessage(std::string(name)) + " cannot be opened");
     const Handle type(H5Aget_type(attribute.get()), H5Tclose);
     if (H5Tget_class(type.get()) != H5T_FLOAT && H5Tget_class(type.get()) != H5T_INTEGER) {
-        throw FileError(file, "attribute \"" + std::string(name) + "\" is not numeric");
+        throw FileError(file, "attribute " + quoteForMessage(std::string(name)) + " is not numeric");
     }
     const Handle space(H5Aget_space(attribute.get()), H5Sclose);
     const hssize_t n = H5Sget_simple_extent_npoints(space.get());
     if (n != static_cast<hssize_t>(count)) {
-        throw FileError(file, "attribute \"" + std::string(name) + "\" has " + std::to_string(n) + " values, expected " + std::to_string(count));
+        throw FileError(file, "attribute " + quoteForMessage(std::string(name)) + " has " + std::to_string(n) + " values, expected " + std::to_string(count));
     }
     std::vector<double> values(count);
     if (H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, values.data()) < 0) {
-        throw FileError(file, "attribute \"" + std::string(name) + "\" cannot be read");
+        throw FileError(file, "attribute " + quoteForMessage(std::string(name)) + " cannot be read");
     }
     return values;
 }
 
+/// Metres between traces: |rxsteps * dx_dy_dz|, 0 when either attribute is missing.
+double traceSpacingOf(hid_t root, const fs::path& file) {
+    if (H5Aexists(root, "rxsteps") <= 0 || H5Aexists(root, "dx_dy_dz") <= 0) return 0.0;
+    const auto steps = readAttribute(root, "rxsteps", 3, file);
+    const auto cell = readAttribute(root, "dx_dy_dz", 3, file);
+    double sq = 0.0;
+    for (std::size_t i = 0; i < 3; ++i) sq += (steps[i] * cell[i]) * (steps[i] * cell[i]);
+    return std::isfinite(sq) ? std::sqrt(sq) : 0.0;
+}
+
+/// The root attribute "dt", checked. @throws FileError.
+double timeStepOf(hid_t root, const fs::path& file) {
+    const double dt = readAttribute(root, "dt", 1, file)[0];
+    if (!(dt > 0.0) || !std::isfinite(dt) || dt > 1e-3) {
+        throw FileError(file, "attribute \"dt\" = " + std::to_string(dt) + " s is not a valid time step");
+    }
+    return dt;
+}
+
+/// The names of the hard links in group @p group, in name order (soft and external links are not
+/// followed: an external link would open another file).
+std::vector<std::string> linkNames(hid_t group) {
+    std::vector<std::string> names;
+    const auto collect = [](hid_t, const char* name, const H5L_info_t* info, void* out) -> herr_t {
+        if (info->type != H5L_TYPE_HARD) return 0;
+        try {
+            static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+        } catch (...) {
+            return -1;  // no C++ exception may unwind through libhdf5's C frames
+        }
+        return 0;
+    };
+    H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect, &names);
+    return names;
+}
+
 }  // namespace
+
+GprMaxContents readGprMaxContents(const fs::path& file) {
+    if (!isGprMaxOutput(file)) {
+        throw FileError(file, fs::exists(file) ? "not gprMax output (an HDF5 file with a \"gprMax\" attribute or an /rxs group)" : "no such file");
+    }
+    const Handle h(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    const Handle root(H5Gopen2(h.get(), "/", H5P_DEFAULT), H5Gclose);
+    if (!h || !root) throw FileError(file, "HDF5 cannot open the file (damaged or truncated)");
+    GprMaxContents out;
+    out.version = hdf5::stringAttribute(root.get(), "gprMax").value_or("");
+    out.dtSeconds = timeStepOf(root.get(), file);
+    if (const auto n = hdf5::numericAttribute(root.get(), "Iterations"); n && n->size() == 1 && (*n)[0] >= 0) {
+        out.iterations = static_cast<std::uint64_t>((*n)[0]);
+    }
+    if (const auto v = hdf5::numericAttribute(root.get(), "dx_dy_dz"); v && v->size() == 3) std::copy(v->begin(), v->end(), out.cellSize.begin());
+    if (const auto v = hdf5::numericAttribute(root.get(), "nx_ny_nz"); v && v->size() == 3) std::copy(v->begin(), v->end(), out.cells.begin());
+    out.traceSpacing = traceSpacingOf(root.get(), file);
+    if (H5Lexists(h.get(), "rxs", H5P_DEFAULT) <= 0) return out;
+    const Handle rxs(H5Gopen2(h.get(), "rxs", H5P_DEFAULT), H5Gclose);
+    if (!rxs) throw FileError(file, "/rxs is not a group");
+    for (const std::string& name : linkNames(rxs.get())) {
+        const Handle rx(H5Gopen2(rxs.get(), name.c_str(), H5P_DEFAULT), H5Gclose);
+        if (!rx) continue;  // a dataset beside the receivers: not a receiver
+        GprMaxReceiver receiver;
+        receiver.name = name;
+        if (const auto p = hdf5::numericAttribute(rx.get(), "Position"); p && p->size() == 3) {
+            receiver.position = std::array<double, 3>{(*p)[0], (*p)[1], (*p)[2]};
+        }
+        for (const std::string& component : linkNames(rx.get())) {
+            const Handle dataset(H5Dopen2(rx.get(), component.c_str(), H5P_DEFAULT), H5Dclose);
+            if (!dataset) continue;
+            const Handle space(H5Dget_space(dataset.get()), H5Sclose);
+            const std::vector<std::uint64_t> shape = hdf5::shapeOf(space.get());
+            if (shape.empty() || shape.size() > 2) continue;  // not a trace record
+            receiver.components.push_back({component, shape[0], shape.size() == 2 ? shape[1] : 1});
+        }
+        out.receivers.push_back(std::move(receiver));
+    }
+    return out;
+}
 
 bool isGprMaxOutput(const fs::path& file) {
     if (!hasHdf5Signature(file)) return false;
@@ -73,18 +151,8 @@ GprProfile readGprMax(const fs::path& file, const std::string& component, const 
     const Handle root(H5Gopen2(h.get(), "/", H5P_DEFAULT), H5Gclose);
     if (!root) throw FileError(file, "HDF5 cannot open the root group");
 
-    const double dt = readAttribute(root.get(), "dt", 1, file)[0];
-    if (!(dt > 0.0) || !std::isfinite(dt) || dt > 1e-3) {
-        throw FileError(file, "attribute \"dt\" = " + std::to_string(dt) + " s is not a valid time step");
-    }
-    double spacing = 0.0;
-    if (H5Aexists(root.get(), "rxsteps") > 0 && H5Aexists(root.get(), "dx_dy_dz") > 0) {
-        const auto steps = readAttribute(root.get(), "rxsteps", 3, file);
-        const auto cell = readAttribute(root.get(), "dx_dy_dz", 3, file);
-        double sq = 0.0;
-        for (int i = 0; i < 3; ++i) sq += (steps[static_cast<std::size_t>(i)] * cell[static_cast<std::size_t>(i)]) * (steps[static_cast<std::size_t>(i)] * cell[static_cast<std::size_t>(i)]);
-        spacing = std::isfinite(sq) ? std::sqrt(sq) : 0.0;
-    }
+    const double dt = timeStepOf(root.get(), file);
+    const double spacing = traceSpacingOf(root.get(), file);
 
     const std::string path = "/rxs/" + receiver + "/" + component;
     for (const std::string& part : {std::string("/rxs"), "/rxs/" + receiver, path}) {

@@ -13,6 +13,7 @@
 #include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/JsonNode.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/importers/DztFile.hpp"
 #include "bauvox/importers/GprMaxFile.hpp"
 
@@ -67,13 +68,13 @@ GprProcessing parseProcessing(const JsonNode& node) {
             p.gain = n->boolean() ? GprGain::Power : GprGain::None;
         } else if (n->value().is_string()) {
             const auto g = gprGainFromName(n->string());
-            if (!g) n->fail("unknown gain \"" + n->string() + "\" (known: none, power, agc)");
+            if (!g) n->fail("unknown gain " + quoteForMessage(n->string()) + " (known: none, power, agc)");
             p.gain = *g;
         } else {
             n->allowOnly({"type", "exponent", "window_ns"});
             const JsonNode type = n->at("type");
             const auto g = gprGainFromName(type.string());
-            if (!g) type.fail("unknown gain \"" + type.string() + "\" (known: none, power, agc)");
+            if (!g) type.fail("unknown gain " + quoteForMessage(type.string()) + " (known: none, power, agc)");
             p.gain = *g;
             if (auto e = n->find("exponent")) p.gainExponent = e->number(0.0, 10.0);
             if (auto w = n->find("window_ns")) p.agcWindowNs = positive(*w, 1e6);
@@ -136,9 +137,15 @@ GprSurvey parseSurvey(std::string_view text, const fs::path& base) {
     return s;
 }
 
-GprProfile loadLine(const GprLine& line) {
+/// True if @p line's file is read as gprMax output: by content, or by an HDF5 extension (so a
+/// broken one gets gprMax's error, not DZT's); everything else is a DZT.
+bool isGprMaxLine(const GprLine& line) {
     const std::string ext = delimited::lowerCase(line.file.extension().string());
-    if (ext == ".h5" || ext == ".hdf5" || ext == ".out" || isGprMaxOutput(line.file)) {
+    return ext == ".h5" || ext == ".hdf5" || ext == ".out" || isGprMaxOutput(line.file);
+}
+
+GprProfile loadLine(const GprLine& line) {
+    if (isGprMaxLine(line)) {
         return readGprMax(line.file, line.component, line.receiver);
     }
     DztFile dzt = readDzt(line.file);
@@ -154,17 +161,9 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
-/// One processed line placed in the grid.
-struct PlacedLine {
-    GprProfile profile;
-    double firstAlong = 0.0;  // along coordinate of trace 0
-    double step = 0.0;        // along distance per trace (negative for a reversed line)
-    double across = 0.0;
-};
-
-/// The amplitude of @p line at along position @p a and time sample @p s; NaN outside.
-double sampleLine(const PlacedLine& line, double a, double s) {
-    const GprProfile& p = line.profile;
+/// The amplitude of profile @p p placed as @p line at along position @p a and time sample @p s;
+/// NaN outside.
+double sampleLine(const GprPlacedLine& line, const GprProfile& p, double a, double s) {
     const double tau = line.step != 0.0 ? (a - line.firstAlong) / line.step : 0.0;
     const double lastTrace = static_cast<double>(p.traceCount) - 1.0;
     const double lastSample = static_cast<double>(p.samplesPerTrace) - 1.0;
@@ -200,8 +199,38 @@ GprSurvey readGprSurvey(const fs::path& file) {
     }
 }
 
-GprVolumeResult buildGprVolume(const GprSurvey& survey, const ProgressCallback& progress) {
+GprLineShape readGprLineShape(const GprLine& line) {
+    if (isGprMaxLine(line)) {
+        const GprMaxContents contents = readGprMaxContents(line.file);
+        for (const GprMaxReceiver& rx : contents.receivers) {
+            if (rx.name != line.receiver) continue;
+            for (const GprMaxComponent& c : rx.components) {
+                if (c.name == line.component) {
+                    return {static_cast<std::size_t>(c.traces), static_cast<std::size_t>(c.samples), contents.dtSeconds * 1e9,
+                            std::numeric_limits<double>::quiet_NaN()};
+                }
+            }
+        }
+        throw FileError(line.file, "dataset /rxs/" + line.receiver + "/" + line.component + " not found");
+    }
+    const DztHeader h = readDztHeader(line.file);
+    if (static_cast<std::uint32_t>(line.channel) >= h.channels) {
+        throw FileError(line.file, "has " + std::to_string(h.channels) + " channel(s), channel " + std::to_string(line.channel) +
+                                       " was asked for");
+    }
+    return {static_cast<std::size_t>(h.traceCount), h.samplesPerTrace, h.rangeNs / static_cast<double>(h.samplesPerTrace),
+            h.relativePermittivity > 0.0 ? h.relativePermittivity : std::numeric_limits<double>::quiet_NaN()};
+}
+
+GprGridPlan planGprGrid(const GprSurvey& survey) {
+    std::vector<GprLineShape> shapes;
+    for (const GprLine& line : survey.lines) shapes.push_back(readGprLineShape(line));
+    return planGprGrid(survey, shapes);
+}
+
+GprGridPlan planGprGrid(const GprSurvey& survey, std::span<const GprLineShape> shapes) {
     if (survey.lines.empty()) throw Error("the survey has no lines");
+    if (shapes.size() != survey.lines.size()) throw std::logic_error("planGprGrid: one shape per line");
     const GprLine& first = survey.lines.front();
     const glm::dvec3 origin = first.start;
     if (glm::length(first.end - first.start) <= 0.0 && survey.lines.size() > 1) {
@@ -216,23 +245,18 @@ GprVolumeResult buildGprVolume(const GprSurvey& survey, const ProgressCallback& 
     along = glm::normalize(along - glm::dot(along, down) * down);
     const glm::dvec3 across = glm::normalize(glm::cross(up, along));
 
-    GprVolumeResult result;
-    std::vector<PlacedLine> lines;
+    GprGridPlan plan;
     double permittivityFromFile = std::numeric_limits<double>::quiet_NaN();
-    std::vector<GprProfile> profiles;
-    for (std::size_t i = 0; i < survey.lines.size(); ++i) {
-        profiles.push_back(loadLine(survey.lines[i]));
-        if (!std::isfinite(permittivityFromFile)) permittivityFromFile = profiles.back().relativePermittivity;
-        reportProgress(progress, 0.4 * static_cast<double>(i + 1) / static_cast<double>(survey.lines.size()), "reading lines");
+    for (const GprLineShape& shape : shapes) {
+        if (!std::isfinite(permittivityFromFile)) permittivityFromFile = shape.relativePermittivity;
     }
-    if (survey.velocity) result.velocity = *survey.velocity;
-    else if (survey.relativePermittivity) result.velocity = velocityFromPermittivity(*survey.relativePermittivity);
-    else if (std::isfinite(permittivityFromFile)) result.velocity = velocityFromPermittivity(permittivityFromFile);
+    if (survey.velocity) plan.velocity = *survey.velocity;
+    else if (survey.relativePermittivity) plan.velocity = velocityFromPermittivity(*survey.relativePermittivity);
+    else if (std::isfinite(permittivityFromFile)) plan.velocity = velocityFromPermittivity(permittivityFromFile);
     else throw Error("the wave velocity is unknown: give \"velocity\" (m/ns) or \"relative_permittivity\" in the survey");
 
     for (std::size_t i = 0; i < survey.lines.size(); ++i) {
         const GprLine& line = survey.lines[i];
-        GprProfile& profile = profiles[i];
         const glm::dvec3 direction = line.end - line.start;
         const double length = glm::length(direction);
         if (length > 0.0 && glm::length(glm::cross(direction / length, along)) > kParallelTolerance) {
@@ -245,72 +269,105 @@ GprVolumeResult buildGprVolume(const GprSurvey& survey, const ProgressCallback& 
         }
         double spacing = survey.traceSpacing.value_or(0.0);
         if (spacing == 0.0) {
-            if (profile.traceCount < 2) throw FileError(line.file, "has a single trace: give \"trace_spacing\"");
-            spacing = length / static_cast<double>(profile.traceCount - 1);
+            if (shapes[i].traceCount < 2) throw FileError(line.file, "has a single trace: give \"trace_spacing\"");
+            spacing = length / static_cast<double>(shapes[i].traceCount - 1);
             if (!(spacing > 0.0)) throw FileError(line.file, "line start and end coincide: give distinct points or \"trace_spacing\"");
         }
-        PlacedLine placed;
+        GprPlacedLine placed;
+        placed.line = i;
         placed.firstAlong = glm::dot(line.start - origin, along);
         placed.step = glm::dot(direction, along) < 0.0 ? -spacing : spacing;
         placed.across = glm::dot(line.start - origin, across);
-        const GprProcessingReport report = processProfile(profile, survey.processing, result.velocity, spacing);
-        result.timeZeroNs.push_back(report.timeZeroNs);
-        placed.profile = std::move(profile);
-        lines.push_back(std::move(placed));
-        reportProgress(progress, 0.4 + 0.4 * static_cast<double>(i + 1) / static_cast<double>(survey.lines.size()), "processing");
+        plan.lines.push_back(placed);
     }
-    std::sort(lines.begin(), lines.end(), [](const PlacedLine& a, const PlacedLine& b) { return a.across < b.across; });
-    for (std::size_t i = 1; i < lines.size(); ++i) {
-        if (lines[i].across - lines[i - 1].across < 1e-9) throw Error("two survey lines lie on top of each other");
+    std::sort(plan.lines.begin(), plan.lines.end(), [](const GprPlacedLine& a, const GprPlacedLine& b) { return a.across < b.across; });
+    for (std::size_t i = 1; i < plan.lines.size(); ++i) {
+        if (plan.lines[i].across - plan.lines[i - 1].across < 1e-9) throw Error("two survey lines lie on top of each other");
     }
 
     double aMin = std::numeric_limits<double>::infinity(), aMax = -aMin, depthReach = 0.0;
     std::vector<double> steps, gaps;
-    for (const PlacedLine& l : lines) {
-        const double last = l.firstAlong + l.step * static_cast<double>(l.profile.traceCount - 1);
+    for (const GprPlacedLine& l : plan.lines) {
+        const GprLineShape& shape = shapes[l.line];
+        const double last = l.firstAlong + l.step * static_cast<double>(shape.traceCount - 1);
         aMin = std::min({aMin, l.firstAlong, last});
         aMax = std::max({aMax, l.firstAlong, last});
         steps.push_back(std::abs(l.step));
-        depthReach = std::max(depthReach, result.velocity * l.profile.sampleIntervalNs *
-                                              static_cast<double>(l.profile.samplesPerTrace - 1) / 2.0);
+        depthReach = std::max(depthReach, plan.velocity * shape.sampleIntervalNs * static_cast<double>(shape.samplesPerTrace - 1) / 2.0);
     }
-    for (std::size_t i = 1; i < lines.size(); ++i) gaps.push_back(lines[i].across - lines[i - 1].across);
+    for (std::size_t i = 1; i < plan.lines.size(); ++i) gaps.push_back(plan.lines[i].across - plan.lines[i - 1].across);
     const double da = survey.alongSpacing > 0.0 ? survey.alongSpacing : median(steps);
-    result.lineSpacing = gaps.empty() ? 0.0 : median(gaps);
-    const double dc = survey.acrossSpacing > 0.0 ? survey.acrossSpacing : (gaps.empty() ? da : result.lineSpacing);
+    plan.lineSpacing = gaps.empty() ? 0.0 : median(gaps);
+    const double dc = survey.acrossSpacing > 0.0 ? survey.acrossSpacing : (gaps.empty() ? da : plan.lineSpacing);
     const double dd = survey.depthSpacing > 0.0 ? survey.depthSpacing : da;
     const double maxDepth = survey.maxDepth > 0.0 ? survey.maxDepth : depthReach;
-    const double cMin = lines.front().across, cMax = lines.back().across;
-    const Dims3 dims{samplesOver(aMax - aMin, da), samplesOver(cMax - cMin, dc), samplesOver(maxDepth, dd)};
+    const double cMin = plan.lines.front().across, cMax = plan.lines.back().across;
+    plan.dims = {samplesOver(aMax - aMin, da), samplesOver(cMax - cMin, dc), samplesOver(maxDepth, dd)};
+    plan.spacing = {da, dc, dd};
+    plan.alongMin = aMin;
+    plan.acrossMin = cMin;
+    plan.direction = glm::dmat3(along, across, up);
+    const double deepest = static_cast<double>(plan.dims[2] - 1) * dd;
+    plan.origin = origin + aMin * along + cMin * across - deepest * up;
+    return plan;
+}
 
+GprVolumeResult buildGprVolume(const GprSurvey& survey, const ProgressCallback& progress) {
+    if (survey.lines.empty()) throw Error("the survey has no lines");
+    std::vector<GprProfile> profiles;
+    std::vector<GprLineShape> shapes;
+    for (std::size_t i = 0; i < survey.lines.size(); ++i) {
+        profiles.push_back(loadLine(survey.lines[i]));
+        const GprProfile& p = profiles.back();
+        shapes.push_back({p.traceCount, p.samplesPerTrace, p.sampleIntervalNs, p.relativePermittivity});
+        reportProgress(progress, 0.4 * static_cast<double>(i + 1) / static_cast<double>(survey.lines.size()), "reading lines");
+    }
+    const GprGridPlan plan = planGprGrid(survey, shapes);
+    GprVolumeResult result;
+    result.velocity = plan.velocity;
+    result.lineSpacing = plan.lineSpacing;
+    result.timeZeroNs.resize(survey.lines.size());
+    for (std::size_t n = 0; n < plan.lines.size(); ++n) {
+        const GprPlacedLine& placed = plan.lines[n];
+        const GprProcessingReport report = processProfile(profiles[placed.line], survey.processing, plan.velocity, std::abs(placed.step));
+        result.timeZeroNs[placed.line] = report.timeZeroNs;
+        reportProgress(progress, 0.4 + 0.4 * static_cast<double>(n + 1) / static_cast<double>(plan.lines.size()), "processing");
+    }
+
+    const Dims3 dims = plan.dims;
+    const double da = plan.spacing.x, dc = plan.spacing.y, dd = plan.spacing.z;
+    const double aMin = plan.alongMin, cMin = plan.acrossMin;
+    const auto& lines = plan.lines;
     auto volume = std::make_shared<Volume>(dims, ScalarType::Float32);
     const auto values = volume->mutableValues<float>();
     const double deepest = static_cast<double>(dims[2] - 1) * dd;
     for (std::uint64_t j = 0; j < dims[1]; ++j) {
         const double c = cMin + static_cast<double>(j) * dc;
         // The lines on either side of c, and the weight of the far one.
-        std::size_t l1 = static_cast<std::size_t>(std::upper_bound(lines.begin(), lines.end(), c, [](double v, const PlacedLine& l) { return v < l.across; }) - lines.begin());
+        std::size_t l1 = static_cast<std::size_t>(std::upper_bound(lines.begin(), lines.end(), c, [](double v, const GprPlacedLine& l) { return v < l.across; }) - lines.begin());
         std::size_t l0 = l1 == 0 ? 0 : l1 - 1;
         l1 = std::min(l1, lines.size() - 1);
         const double gap = lines[l1].across - lines[l0].across;
         const double w = gap > 0.0 ? std::clamp((c - lines[l0].across) / gap, 0.0, 1.0) : 0.0;
+        const GprProfile& p0 = profiles[lines[l0].line];
+        const GprProfile& p1 = profiles[lines[l1].line];
         for (std::uint64_t i = 0; i < dims[0]; ++i) {
             const double a = aMin + static_cast<double>(i) * da;
             for (std::uint64_t k = 0; k < dims[2]; ++k) {
                 const double depth = deepest - static_cast<double>(k) * dd;
-                const double t = 2.0 * depth / result.velocity;
+                const double t = 2.0 * depth / plan.velocity;
                 double v = std::numeric_limits<double>::quiet_NaN();
-                const double v0 = w < 1.0 ? sampleLine(lines[l0], a, t / lines[l0].profile.sampleIntervalNs) : 0.0;
-                const double v1 = w > 0.0 ? sampleLine(lines[l1], a, t / lines[l1].profile.sampleIntervalNs) : 0.0;
+                const double v0 = w < 1.0 ? sampleLine(lines[l0], p0, a, t / p0.sampleIntervalNs) : 0.0;
+                const double v1 = w > 0.0 ? sampleLine(lines[l1], p1, a, t / p1.sampleIntervalNs) : 0.0;
                 if (v0 == v0 && v1 == v1) v = (1.0 - w) * v0 + w * v1;
                 values[volume->linearIndex(i, j, k)] = static_cast<float>(v);
             }
         }
         reportProgress(progress, 0.8 + 0.2 * static_cast<double>(j + 1) / static_cast<double>(dims[1]), "gridding");
     }
-    volume->setSpacing({da, dc, dd});
-    volume->setDirection(glm::dmat3(along, across, up));
-    volume->setOrigin(origin + aMin * along + cMin * across - deepest * up);
+    volume->setSpacing(plan.spacing);
+    volume->setDirection(plan.direction);
+    volume->setOrigin(plan.origin);
     volume->setName(survey.name);
     result.volume = std::move(volume);
     return result;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "io/InputFile.hpp"
 #include "io/TextParsing.hpp"
 
@@ -120,17 +121,17 @@ std::vector<std::string> expandNumberedFiles(const fs::path& header, std::string
             ++i;
             continue;
         }
-        if (seen) throw FileError(header, prefix + "the file name pattern " + quoteText(pattern) + " has more than one % conversion");
+        if (seen) throw FileError(header, prefix + "the file name pattern " + quoteForMessage(pattern) + " has more than one % conversion");
         std::size_t j = i + 1;
         while (j < pattern.size() && (pattern[j] == '0' || (pattern[j] >= '1' && pattern[j] <= '9'))) ++j;
         if (j >= pattern.size() || (pattern[j] != 'd' && pattern[j] != 'i' && pattern[j] != 'u') || j - i - 1 > 3) {
-            throw FileError(header, prefix + "the file name pattern " + quoteText(pattern) + " needs one %d-style conversion");
+            throw FileError(header, prefix + "the file name pattern " + quoteForMessage(pattern) + " needs one %d-style conversion");
         }
         spec = std::string(pattern.substr(i, j - i)) + "lld";
         seen = true;
         i = j;
     }
-    if (!seen) throw FileError(header, prefix + "the file name pattern " + quoteText(pattern) + " has no %d conversion");
+    if (!seen) throw FileError(header, prefix + "the file name pattern " + quoteForMessage(pattern) + " has no %d conversion");
     std::vector<std::string> names;
     names.reserve(static_cast<std::size_t>(n));
     for (std::uint64_t k = 0; k < n; ++k) {

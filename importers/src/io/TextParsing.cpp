@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 
 namespace bauvox::importers::io {
 
@@ -48,42 +49,31 @@ std::vector<std::string_view> splitWords(std::string_view text) {
     return words;
 }
 
-std::string quoteText(std::string_view text) {
-    std::string out = "\"";
-    const std::size_t limit = 40;
-    for (std::size_t i = 0; i < text.size() && i < limit; ++i) {
-        const unsigned char c = static_cast<unsigned char>(text[i]);
-        out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
-    }
-    if (text.size() > limit) out += "...";
-    return out + "\"";
-}
-
 double parseDouble(const std::filesystem::path& file, std::string_view field, std::string_view token) {
     double v = 0;
-    if (!toDouble(trim(token), v)) throw FileError(file, std::string(field) + ": " + quoteText(token) + " is not a number");
+    if (!toDouble(trim(token), v)) throw FileError(file, std::string(field) + ": " + quoteForMessage(token) + " is not a number");
     return v;
 }
 
 double parseFinite(const std::filesystem::path& file, std::string_view field, std::string_view token) {
     const double v = parseDouble(file, field, token);
-    if (!std::isfinite(v)) throw FileError(file, std::string(field) + ": " + quoteText(token) + " is not a finite number");
+    if (!std::isfinite(v)) throw FileError(file, std::string(field) + ": " + quoteForMessage(token) + " is not a finite number");
     return v;
 }
 
 std::int64_t parseInteger(const std::filesystem::path& file, std::string_view field, std::string_view token) {
     std::int64_t v = 0;
-    if (!toInteger(trim(token), v)) throw FileError(file, std::string(field) + ": " + quoteText(token) + " is not an integer");
+    if (!toInteger(trim(token), v)) throw FileError(file, std::string(field) + ": " + quoteForMessage(token) + " is not an integer");
     return v;
 }
 
 std::uint64_t parseCount(const std::filesystem::path& file, std::string_view field, std::string_view token) {
     const std::string_view t = trim(token);
     if (!t.empty() && t[0] == '-') {
-        throw FileError(file, std::string(field) + ": " + quoteText(token) + " is negative");
+        throw FileError(file, std::string(field) + ": " + quoteForMessage(token) + " is negative");
     }
     std::uint64_t v = 0;
-    if (!toInteger(t, v)) throw FileError(file, std::string(field) + ": " + quoteText(token) + " is not a non-negative integer");
+    if (!toInteger(t, v)) throw FileError(file, std::string(field) + ": " + quoteForMessage(token) + " is not a non-negative integer");
     return v;
 }
 
@@ -144,7 +134,7 @@ double nextAsciiNumber(const std::filesystem::path& file, std::string_view what,
     }
     double v = 0;
     if (!toDouble(token, v)) {
-        throw FileError(file, std::string(what) + ": value " + std::to_string(index) + " " + quoteText(token) + " is not a number");
+        throw FileError(file, std::string(what) + ": value " + std::to_string(index) + " " + quoteForMessage(token) + " is not a number");
     }
     return v;
 }
@@ -162,7 +152,7 @@ void parseAsciiSamples(const std::filesystem::path& file, std::string_view what,
             if constexpr (std::is_floating_point_v<T>) {
                 double v = 0;
                 if (!toDouble(token, v)) {
-                    throw FileError(file, std::string(what) + ": value " + std::to_string(i) + " " + quoteText(token) +
+                    throw FileError(file, std::string(what) + ": value " + std::to_string(i) + " " + quoteForMessage(token) +
                                               " is not a number");
                 }
                 out[i] = static_cast<T>(v);
@@ -173,13 +163,13 @@ void parseAsciiSamples(const std::filesystem::path& file, std::string_view what,
                     double d = 0;
                     if (!toDouble(token, d) || std::floor(d) != d || std::abs(d) > 9.0e18) {
                         throw FileError(file, std::string(what) + ": value " + std::to_string(i) + " " +
-                                                  quoteText(token) + " is not an integer");
+                                                  quoteForMessage(token) + " is not an integer");
                     }
                     v = static_cast<std::int64_t>(d);
                 }
                 if (v < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
                     v > static_cast<std::int64_t>(std::numeric_limits<T>::max())) {
-                    throw FileError(file, std::string(what) + ": value " + std::to_string(i) + " " + quoteText(token) +
+                    throw FileError(file, std::string(what) + ": value " + std::to_string(i) + " " + quoteForMessage(token) +
                                               " is out of range for " + std::string(scalarTypeName(type)));
                 }
                 out[i] = static_cast<T>(v);

@@ -17,10 +17,6 @@ std::string_view trim(std::string_view text) noexcept;
 /// The whitespace-separated words of @p text.
 std::vector<std::string_view> splitWords(std::string_view text);
 
-/// A short, printable quotation of @p text for error messages (at most 40 characters, control
-/// bytes shown as '?').
-std::string quoteText(std::string_view text);
-
 /// Strict number parsing for header fields: the whole token must be the number.
 /// Errors are FileError(file, "<field>: \"<token>\" is not a number") and the like.
 double parseDouble(const std::filesystem::path& file, std::string_view field, std::string_view token);

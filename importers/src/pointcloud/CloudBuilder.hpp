@@ -13,6 +13,7 @@
 #include <glm/vec3.hpp>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/PointCloud.hpp"
 #include "bauvox/core/Progress.hpp"
 #include "bauvox/core/SizeLimits.hpp"
@@ -33,9 +34,9 @@ public:
                                       std::to_string(kMaxPointFields) + " are read");
         }
         for (std::size_t i = 0; i < names_.size(); ++i) {
-            if (names_[i] == "x" || names_[i] == "y" || names_[i] == "z") throw FileError(file, "field \"" + names_[i] + "\" given twice");
+            if (names_[i] == "x" || names_[i] == "y" || names_[i] == "z") throw FileError(file, "field " + quoteForMessage(names_[i]) + " given twice");
             for (std::size_t j = 0; j < i; ++j) {
-                if (names_[i] == names_[j]) throw FileError(file, "field \"" + names_[i] + "\" given twice");
+                if (names_[i] == names_[j]) throw FileError(file, "field " + quoteForMessage(names_[i]) + " given twice");
             }
         }
     }

@@ -10,6 +10,7 @@
 #include "../ByteCursor.hpp"
 #include "CloudBuilder.hpp"
 #include "bauvox/core/DelimitedText.hpp"
+#include "bauvox/core/MessageText.hpp"
 
 namespace bauvox::importers::detail {
 
@@ -43,7 +44,7 @@ std::uint64_t parseCount(const fs::path& file, std::size_t line, const std::stri
     std::uint64_t v = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
     if (ec != std::errc{} || end != text.data() + text.size()) {
-        throw FileError(file, "header line " + std::to_string(line) + ": " + key + " \"" + text + "\" is not a count");
+        throw FileError(file, "header line " + std::to_string(line) + ": " + key + " " + quoteForMessage(text) + " is not a count");
     }
     return v;
 }
@@ -87,10 +88,10 @@ PcdHeader parseHeader(const fs::path& file, std::span<const char> bytes) {
             if (kind == "ascii") h.data = PcdData::Ascii;
             else if (kind == "binary") h.data = PcdData::Binary;
             else if (kind == "binary_compressed") h.data = PcdData::BinaryCompressed;
-            else throw FileError(file, "header line " + std::to_string(line) + ": unknown DATA \"" + kind + "\" (ascii, binary, binary_compressed)");
+            else throw FileError(file, "header line " + std::to_string(line) + ": unknown DATA " + quoteForMessage(kind) + " (ascii, binary, binary_compressed)");
             haveData = true;
         } else {
-            throw FileError(file, "header line " + std::to_string(line) + ": unknown PCD header entry \"" + key + "\"");
+            throw FileError(file, "header line " + std::to_string(line) + ": unknown PCD header entry " + quoteForMessage(key));
         }
     }
     h.dataOffset = lines.position();
@@ -103,14 +104,14 @@ PcdHeader parseHeader(const fs::path& file, std::span<const char> bytes) {
     for (std::size_t i = 0; i < h.fields.size(); ++i) {
         PcdField& f = h.fields[i];
         const std::string t = delimited::lowerCase(types[i]);
-        if (t.size() != 1 || (t[0] != 'f' && t[0] != 'i' && t[0] != 'u')) throw FileError(file, "field \"" + f.name + "\": unknown TYPE \"" + types[i] + "\"");
+        if (t.size() != 1 || (t[0] != 'f' && t[0] != 'i' && t[0] != 'u')) throw FileError(file, "field " + quoteForMessage(f.name) + ": unknown TYPE " + quoteForMessage(types[i]));
         f.type = static_cast<char>(std::toupper(t[0]));
         f.size = static_cast<unsigned>(parseCount(file, 0, "SIZE", sizes[i]));
         const bool validSize = f.type == 'F' ? (f.size == 4 || f.size == 8) : (f.size == 1 || f.size == 2 || f.size == 4 || f.size == 8);
-        if (!validSize) throw FileError(file, "field \"" + f.name + "\": SIZE " + sizes[i] + " is invalid for TYPE " + types[i]);
+        if (!validSize) throw FileError(file, "field " + quoteForMessage(f.name) + ": SIZE " + sizes[i] + " is invalid for TYPE " + types[i]);
         if (!counts.empty()) {
             const std::uint64_t c = parseCount(file, 0, "COUNT", counts[i]);
-            if (c == 0 || c > kMaxPointFields * 8) throw FileError(file, "field \"" + f.name + "\": COUNT " + counts[i] + " is out of range");
+            if (c == 0 || c > kMaxPointFields * 8) throw FileError(file, "field " + quoteForMessage(f.name) + ": COUNT " + counts[i] + " is out of range");
             f.count = static_cast<unsigned>(c);
         }
         f.offset = h.pointBytes;
@@ -201,7 +202,7 @@ PointCloudFile readPcd(const fs::path& file, std::span<const char> bytes, const 
         const std::string lower = delimited::lowerCase(f.name);
         if ((lower == "x" || lower == "y" || lower == "z") && f.count == 1) {
             const auto axis = static_cast<std::size_t>(lower[0] - 'x');
-            if (xyz[axis] >= 0) throw FileError(file, "field \"" + f.name + "\" given twice");
+            if (xyz[axis] >= 0) throw FileError(file, "field " + quoteForMessage(f.name) + " given twice");
             xyz[axis] = static_cast<std::ptrdiff_t>(i);
         } else if (f.name == "_") {
             // padding
@@ -262,7 +263,7 @@ PointCloudFile readPcd(const fs::path& file, std::span<const char> bytes, const 
                 } else if (const auto v = delimited::parseNumber(words[t])) {
                     row[t] = *v;
                 } else {
-                    throw FileError(file, where + "value " + std::to_string(t + 1) + ": \"" + words[t] + "\" is not a number");
+                    throw FileError(file, where + "value " + std::to_string(t + 1) + ": " + quoteForMessage(words[t]) + " is not a number");
                 }
             }
             for (std::size_t c = 0; c < columns.size(); ++c) {

@@ -14,6 +14,7 @@
 #include "../ByteCursor.hpp"
 #include "CloudBuilder.hpp"
 #include "bauvox/core/DelimitedText.hpp"
+#include "bauvox/core/MessageText.hpp"
 
 namespace bauvox::importers::detail {
 
@@ -115,8 +116,8 @@ public:
         if (lower == "nan" || lower == "-nan") return std::numeric_limits<double>::quiet_NaN();
         const auto v = delimited::parseNumber(token);
         if (!v) {
-            throw FileError(file_, "line " + std::to_string(line_) + ": " + what.text() + ": \"" +
-                                       std::string(token) + "\" is not a number");
+            throw FileError(file_, "line " + std::to_string(line_) + ": " + what.text() + ": " +
+                                       quoteForMessage(token) + " is not a number");
         }
         return *v;
     }
@@ -161,14 +162,14 @@ PointCloudFile readPly(const fs::path& file, std::span<const char> bytes, const 
             if (words[1] == "ascii") format = PlyFormat::Ascii;
             else if (words[1] == "binary_little_endian") format = PlyFormat::LittleEndian;
             else if (words[1] == "binary_big_endian") format = PlyFormat::BigEndian;
-            else throw FileError(file, where + "unknown format \"" + words[1] + "\"");
+            else throw FileError(file, where + "unknown format " + quoteForMessage(words[1]));
         } else if (words[0] == "element") {
             if (words.size() != 3) throw FileError(file, where + "expected \"element <name> <count>\"");
             PlyElement e;
             e.name = words[1];
             const auto [end, ec] = std::from_chars(words[2].data(), words[2].data() + words[2].size(), e.count);
             if (ec != std::errc{} || end != words[2].data() + words[2].size()) {
-                throw FileError(file, where + "element count \"" + words[2] + "\" is not a count");
+                throw FileError(file, where + "element count " + quoteForMessage(words[2]) + " is not a count");
             }
             elements.push_back(std::move(e));
         } else if (words[0] == "property") {
@@ -177,14 +178,14 @@ PointCloudFile readPly(const fs::path& file, std::span<const char> bytes, const 
             if (words.size() == 5 && words[1] == "list") {
                 const auto count = plyType(words[2]);
                 const auto item = plyType(words[3]);
-                if (!count || !item) throw FileError(file, where + "unknown list types \"" + words[2] + " " + words[3] + "\"");
+                if (!count || !item) throw FileError(file, where + "unknown list types " + quoteForMessage(std::string(words[2]) + " " + std::string(words[3])));
                 p.list = true;
                 p.countType = *count;
                 p.type = *item;
                 p.name = words[4];
             } else if (words.size() == 3) {
                 const auto t = plyType(words[1]);
-                if (!t) throw FileError(file, where + "unknown property type \"" + words[1] + "\"");
+                if (!t) throw FileError(file, where + "unknown property type " + quoteForMessage(words[1]));
                 p.type = *t;
                 p.name = words[2];
             } else {
@@ -194,7 +195,7 @@ PointCloudFile readPly(const fs::path& file, std::span<const char> bytes, const 
         } else if (words[0] == "end_header") {
             ended = true;
         } else {
-            throw FileError(file, where + "unknown header keyword \"" + words[0] + "\"");
+            throw FileError(file, where + "unknown header keyword " + quoteForMessage(words[0]));
         }
     }
     if (!format) throw FileError(file, "the header has no format line");
@@ -210,7 +211,7 @@ PointCloudFile readPly(const fs::path& file, std::span<const char> bytes, const 
         if (p.list) continue;
         if (p.name == "x" || p.name == "y" || p.name == "z") {
             const auto axis = static_cast<std::size_t>(p.name[0] - 'x');
-            if (xyz[axis] >= 0) throw FileError(file, "vertex property \"" + p.name + "\" given twice");
+            if (xyz[axis] >= 0) throw FileError(file, "vertex property " + quoteForMessage(p.name) + " given twice");
             xyz[axis] = static_cast<std::ptrdiff_t>(i);
         } else {
             names.push_back(p.name);

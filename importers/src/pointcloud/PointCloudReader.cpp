@@ -1,5 +1,6 @@
 #include "bauvox/importers/PointCloudReader.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include "../ByteCursor.hpp"
 #include "CloudBuilder.hpp"
 #include "bauvox/core/DelimitedText.hpp"
+#include "bauvox/core/MessageText.hpp"
 
 namespace bauvox::importers {
 
@@ -20,15 +22,26 @@ bool startsWith(std::span<const char> bytes, std::string_view prefix) {
 
 std::string extensionOf(const fs::path& file) { return delimited::lowerCase(file.extension().string()); }
 
+constexpr std::string_view kTextExtensions[] = {".xyz", ".csv", ".txt", ".pts", ".asc"};
+constexpr std::string_view kExtensions[] = {".pcd", ".ply", ".las", ".laz", ".xyz", ".csv", ".txt", ".pts", ".asc"};
+
 bool isTextExtension(const std::string& ext) {
-    return ext == ".xyz" || ext == ".csv" || ext == ".txt" || ext == ".pts" || ext == ".asc";
+    return std::find(std::begin(kTextExtensions), std::end(kTextExtensions), ext) != std::end(kTextExtensions);
+}
+
+std::string extensionList() {
+    std::string out;
+    for (const std::string_view e : kExtensions) out += (out.empty() ? "" : " ") + std::string(e);
+    return out;
 }
 
 }  // namespace
 
+std::span<const std::string_view> pointCloudExtensions() noexcept { return kExtensions; }
+
 bool hasPointCloudExtension(const fs::path& file) {
     const std::string ext = extensionOf(file);
-    return ext == ".pcd" || ext == ".ply" || ext == ".las" || ext == ".laz" || isTextExtension(ext);
+    return std::find(std::begin(kExtensions), std::end(kExtensions), ext) != std::end(kExtensions);
 }
 
 PointCloudFile readPointCloud(const fs::path& file, const PointCloudReadOptions& options) {
@@ -49,7 +62,7 @@ PointCloudFile readPointCloud(const fs::path& file, const PointCloudReadOptions&
     } else if (isTextExtension(ext)) {
         out = detail::readTextPoints(file, bytes, options);
     } else {
-        throw FileError(file, "unsupported point cloud format \"" + ext + "\" (supported: .pcd .ply .las .xyz .csv .txt .pts .asc)");
+        throw FileError(file, "unsupported point cloud format " + quoteForMessage(ext) + " (supported: " + extensionList() + ")");
     }
     if (out.cloud.empty()) {
         throw FileError(file, out.invalidPoints ? "has no point with finite coordinates (" + std::to_string(out.invalidPoints) + " invalid)"

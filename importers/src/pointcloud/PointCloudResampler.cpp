@@ -15,6 +15,7 @@
 #include <pcl/point_types.h>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 
 namespace bauvox::importers {
@@ -85,8 +86,8 @@ ResampleResult resamplePointCloud(const PointCloud& cloud, const ResampleOptions
         field = cloud.field(options.field);
         if (!field) {
             std::string names;
-            for (const PointField& f : cloud.fields()) names += (names.empty() ? "" : ", ") + f.name;
-            throw Error("the point cloud has no field \"" + options.field + "\" (it has: " +
+            for (const PointField& f : cloud.fields()) names += (names.empty() ? "" : ", ") + escapeForMessage(f.name);
+            throw Error("the point cloud has no field " + quoteForMessage(options.field) + " (it has: " +
                         (names.empty() ? std::string("no fields") : names) + "; or use \"density\")");
         }
     }

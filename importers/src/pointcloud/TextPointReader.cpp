@@ -8,6 +8,7 @@
 #include "../ByteCursor.hpp"
 #include "CloudBuilder.hpp"
 #include "bauvox/core/DelimitedText.hpp"
+#include "bauvox/core/MessageText.hpp"
 
 namespace bauvox::importers::detail {
 
@@ -78,7 +79,7 @@ PointCloudFile readTextPoints(const fs::path& file, std::span<const char> bytes,
         if (n.empty() || n == "-") continue;
         if (n == "x" || n == "y" || n == "z") {
             const auto axis = static_cast<std::size_t>(n[0] - 'x');
-            if (xyz[axis] >= 0) throw FileError(file, "column \"" + n + "\" appears twice");
+            if (xyz[axis] >= 0) throw FileError(file, "column " + quoteForMessage(n) + " appears twice");
             xyz[axis] = static_cast<std::ptrdiff_t>(i);
         } else {
             fieldNames.push_back(n);
@@ -107,8 +108,8 @@ PointCloudFile readTextPoints(const fs::path& file, std::span<const char> bytes,
         const auto number = [&](std::size_t column) {
             const auto v = delimited::parseNumber(fields[column]);
             if (!v) {
-                throw FileError(file, where + "column " + std::to_string(column + 1) + " (\"" + columnNames[column] +
-                                          "\"): \"" + fields[column] + "\" is not a number");
+                throw FileError(file, where + "column " + std::to_string(column + 1) + " (" + quoteForMessage(columnNames[column]) +
+                                          "): " + quoteForMessage(fields[column]) + " is not a number");
             }
             return *v;
         };

@@ -53,6 +53,12 @@ struct DztFile {
 ///         channel counts, a non-positive time range, a data size that is not whole traces).
 DztHeader readDztHeader(const std::filesystem::path& file);
 
+/// The traces carrying a user mark (0-based, first channel): GSSI units write a trace counter in
+/// a trace's first word and a mark code in its second, zero on unmarked traces (as in the shared
+/// FILE____032.DZT: 11 of 1040 traces marked). Reads two words per trace.
+/// @throws FileError when the file cannot be read.
+std::vector<std::uint64_t> readDztMarks(const std::filesystem::path& file, const DztHeader& header);
+
 /// Reads header and traces. Channels are interleaved trace by trace; 8- and 16-bit samples are
 /// made signed by subtracting 2^(bits-1); the first two samples of every trace, where GSSI units
 /// store a trace marker, are replaced by the third.
@@ -61,7 +67,9 @@ DztFile readDzt(const std::filesystem::path& file, const ProgressCallback& progr
 
 /// Writes a 16-bit DZT file with @p header's fields (samplesPerTrace, rangeNs, scans per metre,
 /// permittivity, antennas, ...) and @p channels (equal sizes; amplitudes are rounded and clamped
-/// to -32768..32767 before the 0x8000 offset is added). Written atomically.
+/// to -32768..32767 before the 0x8000 offset is added); each trace's first two words are its
+/// header, as GSSI units write them (a trace counter, then 0: no mark), so the first two
+/// amplitudes are not stored. Written atomically.
 /// @throws FileError; Error if the channels disagree with each other.
 void writeDzt(const std::filesystem::path& file, const DztHeader& header, std::span<const GprProfile> channels);
 

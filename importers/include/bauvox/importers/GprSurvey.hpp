@@ -2,10 +2,13 @@
 
 #include <filesystem>
 #include <memory>
+#include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include "bauvox/core/Progress.hpp"
@@ -52,6 +55,58 @@ struct GprSurvey {
 /// Reads survey.json. Relative line paths are resolved against the file's folder.
 /// @throws FileError naming the file and the JSON path of the bad value.
 GprSurvey readGprSurvey(const std::filesystem::path& file);
+
+/// The shape of one line's profile: what laying out the grid needs (no amplitudes).
+struct GprLineShape {
+    std::size_t traceCount = 0;
+    std::size_t samplesPerTrace = 0;
+    /// Time between samples, ns.
+    double sampleIntervalNs = 0.0;
+    /// The permittivity the file records; NaN when it records none.
+    double relativePermittivity = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Reads the shape of @p line's profile from its file's header (DZT header, gprMax dataset shape).
+/// @throws FileError naming the line's file (unreadable, missing channel, component or receiver).
+GprLineShape readGprLineShape(const GprLine& line);
+
+/// Where one line lies in the grid's frame.
+struct GprPlacedLine {
+    /// Index into GprSurvey::lines.
+    std::size_t line = 0;
+    /// Along coordinate of trace 0, along distance per trace (negative for a reversed line), and
+    /// the across coordinate, metres.
+    double firstAlong = 0.0;
+    double step = 0.0;
+    double across = 0.0;
+};
+
+/// The grid buildGprVolume makes of a survey: placement, velocity, sizes. The volume's frame: i
+/// along the lines, j across them, k upwards from the deepest level to the surface.
+struct GprGridPlan {
+    double velocity = 0.0;
+    /// Median distance between neighbouring lines (0 for one line).
+    double lineSpacing = 0.0;
+    Dims3 dims{0, 0, 0};
+    /// Along, across, depth, metres.
+    glm::dvec3 spacing{0.0};
+    /// The volume's origin and direction (columns: along, across, up) in the survey frame.
+    glm::dvec3 origin{0.0};
+    glm::dmat3 direction{1.0};
+    /// The grid's first along and across coordinates in the lines' frame (origin at line 0's start).
+    double alongMin = 0.0;
+    double acrossMin = 0.0;
+    /// The lines sorted by their across coordinate.
+    std::vector<GprPlacedLine> lines;
+};
+
+/// Lays out the grid of @p survey whose lines have the profiles' shapes @p shapes (one per line).
+/// @throws FileError naming the line at fault (not parallel, off the surface, unknown spacing),
+///         Error (no lines, lines on top of each other, unknown velocity), LimitError.
+GprGridPlan planGprGrid(const GprSurvey& survey, std::span<const GprLineShape> shapes);
+
+/// planGprGrid with the shapes read from the line files' headers (what `bauvox info` shows).
+GprGridPlan planGprGrid(const GprSurvey& survey);
 
 /// What buildGprVolume produced.
 struct GprVolumeResult {

@@ -36,15 +36,31 @@ struct MeasurementImport {
     std::vector<std::string> report;
 };
 
-/// True if @p file is a measurement importMeasurement reads: a point cloud (by extension), a
-/// GPR survey (JSON with "bauvox_gpr_survey"), a GSSI .DZT file or gprMax HDF5 output.
-bool isMeasurementFile(const std::filesystem::path& file);
-
-/// Imports a measurement as a volume in its own local frame (what `bauvox import` does for it):
-/// point clouds are read and resampled (resamplePointCloud), survey.json files are built into a
-/// volume (buildGprVolume), and a single .DZT or gprMax profile becomes a one-line survey along
-/// local x starting at the origin, its traces spaced as the file says.
-/// @throws FileError naming the file, Error for invalid options, LimitError, Cancelled.
+/// Imports a measurement as a volume in its own local frame, by the file's kind (classifyFile;
+/// any kind that allows FileUse::Measurement): point clouds (and a PLY mesh's vertices) are read
+/// and resampled (resamplePointCloud), survey.json files are built into a volume
+/// (buildGprVolume), and a single .DZT or gprMax profile becomes a one-line survey along local x
+/// starting at the origin, its traces spaced as the file says.
+/// @throws FileError naming the file (missing, not a measurement, bad content), Error for invalid
+///         options, LimitError, Cancelled.
 MeasurementImport importMeasurement(const std::filesystem::path& file, const MeasurementImportOptions& options);
+
+/// Where importMeasurementToVolumeFile writes, and under which names.
+struct VolumeFileTarget {
+    /// The .vdb or .h5 file to write (writeVolumes); must not be the input.
+    std::filesystem::path file;
+    /// The volume's name in the file; empty: the measurement's own (made file-safe by
+    /// storableVolumeName).
+    std::string volumeName;
+    /// What the file records as its source; empty: the input's absolute path.
+    std::string source;
+};
+
+/// The one measurement-to-volume-file path (`bauvox import`, the viewer's import, the samples):
+/// importMeasurement, then the volume named and written atomically to @p target. Progress: 90 %
+/// importing, 10 % writing. @returns the import, its volume carrying the name it was written with.
+/// @throws as importMeasurement and writeVolumes; FileError when the output is the input.
+MeasurementImport importMeasurementToVolumeFile(const std::filesystem::path& file, const VolumeFileTarget& target,
+                                                const MeasurementImportOptions& options);
 
 }  // namespace bauvox::importers

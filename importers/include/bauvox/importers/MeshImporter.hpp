@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "bauvox/core/Mesh.hpp"
 #include "bauvox/core/Progress.hpp"
@@ -36,6 +37,9 @@ Mesh loadMesh(const std::filesystem::path& file, const MeshImportOptions& option
 /// True if the installed Assimp reads files with @p file's extension (a cheap check: the file
 /// is not opened).
 bool isMeshFile(const std::filesystem::path& file);
+
+/// The extensions the installed Assimp reads, lower case with their dot (".ifc", ".obj", ...).
+std::vector<std::string> meshFileExtensions();
 
 /// The parts of an IFC node name `<IfcClass>_<Name>_<GlobalId>`; nullopt if @p nodeName is not one.
 struct IfcNodeName {

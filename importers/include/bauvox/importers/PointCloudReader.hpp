@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -44,7 +46,10 @@ struct PointCloudFile {
 ///         contradict the file size, a garbage number with its line), LimitError past the memory cap.
 PointCloudFile readPointCloud(const std::filesystem::path& file, const PointCloudReadOptions& options = {});
 
-/// True if @p file has a point-cloud extension (.pcd .ply .las .laz .xyz .csv .txt .pts .asc).
+/// The point-cloud extensions, lower case with their dot (.pcd .ply .las .laz .xyz .csv .txt .pts .asc).
+std::span<const std::string_view> pointCloudExtensions() noexcept;
+
+/// True if @p file has one of pointCloudExtensions() (in any case).
 bool hasPointCloudExtension(const std::filesystem::path& file);
 
 /// What `bauvox info` reports for a point cloud.
