@@ -242,7 +242,7 @@ json describeGprMax(const fs::path& file) {
     j["sample_interval_ns"] = c.dtSeconds * 1e9;
     j["time_window_ns"] = c.dtSeconds * 1e9 * static_cast<double>(c.iterations);
     j["cell_size"] = json::array({c.cellSize[0], c.cellSize[1], c.cellSize[2]});
-    j["cells"] = json::array({c.cells[0], c.cells[1], c.cells[2]});
+    j["cells"] = json::array({std::llround(c.cells[0]), std::llround(c.cells[1]), std::llround(c.cells[2])});
     j["trace_spacing"] = c.traceSpacing > 0.0 ? json(c.traceSpacing) : json(nullptr);
     json receivers = json::array();
     for (const importers::GprMaxReceiver& rx : c.receivers) {

@@ -170,6 +170,7 @@ TEST(InfoCommand, DescribesEveryGeoradarFileImportTakes) {
     EXPECT_EQ(bscan["iterations"], 637);
     EXPECT_NEAR(bscan["time_window_ns"].get<double>(), 3.005, 0.001);
     EXPECT_DOUBLE_EQ(bscan["trace_spacing"].get<double>(), 0.002);
+    EXPECT_EQ(bscan["cells"], json::array({120, 105, 1}));
     ASSERT_EQ(bscan["receivers"].size(), 1u);
     EXPECT_EQ(bscan["receivers"][0]["name"], "rx1");
     EXPECT_EQ(bscan["receivers"][0]["components"], json::array({"Ex", "Ey", "Ez", "Hx", "Hy", "Hz"}));

@@ -3,6 +3,7 @@
 // cursor, and `bauvox view --screenshot`.
 
 #include <QComboBox>
+#include <QStandardItemModel>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QMimeData>
@@ -223,6 +224,35 @@ TEST_F(MainWindowTest, ARealGeoradarProfileBecomesALayer) {
     ASSERT_TRUE(volume);
     EXPECT_EQ(volume->dims()[0] * volume->dims()[1] * volume->dims()[2], volume->voxelCount());
     EXPECT_GE(std::max({volume->dims()[0], volume->dims()[1], volume->dims()[2]}), 512u) << "a trace's 512 samples or the 1040 traces";
+}
+
+TEST_F(MainWindowTest, TheImportDialogOffersTheUsesTheImportersAllow) {
+    app::ImportDialog dialog({}, {}, window_.get());
+    const auto* kinds = qobject_cast<QStandardItemModel*>(dialog.kindCombo()->model());
+    ASSERT_NE(kinds, nullptr);
+    const auto offered = [&] {
+        std::string out;
+        for (int i = 0; i < kinds->rowCount(); ++i) out += kinds->item(i)->isEnabled() ? '1' : '0';
+        return out;  // volume, measurement, building model
+    };
+    const struct {
+        const char* file;
+        int chosen;
+        const char* offered;
+    } cases[] = {
+        {"gpr/gssi_single/FILE____032.DZT", 1, "010"},
+        {"gpr/gprmax_synthetic/cylinder_Bscan_2D.h5", 1, "110"},  // also an HDF5 volume
+        {"pointcloud/bunny.ply", 2, "011"},                        // a mesh whose vertices are points
+        {"pointcloud/bunny.pcd", 1, "010"},
+        {"ifc/AC14-FZK-Haus.ifc", 2, "001"},
+        {"volume/headsq/quarter.nhdr", 0, "100"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.file);
+        dialog.setFile(test::sharedData(c.file));
+        EXPECT_EQ(dialog.kindCombo()->currentIndex(), c.chosen);
+        EXPECT_EQ(offered(), c.offered);
+    }
 }
 
 TEST_F(MainWindowTest, ImportErrorsNameTheFile) {
