@@ -6,6 +6,7 @@ add_library(bauvox_viewer STATIC
     src/viewer/BackgroundTask.cpp
     src/viewer/CameraNavigator.cpp
     src/viewer/ClipPlaneTools.cpp
+    src/viewer/ImportController.cpp
     src/viewer/ImportDialog.cpp
     src/viewer/LayerPlacement.cpp
     src/viewer/MainWindow.cpp

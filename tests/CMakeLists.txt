@@ -116,6 +116,7 @@ bauvox_add_test(NAME viewer_unit_tests LABELS viewer
     LIBS bauvox::viewer)
 
 add_executable(viewer_tests
+    app/ImportControllerTest.cpp
     app/MainWindowTest.cpp
     app/PanelsTest.cpp
     app/RegistrationPanelTest.cpp

@@ -30,9 +30,7 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/Image.hpp"
 #include "bauvox/core/SceneJson.hpp"
-#include "bauvox/importers/MeasurementImport.hpp"
-#include "bauvox/importers/MeshImporter.hpp"
-#include "bauvox/importers/VolumeReader.hpp"
+#include "viewer/ImportController.hpp"
 #include "viewer/PanelArea.hpp"
 #include "viewer/RenderView.hpp"
 #include "viewer/SceneDocument.hpp"
@@ -83,7 +81,8 @@ QIcon snapshotIcon() {
 
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new SceneDocument(this)) {
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent), document_(new SceneDocument(this)), controller_(new ImportController(*document_, this)) {
     setAcceptDrops(true);
     view_ = new RenderView(*document_, this);
     setCentralWidget(view_);
@@ -135,10 +134,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Sce
     });
 
     connect(document_, &SceneDocument::modifiedChanged, this, &MainWindow::updateTitle);
-    connect(document_, &SceneDocument::sceneChanged, this, [this] {
-        // An undo may bring back a layer whose file is not loaded yet (or the scene named a new one).
-        if (!document_->missingVolumes().empty() || document_->missingMesh()) QMetaObject::invokeMethod(this, &MainWindow::loadMissingData, Qt::QueuedConnection);
-        updateTitle();
+    connect(document_, &SceneDocument::sceneChanged, this, &MainWindow::updateTitle);
+
+    controller_->setErrorReporter([this](const QString& title, const QString& message) { reportError(title, message); });
+    controller_->setDialogParent(this);
+    connect(controller_, &ImportController::taskStarted, this, &MainWindow::showTaskProgress);
+    connect(controller_, &ImportController::idle, this, &MainWindow::idle);
+    connect(controller_, &ImportController::modelImported, this, [this] { tree_->selectGroup(ParameterGroup::Model); });
+    connect(controller_, &ImportController::layerImported, this, [this](std::size_t index, const QString& report) {
+        tree_->selectGroup(ParameterGroup::Shader, index);
+        if (!report.isEmpty()) statusBar()->showMessage(report, 10000);
     });
 
     createActions();
@@ -146,16 +151,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Sce
     updateTitle();
 }
 
-MainWindow::~MainWindow() {
-    for (auto& task : tasks_) {
-        if (task) {
-            task->cancel();
-            task->wait();
-        }
-    }
-}
+MainWindow::~MainWindow() = default;  // the controller, a child, cancels and waits for its work
 
-void MainWindow::setErrorReporter(std::function<void(const QString&, const QString&)> reporter) { reporter_ = std::move(reporter); }
+void MainWindow::setErrorReporter(std::function<void(const QString&, const QString&)> reporter) {
+    reporter_ = std::move(reporter);
+    // Collected errors (tests, --screenshot) come without progress dialogs.
+    controller_->setDialogParent(reporter_ ? nullptr : this);
+}
 
 void MainWindow::reportError(const QString& title, const QString& message) {
     if (reporter_) reporter_(title, message);
@@ -351,16 +353,8 @@ bool MainWindow::maybeSave() {
 void MainWindow::newScene() { document_->reset(Scene{}, {}); }
 
 bool MainWindow::openScene(const fs::path& file) {
-    Scene scene;
-    try {
-        scene = readSceneFile(file);  // small JSON: read at once; the files it names load in the background
-    } catch (const Error& e) {
-        reportError(tr("Open scene"), QString::fromStdString(e.what()));
-        return false;
-    }
-    document_->reset(std::move(scene), fs::absolute(file).lexically_normal());
+    if (!controller_->openScene(file)) return false;
     addRecentFile(file);
-    loadMissingData();
     return true;
 }
 
@@ -396,177 +390,22 @@ QImage MainWindow::grabWindow() {
     return image;
 }
 
-bool MainWindow::isBusy() const {
-    const bool running = std::any_of(tasks_.begin(), tasks_.end(), [](const QPointer<BackgroundTask>& t) { return !t.isNull(); });
-    return running || !document_->missingVolumes().empty() || document_->missingMesh().has_value();
-}
+bool MainWindow::isBusy() const { return controller_->isBusy(); }
 
-void MainWindow::trackTask(BackgroundTask* task) {
-    std::erase_if(tasks_, [](const QPointer<BackgroundTask>& t) { return t.isNull(); });
-    tasks_.emplace_back(task);
+void MainWindow::showTaskProgress(BackgroundTask* task) {
     progress_->setValue(0);
     progress_->show();
     connect(task, &BackgroundTask::progress, this, [this, task](double fraction, const QString& stage) {
         progress_->setValue(static_cast<int>(fraction * 1000.0));
         progress_->setToolTip(task->title() + QStringLiteral(" — ") + stage);
     });
-    connect(task, &BackgroundTask::finished, this, [this, task] {
-        std::erase_if(tasks_, [task](const QPointer<BackgroundTask>& t) { return t.isNull() || t == task; });
-        if (tasks_.empty()) progress_->hide();
-        QMetaObject::invokeMethod(this, [this] {
-            if (!isBusy()) emit idle();
-        }, Qt::QueuedConnection);
-    });
-}
-
-void MainWindow::loadMissingData() {
-    if (loading_) {
-        loadAgain_ = true;
-        return;
-    }
-    const std::vector<VolumeKey> volumes = document_->missingVolumes();
-    const std::optional<fs::path> mesh = document_->missingMesh();
-    if (volumes.empty() && !mesh) {
-        if (!isBusy()) emit idle();
-        return;
-    }
-    struct Result {
-        std::shared_ptr<const Mesh> mesh;
-        std::string meshError;
-        std::vector<std::pair<VolumeKey, std::shared_ptr<const Volume>>> loaded;
-        std::vector<std::pair<VolumeKey, std::string>> failed;
-    };
-    auto result = std::make_shared<Result>();
-    const auto work = [volumes, mesh, result](const ProgressCallback& progress) {
-        const double total = static_cast<double>(volumes.size() + (mesh ? 1 : 0));
-        double done = 0.0;
-        const auto part = [&](const std::string& stage) -> ProgressCallback {
-            return [&, stage](double f, std::string_view) { return progress((done + f) / total, stage); };
-        };
-        if (mesh) {
-            try {
-                result->mesh = std::make_shared<const Mesh>(importers::loadMesh(*mesh, {.upAxis = std::nullopt, .progress = part("reading " + mesh->filename().string())}));
-            } catch (const Cancelled&) {
-                throw;
-            } catch (const std::exception& e) {
-                result->meshError = e.what();
-            }
-            done += 1.0;
-        }
-        for (const VolumeKey& key : volumes) {
-            reportProgress(progress, done / total, "reading " + key.file.filename().string());
-            try {
-                result->loaded.emplace_back(key, importers::readVolume(key.file, {.grid = key.grid, .timeStep = std::nullopt, .progress = part("reading " + key.file.filename().string())}));
-            } catch (const Cancelled&) {
-                throw;
-            } catch (const std::exception& e) {
-                result->failed.emplace_back(key, e.what());
-            }
-            done += 1.0;
-        }
-    };
-    loading_ = true;
-    auto* task = new BackgroundTask(tr("Loading the scene's files"), work, reporter_ ? nullptr : this);
-    trackTask(task);
-    const auto handOver = [this, result, volumes, mesh](bool cancelled) {
-        if (mesh) {
-            if (result->mesh) document_->addMesh(*mesh, result->mesh);
-            else document_->setMeshError(*mesh, QString::fromStdString(result->meshError.empty() ? "loading was cancelled" : result->meshError));
-        }
-        for (auto& [key, v] : result->loaded) document_->addVolume(key, v);
-        for (auto& [key, error] : result->failed) document_->setVolumeError(key, QString::fromStdString(error));
-        QStringList errors;
-        if (!result->meshError.empty()) errors << QString::fromStdString(result->meshError);
-        for (auto& [key, error] : result->failed) errors << QString::fromStdString(error);
-        if (cancelled) {
-            for (const VolumeKey& key : volumes) {
-                if (!document_->volume(key) && document_->volumeError(key).isEmpty()) document_->setVolumeError(key, tr("loading was cancelled"));
-            }
-        }
-        if (!errors.isEmpty()) reportError(tr("Loading the scene"), errors.join(QStringLiteral("\n")));
-    };
-    connect(task, &BackgroundTask::succeeded, this, [handOver] { handOver(false); });
-    connect(task, &BackgroundTask::cancelled, this, [handOver] { handOver(true); });
-    connect(task, &BackgroundTask::failed, this, [this](const QString& message) { reportError(tr("Loading the scene"), message); });
+    // The controller, connected first, has forgotten the task by now.
     connect(task, &BackgroundTask::finished, this, [this] {
-        loading_ = false;
-        if (loadAgain_) {
-            loadAgain_ = false;
-            loadMissingData();
-        }
+        if (!controller_->isWorking()) progress_->hide();
     });
 }
 
-void MainWindow::startImport(const ImportRequest& request) {
-    const fs::path file = fs::absolute(request.file).lexically_normal();
-    if (request.kind == ImportRequest::Kind::BuildingModel) {
-        auto mesh = std::make_shared<std::shared_ptr<const Mesh>>();
-        const auto upAxis = request.upAxis;
-        auto* task = new BackgroundTask(tr("Loading %1").arg(QString::fromStdString(file.filename().string())),
-                                        [file, upAxis, mesh](const ProgressCallback& progress) {
-                                            *mesh = std::make_shared<const Mesh>(importers::loadMesh(file, {.upAxis = upAxis, .progress = progress}));
-                                        },
-                                        reporter_ ? nullptr : this);
-        trackTask(task);
-        connect(task, &BackgroundTask::succeeded, this, [this, file, mesh] {
-            document_->addMesh(file, *mesh);
-            document_->edit(tr("Load building model"), [&](Scene& s) { s.model = ModelSettings{file, {}}; });
-            tree_->selectGroup(ParameterGroup::Model);
-        });
-        connect(task, &BackgroundTask::failed, this, [this](const QString& m) { reportError(tr("Load building model"), m); });
-        return;
-    }
-    if (request.kind == ImportRequest::Kind::Measurement) {
-        // Point clouds and georadar become a volume written to a .vdb file (a scene names the
-        // files its layers show), by the importers' one measurement-to-volume-file path.
-        const fs::path output = fs::absolute(request.output.empty() ? fs::path(file).replace_extension(".vdb") : request.output).lexically_normal();
-        auto imported = std::make_shared<importers::MeasurementImport>();
-        importers::MeasurementImportOptions options = request.measurement;
-        const importers::VolumeFileTarget target{.file = output, .volumeName = request.layerName, .source = file.string()};
-        auto* task = new BackgroundTask(
-            tr("Importing %1").arg(QString::fromStdString(file.filename().string())),
-            [file, target, options, imported](const ProgressCallback& progress) mutable {
-                options.progress = progress;
-                *imported = importers::importMeasurementToVolumeFile(file, target, options);
-            },
-            reporter_ ? nullptr : this);
-        trackTask(task);
-        connect(task, &BackgroundTask::succeeded, this, [this, request, output, imported] {
-            VolumeLayer layer;
-            layer.name = request.layerName;
-            layer.file = output;
-            layer.grid = imported->volume->name();
-            layer.mode = request.mode;
-            document_->addVolume(volumeKeyOf(layer), imported->volume);
-            document_->edit(tr("Import %1").arg(QString::fromStdString(layer.name)), [&](Scene& s) { s.volumes.push_back(layer); });
-            tree_->selectGroup(ParameterGroup::Shader, document_->scene().volumes.size() - 1);
-            QStringList lines;
-            for (const std::string& line : imported->report) lines << QString::fromStdString(line);
-            statusBar()->showMessage(lines.join(QStringLiteral("; ")), 10000);
-        });
-        connect(task, &BackgroundTask::failed, this, [this](const QString& m) { reportError(tr("Import"), m); });
-        return;
-    }
-    auto volume = std::make_shared<std::shared_ptr<const Volume>>();
-    const std::string grid = request.grid;
-    auto* task = new BackgroundTask(tr("Importing %1").arg(QString::fromStdString(file.filename().string())),
-                                    [file, grid, volume](const ProgressCallback& progress) {
-                                        *volume = importers::readVolume(file, {.grid = grid, .timeStep = std::nullopt, .progress = progress});
-                                    },
-                                    reporter_ ? nullptr : this);
-    trackTask(task);
-    connect(task, &BackgroundTask::succeeded, this, [this, request, file, volume] {
-        VolumeLayer layer;
-        layer.name = request.layerName;
-        layer.file = file;
-        layer.grid = request.grid;
-        layer.mode = request.mode;
-        document_->addVolume(volumeKeyOf(layer), *volume);
-        document_->edit(tr("Import %1").arg(QString::fromStdString(layer.name)), [&](Scene& s) { s.volumes.push_back(layer); });
-        tree_->selectGroup(ParameterGroup::Shader, document_->scene().volumes.size() - 1);
-    });
-    connect(task, &BackgroundTask::failed, this, [this](const QString& m) { reportError(tr("Import volume"), m); });
-}
+void MainWindow::startImport(const ImportRequest& request) { controller_->startImport(request); }
 
 void MainWindow::openImportDialog(const fs::path& file) {
     std::vector<std::string> names;
@@ -638,9 +477,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
         event->ignore();
         return;
     }
-    for (auto& task : tasks_) {
-        if (task) task->cancel();
-    }
+    controller_->cancelAll();
     event->accept();
 }
 

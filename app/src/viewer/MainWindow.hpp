@@ -19,6 +19,7 @@ class QProgressBar;
 
 namespace bauvox::app {
 
+class ImportController;
 class PanelArea;
 class RenderView;
 class SceneDocument;
@@ -44,6 +45,9 @@ public:
 
     /// Where errors go: a message box by default; tests and `--screenshot` collect them instead.
     void setErrorReporter(std::function<void(const QString& title, const QString& message)> reporter);
+
+    /// The loading and importing behind the window.
+    ImportController& importController() noexcept { return *controller_; }
 
     /// Opens scene @p file (no unsaved-changes prompt) and starts loading its files.
     /// @returns false (error reported) if the scene file cannot be read.
@@ -88,14 +92,15 @@ private:
     void addRecentFile(const std::filesystem::path& file);
     /// Asks whether to save unsaved changes. @returns false if the user cancelled.
     bool maybeSave();
-    void loadMissingData();
-    void trackTask(BackgroundTask* task);
+    void showTaskProgress(BackgroundTask* task);
     void reportError(const QString& title, const QString& message);
     void openImportDialog(const std::filesystem::path& file = {});
     void openSnapshotDialog();
     void showControls();
 
     SceneDocument* document_;
+    /// Opening scenes, loading their files and imports (the part of the window the tests drive).
+    ImportController* controller_;
     RenderView* view_;
     SceneTree* tree_;
     PanelArea* panels_;
@@ -103,9 +108,6 @@ private:
     QLabel* frameLabel_;
     QProgressBar* progress_;
     QMenu* recentMenu_ = nullptr;
-    std::vector<QPointer<BackgroundTask>> tasks_;
-    bool loading_ = false;
-    bool loadAgain_ = false;
     std::function<void(const QString&, const QString&)> reporter_;
 };
 
