@@ -155,24 +155,25 @@ GprProfile readGprMax(const fs::path& file, const std::string& component, const 
     const double spacing = traceSpacingOf(root.get(), file);
 
     const std::string path = "/rxs/" + receiver + "/" + component;
+    const std::string shown = escapeForMessage(path);  // receiver and component come from survey.json
     for (const std::string& part : {std::string("/rxs"), "/rxs/" + receiver, path}) {
-        if (H5Lexists(h.get(), part.c_str(), H5P_DEFAULT) <= 0) throw FileError(file, "dataset " + path + " not found (" + part + " is missing)");
+        if (H5Lexists(h.get(), part.c_str(), H5P_DEFAULT) <= 0) throw FileError(file, "dataset " + shown + " not found (" + escapeForMessage(part) + " is missing)");
     }
     const Handle dataset(H5Dopen2(h.get(), path.c_str(), H5P_DEFAULT), H5Dclose);
-    if (!dataset) throw FileError(file, path + " is not a dataset");
+    if (!dataset) throw FileError(file, shown + " is not a dataset");
     const Handle type(H5Dget_type(dataset.get()), H5Tclose);
-    if (H5Tget_class(type.get()) != H5T_FLOAT) throw FileError(file, path + " is not a floating-point dataset");
+    if (H5Tget_class(type.get()) != H5T_FLOAT) throw FileError(file, shown + " is not a floating-point dataset");
     const Handle space(H5Dget_space(dataset.get()), H5Sclose);
     const int rank = H5Sget_simple_extent_ndims(space.get());
-    if (rank != 1 && rank != 2) throw FileError(file, path + " has rank " + std::to_string(rank) + ", expected 1 (A-scan) or 2 (B-scan)");
+    if (rank != 1 && rank != 2) throw FileError(file, shown + " has rank " + std::to_string(rank) + ", expected 1 (A-scan) or 2 (B-scan)");
     std::array<hsize_t, 2> dims{1, 1};
     H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
     const std::uint64_t samples = dims[0], traces = rank == 2 ? dims[1] : 1;
-    if (samples < 2 || traces < 1) throw FileError(file, path + " is empty");
+    if (samples < 2 || traces < 1) throw FileError(file, shown + " is empty");
     if (H5Aexists(root.get(), "Iterations") > 0) {
         const double iterations = readAttribute(root.get(), "Iterations", 1, file)[0];
         if (iterations != static_cast<double>(samples)) {
-            throw FileError(file, path + " has " + std::to_string(samples) + " samples per trace but \"Iterations\" says " +
+            throw FileError(file, shown + " has " + std::to_string(samples) + " samples per trace but \"Iterations\" says " +
                                       std::to_string(static_cast<long long>(iterations)));
         }
     }
@@ -180,7 +181,7 @@ GprProfile readGprMax(const fs::path& file, const std::string& component, const 
     checkAllocation(checkedMultiply(count, 2 * sizeof(float), "gprMax B-scan size"), "gprMax B-scan " + path);
     std::vector<float> stored(static_cast<std::size_t>(count));  // samples x traces, row-major
     if (H5Dread(dataset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, stored.data()) < 0) {
-        throw FileError(file, path + " cannot be read (damaged or truncated data)");
+        throw FileError(file, shown + " cannot be read (damaged or truncated data)");
     }
     GprProfile p;
     p.samplesPerTrace = static_cast<std::size_t>(samples);
@@ -194,7 +195,7 @@ GprProfile readGprMax(const fs::path& file, const std::string& component, const 
         for (std::size_t s = 0; s < p.samplesPerTrace; ++s) p.amplitudes[t * p.samplesPerTrace + s] = stored[s * p.traceCount + t];
     }
     for (float v : p.amplitudes) {
-        if (!std::isfinite(v)) throw FileError(file, path + " holds values that are not finite numbers");
+        if (!std::isfinite(v)) throw FileError(file, shown + " holds values that are not finite numbers");
     }
     return p;
 }

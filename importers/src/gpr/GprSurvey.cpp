@@ -211,7 +211,7 @@ GprLineShape readGprLineShape(const GprLine& line) {
                 }
             }
         }
-        throw FileError(line.file, "dataset /rxs/" + line.receiver + "/" + line.component + " not found");
+        throw FileError(line.file, "dataset " + escapeForMessage("/rxs/" + line.receiver + "/" + line.component) + " not found");
     }
     const DztHeader h = readDztHeader(line.file);
     if (static_cast<std::uint32_t>(line.channel) >= h.channels) {
