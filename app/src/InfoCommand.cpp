@@ -288,7 +288,8 @@ json describeSurvey(const fs::path& file) {
     j["dims"] = plan.dims;
     j["spacing"] = vec3(plan.spacing);
     j["origin"] = vec3(plan.origin);
-    j["direction"] = json::array({vec3(plan.direction[0]), vec3(plan.direction[1]), vec3(plan.direction[2])});
+    // + 0.0: the cross products leave -0.0 where the frame is axis-aligned.
+    j["direction"] = json::array({vec3(plan.direction[0] + 0.0), vec3(plan.direction[1] + 0.0), vec3(plan.direction[2] + 0.0)});
     j["extent"] = vec3(plan.spacing * glm::dvec3(plan.dims[0] - 1, plan.dims[1] - 1, plan.dims[2] - 1));
     return j;
 }
