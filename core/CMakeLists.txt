@@ -9,6 +9,7 @@ add_library(bauvox_core STATIC
     src/JsonNode.cpp
     src/LayerRegistration.cpp
     src/LayerResolution.cpp
+    src/MessageText.cpp
     src/Mesh.cpp
     src/MeshBuilder.cpp
     src/PointCloud.cpp

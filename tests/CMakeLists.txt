@@ -33,6 +33,7 @@ bauvox_add_test(NAME core_tests LABELS core
         core/ImageTest.cpp
         core/MeshTest.cpp
         core/LayerResolutionTest.cpp
+        core/MessageTextTest.cpp
         core/PointCloudTest.cpp
         core/RenderModeTest.cpp
         core/SceneJsonTest.cpp
@@ -44,6 +45,7 @@ bauvox_add_test(NAME core_tests LABELS core
 
 bauvox_add_test(NAME importers_tests LABELS importers
     SOURCES
+        importers/FileKindTest.cpp
         importers/FluentCffFileTest.cpp
         importers/Hdf5FileTest.cpp
         importers/MeshImporterTest.cpp
@@ -116,6 +118,7 @@ bauvox_add_test(NAME viewer_unit_tests LABELS viewer
     LIBS bauvox::viewer)
 
 add_executable(viewer_tests
+    app/ImportControllerTest.cpp
     app/MainWindowTest.cpp
     app/PanelsTest.cpp
     app/RegistrationPanelTest.cpp
