@@ -12,6 +12,7 @@ target_include_directories(bauvox_test_support PUBLIC support)
 target_link_libraries(bauvox_test_support PUBLIC bauvox::core GTest::gtest PRIVATE bauvox_warnings)
 target_compile_definitions(bauvox_test_support PUBLIC
     BAUVOX_SHARED_DATA_DIR="${BAUVOX_SHARED_DATA_DIR}"
+    BAUVOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BAUVOX_BINARY="$<TARGET_FILE:bauvox>")
 
 # bauvox_add_test(NAME <binary> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
@@ -38,6 +39,7 @@ bauvox_add_test(NAME core_tests LABELS core
         core/RenderModeTest.cpp
         core/SceneJsonTest.cpp
         core/SceneRegistrationJsonTest.cpp
+        core/SceneSchemaTest.cpp
         core/SizeLimitsTest.cpp
         core/TransferFunctionTest.cpp
         core/VolumeTest.cpp
@@ -89,7 +91,10 @@ bauvox_add_test(NAME render_tests LABELS render
         render/FrameSetupTest.cpp
         render/ReferenceModesTest.cpp
         render/ReferenceRendererTest.cpp
+        render/ShaderGenerationTest.cpp
     LIBS bauvox::render bauvox::samples)
+# The shader generator and library are private to render/: their tests see its src/.
+target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 
 bauvox_add_test(NAME render_gl_tests LABELS gl
     SOURCES

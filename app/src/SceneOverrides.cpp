@@ -136,8 +136,8 @@ void reportResolvedDefaults(const SceneData& data) {
                          layer.name.c_str(), axis, r.cutPosition[*r.automaticCutAxis]);
         }
         if (traits(layer.mode).uses(kSettingAccumulation) && r.accumulationScaleAutomatic) {
-            std::fprintf(stderr, "bauvox: layer \"%s\": accumulation scale %g 1/m (automatic: the mean along the longest path, %g m, maps the value range)\n",
-                         layer.name.c_str(), r.accumulationScale, 1.0 / r.accumulationScale);
+            std::fprintf(stderr, "bauvox: layer \"%s\": accumulation scale %g 1/m (automatic: the brightest line along each axis reaches the top of the value range)\n",
+                         layer.name.c_str(), r.accumulationScale);
         }
     }
 }

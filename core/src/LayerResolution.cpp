@@ -27,6 +27,24 @@ int shortestAxis(const Volume& volume, const glm::dmat4& localToBuilding) {
     return best;
 }
 
+/// The automatic accumulation scale: along every axis of the layer, the brightest grid line (the
+/// largest integral of the value, building metres) reaches at least @p top, the top of the value
+/// range. So looking along any axis, the strongest feature shows in full colour, whether the data
+/// fill the box (a room's air) or are sparse (georadar reflections); looking along a longer axis
+/// saturates sooner. 1 / the box diagonal when the data hold no positive integral.
+double automaticAccumulationScale(const Volume& volume, std::size_t step, const glm::dmat4& localToBuilding, double top) {
+    const glm::dmat3 indexToBuilding(localToBuilding * volume.indexToLocal());
+    const std::array<double, 3> sums = volume.largestLineSums(step);
+    double weakestAxis = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+        const double integral = sums[static_cast<std::size_t>(a)] * glm::length(indexToBuilding[a]);
+        if (integral > 0.0 && volume.dims()[static_cast<std::size_t>(a)] > 1) weakestAxis = std::min(weakestAxis, integral);
+    }
+    if (std::isfinite(weakestAxis) && top > 0.0) return top / weakestAxis;
+    const double diagonal = glm::length(indexToBuilding * (glm::dvec3(volume.dims()[0], volume.dims()[1], volume.dims()[2]) - 1.0));
+    return diagonal > 0.0 ? 1.0 / diagonal : 1.0;
+}
+
 }  // namespace
 
 std::array<double, 2> resolveSurfaceThresholds(const VolumeLayer& layer, const std::array<double, 2>& valueRange) {
@@ -53,10 +71,10 @@ ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume, const
     if (layer.accumulation.scale) {
         r.accumulationScale = *layer.accumulation.scale;
     } else {
-        const glm::dvec3 diagonal = glm::dmat3(r.localToBuilding * volume.indexToLocal()) *
-                                    (glm::dvec3(volume.dims()[0], volume.dims()[1], volume.dims()[2]) - 1.0);
-        const double longest = glm::length(diagonal);
-        r.accumulationScale = longest > 0.0 ? 1.0 / longest : 1.0;
+        // Only accumulation layers pay for the line sums (the scale of other modes is never read).
+        r.accumulationScale = traits(layer.mode).uses(kSettingAccumulation)
+                                  ? automaticAccumulationScale(volume, r.timeStep, r.localToBuilding, r.valueRange[1])
+                                  : 1.0;
         r.accumulationScaleAutomatic = true;
     }
 

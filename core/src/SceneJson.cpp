@@ -97,6 +97,15 @@ glm::dmat4 parseMatrix(const Node& node) {
     return m;
 }
 
+/// The value of a bounded scene number (SceneSchema.hpp), checked against its range.
+double readField(const Node& node, const schema::NumberField& field) {
+    if (field.integer) return static_cast<double>(node.integer(static_cast<long long>(field.min), static_cast<long long>(field.max)));
+    if (!field.minExclusive) return node.number(field.min, field.max);
+    const double v = node.number();
+    if (!field.allows(v)) node.fail(field.min == 0.0 ? "must be positive" : "must be above " + std::to_string(field.min));
+    return v;
+}
+
 /// Material keys, shared by surfaces and the model's material.
 void parseMaterialKeys(const Node& node, Material& m) {
     if (auto n = node.find("colour")) {
@@ -105,11 +114,11 @@ void parseMaterialKeys(const Node& node, Material& m) {
             if (m.colour[i] < 0.0 || m.colour[i] > 1.0) n->fail("components must be in [0, 1]");
         }
     }
-    if (auto n = node.find("opacity")) m.opacity = n->number(0.0, 1.0);
-    if (auto n = node.find("ambient")) m.ambient = n->number(0.0, 1.0);
-    if (auto n = node.find("diffuse")) m.diffuse = n->number(0.0, 1.0);
-    if (auto n = node.find("specular")) m.specular = n->number(0.0, 1.0);
-    if (auto n = node.find("shininess")) m.shininess = n->number(1.0, 1024.0);
+    if (auto n = node.find("opacity")) m.opacity = readField(*n, schema::kMaterialOpacity);
+    if (auto n = node.find("ambient")) m.ambient = readField(*n, schema::kMaterialAmbient);
+    if (auto n = node.find("diffuse")) m.diffuse = readField(*n, schema::kMaterialDiffuse);
+    if (auto n = node.find("specular")) m.specular = readField(*n, schema::kMaterialSpecular);
+    if (auto n = node.find("shininess")) m.shininess = readField(*n, schema::kMaterialShininess);
 }
 
 SurfaceSettings parseSurface(const Node& node) {
@@ -252,7 +261,7 @@ VolumeLayer parseLayer(const Node& node, const fs::path& base) {
     if (layer.name.empty()) name.fail("must not be empty");
     layer.file = resolvePath(node.at("file"), base);
     if (auto n = node.find("grid")) layer.grid = n->string();
-    if (auto n = node.find("time_step")) layer.timeStep = static_cast<std::size_t>(n->integer(0, 1'000'000));
+    if (auto n = node.find("time_step")) layer.timeStep = static_cast<std::size_t>(readField(*n, schema::kTimeStep));
     if (auto n = node.find("visible")) layer.visible = n->boolean();
     if (auto n = node.find("mode")) {
         const std::string mode = n->string();
@@ -273,19 +282,16 @@ VolumeLayer parseLayer(const Node& node, const fs::path& base) {
     if (auto n = node.find("transform")) layer.transform = parseMatrix(*n);
     if (auto n = node.find("accumulation")) {
         n->allowOnly({"scale"});
-        if (auto s = n->find("scale")) {
-            layer.accumulation.scale = s->number();
-            if (!(*layer.accumulation.scale > 0.0)) s->fail("must be positive");
-        }
+        if (auto s = n->find("scale")) layer.accumulation.scale = readField(*s, schema::kAccumulationScale);
     }
     if (auto n = node.find("surface")) layer.surface = parseSurface(*n);
     if (auto n = node.find("opaque_surface")) layer.opaqueSurface = parseSurface(*n);
-    if (auto n = node.find("max_hits")) layer.maxHits = static_cast<int>(n->integer(1, 64));
+    if (auto n = node.find("max_hits")) layer.maxHits = static_cast<int>(readField(*n, schema::kMaxHits));
     if (auto n = node.find("cross_section")) layer.cuts = parseCuts(*n);
     if (auto n = node.find("cloud")) {
         n->allowOnly({"lighting", "reference_step"});
         if (auto l = n->find("lighting")) layer.cloud.lighting = l->boolean();
-        if (auto r = n->find("reference_step")) layer.cloud.referenceStep = r->number(0.0, 1e6);
+        if (auto r = n->find("reference_step")) layer.cloud.referenceStep = readField(*r, schema::kCloudReferenceStep);
     }
     if (auto n = node.find("subset")) {
         n->allowOnly({"min", "max"});
@@ -304,7 +310,7 @@ Camera parseCamera(const Node& node) {
     camera.position = node.at("position").vec3();
     camera.target = node.at("target").vec3();
     if (auto n = node.find("up")) camera.up = n->vec3();
-    if (auto n = node.find("fov_y_deg")) camera.fovYDegrees = n->number(1.0, 170.0);
+    if (auto n = node.find("fov_y_deg")) camera.fovYDegrees = readField(*n, schema::kFovY);
     if (auto n = node.find("near")) camera.nearPlane = n->number();
     if (auto n = node.find("far")) camera.farPlane = n->number();
     const glm::dvec3 forward = camera.target - camera.position;
@@ -323,8 +329,8 @@ Light parseLight(const Node& node) {
         light.direction = n->vec3();
         if (glm::length(light.direction) < 1e-12) n->fail("must not be the zero vector");
     }
-    if (auto n = node.find("ambient")) light.ambient = n->number(0.0, 1.0);
-    if (auto n = node.find("diffuse")) light.diffuse = n->number(0.0, 1.0);
+    if (auto n = node.find("ambient")) light.ambient = readField(*n, schema::kLightAmbient);
+    if (auto n = node.find("diffuse")) light.diffuse = readField(*n, schema::kLightDiffuse);
     if (auto n = node.find("headlight")) light.headlight = n->boolean();
     return light;
 }
@@ -335,10 +341,10 @@ RenderSettings parseRender(const Node& node) {
     if (auto n = node.find("size")) {
         const auto items = n->elements();
         if (items.size() != 2) n->fail("expected [width, height]");
-        render.width = static_cast<int>(items[0].integer(1, 16384));
-        render.height = static_cast<int>(items[1].integer(1, 16384));
+        render.width = static_cast<int>(readField(items[0], schema::kRenderWidth));
+        render.height = static_cast<int>(readField(items[1], schema::kRenderHeight));
     }
-    if (auto n = node.find("step")) render.stepSize = n->number(0.0, 1e6);
+    if (auto n = node.find("step")) render.stepSize = readField(*n, schema::kRenderStep);
     if (auto n = node.find("background")) {
         render.background = n->vec3();
         for (int i = 0; i < 3; ++i) {

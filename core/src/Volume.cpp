@@ -1,5 +1,6 @@
 #include "bauvox/core/Volume.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -79,23 +80,68 @@ double Volume::valueAt(std::uint64_t x, std::uint64_t y, std::uint64_t z, std::s
 
 std::optional<ValueRange> Volume::RangeCache::find(std::size_t step) const noexcept {
     const std::lock_guard lock(mutex_);
-    return step < ranges_.size() ? ranges_[step] : std::nullopt;
+    return step < entries_.size() ? entries_[step].range : std::nullopt;
 }
 
 void Volume::RangeCache::store(std::size_t step, const ValueRange& range) const noexcept {
     const std::lock_guard lock(mutex_);
     try {
-        if (ranges_.size() <= step) ranges_.resize(step + 1);
-        ranges_[step] = range;
+        if (entries_.size() <= step) entries_.resize(step + 1);
+        entries_[step].range = range;
     } catch (const std::bad_alloc&) {
         // Not cached: the range is computed again next time.
     }
 }
 
+std::optional<std::array<double, 3>> Volume::RangeCache::findLineSums(std::size_t step) const noexcept {
+    const std::lock_guard lock(mutex_);
+    return step < entries_.size() ? entries_[step].lineSums : std::nullopt;
+}
+
+void Volume::RangeCache::storeLineSums(std::size_t step, const std::array<double, 3>& sums) const noexcept {
+    const std::lock_guard lock(mutex_);
+    try {
+        if (entries_.size() <= step) entries_.resize(step + 1);
+        entries_[step].lineSums = sums;
+    } catch (const std::bad_alloc&) {
+        // Not cached: computed again next time.
+    }
+}
+
 void Volume::RangeCache::forget(std::optional<std::size_t> step) noexcept {
     const std::lock_guard lock(mutex_);
-    if (!step) ranges_.clear();
-    else if (*step < ranges_.size()) ranges_[*step].reset();
+    if (!step) entries_.clear();
+    else if (*step < entries_.size()) entries_[*step] = Entry{};
+}
+
+std::array<double, 3> Volume::largestLineSums(std::size_t step) const {
+    if (const auto cached = rangeCache_.findLineSums(step)) return *cached;
+    const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
+    std::array<double, 3> largest{0.0, 0.0, 0.0};
+    // One pass: rows along x directly, columns along y per slice, lines along z in a plane of sums.
+    std::vector<double> alongY(nx), alongZ(nx * ny, 0.0);
+    visitScalarType(type_, [&]<class T>(T) {
+        const auto v = values<T>(step);
+        for (std::size_t z = 0; z < nz; ++z) {
+            std::fill(alongY.begin(), alongY.end(), 0.0);
+            for (std::size_t y = 0; y < ny; ++y) {
+                const T* row = v.data() + (z * ny + y) * nx;
+                double alongX = 0.0;
+                for (std::size_t x = 0; x < nx; ++x) {
+                    const auto value = static_cast<double>(row[x]);
+                    if (!std::isfinite(value)) continue;
+                    alongX += value;
+                    alongY[x] += value;
+                    alongZ[y * nx + x] += value;
+                }
+                largest[0] = std::max(largest[0], alongX);
+            }
+            for (double s : alongY) largest[1] = std::max(largest[1], s);
+        }
+    });
+    for (double s : alongZ) largest[2] = std::max(largest[2], s);
+    rangeCache_.storeLineSums(step, largest);
+    return largest;
 }
 
 ValueRange Volume::valueRange(std::size_t step) const noexcept {

@@ -83,17 +83,32 @@ TEST(LayerResolution, RegistrationReplacesTheFilesPlacementAndTheLayerTransformF
     EXPECT_EQ(resolveLayer(data, 0).placement, registered);
 }
 
-TEST(LayerResolution, AutomaticAccumulationScaleMapsTheMeanAlongTheLongestPath) {
-    // 5 x 3 x 2 samples with spacing (0.5, 1, 2): the box is 2 x 2 x 2 m, its diagonal sqrt(12) m;
-    // the layer transform doubles it.
-    Volume v = rampVolume({5, 3, 2}, glm::dvec3(0.5, 1.0, 2.0), 0.0f, 1.0f);
+TEST(LayerResolution, AutomaticAccumulationScaleBringsTheBrightestLineOfEveryAxisToTheTop) {
+    // 5 x 3 x 2 samples of 2.0 with spacing (0.5, 1, 2): the largest line integrals are 5 (along x:
+    // 5 samples x 2 x 0.5 m), 6 (y) and 8 (z); the weakest axis, x, reaches the top of [0, 4].
+    Volume v = rampVolume({5, 3, 2}, glm::dvec3(0.5, 1.0, 2.0), 2.0f, 2.0f);
+    EXPECT_EQ(v.largestLineSums(0), (std::array<double, 3>{10.0, 6.0, 4.0}));
     VolumeLayer layer;
     layer.mode = RenderMode::Accumulation;
+    layer.valueRange = std::array<double, 2>{0.0, 4.0};
     ResolvedLayer r = resolveLayer(layer, v);
     EXPECT_TRUE(r.accumulationScaleAutomatic);
-    EXPECT_NEAR(r.accumulationScale, 1.0 / std::sqrt(12.0), 1e-12);
+    EXPECT_NEAR(r.accumulationScale, 4.0 / 5.0, 1e-12);
+    // Building metres count: a layer transform that doubles the size halves the scale.
     layer.transform = glm::scale(glm::dmat4(1.0), glm::dvec3(2.0));
-    EXPECT_NEAR(resolveLayer(layer, v).accumulationScale, 1.0 / (2.0 * std::sqrt(12.0)), 1e-12);
+    EXPECT_NEAR(resolveLayer(layer, v).accumulationScale, 4.0 / 10.0, 1e-12);
+    layer.transform = glm::dmat4(1.0);
+
+    // Sparse data: one bright voxel. Along every axis its line is the brightest; x is weakest.
+    Volume sparse = rampVolume({5, 3, 2}, glm::dvec3(0.5, 1.0, 2.0), 0.0f, 0.0f);
+    sparse.mutableValues<float>()[sparse.linearIndex(2, 1, 1)] = 100.0f;
+    EXPECT_EQ(sparse.largestLineSums(0), (std::array<double, 3>{100.0, 100.0, 100.0}));
+    EXPECT_NEAR(resolveLayer(layer, sparse).accumulationScale, 4.0 / 50.0, 1e-12);
+
+    // No positive data at all: the mean along the box diagonal (sqrt(12) m).
+    Volume zero = rampVolume({5, 3, 2}, glm::dvec3(0.5, 1.0, 2.0), 0.0f, 0.0f);
+    EXPECT_NEAR(resolveLayer(layer, zero).accumulationScale, 1.0 / std::sqrt(12.0), 1e-12);
+
     layer.accumulation.scale = 0.25;
     r = resolveLayer(layer, v);
     EXPECT_FALSE(r.accumulationScaleAutomatic);

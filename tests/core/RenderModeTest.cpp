@@ -30,9 +30,15 @@ TEST(RenderModeTraits, EveryModeDrawsSomethingAndItsKernelsAgreeWithItsFields) {
         // Lit kernels need the gradient; the others never read it.
         const bool lit = t.bounded == BoundedKernel::SurfaceCrossing || t.bounded == BoundedKernel::OpaqueSurfaceCrossing ||
                          t.unbounded == UnboundedKernel::TransparentSurfaces;
-        if (lit) EXPECT_EQ(t.gradient, GradientUse::Always);
-        if (t.unbounded == UnboundedKernel::Cloud) EXPECT_EQ(t.gradient, GradientUse::WhenCloudLit);
-        if (!lit && t.unbounded != UnboundedKernel::Cloud) EXPECT_EQ(t.gradient, GradientUse::Never);
+        if (lit) {
+            EXPECT_EQ(t.gradient, GradientUse::Always);
+        }
+        if (t.unbounded == UnboundedKernel::Cloud) {
+            EXPECT_EQ(t.gradient, GradientUse::WhenCloudLit);
+        }
+        if (!lit && t.unbounded != UnboundedKernel::Cloud) {
+            EXPECT_EQ(t.gradient, GradientUse::Never);
+        }
         // The settings a mode lists are the ones its kernels read.
         EXPECT_EQ(t.uses(kSettingCuts), t.bounded == BoundedKernel::CutPlanes);
         EXPECT_EQ(t.uses(kSettingOpaqueSurface), t.bounded == BoundedKernel::OpaqueSurfaceCrossing);
@@ -45,7 +51,9 @@ TEST(RenderModeTraits, EveryModeDrawsSomethingAndItsKernelsAgreeWithItsFields) {
         if (t.skipping == EmptySpaceSkipping::RunningExtreme) {
             EXPECT_TRUE(t.reduction == AlongRayReduction::Maximum || t.reduction == AlongRayReduction::Minimum);
         }
-        if (t.skipping == EmptySpaceSkipping::TransparentBlocks) EXPECT_EQ(t.unbounded, UnboundedKernel::Cloud);
+        if (t.skipping == EmptySpaceSkipping::TransparentBlocks) {
+            EXPECT_EQ(t.unbounded, UnboundedKernel::Cloud);
+        }
         // The probe reports a hit value exactly for the modes that end rays.
         const bool atHit = t.probe == ProbeKind::ValueAtHit || t.probe == ProbeKind::ValueAtHitElseCrossings;
         EXPECT_EQ(atHit, t.isBounded());

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "TestSupport.hpp"
+#include "bauvox/core/LayerResolution.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SceneJson.hpp"
 #include "bauvox/importers/SceneLoader.hpp"
@@ -44,11 +45,12 @@ TEST(SceneRegistration, ControlPointsReplaceTheFilesTransformAndTheManualAdjustm
     const Scene scene = sceneWithControlPoints(dir, points);
     writeSceneFile(scene, dir / "scene.json");
     const SceneData data = importers::loadSceneFile(dir / "scene.json");
-    const glm::dmat4 placed = data.scene.volumes[0].transform * data.volumes[0]->localToBuilding();
-    const glm::dvec3 corner(placed * glm::dvec4(30.0, 30.0, 30.0, 1.0));
+    const ResolvedLayer resolved = resolveLayer(data, 0);
+    const glm::dvec3 corner(resolved.localToBuilding * glm::dvec4(30.0, 30.0, 30.0, 1.0));
     EXPECT_NEAR(glm::distance(corner, toBuilding({30, 30, 30}) + glm::dvec3(0, 0, 1)), 0.0, 1e-12);
-    EXPECT_NEAR(data.volumes[0]->localToBuilding()[0][0], 0.0, 1e-12);
-    EXPECT_NEAR(data.volumes[0]->localToBuilding()[0][1], 0.001, 1e-12);
+    EXPECT_NEAR(resolved.placement[0][0], 0.0, 1e-12);
+    EXPECT_NEAR(resolved.placement[0][1], 0.001, 1e-12);
+    EXPECT_NEAR(data.volumes[0]->localToBuilding()[3][0], 100.0, 1e-12) << "the file's own transform is kept as read";
 }
 
 TEST(SceneRegistration, DegenerateControlPointsNameTheSceneAndTheLayer) {

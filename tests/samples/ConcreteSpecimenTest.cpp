@@ -6,6 +6,7 @@
 #include <glm/gtc/matrix_inverse.hpp>
 
 #include "TestSupport.hpp"
+#include "bauvox/core/LayerResolution.hpp"
 #include "bauvox/importers/SceneLoader.hpp"
 #include "bauvox/registration/ControlPointRegistration.hpp"
 #include "bauvox/samples/Samples.hpp"
@@ -19,7 +20,7 @@ namespace {
 /// The layer's value at building position @p p (trilinear; NaN outside or where data is missing).
 double sampleAt(const SceneData& data, std::size_t layer, const glm::dvec3& p) {
     const Volume& v = *data.volumes[layer];
-    const glm::dmat4 toIndex = glm::inverse(data.scene.volumes[layer].transform * v.indexToBuilding());
+    const glm::dmat4 toIndex = glm::inverse(resolveLayer(data, layer).localToBuilding * v.indexToLocal());
     const glm::dvec3 q(toIndex * glm::dvec4(p, 1.0));
     for (int a = 0; a < 3; ++a) {
         if (q[a] < 0.0 || q[a] > static_cast<double>(v.dims()[static_cast<std::size_t>(a)] - 1)) return std::nan("");
@@ -66,12 +67,12 @@ TEST_F(ConcreteSpecimen, WritesEveryInstrumentFileAndRegistersBothLayersByTheirC
         for (const auto& p : r.points) EXPECT_FALSE(p.suspect) << layer.name << " " << p.name;
     }
     // The georadar is in metres (scale ~1), the ultrasound in millimetres (scale ~0.001).
-    const auto scaleOf = [&](std::size_t i) { return std::cbrt(glm::determinant(glm::dmat3(data_->volumes[i]->localToBuilding()))); };
+    const auto scaleOf = [&](std::size_t i) { return std::cbrt(glm::determinant(glm::dmat3(resolveLayer(*data_, i).placement))); };
     EXPECT_NEAR(scaleOf(0), 1.0, 0.002);
     EXPECT_NEAR(scaleOf(1), 0.001, 2e-6);
     // Registered, both volumes cover the block.
     for (std::size_t i = 0; i < 2; ++i) {
-        const Box3 b = data_->volumes[i]->buildingBounds();
+        const Box3 b = data_->volumes[i]->localBounds().transformed(resolveLayer(*data_, i).localToBuilding);
         EXPECT_NEAR(b.center().x, concrete_specimen::kMinX + 0.5 * concrete_specimen::kLength, 0.02) << i;
         EXPECT_NEAR(b.center().y, concrete_specimen::kMinY + 0.5 * concrete_specimen::kWidth, 0.02) << i;
     }

@@ -79,7 +79,7 @@ VolumeRenderingPanel::VolumeRenderingPanel(SceneDocument& document, RenderView* 
     width_ = new QSpinBox(this);
     height_ = new QSpinBox(this);
     for (QSpinBox* box : {width_, height_}) {
-        box->setRange(1, 16384);
+        box->setRange(static_cast<int>(schema::kRenderWidth.min), static_cast<int>(schema::kRenderWidth.max));
         box->setKeyboardTracking(false);
         box->setSuffix(tr(" px"));
     }
@@ -134,8 +134,9 @@ LightPanel::LightPanel(SceneDocument& document, QWidget* parent) : ScenePanel(do
     elevation_->setToolTip(tr("Height of the light above the horizontal plane"));
     ambient_ = new NumberSlider(this);
     diffuse_ = new NumberSlider(this);
+    ambient_->setRange(schema::kLightAmbient.min, schema::kLightAmbient.max);
+    diffuse_->setRange(schema::kLightDiffuse.min, schema::kLightDiffuse.max);
     for (NumberSlider* s : {ambient_, diffuse_}) {
-        s->setRange(0.0, 1.0);
         s->setDecimals(2);
         s->setSingleStep(0.05);
     }

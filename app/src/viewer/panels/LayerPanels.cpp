@@ -135,7 +135,7 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
                   QStringLiteral("time"), true);
     });
 
-    scaleAutomatic_ = new QCheckBox(tr("automatic (the mean along the longest path maps the value range)"), this);
+    scaleAutomatic_ = new QCheckBox(tr("automatic (the brightest line along each axis reaches the top of the range)"), this);
     connect(scaleAutomatic_, &QCheckBox::toggled, this, [this](bool automatic) {
         const double shown = scale_->value();
         editLayer(tr("Accumulation scale"), [&](VolumeLayer& v) {
@@ -162,7 +162,7 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
         editLayer(tr("Cloud lighting"), [&](VolumeLayer& v) { v.cloud.lighting = on; });
     });
     cloudStep_ = new QDoubleSpinBox(this);
-    cloudStep_->setRange(0.0, 100.0);
+    cloudStep_->setRange(schema::kCloudReferenceStep.min, schema::kCloudReferenceStep.max);
     cloudStep_->setDecimals(4);
     cloudStep_->setSingleStep(0.005);
     cloudStep_->setSuffix(tr(" m"));

@@ -46,7 +46,7 @@ SurfacePanel::SurfacePanel(SceneDocument& document, QWidget* parent) : ScenePane
     });
     auto* form = new QFormLayout;
     maxHits_ = new QSpinBox(this);
-    maxHits_->setRange(1, 64);
+    maxHits_->setRange(static_cast<int>(schema::kMaxHits.min), static_cast<int>(schema::kMaxHits.max));
     maxHits_->setKeyboardTracking(false);
     maxHitsLabel_ = new QLabel(tr("Most surfaces per ray"), this);
     form->addRow(maxHitsLabel_, maxHits_);

@@ -109,7 +109,9 @@ ModelPanel::ModelPanel(SceneDocument& document, QWidget* parent) : ScenePanel(do
     const QString names[4] = {tr("Ambient"), tr("Diffuse"), tr("Specular"), tr("Shininess")};
     for (int i = 0; i < 4; ++i) {
         material_[i] = new NumberSlider(material);
-        material_[i]->setRange(i == 3 ? 1.0 : 0.0, i == 3 ? 256.0 : 1.0);
+        const schema::NumberField* ranges[4] = {&schema::kMaterialAmbient, &schema::kMaterialDiffuse, &schema::kMaterialSpecular,
+                                                &schema::kMaterialShininess};
+        material_[i]->setRange(ranges[i]->min, ranges[i]->max);
         material_[i]->setDecimals(i == 3 ? 0 : 2);
         material_[i]->setSingleStep(i == 3 ? 1.0 : 0.05);
         materialForm->addRow(names[i], material_[i]);

@@ -28,13 +28,16 @@ SurfaceEditor::SurfaceEditor(const QString& title, double automaticFraction, boo
     ambient_ = new NumberSlider(this);
     diffuse_ = new NumberSlider(this);
     specular_ = new NumberSlider(this);
+    opacity_->setRange(schema::kMaterialOpacity.min, schema::kMaterialOpacity.max);
+    ambient_->setRange(schema::kMaterialAmbient.min, schema::kMaterialAmbient.max);
+    diffuse_->setRange(schema::kMaterialDiffuse.min, schema::kMaterialDiffuse.max);
+    specular_->setRange(schema::kMaterialSpecular.min, schema::kMaterialSpecular.max);
     for (NumberSlider* s : {opacity_, ambient_, diffuse_, specular_}) {
-        s->setRange(0.0, 1.0);
         s->setDecimals(2);
         s->setSingleStep(0.05);
     }
     shininess_ = new NumberSlider(this);
-    shininess_->setRange(1.0, 256.0);
+    shininess_->setRange(schema::kMaterialShininess.min, schema::kMaterialShininess.max);
     shininess_->setDecimals(0);
     shininess_->setSingleStep(1.0);
     form->addRow(tr("Ambient"), ambient_);

@@ -5,6 +5,8 @@
 
 #include "bauvox/core/Box3.hpp"
 
+#include "bauvox/core/SceneSchema.hpp"
+
 namespace bauvox {
 
 /// A perspective camera in building coordinates.
@@ -14,7 +16,7 @@ struct Camera {
     /// Up hint; need not be orthogonal to the view direction, must not be parallel to it.
     glm::dvec3 up{0.0, 0.0, 1.0};
     /// Vertical field of view in degrees, in (0, 180).
-    double fovYDegrees = 45.0;
+    double fovYDegrees = schema::kFovY.defaultValue;
     /// Distances of the near and far clip planes, 0 < near < far.
     double nearPlane = 0.05;
     double farPlane = 500.0;

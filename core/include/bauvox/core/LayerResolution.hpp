@@ -35,8 +35,11 @@ struct ResolvedLayer {
     glm::dmat4 placement{1.0};
     /// Local -> building as drawn: layer.transform * placement.
     glm::dmat4 localToBuilding{1.0};
-    /// The accumulation scale (1/m): the layer's, else 1 / the longest path through the layer's box
-    /// (its diagonal in building metres), so that the mean value along that path maps to the range.
+    /// The accumulation scale (1/m): the layer's, else (accumulation layers) the scale at which, along
+    /// each of the layer's axes, the brightest grid line (its largest integral, building metres)
+    /// reaches at least the top of the value range; 1 / the box diagonal when the data hold no
+    /// positive integral. So an accumulation shows its strongest feature in full colour whether the
+    /// data fill the box (a room's air) or are sparse (georadar reflections).
     double accumulationScale = 1.0;
     bool accumulationScaleAutomatic = false;
     /// The cross-section planes in the local frame (positions default to the box's middle). A

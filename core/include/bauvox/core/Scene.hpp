@@ -16,6 +16,7 @@
 #include "bauvox/core/LayerRegistration.hpp"
 #include "bauvox/core/Mesh.hpp"
 #include "bauvox/core/RenderMode.hpp"
+#include "bauvox/core/SceneSchema.hpp"
 #include "bauvox/core/TransferFunction.hpp"
 #include "bauvox/core/Volume.hpp"
 
@@ -25,7 +26,8 @@ namespace bauvox {
 struct AccumulationSettings {
     /// The transfer function sees scale * (integral of the value along the ray segment, in value x
     /// metres). Unit 1/m; a scale of 1/L shows the mean value over a path of L metres. nullopt:
-    /// automatic, 1 / the longest path through the layer (resolveLayer).
+    /// automatic, so that the brightest line along each axis reaches the top of the value range
+    /// (resolveLayer).
     std::optional<double> scale;
     bool operator==(const AccumulationSettings&) const = default;
 };
@@ -69,7 +71,7 @@ struct CloudSettings {
     /// The path length (building metres) over which a sample's TF opacity applies; opacities are
     /// corrected for the actual step so the picture does not change with it. 0: the layer's
     /// smallest voxel spacing.
-    double referenceStep = 0.0;
+    double referenceStep = schema::kCloudReferenceStep.defaultValue;
     bool operator==(const CloudSettings&) const = default;
 };
 
@@ -119,7 +121,7 @@ struct VolumeLayer {
     /// Transparent-opaque boundary: the opaque surface.
     SurfaceSettings opaqueSurface;
     /// Transparent boundary (and the transparent part of transparent-opaque): most surfaces shaded per ray.
-    int maxHits = 8;
+    int maxHits = static_cast<int>(schema::kMaxHits.defaultValue);
     /// Cross-section: the X, Y and Z cut planes. With none enabled, the layer is cut through the
     /// middle across its shortest axis (resolveLayer).
     std::array<CutPlane, 3> cuts;
@@ -192,8 +194,8 @@ enum class Compositing : std::uint8_t {
 struct Light {
     /// Direction from the scene towards the light, building coordinates (need not be unit).
     glm::dvec3 direction{0.4, -0.5, 0.8};
-    double ambient = 0.3;
-    double diffuse = 0.7;
+    double ambient = schema::kLightAmbient.defaultValue;
+    double diffuse = schema::kLightDiffuse.defaultValue;
     /// When true the light sits at the camera and `direction` is ignored.
     bool headlight = false;
     bool operator==(const Light&) const = default;
@@ -201,11 +203,11 @@ struct Light {
 
 /// Settings of the whole image.
 struct RenderSettings {
-    int width = 640;
-    int height = 480;
+    int width = static_cast<int>(schema::kRenderWidth.defaultValue);
+    int height = static_cast<int>(schema::kRenderHeight.defaultValue);
     /// Distance between samples along a ray, building metres; 0 means half the smallest voxel
     /// spacing of the visible layers.
-    double stepSize = 0.0;
+    double stepSize = schema::kRenderStep.defaultValue;
     /// Colour where no mesh is hit, RGB in [0, 1].
     glm::dvec3 background{1.0, 1.0, 1.0};
     Compositing compositing = Compositing::Merge;

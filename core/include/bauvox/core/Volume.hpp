@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cassert>
 #include <cstddef>
 #include <cstdint>
@@ -89,6 +90,10 @@ public:
     /// Finite min/max of one time step. O(voxels) the first time, then cached until the step's
     /// values are written through mutableBytes/mutableValues. Safe to call from several threads.
     ValueRange valueRange(std::size_t step) const noexcept;
+    /// Per axis a, the largest sum of the finite values of step @p step along one grid line
+    /// parallel to a (data units x samples; NaN skipped, 0 for a step without data). Cached like
+    /// valueRange. What the automatic accumulation scale is made from (resolveLayer).
+    std::array<double, 3> largestLineSums(std::size_t step) const;
 
     /// Distance between samples along each local axis, in metres (building units). Positive.
     const glm::dvec3& spacing() const noexcept { return spacing_; }
@@ -142,12 +147,18 @@ private:
         }
         std::optional<ValueRange> find(std::size_t step) const noexcept;
         void store(std::size_t step, const ValueRange& range) const noexcept;
+        std::optional<std::array<double, 3>> findLineSums(std::size_t step) const noexcept;
+        void storeLineSums(std::size_t step, const std::array<double, 3>& sums) const noexcept;
         /// Forgets @p step (every step when omitted).
         void forget(std::optional<std::size_t> step = std::nullopt) noexcept;
 
     private:
+        struct Entry {
+            std::optional<ValueRange> range;
+            std::optional<std::array<double, 3>> lineSums;
+        };
         mutable std::mutex mutex_;
-        mutable std::vector<std::optional<ValueRange>> ranges_;
+        mutable std::vector<Entry> entries_;
     };
 
     Dims3 dims_;

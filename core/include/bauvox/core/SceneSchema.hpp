@@ -1,0 +1,65 @@
+#pragma once
+
+#include <array>
+#include <limits>
+#include <string_view>
+
+/// The bounded numbers of the scene format, each declared once: its JSON key, the object it sits in
+/// (as docs/scene-format.md names its table), its default, its range and its unit. SceneJson reads
+/// and checks with them, Scene.hpp takes its defaults from them, the viewer sets its widgets'
+/// ranges from them, and SceneSchemaTest checks docs/scene-format.md against them.
+namespace bauvox::schema {
+
+/// One bounded number of the scene format.
+struct NumberField {
+    /// The table of docs/scene-format.md whose row documents it: "volumes[i]", "render", "camera",
+    /// "light", "material" (the row is the first one naming the key in backticks).
+    std::string_view object;
+    /// The JSON key.
+    std::string_view key;
+    /// The value a scene gets without the key; NaN where the default is derived (see the docs).
+    double defaultValue;
+    /// Allowed values: [min, max], or (min, max] when minExclusive.
+    double min;
+    double max;
+    bool minExclusive;
+    bool integer;
+    /// Unit of the value ("m", "1/m", "degrees"); empty for plain numbers.
+    std::string_view unit;
+
+    /// True if @p v is allowed.
+    constexpr bool allows(double v) const noexcept { return (minExclusive ? v > min : v >= min) && v <= max; }
+};
+
+inline constexpr double kUnbounded = std::numeric_limits<double>::max();
+inline constexpr double kDerived = std::numeric_limits<double>::quiet_NaN();
+
+inline constexpr NumberField kTimeStep{"volumes[i]", "time_step", 0, 0, 1'000'000, false, true, ""};
+inline constexpr NumberField kMaxHits{"volumes[i]", "max_hits", 8, 1, 64, false, true, ""};
+/// Default: automatic, the brightest line along each axis reaches the top of the value range (resolveLayer).
+inline constexpr NumberField kAccumulationScale{"volumes[i]", "scale", kDerived, 0, kUnbounded, true, false, "1/m"};
+/// 0: the layer's smallest voxel spacing.
+inline constexpr NumberField kCloudReferenceStep{"volumes[i]", "reference_step", 0, 0, 1e6, false, false, "m"};
+inline constexpr NumberField kFovY{"camera", "fov_y_deg", 45, 1, 170, false, false, "degrees"};
+inline constexpr NumberField kLightAmbient{"light", "ambient", 0.3, 0, 1, false, false, ""};
+inline constexpr NumberField kLightDiffuse{"light", "diffuse", 0.7, 0, 1, false, false, ""};
+inline constexpr NumberField kRenderWidth{"render", "size", 640, 1, 16384, false, true, "pixels"};
+inline constexpr NumberField kRenderHeight{"render", "size", 480, 1, 16384, false, true, "pixels"};
+/// 0: half the smallest voxel spacing of the visible layers.
+inline constexpr NumberField kRenderStep{"render", "step", 0, 0, 1e6, false, false, "m"};
+// Materials (surfaces and the model's material). Their defaults differ between the two (Scene.hpp),
+// so only the ranges are shared.
+inline constexpr NumberField kMaterialOpacity{"material", "opacity", kDerived, 0, 1, false, false, ""};
+inline constexpr NumberField kMaterialAmbient{"material", "ambient", kDerived, 0, 1, false, false, ""};
+inline constexpr NumberField kMaterialDiffuse{"material", "diffuse", kDerived, 0, 1, false, false, ""};
+inline constexpr NumberField kMaterialSpecular{"material", "specular", kDerived, 0, 1, false, false, ""};
+inline constexpr NumberField kMaterialShininess{"material", "shininess", kDerived, 1, 1024, false, false, ""};
+
+/// Every field above (the docs test walks them).
+inline constexpr std::array<const NumberField*, 15> kNumberFields{
+    &kTimeStep,    &kMaxHits,         &kAccumulationScale, &kCloudReferenceStep, &kFovY,
+    &kLightAmbient, &kLightDiffuse,   &kRenderWidth,       &kRenderHeight,       &kRenderStep,
+    &kMaterialOpacity, &kMaterialAmbient, &kMaterialDiffuse, &kMaterialSpecular, &kMaterialShininess,
+};
+
+}  // namespace bauvox::schema

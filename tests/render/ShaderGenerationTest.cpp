@@ -1,0 +1,125 @@
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <set>
+#include <string>
+
+#include "RaycastProgram.hpp"
+#include "RenderTestScenes.hpp"
+#include "ShaderInterface.hpp"
+#include "ShaderLibrary.hpp"
+#include "bauvox/core/Error.hpp"
+#include "bauvox/render/FrameSetup.hpp"
+
+using namespace bauvox;
+using namespace bauvox::render;
+
+namespace {
+
+/// A frame of the slab scene with one layer per mode in @p modes (all over the same volume).
+FrameSetup frameOf(std::initializer_list<RenderMode> modes, Compositing compositing = Compositing::Merge) {
+    SceneData s = test::slabScene(RenderMode::Maximum, 1.0, 0.05);
+    s.scene.volumes.clear();
+    const auto volume = s.volumes[0];
+    s.volumes.clear();
+    int i = 0;
+    for (RenderMode m : modes) {
+        s.scene.volumes.push_back(test::probeLayer("layer " + std::to_string(i++), m, 0.0, 1.0));
+        s.volumes.push_back(volume);
+    }
+    s.scene.render.compositing = compositing;
+    return prepareFrame(s, 8, 8);
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+}
+
+}  // namespace
+
+TEST(RaycastProgram, EachModeCallsItsKernelsWithLiteralArguments) {
+    const std::string maximum = generateLayerCode(frameOf({RenderMode::Maximum}));
+    EXPECT_NE(maximum.find("merge(m, alongRayLayer(0, direction, tEnd, REDUCE_MAXIMUM, false, false));"), std::string::npos) << maximum;
+    EXPECT_EQ(maximum.find("behind, "), std::string::npos) << "maximum ends no rays: boundedLayers stays empty";
+
+    const std::string accumulation = generateLayerCode(frameOf({RenderMode::Accumulation}));
+    EXPECT_NE(accumulation.find("alongRayLayer(0, direction, tEnd, REDUCE_INTEGRAL, false, false)"), std::string::npos);
+    EXPECT_NE(generateLayerCode(frameOf({RenderMode::Average})).find("REDUCE_MEAN"), std::string::npos);
+    EXPECT_NE(generateLayerCode(frameOf({RenderMode::Minimum})).find("REDUCE_MINIMUM"), std::string::npos);
+
+    const std::string boundary = generateLayerCode(frameOf({RenderMode::Boundary}));
+    EXPECT_NE(boundary.find("    boundedBoundary(0, direction, tEnd, behind, false, false);"), std::string::npos) << boundary;
+    EXPECT_EQ(boundary.find("merge(m"), std::string::npos) << "boundary contributes nothing along the ray";
+
+    const std::string both = generateLayerCode(frameOf({RenderMode::TransparentOpaqueBoundary}));
+    EXPECT_NE(both.find("boundedBoundary(0, direction, tEnd, behind, true, false);"), std::string::npos) << both;
+    EXPECT_NE(both.find("merge(m, transparentLayer(0, direction, tEnd, false));"), std::string::npos) << both;
+
+    const std::string cut = generateLayerCode(frameOf({RenderMode::CrossSection}));
+    EXPECT_NE(cut.find("boundedCrossSection(0, direction, tEnd, behind, false);"), std::string::npos) << cut;
+
+    const std::string cloud = generateLayerCode(frameOf({RenderMode::Cloud}));
+    EXPECT_NE(cloud.find("merge(m, cloudLayer(0, direction, tEnd, false, true, false));"), std::string::npos) << cloud;
+}
+
+TEST(RaycastProgram, EveryModeProducesCodeForItsKernelsOnly) {
+    for (RenderMode mode : allRenderModes()) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        const std::string code = generateLayerCode(frameOf({mode}));
+        const RenderModeTraits& t = traits(mode);
+        EXPECT_EQ(count(code, "(0, direction, tEnd, behind"), t.isBounded() ? 1u : 0u) << code;
+        EXPECT_EQ(count(code, "merge(m, "), t.isUnbounded() ? 1u : 0u) << code;
+    }
+}
+
+TEST(RaycastProgram, SkippingMaskingAndInterleavingAreCompiledIn) {
+    EXPECT_NE(generateLayerCode(frameOf({RenderMode::Maximum}), {true}).find("REDUCE_MAXIMUM, false, true)"), std::string::npos);
+
+    SceneData s = test::slabScene(RenderMode::Maximum, 1.0, 0.05);
+    s.scene.clipping.planes.push_back(ClipPlane{true, {0, 0, 0}, {1, 0, 0}, false, {"*"}});
+    EXPECT_NE(generateLayerCode(prepareFrame(s, 8, 8)).find("REDUCE_MAXIMUM, true, false)"), std::string::npos) << "masked";
+
+    const std::string interleaved = generateLayerCode(frameOf({RenderMode::Cloud, RenderMode::Cloud, RenderMode::Maximum}, Compositing::Interleaved));
+    EXPECT_NE(interleaved.find("vec4 interleavedClouds(vec3 direction, float tEnd) {"), std::string::npos);
+    EXPECT_EQ(count(interleaved, "merge(m, interleavedClouds(direction, tEnd));"), 1u);
+    EXPECT_EQ(count(interleaved, "addCloudSample(c, cloudSample("), 2u);
+    EXPECT_EQ(interleaved.find("cloudLayer("), std::string::npos) << "interleaved clouds are not also merged one by one";
+    EXPECT_NE(interleaved.find("alongRayLayer(2,"), std::string::npos);
+
+    EXPECT_EQ(generateLayerCode(frameOf({RenderMode::Boundary, RenderMode::Cloud})),
+              generateLayerCode(frameOf({RenderMode::Boundary, RenderMode::Cloud})))
+        << "the same configuration gives the same text (the program cache's key)";
+}
+
+TEST(ShaderLibrary, ExpandsIncludesOnceAndPutsTheDefinesAfterVersion) {
+    const std::string code = generateLayerCode(frameOf({RenderMode::Maximum}));
+    const std::string source = ShaderLibrary::load("raycast.frag", shader::shaderDefines(), {{"layers", code}});
+    EXPECT_EQ(source.rfind("#version 450 core\n#define ", 0), 0u);
+    EXPECT_EQ(source.find("#include"), std::string::npos);
+    EXPECT_EQ(source.find("#pragma bauvox insert"), std::string::npos);
+    EXPECT_EQ(count(source, "struct Layer {"), 1u) << "each file once";
+    EXPECT_NE(source.find(code), std::string::npos);
+    EXPECT_THROW(ShaderLibrary::load("raycast.frag", shader::shaderDefines()), Error) << "an insertion point left unfilled";
+    EXPECT_THROW(ShaderLibrary::load("no-such.frag", ""), Error);
+}
+
+TEST(ShaderInterface, ShadersUseNamesNotNumbersAndEveryNameIsDefined) {
+    const std::string defines = shader::shaderDefines();
+    const std::string layers = generateLayerCode(frameOf({RenderMode::Maximum}));
+    const std::regex bareNumber(R"((location|binding)\s*=\s*[0-9])");
+    const std::regex name(R"(\b(LOC|UNIT|BINDING|ATTRIB|OUT|REDUCE|LAYER)_[A-Z_]+\b)");
+    for (const auto& [file, insertions] : std::initializer_list<std::pair<std::string, std::map<std::string, std::string>>>{
+             {"raycast.frag", {{"layers", layers}}}, {"fullscreen.vert", {}}, {"mesh.vert", {}}, {"mesh.frag", {}}}) {
+        SCOPED_TRACE(file);
+        const std::string source = ShaderLibrary::load(file, "", insertions);
+        EXPECT_FALSE(std::regex_search(source, bareNumber)) << "a bare location or binding number";
+        for (auto it = std::sregex_iterator(source.begin(), source.end(), name); it != std::sregex_iterator(); ++it) {
+            EXPECT_NE(defines.find("#define " + it->str() + " "), std::string::npos) << it->str() << " is not defined";
+        }
+    }
+    EXPECT_NE(defines.find("#define LOC_RAYCAST_EYE " + std::to_string(shader::kRaycastEye) + "\n"), std::string::npos);
+    EXPECT_NE(defines.find("#define UNIT_OPAQUE_FROM " + std::to_string(shader::kUnitOpaqueFrom) + "\n"), std::string::npos);
+    EXPECT_EQ(shader::kTextureUnitCount, 4 + 3 * kMaxLayers);
+}
