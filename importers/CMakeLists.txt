@@ -6,6 +6,12 @@
 # Only PCL's common/kdtree/search modules: its io and registration modules pull in VTK and Qt.
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search)
 
+# IFC++ (Debian libifcplusplus-dev) reads IFC2X3 and IFC4; it ships no CMake package. Only
+# src/ifc/ includes its headers (SYSTEM: they are not warning-clean).
+find_path(IFCPP_INCLUDE_DIR ifcpp/model/BuildingModel.h REQUIRED)
+find_library(IFCPP_LIBRARY IfcPlusPlus REQUIRED)
+find_library(IFCPP_CARVE_LIBRARY carve REQUIRED)
+
 add_library(bauvox_importers STATIC
     src/ByteCursor.cpp
     src/FluentCffFile.cpp
@@ -23,6 +29,8 @@ add_library(bauvox_importers STATIC
     src/VtiFile.cpp
     src/VtkCommon.cpp
     src/VtkLegacyFile.cpp
+    src/ifc/IfcModelReader.cpp
+    src/ifc/StepHeader.cpp
     src/gpr/DztFile.cpp
     src/gpr/GprMaxFile.cpp
     src/gpr/GprProcessing.cpp
@@ -47,8 +55,10 @@ add_library(bauvox::importers ALIAS bauvox_importers)
 target_include_directories(bauvox_importers PUBLIC include PRIVATE src)
 target_include_directories(bauvox_importers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(bauvox_importers PRIVATE ${PCL_DEFINITIONS})
+target_include_directories(bauvox_importers SYSTEM PRIVATE ${IFCPP_INCLUDE_DIR})
 # registration: the scene loader places layers by their control points.
 target_link_libraries(bauvox_importers
     PUBLIC bauvox::core
     PRIVATE bauvox::registration assimp::assimp OpenVDB::openvdb ${PCL_LIBRARIES} hdf5::hdf5 ZLIB::ZLIB
-            nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads bauvox_warnings)
+            nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads bauvox_warnings
+            ${IFCPP_LIBRARY} ${IFCPP_CARVE_LIBRARY})

@@ -11,6 +11,8 @@ packages=(
   libglm-dev libassimp-dev nlohmann-json3-dev libpng-dev zlib1g-dev
   libeigen3-dev libhdf5-dev libopenvdb-dev libpcl-dev libtbb-dev libboost-iostreams-dev
   libblosc-dev libimath-dev
+  # IFC2X3 and IFC4 building models (IFC++ with its carve geometry kernel)
+  libifcplusplus-dev
   # OpenGL 4.5 core through EGL (Mesa llvmpipe in software; a vendor driver where present)
   libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri mesa-utils
   # Qt6 widgets + OpenGL widgets for the viewer

@@ -44,6 +44,7 @@ bauvox_add_test(NAME importers_tests LABELS importers
     SOURCES
         importers/FluentCffFileTest.cpp
         importers/Hdf5FileTest.cpp
+        importers/IfcModelTest.cpp
         importers/MeshImporterTest.cpp
         importers/MetaImageFileTest.cpp
         importers/NrrdFileTest.cpp

@@ -16,6 +16,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/importers/IfcModel.hpp"
 
 namespace bauvox::importers {
 
@@ -193,11 +194,18 @@ std::optional<IfcNodeName> parseIfcNodeName(std::string_view nodeName) {
 }
 
 bool isMeshFile(const fs::path& file) {
+    if (isIfcFile(file)) return true;
     const std::string ext = lowerExtension(file);
     return !ext.empty() && Assimp::Importer().IsExtensionSupported(ext);
 }
 
 Mesh loadMesh(const fs::path& file, const MeshImportOptions& options) {
+    // IFC goes through IFC++ (IFC2X3 and IFC4, openings cut, BIM semantics); IFC is always Z-up.
+    if (isIfcFile(file)) return loadIfcModel(file, {.progress = options.progress}).mesh;
+    return loadMeshThroughAssimp(file, options);
+}
+
+Mesh loadMeshThroughAssimp(const fs::path& file, const MeshImportOptions& options) {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) throw FileError(file, "no such file");
     const std::string ext = lowerExtension(file);

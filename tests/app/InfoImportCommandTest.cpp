@@ -119,7 +119,7 @@ TEST(InfoCommand, DescribesHdf5TreesModelsAndVdbGrids) {
     EXPECT_EQ(mesh["format"], "ifc");
     EXPECT_GT(mesh["parts"].get<int>(), 50);
     EXPECT_GT(mesh["triangles"].get<int>(), 30000);
-    EXPECT_EQ(mesh["storeys"], json::array({"0.Erdgeschoss", "1.Dachgeschoss"}));
+    EXPECT_EQ(mesh["storeys"], json::array({"0. Erdgeschoss", "1. Dachgeschoss"}));
     EXPECT_EQ(mesh["bounds"].size(), 2u);
 
     ASSERT_EQ(test::runBauvox({"samples", dir.path().string()}).exitCode, 0);

@@ -91,11 +91,12 @@ TEST(MeshImporter, FzkHausLoadsWithPartsStoreysAndZUp) {
     const Mesh m = loadMesh(test::sharedData("ifc/AC14-FZK-Haus.ifc"));
     EXPECT_GE(m.parts.size(), 80u);
     EXPECT_GE(m.triangleCount(), 20000u);
-    EXPECT_EQ(m.storeys(), (std::vector<std::string>{"0.Erdgeschoss", "1.Dachgeschoss"}));
+    // The storey names as the file spells them (Assimp dropped their spaces).
+    EXPECT_EQ(m.storeys(), (std::vector<std::string>{"0. Erdgeschoss", "1. Dachgeschoss"}));
     const MeshPart* wall = findPart(m, "Wand-Ext-ERDG-1");
     ASSERT_NE(wall, nullptr);
     EXPECT_EQ(wall->type, "IfcWallStandardCase");
-    EXPECT_EQ(wall->storey, "0.Erdgeschoss");
+    EXPECT_EQ(wall->storey, "0. Erdgeschoss");
     EXPECT_EQ(wall->id, "3rPX_Juz59peXXY6wDJl18");
     std::set<std::string> types;
     for (const MeshPart& p : m.parts) types.insert(p.type);
@@ -154,7 +155,7 @@ TEST(MeshImporter, BadFilesGiveFileErrors) {
         FAIL();
     } catch (const FileError& e) {
         EXPECT_EQ(e.file(), dir / "garbage.ifc");
-        EXPECT_NE(std::string(e.what()).find("cannot read model"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("no FILE_SCHEMA"), std::string::npos) << e.what();
     }
     std::ofstream(dir / "empty.obj") << "# nothing here\n";
     EXPECT_THROW(loadMesh(dir / "empty.obj"), FileError);

@@ -21,8 +21,16 @@ struct MeshImportOptions {
     ProgressCallback progress;
 };
 
-/// Loads a building model through Assimp (OBJ, glTF/GLB, PLY, STL, IFC2x3 and whatever else the
-/// installed Assimp reads) into building coordinates: Z up, the file's units (metres).
+/// Loads a building model into building coordinates: Z up, metres. IFC files (IFC2X3, IFC4) are
+/// read through IFC++ (loadIfcModel: one part per IfcProduct, see IfcModel.hpp); everything else
+/// (OBJ, glTF/GLB, PLY, STL, ...) through Assimp, as loadMeshThroughAssimp.
+///
+/// @throws FileError if the file is missing, cannot be read, or holds no triangles.
+Mesh loadMesh(const std::filesystem::path& file, const MeshImportOptions& options = {});
+
+/// Loads a model through Assimp (OBJ, glTF/GLB, PLY, STL, IFC2x3 and whatever else the installed
+/// Assimp reads) into building coordinates: Z up, the file's units (metres). loadMesh uses it for
+/// every format but IFC; for IFC2x3 it is kept to compare the two readers.
 ///
 /// Parts: for IFC every element node (`IfcWallStandardCase_<name>_<GlobalId>`) becomes one part with
 /// its class, name, GlobalId and containing storey; geometry of child nodes (mapped items) joins
@@ -31,10 +39,10 @@ struct MeshImportOptions {
 /// (smooth up to a 30 degree crease).
 ///
 /// @throws FileError if the file is missing, Assimp cannot read it, or it holds no triangles.
-Mesh loadMesh(const std::filesystem::path& file, const MeshImportOptions& options = {});
+Mesh loadMeshThroughAssimp(const std::filesystem::path& file, const MeshImportOptions& options = {});
 
-/// True if the installed Assimp reads files with @p file's extension (a cheap check: the file
-/// is not opened).
+/// True if loadMesh reads files with @p file's extension: .ifc, or one the installed Assimp reads
+/// (a cheap check: the file is not opened).
 bool isMeshFile(const std::filesystem::path& file);
 
 /// The parts of an IFC node name `<IfcClass>_<Name>_<GlobalId>`; nullopt if @p nodeName is not one.
