@@ -282,3 +282,85 @@ TEST(IfcModel, CutAndCorruptedDataSectionsAreSurvived) {
         EXPECT_EQ(e.file(), file);
     }
 }
+
+namespace {
+
+const MeshPropertySet* findSet(const std::vector<MeshPropertySet>& sets, const std::string& name) {
+    for (const MeshPropertySet& s : sets) {
+        if (s.name == name) return &s;
+    }
+    return nullptr;
+}
+
+const MeshProperty* findProperty(const MeshPropertySet& set, const std::string& name) {
+    for (const MeshProperty& p : set.properties) {
+        if (p.name == name) return &p;
+    }
+    return nullptr;
+}
+
+}  // namespace
+
+// IFC4, millimetres: materials through a layer set usage, the predefined type, and lengths in
+// the property sets converted to metres.
+TEST(IfcModel, PartsCarryMaterialsAndPredefinedTypes) {
+    const IfcModel model = loadIfcModel(test::sharedData("ifc/IfcOpenHouse_IFC4.ifc"));
+    const MeshPart* wall = findPart(model.mesh, "South wall");
+    ASSERT_NE(wall, nullptr);
+    EXPECT_EQ(wall->predefinedType, "STANDARD");
+    EXPECT_EQ(wall->materials, (std::vector<std::string>{"Brick"}));
+    const MeshPart* roof = findPart(model.mesh, "South roof");
+    ASSERT_NE(roof, nullptr);
+    EXPECT_EQ(roof->type, "IfcSlab");
+    EXPECT_EQ(roof->predefinedType, "ROOF");
+}
+
+// IFC2x3 (Revit): property sets with booleans, the type name, and rooms with their long names
+// and areas.
+TEST(IfcModel, PropertySetsQuantitiesAndRoomsOfARevitOffice) {
+    const IfcModel model = loadIfcModel(test::sharedData("ifc/Office_A_20110811.ifc"));
+    int walls = 0, external = 0;
+    for (const MeshPart& p : model.mesh.parts) {
+        if (p.type != "IfcWallStandardCase" && p.type != "IfcWall") continue;
+        const MeshPropertySet* common = findSet(p.propertySets, "Pset_WallCommon");
+        if (!common) continue;
+        const MeshProperty* isExternal = findProperty(*common, "IsExternal");
+        ASSERT_NE(isExternal, nullptr) << p.name;
+        EXPECT_TRUE(isExternal->value == "true" || isExternal->value == "false") << isExternal->value;
+        ++walls;
+        external += isExternal->value == "true";
+        EXPECT_FALSE(p.objectType.empty()) << p.name;  // Revit's family and type
+        EXPECT_FALSE(p.materials.empty()) << p.name;
+    }
+    EXPECT_GE(walls, 50);
+    EXPECT_GT(external, 0);
+    EXPECT_LT(external, walls);
+
+    const MeshPart* office = findPart(model.mesh, "203");
+    ASSERT_NE(office, nullptr);
+    EXPECT_EQ(office->type, "IfcSpace");
+    EXPECT_EQ(office->longName, "OPEN OFFICE");
+    EXPECT_FALSE(office->visible);
+    const MeshPropertySet* areas = findSet(office->quantitySets, "GSA Space Areas");
+    ASSERT_NE(areas, nullptr);
+    const MeshProperty* area = findProperty(*areas, "GSA BIM Area");
+    ASSERT_NE(area, nullptr);
+    EXPECT_EQ(area->unit, "m²");
+    // The quantity agrees with the room's footprint (its box in plan, which a rectangular-ish room fills).
+    const Box3 box = partBounds(model.mesh, *office);
+    const double footprint = box.size().x * box.size().y;
+    EXPECT_GT(std::stod(area->value), 0.3 * footprint);
+    EXPECT_LE(std::stod(area->value), footprint * 1.01);
+}
+
+TEST(IfcModel, FzkRoomsHaveLongNamesAndStoreys) {
+    const IfcModel model = loadIfcModel(test::sharedData("ifc/AC14-FZK-Haus.ifc"));
+    std::set<std::string> rooms;
+    for (const MeshPart& p : model.mesh.parts) {
+        if (p.type != "IfcSpace") continue;
+        rooms.insert(p.longName);
+        EXPECT_FALSE(p.storey.empty()) << p.longName;
+    }
+    EXPECT_TRUE(rooms.count("Wohnen"));
+    EXPECT_TRUE(rooms.count("Flur"));
+}

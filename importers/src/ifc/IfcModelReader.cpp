@@ -38,6 +38,7 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/IfcModel.hpp"
+#include "ifc/IfcSemantics.hpp"
 #include "ifc/IfcText.hpp"
 #include "ifc/StepHeader.hpp"
 
@@ -325,6 +326,7 @@ IfcModel loadIfcModel(const fs::path& file, const IfcReadOptions& options) {
     out.schema = header.schema;
     out.metresPerUnit = model->getUnitConverter()->getLengthInMeterFactor();
     out.lengthUnit = lengthUnitName(project);
+    const ifc::ProjectUnits units = ifc::projectUnits(project, out.metresPerUnit);
 
     // Storeys, lowest first: parts are grouped by them, so Mesh::storeys() lists them bottom-up.
     std::vector<std::pair<shared_ptr<IfcBuildingStorey>, double>> storeys;
@@ -371,6 +373,13 @@ IfcModel loadIfcModel(const fs::path& file, const IfcReadOptions& options) {
         }
         // Rooms are kept for lists, clipping and framing, not drawn over the building.
         part.visible = !dynamic_pointer_cast<IfcSpace>(product);
+        ifc::describeProduct(*product, units, part);
+        if (!geometry.coloured) {
+            if (const auto colour = ifc::materialColour(*product)) {
+                part.colour = *colour;
+                std::fill(geometry.colours.begin(), geometry.colours.end(), *colour);
+            }
+        }
         parts.push_back(std::move(geometry));
     }
     std::stable_sort(parts.begin(), parts.end(),

@@ -11,6 +11,23 @@
 
 namespace bauvox {
 
+/// One value of a part's property or quantity set: "IsExternal" = "true", "NetVolume" = "2.34" m³.
+struct MeshProperty {
+    std::string name;
+    /// The value as text: numbers in @ref unit (lengths, areas and volumes converted to metres),
+    /// booleans "true"/"false", labels as written.
+    std::string value;
+    /// SI unit symbol ("m", "m²", "m³", "kg", "s") or the file's own unit name; empty for none.
+    std::string unit;
+};
+
+/// A named group of properties: an IFC property set ("Pset_WallCommon") or quantity set
+/// ("Qto_WallBaseQuantities", "BaseQuantities").
+struct MeshPropertySet {
+    std::string name;
+    std::vector<MeshProperty> properties;
+};
+
 /// One named element of a building model: a wall, a slab, a window, the person in the sample room.
 /// Its triangles are the index range [firstIndex, firstIndex + indexCount) of Mesh::indices.
 struct MeshPart {
@@ -27,8 +44,22 @@ struct MeshPart {
     glm::vec4 colour{0.8f, 0.8f, 0.8f, 1.0f};
     std::uint32_t firstIndex = 0;
     std::uint32_t indexCount = 0;
-    /// Hidden parts are neither drawn nor end rays.
+    /// Hidden parts are neither drawn nor end rays. IFC rooms (IfcSpace) start hidden.
     bool visible = true;
+
+    // What an IFC model says about the element (empty for other formats).
+    /// IFC ObjectType: the user's type name ("Basic Wall:Exterior - 300mm").
+    std::string objectType;
+    /// IFC PredefinedType ("SOLIDWALL", "FLOOR", "WINDOW"); empty when unset or NOTDEFINED.
+    std::string predefinedType;
+    /// IFC LongName of spatial elements: a room's name beside its number ("Kitchen").
+    std::string longName;
+    /// Names of the element's materials, layers in order, each once.
+    std::vector<std::string> materials;
+    /// Property sets (IfcPropertySet), the element's own and its type's.
+    std::vector<MeshPropertySet> propertySets;
+    /// Quantity sets (IfcElementQuantity); lengths, areas and volumes in metres.
+    std::vector<MeshPropertySet> quantitySets;
 };
 
 /// The building model: an indexed triangle soup in building coordinates (metres, Z up) with one
