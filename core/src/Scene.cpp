@@ -3,7 +3,8 @@
 namespace bauvox {
 
 bool partMatches(const MeshPart& part, const std::string& pattern) noexcept {
-    return pattern == part.id || pattern == part.name || (!part.type.empty() && pattern == part.type);
+    return pattern == part.id || pattern == part.name || (!part.type.empty() && pattern == part.type) ||
+           (!part.storey.empty() && pattern == part.storey);
 }
 
 bool clipAppliesToLayer(const std::vector<std::string>& layers, const std::string& layerName) noexcept {

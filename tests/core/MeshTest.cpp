@@ -80,3 +80,13 @@ TEST(Mesh, HiddenPartPatternsMatchIdNameOrType) {
     EXPECT_TRUE(partMatches(p, "IfcWallStandardCase"));
     EXPECT_FALSE(partMatches(p, "IfcWall"));
 }
+
+TEST(Mesh, HiddenPartPatternsMatchAWholeStorey) {
+    MeshPart p;
+    p.name = "Wand-Ext-ERDG-1";
+    p.id = "3rPX_Juz59peXXY6wDJl18";
+    EXPECT_FALSE(partMatches(p, "0. Erdgeschoss"));
+    p.storey = "0. Erdgeschoss";
+    EXPECT_TRUE(partMatches(p, "0. Erdgeschoss"));
+    EXPECT_FALSE(partMatches(p, "1. Dachgeschoss"));
+}

@@ -233,7 +233,8 @@ struct SceneData {
     std::vector<std::shared_ptr<const Volume>> volumes;
 };
 
-/// True if a mesh part matches a hidden-part pattern: equal to its id, name or IFC type.
+/// True if a mesh part matches a hidden-part pattern: equal to its id (IFC GlobalId), name, IFC
+/// class or storey name.
 bool partMatches(const MeshPart& part, const std::string& pattern) noexcept;
 
 /// True if a clip's layer list names @p layerName or "*".
