@@ -15,6 +15,7 @@
 #include "ProgressBar.hpp"
 #include "VolumeSelection.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/importers/IfcModel.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/PointCloudReader.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
@@ -30,7 +31,8 @@ constexpr const char* kInfoHelp = R"(usage: bauvox info FILE [--json] [--dataset
 
 Says what a file holds: a volume (dims, spacing, origin, scalar type, value range, time steps, and
 the grids / datasets / arrays to choose from), a point cloud (count, bounds, fields), a building
-model (parts, triangles, bounds, storeys) or an HDF5 tree without a volume.
+model (parts, triangles, bounds, storeys; for IFC also schema, units, classes and rooms) or an
+HDF5 tree without a volume.
 
   --json              print one JSON object (stable keys; see docs/formats.md)
   --dataset PATH      HDF5: the dataset (or numbered series group) to describe
@@ -186,6 +188,49 @@ json describeMesh(const fs::path& file, const InfoRequest& request) {
     return j;
 }
 
+/// IFC models: the mesh keys plus what the file says about the building (docs/formats.md).
+json describeIfc(const fs::path& file, const InfoRequest& request) {
+    if (!request.selection.empty()) throw UsageError("--dataset, --grid and --array apply to volume files");
+    const importers::IfcModel model = importers::loadIfcModel(file, {.progress = request.progress});
+    const Mesh& mesh = model.mesh;
+    json j;
+    j["kind"] = "mesh";
+    j["format"] = "ifc";
+    j["schema"] = model.schema;
+    j["length_unit"] = model.lengthUnit;
+    j["metres_per_unit"] = model.metresPerUnit;
+    j["parts"] = mesh.parts.size();
+    j["triangles"] = mesh.triangleCount();
+    j["vertices"] = mesh.positions.size();
+    j["bounds"] = boxJson(mesh.allBounds());
+    json storeys = json::array(), elevations = json::array();
+    for (const importers::IfcStorey& s : model.storeys) {
+        storeys.push_back(s.name);
+        elevations.push_back(numberOrNull(s.elevation));
+    }
+    j["storeys"] = storeys;
+    j["storey_elevations"] = elevations;
+    json classes = json::object();
+    for (const MeshPart& p : mesh.parts) classes[p.type] = classes.value(p.type, 0) + 1;
+    j["classes"] = classes;
+    json spaces = json::array();
+    for (const MeshPart& p : mesh.parts) {
+        if (p.type != "IfcSpace") continue;
+        Box3 box;
+        for (std::uint32_t i = p.firstIndex; i < p.firstIndex + p.indexCount; ++i) box.extend(glm::dvec3(mesh.positions[mesh.indices[i]]));
+        spaces.push_back({{"name", p.name}, {"long_name", p.longName}, {"storey", p.storey}, {"bounds", boxJson(box)}});
+    }
+    j["spaces"] = spaces;
+    j["failed_products"] = model.failedProducts;
+    if (model.messageCount > 0) {
+        // The reasons go to stderr, so --json stays one object on stdout.
+        std::fprintf(stderr, "bauvox: warning: %s: IFC++ reported %zu problems; the first:\n", file.string().c_str(),
+                     model.messageCount);
+        for (std::size_t i = 0; i < model.messages.size() && i < 5; ++i) std::fprintf(stderr, "  %s\n", model.messages[i].c_str());
+    }
+    return j;
+}
+
 json describePoints(const fs::path& file, const InfoRequest& request) {
     if (!request.selection.empty()) throw UsageError("--dataset, --grid and --array apply to volume files");
     return json::parse(importers::pointCloudInfoJson(importers::describePointCloud(file)));
@@ -205,6 +250,7 @@ struct InfoKind {
 constexpr InfoKind kKinds[] = {
     {acceptsVolume, describeVolume},
     {importers::hasPointCloudExtension, describePoints},
+    {importers::isIfcFile, describeIfc},
     {importers::isMeshFile, describeMesh},
 };
 
@@ -252,7 +298,7 @@ int runInfo(std::vector<std::string> raw) {
     std::error_code ec;
     if (!fs::exists(file, ec)) throw FileError(file, "no such file");
     throw FileError(file, "not a file bauvox reads (volumes: " + importers::supportedVolumeExtensions() +
-                              "; point clouds: .pcd .ply .las .xyz .csv .txt .pts .asc; building models: whatever Assimp reads, e.g. .ifc, .obj, .gltf)");
+                              "; point clouds: .pcd .ply .las .xyz .csv .txt .pts .asc; building models: .ifc (IFC2X3, IFC4) and whatever Assimp reads, e.g. .obj, .gltf)");
 }
 
 }  // namespace bauvox::app

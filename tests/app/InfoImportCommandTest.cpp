@@ -241,3 +241,40 @@ TEST(ImportCommand, AnImportedCfdVolumeRendersInsideAScene) {
     EXPECT_GT(saturation(with, 48, 36), 60);
     EXPECT_LT(saturation(without, 48, 36), 5);
 }
+
+TEST(InfoCommand, DescribesIfcModelsWithSchemaUnitsClassesAndRooms) {
+    const json house = infoJson(test::sharedData("ifc/IfcOpenHouse_IFC4.ifc"));
+    EXPECT_EQ(house["kind"], "mesh");
+    EXPECT_EQ(house["format"], "ifc");
+    EXPECT_EQ(house["schema"], "IFC4");
+    EXPECT_EQ(house["length_unit"], "MILLIMETRE");
+    EXPECT_DOUBLE_EQ(house["metres_per_unit"].get<double>(), 0.001);
+    EXPECT_EQ(house["classes"]["IfcWallStandardCase"], 4);
+    int sum = 0;
+    for (const auto& [type, n] : house["classes"].items()) sum += n.get<int>();
+    EXPECT_EQ(sum, house["parts"].get<int>());
+    EXPECT_EQ(house["failed_products"], 0);
+
+    const json office = infoJson(test::sharedData("ifc/Office_A_20110811.ifc"));
+    EXPECT_EQ(office["schema"], "IFC2X3");
+    EXPECT_EQ(office["storeys"], json::array({"Level 1", "Level 2", "Roof"}));
+    ASSERT_EQ(office["spaces"].size(), 99u);
+    EXPECT_EQ(office["classes"]["IfcSpace"], 99);
+    bool openOffice = false;
+    for (const json& s : office["spaces"]) {
+        EXPECT_FALSE(s["storey"].get<std::string>().empty());
+        ASSERT_EQ(s["bounds"].size(), 2u);
+        openOffice = openOffice || (s["name"] == "203" && s["long_name"] == "OPEN OFFICE" && s["storey"] == "Level 2");
+    }
+    EXPECT_TRUE(openOffice);
+}
+
+TEST(InfoCommand, BrokenIfcFilesFailWithTheFileAndTheReason) {
+    test::TempDir dir;
+    const std::string house = test::readFile(test::sharedData("ifc/IfcOpenHouse_IFC4.ifc"));
+    const fs::path half = test::writeFile(dir / "half.ifc", house.substr(0, house.size() / 2));
+    const auto r = test::runBauvox({"info", half.string(), "--json"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("bauvox: error: " + half.string() + ": truncated"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+}
