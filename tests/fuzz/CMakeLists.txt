@@ -9,7 +9,8 @@ set(harnesses
     vti FuzzVti
     raw_sidecar FuzzRawSidecar
     hdf5 FuzzHdf5
-    vdb FuzzVdb)
+    vdb FuzzVdb
+    ifc FuzzIfc)
 set(fuzz_targets)
 list(LENGTH harnesses count)
 math(EXPR last "${count} - 1")

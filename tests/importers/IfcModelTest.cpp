@@ -247,6 +247,24 @@ TEST(IfcModel, BadFilesGiveFileErrorsNamingTheFile) {
                     "no IfcProject");
 }
 
+// IFC++ dereferences an opening's ObjectPlacement unchecked (found by fuzzing: a placement
+// reference of the wrong type); such an opening is left uncut and reported instead.
+TEST(IfcModel, OpeningWithoutPlacementIsReportedNotCut) {
+    test::TempDir dir;
+    std::string house = test::readFile(test::sharedData("ifc/IfcOpenHouse_IFC4.ifc"));
+    const std::string opening = "#119=IFCOPENINGELEMENT('2SFAmcP6j7ngFXHkheLGEs',#5,$,$,$,#118,";
+    const std::size_t at = house.find(opening);
+    ASSERT_NE(at, std::string::npos);
+    // ObjectPlacement #118 -> $ (spliced, not replace(): GCC 12 warns falsely on that, -Wrestrict)
+    house = house.substr(0, at + opening.size() - 5) + "$" + house.substr(at + opening.size() - 1);
+    const IfcModel model = loadIfcModel(test::writeFile(dir / "opening-without-placement.ifc", house));
+    EXPECT_GT(model.mesh.parts.size(), 10u);
+    const bool reported = std::any_of(model.messages.begin(), model.messages.end(), [](const std::string& m) {
+        return m.find("#119: opening without an ObjectPlacement: not cut") != std::string::npos;
+    });
+    EXPECT_TRUE(reported);
+}
+
 // Cut anywhere inside the DATA section and closed again, or with references broken, a file
 // either still gives a model (what survived) or a FileError; IFC++ must never take the process down.
 TEST(IfcModel, CutAndCorruptedDataSectionsAreSurvived) {

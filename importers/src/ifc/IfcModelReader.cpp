@@ -15,6 +15,7 @@
 #include <ifcpp/IFC4/include/IfcBuildingStorey.h>
 #include <ifcpp/IFC4/include/IfcConversionBasedUnit.h>
 #include <ifcpp/IFC4/include/IfcElement.h>
+#include <ifcpp/IFC4/include/IfcFeatureElementSubtraction.h>
 #include <ifcpp/IFC4/include/IfcGloballyUniqueId.h>
 #include <ifcpp/IFC4/include/IfcLabel.h>
 #include <ifcpp/IFC4/include/IfcLengthMeasure.h>
@@ -174,6 +175,24 @@ struct PartGeometry {
 };
 
 /// Appends one carve face (a planar polygon, possibly concave after the CSG) as triangles.
+/// Works around an IFC++ crash: RepresentationConverter::subtractOpenings reads the opening's
+/// ObjectPlacement before testing it for null, so an opening without a placement (an optional
+/// attribute, or a reference of the wrong type, which IFC++ reads as null) dereferences null. Such
+/// an opening loses its representation (subtractOpenings skips openings without one), so it is not
+/// cut, and the log says so.
+void detachOpeningsWithoutPlacement(BuildingModel& model, MessageLog& log) {
+    for (const auto& [id, entity] : model.getMapIfcEntities()) {
+        const auto opening = dynamic_pointer_cast<IfcFeatureElementSubtraction>(entity);
+        if (!opening || opening->m_ObjectPlacement || !opening->m_Representation) continue;
+        opening->m_Representation.reset();
+        StatusCallback::Message m;
+        m.m_message_type = StatusCallback::MESSAGE_TYPE_WARNING;
+        m.m_message_text = L"opening without an ObjectPlacement: not cut";
+        m.m_entity = opening.get();
+        log.add(m);
+    }
+}
+
 void addFace(const carve::mesh::Face<3>& face, const carve::math::Matrix& toBuilding, const glm::vec4& colour,
              PartGeometry& out) {
     std::vector<glm::dvec3> corners;
@@ -311,6 +330,7 @@ IfcModel loadIfcModel(const fs::path& file, const IfcReadOptions& options) {
     if (!project) throw FileError(file, "cannot read model: no IfcProject");
     reportProgress(options.progress, 0.4, "IFC geometry");
 
+    detachOpeningsWithoutPlacement(*model, log);
     GeometryConverter converter(model);
     converter.setMessageCallBack(&log, &MessageLog::receive);
     try {
@@ -387,8 +407,11 @@ IfcModel loadIfcModel(const fs::path& file, const IfcReadOptions& options) {
 
     std::uint64_t vertexCount = 0;
     for (const PartGeometry& g : parts) vertexCount += g.positions.size();
-    if (vertexCount == 0) throw FileError(file, "model contains no triangles (" + std::to_string(out.failedProducts) +
-                                                    " products with geometry IFC++ could not convert)");
+    if (vertexCount == 0) {
+        throw FileError(file, out.failedProducts == 0 ? std::string("model contains no triangles")
+                                                      : "model contains no triangles (" + std::to_string(out.failedProducts) +
+                                                            " products with geometry IFC++ could not convert)");
+    }
     if (vertexCount > std::numeric_limits<std::uint32_t>::max()) {
         throw FileError(file, "model has more than 4 billion vertices");
     }
