@@ -265,6 +265,23 @@ TEST(IfcModel, OpeningWithoutPlacementIsReportedNotCut) {
     EXPECT_TRUE(reported);
 }
 
+// IFC++ also reads a polyline's first point unchecked (found by fuzzing): a point reference of the
+// wrong type (here the axis representation #287) is dropped and reported.
+TEST(IfcModel, PolylinePointOfTheWrongTypeIsDropped) {
+    test::TempDir dir;
+    std::string house = test::readFile(test::sharedData("ifc/IfcOpenHouse_IFC4.ifc"));
+    const std::string polyline = "#290=IFCPOLYLINE((#288,#289));";
+    const std::size_t at = house.find(polyline);
+    ASSERT_NE(at, std::string::npos);
+    house = house.substr(0, at) + "#290=IFCPOLYLINE((#287,#289));" + house.substr(at + polyline.size());
+    const IfcModel model = loadIfcModel(test::writeFile(dir / "polyline-wrong-point.ifc", house));
+    EXPECT_GT(model.mesh.parts.size(), 10u);
+    const bool reported = std::any_of(model.messages.begin(), model.messages.end(), [](const std::string& m) {
+        return m.find("#290: polyline point missing") != std::string::npos;
+    });
+    EXPECT_TRUE(reported);
+}
+
 // Cut anywhere inside the DATA section and closed again, or with references broken, a file
 // either still gives a model (what survived) or a FileError; IFC++ must never take the process down.
 TEST(IfcModel, CutAndCorruptedDataSectionsAreSurvived) {

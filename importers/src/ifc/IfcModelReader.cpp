@@ -19,6 +19,7 @@
 #include <ifcpp/IFC4/include/IfcGloballyUniqueId.h>
 #include <ifcpp/IFC4/include/IfcLabel.h>
 #include <ifcpp/IFC4/include/IfcLengthMeasure.h>
+#include <ifcpp/IFC4/include/IfcPolyline.h>
 #include <ifcpp/IFC4/include/IfcProduct.h>
 #include <ifcpp/IFC4/include/IfcProject.h>
 #include <ifcpp/IFC4/include/IfcRelAggregates.h>
@@ -175,21 +176,38 @@ struct PartGeometry {
 };
 
 /// Appends one carve face (a planar polygon, possibly concave after the CSG) as triangles.
-/// Works around an IFC++ crash: RepresentationConverter::subtractOpenings reads the opening's
-/// ObjectPlacement before testing it for null, so an opening without a placement (an optional
-/// attribute, or a reference of the wrong type, which IFC++ reads as null) dereferences null. Such
-/// an opening loses its representation (subtractOpenings skips openings without one), so it is not
-/// cut, and the log says so.
-void detachOpeningsWithoutPlacement(BuildingModel& model, MessageLog& log) {
+void warn(MessageLog& log, BuildingEntity* entity, const wchar_t* text) {
+    StatusCallback::Message m;
+    m.m_message_type = StatusCallback::MESSAGE_TYPE_WARNING;
+    m.m_message_text = text;
+    m.m_entity = entity;
+    log.add(m);
+}
+
+/// Works around IFC++ crashes found by fuzzing (docs/fuzzing.md). IFC++ reads a reference to a
+/// missing entity or one of the wrong type as null, and some of its converters dereference such
+/// nulls unchecked:
+/// - RepresentationConverter::subtractOpenings reads an opening's ObjectPlacement before testing
+///   it (an optional attribute, so even a valid file can do this). Such an opening loses its
+///   representation (subtractOpenings skips those): it is not cut.
+/// - CurveConverter::convertIfcCurve reads an IfcPolyline's first point unchecked. Null points
+///   are dropped from the polyline.
+/// Each repair is reported in the log.
+void repairForIfcPlusPlus(BuildingModel& model, MessageLog& log) {
     for (const auto& [id, entity] : model.getMapIfcEntities()) {
-        const auto opening = dynamic_pointer_cast<IfcFeatureElementSubtraction>(entity);
-        if (!opening || opening->m_ObjectPlacement || !opening->m_Representation) continue;
-        opening->m_Representation.reset();
-        StatusCallback::Message m;
-        m.m_message_type = StatusCallback::MESSAGE_TYPE_WARNING;
-        m.m_message_text = L"opening without an ObjectPlacement: not cut";
-        m.m_entity = opening.get();
-        log.add(m);
+        if (const auto opening = dynamic_pointer_cast<IfcFeatureElementSubtraction>(entity)) {
+            if (!opening->m_ObjectPlacement && opening->m_Representation) {
+                opening->m_Representation.reset();
+                warn(log, opening.get(), L"opening without an ObjectPlacement: not cut");
+            }
+        } else if (const auto polyline = dynamic_pointer_cast<IfcPolyline>(entity)) {
+            auto& points = polyline->m_Points;
+            const auto kept = std::remove(points.begin(), points.end(), nullptr);
+            if (kept != points.end()) {
+                points.erase(kept, points.end());
+                warn(log, polyline.get(), L"polyline point missing or not an IfcCartesianPoint: dropped");
+            }
+        }
     }
 }
 
@@ -321,6 +339,8 @@ IfcModel loadIfcModel(const fs::path& file, const IfcReadOptions& options) {
         throw LimitError(file.string() + ": out of memory while parsing the IFC model");
     } catch (const std::exception& e) {
         throw FileError(file, std::string("cannot read model: ") + e.what());
+    } catch (...) {
+        throw FileError(file, "cannot read model: IFC++ failed without saying why");
     }
     content = std::string();  // the text is no longer needed; the entities are
     if (model->getMapIfcEntities().empty()) {
@@ -330,7 +350,7 @@ IfcModel loadIfcModel(const fs::path& file, const IfcReadOptions& options) {
     if (!project) throw FileError(file, "cannot read model: no IfcProject");
     reportProgress(options.progress, 0.4, "IFC geometry");
 
-    detachOpeningsWithoutPlacement(*model, log);
+    repairForIfcPlusPlus(*model, log);
     GeometryConverter converter(model);
     converter.setMessageCallBack(&log, &MessageLog::receive);
     try {
@@ -339,6 +359,10 @@ IfcModel loadIfcModel(const fs::path& file, const IfcReadOptions& options) {
         throw LimitError(file.string() + ": out of memory while converting the IFC geometry");
     } catch (const std::exception& e) {
         throw FileError(file, std::string("cannot convert the IFC geometry: ") + e.what());
+    } catch (const carve::exception& e) {  // carve's exceptions are not std::exceptions
+        throw FileError(file, "cannot convert the IFC geometry: " + e.str());
+    } catch (...) {
+        throw FileError(file, "cannot convert the IFC geometry: IFC++ failed without saying why");
     }
     reportProgress(options.progress, 0.9, "IFC parts");
 
