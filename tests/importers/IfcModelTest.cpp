@@ -282,6 +282,24 @@ TEST(IfcModel, PolylinePointOfTheWrongTypeIsDropped) {
     EXPECT_TRUE(reported);
 }
 
+// And an opening's representations unchecked (found by fuzzing): opening #311's shape names itself
+// instead of its IfcShapeRepresentation #291.
+TEST(IfcModel, OpeningRepresentationOfTheWrongTypeIsDropped) {
+    test::TempDir dir;
+    std::string house = test::readFile(test::sharedData("ifc/IfcOpenHouse_IFC4.ifc"));
+    const std::string shape = "#292=IFCPRODUCTDEFINITIONSHAPE($,$,(#291));";
+    const std::size_t at = house.find(shape);
+    ASSERT_NE(at, std::string::npos);
+    ASSERT_NE(house.find("IFCOPENINGELEMENT('1RBjKX3ZvFfwXeqVcf3G6M',#5,$,$,$,#310,#292,"), std::string::npos);
+    house = house.substr(0, at) + "#292=IFCPRODUCTDEFINITIONSHAPE($,$,(#292));" + house.substr(at + shape.size());
+    const IfcModel model = loadIfcModel(test::writeFile(dir / "opening-wrong-representation.ifc", house));
+    EXPECT_GT(model.mesh.parts.size(), 10u);
+    const bool reported = std::any_of(model.messages.begin(), model.messages.end(), [](const std::string& m) {
+        return m.find("#292: representation missing") != std::string::npos;
+    });
+    EXPECT_TRUE(reported);
+}
+
 // Cut anywhere inside the DATA section and closed again, or with references broken, a file
 // either still gives a model (what survived) or a FileError; IFC++ must never take the process down.
 TEST(IfcModel, CutAndCorruptedDataSectionsAreSurvived) {

@@ -21,6 +21,7 @@
 #include <ifcpp/IFC4/include/IfcLengthMeasure.h>
 #include <ifcpp/IFC4/include/IfcPolyline.h>
 #include <ifcpp/IFC4/include/IfcProduct.h>
+#include <ifcpp/IFC4/include/IfcProductRepresentation.h>
 #include <ifcpp/IFC4/include/IfcProject.h>
 #include <ifcpp/IFC4/include/IfcRelAggregates.h>
 #include <ifcpp/IFC4/include/IfcRelContainedInSpatialStructure.h>
@@ -192,6 +193,8 @@ void warn(MessageLog& log, BuildingEntity* entity, const wchar_t* text) {
 ///   representation (subtractOpenings skips those): it is not cut.
 /// - CurveConverter::convertIfcCurve reads an IfcPolyline's first point unchecked. Null points
 ///   are dropped from the polyline.
+/// - subtractOpenings converts each representation of an opening unchecked. Null representations
+///   are dropped from every product representation.
 /// Each repair is reported in the log.
 void repairForIfcPlusPlus(BuildingModel& model, MessageLog& log) {
     for (const auto& [id, entity] : model.getMapIfcEntities()) {
@@ -199,6 +202,13 @@ void repairForIfcPlusPlus(BuildingModel& model, MessageLog& log) {
             if (!opening->m_ObjectPlacement && opening->m_Representation) {
                 opening->m_Representation.reset();
                 warn(log, opening.get(), L"opening without an ObjectPlacement: not cut");
+            }
+        } else if (const auto shape = dynamic_pointer_cast<IfcProductRepresentation>(entity)) {
+            auto& representations = shape->m_Representations;
+            const auto kept = std::remove(representations.begin(), representations.end(), nullptr);
+            if (kept != representations.end()) {
+                representations.erase(kept, representations.end());
+                warn(log, shape.get(), L"representation missing or not an IfcRepresentation: dropped");
             }
         } else if (const auto polyline = dynamic_pointer_cast<IfcPolyline>(entity)) {
             auto& points = polyline->m_Points;
