@@ -50,6 +50,7 @@ bauvox_add_test(NAME importers_tests LABELS importers
         importers/FileKindTest.cpp
         importers/FluentCffFileTest.cpp
         importers/Hdf5FileTest.cpp
+        importers/IfcModelTest.cpp
         importers/MeshImporterTest.cpp
         importers/MetaImageFileTest.cpp
         importers/NrrdFileTest.cpp

@@ -20,6 +20,7 @@
 #include "bauvox/importers/FileKind.hpp"
 #include "bauvox/importers/GprMaxFile.hpp"
 #include "bauvox/importers/GprSurvey.hpp"
+#include "bauvox/importers/IfcModel.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/PointCloudReader.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
@@ -35,7 +36,7 @@ constexpr const char* kInfoHelp = R"(usage: bauvox info FILE [--json] [--dataset
 
 Says what a file holds: a volume (dims, spacing, origin, scalar type, value range, time steps, and
 the grids / datasets / arrays to choose from), a point cloud (count, bounds, fields), a building
-model (parts, triangles, bounds, storeys), an HDF5 tree without a volume, a georadar profile (GSSI
+model (parts, triangles, bounds, storeys; for IFC also schema, units, classes and rooms), an HDF5 tree without a volume, a georadar profile (GSSI
 DZT header and marks; gprMax receivers and components) or a georadar survey.json (its lines and
 the grid `bauvox import` would make of them; docs/georadar.md).
 
@@ -195,6 +196,49 @@ json describeMesh(const fs::path& file, const InfoRequest& request) {
     return j;
 }
 
+/// IFC models: the mesh keys plus what the file says about the building (docs/formats.md).
+json describeIfc(const fs::path& file, const InfoRequest& request) {
+    if (!request.selection.empty()) throw UsageError("--dataset, --grid and --array apply to volume files");
+    const importers::IfcModel model = importers::loadIfcModel(file, {.progress = request.progress});
+    const Mesh& mesh = model.mesh;
+    json j;
+    j["kind"] = "mesh";
+    j["format"] = "ifc";
+    j["schema"] = model.schema;
+    j["length_unit"] = model.lengthUnit;
+    j["metres_per_unit"] = model.metresPerUnit;
+    j["parts"] = mesh.parts.size();
+    j["triangles"] = mesh.triangleCount();
+    j["vertices"] = mesh.positions.size();
+    j["bounds"] = boxJson(mesh.allBounds());
+    json storeys = json::array(), elevations = json::array();
+    for (const importers::IfcStorey& s : model.storeys) {
+        storeys.push_back(s.name);
+        elevations.push_back(numberOrNull(s.elevation));
+    }
+    j["storeys"] = storeys;
+    j["storey_elevations"] = elevations;
+    json classes = json::object();
+    for (const MeshPart& p : mesh.parts) classes[p.type] = classes.value(p.type, 0) + 1;
+    j["classes"] = classes;
+    json spaces = json::array();
+    for (const MeshPart& p : mesh.parts) {
+        if (p.type != "IfcSpace") continue;
+        Box3 box;
+        for (std::uint32_t i = p.firstIndex; i < p.firstIndex + p.indexCount; ++i) box.extend(glm::dvec3(mesh.positions[mesh.indices[i]]));
+        spaces.push_back({{"name", p.name}, {"long_name", p.longName}, {"storey", p.storey}, {"bounds", boxJson(box)}});
+    }
+    j["spaces"] = spaces;
+    j["failed_products"] = model.failedProducts;
+    if (model.messageCount > 0) {
+        // The reasons go to stderr, so --json stays one object on stdout.
+        std::fprintf(stderr, "bauvox: warning: %s: IFC++ reported %zu problems; the first:\n", file.string().c_str(),
+                     model.messageCount);
+        for (std::size_t i = 0; i < model.messages.size() && i < 5; ++i) std::fprintf(stderr, "  %s\n", model.messages[i].c_str());
+    }
+    return j;
+}
+
 json describePoints(const fs::path& file) {
     return json::parse(importers::pointCloudInfoJson(importers::describePointCloud(file)));
 }
@@ -310,8 +354,8 @@ json describeFile(const fs::path& file, const importers::FileKind& kind, const I
         case FileKindId::Dzt: return describeDzt(file);
         case FileKindId::Volume: return describeVolume(file, request);
         case FileKindId::PointCloud: return describePoints(file);
-        case FileKindId::PlyMesh:
-        case FileKindId::BuildingModel: return describeMesh(file, request);
+        case FileKindId::PlyMesh: return describeMesh(file, request);
+        case FileKindId::BuildingModel: return importers::isIfcFile(file) ? describeIfc(file, request) : describeMesh(file, request);
     }
     throw std::logic_error("describeFile: unhandled file kind");
 }

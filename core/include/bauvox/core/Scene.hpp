@@ -241,7 +241,8 @@ struct SceneData {
     std::vector<std::optional<glm::dmat4>> placements;
 };
 
-/// True if a mesh part matches a hidden-part pattern: equal to its id, name or IFC type.
+/// True if a mesh part matches a hidden-part pattern: equal to its id (IFC GlobalId), name, IFC
+/// class or storey name.
 bool partMatches(const MeshPart& part, const std::string& pattern) noexcept;
 
 /// True if a clip's layer list names @p layerName or "*".
