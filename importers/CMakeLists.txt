@@ -42,6 +42,9 @@ add_library(bauvox_importers STATIC
     src/pointcloud/PointCloudReader.cpp
     src/pointcloud/PointCloudResampler.cpp
     src/pointcloud/TextPointReader.cpp
+    src/unstructured/CellGeometry.cpp
+    src/unstructured/UnstructuredMesh.cpp
+    src/unstructured/UnstructuredResampler.cpp
 )
 add_library(bauvox::importers ALIAS bauvox_importers)
 target_include_directories(bauvox_importers PUBLIC include PRIVATE src)

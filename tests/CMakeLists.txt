@@ -69,6 +69,12 @@ bauvox_add_test(NAME measurement_tests LABELS importers
         importers/SceneRegistrationTest.cpp
     LIBS bauvox::importers bauvox::registration hdf5::hdf5)
 
+# Unstructured meshes (closed-form resampling, VTK and OpenFOAM readers).
+bauvox_add_test(NAME unstructured_tests LABELS importers
+    SOURCES
+        importers/UnstructuredResamplerTest.cpp
+    LIBS bauvox::importers)
+
 bauvox_add_test(NAME samples_tests LABELS samples
     SOURCES
         samples/ConcreteSpecimenTest.cpp
