@@ -45,8 +45,15 @@ add_library(bauvox_importers STATIC
     src/unstructured/CellGeometry.cpp
     src/unstructured/UnstructuredMesh.cpp
     src/unstructured/UnstructuredResampler.cpp
+    src/vtk/UnstructuredImporters.cpp
+    src/vtk/VtkMeshReader.cpp
 )
 add_library(bauvox::importers ALIAS bauvox_importers)
+
+# VTK 9.1 reads unstructured and curvilinear grids and OpenFOAM cases, behind src/vtk/ only: its
+# common, data-model and IO modules (IOGeometry brings RenderingCore's data classes, no GL, no Qt).
+# (Found at the top level, before OpenVDB: see there.)
+# (Imported targets' include directories are SYSTEM: VTK's headers raise no warnings of ours.)
 target_include_directories(bauvox_importers PUBLIC include PRIVATE src)
 target_include_directories(bauvox_importers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(bauvox_importers PRIVATE ${PCL_DEFINITIONS})
@@ -54,4 +61,5 @@ target_compile_definitions(bauvox_importers PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(bauvox_importers
     PUBLIC bauvox::core
     PRIVATE bauvox::registration assimp::assimp OpenVDB::openvdb ${PCL_LIBRARIES} hdf5::hdf5 ZLIB::ZLIB
-            nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads bauvox_warnings)
+            nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads bauvox_warnings
+            VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOLegacy VTK::IOXML VTK::IOGeometry)

@@ -72,8 +72,13 @@ bauvox_add_test(NAME measurement_tests LABELS importers
 # Unstructured meshes (closed-form resampling, VTK and OpenFOAM readers).
 bauvox_add_test(NAME unstructured_tests LABELS importers
     SOURCES
+        importers/UnstructuredFileTest.cpp
         importers/UnstructuredResamplerTest.cpp
-    LIBS bauvox::importers)
+    LIBS bauvox::importers ZLIB::ZLIB)
+
+# Benchmark, not a test: VTK's reading beside the resampling time (docs/formats.md, performance.md).
+add_executable(unstructured_bench ${PROJECT_SOURCE_DIR}/bench/UnstructuredBench.cpp)
+target_link_libraries(unstructured_bench PRIVATE bauvox::importers bauvox_warnings)
 
 bauvox_add_test(NAME samples_tests LABELS samples
     SOURCES

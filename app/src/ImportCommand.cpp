@@ -36,6 +36,12 @@ MetaImage .mhd/.mha, legacy VTK .vtk, VTK XML ImageData .vti, raw + JSON sidecar
   --grid NAME            OpenVDB: the grid (default: the first)
   --array NAME           VTK: the point-data array, Fluent: the cell field; NAME[k] for one component
   --time K               only time step K (default: every step)
+meshes resampled onto a regular grid: legacy VTK UNSTRUCTURED_GRID and curvilinear STRUCTURED_GRID,
+.vtu .vts .pvtu .pvts, OpenFOAM cases (the case directory, its system/controlDict or a .foam file)
+  --array NAME           the point or cell field (NAME[k] one component, a vector alone its magnitude)
+  --spacing S            sample spacing (default: half the median cell size)
+  --interpolation M      cell (the containing cell's value) or point (from the cell's points);
+                         default: by where the field's values sit
 
 measurements, in their own local frame (register them with bauvox register or a scene layer's
 "registration"):
@@ -130,6 +136,11 @@ int runImport(std::vector<std::string> raw) {
     const auto name = args.option("name");
     const VolumeSelection selection = parseVolumeSelection(args);
     const auto time = args.option("time");
+    const auto spacing = args.option("spacing");
+    const auto interpolation = args.option("interpolation");
+    if (interpolation && *interpolation != "cell" && *interpolation != "point") {
+        throw UsageError("--interpolation is cell or point, got \"" + *interpolation + "\"");
+    }
     bool measurementOptions = false;
     importers::MeasurementImportOptions measurement = parseMeasurementOptions(args, measurementOptions);
     const fs::path input = args.positionals(1, "IN argument")[0];
@@ -156,7 +167,9 @@ int runImport(std::vector<std::string> raw) {
         if (measurementOptions) throw UsageError("point-cloud and georadar options do not apply to volume files");
         const importers::VolumeImporter& importer = importers::volumeImporterFor(input);
         const std::string part = selectionFor(importer, selection);
-        volume = importer.read(input, {.grid = part, .timeStep = timeStep, .progress = bar.callback(0.0, 0.6)});
+        volume = importer.read(input, {.grid = part, .timeStep = timeStep, .progress = bar.callback(0.0, 0.6),
+                                       .spacing = spacing ? parsePositive(*spacing, "--spacing") : 0.0,
+                                       .interpolation = interpolation.value_or("")});
         kind = importer.displayName();
     }
     if (name) volume->setName(*name);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string_view>
 
+#include "bauvox/importers/UnstructuredFile.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
 
 namespace bauvox::importers::detail {
@@ -18,6 +19,18 @@ const VolumeImporter& metaImageImporter();
 const VolumeImporter& vtkLegacyImporter();
 const VolumeImporter& vtiImporter();
 const VolumeImporter& rawImporter();
+const VolumeImporter& vtuImporter();
+const VolumeImporter& vtsImporter();
+const VolumeImporter& pvtuImporter();
+const VolumeImporter& pvtsImporter();
+const VolumeImporter& openFoamImporter();
+
+/// The registry's common options as the unstructured reader's. @throws FileError for an unknown
+/// interpolation name.
+UnstructuredVolumeOptions unstructuredVolumeOptions(const std::filesystem::path& file, const VolumeReadOptions& options);
+
+/// True if @p file is a legacy VTK file whose DATASET is UNSTRUCTURED_GRID (read as a mesh).
+bool isLegacyUnstructuredGrid(const std::filesystem::path& file);
 
 /// For formats that hold one volume of one time step: a selection or a time step other than 0 is
 /// an error naming the file. @throws FileError.

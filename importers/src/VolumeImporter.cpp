@@ -24,13 +24,19 @@ std::span<const VolumeImporter* const> volumeImporters() {
     // Sniffing order: strong binary signatures first, then the text formats, then the raw sidecar
     // (a JSON file) last.
     // Fluent CFF files are HDF5 files with a known structure: checked before plain HDF5.
-    static const std::array<const VolumeImporter*, 8> importers{
+    // VTK XML meshes (checked by their exact type) before ImageData, which takes any <VTKFile>.
+    static const std::array<const VolumeImporter*, 13> importers{
         &detail::vdbImporter(),       &detail::fluentImporter(),    &detail::hdf5Importer(), &detail::nrrdImporter(),
-        &detail::vtkLegacyImporter(), &detail::vtiImporter(),       &detail::metaImageImporter(), &detail::rawImporter()};
+        &detail::vtkLegacyImporter(), &detail::vtuImporter(),       &detail::vtsImporter(),  &detail::pvtuImporter(),
+        &detail::pvtsImporter(),      &detail::vtiImporter(),       &detail::metaImageImporter(), &detail::rawImporter(),
+        &detail::openFoamImporter()};
     return importers;
 }
 
 const VolumeImporter* findVolumeImporter(const fs::path& file) {
+    for (const VolumeImporter* importer : volumeImporters()) {
+        if (importer->claimsPath(file)) return importer;
+    }
     io::InputFile in(file);
     if (in.size() == 0) throw FileError(file, "file is empty");
     const std::string head = in.head(kSniffBytes);

@@ -114,7 +114,7 @@ public:
                 vtk_.dataset = delimited::lowerCase(w[1]);
                 if (vtk_.dataset != "structured_points" && vtk_.dataset != "structured_grid" && vtk_.dataset != "rectilinear_grid") {
                     throw FileError(file_, "DATASET " + std::string(w[1]) +
-                                               " is not a grid bauvox reads (STRUCTURED_POINTS, STRUCTURED_GRID, RECTILINEAR_GRID)");
+                                               " is not a grid bauvox reads (STRUCTURED_POINTS, STRUCTURED_GRID, RECTILINEAR_GRID, UNSTRUCTURED_GRID)");
                 }
             } else if (key == "dimensions") {
                 need(w, 4, "DIMENSIONS nx ny nz");
@@ -316,7 +316,18 @@ std::vector<double> decodeReduced(const fs::path& file, std::string_view text, b
 
 LegacyFile parseFile(const fs::path& file, std::string_view text) { return LegacyParser(file, text).parse(); }
 
+/// The unstructured path for grids this reader does not resample itself.
+std::shared_ptr<Volume> readAsMesh(const fs::path& file, const VtkReadOptions& options) {
+    VolumeReadOptions common;
+    common.grid = options.array;
+    common.progress = options.progress;
+    common.spacing = options.meshSpacing;
+    common.interpolation = options.meshInterpolation;
+    return readUnstructuredVolume(file, detail::unstructuredVolumeOptions(file, common));
+}
+
 std::shared_ptr<Volume> readLegacy(const fs::path& file, const VtkReadOptions& options) {
+    if (detail::isLegacyUnstructuredGrid(file)) return readAsMesh(file, options);
     const MappedFile mapped(file);
     const std::string_view text = mapped.text();
     reportProgress(options.progress, 0.0, "reading");
@@ -354,7 +365,8 @@ std::shared_ptr<Volume> readLegacy(const fs::path& file, const VtkReadOptions& o
                 coords[a][static_cast<std::size_t>(i)] = p[static_cast<std::size_t>(3 * node + a)];
             }
         }
-        // Axis-aligned: x depends on i only, y on j only, z on k only.
+        // Axis-aligned: x depends on i only, y on j only, z on k only; else a curvilinear mesh.
+        bool aligned = true;
         std::array<double, 3> tolerance;
         for (std::size_t a = 0; a < 3; ++a) tolerance[a] = 1e-5 * std::max(std::abs(coords[a].back() - coords[a].front()), 1e-9);
         for (std::uint64_t k = 0; k < dims[2]; ++k) {
@@ -363,15 +375,12 @@ std::shared_ptr<Volume> readLegacy(const fs::path& file, const VtkReadOptions& o
                     const std::size_t node = static_cast<std::size_t>(i + dims[0] * (j + dims[1] * k));
                     const std::array<std::uint64_t, 3> ijk{i, j, k};
                     for (std::size_t a = 0; a < 3; ++a) {
-                        if (!(std::abs(p[3 * node + a] - coords[a][static_cast<std::size_t>(ijk[a])]) <= tolerance[a])) {
-                            throw FileError(file, "STRUCTURED_GRID is not axis-aligned (point " + std::to_string(i) + ", " +
-                                                      std::to_string(j) + ", " + std::to_string(k) +
-                                                      " is off its grid line); only axis-aligned grids are supported");
-                        }
+                        aligned = aligned && std::abs(p[3 * node + a] - coords[a][static_cast<std::size_t>(ijk[a])]) <= tolerance[a];
                     }
                 }
             }
         }
+        if (!aligned) return readAsMesh(file, options);
     } else if (vtk.dataset == "rectilinear_grid") {
         for (std::size_t a = 0; a < 3; ++a) {
             const char axis = static_cast<char>('X' + a);
@@ -427,7 +436,8 @@ public:
     std::string_view signatureDescription() const noexcept override { return "does not start with \"# vtk DataFile Version\""; }
     std::shared_ptr<Volume> read(const fs::path& file, const VolumeReadOptions& options) const override {
         if (options.timeStep && *options.timeStep != 0) throw FileError(file, "a legacy VTK file has one time step; step " + std::to_string(*options.timeStep) + " does not exist");
-        return readVtkLegacy(file, {.array = options.grid, .maxUpsampling = 4, .progress = options.progress});
+        return readVtkLegacy(file, {.array = options.grid, .maxUpsampling = 4, .progress = options.progress,
+                                    .meshSpacing = options.spacing, .meshInterpolation = options.interpolation});
     }
     VolumeFileContents contents(const fs::path& file) const override {
         VolumeFileContents c;
@@ -448,8 +458,15 @@ std::shared_ptr<Volume> readVtkLegacy(const fs::path& file, const VtkReadOptions
 namespace detail {
 std::vector<VtkArrayInfo> listLegacyArrays(const fs::path& file) {
     return io::namingLimits(file, [&] {
-        const MappedFile mapped(file);
         std::vector<VtkArrayInfo> out;
+        if (isLegacyUnstructuredGrid(file)) {
+            // The mesh's fields, cell data first (UnstructuredImporters' list).
+            for (const UnstructuredField& f : readUnstructuredMesh(file).fields) {
+                out.push_back({f.name, "float32", f.components, f.location == FieldLocation::Cell ? "cell_data" : "point_data"});
+            }
+            return out;
+        }
+        const MappedFile mapped(file);
         for (const LegacyArray& a : parseFile(file, mapped.text()).pointArrays) out.push_back(a.info);
         return out;
     });

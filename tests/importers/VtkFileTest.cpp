@@ -178,7 +178,7 @@ TEST(VtkLegacyFile, EveryBadInputGivesAClearError) {
         {"missing.vtk", head + "SCALARS s float\n" + std::string(96, '\0'), "no point-data array named \"nope\" (arrays: s)"},
         {"polydata.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\n", "DATASET POLYDATA is not a grid"},
         {"mode.vtk", "# vtk DataFile Version 3.0\nt\nHEX\n", "line 3 must be ASCII or BINARY"},
-        {"curvy.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_GRID\nDIMENSIONS 2 2 1\nPOINTS 4 float\n0 0 0 1 0 0 0 1 0 1.5 1 0\nPOINT_DATA 4\nSCALARS s float\n1 2 3 4\n", "not axis-aligned"},
+        {"curvy.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_GRID\nDIMENSIONS 2 2 1\nPOINTS 4 float\n0 0 0 1 0 0 0 1 0 1.5 1 0\nPOINT_DATA 4\nSCALARS s float\nLOOKUP_TABLE default\n1 2 3 4\n", "no 3-D cells"},
         {"cells.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nCELL_DATA 1\nSCALARS s float\n1\n", "holds only cell data"},
         {"keyword.vtk", head + "FROBNICATE 3\n", "unsupported keyword \"FROBNICATE\""},
     };

@@ -18,8 +18,10 @@ namespace bauvox::importers::detail {
 namespace {
 
 /// Parametric tolerance: samples this far outside a cell (relative to its size) still count as in
-/// it, so samples on shared and outer faces are never lost to rounding.
-constexpr double kTolerance = 1e-9;
+/// it, so samples on shared and outer faces are never lost to rounding, including the rounding of
+/// coordinates stored as float32 (most VTK files): 6e-8 relative to the coordinate, which is many
+/// cell sizes from the origin.
+constexpr double kTolerance = 1e-6;
 
 double det(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) { return glm::dot(a, glm::cross(b, c)); }
 
@@ -111,7 +113,7 @@ CellGeometry::CellGeometry(const UnstructuredMesh& mesh)
     for (std::uint64_t c = 0; c < mesh.cellCount(); ++c) {
         Box3 box;
         for (std::uint64_t i = mesh.cellOffsets[c]; i < mesh.cellOffsets[c + 1]; ++i) box.extend(mesh.points[mesh.cellPoints[i]]);
-        const glm::dvec3 pad(1e-7 * std::max({box.size().x, box.size().y, box.size().z}) + 1e-12);
+        const glm::dvec3 pad(1e-5 * std::max({box.size().x, box.size().y, box.size().z}) + 1e-12);
         bounds_[c] = {box.min - pad, box.max + pad};
         if (mesh.shapes[c] == CellShape::Polyhedron) orientPolyhedron(c);
     }

@@ -40,10 +40,10 @@ public:
     /// (an edge not shared by exactly two faces) or has no volume.
     explicit CellGeometry(const UnstructuredMesh& mesh);
 
-    /// The cell's bounding box, padded by a relative 1e-7 so samples on its faces are tested.
+    /// The cell's bounding box, padded by a relative 1e-5 so samples on its faces are tested.
     const Box3& bounds(std::uint64_t cell) const noexcept { return bounds_[cell]; }
 
-    /// True if @p p lies in @p cell (faces included, within a relative tolerance of 1e-9), with
+    /// True if @p p lies in @p cell (faces included, within a relative tolerance of 1e-6), with
     /// the point weights for interpolation in @p weights.
     bool locate(std::uint64_t cell, const glm::dvec3& p, PointWeights& weights) const;
 

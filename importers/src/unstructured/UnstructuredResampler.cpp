@@ -44,7 +44,7 @@ struct FieldChoice {
     std::string label;
 };
 
-FieldChoice chooseField(const UnstructuredMesh& mesh, std::string_view text) {
+FieldChoice chooseField(const UnstructuredMesh& mesh, std::string_view text, std::optional<CellInterpolation> interpolation) {
     if (mesh.fields.empty()) throw Error("the mesh has no fields");
     FieldChoice choice;
     std::string name(text);
@@ -63,7 +63,12 @@ FieldChoice chooseField(const UnstructuredMesh& mesh, std::string_view text) {
     if (name.empty()) {
         choice.field = &mesh.fields.front();
     } else {
-        choice.field = mesh.field(name);
+        // A name held by a cell and a point field: the one the interpolation reads directly.
+        const FieldLocation preferred = interpolation == CellInterpolation::Point ? FieldLocation::Point : FieldLocation::Cell;
+        for (const UnstructuredField& f : mesh.fields) {
+            if (f.name != name) continue;
+            if (!choice.field || f.location == preferred) choice.field = &f;
+        }
         if (!choice.field) {
             std::string list;
             for (const UnstructuredField& f : mesh.fields) list += (list.empty() ? "" : ", ") + f.name;
@@ -158,6 +163,7 @@ void requireValid(const UnstructuredMesh& mesh) {
 /// prepared values, and the cells' geometry.
 struct Prepared {
     FieldChoice choice;
+    CellInterpolation interpolation;
     std::vector<std::size_t> steps;
     std::vector<std::vector<double>> values;
     detail::CellGeometry geometry;
@@ -165,15 +171,18 @@ struct Prepared {
 
 Prepared prepare(const UnstructuredMesh& mesh, const UnstructuredResampleOptions& options) {
     requireValid(mesh);
-    Prepared p{chooseField(mesh, options.field), selectedSteps(mesh, options), {}, detail::CellGeometry(mesh)};
-    p.values = prepareValues(mesh, p.choice, p.steps, options.interpolation);
+    const FieldChoice choice = chooseField(mesh, options.field, options.interpolation);
+    const CellInterpolation interpolation = options.interpolation.value_or(
+        choice.field->location == FieldLocation::Point ? CellInterpolation::Point : CellInterpolation::Cell);
+    Prepared p{choice, interpolation, selectedSteps(mesh, options), {}, detail::CellGeometry(mesh)};
+    p.values = prepareValues(mesh, p.choice, p.steps, interpolation);
     return p;
 }
 
 /// The value of step @p s at a located sample.
-double evaluate(const Prepared& p, std::size_t s, std::uint64_t cell, const detail::PointWeights& weights, CellInterpolation interpolation) {
+double evaluate(const Prepared& p, std::size_t s, std::uint64_t cell, const detail::PointWeights& weights) {
     const std::vector<double>& v = p.values[s];
-    if (interpolation == CellInterpolation::Cell) return v[cell];
+    if (p.interpolation == CellInterpolation::Cell) return v[cell];
     double sum = 0.0;
     for (std::size_t i = 0; i < weights.count; ++i) sum += weights.weight[i] * v[weights.point[i]];
     return sum;
@@ -292,7 +301,7 @@ UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, co
                                 const glm::dvec3 p = origin + h * glm::dvec3(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
                                 if (!prep.geometry.locate(c, p, weights)) continue;
                                 for (std::size_t s = 0; s < outputs.size(); ++s) {
-                                    outputs[s][index] = static_cast<float>(evaluate(prep, s, c, weights, options.interpolation));
+                                    outputs[s][index] = static_cast<float>(evaluate(prep, s, c, weights));
                                 }
                                 // A NaN value would be taken for "unset" and overwritten by a later cell: harmless.
                                 ++localFilled;
@@ -334,7 +343,7 @@ UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, co
     for (const std::size_t s : prep.steps) times.push_back(mesh.times[s]);
     volume->setTimes(std::move(times));
     reportProgress(options.progress, 1.0, "resampling");
-    return {volume, prep.choice.label, h, filled.load()};
+    return {volume, prep.choice.label, prep.choice.field->location, prep.interpolation, h, filled.load()};
 }
 
 std::vector<double> sampleUnstructured(const UnstructuredMesh& mesh, std::span<const glm::dvec3> positions, const UnstructuredResampleOptions& options) {
@@ -346,7 +355,7 @@ std::vector<double> sampleUnstructured(const UnstructuredMesh& mesh, std::span<c
         for (std::uint64_t c = 0; c < mesh.cellCount(); ++c) {
             if (!prep.geometry.bounds(c).contains(p)) continue;
             if (!prep.geometry.locate(c, p, weights)) continue;
-            value = evaluate(prep, 0, c, weights, options.interpolation);
+            value = evaluate(prep, 0, c, weights);
             break;
         }
         out.push_back(value);

@@ -36,11 +36,14 @@ std::optional<CellInterpolation> cellInterpolationFromName(std::string_view name
 /// Options of resampleUnstructured.
 struct UnstructuredResampleOptions {
     /// The field: `name`, or `name[k]` for component k; a vector named alone gives its magnitude.
-    /// Empty: the mesh's first field.
+    /// Empty: the mesh's first field. A name held by a cell and a point field (as foamToVTK
+    /// writes) picks the one of the interpolation's location.
     std::string field;
     /// Only this time step (the volume has one step); nullopt: every step of the mesh.
     std::optional<std::size_t> timeStep;
-    CellInterpolation interpolation = CellInterpolation::Cell;
+    /// nullopt: by the field's location (cell field: Cell, point field: Point; a name held by both:
+    /// the cell field, the solver's own values).
+    std::optional<CellInterpolation> interpolation;
     /// Sample spacing; 0: samplesAlongLongestAxis when set, else half the median cell size,
     /// widened if needed to keep the grid under maxAutoVoxels.
     double spacing = 0.0;
@@ -61,6 +64,9 @@ struct UnstructuredResampleResult {
     std::shared_ptr<Volume> volume;
     /// The field resampled, as selected (`U`, `U[2]`).
     std::string field;
+    /// Where the field's values sit, and the interpolation used.
+    FieldLocation location = FieldLocation::Cell;
+    CellInterpolation interpolation = CellInterpolation::Cell;
     double spacing = 0.0;
     /// Samples inside some cell (the others are NaN).
     std::uint64_t filledVoxels = 0;

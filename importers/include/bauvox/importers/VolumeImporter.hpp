@@ -28,6 +28,11 @@ struct VolumeReadOptions {
     std::optional<std::size_t> timeStep;
     /// Called with the fraction done; returning false cancels (the read throws Cancelled).
     ProgressCallback progress;
+    /// Meshes resampled to a grid (unstructured, curvilinear, OpenFOAM): the sample spacing; 0
+    /// chooses it from the cells (UnstructuredResampleOptions).
+    double spacing = 0.0;
+    /// Meshes: "cell" or "point"; empty: by where the field's values sit.
+    std::string interpolation{};
 };
 
 /// What a volume file holds besides its default volume, for `bauvox info`: the list a user picks
@@ -67,6 +72,12 @@ public:
     virtual bool recognises(const std::filesystem::path& file, std::string_view head) const noexcept {
         (void)file;
         return sniff(head);
+    }
+    /// Whether this importer reads @p path by its name alone, before any byte is read: a
+    /// directory or a marker file (an OpenFOAM case). Checked before the signatures.
+    virtual bool claimsPath(const std::filesystem::path& path) const noexcept {
+        (void)path;
+        return false;
     }
     /// False for formats without a signature (raw data): these are chosen by extension alone.
     virtual bool hasSignature() const noexcept { return true; }

@@ -33,10 +33,16 @@ struct VtkReadOptions {
     int maxUpsampling = 4;
     /// Reports progress; returning false cancels with Cancelled.
     ProgressCallback progress;
+    /// Curvilinear STRUCTURED_GRIDs and UNSTRUCTURED_GRIDs are read as meshes through VTK and
+    /// resampled (readUnstructuredVolume): the sample spacing (0: from the cells) and
+    /// "cell"/"point" interpolation (empty: by the array's location).
+    double meshSpacing = 0.0;
+    std::string meshInterpolation{};
 };
 
 /// Reads a legacy VTK file (`.vtk`): DATASET STRUCTURED_POINTS, or STRUCTURED_GRID /
-/// RECTILINEAR_GRID on axis-aligned grids (resampled to a regular grid when spacing varies),
+/// RECTILINEAR_GRID on axis-aligned grids (resampled to a regular grid when spacing varies);
+/// UNSTRUCTURED_GRID and curvilinear STRUCTURED_GRID go to readUnstructuredVolume (cell data too);
 /// ASCII or BINARY (big-endian); POINT_DATA arrays from SCALARS, VECTORS, NORMALS, TENSORS,
 /// TEXTURE_COORDINATES, COLOR_SCALARS and FIELD.
 /// @throws FileError naming the file and what is wrong (a curvilinear grid, a missing array, ...).

@@ -1,0 +1,32 @@
+#pragma once
+
+// The boundary between bauvox and VTK: what the rest of importers may call. No VTK header here.
+
+#include <filesystem>
+
+#include "bauvox/importers/UnstructuredFile.hpp"
+#include "bauvox/importers/UnstructuredMesh.hpp"
+
+namespace bauvox::importers::detail {
+
+/// Which VTK reader a file goes to.
+enum class VtkMeshFormat {
+    LegacyUnstructured,
+    LegacyStructured,
+    XmlUnstructured,
+    XmlStructured,
+    XmlParallelUnstructured,
+    XmlParallelStructured,
+    OpenFoam,
+};
+
+/// Reads @p file with VTK's reader for @p format into bauvox's mesh; VTK's messages are captured
+/// (never printed) and become the FileError's text. Reads are serialised (VTK's output window is
+/// global). @throws FileError naming the file; Cancelled.
+UnstructuredMesh readVtkMesh(const std::filesystem::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options);
+
+/// The `system/controlDict` of the OpenFOAM case @p path names (a directory, the file itself, or
+/// a `.foam` file in the case directory).
+std::filesystem::path openFoamControlDict(const std::filesystem::path& path);
+
+}  // namespace bauvox::importers::detail
