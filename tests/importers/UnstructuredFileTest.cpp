@@ -103,55 +103,34 @@ TEST(OpenFoamCase, readsTheHotRoomMeshTimesAndFields) {
 
 TEST(OpenFoamCase, cellValuesAtTheProbesAgreeWithOpenFoamsProbes) {
     // OpenFOAM's probes with interpolationScheme cell are the value of the cell holding the point,
-    // written with 6 significant digits: agreement within 5e-4 K (T) and 5e-6 m/s relative (U) is
-    // the writing precision. Probes exactly on a cell face (x, y or z a multiple of 0.5) may go
-    // to either cell: there the value must match one of the two neighbours along that axis.
+    // written with 6 significant digits: agreement within half a unit of the 6th digit (5e-4 K for
+    // T, 5e-6 relative for U) is exact agreement. Probes 1, 2 and 7 lie on cell faces (a coordinate
+    // a multiple of 0.5 m): there the lowest cell id wins, which is the cell OpenFOAM chose too.
     const fs::path dir = sharedData(kHotRoom.string());
     const UnstructuredMesh mesh = readUnstructuredMesh(dir);
     const Probes probes = readProbes(dir / "postProcessing/probes/0/T");
+    const Probes velocity = readProbes(dir / "postProcessing/probes/0/U");
     ASSERT_EQ(probes.positions.size(), 12u);
     ASSERT_EQ(probes.times, (std::vector<double>{0.0, 500.0, 1000.0}));
-    std::size_t onFaces = 0;
+    ASSERT_EQ(velocity.times, probes.times);
     for (std::size_t step = 0; step < 3; ++step) {
         UnstructuredResampleOptions options;
         options.field = "T";
         options.timeStep = step;
         options.interpolation = CellInterpolation::Cell;
-        const std::vector<double> values = sampleUnstructured(mesh, probes.positions, options);
-        for (std::size_t p = 0; p < probes.positions.size(); ++p) {
-            const double expected = probes.rows[step][p];
-            if (std::abs(values[p] - expected) <= 5e-4) continue;
-            // On a face: one of the cells beside it along a face-aligned axis.
-            bool matched = false;
-            for (int a = 0; a < 3 && !matched; ++a) {
-                const double q = probes.positions[p][a] / 0.5;
-                if (std::abs(q - std::round(q)) > 1e-9) continue;
-                for (const double side : {-1e-6, 1e-6}) {
-                    glm::dvec3 moved = probes.positions[p];
-                    moved[a] += side;
-                    const std::vector<double> v = sampleUnstructured(mesh, std::span(&moved, 1), options);
-                    matched = matched || std::abs(v[0] - expected) <= 5e-4;
-                }
+        const std::vector<double> t = sampleUnstructured(mesh, probes.positions, options);
+        for (std::size_t p = 0; p < t.size(); ++p) {
+            EXPECT_NEAR(t[p], probes.rows[step][p], 5e-4) << "T at probe " << p << ", time " << probes.times[step];
+        }
+        for (int c = 0; c < 3; ++c) {
+            options.field = "U[" + std::to_string(c) + "]";
+            const std::vector<double> u = sampleUnstructured(mesh, velocity.positions, options);
+            for (std::size_t p = 0; p < u.size(); ++p) {
+                const double expected = velocity.rows[step][3 * p + static_cast<std::size_t>(c)];
+                EXPECT_NEAR(u[p], expected, 5e-6 * std::abs(expected) + 1e-9) << options.field << " at probe " << p << ", time " << probes.times[step];
             }
-            if (matched) ++onFaces;
-            EXPECT_TRUE(matched) << "probe " << p << " at time " << probes.times[step] << ": bauvox " << values[p] << ", OpenFOAM " << expected;
         }
     }
-    // Probes 1, 2 and 7... are on faces; most probes must match without the face rule.
-    EXPECT_LE(onFaces, 3u * 4u);
-
-    const Probes velocity = readProbes(dir / "postProcessing/probes/0/U");
-    UnstructuredResampleOptions options;
-    options.field = "U[1]";
-    options.timeStep = 2;
-    options.interpolation = CellInterpolation::Cell;
-    const std::vector<double> uy = sampleUnstructured(mesh, velocity.positions, options);
-    std::size_t agreeing = 0;
-    for (std::size_t p = 0; p < velocity.positions.size(); ++p) {
-        const double expected = velocity.rows[2][3 * p + 1];
-        if (std::abs(uy[p] - expected) <= 5e-6 * std::abs(expected) + 1e-9) ++agreeing;
-    }
-    EXPECT_GE(agreeing, velocity.positions.size() - 4) << "U_y at the probes";
 }
 
 TEST(OpenFoamCase, resampledVolumeHoldsTheProbeValuesAtTheProbePoints) {
@@ -178,7 +157,7 @@ TEST(OpenFoamCase, resampledVolumeHoldsTheProbeValuesAtTheProbePoints) {
         cell.field = "T";
         const glm::dvec3 at = volume->origin() + 0.1 * glm::dvec3(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
         EXPECT_FLOAT_EQ(static_cast<float>(volume->valueAt(i, j, k)), static_cast<float>(sampleUnstructured(mesh, std::span(&at, 1), cell)[0])) << p;
-        EXPECT_NEAR(volume->valueAt(i, j, k), probes.rows[2][p], 0.35) << "probe " << p;  // within the probes' spread when on a face
+        EXPECT_NEAR(volume->valueAt(i, j, k), probes.rows[2][p], 5e-4) << "probe " << p;
     }
     // Every sample is inside the room's mesh: no NaN.
     for (const float v : volume->values<float>()) ASSERT_FALSE(std::isnan(v));
