@@ -119,6 +119,18 @@ void addContents(json& j, const importers::VolumeFileContents& c) {
         }
         j["groups"] = groups;
     }
+    if (c.mesh) {
+        // Meshes: what was resampled, in the source's own coordinates.
+        j["cells"] = c.mesh->cells;
+        j["points"] = c.mesh->points;
+        if (c.mesh->faces) j["faces"] = *c.mesh->faces;
+        if (c.mesh->skippedCells) j["skipped_cells"] = c.mesh->skippedCells;
+        j["times"] = c.mesh->times;
+        json fields = json::array();
+        for (const auto& f : c.mesh->fields) fields.push_back({{"name", f.name}, {"class", f.fieldClass}, {"components", f.components}, {"times", f.times}});
+        j["fields"] = fields;
+        j["bounds"] = boxJson(c.mesh->bounds);
+    }
     if (!c.arrays.empty()) {
         json arrays = json::array();
         for (const auto& a : c.arrays) {

@@ -29,6 +29,9 @@ const VolumeImporter& openFoamImporter();
 /// interpolation name.
 UnstructuredVolumeOptions unstructuredVolumeOptions(const std::filesystem::path& file, const VolumeReadOptions& options);
 
+/// The fields (as VTK arrays) and the mesh summary of a mesh file. @throws FileError.
+VolumeFileContents unstructuredContents(const std::filesystem::path& file);
+
 /// True if @p file is a legacy VTK file whose DATASET is UNSTRUCTURED_GRID (read as a mesh).
 bool isLegacyUnstructuredGrid(const std::filesystem::path& file);
 

@@ -440,6 +440,7 @@ public:
                                     .meshSpacing = options.spacing, .meshInterpolation = options.interpolation});
     }
     VolumeFileContents contents(const fs::path& file) const override {
+        if (detail::isLegacyUnstructuredGrid(file)) return detail::unstructuredContents(file);
         VolumeFileContents c;
         c.arrays = listVtkArrays(file);
         return c;

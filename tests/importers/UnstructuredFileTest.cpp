@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -99,6 +100,28 @@ TEST(OpenFoamCase, readsTheHotRoomMeshTimesAndFields) {
     for (const float v : t->steps[0]) lo = std::min(lo, v), hi = std::max(hi, v);
     EXPECT_EQ(lo, 300.0f);
     EXPECT_GE(hi, 300.0f);
+}
+
+TEST(OpenFoamCase, contentsListCellsPointsFacesTimesAndFields) {
+    // What `bauvox info CASE --json` prints as cells, points, faces, times, fields and bounds.
+    const fs::path dir = sharedData(kHotRoom.string());
+    const VolumeFileContents contents = volumeImporterFor(dir).contents(dir);
+    ASSERT_TRUE(contents.mesh);
+    const MeshContents& m = *contents.mesh;
+    EXPECT_EQ(m.cells, 4000u);
+    EXPECT_EQ(m.points, 4851u);
+    ASSERT_TRUE(m.faces);
+    EXPECT_EQ(*m.faces, 21u * 10 * 20 + 20 * 11 * 20 + 20 * 10 * 21);  // every face of the 20 x 10 x 20 block
+    EXPECT_EQ(m.times, (std::vector<double>{0.0, 500.0, 1000.0}));
+    EXPECT_EQ(m.bounds.max, glm::dvec3(10.0, 5.0, 10.0));
+    const auto t = std::find_if(m.fields.begin(), m.fields.end(), [](const MeshFieldInfo& f) { return f.name == "T"; });
+    const auto u = std::find_if(m.fields.begin(), m.fields.end(), [](const MeshFieldInfo& f) { return f.name == "U"; });
+    ASSERT_NE(t, m.fields.end());
+    ASSERT_NE(u, m.fields.end());
+    EXPECT_EQ(t->fieldClass, "volScalarField");
+    EXPECT_EQ(u->fieldClass, "volVectorField");
+    EXPECT_EQ(u->components, 3);
+    EXPECT_EQ(t->times, m.times);
 }
 
 TEST(OpenFoamCase, cellValuesAtTheProbesAgreeWithOpenFoamsProbes) {

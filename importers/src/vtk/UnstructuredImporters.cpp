@@ -220,6 +220,52 @@ detail::VtkMeshFormat formatOf(const fs::path& file) {
                                        : "VTK XML type \"" + type + "\" is not an unstructured or structured grid");
 }
 
+/// `N` from the first count line of an OpenFOAM list file, or nullopt.
+std::optional<std::uint64_t> foamListCount(const fs::path& file) {
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) return std::nullopt;
+    const io::MappedFile mapped(file);
+    const std::string_view text = mapped.text();
+    std::size_t at = text.find("FoamFile");
+    at = at == std::string_view::npos ? 0 : text.find('}', at);
+    for (at = at == std::string_view::npos ? 0 : at + 1; at < text.size();) {
+        const std::size_t end = std::min(text.find('\n', at), text.size());
+        if (const auto n = leadingCount(text.substr(at, end - at))) return n;
+        at = end + 1;
+    }
+    return std::nullopt;
+}
+
+std::string foamFieldClass(int components) {
+    switch (components) {
+    case 1: return "volScalarField";
+    case 3: return "volVectorField";
+    case 6: return "volSymmTensorField";
+    case 9: return "volTensorField";
+    default: return "vol" + std::to_string(components) + "ComponentField";
+    }
+}
+
+MeshContents meshContents(const fs::path& file, const UnstructuredMesh& mesh) {
+    MeshContents c;
+    c.cells = mesh.cellCount();
+    c.points = mesh.points.size();
+    c.skippedCells = mesh.skippedCells;
+    c.times = mesh.times;
+    c.bounds = mesh.bounds();
+    const bool foam = isOpenFoamCase(file);
+    if (foam) c.faces = foamListCount(detail::openFoamControlDict(file).parent_path().parent_path() / "constant" / "polyMesh" / "faces");
+    for (const UnstructuredField& f : mesh.fields) {
+        MeshFieldInfo info{f.name, foam ? foamFieldClass(f.components) : (f.location == FieldLocation::Cell ? "cell_data" : "point_data"),
+                           f.components, {}};
+        for (std::size_t s = 0; s < f.steps.size(); ++s) {
+            if (!f.steps[s].empty()) info.times.push_back(mesh.times[s]);
+        }
+        c.fields.push_back(std::move(info));
+    }
+    return c;
+}
+
 std::vector<VtkArrayInfo> fieldList(const UnstructuredMesh& mesh) {
     std::vector<VtkArrayInfo> out;
     for (const UnstructuredField& f : mesh.fields) {
@@ -260,9 +306,7 @@ public:
         return readUnstructuredVolume(file, detail::unstructuredVolumeOptions(file, options));
     }
     VolumeFileContents contents(const fs::path& file) const override {
-        VolumeFileContents c;
-        c.arrays = fieldList(readUnstructuredMesh(file));
-        return c;
+        return detail::unstructuredContents(file);
     }
 
 private:
@@ -329,6 +373,14 @@ std::shared_ptr<Volume> readUnstructuredVolume(const fs::path& file, const Unstr
 }
 
 namespace detail {
+
+VolumeFileContents unstructuredContents(const fs::path& file) {
+    VolumeFileContents c;
+    const UnstructuredMesh mesh = readUnstructuredMesh(file);
+    c.arrays = fieldList(mesh);
+    c.mesh = meshContents(file, mesh);
+    return c;
+}
 
 bool isLegacyUnstructuredGrid(const fs::path& file) {
     io::InputFile in(file);

@@ -35,6 +35,30 @@ struct VolumeReadOptions {
     std::string interpolation{};
 };
 
+/// One field of a mesh file, for `bauvox info`.
+struct MeshFieldInfo {
+    std::string name;
+    /// OpenFOAM: "volScalarField", "volVectorField", ...; VTK: "cell_data" or "point_data".
+    std::string fieldClass;
+    int components = 1;
+    /// The times at which the field has values.
+    std::vector<double> times;
+};
+
+/// What a mesh file (unstructured, curvilinear, OpenFOAM) holds before resampling.
+struct MeshContents {
+    std::uint64_t cells = 0;
+    std::uint64_t points = 0;
+    /// OpenFOAM: the mesh's faces (constant/polyMesh/faces); nullopt for VTK files.
+    std::optional<std::uint64_t> faces;
+    /// Lower-dimensional cells skipped (triangles, quads, lines, vertices).
+    std::uint64_t skippedCells = 0;
+    std::vector<double> times;
+    std::vector<MeshFieldInfo> fields;
+    /// The box around the mesh's points, in its own coordinates.
+    Box3 bounds;
+};
+
 /// What a volume file holds besides its default volume, for `bauvox info`: the list a user picks
 /// from with `--grid`, `--dataset` or `--array`. Only the member of the file's format is filled.
 struct VolumeFileContents {
@@ -44,6 +68,8 @@ struct VolumeFileContents {
     std::optional<Hdf5Tree> hdf5;
     /// VTK legacy and XML: the point-data arrays; Fluent CFF: the cell fields.
     std::vector<VtkArrayInfo> arrays;
+    /// Meshes: cells, points, times and fields.
+    std::optional<MeshContents> mesh;
     /// False when the file holds nothing readable as a volume by default (an HDF5 file without a
     /// 1-D to 4-D numeric dataset of more than one sample per axis used).
     bool hasDefaultVolume = true;
