@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <random>
+#include <tuple>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -423,6 +424,23 @@ TEST(VtkMesh, hostileFilesEndInCleanErrorsAndPrintNothing) {
         const std::string printed = testing::internal::GetCapturedStderr() + testing::internal::GetCapturedStdout();
         EXPECT_EQ(printed, "") << file;
         EXPECT_GT(message.size(), file.string().size() + 10) << message;
+    }
+
+    // Corrupt binary CELLS lists: one byte inserted 49,403 bytes into them makes VTK's legacy
+    // reader segfault (found by mutating the file; the read runs in a child process, so this is an
+    // error, not a crash); a cell size of 0x10000 or 137 would shift every later cell.
+    const std::size_t cells = full.find("\nCELLS 4000 36000\n") + 18;
+    ASSERT_EQ(full.substr(cells, 4), std::string("\0\0\0\x08", 4));
+    for (const auto& [name, at, length, bytesThere, fragment] :
+         {std::tuple{"crashing.vtk", cells + 49403, std::size_t{0}, std::string("G"), "VTK's reader crashed on it (signal 11)"},
+          std::tuple{"huge-cell.vtk", cells, std::size_t{4}, std::string("\0\x01\0\0", 4), "cell 0: a hexahedron with 65536 points"},
+          std::tuple{"shifted.vtk", cells, std::size_t{4}, std::string("\0\0\0\x89", 4), "cell 0: a hexahedron with 137 points"}}) {
+        std::string bytes = full;
+        bytes.replace(at, length, bytesThere);
+        const fs::path file = writeFile(dir / name, bytes);
+        testing::internal::CaptureStderr();
+        EXPECT_NE(fileErrorOf(file, [&] { readVolume(file, {}); }).find(fragment), std::string::npos) << name;
+        EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << name;
     }
 
     // Counts no file of this size can back are refused before VTK allocates for them.

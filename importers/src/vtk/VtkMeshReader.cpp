@@ -1,8 +1,16 @@
 // The only file that includes VTK: its readers turn files into vtkDataSets, this file turns those
 // into bauvox's UnstructuredMesh and VTK's complaints into FileErrors.
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -154,25 +162,27 @@ private:
 /// The corner count and bauvox shape of a VTK 3-D cell type, or nullopt for the ones skipped.
 struct CellMapping {
     CellShape shape;
+    /// The corners bauvox keeps (the first ones) and the point count the VTK type has.
     int corners;
+    int points;
 };
 
 std::optional<CellMapping> mapCellType(int type) {
     switch (type) {
-    case VTK_TETRA:
-    case VTK_QUADRATIC_TETRA: return CellMapping{CellShape::Tetra, 4};
+    case VTK_TETRA: return CellMapping{CellShape::Tetra, 4, 4};
+    case VTK_QUADRATIC_TETRA: return CellMapping{CellShape::Tetra, 4, 10};
     case VTK_HEXAHEDRON:
-    case VTK_VOXEL:
-    case VTK_QUADRATIC_HEXAHEDRON:
-    case VTK_TRIQUADRATIC_HEXAHEDRON:
-    case VTK_BIQUADRATIC_QUADRATIC_HEXAHEDRON: return CellMapping{CellShape::Hexahedron, 8};
-    case VTK_WEDGE:
-    case VTK_QUADRATIC_WEDGE:
-    case VTK_QUADRATIC_LINEAR_WEDGE:
-    case VTK_BIQUADRATIC_QUADRATIC_WEDGE: return CellMapping{CellShape::Wedge, 6};
-    case VTK_PYRAMID:
-    case VTK_QUADRATIC_PYRAMID: return CellMapping{CellShape::Pyramid, 5};
-    case VTK_POLYHEDRON: return CellMapping{CellShape::Polyhedron, 0};
+    case VTK_VOXEL: return CellMapping{CellShape::Hexahedron, 8, 8};
+    case VTK_QUADRATIC_HEXAHEDRON: return CellMapping{CellShape::Hexahedron, 8, 20};
+    case VTK_TRIQUADRATIC_HEXAHEDRON: return CellMapping{CellShape::Hexahedron, 8, 27};
+    case VTK_BIQUADRATIC_QUADRATIC_HEXAHEDRON: return CellMapping{CellShape::Hexahedron, 8, 24};
+    case VTK_WEDGE: return CellMapping{CellShape::Wedge, 6, 6};
+    case VTK_QUADRATIC_WEDGE: return CellMapping{CellShape::Wedge, 6, 15};
+    case VTK_QUADRATIC_LINEAR_WEDGE: return CellMapping{CellShape::Wedge, 6, 12};
+    case VTK_BIQUADRATIC_QUADRATIC_WEDGE: return CellMapping{CellShape::Wedge, 6, 18};
+    case VTK_PYRAMID: return CellMapping{CellShape::Pyramid, 5, 5};
+    case VTK_QUADRATIC_PYRAMID: return CellMapping{CellShape::Pyramid, 5, 13};
+    case VTK_POLYHEDRON: return CellMapping{CellShape::Polyhedron, 0, 0};
     default: return std::nullopt;
     }
 }
@@ -235,7 +245,8 @@ std::vector<vtkIdType> copyGeometry(const fs::path& file, vtkDataSet& data, Unst
             mesh.addPolyhedron(faces);
         } else {
             data.GetCellPoints(c, ids);
-            if (ids->GetNumberOfIds() < mapping->corners) {
+            // Exactly the type's count: a corrupt size would otherwise shift every later cell.
+            if (ids->GetNumberOfIds() != mapping->points) {
                 throw FileError(file, "cell " + std::to_string(c) + ": a " + std::string(cellShapeName(mapping->shape)) + " with " +
                                           std::to_string(ids->GetNumberOfIds()) + " points");
             }
@@ -407,9 +418,9 @@ fs::path openFoamControlDict(const fs::path& path) {
     return path.parent_path() / "system" / "controlDict";
 }
 
-UnstructuredMesh readVtkMesh(const fs::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options) {
-    const std::lock_guard lock(vtkMutex());
-    reportProgress(options.progress, 0.0, "reading");
+namespace {
+
+UnstructuredMesh readInProcess(const fs::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options) {
     UnstructuredMesh mesh = [&] {
         switch (format) {
         case VtkMeshFormat::LegacyUnstructured: return readWith<vtkUnstructuredGridReader>(file, "legacy UNSTRUCTURED_GRID");
@@ -427,8 +438,216 @@ UnstructuredMesh readVtkMesh(const fs::path& file, VtkMeshFormat format, const U
     }
     if (mesh.fields.empty()) throw FileError(file, "the mesh has no numeric point or cell fields");
     if (const auto problem = mesh.validate()) throw FileError(file, *problem);
-    reportProgress(options.progress, 1.0, "reading");
     return mesh;
+}
+
+// VTK's readers are not hardened: a corrupt file can crash them (measured: mutated legacy files
+// segfault or corrupt the heap). Each read therefore runs in a forked child that sends the mesh
+// back through a pipe; a crash becomes a FileError, and cancelling kills the child.
+
+enum class Reply : char { Mesh = 'M', FileFault = 'F', Limit = 'L', Other = 'E' };
+
+class PipeWriter {
+public:
+    explicit PipeWriter(int fd) : fd_(fd) {}
+    void bytes(const void* data, std::size_t n) {
+        const char* p = static_cast<const char*>(data);
+        while (n > 0) {
+            const ssize_t w = ::write(fd_, p, n);
+            if (w < 0 && errno == EINTR) continue;
+            if (w <= 0) ::_exit(3);  // the parent is gone
+            p += w;
+            n -= static_cast<std::size_t>(w);
+        }
+    }
+    void u64(std::uint64_t v) { bytes(&v, sizeof v); }
+    template <class T> void vector(const std::vector<T>& v) {
+        u64(v.size());
+        bytes(v.data(), v.size() * sizeof(T));
+    }
+    void text(const std::string& s) {
+        u64(s.size());
+        bytes(s.data(), s.size());
+    }
+
+private:
+    int fd_;
+};
+
+void sendMesh(PipeWriter& out, const UnstructuredMesh& m) {
+    const char tag = static_cast<char>(Reply::Mesh);
+    out.bytes(&tag, 1);
+    out.vector(m.points);
+    std::vector<std::uint8_t> shapes(m.shapes.size());
+    for (std::size_t i = 0; i < shapes.size(); ++i) shapes[i] = static_cast<std::uint8_t>(m.shapes[i]);
+    out.vector(shapes);
+    out.vector(m.cellOffsets);
+    out.vector(m.cellPoints);
+    out.vector(m.polyFaceOffsets);
+    out.vector(m.polyFaces);
+    out.vector(m.faceOffsets);
+    out.vector(m.facePoints);
+    out.vector(m.times);
+    out.u64(m.skippedCells);
+    out.u64(m.fields.size());
+    for (const UnstructuredField& f : m.fields) {
+        out.text(f.name);
+        out.u64(static_cast<std::uint64_t>(f.location));
+        out.u64(static_cast<std::uint64_t>(f.components));
+        out.u64(f.steps.size());
+        for (const std::vector<float>& s : f.steps) out.vector(s);
+    }
+}
+
+/// Reads what sendMesh wrote (our own child's bytes, still bounds-checked).
+class ReplyReader {
+public:
+    ReplyReader(const fs::path& file, std::string_view data) : file_(file), data_(data) {}
+    void bytes(void* out, std::size_t n) {
+        if (n > data_.size() - at_) throw FileError(file_, "the VTK reader process sent a short reply");
+        std::memcpy(out, data_.data() + at_, n);
+        at_ += n;
+    }
+    std::uint64_t u64() {
+        std::uint64_t v = 0;
+        bytes(&v, sizeof v);
+        return v;
+    }
+    template <class T> void vector(std::vector<T>& v) {
+        const std::uint64_t n = u64();
+        if (n > (data_.size() - at_) / sizeof(T)) throw FileError(file_, "the VTK reader process sent a short reply");
+        v.resize(static_cast<std::size_t>(n));
+        bytes(v.data(), v.size() * sizeof(T));
+    }
+    std::string text() {
+        std::string s;
+        std::vector<char> chars;
+        vector(chars);
+        s.assign(chars.begin(), chars.end());
+        return s;
+    }
+
+private:
+    fs::path file_;
+    std::string_view data_;
+    std::size_t at_ = 1;  // after the tag
+};
+
+UnstructuredMesh receiveMesh(const fs::path& file, std::string_view data) {
+    ReplyReader in(file, data);
+    UnstructuredMesh m;
+    in.vector(m.points);
+    std::vector<std::uint8_t> shapes;
+    in.vector(shapes);
+    for (const std::uint8_t s : shapes) {
+        if (s > static_cast<std::uint8_t>(CellShape::Polyhedron)) throw FileError(file, "the VTK reader process sent an unknown cell shape");
+        m.shapes.push_back(static_cast<CellShape>(s));
+    }
+    in.vector(m.cellOffsets);
+    in.vector(m.cellPoints);
+    in.vector(m.polyFaceOffsets);
+    in.vector(m.polyFaces);
+    in.vector(m.faceOffsets);
+    in.vector(m.facePoints);
+    in.vector(m.times);
+    m.skippedCells = in.u64();
+    const std::uint64_t fields = in.u64();
+    for (std::uint64_t i = 0; i < fields && i < 100000; ++i) {
+        UnstructuredField f;
+        f.name = in.text();
+        f.location = in.u64() == static_cast<std::uint64_t>(FieldLocation::Point) ? FieldLocation::Point : FieldLocation::Cell;
+        f.components = static_cast<int>(std::min<std::uint64_t>(in.u64(), 1 << 20));
+        const std::uint64_t steps = in.u64();
+        if (steps > m.times.size()) throw FileError(file, "the VTK reader process sent more steps than times");
+        f.steps.resize(static_cast<std::size_t>(steps));
+        for (std::vector<float>& s : f.steps) in.vector(s);
+        m.fields.push_back(std::move(f));
+    }
+    if (const auto problem = m.validate()) throw FileError(file, *problem);
+    return m;
+}
+
+}  // namespace
+
+UnstructuredMesh readVtkMesh(const fs::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options) {
+    const std::lock_guard lock(vtkMutex());
+    reportProgress(options.progress, 0.0, "reading");
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw FileError(file, std::string("cannot start the VTK reader: ") + std::strerror(errno));
+    const pid_t child = ::fork();
+    if (child < 0) {
+        ::close(fds[0]);
+        ::close(fds[1]);
+        throw FileError(file, std::string("cannot start the VTK reader: ") + std::strerror(errno));
+    }
+    if (child == 0) {
+        // The child: only this thread exists; keep VTK off TBB (the parent's TBB workers are not
+        // here). The parent never runs VTK, so VTK's SMP layer starts here and reads this variable
+        // (vtkSMPTools.h itself does not compile as C++20).
+        ::close(fds[0]);
+        ::setenv("VTK_SMP_BACKEND_IN_USE", "Sequential", 1);
+        // glibc's heap-corruption reports go to stderr: keep the child quiet.
+        if (const int devNull = ::open("/dev/null", O_WRONLY); devNull >= 0) {
+            ::dup2(devNull, STDOUT_FILENO);
+            ::dup2(devNull, STDERR_FILENO);
+        }
+        PipeWriter out(fds[1]);
+        auto fail = [&](Reply kind, const std::string& message) {
+            const char tag = static_cast<char>(kind);
+            out.bytes(&tag, 1);
+            out.text(message);
+        };
+        try {
+            sendMesh(out, readInProcess(file, format, {.timeStep = options.timeStep, .progress = {}}));
+        } catch (const FileError& e) {
+            fail(Reply::FileFault, e.reason());
+        } catch (const LimitError& e) {
+            fail(Reply::Limit, e.what());
+        } catch (const std::exception& e) {
+            fail(Reply::Other, e.what());
+        }
+        ::_exit(0);
+    }
+    ::close(fds[1]);
+    std::string reply;
+    std::array<char, 1 << 16> chunk{};
+    bool cancelled = false;
+    while (true) {
+        pollfd p{fds[0], POLLIN, 0};
+        const int ready = ::poll(&p, 1, 100);
+        if (ready == 0 || (ready < 0 && errno == EINTR)) {
+            if (options.progress && !options.progress(0.0, "reading")) {
+                cancelled = true;
+                ::kill(child, SIGKILL);
+                break;
+            }
+            continue;
+        }
+        const ssize_t n = ::read(fds[0], chunk.data(), chunk.size());
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        reply.append(chunk.data(), static_cast<std::size_t>(n));
+    }
+    ::close(fds[0]);
+    int status = 0;
+    while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (cancelled) throw Cancelled();
+    if (WIFSIGNALED(status)) {
+        throw FileError(file, "VTK's reader crashed on it (signal " + std::to_string(WTERMSIG(status)) + "): the file is corrupt or not what it claims");
+    }
+    if (reply.empty()) throw FileError(file, "VTK's reader ended without a result (exit status " + std::to_string(WEXITSTATUS(status)) + ")");
+    switch (static_cast<Reply>(reply[0])) {
+    case Reply::Mesh: {
+        UnstructuredMesh mesh = receiveMesh(file, reply);
+        reportProgress(options.progress, 1.0, "reading");
+        return mesh;
+    }
+    case Reply::FileFault:
+    case Reply::Other: throw FileError(file, ReplyReader(file, reply).text());
+    case Reply::Limit: throw LimitError(ReplyReader(file, reply).text());
+    }
+    throw FileError(file, "the VTK reader process sent an unknown reply");
 }
 
 }  // namespace bauvox::importers::detail

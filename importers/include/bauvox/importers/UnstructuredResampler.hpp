@@ -83,7 +83,7 @@ struct UnstructuredResampleResult {
 UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, const UnstructuredResampleOptions& options);
 
 /// The field's values at arbitrary @p positions (NaN outside every cell), the same rules as the
-/// resampler; for checks against a solver's probes. Each position scans every cell's bounding
+/// resampler, at options.timeStep (nullopt: the first step); for checks against a solver's probes. Each position scans every cell's bounding
 /// box: meant for a few hundred positions, not a grid.
 /// @throws as resampleUnstructured.
 std::vector<double> sampleUnstructured(const UnstructuredMesh& mesh, std::span<const glm::dvec3> positions,
