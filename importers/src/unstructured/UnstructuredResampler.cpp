@@ -243,11 +243,13 @@ UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, co
     auto volume = std::make_shared<Volume>(dims, ScalarType::Float32, prep.steps.size());
     for (std::size_t s = 0; s < prep.steps.size(); ++s) std::ranges::fill(volume->mutableValues<float>(s), std::numeric_limits<float>::quiet_NaN());
 
-    // Bucket the cells by the slab of z-slices their boxes meet, in id order: a slab's samples
-    // are written by one thread only, and the first (lowest-id) cell containing a sample wins.
+    // Bucket the cells by the slab of slices (across the grid's longest axis, so flat grids still
+    // split) their boxes meet, in id order: a slab's samples are written by one thread only, and
+    // the first (lowest-id) cell containing a sample wins.
     unsigned threadCount = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-    const std::uint64_t slabCount = std::min<std::uint64_t>(dims[2], std::uint64_t{8} * threadCount + 8);
-    const std::uint64_t slabDepth = (dims[2] + slabCount - 1) / slabCount;
+    const std::size_t slabAxis = dims[0] >= dims[1] && dims[0] >= dims[2] ? 0 : dims[1] >= dims[2] ? 1 : 2;
+    const std::uint64_t slabCount = std::min<std::uint64_t>(dims[slabAxis], std::uint64_t{8} * threadCount + 8);
+    const std::uint64_t slabDepth = (dims[slabAxis] + slabCount - 1) / slabCount;
     const glm::dvec3 origin = box.min;
     auto indexRange = [&](double lo, double hi, std::size_t axis) {
         const double a = std::ceil((lo - origin[static_cast<int>(axis)]) / h - 1e-9);
@@ -260,9 +262,10 @@ UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, co
     std::uint64_t bucketed = 0;
     for (std::uint64_t c = 0; c < cells; ++c) {
         const Box3& b = prep.geometry.bounds(c);
-        const auto [z0, z1] = indexRange(b.min.z, b.max.z, 2);
-        if (z0 > z1) continue;
-        for (std::uint64_t s = static_cast<std::uint64_t>(z0) / slabDepth; s <= static_cast<std::uint64_t>(z1) / slabDepth; ++s) {
+        const int a = static_cast<int>(slabAxis);
+        const auto [s0, s1] = indexRange(b.min[a], b.max[a], slabAxis);
+        if (s0 > s1) continue;
+        for (std::uint64_t s = static_cast<std::uint64_t>(s0) / slabDepth; s <= static_cast<std::uint64_t>(s1) / slabDepth; ++s) {
             slabs[static_cast<std::size_t>(s)].push_back(c);
             if ((++bucketed & 0xFFFFF) == 0) checkAllocation(checkedMultiply(bucketed, sizeof(std::uint64_t), "cell buckets"), "cell buckets");
         }
@@ -283,16 +286,17 @@ UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, co
             while (!stop.load(std::memory_order_relaxed)) {
                 const std::uint64_t slab = nextSlab.fetch_add(1);
                 if (slab >= slabCount) break;
-                const std::int64_t zLo = static_cast<std::int64_t>(slab * slabDepth);
-                const std::int64_t zHi = static_cast<std::int64_t>(std::min(dims[2], (slab + 1) * slabDepth)) - 1;
+                const std::int64_t slabLo = static_cast<std::int64_t>(slab * slabDepth);
+                const std::int64_t slabHi = static_cast<std::int64_t>(std::min(dims[slabAxis], (slab + 1) * slabDepth)) - 1;
                 for (const std::uint64_t c : slabs[static_cast<std::size_t>(slab)]) {
                     if (stop.load(std::memory_order_relaxed)) break;
                     const Box3& b = prep.geometry.bounds(c);
-                    const auto [x0, x1] = indexRange(b.min.x, b.max.x, 0);
-                    const auto [y0, y1] = indexRange(b.min.y, b.max.y, 1);
-                    auto [z0, z1] = indexRange(b.min.z, b.max.z, 2);
-                    z0 = std::max(z0, zLo);
-                    z1 = std::min(z1, zHi);
+                    std::array<std::pair<std::int64_t, std::int64_t>, 3> range{
+                        indexRange(b.min.x, b.max.x, 0), indexRange(b.min.y, b.max.y, 1), indexRange(b.min.z, b.max.z, 2)};
+                    range[slabAxis] = {std::max(range[slabAxis].first, slabLo), std::min(range[slabAxis].second, slabHi)};
+                    const auto [x0, x1] = range[0];
+                    const auto [y0, y1] = range[1];
+                    const auto [z0, z1] = range[2];
                     for (std::int64_t k = z0; k <= z1; ++k) {
                         for (std::int64_t j = y0; j <= y1; ++j) {
                             for (std::int64_t i = x0; i <= x1; ++i) {
