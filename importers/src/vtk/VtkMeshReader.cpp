@@ -572,6 +572,8 @@ UnstructuredMesh receiveMesh(const fs::path& file, std::string_view data) {
 UnstructuredMesh readVtkMesh(const fs::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options) {
     const std::lock_guard lock(vtkMutex());
     reportProgress(options.progress, 0.0, "reading");
+    // Set up VTK's output window here, once, so that each child inherits it instead of paying for it.
+    outputWindow();
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0) throw FileError(file, std::string("cannot start the VTK reader: ") + std::strerror(errno));
     const pid_t child = ::fork();
