@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,7 +27,9 @@ enum class FieldLocation : std::uint8_t { Point, Cell };
 
 /// One field of a mesh: a value tuple per point or per cell, for every time step.
 struct UnstructuredField {
+    /// The name as the file gives it ("T", "U").
     std::string name;
+    /// Whether there is a tuple per point or per cell.
     FieldLocation location = FieldLocation::Cell;
     /// Values per tuple: 1 (scalar), 3 (vector), ...
     int components = 1;
@@ -38,7 +42,9 @@ struct UnstructuredField {
 /// point ids), fields per point or per cell and per time step. bauvox's own model between the
 /// file readers (VTK, OpenFOAM) and the resampler, so no library type leaks out.
 struct UnstructuredMesh {
+    /// Point positions in the source's own coordinates.
     std::vector<glm::dvec3> points;
+    /// The shape of each cell; cellCount() entries.
     std::vector<CellShape> shapes;
     /// Cell c's corner ids are cellPoints[cellOffsets[c] .. cellOffsets[c + 1]) (cells + 1 entries).
     /// For a polyhedron: its distinct points, in any order.
@@ -57,6 +63,7 @@ struct UnstructuredMesh {
     /// Cells of other kinds (triangles, quads, lines, vertices) that the reader skipped.
     std::uint64_t skippedCells = 0;
 
+    /// The number of cells kept.
     std::size_t cellCount() const noexcept { return shapes.size(); }
 
     /// Appends a tetra, hexahedron, wedge or pyramid with @p corners in VTK order.

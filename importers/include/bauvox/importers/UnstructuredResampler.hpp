@@ -61,12 +61,14 @@ struct UnstructuredResampleOptions {
 
 /// The resampled volume and what it covers.
 struct UnstructuredResampleResult {
+    /// float32, one step per selected time step, NaN outside the mesh.
     std::shared_ptr<Volume> volume;
     /// The field resampled, as selected (`U`, `U[2]`).
     std::string field;
     /// Where the field's values sit, and the interpolation used.
     FieldLocation location = FieldLocation::Cell;
     CellInterpolation interpolation = CellInterpolation::Cell;
+    /// The sample spacing used.
     double spacing = 0.0;
     /// Samples inside some cell (the others are NaN).
     std::uint64_t filledVoxels = 0;
