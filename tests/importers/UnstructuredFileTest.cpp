@@ -372,6 +372,38 @@ TEST(VtkMesh, xmlUnstructuredStructuredAndParallelFiles) {
     EXPECT_GT(expectLinear(vtsFile), 100u);
 }
 
+TEST(VtkMesh, voxelsAndQuadraticCellsAreReadByTheirCorners) {
+    // A VTK_VOXEL (corners x fastest: 2-3 and 6-7 swapped against a hexahedron) over the unit
+    // cube and a VTK_QUADRATIC_TETRA (4 corners, then 6 edge midpoints) beside it: with a linear
+    // field both reproduce it exactly, which a wrong corner order would not (a twisted cell).
+    TempDir dir;
+    std::vector<glm::dvec3> pts{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1},
+                                {2, 0, 0}, {1, 1, 0.5}, {1, 0, 1.5}};
+    const glm::dvec3 a(1, 0, 0), b(2, 0, 0), c(1, 1, 0.5), d(1, 0, 1.5);  // the tetra's corners 1, 8, 9, 10
+    for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}, std::pair{a, d}, std::pair{b, d}, std::pair{c, d}}) {
+        pts.push_back(0.5 * (p + q));
+    }
+    std::string coords, values;
+    for (const glm::dvec3& p : pts) {
+        coords += std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + " ";
+        values += std::to_string(linear(p)) + " ";
+    }
+    const std::string vtu = "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"
+                            "<UnstructuredGrid><Piece NumberOfPoints=\"" + std::to_string(pts.size()) + "\" NumberOfCells=\"2\">"
+                            "<PointData><DataArray type=\"Float64\" Name=\"f\" format=\"ascii\">" + values + "</DataArray></PointData>"
+                            "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">" + coords + "</DataArray></Points>"
+                            "<Cells><DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">0 1 2 3 4 5 6 7 1 8 9 10 11 12 13 14 15 16</DataArray>"
+                            "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">8 18</DataArray>"
+                            "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">11 24</DataArray></Cells></Piece></UnstructuredGrid></VTKFile>\n";
+    const fs::path file = writeFile(dir / "voxel.vtu", vtu);
+    const UnstructuredMesh mesh = readUnstructuredMesh(file);
+    ASSERT_EQ(mesh.cellCount(), 2u);
+    EXPECT_EQ(mesh.shapes[0], CellShape::Hexahedron);
+    EXPECT_EQ(mesh.shapes[1], CellShape::Tetra);
+    EXPECT_EQ(std::vector<std::uint64_t>(mesh.cellPoints.begin(), mesh.cellPoints.begin() + 8), (std::vector<std::uint64_t>{0, 1, 3, 2, 4, 5, 7, 6}));
+    EXPECT_GT(expectLinear(file), 9u * 9u * 9u);  // the whole cube and some of the tetra, all exact
+}
+
 TEST(VtkMesh, curvilinearLegacyStructuredGridGoesThroughTheMeshPath) {
     // Before, bauvox refused a STRUCTURED_GRID that is not axis-aligned; now it is a mesh.
     TempDir dir;
