@@ -28,6 +28,35 @@ struct VolumeReadOptions {
     std::optional<std::size_t> timeStep;
     /// Called with the fraction done; returning false cancels (the read throws Cancelled).
     ProgressCallback progress;
+    /// Meshes resampled to a grid (unstructured, curvilinear, OpenFOAM): the sample spacing; 0
+    /// chooses it from the cells (UnstructuredResampleOptions).
+    double spacing = 0.0;
+    /// Meshes: "cell" or "point"; empty: by where the field's values sit.
+    std::string interpolation{};
+};
+
+/// One field of a mesh file, for `bauvox info`.
+struct MeshFieldInfo {
+    std::string name;
+    /// OpenFOAM: "volScalarField", "volVectorField", ...; VTK: "cell_data" or "point_data".
+    std::string fieldClass;
+    int components = 1;
+    /// The times at which the field has values.
+    std::vector<double> times;
+};
+
+/// What a mesh file (unstructured, curvilinear, OpenFOAM) holds before resampling.
+struct MeshContents {
+    std::uint64_t cells = 0;
+    std::uint64_t points = 0;
+    /// OpenFOAM: the mesh's faces (constant/polyMesh/faces); nullopt for VTK files.
+    std::optional<std::uint64_t> faces;
+    /// Lower-dimensional cells skipped (triangles, quads, lines, vertices).
+    std::uint64_t skippedCells = 0;
+    std::vector<double> times;
+    std::vector<MeshFieldInfo> fields;
+    /// The box around the mesh's points, in its own coordinates.
+    Box3 bounds;
 };
 
 /// What a volume file holds besides its default volume, for `bauvox info`: the list a user picks
@@ -39,6 +68,8 @@ struct VolumeFileContents {
     std::optional<Hdf5Tree> hdf5;
     /// VTK legacy and XML: the point-data arrays; Fluent CFF: the cell fields.
     std::vector<VtkArrayInfo> arrays;
+    /// Meshes: cells, points, times and fields.
+    std::optional<MeshContents> mesh;
     /// False when the file holds nothing readable as a volume by default (an HDF5 file without a
     /// 1-D to 4-D numeric dataset of more than one sample per axis used).
     bool hasDefaultVolume = true;
@@ -67,6 +98,12 @@ public:
     virtual bool recognises(const std::filesystem::path& file, std::string_view head) const noexcept {
         (void)file;
         return sniff(head);
+    }
+    /// Whether this importer reads @p path by its name alone, before any byte is read: a
+    /// directory or a marker file (an OpenFOAM case). Checked before the signatures.
+    virtual bool claimsPath(const std::filesystem::path& path) const noexcept {
+        (void)path;
+        return false;
     }
     /// False for formats without a signature (raw data): these are chosen by extension alone.
     virtual bool hasSignature() const noexcept { return true; }
