@@ -67,7 +67,11 @@ std::vector<std::string> volumeExtensions() {
     out.emplace_back(".json");  // raw data's JSON sidecars (RawVolumeFile.hpp), recognised by content
     return out;
 }
-bool isVolume(const fs::path& file, std::string_view head) { return !head.empty() && findVolumeImporter(file) != nullptr; }
+/// A volume file, or a folder a volume importer claims by its path (an OpenFOAM case).
+bool isVolume(const fs::path& file, std::string_view head) {
+    std::error_code ec;
+    return (!head.empty() || fs::is_directory(file, ec)) && findVolumeImporter(file) != nullptr;
+}
 
 std::vector<std::string> pointCloudExtensionList() {
     const auto list = pointCloudExtensions();
