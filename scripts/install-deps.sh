@@ -13,6 +13,9 @@ packages=(
   libblosc-dev libimath-dev
   # IFC2X3 and IFC4 building models (IFC++ with its carve geometry kernel)
   libifcplusplus-dev
+  # unstructured simulation results (OpenFOAM, VTK grids) through VTK 9.1's IO modules; also a
+  # dependency of libpcl-dev, named here because importers links it directly
+  libvtk9-dev
   # OpenGL 4.5 core through EGL (Mesa llvmpipe in software; a vendor driver where present)
   libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri mesa-utils
   # Qt6 widgets + OpenGL widgets for the viewer

@@ -192,18 +192,24 @@ json describeVolume(const fs::path& file, const InfoRequest& request) {
     return j;
 }
 
-json describeMesh(const fs::path& file, const InfoRequest& request) {
-    const Mesh mesh = importers::loadMesh(file, {.upAxis = std::nullopt, .progress = request.progress});
+/// The keys every building model has (docs/formats.md).
+json meshKeys(const Mesh& mesh, const std::string& format) {
     json j;
     j["kind"] = "mesh";
-    std::string ext = file.extension().string();
-    if (!ext.empty()) ext.erase(0, 1);
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    j["format"] = ext;
+    j["format"] = format;
     j["parts"] = mesh.parts.size();
     j["triangles"] = mesh.triangleCount();
     j["vertices"] = mesh.positions.size();
     j["bounds"] = boxJson(mesh.allBounds());
+    return j;
+}
+
+json describeMesh(const fs::path& file, const InfoRequest& request) {
+    const Mesh mesh = importers::loadMesh(file, {.upAxis = std::nullopt, .progress = request.progress});
+    std::string ext = file.extension().string();
+    if (!ext.empty()) ext.erase(0, 1);
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    json j = meshKeys(mesh, ext);
     j["storeys"] = mesh.storeys();
     return j;
 }
@@ -213,16 +219,10 @@ json describeIfc(const fs::path& file, const InfoRequest& request) {
     if (!request.selection.empty()) throw UsageError("--dataset, --grid and --array apply to volume files");
     const importers::IfcModel model = importers::loadIfcModel(file, {.progress = request.progress});
     const Mesh& mesh = model.mesh;
-    json j;
-    j["kind"] = "mesh";
-    j["format"] = "ifc";
+    json j = meshKeys(mesh, "ifc");
     j["schema"] = model.schema;
     j["length_unit"] = model.lengthUnit;
     j["metres_per_unit"] = model.metresPerUnit;
-    j["parts"] = mesh.parts.size();
-    j["triangles"] = mesh.triangleCount();
-    j["vertices"] = mesh.positions.size();
-    j["bounds"] = boxJson(mesh.allBounds());
     json storeys = json::array(), elevations = json::array();
     for (const importers::IfcStorey& s : model.storeys) {
         storeys.push_back(s.name);

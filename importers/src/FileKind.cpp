@@ -70,7 +70,13 @@ std::vector<std::string> volumeExtensions() {
 /// A volume file, or a folder a volume importer claims by its path (an OpenFOAM case).
 bool isVolume(const fs::path& file, std::string_view head) {
     std::error_code ec;
-    return (!head.empty() || fs::is_directory(file, ec)) && findVolumeImporter(file) != nullptr;
+    if (fs::is_directory(file, ec)) {
+        for (const VolumeImporter* importer : volumeImporters()) {
+            if (importer->claimsPath(file)) return true;
+        }
+        return false;
+    }
+    return !head.empty() && findVolumeImporter(file) != nullptr;
 }
 
 std::vector<std::string> pointCloudExtensionList() {

@@ -41,6 +41,8 @@ TEST(FileKind, EveryRealFileIsClassifiedOnce) {
         {"volume/headsq/quarter.nhdr", FileKindId::Volume, FileUse::Volume},
         {"volume/vtk/hydrogen.vti", FileKindId::Volume, FileUse::Volume},
         {"cfd/fluent_room/room.cas.h5", FileKindId::Volume, FileUse::Volume},
+        {"cfd/openfoam_hotroom", FileKindId::Volume, FileUse::Volume},  // a case folder, claimed by the OpenFOAM importer
+        {"cfd/office.binary.vtk", FileKindId::Volume, FileUse::Volume},
         {"pointcloud/bunny.pcd", FileKindId::PointCloud, FileUse::Measurement},
         {"pointcloud/simple.las", FileKindId::PointCloud, FileUse::Measurement},
         {"pointcloud/bunny.ply", FileKindId::PlyMesh, FileUse::BuildingModel},
