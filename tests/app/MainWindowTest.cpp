@@ -15,6 +15,8 @@
 #include <chrono>
 #include <thread>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "ViewerFixture.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SceneJson.hpp"
@@ -382,4 +384,48 @@ TEST_F(MainWindowTest, ViewCommandWritesAScreenshotOfTheWindow) {
     EXPECT_FALSE(fs::exists(dir / "x.png"));
     const auto wrongType = test::runBauvox({"view", "--screenshot", (dir / "x.jpg").string()});
     EXPECT_EQ(wrongType.exitCode, 2);
+}
+
+TEST_F(MainWindowTest, FrameThisLayerBringsAFarLayerIntoViewAndViewAllSkipsHiddenOnes) {
+    openSample();
+    // A second copy of the velocity layer moved 200 m away, as an import far from the model lands.
+    document().edit("far layer", [](Scene& s) {
+        VolumeLayer far = s.volumes[0];
+        far.name = "far away";
+        far.transform = glm::translate(glm::dmat4(1.0), glm::dvec3(200.0, 0.0, 0.0));
+        s.volumes.push_back(far);
+    });
+    const std::size_t far = document().scene().volumes.size() - 1;
+    const auto box = document().layerBounds(far);
+    ASSERT_TRUE(box);
+    EXPECT_GT(box->min.x, 199.0);
+
+    ASSERT_TRUE(view()->frameLayer(far));
+    const Camera framed = view()->currentCamera();
+    EXPECT_NEAR(glm::distance(framed.target, box->center()), 0.0, 1e-6) << "the camera looks at the layer";
+    // Every corner of its box is in view.
+    const double aspect = static_cast<double>(view()->width()) / view()->height();
+    const glm::dmat4 clip = framed.projectionMatrix(aspect) * framed.viewMatrix();
+    for (int c = 0; c < 8; ++c) {
+        const glm::dvec4 corner((c & 1) ? box->max.x : box->min.x, (c & 2) ? box->max.y : box->min.y, (c & 4) ? box->max.z : box->min.z, 1.0);
+        const glm::dvec4 p = clip * corner;
+        EXPECT_GT(p.w, 0.0);
+        EXPECT_LE(std::abs(p.x / p.w), 1.0 + 1e-9) << c;
+        EXPECT_LE(std::abs(p.y / p.w), 1.0 + 1e-9) << c;
+    }
+
+    // View all frames the model and the visible layers: hidden, the far layer does not pull the view away.
+    document().editLayer(far, "hide", [](VolumeLayer& v) { v.visible = false; });
+    view()->viewAll();
+    const Box3 model = document().mesh()->bounds();
+    EXPECT_TRUE(model.contains(view()->currentCamera().target)) << "framing the room again";
+    document().editLayer(far, "show", [](VolumeLayer& v) { v.visible = true; });
+    view()->viewAll();
+    EXPECT_GT(view()->currentCamera().target.x, model.max.x) << "shown, it is part of everything";
+    EXPECT_FALSE(view()->frameLayer(far + 1)) << "no such layer";
+
+    const QString message = app::whereaboutsMessage(QStringLiteral("far away"), *box, model, QString());
+    EXPECT_TRUE(message.contains(QStringLiteral("away from the model"))) << message.toStdString();
+    EXPECT_TRUE(message.contains(QStringLiteral("F (View"))) << message.toStdString();
+    EXPECT_FALSE(app::whereaboutsMessage(QStringLiteral("room"), model, model, QString()).contains(QStringLiteral("away")));
 }

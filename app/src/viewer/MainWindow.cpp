@@ -141,17 +141,58 @@ MainWindow::MainWindow(QWidget* parent)
     connect(controller_, &ImportController::taskStarted, this, &MainWindow::showTaskProgress);
     connect(controller_, &ImportController::idle, this, &MainWindow::idle);
     connect(controller_, &ImportController::modelImported, this, [this] { tree_->selectGroup(ParameterGroup::Model); });
+    connect(tree_, &SceneTree::frameLayerRequested, view_, &RenderView::frameLayer);
     connect(controller_, &ImportController::layerImported, this, [this](std::size_t index, const QString& report) {
         tree_->selectGroup(ParameterGroup::Shader, index);
-        if (!report.isEmpty()) statusBar()->showMessage(report, 10000);
+        announcedLayer_ = index;
+        announceReport_ = report;
+        announceImportedLayer();
     });
+    // A volume file's layer is loaded after it is added: say where it is once it is there.
+    connect(document_, &SceneDocument::dataChanged, this, &MainWindow::announceImportedLayer);
 
     createActions();
     resize(1280, 800);
     updateTitle();
 }
 
-MainWindow::~MainWindow() = default;  // the controller, a child, cancels and waits for its work
+MainWindow::~MainWindow() = default;
+
+QString whereaboutsMessage(const QString& name, const Box3& box, const Box3& model, const QString& report) {
+    const glm::dvec3 size = box.size(), centre = box.center();
+    QString text = report.isEmpty() ? QString() : report + QStringLiteral(" · ");
+    text += MainWindow::tr("\"%1\" spans %2 × %3 × %4 m around (%5, %6, %7)")
+                .arg(name)
+                .arg(size.x, 0, 'g', 3)
+                .arg(size.y, 0, 'g', 3)
+                .arg(size.z, 0, 'g', 3)
+                .arg(centre.x, 0, 'f', 2)
+                .arg(centre.y, 0, 'f', 2)
+                .arg(centre.z, 0, 'f', 2);
+    const bool overlaps = !model.empty() && box.max.x >= model.min.x && box.min.x <= model.max.x && box.max.y >= model.min.y &&
+                          box.min.y <= model.max.y && box.max.z >= model.min.z && box.min.z <= model.max.z;
+    if (!model.empty() && !overlaps) text += MainWindow::tr(", away from the model");
+    text += MainWindow::tr("; F (View → Frame the selected layer) shows it");
+    return text;
+}
+
+void MainWindow::announceImportedLayer() {
+    if (!announcedLayer_) return;
+    const std::size_t index = *announcedLayer_;
+    if (index >= document_->scene().volumes.size()) {
+        announcedLayer_.reset();
+        return;
+    }
+    const auto box = document_->layerBounds(index);
+    if (!box || box->empty()) {
+        if (!announceReport_.isEmpty()) statusBar()->showMessage(announceReport_, 10000);
+        return;  // still loading: said again when it is there
+    }
+    const Box3 model = document_->mesh() ? document_->mesh()->bounds() : Box3{};
+    statusBar()->showMessage(
+        whereaboutsMessage(QString::fromStdString(document_->scene().volumes[index].name), *box, model, announceReport_), 15000);
+    announcedLayer_.reset();
+}  // the controller, a child, cancels and waits for its work
 
 void MainWindow::setErrorReporter(std::function<void(const QString&, const QString&)> reporter) {
     reporter_ = std::move(reporter);
@@ -230,6 +271,9 @@ void MainWindow::createActions() {
     QAction* reset = viewMenu->addAction(s->standardIcon(QStyle::SP_BrowserReload), tr("&Reset view"), view_, &RenderView::resetView);
     reset->setShortcut(Qt::Key_Home);
     viewMenu->addAction(tr("View &all"), view_, &RenderView::viewAll)->setShortcut(Qt::CTRL | Qt::Key_0);
+    viewMenu->addAction(tr("&Frame the selected layer"), this, [this] {
+        if (const auto g = tree_->selectedGroup(); g && isLayerGroup(g->first)) view_->frameLayer(g->second);
+    })->setShortcut(Qt::Key_F);
     viewMenu->addSeparator();
     QAction* axisActions[3];
     const QColor axisColours[3] = {QColor(200, 60, 60), QColor(60, 160, 70), QColor(60, 90, 210)};

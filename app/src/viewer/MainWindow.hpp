@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include <QImage>
@@ -9,6 +10,7 @@
 #include <QPointer>
 #include <QStringList>
 
+#include "bauvox/core/Box3.hpp"
 #include "viewer/BackgroundTask.hpp"
 #include "viewer/ImportDialog.hpp"
 
@@ -24,6 +26,11 @@ class PanelArea;
 class RenderView;
 class SceneDocument;
 class SceneTree;
+
+/// The status bar's note after an import: what was done (@p report, may be empty), then where layer
+/// @p name lies (@p box, building metres), whether that is away from @p model's box, and how to
+/// frame it.
+QString whereaboutsMessage(const QString& name, const Box3& box, const Box3& model, const QString& report);
 
 /// The viewer's main window, laid out as the seed's prototype: menu bar, icon toolbar and status
 /// bar (frame time, the value of every layer under the cursor, progress of background work), the
@@ -86,6 +93,8 @@ protected:
     void dropEvent(QDropEvent* event) override;
 
 private:
+    /// The status bar's note on where the layer just imported lies (once it is loaded).
+    void announceImportedLayer();
     void createActions();
     void updateTitle();
     void updateRecentMenu();
@@ -108,6 +117,9 @@ private:
     QLabel* frameLabel_;
     QProgressBar* progress_;
     QMenu* recentMenu_ = nullptr;
+    /// The layer just imported whose whereabouts the status bar is still to tell, with its report.
+    std::optional<std::size_t> announcedLayer_;
+    QString announceReport_;
     std::function<void(const QString&, const QString&)> reporter_;
 };
 

@@ -118,12 +118,34 @@ void RenderView::resetView() {
 }
 
 void RenderView::viewAll() {
+    // The automatic framing prepareFrame chooses, over the model and the visible layers only.
     SceneData sceneData = document_.renderData();
-    for (VolumeLayer& layer : sceneData.scene.volumes) layer.visible = false;
-    sceneData.scene.camera.reset();
-    Camera framed = render::prepareFrame(sceneData, std::max(1, width()), std::max(1, height())).camera;
+    SceneData shown;
+    shown.scene = sceneData.scene;
+    shown.scene.volumes.clear();
+    shown.scene.camera.reset();
+    shown.mesh = sceneData.mesh;
+    for (std::size_t i = 0; i < sceneData.scene.volumes.size(); ++i) {
+        if (!sceneData.scene.volumes[i].visible) continue;
+        shown.scene.volumes.push_back(sceneData.scene.volumes[i]);
+        shown.scene.volumes.back().visible = false;  // only their boxes count, not their modes
+        shown.scene.volumes.back().conditions.clear();
+        shown.volumes.push_back(sceneData.volumes[i]);
+        shown.placements.push_back(i < sceneData.placements.size() ? sceneData.placements[i] : std::nullopt);
+    }
+    Camera framed = render::prepareFrame(shown, std::max(1, width()), std::max(1, height())).camera;
     if (document_.scene().camera) framed.fovYDegrees = document_.scene().camera->fovYDegrees;
     document_.setCamera(navigation::fitClipPlanes(framed, sceneBounds()));
+}
+
+bool RenderView::frameLayer(std::size_t index) {
+    const auto box = document_.layerBounds(index);
+    if (!box || box->empty()) return false;
+    const Camera current = currentCamera();
+    const double aspect = static_cast<double>(std::max(1, width())) / static_cast<double>(std::max(1, height()));
+    const Camera framed = Camera::framing(*box, current.target - current.position, current.fovYDegrees, aspect);
+    document_.setCamera(navigation::fitClipPlanes(framed, sceneBounds()));
+    return true;
 }
 
 void RenderView::viewAlongAxis(int axis) {

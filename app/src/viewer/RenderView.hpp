@@ -62,8 +62,10 @@ public:
     Camera currentCamera() const;
     /// The view saved with the scene when it was opened (or framing everything when it had none).
     void resetView();
-    /// Frames the model and every loaded volume.
+    /// Frames the model and every visible loaded layer (from the default direction).
     void viewAll();
+    /// Frames layer @p index from the current view direction; false while it is not loaded.
+    bool frameLayer(std::size_t index);
     /// Looks along axis 0/1/2 (x/y/z); again: from the opposite side.
     void viewAlongAxis(int axis);
 

@@ -220,6 +220,22 @@ Box3 SceneDocument::bounds() const {
     return box;
 }
 
+Box3 SceneDocument::visibleBounds() const {
+    Box3 box;
+    if (const auto m = mesh()) box.extend(m->bounds());
+    for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
+        if (!scene_.volumes[i].visible) continue;
+        if (const auto b = layerBounds(i)) box.extend(*b);
+    }
+    return box;
+}
+
+std::optional<Box3> SceneDocument::layerBounds(std::size_t index) const {
+    const auto v = layerVolume(index);
+    if (!v) return std::nullopt;
+    return v->localBounds().transformed(scene_.volumes[index].transform * layerLocalToBuilding(index));
+}
+
 QString SceneDocument::volumeError(const VolumeKey& key) const {
     const auto it = volumeErrors_.find(key);
     return it == volumeErrors_.end() ? QString() : it->second;

@@ -105,6 +105,10 @@ public:
     /// The box around the model (its shown parts) and every loaded layer, building coordinates;
     /// empty when nothing is loaded.
     Box3 bounds() const;
+    /// The box around the model's shown parts and the visible loaded layers: what "View all" frames.
+    Box3 visibleBounds() const;
+    /// Layer @p index's box in building coordinates (placed as drawn); nullopt while it is not loaded.
+    std::optional<Box3> layerBounds(std::size_t index) const;
     /// Why loading @p key failed, or empty.
     QString volumeError(const VolumeKey& key) const;
     /// Why loading the model failed, or empty.

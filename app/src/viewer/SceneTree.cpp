@@ -174,6 +174,8 @@ void SceneTree::showContextMenu(const QPoint& pos) {
     if (!isLayerGroup(group)) return;
     const auto index = static_cast<std::size_t>(item->data(0, kLayerRole).toULongLong());
     QMenu menu(this);
+    menu.addAction(tr("Frame this layer"), this, [this, index] { emit frameLayerRequested(index); })->setShortcut(Qt::Key_F);
+    menu.addSeparator();
     menu.addAction(tr("Move up"), this, [this, index] { moveLayer(index, -1); })->setEnabled(index > 0);
     menu.addAction(tr("Move down"), this, [this, index] { moveLayer(index, +1); })
         ->setEnabled(index + 1 < document_.scene().volumes.size());

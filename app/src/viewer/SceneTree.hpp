@@ -34,6 +34,8 @@ public:
 
 signals:
     void groupSelected(ParameterGroup group, std::size_t layer);
+    /// "Frame this layer" was chosen in layer @p index's context menu.
+    void frameLayerRequested(std::size_t index);
 
 private:
     void rebuild();

@@ -29,8 +29,9 @@ struct Camera {
     bool operator==(const Camera&) const = default;
 
     /// A camera that looks at @p box from the direction @p viewDirection (from the camera towards
-    /// the box) so the whole box fits in view, near/far planes enclosing it.
-    static Camera framing(const Box3& box, const glm::dvec3& viewDirection, double fovYDegrees = 45.0);
+    /// the box) so the whole box fits in view, near/far planes enclosing it. An @p aspect (width /
+    /// height) below 1 narrows the horizontal view, and the camera steps back so the box still fits.
+    static Camera framing(const Box3& box, const glm::dvec3& viewDirection, double fovYDegrees = 45.0, double aspect = 1.0);
 };
 
 }  // namespace bauvox
