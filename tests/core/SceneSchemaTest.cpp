@@ -31,7 +31,9 @@ std::vector<std::string> sectionRows(const std::string& doc, std::string_view ob
     std::istringstream lines(doc);
     std::string line;
     bool inside = false;
-    const std::string heading = "`" + std::string(object) + "`";
+    // Built by appending: GCC 12 warns falsely (-Wrestrict) on "`" + std::string(...).
+    std::string heading(1, '`');
+    heading.append(object).push_back('`');
     while (std::getline(lines, line)) {
         if (line.rfind("#", 0) == 0) {
             inside = (line.rfind("### ", 0) == 0 || line.rfind("#### ", 0) == 0) && line.find(heading) != std::string::npos &&
