@@ -205,18 +205,23 @@ void ImportController::importMeasurement(const ImportRequest& request, const fs:
             dialogParent_);
         track(task);
         connect(task, &BackgroundTask::succeeded, this, [this, request, output, imported] {
-            VolumeLayer layer;
-            layer.name = request.layerName;
-            layer.file = output;
-            layer.grid = imported->volume->name();
-            layer.mode = request.mode;
-            document_.addVolume(volumeKeyOf(layer), imported->volume);
-            document_.edit(tr("Import %1").arg(QString::fromStdString(layer.name)), [&](Scene& s) { s.volumes.push_back(layer); });
             QStringList lines;
             for (const std::string& line : imported->report) lines << QString::fromStdString(line);
-            emit layerImported(document_.scene().volumes.size() - 1, lines.join(QStringLiteral("; ")));
+            addImportedLayer(request, output, imported->volume->name(), imported->volume, lines.join(QStringLiteral("; ")));
         });
         connect(task, &BackgroundTask::failed, this, [this](const QString& m) { reportError(tr("Import"), m); });
+}
+
+void ImportController::addImportedLayer(const ImportRequest& request, const fs::path& file, const std::string& grid,
+                                        std::shared_ptr<const Volume> volume, const QString& report) {
+    VolumeLayer layer;
+    layer.name = request.layerName;
+    layer.file = file;
+    layer.grid = grid;
+    layer.mode = request.mode;
+    document_.addVolume(volumeKeyOf(layer), std::move(volume));
+    document_.edit(tr("Import %1").arg(QString::fromStdString(layer.name)), [&](Scene& s) { s.volumes.push_back(layer); });
+    emit layerImported(document_.scene().volumes.size() - 1, report);
 }
 
 void ImportController::importVolume(const ImportRequest& request, const fs::path& file) {
@@ -229,14 +234,7 @@ void ImportController::importVolume(const ImportRequest& request, const fs::path
                                     dialogParent_);
     track(task);
     connect(task, &BackgroundTask::succeeded, this, [this, request, file, volume] {
-        VolumeLayer layer;
-        layer.name = request.layerName;
-        layer.file = file;
-        layer.grid = request.grid;
-        layer.mode = request.mode;
-        document_.addVolume(volumeKeyOf(layer), *volume);
-        document_.edit(tr("Import %1").arg(QString::fromStdString(layer.name)), [&](Scene& s) { s.volumes.push_back(layer); });
-        emit layerImported(document_.scene().volumes.size() - 1, QString());
+        addImportedLayer(request, file, request.grid, *volume, QString());
     });
     connect(task, &BackgroundTask::failed, this, [this](const QString& m) { reportError(tr("Import volume"), m); });
 }

@@ -3,6 +3,8 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <QObject>
@@ -69,6 +71,10 @@ private:
     void importModel(const ImportRequest& request, const std::filesystem::path& file);
     void importMeasurement(const ImportRequest& request, const std::filesystem::path& file);
     void importVolume(const ImportRequest& request, const std::filesystem::path& file);
+    /// Adds the imported @p volume (file @p file, grid @p grid) as a new layer in one undo step and
+    /// announces it with @p report.
+    void addImportedLayer(const ImportRequest& request, const std::filesystem::path& file, const std::string& grid,
+                          std::shared_ptr<const Volume> volume, const QString& report);
 
     SceneDocument& document_;
     std::function<void(const QString&, const QString&)> reporter_;
