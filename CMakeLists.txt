@@ -15,18 +15,26 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 
 option(BAUVOX_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BAUVOX_FUZZ "Build the libFuzzer harnesses in tests/fuzz (needs clang; instruments every target)" OFF)
+option(BAUVOX_SANITIZE "Instrument every target with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
 option(BAUVOX_SHADERS_FROM_DISK
        "Developer switch: read shaders from the source tree at run time instead of the embedded copy" OFF)
 
-if(BAUVOX_FUZZ)
-    if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-        message(FATAL_ERROR "BAUVOX_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+if(BAUVOX_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "BAUVOX_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+endif()
+if(BAUVOX_FUZZ OR BAUVOX_SANITIZE)
+    # AddressSanitizer and UndefinedBehaviorSanitizer on everything built here (plus libFuzzer's
+    # coverage when fuzzing); UB aborts so that a test fails and the fuzzer records it. One
+    # instrumented build serves both the sanitized test suites and the fuzzers (scripts/sanitize.sh).
+    set(bauvox_sanitizers address,undefined)
+    if(BAUVOX_FUZZ)
+        set(bauvox_sanitizers fuzzer-no-link,${bauvox_sanitizers})
     endif()
-    # Coverage for libFuzzer plus AddressSanitizer and UndefinedBehaviorSanitizer, on everything
-    # built here; UB aborts so that the fuzzer records it.
-    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-                        -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/tests/fuzz/sanitizer-ignorelist.txt
+    add_compile_options(-fsanitize=${bauvox_sanitizers} -fno-sanitize-recover=undefined
                         -fno-omit-frame-pointer -g)
+    if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+        add_compile_options(-fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/tests/fuzz/sanitizer-ignorelist.txt)
+    endif()
     add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -14,6 +14,7 @@ add_library(bauvox_viewer STATIC
     src/viewer/ParameterGroup.cpp
     src/viewer/RenderView.cpp
     src/viewer/SceneDocument.cpp
+    src/viewer/SceneRecovery.cpp
     src/viewer/SceneTree.cpp
     src/viewer/ValueProbe.cpp
     src/viewer/panels/ClippingPanel.cpp

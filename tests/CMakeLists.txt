@@ -132,6 +132,7 @@ bauvox_add_test(NAME viewer_unit_tests LABELS viewer
     SOURCES
         app/ViewerGeometryTest.cpp
         app/ViewerPiecesTest.cpp
+        app/SceneRecoveryTest.cpp
     LIBS bauvox::viewer)
 
 add_executable(viewer_tests

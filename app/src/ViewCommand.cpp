@@ -81,7 +81,9 @@ int runView(std::vector<std::string> raw) {
     }
     window.resize(width > 0 ? width : 1280, height > 0 ? height : 800);
     window.show();
-    if (!positional.empty() && !window.openScene(positional[0])) {
+    // A viewer that ended without closing left unsaved changes behind: offer them first.
+    const bool restored = !screenshot && window.offerRecovery();
+    if (!restored && !positional.empty() && !window.openScene(positional[0])) {
         if (screenshot) return 1;
     }
     if (!screenshot) return application.exec();

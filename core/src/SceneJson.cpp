@@ -100,9 +100,13 @@ glm::dmat4 parseMatrix(const Node& node) {
 /// The value of a bounded scene number (SceneSchema.hpp), checked against its range.
 double readField(const Node& node, const schema::NumberField& field) {
     if (field.integer) return static_cast<double>(node.integer(static_cast<long long>(field.min), static_cast<long long>(field.max)));
-    if (!field.minExclusive) return node.number(field.min, field.max);
-    const double v = node.number();
-    if (!field.allows(v)) node.fail(field.min == 0.0 ? "must be positive" : "must be above " + std::to_string(field.min));
+    const double v = field.minExclusive ? node.number() : node.number(field.min, field.max);
+    if (field.minExclusive && !field.allows(v)) node.fail(field.min == 0.0 ? "must be positive" : "must be above " + std::to_string(field.min));
+    if (!field.allows(v)) {
+        std::ostringstream why;
+        why << "must be 0 (automatic) or at least " << field.smallestNonZero << ' ' << field.unit;
+        node.fail(why.str());
+    }
     return v;
 }
 
@@ -535,6 +539,16 @@ void checkFormatVersion(const Node& version, int supported) {
 
 /// The whole of a text file. @throws FileError ("cannot open <what>", "read error").
 std::string readTextFile(const fs::path& file, const char* what) {
+    std::error_code ec;
+    const auto status = fs::status(file, ec);
+    if (!ec && fs::exists(status) && !fs::is_regular_file(status)) throw FileError(file, std::string("is not a regular file, so not a ") + what);
+    if (!ec && fs::is_regular_file(status)) {
+        const std::uintmax_t size = fs::file_size(file, ec);
+        if (!ec && size > schema::kMaxSceneFileBytes) {
+            throw FileError(file, "is " + std::to_string(size >> 20) + " MiB; a " + what + " is JSON text of a few KiB (at most " +
+                                      std::to_string(schema::kMaxSceneFileBytes >> 20) + " MiB are read)");
+        }
+    }
     std::ifstream in(file, std::ios::binary);
     if (!in) throw FileError(file, std::string("cannot open ") + what);
     std::ostringstream text;

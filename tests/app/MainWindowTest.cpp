@@ -1,6 +1,6 @@
 // The main window's file handling: open, save and reload, import through the importer dialog on a
 // real file, background work and cancelling it, drag and drop, snapshots, the values under the
-// cursor, and `bauvox view --screenshot`.
+// cursor, `bauvox view --screenshot`, and restoring the autosave after a crash.
 
 #include <QComboBox>
 #include <QStandardItemModel>
@@ -9,6 +9,9 @@
 #include <QMimeData>
 #include <QUrl>
 #include <QLineEdit>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <fstream>
@@ -22,6 +25,7 @@
 #include "bauvox/core/SceneJson.hpp"
 #include "viewer/BackgroundTask.hpp"
 #include "viewer/ImportDialog.hpp"
+#include "viewer/SceneRecovery.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
 
 using namespace bauvox;
@@ -428,4 +432,98 @@ TEST_F(MainWindowTest, FrameThisLayerBringsAFarLayerIntoViewAndViewAllSkipsHidde
     EXPECT_TRUE(message.contains(QStringLiteral("away from the model"))) << message.toStdString();
     EXPECT_TRUE(message.contains(QStringLiteral("F (View"))) << message.toStdString();
     EXPECT_FALSE(app::whereaboutsMessage(QStringLiteral("room"), model, model, QString()).contains(QStringLiteral("away")));
+}
+
+namespace {
+
+/// A viewer that crashed after autosaving @p scene (read from @p sceneFile) into @p folder: a
+/// forked child that saves and then ends without any clean-up.
+void crashedViewerLeaves(const fs::path& folder, const Scene& scene, const fs::path& sceneFile) {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        auto* recovery = new app::SceneRecovery(folder);  // never deleted
+        recovery->save(scene, sceneFile);
+        ::_exit(0);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+}
+
+}  // namespace
+
+TEST_F(MainWindowTest, AfterACrashTheNextStartRestoresTheUnsavedChanges) {
+    test::TempDir dir;
+    const fs::path folder = dir / "recovery";
+    window_->setRecoveryFolder(folder);
+    openSample();
+    document().editLayer(0, "mode", [](VolumeLayer& v) { v.mode = RenderMode::Boundary; });
+    const Scene edited = document().scene();
+    // What the minute timer does: the document's scene, as it is, in this window's session.
+    window_->autosave();
+    ASSERT_TRUE(window_->recovery());
+    EXPECT_EQ(readSceneFile(window_->recovery()->file()), edited);
+
+    crashedViewerLeaves(folder, edited, sampleScene());
+    app::MainWindow next;
+    next.setErrorReporter([this](const QString&, const QString& m) { errors_ << m; });
+    next.setRecoveryFolder(folder);
+    QString asked;
+    next.setRecoveryPrompt([&](const QString& question) {
+        asked = question;
+        return true;
+    });
+    ASSERT_TRUE(next.offerRecovery()) << "the running window's own autosave is not offered, the crashed one's is";
+    EXPECT_TRUE(asked.contains(QString::fromStdString(sampleScene().string()))) << asked.toStdString();
+    EXPECT_EQ(next.document().scene(), edited);
+    EXPECT_EQ(next.document().filePath(), sampleScene()) << "Save goes back to the scene it came from";
+    EXPECT_TRUE(next.document().isModified()) << "restored changes are still unsaved";
+    ASSERT_TRUE(QTest::qWaitFor([&] { return !next.isBusy(); }, 60000));
+    EXPECT_TRUE(next.document().layerVolume(0)) << "its files were loaded";
+    EXPECT_EQ(readSceneFile(next.recovery()->file()), edited) << "held by the new session at once";
+    EXPECT_FALSE(next.offerRecovery()) << "offered once";
+    EXPECT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    next.document().reset(Scene{}, {});
+}
+
+TEST_F(MainWindowTest, ADeclinedRecoveryIsDeletedAndTheSceneStaysEmpty) {
+    test::TempDir dir;
+    const fs::path folder = dir / "recovery";
+    window_->setRecoveryFolder(folder);
+    Scene lost;
+    lost.name = "lost";
+    crashedViewerLeaves(folder, lost, {});
+    int asked = 0;
+    window_->setRecoveryPrompt([&](const QString& question) {
+        ++asked;
+        EXPECT_TRUE(question.contains(QStringLiteral("never saved"))) << question.toStdString();
+        return false;
+    });
+    EXPECT_FALSE(window_->offerRecovery());
+    EXPECT_EQ(asked, 1);
+    EXPECT_EQ(document().scene(), Scene{});
+    EXPECT_FALSE(window_->offerRecovery());
+    EXPECT_EQ(asked, 1) << "deleted: not offered again";
+}
+
+TEST_F(MainWindowTest, AnImportIsPrecededByAnAutosaveAndAFailedOneChangesNothing) {
+    test::TempDir dir;
+    window_->setRecoveryFolder(dir / "recovery");
+    openSample();
+    EXPECT_FALSE(fs::exists(window_->recovery()->file())) << "nothing unsaved, nothing written";
+    document().editLayer(0, "mode", [](VolumeLayer& v) { v.mode = RenderMode::Boundary; });
+    const Scene before = document().scene();
+    std::ofstream(dir / "noise.vdb") << "this is not an OpenVDB file";
+    app::ImportRequest request;
+    request.file = dir / "noise.vdb";
+    request.layerName = "noise";
+    window_->startImport(request);
+    EXPECT_EQ(readSceneFile(window_->recovery()->file()), before) << "written before the import started";
+    waitUntilIdle();
+    ASSERT_EQ(errors_.size(), 1);
+    EXPECT_EQ(document().scene(), before);
+    // Undone to the loaded state: nothing to recover any more.
+    document().undoStack()->undo();
+    EXPECT_FALSE(document().isModified());
+    EXPECT_FALSE(fs::exists(window_->recovery()->file()));
 }

@@ -75,8 +75,9 @@ TEST(SceneSchema, DocsStateEveryBoundedNumbersDefaultAndRange) {
         if (!std::isnan(f->defaultValue)) {
             EXPECT_NE(c[2].find(formatNumber(f->defaultValue)), std::string::npos) << "default " << formatNumber(f->defaultValue) << " in: " << *row;
         }
-        const std::string range = f->max >= schema::kUnbounded ? (f->minExclusive ? "> " : ">= ") + formatNumber(f->min)
-                                                                : formatNumber(f->min) + ".." + formatNumber(f->max);
+        std::string range = f->max >= schema::kUnbounded ? (f->minExclusive ? "> " : ">= ") + formatNumber(f->min)
+                                                          : formatNumber(f->min) + ".." + formatNumber(f->max);
+        if (f->smallestNonZero > 0) range = "0, or " + formatNumber(f->smallestNonZero) + ".." + formatNumber(f->max);
         EXPECT_NE(row->find(range), std::string::npos) << "range " << range << " in: " << *row;
     }
 }

@@ -10,7 +10,9 @@ set(harnesses
     raw_sidecar FuzzRawSidecar
     hdf5 FuzzHdf5
     vdb FuzzVdb
-    ifc FuzzIfc)
+    ifc FuzzIfc
+    scene_json FuzzSceneJson
+    survey_json FuzzSurveyJson)
 set(fuzz_targets)
 list(LENGTH harnesses count)
 math(EXPR last "${count} - 1")

@@ -23,6 +23,7 @@
 #include <QSplitter>
 #include <QStatusBar>
 #include <QStyle>
+#include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
 #include <QVBoxLayout>
@@ -45,6 +46,8 @@ namespace {
 
 constexpr int kMaxRecentFiles = 8;
 const char* const kRecentKey = "recentScenes";
+/// How often unsaved changes are written to the recovery file.
+constexpr int kAutosaveIntervalMs = 60'000;
 
 /// A toolbar icon drawn from a short text (the platform theme has no icons for "look along X").
 QIcon letterIcon(const QString& text, const QColor& colour) {
@@ -114,6 +117,16 @@ MainWindow::MainWindow(QWidget* parent)
             startImport(r);
         });
     }
+
+    setRecoveryFolder(SceneRecovery::defaultFolder());
+    auto* autosaveTimer = new QTimer(this);
+    autosaveTimer->setInterval(kAutosaveIntervalMs);
+    connect(autosaveTimer, &QTimer::timeout, this, &MainWindow::autosave);
+    autosaveTimer->start();
+    // Saved, opened or undone to the saved state: nothing left to recover.
+    connect(document_, &SceneDocument::modifiedChanged, this, [this](bool modified) {
+        if (!modified && recovery_) recovery_->discard();
+    });
 
     probeLabel_ = new QLabel(this);
     probeLabel_->setMinimumWidth(200);
@@ -449,7 +462,68 @@ void MainWindow::showTaskProgress(BackgroundTask* task) {
     });
 }
 
-void MainWindow::startImport(const ImportRequest& request) { controller_->startImport(request); }
+void MainWindow::startImport(const ImportRequest& request) {
+    autosave();  // an import that goes wrong must not cost the changes made before it
+    controller_->startImport(request);
+}
+
+void MainWindow::setRecoveryFolder(const fs::path& folder) {
+    recovery_.reset();
+    try {
+        recovery_ = std::make_unique<SceneRecovery>(folder);
+    } catch (const Error& e) {
+        statusBar()->showMessage(tr("No autosave: %1").arg(QString::fromStdString(e.what())));
+    }
+}
+
+void MainWindow::autosave() {
+    if (!recovery_) return;
+    if (!document_->isModified()) {
+        recovery_->discard();
+        return;
+    }
+    try {
+        recovery_->save(document_->scene(), document_->filePath());
+    } catch (const Error& e) {
+        statusBar()->showMessage(tr("Autosave failed: %1").arg(QString::fromStdString(e.what())), 8000);
+    }
+}
+
+void MainWindow::setRecoveryPrompt(std::function<bool(const QString&)> prompt) { recoveryPrompt_ = std::move(prompt); }
+
+bool MainWindow::offerRecovery() {
+    if (!recovery_) return false;
+    const std::vector<SceneRecovery::Orphan> orphans = recovery_->orphans();
+    if (orphans.empty()) return false;
+    const SceneRecovery::Orphan& orphan = orphans.front();
+    const QString scene = orphan.sceneFile.empty() ? tr("a new scene that was never saved")
+                                                    : QString::fromStdString(orphan.sceneFile.string());
+    const QString question = tr("bauvox ended without closing %1 (%n layer(s)). Its unsaved changes were autosaved at %2.\n\n"
+                                "Restore them? If not, the autosave is deleted.", nullptr, static_cast<int>(orphan.layers))
+                                 .arg(scene, QString::fromStdString(orphan.savedAt));
+    const bool restore = recoveryPrompt_ ? recoveryPrompt_(question)
+                                         : QMessageBox::question(this, tr("Restore unsaved changes"), question,
+                                                                 QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes) == QMessageBox::Yes;
+    if (!restore) {
+        SceneRecovery::forget(orphan);
+        return false;
+    }
+    Scene recovered;
+    try {
+        recovered = SceneRecovery::read(orphan);
+    } catch (const Error& e) {
+        reportError(tr("Restore unsaved changes"), QString::fromStdString(e.what()));
+        return false;
+    }
+    document_->reset(std::move(recovered), orphan.sceneFile);
+    document_->markUnsaved();
+    // This session holds it now; the orphan goes only once it is safe here.
+    autosave();
+    SceneRecovery::forget(orphan);
+    controller_->loadMissingData();
+    statusBar()->showMessage(tr("Restored the unsaved changes autosaved at %1").arg(QString::fromStdString(orphan.savedAt)), 8000);
+    return true;
+}
 
 void MainWindow::openImportDialog(const fs::path& file) {
     std::vector<std::string> names;
@@ -522,6 +596,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
         return;
     }
     controller_->cancelAll();
+    recovery_.reset();  // closed cleanly: the autosave is no longer needed
     event->accept();
 }
 

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "bauvox/core/Box3.hpp"
 #include "viewer/BackgroundTask.hpp"
 #include "viewer/ImportDialog.hpp"
+#include "viewer/SceneRecovery.hpp"
 
 class QAction;
 class QLabel;
@@ -38,7 +40,8 @@ QString whereaboutsMessage(const QString& name, const Box3& box, const Box3& mod
 /// parameter group.
 ///
 /// Files are read on worker threads (scene data, imports) behind a cancellable progress dialog;
-/// saving is atomic; closing with unsaved changes asks first.
+/// saving is atomic; closing with unsaved changes asks first; unsaved changes are autosaved every
+/// minute and before each import for recovery after a crash (SceneRecovery).
 class MainWindow : public QMainWindow {
     Q_OBJECT
 public:
@@ -74,6 +77,22 @@ public:
     /// What dropping @p files on the window does: a scene (.json) is opened (after asking about
     /// unsaved changes), anything else goes to the import dialog.
     void openFiles(const std::vector<std::filesystem::path>& files);
+
+    /// Crash recovery (SceneRecovery): the folder this window's autosave goes to (by default
+    /// SceneRecovery::defaultFolder(); tests use their own). If it cannot be used, the window runs
+    /// without autosave and the status bar says why.
+    void setRecoveryFolder(const std::filesystem::path& folder);
+    /// Writes the autosave now when the scene has unsaved changes, else removes it: what the
+    /// minute timer and every import do.
+    void autosave();
+    /// Offers the newest scene a viewer left behind when it ended without closing (asked through
+    /// the recovery prompt) and restores it, unsaved, if accepted; a declined one is deleted.
+    /// @returns true if a scene was restored.
+    bool offerRecovery();
+    /// How offerRecovery() asks: a Yes/No box by default; tests answer themselves.
+    void setRecoveryPrompt(std::function<bool(const QString& question)> prompt);
+    /// This window's recovery session, or null without autosave.
+    const SceneRecovery* recovery() const noexcept { return recovery_.get(); }
 
     /// A picture of the whole window as it is on screen, the view included.
     QImage grabWindow();
@@ -121,6 +140,8 @@ private:
     std::optional<std::size_t> announcedLayer_;
     QString announceReport_;
     std::function<void(const QString&, const QString&)> reporter_;
+    std::unique_ptr<SceneRecovery> recovery_;
+    std::function<bool(const QString&)> recoveryPrompt_;
 };
 
 }  // namespace bauvox::app

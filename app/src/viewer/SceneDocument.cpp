@@ -64,7 +64,7 @@ SceneDocument::~SceneDocument() {
     undo_.clear();
 }
 
-bool SceneDocument::isModified() const { return cameraModified_ || !undo_.isClean(); }
+bool SceneDocument::isModified() const { return cameraModified_ || restoredUnsaved_ || !undo_.isClean(); }
 
 void SceneDocument::emitModifiedIfChanged() {
     const bool modified = isModified();
@@ -79,6 +79,7 @@ void SceneDocument::reset(Scene scene, std::filesystem::path file) {
     scene_ = std::move(scene);
     filePath_ = std::move(file);
     cameraModified_ = false;
+    restoredUnsaved_ = false;
     lastMergeKey_.clear();
     // Keep only the loaded files the new scene refers to.
     std::set<VolumeKey> used;
@@ -143,10 +144,16 @@ void SceneDocument::setCamera(const Camera& camera) {
     emitModifiedIfChanged();
 }
 
+void SceneDocument::markUnsaved() {
+    restoredUnsaved_ = true;
+    emitModifiedIfChanged();
+}
+
 void SceneDocument::save(const std::filesystem::path& file) {
     writeSceneFile(scene_, file);
     filePath_ = file;
     cameraModified_ = false;
+    restoredUnsaved_ = false;
     undo_.setClean();
     lastModified_ = !isModified();
     emitModifiedIfChanged();

@@ -74,6 +74,10 @@ public:
     /// Sets the camera without an undo step (see the class comment).
     void setCamera(const Camera& camera);
 
+    /// Marks the document as having unsaved changes that no undo step holds (a scene restored from
+    /// its autosave after a crash: closing it must ask).
+    void markUnsaved();
+
     /// Writes the scene to @p file atomically and makes it the document's file.
     /// @throws FileError.
     void save(const std::filesystem::path& file);
@@ -152,6 +156,8 @@ private:
     std::filesystem::path filePath_;
     QUndoStack undo_;
     bool cameraModified_ = false;
+    /// markUnsaved() since the last reset or save.
+    bool restoredUnsaved_ = false;
     bool lastModified_ = false;
     QString lastMergeKey_;
     bool mergeAllowed_ = false;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <string_view>
 
@@ -26,27 +27,38 @@ struct NumberField {
     bool integer;
     /// Unit of the value ("m", "1/m", "degrees"); empty for plain numbers.
     std::string_view unit;
+    /// When > 0, the value is 0 (automatic) or at least this: a step of 1e-12 m would ask for
+    /// billions of samples per ray and is refused, not silently clamped.
+    double smallestNonZero = 0;
 
     /// True if @p v is allowed.
-    constexpr bool allows(double v) const noexcept { return (minExclusive ? v > min : v >= min) && v <= max; }
+    constexpr bool allows(double v) const noexcept {
+        if (!((minExclusive ? v > min : v >= min) && v <= max)) return false;
+        return smallestNonZero <= 0 || v == 0 || v >= smallestNonZero;
+    }
 };
 
 inline constexpr double kUnbounded = std::numeric_limits<double>::max();
 inline constexpr double kDerived = std::numeric_limits<double>::quiet_NaN();
+/// The shortest step along a ray a scene may ask for: 1 micrometre (voxels of building scans and
+/// simulations are millimetres and up).
+inline constexpr double kSmallestStep = 1e-6;
+/// The largest scene or colour-table file read: they are JSON text of a few KiB.
+inline constexpr std::uintmax_t kMaxSceneFileBytes = std::uintmax_t{64} << 20;
 
 inline constexpr NumberField kTimeStep{"volumes[i]", "time_step", 0, 0, 1'000'000, false, true, ""};
 inline constexpr NumberField kMaxHits{"volumes[i]", "max_hits", 8, 1, 64, false, true, ""};
 /// Default: automatic, the brightest line along each axis reaches the top of the value range (resolveLayer).
 inline constexpr NumberField kAccumulationScale{"volumes[i]", "scale", kDerived, 0, kUnbounded, true, false, "1/m"};
 /// 0: the layer's smallest voxel spacing.
-inline constexpr NumberField kCloudReferenceStep{"volumes[i]", "reference_step", 0, 0, 1e6, false, false, "m"};
+inline constexpr NumberField kCloudReferenceStep{"volumes[i]", "reference_step", 0, 0, 1e6, false, false, "m", kSmallestStep};
 inline constexpr NumberField kFovY{"camera", "fov_y_deg", 45, 1, 170, false, false, "degrees"};
 inline constexpr NumberField kLightAmbient{"light", "ambient", 0.3, 0, 1, false, false, ""};
 inline constexpr NumberField kLightDiffuse{"light", "diffuse", 0.7, 0, 1, false, false, ""};
 inline constexpr NumberField kRenderWidth{"render", "size", 640, 1, 16384, false, true, "pixels"};
 inline constexpr NumberField kRenderHeight{"render", "size", 480, 1, 16384, false, true, "pixels"};
 /// 0: half the smallest voxel spacing of the visible layers.
-inline constexpr NumberField kRenderStep{"render", "step", 0, 0, 1e6, false, false, "m"};
+inline constexpr NumberField kRenderStep{"render", "step", 0, 0, 1e6, false, false, "m", kSmallestStep};
 // Materials (surfaces and the model's material). Their defaults differ between the two (Scene.hpp),
 // so only the ranges are shared.
 inline constexpr NumberField kMaterialOpacity{"material", "opacity", kDerived, 0, 1, false, false, ""};

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Runs libFuzzer harnesses that are already built in BUILD_DIR for SECONDS each on their seeds, then
+# triages every finding: a fault whose first frame outside the sanitizer, C and C++ runtimes lies in
+# bauvox's code fails the run; one inside a Debian library (the known libhdf5 and OpenVDB faults of
+# docs/fuzzing.md) is listed and tolerated, because bauvox cannot fix it (its reader process turns
+# those into clean errors).
+# Usage: scripts/fuzz-run.sh BUILD_DIR SECONDS [HARNESS...]
+# Used by scripts/fuzz.sh (long runs, default harnesses) and scripts/sanitize.sh (short CI runs).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+build_dir=$(cd "$1" && pwd)
+seconds=$2
+shift 2
+harnesses=("$@")
+[ ${#harnesses[@]} -eq 0 ] && harnesses=(nrrd metaimage vtk_legacy vti raw_sidecar hdf5 vdb ifc scene_json survey_json)
+work="$build_dir/fuzz"
+"$build_dir/tests/fuzz/fuzz_make_seeds" "$work/seeds/hdf5" "$work/seeds/vdb"
+# IFC seeds: the two small shared models (copied into the build folder, never into the repository).
+mkdir -p "$work/seeds/ifc"
+cp ../shared/data/ifc/IfcOpenHouse_IFC4.ifc ../shared/data/ifc/slab-openings.ifc "$work/seeds/ifc/"
+
+# The first stack frame of a sanitizer or libFuzzer report that is not the runtime itself:
+# "bauvox" when it is in a source file of this repository, else the library it is in.
+first_frame_owner() {
+    local frame
+    frame=$(grep -E '^ *#[0-9]+ ' "$1" \
+        | grep -v -E 'libclang_rt|compiler-rt|/libc\.so|libc_start|libstdc\+\+|libgcc_s|in (__asan|__ubsan|__sanitizer|__interceptor|operator new|malloc|calloc|realloc|fuzzer::|LLVMFuzzerTestOneInput|main) ' \
+        | head -n 1 || true)
+    if [ -z "$frame" ]; then echo "unknown"
+    elif grep -q -E "$root/|/(core|importers|registration|render|app|tests)/" <<<"$frame" && ! grep -q -E '\(/usr/lib' <<<"$frame"; then echo "bauvox"
+    else sed -E 's/.*\((\/[^+)]*).*/\1/; s/.*\/usr\/include\/.*/inlined library header/' <<<"$frame"
+    fi
+}
+
+status=0
+for h in "${harnesses[@]}"; do
+    seeds="$root/tests/fuzz/corpus/$h"
+    [ -d "$seeds" ] || seeds="$work/seeds/$h"
+    dict=()
+    [ -f "tests/fuzz/dict/$h.dict" ] && dict=(-dict="$root/tests/fuzz/dict/$h.dict")
+    mkdir -p "$work/corpus/$h" "$work/artifacts/$h" "$work/logs/$h"
+    echo "fuzz: $h for ${seconds} s (seeds: $seeds)"
+    # Fork mode keeps going past findings so that a known library fault does not end the run early;
+    # -timeout: one input taking 10 s is a hang; -malloc_limit_mb: a huge allocation is a finding.
+    # (In its own folder: fork mode writes a log per child there.)
+    (cd "$work/logs/$h" && "$build_dir/tests/fuzz/fuzz_$h" "$work/corpus/$h" "$seeds" \
+        "${dict[@]}" -max_total_time="$seconds" -fork=1 -ignore_crashes=1 -ignore_ooms=1 \
+        -ignore_timeouts=1 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
+        -artifact_prefix="$work/artifacts/$h/" -print_final_stats=1 ${FUZZ_FLAGS:-} 2>&1) \
+        | grep -E '^#[0-9]+.*(DONE|INITED)|stat::|ERROR' | tail -n 6 || true
+    for artifact in "$work/artifacts/$h"/*; do
+        [ -f "$artifact" ] || continue
+        [ -f "$artifact.report" ] || "$build_dir/tests/fuzz/fuzz_$h" -timeout=10 -rss_limit_mb=2048 \
+            -malloc_limit_mb=1024 "$artifact" > "$artifact.report" 2>&1 || true
+        owner=$(first_frame_owner "$artifact.report")
+        case $owner in
+        bauvox | unknown)
+            echo "fuzz: $h: FINDING in bauvox code ($owner frame): $artifact (report: $artifact.report)"
+            grep -m 12 -E 'ERROR|SUMMARY|^ *#[0-9]+ ' "$artifact.report" | sed 's/^/    /'
+            status=1 ;;
+        *) echo "fuzz: $h: known kind, inside $owner: $(basename "$artifact")" ;;
+        esac
+    done
+done
+exit $status
