@@ -20,16 +20,27 @@ work="$build_dir/fuzz"
 mkdir -p "$work/seeds/ifc"
 cp ../shared/data/ifc/IfcOpenHouse_IFC4.ifc ../shared/data/ifc/slab-openings.ifc "$work/seeds/ifc/"
 
-# The first stack frame of a sanitizer or libFuzzer report that is not the runtime itself:
-# "bauvox" when it is in a source file of this repository, else the library it is in.
+# Who a sanitizer or libFuzzer report blames: the first stack frame that is not the sanitizer or
+# fuzzer runtime, an allocator or string interceptor, or the C/C++ standard library (whose inlined
+# headers mean "the caller did it"). Prints "bauvox" for a frame in this repository's sources, the
+# library for a frame in a shared library or in a library's inlined header (/usr/include/openvdb/...),
+# "unknown" without a usable frame.
 first_frame_owner() {
     local frame
     frame=$(grep -E '^ *#[0-9]+ ' "$1" \
-        | grep -v -E 'libclang_rt|compiler-rt|/libc\.so|libc_start|libstdc\+\+|libgcc_s|in (__asan|__ubsan|__sanitizer|__interceptor|operator new|malloc|calloc|realloc|fuzzer::|LLVMFuzzerTestOneInput|main) ' \
+        | grep -v -E 'libclang_rt|compiler-rt|/libc\.so|libc_start|libstdc\+\+\.so|libgcc_s|/include/c\+\+/|/bits/' \
+        | grep -v -E ' in (__asan|__ubsan|__lsan|__sanitizer|__interceptor|__libc|fuzzer::|operator new|operator delete|malloc|calloc|realloc|free|posix_memalign|aligned_alloc|mem(cpy|move|set|cmp|chr)|str[a-z]*|__mem[a-z]*|_start|main|LLVMFuzzerTestOneInput)' \
         | head -n 1 || true)
-    if [ -z "$frame" ]; then echo "unknown"
-    elif grep -q -E "$root/|/(core|importers|registration|render|app|tests)/" <<<"$frame" && ! grep -q -E '\(/usr/lib' <<<"$frame"; then echo "bauvox"
-    else sed -E 's/.*\((\/[^+)]*).*/\1/; s/.*\/usr\/include\/.*/inlined library header/' <<<"$frame"
+    if [ -z "$frame" ]; then
+        echo "unknown"
+    elif [[ $frame =~ /usr/include/([^/]+)/ ]]; then
+        echo "${BASH_REMATCH[1]} (inlined header)"
+    elif [[ $frame =~ \((/usr)?/lib/[^+\)]*/([^/+\)]+)[+\)] ]]; then
+        echo "${BASH_REMATCH[2]}"
+    elif [[ $frame == *"$root/"* ]]; then
+        echo "bauvox"
+    else
+        echo "unknown"
     fi
 }
 

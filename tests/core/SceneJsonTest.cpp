@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <fstream>
 
@@ -218,5 +219,38 @@ TEST(SceneJson, FileErrorsNameTheFile) {
     } catch (const FileError& e) {
         const std::string expected = (dir / "bad.json").string() + R"(: volumes[0].mode: unknown mode "boundry")";
         EXPECT_EQ(std::string(e.what()).rfind(expected, 0), 0u) << e.what();
+    }
+}
+
+TEST(SceneJson, HostileNumbersAreRefusedWithTheirPath) {
+    // A step of a picometre would ask for billions of samples per ray: refused, not clamped.
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "volumes": [], "render": {"step": 1e-12}})"),
+              "render.step: must be 0 (automatic) or at least 1e-06 m");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "cloud": {"reference_step": 1e-9}})")),
+              "volumes[0].cloud.reference_step: must be 0 (automatic) or at least 1e-06 m");
+    EXPECT_EQ(parseScene(R"({"bauvox_scene": 1, "volumes": [], "render": {"step": 0}})", "/base").render.stepSize, 0.0);
+    EXPECT_EQ(parseScene(R"({"bauvox_scene": 1, "volumes": [], "render": {"step": 1e-6}})", "/base").render.stepSize, 1e-6);
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "volumes": [], "render": {"size": [100000, 100]}})").rfind("render.size", 0), 0u);
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "time_step": 1e12})")).rfind("volumes[0].time_step", 0), 0u);
+}
+
+TEST(SceneJson, HugeFilesAndNonFilesAreRefusedBeforeReading) {
+    test::TempDir dir;
+    // Sparse: the size is there without writing 65 MiB.
+    { std::ofstream(dir / "huge.json") << withLayers(kMinimalLayer); }
+    std::filesystem::resize_file(dir / "huge.json", (std::uintmax_t{64} << 20) + 1);
+    try {
+        readSceneFile(dir / "huge.json");
+        FAIL();
+    } catch (const FileError& e) {
+        EXPECT_EQ(e.file(), dir / "huge.json");
+        EXPECT_NE(std::string(e.what()).find("at most 64 MiB"), std::string::npos) << e.what();
+    }
+    ASSERT_EQ(::mkfifo((dir / "pipe.json").c_str(), 0600), 0);
+    try {
+        readSceneFile(dir / "pipe.json");  // would block forever if it were opened
+        FAIL();
+    } catch (const FileError& e) {
+        EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
     }
 }

@@ -448,7 +448,8 @@ TEST(VtkMesh, hostileFilesEndInCleanErrorsAndPrintNothing) {
         {dir / "wrongtype.vtu", "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\"></VTKFile>"},
         {dir / "missing-piece.pvtu", "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\"><PUnstructuredGrid><Piece Source=\"nowhere.vtu\"/></PUnstructuredGrid></VTKFile>"},
     };
-    for (const auto& [file, bytes] : cases) {
+    for (const auto& [caseFile, bytes] : cases) {
+        const fs::path file = caseFile;  // a named copy: clang 14 cannot capture structured bindings
         writeFile(file, bytes);
         testing::internal::CaptureStderr();
         testing::internal::CaptureStdout();
@@ -481,7 +482,8 @@ TEST(VtkMesh, hostileFilesEndInCleanErrorsAndPrintNothing) {
         {dir / "huge-cells.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 1 float\n0 0 0\nCELLS 1 99999999999\n1 0\n"},
         {dir / "huge.vtu", "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\"><UnstructuredGrid><Piece NumberOfPoints=\"123456789012\" NumberOfCells=\"1\"></Piece></UnstructuredGrid></VTKFile>"},
     };
-    for (const auto& [file, bytes] : huge) {
+    for (const auto& [caseFile, bytes] : huge) {
+        const fs::path file = caseFile;  // a named copy: clang 14 cannot capture structured bindings
         writeFile(file, bytes);
         EXPECT_NE(fileErrorOf(file, [&] { readVolume(file, {}); }).find("more than the file's"), std::string::npos) << file;
     }

@@ -505,6 +505,7 @@ public:
     ReplyReader(const fs::path& file, std::string_view data) : file_(file), data_(data) {}
     void bytes(void* out, std::size_t n) {
         if (n > data_.size() - at_) throw FileError(file_, "the VTK reader process sent a short reply");
+        if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not get
         std::memcpy(out, data_.data() + at_, n);
         at_ += n;
     }
@@ -587,6 +588,9 @@ UnstructuredMesh readVtkMesh(const fs::path& file, VtkMeshFormat format, const U
         // here). The parent never runs VTK, so VTK's SMP layer starts here and reads this variable
         // (vtkSMPTools.h itself does not compile as C++20).
         ::close(fds[0]);
+        // A crash must end the child by its signal, which the parent names; under the sanitizers
+        // their handlers would otherwise turn it into a report and exit status 1.
+        for (const int crash : {SIGSEGV, SIGBUS, SIGFPE, SIGILL}) ::signal(crash, SIG_DFL);
         ::setenv("VTK_SMP_BACKEND_IN_USE", "Sequential", 1);
         // glibc's heap-corruption reports go to stderr: keep the child quiet.
         if (const int devNull = ::open("/dev/null", O_WRONLY); devNull >= 0) {
