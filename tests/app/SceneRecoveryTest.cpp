@@ -10,6 +10,7 @@
 #include <functional>
 
 #include "TestSupport.hpp"
+#include "bauvox/core/Error.hpp"
 #include "bauvox/core/SceneJson.hpp"
 #include "viewer/SceneRecovery.hpp"
 
@@ -80,7 +81,7 @@ TEST(SceneRecovery, ASessionThatEndedWithoutClosingIsOfferedWithItsScene) {
 TEST(SceneRecovery, ARunningSessionIsNotAnOrphanAndAlwaysIsAfterItEnds) {
     test::TempDir dir;
     const fs::path folder = dir / "recovery";
-    const Scene scene = twoLayerScene(dir);
+    const Scene scene = twoLayerScene(dir.path());
     auto running = std::make_unique<SceneRecovery>(folder);
     running->save(scene, {});
     ASSERT_TRUE(fs::exists(running->file()));
@@ -99,12 +100,12 @@ TEST(SceneRecovery, DiscardRemovesTheAutosaveAndANewSceneHasNoOrigin) {
     const fs::path folder = dir / "recovery";
     inCrashingProcess([&] {
         auto* recovery = new SceneRecovery(folder);
-        recovery->save(twoLayerScene(dir), dir / "a.json");
-        recovery->save(twoLayerScene(dir), {});  // saved as a new scene since: no origin
+        recovery->save(twoLayerScene(dir.path()), dir / "a.json");
+        recovery->save(twoLayerScene(dir.path()), {});  // saved as a new scene since: no origin
     });
     inCrashingProcess([&] {
         auto* recovery = new SceneRecovery(folder);
-        recovery->save(twoLayerScene(dir), dir / "b.json");
+        recovery->save(twoLayerScene(dir.path()), dir / "b.json");
         recovery->discard();  // saved by the user before the crash
     });
     const SceneRecovery next(folder);
@@ -120,7 +121,7 @@ TEST(SceneRecovery, ADamagedAutosaveIsNotOfferedAndIsLeftAlone) {
     fs::path written;
     inCrashingProcess([&] {
         auto* recovery = new SceneRecovery(folder);
-        recovery->save(twoLayerScene(dir), {});
+        recovery->save(twoLayerScene(dir.path()), {});
     });
     for (const auto& e : fs::directory_iterator(folder)) {
         if (e.path().extension() == ".json") written = e.path();

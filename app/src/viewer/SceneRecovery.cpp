@@ -47,7 +47,7 @@ bool isHeld(const fs::path& lock) {
 }
 
 std::string localTime(fs::file_time_type t) {
-    const std::time_t seconds = std::chrono::system_clock::to_time_t(std::chrono::clock_cast<std::chrono::system_clock>(t));
+    const std::time_t seconds = std::chrono::system_clock::to_time_t(std::chrono::file_clock::to_sys(t));
     std::tm local{};
     ::localtime_r(&seconds, &local);
     char text[32];
