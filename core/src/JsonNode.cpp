@@ -13,7 +13,18 @@ namespace bauvox {
 
 using nlohmann::json;
 
-void JsonNode::fail(const std::string& reason) const { throw SceneError(path_, reason); }
+namespace {
+
+/// Messages of the JSON readers hold keys and strings from the file (a path like
+/// `volumes[0].<key>`, `unknown mode "<name>"`): escaped here, once for every reader, so stderr
+/// stays valid UTF-8 without control sequences. The limit leaves room for the lists of known names.
+constexpr std::size_t kJsonMessageLimit = 1000;
+
+}  // namespace
+
+void JsonNode::fail(const std::string& reason) const {
+    throw SceneError(escapeForMessage(path_, kJsonMessageLimit), escapeForMessage(reason, kJsonMessageLimit));
+}
 
 void JsonNode::expectObject() const {
     if (!value_->is_object()) fail("expected an object, got " + typeName());
@@ -150,8 +161,9 @@ json parseJsonDocument(std::string_view text) {
         const std::size_t line = lineOf(text, e.byte == 0 ? 0 : e.byte - 1, column);
         std::string reason = e.what();
         if (const auto p = reason.find("parse error"); p != std::string::npos) reason = reason.substr(p);
+        // nlohmann's message quotes the bytes it last read ("last read: '...'"), raw.
         throw SceneError("", "invalid JSON at line " + std::to_string(line) + ", column " +
-                                 std::to_string(column) + ": " + reason);
+                                 std::to_string(column) + ": " + escapeForMessage(reason, kJsonMessageLimit));
     }
 }
 

@@ -254,3 +254,21 @@ TEST(SceneJson, HugeFilesAndNonFilesAreRefusedBeforeReading) {
         EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
     }
 }
+
+TEST(SceneJson, FileContentInMessagesIsEscaped) {
+    // A key with a terminal escape (valid JSON: \u001b), a mode name with a bell, broken UTF-8, invalid JSON
+    // whose last-read bytes are control characters: every message is printable, valid UTF-8.
+    const std::string key = errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "\u001b[2Jx": 1})"));
+    EXPECT_EQ(key.find('\x1b'), std::string::npos) << key;
+    EXPECT_NE(key.find("volumes[0].\\x1B[2Jx: unknown key"), std::string::npos) << key;
+    const std::string mode = errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "mode": "max\u0007"})"));
+    EXPECT_NE(mode.find("unknown mode \"max\\x07\""), std::string::npos) << mode;
+    const std::string utf8 = errorOf(withLayers("{\"name\": \"a\", \"file\": \"a.vdb\", \"mode\": \"\xff\"}"));
+    EXPECT_NE(utf8.find("last read: '\"\\xFF'"), std::string::npos) << "JSON refuses broken UTF-8, quoting it escaped: " << utf8;
+    const std::string broken = errorOf(std::string("{\"bauvox_scene\": 1, \x01\x1b[31m", 23));
+    EXPECT_EQ(broken.find('\x1b'), std::string::npos) << broken;
+    EXPECT_EQ(broken.find('\x01'), std::string::npos) << broken;
+    for (const std::string& m : {key, mode, utf8, broken}) {
+        for (const char c : m) EXPECT_TRUE(static_cast<unsigned char>(c) >= 0x20) << m;
+    }
+}
