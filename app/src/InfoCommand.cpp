@@ -337,10 +337,19 @@ json describeSurvey(const fs::path& file) {
         e["traces"] = shapes[i].traceCount;
         e["samples"] = shapes[i].samplesPerTrace;
         e["sample_interval_ns"] = shapes[i].sampleIntervalNs;
+        e["track"] = line.trackFile.empty() ? json(nullptr) : json(line.trackFile.string());
+        e["track_marks"] = line.track.size();
         lines.push_back(e);
     }
+    // The direction of each line, from the plan (sorted there by direction and position).
+    for (const importers::GprPlacedLine& placed : plan.lines) lines[placed.line]["set"] = importers::gprLineSetName(placed.set);
     j["lines"] = lines;
     j["line_spacing"] = plan.lineSpacing;
+    j["line_sets"] = {{"along", plan.alongLines}, {"across", plan.acrossLines}};
+    j["across_line_spacing"] = plan.acrossLineSpacing;
+    j["combine"] = importers::gprCombineName(plan.combine);
+    j["coverage"] = {{"columns", plan.coverage.columns}, {"along", plan.coverage.along}, {"across", plan.coverage.across},
+                     {"both", plan.coverage.both}, {"used", plan.coverage.used}};
     j["dims"] = plan.dims;
     j["spacing"] = vec3(plan.spacing);
     j["origin"] = vec3(plan.origin);

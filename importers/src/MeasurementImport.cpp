@@ -33,6 +33,7 @@ MeasurementImport fromSurvey(const GprSurvey& survey, const ProgressCallback& pr
     out.report.push_back(format("georadar: %zu line(s), velocity %.4f m/ns, line spacing %.4f m -> %s of %.4g x %.4g x %.4g m",
                                 survey.lines.size(), built.velocity, built.lineSpacing, describe(*built.volume).c_str(),
                                 built.volume->spacing().x, built.volume->spacing().y, built.volume->spacing().z));
+    out.report.push_back(describeGprCoverage(built.plan));
     double minZero = 1e300, maxZero = -1e300;
     for (double t : built.timeZeroNs) {
         minZero = std::min(minZero, t);

@@ -166,7 +166,8 @@ TEST(GprSurvey, BadSurveysGiveClearErrors) {
                   .find("processing.gain: unknown gain \"loud\""), std::string::npos);
     EXPECT_NE(errorOf(survey(R"({"bauvox_gpr_survey": 1, "lines": [{"file": "line0.dzt", "start": [0, 0], "end": [1, 0]},
                                                                     {"file": "line1.dzt", "start": [0, 0.1], "end": [1, 0.5]}]})"))
-                  .find("line 1 is not parallel to line 0"), std::string::npos);
+                  .find("line1.dzt: lines[1] runs at 21.8 degrees to lines[0]: neither parallel nor perpendicular to it (within 1 degree)"),
+              std::string::npos);
     EXPECT_NE(errorOf(survey(R"({"bauvox_gpr_survey": 1, "lines": [{"file": "nope.dzt", "start": [0, 0], "end": [1, 0]}]})"))
                   .find("nope.dzt: no such file"), std::string::npos);
     EXPECT_NE(errorOf(survey(R"({"bauvox_gpr_survey": 1, "lines": [{"file": "line0.dzt", "start": [0, 0], "end": [1, 0], "channel": 2}]})"))

@@ -1,7 +1,9 @@
 #include "bauvox/importers/GprSurvey.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <numbers>
@@ -14,6 +16,7 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/JsonNode.hpp"
 #include "bauvox/core/MessageText.hpp"
+#include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/DztFile.hpp"
 #include "bauvox/importers/GprMaxFile.hpp"
 
@@ -24,8 +27,10 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kSurveyFormatVersion = 1;
-/// Lines may deviate from parallel (and from perpendicular to the depth direction) by this much.
-const double kParallelTolerance = std::sin(1.0 * std::numbers::pi / 180.0);
+/// Lines may deviate from parallel or perpendicular to lines[0] (and from perpendicular to the
+/// depth direction) by this much.
+constexpr double kAngleToleranceDegrees = 1.0;
+const double kParallelTolerance = std::sin(kAngleToleranceDegrees * std::numbers::pi / 180.0);
 
 glm::dvec3 point(const JsonNode& node) {
     const auto items = node.elements();
@@ -91,11 +96,105 @@ GprProcessing parseProcessing(const JsonNode& node) {
     return p;
 }
 
+/// Survey and track files are small; anything far larger is not one.
+constexpr std::uintmax_t kMaxTextFileBytes = 64u << 20;
+
+std::string readSmallTextFile(const fs::path& file, const char* what) {
+    std::error_code ec;
+    const auto size = fs::file_size(file, ec);
+    if (ec) throw FileError(file, fs::exists(file) ? "cannot read: " + ec.message() : "no such file");
+    if (size > kMaxTextFileBytes) {
+        throw FileError(file, "is " + std::to_string(size) + " bytes, too large for " + what);
+    }
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw FileError(file, "cannot open");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw FileError(file, "read error");
+    return text.str();
+}
+
+/// The columns of a track file, in kTrackColumns' order (z optional).
+constexpr std::array<std::string_view, 4> kTrackColumns{"distance", "x", "y", "z"};
+
+/// Reads a recorded track: CSV (or ';', tab, blank separated) rows of distance, x, y[, z], with a
+/// header naming those columns or, without one, in that order. Rows are counted as the file's lines.
+std::vector<GprTrackMark> readTrack(const fs::path& file) {
+    const std::string text = readSmallTextFile(file, "a track file");
+    std::vector<GprTrackMark> marks;
+    std::array<std::size_t, 4> column{0, 1, 2, 3};
+    bool haveZ = false;
+    bool firstRow = true;
+    char delimiter = ',';
+    std::size_t row = 0;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        const std::size_t end = std::min(text.find('\n', start), text.size());
+        const std::string_view line = delimited::trimLine(std::string_view(text).substr(start, end - start));
+        start = end + 1;
+        ++row;
+        if (delimited::isCommentOrBlank(line)) continue;
+        const std::string where = "row " + std::to_string(row) + ": ";
+        if (firstRow) {
+            firstRow = false;
+            delimiter = delimited::detectDelimiter(line);
+            const auto names = delimited::splitFields(line, delimiter);
+            const bool numeric = std::all_of(names.begin(), names.end(), [](const std::string& f) { return delimited::parseNumber(f).has_value(); });
+            if (!numeric) {
+                for (std::size_t c = 0; c < kTrackColumns.size(); ++c) {
+                    column[c] = names.size();
+                    for (std::size_t i = 0; i < names.size(); ++i) {
+                        if (delimited::lowerCase(names[i]) != kTrackColumns[c]) continue;
+                        if (column[c] != names.size()) throw FileError(file, where + "column \"" + std::string(kTrackColumns[c]) + "\" appears twice");
+                        column[c] = i;
+                    }
+                    if (column[c] == names.size() && c < 3) {
+                        throw FileError(file, where + "the header lacks the column \"" + std::string(kTrackColumns[c]) +
+                                                  "\" (a track has the columns distance, x, y and optionally z)");
+                    }
+                }
+                haveZ = column[3] != names.size();
+                continue;
+            }
+            if (names.size() < 3 || names.size() > 4) {
+                throw FileError(file, where + "has " + std::to_string(names.size()) +
+                                          " fields: a track without a header has the columns distance, x, y and optionally z");
+            }
+            haveZ = names.size() == 4;
+        }
+        const auto fields = delimited::splitFields(line, delimiter);
+        std::array<double, 4> values{0.0, 0.0, 0.0, 0.0};
+        for (std::size_t c = 0; c < (haveZ ? 4u : 3u); ++c) {
+            if (column[c] >= fields.size()) {
+                throw FileError(file, where + "has " + std::to_string(fields.size()) + " fields, column \"" + std::string(kTrackColumns[c]) +
+                                          "\" is missing");
+            }
+            const auto v = delimited::parseNumber(fields[column[c]]);
+            if (!v) {
+                throw FileError(file, where + std::string(kTrackColumns[c]) + ": " + quoteForMessage(fields[column[c]]) + " is not a finite number");
+            }
+            values[c] = *v;
+        }
+        if (!marks.empty() && !(values[0] > marks.back().distance)) {
+            throw FileError(file, where + "distance " + JsonNode::format(values[0]) + " m does not increase (row " +
+                                      std::to_string(marks.back().row) + " has " + JsonNode::format(marks.back().distance) + " m)");
+        }
+        if (marks.size() == kMaxGprTrackMarks) {
+            throw FileError(file, where + "more than " + std::to_string(kMaxGprTrackMarks) + " marks");
+        }
+        marks.push_back({values[0], {values[1], values[2], values[3]}, row});
+    }
+    if (marks.size() < 2) {
+        throw FileError(file, "has " + std::to_string(marks.size()) + " mark(s): a track needs at least 2 rows of distance, x, y[, z]");
+    }
+    return marks;
+}
+
 GprSurvey parseSurvey(std::string_view text, const fs::path& base) {
     const nlohmann::json document = parseJsonDocument(text);
     const JsonNode root(document, "");
     root.allowOnly({"bauvox_gpr_survey", "name", "velocity", "relative_permittivity", "trace_spacing", "grid",
-                    "depth_direction", "processing", "lines"});
+                    "depth_direction", "combine", "processing", "lines"});
     const JsonNode version = root.at("bauvox_gpr_survey");
     if (version.integer(1, 1'000'000) > kSurveyFormatVersion) {
         version.fail("survey format version is newer than this bauvox reads (" + std::to_string(kSurveyFormatVersion) + ")");
@@ -119,16 +218,36 @@ GprSurvey parseSurvey(std::string_view text, const fs::path& base) {
         if (glm::length(s.depthDirection) < 1e-12) n->fail("must not be the zero vector");
         s.depthDirection = glm::normalize(s.depthDirection);
     }
+    if (auto n = root.find("combine")) {
+        const auto combine = gprCombineFromName(n->string());
+        if (!combine) n->fail("unknown combine " + quoteForMessage(n->string()) + " (known: mean, along, across)");
+        s.combine = *combine;
+    }
     if (auto n = root.find("processing")) s.processing = parseProcessing(*n);
-    for (const JsonNode& e : root.at("lines").elements(1)) {
-        e.allowOnly({"file", "start", "end", "channel", "component", "receiver"});
+    const JsonNode lines = root.at("lines");
+    if (lines.value().is_array() && lines.value().size() > kMaxGprLines) {
+        lines.fail("has " + std::to_string(lines.value().size()) + " lines, more than the " + std::to_string(kMaxGprLines) +
+                   " a survey may hold");
+    }
+    for (const JsonNode& e : lines.elements(1)) {
+        e.allowOnly({"file", "start", "end", "track", "channel", "component", "receiver"});
         GprLine line;
         const JsonNode file = e.at("file");
         if (file.string().empty()) file.fail("file path is empty");
         line.file = fs::path(file.string());
         if (line.file.is_relative()) line.file = (base / line.file).lexically_normal();
-        line.start = point(e.at("start"));
-        line.end = point(e.at("end"));
+        if (auto track = e.find("track")) {
+            if (e.find("start") || e.find("end")) e.fail("give either \"track\" or \"start\" and \"end\", not both");
+            if (track->string().empty()) track->fail("track path is empty");
+            line.trackFile = fs::path(track->string());
+            if (line.trackFile.is_relative()) line.trackFile = (base / line.trackFile).lexically_normal();
+            line.track = readTrack(line.trackFile);
+            line.start = line.track.front().position;
+            line.end = line.track.back().position;
+        } else {
+            line.start = point(e.at("start"));
+            line.end = point(e.at("end"));
+        }
         if (auto n = e.find("channel")) line.channel = static_cast<int>(n->integer(0, 3));
         if (auto n = e.find("component")) line.component = n->string();
         if (auto n = e.find("receiver")) line.receiver = n->string();
@@ -161,17 +280,16 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
-/// The amplitude of profile @p p placed as @p line at along position @p a and time sample @p s;
-/// NaN outside.
-double sampleLine(const GprPlacedLine& line, const GprProfile& p, double a, double s) {
-    const double tau = line.step != 0.0 ? (a - line.firstAlong) / line.step : 0.0;
+/// Grid coordinates within this many metres of a line or a line's end count as on it (rounding).
+constexpr double kOnLineSlack = 1e-9;
+
+/// The amplitude of profile @p p at fractional trace @p trace and sample @p s (bilinear); NaN
+/// below its last sample.
+double sampleProfile(const GprProfile& p, double trace, double s) {
     const double lastTrace = static_cast<double>(p.traceCount) - 1.0;
     const double lastSample = static_cast<double>(p.samplesPerTrace) - 1.0;
-    constexpr double slack = 1e-6;
-    if (tau < -slack || tau > lastTrace + slack || s < 0.0 || s > lastSample + slack) {
-        return std::numeric_limits<double>::quiet_NaN();
-    }
-    const double t = std::clamp(tau, 0.0, lastTrace), u = std::clamp(s, 0.0, lastSample);
+    if (s < 0.0 || s > lastSample + 1e-6) return std::numeric_limits<double>::quiet_NaN();
+    const double t = std::clamp(trace, 0.0, lastTrace), u = std::clamp(s, 0.0, lastSample);
     const auto t0 = static_cast<std::size_t>(t), s0 = static_cast<std::size_t>(u);
     const std::size_t t1 = std::min(t0 + 1, p.traceCount - 1), s1 = std::min(s0 + 1, p.samplesPerTrace - 1);
     const double ft = t - static_cast<double>(t0), fs = u - static_cast<double>(s0);
@@ -185,15 +303,173 @@ std::uint64_t samplesOver(double extent, double spacing) {
     return static_cast<std::uint64_t>(n);
 }
 
+std::string lineName(std::size_t i) { return "lines[" + std::to_string(i) + "]"; }
+
+/// One line of a set at one along position: where it lies across, and the (fractional) trace
+/// there; trace NaN where the position is beyond the line's ends (across is then its nearer end's).
+struct LineCrossing {
+    double across = 0.0;
+    double trace = 0.0;
+    std::size_t placed = 0;
+};
+
+LineCrossing crossingAt(const GprPlacedLine& line, double u, std::size_t placed) {
+    const std::vector<GprTrackNode>& n = line.nodes;
+    if (n.size() == 1) {
+        const bool on = std::abs(u - n[0].along) <= kOnLineSlack;
+        return {n[0].across, on ? n[0].trace : std::numeric_limits<double>::quiet_NaN(), placed};
+    }
+    const bool increasing = n.back().along > n.front().along;
+    const GprTrackNode& low = increasing ? n.front() : n.back();
+    const GprTrackNode& high = increasing ? n.back() : n.front();
+    if (u < low.along - kOnLineSlack) return {low.across, std::numeric_limits<double>::quiet_NaN(), placed};
+    if (u > high.along + kOnLineSlack) return {high.across, std::numeric_limits<double>::quiet_NaN(), placed};
+    // The segment [k - 1, k] holding u (nodes are strictly monotonic in along).
+    std::size_t k = 1;
+    if (increasing) {
+        k = static_cast<std::size_t>(std::upper_bound(n.begin(), n.end(), u, [](double v, const GprTrackNode& m) { return v < m.along; }) - n.begin());
+    } else {
+        k = static_cast<std::size_t>(std::upper_bound(n.begin(), n.end(), u, [](double v, const GprTrackNode& m) { return v > m.along; }) - n.begin());
+    }
+    k = std::clamp<std::size_t>(k, 1, n.size() - 1);
+    const GprTrackNode& a = n[k - 1];
+    const GprTrackNode& b = n[k];
+    const double f = std::clamp((u - a.along) / (b.along - a.along), 0.0, 1.0);
+    return {a.across + f * (b.across - a.across), a.trace + f * (b.trace - a.trace), placed};
+}
+
+/// What a set of lines gives one column: up to two lines (weights 1 - w and w) and their traces.
+struct ColumnPick {
+    LineCrossing first;
+    LineCrossing second;
+    double weight = 0.0;
+};
+
+/// The lines either side of across position @p c among @p crossings (sorted by across); nullopt
+/// when c lies outside them or a line it needs does not reach this position.
+std::optional<ColumnPick> pickColumn(std::span<const LineCrossing> crossings, double c) {
+    if (crossings.empty()) return std::nullopt;
+    const auto above = static_cast<std::size_t>(
+        std::upper_bound(crossings.begin(), crossings.end(), c, [](double v, const LineCrossing& l) { return v < l.across; }) - crossings.begin());
+    ColumnPick pick;
+    if (above == 0) {
+        if (c < crossings.front().across - kOnLineSlack) return std::nullopt;
+        pick.first = crossings.front();
+    } else if (above == crossings.size()) {
+        if (c > crossings.back().across + kOnLineSlack) return std::nullopt;
+        pick.first = crossings.back();
+    } else {
+        const LineCrossing& lo = crossings[above - 1];
+        const LineCrossing& hi = crossings[above];
+        if (c - lo.across <= kOnLineSlack || hi.across - lo.across <= kOnLineSlack) {
+            pick.first = lo;
+        } else if (hi.across - c <= kOnLineSlack) {
+            pick.first = hi;
+        } else {
+            pick.first = lo;
+            pick.second = hi;
+            pick.weight = (c - lo.across) / (hi.across - lo.across);
+        }
+    }
+    if (!std::isfinite(pick.first.trace)) return std::nullopt;
+    if (pick.weight > 0.0 && !std::isfinite(pick.second.trace)) return std::nullopt;
+    return pick;
+}
+
+/// Calls @p visit(i, j, pick) for every column of @p plan that the lines of @p set reach, the
+/// outer loop running along that set's lines; @p row(n, count) after each outer step.
+template <typename Visit, typename Row>
+void forEachReachedColumn(const GprGridPlan& plan, GprLineSet set, Visit&& visit, Row&& row) {
+    std::vector<std::size_t> members;
+    for (std::size_t n = 0; n < plan.lines.size(); ++n) {
+        if (plan.lines[n].set == set) members.push_back(n);
+    }
+    if (members.empty()) return;
+    const bool along = set == GprLineSet::Along;
+    const std::uint64_t outer = along ? plan.dims[0] : plan.dims[1], inner = along ? plan.dims[1] : plan.dims[0];
+    const double outerMin = along ? plan.alongMin : plan.acrossMin, innerMin = along ? plan.acrossMin : plan.alongMin;
+    const double outerStep = along ? plan.spacing.x : plan.spacing.y, innerStep = along ? plan.spacing.y : plan.spacing.x;
+    std::vector<LineCrossing> crossings(members.size());
+    for (std::uint64_t o = 0; o < outer; ++o) {
+        const double u = outerMin + static_cast<double>(o) * outerStep;
+        for (std::size_t m = 0; m < members.size(); ++m) crossings[m] = crossingAt(plan.lines[members[m]], u, members[m]);
+        std::sort(crossings.begin(), crossings.end(), [](const LineCrossing& a, const LineCrossing& b) { return a.across < b.across; });
+        for (std::uint64_t n = 0; n < inner; ++n) {
+            const auto pick = pickColumn(crossings, innerMin + static_cast<double>(n) * innerStep);
+            if (!pick) continue;
+            if (along) visit(o, n, *pick);
+            else visit(n, o, *pick);
+        }
+        row(o, outer);
+    }
+}
+
+/// Which lines of a survey reach which columns: bit 1 Along, bit 2 Across, one byte per column.
+std::vector<std::uint8_t> columnReach(const GprGridPlan& plan) {
+    const std::uint64_t columns = checkedMultiply(plan.dims[0], plan.dims[1], "GPR grid columns");
+    checkAllocation(columns, "the coverage map of a GPR grid of " + std::to_string(plan.dims[0]) + " x " + std::to_string(plan.dims[1]) + " columns");
+    std::vector<std::uint8_t> reach(columns, 0);
+    const auto mark = [&](std::uint8_t bit) {
+        return [&reach, &plan, bit](std::uint64_t i, std::uint64_t j, const ColumnPick&) { reach[j * plan.dims[0] + i] |= bit; };
+    };
+    const auto nothing = [](std::uint64_t, std::uint64_t) {};
+    forEachReachedColumn(plan, GprLineSet::Along, mark(1), nothing);
+    forEachReachedColumn(plan, GprLineSet::Across, mark(2), nothing);
+    return reach;
+}
+
+GprCoverage coverageOf(const GprGridPlan& plan) {
+    const std::vector<std::uint8_t> reach = columnReach(plan);
+    std::uint64_t along = 0, across = 0, both = 0;
+    for (std::uint8_t r : reach) {
+        along += (r & 1) ? 1 : 0;
+        across += (r & 2) ? 1 : 0;
+        both += r == 3 ? 1 : 0;
+    }
+    GprCoverage c;
+    c.columns = reach.size();
+    const double total = static_cast<double>(std::max<std::uint64_t>(reach.size(), 1));
+    c.along = static_cast<double>(along) / total;
+    c.across = static_cast<double>(across) / total;
+    c.both = static_cast<double>(both) / total;
+    switch (plan.combine) {
+        case GprCombine::Mean: c.used = c.along + c.across - c.both; break;
+        case GprCombine::Along: c.used = c.along; break;
+        case GprCombine::Across: c.used = c.across; break;
+    }
+    return c;
+}
+
 }  // namespace
 
+std::optional<GprCombine> gprCombineFromName(std::string_view name) noexcept {
+    if (name == "mean") return GprCombine::Mean;
+    if (name == "along") return GprCombine::Along;
+    if (name == "across") return GprCombine::Across;
+    return std::nullopt;
+}
+
+std::string_view gprCombineName(GprCombine combine) noexcept {
+    switch (combine) {
+        case GprCombine::Mean: return "mean";
+        case GprCombine::Along: return "along";
+        case GprCombine::Across: return "across";
+    }
+    return "mean";
+}
+
+std::string_view gprLineSetName(GprLineSet set) noexcept {
+    switch (set) {
+        case GprLineSet::Along: return "along";
+        case GprLineSet::Across: return "across";
+    }
+    return "along";
+}
+
 GprSurvey readGprSurvey(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw FileError(file, fs::exists(file) ? "cannot open" : "no such file");
-    std::ostringstream text;
-    text << in.rdbuf();
+    const std::string text = readSmallTextFile(file, "a survey file");
     try {
-        return parseSurvey(text.str(), fs::absolute(file).parent_path());
+        return parseSurvey(text, fs::absolute(file).parent_path());
     } catch (const SceneError& e) {
         throw FileError(file, e.what());
     }
@@ -223,18 +499,90 @@ GprLineShape readGprLineShape(const GprLine& line) {
 }
 
 GprGridPlan planGprGrid(const GprSurvey& survey) {
+    if (survey.lines.size() > kMaxGprLines) throw LimitError("a GPR survey of more than " + std::to_string(kMaxGprLines) + " lines");
     std::vector<GprLineShape> shapes;
     for (const GprLine& line : survey.lines) shapes.push_back(readGprLineShape(line));
     return planGprGrid(survey, shapes);
 }
 
+namespace {
+
+/// Places @p line (index @p i, of @p set) on the grid: its polyline in the set's frame (axes
+/// @p alongAxis, @p acrossAxis from @p origin), covering exactly its traces.
+GprPlacedLine placeLine(const GprSurvey& survey, std::size_t i, const GprLineShape& shape, GprLineSet set, const glm::dvec3& origin,
+                        const glm::dvec3& alongAxis, const glm::dvec3& acrossAxis) {
+    const GprLine& line = survey.lines[i];
+    const double lastTrace = static_cast<double>(shape.traceCount) - 1.0;
+    GprPlacedLine placed;
+    placed.line = i;
+    placed.set = set;
+    const auto along = [&](const glm::dvec3& p) { return glm::dot(p - origin, alongAxis); };
+    const auto across = [&](const glm::dvec3& p) { return glm::dot(p - origin, acrossAxis); };
+    if (line.track.empty()) {
+        const double length = glm::length(line.end - line.start);
+        double spacing = survey.traceSpacing.value_or(0.0);
+        if (spacing == 0.0) {
+            if (shape.traceCount < 2) throw FileError(line.file, "has a single trace: give \"trace_spacing\"");
+            spacing = length / lastTrace;
+            if (!(spacing > 0.0)) throw FileError(line.file, "line start and end coincide: give distinct points or \"trace_spacing\"");
+        }
+        placed.firstAlong = along(line.start);
+        placed.step = glm::dot(line.end - line.start, alongAxis) < 0.0 ? -spacing : spacing;
+        placed.across = across(line.start);
+        placed.nodes.push_back({0.0, placed.firstAlong, placed.across});
+        if (shape.traceCount > 1) placed.nodes.push_back({lastTrace, placed.firstAlong + placed.step * lastTrace, placed.across});
+        return placed;
+    }
+    // A recorded track: trace 0 at the first mark, then a trace every `spacing` metres of distance.
+    const std::vector<GprTrackMark>& marks = line.track;
+    const double span = marks.back().distance - marks.front().distance;
+    double spacing = survey.traceSpacing.value_or(0.0);
+    if (spacing == 0.0) {
+        if (shape.traceCount < 2) throw FileError(line.file, "has a single trace: give \"trace_spacing\"");
+        spacing = span / lastTrace;
+    }
+    if (lastTrace * spacing > span * (1.0 + 1e-9) + 1e-9) {
+        throw FileError(line.trackFile, "the " + std::to_string(shape.traceCount) + " traces of " + escapeForMessage(line.file.string()) +
+                                            " reach " + JsonNode::format(lastTrace * spacing) + " m along the track, beyond its last mark (row " +
+                                            std::to_string(marks.back().row) + ", " + JsonNode::format(span) +
+                                            " m from the first): extend the track or correct \"trace_spacing\"");
+    }
+    const double direction = along(marks.back().position) - along(marks.front().position);
+    for (std::size_t m = 0; m < marks.size(); ++m) {
+        const double trace = (marks[m].distance - marks.front().distance) / spacing;
+        GprTrackNode node{trace, along(marks[m].position), across(marks[m].position)};
+        if (m > 0 && !((node.along - placed.nodes.back().along) * direction > 0.0)) {
+            throw FileError(line.trackFile, "row " + std::to_string(marks[m].row) + ": the track turns back (every mark must advance along " +
+                                                lineName(i) + "'s direction)");
+        }
+        if (trace > lastTrace) {
+            // The last trace lies between this mark and the one before: end the line there.
+            const GprTrackNode& prev = placed.nodes.back();
+            const double f = (lastTrace - prev.trace) / (trace - prev.trace);
+            placed.nodes.push_back({lastTrace, prev.along + f * (node.along - prev.along), prev.across + f * (node.across - prev.across)});
+            break;
+        }
+        placed.nodes.push_back(node);
+        if (trace == lastTrace) break;
+    }
+    placed.firstAlong = placed.nodes.front().along;
+    placed.step = direction < 0.0 ? -spacing : spacing;
+    placed.across = placed.nodes.front().across;
+    return placed;
+}
+
+}  // namespace
+
 GprGridPlan planGprGrid(const GprSurvey& survey, std::span<const GprLineShape> shapes) {
     if (survey.lines.empty()) throw Error("the survey has no lines");
+    if (survey.lines.size() > kMaxGprLines) throw LimitError("a GPR survey of more than " + std::to_string(kMaxGprLines) + " lines");
     if (shapes.size() != survey.lines.size()) throw std::logic_error("planGprGrid: one shape per line");
     const GprLine& first = survey.lines.front();
     const glm::dvec3 origin = first.start;
-    if (glm::length(first.end - first.start) <= 0.0 && survey.lines.size() > 1) {
-        throw FileError(first.file, "line start and end coincide: the line direction is undefined");
+    const fs::path& firstPlace = first.track.empty() ? first.file : first.trackFile;
+    if (glm::length(first.end - first.start) <= 0.0 && (survey.lines.size() > 1 || !first.track.empty())) {
+        throw FileError(firstPlace, first.track.empty() ? "line start and end coincide: the line direction is undefined"
+                                                        : "the track's first and last marks coincide: the line direction is undefined");
     }
     const glm::dvec3 down = glm::normalize(survey.depthDirection);
     const glm::dvec3 up = -down;
@@ -246,6 +594,7 @@ GprGridPlan planGprGrid(const GprSurvey& survey, std::span<const GprLineShape> s
     const glm::dvec3 across = glm::normalize(glm::cross(up, along));
 
     GprGridPlan plan;
+    plan.combine = survey.combine;
     double permittivityFromFile = std::numeric_limits<double>::quiet_NaN();
     for (const GprLineShape& shape : shapes) {
         if (!std::isfinite(permittivityFromFile)) permittivityFromFile = shape.relativePermittivity;
@@ -257,63 +606,104 @@ GprGridPlan planGprGrid(const GprSurvey& survey, std::span<const GprLineShape> s
 
     for (std::size_t i = 0; i < survey.lines.size(); ++i) {
         const GprLine& line = survey.lines[i];
+        if (shapes[i].traceCount == 0 || shapes[i].samplesPerTrace == 0) throw FileError(line.file, "has no traces");
         const glm::dvec3 direction = line.end - line.start;
         const double length = glm::length(direction);
-        if (length > 0.0 && glm::length(glm::cross(direction / length, along)) > kParallelTolerance) {
-            throw FileError(line.file, "line " + std::to_string(i) + " is not parallel to line 0 (more than 1 degree apart)");
+        GprLineSet set = GprLineSet::Along;
+        if (length > 0.0) {
+            const glm::dvec3 d = direction / length;
+            if (std::abs(glm::dot(d, down)) > kParallelTolerance) {
+                throw FileError(line.file, lineName(i) + " is not perpendicular to the depth direction");
+            }
+            // The angle between this line and lines[0] in the surface, 0..90 degrees.
+            const double degrees = std::atan2(std::abs(glm::dot(d, across)), std::abs(glm::dot(d, along))) * 180.0 / std::numbers::pi;
+            if (degrees <= kAngleToleranceDegrees) {
+                set = GprLineSet::Along;
+            } else if (degrees >= 90.0 - kAngleToleranceDegrees) {
+                set = GprLineSet::Across;
+            } else {
+                char angle[32];
+                std::snprintf(angle, sizeof angle, "%.1f", degrees);
+                throw FileError(line.file, lineName(i) + " runs at " + angle + " degrees to lines[0]: neither parallel nor perpendicular to it (within " +
+                                               JsonNode::format(kAngleToleranceDegrees) + " degree)");
+            }
         }
-        const double height = glm::dot(line.start - origin, up);
-        if (std::abs(height) > 1e-3 * std::max(1.0, glm::length(line.start - origin))) {
-            throw FileError(line.file, "line " + std::to_string(i) + " starts " + std::to_string(height) +
-                                           " m off the surface of line 0 (the lines must lie on one surface)");
-        }
-        double spacing = survey.traceSpacing.value_or(0.0);
-        if (spacing == 0.0) {
-            if (shapes[i].traceCount < 2) throw FileError(line.file, "has a single trace: give \"trace_spacing\"");
-            spacing = length / static_cast<double>(shapes[i].traceCount - 1);
-            if (!(spacing > 0.0)) throw FileError(line.file, "line start and end coincide: give distinct points or \"trace_spacing\"");
-        }
-        GprPlacedLine placed;
-        placed.line = i;
-        placed.firstAlong = glm::dot(line.start - origin, along);
-        placed.step = glm::dot(direction, along) < 0.0 ? -spacing : spacing;
-        placed.across = glm::dot(line.start - origin, across);
-        plan.lines.push_back(placed);
+        // Every point given for the line must lie on the surface of lines[0].
+        const auto checkHeight = [&](const glm::dvec3& p, std::size_t row) {
+            const double height = glm::dot(p - origin, up);
+            if (std::abs(height) <= 1e-3 * std::max(1.0, glm::length(p - origin))) return;
+            const std::string off = JsonNode::format(height) + " m off the surface of lines[0] (the lines must lie on one surface)";
+            if (row == 0) throw FileError(line.file, lineName(i) + " starts " + off);
+            throw FileError(line.trackFile, "row " + std::to_string(row) + ": the mark lies " + off);
+        };
+        if (line.track.empty()) checkHeight(line.start, 0);
+        for (const GprTrackMark& mark : line.track) checkHeight(mark.position, mark.row);
+        const bool isAlong = set == GprLineSet::Along;
+        plan.lines.push_back(placeLine(survey, i, shapes[i], set, origin, isAlong ? along : across, isAlong ? across : along));
+        (isAlong ? plan.alongLines : plan.acrossLines) += 1;
     }
-    std::sort(plan.lines.begin(), plan.lines.end(), [](const GprPlacedLine& a, const GprPlacedLine& b) { return a.across < b.across; });
+    std::sort(plan.lines.begin(), plan.lines.end(), [](const GprPlacedLine& a, const GprPlacedLine& b) {
+        return a.set != b.set ? a.set == GprLineSet::Along : a.across < b.across;
+    });
+    std::vector<double> alongGaps, acrossGaps;
     for (std::size_t i = 1; i < plan.lines.size(); ++i) {
-        if (plan.lines[i].across - plan.lines[i - 1].across < 1e-9) throw Error("two survey lines lie on top of each other");
+        const GprPlacedLine& a = plan.lines[i - 1];
+        const GprPlacedLine& b = plan.lines[i];
+        if (a.set != b.set) continue;
+        if (b.across - a.across < 1e-9) {
+            throw Error("two survey lines lie on top of each other (" + lineName(a.line) + " and " + lineName(b.line) + ")");
+        }
+        (a.set == GprLineSet::Along ? alongGaps : acrossGaps).push_back(b.across - a.across);
     }
 
-    double aMin = std::numeric_limits<double>::infinity(), aMax = -aMin, depthReach = 0.0;
-    std::vector<double> steps, gaps;
+    // The grid's extent in (x = along lines[0], y = across it): Across lines have their axes swapped.
+    double xMin = std::numeric_limits<double>::infinity(), xMax = -xMin, yMin = xMin, yMax = -xMin, depthReach = 0.0;
+    std::vector<double> steps;
     for (const GprPlacedLine& l : plan.lines) {
         const GprLineShape& shape = shapes[l.line];
-        const double last = l.firstAlong + l.step * static_cast<double>(shape.traceCount - 1);
-        aMin = std::min({aMin, l.firstAlong, last});
-        aMax = std::max({aMax, l.firstAlong, last});
+        for (const GprTrackNode& n : l.nodes) {
+            const double x = l.set == GprLineSet::Along ? n.along : n.across;
+            const double y = l.set == GprLineSet::Along ? n.across : n.along;
+            xMin = std::min(xMin, x);
+            xMax = std::max(xMax, x);
+            yMin = std::min(yMin, y);
+            yMax = std::max(yMax, y);
+        }
         steps.push_back(std::abs(l.step));
         depthReach = std::max(depthReach, plan.velocity * shape.sampleIntervalNs * static_cast<double>(shape.samplesPerTrace - 1) / 2.0);
     }
-    for (std::size_t i = 1; i < plan.lines.size(); ++i) gaps.push_back(plan.lines[i].across - plan.lines[i - 1].across);
     const double da = survey.alongSpacing > 0.0 ? survey.alongSpacing : median(steps);
-    plan.lineSpacing = gaps.empty() ? 0.0 : median(gaps);
-    const double dc = survey.acrossSpacing > 0.0 ? survey.acrossSpacing : (gaps.empty() ? da : plan.lineSpacing);
+    plan.lineSpacing = alongGaps.empty() ? 0.0 : median(alongGaps);
+    plan.acrossLineSpacing = acrossGaps.empty() ? 0.0 : median(acrossGaps);
+    // Across lines sample the across axis as finely as the Along lines sample theirs.
+    const double dc = survey.acrossSpacing > 0.0 ? survey.acrossSpacing : (alongGaps.empty() || plan.acrossLines > 0 ? da : plan.lineSpacing);
     const double dd = survey.depthSpacing > 0.0 ? survey.depthSpacing : da;
     const double maxDepth = survey.maxDepth > 0.0 ? survey.maxDepth : depthReach;
-    const double cMin = plan.lines.front().across, cMax = plan.lines.back().across;
-    plan.dims = {samplesOver(aMax - aMin, da), samplesOver(cMax - cMin, dc), samplesOver(maxDepth, dd)};
+    plan.dims = {samplesOver(xMax - xMin, da), samplesOver(yMax - yMin, dc), samplesOver(maxDepth, dd)};
+    checkAllocation(checkedByteCount(plan.dims, ScalarType::Float32),
+                    "a GPR volume of " + std::to_string(plan.dims[0]) + " x " + std::to_string(plan.dims[1]) + " x " + std::to_string(plan.dims[2]) +
+                        " float32 voxels");
     plan.spacing = {da, dc, dd};
-    plan.alongMin = aMin;
-    plan.acrossMin = cMin;
+    plan.alongMin = xMin;
+    plan.acrossMin = yMin;
     plan.direction = glm::dmat3(along, across, up);
     const double deepest = static_cast<double>(plan.dims[2] - 1) * dd;
-    plan.origin = origin + aMin * along + cMin * across - deepest * up;
+    plan.origin = origin + xMin * along + yMin * across - deepest * up;
+    plan.coverage = coverageOf(plan);
     return plan;
+}
+
+std::string describeGprCoverage(const GprGridPlan& plan) {
+    char text[320];
+    std::snprintf(text, sizeof text, "lines: %zu along, %zu across (combine %s); columns reached: along %.1f %%, across %.1f %%, both %.1f %% of %llu",
+                  plan.alongLines, plan.acrossLines, std::string(gprCombineName(plan.combine)).c_str(), 100.0 * plan.coverage.along,
+                  100.0 * plan.coverage.across, 100.0 * plan.coverage.both, static_cast<unsigned long long>(plan.coverage.columns));
+    return text;
 }
 
 GprVolumeResult buildGprVolume(const GprSurvey& survey, const ProgressCallback& progress) {
     if (survey.lines.empty()) throw Error("the survey has no lines");
+    if (survey.lines.size() > kMaxGprLines) throw LimitError("a GPR survey of more than " + std::to_string(kMaxGprLines) + " lines");
     std::vector<GprProfile> profiles;
     std::vector<GprLineShape> shapes;
     for (std::size_t i = 0; i < survey.lines.size(); ++i) {
@@ -322,7 +712,7 @@ GprVolumeResult buildGprVolume(const GprSurvey& survey, const ProgressCallback& 
         shapes.push_back({p.traceCount, p.samplesPerTrace, p.sampleIntervalNs, p.relativePermittivity});
         reportProgress(progress, 0.4 * static_cast<double>(i + 1) / static_cast<double>(survey.lines.size()), "reading lines");
     }
-    const GprGridPlan plan = planGprGrid(survey, shapes);
+    GprGridPlan plan = planGprGrid(survey, shapes);
     GprVolumeResult result;
     result.velocity = plan.velocity;
     result.lineSpacing = plan.lineSpacing;
@@ -335,41 +725,51 @@ GprVolumeResult buildGprVolume(const GprSurvey& survey, const ProgressCallback& 
     }
 
     const Dims3 dims = plan.dims;
-    const double da = plan.spacing.x, dc = plan.spacing.y, dd = plan.spacing.z;
-    const double aMin = plan.alongMin, cMin = plan.acrossMin;
-    const auto& lines = plan.lines;
     auto volume = std::make_shared<Volume>(dims, ScalarType::Float32);
     const auto values = volume->mutableValues<float>();
+    std::fill(values.begin(), values.end(), std::numeric_limits<float>::quiet_NaN());
+    const double dd = plan.spacing.z;
     const double deepest = static_cast<double>(dims[2] - 1) * dd;
-    for (std::uint64_t j = 0; j < dims[1]; ++j) {
-        const double c = cMin + static_cast<double>(j) * dc;
-        // The lines on either side of c, and the weight of the far one.
-        std::size_t l1 = static_cast<std::size_t>(std::upper_bound(lines.begin(), lines.end(), c, [](double v, const GprPlacedLine& l) { return v < l.across; }) - lines.begin());
-        std::size_t l0 = l1 == 0 ? 0 : l1 - 1;
-        l1 = std::min(l1, lines.size() - 1);
-        const double gap = lines[l1].across - lines[l0].across;
-        const double w = gap > 0.0 ? std::clamp((c - lines[l0].across) / gap, 0.0, 1.0) : 0.0;
-        const GprProfile& p0 = profiles[lines[l0].line];
-        const GprProfile& p1 = profiles[lines[l1].line];
-        for (std::uint64_t i = 0; i < dims[0]; ++i) {
-            const double a = aMin + static_cast<double>(i) * da;
+    // The sample index of every level k in each line's profile.
+    const auto sampleOf = [&](const GprProfile& p, std::uint64_t k) {
+        return 2.0 * (deepest - static_cast<double>(k) * dd) / plan.velocity / p.sampleIntervalNs;
+    };
+    const auto setValue = [&](const ColumnPick& pick, std::uint64_t k) {
+        const GprProfile& p0 = profiles[plan.lines[pick.first.placed].line];
+        const double v0 = sampleProfile(p0, pick.first.trace, sampleOf(p0, k));
+        if (pick.weight == 0.0) return v0;
+        const GprProfile& p1 = profiles[plan.lines[pick.second.placed].line];
+        return (1.0 - pick.weight) * v0 + pick.weight * sampleProfile(p1, pick.second.trace, sampleOf(p1, k));
+    };
+    const bool useAlong = survey.combine != GprCombine::Across, useAcross = survey.combine != GprCombine::Along;
+    const double passes = (useAlong && plan.alongLines ? 1.0 : 0.0) + (useAcross && plan.acrossLines ? 1.0 : 0.0);
+    double passesDone = 0.0;
+    const auto row = [&](std::uint64_t o, std::uint64_t count) {
+        reportProgress(progress, 0.8 + 0.2 * (passesDone + static_cast<double>(o + 1) / static_cast<double>(count)) / std::max(passes, 1.0), "gridding");
+    };
+    if (useAlong && plan.alongLines > 0) {
+        forEachReachedColumn(plan, GprLineSet::Along, [&](std::uint64_t i, std::uint64_t j, const ColumnPick& pick) {
+            for (std::uint64_t k = 0; k < dims[2]; ++k) values[volume->linearIndex(i, j, k)] = static_cast<float>(setValue(pick, k));
+        }, row);
+        passesDone += 1.0;
+    }
+    if (useAcross && plan.acrossLines > 0) {
+        // Where the Along lines gave a value too, the voxel is the mean of both directions.
+        forEachReachedColumn(plan, GprLineSet::Across, [&](std::uint64_t i, std::uint64_t j, const ColumnPick& pick) {
             for (std::uint64_t k = 0; k < dims[2]; ++k) {
-                const double depth = deepest - static_cast<double>(k) * dd;
-                const double t = 2.0 * depth / plan.velocity;
-                double v = std::numeric_limits<double>::quiet_NaN();
-                const double v0 = w < 1.0 ? sampleLine(lines[l0], p0, a, t / p0.sampleIntervalNs) : 0.0;
-                const double v1 = w > 0.0 ? sampleLine(lines[l1], p1, a, t / p1.sampleIntervalNs) : 0.0;
-                if (v0 == v0 && v1 == v1) v = (1.0 - w) * v0 + w * v1;
-                values[volume->linearIndex(i, j, k)] = static_cast<float>(v);
+                float& out = values[volume->linearIndex(i, j, k)];
+                const double v = setValue(pick, k);
+                if (std::isnan(v)) continue;
+                out = static_cast<float>(std::isnan(out) ? v : 0.5 * (static_cast<double>(out) + v));
             }
-        }
-        reportProgress(progress, 0.8 + 0.2 * static_cast<double>(j + 1) / static_cast<double>(dims[1]), "gridding");
+        }, row);
     }
     volume->setSpacing(plan.spacing);
     volume->setDirection(plan.direction);
     volume->setOrigin(plan.origin);
     volume->setName(survey.name);
     result.volume = std::move(volume);
+    result.plan = std::move(plan);
     return result;
 }
 
