@@ -1,13 +1,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <functional>
 #include <numbers>
 
 #include "TestSupport.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/importers/DztFile.hpp"
 #include "bauvox/importers/FileKind.hpp"
+#include "bauvox/importers/GprProcessing.hpp"
 #include "bauvox/importers/GprSurvey.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
 
@@ -214,4 +217,221 @@ TEST(MeasurementImport, PointCloudsAreResampledWithCoverageReported) {
     const ValueRange range = imported.volume->valueRange();
     EXPECT_GE(range.min, 0.0);
     EXPECT_LE(range.max, 1.0);
+}
+
+// Surveys in two directions and lines with recorded tracks, built from the real FILE____032.DZT
+// (1040 traces 0.02 m apart, 512 samples of 0.09375 ns) placed as several lines.
+namespace {
+
+constexpr double kDuneLength = 20.78;  // 1039 traces x 0.02 m
+
+/// The survey header shared by the dune cases: velocity 0.1 m/ns and a depth step of 10 samples
+/// (2 x 0.046875 m / 0.1 m/ns = 0.9375 ns), so every level falls on a sample.
+std::string duneSurvey(const std::string& lines, const std::string& extra = "") {
+    return R"({"bauvox_gpr_survey": 1, "name": "dune", "velocity": 0.1, )" + extra +
+           R"("grid": {"along": 0.1, "across": 0.1, "depth": 0.046875, "max_depth": 2.34375},
+              "processing": {"gain": "none"}, "lines": [)" + lines + "]}";
+}
+
+std::string jsonNumber(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return text;
+}
+
+std::string straightLine(double x0, double y0, double x1, double y1) {
+    const fs::path dzt = test::sharedData("gpr/gssi_single/FILE____032.DZT");
+    return "{\"file\": \"" + dzt.string() + "\", \"start\": [" + jsonNumber(x0) + ", " + jsonNumber(y0) + "], \"end\": [" + jsonNumber(x1) +
+           ", " + jsonNumber(y1) + "]}";
+}
+
+/// The real profile as the survey processes it (what every line of the dune survey holds).
+GprProfile processedDune(const GprSurvey& survey) {
+    GprProfile p = std::move(readDzt(test::sharedData("gpr/gssi_single/FILE____032.DZT")).channels.at(0));
+    processProfile(p, survey.processing, 0.1, kDuneLength / 1039.0);
+    return p;
+}
+
+/// Amplitude of @p p at trace @p trace and grid level @p k of the dune grid (50 levels above the
+/// deepest): sample 10 x (50 - k).
+double duneAt(const GprProfile& p, std::size_t trace, std::uint64_t k) { return p.trace(trace)[10 * (50 - k)]; }
+
+/// Expects column (i, j) of @p v to hold @p expected(k) at every level.
+void expectColumn(const Volume& v, std::uint64_t i, std::uint64_t j, const std::function<double(std::uint64_t)>& expected) {
+    for (std::uint64_t k = 0; k < v.dims()[2]; ++k) {
+        const double want = expected(k);
+        EXPECT_NEAR(v.valueAt(i, j, k), want, 1e-3 * (1.0 + std::abs(want))) << "column (" << i << ", " << j << "), level " << k;
+    }
+}
+
+void expectEmptyColumn(const Volume& v, std::uint64_t i, std::uint64_t j) {
+    for (std::uint64_t k = 0; k < v.dims()[2]; ++k) EXPECT_TRUE(std::isnan(v.valueAt(i, j, k))) << "column (" << i << ", " << j << ")";
+}
+
+/// Two lines along x at y = 0 (forwards) and y = 1 (backwards), two along y at x = 5 (backwards)
+/// and x = 10 (forwards), each the whole real profile; the grid runs x 0..20.7, y -10..10.7.
+std::string crossedLines() {
+    return straightLine(0, 0, kDuneLength, 0) + ",\n" + straightLine(kDuneLength, 1, 0, 1) + ",\n" +
+           straightLine(5, kDuneLength - 10, 5, -10) + ",\n" + straightLine(10, -10, 10, kDuneLength - 10);
+}
+
+}  // namespace
+
+TEST(GprSurvey, LinesInTwoDirectionsAreGriddedOntoOneVolume) {
+    test::TempDir dir;
+    GprSurvey survey = readGprSurvey(test::writeFile(dir / "survey.json", duneSurvey(crossedLines())));
+    const GprProfile line = processedDune(survey);
+    const GprVolumeResult r = buildGprVolume(survey);
+    const Volume& v = *r.volume;
+    ASSERT_EQ(v.dims(), (Dims3{208, 208, 51}));
+    EXPECT_NEAR(v.origin().y, -10.0, 1e-12);
+    EXPECT_EQ(r.plan.alongLines, 2u);
+    EXPECT_EQ(r.plan.acrossLines, 2u);
+    EXPECT_DOUBLE_EQ(r.plan.lineSpacing, 1.0);
+    EXPECT_DOUBLE_EQ(r.plan.acrossLineSpacing, 5.0);
+    // Column (i, j) lies at x = 0.1 i, y = -10 + 0.1 j; on the line along x at y = 0 (j = 100) trace
+    // 5 i, on the one at y = 1 (j = 110) trace 1039 - 5 i; on the line along y at x = 5 (i = 50)
+    // trace 1039 - 5 j, at x = 10 (i = 100) trace 5 j.
+    // Reached by one line only: that line's processed trace.
+    expectColumn(v, 20, 100, [&](std::uint64_t k) { return duneAt(line, 100, k); });
+    expectColumn(v, 50, 30, [&](std::uint64_t k) { return duneAt(line, 1039 - 150, k); });
+    // Where an x line and a y line cross: the mean of both.
+    expectColumn(v, 50, 100, [&](std::uint64_t k) { return 0.5 * (duneAt(line, 250, k) + duneAt(line, 1039 - 500, k)); });
+    expectColumn(v, 100, 110, [&](std::uint64_t k) { return 0.5 * (duneAt(line, 1039 - 500, k) + duneAt(line, 550, k)); });
+    // Between the two x lines (y = 0.5) and between the two y lines (x = 7, y = -5): linear in
+    // the distance to each, every direction on its own.
+    expectColumn(v, 20, 105, [&](std::uint64_t k) { return 0.5 * duneAt(line, 100, k) + 0.5 * duneAt(line, 1039 - 100, k); });
+    expectColumn(v, 70, 50, [&](std::uint64_t k) { return 0.6 * duneAt(line, 1039 - 250, k) + 0.4 * duneAt(line, 250, k); });
+    // Between the y lines and between the x lines: the mean of the two interpolations.
+    expectColumn(v, 70, 105, [&](std::uint64_t k) {
+        return 0.5 * (0.5 * duneAt(line, 350, k) + 0.5 * duneAt(line, 1039 - 350, k)) +
+               0.5 * (0.6 * duneAt(line, 1039 - 525, k) + 0.4 * duneAt(line, 525, k));
+    });
+    // No line reaches x = 2, y = -5.
+    expectEmptyColumn(v, 20, 50);
+
+    // Coverage, exactly: the x lines reach y 0..1 (11 rows) over all 208 columns, the y lines
+    // x 5..10 (51 columns) over all 208 rows.
+    const double columns = 208.0 * 208.0;
+    EXPECT_EQ(r.plan.coverage.columns, 208u * 208u);
+    EXPECT_DOUBLE_EQ(r.plan.coverage.along, 11.0 * 208.0 / columns);
+    EXPECT_DOUBLE_EQ(r.plan.coverage.across, 51.0 * 208.0 / columns);
+    EXPECT_DOUBLE_EQ(r.plan.coverage.both, 11.0 * 51.0 / columns);
+    EXPECT_DOUBLE_EQ(r.plan.coverage.used, (11.0 * 208.0 + 51.0 * 208.0 - 11.0 * 51.0) / columns);
+    EXPECT_EQ(describeGprCoverage(r.plan),
+              "lines: 2 along, 2 across (combine mean); columns reached: along 5.3 %, across 24.5 %, both 1.3 % of 43264");
+    // What planGprGrid says from the headers alone is what was built.
+    EXPECT_DOUBLE_EQ(planGprGrid(survey).coverage.both, r.plan.coverage.both);
+
+    // "combine": "along" takes the x lines only, "across" the y lines only.
+    survey.combine = GprCombine::Along;
+    const GprVolumeResult alongOnly = buildGprVolume(survey);
+    expectColumn(*alongOnly.volume, 50, 100, [&](std::uint64_t k) { return duneAt(line, 250, k); });
+    expectColumn(*alongOnly.volume, 20, 105, [&](std::uint64_t k) { return 0.5 * duneAt(line, 100, k) + 0.5 * duneAt(line, 1039 - 100, k); });
+    expectEmptyColumn(*alongOnly.volume, 50, 30);
+    expectEmptyColumn(*alongOnly.volume, 70, 50);
+    EXPECT_DOUBLE_EQ(alongOnly.plan.coverage.used, 11.0 * 208.0 / columns);
+    survey.combine = GprCombine::Across;
+    const GprVolumeResult acrossOnly = buildGprVolume(survey);
+    expectColumn(*acrossOnly.volume, 50, 100, [&](std::uint64_t k) { return duneAt(line, 1039 - 500, k); });
+    expectEmptyColumn(*acrossOnly.volume, 20, 100);
+    EXPECT_DOUBLE_EQ(acrossOnly.plan.coverage.used, 51.0 * 208.0 / columns);
+    EXPECT_EQ(alongOnly.volume->dims(), v.dims()) << "the choice changes values, not the grid";
+}
+
+TEST(GprSurvey, TheCombineChoiceIsReadAndCheckedAndTheImportReportsCoverage) {
+    test::TempDir dir;
+    EXPECT_EQ(readGprSurvey(test::writeFile(dir / "a.json", duneSurvey(crossedLines(), R"("combine": "across", )"))).combine, GprCombine::Across);
+    EXPECT_EQ(readGprSurvey(test::writeFile(dir / "m.json", duneSurvey(crossedLines()))).combine, GprCombine::Mean);
+    EXPECT_EQ(errorOf(test::writeFile(dir / "x.json", duneSurvey(crossedLines(), R"("combine": "x", )"))),
+              (dir / "x.json").string() + ": combine: unknown combine \"x\" (known: mean, along, across)");
+    const MeasurementImport imported = importMeasurement(test::writeFile(dir / "survey.json", duneSurvey(crossedLines())), {});
+    ASSERT_GE(imported.report.size(), 2u);
+    EXPECT_EQ(imported.report[1], "lines: 2 along, 2 across (combine mean); columns reached: along 5.3 %, across 24.5 %, both 1.3 % of 43264");
+}
+
+TEST(GprSurvey, LinesNeitherParallelNorPerpendicularAreRefusedWithTheirNameAndAngle) {
+    test::TempDir dir;
+    const fs::path dzt = test::sharedData("gpr/gssi_single/FILE____032.DZT");
+    const auto withThird = [&](double degrees) {
+        const double a = degrees * std::numbers::pi / 180.0;
+        return test::writeFile(dir / "survey.json",
+                               duneSurvey(straightLine(0, 0, kDuneLength, 0) + ",\n" + straightLine(0, 1, kDuneLength, 1) + ",\n" +
+                                          straightLine(5, -5, 5 + 10 * std::cos(a), -5 + 10 * std::sin(a))));
+    };
+    EXPECT_EQ(errorOf(withThird(30.0)),
+              dzt.string() + ": lines[2] runs at 30.0 degrees to lines[0]: neither parallel nor perpendicular to it (within 1 degree)");
+    EXPECT_NE(errorOf(withThird(-88.5)).find("lines[2] runs at 88.5 degrees"), std::string::npos);
+    EXPECT_NE(errorOf(withThird(1.5)).find("lines[2] runs at 1.5 degrees"), std::string::npos);
+    // Within the tolerance: parallel, or perpendicular, to lines[0].
+    const GprGridPlan nearlyAcross = planGprGrid(readGprSurvey(withThird(90.8)));
+    EXPECT_EQ(nearlyAcross.acrossLines, 1u);
+    const GprGridPlan nearlyAlong = planGprGrid(readGprSurvey(withThird(180.7)));
+    EXPECT_EQ(nearlyAlong.alongLines, 3u);
+}
+
+namespace {
+
+/// The line along x at y = 0 given as a track of @p csv (written to track.csv).
+fs::path trackSurvey(const test::TempDir& dir, const std::string& csv, bool secondBackwards = false, const std::string& extra = "") {
+    test::writeFile(dir / "track.csv", csv);
+    const fs::path dzt = test::sharedData("gpr/gssi_single/FILE____032.DZT");
+    const std::string second = secondBackwards ? straightLine(kDuneLength, 1, 0, 1) : straightLine(0, 1, kDuneLength, 1);
+    return test::writeFile(dir / "survey.json", duneSurvey("{\"file\": \"" + dzt.string() + "\", \"track\": \"track.csv\"},\n" + second, extra));
+}
+
+}  // namespace
+
+TEST(GprSurvey, AStraightTrackPlacesTracesAsStartAndEndDo) {
+    test::TempDir dir;
+    const GprVolumeResult straight = buildGprVolume(readGprSurvey(test::writeFile(
+        dir / "straight.json", duneSurvey(straightLine(0, 0, kDuneLength, 0) + ",\n" + straightLine(0, 1, kDuneLength, 1)))));
+    // Two marks at the ends, and five unevenly spaced marks on the same straight line (with a
+    // header in another order, a z column and a comment).
+    for (const std::string& csv : {std::string("distance,x,y\n0,0,0\n20.78,20.78,0\n"),
+                                  std::string("# GNSS track\ny;x;z;distance\n0;0;0;0\n0;3.1;0;3.1\n0;10;0;10\n0;10.5;0;10.5\n0;20.78;0;20.78\n")}) {
+        SCOPED_TRACE(csv);
+        const GprSurvey survey = readGprSurvey(trackSurvey(dir, csv));
+        ASSERT_FALSE(survey.lines[0].track.empty());
+        const GprVolumeResult tracked = buildGprVolume(survey);
+        ASSERT_EQ(tracked.volume->dims(), straight.volume->dims());
+        EXPECT_EQ(tracked.volume->origin(), straight.volume->origin());
+        const auto a = tracked.volume->values<float>();
+        const auto b = straight.volume->values<float>();
+        std::size_t compared = 0;
+        for (std::size_t n = 0; n < a.size(); ++n) {
+            ASSERT_EQ(std::isnan(a[n]), std::isnan(b[n])) << n;
+            if (std::isnan(a[n])) continue;
+            ASSERT_NEAR(a[n], b[n], 1e-3 * (1.0 + std::abs(b[n]))) << n;
+            ++compared;
+        }
+        EXPECT_EQ(compared, 208u * 11u * 51u);
+    }
+}
+
+TEST(GprSurvey, ABentTrackPutsTracesWhereItsMarksSay) {
+    test::TempDir dir;
+    // Out from (0, 0) to (10, 0.5) at distance 10 m (trace 500), back to y = 0 at the end; the
+    // second line runs straight along y = 1, backwards (trace 1039 - 5 i at x = 0.1 i).
+    const GprSurvey survey = readGprSurvey(trackSurvey(dir, "distance,x,y\n0,0,0\n10,10,0.5\n20.78,20.78,0\n", true));
+    const GprProfile line = processedDune(survey);
+    const GprVolumeResult r = buildGprVolume(survey);
+    const Volume& v = *r.volume;
+    ASSERT_EQ(v.dims(), (Dims3{208, 11, 51}));
+    // At x = 10 the track is at y = 0.5 (row 5) with trace 500: that trace, unmixed.
+    expectColumn(v, 100, 5, [&](std::uint64_t k) { return duneAt(line, 500, k); });
+    // Below the track there (y = 0) no line reaches; above it (y = 0.7) 0.6 of the track, 0.4 of y = 1.
+    expectEmptyColumn(v, 100, 0);
+    expectColumn(v, 100, 7, [&](std::uint64_t k) { return 0.6 * duneAt(line, 500, k) + 0.4 * duneAt(line, 539, k); });
+    // At x = 5 the track is halfway out (y = 0.25, trace 250): y = 0.3 lies 1/15 of the way to y = 1.
+    expectColumn(v, 50, 3, [&](std::uint64_t k) { return (14.0 / 15.0) * duneAt(line, 250, k) + (1.0 / 15.0) * duneAt(line, 789, k); });
+    expectEmptyColumn(v, 50, 2);
+    // At the start the track is at y = 0 again.
+    expectColumn(v, 0, 0, [&](std::uint64_t k) { return duneAt(line, 0, k); });
+    // The bent line's nodes: one per mark, at the traces their distances give.
+    const GprPlacedLine& placed = r.plan.lines.front();
+    ASSERT_EQ(placed.nodes.size(), 3u);
+    EXPECT_NEAR(placed.nodes[1].trace, 500.0, 1e-9);
+    EXPECT_NEAR(placed.nodes[1].across, 0.5, 1e-12);
+    EXPECT_NEAR(placed.nodes[2].trace, 1039.0, 1e-9);
 }
