@@ -435,3 +435,70 @@ TEST(GprSurvey, ABentTrackPutsTracesWhereItsMarksSay) {
     EXPECT_NEAR(placed.nodes[1].across, 0.5, 1e-12);
     EXPECT_NEAR(placed.nodes[2].trace, 1039.0, 1e-9);
 }
+
+TEST(GprSurvey, TracesBeyondTheTracksLastMarkAreRefused) {
+    test::TempDir dir;
+    // 1040 traces 0.02 m apart reach 20.78 m; the track ends at 20 m.
+    const fs::path survey = trackSurvey(dir, "distance,x,y\n0,0,0\n20,20,0\n", false, R"("trace_spacing": 0.02, )");
+    EXPECT_EQ(errorOf(survey), (dir / "track.csv").string() + ": the 1040 traces of " + test::sharedData("gpr/gssi_single/FILE____032.DZT").string() +
+                                   " reach 20.78 m along the track, beyond its last mark (row 3, 20 m from the first): extend the track or correct \"trace_spacing\"");
+    // A track longer than the traces is cut where the last trace lies.
+    const GprGridPlan plan = planGprGrid(readGprSurvey(trackSurvey(dir, "distance,x,y\n0,0,0\n30,30,0\n", false, R"("trace_spacing": 0.02, )")));
+    const GprPlacedLine& tracked = plan.lines.front();
+    ASSERT_EQ(tracked.nodes.size(), 2u);
+    EXPECT_NEAR(tracked.nodes[1].along, kDuneLength, 1e-9);
+    EXPECT_NEAR(tracked.nodes[1].trace, 1039.0, 1e-9);
+    EXPECT_EQ(plan.dims[0], 208u);
+}
+
+TEST(GprSurvey, BadTracksNameTheFileAndTheRow) {
+    test::TempDir dir;
+    const std::string track = (dir / "track.csv").string();
+    const auto error = [&](const std::string& csv) { return errorOf(trackSurvey(dir, csv)); };
+    EXPECT_EQ(error("distance,x,z\n0,0,0\n20.78,20.78,0\n"),
+              track + ": row 1: the header lacks the column \"y\" (a track has the columns distance, x, y and optionally z)");
+    EXPECT_EQ(error("distance,x,y\n0,0,0\n20.78,20.78\n"), track + ": row 3: has 2 fields, column \"y\" is missing");
+    EXPECT_EQ(error("distance,x,y\n0,0,0\n5,5,0\n5,6,0\n20.78,20.78,0\n"), track + ": row 4: distance 5 m does not increase (row 3 has 5 m)");
+    EXPECT_EQ(error("distance,x,y\n0,0,0\n10,nan,0\n20.78,20.78,0\n"), track + ": row 3: x: \"nan\" is not a finite number");
+    EXPECT_EQ(error("distance,x,y\n0,0,0\n10,1e999,0\n"), track + ": row 3: x: \"1e999\" is not a finite number");
+    EXPECT_EQ(error("distance,x,y\n0,0,\x1b[2J\n"), track + ": row 2: y: \"\\x1B[2J\" is not a finite number");
+    EXPECT_EQ(error("0,0\n1,1\n"), track + ": row 1: has 2 fields: a track without a header has the columns distance, x, y and optionally z");
+    EXPECT_EQ(error("distance,x,y\n0,0,0\n"), track + ": has 1 mark(s): a track needs at least 2 rows of distance, x, y[, z]");
+    EXPECT_EQ(error("distance,x,y\n0,0,0\n10,10,0\n12,9,0\n20.78,20.78,0\n"),
+              track + ": row 4: the track turns back (every mark must advance along lines[0]'s direction)");
+    EXPECT_EQ(error("distance,x,y,z\n0,0,0,0\n10,10,0,0.5\n20.78,20.78,0,0\n"),
+              track + ": row 3: the mark lies 0.5 m off the surface of lines[0] (the lines must lie on one surface)");
+    EXPECT_EQ(error("distance,x,y\n0,0,0\n20.78,0,0\n"), track + ": the track's first and last marks coincide: the line direction is undefined");
+    std::string many = "distance,x,y\n";
+    for (std::size_t n = 0; n <= kMaxGprTrackMarks; ++n) many += std::to_string(n) + ",0,0\n";
+    EXPECT_EQ(error(many), track + ": row " + std::to_string(kMaxGprTrackMarks + 2) + ": more than 1000000 marks");
+    // A headerless track reads distance, x, y[, z] in that order.
+    EXPECT_EQ(readGprSurvey(trackSurvey(dir, "0 0 0 0\n20.78 20.78 0 0\n")).lines[0].track.size(), 2u);
+    // A track and start/end together, or a missing track file.
+    const fs::path dzt = test::sharedData("gpr/gssi_single/FILE____032.DZT");
+    const fs::path both = test::writeFile(dir / "both.json", duneSurvey("{\"file\": \"" + dzt.string() + "\", \"track\": \"track.csv\", \"start\": [0, 0]}"));
+    EXPECT_EQ(errorOf(both), (dir / "both.json").string() + ": lines[0]: give either \"track\" or \"start\" and \"end\", not both");
+    const fs::path lost = test::writeFile(dir / "lost.json", duneSurvey("{\"file\": \"" + dzt.string() + "\", \"track\": \"lost.csv\"}"));
+    EXPECT_EQ(errorOf(lost), (dir / "lost.csv").string() + ": no such file");
+}
+
+TEST(GprSurvey, SizesAreGuarded) {
+    test::TempDir dir;
+    // More lines than a survey may hold: refused before any line file is read.
+    std::string lines;
+    for (std::size_t n = 0; n <= kMaxGprLines; ++n) lines += std::string(n ? "," : "") + R"({"file": "x.dzt", "start": [0, 0], "end": [1, 0]})";
+    EXPECT_EQ(errorOf(test::writeFile(dir / "many.json", duneSurvey(lines))),
+              (dir / "many.json").string() + ": lines: has 100001 lines, more than the 100000 a survey may hold");
+    // A grid whose extent and spacing ask for more than the memory cap: refused from the headers.
+    const fs::path fine = test::writeFile(dir / "fine.json", R"({"bauvox_gpr_survey": 1, "velocity": 0.1,
+        "grid": {"along": 0.0001, "across": 0.0001, "depth": 0.001},
+        "lines": [)" + crossedLines() + "]}");
+    setVolumeMemoryLimit(256u << 20);
+    try {
+        planGprGrid(readGprSurvey(fine));
+        ADD_FAILURE() << "no error";
+    } catch (const LimitError& e) {
+        EXPECT_NE(std::string(e.what()).find("a GPR volume of 207801 x 207801 x 2396 float32 voxels"), std::string::npos) << e.what();
+    }
+    setVolumeMemoryLimit(0);
+}
