@@ -203,6 +203,45 @@ TEST(InfoCommand, DescribesEveryGeoradarFileImportTakes) {
     }
 }
 
+TEST(InfoCommand, DescribesASurveyInTwoDirectionsWithTracksAndCoverage) {
+    // The real profile as two lines along x (the first a recorded track) and two along y: the
+    // info names each line's direction and track, and the coverage import reports.
+    const std::string dzt = test::sharedData("gpr/gssi_single/FILE____032.DZT").string();
+    test::TempDir dir;
+    test::writeFile(dir / "track.csv", "distance,x,y\n0,0,0\n20.78,20.78,0\n");
+    const fs::path survey = test::writeFile(dir / "survey.json", R"({"bauvox_gpr_survey": 1, "velocity": 0.1, "combine": "along",
+        "grid": {"along": 0.1, "across": 0.1, "depth": 0.05},
+        "lines": [{"file": ")" + dzt + R"(", "track": "track.csv"},
+                  {"file": ")" + dzt + R"(", "start": [20.78, 1], "end": [0, 1]},
+                  {"file": ")" + dzt + R"(", "start": [5, 10.78], "end": [5, -10]},
+                  {"file": ")" + dzt + R"(", "start": [10, -10], "end": [10, 10.78]}]})");
+    const json planned = infoJson(survey);
+    EXPECT_EQ(planned["line_sets"], json({{"along", 2}, {"across", 2}}));
+    EXPECT_EQ(planned["combine"], "along");
+    EXPECT_EQ(planned["lines"][0]["set"], "along");
+    EXPECT_EQ(planned["lines"][0]["track"], (dir / "track.csv").string());
+    EXPECT_EQ(planned["lines"][0]["track_marks"], 2);
+    EXPECT_EQ(planned["lines"][0]["end"], json::array({20.78, 0.0, 0.0}));
+    EXPECT_EQ(planned["lines"][1]["track"], nullptr);
+    EXPECT_EQ(planned["lines"][2]["set"], "across");
+    EXPECT_DOUBLE_EQ(planned["across_line_spacing"].get<double>(), 5.0);
+    EXPECT_EQ(planned["dims"][0], 208);
+    EXPECT_EQ(planned["dims"][1], 208);
+    // The x lines reach y 0..1 (11 rows of 208), the y lines x 5..10 (51 columns of 208).
+    const json& coverage = planned["coverage"];
+    EXPECT_EQ(coverage["columns"], 208 * 208);
+    EXPECT_DOUBLE_EQ(coverage["along"].get<double>(), 11.0 * 208.0 / (208.0 * 208.0));
+    EXPECT_DOUBLE_EQ(coverage["across"].get<double>(), 51.0 * 208.0 / (208.0 * 208.0));
+    EXPECT_DOUBLE_EQ(coverage["both"].get<double>(), 11.0 * 51.0 / (208.0 * 208.0));
+    EXPECT_DOUBLE_EQ(coverage["used"].get<double>(), coverage["along"].get<double>()) << "combine along";
+    const auto imported = test::runBauvox({"import", survey.string(), "-o", (dir / "grid.vdb").string()});
+    ASSERT_EQ(imported.exitCode, 0) << imported.err;
+    EXPECT_NE(imported.err.find("lines: 2 along, 2 across (combine along); columns reached: along 5.3 %, across 24.5 %, both 1.3 % of 43264"),
+              std::string::npos)
+        << imported.err;
+    EXPECT_EQ(infoJson(dir / "grid.vdb")["dims"], planned["dims"]);
+}
+
 TEST(ErrorMessages, FileContentIsEscapedOnTheWayToStderr) {
     // A volume whose grid name is then damaged into control bytes and broken UTF-8 of the same
     // length: OpenVDB reads the file, and every message that quotes the name escapes it.
