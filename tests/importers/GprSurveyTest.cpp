@@ -469,6 +469,12 @@ TEST(GprSurvey, BadTracksNameTheFileAndTheRow) {
     EXPECT_EQ(error("distance,x,y,z\n0,0,0,0\n10,10,0,0.5\n20.78,20.78,0,0\n"),
               track + ": row 3: the mark lies 0.5 m off the surface of lines[0] (the lines must lie on one surface)");
     EXPECT_EQ(error("distance,x,y\n0,0,0\n20.78,0,0\n"), track + ": the track's first and last marks coincide: the line direction is undefined");
+    // The same for a track that is not lines[0].
+    test::writeFile(dir / "loop.csv", "distance,x,y\n0,3,2\n5,5,2\n10,3,2\n");
+    EXPECT_EQ(errorOf(test::writeFile(dir / "loop.json", duneSurvey(straightLine(0, 0, kDuneLength, 0) + R"(, {"file": ")" +
+                                                                      test::sharedData("gpr/gssi_single/FILE____032.DZT").string() +
+                                                                      R"(", "track": "loop.csv"})"))),
+              (dir / "loop.csv").string() + ": the track's first and last marks coincide: the line direction is undefined");
     std::string many = "distance,x,y\n";
     for (std::size_t n = 0; n <= kMaxGprTrackMarks; ++n) many += std::to_string(n) + ",0,0\n";
     EXPECT_EQ(error(many), track + ": row " + std::to_string(kMaxGprTrackMarks + 2) + ": more than 1000000 marks");

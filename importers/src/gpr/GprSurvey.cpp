@@ -609,6 +609,9 @@ GprGridPlan planGprGrid(const GprSurvey& survey, std::span<const GprLineShape> s
         if (shapes[i].traceCount == 0 || shapes[i].samplesPerTrace == 0) throw FileError(line.file, "has no traces");
         const glm::dvec3 direction = line.end - line.start;
         const double length = glm::length(direction);
+        if (!line.track.empty() && !(length > 0.0)) {
+            throw FileError(line.trackFile, "the track's first and last marks coincide: the line direction is undefined");
+        }
         GprLineSet set = GprLineSet::Along;
         if (length > 0.0) {
             const glm::dvec3 d = direction / length;
