@@ -361,7 +361,10 @@ std::optional<ColumnPick> pickColumn(std::span<const LineCrossing> crossings, do
     } else {
         const LineCrossing& lo = crossings[above - 1];
         const LineCrossing& hi = crossings[above];
-        if (c - lo.across <= kOnLineSlack || hi.across - lo.across <= kOnLineSlack) {
+        if (hi.across - lo.across <= kOnLineSlack) {
+            // Two lines at one place across (one may end here): the one that reaches.
+            pick.first = std::isfinite(lo.trace) ? lo : hi;
+        } else if (c - lo.across <= kOnLineSlack) {
             pick.first = lo;
         } else if (hi.across - c <= kOnLineSlack) {
             pick.first = hi;
