@@ -425,7 +425,10 @@ TEST(GprSurvey, ABentTrackPutsTracesWhereItsMarksSay) {
     expectColumn(v, 100, 7, [&](std::uint64_t k) { return 0.6 * duneAt(line, 500, k) + 0.4 * duneAt(line, 539, k); });
     // At x = 5 the track is halfway out (y = 0.25, trace 250): y = 0.3 lies 1/15 of the way to y = 1.
     expectColumn(v, 50, 3, [&](std::uint64_t k) { return (14.0 / 15.0) * duneAt(line, 250, k) + (1.0 / 15.0) * duneAt(line, 789, k); });
-    expectEmptyColumn(v, 50, 2);
+    // Outside the lines, within half a cell of the track: at x = 2.2 the track is at y = 0.11
+    // (trace 110), so row 1 (y = 0.1) takes that trace and row 0 stays empty.
+    expectColumn(v, 22, 1, [&](std::uint64_t k) { return duneAt(line, 110, k); });
+    expectEmptyColumn(v, 22, 0);
     // At the start the track is at y = 0 again.
     expectColumn(v, 0, 0, [&](std::uint64_t k) { return duneAt(line, 0, k); });
     // The bent line's nodes: one per mark, at the traces their distances give.
@@ -507,4 +510,18 @@ TEST(GprSurvey, SizesAreGuarded) {
         EXPECT_NE(std::string(e.what()).find("a GPR volume of 207801 x 207801 x 2396 float32 voxels"), std::string::npos) << e.what();
     }
     setVolumeMemoryLimit(0);
+}
+
+TEST(GprSurvey, ALineBetweenTheGridsColumnsFillsTheNearestOne) {
+    test::TempDir dir;
+    // One line along y at x = 5.03: column i = 50 (x = 5.0) is 0.03 m from it, i = 51 0.07 m.
+    const GprVolumeResult r = buildGprVolume(readGprSurvey(test::writeFile(
+        dir / "survey.json", duneSurvey(straightLine(0, 0, kDuneLength, 0) + ",\n" + straightLine(kDuneLength, 1, 0, 1) + ",\n" +
+                                        straightLine(5.03, kDuneLength - 10, 5.03, -10)))));
+    const GprProfile line = processedDune(readGprSurvey(dir / "survey.json"));
+    expectColumn(*r.volume, 50, 30, [&](std::uint64_t k) { return duneAt(line, 1039 - 150, k); });
+    expectEmptyColumn(*r.volume, 51, 30);
+    expectEmptyColumn(*r.volume, 49, 30);
+    EXPECT_DOUBLE_EQ(r.plan.coverage.across, 208.0 / (208.0 * 208.0));
+    EXPECT_DOUBLE_EQ(r.plan.coverage.both, 11.0 / (208.0 * 208.0));
 }

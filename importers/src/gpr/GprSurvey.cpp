@@ -345,18 +345,21 @@ struct ColumnPick {
     double weight = 0.0;
 };
 
-/// The lines either side of across position @p c among @p crossings (sorted by across); nullopt
-/// when c lies outside them or a line it needs does not reach this position.
-std::optional<ColumnPick> pickColumn(std::span<const LineCrossing> crossings, double c) {
+/// The lines either side of across position @p c among @p crossings (sorted by across); outside
+/// the outermost lines, the outermost one for a column less than half a cell (@p cell) from it.
+/// nullopt when c lies farther out or a line it needs does not reach this position.
+std::optional<ColumnPick> pickColumn(std::span<const LineCrossing> crossings, double c, double cell) {
     if (crossings.empty()) return std::nullopt;
+    // Half a cell, less the rounding slack so that a column exactly halfway belongs to neither.
+    const double reachOut = std::max(kOnLineSlack, 0.5 * cell - kOnLineSlack);
     const auto above = static_cast<std::size_t>(
         std::upper_bound(crossings.begin(), crossings.end(), c, [](double v, const LineCrossing& l) { return v < l.across; }) - crossings.begin());
     ColumnPick pick;
     if (above == 0) {
-        if (c < crossings.front().across - kOnLineSlack) return std::nullopt;
+        if (c < crossings.front().across - reachOut) return std::nullopt;
         pick.first = crossings.front();
     } else if (above == crossings.size()) {
-        if (c > crossings.back().across + kOnLineSlack) return std::nullopt;
+        if (c > crossings.back().across + reachOut) return std::nullopt;
         pick.first = crossings.back();
     } else {
         const LineCrossing& lo = crossings[above - 1];
@@ -398,7 +401,7 @@ void forEachReachedColumn(const GprGridPlan& plan, GprLineSet set, Visit&& visit
         for (std::size_t m = 0; m < members.size(); ++m) crossings[m] = crossingAt(plan.lines[members[m]], u, members[m]);
         std::sort(crossings.begin(), crossings.end(), [](const LineCrossing& a, const LineCrossing& b) { return a.across < b.across; });
         for (std::uint64_t n = 0; n < inner; ++n) {
-            const auto pick = pickColumn(crossings, innerMin + static_cast<double>(n) * innerStep);
+            const auto pick = pickColumn(crossings, innerMin + static_cast<double>(n) * innerStep, innerStep);
             if (!pick) continue;
             if (along) visit(o, n, *pick);
             else visit(n, o, *pick);

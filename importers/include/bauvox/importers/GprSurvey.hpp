@@ -20,7 +20,8 @@ namespace bauvox::importers {
 
 /// One mark of a recorded track: where the antenna was at a distance along the line.
 struct GprTrackMark {
-    /// Distance along the line from trace 0, metres (strictly increasing from mark to mark).
+    /// Distance along the line, metres, strictly increasing from mark to mark; trace 0 lies at
+    /// the first mark.
     double distance = 0.0;
     /// Position, survey frame (metres).
     glm::dvec3 position{0.0};
@@ -149,7 +150,8 @@ struct GprPlacedLine {
 };
 
 /// The fraction of the volume's columns (i, j) that lines reach: a set reaches a column that
-/// lies between two of its lines (or on one), within those lines' traces.
+/// lies between two of its lines, or less than half a cell across from its outermost line, within
+/// those lines' traces.
 struct GprCoverage {
     std::uint64_t columns = 0;
     double along = 0.0;
