@@ -91,6 +91,7 @@ TEST(GprSurvey, ParallelLinesBecomeAVolumeWithTheReflectorAtItsDepth) {
     const Volume& v = *r.volume;
     EXPECT_DOUBLE_EQ(r.velocity, 0.1);
     EXPECT_NEAR(r.lineSpacing, 0.05, 1e-12);
+    EXPECT_EQ(describeGprCoverage(r.plan), "lines: 5, one direction; columns reached: 100.0 % of 405");
     EXPECT_EQ(v.dims(), (Dims3{81, 5, 51}));
     for (double t0 : r.timeZeroNs) EXPECT_NEAR(t0, 0.5, 0.01);
     // The brightest voxel of every line's column sits at the bar: x = 0.4, depth 0.1 below the surface,

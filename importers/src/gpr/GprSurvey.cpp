@@ -704,6 +704,11 @@ GprGridPlan planGprGrid(const GprSurvey& survey, std::span<const GprLineShape> s
 
 std::string describeGprCoverage(const GprGridPlan& plan) {
     char text[320];
+    if (plan.acrossLines == 0) {
+        std::snprintf(text, sizeof text, "lines: %zu, one direction; columns reached: %.1f %% of %llu", plan.alongLines, 100.0 * plan.coverage.along,
+                      static_cast<unsigned long long>(plan.coverage.columns));
+        return text;
+    }
     std::snprintf(text, sizeof text, "lines: %zu along, %zu across (combine %s); columns reached: along %.1f %%, across %.1f %%, both %.1f %% of %llu",
                   plan.alongLines, plan.acrossLines, std::string(gprCombineName(plan.combine)).c_str(), 100.0 * plan.coverage.along,
                   100.0 * plan.coverage.across, 100.0 * plan.coverage.both, static_cast<unsigned long long>(plan.coverage.columns));

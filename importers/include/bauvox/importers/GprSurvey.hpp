@@ -208,7 +208,8 @@ struct GprVolumeResult {
 };
 
 /// One line of text on @p plan's lines and coverage, for the import's report:
-/// "lines: 46 along, 46 across (combine mean); columns reached: along 97.8 %, ...".
+/// "lines: 46 along, 46 across (combine mean); columns reached: along 97.8 %, ...", or for lines
+/// in one direction "lines: 5, one direction; columns reached: 100.0 % of 405".
 std::string describeGprCoverage(const GprGridPlan& plan);
 
 /// Loads and processes every line and resamples them into one float32 volume in the survey frame:
