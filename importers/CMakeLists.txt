@@ -30,6 +30,7 @@ add_library(bauvox_importers STATIC
     src/VtiFile.cpp
     src/VtkCommon.cpp
     src/VtkLegacyFile.cpp
+    src/ifc/IfcGeoreference.cpp
     src/ifc/IfcModelReader.cpp
     src/ifc/IfcSemantics.cpp
     src/ifc/StepHeader.cpp

@@ -241,6 +241,19 @@ json describeIfc(const fs::path& file, const InfoRequest& request) {
         spaces.push_back({{"name", p.name}, {"long_name", p.longName}, {"storey", p.storey}, {"bounds", boxJson(box)}});
     }
     j["spaces"] = spaces;
+    // Recorded, not applied: the model's coordinates are the file's own frame (docs/formats.md).
+    const importers::IfcGeoreference& g = model.georeference;
+    json geo = {{"true_north_deg", g.trueNorthDegrees ? json(*g.trueNorthDegrees) : json()},
+                {"latitude", g.latitude ? json(*g.latitude) : json()},
+                {"longitude", g.longitude ? json(*g.longitude) : json()},
+                {"elevation", g.elevation ? json(*g.elevation) : json()},
+                {"map_conversion", json()}};
+    if (const auto& m = g.mapConversion) {
+        geo["map_conversion"] = {{"eastings", m->eastings}, {"northings", m->northings}, {"orthogonal_height", m->orthogonalHeight},
+                                 {"x_axis_rotation_deg", m->xAxisRotationDegrees}, {"scale", m->scale},
+                                 {"target_crs", m->targetCrs.empty() ? json() : json(m->targetCrs)}};
+    }
+    j["georeference"] = geo;
     j["failed_products"] = model.failedProducts;
     if (model.messageCount > 0) {
         // The reasons go to stderr, so --json stays one object on stdout.

@@ -366,9 +366,14 @@ TEST(InfoCommand, DescribesIfcModelsWithSchemaUnitsClassesAndRooms) {
     for (const auto& [type, n] : house["classes"].items()) sum += n.get<int>();
     EXPECT_EQ(sum, house["parts"].get<int>());
     EXPECT_EQ(house["failed_products"], 0);
+    EXPECT_EQ(house["georeference"]["true_north_deg"], 0.0);
+    EXPECT_TRUE(house["georeference"]["latitude"].is_null());
+    EXPECT_TRUE(house["georeference"]["map_conversion"].is_null());
 
     const json office = infoJson(test::sharedData("ifc/Office_A_20110811.ifc"));
     EXPECT_EQ(office["schema"], "IFC2X3");
+    EXPECT_NEAR(office["georeference"]["latitude"].get<double>(), 42.358429, 1e-6);
+    EXPECT_NEAR(office["georeference"]["longitude"].get<double>(), -71.059776, 1e-6);
     EXPECT_EQ(office["storeys"], json::array({"Level 1", "Level 2", "Roof"}));
     ASSERT_EQ(office["spaces"].size(), 99u);
     EXPECT_EQ(office["classes"]["IfcSpace"], 99);

@@ -417,3 +417,58 @@ TEST(IfcModel, FzkRoomsHaveLongNamesAndStoreys) {
     EXPECT_TRUE(rooms.count("Wohnen"));
     EXPECT_TRUE(rooms.count("Flur"));
 }
+
+// Georeferencing is recorded as the files state it, never applied (docs/formats.md).
+TEST(IfcModel, TrueNorthAndTheSitePositionOfRealModels) {
+    const IfcModel fzk = loadIfcModel(test::sharedData("ifc/AC14-FZK-Haus.ifc"));
+    ASSERT_TRUE(fzk.georeference.trueNorthDegrees);
+    EXPECT_EQ(*fzk.georeference.trueNorthDegrees, 0.0) << "(6.1e-17, 1) is north along +Y";
+    ASSERT_TRUE(fzk.georeference.latitude && fzk.georeference.longitude);
+    EXPECT_NEAR(*fzk.georeference.latitude, 52.0 + 31.0 / 60.0, 1e-12);   // (52,31,0)
+    EXPECT_NEAR(*fzk.georeference.longitude, 13.0 + 24.0 / 60.0, 1e-12);  // (13,24,0)
+    EXPECT_FALSE(fzk.georeference.elevation);
+    EXPECT_FALSE(fzk.georeference.mapConversion) << "IFC2X3 has no IfcMapConversion";
+
+    const IfcModel office = loadIfcModel(test::sharedData("ifc/Office_A_20110811.ifc"));
+    ASSERT_TRUE(office.georeference.latitude && office.georeference.longitude);
+    // (42,21,30,344238) and (-71,-3,-35,-194702): millionths of a second, one sign for all parts.
+    EXPECT_NEAR(*office.georeference.latitude, 42.0 + 21.0 / 60.0 + 30.344238 / 3600.0, 1e-12);
+    EXPECT_NEAR(*office.georeference.longitude, -(71.0 + 3.0 / 60.0 + 35.194702 / 3600.0), 1e-12);
+    ASSERT_TRUE(office.georeference.elevation);
+    EXPECT_EQ(*office.georeference.elevation, 0.0);
+}
+
+TEST(IfcModel, Ifc4MapConversionAndARotatedTrueNorth) {
+    test::TempDir dir;
+    std::string house = test::readFile(test::sharedData("ifc/IfcOpenHouse_IFC4.ifc"));
+    const std::string north = "#6=IFCDIRECTION((0.,1.));";
+    const std::size_t at = house.find(north);
+    ASSERT_NE(at, std::string::npos);
+    house = house.substr(0, at) + "#6=IFCDIRECTION((-1.,0.));" + house.substr(at + north.size());
+    const std::size_t end = house.rfind("ENDSEC;");
+    ASSERT_NE(end, std::string::npos);
+    // The 'Model' context is #11; a map grid turned 30 degrees from the model's x axis.
+    house = house.substr(0, end) +
+            "#90001=IFCPROJECTEDCRS('EPSG:25832',$,$,$,$,$,$);\n"
+            "#90002=IFCMAPCONVERSION(#11,#90001,500123.5,5400456.25,101.5,0.8660254037844387,0.5,0.9996);\n" +
+            house.substr(end);
+    const IfcModel model = loadIfcModel(test::writeFile(dir / "georeferenced.ifc", house));
+    ASSERT_TRUE(model.georeference.trueNorthDegrees);
+    EXPECT_NEAR(*model.georeference.trueNorthDegrees, 90.0, 1e-12) << "north along -X: a quarter turn counter-clockwise";
+    ASSERT_TRUE(model.georeference.mapConversion);
+    const auto& m = *model.georeference.mapConversion;
+    EXPECT_EQ(m.eastings, 500123.5);
+    EXPECT_EQ(m.northings, 5400456.25);
+    EXPECT_EQ(m.orthogonalHeight, 101.5);
+    EXPECT_NEAR(m.xAxisRotationDegrees, 30.0, 1e-9);
+    EXPECT_EQ(m.scale, 0.9996);
+    EXPECT_EQ(m.targetCrs, "EPSG:25832");
+    // Recorded, not applied: the geometry is where the unreferenced file has it (bounds: carve's
+    // CSG may order triangles differently from run to run, docs/formats.md).
+    const IfcModel plain = loadIfcModel(test::sharedData("ifc/IfcOpenHouse_IFC4.ifc"));
+    EXPECT_EQ(model.mesh.parts.size(), plain.mesh.parts.size());
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(model.mesh.bounds().min[a], plain.mesh.bounds().min[a], 1e-9) << a;
+        EXPECT_NEAR(model.mesh.bounds().max[a], plain.mesh.bounds().max[a], 1e-9) << a;
+    }
+}

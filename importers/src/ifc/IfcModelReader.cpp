@@ -41,6 +41,7 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/IfcModel.hpp"
+#include "ifc/IfcGeoreference.hpp"
 #include "ifc/IfcSemantics.hpp"
 #include "ifc/IfcText.hpp"
 #include "ifc/StepHeader.hpp"
@@ -381,6 +382,7 @@ IfcModel loadIfcModel(const fs::path& file, const IfcReadOptions& options) {
     out.metresPerUnit = model->getUnitConverter()->getLengthInMeterFactor();
     out.lengthUnit = lengthUnitName(project);
     const ifc::ProjectUnits units = ifc::projectUnits(project, out.metresPerUnit);
+    out.georeference = ifc::readGeoreference(*model, out.metresPerUnit);
 
     // Storeys, lowest first: parts are grouped by them, so Mesh::storeys() lists them bottom-up.
     std::vector<std::pair<shared_ptr<IfcBuildingStorey>, double>> storeys;

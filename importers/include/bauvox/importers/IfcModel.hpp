@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,35 @@ struct IfcStorey {
     double elevation = 0.0;
 };
 
+/// Where a model sits on Earth, as its file records it. None of it is applied: bauvox's building
+/// coordinates stay the file's own engineering frame (docs/formats.md, "IFC: the building frame"),
+/// so positions agree with the authoring tool's and do not move when georeferencing is added later.
+struct IfcGeoreference {
+    /// Angle from the model's +Y axis to true north, degrees, counter-clockwise seen from above
+    /// (north along -X is +90): the TrueNorth of the 3-D 'Model' context. nullopt when absent.
+    std::optional<double> trueNorthDegrees;
+    /// IfcSite's RefLatitude / RefLongitude (decimal degrees, north and east positive) and
+    /// RefElevation (metres above the datum).
+    std::optional<double> latitude;
+    std::optional<double> longitude;
+    std::optional<double> elevation;
+    /// IFC4 IfcMapConversion of the 'Model' context: engineering (x, y, z) to map coordinates,
+    /// E = Eastings + Scale (a x - b y), N = Northings + Scale (b x + a y), H = OrthogonalHeight + z,
+    /// with (a, b) = the normalised (XAxisAbscissa, XAxisOrdinate).
+    struct MapConversion {
+        /// Map units of the target CRS (metres for the projected systems in use).
+        double eastings = 0.0;
+        double northings = 0.0;
+        double orthogonalHeight = 0.0;
+        /// Angle of the model's +X axis from the map's easting axis, degrees counter-clockwise.
+        double xAxisRotationDegrees = 0.0;
+        double scale = 1.0;
+        /// IfcProjectedCRS Name ("EPSG:25832"), empty when the file gives none.
+        std::string targetCrs;
+    };
+    std::optional<MapConversion> mapConversion;
+};
+
 /// A building model read from an IFC STEP file (IFC2X3 or IFC4), with what the file says about
 /// itself beside the triangles.
 struct IfcModel {
@@ -32,6 +62,7 @@ struct IfcModel {
     double metresPerUnit = 1.0;
     /// Every IfcBuildingStorey, lowest first.
     std::vector<IfcStorey> storeys;
+    IfcGeoreference georeference;
     /// Products with a body representation that gave no triangles (geometry IFC++ cannot convert).
     std::size_t failedProducts = 0;
     /// The first messages IFC++ reported while reading and converting (at most 20), for a warning.
