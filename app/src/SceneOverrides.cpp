@@ -32,6 +32,8 @@ SceneOverrides SceneOverrides::parse(Arguments& args) {
     o.cut = args.option("cut");
     o.step = args.option("step");
     o.only = args.option("only");
+    o.time = args.option("time");
+    o.interpolation = args.option("interpolation");
     return o;
 }
 
@@ -46,6 +48,9 @@ const char* SceneOverrides::help() {
                       the others off)
   --step S            sample step along the rays, metres
   --only NAME         show only this layer
+  --time T            the scene's current time (seconds, or the step index for files without
+                      times; each layer adds its offset, frozen layers keep their step)
+  --interpolation I   nearest or linear (blend the two neighbouring steps)
 )";
 }
 
@@ -53,6 +58,17 @@ void SceneOverrides::apply(Scene& scene) const {
     if (step) {
         scene.render.stepSize = parseNumber(*step, "--step");
         if (scene.render.stepSize <= 0.0) throw UsageError("--step must be positive");
+    }
+    if (time) {
+        const double t = parseNumber(*time, "--time");
+        if (!schema::kTimeCurrent.allows(t)) throw UsageError("--time must be within -1e9..1e9");
+        scene.time.current = t;
+    }
+    if (interpolation) {
+        if (*interpolation != "nearest" && *interpolation != "linear") {
+            throw UsageError("--interpolation wants nearest or linear, got \"" + *interpolation + "\"");
+        }
+        scene.time.interpolation = *interpolation == "nearest" ? TimeInterpolation::Nearest : TimeInterpolation::Linear;
     }
     if (only) {
         bool found = false;
@@ -130,6 +146,21 @@ void reportResolvedDefaults(const SceneData& data) {
         const VolumeLayer& layer = data.scene.volumes[i];
         if (!layer.visible) continue;
         const ResolvedLayer r = resolveLayer(data, i);
+        const Volume& volume = *data.volumes[i];
+        if (volume.timeStepCount() > 1) {
+            const std::string unit(timeUnitSymbol(r.timeUnit));
+            if (r.frozen) {
+                std::fprintf(stderr, "bauvox: layer \"%s\": frozen at step %zu (t = %g %s)\n", layer.name.c_str(), r.timeStep, r.time,
+                             unit.c_str());
+            } else if (r.timeBlend > 0.0) {
+                std::fprintf(stderr, "bauvox: layer \"%s\": t = %g %s: steps %zu (t = %g) and %zu (t = %g) blended %g : %g\n",
+                             layer.name.c_str(), r.time, unit.c_str(), r.timeStep, stepTime(volume, r.timeStep), r.blendStep,
+                             stepTime(volume, r.blendStep), 1.0 - r.timeBlend, r.timeBlend);
+            } else {
+                std::fprintf(stderr, "bauvox: layer \"%s\": t = %g %s: step %zu (t = %g)\n", layer.name.c_str(), r.time, unit.c_str(),
+                             r.timeStep, stepTime(volume, r.timeStep));
+            }
+        }
         if (r.automaticCutAxis) {
             const char axis = static_cast<char>('x' + *r.automaticCutAxis);
             std::fprintf(stderr, "bauvox: layer \"%s\" has no cut plane enabled: cutting it through the middle across its thinnest axis (%c = %g m)\n",

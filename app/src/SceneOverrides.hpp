@@ -17,8 +17,10 @@ namespace bauvox::app {
 ///   --cut AXIS[=POS],.. its cross-section planes, e.g. "x=2.5,z" (local metres; z alone: the middle); others off
 ///   --step S            the global sample step (metres)
 ///   --only NAME         shows only this layer (hides the others)
+///   --time T            the scene's current time (each layer's unit; frozen layers ignore it)
+///   --interpolation I   nearest or linear between time steps
 struct SceneOverrides {
-    std::optional<std::string> layer, mode, threshold, range, colormap, cut, step, only;
+    std::optional<std::string> layer, mode, threshold, range, colormap, cut, step, only, time, interpolation;
 
     /// Consumes the options from @p args.
     static SceneOverrides parse(Arguments& args);
@@ -30,7 +32,8 @@ struct SceneOverrides {
 
 /// Tells on stderr which defaults the scene left open for its visible layers and how they were
 /// resolved where a user would otherwise wonder (a cross-section without a cut, an automatic
-/// accumulation scale), one "bauvox: ..." line each.
+/// accumulation scale, the time step(s) and blend of a layer with several steps), one "bauvox: ..."
+/// line each.
 void reportResolvedDefaults(const SceneData& data);
 
 }  // namespace bauvox::app

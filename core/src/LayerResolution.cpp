@@ -53,13 +53,34 @@ std::array<double, 2> resolveSurfaceThresholds(const VolumeLayer& layer, const s
             layer.opaqueSurface.threshold.value_or(lo + kAutomaticOpaqueSurfaceFraction * span)};
 }
 
-ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume, const std::optional<glm::dmat4>& registeredPlacement) {
+ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume, const std::optional<glm::dmat4>& registeredPlacement,
+                           const SceneTime& sceneTime) {
     ResolvedLayer r;
-    r.timeStep = layer.timeStep;
+    r.timeUnit = timeUnit(volume);
+    if (layer.time.frozenStep) {
+        r.frozen = true;
+        r.timeStep = r.blendStep = std::min(*layer.time.frozenStep, volume.timeStepCount() - 1);
+        r.time = stepTime(volume, r.timeStep);
+    } else {
+        r.time = sceneTime.current + layer.time.offset;
+        const TimeSample sample = sampleTime(volume, r.time, sceneTime.interpolation);
+        r.timeStep = sample.step;
+        r.blendStep = sample.blendStep;
+        r.timeBlend = sample.blend;
+    }
+    const auto stepRange = [&](std::size_t step) -> std::optional<std::array<double, 2>> {
+        const ValueRange data = volume.valueRange(step);
+        if (!data.valid()) return std::nullopt;
+        return std::array<double, 2>{data.min, data.max > data.min ? data.max : data.min + 1.0};
+    };
     if (layer.valueRange) {
         r.valueRange = *layer.valueRange;
-    } else if (const ValueRange data = volume.valueRange(layer.timeStep); data.valid()) {
-        r.valueRange = {data.min, data.max > data.min ? data.max : data.min + 1.0};
+    } else if (const auto first = stepRange(r.timeStep)) {
+        r.valueRange = *first;
+        const auto second = r.timeBlend > 0.0 ? stepRange(r.blendStep) : std::nullopt;
+        if (second) {
+            for (std::size_t k = 0; k < 2; ++k) r.valueRange[k] = (1.0 - r.timeBlend) * (*first)[k] + r.timeBlend * (*second)[k];
+        }
     }
     const auto thresholds = resolveSurfaceThresholds(layer, r.valueRange);
     r.surfaceThreshold = thresholds[0];
@@ -72,9 +93,14 @@ ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume, const
         r.accumulationScale = *layer.accumulation.scale;
     } else {
         // Only accumulation layers pay for the line sums (the scale of other modes is never read).
-        r.accumulationScale = traits(layer.mode).uses(kSettingAccumulation)
-                                  ? automaticAccumulationScale(volume, r.timeStep, r.localToBuilding, r.valueRange[1])
-                                  : 1.0;
+        r.accumulationScale = 1.0;
+        if (traits(layer.mode).uses(kSettingAccumulation)) {
+            r.accumulationScale = automaticAccumulationScale(volume, r.timeStep, r.localToBuilding, r.valueRange[1]);
+            if (r.timeBlend > 0.0) {
+                const double next = automaticAccumulationScale(volume, r.blendStep, r.localToBuilding, r.valueRange[1]);
+                r.accumulationScale = (1.0 - r.timeBlend) * r.accumulationScale + r.timeBlend * next;
+            }
+        }
         r.accumulationScaleAutomatic = true;
     }
 
@@ -96,7 +122,7 @@ ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume, const
 
 ResolvedLayer resolveLayer(const SceneData& data, std::size_t index) {
     const std::optional<glm::dmat4> placement = index < data.placements.size() ? data.placements[index] : std::nullopt;
-    return resolveLayer(data.scene.volumes[index], *data.volumes[index], placement);
+    return resolveLayer(data.scene.volumes[index], *data.volumes[index], placement, data.scene.time);
 }
 
 }  // namespace bauvox

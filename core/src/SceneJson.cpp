@@ -251,8 +251,28 @@ LayerRegistration parseRegistrationNode(const Node& node) {
     return registration;
 }
 
+LayerTime parseLayerTime(const Node& node) {
+    node.allowOnly({"offset", "frozen"});
+    LayerTime time;
+    if (auto n = node.find("offset")) time.offset = readField(*n, schema::kTimeOffset);
+    if (auto n = node.find("frozen")) time.frozenStep = static_cast<std::size_t>(readField(*n, schema::kFrozenStep));
+    return time;
+}
+
+SceneTime parseSceneTime(const Node& node) {
+    node.allowOnly({"current", "interpolation"});
+    SceneTime time;
+    if (auto n = node.find("current")) time.current = readField(*n, schema::kTimeCurrent);
+    if (auto n = node.find("interpolation")) {
+        const std::string what = n->string();
+        if (what != "nearest" && what != "linear") n->fail("must be \"nearest\" or \"linear\", got \"" + what + "\"");
+        time.interpolation = what == "nearest" ? TimeInterpolation::Nearest : TimeInterpolation::Linear;
+    }
+    return time;
+}
+
 VolumeLayer parseLayer(const Node& node, const fs::path& base) {
-    node.allowOnly({"name", "file", "grid", "time_step", "visible", "mode", "value_range", "transfer_function",
+    node.allowOnly({"name", "file", "grid", "time", "time_step", "visible", "mode", "value_range", "transfer_function",
                     "transform", "accumulation", "surface", "opaque_surface", "max_hits", "cross_section", "cloud",
                     "subset", "conditions", "registration"});
     VolumeLayer layer;
@@ -261,7 +281,12 @@ VolumeLayer parseLayer(const Node& node, const fs::path& base) {
     if (layer.name.empty()) name.fail("must not be empty");
     layer.file = resolvePath(node.at("file"), base);
     if (auto n = node.find("grid")) layer.grid = n->string();
-    if (auto n = node.find("time_step")) layer.timeStep = static_cast<std::size_t>(readField(*n, schema::kTimeStep));
+    if (auto n = node.find("time")) layer.time = parseLayerTime(*n);
+    // Older scenes chose one step per layer: that is a layer frozen at it.
+    if (auto n = node.find("time_step")) {
+        if (layer.time.frozenStep) n->fail("give either \"time_step\" or \"time\": {\"frozen\": ...}, not both");
+        layer.time.frozenStep = static_cast<std::size_t>(readField(*n, schema::kTimeStep));
+    }
     if (auto n = node.find("visible")) layer.visible = n->boolean();
     if (auto n = node.find("mode")) {
         const std::string mode = n->string();
@@ -445,7 +470,12 @@ ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
     out["name"] = layer.name;
     out["file"] = relativePath(layer.file, base);
     if (!layer.grid.empty()) out["grid"] = layer.grid;
-    if (layer.timeStep != 0) out["time_step"] = layer.timeStep;
+    if (layer.time != LayerTime{}) {
+        ordered_json time = ordered_json::object();
+        if (layer.time.offset != 0.0) time["offset"] = layer.time.offset;
+        if (layer.time.frozenStep) time["frozen"] = *layer.time.frozenStep;
+        out["time"] = time;
+    }
     out["visible"] = layer.visible;
     out["mode"] = std::string(renderModeName(layer.mode));
     if (layer.valueRange) out["value_range"] = {(*layer.valueRange)[0], (*layer.valueRange)[1]};
@@ -548,7 +578,7 @@ std::string readTextFile(const fs::path& file, const char* what) {
 Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
     const json document = parseJsonDocument(text);
     const Node root(document, "");
-    root.allowOnly({"bauvox_scene", "name", "model", "volumes", "camera", "light", "clipping", "render"});
+    root.allowOnly({"bauvox_scene", "name", "model", "volumes", "camera", "light", "clipping", "render", "time"});
     checkFormatVersion(root.at("bauvox_scene"), kSceneFormatVersion);
     Scene scene;
     if (auto n = root.find("name")) scene.name = n->string();
@@ -576,6 +606,7 @@ Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
     if (auto n = root.find("light")) scene.light = parseLight(*n);
     if (auto n = root.find("clipping")) scene.clipping = parseClipping(*n);
     if (auto n = root.find("render")) scene.render = parseRender(*n);
+    if (auto n = root.find("time")) scene.time = parseSceneTime(*n);
     checkLayerReferences(root, scene);
     return scene;
 }
@@ -630,6 +661,10 @@ std::string sceneToJson(const Scene& scene, const fs::path& baseDirectory) {
     out["render"] = {{"size", {scene.render.width, scene.render.height}}, {"step", scene.render.stepSize},
                      {"background", toJson(scene.render.background)},
                      {"compositing", scene.render.compositing == Compositing::Merge ? "merge" : "interleaved"}};
+    if (scene.time != SceneTime{}) {
+        out["time"] = {{"current", scene.time.current},
+                       {"interpolation", scene.time.interpolation == TimeInterpolation::Nearest ? "nearest" : "linear"}};
+    }
     std::string text;
     format(out, 0, text);
     return text + "\n";

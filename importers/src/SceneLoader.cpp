@@ -31,9 +31,9 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
     for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
         const VolumeLayer& layer = scene.volumes[i];
         auto volume = readVolume(layer.file, {.grid = layer.grid, .timeStep = std::nullopt, .progress = {}});
-        if (layer.timeStep >= volume->timeStepCount()) {
-            throw FileError(layer.file, "layer " + quoteForMessage(layer.name) + " asks for time step " +
-                                            std::to_string(layer.timeStep) + " but the volume has " +
+        if (layer.time.frozenStep && *layer.time.frozenStep >= volume->timeStepCount()) {
+            throw FileError(layer.file, "layer " + quoteForMessage(layer.name) + " is frozen at time step " +
+                                            std::to_string(*layer.time.frozenStep) + " but the volume has " +
                                             std::to_string(volume->timeStepCount()));
         }
         std::optional<glm::dmat4> placement;

@@ -360,22 +360,22 @@ TEST_F(PanelsTest, PlayingATimeSeriesStepsThroughItInALoopAndStops) {
     const Image first = viewImage();
 
     shader->playButton()->setChecked(true);
-    std::vector<std::size_t> seen{document().scene().volumes[layer].timeStep};
+    std::vector<std::size_t> seen{document().layerTimeStep(layer)};
     EXPECT_TRUE(QTest::qWaitFor([&] {
-        const std::size_t step = document().scene().volumes[layer].timeStep;
+        const std::size_t step = document().layerTimeStep(layer);
         if (step != seen.back()) seen.push_back(step);
         return seen.size() >= 5;
     }, 20 * app::ShaderPanel::kPlayIntervalMs));
     shader->playButton()->setChecked(false);
     EXPECT_EQ(seen, (std::vector<std::size_t>{0, 1, 2, 0, 1})) << "step by step, in a loop";
-    const std::size_t stopped = document().scene().volumes[layer].timeStep;
+    const std::size_t stopped = document().layerTimeStep(layer);
     QTest::qWait(3 * app::ShaderPanel::kPlayIntervalMs);
-    EXPECT_EQ(document().scene().volumes[layer].timeStep, stopped) << "stopped";
+    EXPECT_EQ(document().layerTimeStep(layer), stopped) << "stopped";
     EXPECT_EQ(shader->timeStepBox()->value(), static_cast<int>(stopped)) << "the box follows";
     EXPECT_GT(changeBetween(first, viewImage()), 0.1) << "the view shows the other step";
     expectViewMatchesReference();
     // The played steps are one undo step.
     document().undoStack()->undo();
-    EXPECT_EQ(document().scene().volumes[layer].timeStep, 0u);
+    EXPECT_EQ(document().layerTimeStep(layer), 0u);
 }
 

@@ -142,3 +142,80 @@ TEST(LayerResolution, CrossSectionWithoutCutsIsCutAcrossItsThinnestAxis) {
     layer.mode = RenderMode::Maximum;
     EXPECT_FALSE(resolveLayer(layer, v).automaticCutAxis);
 }
+
+namespace {
+
+/// Three constant steps holding 10, 20 and 40, at @p times (empty: index times).
+Volume steppedVolume(std::vector<double> times) {
+    Volume v({2, 2, 2}, ScalarType::Float32, 3);
+    const float values[3] = {10.0f, 20.0f, 40.0f};
+    for (std::size_t s = 0; s < 3; ++s) {
+        for (float& x : v.mutableValues<float>(s)) x = values[s];
+    }
+    v.setTimes(std::move(times));
+    return v;
+}
+
+}  // namespace
+
+TEST(LayerResolution, LayersFollowTheScenesTimeWithTheirOffset) {
+    const Volume v = steppedVolume({0.0, 60.0, 120.0});
+    VolumeLayer layer;
+    SceneTime time{50.0, TimeInterpolation::Nearest};
+    ResolvedLayer r = resolveLayer(layer, v, std::nullopt, time);
+    EXPECT_EQ(r.timeStep, 1u) << "50 s is nearer to 60 s";
+    EXPECT_EQ(r.timeBlend, 0.0);
+    EXPECT_EQ(r.timeUnit, TimeUnit::Seconds);
+    EXPECT_EQ(r.time, 50.0);
+    EXPECT_EQ(r.valueRange, (std::array<double, 2>{20.0, 21.0})) << "the shown step's (constant) range";
+    layer.time.offset = 65.0;
+    r = resolveLayer(layer, v, std::nullopt, time);
+    EXPECT_EQ(r.time, 115.0);
+    EXPECT_EQ(r.timeStep, 2u);
+
+    time.interpolation = TimeInterpolation::Linear;
+    layer.time.offset = 0.0;
+    time.current = 75.0;
+    r = resolveLayer(layer, v, std::nullopt, time);
+    EXPECT_EQ(r.timeStep, 1u);
+    EXPECT_EQ(r.blendStep, 2u);
+    EXPECT_DOUBLE_EQ(r.timeBlend, 0.25);
+    EXPECT_DOUBLE_EQ(r.valueRange[0], 0.75 * 20.0 + 0.25 * 40.0) << "the two ranges blended with the same weight";
+    EXPECT_DOUBLE_EQ(r.surfaceThreshold, r.valueRange[0] + 0.5 * (r.valueRange[1] - r.valueRange[0]));
+
+    time.current = -10.0;
+    r = resolveLayer(layer, v, std::nullopt, time);
+    EXPECT_EQ(r.timeStep, 0u) << "before the first step: the first";
+    EXPECT_EQ(r.timeBlend, 0.0);
+    time.current = 500.0;
+    r = resolveLayer(layer, v, std::nullopt, time);
+    EXPECT_EQ(r.timeStep, 2u) << "after the last: the last";
+    EXPECT_EQ(r.timeBlend, 0.0);
+}
+
+TEST(LayerResolution, AFrozenLayerIgnoresTheScenesTime) {
+    const Volume v = steppedVolume({});
+    VolumeLayer layer;
+    layer.time.frozenStep = 2;
+    layer.time.offset = -7.0;
+    const ResolvedLayer r = resolveLayer(layer, v, std::nullopt, SceneTime{0.4, TimeInterpolation::Linear});
+    EXPECT_TRUE(r.frozen);
+    EXPECT_EQ(r.timeStep, 2u);
+    EXPECT_EQ(r.blendStep, 2u);
+    EXPECT_EQ(r.timeBlend, 0.0);
+    EXPECT_EQ(r.time, 2.0) << "its step's time (the index: no times in the file)";
+    EXPECT_EQ(r.timeUnit, TimeUnit::Step);
+    layer.time.frozenStep = 9;
+    EXPECT_EQ(resolveLayer(layer, v).timeStep, 2u) << "held at the last step";
+}
+
+TEST(LayerResolution, SceneDataResolvesAtItsScenesTime) {
+    SceneData data;
+    data.scene.volumes.emplace_back();
+    data.volumes.push_back(std::make_shared<const Volume>(steppedVolume({})));
+    data.scene.time = {1.5, TimeInterpolation::Linear};
+    const ResolvedLayer r = resolveLayer(data, 0);
+    EXPECT_EQ(r.timeStep, 1u);
+    EXPECT_EQ(r.blendStep, 2u);
+    EXPECT_DOUBLE_EQ(r.timeBlend, 0.5);
+}

@@ -19,7 +19,7 @@ Scene fullScene(const fs::path& base) {
     a.name = "air velocity";
     a.file = base / "data" / "cfd.vdb";
     a.grid = "air_velocity";
-    a.timeStep = 2;
+    a.time.frozenStep = 2;
     a.mode = RenderMode::Accumulation;
     a.valueRange = std::array<double, 2>{0.0, 0.75};
     a.transferFunction = TransferFunction({{0.0, {0.1, 0.2, 0.3}}, {0.5, {0.9, 0.8, 0.7}}, {1.0, {1, 1, 1}}},
@@ -66,6 +66,9 @@ Scene fullScene(const fs::path& base) {
     s.render.height = 200;
     s.render.stepSize = 0.02;
     s.render.background = {0.1, 0.2, 0.3};
+    s.time.current = 12.5;
+    s.time.interpolation = TimeInterpolation::Linear;
+    s.volumes[1].time.offset = -2.25;
     return s;
 }
 
@@ -219,4 +222,41 @@ TEST(SceneJson, FileErrorsNameTheFile) {
         const std::string expected = (dir / "bad.json").string() + R"(: volumes[0].mode: unknown mode "boundry")";
         EXPECT_EQ(std::string(e.what()).rfind(expected, 0), 0u) << e.what();
     }
+}
+
+TEST(SceneJson, TimeLineRoundTripsAndOldTimeStepsAreFrozen) {
+    const Scene s = parseScene(R"({"bauvox_scene": 1, "time": {"current": 30, "interpolation": "linear"}, "volumes": [
+        {"name": "a", "file": "a.vdb", "time": {"offset": -5}},
+        {"name": "b", "file": "b.vdb", "time": {"frozen": 2}},
+        {"name": "c", "file": "c.vdb", "time_step": 3},
+        {"name": "d", "file": "d.vdb"}]})",
+                               "/base");
+    EXPECT_EQ(s.time.current, 30.0);
+    EXPECT_EQ(s.time.interpolation, TimeInterpolation::Linear);
+    EXPECT_EQ(s.volumes[0].time.offset, -5.0);
+    EXPECT_FALSE(s.volumes[0].time.frozenStep);
+    EXPECT_EQ(s.volumes[1].time.frozenStep, std::optional<std::size_t>(2));
+    EXPECT_EQ(s.volumes[2].time.frozenStep, std::optional<std::size_t>(3)) << "an old scene's time_step is a frozen step";
+    EXPECT_EQ(s.volumes[3].time, LayerTime{}) << "follows the time line";
+    const std::string text = sceneToJson(s, "/base");
+    EXPECT_EQ(text.find("time_step"), std::string::npos) << "written as time.frozen:\n" << text;
+    EXPECT_EQ(parseScene(text, "/base"), s) << text;
+
+    const std::string plain = sceneToJson(parseScene(withLayers(kMinimalLayer), "/base"), "/base");
+    EXPECT_EQ(plain.find("\"time\""), std::string::npos) << "the default time line is not written:\n" << plain;
+}
+
+TEST(SceneJson, TimeLineErrorsNameThePath) {
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "time": {"current": 0, "interpolation": "cubic"}})"),
+              R"(time.interpolation: must be "nearest" or "linear", got "cubic")");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "time": {"current": "soon"}})"), "time.current: expected a number, got a string");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "time": {"now": 1}})").rfind(R"(time.now: unknown key "now")", 0), 0u);
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "time": {"frozen": -1}})")),
+              "volumes[0].time.frozen: must be between 0 and 1000000, got -1");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "time": {"frozen": 1.5}})")),
+              "volumes[0].time.frozen: expected an integer, got a number");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "time": {"offset": 2e9}})")),
+              "volumes[0].time.offset: must be between -1e+09 and 1e+09, got 2e+09");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "time": {"frozen": 1}, "time_step": 2})")),
+              R"(volumes[0].time_step: give either "time_step" or "time": {"frozen": ...}, not both)");
 }

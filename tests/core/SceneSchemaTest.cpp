@@ -84,7 +84,8 @@ TEST(SceneSchema, DocsStateEveryBoundedNumbersDefaultAndRange) {
 TEST(SceneSchema, DefaultsOfTheSceneTypesAreTheSchemas) {
     const VolumeLayer layer;
     EXPECT_EQ(layer.maxHits, schema::kMaxHits.defaultValue);
-    EXPECT_EQ(layer.timeStep, schema::kTimeStep.defaultValue);
+    EXPECT_EQ(layer.time.offset, schema::kTimeOffset.defaultValue);
+    EXPECT_FALSE(layer.time.frozenStep) << "derived: follows the scene's time";
     EXPECT_EQ(layer.cloud.referenceStep, schema::kCloudReferenceStep.defaultValue);
     EXPECT_FALSE(layer.accumulation.scale) << "derived: automatic";
     const Scene scene;
@@ -94,6 +95,7 @@ TEST(SceneSchema, DefaultsOfTheSceneTypesAreTheSchemas) {
     EXPECT_EQ(scene.light.ambient, schema::kLightAmbient.defaultValue);
     EXPECT_EQ(scene.light.diffuse, schema::kLightDiffuse.defaultValue);
     EXPECT_EQ(Camera{}.fovYDegrees, schema::kFovY.defaultValue);
+    EXPECT_EQ(scene.time.current, schema::kTimeCurrent.defaultValue);
 }
 
 TEST(SceneSchema, TheParserEnforcesEachRangeAtItsEnds) {

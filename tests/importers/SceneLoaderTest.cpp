@@ -48,11 +48,11 @@ TEST(SceneLoader, TimeStepBeyondTheVolumeIsAnError) {
     test::TempDir dir;
     Scene scene = samples::ventilated_room::scene(dir.path());
     samples::ventilated_room::write(dir.path());
-    scene.volumes[0].timeStep = 3;
+    scene.volumes[0].time.frozenStep = 3;
     try {
         importers::loadSceneData(scene);
         FAIL();
     } catch (const FileError& e) {
-        EXPECT_NE(std::string(e.what()).find("asks for time step 3 but the volume has 1"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("is frozen at time step 3 but the volume has 1"), std::string::npos) << e.what();
     }
 }

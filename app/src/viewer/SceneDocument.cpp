@@ -184,14 +184,19 @@ std::optional<glm::dmat4> SceneDocument::registeredPlacement(std::size_t index) 
 
 std::optional<ResolvedLayer> SceneDocument::resolvedLayer(std::size_t index) const {
     const auto v = layerVolume(index);
-    if (!v || scene_.volumes[index].timeStep >= v->timeStepCount()) return std::nullopt;
-    return resolveLayer(scene_.volumes[index], *v, registeredPlacement(index));
+    if (!v) return std::nullopt;
+    return resolveLayer(scene_.volumes[index], *v, registeredPlacement(index), scene_.time);
 }
 
 std::array<double, 2> SceneDocument::layerValueRange(std::size_t index) const {
     if (const auto r = resolvedLayer(index)) return r->valueRange;
     if (index < scene_.volumes.size() && scene_.volumes[index].valueRange) return *scene_.volumes[index].valueRange;
     return {0.0, 1.0};
+}
+
+std::size_t SceneDocument::layerTimeStep(std::size_t index) const {
+    const auto r = resolvedLayer(index);
+    return r ? r->timeStep : 0;
 }
 
 glm::dmat4 SceneDocument::layerLocalToBuilding(std::size_t index) const {
@@ -295,7 +300,7 @@ SceneData SceneDocument::renderData(std::vector<std::size_t>* layerIndices) cons
     for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
         const VolumeLayer& layer = scene_.volumes[i];
         const auto v = volume(volumeKeyOf(layer));
-        if (!v || layer.timeStep >= v->timeStepCount()) continue;
+        if (!v) continue;
         data.scene.volumes.push_back(layer);
         data.volumes.push_back(v);
         data.placements.push_back(registeredPlacement(i));

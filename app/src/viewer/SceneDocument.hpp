@@ -95,6 +95,9 @@ public:
     /// The transfer function's domain of layer @p index (resolvedLayer); the layer's own range, or
     /// [0, 1], when its volume is not loaded.
     std::array<double, 2> layerValueRange(std::size_t index) const;
+    /// The time step layer @p index shows at the scene's time (resolveLayer; the earlier one while
+    /// two are blended); 0 when its volume is not loaded.
+    std::size_t layerTimeStep(std::size_t index) const;
     /// Where layer @p index's local frame sits in the building before its manual `transform`: the
     /// transform estimated from its control points when it has a registration that determines
     /// one, else the volume file's own. Identity when the volume is not loaded.

@@ -141,12 +141,15 @@ void ColourPanel::requestHistogram() {
     const VolumeLayer* l = layer();
     const auto volume = document_.layerVolume(layerIndex());
     histogramShown_ = false;
-    if (!l || !volume || l->timeStep >= volume->timeStepCount()) {
+    const auto resolved = document_.resolvedLayer(layerIndex());
+    if (!l || !volume || !resolved) {
         editor_->setHistogram(std::nullopt);
         return;
     }
     const auto range = document_.layerValueRange(layerIndex());
-    const HistogramKey key{volume.get(), l->timeStep, range[0], range[1]};
+    // The histogram of the step shown (the earlier one while two are blended).
+    const std::size_t step = resolved->timeStep;
+    const HistogramKey key{volume.get(), step, range[0], range[1]};
     if (const auto it = histograms_.find(key); it != histograms_.end()) {
         if (shownKey_ != key) editor_->setHistogram(it->second);
         shownKey_ = key;
@@ -155,7 +158,6 @@ void ColourPanel::requestHistogram() {
     }
     if (pending_) return;  // one at a time; the next refresh asks again
     pending_ = key;
-    const std::size_t step = l->timeStep;
     // The shared pointer keeps the voxels alive while the worker reads them.
     watcher_.setFuture(QtConcurrent::run([volume, step, range] {
         try {

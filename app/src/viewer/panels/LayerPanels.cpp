@@ -112,7 +112,7 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
     timeRow->addWidget(time_, 1);
     form->addRow(tr("Time step"), timeRow);
     connect(timeStep_, &QSpinBox::valueChanged, this, [this](int step) {
-        editLayer(tr("Time step"), [&](VolumeLayer& v) { v.timeStep = static_cast<std::size_t>(step); }, QStringLiteral("time"));
+        editLayer(tr("Time step"), [&](VolumeLayer& v) { v.time.frozenStep = static_cast<std::size_t>(step); }, QStringLiteral("time"));
     });
     connect(play_, &QToolButton::toggled, this, [this](bool playing) {
         play_->setIcon(style()->standardIcon(playing ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
@@ -131,7 +131,7 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
         }
         const int next = (timeStep_->value() + 1) % steps;
         // Interactive edits: the view draws at reduced quality while the steps go by.
-        editLayer(tr("Play the time steps"), [&](VolumeLayer& v) { v.timeStep = static_cast<std::size_t>(next); },
+        editLayer(tr("Play the time steps"), [&](VolumeLayer& v) { v.time.frozenStep = static_cast<std::size_t>(next); },
                   QStringLiteral("time"), true);
     });
 
@@ -207,7 +207,7 @@ void ShaderPanel::showValues() {
     const std::array<double, 2> shown = document_.layerValueRange(layerIndex());
     double lo = shown[0], hi = shown[1];
     if (volume) {
-        const ValueRange range = document_.dataRange(*volume, std::min(l->timeStep, volume->timeStepCount() - 1));
+        const ValueRange range = document_.dataRange(*volume, document_.layerTimeStep(layerIndex()));
         if (range.valid()) {
             lo = std::min(lo, range.min);
             hi = std::max(hi, range.max);
@@ -221,12 +221,13 @@ void ShaderPanel::showValues() {
 
     const std::size_t steps = volume ? volume->timeStepCount() : 1;
     timeStep_->setRange(0, static_cast<int>(steps) - 1);
-    timeStep_->setValue(static_cast<int>(l->timeStep));
+    const std::size_t shownStep = document_.layerTimeStep(layerIndex());
+    timeStep_->setValue(static_cast<int>(shownStep));
     timeStep_->setEnabled(steps > 1);
     play_->setEnabled(steps > 1);
     if (steps < 2) play_->setChecked(false);
-    time_->setText(volume && l->timeStep < volume->times().size()
-                       ? tr("t = %1 s of %2 steps").arg(volume->times()[l->timeStep]).arg(steps)
+    time_->setText(volume && shownStep < volume->times().size()
+                       ? tr("t = %1 s of %2 steps").arg(volume->times()[shownStep]).arg(steps)
                        : (steps == 1 ? tr("one step") : tr("%1 steps").arg(steps)));
 
     const RenderModeTraits& mode = traits(l->mode);
@@ -258,7 +259,7 @@ void ShaderPanel::showValues() {
                     .arg(s.x, 0, 'g', 4)
                     .arg(s.y, 0, 'g', 4)
                     .arg(s.z, 0, 'g', 4);
-        const ValueRange range = document_.dataRange(*volume, std::min(l->timeStep, steps - 1));
+        const ValueRange range = document_.dataRange(*volume, document_.layerTimeStep(layerIndex()));
         if (range.valid()) {
             info += tr("\ndata from %1 to %2 %3").arg(range.min, 0, 'g', 5).arg(range.max, 0, 'g', 5).arg(QString::fromStdString(volume->unit()));
         } else {

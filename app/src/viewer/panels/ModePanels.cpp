@@ -331,7 +331,7 @@ void ConditionPanel::showValues() {
             source = document_.layerVolume(k);
             range = document_.layerValueRange(k);
             if (source) {
-                const ValueRange dr = document_.dataRange(*source, std::min(layers[k].timeStep, source->timeStepCount() - 1));
+                const ValueRange dr = document_.dataRange(*source, document_.layerTimeStep(k));
                 if (dr.valid()) range = {std::min(range[0], dr.min), std::max(range[1], dr.max)};
             }
         }

@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 
 #include "bauvox/core/Scene.hpp"
+#include "bauvox/core/TimeLine.hpp"
 #include "bauvox/core/Volume.hpp"
 
 namespace bauvox {
@@ -21,10 +22,22 @@ inline constexpr double kAutomaticOpaqueSurfaceFraction = 0.75;
 /// decided once here for the headless renderer, the viewer and the probe alike (docs/scene-format.md
 /// says the same rules).
 struct ResolvedLayer {
-    /// The time step shown (< the volume's step count).
+    /// The layer's own time: the scene's current time + its offset, or its frozen step's time (its
+    /// unit: `timeUnit`).
+    double time = 0.0;
+    TimeUnit timeUnit = TimeUnit::Step;
+    /// Frozen at a step (it ignores the scene's time).
+    bool frozen = false;
+    /// The time step shown (< the volume's step count); with linear interpolation the earlier of
+    /// the two blended steps (sampleTime).
     std::size_t timeStep = 0;
+    /// The step blended in with weight timeBlend (== timeStep and 0 when nothing is blended): the
+    /// renderers sample (1 - timeBlend) * timeStep + timeBlend * blendStep.
+    std::size_t blendStep = 0;
+    double timeBlend = 0.0;
     /// The transfer function's domain, lo < hi: the layer's value_range, else the data range of
-    /// the step (widened to lo + 1 when constant), else [0, 1] (a step without data).
+    /// the step (widened to lo + 1 when constant; blending, the two steps' ranges blended with the
+    /// same weight, so the colours change smoothly), else [0, 1] (a step without data).
     std::array<double, 2> valueRange{0.0, 1.0};
     /// The boundary threshold (data units): the layer's, else kAutomaticSurfaceFraction of the range.
     double surfaceThreshold = 0.5;
@@ -54,13 +67,16 @@ struct ResolvedLayer {
 /// @p valueRange: its own, else kAutomaticSurfaceFraction / kAutomaticOpaqueSurfaceFraction of it.
 std::array<double, 2> resolveSurfaceThresholds(const VolumeLayer& layer, const std::array<double, 2>& valueRange);
 
-/// Resolves @p layer over its loaded @p volume. @p registeredPlacement is the local -> building
-/// transform its control points determine (nullopt: the layer has none, the file's own applies).
-/// Precondition: layer.timeStep < volume.timeStepCount().
+/// Resolves @p layer over its loaded @p volume at the scene time @p sceneTime. @p registeredPlacement
+/// is the local -> building transform its control points determine (nullopt: the layer has none,
+/// the file's own applies). A frozen step past the volume's last is held at the last (the scene
+/// loader refuses such scenes; a viewer edit may still ask for one).
 ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume,
-                           const std::optional<glm::dmat4>& registeredPlacement = std::nullopt);
+                           const std::optional<glm::dmat4>& registeredPlacement = std::nullopt,
+                           const SceneTime& sceneTime = {});
 
-/// The resolution of scene layer @p index of @p data (its placement from data.placements).
+/// The resolution of scene layer @p index of @p data (its placement from data.placements, the time
+/// from data.scene.time).
 ResolvedLayer resolveLayer(const SceneData& data, std::size_t index);
 
 }  // namespace bauvox

@@ -95,6 +95,33 @@ struct SubsetBox {
     bool operator==(const SubsetBox&) const = default;
 };
 
+/// How a layer's value between two of its time steps is found.
+enum class TimeInterpolation : std::uint8_t {
+    /// The step whose time is closest (the earlier one at a tie).
+    Nearest,
+    /// The two neighbouring steps blended by where the time lies between theirs.
+    Linear,
+};
+
+/// The scene's one time line: every layer that is not frozen follows it.
+struct SceneTime {
+    /// The current time, in each layer's own time unit (seconds where its file gives times, else
+    /// the step index); a layer shows the time current + its offset.
+    double current = schema::kTimeCurrent.defaultValue;
+    TimeInterpolation interpolation = TimeInterpolation::Nearest;
+    bool operator==(const SceneTime&) const = default;
+};
+
+/// How one layer follows the scene's time line (VoluViz's local time difference and freezing).
+struct LayerTime {
+    /// Added to the scene's current time (the layer's unit): +5 shows what happened 5 s later.
+    double offset = schema::kTimeOffset.defaultValue;
+    /// Shown at this step whatever the scene's time (the offset is then ignored); nullopt: follows
+    /// the time line.
+    std::optional<std::size_t> frozenStep;
+    bool operator==(const LayerTime&) const = default;
+};
+
 /// One volume layer of a scene: which data, where it sits, and how it is shown.
 struct VolumeLayer {
     /// Display name, unique within the scene ("air velocity").
@@ -103,8 +130,8 @@ struct VolumeLayer {
     std::filesystem::path file;
     /// Grid, dataset or array within the file; empty means the file's first one.
     std::string grid;
-    /// Which time step to show.
-    std::size_t timeStep = 0;
+    /// Which time step it shows: the scene's time plus an offset, or a frozen step (resolveLayer).
+    LayerTime time;
     bool visible = true;
     RenderMode mode = RenderMode::Maximum;
     /// The data values mapped to the ends of the transfer function; nullopt means the volume's
@@ -225,6 +252,7 @@ struct Scene {
     Light light;
     Clipping clipping;
     RenderSettings render;
+    SceneTime time;
 
     bool operator==(const Scene&) const = default;
 };

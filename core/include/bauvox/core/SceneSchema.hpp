@@ -34,7 +34,14 @@ struct NumberField {
 inline constexpr double kUnbounded = std::numeric_limits<double>::max();
 inline constexpr double kDerived = std::numeric_limits<double>::quiet_NaN();
 
+/// Older scenes' step index; read as time.frozen (written as that).
 inline constexpr NumberField kTimeStep{"volumes[i]", "time_step", 0, 0, 1'000'000, false, true, ""};
+/// The layer's time offset, in its time unit (seconds, or steps where the file gives no times).
+inline constexpr NumberField kTimeOffset{"volumes[i].time", "offset", 0, -1e9, 1e9, false, false, ""};
+/// Default: none, the layer follows the scene's time line.
+inline constexpr NumberField kFrozenStep{"volumes[i].time", "frozen", kDerived, 0, 1'000'000, false, true, ""};
+/// The scene's current time, in each layer's time unit.
+inline constexpr NumberField kTimeCurrent{"time", "current", 0, -1e9, 1e9, false, false, ""};
 inline constexpr NumberField kMaxHits{"volumes[i]", "max_hits", 8, 1, 64, false, true, ""};
 /// Default: automatic, the brightest line along each axis reaches the top of the value range (resolveLayer).
 inline constexpr NumberField kAccumulationScale{"volumes[i]", "scale", kDerived, 0, kUnbounded, true, false, "1/m"};
@@ -56,8 +63,8 @@ inline constexpr NumberField kMaterialSpecular{"material", "specular", kDerived,
 inline constexpr NumberField kMaterialShininess{"material", "shininess", kDerived, 1, 1024, false, false, ""};
 
 /// Every field above (the docs test walks them).
-inline constexpr std::array<const NumberField*, 15> kNumberFields{
-    &kTimeStep,    &kMaxHits,         &kAccumulationScale, &kCloudReferenceStep, &kFovY,
+inline constexpr std::array<const NumberField*, 18> kNumberFields{
+    &kTimeStep,    &kTimeOffset,      &kFrozenStep,        &kTimeCurrent,    &kMaxHits,         &kAccumulationScale, &kCloudReferenceStep, &kFovY,
     &kLightAmbient, &kLightDiffuse,   &kRenderWidth,       &kRenderHeight,       &kRenderStep,
     &kMaterialOpacity, &kMaterialAmbient, &kMaterialDiffuse, &kMaterialSpecular, &kMaterialShininess,
 };

@@ -1,0 +1,46 @@
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "bauvox/core/Scene.hpp"
+#include "bauvox/core/Volume.hpp"
+
+namespace bauvox {
+
+/// The unit of a layer's step times.
+enum class TimeUnit : std::uint8_t {
+    /// The file gives each step a time in seconds (Volume::times()).
+    Seconds,
+    /// The file gives none: a step's time is its index.
+    Step,
+};
+
+/// Seconds where @p volume has times, else Step.
+TimeUnit timeUnit(const Volume& volume) noexcept;
+/// "s" or "step", as the viewer and the render notes write it.
+std::string_view timeUnitSymbol(TimeUnit unit) noexcept;
+/// The time of step @p step in the volume's unit: its time from the file, else the index.
+/// Precondition: step < volume.timeStepCount().
+double stepTime(const Volume& volume, std::size_t step) noexcept;
+
+/// Which step(s) of a volume show at one time.
+struct TimeSample {
+    /// The step shown (the earlier of two blended ones).
+    std::size_t step = 0;
+    /// The step blended in with weight `blend` (== step when nothing is blended).
+    std::size_t blendStep = 0;
+    /// In [0, 1): the value is (1 - blend) * step + blend * blendStep.
+    double blend = 0.0;
+};
+
+/// The step(s) of @p volume at time @p time (its unit). Steps are taken in the order of their
+/// times whatever their order in the file. Before the first step's time the first step shows,
+/// after the last step's time the last (no blend: the series is held, not extrapolated). Between
+/// two neighbouring times ta <= t < tb: Nearest picks the closer one (ta at a tie), Linear blends
+/// them with weight (t - ta) / (tb - ta) on tb.
+TimeSample sampleTime(const Volume& volume, double time, TimeInterpolation interpolation) noexcept;
+
+}  // namespace bauvox

@@ -1,0 +1,46 @@
+#include "bauvox/core/TimeLine.hpp"
+
+namespace bauvox {
+
+TimeUnit timeUnit(const Volume& volume) noexcept { return volume.times().empty() ? TimeUnit::Step : TimeUnit::Seconds; }
+
+std::string_view timeUnitSymbol(TimeUnit unit) noexcept {
+    switch (unit) {
+        case TimeUnit::Seconds: return "s";
+        case TimeUnit::Step: return "step";
+    }
+    return "";
+}
+
+double stepTime(const Volume& volume, std::size_t step) noexcept {
+    return volume.times().empty() ? static_cast<double>(step) : volume.times()[step];
+}
+
+TimeSample sampleTime(const Volume& volume, double time, TimeInterpolation interpolation) noexcept {
+    // One pass over the steps, not a binary search: files may list their steps out of time order.
+    const std::size_t count = volume.timeStepCount();
+    std::optional<std::size_t> before, after, first, last;  // latest time <= t, earliest time > t, the ends
+    for (std::size_t s = 0; s < count; ++s) {
+        const double ts = stepTime(volume, s);
+        if (!first || ts < stepTime(volume, *first)) first = s;
+        if (!last || ts > stepTime(volume, *last)) last = s;
+        if (ts <= time && (!before || ts > stepTime(volume, *before))) before = s;
+        if (ts > time && (!after || ts < stepTime(volume, *after))) after = s;
+    }
+    if (!before) return {*first, *first, 0.0};  // before the first time (or t is NaN): hold the first step
+    if (!after) return {*before, *before, 0.0};  // at or after the last time: hold it
+    const double ta = stepTime(volume, *before), tb = stepTime(volume, *after);
+    const double fraction = (time - ta) / (tb - ta);
+    switch (interpolation) {
+        case TimeInterpolation::Nearest: {
+            const std::size_t nearest = fraction <= 0.5 ? *before : *after;
+            return {nearest, nearest, 0.0};
+        }
+        case TimeInterpolation::Linear:
+            if (fraction <= 0.0) return {*before, *before, 0.0};
+            return {*before, *after, fraction};
+    }
+    return {*before, *before, 0.0};
+}
+
+}  // namespace bauvox
