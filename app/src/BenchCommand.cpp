@@ -15,6 +15,7 @@
 #include "Commands.hpp"
 #include "SceneOverrides.hpp"
 #include "bauvox/core/SceneJson.hpp"
+#include "bauvox/core/TimeLine.hpp"
 #include "bauvox/importers/SceneLoader.hpp"
 #include "bauvox/render/EglContext.hpp"
 #include "bauvox/render/FrameSetup.hpp"
@@ -43,6 +44,15 @@ nearest bounded hit) per second at the median frame time.
   --no-skipping   turn empty-space skipping off (the picture is the same; for comparisons)
 
 "empty_space_skipping" lists, per layer, whether its rays skipped empty blocks in the last frame.
+
+  --time-series   play the scene's time line instead of orbiting: frame k shows the k-th scene time
+                  at which a visible layer reaches one of its steps (in a loop), with the next
+                  step prefetched while the frame is shown (the viewer's playback); prints
+                  {"time_series":{"steps":n,"steps_per_s":..,"ms_median":..,"ms_max":..,
+                   "render_ms_median":..,"playback_vs_render":..,"prefetched":k,"uploaded_in_frame":m},...}
+                  where render_ms_median is the same frame with the time held (no step change) and
+                  playback_vs_render = render_ms_median / ms_median (1: playback at the render rate)
+  --no-prefetch   with --time-series: upload each step when its frame needs it (for comparisons)
 )";
 
 double median(std::vector<double> v) {
@@ -71,6 +81,60 @@ Camera orbited(const Camera& base, double degrees) {
     return c;
 }
 
+/// `--time-series`: plays the scene's step times (in a loop) at a fixed camera, one frame per step,
+/// prefetching the next step while each frame is shown, and compares with the same frame redrawn
+/// at a held time.
+int benchTimeSeries(SceneData& scene, const render::FrameSetup& base, render::GlRenderer& renderer,
+                    const render::EglContext& context, int frames, bool prefetch) {
+    using Clock = std::chrono::steady_clock;
+    const std::vector<double> times = sceneStepTimes(scene);
+    if (times.size() < 2) throw UsageError("--time-series needs a visible layer with several time steps that is not frozen");
+    const auto frameAt = [&](double t) {
+        scene.scene.time.current = t;
+        return render::prepareFrame(scene, base.width, base.height);
+    };
+    // The render rate: the first step's frame, drawn again and again (its textures stay resident).
+    std::vector<double> held;
+    const render::FrameSetup first = frameAt(times[0]);
+    renderer.render(first);
+    for (int k = 0; k < frames; ++k) {
+        const auto t = Clock::now();
+        renderer.render(first);
+        renderer.readImage();
+        held.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    }
+    // Playback: a frame per step. Each frame's time counts its render and the prefetch of the next
+    // step that follows it (what the viewer does between two frames).
+    const std::size_t hitsBefore = renderer.prefetchHits(), missesBefore = renderer.textureMisses();
+    std::vector<double> wall;
+    const auto start = Clock::now();
+    for (int k = 0; k < frames; ++k) {
+        const auto t = Clock::now();
+        renderer.render(frameAt(times[static_cast<std::size_t>(k) % times.size()]));
+        renderer.readImage();
+        if (prefetch) renderer.prefetch(frameAt(times[static_cast<std::size_t>(k + 1) % times.size()]));
+        wall.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    }
+    const double total = std::chrono::duration<double>(Clock::now() - start).count();
+    const double msMedian = median(wall);
+    nlohmann::ordered_json out;
+    out["size"] = {base.width, base.height};
+    out["frames"] = frames;
+    out["time_series"] = {{"steps", times.size()},
+                          {"steps_per_s", frames / total},
+                          {"ms_median", msMedian},
+                          {"ms_max", *std::max_element(wall.begin(), wall.end())},
+                          {"render_ms_median", median(held)},
+                          {"playback_vs_render", median(held) / msMedian},
+                          {"prefetch", prefetch},
+                          {"prefetched", renderer.prefetchHits() - hitsBefore},
+                          {"uploaded_in_frame", renderer.textureMisses() - missesBefore}};
+    out["layers"] = base.layers.size();
+    out["renderer"] = context.description();
+    std::printf("%s\n", out.dump().c_str());
+    return 0;
+}
+
 }  // namespace
 
 int runBench(std::vector<std::string> raw) {
@@ -85,6 +149,8 @@ int runBench(std::vector<std::string> raw) {
     const int warmup = parseCount(args.option("warmup"), 2, "--warmup", 1);
     const auto azimuthText = args.option("azimuth");
     const bool noSkipping = args.flag("no-skipping");
+    const bool timeSeries = args.flag("time-series");
+    const bool noPrefetch = args.flag("no-prefetch");
     const SceneOverrides overrides = SceneOverrides::parse(args);
     const auto positional = args.positionals(1, "SCENE argument");
     double azimuth = 1.0;
@@ -116,6 +182,7 @@ int runBench(std::vector<std::string> raw) {
         renderer.readImage();  // waits for the GPU
         if (k == 0) firstMs = std::chrono::duration<double, std::milli>(Clock::now() - t).count();
     }
+    if (timeSeries) return benchTimeSeries(scene, base, renderer, context, frames, !noPrefetch);
     std::vector<double> wall, mesh, volume;
     std::uint64_t samples = 0;
     for (int k = 0; k < frames; ++k) {

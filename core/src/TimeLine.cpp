@@ -1,5 +1,8 @@
 #include "bauvox/core/TimeLine.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace bauvox {
 
 TimeUnit timeUnit(const Volume& volume) noexcept { return volume.times().empty() ? TimeUnit::Step : TimeUnit::Seconds; }
@@ -41,6 +44,27 @@ TimeSample sampleTime(const Volume& volume, double time, TimeInterpolation inter
             return {*before, *after, fraction};
     }
     return {*before, *before, 0.0};
+}
+
+std::vector<double> stepSceneTimes(const VolumeLayer& layer, const Volume& volume) {
+    std::vector<double> out;
+    if (layer.time.frozenStep) return out;
+    for (std::size_t s = 0; s < volume.timeStepCount(); ++s) out.push_back(stepTime(volume, s) - layer.time.offset);
+    return out;
+}
+
+std::vector<double> sceneStepTimes(const SceneData& data) {
+    std::vector<double> out;
+    for (std::size_t i = 0; i < data.scene.volumes.size() && i < data.volumes.size(); ++i) {
+        const VolumeLayer& layer = data.scene.volumes[i];
+        if (!layer.visible || !data.volumes[i] || data.volumes[i]->timeStepCount() < 2) continue;
+        for (double t : stepSceneTimes(layer, *data.volumes[i])) {
+            if (std::isfinite(t)) out.push_back(t);
+        }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
 }
 
 }  // namespace bauvox

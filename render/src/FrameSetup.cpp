@@ -156,6 +156,9 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         setup.name = layer.name;
         setup.volume = data.volumes[order[k]];
         setup.timeStep = resolved.timeStep;
+        setup.blendStep = resolved.blendStep;
+        setup.timeBlend = static_cast<float>(resolved.timeBlend);
+        setup.gradientStep = resolved.timeBlend > 0.5 ? resolved.blendStep : resolved.timeStep;
         setup.mode = layer.mode;
         setup.drawn = k < drawnCount;
         setup.buildingToIndex = glm::mat4(buildingToIndex);

@@ -206,6 +206,12 @@ void GlRenderer::renderRows(const FrameSetup& frame, int firstRow, int rowCount)
     gl::checkGlError("rendering a frame");
 }
 
+void GlRenderer::prefetch(const FrameSetup& next) { impl_->textures.prefetch(next); }
+
+std::size_t GlRenderer::prefetchHits() const noexcept { return impl_->textures.aheadHits(); }
+
+std::size_t GlRenderer::textureMisses() const noexcept { return impl_->textures.misses(); }
+
 Image GlRenderer::readImage() const {
     const Impl& r = *impl_;
     Image image(r.width, r.height);

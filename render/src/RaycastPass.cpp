@@ -33,6 +33,7 @@ struct GlLayer {
     glm::vec4 thresholds;
     glm::vec4 surfaceColour, surfaceTerms;
     glm::vec4 opaqueColour, opaqueTerms;
+    glm::vec4 time;
 };
 static_assert(offsetof(GlLayer, buildingToIndex) == 0);
 static_assert(offsetof(GlLayer, buildingToLocal) == 64);
@@ -50,7 +51,8 @@ static_assert(offsetof(GlLayer, surfaceColour) == 336);
 static_assert(offsetof(GlLayer, surfaceTerms) == 352);
 static_assert(offsetof(GlLayer, opaqueColour) == 368);
 static_assert(offsetof(GlLayer, opaqueTerms) == 384);
-static_assert(sizeof(GlLayer) == 400, "an array of Layer has a stride of 400 bytes in std140");
+static_assert(offsetof(GlLayer, time) == 400);
+static_assert(sizeof(GlLayer) == 416, "an array of Layer has a stride of 416 bytes in std140");
 
 /// std140 mirror of ClipBlock in shaders/raycast/masks.glsl.
 struct GlClip {
@@ -192,6 +194,8 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
         g.surfaceTerms = l.surface.terms;
         g.opaqueColour = glm::vec4(l.opaqueSurface.colour, l.opaqueSurface.opacity);
         g.opaqueTerms = l.opaqueSurface.terms;
+        // A single step's texture has no green channel: the weight stays 0 so its samples are exact.
+        g.time = glm::vec4(l.blended() ? l.timeBlend : 0.0f, 0.0f, 0.0f, 0.0f);
         std::copy(l.transferTable.begin(), l.transferTable.end(), tables.begin() + static_cast<std::ptrdiff_t>(i * kTransferTableSize));
         const auto layerUnit = static_cast<GLuint>(i);
         glBindTextureUnit(shader::kUnitVolumes + layerUnit, tex.texture.id());

@@ -208,13 +208,17 @@ Prepared ReferenceRenderer::prepare(const FrameSetup& frame) {
     p.buildHierarchy();
     for (const LayerSetup& layer : frame.layers) {
         const Volume& v = *layer.volume;
-        std::vector<float> values(static_cast<std::size_t>(v.voxelCount()));
-        visitScalarType(v.scalarType(), [&]<class T>(T) {
-            const auto src = v.values<T>(layer.timeStep);
-            for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(src[i]);
-        });
-        p.voxels.push_back(std::move(values));
-        p.gradients.push_back(layer.needsGradient ? computeGradient(v, layer.timeStep) : std::vector<glm::vec3>{});
+        const auto floats = [&](std::size_t step) {
+            std::vector<float> values(static_cast<std::size_t>(v.voxelCount()));
+            visitScalarType(v.scalarType(), [&]<class T>(T) {
+                const auto src = v.values<T>(step);
+                for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(src[i]);
+            });
+            return values;
+        };
+        p.voxels.push_back(floats(layer.timeStep));
+        p.blendVoxels.push_back(layer.blended() ? floats(layer.blendStep) : std::vector<float>{});
+        p.gradients.push_back(layer.needsGradient ? computeGradient(v, layer.gradientStep) : std::vector<glm::vec3>{});
     }
     return p;
 }
@@ -259,7 +263,13 @@ struct RayContext {
     const LayerSetup& layer(std::size_t i) const { return p.frame.layers[i]; }
     float step() const { return p.frame.stepSize; }
 
-    float sampleLayer(std::size_t i, const glm::vec3& q) const { return sampleTrilinear(p.voxels[i], layer(i).dims, q); }
+    /// Mirrors blendedTexel: each step filtered, then blended by the layer's weight.
+    float sampleLayer(std::size_t i, const glm::vec3& q) const {
+        const float first = sampleTrilinear(p.voxels[i], layer(i).dims, q);
+        if (p.blendVoxels[i].empty()) return first;
+        const float w = layer(i).timeBlend;
+        return first * (1.0f - w) + sampleTrilinear(p.blendVoxels[i], layer(i).dims, q) * w;
+    }
     glm::vec3 sampleGradient(std::size_t i, const glm::vec3& q) const { return sampleTrilinear(p.gradients[i], layer(i).dims, q); }
     glm::vec4 transfer(std::size_t i, float v) const {
         const LayerSetup& l = layer(i);

@@ -1,12 +1,15 @@
 #pragma once
 
 #include <cstddef>
+#include <future>
 #include <map>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
 #include "bauvox/core/Volume.hpp"
 #include "bauvox/render/FrameSetup.hpp"
@@ -14,19 +17,47 @@
 
 namespace bauvox::render {
 
-/// The GPU copy of one time step of a volume, with what the modes that draw it need besides.
+/// Which voxels a volume texture holds: one time step, or two (blended) in its red and green channels.
+struct VolumeTextureKey {
+    const Volume* volume = nullptr;
+    std::size_t step = 0;
+    /// == step for a single step.
+    std::size_t blendStep = 0;
+    auto operator<=>(const VolumeTextureKey&) const = default;
+};
+
+/// The texture key of @p layer: its step, with the blended one while it blends two.
+VolumeTextureKey textureKey(const LayerSetup& layer) noexcept;
+
+/// The GPU copy of one time step of a volume (or of the two steps a layer blends, red and green),
+/// with what the modes that draw it need besides.
 struct VolumeTexture {
     std::shared_ptr<const Volume> keepAlive;
+    /// R: the step's values; blending, RG: the two steps' (the shader blends the filtered pair).
     gl::Texture texture;
     /// Multiplies the filtered texel to give the data value (normalised integer formats).
     float valueScale = 1.0f;
-    /// The gradient, made when a lit mode first needs it.
+    /// The gradient of gradientStep, made when a lit mode first needs it.
     gl::Texture gradient;
+    std::size_t gradientStep = 0;
     /// The value range of each block of shader::kSkipBlock^3 cells, made when a mode that can skip
-    /// empty space first needs it (see blockRanges in VolumeTextureCache.cpp).
+    /// empty space first needs it (see blockRanges in VolumeTextureCache.cpp); for two steps the
+    /// union of both steps' ranges (a blend lies between its two values).
     gl::Texture blocks;
     /// The same ranges on the CPU (to decide whether skipping pays under a transfer function).
     std::vector<glm::vec2> blockValues;
+};
+
+/// The CPU half of a volume texture: everything but the GL calls, so it can be made on a worker
+/// thread ahead of the frame that needs it (VolumeTextureCache::prefetch).
+struct StagedTexture {
+    std::shared_ptr<const Volume> volume;
+    VolumeTextureKey key;
+    /// Converted or interleaved texels (empty when the step's bytes upload as stored).
+    std::vector<std::byte> texels;
+    std::optional<std::vector<glm::vec3>> gradient;
+    std::size_t gradientStep = 0;
+    std::optional<std::vector<glm::vec2>> blocks;
 };
 
 /// The volume textures of the frames being drawn: a frame's layers are uploaded when first seen
@@ -34,14 +65,33 @@ struct VolumeTexture {
 /// longer shows them.
 class VolumeTextureCache {
 public:
-    /// Uploads what @p frame needs and drops what it does not. @throws Error when a volume exceeds
-    /// the GPU's 3D texture size.
+    VolumeTextureCache();
+    ~VolumeTextureCache();
+    VolumeTextureCache(const VolumeTextureCache&) = delete;
+    VolumeTextureCache& operator=(const VolumeTextureCache&) = delete;
+
+    /// Uploads what @p frame needs (taking what prefetch made ready) and drops what it does not, so
+    /// only this frame's steps (and the prefetched next ones) are resident. @throws Error when a
+    /// volume exceeds the GPU's 3D texture size.
     void sync(const FrameSetup& frame);
+    /// Playback: the frame after the one just drawn will be @p next (the next time step). Its
+    /// textures' CPU work (conversion, interleaving two steps, gradient, block ranges) starts on a
+    /// worker thread; a later call (or the sync of @p next) uploads what is ready, so a step change
+    /// costs the frame at most the upload. Keeps at most the current and the next frame's textures.
+    void prefetch(const FrameSetup& next);
+    /// Textures a sync found ready ahead (uploaded or staged by prefetch) / had to make itself.
+    std::size_t aheadHits() const noexcept { return aheadHits_; }
+    std::size_t misses() const noexcept { return misses_; }
     /// The texture of @p layer (after sync of a frame that holds it).
-    const VolumeTexture& at(const LayerSetup& layer) const { return textures_.at({layer.volume.get(), layer.timeStep}); }
+    const VolumeTexture& at(const LayerSetup& layer) const { return textures_.at(textureKey(layer)); }
 
 private:
-    std::map<std::pair<const Volume*, std::size_t>, VolumeTexture> textures_;
+    std::map<VolumeTextureKey, VolumeTexture> textures_;
+    /// Uploaded ahead by prefetch, not yet drawn.
+    std::map<VolumeTextureKey, VolumeTexture> ahead_;
+    /// Being staged on a worker.
+    std::map<VolumeTextureKey, std::future<StagedTexture>> pending_;
+    std::size_t aheadHits_ = 0, misses_ = 0;
 };
 
 }  // namespace bauvox::render

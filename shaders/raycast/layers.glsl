@@ -19,6 +19,7 @@ struct Layer {
     vec4 surfaceTerms;     // ambient, diffuse, specular, shininess
     vec4 opaqueColour;
     vec4 opaqueTerms;
+    vec4 time;             // x: the weight of the second time step (the texture's green channel)
 };
 
 layout(std140, binding = BINDING_LAYERS) uniform LayerBlock {
@@ -83,15 +84,24 @@ bool layerSegment(int i, vec3 eye, vec3 direction, float tEnd, out Segment s) {
     return s.t1 > s.t0;
 }
 
+/// The texel at texture coordinate tc: the filtered step, or between two time steps (red and
+/// green, each filtered) their blend by the layer's weight w: r (1 - w) + g w. A single step's
+/// texture reads g = 0 and w = 0, so r comes back exactly. Mirrors RayContext::sampleLayer.
+float blendedTexel(int i, vec3 tc) {
+    vec2 rg = texture(u_volumes[i], tc).rg;
+    float w = u_layers[i].time.x;
+    return rg.x * (1.0 - w) + rg.y * w;
+}
+
 /// The data value of layer i at distance t along the segment's ray (trilinear).
 float sampleAt(int i, Segment s, float t) {
-    return texture(u_volumes[i], s.tcOrigin + t * s.tcDirection).r * u_layers[i].valueMap.x;
+    return blendedTexel(i, s.tcOrigin + t * s.tcDirection) * u_layers[i].valueMap.x;
 }
 
 /// The data value at continuous grid index q (samples at integer indices, trilinear).
 float sampleLayer(int i, vec3 q) {
     vec3 dims = u_layers[i].dims.xyz;
-    return texture(u_volumes[i], (q + 0.5) / dims).r * u_layers[i].valueMap.x;
+    return blendedTexel(i, (q + 0.5) / dims) * u_layers[i].valueMap.x;
 }
 
 /// The index-space gradient of the normalised value at q (precomputed central differences).

@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
+
 #include "GlTestFixture.hpp"
 #include "RenderTestScenes.hpp"
 
@@ -198,4 +201,110 @@ TEST_F(GlRendererTest, MeshMaterialAndClippedModelMatchTheReference) {
     s.scene.light.direction = {-1.0, 0.3, 0.4};
     const FrameSetup f = prepareFrame(s);
     test::expectMatchesReference(renderGl(f), f, 0.5, 3);
+}
+
+namespace {
+
+/// A two-step series (step times 0 and 1, the index) over the box [-1, 1]^3: @p first and @p second.
+std::shared_ptr<Volume> twoStepSeries(const Volume& first, const Volume& second) {
+    auto v = std::make_shared<Volume>(first.dims(), first.scalarType(), 2);
+    v->setSpacing(first.spacing());
+    v->setOrigin(first.origin());
+    v->setName(first.name());
+    std::copy(first.bytes(0).begin(), first.bytes(0).end(), v->mutableBytes(0).begin());
+    std::copy(second.bytes(0).begin(), second.bytes(0).end(), v->mutableBytes(1).begin());
+    return v;
+}
+
+/// @p data at scene time @p time, interpolated linearly.
+SceneData atTime(SceneData data, double time) {
+    data.scene.time = SceneTime{time, TimeInterpolation::Linear};
+    return data;
+}
+
+}  // namespace
+
+TEST_F(GlRendererTest, TimeBlendMatchesTheReferenceInEveryMode) {
+    // Two different fields blended 0.7 : 0.3: a sphere and a shifted, larger one.
+    const auto series = twoStepSeries(*test::sphereVolume(0.5),
+                                      *test::fieldVolume([](const glm::dvec3& q) { return 0.8 - glm::length(q - glm::dvec3(0.0, 0.3, 0.1)); }));
+    for (RenderMode mode : allRenderModes()) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        VolumeLayer layer = test::surfaceLayer("series", mode, 0.0, 0.5);
+        layer.valueRange = std::array<double, 2>{-0.8, 0.8};
+        layer.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.5, 0.05}, {1.0, 0.6}});
+        layer.cuts[1] = CutPlane{true, 0.1};
+        layer.opaqueSurface.threshold = 0.2;
+        layer.cloud = CloudSettings{true, 0.05};
+        // The file header's tolerances: along-ray modes and cross-sections tight, surfaces and clouds looser.
+        const bool alongRay = traits(mode).unbounded == UnboundedKernel::AlongRay || mode == RenderMode::CrossSection;
+        if (alongRay) layer.transferFunction.setOpacityKnots({{0.0, 1.0}, {1.0, 1.0}});  // every value shows
+        const FrameSetup f = prepareFrame(atTime(sphereScene(layer, series), 0.3));
+        ASSERT_EQ(f.layers.size(), 1u);
+        ASSERT_TRUE(f.layers[0].blended());
+        EXPECT_FLOAT_EQ(f.layers[0].timeBlend, 0.3f);
+        const Image gl = renderGl(f);
+        if (!alongRay) {
+            test::expectMatchesReference(gl, f, 1.0, 0, 0.02);
+        } else {
+            test::expectMatchesReference(gl, f, 0.5, 3);
+        }
+        const Image first = renderGl(prepareFrame(atTime(sphereScene(layer, series), 0.0)));
+        EXPECT_GT(test::compareImages(gl, first).meanAbs, 0.5) << "the second step shows";
+        EXPECT_GT(test::distinctColours(gl), 20u);
+        if (const char* dir = std::getenv("BAUVOX_TEST_IMAGES")) {  // for looking at them
+            writePng(gl, std::filesystem::path(dir) / ("blend-" + std::string(renderModeName(mode)) + ".png"));
+            writePng(first, std::filesystem::path(dir) / ("step0-" + std::string(renderModeName(mode)) + ".png"));
+        }
+    }
+}
+
+TEST_F(GlRendererTest, BlendingTwoConstantStepsEqualsTheBlendedValue) {
+    // Steps of 0.2 and 0.6 at weight 0.3 hold 0.32 everywhere: the picture is that of a volume of 0.32.
+    for (RenderMode mode : {RenderMode::Accumulation, RenderMode::Maximum, RenderMode::Average, RenderMode::CrossSection}) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        SceneData blended = test::slabScene(mode, 1.0, 0.01);
+        blended.volumes[0] = twoStepSeries(*test::constantVolume({21, 21, 21}, 0.2f, 0.1, glm::dvec3(-1.0)),
+                                           *test::constantVolume({21, 21, 21}, 0.6f, 0.1, glm::dvec3(-1.0)));
+        SceneData single = test::slabScene(mode, 1.0, 0.01);
+        single.volumes[0] = test::constantVolume({21, 21, 21}, 0.32f, 0.1, glm::dvec3(-1.0));
+        const FrameSetup fb = prepareFrame(atTime(blended, 0.3));
+        const FrameSetup fs = prepareFrame(single);
+        const Image gl = renderGl(fb);
+        const test::ImageDifference d = test::compareImages(gl, renderGl(fs));
+        EXPECT_LE(d.maxAbs, 1) << "GL blend vs GL single step";
+        EXPECT_LE(test::compareImages(ReferenceRenderer().render(fb), ReferenceRenderer().render(fs)).maxAbs, 1) << "the same on the CPU";
+        EXPECT_GT(test::distinctColours(gl), 1u);
+    }
+    // 8-bit steps (two-channel normalised texture): 50 and 150 at 0.3 are 80.
+    Volume low({21, 21, 21}, ScalarType::UInt8), high({21, 21, 21}, ScalarType::UInt8), mid({21, 21, 21}, ScalarType::UInt8);
+    for (Volume* v : {&low, &high, &mid}) {
+        v->setSpacing(glm::dvec3(0.1));
+        v->setOrigin(glm::dvec3(-1.0));
+    }
+    std::fill(low.mutableValues<std::uint8_t>().begin(), low.mutableValues<std::uint8_t>().end(), std::uint8_t{50});
+    std::fill(high.mutableValues<std::uint8_t>().begin(), high.mutableValues<std::uint8_t>().end(), std::uint8_t{150});
+    std::fill(mid.mutableValues<std::uint8_t>().begin(), mid.mutableValues<std::uint8_t>().end(), std::uint8_t{80});
+    SceneData blended = test::slabScene(RenderMode::Maximum, 255.0, 0.01);
+    blended.volumes[0] = twoStepSeries(low, high);
+    SceneData single = test::slabScene(RenderMode::Maximum, 255.0, 0.01);
+    single.volumes[0] = std::make_shared<Volume>(mid);
+    EXPECT_LE(test::compareImages(renderGl(prepareFrame(atTime(blended, 0.3))), renderGl(prepareFrame(single))).maxAbs, 1);
+}
+
+TEST_F(GlRendererTest, PrefetchingTheNextStepChangesNothingButTheWait) {
+    const auto series = twoStepSeries(*test::sphereVolume(0.5), *test::sphereVolume(0.7));
+    VolumeLayer layer = test::surfaceLayer("series", RenderMode::Boundary, 0.0);
+    const SceneData scene = sphereScene(layer, series);
+    const FrameSetup now = prepareFrame(atTime(scene, 0.0));
+    const FrameSetup next = prepareFrame(atTime(scene, 1.0));
+    const Image fresh = renderGl(next);  // the second step, uploaded by the frame itself
+
+    renderer_->render(now);
+    const std::size_t hits = renderer_->prefetchHits(), misses = renderer_->textureMisses();
+    renderer_->prefetch(next);
+    renderer_->render(next);
+    EXPECT_EQ(renderer_->prefetchHits(), hits + 1) << "the frame found the step staged or uploaded ahead";
+    EXPECT_EQ(renderer_->textureMisses(), misses) << "and uploaded nothing itself";
+    EXPECT_EQ(renderer_->readImage().rgba, fresh.rgba);
 }

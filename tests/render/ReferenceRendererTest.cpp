@@ -128,3 +128,27 @@ TEST(ReferenceRenderer, SampleSceneShowsRoomPersonAndAirFlow) {
     }
     EXPECT_GT(saturated, 100);
 }
+
+TEST(ReferenceRenderer, LinearTimeBlendOfTwoConstantStepsIsTheBlendedConstant) {
+    // Steps 0.2 and 0.6 at times 10 s and 20 s; at 13 s the blend is 0.7 : 0.3, i.e. 0.32: the
+    // accumulation along the central ray's 2 m is 0.64.
+    SceneData data = test::slabScene(RenderMode::Accumulation, 1.0, 0.01);
+    auto series = std::make_shared<Volume>(Dims3{21, 21, 21}, ScalarType::Float32, 2);
+    series->setSpacing(glm::dvec3(0.1));
+    series->setOrigin(glm::dvec3(-1.0));
+    for (std::size_t s = 0; s < 2; ++s) {
+        for (float& v : series->mutableValues<float>(s)) v = s == 0 ? 0.2f : 0.6f;
+    }
+    series->setTimes({10.0, 20.0});
+    data.volumes[0] = series;
+    data.scene.time = SceneTime{13.0, TimeInterpolation::Linear};
+    const FrameSetup f = prepareFrame(data);
+    ASSERT_TRUE(f.layers[0].blended());
+    const auto r = ReferenceRenderer::integrateLayer(ReferenceRenderer::prepare(f), 0, centralRay(f), kNoHit);
+    ASSERT_TRUE(r.contributes);
+    EXPECT_NEAR(r.value, 0.32 * 2.0, 1e-4);
+    data.scene.time.interpolation = TimeInterpolation::Nearest;
+    const FrameSetup nearest = prepareFrame(data);
+    EXPECT_NEAR(ReferenceRenderer::integrateLayer(ReferenceRenderer::prepare(nearest), 0, centralRay(nearest), kNoHit).value, 0.2 * 2.0, 1e-4)
+        << "nearest: the 10 s step";
+}

@@ -46,7 +46,7 @@ void ValueProbe::update(const SceneData& data, const std::vector<std::size_t>& s
     render::FrameSetup frame = render::prepareFrame(probeData, width, height);
     Key key;
     for (const render::LayerSetup& l : frame.layers) {
-        key.volumes.emplace_back(l.volume.get(), l.timeStep);
+        key.volumes.emplace_back(l.volume.get(), l.timeStep, l.blended() ? l.blendStep : l.timeStep, l.gradientStep);
         key.gradients.push_back(l.needsGradient);
     }
     key.mesh = frame.mesh.get();

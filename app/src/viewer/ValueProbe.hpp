@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -75,7 +76,8 @@ public:
 
 private:
     struct Key {
-        std::vector<std::pair<const Volume*, std::size_t>> volumes;
+        /// Per layer: its volume, time step, blended step and gradient step (what prepare reads).
+        std::vector<std::tuple<const Volume*, std::size_t, std::size_t, std::size_t>> volumes;
         const Mesh* mesh = nullptr;
         std::vector<std::uint8_t> partVisible;
         /// Which layers carry a gradient (it depends on the mode).

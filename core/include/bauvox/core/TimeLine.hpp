@@ -43,4 +43,12 @@ struct TimeSample {
 /// them with weight (t - ta) / (tb - ta) on tb.
 TimeSample sampleTime(const Volume& volume, double time, TimeInterpolation interpolation) noexcept;
 
+/// The scene times at which @p layer (not frozen) shows each of @p volume's steps exactly: each
+/// step's time minus the layer's offset, in step order. Empty for a frozen layer.
+std::vector<double> stepSceneTimes(const VolumeLayer& layer, const Volume& volume);
+
+/// Every scene time at which a visible, not frozen layer of @p data with several steps reaches one
+/// of them: sorted, without repeats (what playing the time line visits).
+std::vector<double> sceneStepTimes(const SceneData& data);
+
 }  // namespace bauvox

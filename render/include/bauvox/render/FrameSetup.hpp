@@ -79,7 +79,16 @@ struct PixelRays {
 struct LayerSetup {
     std::string name;
     std::shared_ptr<const Volume> volume;
+    /// The time step sampled, and (linear interpolation between two steps) the step blended in:
+    /// a sample is (1 - timeBlend) * timeStep's + timeBlend * blendStep's (ResolvedLayer).
     std::size_t timeStep = 0;
+    std::size_t blendStep = 0;
+    float timeBlend = 0.0f;
+    /// The step whose gradient lights the layer: the one of the two with the larger weight (a
+    /// blended layer's normals are the nearer step's; see docs/modes.md).
+    std::size_t gradientStep = 0;
+    /// True when two steps are blended (blendStep != timeStep, timeBlend > 0).
+    bool blended() const noexcept { return blendStep != timeStep && timeBlend > 0.0f; }
     RenderMode mode = RenderMode::Maximum;
     /// Building position -> continuous grid index (samples at integer indices).
     glm::mat4 buildingToIndex{1.0f};

@@ -42,6 +42,15 @@ public:
     /// does not change between them (a new size reallocates the framebuffer).
     void renderRows(const FrameSetup& frame, int firstRow, int rowCount);
 
+    /// Playback: @p next is the frame that will follow (the next time step). The CPU work of its
+    /// missing volume textures starts on a worker thread and what is ready is uploaded now, between
+    /// frames, so the step change does not stall the frame that shows it. Only the current and the
+    /// next frame's steps are kept on the GPU.
+    void prefetch(const FrameSetup& next);
+    /// Textures the frames found ready ahead (prefetched) and those they had to make themselves.
+    std::size_t prefetchHits() const noexcept;
+    std::size_t textureMisses() const noexcept;
+
     /// The last frame's pixels, top row first.
     Image readImage() const;
 

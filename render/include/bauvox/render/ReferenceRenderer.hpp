@@ -80,7 +80,9 @@ public:
         std::vector<Node> nodes;
         /// Per layer: the shown time step's values as float, x fastest.
         std::vector<std::vector<float>> voxels;
-        /// Per layer: the index-space gradient (computeGradient) where the layer needs one, else empty.
+        /// Per layer: the values of the step it blends in (LayerSetup::blendStep), else empty.
+        std::vector<std::vector<float>> blendVoxels;
+        /// Per layer: the index-space gradient of its gradientStep (computeGradient) where the layer needs one, else empty.
         std::vector<std::vector<glm::vec3>> gradients;
 
     private:
