@@ -15,6 +15,7 @@ add_library(bauvox_viewer STATIC
     src/viewer/RenderView.cpp
     src/viewer/SceneDocument.cpp
     src/viewer/SceneTree.cpp
+    src/viewer/TimeBar.cpp
     src/viewer/ValueProbe.cpp
     src/viewer/panels/ClippingPanel.cpp
     src/viewer/panels/ColourPanel.cpp

@@ -100,3 +100,43 @@ TEST(CommandLine, HelpAndVersion) {
     EXPECT_EQ(renderHelp.exitCode, 0);
     EXPECT_NE(renderHelp.out.find("--reference"), std::string::npos);
 }
+
+TEST(CommandLine, RenderAtATimeSaysWhichStepsEachLayerShows) {
+    // A raw series of three constant steps (0.2, 0.5, 0.8 at 0, 10 and 20 s) as two layers, one offset
+    // by +10 s and one frozen at step 0.
+    test::TempDir dir;
+    std::string bytes;
+    for (float value : {0.2f, 0.5f, 0.8f}) {
+        for (int i = 0; i < 8 * 8 * 8; ++i) bytes.append(reinterpret_cast<const char*>(&value), sizeof value);
+    }
+    test::writeFile(dir / "series.raw", bytes);
+    test::writeFile(dir / "series.raw.json", R"({"bauvox_raw": 1, "dims": [8, 8, 8], "scalar_type": "float32",
+        "spacing": [0.1, 0.1, 0.1], "time_steps": 3, "times": [0, 10, 20]})");
+    test::writeFile(dir / "scene.json", R"({"bauvox_scene": 1,
+        "volumes": [{"name": "now", "file": "series.raw", "mode": "average", "value_range": [0, 1]},
+                    {"name": "later", "file": "series.raw", "mode": "average", "value_range": [0, 1], "time": {"offset": 10}},
+                    {"name": "start", "file": "series.raw", "mode": "average", "value_range": [0, 1], "time": {"frozen": 0}, "visible": true}],
+        "camera": {"position": [0.35, 0.35, 3], "target": [0.35, 0.35, 0.35], "up": [0, 1, 0]},
+        "render": {"background": [0, 0, 0]}})");
+    const auto at = [&](const std::string& time, const std::string& interpolation, const std::string& png) {
+        return test::runBauvox({"render", (dir / "scene.json").string(), "-o", (dir / png).string(), "--size", "32x32",
+                                "--reference", "--time", time, "--interpolation", interpolation});
+    };
+    const auto nearest = at("4", "nearest", "nearest.png");
+    ASSERT_EQ(nearest.exitCode, 0) << nearest.err;
+    EXPECT_NE(nearest.err.find("layer \"now\": t = 4 s: step 0 (t = 0)"), std::string::npos) << nearest.err;
+    EXPECT_NE(nearest.err.find("layer \"later\": t = 14 s: step 1 (t = 10)"), std::string::npos) << nearest.err;
+    EXPECT_NE(nearest.err.find("layer \"start\": frozen at step 0 (t = 0 s)"), std::string::npos) << nearest.err;
+    const auto linear = at("4", "linear", "linear.png");
+    ASSERT_EQ(linear.exitCode, 0) << linear.err;
+    EXPECT_NE(linear.err.find("layer \"now\": t = 4 s: steps 0 (t = 0) and 1 (t = 10) blended 0.6 : 0.4"), std::string::npos) << linear.err;
+    EXPECT_GT(test::compareImages(readPng(dir / "nearest.png"), readPng(dir / "linear.png")).meanAbs, 1.0) << "the blend shows";
+    const auto late = at("100", "linear", "late.png");
+    EXPECT_NE(late.err.find("layer \"now\": t = 100 s: step 2 (t = 20)"), std::string::npos) << "held at the last step: " << late.err;
+    const auto bad = at("soon", "linear", "x.png");
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("--time wants a number"), std::string::npos) << bad.err;
+    const auto badInterpolation = at("1", "cubic", "x.png");
+    EXPECT_EQ(badInterpolation.exitCode, 2);
+    EXPECT_NE(badInterpolation.err.find("--interpolation wants nearest or linear"), std::string::npos) << badInterpolation.err;
+}

@@ -5,6 +5,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QLabel>
 #include <QListWidget>
 #include <QPushButton>
 #include <QTimer>
@@ -15,6 +16,7 @@
 
 #include "ViewerFixture.hpp"
 #include "bauvox/importers/VdbFile.hpp"
+#include "viewer/TimeBar.hpp"
 #include "viewer/panels/ClippingPanel.hpp"
 #include "viewer/panels/ColourPanel.hpp"
 #include "viewer/panels/GlobalPanels.hpp"
@@ -323,7 +325,7 @@ TEST_F(PanelsTest, UndoAndRedoRestoreParameterChanges) {
     expectViewMatchesReference();
 }
 
-TEST_F(PanelsTest, PlayingATimeSeriesStepsThroughItInALoopAndStops) {
+TEST_F(PanelsTest, TheTimeBarPlaysStepsOffsetsAndFreezesLayers) {
     openSample();
     // A three-step series inside the room: a blob moving along x from step to step.
     test::TempDir dir;
@@ -355,27 +357,76 @@ TEST_F(PanelsTest, PlayingATimeSeriesStepsThroughItInALoopAndStops) {
     const std::size_t layer = layerIndex("series");
     auto* shader = qobject_cast<app::ShaderPanel*>(select(ParameterGroup::Shader, layer));
     ASSERT_NE(shader, nullptr);
-    EXPECT_EQ(shader->timeStepBox()->maximum(), 2);
-    ASSERT_TRUE(shader->playButton()->isEnabled());
+    app::TimeBar* bar = window_->timeBar();
+    ASSERT_NE(bar, nullptr);
+    EXPECT_EQ(bar->unitLabel()->text(), QStringLiteral("s")) << "the series' times are seconds";
+    EXPECT_EQ(app::timeBarTicks(app::timeBarRows(document())), (std::vector<double>{0.0, 60.0, 120.0}));
+    ASSERT_TRUE(bar->playButton()->isEnabled());
+    EXPECT_EQ(shader->frozenStepBox()->maximum(), 2);
     const Image first = viewImage();
 
-    shader->playButton()->setChecked(true);
+    // Play at 10 steps/s, in a loop: 0, 60, 120, 0, 60 s.
+    bar->speedCombo()->setCurrentIndex(bar->speedCombo()->findData(10.0));
+    bar->playButton()->setChecked(true);
     std::vector<std::size_t> seen{document().layerTimeStep(layer)};
     EXPECT_TRUE(QTest::qWaitFor([&] {
         const std::size_t step = document().layerTimeStep(layer);
         if (step != seen.back()) seen.push_back(step);
         return seen.size() >= 5;
-    }, 20 * app::ShaderPanel::kPlayIntervalMs));
-    shader->playButton()->setChecked(false);
+    }, 10000));
+    bar->playButton()->setChecked(false);
     EXPECT_EQ(seen, (std::vector<std::size_t>{0, 1, 2, 0, 1})) << "step by step, in a loop";
-    const std::size_t stopped = document().layerTimeStep(layer);
-    QTest::qWait(3 * app::ShaderPanel::kPlayIntervalMs);
-    EXPECT_EQ(document().layerTimeStep(layer), stopped) << "stopped";
-    EXPECT_EQ(shader->timeStepBox()->value(), static_cast<int>(stopped)) << "the box follows";
+    const double stopped = document().scene().time.current;
+    QTest::qWait(300);
+    EXPECT_EQ(document().scene().time.current, stopped) << "stopped";
+    EXPECT_EQ(bar->timeBox()->value(), stopped) << "the time box follows";
     EXPECT_GT(changeBetween(first, viewImage()), 0.1) << "the view shows the other step";
     expectViewMatchesReference();
-    // The played steps are one undo step.
+    // The played times are one undo step.
     document().undoStack()->undo();
+    EXPECT_EQ(document().scene().time.current, 0.0);
     EXPECT_EQ(document().layerTimeStep(layer), 0u);
+
+    // Step forward and back through the ticks; without loop the end holds.
+    bar->loopButton()->setChecked(false);
+    bar->nextButton()->click();
+    EXPECT_EQ(document().scene().time.current, 60.0);
+    bar->nextButton()->click();
+    bar->nextButton()->click();
+    EXPECT_EQ(document().scene().time.current, 120.0) << "the end holds without loop";
+    bar->previousButton()->click();
+    EXPECT_EQ(document().scene().time.current, 60.0);
+
+    // An offset of +60 s shows the next step at the same scene time; its ticks move by -60 s.
+    shader->timeOffsetBox()->setValue(60.0);
+    EXPECT_EQ(document().scene().volumes[layer].time.offset, 60.0);
+    EXPECT_EQ(document().layerTimeStep(layer), 2u);
+    EXPECT_EQ(app::timeBarTicks(app::timeBarRows(document())), (std::vector<double>{-60.0, 0.0, 60.0}));
+    // Frozen: keeps the step shown now whatever the time.
+    shader->frozenCheck()->setChecked(true);
+    EXPECT_EQ(document().scene().volumes[layer].time.frozenStep, std::optional<std::size_t>(2));
+    bar->timeBox()->setValue(0.0);
+    EXPECT_EQ(document().layerTimeStep(layer), 2u) << "frozen";
+    shader->frozenStepBox()->setValue(1);
+    EXPECT_EQ(document().layerTimeStep(layer), 1u);
+    EXPECT_NE(shader->timeLabel()->text().indexOf(QStringLiteral("frozen")), -1) << shader->timeLabel()->text().toStdString();
+    shader->frozenCheck()->setChecked(false);
+    EXPECT_FALSE(document().scene().volumes[layer].time.frozenStep);
+
+    // Linear: halfway between two steps the layer blends them, and the view matches the reference.
+    shader->timeOffsetBox()->setValue(0.0);
+    bar->interpolationCombo()->setCurrentIndex(1);
+    EXPECT_EQ(document().scene().time.interpolation, TimeInterpolation::Linear);
+    bar->timeBox()->setValue(90.0);
+    const auto resolved = document().resolvedLayer(layer);
+    ASSERT_TRUE(resolved);
+    EXPECT_EQ(resolved->timeStep, 1u);
+    EXPECT_EQ(resolved->blendStep, 2u);
+    EXPECT_DOUBLE_EQ(resolved->timeBlend, 0.5);
+    expectViewMatchesReference();
+    // The track picks times by position.
+    app::TimeTrack* track = bar->track();
+    QTest::mouseClick(track, Qt::LeftButton, {}, QPoint(track->xOf(120.0), track->height() / 2));
+    EXPECT_NEAR(document().scene().time.current, 120.0, 120.0 / track->width() * 2.0);
 }
 

@@ -33,6 +33,7 @@
 #include "viewer/ImportController.hpp"
 #include "viewer/PanelArea.hpp"
 #include "viewer/RenderView.hpp"
+#include "viewer/TimeBar.hpp"
 #include "viewer/SceneDocument.hpp"
 #include "viewer/SceneTree.hpp"
 #include "viewer/panels/ModelPanel.hpp"
@@ -85,7 +86,16 @@ MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent), document_(new SceneDocument(this)), controller_(new ImportController(*document_, this)) {
     setAcceptDrops(true);
     view_ = new RenderView(*document_, this);
-    setCentralWidget(view_);
+    // The time bar runs under the view.
+    auto* centre = new QWidget(this);
+    auto* column = new QVBoxLayout(centre);
+    column->setContentsMargins(0, 0, 0, 0);
+    column->setSpacing(0);
+    column->addWidget(view_, 1);
+    timeBar_ = new TimeBar(*document_, centre);
+    column->addWidget(timeBar_);
+    setCentralWidget(centre);
+    connect(timeBar_, &TimeBar::upcomingTimeChanged, view_, &RenderView::setUpcomingTime);
 
     tree_ = new SceneTree(*document_);
     panels_ = new PanelArea(*document_, view_);

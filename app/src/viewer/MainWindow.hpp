@@ -26,6 +26,7 @@ class PanelArea;
 class RenderView;
 class SceneDocument;
 class SceneTree;
+class TimeBar;
 
 /// The status bar's note after an import: what was done (@p report, may be empty), then where layer
 /// @p name lies (@p box, building metres), whether that is away from @p model's box, and how to
@@ -47,6 +48,8 @@ public:
 
     SceneDocument& document() noexcept { return *document_; }
     RenderView* view() const noexcept { return view_; }
+    /// The time line's bar under the view.
+    TimeBar* timeBar() const noexcept { return timeBar_; }
     SceneTree* tree() const noexcept { return tree_; }
     PanelArea* panels() const noexcept { return panels_; }
 
@@ -111,6 +114,7 @@ private:
     /// Opening scenes, loading their files and imports (the part of the window the tests drive).
     ImportController* controller_;
     RenderView* view_;
+    TimeBar* timeBar_;
     SceneTree* tree_;
     PanelArea* panels_;
     QLabel* probeLabel_;

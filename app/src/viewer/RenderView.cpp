@@ -227,6 +227,8 @@ bool RenderView::renderBands(const render::FrameSetup& frame, bool complete, dou
     return true;
 }
 
+void RenderView::setUpcomingTime(double time) { upcomingTime_ = time; }
+
 void RenderView::paintGL() {
     QOpenGLExtraFunctions* gl = context()->extraFunctions();
     const qreal dpr = devicePixelRatioF();
@@ -280,6 +282,13 @@ void RenderView::paintGL() {
             gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, composite_->handle());
             gl->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
             gl->glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+            if (std::isfinite(upcomingTime_)) {
+                // Playing: start the next step's textures now, so its frame does not wait for them.
+                sceneData.scene.time.current = upcomingTime_;
+                render::FrameSetup next = render::prepareFrame(sceneData, frame->width, frame->height);
+                renderer_->prefetch(next);
+                gl->glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+            }
             renderError_.clear();
         } catch (const Error& e) {
             frame.reset();

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <limits>
+
 #include <functional>
 #include <memory>
 #include <optional>
@@ -76,6 +78,10 @@ public:
     /// The axis triad in the corner (on by default; tests compare the bare image).
     void setAxesShown(bool shown);
     bool axesShown() const noexcept { return axesShown_; }
+
+    /// Playback: the scene time the next frame will show (while the time bar plays), so each frame
+    /// prefetches the next step's textures (GlRenderer::prefetch); NaN: none (stopped).
+    void setUpcomingTime(double time);
 
     /// Reduced quality while interacting (on by default).
     void setReducedWhileInteracting(bool on);
@@ -166,6 +172,7 @@ private:
     QPoint lastMouse_;
     bool interacting_ = false;
     bool reducedWhileInteracting_ = true;
+    double upcomingTime_ = std::numeric_limits<double>::quiet_NaN();
     bool axesShown_ = true;
     bool ctrlHeld_ = false;
     bool shiftHeld_ = false;

@@ -19,6 +19,8 @@
 #include <QTimer>
 #include <QToolButton>
 
+#include "bauvox/core/SceneSchema.hpp"
+#include "bauvox/core/TimeLine.hpp"
 #include "viewer/LayerPlacement.hpp"
 #include "viewer/SceneDocument.hpp"
 #include "viewer/widgets/NumberSlider.hpp"
@@ -98,41 +100,36 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
     connect(min_, &NumberSlider::valueEdited, this, [this](double, bool dragging) { editRange(dragging); });
     connect(max_, &NumberSlider::valueEdited, this, [this](double, bool dragging) { editRange(dragging); });
 
-    timeStep_ = new QSpinBox(this);
-    play_ = new QToolButton(this);
-    play_->setCheckable(true);
-    play_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
-    play_->setToolTip(tr("Play the time steps in a loop"));
-    playTimer_ = new QTimer(this);
-    playTimer_->setInterval(kPlayIntervalMs);
+    // The scene's time bar runs the time; a layer follows it with an offset or is frozen at a step.
+    timeOffset_ = new QDoubleSpinBox(this);
+    timeOffset_->setDecimals(3);
+    timeOffset_->setRange(schema::kTimeOffset.min, schema::kTimeOffset.max);
+    timeOffset_->setKeyboardTracking(false);
+    timeOffset_->setToolTip(tr("Added to the scene's time, in the layer's time unit (seconds, or steps)"));
+    form->addRow(tr("Time offset"), timeOffset_);
+    frozen_ = new QCheckBox(tr("frozen at step"), this);
+    frozenStep_ = new QSpinBox(this);
+    auto* frozenRow = new QHBoxLayout;
+    frozenRow->addWidget(frozen_);
+    frozenRow->addWidget(frozenStep_, 1);
+    form->addRow(tr("Time"), frozenRow);
     time_ = new QLabel(this);
-    auto* timeRow = new QHBoxLayout;
-    timeRow->addWidget(timeStep_);
-    timeRow->addWidget(play_);
-    timeRow->addWidget(time_, 1);
-    form->addRow(tr("Time step"), timeRow);
-    connect(timeStep_, &QSpinBox::valueChanged, this, [this](int step) {
-        editLayer(tr("Time step"), [&](VolumeLayer& v) { v.time.frozenStep = static_cast<std::size_t>(step); }, QStringLiteral("time"));
+    time_->setWordWrap(true);  // its text changes with the time: it must not widen the panel
+    form->addRow(QString(), time_);
+    connect(timeOffset_, &QDoubleSpinBox::valueChanged, this, [this](double offset) {
+        editLayer(tr("Time offset"), [&](VolumeLayer& v) { v.time.offset = offset; }, QStringLiteral("time offset"));
     });
-    connect(play_, &QToolButton::toggled, this, [this](bool playing) {
-        play_->setIcon(style()->standardIcon(playing ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
-        if (playing) {
-            playTimer_->start();
-        } else {
-            playTimer_->stop();
-            document_.sealMerging();  // the played steps are one undo step
-        }
+    connect(frozen_, &QCheckBox::toggled, this, [this](bool frozen) {
+        // Freezing keeps the step shown now.
+        const std::size_t shown = document_.layerTimeStep(layerIndex());
+        editLayer(frozen ? tr("Freeze the layer") : tr("Follow the time line"), [&](VolumeLayer& v) {
+            if (frozen) v.time.frozenStep = shown;
+            else v.time.frozenStep.reset();
+        });
     });
-    connect(playTimer_, &QTimer::timeout, this, [this] {
-        const int steps = timeStep_->maximum() + 1;
-        if (steps < 2 || !timeStep_->isEnabled()) {
-            play_->setChecked(false);
-            return;
-        }
-        const int next = (timeStep_->value() + 1) % steps;
-        // Interactive edits: the view draws at reduced quality while the steps go by.
-        editLayer(tr("Play the time steps"), [&](VolumeLayer& v) { v.time.frozenStep = static_cast<std::size_t>(next); },
-                  QStringLiteral("time"), true);
+    connect(frozenStep_, &QSpinBox::valueChanged, this, [this](int step) {
+        if (!frozen_->isChecked()) return;
+        editLayer(tr("Frozen step"), [&](VolumeLayer& v) { v.time.frozenStep = static_cast<std::size_t>(step); }, QStringLiteral("frozen step"));
     });
 
     scaleAutomatic_ = new QCheckBox(tr("automatic (the brightest line along each axis reaches the top of the range)"), this);
@@ -220,15 +217,22 @@ void ShaderPanel::showValues() {
     dataRange_->setChecked(!l->valueRange.has_value());
 
     const std::size_t steps = volume ? volume->timeStepCount() : 1;
-    timeStep_->setRange(0, static_cast<int>(steps) - 1);
-    const std::size_t shownStep = document_.layerTimeStep(layerIndex());
-    timeStep_->setValue(static_cast<int>(shownStep));
-    timeStep_->setEnabled(steps > 1);
-    play_->setEnabled(steps > 1);
-    if (steps < 2) play_->setChecked(false);
-    time_->setText(volume && shownStep < volume->times().size()
-                       ? tr("t = %1 s of %2 steps").arg(volume->times()[shownStep]).arg(steps)
-                       : (steps == 1 ? tr("one step") : tr("%1 steps").arg(steps)));
+    timeOffset_->setValue(l->time.offset);
+    frozen_->setChecked(l->time.frozenStep.has_value());
+    frozenStep_->setRange(0, static_cast<int>(steps) - 1);
+    frozenStep_->setValue(static_cast<int>(l->time.frozenStep.value_or(document_.layerTimeStep(layerIndex()))));
+    frozenStep_->setEnabled(l->time.frozenStep.has_value() && steps > 1);
+    for (QWidget* w : {static_cast<QWidget*>(timeOffset_), static_cast<QWidget*>(frozen_)}) w->setEnabled(steps > 1);
+    QString timeText = steps == 1 ? tr("one step") : tr("%1 steps").arg(steps);
+    if (const auto r = document_.resolvedLayer(layerIndex()); r && steps > 1) {
+        const QString unit = QString::fromUtf8(timeUnitSymbol(r->timeUnit).data());
+        timeText = r->timeBlend > 0.0 ? tr("t = %1 %2: steps %3 and %4 blended %5 : %6 (of %7)")
+                                            .arg(r->time, 0, 'g', 6).arg(unit).arg(r->timeStep).arg(r->blendStep)
+                                            .arg(1.0 - r->timeBlend, 0, 'f', 2).arg(r->timeBlend, 0, 'f', 2).arg(steps)
+                                      : tr("t = %1 %2: step %3 of %4").arg(r->time, 0, 'g', 6).arg(unit).arg(r->timeStep).arg(steps);
+        if (r->frozen) timeText += tr(" (frozen)");
+    }
+    time_->setText(timeText);
 
     const RenderModeTraits& mode = traits(l->mode);
     const bool accumulation = mode.uses(kSettingAccumulation);

@@ -32,12 +32,13 @@ public:
     NumberSlider* rangeMaxSlider() const noexcept { return max_; }
     QCheckBox* dataRangeCheck() const noexcept { return dataRange_; }
     QCheckBox* visibleCheck() const noexcept { return visible_; }
-    QSpinBox* timeStepBox() const noexcept { return timeStep_; }
-    /// Plays the time steps in a loop (VoluViz's animation), kPlayIntervalMs per step.
-    QToolButton* playButton() const noexcept { return play_; }
-
-    /// Time between steps while playing, in milliseconds.
-    static constexpr int kPlayIntervalMs = 500;
+    /// The layer's time offset (added to the scene's time, in the layer's unit).
+    QDoubleSpinBox* timeOffsetBox() const noexcept { return timeOffset_; }
+    /// Frozen at a step (the step box) instead of following the scene's time.
+    QCheckBox* frozenCheck() const noexcept { return frozen_; }
+    QSpinBox* frozenStepBox() const noexcept { return frozenStep_; }
+    /// Which step the layer shows now, at what time.
+    QLabel* timeLabel() const noexcept { return time_; }
 
 protected:
     void showValues() override;
@@ -51,9 +52,9 @@ private:
     QCheckBox* dataRange_;
     NumberSlider* min_;
     NumberSlider* max_;
-    QSpinBox* timeStep_;
-    QToolButton* play_;
-    QTimer* playTimer_;
+    QDoubleSpinBox* timeOffset_;
+    QCheckBox* frozen_;
+    QSpinBox* frozenStep_;
     QLabel* time_;
     QDoubleSpinBox* scale_;
     QCheckBox* scaleAutomatic_;
