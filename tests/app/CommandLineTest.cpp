@@ -133,6 +133,12 @@ TEST(CommandLine, RenderAtATimeSaysWhichStepsEachLayerShows) {
     EXPECT_GT(test::compareImages(readPng(dir / "nearest.png"), readPng(dir / "linear.png")).meanAbs, 1.0) << "the blend shows";
     const auto late = at("100", "linear", "late.png");
     EXPECT_NE(late.err.find("layer \"now\": t = 100 s: step 2 (t = 20)"), std::string::npos) << "held at the last step: " << late.err;
+    // Playback visits 4 scene times: "now" at 0, 10, 20 s, "later" (offset 10) at -10, 0, 10 s; "start" is frozen.
+    const auto bench = test::runBauvox({"bench", (dir / "scene.json").string(), "--time-series", "--size", "32x32", "--frames", "4"});
+    ASSERT_EQ(bench.exitCode, 0) << bench.err;
+    for (const char* key : {"\"time_series\":{\"steps\":4", "\"steps_per_s\":", "\"playback_vs_render\":", "\"prefetched\":"}) {
+        EXPECT_NE(bench.out.find(key), std::string::npos) << key << " in " << bench.out;
+    }
     const auto bad = at("soon", "linear", "x.png");
     EXPECT_EQ(bad.exitCode, 2);
     EXPECT_NE(bad.err.find("--time wants a number"), std::string::npos) << bad.err;
