@@ -167,14 +167,19 @@ TimeBar::TimeBar(SceneDocument& document, QWidget* parent) : QWidget(parent), do
     // The bar never widens the window (the view's size must not change with the time shown).
     setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
     time_->setMinimumWidth(time_->fontMetrics().horizontalAdvance(QStringLiteral("-000000.000")) + 24);
-    auto* row = new QHBoxLayout(this);
-    row->setContentsMargins(4, 2, 4, 2);
+    // The track spans the whole width above the controls, so the steps stay apart in a narrow view.
+    auto* column = new QVBoxLayout(this);
+    column->setContentsMargins(4, 2, 4, 2);
+    column->setSpacing(1);
+    column->addWidget(track_);
+    auto* row = new QHBoxLayout;
     for (QWidget* w : {static_cast<QWidget*>(previous_), static_cast<QWidget*>(play_), static_cast<QWidget*>(next_),
                        static_cast<QWidget*>(loop_), static_cast<QWidget*>(speed_), static_cast<QWidget*>(interpolation_),
                        static_cast<QWidget*>(time_), static_cast<QWidget*>(unit_)}) {
         row->addWidget(w);
     }
-    row->addWidget(track_, 1);
+    row->addStretch(1);
+    column->addLayout(row);
 
     connect(play_, &QToolButton::toggled, this, [this](bool playing) {
         play_->setIcon(style()->standardIcon(playing ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
