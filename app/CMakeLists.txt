@@ -16,6 +16,7 @@ add_library(bauvox_viewer STATIC
     src/viewer/SceneDocument.cpp
     src/viewer/SceneRecovery.cpp
     src/viewer/SceneTree.cpp
+    src/viewer/TimeBar.cpp
     src/viewer/ValueProbe.cpp
     src/viewer/panels/ClippingPanel.cpp
     src/viewer/panels/ColourPanel.cpp
