@@ -62,6 +62,7 @@ for h in "${harnesses[@]}"; do
         | grep -E '^#[0-9]+.*(DONE|INITED)|stat::|ERROR' | tail -n 6 || true
     for artifact in "$work/artifacts/$h"/*; do
         [ -f "$artifact" ] || continue
+        [[ $artifact == *.report ]] && continue  # the triage's own notes
         [ -f "$artifact.report" ] || "$build_dir/tests/fuzz/fuzz_$h" -timeout=10 -rss_limit_mb=2048 \
             -malloc_limit_mb=1024 "$artifact" > "$artifact.report" 2>&1 || true
         owner=$(first_frame_owner "$artifact.report")
