@@ -45,6 +45,9 @@ add_library(bauvox_importers STATIC
     src/io/Resample.cpp
     src/io/SampleType.cpp
     src/io/TextParsing.cpp
+    src/reader/ReaderJobs.cpp
+    src/reader/ReaderProcess.cpp
+    src/reader/ReaderProtocol.cpp
     src/pointcloud/LasReader.cpp
     src/pointcloud/PcdReader.cpp
     src/pointcloud/PlyReader.cpp

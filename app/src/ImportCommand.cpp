@@ -17,7 +17,9 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/importers/FileKind.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
+#include "bauvox/importers/VolumeReader.hpp"
 #include "bauvox/importers/VolumeWriter.hpp"
 
 namespace bauvox::app {
@@ -66,6 +68,8 @@ single GPR profiles (survey.json carries these itself):
 
   -o, --output FILE      the .vdb or .h5 to write
   --name NAME            the volume's name (default: the dataset, grid, array or field, or the survey's name)
+  --trusted              read IN in this process, not in the limited reader process (for files you
+                         trust; docs/design.md, "The reader process")
 )";
 
 double parsePositive(const std::string& text, const char* option) {
@@ -153,6 +157,7 @@ int runImport(std::vector<std::string> raw) {
     }
     const auto output = args.option("output", "o");
     const auto name = args.option("name");
+    importers::setTrustedReads(args.flag("trusted"));
     const VolumeSelection selection = parseVolumeSelection(args);
     const auto time = args.option("time");
     const auto spacing = args.option("spacing");
@@ -187,7 +192,7 @@ int runImport(std::vector<std::string> raw) {
         if (measurementOptions) throw UsageError("point-cloud and georadar options do not apply to volume files");
         const importers::VolumeImporter& importer = importers::volumeImporterFor(input);
         const std::string part = selectionFor(importer, selection);
-        volume = importer.read(input, {.grid = part, .timeStep = timeStep, .progress = bar.callback(0.0, 0.6),
+        volume = importers::readVolume(input, {.grid = part, .timeStep = timeStep, .progress = bar.callback(0.0, 0.6),
                                        .spacing = spacing ? parsePositive(*spacing, "--spacing") : 0.0,
                                        .interpolation = interpolation.value_or("")});
         kind = importer.displayName();

@@ -23,6 +23,8 @@
 #include "bauvox/importers/IfcModel.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/PointCloudReader.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
+#include "bauvox/importers/ReaderProtocol.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
 
 namespace bauvox::app {
@@ -45,6 +47,8 @@ the grid `bauvox import` would make of them; docs/georadar.md).
                       then described as the HDF5 volume it also is
   --grid NAME         OpenVDB: the grid
   --array NAME        VTK: the point-data array, Fluent: the cell field (NAME[k] for one component)
+  --trusted           read FILE in this process, not in the limited reader process (for files you
+                      trust; docs/design.md, "The reader process")
 )";
 
 /// What the user asked info to look at inside the file.
@@ -394,6 +398,46 @@ void printText(const fs::path& file, const json& j) {
     }
 }
 
+/// The reader-process job `info`: the whole description (the classification included: recognising
+/// a file may open it with a library) is made in the child; the JSON text comes back.
+void infoJob(const fs::path& file, importers::reader::MessageReader& request, importers::reader::ReaderChannel& reply) {
+    InfoRequest info;
+    info.selection.option = request.text();
+    info.selection.value = request.text();
+    info.progress = reply.progressCallback();
+    importers::reader::MessageWriter out;
+    try {
+        const json j = describeFile(file, importers::fileKindOf(file), info);
+        out.flag(true);
+        out.text(dumped(j));
+    } catch (const UsageError& e) {
+        out.flag(false);
+        out.text(e.what());
+    }
+    reply.result(out);
+}
+
+const bool kInfoJobRegistered = [] {
+    importers::reader::registerReaderJob("info", &infoJob);
+    return true;
+}();
+
+/// describeFile in the reader process, or here when reads are trusted.
+json describe(const fs::path& file, const InfoRequest& request) {
+    if (!importers::readsInReaderProcess()) return describeFile(file, importers::fileKindOf(file), request);
+    importers::reader::MessageWriter out;
+    out.text(request.selection.option);
+    out.text(request.selection.value);
+    json j;
+    importers::reader::runReaderJob(file, "info", out, request.progress, [&](importers::reader::ReplyStream& reply) {
+        const bool described = reply.header().flag();
+        const std::string text = reply.header().text();
+        if (!described) throw UsageError(text);
+        j = json::parse(text);
+    });
+    return j;
+}
+
 }  // namespace
 
 int runInfo(std::vector<std::string> raw) {
@@ -403,13 +447,13 @@ int runInfo(std::vector<std::string> raw) {
         return 0;
     }
     const bool asJson = args.flag("json");
+    importers::setTrustedReads(args.flag("trusted"));
     InfoRequest request;
     request.selection = parseVolumeSelection(args);
     const fs::path file = args.positionals(1, "FILE argument")[0];
-    const importers::FileKind& kind = importers::fileKindOf(file);
     ProgressBar bar(stderr, ProgressBar::interactive(stderr));
     request.progress = bar.callback();
-    const json j = describeFile(file, kind, request);
+    const json j = describe(file, request);
     bar.finish();
     if (asJson) std::printf("%s\n", dumped(j).c_str());
     else printText(file, j);

@@ -7,6 +7,7 @@
 #include "SceneOverrides.hpp"
 #include "bauvox/core/SceneJson.hpp"
 #include "bauvox/core/Image.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
 #include "bauvox/importers/SceneLoader.hpp"
 #include "bauvox/render/EglContext.hpp"
 #include "bauvox/render/FrameSetup.hpp"
@@ -23,6 +24,8 @@ Renders a scene headless (OpenGL 4.5 through EGL, no display needed) and writes 
   -o, --output FILE   the PNG to write
   --size WxH          image size (default: the scene's render.size)
   --reference         use the CPU reference renderer instead of OpenGL
+  --trusted           read the files in this process, not in the limited reader process
+                      (for files you trust; docs/design.md, "The reader process")
 
 overrides, for quick looks (the scene file is not changed):
 )";
@@ -38,6 +41,7 @@ int runRender(std::vector<std::string> raw) {
     const auto output = args.option("output", "o");
     const auto size = args.option("size");
     const bool reference = args.flag("reference");
+    importers::setTrustedReads(args.flag("trusted"));
     const SceneOverrides overrides = SceneOverrides::parse(args);
     const auto positional = args.positionals(1, "SCENE argument");
     if (!output) throw UsageError("missing -o OUT.png");

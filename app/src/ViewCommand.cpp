@@ -11,6 +11,7 @@
 
 #include "Arguments.hpp"
 #include "Commands.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
 #include "viewer/MainWindow.hpp"
 #include "viewer/RenderView.hpp"
 
@@ -25,6 +26,8 @@ Opens the viewer (needs a display; `bauvox render` makes images without one).
   --screenshot FILE   open the window, load the scene, render it once at full quality, save a
                       picture of the whole window as FILE (PNG) and exit
   --size WxH          the window's size (default 1280x800)
+  --trusted           read the files in this process, not in the limited reader process
+                      (for files you trust; docs/design.md, "The reader process")
 )";
 
 /// Longest a screenshot may wait for the scene's files and the first full-quality frame.
@@ -47,6 +50,7 @@ int runView(std::vector<std::string> raw) {
     }
     const auto screenshot = args.option("screenshot");
     const auto size = args.option("size");
+    importers::setTrustedReads(args.flag("trusted"));
     const auto positional = args.positionals(0, 1, "SCENE argument");
     int width = 0, height = 0;
     if (size) std::tie(width, height) = parseSize(*size);

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "Arguments.hpp"
 #include "Commands.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
 
 #ifndef BAUVOX_VERSION
 #define BAUVOX_VERSION "unknown"
@@ -42,6 +44,14 @@ options:
 }  // namespace
 
 int main(int argc, char** argv) {
+    // The reader process (internal, not in the usage): one read under limits, answered on stdout.
+    if (argc == 2 && std::string_view(argv[1]) == "__reader") return bauvox::importers::runReaderProcess();
+    // Every read of a user's file runs in a child: this executable with the command above.
+    {
+        std::error_code ec;
+        const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+        if (!ec) bauvox::importers::setReaderExecutable(self);
+    }
     std::vector<std::string> args(argv + 1, argv + argc);
     if (args.empty() && bauvox::app::displayAvailable()) args.push_back("view");
     if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {

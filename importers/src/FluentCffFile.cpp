@@ -351,6 +351,7 @@ public:
     std::string_view displayName() const noexcept override { return "ANSYS Fluent CFF"; }
     std::span<const std::string_view> extensions() const noexcept override { return {}; }
     std::string_view selector() const noexcept override { return "array"; }
+    std::string_view library() const noexcept override { return "the HDF5 library"; }
     bool sniff(std::string_view head) const noexcept override { return detail::hdf5Importer().sniff(head); }
     bool recognises(const fs::path& file, std::string_view head) const noexcept override {
         return sniff(head) && isFluentCff(file);

@@ -602,6 +602,7 @@ public:
     std::string_view displayName() const noexcept override { return "HDF5"; }
     std::span<const std::string_view> extensions() const noexcept override { return kExtensions; }
     std::string_view selector() const noexcept override { return "dataset"; }
+    std::string_view library() const noexcept override { return "the HDF5 library"; }
     bool sniff(std::string_view head) const noexcept override {
         // The signature sits at 0, 512, 1024, 2048, ... (after a user block); the head shows the first ones.
         static constexpr std::string_view kSignature("\x89HDF\r\n\x1a\n", 8);

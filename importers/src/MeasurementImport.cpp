@@ -7,7 +7,9 @@
 #include "bauvox/importers/FileKind.hpp"
 #include "bauvox/importers/GprMaxFile.hpp"
 #include "bauvox/importers/GprSurvey.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
 #include "bauvox/importers/VolumeWriter.hpp"
+#include "reader/ReaderJobs.hpp"
 
 namespace bauvox::importers {
 
@@ -96,6 +98,7 @@ MeasurementImport fromPointCloud(const fs::path& file, const MeasurementImportOp
 }  // namespace
 
 MeasurementImport importMeasurement(const fs::path& file, const MeasurementImportOptions& options) {
+    if (readsInReaderProcess()) return detail::importMeasurementInReader(file, options);
     const FileKind& kind = fileKindOf(file);
     switch (kind.id) {
         case FileKindId::GprSurvey: return fromSurvey(readGprSurvey(file), options.progress);

@@ -17,6 +17,8 @@
 
 #include "bauvox/core/Error.hpp"
 #include "bauvox/importers/IfcModel.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
+#include "reader/ReaderJobs.hpp"
 
 namespace bauvox::importers {
 
@@ -216,6 +218,7 @@ std::vector<std::string> meshFileExtensions() {
 }
 
 Mesh loadMesh(const fs::path& file, const MeshImportOptions& options) {
+    if (readsInReaderProcess()) return detail::loadMeshInReader(file, options);
     // IFC goes through IFC++ (IFC2X3 and IFC4, openings cut, BIM semantics); IFC is always Z-up.
     if (isIfcFile(file)) return loadIfcModel(file, {.progress = options.progress}).mesh;
     return loadMeshThroughAssimp(file, options);

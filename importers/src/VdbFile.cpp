@@ -475,6 +475,7 @@ public:
     std::string_view displayName() const noexcept override { return "OpenVDB"; }
     std::span<const std::string_view> extensions() const noexcept override { return kExtensions; }
     std::string_view selector() const noexcept override { return "grid"; }
+    std::string_view library() const noexcept override { return "the OpenVDB library"; }
     bool sniff(std::string_view head) const noexcept override {
         // OpenVDB files start with the 64-bit little-endian magic number 0x56444220 ("VDB ").
         static constexpr std::string_view kMagic("\x20\x42\x44\x56\0\0\0\0", 8);

@@ -9,7 +9,9 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
 #include "io/Allocate.hpp"
+#include "reader/ReaderJobs.hpp"
 #include "io/InputFile.hpp"
 #include "io/TextParsing.hpp"
 
@@ -74,6 +76,7 @@ const VolumeImporter& volumeImporterFor(const fs::path& file) {
 }
 
 std::shared_ptr<Volume> readVolume(const fs::path& file, const VolumeReadOptions& options) {
+    if (readsInReaderProcess()) return detail::readVolumeInReader(file, options);
     return io::namingLimits(file, [&] { return volumeImporterFor(file).read(file, options); });
 }
 

@@ -284,6 +284,7 @@ public:
     std::string_view displayName() const noexcept override { return name_; }
     std::span<const std::string_view> extensions() const noexcept override { return extensions_; }
     std::string_view selector() const noexcept override { return "array"; }
+    std::string_view library() const noexcept override { return "the VTK library"; }
     bool sniff(std::string_view head) const noexcept override {
         if (xmlType_.empty()) return head.find("FoamFile") != std::string_view::npos && head.find("controlDict") != std::string_view::npos;
         try {

@@ -50,6 +50,7 @@
 #include "VtkMeshReader.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SizeLimits.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
 
 namespace bauvox::importers::detail {
 
@@ -442,8 +443,11 @@ UnstructuredMesh readInProcess(const fs::path& file, VtkMeshFormat format, const
 }
 
 // VTK's readers are not hardened: a corrupt file can crash them (measured: mutated legacy files
-// segfault or corrupt the heap). Each read therefore runs in a forked child that sends the mesh
-// back through a pipe; a crash becomes a FileError, and cancelling kills the child.
+// segfault or corrupt the heap). Outside the reader process (trusted reads, library users that
+// name no reader executable) each read therefore still runs in a forked child that sends the mesh
+// back through a pipe; a crash becomes a FileError, and cancelling kills the child. (The fork is
+// tolerable here only because VTK runs nowhere else in the parent and the child keeps VTK off TBB;
+// the general reader process uses fork + exec, see ReaderProcess.cpp.)
 
 enum class Reply : char { Mesh = 'M', FileFault = 'F', Limit = 'L', Other = 'E' };
 
@@ -571,6 +575,12 @@ UnstructuredMesh receiveMesh(const fs::path& file, std::string_view data) {
 
 UnstructuredMesh readVtkMesh(const fs::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options) {
     const std::lock_guard lock(vtkMutex());
+    // In the reader process (ReaderProcess.hpp) the read is isolated already: no second child.
+    if (insideReaderProcess()) {
+        outputWindow();
+        ::setenv("VTK_SMP_BACKEND_IN_USE", "Sequential", 1);
+        return readInProcess(file, format, {.timeStep = options.timeStep, .progress = options.progress});
+    }
     reportProgress(options.progress, 0.0, "reading");
     // Set up VTK's output window here, once, so that each child inherits it instead of paying for it.
     outputWindow();

@@ -105,6 +105,9 @@ public:
         (void)path;
         return false;
     }
+    /// The library that parses the file, for the error when it crashes ("the HDF5 library");
+    /// empty: bauvox's own parser.
+    virtual std::string_view library() const noexcept { return {}; }
     /// False for formats without a signature (raw data): these are chosen by extension alone.
     virtual bool hasSignature() const noexcept { return true; }
     /// What the signature is, for the error on a file whose extension claims the format but whose

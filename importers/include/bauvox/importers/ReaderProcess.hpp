@@ -1,0 +1,61 @@
+#pragma once
+
+// The reader process: every read of a file the user brings runs in a child process with limits,
+// so that a crash or a runaway allocation inside a library (libhdf5, OpenVDB, VTK, Assimp,
+// IFC++) becomes an error message instead of taking bauvox down (docs/design.md, "The reader
+// process").
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+
+#include "bauvox/core/Progress.hpp"
+
+namespace bauvox::importers {
+
+/// What the reader process may use. Every read gets these (setReaderLimits); 0 means "the default".
+struct ReaderLimits {
+    /// Memory the reader may allocate on top of the program itself (RLIMIT_AS over the child's
+    /// size at start). 0: volumeMemoryLimit(), bauvox's memory cap.
+    std::uint64_t memoryBytes = 0;
+    /// CPU time (RLIMIT_CPU), seconds. 0: 1800.
+    double cpuSeconds = 0.0;
+    /// Wall-clock time before the parent kills the child, seconds. 0: 1800; the environment
+    /// variable BAUVOX_READER_TIMEOUT_S overrides the default.
+    double wallSeconds = 0.0;
+};
+
+/// The limits with their defaults filled in.
+ReaderLimits effectiveReaderLimits();
+void setReaderLimits(const ReaderLimits& limits);
+
+/// The executable started as the reader process (`EXE __reader`). bauvox names itself at start;
+/// test binaries name the bauvox they were built with. Empty (the default): every read runs in
+/// the calling process.
+void setReaderExecutable(const std::filesystem::path& executable);
+const std::filesystem::path& readerExecutable();
+
+/// True: read files in the calling process even when a reader executable is set (`--trusted`,
+/// a scene's "trusted_files"). Process-wide.
+void setTrustedReads(bool trusted);
+bool trustedReads();
+
+/// Whether reads go through the reader process now: an executable is set, reads are not
+/// trusted, and this is not the reader process itself.
+bool readsInReaderProcess();
+
+/// True inside the reader process (reads there run directly).
+bool insideReaderProcess();
+
+/// How the last reader process that started sandboxed its file system ("Landlock ABI 3", or why
+/// none: "no Landlock (the kernel does not offer it)"). Empty before the first. For `bauvox
+/// bench` and the docs.
+std::string lastReaderSandbox();
+
+/// The internal command `bauvox __reader`: reads one request from standard input, runs it under
+/// its limits and writes the reply to standard output. @returns the exit status.
+int runReaderProcess();
+
+}  // namespace bauvox::importers

@@ -1,0 +1,301 @@
+#include "ReaderJobs.hpp"
+
+#include <utility>
+#include <vector>
+
+#include "bauvox/core/Error.hpp"
+#include "bauvox/importers/FileKind.hpp"
+#include "bauvox/importers/IfcModel.hpp"
+#include "bauvox/importers/VolumeReader.hpp"
+
+namespace bauvox::importers::detail {
+
+namespace fs = std::filesystem;
+using reader::readVolumeHeader;
+using reader::runReaderJob;
+using reader::writeVolumeHeader;
+
+void sendVolume(ReaderChannel& reply, const Volume& volume, const MessageWriter& extra) {
+    MessageWriter header;
+    writeVolumeHeader(header, volume);
+    header.raw(extra.bytes().data(), extra.bytes().size());
+    reply.result(header);
+    for (std::size_t s = 0; s < volume.timeStepCount(); ++s) reply.bulk(volume.bytes(s));
+}
+
+std::shared_ptr<Volume> receiveVolume(ReplyStream& reply, const std::function<void(MessageReader&)>& extra) {
+    std::shared_ptr<Volume> volume = readVolumeHeader(reply.header());
+    if (extra) extra(reply.header());
+    for (std::size_t s = 0; s < volume->timeStepCount(); ++s) reply.bulk(volume->mutableBytes(s));
+    return volume;
+}
+
+namespace {
+
+std::string libraryOf(const VolumeImporter& importer) {
+    if (!importer.library().empty()) return std::string(importer.library());
+    return "bauvox's " + std::string(importer.displayName()) + " reader";
+}
+
+// --- volume ----------------------------------------------------------------------------------
+
+void writeVolumeOptions(MessageWriter& out, const VolumeReadOptions& o) {
+    out.text(o.grid);
+    out.flag(o.timeStep.has_value());
+    out.u64(o.timeStep.value_or(0));
+    out.f64(o.spacing);
+    out.text(o.interpolation);
+}
+
+VolumeReadOptions readVolumeOptions(MessageReader& in) {
+    VolumeReadOptions o;
+    o.grid = in.text();
+    const bool hasStep = in.flag();
+    const std::uint64_t step = in.u64();
+    if (hasStep) o.timeStep = static_cast<std::size_t>(step);
+    o.spacing = in.f64();
+    o.interpolation = in.text();
+    return o;
+}
+
+void volumeJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
+    VolumeReadOptions options = readVolumeOptions(request);
+    // Classifying may open the file with a library too (Fluent CFF is recognised inside HDF5).
+    reply.library("the file's reader");
+    reply.library(libraryOf(volumeImporterFor(file)));
+    options.progress = reply.progressCallback();
+    const auto volume = readVolume(file, options);
+    sendVolume(reply, *volume, {});
+}
+
+// --- measurement -------------------------------------------------------------------------------
+
+void writeMeasurementOptions(MessageWriter& out, const MeasurementImportOptions& o) {
+    out.u64(o.columns.size());
+    for (const std::string& c : o.columns) out.text(c);
+    const ResampleOptions& r = o.resample;
+    out.text(r.field);
+    out.f64(r.voxelSize);
+    out.f64(r.radius);
+    out.u8(static_cast<std::uint8_t>(r.kernel));
+    out.f64(r.shepardPower);
+    out.f64(r.gaussianSigma);
+    out.u64(r.maxAutoVoxels);
+    out.u64(r.threads);
+    out.optionalF64(o.velocity);
+    out.optionalF64(o.relativePermittivity);
+    const GprProcessing& p = o.processing;
+    out.flag(p.timeZero);
+    out.optionalF64(p.timeZeroNs);
+    out.flag(p.dewow);
+    out.f64(p.dewowWindowNs);
+    out.flag(p.backgroundRemoval);
+    out.u8(static_cast<std::uint8_t>(p.gain));
+    out.f64(p.gainExponent);
+    out.f64(p.agcWindowNs);
+    out.flag(p.migration);
+    out.f64(p.migrationApertureM);
+    out.flag(p.envelope);
+}
+
+MeasurementImportOptions readMeasurementOptions(MessageReader& in) {
+    MeasurementImportOptions o;
+    o.columns.resize(static_cast<std::size_t>(in.count(sizeof(std::uint64_t))));
+    for (std::string& c : o.columns) c = in.text();
+    ResampleOptions& r = o.resample;
+    r.field = in.text();
+    r.voxelSize = in.f64();
+    r.radius = in.f64();
+    const std::uint8_t kernel = in.u8();
+    r.kernel = kernel == static_cast<std::uint8_t>(ResampleKernel::Gaussian) ? ResampleKernel::Gaussian : ResampleKernel::Shepard;
+    r.shepardPower = in.f64();
+    r.gaussianSigma = in.f64();
+    r.maxAutoVoxels = in.u64();
+    r.threads = static_cast<unsigned>(in.u64());
+    o.velocity = in.optionalF64();
+    o.relativePermittivity = in.optionalF64();
+    GprProcessing& p = o.processing;
+    p.timeZero = in.flag();
+    p.timeZeroNs = in.optionalF64();
+    p.dewow = in.flag();
+    p.dewowWindowNs = in.f64();
+    p.backgroundRemoval = in.flag();
+    const std::uint8_t gain = in.u8();
+    p.gain = gain == static_cast<std::uint8_t>(GprGain::Agc) ? GprGain::Agc : gain == static_cast<std::uint8_t>(GprGain::Power) ? GprGain::Power : GprGain::None;
+    p.gainExponent = in.f64();
+    p.agcWindowNs = in.f64();
+    p.migration = in.flag();
+    p.migrationApertureM = in.f64();
+    p.envelope = in.flag();
+    return o;
+}
+
+std::string measurementLibrary(const FileKind& kind) {
+    switch (kind.id) {
+        case FileKindId::GprMax: return "the HDF5 library";
+        case FileKindId::GprSurvey: return "bauvox's georadar readers (HDF5 for gprMax lines)";
+        case FileKindId::Dzt: return "bauvox's DZT reader";
+        case FileKindId::PointCloud:
+        case FileKindId::PlyMesh: return "bauvox's point cloud reader";
+        case FileKindId::Volume:
+        case FileKindId::BuildingModel: break;
+    }
+    return "the file's reader";
+}
+
+void measurementJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
+    MeasurementImportOptions options = readMeasurementOptions(request);
+    reply.library("the file's reader");
+    reply.library(measurementLibrary(fileKindOf(file)));
+    options.progress = reply.progressCallback();
+    const MeasurementImport imported = importMeasurement(file, options);
+    MessageWriter report;
+    report.u64(imported.report.size());
+    for (const std::string& line : imported.report) report.text(line);
+    sendVolume(reply, *imported.volume, report);
+}
+
+// --- mesh --------------------------------------------------------------------------------------
+
+template <class T> void writeVector(MessageWriter& out, const std::vector<T>& v) {
+    out.u64(v.size());
+    out.raw(v.data(), v.size() * sizeof(T));
+}
+
+template <class T> void readVector(MessageReader& in, std::vector<T>& v) {
+    v.resize(static_cast<std::size_t>(in.count(sizeof(T))));
+    in.raw(v.data(), v.size() * sizeof(T));
+}
+
+void writeSets(MessageWriter& out, const std::vector<MeshPropertySet>& sets) {
+    out.u64(sets.size());
+    for (const MeshPropertySet& s : sets) {
+        out.text(s.name);
+        out.u64(s.properties.size());
+        for (const MeshProperty& p : s.properties) {
+            out.text(p.name);
+            out.text(p.value);
+            out.text(p.unit);
+        }
+    }
+}
+
+void readSets(MessageReader& in, std::vector<MeshPropertySet>& sets) {
+    sets.resize(static_cast<std::size_t>(in.count(16)));
+    for (MeshPropertySet& s : sets) {
+        s.name = in.text();
+        s.properties.resize(static_cast<std::size_t>(in.count(24)));
+        for (MeshProperty& p : s.properties) {
+            p.name = in.text();
+            p.value = in.text();
+            p.unit = in.text();
+        }
+    }
+}
+
+void writeMesh(MessageWriter& out, const Mesh& m) {
+    writeVector(out, m.positions);
+    writeVector(out, m.normals);
+    writeVector(out, m.colours);
+    writeVector(out, m.indices);
+    out.u64(m.parts.size());
+    for (const MeshPart& p : m.parts) {
+        out.text(p.name);
+        out.text(p.type);
+        out.text(p.storey);
+        out.text(p.id);
+        out.raw(&p.colour, sizeof p.colour);
+        out.u64(p.firstIndex);
+        out.u64(p.indexCount);
+        out.flag(p.visible);
+        out.text(p.objectType);
+        out.text(p.predefinedType);
+        out.text(p.longName);
+        out.u64(p.materials.size());
+        for (const std::string& material : p.materials) out.text(material);
+        writeSets(out, p.propertySets);
+        writeSets(out, p.quantitySets);
+    }
+}
+
+Mesh readMesh(MessageReader& in) {
+    Mesh m;
+    readVector(in, m.positions);
+    readVector(in, m.normals);
+    readVector(in, m.colours);
+    readVector(in, m.indices);
+    m.parts.resize(static_cast<std::size_t>(in.count(64)));
+    for (MeshPart& p : m.parts) {
+        p.name = in.text();
+        p.type = in.text();
+        p.storey = in.text();
+        p.id = in.text();
+        in.raw(&p.colour, sizeof p.colour);
+        p.firstIndex = static_cast<std::uint32_t>(in.u64());
+        p.indexCount = static_cast<std::uint32_t>(in.u64());
+        p.visible = in.flag();
+        p.objectType = in.text();
+        p.predefinedType = in.text();
+        p.longName = in.text();
+        p.materials.resize(static_cast<std::size_t>(in.count(8)));
+        for (std::string& material : p.materials) material = in.text();
+        readSets(in, p.propertySets);
+        readSets(in, p.quantitySets);
+    }
+    // The same checks a freshly loaded mesh passes (indices in range, parts inside the indices).
+    m.validate();
+    return m;
+}
+
+void meshJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
+    MeshImportOptions options;
+    const std::uint8_t up = request.u8();
+    if (up == 1) options.upAxis = UpAxis::Z;
+    if (up == 2) options.upAxis = UpAxis::Y;
+    reply.library(isIfcFile(file) ? "the IFC++ library" : "the Assimp library");
+    options.progress = reply.progressCallback();
+    const Mesh mesh = loadMesh(file, options);
+    MessageWriter out;
+    writeMesh(out, mesh);
+    reply.result(out);
+}
+
+}  // namespace
+
+std::shared_ptr<Volume> readVolumeInReader(const fs::path& file, const VolumeReadOptions& options) {
+    MessageWriter request;
+    writeVolumeOptions(request, options);
+    std::shared_ptr<Volume> volume;
+    runReaderJob(file, "volume", request, options.progress, [&](ReplyStream& reply) { volume = receiveVolume(reply); });
+    reportProgress(options.progress, 1.0, "reading");
+    return volume;
+}
+
+MeasurementImport importMeasurementInReader(const fs::path& file, const MeasurementImportOptions& options) {
+    MessageWriter request;
+    writeMeasurementOptions(request, options);
+    MeasurementImport imported;
+    runReaderJob(file, "measurement", request, options.progress, [&](ReplyStream& reply) {
+        imported.volume = receiveVolume(reply, [&](MessageReader& in) {
+            imported.report.resize(static_cast<std::size_t>(in.count(sizeof(std::uint64_t))));
+            for (std::string& line : imported.report) line = in.text();
+        });
+    });
+    return imported;
+}
+
+Mesh loadMeshInReader(const fs::path& file, const MeshImportOptions& options) {
+    MessageWriter request;
+    request.u8(!options.upAxis ? 0 : *options.upAxis == UpAxis::Z ? 1 : 2);
+    Mesh mesh;
+    runReaderJob(file, "mesh", request, options.progress, [&](ReplyStream& reply) { mesh = readMesh(reply.header()); });
+    return mesh;
+}
+
+void addImporterJobs(std::map<std::string, ReaderJob, std::less<>>& table) {
+    table.emplace("volume", &volumeJob);
+    table.emplace("measurement", &measurementJob);
+    table.emplace("mesh", &meshJob);
+}
+
+}  // namespace bauvox::importers::detail

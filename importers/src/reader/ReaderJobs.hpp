@@ -1,0 +1,39 @@
+#pragma once
+
+// The importers' reads as reader-process jobs: each public entry point (readVolume,
+// importMeasurement, loadMesh) sends its call here when readsInReaderProcess().
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "bauvox/core/Mesh.hpp"
+#include "bauvox/importers/MeasurementImport.hpp"
+#include "bauvox/importers/MeshImporter.hpp"
+#include "bauvox/importers/ReaderProtocol.hpp"
+#include "bauvox/importers/VolumeImporter.hpp"
+
+namespace bauvox::importers::detail {
+
+using reader::MessageReader;
+using reader::MessageWriter;
+using reader::ReaderChannel;
+using reader::ReaderJob;
+using reader::ReplyStream;
+
+std::shared_ptr<Volume> readVolumeInReader(const std::filesystem::path& file, const VolumeReadOptions& options);
+MeasurementImport importMeasurementInReader(const std::filesystem::path& file, const MeasurementImportOptions& options);
+Mesh loadMeshInReader(const std::filesystem::path& file, const MeshImportOptions& options);
+
+/// Adds the jobs above to the reader process's table.
+void addImporterJobs(std::map<std::string, ReaderJob, std::less<>>& table);
+
+/// A volume as a result: its header (writeVolumeHeader), then each step's voxels as bulk bytes.
+void sendVolume(ReaderChannel& reply, const Volume& volume, const MessageWriter& extra);
+/// The other end of sendVolume: @p extra reads what sendVolume's @p extra wrote, then the voxels
+/// go straight from the pipe into the new volume's buffers.
+std::shared_ptr<Volume> receiveVolume(ReplyStream& reply, const std::function<void(MessageReader&)>& extra = {});
+
+}  // namespace bauvox::importers::detail
