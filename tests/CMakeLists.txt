@@ -7,7 +7,7 @@ include(GoogleTest)
 # Real public sample files beside the repository (../shared/data); never copied into it.
 get_filename_component(BAUVOX_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
-add_library(bauvox_test_support STATIC support/TestSupport.cpp)
+add_library(bauvox_test_support STATIC support/TestSupport.cpp support/DamagedFiles.cpp)
 target_include_directories(bauvox_test_support PUBLIC support)
 target_link_libraries(bauvox_test_support PUBLIC bauvox::core GTest::gtest PRIVATE bauvox_warnings)
 target_compile_definitions(bauvox_test_support PUBLIC
@@ -55,12 +55,15 @@ bauvox_add_test(NAME importers_tests LABELS importers
         importers/MetaImageFileTest.cpp
         importers/NrrdFileTest.cpp
         importers/RawVolumeFileTest.cpp
+        importers/ReaderProcessTest.cpp
         importers/SceneLoaderTest.cpp
         importers/VdbFileTest.cpp
         importers/VolumeImporterTest.cpp
         importers/VtkFileTest.cpp
     # The fixtures are written through the libraries' own APIs (HDF5, OpenVDB, zlib).
     LIBS bauvox::importers bauvox::samples hdf5::hdf5 OpenVDB::openvdb ZLIB::ZLIB)
+# ReaderProcessTest starts the bauvox executable as its reader process.
+add_dependencies(importers_tests bauvox)
 
 # Measurements: point clouds, georadar, the scene's control points, and the bad-input harness.
 # HDF5 directly, to write malformed gprMax files.
@@ -120,6 +123,7 @@ bauvox_add_test(NAME app_tests LABELS app
         app/InfoImportCommandTest.cpp
         app/MeasurementCommandsTest.cpp
         app/ProgressBarTest.cpp
+        app/ReaderProcessCommandTest.cpp
         ${PROJECT_SOURCE_DIR}/app/src/ProgressBar.cpp
     LIBS bauvox::core nlohmann_json::nlohmann_json hdf5::hdf5)
 target_include_directories(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/src)

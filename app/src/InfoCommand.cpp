@@ -405,6 +405,7 @@ void infoJob(const fs::path& file, importers::reader::MessageReader& request, im
     info.selection.option = request.text();
     info.selection.value = request.text();
     info.progress = reply.progressCallback();
+    reply.library(importers::reader::libraryFor(file));
     importers::reader::MessageWriter out;
     try {
         const json j = describeFile(file, importers::fileKindOf(file), info);

@@ -61,7 +61,6 @@ VolumeReadOptions readVolumeOptions(MessageReader& in) {
 void volumeJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
     VolumeReadOptions options = readVolumeOptions(request);
     // Classifying may open the file with a library too (Fluent CFF is recognised inside HDF5).
-    reply.library("the file's reader");
     reply.library(libraryOf(volumeImporterFor(file)));
     options.progress = reply.progressCallback();
     const auto volume = readVolume(file, options);
@@ -130,23 +129,9 @@ MeasurementImportOptions readMeasurementOptions(MessageReader& in) {
     return o;
 }
 
-std::string measurementLibrary(const FileKind& kind) {
-    switch (kind.id) {
-        case FileKindId::GprMax: return "the HDF5 library";
-        case FileKindId::GprSurvey: return "bauvox's georadar readers (HDF5 for gprMax lines)";
-        case FileKindId::Dzt: return "bauvox's DZT reader";
-        case FileKindId::PointCloud:
-        case FileKindId::PlyMesh: return "bauvox's point cloud reader";
-        case FileKindId::Volume:
-        case FileKindId::BuildingModel: break;
-    }
-    return "the file's reader";
-}
-
 void measurementJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
     MeasurementImportOptions options = readMeasurementOptions(request);
-    reply.library("the file's reader");
-    reply.library(measurementLibrary(fileKindOf(file)));
+    reply.library(fileKindOf(file).id == FileKindId::PlyMesh ? "bauvox's point cloud reader" : reader::libraryFor(file));
     options.progress = reply.progressCallback();
     const MeasurementImport imported = importMeasurement(file, options);
     MessageWriter report;
@@ -299,3 +284,23 @@ void addImporterJobs(std::map<std::string, ReaderJob, std::less<>>& table) {
 }
 
 }  // namespace bauvox::importers::detail
+
+namespace bauvox::importers::reader {
+
+namespace fs = std::filesystem;
+
+std::string libraryFor(const fs::path& file) {
+    const FileKind& kind = importers::fileKindOf(file);
+    switch (kind.id) {
+        case FileKindId::Volume: return detail::libraryOf(volumeImporterFor(file));
+        case FileKindId::GprMax: return "the HDF5 library";
+        case FileKindId::GprSurvey: return "bauvox's georadar readers (HDF5 for gprMax lines)";
+        case FileKindId::Dzt: return "bauvox's DZT reader";
+        case FileKindId::PointCloud: return "bauvox's point cloud reader";
+        case FileKindId::PlyMesh:
+        case FileKindId::BuildingModel: return isIfcFile(file) ? "the IFC++ library" : "the Assimp library";
+    }
+    return "the file's reader";
+}
+
+}  // namespace bauvox::importers::reader

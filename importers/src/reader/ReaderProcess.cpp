@@ -462,7 +462,8 @@ void runReaderJob(const fs::path& file, std::string_view job, const MessageWrite
     const_cast<Fd&>(inWrite).reset();
 
     ReplyPipe pipe(file, outRead.get(), child, progress, limits.wallSeconds);
-    std::string library = "the reader";
+    // Until the child names the library (classifying the file may crash too).
+    std::string library = "the file's reader";
     std::optional<FileError> fault;
     std::optional<LimitError> limit;
     bool answered = false;

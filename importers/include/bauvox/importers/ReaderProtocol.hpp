@@ -121,6 +121,10 @@ public:
     virtual void bulk(std::span<std::byte> out) = 0;
 };
 
+/// The library that parses @p file, as a crash names it ("the HDF5 library", "bauvox's NRRD
+/// reader"): classifies the file (run it in the reader process: recognising may open the file).
+std::string libraryFor(const std::filesystem::path& file);
+
 /// A job the reader process runs: reads @p file as @p request says and answers on @p reply.
 using ReaderJob = void (*)(const std::filesystem::path& file, MessageReader& request, ReaderChannel& reply);
 

@@ -1,0 +1,243 @@
+// The reader process (ReaderProcess.hpp): what comes back equals an in-process read, and every
+// way a read can go wrong in the child (crash, limit, timeout, cancel) is one clean error.
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include <openvdb/openvdb.h>
+
+#include "DamagedFiles.hpp"
+#include "ImporterTestSupport.hpp"
+#include "TestSupport.hpp"
+#include "bauvox/core/Error.hpp"
+#include "bauvox/importers/MeasurementImport.hpp"
+#include "bauvox/importers/MeshImporter.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
+#include "bauvox/importers/ReaderProtocol.hpp"
+#include "bauvox/importers/VolumeReader.hpp"
+#include "bauvox/importers/VolumeWriter.hpp"
+
+using namespace bauvox;
+using namespace bauvox::importers;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A volume whose every piece of metadata differs from the defaults.
+Volume describedVolume() {
+    Volume v({5, 4, 3}, ScalarType::Float32, 2);
+    for (std::size_t s = 0; s < 2; ++s) {
+        auto values = v.mutableValues<float>(s);
+        for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(i) * 0.25f + static_cast<float>(s) * 100.0f;
+    }
+    v.mutableValues<float>(1)[7] = std::nanf("");
+    v.setName("air temperature");
+    v.setUnit("degC");
+    v.setTimes({0.5, 1.75});
+    v.setSpacing({0.1, 0.2, 0.3});
+    v.setOrigin({-1.0, 2.0, 3.5});
+    const double c = std::cos(0.3), s = std::sin(0.3);
+    v.setDirection(glm::dmat3(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0));
+    glm::dmat4 placement(1.0);
+    placement[3] = glm::dvec4(10.0, -4.0, 2.5, 1.0);
+    placement[0][0] = 2.0;
+    v.setLocalToBuilding(placement);
+    return v;
+}
+
+void expectSameVolume(const Volume& a, const Volume& b) {
+    EXPECT_EQ(a.dims(), b.dims());
+    EXPECT_EQ(a.scalarType(), b.scalarType());
+    ASSERT_EQ(a.timeStepCount(), b.timeStepCount());
+    EXPECT_EQ(a.name(), b.name());
+    EXPECT_EQ(a.unit(), b.unit());
+    EXPECT_EQ(a.times(), b.times());
+    EXPECT_EQ(a.spacing(), b.spacing());
+    EXPECT_EQ(a.origin(), b.origin());
+    EXPECT_EQ(a.direction(), b.direction());
+    EXPECT_EQ(a.localToBuilding(), b.localToBuilding());
+    for (std::size_t s = 0; s < a.timeStepCount(); ++s) {
+        ASSERT_EQ(a.bytes(s).size(), b.bytes(s).size());
+        EXPECT_EQ(std::memcmp(a.bytes(s).data(), b.bytes(s).data(), a.bytes(s).size()), 0) << "step " << s;
+    }
+}
+
+/// Reads through the reader process (the bauvox this test was built with) for each test.
+class ReaderProcess : public ::testing::Test {
+protected:
+    void SetUp() override {
+        setReaderExecutable(BAUVOX_BINARY);
+        setReaderLimits({});
+        folder_ = fs::temp_directory_path() / ("bauvox-reader-test-" + std::to_string(::getpid()));
+        fs::create_directories(folder_);
+    }
+    void TearDown() override {
+        setTrustedReads(false);
+        setReaderExecutable({});
+        setReaderLimits({});
+        fs::remove_all(folder_);
+    }
+    fs::path folder_;
+};
+
+/// The error a read of @p file throws.
+std::string readError(const fs::path& file, const VolumeReadOptions& options = {}) {
+    try {
+        readVolume(file, options);
+    } catch (const FileError& e) {
+        EXPECT_EQ(e.file(), file);
+        return e.what();
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "not a FileError: " << e.what();
+        return e.what();
+    }
+    ADD_FAILURE() << "no error reading " << file;
+    return {};
+}
+
+}  // namespace
+
+TEST(ReaderProtocol, VolumeHeaderCarriesEveryPieceOfMetadata) {
+    const Volume original = describedVolume();
+    reader::MessageWriter out;
+    reader::writeVolumeHeader(out, original);
+    reader::MessageReader in(out.bytes());
+    const auto copy = reader::readVolumeHeader(in);
+    EXPECT_TRUE(in.atEnd());
+    // The header carries no voxels: fill them as the pipe does, then everything must match.
+    for (std::size_t s = 0; s < original.timeStepCount(); ++s) {
+        std::memcpy(copy->mutableBytes(s).data(), original.bytes(s).data(), original.bytes(s).size());
+    }
+    expectSameVolume(original, *copy);
+}
+
+TEST(ReaderProtocol, TruncatedOrBadHeadersAreRefused) {
+    reader::MessageWriter out;
+    reader::writeVolumeHeader(out, describedVolume());
+    for (std::size_t cut = 0; cut < out.bytes().size(); cut += 7) {
+        reader::MessageReader in(std::string_view(out.bytes()).substr(0, cut));
+        EXPECT_THROW(reader::readVolumeHeader(in), reader::MalformedMessage) << cut;
+    }
+    std::string badType = out.bytes();
+    badType[24] = 99;  // after the three dims: the scalar type
+    reader::MessageReader in(badType);
+    EXPECT_THROW(reader::readVolumeHeader(in), reader::MalformedMessage);
+}
+
+TEST_F(ReaderProcess, ReadsTheSameVolumeAsAnInProcessRead) {
+    const Volume original = describedVolume();
+    const Volume* list[] = {&original};
+    for (const char* name : {"v.h5", "v.vdb"}) {
+        SCOPED_TRACE(name);
+        const fs::path file = folder_ / name;
+        writeVolumes(file, list, "test");
+        setTrustedReads(true);
+        const auto direct = readVolume(file);
+        setTrustedReads(false);
+        ASSERT_TRUE(readsInReaderProcess());
+        double lastFraction = -1.0;
+        const auto isolated = readVolume(file, {.grid = {}, .timeStep = std::nullopt, .progress = [&](double f, std::string_view) {
+                                                    lastFraction = f;
+                                                    return true;
+                                                }});
+        expectSameVolume(*direct, *isolated);
+        EXPECT_EQ(lastFraction, 1.0);
+    }
+    EXPECT_NE(lastReaderSandbox(), "");
+}
+
+TEST_F(ReaderProcess, FileErrorsComeBackUnchanged) {
+    const fs::path file = test::writeFile(folder_ / "bad.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2\n\n");
+    setTrustedReads(true);
+    const std::string direct = readError(file);
+    setTrustedReads(false);
+    EXPECT_EQ(readError(file), direct);
+    setTrustedReads(true);
+    const std::string missing = readError(folder_ / "missing.vdb");
+    setTrustedReads(false);
+    EXPECT_EQ(readError(folder_ / "missing.vdb"), missing);
+}
+
+TEST_F(ReaderProcess, ModelsAndMeasurementsComeBackWhole) {
+    // OBJ through Assimp (IFC++'s parallel conversion orders its output differently run to run).
+    const fs::path ifc = test::writeFile(folder_ / "two.obj",
+                                         "o first\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\n"
+                                         "o second\nv 5 0 0\nv 6 0 0\nv 5 1 2\nf 5 6 7\n");
+    setTrustedReads(true);
+    const Mesh direct = loadMesh(ifc);
+    const MeasurementImport directCloud = importMeasurement(test::sharedData("pointcloud/bunny.pcd"), {});
+    setTrustedReads(false);
+    const Mesh isolated = loadMesh(ifc);
+    EXPECT_EQ(isolated.positions, direct.positions);
+    // Bytewise: a degenerate triangle's normal is NaN.
+    ASSERT_EQ(isolated.normals.size(), direct.normals.size());
+    EXPECT_EQ(std::memcmp(isolated.normals.data(), direct.normals.data(), direct.normals.size() * sizeof(glm::vec3)), 0);
+    EXPECT_EQ(isolated.indices, direct.indices);
+    ASSERT_EQ(isolated.parts.size(), direct.parts.size());
+    for (std::size_t i = 0; i < direct.parts.size(); ++i) {
+        EXPECT_EQ(isolated.parts[i].name, direct.parts[i].name);
+        EXPECT_EQ(isolated.parts[i].type, direct.parts[i].type);
+        EXPECT_EQ(isolated.parts[i].firstIndex, direct.parts[i].firstIndex);
+        EXPECT_EQ(isolated.parts[i].propertySets.size(), direct.parts[i].propertySets.size());
+    }
+    const MeasurementImport cloud = importMeasurement(test::sharedData("pointcloud/bunny.pcd"), {});
+    expectSameVolume(*directCloud.volume, *cloud.volume);
+    EXPECT_EQ(cloud.report, directCloud.report);
+}
+
+TEST_F(ReaderProcess, TheHdf5LibraryCrashIsAnError) {
+    const fs::path file = test::damagedHdf5(folder_);
+    test::withPerturbedHeap();
+    const std::string message = readError(file);
+    EXPECT_NE(message.find("the HDF5 library crashed while reading it (SIGSEGV); the file is probably damaged"), std::string::npos) << message;
+}
+
+TEST_F(ReaderProcess, OpenVdbTrustingACorruptLengthIsAnError) {
+    const fs::path file = test::damagedVdb(folder_);
+    setReaderLimits({.memoryBytes = 256u << 20, .cpuSeconds = 0, .wallSeconds = 0});
+    const std::string message = readError(file);
+    EXPECT_NE(message.find(file.string() + ": "), std::string::npos) << message;
+    EXPECT_EQ(message.find("crashed"), std::string::npos) << message;
+}
+
+TEST_F(ReaderProcess, RunningOutOfMemoryIsAnError) {
+    // 512 MiB of voxels by the header, well within the cap; the reader process may use 64 MiB.
+    const fs::path file = test::writeFile(folder_ / "big.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1024 1024 512\nencoding: gzip\n\n" +
+                                                                    test::compress(std::string(4096, '\0'), true));
+    setReaderLimits({.memoryBytes = 64u << 20, .cpuSeconds = 0, .wallSeconds = 0});
+    const std::string message = readError(file);
+    EXPECT_NE(message.find(file.string() + ": reading it needs more memory than the limit of 64 MiB"), std::string::npos) << message;
+}
+
+TEST_F(ReaderProcess, TheTimeLimitIsAnError) {
+    const Volume original = describedVolume();
+    const Volume* list[] = {&original};
+    const fs::path file = folder_ / "v.h5";
+    writeVolumes(file, list, "test");
+    setReaderLimits({.memoryBytes = 0, .cpuSeconds = 0, .wallSeconds = 1e-6});
+    EXPECT_NE(readError(file).find("took longer than the reader's time limit of 1e-06 s"), std::string::npos);
+}
+
+TEST_F(ReaderProcess, CancellingKillsTheChild) {
+    const Volume original = describedVolume();
+    const Volume* list[] = {&original};
+    const fs::path file = folder_ / "v.h5";
+    writeVolumes(file, list, "test");
+    int calls = 0;
+    const auto start = std::chrono::steady_clock::now();
+    // The first call (before the child starts) lets it start; the next one cancels.
+    EXPECT_THROW(readVolume(file, {.grid = {}, .timeStep = std::nullopt, .progress = [&](double, std::string_view) { return ++calls < 2; }}),
+                 Cancelled);
+    EXPECT_EQ(calls, 2);
+    // Killed and reaped: this process has no child left.
+    EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), -1);
+    EXPECT_EQ(errno, ECHILD);
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
+}
