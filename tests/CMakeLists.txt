@@ -148,6 +148,8 @@ add_executable(viewer_tests
     support/QtTestMain.cpp)
 find_package(Qt6 REQUIRED COMPONENTS Test)
 target_link_libraries(viewer_tests PRIVATE bauvox::viewer bauvox::samples bauvox_test_support Qt6::Test GTest::gtest bauvox_warnings)
+# ImportControllerTest reads through the bauvox executable as its reader process.
+add_dependencies(viewer_tests bauvox)
 set_target_properties(viewer_tests PROPERTIES AUTOMOC ON
     CROSSCOMPILING_EMULATOR "${CMAKE_CURRENT_SOURCE_DIR}/support/run-with-xvfb.sh")
 gtest_discover_tests(viewer_tests

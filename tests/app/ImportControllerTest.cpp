@@ -8,7 +8,10 @@
 
 #include <filesystem>
 
+#include "DamagedFiles.hpp"
 #include "TestSupport.hpp"
+#include "bauvox/core/SceneJson.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
 #include "bauvox/samples/Samples.hpp"
 #include "viewer/ImportController.hpp"
 #include "viewer/SceneDocument.hpp"
@@ -103,4 +106,45 @@ TEST(ImportController, ImportErrorsAreReportedWithTheFile) {
         << loader.errors[1].toStdString();
     EXPECT_TRUE(loader.document.scene().volumes.empty());
     EXPECT_FALSE(loader.document.scene().model.has_value());
+}
+
+TEST(ImportController, AnImportTheReaderProcessRefusesLeavesTheSceneExactlyAsItWas) {
+    test::TempDir dir;
+    const fs::path scene = samples::ventilated_room::write(dir.path());
+    Loader loader;
+    ASSERT_TRUE(loader.controller.openScene(scene));
+    ASSERT_TRUE(loader.finish());
+    ASSERT_TRUE(loader.errors.isEmpty()) << loader.errors.join("\n").toStdString();
+    const std::string before = sceneToJson(loader.document.scene(), dir.path());
+    const auto volumeBefore = loader.document.layerVolume(0);
+    const int undoBefore = loader.document.undoStack()->count();
+    const bool modifiedBefore = loader.document.isModified();
+
+    // The two library crashes of docs/fuzzing.md, read as the viewer does: in the reader process.
+    const fs::path hdf5 = test::damagedHdf5(dir.path());
+    const fs::path vdb = test::damagedVdb(dir.path());
+    importers::setReaderExecutable(BAUVOX_BINARY);
+    importers::setReaderLimits({.memoryBytes = 256u << 20, .cpuSeconds = 0, .wallSeconds = 0});
+    test::withPerturbedHeap();
+    for (const fs::path& file : {hdf5, vdb}) {
+        ImportRequest request;
+        request.kind = ImportRequest::Kind::Volume;
+        request.file = file;
+        request.layerName = "damaged";
+        loader.controller.startImport(request);
+        ASSERT_TRUE(loader.finish());
+    }
+    importers::setReaderExecutable({});
+    importers::setReaderLimits({});
+
+    ASSERT_EQ(loader.errors.size(), 2) << loader.errors.join("\n").toStdString();
+    EXPECT_TRUE(loader.errors[0].contains(QString::fromStdString(hdf5.string()) +
+                                          ": the HDF5 library crashed while reading it (SIGSEGV); the file is probably damaged"))
+        << loader.errors[0].toStdString();
+    EXPECT_TRUE(loader.errors[1].contains(QString::fromStdString(vdb.string()) + ": cannot read OpenVDB file: out of memory"))
+        << loader.errors[1].toStdString();
+    EXPECT_EQ(sceneToJson(loader.document.scene(), dir.path()), before);
+    EXPECT_EQ(loader.document.layerVolume(0), volumeBefore);
+    EXPECT_EQ(loader.document.undoStack()->count(), undoBefore);
+    EXPECT_EQ(loader.document.isModified(), modifiedBefore);
 }

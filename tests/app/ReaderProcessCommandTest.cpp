@@ -16,7 +16,7 @@ namespace {
 /// A scene whose one layer shows @p volume.
 fs::path sceneNaming(const fs::path& folder, const fs::path& volume) {
     return test::writeFile(folder / "scene.json",
-                           "{\"volumes\": [{\"name\": \"damaged\", \"file\": \"" + volume.filename().string() +
+                           "{\"bauvox_scene\": 1, \"volumes\": [{\"name\": \"damaged\", \"file\": \"" + volume.filename().string() +
                                "\", \"mode\": \"maximum\"}], \"render\": {\"size\": [32, 24]}}");
 }
 
