@@ -5,8 +5,8 @@ Reads each file with `bauvox info FILE --json` (the whole volume: info reads it 
 range) in bauvox's reader process and in-process (--trusted), alternately, ROUNDS times, and
 prints the median wall time and the peak resident memory (GNU time's %M: the largest process of
 bauvox's tree, the reader child included) of each, and the overhead. No file in ../shared/data is
-over 10 MB, so the larger test volumes are written first by `bauvox import --trusted` from the
-shared CFD files and the PMA HDF5 volume (OpenVDB and HDF5, over 10 MB).
+over 10 MB, so a 32 MiB volume of noise is written first (raw + JSON sidecar) and converted by
+`bauvox import --trusted` to OpenVDB and HDF5, beside the shared CFD files.
 
 usage: bench/reader_overhead.py [BAUVOX] [ROUNDS]   (default build/bin/bauvox, 5)
 """
@@ -32,21 +32,26 @@ def timed(args):
 
 
 with tempfile.TemporaryDirectory(prefix="bauvox-reader-bench-") as tmp:
-    made = []
-    for source, name, extra in [
-        ("cfd/kitchen.vtk", "kitchen.vdb", ["--spacing", "0.02"]),
-        ("cfd/kitchen.vtk", "kitchen.h5", ["--spacing", "0.02"]),
-        ("volume/hdf5/PMA_1x1x1.h5", "pma.vdb", []),
-    ]:
+    # 256^3 uint16 of noise (32 MiB, incompressible), as raw + sidecar, then OpenVDB and HDF5.
+    with open(os.path.join(tmp, "noise.raw"), "wb") as raw:
+        raw.write(os.urandom(256 * 256 * 256 * 2))
+    with open(os.path.join(tmp, "noise.json"), "w") as sidecar:
+        sidecar.write('{"bauvox_raw": 1, "data_file": "noise.raw", "dims": [256, 256, 256], "scalar_type": "uint16", '
+                      '"endianness": "little", "encoding": "raw", "name": "noise"}')
+    made = [os.path.join(tmp, "noise.json")]
+    for source, name in [(os.path.join(tmp, "noise.json"), "noise.vdb"), (os.path.join(tmp, "noise.json"), "noise.h5"),
+                         (os.path.join(shared, "cfd/kitchen.vtk"), "kitchen.vdb")]:
         out = os.path.join(tmp, name)
-        subprocess.run([bauvox, "import", os.path.join(shared, source), "-o", out, "--trusted"] + extra,
-                       check=True, capture_output=True)
+        subprocess.run([bauvox, "import", source, "-o", out, "--trusted"], check=True, capture_output=True)
         made.append(out)
     files = [os.path.join(shared, f) for f in ["cfd/kitchen.vtk", "cfd/fluent_room/room.dat.h5", "cfd/openfoam_hotroom",
                                                "volume/hdf5/PMA_1x1x1.h5"]] + made
     print(f"{'file':<28} {'MB':>6} {'in-process s':>12} {'reader s':>9} {'overhead':>9} {'peak in-proc MiB':>16} {'peak reader MiB':>15}")
     for f in files:
-        size = sum(os.path.getsize(os.path.join(d, n)) for d, _, ns in os.walk(f) for n in ns) if os.path.isdir(f) else os.path.getsize(f)
+        if os.path.isdir(f):
+            size = sum(os.path.getsize(os.path.join(d, n)) for d, _, ns in os.walk(f) for n in ns)
+        else:
+            size = os.path.getsize(f) + (os.path.getsize(f[:-5] + ".raw") if f.endswith("noise.json") else 0)
         trusted, isolated = [], []
         for _ in range(rounds):
             trusted.append(timed(["info", f, "--json", "--trusted"]))
