@@ -3,9 +3,11 @@
 // is described as one JSON object. The text output is the same object, laid out.
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -410,7 +412,10 @@ void infoJob(const fs::path& file, importers::reader::MessageReader& request, im
     try {
         const json j = describeFile(file, importers::fileKindOf(file), info);
         out.flag(true);
-        out.text(dumped(j));
+        // CBOR keeps a file's names byte for byte (JSON text would replace bytes that are not
+        // UTF-8 before printText could escape them).
+        const std::vector<std::uint8_t> cbor = json::to_cbor(j);
+        out.text(std::string_view(reinterpret_cast<const char*>(cbor.data()), cbor.size()));
     } catch (const UsageError& e) {
         out.flag(false);
         out.text(e.what());
@@ -434,7 +439,11 @@ json describe(const fs::path& file, const InfoRequest& request) {
         const bool described = reply.header().flag();
         const std::string text = reply.header().text();
         if (!described) throw UsageError(text);
-        j = json::parse(text);
+        try {
+            j = json::from_cbor(text);
+        } catch (const json::exception&) {
+            throw importers::reader::MalformedMessage();
+        }
     });
     return j;
 }
