@@ -172,8 +172,9 @@ public:
           deadline_(std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                             std::chrono::duration<double>(wallSeconds))) {}
 
-    /// Reads exactly @p n bytes; false at end of file before the first byte (only where @p eofOk).
-    bool read(void* out, std::size_t n, bool eofOk) {
+    /// Reads exactly @p n bytes; false when the pipe ends first (the caller knows whether that
+    /// is expected: only before a frame).
+    bool read(void* out, std::size_t n) {
         auto* p = static_cast<char*>(out);
         std::size_t got = 0;
         while (got < n) {
@@ -181,11 +182,7 @@ public:
             const ssize_t r = ::read(fd_, p + got, n - got);
             if (r < 0 && errno == EINTR) continue;
             if (r < 0) throw FileError(file_, std::string("reading from the reader process failed: ") + std::strerror(errno));
-            if (r == 0) {
-                if (got == 0 && eofOk) return false;
-                eof_ = true;
-                return false;
-            }
+            if (r == 0) return false;
             got += static_cast<std::size_t>(r);
         }
         return true;
@@ -193,7 +190,7 @@ public:
 
     MessageReader& header() override { return *header_; }
     void bulk(std::span<std::byte> out) override {
-        if (!read(out.data(), out.size(), false)) throw EndedEarly();
+        if (!read(out.data(), out.size())) throw EndedEarly();
     }
 
     void setHeader(std::string_view payload) { header_.emplace(payload); }
@@ -237,7 +234,6 @@ private:
     double fraction_ = 0.0;
     std::string stage_ = "reading";
     Ending ending_ = Ending::Running;
-    bool eof_ = false;
 };
 
 /// Writes the request to the child's standard input without letting a child that is already
@@ -436,7 +432,8 @@ void runReaderJob(const fs::path& file, std::string_view job, const MessageWrite
 
     int in[2], out[2];
     if (::pipe2(in, O_CLOEXEC) != 0) throw FileError(file, std::string("cannot start the reader process: ") + std::strerror(errno));
-    const Fd inRead(in[0]), inWrite(in[1]);
+    const Fd inRead(in[0]);
+    Fd inWrite(in[1]);
     if (::pipe2(out, O_CLOEXEC) != 0) throw FileError(file, std::string("cannot start the reader process: ") + std::strerror(errno));
     Fd outRead(out[0]), outWrite(out[1]);
     // A bigger pipe: fewer wake-ups for the voxels (best effort).
@@ -459,7 +456,7 @@ void runReaderJob(const fs::path& file, std::string_view job, const MessageWrite
     Child child(pid);
     outWrite.reset();
     writeRequest(inWrite.get(), whole.bytes());
-    const_cast<Fd&>(inWrite).reset();
+    inWrite.reset();
 
     ReplyPipe pipe(file, outRead.get(), child, progress, limits.wallSeconds);
     // Until the child names the library (classifying the file may crash too).
@@ -470,12 +467,12 @@ void runReaderJob(const fs::path& file, std::string_view job, const MessageWrite
     try {
         while (!answered) {
             char tag = 0;
-            if (!pipe.read(&tag, 1, true)) break;
+            if (!pipe.read(&tag, 1)) break;
             std::uint64_t size = 0;
-            if (!pipe.read(&size, sizeof size, false)) throw ReplyPipe::EndedEarly();
+            if (!pipe.read(&size, sizeof size)) throw ReplyPipe::EndedEarly();
             if (size > kMaxFrameBytes) throw reader::MalformedMessage();
             std::string payload(static_cast<std::size_t>(size), '\0');
-            if (!pipe.read(payload.data(), payload.size(), false)) throw ReplyPipe::EndedEarly();
+            if (!pipe.read(payload.data(), payload.size())) throw ReplyPipe::EndedEarly();
             MessageReader frame(payload);
             switch (tag) {
             case 'P': {
