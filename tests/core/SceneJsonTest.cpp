@@ -274,6 +274,7 @@ TEST(SceneJson, FileContentInMessagesIsEscaped) {
     for (const std::string& m : {key, mode, utf8, broken}) {
         for (const char c : m) EXPECT_TRUE(static_cast<unsigned char>(c) >= 0x20) << m;
     }
+}
 
 TEST(SceneJson, TimeLineRoundTripsAndOldTimeStepsAreFrozen) {
     const Scene s = parseScene(R"({"bauvox_scene": 1, "time": {"current": 30, "interpolation": "linear"}, "volumes": [
