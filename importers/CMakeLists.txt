@@ -52,6 +52,7 @@ add_library(bauvox_importers STATIC
     src/pointcloud/PointCloudReader.cpp
     src/pointcloud/PointCloudResampler.cpp
     src/pointcloud/TextPointReader.cpp
+    src/sensor/SensorGrid.cpp
     src/unstructured/CellGeometry.cpp
     src/unstructured/UnstructuredMesh.cpp
     src/unstructured/UnstructuredResampler.cpp

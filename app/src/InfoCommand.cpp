@@ -23,6 +23,7 @@
 #include "bauvox/importers/IfcModel.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/PointCloudReader.hpp"
+#include "bauvox/importers/SensorGrid.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
 
 namespace bauvox::app {
@@ -374,6 +375,8 @@ json describeFile(const fs::path& file, const importers::FileKind& kind, const I
         case FileKindId::GprMax: return describeGprMax(file);
         case FileKindId::Dzt: return describeDzt(file);
         case FileKindId::Volume: return describeVolume(file, request);
+        case FileKindId::SensorGrid:
+            return json::parse(importers::sensorGridInfoJson(importers::describeSensorGrid(importers::readSensorGrid(file))));
         case FileKindId::PointCloud: return describePoints(file);
         case FileKindId::PlyMesh: return describeMesh(file, request);
         case FileKindId::BuildingModel: return importers::isIfcFile(file) ? describeIfc(file, request) : describeMesh(file, request);

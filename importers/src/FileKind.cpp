@@ -12,6 +12,7 @@
 #include "bauvox/importers/GprMaxFile.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/PointCloudReader.hpp"
+#include "bauvox/importers/SensorGrid.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
 #include "io/InputFile.hpp"
 
@@ -79,6 +80,8 @@ bool isVolume(const fs::path& file, std::string_view head) {
     return !head.empty() && findVolumeImporter(file) != nullptr;
 }
 
+bool isSensorGrid(const fs::path& file, std::string_view head) { return !head.empty() && isSensorResult(file); }
+
 std::vector<std::string> pointCloudExtensionList() {
     const auto list = pointCloudExtensions();
     return {list.begin(), list.end()};
@@ -94,14 +97,16 @@ bool isBuildingModel(const fs::path& file, std::string_view head) { return !head
 
 // The order is the classification order: surveys are JSON (the raw sidecar importer reads
 // .json), gprMax output is HDF5; both go before the volumes. Point clouds go before models,
-// which claim .ply too.
-const std::array<FileKind, 7> kKinds{{
+// which claim .ply too; sensor grids before point clouds, which claim .csv too.
+const std::array<FileKind, 8> kKinds{{
     {FileKindId::GprSurvey, "gpr-survey", "georadar survey (survey.json)", FileUse::Measurement, uses(FileUse::Measurement),
      surveyExtensions, isSurvey},
     {FileKindId::GprMax, "gpr-profile", "gprMax georadar output (HDF5)", FileUse::Measurement,
      uses(FileUse::Measurement, FileUse::Volume), gprMaxExtensions, isGprMax},
     {FileKindId::Dzt, "gpr-profile", "GSSI DZT georadar profile", FileUse::Measurement, uses(FileUse::Measurement), dztExtensions, isDzt},
     {FileKindId::Volume, "volume", "volume", FileUse::Volume, uses(FileUse::Volume), volumeExtensions, isVolume},
+    {FileKindId::SensorGrid, "sensor-grid", "sensor-grid result", FileUse::Measurement, uses(FileUse::Measurement),
+     sensorResultExtensions, isSensorGrid},
     {FileKindId::PointCloud, "points", "point cloud", FileUse::Measurement, uses(FileUse::Measurement), pointCloudExtensionList,
      isPointCloud},
     {FileKindId::PlyMesh, "mesh", "PLY mesh", FileUse::BuildingModel, uses(FileUse::BuildingModel, FileUse::Measurement),
@@ -161,7 +166,7 @@ std::string describeReadableFiles() {
         return out;
     };
     return "volumes: " + join(volumeExtensions()) + "; point clouds: " + join(pointCloudExtensionList()) +
-           "; georadar: survey .json, .dzt, gprMax .out/.h5; building models: whatever Assimp reads, e.g. .ifc .obj .gltf";
+           "; sensor grids: .res .ill .da .csv with <stem>.pts; georadar: survey .json, .dzt, gprMax .out/.h5; building models: whatever Assimp reads, e.g. .ifc .obj .gltf";
 }
 
 }  // namespace bauvox::importers

@@ -7,6 +7,7 @@
 #include "bauvox/importers/FileKind.hpp"
 #include "bauvox/importers/GprMaxFile.hpp"
 #include "bauvox/importers/GprSurvey.hpp"
+#include "bauvox/importers/SensorGrid.hpp"
 #include "bauvox/importers/VolumeWriter.hpp"
 
 namespace bauvox::importers {
@@ -102,6 +103,7 @@ MeasurementImport importMeasurement(const fs::path& file, const MeasurementImpor
         case FileKindId::GprSurvey: return fromSurvey(readGprSurvey(file), options.progress);
         case FileKindId::GprMax: return fromSurvey(singleLineSurvey(file, true, options), options.progress);
         case FileKindId::Dzt: return fromSurvey(singleLineSurvey(file, false, options), options.progress);
+        case FileKindId::SensorGrid: return importSensorGrid(file, options);
         case FileKindId::PointCloud:
         case FileKindId::PlyMesh: return fromPointCloud(file, options);
         case FileKindId::Volume:
@@ -109,7 +111,7 @@ MeasurementImport importMeasurement(const fs::path& file, const MeasurementImpor
     }
     std::string accepted;
     for (const std::string& ext : extensionsFor(FileUse::Measurement)) accepted += (accepted.empty() ? "" : " ") + ext;
-    throw FileError(file, "is a " + std::string(kind.label) + ", not a measurement (point clouds and georadar: " + accepted + ")");
+    throw FileError(file, "is a " + std::string(kind.label) + ", not a measurement (point clouds, sensor grids and georadar: " + accepted + ")");
 }
 
 MeasurementImport importMeasurementToVolumeFile(const fs::path& file, const VolumeFileTarget& target,

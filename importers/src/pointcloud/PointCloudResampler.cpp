@@ -7,6 +7,7 @@
 #include <exception>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <thread>
 #include <vector>
 
@@ -64,6 +65,44 @@ Dims3 gridDims(const glm::dvec3& extent, double voxel) {
     return dims;
 }
 
+/// A grid over points that lie in a plane (a work plane of sensors) has one sample along that axis:
+/// a box of zero thickness, which the ray caster never enters. Each such axis gets two identical
+/// layers, half a voxel either side of the plane, so the slab is one voxel thick, centred on the
+/// plane, and every sample inside it reads the plane's value.
+std::shared_ptr<Volume> thickenFlatAxes(std::shared_ptr<Volume> volume, const glm::dvec3& extent, double voxel) {
+    const Dims3 dims = volume->dims();
+    Dims3 thick = dims;
+    glm::dvec3 origin = volume->origin();
+    bool flat = false;
+    for (std::size_t a = 0; a < 3; ++a) {
+        if (dims[a] == 1 && extent[static_cast<int>(a)] <= 1e-9 * voxel) {
+            thick[a] = 2;
+            origin[static_cast<int>(a)] -= 0.5 * voxel;
+            flat = true;
+        }
+    }
+    if (!flat) return volume;
+    const std::size_t steps = volume->timeStepCount();
+    checkAllocation(checkedByteCount(thick, ScalarType::Float32, steps), "slab of the resampled plane");
+    auto slab = std::make_shared<Volume>(thick, ScalarType::Float32, steps);
+    slab->setSpacing(volume->spacing());
+    slab->setOrigin(origin);
+    slab->setName(volume->name());
+    for (std::size_t s = 0; s < steps; ++s) {
+        const auto from = volume->values<float>(s);
+        const auto to = slab->mutableValues<float>(s);
+        for (std::uint64_t z = 0; z < thick[2]; ++z) {
+            for (std::uint64_t y = 0; y < thick[1]; ++y) {
+                for (std::uint64_t x = 0; x < thick[0]; ++x) {
+                    to[slab->linearIndex(x, y, z)] = from[volume->linearIndex(std::min(x, dims[0] - 1), std::min(y, dims[1] - 1),
+                                                                              std::min(z, dims[2] - 1))];
+                }
+            }
+        }
+    }
+    return slab;
+}
+
 }  // namespace
 
 std::string_view resampleKernelName(ResampleKernel kernel) noexcept {
@@ -76,22 +115,17 @@ std::optional<ResampleKernel> resampleKernelFromName(std::string_view name) noex
     return std::nullopt;
 }
 
-ResampleResult resamplePointCloud(const PointCloud& cloud, const ResampleOptions& options) {
+namespace {
+
+/// The resampler proper. @p stepValues: point-major, @p steps values per point (one neighbour
+/// search per voxel serves every step); nullptr: the density of points (one step).
+template <class T>
+ResampleResult resampleSteps(const PointCloud& cloud, const T* stepValues, std::size_t steps, std::string fieldName,
+                             const ResampleOptions& options) {
     if (cloud.empty()) throw Error("the point cloud is empty: nothing to resample");
+    if (steps == 0) throw Error("no values to resample");
     ResampleResult result;
-    const PointField* field = nullptr;
-    if (options.field.empty()) {
-        if (!cloud.fields().empty()) field = &cloud.fields().front();
-    } else if (options.field != kDensityField) {
-        field = cloud.field(options.field);
-        if (!field) {
-            std::string names;
-            for (const PointField& f : cloud.fields()) names += (names.empty() ? "" : ", ") + escapeForMessage(f.name);
-            throw Error("the point cloud has no field " + quoteForMessage(options.field) + " (it has: " +
-                        (names.empty() ? std::string("no fields") : names) + "; or use \"density\")");
-        }
-    }
-    result.field = field ? field->name : std::string(kDensityField);
+    result.field = std::move(fieldName);
     for (double v : {options.voxelSize, options.radius, options.gaussianSigma}) {
         if (!(v >= 0.0) || !std::isfinite(v)) throw Error("voxel size, radius and sigma must be finite and not negative");
     }
@@ -117,12 +151,15 @@ ResampleResult resamplePointCloud(const PointCloud& cloud, const ResampleOptions
     if (voxel == 0.0) {
         if (!(result.medianSpacing > 0.0)) throw Error("all points coincide: give a voxel size");
         voxel = result.medianSpacing;
-        // Widen until the grid fits the cap (each step by the cube root of the excess).
+        // Widen until the grid fits the cap, and all its steps the memory cap (each widening by
+        // the cube root of the excess).
+        const double cap = std::min(static_cast<double>(options.maxAutoVoxels),
+                                    static_cast<double>(volumeMemoryLimit()) / (sizeof(float) * static_cast<double>(steps)));
         for (int i = 0; i < 64; ++i) {
             const Dims3 d = gridDims(extent, voxel);
             const double count = static_cast<double>(d[0]) * static_cast<double>(d[1]) * static_cast<double>(d[2]);
-            if (count <= static_cast<double>(options.maxAutoVoxels)) break;
-            voxel *= std::max(1.01, std::cbrt(count / static_cast<double>(options.maxAutoVoxels)));
+            if (count <= cap) break;
+            voxel *= std::max(1.01, std::cbrt(count / std::max(cap, 1.0)));
         }
     }
     double radius = options.radius;
@@ -133,11 +170,13 @@ ResampleResult resamplePointCloud(const PointCloud& cloud, const ResampleOptions
     result.radius = radius;
 
     const Dims3 dims = gridDims(extent, voxel);
-    auto volume = std::make_shared<Volume>(dims, ScalarType::Float32);
+    checkAllocation(checkedByteCount(dims, ScalarType::Float32, steps), "resampled volume of " + std::to_string(steps) + " step(s)");
+    auto volume = std::make_shared<Volume>(dims, ScalarType::Float32, steps);
     volume->setSpacing(glm::dvec3(voxel));
     volume->setOrigin(origin);
     volume->setName(result.field);
-    const auto values = volume->mutableValues<float>();
+    std::vector<std::span<float>> stepOut;
+    for (std::size_t s = 0; s < steps; ++s) stepOut.push_back(volume->mutableValues<float>(s));
 
     // Coarse occupancy, cells of one radius: a voxel can only have a point within the radius if
     // its cell or one of the 26 around it holds a point, so empty space costs no kd-tree query.
@@ -169,7 +208,6 @@ ResampleResult resamplePointCloud(const PointCloud& cloud, const ResampleOptions
         return false;
     };
 
-    const std::vector<double>* fieldValues = field ? &field->values : nullptr;
     const double sphere = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
     const auto radiusF = static_cast<float>(radius);
     const double exactDistance = 1e-9 * radius;
@@ -183,6 +221,7 @@ ResampleResult resamplePointCloud(const PointCloud& cloud, const ResampleOptions
     const auto work = [&] {
         std::vector<int> index;
         std::vector<float> squared;
+        std::vector<double> sums(steps);
         std::uint64_t localFilled = 0;
         try {
             for (;;) {
@@ -192,40 +231,56 @@ ResampleResult resamplePointCloud(const PointCloud& cloud, const ResampleOptions
                     for (std::uint64_t x = 0; x < dims[0]; ++x) {
                         const double px = static_cast<double>(x) * voxel, py = static_cast<double>(y) * voxel,
                                      pz = static_cast<double>(z) * voxel;
-                        float out = empty;
-                        if (nearOccupied(px, py, pz)) {
-                            const pcl::PointXYZ query(static_cast<float>(px), static_cast<float>(py), static_cast<float>(pz));
-                            const int found = tree.radiusSearch(query, radiusF, index, squared);
-                            if (found > 0) {
-                                if (!fieldValues) {
-                                    out = static_cast<float>(found / sphere);
-                                } else {
-                                    double weightSum = 0.0, valueSum = 0.0;
-                                    bool exact = false;
-                                    for (int k = 0; k < found && !exact; ++k) {
-                                        const double d2 = squared[static_cast<std::size_t>(k)];
-                                        const double v = (*fieldValues)[static_cast<std::size_t>(index[static_cast<std::size_t>(k)])];
-                                        double w;
-                                        if (options.kernel == ResampleKernel::Shepard) {
-                                            const double d = std::sqrt(d2);
-                                            if (d <= exactDistance) {
-                                                out = static_cast<float>(v);
-                                                exact = true;
-                                                break;
-                                            }
-                                            w = std::pow(d, -options.shepardPower);
-                                        } else {
-                                            w = std::exp(-d2 * inverseTwoSigmaSquared);
-                                        }
-                                        weightSum += w;
-                                        valueSum += w * v;
-                                    }
-                                    if (!exact) out = weightSum > 0.0 ? static_cast<float>(valueSum / weightSum) : empty;
-                                }
-                            }
+                        const std::size_t at = volume->linearIndex(x, y, z);
+                        const auto fill = [&](float value) {
+                            for (std::size_t s = 0; s < steps; ++s) stepOut[s][at] = value;
+                        };
+                        const int found = nearOccupied(px, py, pz)
+                                              ? tree.radiusSearch(pcl::PointXYZ(static_cast<float>(px), static_cast<float>(py),
+                                                                                static_cast<float>(pz)),
+                                                                  radiusF, index, squared)
+                                              : 0;
+                        if (found <= 0) {
+                            fill(empty);
+                            continue;
                         }
-                        if (out == out) ++localFilled;
-                        values[volume->linearIndex(x, y, z)] = out;
+                        if (!stepValues) {
+                            fill(static_cast<float>(found / sphere));
+                            ++localFilled;
+                            continue;
+                        }
+                        // A point at the sample position gives its values exactly (Shepard).
+                        std::ptrdiff_t exactPoint = -1;
+                        std::fill(sums.begin(), sums.end(), 0.0);
+                        double weightSum = 0.0;
+                        for (int k = 0; k < found; ++k) {
+                            const double d2 = squared[static_cast<std::size_t>(k)];
+                            const auto point = static_cast<std::size_t>(index[static_cast<std::size_t>(k)]);
+                            double w;
+                            if (options.kernel == ResampleKernel::Shepard) {
+                                const double d = std::sqrt(d2);
+                                if (d <= exactDistance) {
+                                    exactPoint = static_cast<std::ptrdiff_t>(point);
+                                    break;
+                                }
+                                w = std::pow(d, -options.shepardPower);
+                            } else {
+                                w = std::exp(-d2 * inverseTwoSigmaSquared);
+                            }
+                            weightSum += w;
+                            const T* v = stepValues + point * steps;
+                            for (std::size_t s = 0; s < steps; ++s) sums[s] += w * static_cast<double>(v[s]);
+                        }
+                        if (exactPoint >= 0) {
+                            const T* v = stepValues + static_cast<std::size_t>(exactPoint) * steps;
+                            for (std::size_t s = 0; s < steps; ++s) stepOut[s][at] = static_cast<float>(v[s]);
+                            ++localFilled;
+                        } else if (weightSum > 0.0) {
+                            for (std::size_t s = 0; s < steps; ++s) stepOut[s][at] = static_cast<float>(sums[s] / weightSum);
+                            ++localFilled;
+                        } else {
+                            fill(empty);
+                        }
                     }
                 }
                 slicesDone.fetch_add(1);
@@ -258,8 +313,38 @@ ResampleResult resamplePointCloud(const PointCloud& cloud, const ResampleOptions
 
     result.filledVoxels = filled.load();
     result.coverage = static_cast<double>(result.filledVoxels) / static_cast<double>(volume->voxelCount());
-    result.volume = std::move(volume);
+    result.volume = thickenFlatAxes(std::move(volume), extent, voxel);
+    result.filledVoxels = static_cast<std::uint64_t>(std::llround(result.coverage * static_cast<double>(result.volume->voxelCount())));
     return result;
+}
+
+}  // namespace
+
+ResampleResult resamplePointCloud(const PointCloud& cloud, const ResampleOptions& options) {
+    if (cloud.empty()) throw Error("the point cloud is empty: nothing to resample");
+    const PointField* field = nullptr;
+    if (options.field.empty()) {
+        if (!cloud.fields().empty()) field = &cloud.fields().front();
+    } else if (options.field != kDensityField) {
+        field = cloud.field(options.field);
+        if (!field) {
+            std::string names;
+            for (const PointField& f : cloud.fields()) names += (names.empty() ? "" : ", ") + escapeForMessage(f.name);
+            throw Error("the point cloud has no field " + quoteForMessage(options.field) + " (it has: " +
+                        (names.empty() ? std::string("no fields") : names) + "; or use \"density\")");
+        }
+    }
+    return resampleSteps<double>(cloud, field ? field->values.data() : nullptr, 1,
+                                 field ? field->name : std::string(kDensityField), options);
+}
+
+ResampleResult resamplePointSteps(const PointCloud& cloud, std::span<const float> values, std::size_t steps,
+                                  std::string name, const ResampleOptions& options) {
+    if (steps == 0 || values.size() / steps != cloud.size() || values.size() % steps != 0) {
+        throw Error("resamplePointSteps: " + std::to_string(values.size()) + " values are not " + std::to_string(steps) +
+                    " step(s) of " + std::to_string(cloud.size()) + " points");
+    }
+    return resampleSteps<float>(cloud, values.data(), steps, std::move(name), options);
 }
 
 }  // namespace bauvox::importers

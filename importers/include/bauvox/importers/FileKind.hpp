@@ -30,6 +30,8 @@ enum class FileKindId {
     Dzt,
     /// A volume file one of volumeImporters() reads.
     Volume,
+    /// A sensor-grid result (.res .ill .da .csv) with its sensor points file (SensorGrid.hpp).
+    SensorGrid,
     /// A point cloud (PointCloudReader.hpp): PCD, LAS, text, and PLY without faces.
     PointCloud,
     /// A PLY file with faces: a building model whose vertices can also be resampled as points.

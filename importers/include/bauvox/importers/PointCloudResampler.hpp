@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -77,5 +78,14 @@ struct ResampleResult {
 /// @throws Error for an empty cloud, an unknown field, non-positive sizes, or coincident points
 ///         when a size must be derived; LimitError when the grid is too large; Cancelled.
 ResampleResult resamplePointCloud(const PointCloud& cloud, const ResampleOptions& options);
+
+/// resamplePointCloud for @p steps values per point (time steps, hours of a year): @p values is
+/// point-major (point i's step s at i * steps + s), the volume has one time step per column, all
+/// on one grid from one kd-tree and one neighbour search per voxel (options.field is ignored; the
+/// volume is called @p name). An automatic voxel size is also widened until every step fits the
+/// memory cap.
+/// @throws as resamplePointCloud; Error when values.size() != cloud.size() x steps.
+ResampleResult resamplePointSteps(const PointCloud& cloud, std::span<const float> values, std::size_t steps,
+                                  std::string name, const ResampleOptions& options);
 
 }  // namespace bauvox::importers
