@@ -62,7 +62,7 @@ bauvox_add_test(NAME importers_tests LABELS importers
     # The fixtures are written through the libraries' own APIs (HDF5, OpenVDB, zlib).
     LIBS bauvox::importers bauvox::samples hdf5::hdf5 OpenVDB::openvdb ZLIB::ZLIB)
 
-# Measurements: point clouds, georadar, the scene's control points, and the bad-input harness.
+# Measurements: point clouds, sensor grids, georadar, the scene's control points, and the bad-input harness.
 # HDF5 directly, to write malformed gprMax files.
 bauvox_add_test(NAME measurement_tests LABELS importers
     SOURCES
@@ -74,6 +74,7 @@ bauvox_add_test(NAME measurement_tests LABELS importers
         importers/PointCloudReaderTest.cpp
         importers/PointCloudResamplerTest.cpp
         importers/SceneRegistrationTest.cpp
+        importers/SensorGridTest.cpp
     LIBS bauvox::importers bauvox::registration hdf5::hdf5)
 
 # Unstructured meshes (closed-form resampling, VTK and OpenFOAM readers).

@@ -103,11 +103,16 @@ TEST(PointCloudResampler, LeavesFarVoxelsEmptyAndReportsCoverage) {
     options.radius = 0.03;
     const ResampleResult r = resamplePointCloud(cloud, options);
     const Volume& v = *r.volume;
-    ASSERT_EQ(v.dims(), (Dims3{56, 6, 1}));
+    // The points lie in the plane z = 0: a slab of two identical layers half a voxel either side.
+    ASSERT_EQ(v.dims(), (Dims3{56, 6, 2}));
+    EXPECT_DOUBLE_EQ(v.origin().z, -0.01);
     std::uint64_t filled = 0;
     for (std::uint64_t x = 0; x < v.dims()[0]; ++x) {
         for (std::uint64_t y = 0; y < v.dims()[1]; ++y) {
             const double value = v.valueAt(x, y, 0);
+            const double other = v.valueAt(x, y, 1);
+            EXPECT_TRUE(value == other || (std::isnan(value) && std::isnan(other))) << "layers differ at " << x << " " << y;
+            if (!std::isnan(other)) ++filled;
             const double px = 0.02 * static_cast<double>(x);
             if (px > 0.1 + 0.03 + 1e-9 && px < 1.0 - 0.03 - 1e-9) {
                 EXPECT_TRUE(std::isnan(value)) << "voxel " << x << " lies beyond the radius of every point";

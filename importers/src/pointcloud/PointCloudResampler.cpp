@@ -313,8 +313,9 @@ ResampleResult resampleSteps(const PointCloud& cloud, const T* stepValues, std::
 
     result.filledVoxels = filled.load();
     result.coverage = static_cast<double>(result.filledVoxels) / static_cast<double>(volume->voxelCount());
+    const std::uint64_t planeVoxels = volume->voxelCount();
     result.volume = thickenFlatAxes(std::move(volume), extent, voxel);
-    result.filledVoxels = static_cast<std::uint64_t>(std::llround(result.coverage * static_cast<double>(result.volume->voxelCount())));
+    result.filledVoxels *= result.volume->voxelCount() / planeVoxels;  // every layer of a slab is the plane
     return result;
 }
 

@@ -213,10 +213,14 @@ SensorGrid readSensorGrid(const fs::path& resultFile) {
         splitRow(line, delimiter, fields);
         if (grid.columns == 0) {
             grid.columns = fields.size();
-            const std::uint64_t count = checkedMultiply(sensors, grid.columns, "sensors x columns");
-            checkAllocation(checkedMultiply(count, sizeof(float), "sensor values"),
-                            "values of " + std::to_string(sensors) + " sensors x " + std::to_string(grid.columns) + " columns");
-            grid.values.reserve(static_cast<std::size_t>(count));
+            try {
+                const std::uint64_t count = checkedMultiply(sensors, grid.columns, "sensors x columns");
+                checkAllocation(checkedMultiply(count, sizeof(float), "sensor values"),
+                                "values of " + std::to_string(sensors) + " sensors x " + std::to_string(grid.columns) + " columns");
+                grid.values.reserve(static_cast<std::size_t>(count));
+            } catch (const LimitError& e) {
+                throw LimitError(resultFile.string() + ": " + e.what());  // which file asked for it
+            }
         }
         if (fields.size() != grid.columns) {
             throw FileError(resultFile, "line " + std::to_string(lines.lineNumber()) + ": has " + std::to_string(fields.size()) +
