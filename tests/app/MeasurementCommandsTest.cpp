@@ -106,3 +106,34 @@ TEST(MeasurementCommands, ImportsAGeoradarProfileAndExplainsBadInput) {
     EXPECT_EQ(help.exitCode, 0);
     EXPECT_NE(help.out.find("leave-one-out"), std::string::npos);
 }
+
+TEST(MeasurementCommands, InfoAndImportOfASensorGrid) {
+    test::TempDir dir;
+    std::string pts, res;
+    for (int j = 0; j < 4; ++j) {
+        for (int i = 0; i < 5; ++i) {
+            pts += std::to_string(0.5 * i) + " " + std::to_string(0.5 * j) + " 0.8 0 0 1\n";
+            res += std::to_string(i + 10 * j) + "\t" + std::to_string(100 + i) + "\n";
+        }
+    }
+    test::writeFile(dir / "room.pts", pts);
+    const fs::path result = test::writeFile(dir / "room.ill", res);
+    const auto info = test::runBauvox({"info", result.string(), "--json"});
+    ASSERT_EQ(info.exitCode, 0) << info.err;
+    EXPECT_NE(info.out.find("\"kind\":\"sensor-grid\",\"format\":\"ill\""), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("\"sensors\":20,\"columns\":2,\"timesteps\":2"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("\"planar\":true,\"plane_axis\":\"z\""), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("\"range\":[0.0,104.0]"), std::string::npos) << info.out;
+
+    const auto import = test::runBauvox({"import", result.string(), "-o", (dir / "room.vdb").string()});
+    ASSERT_EQ(import.exitCode, 0) << import.err;
+    const auto volume = test::runBauvox({"info", (dir / "room.vdb").string(), "--json"});
+    EXPECT_NE(volume.out.find("\"dims\":[5,4,2]"), std::string::npos) << volume.out;
+    EXPECT_NE(volume.out.find("\"timesteps\":2"), std::string::npos) << volume.out;
+
+    test::writeFile(dir / "room.pts", pts + "3 3 0.8 0 0 1\n");
+    const auto mismatch = test::runBauvox({"info", result.string()});
+    EXPECT_EQ(mismatch.exitCode, 1);
+    EXPECT_NE(mismatch.err.find("bauvox: error: " + result.string() + ": has 20 result rows, but "), std::string::npos) << mismatch.err;
+    EXPECT_NE(mismatch.err.find("has 21 sensors"), std::string::npos) << mismatch.err;
+}

@@ -16,6 +16,7 @@
 #include "bauvox/importers/GprMaxFile.hpp"
 #include "bauvox/importers/GprSurvey.hpp"
 #include "bauvox/importers/PointCloudReader.hpp"
+#include "bauvox/importers/SensorGrid.hpp"
 #include "bauvox/registration/ControlPointReader.hpp"
 
 using namespace bauvox;
@@ -102,6 +103,17 @@ TEST_F(MeasurementFuzz, PointCloudReadersSurviveTruncationAndCorruption) {
          "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
          "property list uchar int idx\nend_header\n" + std::string(3 * 13 + 8, '\x01'),
          readCloud, 20, 300);
+}
+
+TEST_F(MeasurementFuzz, SensorGridReaderSurvivesTruncationAndCorruption) {
+    // Both files of the pair, each mutated while the other stays intact, imported all the way.
+    const std::string pts = "0 0 0.8 0 0 1\n0.5 0 0.8 0 0 1\n0 0.5 0.8 0 0 1\n0.5 0.5 0.8 0 0 1\n";
+    const std::string ill = "#?RADIANCE\nNCOMP=1\nFORMAT=ascii\n\n1\t2\t3\n4\t5\t6\n7\t8\t9\n10\t11\t12\n";
+    const auto importGrid = [](const fs::path& f) { importers::importSensorGrid(f, {}); };
+    test::writeFile(dir / "room.pts", pts);
+    EXPECT_GT(fuzz(dir, "room.ill", ill, importGrid, 20, 150).refused, 0);
+    test::writeFile(dir / "grid.ill", ill);
+    EXPECT_GT(fuzz(dir, "grid.pts", pts, [&](const fs::path&) { importGrid(dir / "grid.ill"); }, 20, 150).refused, 0);
 }
 
 TEST_F(MeasurementFuzz, GeoradarReadersSurviveTruncationAndCorruption) {

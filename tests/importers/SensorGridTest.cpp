@@ -230,7 +230,7 @@ TEST(SensorGrid, BadInputNamesTheFileAndWhatIsWrong) {
     writeFile(res, "1\n2\nnan\n");
     expectFileError(read, res, "line 3, column 1: the value is NaN");
     writeFile(res, "1 2\n3 4\n5\n");
-    expectFileError(read, res, "line 3: has 1 values, the rows before have 2");
+    expectFileError(read, res, "line 3: has 1 values, expected 2 as in the first row");
     writeFile(res, "");
     expectFileError(read, res, "file is empty");
     writeFile(res, "# only a comment\n\n");

@@ -168,15 +168,23 @@ fs::path findSensorPoints(const fs::path& resultFile) {
     return {};
 }
 
+namespace {
+
+[[noreturn]] void throwNoPoints(const fs::path& file) {
+    std::string tried;
+    for (const fs::path& candidate : sensorPointsCandidates(file)) tried += (tried.empty() ? "" : ", ") + candidate.string();
+    throw FileError(file, "a sensor-grid result needs its sensor points file; none of these exists: " + tried);
+}
+
+}  // namespace
+
 bool isSensorResult(const fs::path& file) {
     const std::string ext = extensionOf(file);
     const auto known = sensorResultExtensions();
     if (std::find(known.begin(), known.end(), ext) == known.end()) return false;
     if (!findSensorPoints(file).empty()) return true;
     if (ext == ".csv") return false;  // a point cloud as text
-    std::string tried;
-    for (const fs::path& candidate : sensorPointsCandidates(file)) tried += (tried.empty() ? "" : ", ") + candidate.string();
-    throw FileError(file, "a sensor-grid result needs its sensor points file; none of these exists: " + tried);
+    throwNoPoints(file);
 }
 
 SensorGrid readSensorGrid(const fs::path& resultFile) {
@@ -184,10 +192,7 @@ SensorGrid readSensorGrid(const fs::path& resultFile) {
     grid.resultFile = resultFile;
     grid.format = extensionOf(resultFile).substr(1);
     grid.pointsFile = findSensorPoints(resultFile);
-    if (grid.pointsFile.empty()) {
-        isSensorResult(resultFile);  // throws the message that lists what was tried (or returns for .csv)
-        throw FileError(resultFile, "no sensor points file " + (resultFile.stem().string() + ".pts") + " beside it");
-    }
+    if (grid.pointsFile.empty()) throwNoPoints(resultFile);
     Points points = readPoints(grid.pointsFile);
     const std::size_t sensors = points.positions.size();
 
@@ -224,7 +229,7 @@ SensorGrid readSensorGrid(const fs::path& resultFile) {
         }
         if (fields.size() != grid.columns) {
             throw FileError(resultFile, "line " + std::to_string(lines.lineNumber()) + ": has " + std::to_string(fields.size()) +
-                                            " values, the rows before have " + std::to_string(grid.columns));
+                                            " values, expected " + std::to_string(grid.columns) + " as in the first row");
         }
         ++rows;
         if (rows > sensors) continue;  // counted for the message below, not stored
