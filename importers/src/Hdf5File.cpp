@@ -567,6 +567,9 @@ void writeHdf5(const fs::path& file, std::span<const Volume* const> volumes, con
     }
     writePathAtomically(file, [&](const fs::path& temporary) {
         const Hid fapl = noLockingAccess(file);
+        // HDF5 1.8 object headers keep large attributes in dense storage: the times of an annual
+        // series (8760 doubles) exceed the 64 KiB that the 1.0 format allows.
+        check(file, H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "set the file format version");
         const Hid out = checked(file, H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
                                 "create the file");
         const Hid root = checked(file, H5Gopen2(out.get(), "/", H5P_DEFAULT), H5Gclose, "open the root group");

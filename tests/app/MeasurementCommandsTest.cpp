@@ -137,3 +137,21 @@ TEST(MeasurementCommands, InfoAndImportOfASensorGrid) {
     EXPECT_NE(mismatch.err.find("bauvox: error: " + result.string() + ": has 20 result rows, but "), std::string::npos) << mismatch.err;
     EXPECT_NE(mismatch.err.find("has 21 sensors"), std::string::npos) << mismatch.err;
 }
+
+TEST(MeasurementCommands, AnAnnualSensorGridKeepsItsHoursInAnH5File) {
+    // 8760 times are more than the 64 KiB an HDF5 1.0 attribute may hold.
+    test::TempDir dir;
+    test::writeFile(dir / "year.pts", "0 0 0.8 0 0 1\n1 0 0.8 0 0 1\n0 1 0.8 0 0 1\n1 1 0.8 0 0 1\n");
+    std::string row;
+    for (int h = 0; h < 8760; ++h) {
+        if (h) row += ' ';
+        row += std::to_string(h % 24);
+    }
+    const fs::path ill = test::writeFile(dir / "year.ill", row + "\n" + row + "\n" + row + "\n" + row + "\n");
+    const auto import = test::runBauvox({"import", ill.string(), "-o", (dir / "year.h5").string()});
+    ASSERT_EQ(import.exitCode, 0) << import.err;
+    const auto info = test::runBauvox({"info", (dir / "year.h5").string(), "--json"});
+    ASSERT_EQ(info.exitCode, 0) << info.err;
+    EXPECT_NE(info.out.find("\"timesteps\":8760,\"times\":[1800.0,5400.0,"), std::string::npos) << info.out.substr(0, 400);
+    EXPECT_NE(info.out.find("31534200.0]"), std::string::npos);  // (8759 + 0.5) x 3600 s
+}
