@@ -27,6 +27,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// What an attribute may hold in HDF5's earliest object-header format (64 KiB, less its header).
+constexpr std::size_t kCompactAttributeBytes = 60000;
+
+
 constexpr int kMaxDepth = 64;
 constexpr std::size_t kMaxObjects = 100000;
 constexpr std::size_t kShownNumbers = 16;
@@ -568,8 +572,14 @@ void writeHdf5(const fs::path& file, std::span<const Volume* const> volumes, con
     writePathAtomically(file, [&](const fs::path& temporary) {
         const Hid fapl = noLockingAccess(file);
         // HDF5 1.8 object headers keep large attributes in dense storage: the times of an annual
-        // series (8760 doubles) exceed the 64 KiB that the 1.0 format allows.
-        check(file, H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "set the file format version");
+        // series (8760 doubles) exceed the 64 KiB that the 1.0 format allows. Only then: the
+        // earliest format stays the default, which every HDF5 reader opens.
+        const bool largeAttributes = std::any_of(volumes.begin(), volumes.end(), [](const Volume* v) {
+            return v->times().size() * sizeof(double) > kCompactAttributeBytes;
+        });
+        if (largeAttributes) {
+            check(file, H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "set the file format version");
+        }
         const Hid out = checked(file, H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
                                 "create the file");
         const Hid root = checked(file, H5Gopen2(out.get(), "/", H5P_DEFAULT), H5Gclose, "open the root group");

@@ -296,6 +296,7 @@ std::string libraryFor(const fs::path& file) {
         case FileKindId::GprMax: return "the HDF5 library";
         case FileKindId::GprSurvey: return "bauvox's georadar readers (HDF5 for gprMax lines)";
         case FileKindId::Dzt: return "bauvox's DZT reader";
+        case FileKindId::SensorGrid: return "bauvox's sensor-grid reader";
         case FileKindId::PointCloud: return "bauvox's point cloud reader";
         case FileKindId::PlyMesh:
         case FileKindId::BuildingModel: return isIfcFile(file) ? "the IFC++ library" : "the Assimp library";
