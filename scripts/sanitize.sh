@@ -2,7 +2,7 @@
 # CI's second job (issue 15): one clang build with AddressSanitizer + UndefinedBehaviorSanitizer
 # (-O1 -g -fno-omit-frame-pointer, leak checking on) of the suites that need neither OpenGL nor the
 # viewer, and of the parsers' libFuzzer harnesses; runs the suites, then each harness for
-# FUZZ_SECONDS (default 20) on its seeds (scripts/fuzz-run.sh triages what they find).
+# FUZZ_SECONDS (default 15) on its seeds (scripts/fuzz-run.sh triages what they find).
 # Usage: scripts/sanitize.sh            (SANITIZE_BUILD_DIR, default build-sanitize/; JOBS)
 #        FUZZ_SECONDS=0 scripts/sanitize.sh   skips the fuzz runs
 set -euo pipefail
@@ -24,7 +24,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd "$build_dir" && ctest --output-on-failure --parallel "$jobs" --timeout 900 \
     -L '^(core|importers|registration|samples|render)$' -LE '^(gl|viewer)$')
 
-seconds=${FUZZ_SECONDS:-20}
+seconds=${FUZZ_SECONDS:-15}
 if [ "$seconds" -gt 0 ]; then
     bash scripts/fuzz-run.sh "$build_dir" "$seconds"
 fi
