@@ -63,6 +63,14 @@ for h in "${harnesses[@]}"; do
     for artifact in "$work/artifacts/$h"/*; do
         [ -f "$artifact" ] || continue
         [[ $artifact == *.report ]] && continue  # the triage's own notes
+        case $(basename "$artifact") in
+        crash-* | leak-* | oom-*) ;;
+        *)
+            # timeout-*, slow-unit-*: on a shared 2-core machine a slow input is no reliable sign of
+            # a hang, and its stack names no culprit; listed for a longer run to look at.
+            echo "fuzz: $h: slow input, not triaged: $(basename "$artifact")"
+            continue ;;
+        esac
         [ -f "$artifact.report" ] || "$build_dir/tests/fuzz/fuzz_$h" -timeout=10 -rss_limit_mb=2048 \
             -malloc_limit_mb=1024 "$artifact" > "$artifact.report" 2>&1 || true
         owner=$(first_frame_owner "$artifact.report")

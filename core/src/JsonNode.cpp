@@ -164,6 +164,10 @@ json parseJsonDocument(std::string_view text) {
         // nlohmann's message quotes the bytes it last read ("last read: '...'"), raw.
         throw SceneError("", "invalid JSON at line " + std::to_string(line) + ", column " +
                                  std::to_string(column) + ": " + escapeForMessage(reason, kJsonMessageLimit));
+    } catch (const json::exception& e) {
+        // Not a syntax error but still the document's fault, e.g. out_of_range 406 for a number
+        // beyond a double ("1e400"; found by fuzz_scene_json). It has no position.
+        throw SceneError("", "invalid JSON: " + escapeForMessage(e.what(), kJsonMessageLimit));
     }
 }
 

@@ -258,6 +258,13 @@ TEST(SceneJson, HugeFilesAndNonFilesAreRefusedBeforeReading) {
     }
 }
 
+TEST(SceneJson, NumbersBeyondADoubleAreAnErrorNotACrash) {
+    // nlohmann reports these as out_of_range, not as a parse error (found by fuzz_scene_json).
+    const std::string e = errorOf(R"({"bauvox_scene": 1, "volumes": [], "render": {"step": 1e400}})");
+    EXPECT_EQ(e.rfind("invalid JSON: ", 0), 0u) << e;
+    EXPECT_NE(e.find("1e400"), std::string::npos) << e;
+}
+
 TEST(SceneJson, FileContentInMessagesIsEscaped) {
     // A key with a terminal escape (valid JSON: \u001b), a mode name with a bell, broken UTF-8, invalid JSON
     // whose last-read bytes are control characters: every message is printable, valid UTF-8.

@@ -24,6 +24,12 @@
 #include "bauvox/importers/VolumeReader.hpp"
 #include "bauvox/importers/VolumeWriter.hpp"
 
+#if defined(__has_feature)
+#define BAUVOX_HAS_ADDRESS_SANITIZER __has_feature(address_sanitizer)
+#else
+#define BAUVOX_HAS_ADDRESS_SANITIZER 0
+#endif
+
 using namespace bauvox;
 using namespace bauvox::importers;
 namespace fs = std::filesystem;
@@ -208,6 +214,11 @@ TEST_F(ReaderProcess, OpenVdbTrustingACorruptLengthIsAnError) {
 }
 
 TEST_F(ReaderProcess, RunningOutOfMemoryIsAnError) {
+#if defined(__SANITIZE_ADDRESS__) || BAUVOX_HAS_ADDRESS_SANITIZER
+    // AddressSanitizer's allocator ends the process when the address-space limit refuses it a
+    // mapping, instead of failing the allocation; the limit is checked by the normal build.
+    GTEST_SKIP() << "an address-space limit cannot be tested under AddressSanitizer";
+#endif
     // 512 MiB of voxels by the header, well within the cap; the reader process may use 64 MiB.
     const fs::path file = test::writeFile(folder_ / "big.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1024 1024 512\nencoding: gzip\n\n" +
                                                                     test::compress(std::string(4096, '\0'), true));
