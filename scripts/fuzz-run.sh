@@ -71,8 +71,18 @@ for h in "${harnesses[@]}"; do
             echo "fuzz: $h: slow input, not triaged: $(basename "$artifact")"
             continue ;;
         esac
-        [ -f "$artifact.report" ] || "$build_dir/tests/fuzz/fuzz_$h" -timeout=10 -rss_limit_mb=2048 \
-            -malloc_limit_mb=1024 "$artifact" > "$artifact.report" 2>&1 || true
+        # Re-run the input alone for a report with a stack. Some library faults depend on
+        # uninitialised memory (OpenVDB reads a size from a stream that already failed, e.g. an
+        # allocation of 0x5633f21ddb4c bytes) and need not recur; three tries, then it is listed.
+        for _ in 1 2 3; do
+            grep -q -E 'ERROR: ' "$artifact.report" 2>/dev/null && break
+            "$build_dir/tests/fuzz/fuzz_$h" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
+                "$artifact" > "$artifact.report" 2>&1 || true
+        done
+        if ! grep -q -E 'ERROR: ' "$artifact.report"; then
+            echo "fuzz: $h: did not recur in three re-runs, not triaged: $(basename "$artifact")"
+            continue
+        fi
         owner=$(first_frame_owner "$artifact.report")
         case $owner in
         bauvox | unknown)
