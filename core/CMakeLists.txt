@@ -18,6 +18,7 @@ add_library(bauvox_core STATIC
     src/Scene.cpp
     src/SceneJson.cpp
     src/SizeLimits.cpp
+    src/TextFile.cpp
     src/TimeLine.cpp
     src/TransferFunction.cpp
     src/Volume.cpp

@@ -41,6 +41,7 @@ bauvox_add_test(NAME core_tests LABELS core
         core/SceneRegistrationJsonTest.cpp
         core/SceneSchemaTest.cpp
         core/SizeLimitsTest.cpp
+        core/TextFileTest.cpp
         core/TimeLineTest.cpp
         core/TransferFunctionTest.cpp
         core/VolumeTest.cpp

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
 #include <set>
 #include <sstream>
@@ -13,6 +12,7 @@
 #include "bauvox/core/AtomicFile.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/JsonNode.hpp"
+#include "bauvox/core/TextFile.hpp"
 
 namespace bauvox {
 
@@ -567,26 +567,6 @@ void checkFormatVersion(const Node& version, int supported) {
     }
 }
 
-/// The whole of a text file. @throws FileError ("cannot open <what>", "read error").
-std::string readTextFile(const fs::path& file, const char* what) {
-    std::error_code ec;
-    const auto status = fs::status(file, ec);
-    if (!ec && fs::exists(status) && !fs::is_regular_file(status)) throw FileError(file, std::string("is not a regular file, so not a ") + what);
-    if (!ec && fs::is_regular_file(status)) {
-        const std::uintmax_t size = fs::file_size(file, ec);
-        if (!ec && size > schema::kMaxSceneFileBytes) {
-            throw FileError(file, "is " + std::to_string(size >> 20) + " MiB; a " + what + " is JSON text of a few KiB (at most " +
-                                      std::to_string(schema::kMaxSceneFileBytes >> 20) + " MiB are read)");
-        }
-    }
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw FileError(file, std::string("cannot open ") + what);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw FileError(file, "read error");
-    return text.str();
-}
-
 }  // namespace
 
 Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
@@ -696,7 +676,7 @@ std::string registrationToJson(const LayerRegistration& registration) {
 }
 
 Scene readSceneFile(const fs::path& file) {
-    const std::string text = readTextFile(file, "scene file");
+    const std::string text = readSmallTextFile(file, "scene file");
     try {
         return parseScene(text, fs::absolute(file).parent_path());
     } catch (const SceneError& e) {
@@ -727,7 +707,7 @@ std::string colourTableToJson(const TransferFunction& tf) {
 }
 
 TransferFunction readColourTableFile(const fs::path& file) {
-    const std::string text = readTextFile(file, "colour table");
+    const std::string text = readSmallTextFile(file, "colour table");
     try {
         return parseColourTable(text);
     } catch (const SceneError& e) {

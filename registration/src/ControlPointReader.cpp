@@ -2,9 +2,7 @@
 
 #include <array>
 #include <cstdio>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +12,7 @@
 #include "bauvox/core/JsonNode.hpp"
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SceneJson.hpp"
+#include "bauvox/core/TextFile.hpp"
 
 namespace bauvox::registration {
 
@@ -23,24 +22,6 @@ namespace {
 
 constexpr std::array<std::string_view, 7> kColumns{"name",       "local_x",    "local_y",   "local_z",
                                                    "building_x", "building_y", "building_z"};
-
-/// Control-point files are small; anything far larger is not one.
-constexpr std::uintmax_t kMaxFileBytes = 64u << 20;
-
-std::string readText(const fs::path& file) {
-    std::error_code ec;
-    const auto size = fs::file_size(file, ec);
-    if (ec) throw FileError(file, fs::exists(file) ? "cannot read: " + ec.message() : "no such file");
-    if (size > kMaxFileBytes) {
-        throw FileError(file, "is " + std::to_string(size) + " bytes, too large for a control-point file");
-    }
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw FileError(file, "cannot open");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw FileError(file, "read error");
-    return text.str();
-}
 
 }  // namespace
 
@@ -138,7 +119,7 @@ void writeControlPointsCsv(const fs::path& file, std::span<const ControlPoint> p
 }
 
 ControlPointFile readControlPoints(const fs::path& file) {
-    const std::string text = readText(file);
+    const std::string text = readSmallTextFile(file, "control-point file");
     const std::string_view trimmed = delimited::trimLine(text);
     std::string ext = delimited::lowerCase(file.extension().string());
     ControlPointFile out;

@@ -4,10 +4,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <numbers>
-#include <sstream>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
@@ -17,6 +15,7 @@
 #include "bauvox/core/JsonNode.hpp"
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
+#include "bauvox/core/TextFile.hpp"
 #include "bauvox/importers/DztFile.hpp"
 #include "bauvox/importers/GprMaxFile.hpp"
 
@@ -96,31 +95,13 @@ GprProcessing parseProcessing(const JsonNode& node) {
     return p;
 }
 
-/// Survey and track files are small; anything far larger is not one.
-constexpr std::uintmax_t kMaxTextFileBytes = 64u << 20;
-
-std::string readSmallTextFile(const fs::path& file, const char* what) {
-    std::error_code ec;
-    const auto size = fs::file_size(file, ec);
-    if (ec) throw FileError(file, fs::exists(file) ? "cannot read: " + ec.message() : "no such file");
-    if (size > kMaxTextFileBytes) {
-        throw FileError(file, "is " + std::to_string(size) + " bytes, too large for " + what);
-    }
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw FileError(file, "cannot open");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw FileError(file, "read error");
-    return text.str();
-}
-
 /// The columns of a track file, in kTrackColumns' order (z optional).
 constexpr std::array<std::string_view, 4> kTrackColumns{"distance", "x", "y", "z"};
 
 /// Reads a recorded track: CSV (or ';', tab, blank separated) rows of distance, x, y[, z], with a
 /// header naming those columns or, without one, in that order. Rows are counted as the file's lines.
 std::vector<GprTrackMark> readTrack(const fs::path& file) {
-    const std::string text = readSmallTextFile(file, "a track file");
+    const std::string text = readSmallTextFile(file, "track file");
     std::vector<GprTrackMark> marks;
     std::array<std::size_t, 4> column{0, 1, 2, 3};
     bool haveZ = false;
@@ -473,7 +454,7 @@ std::string_view gprLineSetName(GprLineSet set) noexcept {
 }
 
 GprSurvey readGprSurvey(const fs::path& file) {
-    const std::string text = readSmallTextFile(file, "a survey file");
+    const std::string text = readSmallTextFile(file, "survey file");
     try {
         return parseSurvey(text, fs::absolute(file).parent_path());
     } catch (const SceneError& e) {

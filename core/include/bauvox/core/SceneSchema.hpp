@@ -43,8 +43,6 @@ inline constexpr double kDerived = std::numeric_limits<double>::quiet_NaN();
 /// The shortest step along a ray a scene may ask for: 1 micrometre (voxels of building scans and
 /// simulations are millimetres and up).
 inline constexpr double kSmallestStep = 1e-6;
-/// The largest scene or colour-table file read: they are JSON text of a few KiB.
-inline constexpr std::uintmax_t kMaxSceneFileBytes = std::uintmax_t{64} << 20;
 
 /// Older scenes' step index; read as time.frozen (written as that).
 inline constexpr NumberField kTimeStep{"volumes[i]", "time_step", 0, 0, 1'000'000, false, true, ""};
