@@ -9,19 +9,30 @@
 namespace bauvox {
 
 namespace {
+void extendByPart(Box3& box, const Mesh& mesh, const MeshPart& part) {
+    // 64-bit end: firstIndex + indexCount of an unvalidated part may pass 2^32.
+    const std::uint64_t end = std::uint64_t{part.firstIndex} + part.indexCount;
+    for (std::uint64_t i = part.firstIndex; i < end && i < mesh.indices.size(); ++i) {
+        const std::uint32_t v = mesh.indices[i];
+        if (v < mesh.positions.size()) box.extend(glm::dvec3(mesh.positions[v]));
+    }
+}
+
 Box3 boundsOf(const Mesh& mesh, bool visibleOnly) {
     Box3 box;
     for (const MeshPart& part : mesh.parts) {
         if (visibleOnly && !part.visible) continue;
-        const std::uint32_t end = part.firstIndex + part.indexCount;
-        for (std::uint32_t i = part.firstIndex; i < end && i < mesh.indices.size(); ++i) {
-            const std::uint32_t v = mesh.indices[i];
-            if (v < mesh.positions.size()) box.extend(glm::dvec3(mesh.positions[v]));
-        }
+        extendByPart(box, mesh, part);
     }
     return box;
 }
 }  // namespace
+
+Box3 Mesh::partBounds(std::size_t part) const noexcept {
+    Box3 box;
+    if (part < parts.size()) extendByPart(box, *this, parts[part]);
+    return box;
+}
 
 Box3 Mesh::bounds() const noexcept { return boundsOf(*this, true); }
 

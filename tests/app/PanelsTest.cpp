@@ -256,6 +256,41 @@ TEST_F(PanelsTest, HidingAPartOfTheModelInTheTree) {
     EXPECT_GT(changeBetween(before, after), 1.0) << "the east wall is gone: the view sees through";
 }
 
+TEST_F(PanelsTest, IsolatingFramingAndDescribingAModelPart) {
+    openSample();
+    auto* model = qobject_cast<app::ModelPanel*>(select(ParameterGroup::Model));
+    ASSERT_NE(model, nullptr);
+    const auto& parts = document().mesh()->parts;
+    const auto east = static_cast<std::size_t>(
+        std::find_if(parts.begin(), parts.end(), [](const MeshPart& p) { return p.name == "Wall-East"; }) - parts.begin());
+    ASSERT_LT(east, parts.size());
+    // Selecting the part in the tree shows what the model says about it.
+    for (QTreeWidgetItemIterator it(model->tree()); *it; ++it) {
+        if ((*it)->text(0).startsWith(QStringLiteral("Wall-East"))) model->tree()->setCurrentItem(*it);
+    }
+    EXPECT_TRUE(model->details()->text().contains(QStringLiteral("Name: Wall-East"))) << model->details()->text().toStdString();
+    // Frame: the camera now looks at the wall, from the direction it looked before.
+    const Camera before = view()->currentCamera();
+    ASSERT_TRUE(model->frameParts({east}));
+    ASSERT_TRUE(document().scene().camera.has_value());
+    const Box3 wall = document().mesh()->partBounds(east);
+    EXPECT_LT(glm::length(document().scene().camera->target - wall.center()), 1e-6);
+    EXPECT_GT(glm::dot(glm::normalize(before.target - before.position),
+                       glm::normalize(document().scene().camera->target - document().scene().camera->position)),
+              0.999);
+    // Isolate: every other part is hidden, the wall stays, and one undo brings them back.
+    model->isolate({east});
+    ASSERT_TRUE(document().scene().model.has_value());
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+        bool hidden = false;
+        for (const std::string& pattern : document().scene().model->hiddenParts) hidden = hidden || partMatches(parts[i], pattern);
+        EXPECT_EQ(hidden, i != east) << parts[i].name;
+    }
+    document().undoStack()->undo();
+    EXPECT_TRUE(document().scene().model->hiddenParts.empty());
+    EXPECT_FALSE(model->showLayersOnlyInRoom(east)) << "a wall is not a room";
+}
+
 TEST_F(PanelsTest, TheLightPanelTurnsTheLight) {
     openSample();
     const Image before = viewImage();

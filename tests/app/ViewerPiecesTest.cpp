@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "TestSupport.hpp"
+#include "bauvox/core/MeshBuilder.hpp"
 #include "viewer/ImportDialog.hpp"
 #include "viewer/ValueProbe.hpp"
 #include "viewer/panels/ModelPanel.hpp"
@@ -87,6 +88,50 @@ TEST(HiddenPartPatterns, KeepPatternsThatMatchNoPart) {
     const Mesh m = modelWithClasses();
     const auto patterns = hiddenPartPatterns(m, {false, false, true, false, false}, {"IfcFurniture", "w1"});
     EXPECT_EQ(patterns, (std::vector<std::string>{"IfcFurniture", "IfcWindow"}));
+}
+
+TEST(ModelRooms, ARoomClipsEveryLayerToItsBoundsAndKeepsTheWalls) {
+    MeshBuilder b;
+    b.beginPart("Wall", {1, 1, 1, 1}, "IfcWall");
+    b.addBox({-1, -1, 0}, {0, 5, 3});
+    b.beginPart("R-101", {1, 1, 1, 1}, "IfcSpace");
+    b.addBox({0, 0, 0}, {4, 5, 2.8f});
+    const Mesh m = b.build();
+    EXPECT_FALSE(isRoom(m.parts[0]));
+    ASSERT_TRUE(isRoom(m.parts[1]));
+    const auto box = roomClipBox(m, 1);
+    ASSERT_TRUE(box.has_value());
+    EXPECT_NEAR(box->min.x, 0.0, 1e-6);
+    EXPECT_NEAR(box->max.x, 4.0, 1e-6);
+    EXPECT_NEAR(box->max.z, 2.8, 1e-6);
+    EXPECT_FALSE(box->removeInside) << "keeps only the inside";
+    EXPECT_FALSE(box->clipsModel) << "the walls around the room stay";
+    EXPECT_EQ(box->layers, std::vector<std::string>{"*"});
+    EXPECT_FALSE(roomClipBox(m, 7).has_value());
+}
+
+TEST(ModelDetails, EverythingTheModelSaysAboutAPart) {
+    MeshPart p;
+    p.type = "IfcWallStandardCase";
+    p.predefinedType = "SOLIDWALL";
+    p.name = "Wand-Ext-ERDG-1";
+    p.id = "2XPyKWY018sA1ygZKgQPtU";
+    p.storey = "Erdgeschoss";
+    p.objectType = "Basic Wall:Exterior - 300mm";
+    p.materials = {"Putz", "Ziegel"};
+    p.propertySets = {{"Pset_WallCommon", {{"IsExternal", "true", ""}, {"ThermalTransmittance", "0.24", "W/(m²K)"}}}};
+    p.quantitySets = {{"BaseQuantities", {{"NetVolume", "2.34", "m³"}}}};
+    const QString text = describePart(p);
+    for (const char* line : {"Class: IfcWallStandardCase (SOLIDWALL)", "Name: Wand-Ext-ERDG-1", "GlobalId: 2XPyKWY018sA1ygZKgQPtU",
+                             "Storey: Erdgeschoss", "Type: Basic Wall:Exterior - 300mm", "Materials: Putz, Ziegel", "Pset_WallCommon",
+                             "    IsExternal = true", "    ThermalTransmittance = 0.24 W/(m²K)", "BaseQuantities", "    NetVolume = 2.34 m³"}) {
+        EXPECT_TRUE(text.split(QLatin1Char('\n')).contains(QString::fromUtf8(line))) << line << "\n" << text.toStdString();
+    }
+    EXPECT_FALSE(text.contains(QStringLiteral("Long name"))) << "empty fields are left out";
+    MeshPart obj;
+    obj.name = "person";
+    obj.id = "root/person";
+    EXPECT_EQ(describePart(obj), QStringLiteral("Name: person\nNode: root/person"));
 }
 
 TEST(ImportDialog, KindsAndFiltersComeFromTheImportersClassification) {

@@ -44,6 +44,27 @@ TEST(Mesh, HiddenPartsLeaveTheBounds) {
     EXPECT_NEAR(m.allBounds().max.x, 101.0, 1e-6);
 }
 
+TEST(Mesh, PartBoundsCoverOnlyThatPart) {
+    MeshBuilder b;
+    b.beginPart("near", {1, 1, 1, 1});
+    b.addBox({0, 0, 0}, {1, 1, 1});
+    b.beginPart("far", {1, 1, 1, 1});
+    b.addBox({100, 2, 3}, {101, 4, 6});
+    Mesh m = b.build();
+    m.parts[1].visible = false;  // hidden parts have bounds too: a hidden room is framed and clipped to
+    const Box3 far = m.partBounds(1);
+    EXPECT_NEAR(far.min.x, 100.0, 1e-6);
+    EXPECT_NEAR(far.min.y, 2.0, 1e-6);
+    EXPECT_NEAR(far.max.z, 6.0, 1e-6);
+    EXPECT_NEAR(m.partBounds(0).max.x, 1.0, 1e-6);
+    EXPECT_TRUE(m.partBounds(2).empty()) << "no such part";
+    m.parts[0].indexCount = 0;
+    EXPECT_TRUE(m.partBounds(0).empty()) << "a part without triangles";
+    // A corrupt range (firstIndex + indexCount past 2^32) stops at the index array's end.
+    m.parts[1].indexCount = 0xFFFFFFFFu;
+    EXPECT_NEAR(m.partBounds(1).max.x, 101.0, 1e-6);
+}
+
 TEST(Mesh, ValidateCatchesInconsistentData) {
     MeshBuilder b;
     b.beginPart("p", {1, 1, 1, 1});

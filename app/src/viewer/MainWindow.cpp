@@ -117,6 +117,7 @@ MainWindow::MainWindow(QWidget* parent)
 
     connect(tree_, &SceneTree::groupSelected, panels_, &PanelArea::showGroup);
     if (auto* model = qobject_cast<ModelPanel*>(panels_->panel(ParameterGroup::Model))) {
+        connect(model, &ModelPanel::frameBoxRequested, view_, &RenderView::frameBox);
         connect(model, &ModelPanel::loadModelRequested, this, [this] {
             const QString file = QFileDialog::getOpenFileName(this, tr("Load a building model"), QString(),
                                                               fileFilterFor(ImportRequest::Kind::BuildingModel));

@@ -140,10 +140,14 @@ void RenderView::viewAll() {
 
 bool RenderView::frameLayer(std::size_t index) {
     const auto box = document_.layerBounds(index);
-    if (!box || box->empty()) return false;
+    return box && frameBox(*box);
+}
+
+bool RenderView::frameBox(const Box3& box) {
+    if (box.empty()) return false;
     const Camera current = currentCamera();
     const double aspect = static_cast<double>(std::max(1, width())) / static_cast<double>(std::max(1, height()));
-    const Camera framed = Camera::framing(*box, current.target - current.position, current.fovYDegrees, aspect);
+    const Camera framed = Camera::framing(box, current.target - current.position, current.fovYDegrees, aspect);
     document_.setCamera(navigation::fitClipPlanes(framed, sceneBounds()));
     return true;
 }

@@ -68,6 +68,8 @@ public:
     void viewAll();
     /// Frames layer @p index from the current view direction; false while it is not loaded.
     bool frameLayer(std::size_t index);
+    /// Looks at @p box (building frame) from the current direction; false for an empty box.
+    bool frameBox(const Box3& box);
     /// Looks along axis 0/1/2 (x/y/z); again: from the opposite side.
     void viewAlongAxis(int axis);
 

@@ -11,6 +11,7 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QMenu>
 #include <QPushButton>
 #include <QTreeWidget>
 
@@ -56,6 +57,46 @@ std::vector<std::string> hiddenPartPatterns(const Mesh& mesh, const std::vector<
     return patterns;
 }
 
+bool isRoom(const MeshPart& part) noexcept { return part.type == "IfcSpace"; }
+
+std::optional<ClipBox> roomClipBox(const Mesh& mesh, std::size_t part) {
+    const Box3 bounds = mesh.partBounds(part);
+    if (bounds.empty()) return std::nullopt;
+    ClipBox box;
+    box.min = bounds.min;
+    box.max = bounds.max;
+    box.removeInside = false;
+    box.clipsModel = false;
+    box.layers = {"*"};
+    return box;
+}
+
+QString describePart(const MeshPart& part) {
+    QStringList lines;
+    const auto add = [&](const QString& label, const std::string& value) {
+        if (!value.empty()) lines << label + QStringLiteral(": ") + QString::fromStdString(value);
+    };
+    add(ModelPanel::tr("Class"), part.type + (part.predefinedType.empty() ? std::string() : " (" + part.predefinedType + ")"));
+    add(ModelPanel::tr("Name"), part.name);
+    add(ModelPanel::tr("Long name"), part.longName);
+    add(part.type.empty() ? ModelPanel::tr("Node") : ModelPanel::tr("GlobalId"), part.id);
+    add(ModelPanel::tr("Storey"), part.storey);
+    add(ModelPanel::tr("Type"), part.objectType);
+    std::string materials;
+    for (const std::string& m : part.materials) materials += (materials.empty() ? "" : ", ") + m;
+    add(ModelPanel::tr("Materials"), materials);
+    for (const auto* sets : {&part.propertySets, &part.quantitySets}) {
+        for (const MeshPropertySet& set : *sets) {
+            lines << QString::fromStdString(set.name);
+            for (const MeshProperty& p : set.properties) {
+                lines << QStringLiteral("    ") + QString::fromStdString(p.name) + QStringLiteral(" = ") + QString::fromStdString(p.value) +
+                             (p.unit.empty() ? QString() : QStringLiteral(" ") + QString::fromStdString(p.unit));
+            }
+        }
+    }
+    return lines.join(QLatin1Char('\n'));
+}
+
 ModelPanel::ModelPanel(SceneDocument& document, QWidget* parent) : ScenePanel(document, ParameterGroup::Model, parent) {
     auto* form = new QFormLayout;
     content()->addLayout(form);
@@ -76,7 +117,11 @@ ModelPanel::ModelPanel(SceneDocument& document, QWidget* parent) : ScenePanel(do
     tree_->setHeaderHidden(true);
     tree_->setMinimumHeight(220);
     tree_->setUniformRowHeights(true);
+    tree_->setContextMenuPolicy(Qt::CustomContextMenu);
+    tree_->setSelectionMode(QAbstractItemView::ExtendedSelection);
     content()->addWidget(tree_, 1);
+    connect(tree_, &QTreeWidget::customContextMenuRequested, this, &ModelPanel::showContextMenu);
+    connect(tree_, &QTreeWidget::currentItemChanged, this, [this](QTreeWidgetItem* item) { showDetails(item); });
     connect(tree_, &QTreeWidget::itemChanged, this, [this] {
         if (!updatingTree_) commitTimer_.start();
     });
@@ -96,6 +141,11 @@ ModelPanel::ModelPanel(SceneDocument& document, QWidget* parent) : ScenePanel(do
         });
     });
     summary_ = addNote(QString());
+    details_ = new QLabel(this);
+    details_->setWordWrap(true);
+    details_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    details_->setTextFormat(Qt::PlainText);
+    content()->addWidget(details_);
 
     auto* material = new QGroupBox(tr("Material"), this);
     auto* materialForm = new QFormLayout(material);
@@ -191,10 +241,15 @@ void ModelPanel::rebuildTree() {
             const std::string& detail = byStorey ? part.type : part.storey;
             if (!detail.empty()) text += QStringLiteral("  (") + QString::fromStdString(detail) + QStringLiteral(")");
             item->setText(0, text);
-            item->setToolTip(0, QString::fromStdString(part.id));
-            item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
             item->setData(0, kPartIndexRole, static_cast<int>(i));
-            item->setCheckState(0, Qt::Checked);
+            if (isRoom(part)) {
+                // Rooms are never drawn (they would hide the layers inside); they clip and frame.
+                item->setToolTip(0, tr("%1\nA room: not drawn. Right-click to show layers only in it.").arg(QString::fromStdString(part.id)));
+            } else {
+                item->setToolTip(0, QString::fromStdString(part.id));
+                item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
+                item->setCheckState(0, Qt::Checked);
+            }
         }
         for (auto& [key, group] : groups) group->setText(0, group->text(0) + QStringLiteral("  [%1]").arg(group->childCount()));
     }
@@ -212,6 +267,7 @@ void ModelPanel::updateChecks() {
         for (int c = 0; c < group->childCount(); ++c) {
             QTreeWidgetItem* item = group->child(c);
             const auto& part = mesh->parts[static_cast<std::size_t>(item->data(0, kPartIndexRole).toInt())];
+            if (isRoom(part)) continue;
             bool visible = true;
             if (scene.model) {
                 for (const std::string& p : scene.model->hiddenParts) visible = visible && !partMatches(part, p);
@@ -223,10 +279,13 @@ void ModelPanel::updateChecks() {
     }
     updatingTree_ = false;
     if (mesh) {
-        summary_->setText(tr("%1 of %2 parts shown. Hidden parts neither draw nor end rays; they are saved as "
-                             "\"hidden_parts\" (part ids, or an IFC class when a whole class is hidden).")
-                              .arg(mesh->parts.size() - hiddenCount)
-                              .arg(mesh->parts.size()));
+        const auto rooms = static_cast<std::size_t>(std::count_if(mesh->parts.begin(), mesh->parts.end(), [](const MeshPart& p) { return isRoom(p); }));
+        QString text = tr("%1 of %2 parts shown. Hidden parts neither draw nor end rays; they are saved as "
+                          "\"hidden_parts\" (part ids, or an IFC class when a whole class is hidden).")
+                           .arg(mesh->parts.size() - rooms - hiddenCount)
+                           .arg(mesh->parts.size() - rooms);
+        if (rooms > 0) text += tr(" %n room(s), not drawn: right-click one to show layers only in it.", nullptr, static_cast<int>(rooms));
+        summary_->setText(text);
     } else {
         summary_->setText(QString());
     }
@@ -240,11 +299,99 @@ void ModelPanel::commitChecks() {
         QTreeWidgetItem* group = tree_->topLevelItem(g);
         for (int c = 0; c < group->childCount(); ++c) {
             QTreeWidgetItem* item = group->child(c);
+            if (!(item->flags() & Qt::ItemIsUserCheckable)) continue;  // a room
             hidden[static_cast<std::size_t>(item->data(0, kPartIndexRole).toInt())] = item->checkState(0) != Qt::Checked;
         }
     }
     const auto patterns = hiddenPartPatterns(*mesh, hidden, document_.scene().model->hiddenParts);
     editScene(tr("Show or hide model parts"), [&](Scene& s) { s.model->hiddenParts = patterns; });
+}
+
+std::vector<std::size_t> ModelPanel::partsOf(QTreeWidgetItem* item) const {
+    std::vector<std::size_t> parts;
+    if (!item) return parts;
+    const int index = item->data(0, kPartIndexRole).toInt();
+    if (index >= 0) {
+        parts.push_back(static_cast<std::size_t>(index));
+    } else {
+        for (int c = 0; c < item->childCount(); ++c) parts.push_back(static_cast<std::size_t>(item->child(c)->data(0, kPartIndexRole).toInt()));
+    }
+    return parts;
+}
+
+void ModelPanel::showDetails(QTreeWidgetItem* item) {
+    const auto mesh = document_.mesh();
+    const auto parts = partsOf(item);
+    if (!mesh || parts.size() != 1 || item->data(0, kPartIndexRole).toInt() < 0 || parts[0] >= mesh->parts.size()) {
+        details_->clear();
+        return;
+    }
+    details_->setText(describePart(mesh->parts[parts[0]]));
+}
+
+void ModelPanel::isolate(const std::vector<std::size_t>& parts) {
+    const auto mesh = document_.mesh();
+    if (!mesh || !document_.scene().model) return;
+    std::vector<bool> hidden(mesh->parts.size(), true);
+    for (std::size_t i = 0; i < mesh->parts.size(); ++i) {
+        if (isRoom(mesh->parts[i])) hidden[i] = false;  // not drawn anyway; no pattern needed
+    }
+    for (std::size_t p : parts) {
+        if (p < hidden.size()) hidden[p] = false;
+    }
+    const auto patterns = hiddenPartPatterns(*mesh, hidden, document_.scene().model->hiddenParts);
+    editScene(tr("Isolate model parts"), [&](Scene& s) { s.model->hiddenParts = patterns; });
+}
+
+bool ModelPanel::showLayersOnlyInRoom(std::size_t part) {
+    const auto mesh = document_.mesh();
+    if (!mesh || part >= mesh->parts.size() || !isRoom(mesh->parts[part])) return false;
+    const auto box = roomClipBox(*mesh, part);
+    if (!box) return false;
+    const MeshPart& room = mesh->parts[part];
+    const std::string name = room.name + (room.longName.empty() ? std::string() : " " + room.longName);
+    editScene(tr("Show layers only in %1").arg(QString::fromStdString(name)), [&](Scene& s) { s.clipping.box = *box; });
+    return true;
+}
+
+bool ModelPanel::frameParts(const std::vector<std::size_t>& parts) {
+    const auto mesh = document_.mesh();
+    if (!mesh) return false;
+    Box3 box;
+    for (std::size_t p : parts) box.extend(mesh->partBounds(p));
+    if (box.empty()) return false;
+    emit frameBoxRequested(box);
+    return true;
+}
+
+void ModelPanel::showContextMenu(const QPoint& position) {
+    QTreeWidgetItem* item = tree_->itemAt(position);
+    const auto mesh = document_.mesh();
+    if (!item || !mesh) return;
+    std::vector<std::size_t> parts;
+    // The selection when the click is on it (several parts at once), else the clicked item.
+    const auto selected = tree_->selectedItems();
+    if (selected.contains(item)) {
+        for (QTreeWidgetItem* s : selected) {
+            for (std::size_t p : partsOf(s)) parts.push_back(p);
+        }
+    } else {
+        parts = partsOf(item);
+    }
+    if (parts.empty()) return;
+    QMenu menu(this);
+    menu.addAction(tr("Frame"), this, [this, parts] { frameParts(parts); });
+    menu.addAction(tr("Isolate (hide every other part)"), this, [this, parts] { isolate(parts); });
+    if (parts.size() == 1 && parts[0] < mesh->parts.size() && isRoom(mesh->parts[parts[0]])) {
+        const std::size_t room = parts[0];
+        menu.addAction(tr("Show layers only in this room"), this, [this, room] { showLayersOnlyInRoom(room); });
+    }
+    if (document_.scene().clipping.box) {
+        menu.addAction(tr("Show layers everywhere (remove the clip box)"), this, [this] {
+            editScene(tr("Remove the clip box"), [](Scene& s) { s.clipping.box.reset(); });
+        });
+    }
+    menu.exec(tree_->viewport()->mapToGlobal(position));
 }
 
 }  // namespace bauvox::app

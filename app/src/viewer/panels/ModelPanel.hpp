@@ -1,8 +1,12 @@
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <QTimer>
+
+#include "bauvox/core/Box3.hpp"
+#include "bauvox/core/Scene.hpp"
 
 #include "viewer/panels/ScenePanel.hpp"
 
@@ -25,6 +29,19 @@ class NumberSlider;
 std::vector<std::string> hiddenPartPatterns(const Mesh& mesh, const std::vector<bool>& hidden,
                                             const std::vector<std::string>& previous);
 
+/// True for an IFC room (IfcSpace): listed in the tree, hidden by default, a clip region.
+bool isRoom(const MeshPart& part) noexcept;
+
+/// The clip box that shows layers only inside room @p part: the room's bounds, keeping the inside,
+/// cutting every layer and not the model (the walls around the room stay). A box, so an L-shaped
+/// room shows its bounding box; nullopt for a part without triangles.
+std::optional<ClipBox> roomClipBox(const Mesh& mesh, std::size_t part);
+
+/// What the model says about @p part, one "label: value" line each (class and predefined type,
+/// name, long name, GlobalId, storey, object type, materials, then every property and quantity
+/// set): the details shown under the tree for the selected part.
+QString describePart(const MeshPart& part);
+
 /// "Model": the building model's file and its parts in a tree, grouped by storey or by IFC class,
 /// with a check box each: unchecking hides a part (it neither draws nor ends rays), so a storey or
 /// the roof can be taken away to look inside (the cutaway of the seed's daylight example); and the
@@ -37,10 +54,22 @@ public:
     QTreeWidget* tree() const noexcept { return tree_; }
     /// 0: by storey, 1: by class.
     QComboBox* grouping() const noexcept { return groupBy_; }
+    /// The details of the selected part (describePart).
+    QLabel* details() const noexcept { return details_; }
+
+    // What the tree's context menu does (public for tests and shortcuts); part indices into the mesh.
+    /// Hides every part but @p parts (rooms stay as they are: hidden unless shown).
+    void isolate(const std::vector<std::size_t>& parts);
+    /// Sets the scene's clip box to roomClipBox of @p part; false if the part is not a room or empty.
+    bool showLayersOnlyInRoom(std::size_t part);
+    /// Emits frameBoxRequested with the bounds of @p parts; false when they have no triangles.
+    bool frameParts(const std::vector<std::size_t>& parts);
 
 signals:
     /// The "Load model…" button was pressed.
     void loadModelRequested();
+    /// "Frame" in the context menu: the view should show @p box.
+    void frameBoxRequested(const bauvox::Box3& box);
 
 protected:
     void showValues() override;
@@ -49,11 +78,16 @@ private:
     void rebuildTree();
     void updateChecks();
     void commitChecks();
+    void showDetails(QTreeWidgetItem* item);
+    void showContextMenu(const QPoint& position);
+    /// The parts under @p item: itself, or a group's children.
+    std::vector<std::size_t> partsOf(QTreeWidgetItem* item) const;
 
     QLabel* file_;
     QComboBox* groupBy_;
     QTreeWidget* tree_;
     QLabel* summary_;
+    QLabel* details_;
     QCheckBox* overrideColour_;
     ColourButton* colour_;
     NumberSlider* material_[4];

@@ -84,6 +84,9 @@ struct Mesh {
     Box3 bounds() const noexcept;
     /// Box around every vertex, hidden parts included.
     Box3 allBounds() const noexcept;
+    /// Box around the vertices of parts[@p part] (empty when the part has no triangles or there is
+    /// no such part): what "frame this part" shows and what a room clips layers to.
+    Box3 partBounds(std::size_t part) const noexcept;
     /// Distinct storey names in the order they first appear.
     std::vector<std::string> storeys() const;
     /// @throws Error if sizes disagree, an index is out of range, or parts overlap or leave the index array.
