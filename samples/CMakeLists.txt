@@ -2,6 +2,7 @@
 # model and volume writers).
 add_library(bauvox_samples STATIC
     src/ConcreteSpecimen.cpp
+    src/DaylitHouse.cpp
     src/ObjWriter.cpp
     src/VentilatedRoom.cpp
 )

@@ -41,3 +41,6 @@ shot concrete-georadar-cross-section "$specimen" --only georadar --layer georada
 shot concrete-ultrasound-boundary "$specimen" --only ultrasound --layer ultrasound --mode boundary
 shot concrete-ultrasound-cloud "$specimen" --only ultrasound --layer ultrasound --mode cloud
 shot concrete-georadar-transparent-boundary "$specimen" --only georadar --layer georadar --mode transparent-boundary
+house="$tmp/daylit-house/scene.json"
+shot daylit-house "$house"
+shot daylit-house-work-plane "$house" --only "work plane"

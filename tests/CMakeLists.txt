@@ -96,6 +96,7 @@ target_link_libraries(unstructured_bench PRIVATE bauvox::importers bauvox_warnin
 bauvox_add_test(NAME samples_tests LABELS samples
     SOURCES
         samples/ConcreteSpecimenTest.cpp
+        samples/DaylitHouseTest.cpp
     LIBS bauvox::samples bauvox::importers bauvox::registration)
 
 bauvox_add_test(NAME registration_tests LABELS registration

@@ -38,6 +38,11 @@ void MeshBuilder::addQuad(const glm::vec3& a, const glm::vec3& b, const glm::vec
     triangle(ia, ic, id);
 }
 
+void MeshBuilder::addTriangle(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+    const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+    triangle(vertex(a, n), vertex(b, n), vertex(c, n));
+}
+
 void MeshBuilder::addBox(const glm::vec3& lo, const glm::vec3& hi) {
     const glm::vec3 p[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
                             {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};

@@ -335,12 +335,13 @@ namespace bauvox::samples {
 
 std::vector<SampleInfo> availableSamples() {
     return {{"ventilated-room", "a ventilated room with a seated person: air velocity and temperature"},
-            {"concrete-specimen", "a concrete test specimen with rebar and pipes: georadar and ultrasound, registered by control points"}};
+            {"concrete-specimen", "a concrete test specimen with rebar and pipes: georadar and ultrasound, registered by control points"},
+            {"daylit-house", "a two-storey house cut open: the daylight factor under an overcast sky in every room"}};
 }
 
 std::vector<std::filesystem::path> writeSamples(const std::filesystem::path& directory) {
     return {ventilated_room::write(directory / "ventilated-room"),
-            concrete_specimen::write(directory / "concrete-specimen")};
+            concrete_specimen::write(directory / "concrete-specimen"), daylit_house::write(directory / "daylit-house")};
 }
 
 }  // namespace bauvox::samples

@@ -157,3 +157,19 @@ TEST_F(GlRendererTest, ConcreteSpecimenMatchesTheReference) {
     std::printf("[ GL/CPU   ] concrete specimen 160x120: mean %.3f, max %d, %.2f%% of pixels off by > 8\n", d.meanAbs,
                 d.maxAbs, 100.0 * d.fractionOver8);
 }
+
+TEST_F(GlRendererTest, DaylitHouseMatchesTheReference) {
+    // A cloud limited by its subset and a cross-section of one grid, a model clip plane that cuts
+    // the model only, see-through glazing.
+    test::TempDir dir;
+    const SceneData data = importers::loadSceneFile(samples::daylit_house::write(dir / "daylit-house"));
+    const FrameSetup f = prepareFrame(data, 160, 120);
+    const Image gl = renderGl(f);
+    const Image cpu = ReferenceRenderer().render(f);
+    const test::ImageDifference d = test::compareImages(gl, cpu);
+    EXPECT_LE(d.meanAbs, 1.0);
+    EXPECT_LE(d.fractionOver8, 0.01);
+    EXPECT_GT(test::distinctColours(gl), 500u) << "not blank or uniform";
+    std::printf("[ GL/CPU   ] daylit house 160x120: mean %.3f, max %d, %.2f%% of pixels off by > 8\n", d.meanAbs, d.maxAbs,
+                100.0 * d.fractionOver8);
+}

@@ -17,6 +17,8 @@ public:
     void beginPart(std::string name, const glm::vec4& colour, std::string type = {});
     /// A planar quad with corners a, b, c, d in counter-clockwise order seen from its front.
     void addQuad(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d);
+    /// A triangle with corners a, b, c in counter-clockwise order seen from its front.
+    void addTriangle(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c);
     /// An axis-aligned box between @p min and @p max (six outward faces).
     void addBox(const glm::vec3& min, const glm::vec3& max);
     /// A closed cylinder from @p a to @p b with @p radius and @p segments sides (>= 3).

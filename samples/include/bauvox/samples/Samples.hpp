@@ -93,6 +93,57 @@ std::filesystem::path write(const std::filesystem::path& folder);
 
 }  // namespace concrete_specimen
 
+/// A two-storey house after the FZK-Haus (12 x 10 m, gable roof, two rooms per storey, windows of
+/// different sizes on every side) with the daylight factor in every room: the seed's "house light
+/// simulation with cutaway". docs/samples.md says what the daylight factor is and how it is computed.
+namespace daylit_house {
+
+/// The interior, building coordinates (metres): x 0..12, y 0..10; the ground floor's rooms are
+/// z 0..2.6, the upper floor's z 2.9..5.4; exterior walls 0.3 m thick outside that box.
+inline constexpr double kLength = 12.0, kWidth = 10.0;
+inline constexpr double kGroundFloor = 0.0, kUpperFloor = 2.9, kGroundCeiling = 2.6, kUpperCeiling = 5.4;
+inline constexpr double kExteriorWall = 0.3;
+/// Light transmittance of the glazing.
+inline constexpr double kGlazingTransmittance = 0.7;
+
+/// One rectangular window: its wall (0: south y = 0, 1: east x = kLength, 2: north y = kWidth,
+/// 3: west x = 0), its extent along the wall (x for south/north, y for east/west) and in height.
+struct Window {
+    std::string name;
+    int wall;
+    double u0, u1, z0, z1;
+};
+/// One room: its interior box and the windows that light it.
+struct Room {
+    std::string name;
+    glm::dvec3 min, max;
+    std::vector<Window> windows;
+};
+
+std::vector<Room> rooms();
+/// Slabs, walls with the window openings cut, glazing (IfcWindow, see-through: opacity 0.25),
+/// the inner walls and the roof.
+Mesh buildMesh();
+/// The sky's luminance distribution: the CIE standard overcast sky (L = Lz (1 + 2 sin elevation) / 3,
+/// what the daylight factor is defined with) or a uniform sky (for closed-form checks).
+enum class Sky { CieOvercast, Uniform };
+/// The daylight factor in percent at @p p (building coordinates) in @p room: the sky component
+/// (the horizontal illuminance through the room's windows over that of the unobstructed sky,
+/// glazing transmittance included), the reveals shading oblique views, each window integrated over
+/// cells of about @p cellSize metres (midpoint rule). Ground-reflected and inter-reflected light are
+/// not included; nothing outside shades the windows.
+double daylightFactor(const Room& room, const glm::dvec3& p, double cellSize = 0.1, Sky sky = Sky::CieOvercast);
+/// The daylight factor on a 0.25 m grid over every room, 0.1 to 2.5 m above each floor; NaN
+/// elsewhere (walls, slabs). Grid name "daylight_factor", unit "%".
+Volume daylightFactorVolume();
+/// The scene: the roof and upper floor clipped away (model only), the ground floor's daylight
+/// factor as a cloud and the work plane (0.8 m) as a cross-section.
+Scene scene(const std::filesystem::path& folder);
+/// Writes house.obj, daylight.vdb and scene.json into @p folder. @returns the scene file.
+std::filesystem::path write(const std::filesystem::path& folder);
+
+}  // namespace daylit_house
+
 /// Writes @p mesh as Wavefront OBJ with a companion MTL file (one material per part, named after
 /// the part), Z up. Written atomically. @throws FileError.
 void writeObj(const Mesh& mesh, const std::filesystem::path& objFile);
