@@ -3,6 +3,7 @@
 add_library(bauvox_samples STATIC
     src/ConcreteSpecimen.cpp
     src/DaylitHouse.cpp
+    src/IfcWriter.cpp
     src/ObjWriter.cpp
     src/VentilatedRoom.cpp
 )

@@ -241,10 +241,42 @@ Volume daylightFactorVolume() {
     return v;
 }
 
+Mesh buildIfcModel(std::vector<std::size_t>& partStorey) {
+    MeshBuilder b;
+    // The rooms' boxes first in a builder of their own, then appended to the house's parts.
+    const std::vector<Room> all = rooms();
+    for (const Room& r : all) {
+        b.beginPart(r.name, {0.6f, 0.7f, 0.9f, 0.3f}, "IfcSpace");
+        b.addBox(glm::vec3(r.min), glm::vec3(r.max));
+    }
+    const Mesh roomMesh = b.build();
+    Mesh mesh = buildMesh();
+    const auto offset = static_cast<std::uint32_t>(mesh.positions.size()), indexOffset = static_cast<std::uint32_t>(mesh.indices.size());
+    mesh.positions.insert(mesh.positions.end(), roomMesh.positions.begin(), roomMesh.positions.end());
+    mesh.normals.insert(mesh.normals.end(), roomMesh.normals.begin(), roomMesh.normals.end());
+    mesh.colours.insert(mesh.colours.end(), roomMesh.colours.begin(), roomMesh.colours.end());
+    for (std::uint32_t i : roomMesh.indices) mesh.indices.push_back(i + offset);
+    for (std::size_t i = 0; i < roomMesh.parts.size(); ++i) {
+        MeshPart room = roomMesh.parts[i];
+        room.firstIndex += indexOffset;
+        // Rooms are named by number, their use is the long name (as IFC models do).
+        room.longName = room.name;
+        room.name = (all[i].min.z < kUpperFloor ? "0." : "1.") + std::to_string(i % 2 + 1);
+        mesh.parts.push_back(room);
+    }
+    partStorey.clear();
+    for (std::size_t i = 0; i < mesh.parts.size(); ++i) {
+        const Box3 box = mesh.partBounds(i);
+        // The ground slab and everything whose middle is below the upper floor is the ground storey.
+        partStorey.push_back(box.center().z < kUpperFloor ? 0 : 1);
+    }
+    return mesh;
+}
+
 Scene scene(const fs::path& folder) {
     Scene s;
     s.name = "Daylit house";
-    s.model = ModelSettings{folder / "house.obj", {}};
+    s.model = ModelSettings{folder / "house.ifc", {}};
 
     VolumeLayer cloud;
     cloud.name = "daylight factor";
@@ -297,7 +329,9 @@ Scene scene(const fs::path& folder) {
 
 fs::path write(const fs::path& folder) {
     fs::create_directories(folder);
-    writeObj(buildMesh(), folder / "house.obj");
+    std::vector<std::size_t> partStorey;
+    const Mesh model = buildIfcModel(partStorey);
+    writeIfc4(model, {{"Ground floor", kGroundFloor}, {"Upper floor", kUpperFloor}}, partStorey, folder / "house.ifc", "Daylit house");
     const Volume daylight = daylightFactorVolume();
     const Volume* volumes[] = {&daylight};
     importers::writeVdb(folder / "daylight.vdb", volumes, "bauvox samples: daylit house (CIE overcast sky component)");

@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
 #include <numbers>
 
 #include "TestSupport.hpp"
@@ -103,12 +107,53 @@ TEST(DaylitHouse, TheVolumeCoversTheRoomsAndTheSceneLoads) {
     EXPECT_GT(finite, 30000u);
     EXPECT_GT(missing, 0u);
     EXPECT_GT(highest, 10.0) << "right behind the glazing";
-    // The model: see-through glazing, walls, the roof; the scene cuts the model, not the layers.
+    // The model, read back through IFC++ from the IFC4 file: classes, storeys, see-through
+    // glazing, the rooms hidden with their long names; the scene cuts the model, not the layers.
     ASSERT_NE(data.mesh, nullptr);
-    std::size_t glazing = 0;
-    for (const MeshPart& p : data.mesh->parts) glazing += p.type == "IfcWindow" || p.name.rfind("Window-", 0) == 0 ? 1 : 0;
-    EXPECT_EQ(glazing, 10u);
+    std::map<std::string, std::size_t> classes;
+    std::set<std::string> ids;
+    for (const MeshPart& p : data.mesh->parts) {
+        ++classes[p.type];
+        ids.insert(p.id);
+        EXPECT_FALSE(p.storey.empty()) << p.name;
+        if (p.type == "IfcWindow") {
+            EXPECT_LT(p.colour.a, Mesh::kSeeThroughOpacity) << p.name;
+        }
+        if (p.type == "IfcSpace") {
+            EXPECT_FALSE(p.visible) << p.name;
+            EXPECT_EQ(p.storey, p.name.rfind("0.", 0) == 0 ? "Ground floor" : "Upper floor") << p.name;
+            EXPECT_FALSE(p.longName.empty());
+        }
+    }
+    EXPECT_EQ(classes, (std::map<std::string, std::size_t>{{"IfcRoof", 1}, {"IfcSlab", 3}, {"IfcSpace", 4}, {"IfcWall", 12}, {"IfcWindow", 10}}));
+    EXPECT_EQ(ids.size(), data.mesh->parts.size()) << "GlobalIds are unique";
+    for (const std::string& id : ids) EXPECT_EQ(id.size(), 22u) << id;
     ASSERT_EQ(data.scene.clipping.planes.size(), 1u);
     EXPECT_TRUE(data.scene.clipping.planes[0].clipsModel);
     EXPECT_TRUE(data.scene.clipping.planes[0].layers.empty());
+}
+
+TEST(DaylitHouse, TheIfcFileIsTheSameBytesEveryRun) {
+    test::TempDir dir;
+    std::vector<std::size_t> storey;
+    const Mesh model = buildIfcModel(storey);
+    ASSERT_EQ(storey.size(), model.parts.size());
+    const auto read = [](const std::filesystem::path& f) {
+        std::ifstream in(f, std::ios::binary);
+        std::ostringstream s;
+        s << in.rdbuf();
+        return s.str();
+    };
+    std::filesystem::create_directories(dir / "a");
+    std::filesystem::create_directories(dir / "b");
+    samples::writeIfc4(model, {{"Ground floor", 0.0}, {"Upper floor", kUpperFloor}}, storey, dir / "a" / "house.ifc", "Daylit house");
+    samples::writeIfc4(model, {{"Ground floor", 0.0}, {"Upper floor", kUpperFloor}}, storey, dir / "b" / "house.ifc", "Daylit house");
+    const std::string a = read(dir / "a" / "house.ifc");
+    EXPECT_EQ(a, read(dir / "b" / "house.ifc"));
+    EXPECT_NE(a.find("IFCCARTESIANPOINT((-0.3,-0.3,-0.3))"), std::string::npos) << "float coordinates in their shortest form";
+    EXPECT_EQ(a.rfind("ISO-10303-21;\n", 0), 0u);
+    EXPECT_NE(a.find("FILE_SCHEMA(('IFC4'));"), std::string::npos);
+    std::vector<std::size_t> wrong(storey.size() - 1, 0);
+    EXPECT_THROW(samples::writeIfc4(model, {{"Ground floor", 0.0}}, wrong, dir / "c.ifc", "x"), Error);
+    EXPECT_FALSE(std::filesystem::exists(dir / "c.ifc"));
 }

@@ -139,7 +139,10 @@ Volume daylightFactorVolume();
 /// The scene: the roof and upper floor clipped away (model only), the ground floor's daylight
 /// factor as a cloud and the work plane (0.8 m) as a cross-section.
 Scene scene(const std::filesystem::path& folder);
-/// Writes house.obj, daylight.vdb and scene.json into @p folder. @returns the scene file.
+/// The model as written to house.ifc: buildMesh() and one IfcSpace part per room (its box,
+/// hidden), with the storey index of every part in @p partStorey (0 ground, 1 upper).
+Mesh buildIfcModel(std::vector<std::size_t>& partStorey);
+/// Writes house.ifc (IFC4), daylight.vdb and scene.json into @p folder. @returns the scene file.
 std::filesystem::path write(const std::filesystem::path& folder);
 
 }  // namespace daylit_house
@@ -147,5 +150,20 @@ std::filesystem::path write(const std::filesystem::path& folder);
 /// Writes @p mesh as Wavefront OBJ with a companion MTL file (one material per part, named after
 /// the part), Z up. Written atomically. @throws FileError.
 void writeObj(const Mesh& mesh, const std::filesystem::path& objFile);
+
+/// One storey of a model written by writeIfc4.
+struct IfcStoreyOut {
+    std::string name;
+    /// Elevation of its floor, metres.
+    double elevation = 0.0;
+};
+
+/// Writes @p mesh as an IFC4 STEP file (metres): one product per part by its class (IfcWall,
+/// IfcSlab, IfcRoof, IfcWindow, IfcSpace with the part's longName), its triangles as a faceted
+/// B-rep, its colour and transparency (1 - alpha) as a surface style, in storey
+/// storeys[@p partStorey[i]] (contained, or aggregated for rooms). Deterministic GlobalIds from the
+/// part names. Written atomically. @throws FileError, Error if partStorey does not fit.
+void writeIfc4(const Mesh& mesh, const std::vector<IfcStoreyOut>& storeys, const std::vector<std::size_t>& partStorey,
+               const std::filesystem::path& file, const std::string& projectName);
 
 }  // namespace bauvox::samples
