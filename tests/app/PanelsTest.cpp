@@ -291,6 +291,36 @@ TEST_F(PanelsTest, IsolatingFramingAndDescribingAModelPart) {
     EXPECT_FALSE(model->showLayersOnlyInRoom(east)) << "a wall is not a room";
 }
 
+TEST_F(PanelsTest, ShowingLayersOnlyInARoomOfTheIfcHouse) {
+    // The daylit house's IFC4 model has rooms (IfcSpace): listed without a check box, and the
+    // clip box they set keeps every layer inside the room while the model stays whole.
+    ASSERT_TRUE(window_->openScene(samples_->path() / "daylit-house" / "scene.json")) << errors_.join("\n").toStdString();
+    waitUntilIdle();
+    ASSERT_TRUE(document().mesh());
+    auto* model = qobject_cast<app::ModelPanel*>(select(ParameterGroup::Model));
+    ASSERT_NE(model, nullptr);
+    const auto& parts = document().mesh()->parts;
+    const auto kitchen = static_cast<std::size_t>(
+        std::find_if(parts.begin(), parts.end(), [](const MeshPart& p) { return p.longName == "Kitchen"; }) - parts.begin());
+    ASSERT_LT(kitchen, parts.size());
+    for (QTreeWidgetItemIterator it(model->tree()); *it; ++it) {
+        if ((*it)->data(0, Qt::UserRole + 1).toInt() == static_cast<int>(kitchen)) {
+            EXPECT_FALSE((*it)->flags() & Qt::ItemIsUserCheckable) << "a room has no check box: it is never drawn";
+        }
+    }
+    const Image before = viewImage();
+    ASSERT_TRUE(model->showLayersOnlyInRoom(kitchen));
+    ASSERT_TRUE(document().scene().clipping.box.has_value());
+    const ClipBox& box = *document().scene().clipping.box;
+    const Box3 room = document().mesh()->partBounds(kitchen);
+    EXPECT_EQ(box.min, room.min);
+    EXPECT_EQ(box.max, room.max);
+    EXPECT_FALSE(box.removeInside);
+    EXPECT_FALSE(box.clipsModel);
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 1.0) << "the living room's daylight is gone";
+}
+
 TEST_F(PanelsTest, TheLightPanelTurnsTheLight) {
     openSample();
     const Image before = viewImage();

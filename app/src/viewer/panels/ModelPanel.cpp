@@ -244,6 +244,7 @@ void ModelPanel::rebuildTree() {
             item->setData(0, kPartIndexRole, static_cast<int>(i));
             if (isRoom(part)) {
                 // Rooms are never drawn (they would hide the layers inside); they clip and frame.
+                item->setFlags(item->flags() & ~Qt::ItemIsUserCheckable);  // (on by default)
                 item->setToolTip(0, tr("%1\nA room: not drawn. Right-click to show layers only in it.").arg(QString::fromStdString(part.id)));
             } else {
                 item->setToolTip(0, QString::fromStdString(part.id));
