@@ -278,13 +278,18 @@ Scene scene(const fs::path& folder) {
     s.name = "Daylit house";
     s.model = ModelSettings{folder / "house.ifc", {}};
 
-    VolumeLayer cloud;
-    cloud.name = "daylight factor";
-    cloud.file = folder / "daylight.vdb";
-    cloud.grid = "daylight_factor";
-    cloud.mode = RenderMode::Cloud;
-    cloud.valueRange = std::array<double, 2>{0.0, 10.0};
-    cloud.transferFunction = TransferFunction::preset("viridis");
+    // Both layers show the one grid, 0 to 10 % in viridis.
+    const auto daylightLayer = [&](const char* name, RenderMode mode) {
+        VolumeLayer layer;
+        layer.name = name;
+        layer.file = folder / "daylight.vdb";
+        layer.grid = "daylight_factor";
+        layer.mode = mode;
+        layer.valueRange = std::array<double, 2>{0.0, 10.0};
+        layer.transferFunction = TransferFunction::preset("viridis");
+        return layer;
+    };
+    VolumeLayer cloud = daylightLayer("daylight factor", RenderMode::Cloud);
     // Dim rooms (under 1 %) stay clear; the well-lit zones behind the windows glow.
     cloud.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.1, 0.0}, {0.3, 0.4}, {1.0, 0.8}});
     cloud.cloud.referenceStep = 1.0;
@@ -292,13 +297,7 @@ Scene scene(const fs::path& folder) {
     cloud.subset = SubsetBox{{0.0, 0.0, 0.0}, {kLength, kWidth, kGroundCeiling}};
     s.volumes.push_back(cloud);
 
-    VolumeLayer plane;
-    plane.name = "work plane";
-    plane.file = folder / "daylight.vdb";
-    plane.grid = "daylight_factor";
-    plane.mode = RenderMode::CrossSection;
-    plane.valueRange = std::array<double, 2>{0.0, 10.0};
-    plane.transferFunction = TransferFunction::preset("viridis");
+    VolumeLayer plane = daylightLayer("work plane", RenderMode::CrossSection);
     plane.cuts[2] = CutPlane{true, 0.8};
     s.volumes.push_back(plane);
 

@@ -143,33 +143,32 @@ TEST_F(GlRendererTest, BandsDrawnOneAfterAnotherGiveTheWholeFrame) {
     EXPECT_EQ(renderer_->readImage().rgba, whole.rgba);
 }
 
-TEST_F(GlRendererTest, ConcreteSpecimenMatchesTheReference) {
-    // Two registered layers (georadar in metres, ultrasound in millimetres) over the rebar mesh.
-    test::TempDir dir;
-    const SceneData data = importers::loadSceneFile(samples::concrete_specimen::write(dir / "concrete-specimen"));
-    const FrameSetup f = prepareFrame(data, 160, 120);
-    const Image gl = renderGl(f);
+namespace {
+
+/// A sample scene's GL image @p gl of @p f against the CPU reference, with the samples' stated tolerance.
+void expectSampleMatchesReference(const Image& gl, const FrameSetup& f, const char* label) {
     const Image cpu = ReferenceRenderer().render(f);
     const test::ImageDifference d = test::compareImages(gl, cpu);
     EXPECT_LE(d.meanAbs, 1.0);
     EXPECT_LE(d.fractionOver8, 0.01);
     EXPECT_GT(test::distinctColours(gl), 500u) << "not blank or uniform";
-    std::printf("[ GL/CPU   ] concrete specimen 160x120: mean %.3f, max %d, %.2f%% of pixels off by > 8\n", d.meanAbs,
+    std::printf("[ GL/CPU   ] %s %dx%d: mean %.3f, max %d, %.2f%% of pixels off by > 8\n", label, f.width, f.height, d.meanAbs,
                 d.maxAbs, 100.0 * d.fractionOver8);
+}
+
+}  // namespace
+
+TEST_F(GlRendererTest, ConcreteSpecimenMatchesTheReference) {
+    // Two registered layers (georadar in metres, ultrasound in millimetres) over the rebar mesh.
+    test::TempDir dir;
+    const FrameSetup f = prepareFrame(importers::loadSceneFile(samples::concrete_specimen::write(dir / "concrete-specimen")), 160, 120);
+    expectSampleMatchesReference(renderGl(f), f, "concrete specimen");
 }
 
 TEST_F(GlRendererTest, DaylitHouseMatchesTheReference) {
     // A cloud limited by its subset and a cross-section of one grid, a model clip plane that cuts
-    // the model only, see-through glazing.
+    // the model only, see-through glazing, an IFC4 model.
     test::TempDir dir;
-    const SceneData data = importers::loadSceneFile(samples::daylit_house::write(dir / "daylit-house"));
-    const FrameSetup f = prepareFrame(data, 160, 120);
-    const Image gl = renderGl(f);
-    const Image cpu = ReferenceRenderer().render(f);
-    const test::ImageDifference d = test::compareImages(gl, cpu);
-    EXPECT_LE(d.meanAbs, 1.0);
-    EXPECT_LE(d.fractionOver8, 0.01);
-    EXPECT_GT(test::distinctColours(gl), 500u) << "not blank or uniform";
-    std::printf("[ GL/CPU   ] daylit house 160x120: mean %.3f, max %d, %.2f%% of pixels off by > 8\n", d.meanAbs, d.maxAbs,
-                100.0 * d.fractionOver8);
+    const FrameSetup f = prepareFrame(importers::loadSceneFile(samples::daylit_house::write(dir / "daylit-house")), 160, 120);
+    expectSampleMatchesReference(renderGl(f), f, "daylit house");
 }
