@@ -1,5 +1,6 @@
 # core: the data model (volume, mesh, transfer function, scene + JSON, images). No Qt, no GL.
 add_library(bauvox_core STATIC
+    src/Animation.cpp
     src/AtomicFile.cpp
     src/Camera.cpp
     src/DelimitedText.cpp

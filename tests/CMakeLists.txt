@@ -28,6 +28,7 @@ endfunction()
 
 bauvox_add_test(NAME core_tests LABELS core
     SOURCES
+        core/AnimationTest.cpp
         core/ColourTableTest.cpp
         core/DelimitedTextTest.cpp
         core/HistogramTest.cpp

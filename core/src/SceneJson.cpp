@@ -351,6 +351,117 @@ Camera parseCamera(const Node& node) {
     return camera;
 }
 
+/// A camera view (keyframe or fly-to target) from @p node's position, target, up and fov_y_deg.
+CameraView parseView(const Node& node) {
+    CameraView view;
+    view.position = node.at("position").vec3();
+    view.target = node.at("target").vec3();
+    if (auto n = node.find("up")) view.up = n->vec3();
+    if (auto n = node.find("fov_y_deg")) view.fovYDegrees = readField(*n, schema::kFovY);
+    const glm::dvec3 forward = view.target - view.position;
+    if (glm::length(forward) < 1e-9) node.at("target").fail("must differ from the position");
+    if (glm::length(glm::cross(forward, view.up)) < 1e-9 * glm::length(forward) * glm::length(view.up)) {
+        node.fail("\"up\" must not be zero or parallel to the view direction");
+    }
+    return view;
+}
+
+/// The "at" times of @p keys must increase strictly (each key names its own moment).
+void checkIncreasing(const std::vector<Node>& nodes, const std::vector<double>& times) {
+    for (std::size_t i = 1; i < times.size(); ++i) {
+        if (!(times[i] > times[i - 1])) {
+            nodes[i].at("at").fail("keyframe times must increase: " + Node::format(times[i]) + " s follows " + Node::format(times[i - 1]) + " s");
+        }
+    }
+}
+
+std::vector<ValueKeyframe> parseValueKeys(const Node& node, double lo, double hi) {
+    std::vector<ValueKeyframe> keys;
+    std::vector<double> times;
+    const auto nodes = node.elements(1);
+    for (const Node& e : nodes) {
+        e.allowOnly({"at", "value"});
+        ValueKeyframe k;
+        k.at = readField(e.at("at"), schema::kKeyframeTime);
+        k.value = e.at("value").number(lo, hi);
+        keys.push_back(k);
+        times.push_back(k.at);
+    }
+    checkIncreasing(nodes, times);
+    return keys;
+}
+
+Animation parseAnimation(const Node& node) {
+    node.allowOnly({"fps", "duration", "frames", "camera", "actions", "time", "opacity"});
+    Animation animation;
+    if (auto n = node.find("fps")) animation.fps = static_cast<int>(readField(*n, schema::kAnimationFps));
+    const auto duration = node.find("duration");
+    const auto frames = node.find("frames");
+    if (duration && frames) node.fail("give either \"duration\" or \"frames\", not both");
+    if (!duration && !frames) node.fail("needs the video's length: \"duration\" (seconds) or \"frames\"");
+    if (frames) animation.frameCount = static_cast<long long>(readField(*frames, schema::kAnimationFrames));
+    if (duration) {
+        animation.duration = readField(*duration, schema::kAnimationDuration);
+        try {
+            animation = withFps(animation, animation.fps);
+        } catch (const SceneError&) {
+            throw;
+        } catch (const Error& e) {
+            duration->fail(e.what());
+        }
+    }
+    if (auto n = node.find("camera")) {
+        const auto nodes = n->elements(1);
+        std::vector<double> times;
+        for (const Node& e : nodes) {
+            e.allowOnly({"at", "position", "target", "up", "fov_y_deg"});
+            CameraKeyframe k;
+            k.at = readField(e.at("at"), schema::kKeyframeTime);
+            k.view = parseView(e);
+            animation.camera.push_back(k);
+            times.push_back(k.at);
+        }
+        checkIncreasing(nodes, times);
+    }
+    if (auto n = node.find("actions")) {
+        for (const Node& e : n->elements()) {
+            const Node kind = e.at("action");
+            const std::string name = kind.string();
+            CameraAction action;
+            if (name == "orbit") {
+                e.allowOnly({"action", "start", "end", "degrees"});
+                action.kind = CameraActionKind::Orbit;
+                if (auto d = e.find("degrees")) action.degrees = d->number(-36000.0, 36000.0);
+            } else if (name == "fly_to") {
+                e.allowOnly({"action", "start", "end", "position", "target", "up", "fov_y_deg"});
+                action.kind = CameraActionKind::FlyTo;
+                action.view = parseView(e);
+            } else {
+                kind.fail("unknown action \"" + name + "\" (known: orbit, fly_to)");
+            }
+            action.start = readField(e.at("start"), schema::kKeyframeTime);
+            const Node end = e.at("end");
+            action.end = readField(end, schema::kKeyframeTime);
+            if (!(action.end > action.start)) end.fail("must be after start (" + Node::format(action.start) + " s)");
+            animation.actions.push_back(action);
+        }
+    }
+    if (auto n = node.find("time")) animation.time = parseValueKeys(*n, schema::kTimeCurrent.min, schema::kTimeCurrent.max);
+    if (auto n = node.find("opacity")) {
+        std::set<std::string> layers;
+        for (const Node& e : n->elements()) {
+            e.allowOnly({"layer", "keys"});
+            LayerOpacityTrack track;
+            const Node layer = e.at("layer");
+            track.layer = layer.string();
+            if (!layers.insert(track.layer).second) layer.fail("a second opacity track for layer \"" + track.layer + "\"");
+            track.keys = parseValueKeys(e.at("keys"), 0.0, 1.0);
+            animation.opacity.push_back(std::move(track));
+        }
+    }
+    return animation;
+}
+
 Light parseLight(const Node& node) {
     node.allowOnly({"direction", "ambient", "diffuse", "headlight"});
     Light light;
@@ -404,6 +515,13 @@ void checkLayerReferences(const Node& root, const Scene& scene) {
                     ref.fail("unknown layer \"" + conditions[c].layer + "\"");
                 }
             }
+        }
+    }
+    if (scene.animation && !scene.animation->opacity.empty()) {
+        const auto tracks = root.at("animation").at("opacity").elements();
+        for (std::size_t t = 0; t < scene.animation->opacity.size(); ++t) {
+            const std::string& name = scene.animation->opacity[t].layer;
+            if (!names.count(name)) tracks[t].at("layer").fail("unknown layer \"" + name + "\"");
         }
     }
     if (auto clipping = root.find("clipping")) {
@@ -526,6 +644,59 @@ ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
     return out;
 }
 
+ordered_json toJson(const CameraView& view) {
+    return {{"position", toJson(view.position)}, {"target", toJson(view.target)}, {"up", toJson(view.up)}, {"fov_y_deg", view.fovYDegrees}};
+}
+
+ordered_json toJson(const std::vector<ValueKeyframe>& keys) {
+    ordered_json out = ordered_json::array();
+    for (const ValueKeyframe& k : keys) out.push_back({{"at", k.at}, {"value", k.value}});
+    return out;
+}
+
+ordered_json toJson(const Animation& animation) {
+    ordered_json out = ordered_json::object();
+    out["fps"] = animation.fps;
+    if (animation.duration) {
+        out["duration"] = *animation.duration;
+    } else {
+        out["frames"] = animation.frameCount;
+    }
+    if (!animation.camera.empty()) {
+        ordered_json keys = ordered_json::array();
+        for (const CameraKeyframe& k : animation.camera) {
+            ordered_json key = {{"at", k.at}};
+            key.update(toJson(k.view));
+            keys.push_back(key);
+        }
+        out["camera"] = keys;
+    }
+    if (!animation.actions.empty()) {
+        ordered_json actions = ordered_json::array();
+        for (const CameraAction& a : animation.actions) {
+            ordered_json action = ordered_json::object();
+            switch (a.kind) {
+                case CameraActionKind::Orbit:
+                    action = {{"action", "orbit"}, {"start", a.start}, {"end", a.end}, {"degrees", a.degrees}};
+                    break;
+                case CameraActionKind::FlyTo:
+                    action = {{"action", "fly_to"}, {"start", a.start}, {"end", a.end}};
+                    action.update(toJson(a.view));
+                    break;
+            }
+            actions.push_back(action);
+        }
+        out["actions"] = actions;
+    }
+    if (!animation.time.empty()) out["time"] = toJson(animation.time);
+    if (!animation.opacity.empty()) {
+        ordered_json tracks = ordered_json::array();
+        for (const LayerOpacityTrack& t : animation.opacity) tracks.push_back({{"layer", t.layer}, {"keys", toJson(t.keys)}});
+        out["opacity"] = tracks;
+    }
+    return out;
+}
+
 /// Pretty-prints like dump(2), but keeps arrays of plain values on one line ("position": [1, 2, 3])
 /// so knots and matrices stay readable.
 void format(const ordered_json& value, int indent, std::string& out) {
@@ -592,7 +763,7 @@ std::string readTextFile(const fs::path& file, const char* what) {
 Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
     const json document = parseJsonDocument(text);
     const Node root(document, "");
-    root.allowOnly({"bauvox_scene", "name", "model", "volumes", "camera", "light", "clipping", "render", "time"});
+    root.allowOnly({"bauvox_scene", "name", "model", "volumes", "camera", "light", "clipping", "render", "time", "animation"});
     checkFormatVersion(root.at("bauvox_scene"), kSceneFormatVersion);
     Scene scene;
     if (auto n = root.find("name")) scene.name = n->string();
@@ -621,6 +792,7 @@ Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
     if (auto n = root.find("clipping")) scene.clipping = parseClipping(*n);
     if (auto n = root.find("render")) scene.render = parseRender(*n);
     if (auto n = root.find("time")) scene.time = parseSceneTime(*n);
+    if (auto n = root.find("animation")) scene.animation = parseAnimation(*n);
     checkLayerReferences(root, scene);
     return scene;
 }
@@ -679,6 +851,7 @@ std::string sceneToJson(const Scene& scene, const fs::path& baseDirectory) {
         out["time"] = {{"current", scene.time.current},
                        {"interpolation", scene.time.interpolation == TimeInterpolation::Nearest ? "nearest" : "linear"}};
     }
+    if (scene.animation) out["animation"] = toJson(*scene.animation);
     std::string text;
     format(out, 0, text);
     return text + "\n";

@@ -319,3 +319,88 @@ TEST(SceneJson, TimeLineErrorsNameThePath) {
     EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "time": {"frozen": 1}, "time_step": 2})")),
               R"(volumes[0].time_step: give either "time_step" or "time": {"frozen": ...}, not both)");
 }
+
+TEST(SceneJson, AnimationRoundTripsEveryField) {
+    const Scene s = parseScene(R"({"bauvox_scene": 1, "volumes": [{"name": "air", "file": "a.vdb"}], "animation": {
+        "fps": 30, "duration": 2.5,
+        "camera": [{"at": 0, "position": [8, -6, 5], "target": [2, 2, 1], "up": [0, 0, 1], "fov_y_deg": 40},
+                   {"at": 1.5, "position": [6, -3, 3], "target": [2, 2, 1]}],
+        "actions": [{"action": "orbit", "start": 0, "end": 2, "degrees": -90},
+                    {"action": "fly_to", "start": 2, "end": 2.5, "position": [2, -1, 2], "target": [2, 2, 1], "fov_y_deg": 60}],
+        "time": [{"at": 0, "value": 0}, {"at": 2.5, "value": 600}],
+        "opacity": [{"layer": "air", "keys": [{"at": 0, "value": 0}, {"at": 1, "value": 1}]}]}})",
+                               "/base");
+    ASSERT_TRUE(s.animation);
+    const Animation& a = *s.animation;
+    EXPECT_EQ(a.fps, 30);
+    EXPECT_EQ(a.frameCount, 75);
+    EXPECT_EQ(a.duration, std::optional<double>(2.5));
+    ASSERT_EQ(a.camera.size(), 2u);
+    EXPECT_EQ(a.camera[1].at, 1.5);
+    EXPECT_EQ(a.camera[0].view.fovYDegrees, 40.0);
+    EXPECT_EQ(a.camera[1].view.fovYDegrees, schema::kFovY.defaultValue);
+    ASSERT_EQ(a.actions.size(), 2u);
+    EXPECT_EQ(a.actions[0].kind, CameraActionKind::Orbit);
+    EXPECT_EQ(a.actions[0].degrees, -90.0);
+    EXPECT_EQ(a.actions[1].kind, CameraActionKind::FlyTo);
+    EXPECT_EQ(a.actions[1].view.position, glm::dvec3(2, -1, 2));
+    EXPECT_EQ(a.actions[1].view.fovYDegrees, 60.0);
+    ASSERT_EQ(a.time.size(), 2u);
+    EXPECT_EQ(a.time[1].value, 600.0);
+    ASSERT_EQ(a.opacity.size(), 1u);
+    EXPECT_EQ(a.opacity[0].layer, "air");
+    EXPECT_EQ(a.opacity[0].keys[1].at, 1.0);
+    const std::string text = sceneToJson(s, "/base");
+    EXPECT_EQ(parseScene(text, "/base"), s) << text;
+
+    const Scene byFrames = parseScene(R"({"bauvox_scene": 1, "animation": {"frames": 12}})", "/base");
+    ASSERT_TRUE(byFrames.animation);
+    EXPECT_EQ(byFrames.animation->frameCount, 12);
+    EXPECT_EQ(byFrames.animation->fps, 25);
+    EXPECT_FALSE(byFrames.animation->duration);
+    const std::string framesText = sceneToJson(byFrames, "/base");
+    EXPECT_NE(framesText.find("\"frames\": 12"), std::string::npos) << framesText;
+    EXPECT_EQ(parseScene(framesText, "/base"), byFrames);
+    EXPECT_EQ(sceneToJson(parseScene(withLayers(kMinimalLayer), "/base"), "/base").find("animation"), std::string::npos);
+}
+
+TEST(SceneJson, AnimationErrorsNameThePath) {
+    const auto animation = [](const std::string& body) {
+        return errorOf(R"({"bauvox_scene": 1, "volumes": [{"name": "air", "file": "a.vdb"}], "animation": )" + body + "}");
+    };
+    EXPECT_EQ(animation(R"({"fps": 25})"), R"(animation: needs the video's length: "duration" (seconds) or "frames")");
+    EXPECT_EQ(animation(R"({"frames": 10, "duration": 1})"), R"(animation: give either "duration" or "frames", not both)");
+    EXPECT_EQ(animation(R"({"frames": 0})"), "animation.frames: must be between 1 and 1000000, got 0");
+    EXPECT_EQ(animation(R"({"fps": 29.97, "frames": 3})"), "animation.fps: expected an integer, got a number");
+    EXPECT_EQ(animation(R"({"fps": 25, "duration": 1.02})").rfind("animation.duration: a duration of 1.02 s at 25 frames/s is 25.5 frames", 0), 0u);
+    EXPECT_EQ(animation(R"({"duration": 0})"), "animation.duration: must be positive");
+    EXPECT_EQ(animation(R"({"frames": 5, "camera": [{"at": 1, "position": [0, 0, 0], "target": [1, 0, 0]},
+                                                    {"at": 1, "position": [0, 0, 1], "target": [1, 0, 0]}]})"),
+              "animation.camera[1].at: keyframe times must increase: 1 s follows 1 s");
+    EXPECT_EQ(animation(R"({"frames": 5, "camera": [{"at": 0, "position": [0, 0, 0], "target": [0, 0, 0]}]})"),
+              "animation.camera[0].target: must differ from the position");
+    EXPECT_EQ(animation(R"({"frames": 5, "camera": [{"at": 0, "position": [0, 0, 0], "target": [0, 0, 1]}]})"),
+              R"(animation.camera[0]: "up" must not be zero or parallel to the view direction)");
+    EXPECT_EQ(animation(R"({"frames": 5, "camera": [{"at": -1, "position": [0, 0, 0], "target": [1, 0, 0]}]})"),
+              "animation.camera[0].at: must be between 0 and 86400, got -1");
+    EXPECT_EQ(animation(R"({"frames": 5, "actions": [{"action": "zoom", "start": 0, "end": 1}]})"),
+              R"(animation.actions[0].action: unknown action "zoom" (known: orbit, fly_to))");
+    EXPECT_EQ(animation(R"({"frames": 5, "actions": [{"action": "orbit", "start": 2, "end": 1}]})"),
+              "animation.actions[0].end: must be after start (2 s)");
+    EXPECT_EQ(animation(R"({"frames": 5, "actions": [{"action": "orbit", "start": 0, "end": 1, "position": [1, 2, 3]}]})")
+                  .rfind(R"(animation.actions[0].position: unknown key "position")", 0),
+              0u);
+    EXPECT_EQ(animation(R"({"frames": 5, "actions": [{"action": "fly_to", "start": 0, "end": 1}]})"),
+              "animation.actions[0].position: missing");
+    EXPECT_EQ(animation(R"({"frames": 5, "opacity": [{"layer": "ghost", "keys": [{"at": 0, "value": 1}]}]})"),
+              R"(animation.opacity[0].layer: unknown layer "ghost")");
+    EXPECT_EQ(animation(R"({"frames": 5, "opacity": [{"layer": "air", "keys": [{"at": 0, "value": 1.5}]}]})"),
+              "animation.opacity[0].keys[0].value: must be between 0 and 1, got 1.5");
+    EXPECT_EQ(animation(R"({"frames": 5, "opacity": [{"layer": "air", "keys": []}]})"),
+              "animation.opacity[0].keys: expected at least 1 elements, got 0");
+    EXPECT_EQ(animation(R"({"frames": 5, "opacity": [{"layer": "air", "keys": [{"at": 0, "value": 1}]},
+                                                     {"layer": "air", "keys": [{"at": 0, "value": 1}]}]})"),
+              R"(animation.opacity[1].layer: a second opacity track for layer "air")");
+    EXPECT_EQ(animation(R"({"frames": 5, "time": [{"at": 2, "value": 0}, {"at": 1, "value": 1}]})"),
+              "animation.time[1].at: keyframe times must increase: 1 s follows 2 s");
+}

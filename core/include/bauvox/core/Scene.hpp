@@ -12,6 +12,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "bauvox/core/Animation.hpp"
 #include "bauvox/core/Camera.hpp"
 #include "bauvox/core/LayerRegistration.hpp"
 #include "bauvox/core/Mesh.hpp"
@@ -253,6 +254,8 @@ struct Scene {
     Clipping clipping;
     RenderSettings render;
     SceneTime time;
+    /// The video `bauvox animate` renders; nullopt: the scene has none.
+    std::optional<Animation> animation;
 
     bool operator==(const Scene&) const = default;
 };

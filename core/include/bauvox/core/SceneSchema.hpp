@@ -66,6 +66,13 @@ inline constexpr NumberField kRenderWidth{"render", "size", 640, 1, 16384, false
 inline constexpr NumberField kRenderHeight{"render", "size", 480, 1, 16384, false, true, "pixels"};
 /// 0: half the smallest voxel spacing of the visible layers.
 inline constexpr NumberField kRenderStep{"render", "step", 0, 0, 1e6, false, false, "m", kSmallestStep};
+// The animation (`bauvox animate`). Durations and times are seconds of video.
+inline constexpr NumberField kAnimationFps{"animation", "fps", 25, 1, 240, false, true, "frames/s"};
+/// Either this or frames; duration x fps must be a whole number of frames.
+inline constexpr NumberField kAnimationDuration{"animation", "duration", kDerived, 0, 86400, true, false, "s"};
+inline constexpr NumberField kAnimationFrames{"animation", "frames", kDerived, 1, 1'000'000, false, true, ""};
+/// The video time of a keyframe or of an action's start and end.
+inline constexpr NumberField kKeyframeTime{"animation", "at", kDerived, 0, 86400, false, false, "s"};
 // Materials (surfaces and the model's material). Their defaults differ between the two (Scene.hpp),
 // so only the ranges are shared.
 inline constexpr NumberField kMaterialOpacity{"material", "opacity", kDerived, 0, 1, false, false, ""};
@@ -75,10 +82,11 @@ inline constexpr NumberField kMaterialSpecular{"material", "specular", kDerived,
 inline constexpr NumberField kMaterialShininess{"material", "shininess", kDerived, 1, 1024, false, false, ""};
 
 /// Every field above (the docs test walks them).
-inline constexpr std::array<const NumberField*, 18> kNumberFields{
+inline constexpr std::array<const NumberField*, 22> kNumberFields{
     &kTimeStep,    &kTimeOffset,      &kFrozenStep,        &kTimeCurrent,    &kMaxHits,         &kAccumulationScale, &kCloudReferenceStep, &kFovY,
     &kLightAmbient, &kLightDiffuse,   &kRenderWidth,       &kRenderHeight,       &kRenderStep,
     &kMaterialOpacity, &kMaterialAmbient, &kMaterialDiffuse, &kMaterialSpecular, &kMaterialShininess,
+    &kAnimationFps, &kAnimationDuration, &kAnimationFrames, &kKeyframeTime,
 };
 
 }  // namespace bauvox::schema
