@@ -44,15 +44,18 @@ target_link_libraries(bauvox_viewer
     PRIVATE Qt6::Concurrent bauvox_warnings)
 
 add_executable(bauvox
+    src/AnimateCommand.cpp
     src/Arguments.cpp
     src/BenchCommand.cpp
     src/ImportCommand.cpp
     src/InfoCommand.cpp
+    src/ProcessGroup.cpp
     src/ProgressBar.cpp
     src/RegisterCommand.cpp
     src/RenderCommand.cpp
     src/SamplesCommand.cpp
     src/SceneOverrides.cpp
+    src/VideoWriter.cpp
     src/ViewCommand.cpp
     src/VolumeSelection.cpp
     src/main.cpp
@@ -61,3 +64,20 @@ target_compile_definitions(bauvox PRIVATE BAUVOX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bauvox PRIVATE bauvox::core bauvox::importers bauvox::registration bauvox::render bauvox::samples bauvox::viewer
     nlohmann_json::nlohmann_json bauvox_warnings)
 set_target_properties(bauvox PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+
+# `bauvox animate` writes MP4 (H.264) through FFmpeg's libraries (Debian's libavcodec with libx264).
+# GLOBAL: the app tests read the videos back with libavformat.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET GLOBAL libavformat libavcodec libswscale libavutil)
+target_link_libraries(bauvox PRIVATE PkgConfig::FFMPEG)
+# MPI is optional: found -> `mpirun -n N bauvox animate` splits the frames over the ranks.
+find_package(MPI COMPONENTS C)
+if(MPI_C_FOUND)
+    target_link_libraries(bauvox PRIVATE MPI::MPI_C)
+    # The C API only: without these, Open MPI's mpi.h drags in its deprecated C++ bindings.
+    target_compile_definitions(bauvox PRIVATE BAUVOX_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+    message(STATUS "bauvox animate: MPI found, frames split over ranks")
+else()
+    target_compile_definitions(bauvox PRIVATE BAUVOX_WITH_MPI=0)
+    message(STATUS "bauvox animate: MPI not found, single process only")
+endif()

@@ -20,7 +20,11 @@ packages=(
   libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri mesa-utils
   # Qt6 widgets + OpenGL widgets for the viewer
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev libgl1-mesa-dev
-  # tests and benchmarks
+  # `bauvox animate`: MP4 (H.264) through FFmpeg's libraries (libavcodec with libx264), and MPI
+  # (optional at build time) to split the frames over ranks
+  libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libopenmpi-dev openmpi-bin
+  # tests and benchmarks; ffmpeg for ffprobe (AnimateCommandTest checks the videos with it)
+  ffmpeg
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
   # fuzzing (scripts/fuzz.sh, docs/fuzzing.md): clang with libFuzzer and the sanitizer runtimes
   clang libclang-rt-14-dev

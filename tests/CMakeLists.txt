@@ -122,13 +122,15 @@ bauvox_add_test(NAME render_gl_tests LABELS gl
 
 bauvox_add_test(NAME app_tests LABELS app
     SOURCES
+        app/AnimateCommandTest.cpp
         app/CommandLineTest.cpp
         app/InfoImportCommandTest.cpp
         app/MeasurementCommandsTest.cpp
         app/ProgressBarTest.cpp
         app/ReaderProcessCommandTest.cpp
         ${PROJECT_SOURCE_DIR}/app/src/ProgressBar.cpp
-    LIBS bauvox::core nlohmann_json::nlohmann_json hdf5::hdf5)
+    # libavformat: AnimateCommandTest counts the frames of the MP4s it writes.
+    LIBS bauvox::core nlohmann_json::nlohmann_json hdf5::hdf5 PkgConfig::FFMPEG)
 target_include_directories(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
 add_dependencies(app_tests bauvox)
 

@@ -7,6 +7,9 @@ namespace bauvox::app {
 
 /// `bauvox render SCENE -o OUT.png [--size WxH] [--reference]`. @returns the exit code.
 int runRender(std::vector<std::string> args);
+/// `bauvox animate SCENE -o OUT.mp4|OUT_%04d.png [--fps N] [--size WxH] [--frames A:B]`: the
+/// scene's animation, frames split over MPI ranks when launched under mpirun.
+int runAnimate(std::vector<std::string> args);
 /// `bauvox bench SCENE [--size WxH] [--frames N]`: a benchmark printing one JSON line.
 int runBench(std::vector<std::string> args);
 /// `bauvox samples DIR`.

@@ -25,6 +25,9 @@ usage: bauvox <command> [options]      (bauvox <command> --help for each)
 commands:
   render SCENE.json -o OUT.png [--size WxH] [--reference] [--layer NAME --mode MODE ...]
                        render a scene headless to a PNG (OpenGL through EGL, or the CPU reference)
+  animate SCENE.json -o OUT.mp4 | -o OUT_%04d.png [--fps N] [--size WxH] [--frames A:B]
+                       render the scene's animation headless to an H.264 MP4 or PNGs; under
+                       mpirun the frames are split over the ranks
   bench SCENE.json [--size WxH] [--frames N]
                        benchmark: render N frames orbiting the camera, print one JSON line
   samples DIR          write the bundled sample scenes into DIR
@@ -66,6 +69,7 @@ int main(int argc, char** argv) {
     args.erase(args.begin());
     try {
         if (command == "render") return bauvox::app::runRender(std::move(args));
+        if (command == "animate") return bauvox::app::runAnimate(std::move(args));
         if (command == "samples") return bauvox::app::runSamples(std::move(args));
         if (command == "bench") return bauvox::app::runBench(std::move(args));
         if (command == "import") return bauvox::app::runImport(std::move(args));

@@ -145,9 +145,11 @@ std::string slurp(const fs::path& p) {
 }
 }  // namespace
 
-CommandResult runBauvox(const std::vector<std::string>& args) {
+CommandResult runBauvox(const std::vector<std::string>& args) { return runProgram(BAUVOX_BINARY, args); }
+
+CommandResult runProgram(const std::string& program, const std::vector<std::string>& args) {
     TempDir dir;
-    std::string command = quote(BAUVOX_BINARY);
+    std::string command = quote(program);
     // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on `" " + std::string`.
     for (const std::string& a : args) command.append(" ").append(quote(a));
     command.append(" >").append(quote((dir / "out").string())).append(" 2>").append(quote((dir / "err").string()));

@@ -74,5 +74,7 @@ struct CommandResult {
 };
 /// Runs the bauvox executable with @p args (each quoted for the shell) and collects its output.
 CommandResult runBauvox(const std::vector<std::string>& args);
+/// Runs @p program (a path, or a name looked up on PATH) with @p args, as runBauvox.
+CommandResult runProgram(const std::string& program, const std::vector<std::string>& args);
 
 }  // namespace bauvox::test
