@@ -6,6 +6,8 @@
 #include <limits>
 #include <optional>
 
+#include <glm/geometric.hpp>
+
 #include "Arguments.hpp"
 #include "Commands.hpp"
 #include "ProcessGroup.hpp"
@@ -199,7 +201,14 @@ public:
 
     Image render(long long frame) {
         SceneData data = job_.data;
-        applyFrameState(frameState(job_.animation, job_.baseCamera, job_.baseTime, frame), data.scene);
+        const FrameState state = frameState(job_.animation, job_.baseCamera, job_.baseTime, frame);
+        // Keys and actions are checked one by one when read; the curve between them can still
+        // bring the camera onto its target or its up onto the view direction.
+        const glm::dvec3 forward = state.camera.target - state.camera.position;
+        if (glm::length(forward) < 1e-9 || glm::length(glm::cross(forward, state.camera.up)) < 1e-9 * glm::length(forward)) {
+            throw Error("frame " + std::to_string(frame) + ": the animated camera reaches its target or looks along its up vector; move a keyframe");
+        }
+        applyFrameState(state, data.scene);
         const render::FrameSetup setup = render::prepareFrame(data, job_.width, job_.height);
         if (!gl_) return render::ReferenceRenderer().render(setup);
         gl_->render(setup);
