@@ -3,7 +3,9 @@ add_library(bauvox_core STATIC
     src/AtomicFile.cpp
     src/Camera.cpp
     src/DelimitedText.cpp
+    src/DerivedLayers.cpp
     src/Error.cpp
+    src/Expression.cpp
     src/Histogram.cpp
     src/Image.cpp
     src/JsonNode.cpp

@@ -30,6 +30,7 @@ bauvox_add_test(NAME core_tests LABELS core
     SOURCES
         core/ColourTableTest.cpp
         core/DelimitedTextTest.cpp
+        core/ExpressionTest.cpp
         core/HistogramTest.cpp
         core/ImageTest.cpp
         core/MeshTest.cpp

@@ -12,6 +12,8 @@
 
 #include "bauvox/core/AtomicFile.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/Expression.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/JsonNode.hpp"
 
 namespace bauvox {
@@ -276,14 +278,32 @@ SceneTime parseSceneTime(const Node& node) {
 }
 
 VolumeLayer parseLayer(const Node& node, const fs::path& base) {
-    node.allowOnly({"name", "file", "grid", "time", "time_step", "visible", "mode", "value_range", "transfer_function",
+    node.allowOnly({"name", "file", "expression", "grid_layer", "grid", "time", "time_step", "visible", "mode", "value_range", "transfer_function",
                     "transform", "accumulation", "surface", "opaque_surface", "max_hits", "cross_section", "cloud",
                     "subset", "conditions", "registration"});
     VolumeLayer layer;
     const Node name = node.at("name");
     layer.name = name.string();
     if (layer.name.empty()) name.fail("must not be empty");
-    layer.file = resolvePath(node.at("file"), base);
+    const auto file = node.find("file");
+    const auto expression = node.find("expression");
+    if (file && expression) node.fail("give either \"file\" or \"expression\", not both");
+    if (expression) {
+        layer.expression = expression->string();
+        if (layer.expression.find_first_not_of(" \t\r\n") == std::string::npos) expression->fail("at character 1: the expression is empty");
+        // Its operands bring their own files, grids, times and placements; a derived layer has none of its own.
+        for (const char* key : {"grid", "time", "time_step", "registration", "transform"}) {
+            if (auto n = node.find(key)) n->fail("a derived layer (\"expression\") has no " + std::string(key) + " of its own: its operands have theirs");
+        }
+        if (auto n = node.find("grid_layer")) {
+            layer.gridLayer = n->string();
+            if (layer.gridLayer.empty()) n->fail("must not be empty");
+        }
+    } else {
+        if (auto n = node.find("grid_layer")) n->fail("only a derived layer (\"expression\") takes its grid from another layer");
+        if (!file) node.fail("needs a \"file\" or an \"expression\"");
+        layer.file = resolvePath(*file, base);
+    }
     if (auto n = node.find("grid")) layer.grid = n->string();
     if (auto n = node.find("time")) layer.time = parseLayerTime(*n);
     // Older scenes chose one step per layer: that is a layer frozen at it.
@@ -427,6 +447,69 @@ void checkLayerReferences(const Node& root, const Scene& scene) {
     }
 }
 
+/// Derived layers: each expression parses, names only layers of the scene (not itself), and no
+/// chain of derived layers leads back to where it started; a grid_layer names a layer.
+void checkDerivedLayers(const Node& root, const Scene& scene) {
+    const auto indexOf = [&](const std::string& name) -> std::optional<std::size_t> {
+        for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
+            if (scene.volumes[i].name == name) return i;
+        }
+        return std::nullopt;
+    };
+    std::vector<std::optional<Expression>> parsed(scene.volumes.size());
+    const auto layerNodes = [&]() {
+        const auto volumes = root.find("volumes");
+        return volumes ? volumes->elements() : std::vector<Node>{};
+    }();
+    const auto fail = [&](std::size_t i, const std::string& what) {
+        layerNodes[i].at("expression").fail(what + " (in " + quoteForMessage(scene.volumes[i].expression) + ")");
+    };
+    for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
+        const VolumeLayer& layer = scene.volumes[i];
+        if (!layer.derived()) continue;
+        try {
+            parsed[i] = parseExpression(layer.expression);
+        } catch (const ExpressionError& e) {
+            fail(i, e.what());
+        }
+        for (std::size_t k = 0; k < parsed[i]->layers.size(); ++k) {
+            const std::string& name = parsed[i]->layers[k];
+            const std::string at = "at character " + std::to_string(parsed[i]->layerPositions[k] + 1) + ": ";
+            if (name == layer.name) fail(i, at + "a derived layer cannot read itself");
+            if (!indexOf(name)) fail(i, at + "unknown layer " + quoteForMessage(name));
+        }
+        if (!layer.gridLayer.empty()) {
+            const auto grid = indexOf(layer.gridLayer);
+            if (!grid) layerNodes[i].at("grid_layer").fail("unknown layer " + quoteForMessage(layer.gridLayer));
+            if (scene.volumes[*grid].derived()) layerNodes[i].at("grid_layer").fail("must name a layer read from a file, not derived layer " + quoteForMessage(layer.gridLayer));
+        }
+    }
+    // Depth-first search over derived operands; a layer met again while on the path closes a cycle.
+    enum class Mark : std::uint8_t { Unvisited, OnPath, Done };
+    std::vector<Mark> marks(scene.volumes.size(), Mark::Unvisited);
+    std::vector<std::size_t> path;
+    const auto visit = [&](const auto& self, std::size_t i) -> void {
+        marks[i] = Mark::OnPath;
+        path.push_back(i);
+        for (std::size_t k = 0; k < parsed[i]->layers.size(); ++k) {
+            const std::size_t j = *indexOf(parsed[i]->layers[k]);
+            if (!parsed[j]) continue;
+            if (marks[j] == Mark::OnPath) {
+                std::string chain;
+                for (auto it = std::find(path.begin(), path.end(), j); it != path.end(); ++it) chain += quoteForMessage(scene.volumes[*it].name) + " -> ";
+                chain += quoteForMessage(scene.volumes[j].name);
+                fail(i, "at character " + std::to_string(parsed[i]->layerPositions[k] + 1) + ": derived layers read each other in a cycle: " + chain);
+            }
+            if (marks[j] == Mark::Unvisited) self(self, j);
+        }
+        path.pop_back();
+        marks[i] = Mark::Done;
+    };
+    for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
+        if (parsed[i] && marks[i] == Mark::Unvisited) visit(visit, i);
+    }
+}
+
 // ---------------------------------------------------------------- writing
 
 ordered_json toJson(const glm::dvec3& v) { return ordered_json::array({v.x, v.y, v.z}); }
@@ -472,7 +555,12 @@ ordered_json toJson(const LayerRegistration& registration) {
 ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
     ordered_json out = ordered_json::object();
     out["name"] = layer.name;
-    out["file"] = relativePath(layer.file, base);
+    if (layer.derived()) {
+        out["expression"] = layer.expression;
+        if (!layer.gridLayer.empty()) out["grid_layer"] = layer.gridLayer;
+    } else {
+        out["file"] = relativePath(layer.file, base);
+    }
     if (!layer.grid.empty()) out["grid"] = layer.grid;
     if (layer.time != LayerTime{}) {
         ordered_json time = ordered_json::object();
@@ -622,6 +710,7 @@ Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
     if (auto n = root.find("render")) scene.render = parseRender(*n);
     if (auto n = root.find("time")) scene.time = parseSceneTime(*n);
     checkLayerReferences(root, scene);
+    checkDerivedLayers(root, scene);
     return scene;
 }
 

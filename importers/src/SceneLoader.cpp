@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "bauvox/core/DerivedLayers.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SceneJson.hpp"
@@ -30,6 +31,12 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
     reportProgress(progress, 1.0 / steps, "loading");
     for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
         const VolumeLayer& layer = scene.volumes[i];
+        if (layer.derived()) {
+            // Evaluated below, once every file layer is loaded.
+            data.volumes.push_back(nullptr);
+            data.placements.push_back(std::nullopt);
+            continue;
+        }
         auto volume = readVolume(layer.file, {.grid = layer.grid, .timeStep = std::nullopt, .progress = {}});
         if (layer.time.frozenStep && *layer.time.frozenStep >= volume->timeStepCount()) {
             throw FileError(layer.file, "layer " + quoteForMessage(layer.name) + " is frozen at time step " +
@@ -50,6 +57,7 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
         data.placements.push_back(placement);
         reportProgress(progress, static_cast<double>(i + 2) / steps, "loading");
     }
+    evaluateDerivedLayers(data);
     return data;
 }
 

@@ -139,7 +139,7 @@ TEST(SceneJson, ReportsEachKindOfError) {
     EXPECT_EQ(errorOf(R"({"bauvox_scene": 7})").rfind("bauvox_scene: format version 7 is newer", 0), 0u);
     EXPECT_EQ(errorOf(R"({"bauvox_scene": "1"})"), "bauvox_scene: expected an integer, got a string");
     EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "volums": []})").rfind(R"(volums: unknown key "volums")", 0), 0u);
-    EXPECT_EQ(errorOf(withLayers(R"({"name": "a"})")), "volumes[0].file: missing");
+    EXPECT_EQ(errorOf(withLayers(R"({"name": "a"})")), "volumes[0]: needs a \"file\" or an \"expression\"");
     EXPECT_EQ(errorOf(withLayers(R"({"name": "", "file": "a.vdb"})")), "volumes[0].name: must not be empty");
     EXPECT_EQ(errorOf(withLayers(kMinimalLayer + "," + kMinimalLayer)), R"(volumes[1].name: duplicate layer name "a")");
     EXPECT_EQ(errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "value_range": [2, 1]})")),

@@ -127,7 +127,14 @@ struct VolumeLayer {
     /// Display name, unique within the scene ("air velocity").
     std::string name;
     /// The volume file (absolute once read from a scene file; written relative to the scene).
+    /// Empty for a derived layer.
     std::filesystem::path file;
+    /// A derived layer: an expression of other layers (Expression.hpp, docs/scene-format.md)
+    /// instead of a file, sampled at each building point; empty for a file layer.
+    std::string expression;
+    /// A derived layer's grid (its box, sample spacing and the grid its defaults are computed on)
+    /// is this layer's; empty: the grid of the first layer the expression reads.
+    std::string gridLayer;
     /// Grid, dataset or array within the file; empty means the file's first one.
     std::string grid;
     /// Which time step it shows: the scene's time plus an offset, or a frozen step (resolveLayer).
@@ -160,6 +167,9 @@ struct VolumeLayer {
     /// Control points that place the volume: when set, the local -> building transform estimated
     /// from them replaces the file's own; `transform` still applies after it.
     std::optional<LayerRegistration> registration;
+
+    /// True if the layer is an expression of other layers rather than a file.
+    bool derived() const noexcept { return !expression.empty(); }
 
     bool operator==(const VolumeLayer&) const = default;
 };
@@ -258,7 +268,8 @@ struct Scene {
 };
 
 /// A scene with its files loaded: what the renderers draw. volumes[i] belongs to
-/// scene.volumes[i]. Shared pointers to const because the viewer and the renderer share them.
+/// scene.volumes[i]; a derived layer's is its expression evaluated on its grid at load time
+/// (evaluateDerivedLayers: the source of its defaults and normals, never of its drawn values). Shared pointers to const because the viewer and the renderer share them.
 struct SceneData {
     Scene scene;
     std::shared_ptr<const Mesh> mesh;

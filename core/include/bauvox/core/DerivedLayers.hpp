@@ -1,0 +1,63 @@
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "bauvox/core/Expression.hpp"
+#include "bauvox/core/Scene.hpp"
+#include "bauvox/core/Volume.hpp"
+
+namespace bauvox {
+
+/// How far (grid index units) a point may lie outside an operand's box [0, n - 1] and still be
+/// sampled: a derived layer on the same grid as its operand meets the box faces with rounding
+/// noise, which must not turn the faces into NaN. Both renderers and the grid evaluation use it.
+inline constexpr float kOperandBoxSlack = 1e-3f;
+
+/// The file layer whose grid derived layer @p index of @p scene takes: its grid_layer, else (the
+/// first layer its expression reads, followed through derived layers to a file layer).
+/// Preconditions: the scene passed parseScene's checks (known names, no cycles).
+std::size_t derivedGridSource(const Scene& scene, std::size_t index);
+
+/// The parsed expression of derived layer @p layer (parseExpression of its text).
+Expression layerExpression(const VolumeLayer& layer);
+
+/// Evaluates a scene's derived layers at building points on the CPU, in double precision: each
+/// operand sampled trilinearly at its resolved time step(s) (the same as the renderers), NaN
+/// outside its box; a derived operand is evaluated at the point in turn (NaN outside its grid's box).
+class DerivedLayerEvaluator {
+public:
+    /// @p data's file layers must be loaded (data.volumes[i]); derived entries may be null.
+    explicit DerivedLayerEvaluator(const SceneData& data);
+
+    /// The value of derived layer @p index at building point @p p (no box test for the layer itself).
+    double valueAt(std::size_t index, const glm::dvec3& p) const;
+
+private:
+    struct Layer {
+        const Volume* volume = nullptr;  // the file layer's volume, or the derived layer's grid source's
+        std::size_t step = 0, blendStep = 0;
+        double blend = 0.0;
+        glm::dmat4 buildingToIndex{1.0};
+        glm::dvec3 dims{1.0};
+        bool derived = false;
+        Expression expression;
+        std::vector<std::size_t> operands;  // scene index per expression.layers entry
+    };
+    double operandAt(std::size_t index, const glm::dvec3& p) const;
+    std::vector<Layer> layers_;
+};
+
+/// Fills data.volumes[i] (and a nullopt placement) for every derived layer of data.scene: its
+/// expression evaluated at every sample of its grid (derivedGridSource's, placed where that layer is
+/// drawn) at the scene's current time, as float32. The renderers take the layer's defaults (value
+/// range, accumulation scale, cut positions) and its lighting normals from it; the values they
+/// draw are the expression evaluated at each sample point (GLSL / the reference renderer).
+/// @throws LimitError if a grid exceeds the memory limit.
+void evaluateDerivedLayers(SceneData& data);
+
+}  // namespace bauvox

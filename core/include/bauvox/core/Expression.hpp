@@ -1,0 +1,158 @@
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "bauvox/core/Error.hpp"
+
+namespace bauvox {
+
+/// What one node of a derived layer's expression does.
+enum class ExpressionOp : std::uint8_t {
+    Number,    ///< a constant
+    Layer,     ///< the value of another layer at the sample's building point
+    Negate,    ///< -a
+    Add,       ///< a + b
+    Subtract,  ///< a - b
+    Multiply,  ///< a * b
+    Divide,    ///< a / b
+    Abs,       ///< abs(a)
+    Min,       ///< min(a, b); NaN if either is NaN
+    Max,       ///< max(a, b); NaN if either is NaN
+    Mask,      ///< mask(a, lo, hi): a where lo <= a <= hi, else NaN (transparent)
+};
+
+/// One node of an Expression. Operands index Expression::nodes (always earlier nodes).
+struct ExpressionNode {
+    ExpressionOp op = ExpressionOp::Number;
+    double number = 0.0;
+    /// Layer nodes: index into Expression::layers.
+    std::size_t layer = 0;
+    std::size_t operands[3] = {0, 0, 0};
+    /// Character offset of the node in the text (0-based), for messages.
+    std::size_t position = 0;
+    bool operator==(const ExpressionNode&) const = default;
+};
+
+/// A parsed derived-layer expression (docs/scene-format.md, "Derived layers"): a small tree stored
+/// as a flat list, operands before the nodes that use them, the root last. No VTK, GL or Qt types:
+/// the renderers compile it (GLSL) or evaluate it (CPU) from this one description.
+struct Expression {
+    std::vector<ExpressionNode> nodes;
+    /// The distinct layer names it reads, in the order they first appear (the first is the one
+    /// whose grid a derived layer takes by default).
+    std::vector<std::string> layers;
+    /// Where each of `layers` first appears in the text.
+    std::vector<std::size_t> layerPositions;
+
+    std::size_t root() const noexcept { return nodes.size() - 1; }
+    bool operator==(const Expression&) const = default;
+};
+
+/// An expression that does not parse: what is wrong and where (0-based character offset).
+class ExpressionError : public Error {
+public:
+    ExpressionError(std::size_t position, const std::string& reason);
+    std::size_t position() const noexcept { return position_; }
+    /// The reason without the position.
+    const std::string& reason() const noexcept { return reason_; }
+
+private:
+    std::size_t position_;
+    std::string reason_;
+};
+
+/// Longest expression text accepted (characters); deeper nesting than kMaxExpressionDepth is refused.
+inline constexpr std::size_t kMaxExpressionLength = 4096;
+inline constexpr std::size_t kMaxExpressionDepth = 64;
+
+/// Parses @p text: numbers, layer names (letters, digits, '_', '.', not starting with a digit; a
+/// name with other characters is written in double quotes), + - * / with the usual precedence,
+/// unary -, parentheses, abs(a), min(a, b), max(a, b), mask(a, lo, hi).
+/// @throws ExpressionError for empty or garbled text, unknown functions, wrong argument counts,
+///         numbers beyond a double, an expression that reads no layer.
+Expression parseExpression(std::string_view text);
+
+/// The GLSL/C++ semantics of one operation on already evaluated operands (NaN propagates; see
+/// ExpressionOp). The one place both the CPU evaluation and the tests take them from.
+template <class T> T applyExpressionOp(ExpressionOp op, T a, T b, T c) noexcept {
+    const T nan = std::numeric_limits<T>::quiet_NaN();
+    switch (op) {
+        case ExpressionOp::Number:
+        case ExpressionOp::Layer: return a;
+        case ExpressionOp::Negate: return -a;
+        case ExpressionOp::Add: return a + b;
+        case ExpressionOp::Subtract: return a - b;
+        case ExpressionOp::Multiply: return a * b;
+        case ExpressionOp::Divide: return a / b;
+        case ExpressionOp::Abs: return std::abs(a);
+        case ExpressionOp::Min: return (std::isnan(a) || std::isnan(b)) ? nan : (b < a ? b : a);
+        case ExpressionOp::Max: return (std::isnan(a) || std::isnan(b)) ? nan : (b > a ? b : a);
+        case ExpressionOp::Mask: return (a >= b && a <= c) ? a : nan;
+    }
+    return nan;
+}
+
+/// How many operands @p op takes (0 for numbers and layers).
+std::size_t operandCount(ExpressionOp op) noexcept;
+
+/// Evaluates @p e with `layerValue(k)` the value of e.layers[k] at the sample (T: float in the
+/// reference renderer, double on the grid). @p scratch is reused between calls (nodes.size()).
+template <class T, class LayerValue>
+T evaluateExpression(const Expression& e, LayerValue&& layerValue, std::vector<T>& scratch) {
+    scratch.resize(e.nodes.size());
+    for (std::size_t i = 0; i < e.nodes.size(); ++i) {
+        const ExpressionNode& n = e.nodes[i];
+        switch (n.op) {
+            case ExpressionOp::Number: scratch[i] = static_cast<T>(n.number); break;
+            case ExpressionOp::Layer: scratch[i] = layerValue(n.layer); break;
+            case ExpressionOp::Negate:
+            case ExpressionOp::Add:
+            case ExpressionOp::Subtract:
+            case ExpressionOp::Multiply:
+            case ExpressionOp::Divide:
+            case ExpressionOp::Abs:
+            case ExpressionOp::Min:
+            case ExpressionOp::Max:
+            case ExpressionOp::Mask:
+                scratch[i] = applyExpressionOp<T>(n.op, scratch[n.operands[0]], scratch[n.operands[1]], scratch[n.operands[2]]);
+                break;
+        }
+    }
+    return scratch[e.root()];
+}
+
+/// A float literal GLSL reads back as the same float (9 significant digits, always with a point
+/// or exponent).
+std::string glslFloatLiteral(double v);
+
+/// The expression as GLSL: `layerCode(k)` gives the GLSL expression of layer k's value (a float);
+/// the helpers exprMin, exprMax and exprMask come from shaders/raycast/layers.glsl.
+template <class LayerCode> std::string expressionToGlsl(const Expression& e, LayerCode&& layerCode) {
+    std::vector<std::string> code(e.nodes.size());
+    for (std::size_t i = 0; i < e.nodes.size(); ++i) {
+        const ExpressionNode& n = e.nodes[i];
+        const auto arg = [&](int k) -> const std::string& { return code[n.operands[k]]; };
+        switch (n.op) {
+            case ExpressionOp::Number: code[i] = glslFloatLiteral(n.number); break;
+            case ExpressionOp::Layer: code[i] = layerCode(n.layer); break;
+            case ExpressionOp::Negate: code[i] = "(-" + arg(0) + ")"; break;
+            case ExpressionOp::Add: code[i] = "(" + arg(0) + " + " + arg(1) + ")"; break;
+            case ExpressionOp::Subtract: code[i] = "(" + arg(0) + " - " + arg(1) + ")"; break;
+            case ExpressionOp::Multiply: code[i] = "(" + arg(0) + " * " + arg(1) + ")"; break;
+            case ExpressionOp::Divide: code[i] = "(" + arg(0) + " / " + arg(1) + ")"; break;
+            case ExpressionOp::Abs: code[i] = "abs(" + arg(0) + ")"; break;
+            case ExpressionOp::Min: code[i] = "exprMin(" + arg(0) + ", " + arg(1) + ")"; break;
+            case ExpressionOp::Max: code[i] = "exprMax(" + arg(0) + ", " + arg(1) + ")"; break;
+            case ExpressionOp::Mask: code[i] = "exprMask(" + arg(0) + ", " + arg(1) + ", " + arg(2) + ")"; break;
+        }
+    }
+    return code[e.root()];
+}
+
+}  // namespace bauvox

@@ -1,0 +1,129 @@
+#include "bauvox/core/DerivedLayers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "bauvox/core/LayerResolution.hpp"
+
+namespace bauvox {
+
+namespace {
+
+std::size_t layerIndex(const Scene& scene, const std::string& name) {
+    for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
+        if (scene.volumes[i].name == name) return i;
+    }
+    throw Error("a derived layer names unknown layer \"" + name + "\"");
+}
+
+/// Trilinear at continuous index q, clamped to the box (ReferenceRenderer's sampleTrilinear in double).
+double sampleTrilinear(const Volume& v, std::size_t step, glm::dvec3 q) {
+    const auto& d = v.dims();
+    const glm::dvec3 hi(static_cast<double>(d[0] - 1), static_cast<double>(d[1] - 1), static_cast<double>(d[2] - 1));
+    q = glm::clamp(q, glm::dvec3(0.0), hi);
+    std::uint64_t lo[3], up[3];
+    double f[3];
+    for (int a = 0; a < 3; ++a) {
+        const std::uint64_t n = d[static_cast<std::size_t>(a)];
+        lo[a] = std::min(static_cast<std::uint64_t>(q[a]), n >= 2 ? n - 2 : 0);
+        up[a] = std::min(lo[a] + 1, n - 1);
+        f[a] = q[a] - static_cast<double>(lo[a]);
+    }
+    const auto at = [&](int x, int y, int z) { return v.valueAt(x ? up[0] : lo[0], y ? up[1] : lo[1], z ? up[2] : lo[2], step); };
+    const double c00 = at(0, 0, 0) * (1 - f[0]) + at(1, 0, 0) * f[0];
+    const double c10 = at(0, 1, 0) * (1 - f[0]) + at(1, 1, 0) * f[0];
+    const double c01 = at(0, 0, 1) * (1 - f[0]) + at(1, 0, 1) * f[0];
+    const double c11 = at(0, 1, 1) * (1 - f[0]) + at(1, 1, 1) * f[0];
+    return (c00 * (1 - f[1]) + c10 * f[1]) * (1 - f[2]) + (c01 * (1 - f[1]) + c11 * f[1]) * f[2];
+}
+
+}  // namespace
+
+Expression layerExpression(const VolumeLayer& layer) { return parseExpression(layer.expression); }
+
+std::size_t derivedGridSource(const Scene& scene, std::size_t index) {
+    // Bounded by the layer count: the scene's checks refuse cycles, this refuses them again.
+    for (std::size_t hops = 0; hops <= scene.volumes.size(); ++hops) {
+        const VolumeLayer& layer = scene.volumes[index];
+        if (!layer.derived()) return index;
+        index = layerIndex(scene, layer.gridLayer.empty() ? layerExpression(layer).layers.front() : layer.gridLayer);
+    }
+    throw Error("derived layer \"" + scene.volumes[index].name + "\" takes its grid from a cycle of derived layers");
+}
+
+DerivedLayerEvaluator::DerivedLayerEvaluator(const SceneData& data) {
+    const Scene& scene = data.scene;
+    layers_.resize(scene.volumes.size());
+    for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
+        Layer& l = layers_[i];
+        const std::size_t source = derivedGridSource(scene, i);
+        if (source >= data.volumes.size() || !data.volumes[source]) throw Error("layer \"" + scene.volumes[source].name + "\" is not loaded");
+        l.volume = data.volumes[source].get();
+        const ResolvedLayer r = resolveLayer(scene.volumes[source], *l.volume,
+                                             source < data.placements.size() ? data.placements[source] : std::nullopt, scene.time);
+        l.step = r.timeStep;
+        l.blendStep = r.blendStep;
+        l.blend = r.timeBlend;
+        l.buildingToIndex = glm::inverse(r.localToBuilding * l.volume->indexToLocal());
+        l.dims = glm::dvec3(static_cast<double>(l.volume->dims()[0]), static_cast<double>(l.volume->dims()[1]),
+                            static_cast<double>(l.volume->dims()[2]));
+        l.derived = scene.volumes[i].derived();
+        if (l.derived) {
+            l.expression = layerExpression(scene.volumes[i]);
+            for (const std::string& name : l.expression.layers) l.operands.push_back(layerIndex(scene, name));
+        }
+    }
+}
+
+double DerivedLayerEvaluator::operandAt(std::size_t index, const glm::dvec3& p) const {
+    const Layer& l = layers_[index];
+    const glm::dvec3 q = glm::dvec3(l.buildingToIndex * glm::dvec4(p, 1.0));
+    const double slack = kOperandBoxSlack;
+    for (int a = 0; a < 3; ++a) {
+        if (!(q[a] >= -slack && q[a] <= l.dims[a] - 1.0 + slack)) return std::numeric_limits<double>::quiet_NaN();
+    }
+    if (l.derived) return valueAt(index, p);
+    const double first = sampleTrilinear(*l.volume, l.step, q);
+    return l.blend > 0.0 && l.blendStep != l.step ? first * (1.0 - l.blend) + sampleTrilinear(*l.volume, l.blendStep, q) * l.blend : first;
+}
+
+double DerivedLayerEvaluator::valueAt(std::size_t index, const glm::dvec3& p) const {
+    const Layer& l = layers_[index];
+    std::vector<double> scratch;
+    return evaluateExpression<double>(l.expression, [&](std::size_t k) { return operandAt(l.operands[k], p); }, scratch);
+}
+
+void evaluateDerivedLayers(SceneData& data) {
+    const Scene& scene = data.scene;
+    data.volumes.resize(scene.volumes.size());
+    data.placements.resize(scene.volumes.size());
+    const DerivedLayerEvaluator evaluator(data);
+    for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
+        if (!scene.volumes[i].derived()) continue;
+        const std::size_t source = derivedGridSource(scene, i);
+        const Volume& grid = *data.volumes[source];
+        const ResolvedLayer placed = resolveLayer(data, source);
+        auto out = std::make_shared<Volume>(grid.dims(), ScalarType::Float32);
+        out->setName(scene.volumes[i].name);
+        out->setSpacing(grid.spacing());
+        out->setOrigin(grid.origin());
+        out->setDirection(grid.direction());
+        out->setLocalToBuilding(placed.localToBuilding);
+        const glm::dmat4 indexToBuilding = out->indexToBuilding();
+        const auto values = out->mutableValues<float>();
+        const auto& d = grid.dims();
+        for (std::uint64_t z = 0; z < d[2]; ++z) {
+            for (std::uint64_t y = 0; y < d[1]; ++y) {
+                for (std::uint64_t x = 0; x < d[0]; ++x) {
+                    const glm::dvec3 p(indexToBuilding * glm::dvec4(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z), 1.0));
+                    values[out->linearIndex(x, y, z)] = static_cast<float>(evaluator.valueAt(i, p));
+                }
+            }
+        }
+        data.volumes[i] = std::move(out);
+        data.placements[i] = std::nullopt;
+    }
+}
+
+}  // namespace bauvox

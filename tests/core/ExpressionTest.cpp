@@ -1,0 +1,181 @@
+// Derived layers' expressions: the parser (precedence, functions, positions in errors), the
+// semantics both renderers share, the scene checks (unknown layer, cycles, JSON path) and the
+// grid a derived layer takes.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "bauvox/core/DerivedLayers.hpp"
+#include "bauvox/core/Error.hpp"
+#include "bauvox/core/Expression.hpp"
+#include "bauvox/core/SceneJson.hpp"
+
+using namespace bauvox;
+
+namespace {
+
+/// Evaluates @p text with the named layers' values from @p values.
+double eval(const std::string& text, const std::map<std::string, double>& values) {
+    const Expression e = parseExpression(text);
+    std::vector<double> scratch;
+    return evaluateExpression<double>(e, [&](std::size_t k) { return values.at(e.layers[k]); }, scratch);
+}
+
+/// The error position (0-based) and reason of an expression that must not parse.
+std::pair<std::size_t, std::string> parseError(const std::string& text) {
+    try {
+        parseExpression(text);
+    } catch (const ExpressionError& e) {
+        return {e.position(), e.reason()};
+    }
+    ADD_FAILURE() << "parsed: " << text;
+    return {0, ""};
+}
+
+std::string sceneError(const std::string& layers) {
+    try {
+        parseScene(R"({"bauvox_scene": 1, "volumes": [)" + layers + "]}", "/base");
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "scene accepted: " << layers;
+    return "";
+}
+
+const std::string kFileLayers = R"({"name": "t", "file": "t.vdb"}, {"name": "t_ref", "file": "ref.vdb"})";
+
+}  // namespace
+
+TEST(Expression, PrecedenceAndAssociativity) {
+    const std::map<std::string, double> v{{"a", 2.0}, {"b", 3.0}, {"c", 5.0}};
+    EXPECT_DOUBLE_EQ(eval("a + b * c", v), 17.0);
+    EXPECT_DOUBLE_EQ(eval("(a + b) * c", v), 25.0);
+    EXPECT_DOUBLE_EQ(eval("a - b - c", v), -6.0);       // left to right
+    EXPECT_DOUBLE_EQ(eval("c / a / 5", v), 0.5);
+    EXPECT_DOUBLE_EQ(eval("-a * b", v), -6.0);
+    EXPECT_DOUBLE_EQ(eval("a - -b", v), 5.0);
+    EXPECT_DOUBLE_EQ(eval("--a", v), 2.0);
+    EXPECT_DOUBLE_EQ(eval("a * 1.5e1 + .5", v), 30.5);
+    EXPECT_DOUBLE_EQ(eval("abs(a - c) * 2", v), 6.0);
+    EXPECT_DOUBLE_EQ(eval("min(a, b) + max(b, c)", v), 7.0);
+    EXPECT_DOUBLE_EQ(eval("max(min(a, b), min(c, 4))", v), 4.0);
+}
+
+TEST(Expression, LayersInOrderOfFirstUseWithPositions) {
+    const Expression e = parseExpression("abs(temperature - temperature_ref) * 2 + temperature");
+    ASSERT_EQ(e.layers.size(), 2u);
+    EXPECT_EQ(e.layers[0], "temperature");
+    EXPECT_EQ(e.layers[1], "temperature_ref");
+    EXPECT_EQ(e.layerPositions[0], 4u);
+    EXPECT_EQ(e.layerPositions[1], 18u);
+    const Expression quoted = parseExpression(R"("air velocity" * 2)");
+    ASSERT_EQ(quoted.layers.size(), 1u);
+    EXPECT_EQ(quoted.layers[0], "air velocity");
+    // A layer may be called like a function name as long as it is not called.
+    EXPECT_EQ(parseExpression("abs + 1").layers[0], "abs");
+}
+
+TEST(Expression, MaskAndNanSemantics) {
+    const double nan = std::nan("");
+    EXPECT_DOUBLE_EQ(eval("mask(a, 1, 3)", {{"a", 2.0}}), 2.0);
+    EXPECT_DOUBLE_EQ(eval("mask(a, 1, 3)", {{"a", 1.0}}), 1.0);  // bounds included
+    EXPECT_DOUBLE_EQ(eval("mask(a, 1, 3)", {{"a", 3.0}}), 3.0);
+    EXPECT_TRUE(std::isnan(eval("mask(a, 1, 3)", {{"a", 3.5}})));
+    EXPECT_TRUE(std::isnan(eval("mask(a, 1, 3)", {{"a", nan}})));
+    // NaN (outside an operand's box, no data) propagates through everything, min and max included.
+    EXPECT_TRUE(std::isnan(eval("min(a, 1)", {{"a", nan}})));
+    EXPECT_TRUE(std::isnan(eval("max(1, a)", {{"a", nan}})));
+    EXPECT_TRUE(std::isnan(eval("abs(a) * 0 + 1", {{"a", nan}})));
+    EXPECT_TRUE(std::isnan(eval("mask(b, a, 3)", {{"a", nan}, {"b", 2.0}})));
+}
+
+TEST(Expression, ErrorsSayWhereAndWhat) {
+    EXPECT_EQ(parseError("").second, "the expression is empty");
+    EXPECT_EQ(parseError("   ").second, "the expression is empty");
+    auto [at, why] = parseError("abs(t - ) * 2");
+    EXPECT_EQ(at, 8u);
+    EXPECT_NE(why.find("expected a number, a layer name"), std::string::npos) << why;
+    std::tie(at, why) = parseError("(a + b");
+    EXPECT_EQ(at, 6u);
+    EXPECT_NE(why.find("expected ')'"), std::string::npos) << why;
+    std::tie(at, why) = parseError("a + b)");
+    EXPECT_EQ(at, 5u);
+    EXPECT_NE(why.find("after a complete expression"), std::string::npos) << why;
+    std::tie(at, why) = parseError("2 * sqrt(a)");
+    EXPECT_EQ(at, 4u);
+    EXPECT_NE(why.find("unknown function \"sqrt\""), std::string::npos) << why;
+    std::tie(at, why) = parseError("min(a)");
+    EXPECT_EQ(at, 0u);
+    EXPECT_EQ(why, "min takes 2 arguments, got 1");
+    EXPECT_EQ(parseError("mask(a, 1)").second, "mask takes 3 arguments, got 2");
+    EXPECT_EQ(parseError("abs(a, b)").second, "abs takes 1 argument, got 2");
+    EXPECT_EQ(parseError("1 + 2").second, "the expression reads no layer (a derived layer needs at least one)");
+    std::tie(at, why) = parseError("a * 1e999");
+    EXPECT_EQ(at, 4u);
+    EXPECT_NE(why.find("beyond a double"), std::string::npos) << why;
+    EXPECT_NE(parseError("a * 1.2.3").second.find("malformed number"), std::string::npos);
+    EXPECT_NE(parseError("2a").second.find("runs into a name"), std::string::npos);
+    EXPECT_NE(parseError("a + \"b").second.find("no closing"), std::string::npos);
+    EXPECT_NE(parseError("a + \x01").second.find("\\x01"), std::string::npos) << "control bytes are escaped";
+    EXPECT_NE(parseError(std::string(200, '(') + "a" + std::string(200, ')')).second.find("nested more than"), std::string::npos);
+    EXPECT_NE(parseError(std::string(kMaxExpressionLength + 1, 'a')).second.find("longer than"), std::string::npos);
+}
+
+TEST(Expression, GlslKeepsTheTreeAndTheNumbers) {
+    const Expression e = parseExpression("abs(a - b) * 0.1 + mask(a, -1, 2) / max(b, 3)");
+    const std::string glsl = expressionToGlsl(e, [](std::size_t k) { return std::string("o").append(std::to_string(k)); });
+    EXPECT_EQ(glsl, "((abs((o0 - o1)) * 0.1) + (exprMask(o0, (-1.0), 2.0) / exprMax(o1, 3.0)))");
+}
+
+TEST(DerivedLayerScene, ParsesAndWritesTheExpression) {
+    const Scene s = parseScene(R"({"bauvox_scene": 1, "volumes": [)" + kFileLayers +
+                                   R"(, {"name": "difference", "expression": "abs(t - t_ref) * 2", "grid_layer": "t_ref", "mode": "cross-section"}]})",
+                               "/base");
+    ASSERT_EQ(s.volumes.size(), 3u);
+    EXPECT_TRUE(s.volumes[2].derived());
+    EXPECT_FALSE(s.volumes[0].derived());
+    EXPECT_EQ(s.volumes[2].expression, "abs(t - t_ref) * 2");
+    EXPECT_EQ(s.volumes[2].gridLayer, "t_ref");
+    EXPECT_TRUE(s.volumes[2].file.empty());
+    const std::string text = sceneToJson(s, "/base");
+    EXPECT_NE(text.find("\"expression\": \"abs(t - t_ref) * 2\""), std::string::npos) << text;
+    EXPECT_EQ(parseScene(text, "/base"), s);
+    EXPECT_EQ(derivedGridSource(s, 2), 1u);
+}
+
+TEST(DerivedLayerScene, ErrorsNameTheJsonPathAndThePosition) {
+    EXPECT_EQ(sceneError(kFileLayers + R"J(, {"name": "d", "expression": "abs(t - tref)"})J"),
+              "volumes[2].expression: at character 9: unknown layer \"tref\" (in \"abs(t - tref)\")");
+    EXPECT_EQ(sceneError(kFileLayers + R"(, {"name": "d", "expression": "t - * 2"})"),
+              "volumes[2].expression: at character 5: expected a number, a layer name, a function or '(', found \"*\" (in \"t - * 2\")");
+    EXPECT_EQ(sceneError(kFileLayers + R"(, {"name": "d", "expression": ""})"), "volumes[2].expression: at character 1: the expression is empty");
+    EXPECT_EQ(sceneError(kFileLayers + R"(, {"name": "d", "expression": "d + t"})"),
+              "volumes[2].expression: at character 1: a derived layer cannot read itself (in \"d + t\")");
+    EXPECT_EQ(sceneError(kFileLayers + R"(, {"name": "d", "file": "d.vdb", "expression": "t"})"),
+              "volumes[2]: give either \"file\" or \"expression\", not both");
+    EXPECT_EQ(sceneError(R"({"name": "d"})"), "volumes[0]: needs a \"file\" or an \"expression\"");
+    EXPECT_EQ(sceneError(kFileLayers + R"(, {"name": "d", "expression": "t", "time": {"offset": 1}})"),
+              "volumes[2].time: a derived layer (\"expression\") has no time of its own: its operands have theirs");
+    EXPECT_EQ(sceneError(kFileLayers + R"(, {"name": "d", "expression": "t", "grid_layer": "x"})"), "volumes[2].grid_layer: unknown layer \"x\"");
+    EXPECT_EQ(sceneError(kFileLayers + R"(, {"name": "d", "expression": "t"}, {"name": "e", "expression": "t", "grid_layer": "d"})"),
+              "volumes[3].grid_layer: must name a layer read from a file, not derived layer \"d\"");
+    EXPECT_EQ(sceneError(R"({"name": "t", "file": "t.vdb", "grid_layer": "t"})"),
+              "volumes[0].grid_layer: only a derived layer (\"expression\") takes its grid from another layer");
+}
+
+TEST(DerivedLayerScene, CyclesAreRefusedWithTheChain) {
+    // a -> b -> c -> a; the error is reported at the layer where the search closes the cycle.
+    const std::string e = sceneError(kFileLayers + R"(, {"name": "a", "expression": "b + t"}, {"name": "b", "expression": "2 * c"},
+                                                       {"name": "c", "expression": "t_ref - a"})");
+    EXPECT_EQ(e, "volumes[4].expression: at character 9: derived layers read each other in a cycle: \"a\" -> \"b\" -> \"c\" -> \"a\" (in \"t_ref - a\")");
+    // A chain that does not close is fine, and a derived layer's grid follows its first operand to a file layer.
+    const Scene s = parseScene(R"({"bauvox_scene": 1, "volumes": [)" + kFileLayers +
+                                   R"(, {"name": "a", "expression": "b + t"}, {"name": "b", "expression": "t_ref * 2"}]})",
+                               "/base");
+    EXPECT_EQ(derivedGridSource(s, 2), 1u) << "a's first operand b takes t_ref's grid";
+    EXPECT_EQ(derivedGridSource(s, 3), 1u);
+    EXPECT_EQ(derivedGridSource(s, 0), 0u);
+}
