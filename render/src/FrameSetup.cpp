@@ -131,7 +131,7 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         for (std::size_t i = 0; i < count; ++i) {
             if (scene.volumes[i].name == name) return i;
         }
-        throw Error("a condition names unknown layer \"" + name + "\"");
+        throw Error("a condition or expression names unknown layer \"" + name + "\"");
     };
     for (std::size_t k = 0; k < drawnCount; ++k) {
         for (const LayerCondition& c : scene.volumes[order[k]].conditions) {
@@ -139,8 +139,20 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
             if (std::find(order.begin(), order.end(), source) == order.end()) order.push_back(source);
         }
     }
+    // The operands of derived layers (also of derived condition sources and derived operands).
+    std::vector<std::shared_ptr<const Expression>> expressions(count);
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        const VolumeLayer& layer = scene.volumes[order[k]];
+        if (!layer.derived()) continue;
+        auto expression = std::make_shared<const Expression>(parseExpression(layer.expression));
+        for (const std::string& name : expression->layers) {
+            const std::size_t source = sceneIndexOf(name);
+            if (std::find(order.begin(), order.end(), source) == order.end()) order.push_back(source);
+        }
+        expressions[order[k]] = std::move(expression);
+    }
     if (order.size() > static_cast<std::size_t>(kMaxLayers)) {
-        throw Error("a frame can show at most " + std::to_string(kMaxLayers) + " volume layers (visible ones plus the layers their conditions sample), this scene needs " + std::to_string(order.size()));
+        throw Error("a frame can show at most " + std::to_string(kMaxLayers) + " volume layers (visible ones plus the layers their conditions and derived layers sample), this scene needs " + std::to_string(order.size()));
     }
 
     double smallestSpacing = std::numeric_limits<double>::infinity();
@@ -185,6 +197,14 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         setup.cloudLighting = layer.cloud.lighting;
         setup.cloudReferenceStep = static_cast<float>(layer.cloud.referenceStep > 0.0 ? layer.cloud.referenceStep : layerSpacing);
         setup.needsGradient = setup.drawn && modeNeedsGradient(layer);
+        setup.indexToBuilding = glm::mat4(indexToBuilding);
+        if (layer.derived()) {
+            setup.expression = expressions[order[k]];
+            for (const std::string& name : setup.expression->layers) {
+                const std::size_t source = sceneIndexOf(name);
+                setup.operands.push_back(static_cast<int>(std::find(order.begin(), order.end(), source) - order.begin()));
+            }
+        }
         if (setup.drawn) {
             for (const LayerCondition& c : layer.conditions) {
                 const std::size_t source = sceneIndexOf(c.layer);

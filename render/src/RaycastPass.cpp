@@ -34,6 +34,7 @@ struct GlLayer {
     glm::vec4 surfaceColour, surfaceTerms;
     glm::vec4 opaqueColour, opaqueTerms;
     glm::vec4 time;
+    glm::mat4 indexToBuilding;
 };
 static_assert(offsetof(GlLayer, buildingToIndex) == 0);
 static_assert(offsetof(GlLayer, buildingToLocal) == 64);
@@ -52,7 +53,8 @@ static_assert(offsetof(GlLayer, surfaceTerms) == 352);
 static_assert(offsetof(GlLayer, opaqueColour) == 368);
 static_assert(offsetof(GlLayer, opaqueTerms) == 384);
 static_assert(offsetof(GlLayer, time) == 400);
-static_assert(sizeof(GlLayer) == 416, "an array of Layer has a stride of 416 bytes in std140");
+static_assert(offsetof(GlLayer, indexToBuilding) == 416);
+static_assert(sizeof(GlLayer) == 480, "an array of Layer has a stride of 480 bytes in std140");
 
 /// std140 mirror of ClipBlock in shaders/raycast/masks.glsl.
 struct GlClip {
@@ -108,6 +110,9 @@ double transparentBlockShare(const VolumeTexture& tex, const LayerSetup& layer, 
 
 /// Whether layer @p l skips empty space this frame: where its mode can and, measured, it pays.
 bool skipsEmptySpace(const LayerSetup& l, const VolumeTexture& tex, const float* opaqueFrom) {
+    // A derived layer's block ranges are those of its grid evaluation, not of the expression between
+    // grid points (operands on other grids): they do not bound what a sample can be.
+    if (l.derived()) return false;
     switch (traits(l.mode).skipping) {
         case EmptySpaceSkipping::None: return false;
         case EmptySpaceSkipping::RunningExtreme: return l.volume->voxelCount() >= kSkipWorthwhileVoxels;
@@ -196,6 +201,7 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
         g.opaqueTerms = l.opaqueSurface.terms;
         // A single step's texture has no green channel: the weight stays 0 so its samples are exact.
         g.time = glm::vec4(l.blended() ? l.timeBlend : 0.0f, 0.0f, 0.0f, 0.0f);
+        g.indexToBuilding = l.indexToBuilding;
         std::copy(l.transferTable.begin(), l.transferTable.end(), tables.begin() + static_cast<std::ptrdiff_t>(i * kTransferTableSize));
         const auto layerUnit = static_cast<GLuint>(i);
         glBindTextureUnit(shader::kUnitVolumes + layerUnit, tex.texture.id());

@@ -53,6 +53,35 @@ std::string interleavedClouds(const FrameSetup& frame, const std::vector<int>& c
     return code;
 }
 
+/// The derived layers' sampling (raycast/layers.glsl declares layerIsDerived and derivedValue):
+/// per derived layer i, derivedAt<i>(p) evaluates its expression at building point p with each
+/// operand sampled in its own index space, and derivedOperand<i>(p) is that as an operand (NaN outside
+/// its box). Prototypes first, so definitions need no dependency order (there are no cycles).
+std::string derivedLayers(const FrameSetup& frame) {
+    std::string prototypes, definitions;
+    std::string isDerived = "false", dispatch;
+    for (std::size_t k = 0; k < frame.layers.size(); ++k) {
+        const LayerSetup& l = frame.layers[k];
+        if (!l.derived()) continue;
+        const std::string i = std::to_string(k);
+        prototypes += "float derivedAt" + i + "(vec3 p);\nfloat derivedOperand" + i + "(vec3 p);\n";
+        std::string body = "float derivedAt" + i + "(vec3 p) {\n";
+        for (std::size_t o = 0; o < l.operands.size(); ++o) {
+            const int j = l.operands[o];
+            const std::string source = std::to_string(j);
+            const bool nested = frame.layers[static_cast<std::size_t>(j)].derived();
+            body += "    float o" + std::to_string(o) + " = " + (nested ? "derivedOperand" + source + "(p)" : "operandValue(" + source + ", p)") + ";\n";
+        }
+        body += "    return " + expressionToGlsl(*l.expression, [](std::size_t o) { return std::string("o").append(std::to_string(o)); }) + ";\n}\n";
+        body += "float derivedOperand" + i + "(vec3 p) {\n    vec3 q;\n    return inOperandBox(" + i + ", p, q) ? derivedAt" + i + "(p) : nanValue();\n}\n";
+        definitions += body;
+        isDerived += " || i == " + i;
+        dispatch += "    if (i == " + i + ") return derivedAt" + i + "((u_layers[" + i + "].indexToBuilding * vec4(q, 1.0)).xyz);\n";
+    }
+    return prototypes + definitions + "bool layerIsDerived(int i) { return " + isDerived + "; }\n" +
+           "float derivedValue(int i, vec3 q) {\n" + dispatch + "    return 0.0;\n}\n\n";
+}
+
 }  // namespace
 
 std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace) {
@@ -98,7 +127,7 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
                 break;
         }
     }
-    std::string code;
+    std::string code = derivedLayers(frame);
     if (!interleaved.empty()) {
         code += interleavedClouds(frame, interleaved);
         unbounded += "    merge(m, interleavedClouds(direction, tEnd));\n";

@@ -11,6 +11,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vector_relational.hpp>
 
+#include "bauvox/core/DerivedLayers.hpp"
 #include "bauvox/render/Gradient.hpp"
 #include "bauvox/render/RayMath.hpp"
 
@@ -263,8 +264,31 @@ struct RayContext {
     const LayerSetup& layer(std::size_t i) const { return p.frame.layers[i]; }
     float step() const { return p.frame.stepSize; }
 
-    /// Mirrors blendedTexel: each step filtered, then blended by the layer's weight.
+    /// Mirrors sampleLayer in raycast/layers.glsl: a file layer's texel, a derived layer's expression.
     float sampleLayer(std::size_t i, const glm::vec3& q) const {
+        if (layer(i).derived()) return derivedAt(i, glm::vec3(layer(i).indexToBuilding * glm::vec4(q, 1.0f)));
+        return sampleStored(i, q);
+    }
+
+    /// Mirrors the generated derivedAt<i>: the expression with each operand at building point @p pos.
+    float derivedAt(std::size_t i, const glm::vec3& pos) const {
+        const LayerSetup& l = layer(i);
+        std::vector<float> scratch;
+        return evaluateExpression<float>(
+            *l.expression, [&](std::size_t k) { return operandValue(static_cast<std::size_t>(l.operands[k]), pos); }, scratch);
+    }
+
+    /// Mirrors operandValue in raycast/layers.glsl: layer j at building point pos, NaN outside its box.
+    float operandValue(std::size_t j, const glm::vec3& pos) const {
+        const glm::vec3 q = glm::vec3(layer(j).buildingToIndex * glm::vec4(pos, 1.0f));
+        const bool outside = glm::any(glm::lessThan(q, glm::vec3(-kOperandBoxSlack))) ||
+                             glm::any(glm::greaterThan(q, layer(j).dims - 1.0f + kOperandBoxSlack));
+        if (outside) return std::numeric_limits<float>::quiet_NaN();
+        return layer(j).derived() ? derivedAt(j, pos) : sampleStored(j, q);
+    }
+
+    /// Mirrors blendedTexel: each step filtered, then blended by the layer's weight.
+    float sampleStored(std::size_t i, const glm::vec3& q) const {
         const float first = sampleTrilinear(p.voxels[i], layer(i).dims, q);
         if (p.blendVoxels[i].empty()) return first;
         const float w = layer(i).timeBlend;

@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "bauvox/core/DerivedLayers.hpp"
+#include "bauvox/core/Expression.hpp"
 #include "bauvox/core/Mesh.hpp"
 #include "bauvox/core/Scene.hpp"
 
@@ -78,6 +80,7 @@ std::string shaderDefines() {
     d += "#define SKIP_BLOCK " + std::to_string(kSkipBlock) + ".0\n";
     d += "#define SEE_THROUGH_OPACITY " + std::to_string(Mesh::kSeeThroughOpacity) + "\n";
     d += "#define NO_HIT " + std::to_string(kNoHit) + "\n";
+    d += "#define OPERAND_BOX_SLACK " + glslFloatLiteral(kOperandBoxSlack) + "\n";
     for (AlongRayReduction r : kReductions) d += "#define " + std::string(reductionMacro(r)) + " " + std::to_string(static_cast<int>(r)) + "\n";
     return d;
 }

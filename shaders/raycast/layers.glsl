@@ -20,6 +20,7 @@ struct Layer {
     vec4 opaqueColour;
     vec4 opaqueTerms;
     vec4 time;             // x: the weight of the second time step (the texture's green channel)
+    mat4 indexToBuilding;  // continuous grid index -> building position (derived layers' sample points)
 };
 
 layout(std140, binding = BINDING_LAYERS) uniform LayerBlock {
@@ -93,15 +94,47 @@ float blendedTexel(int i, vec3 tc) {
     return rg.x * (1.0 - w) + rg.y * w;
 }
 
+/// A file layer's data value at continuous grid index q (samples at integer indices, trilinear).
+float sampleStored(int i, vec3 q) {
+    vec3 dims = u_layers[i].dims.xyz;
+    return blendedTexel(i, (q + 0.5) / dims) * u_layers[i].valueMap.x;
+}
+
+// Derived layers: an expression of other layers, compiled per frame configuration (RaycastProgram.cpp,
+// generateLayerCode). layerIsDerived(i) is constant for a literal i, so a file layer's sampling
+// compiles to its texture fetch alone. The CPU mirror is RayContext::sampleLayer.
+bool layerIsDerived(int i);
+/// Derived layer i's value at continuous index q of its grid: its expression at that building point.
+float derivedValue(int i, vec3 q);
+
+float nanValue() { return uintBitsToFloat(0x7fc00000u); }
+float exprMin(float a, float b) { return (isnan(a) || isnan(b)) ? nanValue() : min(a, b); }
+float exprMax(float a, float b) { return (isnan(a) || isnan(b)) ? nanValue() : max(a, b); }
+float exprMask(float a, float lo, float hi) { return (a >= lo && a <= hi) ? a : nanValue(); }
+
+/// True if building point p lies in layer j's box (OPERAND_BOX_SLACK index units of rounding allowed);
+/// q: p in j's index space.
+bool inOperandBox(int j, vec3 p, out vec3 q) {
+    q = (u_layers[j].buildingToIndex * vec4(p, 1.0)).xyz;
+    return !(any(lessThan(q, vec3(-OPERAND_BOX_SLACK))) || any(greaterThan(q, u_layers[j].dims.xyz - 1.0 + OPERAND_BOX_SLACK)));
+}
+
+/// File layer j as an operand at building point p: trilinear in its own index space, NaN outside its box.
+float operandValue(int j, vec3 p) {
+    vec3 q;
+    return inOperandBox(j, p, q) ? sampleStored(j, q) : nanValue();
+}
+
 /// The data value of layer i at distance t along the segment's ray (trilinear).
 float sampleAt(int i, Segment s, float t) {
+    if (layerIsDerived(i)) return derivedValue(i, s.origin + t * s.direction);
     return blendedTexel(i, s.tcOrigin + t * s.tcDirection) * u_layers[i].valueMap.x;
 }
 
 /// The data value at continuous grid index q (samples at integer indices, trilinear).
 float sampleLayer(int i, vec3 q) {
-    vec3 dims = u_layers[i].dims.xyz;
-    return blendedTexel(i, (q + 0.5) / dims) * u_layers[i].valueMap.x;
+    if (layerIsDerived(i)) return derivedValue(i, q);
+    return sampleStored(i, q);
 }
 
 /// The index-space gradient of the normalised value at q (precomputed central differences).

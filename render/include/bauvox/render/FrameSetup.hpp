@@ -12,6 +12,7 @@
 #include <glm/vec4.hpp>
 
 #include "bauvox/core/Camera.hpp"
+#include "bauvox/core/Expression.hpp"
 #include "bauvox/core/Mesh.hpp"
 #include "bauvox/core/RenderMode.hpp"
 #include "bauvox/core/Scene.hpp"
@@ -127,6 +128,16 @@ struct LayerSetup {
     std::uint32_t clipMask = 0;
     /// Whether the renderers need the precomputed gradient of this layer (lit modes).
     bool needsGradient = false;
+
+    /// A derived layer: its expression (null for a file layer). Its values are the expression at
+    /// the sample's building point, each operand sampled in its own index space; `volume` is the
+    /// expression evaluated on its grid (evaluateDerivedLayers), which only its normals come from.
+    std::shared_ptr<const Expression> expression;
+    /// Per expression->layers entry: the operand's index in FrameSetup::layers.
+    std::vector<int> operands;
+    /// Continuous grid index -> building position (the inverse of buildingToIndex).
+    glm::mat4 indexToBuilding{1.0f};
+    bool derived() const noexcept { return expression != nullptr; }
 };
 
 /// The model's own material.
@@ -164,13 +175,15 @@ struct FrameSetup {
     std::shared_ptr<const Mesh> mesh;
     /// One flag per mesh part: drawn (1) or hidden (0), from the part and the scene's hidden_parts.
     std::vector<std::uint8_t> partVisible;
-    /// The visible layers in scene order, then the invisible ones that conditions sample (drawn = false).
+    /// The visible layers in scene order, then the invisible ones that conditions and derived
+    /// layers sample (drawn = false).
     std::vector<LayerSetup> layers;
 };
 
 /// Derives a frame from a loaded scene at @p width x @p height (0: the scene's render size).
 /// Without a scene camera the view frames the model and volumes from the south-west, above.
-/// @throws Error if more than kMaxLayers layers are needed (visible plus condition sources), more
+/// @throws Error if more than kMaxLayers layers are needed (visible plus condition sources and the
+///         operands of derived layers), more
 ///         than kMaxClipPlanes planes or kMaxConditions conditions are given, or a condition names
 ///         an unknown layer.
 FrameSetup prepareFrame(const SceneData& scene, int width = 0, int height = 0);
