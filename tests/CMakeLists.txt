@@ -107,6 +107,7 @@ bauvox_add_test(NAME registration_tests LABELS registration
 bauvox_add_test(NAME render_tests LABELS render
     SOURCES
         render/FrameSetupTest.cpp
+        render/ReferenceDerivedLayersTest.cpp
         render/ReferenceModesTest.cpp
         render/ReferenceRendererTest.cpp
         render/ShaderGenerationTest.cpp

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "TestSupport.hpp"
+#include "bauvox/core/DerivedLayers.hpp"
 #include "bauvox/core/MeshBuilder.hpp"
 #include "bauvox/core/Scene.hpp"
 
@@ -71,6 +72,40 @@ inline double raySphere(const glm::dvec3& eye, const glm::dvec3& d, double r) {
     const double c = glm::dot(eye, eye) - r * r;
     const double disc = b * b - c;
     return disc < 0.0 ? -1.0 : -b - std::sqrt(disc);
+}
+
+/// Layer "b"'s grid for the derived-layer tests: 25^3 samples 0.07 m apart over the local box
+/// [-0.84, 0.84]^3, placed 0.1 m along x and 0.05 m along y in the building, so its samples lie
+/// between those of fieldVolume's grid; the field is @p f of the building position.
+template <class F> std::shared_ptr<Volume> shiftedFieldVolume(F&& f) {
+    auto v = constantVolume({25, 25, 25}, 0.0f, 0.07, glm::dvec3(-0.84));
+    glm::dmat4 placement(1.0);
+    placement[3] = glm::dvec4(0.1, 0.05, 0.0, 1.0);
+    v->setLocalToBuilding(placement);
+    auto values = v->mutableValues<float>();
+    for (std::uint64_t z = 0; z < 25; ++z)
+        for (std::uint64_t y = 0; y < 25; ++y)
+            for (std::uint64_t x = 0; x < 25; ++x) {
+                const glm::dvec3 p = v->indexToBuilding() * glm::dvec4(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z), 1.0);
+                values[v->linearIndex(x, y, z)] = static_cast<float>(f(p));
+            }
+    v->setName("b");
+    return v;
+}
+
+/// A scene of two hidden file layers "a" (@p a on fieldVolume's grid) and "b" (shiftedFieldVolume of
+/// @p b) and the visible derived layer @p derived (its expression reads them), evaluated as the
+/// scene loader does; camera at @p eye looking at @p target.
+inline SceneData derivedScene(VolumeLayer derived, std::shared_ptr<const Volume> a, std::shared_ptr<const Volume> b,
+                              const glm::dvec3& eye, const glm::dvec3& target, int size = 64,
+                              std::shared_ptr<const Mesh> mesh = nullptr) {
+    VolumeLayer layerA = probeLayer("a", RenderMode::Maximum, 0.0, 1.0);
+    VolumeLayer layerB = probeLayer("b", RenderMode::Maximum, 0.0, 1.0);
+    layerA.visible = layerB.visible = false;
+    derived.file.clear();
+    SceneData data = makeScene({derived, layerA, layerB}, {nullptr, std::move(a), std::move(b)}, std::move(mesh), eye, target, 0.01, size);
+    evaluateDerivedLayers(data);
+    return data;
 }
 
 }  // namespace bauvox::test
