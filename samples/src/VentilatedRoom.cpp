@@ -317,6 +317,22 @@ Scene scene(const fs::path& folder) {
     return s;
 }
 
+Scene derivedScene(const fs::path& folder) {
+    Scene s = scene(folder);
+    s.name = "Ventilated room: air speed where the air is warm";
+    s.volumes[0].visible = false;  // air velocity: an operand only
+    VolumeLayer warm;
+    warm.name = "warm air speed";
+    // b + 0 * mask(a, lo, hi): b where a is in [lo, hi], else nothing (NaN is transparent).
+    warm.expression = "\"air velocity\" + 0 * mask(temperature, 23.5, 40)";
+    warm.mode = RenderMode::Maximum;
+    warm.valueRange = std::array<double, 2>{0.0, 0.4};
+    warm.transferFunction = TransferFunction::preset("jet");
+    warm.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.1, 0.0}, {0.4, 0.5}, {1.0, 0.9}});
+    s.volumes.push_back(warm);
+    return s;
+}
+
 fs::path write(const fs::path& folder) {
     fs::create_directories(folder);
     writeObj(buildMesh(), folder / "room.obj");
@@ -326,6 +342,7 @@ fs::path write(const fs::path& folder) {
     importers::writeVdb(folder / "room_cfd.vdb", volumes, "bauvox samples: ventilated room (analytic model)");
     const fs::path sceneFile = folder / "scene.json";
     writeSceneFile(scene(fs::absolute(folder)), sceneFile);
+    writeSceneFile(derivedScene(fs::absolute(folder)), folder / "scene-derived.json");
     return sceneFile;
 }
 

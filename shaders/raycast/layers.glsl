@@ -108,6 +108,12 @@ bool layerIsDerived(int i);
 float derivedValue(int i, vec3 q);
 
 float nanValue() { return uintBitsToFloat(0x7fc00000u); }
+// The compiler may fold 0 * x or x - x to 0 for any x (Mesa's GLSL optimiser does), so every operation
+// tests its operands for NaN (no data, masked, outside an operand's box) and keeps it, as IEEE does on the CPU.
+float exprAdd(float a, float b) { return (isnan(a) || isnan(b)) ? nanValue() : a + b; }
+float exprSub(float a, float b) { return (isnan(a) || isnan(b)) ? nanValue() : a - b; }
+float exprMul(float a, float b) { return (isnan(a) || isnan(b)) ? nanValue() : a * b; }
+float exprDiv(float a, float b) { return (isnan(a) || isnan(b)) ? nanValue() : a / b; }
 float exprMin(float a, float b) { return (isnan(a) || isnan(b)) ? nanValue() : min(a, b); }
 float exprMax(float a, float b) { return (isnan(a) || isnan(b)) ? nanValue() : max(a, b); }
 float exprMask(float a, float lo, float hi) { return (a >= lo && a <= hi) ? a : nanValue(); }

@@ -127,7 +127,7 @@ TEST(Expression, ErrorsSayWhereAndWhat) {
 TEST(Expression, GlslKeepsTheTreeAndTheNumbers) {
     const Expression e = parseExpression("abs(a - b) * 0.1 + mask(a, -1, 2) / max(b, 3)");
     const std::string glsl = expressionToGlsl(e, [](std::size_t k) { return std::string("o").append(std::to_string(k)); });
-    EXPECT_EQ(glsl, "((abs((o0 - o1)) * 0.1) + (exprMask(o0, (-1.0), 2.0) / exprMax(o1, 3.0)))");
+    EXPECT_EQ(glsl, "exprAdd(exprMul(abs(exprSub(o0, o1)), 0.1), exprDiv(exprMask(o0, (-1.0), 2.0), exprMax(o1, 3.0)))");
 }
 
 TEST(DerivedLayerScene, ParsesAndWritesTheExpression) {

@@ -59,7 +59,7 @@ TEST_F(GlRendererTest, DerivedLayerMatchesTheReferenceInEveryMode) {
         EXPECT_GT(test::distinctColours(gl), 20u);
         // Not the first operand alone: b shifts what is drawn.
         VolumeLayer plain = layer;
-        plain.expression = "a + 0 * b";
+        plain.expression = std::string("a");  // (a literal trips GCC 12's -Wrestrict false positive)
         EXPECT_GT(test::compareImages(gl, renderGl(prepareFrame(litScene(plain)))).meanAbs, 0.3) << "b changes the picture";
         keepImage(gl, "derived-" + std::string(renderModeName(mode)));
     }
@@ -87,6 +87,22 @@ TEST_F(GlRendererTest, NestedDerivedLayerWithMaskAndConditionMatchesTheReference
     std::printf("[ measured ] nested + mask + condition: GL vs CPU mean %.3f/255, max %d/255\n", diff.meanAbs, diff.maxAbs);
     EXPECT_GT(test::distinctColours(gl), 20u);
     keepImage(gl, "derived-nested-mask");
+}
+
+TEST_F(GlRendererTest, NanPropagatesThroughArithmeticAsOnTheCpu) {
+    // "b where a is in range": 0 * NaN must stay NaN (a compiler may not fold it to 0), and outside
+    // b's box (NaN) nothing shows.
+    VolumeLayer layer = test::probeLayer("d", RenderMode::Maximum, -0.5, 0.5);
+    for (const char* expression : {"b + 0 * mask(a, 0.2, 1)", "a + 0 * b", "max(a, b) * 0 + min(b, 0.0) - (a - a)"}) {
+        SCOPED_TRACE(expression);
+        layer.expression = expression;
+        const FrameSetup f = prepareFrame(litScene(layer));
+        const Image gl = renderGl(f);
+        test::expectMatchesReference(gl, f, 0.5, 3);
+        VolumeLayer unmasked = layer;
+        unmasked.expression = std::string("b");
+        EXPECT_GT(test::compareImages(gl, renderGl(prepareFrame(litScene(unmasked)))).meanAbs, 0.3) << "NaN leaves something out";
+    }
 }
 
 TEST_F(GlRendererTest, DerivedCrossSectionShowsTheClosedFormDifference) {

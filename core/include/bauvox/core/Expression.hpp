@@ -132,7 +132,9 @@ T evaluateExpression(const Expression& e, LayerValue&& layerValue, std::vector<T
 std::string glslFloatLiteral(double v);
 
 /// The expression as GLSL: `layerCode(k)` gives the GLSL expression of layer k's value (a float);
-/// the helpers exprMin, exprMax and exprMask come from shaders/raycast/layers.glsl.
+/// the helpers (exprAdd, ..., exprMask) come from shaders/raycast/layers.glsl. The arithmetic goes
+/// through helpers that test for NaN because GLSL compilers fold 0 * x to 0 (Mesa does, `precise`
+/// or not), which would show what a NaN operand (outside its box, masked) must hide.
 template <class LayerCode> std::string expressionToGlsl(const Expression& e, LayerCode&& layerCode) {
     std::vector<std::string> code(e.nodes.size());
     for (std::size_t i = 0; i < e.nodes.size(); ++i) {
@@ -142,10 +144,10 @@ template <class LayerCode> std::string expressionToGlsl(const Expression& e, Lay
             case ExpressionOp::Number: code[i] = glslFloatLiteral(n.number); break;
             case ExpressionOp::Layer: code[i] = layerCode(n.layer); break;
             case ExpressionOp::Negate: code[i] = "(-" + arg(0) + ")"; break;
-            case ExpressionOp::Add: code[i] = "(" + arg(0) + " + " + arg(1) + ")"; break;
-            case ExpressionOp::Subtract: code[i] = "(" + arg(0) + " - " + arg(1) + ")"; break;
-            case ExpressionOp::Multiply: code[i] = "(" + arg(0) + " * " + arg(1) + ")"; break;
-            case ExpressionOp::Divide: code[i] = "(" + arg(0) + " / " + arg(1) + ")"; break;
+            case ExpressionOp::Add: code[i] = "exprAdd(" + arg(0) + ", " + arg(1) + ")"; break;
+            case ExpressionOp::Subtract: code[i] = "exprSub(" + arg(0) + ", " + arg(1) + ")"; break;
+            case ExpressionOp::Multiply: code[i] = "exprMul(" + arg(0) + ", " + arg(1) + ")"; break;
+            case ExpressionOp::Divide: code[i] = "exprDiv(" + arg(0) + ", " + arg(1) + ")"; break;
             case ExpressionOp::Abs: code[i] = "abs(" + arg(0) + ")"; break;
             case ExpressionOp::Min: code[i] = "exprMin(" + arg(0) + ", " + arg(1) + ")"; break;
             case ExpressionOp::Max: code[i] = "exprMax(" + arg(0) + ", " + arg(1) + ")"; break;

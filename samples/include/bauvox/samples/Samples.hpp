@@ -41,7 +41,10 @@ Volume airVelocity();
 Volume temperature();
 /// The scene (paths relative to the sample folder: room.obj, room_cfd.vdb).
 Scene scene(const std::filesystem::path& folder);
-/// Writes the sample into @p folder. @returns the scene file.
+/// The same room with a derived layer (scene-derived.json): the air speed where the air is warmer
+/// than 23.5 degrees Celsius (the plume over the person), over the temperature cross-section.
+Scene derivedScene(const std::filesystem::path& folder);
+/// Writes the sample into @p folder (scene.json and scene-derived.json). @returns scene.json.
 std::filesystem::path write(const std::filesystem::path& folder);
 
 }  // namespace ventilated_room
