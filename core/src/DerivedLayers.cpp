@@ -90,8 +90,7 @@ double DerivedLayerEvaluator::operandAt(std::size_t index, const glm::dvec3& p) 
 
 double DerivedLayerEvaluator::valueAt(std::size_t index, const glm::dvec3& p) const {
     const Layer& l = layers_[index];
-    std::vector<double> scratch;
-    return evaluateExpression<double>(l.expression, [&](std::size_t k) { return operandAt(l.operands[k], p); }, scratch);
+    return evaluateExpression<double>(l.expression, [&](std::size_t k) { return operandAt(l.operands[k], p); }, l.scratch);
 }
 
 void evaluateDerivedLayers(SceneData& data) {

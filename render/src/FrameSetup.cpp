@@ -25,6 +25,7 @@ Box3 sceneBounds(const SceneData& data) {
     Box3 box;
     if (data.mesh) box.extend(data.mesh->bounds());
     for (std::size_t i = 0; i < data.volumes.size() && i < data.scene.volumes.size(); ++i) {
+        if (!data.volumes[i]) continue;  // prepareFrame reports it if the frame needs it
         box.extend(data.volumes[i]->localBounds().transformed(resolveLayer(data, i).localToBuilding));
     }
     return box;
@@ -160,6 +161,9 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
     std::size_t conditionCount = 0;
     for (std::size_t k = 0; k < order.size(); ++k) {
         const VolumeLayer& layer = scene.volumes[order[k]];
+        if (!data.volumes[order[k]]) {
+            throw Error("layer \"" + layer.name + "\" has no volume" + (layer.derived() ? " (a derived layer is evaluated by evaluateDerivedLayers)" : ""));
+        }
         const Volume& volume = *data.volumes[order[k]];
         const ResolvedLayer resolved = resolveLayer(data, order[k]);
         const glm::dmat4 indexToBuilding = resolved.localToBuilding * volume.indexToLocal();

@@ -32,6 +32,32 @@ TEST(CommandLine, SamplesThenRenderGiveANonTrivialPicture) {
     EXPECT_LE(test::compareImages(readPng(dir / "gl.png"), readPng(dir / "cpu.png")).meanAbs, 1.5);
 }
 
+TEST(CommandLine, DerivedLayerSampleRendersAndItsErrorsNameThePosition) {
+    test::TempDir dir;
+    ASSERT_EQ(test::runBauvox({"samples", dir.path().string()}).exitCode, 0);
+    const fs::path scene = dir / "ventilated-room" / "scene-derived.json";
+    ASSERT_TRUE(fs::exists(scene));
+    for (bool reference : {false, true}) {
+        const fs::path png = dir / (reference ? "cpu.png" : "gl.png");
+        std::vector<std::string> args{"render", scene.string(), "-o", png.string(), "--size", "96x72"};
+        if (reference) args.push_back("--reference");
+        const auto render = test::runBauvox(args);
+        ASSERT_EQ(render.exitCode, 0) << render.err;
+    }
+    EXPECT_LE(test::compareImages(readPng(dir / "gl.png"), readPng(dir / "cpu.png")).meanAbs, 1.5);
+    // Without the derived layer (only the temperature section) the picture differs: the plume shows.
+    const auto plain = test::runBauvox({"render", scene.string(), "-o", (dir / "plain.png").string(), "--size", "96x72", "--only", "temperature"});
+    ASSERT_EQ(plain.exitCode, 0) << plain.err;
+    EXPECT_GT(test::compareImages(readPng(dir / "gl.png"), readPng(dir / "plain.png")).meanAbs, 1.0);
+
+    test::writeFile(dir / "bad.json", R"J({"bauvox_scene": 1, "volumes": [
+        {"name": "t", "file": "t.vdb"}, {"name": "d", "expression": "abs(t - tref)"}]})J");
+    const auto bad = test::runBauvox({"render", (dir / "bad.json").string(), "-o", (dir / "x.png").string()});
+    EXPECT_EQ(bad.exitCode, 1);
+    EXPECT_EQ(bad.err, "bauvox: error: " + (dir / "bad.json").string() +
+                           ": volumes[1].expression: at character 9: unknown layer \"tref\" (in \"abs(t - tref)\")\n");
+}
+
 TEST(CommandLine, ErrorsSayWhatAndExitNonZero) {
     test::TempDir dir;
     const auto missing = test::runBauvox({"render", (dir / "nope.json").string(), "-o", (dir / "x.png").string()});

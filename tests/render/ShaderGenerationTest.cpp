@@ -93,6 +93,32 @@ TEST(RaycastProgram, SkippingMaskingAndInterleavingAreCompiledIn) {
         << "the same configuration gives the same text (the program cache's key)";
 }
 
+TEST(RaycastProgram, DerivedLayersAreCompiledIntoFunctionsOfTheBuildingPoint) {
+    EXPECT_NE(generateLayerCode(frameOf({RenderMode::Maximum})).find("bool layerIsDerived(int i) { return false; }"), std::string::npos)
+        << "a frame without derived layers samples only textures";
+    // m (frame layer 0) reads the derived layer d (3) and the file layer b (2); d reads a (1) and b.
+    VolumeLayer m = test::probeLayer("m", RenderMode::Maximum, 0.0, 1.0);
+    m.expression = "mask(d, 0, 1) * b";
+    VolumeLayer d = test::probeLayer("d", RenderMode::Maximum, 0.0, 1.0);
+    d.expression = "a - b";
+    d.visible = false;
+    VolumeLayer a = test::probeLayer("a", RenderMode::Maximum, 0.0, 1.0);
+    VolumeLayer b = test::probeLayer("b", RenderMode::Maximum, 0.0, 1.0);
+    a.visible = b.visible = false;
+    SceneData s = test::makeScene({m, d, a, b}, {nullptr, nullptr, test::sphereVolume(), test::sphereVolume()}, nullptr, {-4, 0, 0}, {0, 0, 0});
+    evaluateDerivedLayers(s);
+    const FrameSetup f = prepareFrame(s, 8, 8);
+    ASSERT_EQ(f.layers.size(), 4u);
+    EXPECT_EQ(f.layers[1].name, "d");
+    const std::string code = generateLayerCode(f);
+    EXPECT_NE(code.find("bool layerIsDerived(int i) { return false || i == 0 || i == 1; }"), std::string::npos) << code;
+    EXPECT_NE(code.find("float o0 = derivedOperand1(p);"), std::string::npos) << "the nested derived operand, box-tested";
+    EXPECT_NE(code.find("float o1 = operandValue(2, p);"), std::string::npos);
+    EXPECT_NE(code.find("return exprMul(exprMask(o0, 0.0, 1.0), o1);"), std::string::npos) << code;
+    EXPECT_NE(code.find("return exprSub(o0, o1);"), std::string::npos);
+    EXPECT_NE(code.find("if (i == 0) return derivedAt0((u_layers[0].indexToBuilding * vec4(q, 1.0)).xyz);"), std::string::npos);
+}
+
 TEST(ShaderLibrary, ExpandsIncludesOnceAndPutsTheDefinesAfterVersion) {
     const std::string code = generateLayerCode(frameOf({RenderMode::Maximum}));
     const std::string source = ShaderLibrary::load("raycast.frag", shader::shaderDefines(), {{"layers", code}});

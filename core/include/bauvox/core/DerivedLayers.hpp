@@ -35,6 +35,7 @@ public:
     explicit DerivedLayerEvaluator(const SceneData& data);
 
     /// The value of derived layer @p index at building point @p p (no box test for the layer itself).
+    /// Not thread-safe (the evaluation reuses per-layer buffers).
     double valueAt(std::size_t index, const glm::dvec3& p) const;
 
 private:
@@ -47,6 +48,8 @@ private:
         bool derived = false;
         Expression expression;
         std::vector<std::size_t> operands;  // scene index per expression.layers entry
+        // Reused by valueAt; one per layer, since a layer is evaluated at most once on the stack (no cycles).
+        mutable std::vector<double> scratch;
     };
     double operandAt(std::size_t index, const glm::dvec3& p) const;
     std::vector<Layer> layers_;
