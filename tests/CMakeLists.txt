@@ -31,6 +31,7 @@ bauvox_add_test(NAME core_tests LABELS core
         core/AnimationTest.cpp
         core/ColourTableTest.cpp
         core/DelimitedTextTest.cpp
+        core/ExpressionTest.cpp
         core/HistogramTest.cpp
         core/ImageTest.cpp
         core/MeshTest.cpp
@@ -109,6 +110,7 @@ bauvox_add_test(NAME registration_tests LABELS registration
 bauvox_add_test(NAME render_tests LABELS render
     SOURCES
         render/FrameSetupTest.cpp
+        render/ReferenceDerivedLayersTest.cpp
         render/ReferenceModesTest.cpp
         render/ReferenceRendererTest.cpp
         render/ShaderGenerationTest.cpp
@@ -118,6 +120,7 @@ target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src
 
 bauvox_add_test(NAME render_gl_tests LABELS gl
     SOURCES
+        render/GlDerivedLayersTest.cpp
         render/GlModesTest.cpp
         render/GlRendererTest.cpp
     LIBS bauvox::render bauvox::importers bauvox::samples)

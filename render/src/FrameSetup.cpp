@@ -25,6 +25,7 @@ Box3 sceneBounds(const SceneData& data) {
     Box3 box;
     if (data.mesh) box.extend(data.mesh->bounds());
     for (std::size_t i = 0; i < data.volumes.size() && i < data.scene.volumes.size(); ++i) {
+        if (!data.volumes[i]) continue;  // prepareFrame reports it if the frame needs it
         box.extend(data.volumes[i]->localBounds().transformed(resolveLayer(data, i).localToBuilding));
     }
     return box;
@@ -131,7 +132,7 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         for (std::size_t i = 0; i < count; ++i) {
             if (scene.volumes[i].name == name) return i;
         }
-        throw Error("a condition names unknown layer \"" + name + "\"");
+        throw Error("a condition or expression names unknown layer \"" + name + "\"");
     };
     for (std::size_t k = 0; k < drawnCount; ++k) {
         for (const LayerCondition& c : scene.volumes[order[k]].conditions) {
@@ -139,8 +140,20 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
             if (std::find(order.begin(), order.end(), source) == order.end()) order.push_back(source);
         }
     }
+    // The operands of derived layers (also of derived condition sources and derived operands).
+    std::vector<std::shared_ptr<const Expression>> expressions(count);
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        const VolumeLayer& layer = scene.volumes[order[k]];
+        if (!layer.derived()) continue;
+        auto expression = std::make_shared<const Expression>(parseExpression(layer.expression));
+        for (const std::string& name : expression->layers) {
+            const std::size_t source = sceneIndexOf(name);
+            if (std::find(order.begin(), order.end(), source) == order.end()) order.push_back(source);
+        }
+        expressions[order[k]] = std::move(expression);
+    }
     if (order.size() > static_cast<std::size_t>(kMaxLayers)) {
-        throw Error("a frame can show at most " + std::to_string(kMaxLayers) + " volume layers (visible ones plus the layers their conditions sample), this scene needs " + std::to_string(order.size()));
+        throw Error("a frame can show at most " + std::to_string(kMaxLayers) + " volume layers (visible ones plus the layers their conditions and derived layers sample), this scene needs " + std::to_string(order.size()));
     }
 
     double smallestSpacing = std::numeric_limits<double>::infinity();
@@ -148,6 +161,9 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
     std::size_t conditionCount = 0;
     for (std::size_t k = 0; k < order.size(); ++k) {
         const VolumeLayer& layer = scene.volumes[order[k]];
+        if (!data.volumes[order[k]]) {
+            throw Error("layer \"" + layer.name + "\" has no volume" + (layer.derived() ? " (a derived layer is evaluated by evaluateDerivedLayers)" : ""));
+        }
         const Volume& volume = *data.volumes[order[k]];
         const ResolvedLayer resolved = resolveLayer(data, order[k]);
         const glm::dmat4 indexToBuilding = resolved.localToBuilding * volume.indexToLocal();
@@ -185,6 +201,14 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         setup.cloudLighting = layer.cloud.lighting;
         setup.cloudReferenceStep = static_cast<float>(layer.cloud.referenceStep > 0.0 ? layer.cloud.referenceStep : layerSpacing);
         setup.needsGradient = setup.drawn && modeNeedsGradient(layer);
+        setup.indexToBuilding = glm::mat4(indexToBuilding);
+        if (layer.derived()) {
+            setup.expression = expressions[order[k]];
+            for (const std::string& name : setup.expression->layers) {
+                const std::size_t source = sceneIndexOf(name);
+                setup.operands.push_back(static_cast<int>(std::find(order.begin(), order.end(), source) - order.begin()));
+            }
+        }
         if (setup.drawn) {
             for (const LayerCondition& c : layer.conditions) {
                 const std::size_t source = sceneIndexOf(c.layer);
