@@ -321,6 +321,30 @@ TEST_F(PanelsTest, ShowingLayersOnlyInARoomOfTheIfcHouse) {
     EXPECT_GT(changeBetween(before, after), 1.0) << "the living room's daylight is gone";
 }
 
+TEST_F(PanelsTest, ADerivedLayerIsEvaluatedFromItsOperandsAndDrawn) {
+    // scene-derived.json: the air speed masked by the temperature, a layer without a file.
+    ASSERT_TRUE(window_->openScene(sampleFolder() / "scene-derived.json")) << errors_.join("\n").toStdString();
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    const auto& layers = document().scene().volumes;
+    const auto derived = static_cast<std::size_t>(std::find_if(layers.begin(), layers.end(), [](const VolumeLayer& l) { return l.derived(); }) - layers.begin());
+    ASSERT_LT(derived, layers.size());
+    ASSERT_NE(document().layerVolume(derived), nullptr) << document().layerError(derived).toStdString();
+    EXPECT_TRUE(document().layerError(derived).isEmpty());
+    EXPECT_TRUE(document().missingVolumes().size() == 0u) << "nothing is read for a derived layer";
+    const Image shown = expectViewMatchesReference();
+    EXPECT_GT(test::distinctColours(shown), 200u);
+    // Renaming an operand (an edit the scene file's checks would refuse) leaves the layer without
+    // a volume and says why; the rest of the scene still draws.
+    std::size_t operand = 0;
+    while (operand < layers.size() && (layers[operand].derived() || layers[derived].expression.find(layers[operand].name) == std::string::npos)) ++operand;
+    ASSERT_LT(operand, layers.size());
+    document().edit(QStringLiteral("rename"), [&](Scene& s) { s.volumes[operand].name = "renamed"; });
+    EXPECT_EQ(document().layerVolume(derived), nullptr);
+    EXPECT_FALSE(document().layerError(derived).isEmpty());
+    expectViewMatchesReference();
+}
+
 TEST_F(PanelsTest, TheLightPanelTurnsTheLight) {
     openSample();
     const Image before = viewImage();

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <limits>
 #include <set>
+#include <sstream>
 
 #include <QUndoCommand>
 
 #include <glm/matrix.hpp>
 
+#include "bauvox/core/DerivedLayers.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SceneJson.hpp"
 #include "bauvox/registration/ControlPointRegistration.hpp"
@@ -165,7 +167,69 @@ std::shared_ptr<const Volume> SceneDocument::volume(const VolumeKey& key) const 
 }
 
 std::shared_ptr<const Volume> SceneDocument::layerVolume(std::size_t index) const {
-    return index < scene_.volumes.size() ? volume(volumeKeyOf(scene_.volumes[index])) : nullptr;
+    if (index >= scene_.volumes.size()) return nullptr;
+    if (!scene_.volumes[index].derived()) return volume(volumeKeyOf(scene_.volumes[index]));
+    const DerivedLayers& derived = derivedLayers();
+    return index < derived.volumes.size() ? derived.volumes[index] : nullptr;
+}
+
+QString SceneDocument::layerError(std::size_t index) const {
+    if (index >= scene_.volumes.size()) return {};
+    if (!scene_.volumes[index].derived()) return volumeError(volumeKeyOf(scene_.volumes[index]));
+    return derivedLayers().error;
+}
+
+const SceneDocument::DerivedLayers& SceneDocument::derivedLayers() const {
+    // What the evaluation depends on: every layer's name, expression, grid choice and, for file
+    // layers, the loaded volume and its placement. Not the time: as for `bauvox render`, a
+    // derived layer's defaults and normals come from one evaluation, its drawn values from the
+    // renderers at every frame.
+    std::ostringstream key;
+    bool derivedAny = false, allLoaded = true;
+    QString failed;
+    for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
+        const VolumeLayer& layer = scene_.volumes[i];
+        key << layer.name << '\x1f' << layer.expression << '\x1f' << layer.gridLayer << '\x1f';
+        if (layer.derived()) {
+            derivedAny = true;
+            continue;
+        }
+        const auto v = volume(volumeKeyOf(layer));
+        if (!v) {
+            allLoaded = false;
+            if (const QString e = volumeError(volumeKeyOf(layer)); !e.isEmpty() && failed.isEmpty()) {
+                failed = tr("layer \"%1\" failed to load, so the expression cannot be evaluated").arg(QString::fromStdString(layer.name));
+            }
+        }
+        key << v.get() << '\x1f';
+        const glm::dmat4 placement = scene_.volumes[i].transform * layerLocalToBuilding(i);
+        for (int c = 0; c < 4; ++c) key << placement[c][0] << ',' << placement[c][1] << ',' << placement[c][2] << ',' << placement[c][3] << ';';
+        key << '\x1e';
+    }
+    if (!derivedAny || !allLoaded) {
+        // Nothing to evaluate yet (or ever): no cache to keep.
+        derived_ = DerivedLayers{{}, {}, failed};
+        return derived_;
+    }
+    if (derived_.signature == key.str()) return derived_;
+    derived_ = DerivedLayers{key.str(), {}, {}};
+    SceneData data;
+    data.scene = scene_;
+    for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
+        data.volumes.push_back(scene_.volumes[i].derived() ? nullptr : volume(volumeKeyOf(scene_.volumes[i])));
+        data.placements.push_back(scene_.volumes[i].derived() ? std::nullopt : registeredPlacement(i));
+    }
+    try {
+        evaluateDerivedLayers(data);
+        for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
+            derived_.volumes.push_back(scene_.volumes[i].derived() ? data.volumes[i] : nullptr);
+        }
+    } catch (const Error& e) {
+        // An edit the scene file's checks would refuse (an operand renamed or removed), or a grid
+        // over the memory limit: reported on the layer, the rest of the scene still draws.
+        derived_.error = QString::fromStdString(e.what());
+    }
+    return derived_;
 }
 
 std::shared_ptr<const Mesh> SceneDocument::mesh() const {
@@ -284,6 +348,7 @@ void SceneDocument::setMeshError(const std::filesystem::path& file, const QStrin
 std::vector<VolumeKey> SceneDocument::missingVolumes() const {
     std::vector<VolumeKey> out;
     for (const VolumeLayer& layer : scene_.volumes) {
+        if (layer.derived()) continue;  // evaluated from the others, not read (layerVolume)
         const VolumeKey key = volumeKeyOf(layer);
         if (volumes_.count(key) || volumeErrors_.count(key)) continue;
         if (std::find(out.begin(), out.end(), key) == out.end()) out.push_back(key);
@@ -306,7 +371,7 @@ SceneData SceneDocument::renderData(std::vector<std::size_t>* layerIndices) cons
     if (layerIndices) layerIndices->clear();
     for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
         const VolumeLayer& layer = scene_.volumes[i];
-        const auto v = volume(volumeKeyOf(layer));
+        const auto v = layerVolume(i);
         if (!v) continue;
         data.scene.volumes.push_back(layer);
         data.volumes.push_back(v);

@@ -86,8 +86,13 @@ public:
 
     /// The loaded volume for @p key, or null.
     std::shared_ptr<const Volume> volume(const VolumeKey& key) const;
-    /// The loaded volume of layer @p index, or null (not loaded, failed, or no such layer).
+    /// The loaded volume of layer @p index, or null (not loaded, failed, or no such layer). For a
+    /// derived layer: its expression evaluated on its grid (evaluateDerivedLayers) once every file
+    /// layer is loaded, cached until a layer's file, grid, placement or expression changes.
     std::shared_ptr<const Volume> layerVolume(std::size_t index) const;
+    /// Why layer @p index has no volume: its file failed to load, or its expression cannot be
+    /// evaluated (an operand failed, a renamed operand); empty otherwise.
+    QString layerError(std::size_t index) const;
     /// The loaded building model of the scene, or null.
     std::shared_ptr<const Mesh> mesh() const;
     /// The finite value range of time step @p step of @p volume (NaN when there is no such step;
@@ -168,6 +173,16 @@ private:
 
     std::map<VolumeKey, std::shared_ptr<const Volume>> volumes_;
     std::map<VolumeKey, QString> volumeErrors_;
+    /// The derived layers' evaluated volumes (or why they cannot be evaluated) for the scene's
+    /// file layers and expressions as in derivedSignature_; recomputed when that changes.
+    struct DerivedLayers {
+        std::string signature;
+        std::vector<std::shared_ptr<const Volume>> volumes;  // per scene layer; null for file layers
+        QString error;
+    };
+    mutable DerivedLayers derived_;
+    /// Evaluates the derived layers if the file layers or expressions changed since the last time.
+    const DerivedLayers& derivedLayers() const;
     std::map<std::filesystem::path, std::shared_ptr<const Mesh>> meshes_;
     std::map<std::filesystem::path, QString> meshErrors_;
 

@@ -98,10 +98,12 @@ void SceneTree::updateItems() {
         if (group == ParameterGroup::Shader && index < scene.volumes.size()) {
             const VolumeLayer& layer = scene.volumes[index];
             QString text = groupTitle(group, layer.name);
-            const QString error = document_.volumeError(volumeKeyOf(layer));
+            const QString error = document_.layerError(index);
             if (!error.isEmpty()) text += tr(" (failed to load)");
             item->setText(0, text);
-            item->setToolTip(0, error.isEmpty() ? QString::fromStdString(layer.file.string()) : error);
+            item->setToolTip(0, !error.isEmpty() ? error
+                                : layer.derived() ? QString::fromStdString("= " + layer.expression)
+                                                  : QString::fromStdString(layer.file.string()));
             item->setCheckState(0, layer.visible ? Qt::Checked : Qt::Unchecked);
         }
     }

@@ -269,7 +269,7 @@ void ShaderPanel::showValues() {
         } else {
             info += tr("\nthe shown step holds no data");
         }
-    } else if (const QString error = document_.volumeError(volumeKeyOf(*l)); !error.isEmpty()) {
+    } else if (const QString error = document_.layerError(layerIndex()); !error.isEmpty()) {
         info += QStringLiteral("\n") + error;
     } else {
         info += tr("\n(loading…)");
