@@ -66,10 +66,12 @@ bauvox_add_test(NAME importers_tests LABELS importers
 # ReaderProcessTest starts the bauvox executable as its reader process.
 add_dependencies(importers_tests bauvox)
 
-# Measurements: point clouds, sensor grids, georadar, the scene's control points, and the bad-input harness.
+# Measurements: point clouds, sensor grids, georadar, the scene's control points, the bad-input
+# harness, and the corpus of bad files for every reader (BadFilesTest).
 # HDF5 directly, to write malformed gprMax files.
 bauvox_add_test(NAME measurement_tests LABELS importers
     SOURCES
+        importers/BadFilesTest.cpp
         importers/DztFileTest.cpp
         importers/GprMaxFileTest.cpp
         importers/GprProcessingTest.cpp
@@ -80,6 +82,8 @@ bauvox_add_test(NAME measurement_tests LABELS importers
         importers/SceneRegistrationTest.cpp
         importers/SensorGridTest.cpp
     LIBS bauvox::importers bauvox::registration hdf5::hdf5)
+# BadFilesTest reads what crashes libraries through the bauvox executable, its reader process.
+add_dependencies(measurement_tests bauvox)
 
 # Unstructured meshes (closed-form resampling, VTK and OpenFOAM readers).
 bauvox_add_test(NAME unstructured_tests LABELS importers

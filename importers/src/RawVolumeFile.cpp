@@ -27,6 +27,8 @@ namespace {
 
 constexpr std::uint64_t kMaxSidecarBytes = std::uint64_t{1} << 20;
 constexpr const char* kMagicKey = "bauvox_raw";
+/// nlohmann's messages are long (the position and what it expected): room for them.
+constexpr std::size_t kJsonMessageCharacters = 300;
 
 [[noreturn]] void fail(const fs::path& sidecar, const std::string& key, const std::string& reason) {
     throw FileError(sidecar, key.empty() ? reason : key + ": " + reason);
@@ -65,8 +67,10 @@ RawSidecar readRawSidecar(const fs::path& sidecar) {
     json doc;
     try {
         doc = json::parse(content);
-    } catch (const json::parse_error& e) {
-        throw FileError(sidecar, std::string("invalid JSON: ") + e.what());
+    } catch (const json::exception& e) {
+        // A syntax error quotes the bytes it last read, raw; out_of_range (a number beyond a
+        // double, "1e400") is no parse_error but the file's fault too.
+        throw FileError(sidecar, "invalid JSON: " + escapeForMessage(e.what(), kJsonMessageCharacters));
     }
     if (!doc.is_object()) fail(sidecar, "", "must be a JSON object");
     static const std::set<std::string> known{kMagicKey, "data_file", "dims", "scalar_type", "endianness", "encoding",

@@ -25,6 +25,8 @@ namespace {
 
 // Metadata keys of bauvox's own grids (documented in docs/formats.md).
 constexpr const char* kMetaFormat = "bauvox_format";
+/// OpenVDB's messages name the class and what failed: room for them.
+constexpr std::size_t kOpenVdbMessageCharacters = 300;
 constexpr const char* kMetaScalarType = "bauvox_scalar_type";
 constexpr const char* kMetaIndexMin = "bauvox_index_min";
 constexpr const char* kMetaDims = "bauvox_dims";
@@ -205,11 +207,12 @@ template <class F> auto guardOpenVdb(const fs::path& file, const char* doing, F&
     } catch (const Error&) {
         throw;
     } catch (const openvdb::Exception& e) {
-        throw FileError(file, std::string(doing) + ": " + e.what());
+        // OpenVDB quotes what it read (a grid type name), raw.
+        throw FileError(file, std::string(doing) + ": " + escapeForMessage(e.what(), kOpenVdbMessageCharacters));
     } catch (const std::bad_alloc&) {
         throw FileError(file, std::string(doing) + ": out of memory (a corrupt size in the file?)");
     } catch (const std::exception& e) {
-        throw FileError(file, std::string(doing) + ": " + e.what());
+        throw FileError(file, std::string(doing) + ": " + escapeForMessage(e.what(), kOpenVdbMessageCharacters));
     }
 }
 

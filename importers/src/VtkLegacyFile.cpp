@@ -114,7 +114,7 @@ public:
                 need(w, 2, "DATASET type");
                 vtk_.dataset = delimited::lowerCase(w[1]);
                 if (vtk_.dataset != "structured_points" && vtk_.dataset != "structured_grid" && vtk_.dataset != "rectilinear_grid") {
-                    throw FileError(file_, "DATASET " + std::string(w[1]) +
+                    throw FileError(file_, "DATASET " + escapeForMessage(w[1]) +
                                                " is not a grid bauvox reads (STRUCTURED_POINTS, STRUCTURED_GRID, RECTILINEAR_GRID, UNSTRUCTURED_GRID)");
                 }
             } else if (key == "dimensions") {
@@ -203,7 +203,8 @@ public:
             } else if (key == "lookup_table") {
                 need(w, 3, "LOOKUP_TABLE name size");
                 const std::uint64_t size = parseCount(file_, "LOOKUP_TABLE size", w[2]);
-                skipData(dataRef(vtk_.binary ? "unsigned_char" : "float", checkedMultiply(size, 4, "LOOKUP_TABLE"), "LOOKUP_TABLE"));
+                // dataRef skips the table's data itself (skipping it again read past the next section).
+                dataRef(vtk_.binary ? "unsigned_char" : "float", checkedMultiply(size, 4, "LOOKUP_TABLE"), "LOOKUP_TABLE");
             } else if (key == "global_ids" || key == "pedigree_ids") {
                 need(w, 3, "GLOBAL_IDS name type");
                 addArray(false, decodeName(w[1]), w[2], 1, sectionCount(section), key);

@@ -160,6 +160,21 @@ TEST(VtkLegacyFile, AsciiStructuredPointsWithFieldDataAndTypes) {
     EXPECT_EQ(counts->values<std::int32_t>()[5], 60);
 }
 
+TEST(VtkLegacyFile, ALookupTableSectionIsSkippedOnce) {
+    // Found by the bad-file corpus: the fuzz seed points_ascii.vtk did not read, the LOOKUP_TABLE
+    // section's data was skipped twice ("truncated: data ends after 0 of 8 values").
+    test::TempDir dir;
+    const std::string text =
+        "# vtk DataFile Version 3.0\ntest\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 3 2 1\nPOINT_DATA 6\n"
+        "SCALARS density short 1\nLOOKUP_TABLE default\n-3 -2 -1 0 1 2\n"
+        "LOOKUP_TABLE t 2\n0 0 0 1  1 1 1 1\n"
+        "SCALARS after float 1\nLOOKUP_TABLE default\n6 5 4 3 2 1\n";
+    test::writeFile(dir / "t.vtk", text);
+    EXPECT_EQ(readVolume(dir / "t.vtk")->values<std::int16_t>()[1], -2);
+    const auto after = readVolume(dir / "t.vtk", {.grid = "after", .timeStep = std::nullopt, .progress = {}});
+    EXPECT_FLOAT_EQ(after->values<float>()[0], 6.0f);
+}
+
 TEST(VtkLegacyFile, EveryBadInputGivesAClearError) {
     test::TempDir dir;
     const std::string head = "# vtk DataFile Version 3.0\nt\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 4 3 2\nPOINT_DATA 24\n";

@@ -271,10 +271,11 @@ PointCloudFile readPly(const fs::path& file, std::span<const char> bytes, const 
                 hasList = hasList || p.list;
                 fixed += p.list ? typeSize(p.countType) : typeSize(p.type);
             }
-            const std::uint64_t needed = checkedMultiply(e->count, fixed, "PLY vertex data size");
-            if (needed > cursor.remaining()) {
-                throw FileError(file, "truncated: " + std::to_string(e->count) + " vertices need at least " + std::to_string(needed) +
-                                          " bytes, " + std::to_string(cursor.remaining()) + " remain");
+            // Divided, not multiplied: an absurd count would overflow the product (a LimitError
+            // that names no file).
+            if (fixed != 0 && e->count > cursor.remaining() / fixed) {
+                throw FileError(file, "truncated: " + std::to_string(e->count) + " vertices of at least " + std::to_string(fixed) +
+                                          " bytes each need more than the " + std::to_string(cursor.remaining()) + " bytes that remain");
             }
             builder.reserve(hasList ? std::min<std::uint64_t>(e->count, cursor.remaining() / std::max<std::uint64_t>(1, fixed)) : e->count);
         }

@@ -49,6 +49,7 @@
 
 #include "VtkMeshReader.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/ReaderProcess.hpp"
 
@@ -71,7 +72,8 @@ std::string cleanMessage(std::string message) {
     if (const std::size_t colon = message.find("): "); colon != std::string::npos) message = message.substr(colon + 3);
     while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
     std::replace(message.begin(), message.end(), '\n', ' ');
-    return message;
+    // VTK quotes what it read ("Unrecognized keyword: ..."), raw.
+    return escapeForMessage(message, 300);
 }
 
 /// VTK's global output window, replaced so that nothing reaches the terminal: messages are kept
