@@ -91,6 +91,8 @@ bauvox_add_test(NAME unstructured_tests LABELS importers
         importers/UnstructuredFileTest.cpp
         importers/UnstructuredResamplerTest.cpp
     LIBS bauvox::importers ZLIB::ZLIB)
+# The hostile VTK files and the mesh job run through the bauvox executable, its reader process.
+add_dependencies(unstructured_tests bauvox)
 
 # Benchmark, not a test: VTK's reading beside the resampling time (docs/formats.md, performance.md).
 add_executable(unstructured_bench ${PROJECT_SOURCE_DIR}/bench/UnstructuredBench.cpp)

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +11,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <optional>
+#include <span>
 
 #include <openvdb/openvdb.h>
 
@@ -17,6 +20,7 @@
 #include "ImporterTestSupport.hpp"
 #include "TestSupport.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/ReaderProcess.hpp"
@@ -135,6 +139,135 @@ TEST(ReaderProtocol, TruncatedOrBadHeadersAreRefused) {
     badType[24] = 99;  // after the three dims: the scalar type
     reader::MessageReader in(badType);
     EXPECT_THROW(reader::readVolumeHeader(in), reader::MalformedMessage);
+}
+
+namespace {
+
+/// A mesh with every kind of cell, a polyhedron, fields at both locations, one of them missing at
+/// the second time, and skipped cells.
+UnstructuredMesh describedMesh() {
+    UnstructuredMesh m;
+    for (int i = 0; i < 12; ++i) m.points.push_back({0.5 * i, std::sin(i), -0.25 * i});
+    m.addCell(CellShape::Hexahedron, {0, 1, 2, 3, 4, 5, 6, 7});
+    m.addCell(CellShape::Tetra, {8, 9, 10, 11});
+    m.addCell(CellShape::Wedge, {0, 1, 2, 8, 9, 10});
+    m.addCell(CellShape::Pyramid, {0, 1, 2, 3, 11});
+    m.addPolyhedron({{0, 1, 2}, {0, 1, 8}, {1, 2, 8}, {0, 2, 8}});
+    m.times = {0.5, 2.0};
+    m.skippedCells = 3;
+    m.fields.push_back({"T", FieldLocation::Cell, 1, {{1, 2, 3, 4, 5}, {6, 7, 8, 9, std::nanf("")}}});
+    std::vector<float> velocity(12 * 3);
+    for (std::size_t i = 0; i < velocity.size(); ++i) velocity[i] = 0.125f * static_cast<float>(i);
+    m.fields.push_back({"U", FieldLocation::Point, 3, {velocity, {}}});
+    return m;
+}
+
+/// What a ReaderChannel wrote (one result frame: 'R', a 64-bit length, the header; then the bulk
+/// bytes), read back as the parent reads a reply.
+class RecordedReply : public reader::ReplyStream {
+public:
+    explicit RecordedReply(std::string bytes) : bytes_(std::move(bytes)) {
+        std::uint64_t length = 0;
+        if (bytes_.size() < 9 || bytes_[0] != 'R') throw std::runtime_error("no result frame");
+        std::memcpy(&length, bytes_.data() + 1, sizeof length);
+        header_.emplace(std::string_view(bytes_).substr(9, static_cast<std::size_t>(length)));
+        at_ = 9 + static_cast<std::size_t>(length);
+    }
+    reader::MessageReader& header() override { return *header_; }
+    void bulk(std::span<std::byte> out) override {
+        if (out.size() > bytes_.size() - at_) throw reader::MalformedMessage();
+        if (!out.empty()) std::memcpy(out.data(), bytes_.data() + at_, out.size());
+        at_ += out.size();
+    }
+    bool atEnd() const noexcept { return at_ == bytes_.size(); }
+
+private:
+    std::string bytes_;
+    std::optional<reader::MessageReader> header_;
+    std::size_t at_ = 0;
+};
+
+/// The bytes sendUnstructuredMesh writes for @p mesh.
+std::string sentMesh(const UnstructuredMesh& mesh) {
+    test::TempDir dir;
+    const fs::path file = dir / "reply";
+    const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (fd < 0) throw std::runtime_error(std::strerror(errno));
+    reader::ReaderChannel channel(fd);
+    reader::sendUnstructuredMesh(channel, mesh);
+    ::close(fd);
+    return test::readFile(file);
+}
+
+}  // namespace
+
+TEST(ReaderProtocol, UnstructuredMeshRoundTripsWhole) {
+    const UnstructuredMesh original = describedMesh();
+    ASSERT_EQ(original.validate(), std::nullopt);
+    RecordedReply reply(sentMesh(original));
+    const UnstructuredMesh copy = reader::receiveUnstructuredMesh(reply);
+    EXPECT_TRUE(reply.atEnd());
+    EXPECT_TRUE(reply.header().atEnd());
+    EXPECT_EQ(copy.validate(), std::nullopt);
+    EXPECT_EQ(copy.points, original.points);
+    EXPECT_EQ(copy.shapes, original.shapes);
+    EXPECT_EQ(copy.cellOffsets, original.cellOffsets);
+    EXPECT_EQ(copy.cellPoints, original.cellPoints);
+    EXPECT_EQ(copy.polyFaceOffsets, original.polyFaceOffsets);
+    EXPECT_EQ(copy.polyFaces, original.polyFaces);
+    EXPECT_EQ(copy.faceOffsets, original.faceOffsets);
+    EXPECT_EQ(copy.facePoints, original.facePoints);
+    EXPECT_EQ(copy.times, original.times);
+    EXPECT_EQ(copy.skippedCells, original.skippedCells);
+    ASSERT_EQ(copy.fields.size(), original.fields.size());
+    for (std::size_t f = 0; f < original.fields.size(); ++f) {
+        const UnstructuredField& a = original.fields[f];
+        const UnstructuredField& b = copy.fields[f];
+        EXPECT_EQ(b.name, a.name);
+        EXPECT_EQ(b.location, a.location);
+        EXPECT_EQ(b.components, a.components);
+        ASSERT_EQ(b.steps.size(), a.steps.size()) << a.name;
+        for (std::size_t s = 0; s < a.steps.size(); ++s) {
+            ASSERT_EQ(b.steps[s].size(), a.steps[s].size()) << a.name << " step " << s;
+            // Bit for bit (NaN included).
+            EXPECT_EQ(std::memcmp(b.steps[s].data(), a.steps[s].data(), a.steps[s].size() * sizeof(float)), 0) << a.name << " step " << s;
+        }
+    }
+}
+
+TEST(ReaderProtocol, BadUnstructuredMeshRepliesAreRefused) {
+    const UnstructuredMesh original = describedMesh();
+    const std::string sent = sentMesh(original);
+    std::uint64_t headerLength = 0;
+    std::memcpy(&headerLength, sent.data() + 1, sizeof headerLength);
+    // Every cut of the header.
+    for (std::uint64_t cut = 0; cut < headerLength; cut += 5) {
+        std::string bytes = sent.substr(0, 9 + cut);
+        std::memcpy(bytes.data() + 1, &cut, sizeof cut);
+        RecordedReply reply(bytes);
+        EXPECT_THROW(reader::receiveUnstructuredMesh(reply), reader::MalformedMessage) << cut;
+    }
+    // A cell shape that does not exist (the shapes follow the points in the bulk bytes).
+    std::string badShape = sent;
+    badShape[9 + headerLength + original.points.size() * sizeof(glm::dvec3)] = 9;
+    RecordedReply badShapeReply(badShape);
+    EXPECT_THROW(reader::receiveUnstructuredMesh(badShapeReply), reader::MalformedMessage);
+    // Arrays beyond this process's cap are refused before anything is allocated.
+    reader::MessageWriter header;
+    header.u64(1);
+    header.f64(0.0);
+    header.u64(0);  // skipped cells
+    header.u64(0);  // fields
+    header.u64(std::uint64_t{1} << 40);  // points
+    for (int i = 0; i < 7; ++i) header.u64(0);
+    std::string huge(1, 'R');
+    const std::uint64_t length = header.bytes().size();
+    huge.append(reinterpret_cast<const char*>(&length), sizeof length);
+    huge += header.bytes();
+    setVolumeMemoryLimit(256u << 20);
+    RecordedReply hugeReply(huge);
+    EXPECT_THROW(reader::receiveUnstructuredMesh(hugeReply), LimitError);
+    setVolumeMemoryLimit(0);
 }
 
 TEST_F(ReaderProcess, ReadsTheSameVolumeAsAnInProcessRead) {

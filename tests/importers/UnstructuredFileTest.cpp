@@ -17,6 +17,7 @@
 #include "ImporterTestSupport.hpp"
 #include "TestSupport.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
 #include "bauvox/importers/UnstructuredFile.hpp"
 #include "bauvox/importers/UnstructuredResampler.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
@@ -82,6 +83,32 @@ template <class F> std::string fileErrorOf(const fs::path& file, F&& f) {
     return {};
 }
 
+/// Whether @p message contains one of the '|'-separated @p fragments.
+bool hasOneOf(const std::string& message, const std::string& fragments) {
+    std::size_t from = 0;
+    while (true) {
+        const std::size_t bar = fragments.find('|', from);
+        if (message.find(fragments.substr(from, bar - from)) != std::string::npos) return true;
+        if (bar == std::string::npos) return false;
+        from = bar + 1;
+    }
+}
+
+/// Reads through the reader process (the bauvox this test was built with) while it lives: VTK's
+/// readers crash on some damaged files, which in-process would end the test binary.
+struct ThroughTheReaderProcess {
+    explicit ThroughTheReaderProcess(bool trusted = false) {
+        setReaderExecutable(BAUVOX_BINARY);
+        setTrustedReads(trusted);
+    }
+    ~ThroughTheReaderProcess() {
+        setTrustedReads(false);
+        setReaderExecutable({});
+    }
+    ThroughTheReaderProcess(const ThroughTheReaderProcess&) = delete;
+    ThroughTheReaderProcess& operator=(const ThroughTheReaderProcess&) = delete;
+};
+
 TEST(OpenFoamCase, readsTheHotRoomMeshTimesAndFields) {
     const UnstructuredMesh mesh = readUnstructuredMesh(sharedData(kHotRoom.string()));
     EXPECT_EQ(mesh.cellCount(), 4000u);  // 20 x 10 x 20 hexahedra (SOURCES.md)
@@ -101,6 +128,29 @@ TEST(OpenFoamCase, readsTheHotRoomMeshTimesAndFields) {
     for (const float v : t->steps[0]) lo = std::min(lo, v), hi = std::max(hi, v);
     EXPECT_EQ(lo, 300.0f);
     EXPECT_GE(hi, 300.0f);
+}
+
+TEST(OpenFoamCase, theReaderProcessGivesTheSameMeshAsAnInProcessRead) {
+    const fs::path hotRoom = sharedData(kHotRoom.string());
+    const UnstructuredMesh inProcess = readUnstructuredMesh(hotRoom);
+    UnstructuredMesh viaReader;
+    {
+        const ThroughTheReaderProcess reader(true);  // trusted: only VTK's read goes to the child
+        viaReader = readUnstructuredMesh(hotRoom);
+    }
+    EXPECT_EQ(viaReader.points, inProcess.points);
+    EXPECT_EQ(viaReader.shapes, inProcess.shapes);
+    EXPECT_EQ(viaReader.cellOffsets, inProcess.cellOffsets);
+    EXPECT_EQ(viaReader.cellPoints, inProcess.cellPoints);
+    EXPECT_EQ(viaReader.times, inProcess.times);
+    EXPECT_EQ(viaReader.skippedCells, inProcess.skippedCells);
+    ASSERT_EQ(viaReader.fields.size(), inProcess.fields.size());
+    for (std::size_t f = 0; f < inProcess.fields.size(); ++f) {
+        EXPECT_EQ(viaReader.fields[f].name, inProcess.fields[f].name);
+        EXPECT_EQ(viaReader.fields[f].location, inProcess.fields[f].location);
+        EXPECT_EQ(viaReader.fields[f].components, inProcess.fields[f].components);
+        EXPECT_EQ(viaReader.fields[f].steps, inProcess.fields[f].steps) << inProcess.fields[f].name;
+    }
 }
 
 TEST(OpenFoamCase, contentsListCellsPointsFacesTimesAndFields) {
@@ -436,6 +486,7 @@ TEST(VtkMesh, curvilinearLegacyStructuredGridGoesThroughTheMeshPath) {
 }
 
 TEST(VtkMesh, hostileFilesEndInCleanErrorsAndPrintNothing) {
+    const ThroughTheReaderProcess reader;
     TempDir dir;
     const std::string full = test::readFile(sharedData((kHotRoom / "VTK/hotroom_1000.vtk").string()));
     ASSERT_GT(full.size(), 100000u);
@@ -460,20 +511,28 @@ TEST(VtkMesh, hostileFilesEndInCleanErrorsAndPrintNothing) {
     }
 
     // Corrupt binary CELLS lists: one byte inserted 49,403 bytes into them makes VTK's legacy
-    // reader segfault (found by mutating the file; the read runs in a child process, so this is an
-    // error, not a crash); a cell size of 0x10000 or 137 would shift every later cell.
+    // reader segfault (found by mutating the file; the read runs in the reader process, so this is
+    // an error, not a crash); a cell size of 0x10000 or 137 would shift every later cell. With
+    // 0x10000 VTK reads far past its buffer: whether that crashes depends on the heap (in bauvox's
+    // reader process it does, in a test binary's fork it did not), so either clean error counts.
     const std::size_t cells = full.find("\nCELLS 4000 36000\n") + 18;
     ASSERT_EQ(full.substr(cells, 4), std::string("\0\0\0\x08", 4));
     for (const auto& [name, at, length, bytesThere, fragment] :
-         {std::tuple{"crashing.vtk", cells + 49403, std::size_t{0}, std::string("G"), "VTK's reader crashed on it (signal 11)"},
-          std::tuple{"huge-cell.vtk", cells, std::size_t{4}, std::string("\0\x01\0\0", 4), "cell 0: a hexahedron with 65536 points"},
+         {std::tuple{"crashing.vtk", cells + 49403, std::size_t{0}, std::string("G"), "the VTK library crashed while reading it (SIGSEGV)"},
+          std::tuple{"huge-cell.vtk", cells, std::size_t{4}, std::string("\0\x01\0\0", 4), "cell 0: a hexahedron with 65536 points|the VTK library crashed while reading it (SIGSEGV)"},
           std::tuple{"shifted.vtk", cells, std::size_t{4}, std::string("\0\0\0\x89", 4), "cell 0: a hexahedron with 137 points"}}) {
         std::string bytes = full;
         bytes.replace(at, length, bytesThere);
         const fs::path file = writeFile(dir / name, bytes);
         testing::internal::CaptureStderr();
-        EXPECT_NE(fileErrorOf(file, [&] { readVolume(file, {}); }).find(fragment), std::string::npos) << name;
+        EXPECT_TRUE(hasOneOf(fileErrorOf(file, [&] { readVolume(file, {}); }), fragment)) << name;
         EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << name;
+        // A trusted read runs in-process, but VTK's part of it still in the reader process (its
+        // job "unstructured-mesh"): the same error.
+        const ThroughTheReaderProcess trusted(true);
+        testing::internal::CaptureStderr();
+        EXPECT_TRUE(hasOneOf(fileErrorOf(file, [&] { readVolume(file, {}); }), fragment)) << name << " (trusted)";
+        EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << name << " (trusted)";
     }
 
     // Counts no file of this size can back are refused before VTK allocates for them.

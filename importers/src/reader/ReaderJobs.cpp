@@ -245,6 +245,21 @@ void meshJob(const fs::path& file, MessageReader& request, ReaderChannel& reply)
     reply.result(out);
 }
 
+// --- unstructured mesh (VTK, OpenFOAM) -------------------------------------------------------
+
+void unstructuredMeshJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
+    const std::uint8_t format = request.u8();
+    if (format > static_cast<std::uint8_t>(VtkMeshFormat::OpenFoam)) throw reader::MalformedMessage();
+    UnstructuredReadOptions options;
+    const bool hasStep = request.flag();
+    const std::uint64_t step = request.u64();
+    if (hasStep) options.timeStep = static_cast<std::size_t>(step);
+    reply.library("the VTK library");
+    options.progress = reply.progressCallback();
+    // Inside the reader process readVtkMesh reads directly.
+    reader::sendUnstructuredMesh(reply, readVtkMesh(file, static_cast<VtkMeshFormat>(format), options));
+}
+
 }  // namespace
 
 std::shared_ptr<Volume> readVolumeInReader(const fs::path& file, const VolumeReadOptions& options) {
@@ -277,10 +292,24 @@ Mesh loadMeshInReader(const fs::path& file, const MeshImportOptions& options) {
     return mesh;
 }
 
+UnstructuredMesh readVtkMeshInReader(const fs::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options) {
+    MessageWriter request;
+    request.u8(static_cast<std::uint8_t>(format));
+    request.flag(options.timeStep.has_value());
+    request.u64(options.timeStep.value_or(0));
+    UnstructuredMesh mesh;
+    runReaderJob(file, "unstructured-mesh", request, options.progress, [&](ReplyStream& reply) { mesh = reader::receiveUnstructuredMesh(reply); });
+    // The same checks a freshly read mesh passed in the child (ids in range, field lengths).
+    if (const auto problem = mesh.validate()) throw FileError(file, "the reader process sent an inconsistent mesh: " + *problem);
+    reportProgress(options.progress, 1.0, "reading");
+    return mesh;
+}
+
 void addImporterJobs(std::map<std::string, ReaderJob, std::less<>>& table) {
     table.emplace("volume", &volumeJob);
     table.emplace("measurement", &measurementJob);
     table.emplace("mesh", &meshJob);
+    table.emplace("unstructured-mesh", &unstructuredMeshJob);
 }
 
 }  // namespace bauvox::importers::detail

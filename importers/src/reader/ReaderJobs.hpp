@@ -1,7 +1,8 @@
 #pragma once
 
 // The importers' reads as reader-process jobs: each public entry point (readVolume,
-// importMeasurement, loadMesh) sends its call here when readsInReaderProcess().
+// importMeasurement, loadMesh) sends its call here when readsInReaderProcess(); VTK's mesh
+// readers send theirs whenever a reader executable is known (readVtkMesh).
 
 #include <filesystem>
 #include <functional>
@@ -14,6 +15,7 @@
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/ReaderProtocol.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
+#include "../vtk/VtkMeshReader.hpp"
 
 namespace bauvox::importers::detail {
 
@@ -26,6 +28,9 @@ using reader::ReplyStream;
 std::shared_ptr<Volume> readVolumeInReader(const std::filesystem::path& file, const VolumeReadOptions& options);
 MeasurementImport importMeasurementInReader(const std::filesystem::path& file, const MeasurementImportOptions& options);
 Mesh loadMeshInReader(const std::filesystem::path& file, const MeshImportOptions& options);
+/// readVtkMesh's read in a reader process (the job "unstructured-mesh"). @throws FileError naming
+/// the file (a crash: "the VTK library crashed while reading it"); Cancelled.
+UnstructuredMesh readVtkMeshInReader(const std::filesystem::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options);
 
 /// Adds the jobs above to the reader process's table.
 void addImporterJobs(std::map<std::string, ReaderJob, std::less<>>& table);

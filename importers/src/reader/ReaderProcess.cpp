@@ -71,6 +71,8 @@ Settings& settings() {
 
 std::atomic<bool> g_trusted{false};
 std::atomic<bool> g_inside{false};
+/// The reply of the reader process (in that process only): announceLibrary writes to it.
+reader::ReaderChannel* g_reply = nullptr;
 
 /// Error kinds in an error frame.
 enum class ErrorKind : std::uint8_t { File = 1, Limit = 2, OutOfMemory = 3, Other = 4 };
@@ -413,6 +415,10 @@ namespace reader {
 
 void registerReaderJob(std::string_view name, ReaderJob job) { jobs()[std::string(name)] = job; }
 
+void announceLibrary(std::string_view name) {
+    if (g_reply) g_reply->library(name);
+}
+
 void runReaderJob(const fs::path& file, std::string_view job, const MessageWriter& request, const ProgressCallback& progress,
                   const std::function<void(ReplyStream&)>& receive) {
     const ReaderLimits limits = effectiveReaderLimits();
@@ -594,6 +600,7 @@ int runReaderProcess() {
     // handlers would otherwise turn it into a report and exit status 1 (the sanitizer build in CI).
     for (const int crash : {SIGSEGV, SIGBUS, SIGFPE, SIGILL}) ::signal(crash, SIG_DFL);
     reader::ReaderChannel reply(STDOUT_FILENO);
+    g_reply = &reply;
     std::uint64_t size = 0;
     std::string request;
     if (std::fread(&size, sizeof size, 1, stdin) != 1 || size > kMaxRequestBytes) return 2;

@@ -1,10 +1,12 @@
 #include "bauvox/importers/ReaderProtocol.hpp"
 
 #include <cstring>
+#include <span>
 #include <utility>
 #include <vector>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/SizeLimits.hpp"
 
 namespace bauvox::importers::reader {
 
@@ -117,6 +119,90 @@ std::shared_ptr<Volume> readVolumeHeader(MessageReader& in) {
     volume->setDirection(direction);
     volume->setLocalToBuilding(localToBuilding);
     return volume;
+}
+
+namespace {
+
+/// Calls @p f on each array of @p mesh in the order they travel (const or not, for both ends).
+template <class Mesh, class F> void forEachMeshArray(Mesh& mesh, F&& f) {
+    f(mesh.points);
+    f(mesh.shapes);
+    f(mesh.cellOffsets);
+    f(mesh.cellPoints);
+    f(mesh.polyFaceOffsets);
+    f(mesh.polyFaces);
+    f(mesh.faceOffsets);
+    f(mesh.facePoints);
+    for (auto& field : mesh.fields) {
+        for (auto& step : field.steps) f(step);
+    }
+}
+
+template <class T> std::span<const std::byte> bytesOf(const std::vector<T>& v) { return std::as_bytes(std::span(v)); }
+template <class T> std::span<std::byte> bytesOf(std::vector<T>& v) { return std::as_writable_bytes(std::span(v)); }
+
+/// More fields or steps than any file has: a damaged message.
+constexpr std::uint64_t kMaxMeshFields = 1u << 16;
+
+}  // namespace
+
+void sendUnstructuredMesh(ReaderChannel& reply, const UnstructuredMesh& mesh) {
+    MessageWriter out;
+    out.u64(mesh.times.size());
+    for (const double t : mesh.times) out.f64(t);
+    out.u64(mesh.skippedCells);
+    out.u64(mesh.fields.size());
+    for (const UnstructuredField& f : mesh.fields) {
+        out.text(f.name);
+        out.u8(static_cast<std::uint8_t>(f.location));
+        out.u64(static_cast<std::uint64_t>(f.components));
+        out.u64(f.steps.size());
+    }
+    forEachMeshArray(mesh, [&](const auto& array) { out.u64(array.size()); });
+    reply.result(out);
+    forEachMeshArray(mesh, [&](const auto& array) { reply.bulk(bytesOf(array)); });
+}
+
+UnstructuredMesh receiveUnstructuredMesh(ReplyStream& reply) {
+    MessageReader& in = reply.header();
+    UnstructuredMesh mesh;
+    mesh.times.resize(static_cast<std::size_t>(in.count(sizeof(double))));
+    for (double& t : mesh.times) t = in.f64();
+    mesh.skippedCells = in.u64();
+    const std::uint64_t fields = in.count(8 + 1 + 8 + 8);
+    if (fields > kMaxMeshFields) malformed();
+    mesh.fields.resize(static_cast<std::size_t>(fields));
+    for (UnstructuredField& f : mesh.fields) {
+        f.name = in.text();
+        const std::uint8_t location = in.u8();
+        if (location > static_cast<std::uint8_t>(FieldLocation::Cell)) malformed();
+        f.location = static_cast<FieldLocation>(location);
+        const std::uint64_t components = in.u64();
+        if (components < 1 || components > 1024) malformed();
+        f.components = static_cast<int>(components);
+        const std::uint64_t steps = in.u64();
+        if (steps > mesh.times.size()) malformed();
+        f.steps.resize(static_cast<std::size_t>(steps));
+    }
+    // Every length first: the sum is checked against the cap before anything is allocated.
+    std::vector<std::uint64_t> lengths;
+    std::uint64_t total = 0;
+    forEachMeshArray(mesh, [&](const auto& array) {
+        const std::uint64_t n = in.u64();
+        const std::uint64_t bytes = checkedMultiply(n, sizeof(array[0]), "a mesh array from the reader process");
+        if (bytes > ~std::uint64_t{0} - total) malformed();
+        total += bytes;
+        lengths.push_back(n);
+    });
+    if (!in.atEnd()) malformed();
+    checkAllocation(total, "the mesh from the reader process");
+    std::size_t next = 0;
+    forEachMeshArray(mesh, [&](auto& array) { array.resize(static_cast<std::size_t>(lengths[next++])); });
+    forEachMeshArray(mesh, [&](auto& array) { reply.bulk(bytesOf(array)); });
+    for (const CellShape s : mesh.shapes) {
+        if (static_cast<std::uint8_t>(s) > static_cast<std::uint8_t>(CellShape::Polyhedron)) malformed();
+    }
+    return mesh;
 }
 
 }  // namespace bauvox::importers::reader

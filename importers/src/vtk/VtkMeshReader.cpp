@@ -1,18 +1,11 @@
 // The only file that includes VTK: its readers turn files into vtkDataSets, this file turns those
 // into bauvox's UnstructuredMesh and VTK's complaints into FileErrors.
 
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
-#include <cerrno>
-#include <cstring>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <string>
 #include <type_traits>
@@ -48,6 +41,7 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include "VtkMeshReader.hpp"
+#include "../reader/ReaderJobs.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
@@ -444,228 +438,25 @@ UnstructuredMesh readInProcess(const fs::path& file, VtkMeshFormat format, const
     return mesh;
 }
 
-// VTK's readers are not hardened: a corrupt file can crash them (measured: mutated legacy files
-// segfault or corrupt the heap). Outside the reader process (trusted reads, library users that
-// name no reader executable) each read therefore still runs in a forked child that sends the mesh
-// back through a pipe; a crash becomes a FileError, and cancelling kills the child. (The fork is
-// tolerable here only because VTK runs nowhere else in the parent and the child keeps VTK off TBB;
-// the general reader process uses fork + exec, see ReaderProcess.cpp.)
-
-enum class Reply : char { Mesh = 'M', FileFault = 'F', Limit = 'L', Other = 'E' };
-
-class PipeWriter {
-public:
-    explicit PipeWriter(int fd) : fd_(fd) {}
-    void bytes(const void* data, std::size_t n) {
-        const char* p = static_cast<const char*>(data);
-        while (n > 0) {
-            const ssize_t w = ::write(fd_, p, n);
-            if (w < 0 && errno == EINTR) continue;
-            if (w <= 0) ::_exit(3);  // the parent is gone
-            p += w;
-            n -= static_cast<std::size_t>(w);
-        }
-    }
-    void u64(std::uint64_t v) { bytes(&v, sizeof v); }
-    template <class T> void vector(const std::vector<T>& v) {
-        u64(v.size());
-        bytes(v.data(), v.size() * sizeof(T));
-    }
-    void text(const std::string& s) {
-        u64(s.size());
-        bytes(s.data(), s.size());
-    }
-
-private:
-    int fd_;
-};
-
-void sendMesh(PipeWriter& out, const UnstructuredMesh& m) {
-    const char tag = static_cast<char>(Reply::Mesh);
-    out.bytes(&tag, 1);
-    out.vector(m.points);
-    std::vector<std::uint8_t> shapes(m.shapes.size());
-    for (std::size_t i = 0; i < shapes.size(); ++i) shapes[i] = static_cast<std::uint8_t>(m.shapes[i]);
-    out.vector(shapes);
-    out.vector(m.cellOffsets);
-    out.vector(m.cellPoints);
-    out.vector(m.polyFaceOffsets);
-    out.vector(m.polyFaces);
-    out.vector(m.faceOffsets);
-    out.vector(m.facePoints);
-    out.vector(m.times);
-    out.u64(m.skippedCells);
-    out.u64(m.fields.size());
-    for (const UnstructuredField& f : m.fields) {
-        out.text(f.name);
-        out.u64(static_cast<std::uint64_t>(f.location));
-        out.u64(static_cast<std::uint64_t>(f.components));
-        out.u64(f.steps.size());
-        for (const std::vector<float>& s : f.steps) out.vector(s);
-    }
-}
-
-/// Reads what sendMesh wrote (our own child's bytes, still bounds-checked).
-class ReplyReader {
-public:
-    ReplyReader(const fs::path& file, std::string_view data) : file_(file), data_(data) {}
-    void bytes(void* out, std::size_t n) {
-        if (n > data_.size() - at_) throw FileError(file_, "the VTK reader process sent a short reply");
-        if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not get
-        std::memcpy(out, data_.data() + at_, n);
-        at_ += n;
-    }
-    std::uint64_t u64() {
-        std::uint64_t v = 0;
-        bytes(&v, sizeof v);
-        return v;
-    }
-    template <class T> void vector(std::vector<T>& v) {
-        const std::uint64_t n = u64();
-        if (n > (data_.size() - at_) / sizeof(T)) throw FileError(file_, "the VTK reader process sent a short reply");
-        v.resize(static_cast<std::size_t>(n));
-        bytes(v.data(), v.size() * sizeof(T));
-    }
-    std::string text() {
-        std::string s;
-        std::vector<char> chars;
-        vector(chars);
-        s.assign(chars.begin(), chars.end());
-        return s;
-    }
-
-private:
-    fs::path file_;
-    std::string_view data_;
-    std::size_t at_ = 1;  // after the tag
-};
-
-UnstructuredMesh receiveMesh(const fs::path& file, std::string_view data) {
-    ReplyReader in(file, data);
-    UnstructuredMesh m;
-    in.vector(m.points);
-    std::vector<std::uint8_t> shapes;
-    in.vector(shapes);
-    for (const std::uint8_t s : shapes) {
-        if (s > static_cast<std::uint8_t>(CellShape::Polyhedron)) throw FileError(file, "the VTK reader process sent an unknown cell shape");
-        m.shapes.push_back(static_cast<CellShape>(s));
-    }
-    in.vector(m.cellOffsets);
-    in.vector(m.cellPoints);
-    in.vector(m.polyFaceOffsets);
-    in.vector(m.polyFaces);
-    in.vector(m.faceOffsets);
-    in.vector(m.facePoints);
-    in.vector(m.times);
-    m.skippedCells = in.u64();
-    const std::uint64_t fields = in.u64();
-    for (std::uint64_t i = 0; i < fields && i < 100000; ++i) {
-        UnstructuredField f;
-        f.name = in.text();
-        f.location = in.u64() == static_cast<std::uint64_t>(FieldLocation::Point) ? FieldLocation::Point : FieldLocation::Cell;
-        f.components = static_cast<int>(std::min<std::uint64_t>(in.u64(), 1 << 20));
-        const std::uint64_t steps = in.u64();
-        if (steps > m.times.size()) throw FileError(file, "the VTK reader process sent more steps than times");
-        f.steps.resize(static_cast<std::size_t>(steps));
-        for (std::vector<float>& s : f.steps) in.vector(s);
-        m.fields.push_back(std::move(f));
-    }
-    if (const auto problem = m.validate()) throw FileError(file, *problem);
-    return m;
-}
-
 }  // namespace
 
 UnstructuredMesh readVtkMesh(const fs::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options) {
+    // VTK's readers are not hardened: a corrupt file can crash them (measured: mutated legacy
+    // files segfault or corrupt the heap). So wherever a reader executable is known they run in
+    // the reader process, trusted reads included; there (insideReaderProcess) they read directly.
+    // Only a program that names no reader executable (library users, tests) runs VTK in-process.
+    if (!insideReaderProcess() && !readerExecutable().empty()) return readVtkMeshInReader(file, format, options);
     const std::lock_guard lock(vtkMutex());
-    // In the reader process (ReaderProcess.hpp) the read is isolated already: no second child.
-    if (insideReaderProcess()) {
-        outputWindow();
-        ::setenv("VTK_SMP_BACKEND_IN_USE", "Sequential", 1);
-        return readInProcess(file, format, {.timeStep = options.timeStep, .progress = options.progress});
-    }
-    reportProgress(options.progress, 0.0, "reading");
-    // Set up VTK's output window here, once, so that each child inherits it instead of paying for it.
     outputWindow();
-    int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) throw FileError(file, std::string("cannot start the VTK reader: ") + std::strerror(errno));
-    const pid_t child = ::fork();
-    if (child < 0) {
-        ::close(fds[0]);
-        ::close(fds[1]);
-        throw FileError(file, std::string("cannot start the VTK reader: ") + std::strerror(errno));
-    }
-    if (child == 0) {
-        // The child: only this thread exists; keep VTK off TBB (the parent's TBB workers are not
-        // here). The parent never runs VTK, so VTK's SMP layer starts here and reads this variable
-        // (vtkSMPTools.h itself does not compile as C++20).
-        ::close(fds[0]);
-        // A crash must end the child by its signal, which the parent names; under the sanitizers
-        // their handlers would otherwise turn it into a report and exit status 1.
-        for (const int crash : {SIGSEGV, SIGBUS, SIGFPE, SIGILL}) ::signal(crash, SIG_DFL);
+    // The reader process has one thread, and nothing else there uses TBB: keep VTK's SMP layer
+    // sequential (vtkSMPTools.h itself does not compile as C++20). Never setenv in the
+    // multithreaded parent.
+    if (insideReaderProcess()) {
         ::setenv("VTK_SMP_BACKEND_IN_USE", "Sequential", 1);
-        // glibc's heap-corruption reports go to stderr: keep the child quiet.
-        if (const int devNull = ::open("/dev/null", O_WRONLY); devNull >= 0) {
-            ::dup2(devNull, STDOUT_FILENO);
-            ::dup2(devNull, STDERR_FILENO);
-        }
-        PipeWriter out(fds[1]);
-        auto fail = [&](Reply kind, const std::string& message) {
-            const char tag = static_cast<char>(kind);
-            out.bytes(&tag, 1);
-            out.text(message);
-        };
-        try {
-            sendMesh(out, readInProcess(file, format, {.timeStep = options.timeStep, .progress = {}}));
-        } catch (const FileError& e) {
-            fail(Reply::FileFault, e.reason());
-        } catch (const LimitError& e) {
-            fail(Reply::Limit, e.what());
-        } catch (const std::exception& e) {
-            fail(Reply::Other, e.what());
-        }
-        ::_exit(0);
+        // The volume job named the importer (bauvox's legacy VTK reader, say): VTK parses now.
+        reader::announceLibrary("the VTK library");
     }
-    ::close(fds[1]);
-    std::string reply;
-    std::array<char, 1 << 16> chunk{};
-    bool cancelled = false;
-    while (true) {
-        pollfd p{fds[0], POLLIN, 0};
-        const int ready = ::poll(&p, 1, 100);
-        if (ready == 0 || (ready < 0 && errno == EINTR)) {
-            if (options.progress && !options.progress(0.0, "reading")) {
-                cancelled = true;
-                ::kill(child, SIGKILL);
-                break;
-            }
-            continue;
-        }
-        const ssize_t n = ::read(fds[0], chunk.data(), chunk.size());
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) break;
-        reply.append(chunk.data(), static_cast<std::size_t>(n));
-    }
-    ::close(fds[0]);
-    int status = 0;
-    while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (cancelled) throw Cancelled();
-    if (WIFSIGNALED(status)) {
-        throw FileError(file, "VTK's reader crashed on it (signal " + std::to_string(WTERMSIG(status)) + "): the file is corrupt or not what it claims");
-    }
-    if (reply.empty()) throw FileError(file, "VTK's reader ended without a result (exit status " + std::to_string(WEXITSTATUS(status)) + ")");
-    switch (static_cast<Reply>(reply[0])) {
-    case Reply::Mesh: {
-        UnstructuredMesh mesh = receiveMesh(file, reply);
-        reportProgress(options.progress, 1.0, "reading");
-        return mesh;
-    }
-    case Reply::FileFault:
-    case Reply::Other: throw FileError(file, ReplyReader(file, reply).text());
-    case Reply::Limit: throw LimitError(ReplyReader(file, reply).text());
-    }
-    throw FileError(file, "the VTK reader process sent an unknown reply");
+    return readInProcess(file, format, options);
 }
 
 }  // namespace bauvox::importers::detail

@@ -21,8 +21,10 @@ enum class VtkMeshFormat {
 };
 
 /// Reads @p file with VTK's reader for @p format into bauvox's mesh; VTK's messages are captured
-/// (never printed) and become the FileError's text. Reads are serialised (VTK's output window is
-/// global). @throws FileError naming the file; Cancelled.
+/// (never printed) and become the FileError's text. Where a reader executable is set the read runs
+/// in the reader process (the job "unstructured-mesh"), trusted reads included: VTK crashes on
+/// damaged files. In-process reads are serialised (VTK's output window is global).
+/// @throws FileError naming the file; Cancelled.
 UnstructuredMesh readVtkMesh(const std::filesystem::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options);
 
 /// The `system/controlDict` of the OpenFOAM case @p path names (a directory, the file itself, or

@@ -22,6 +22,7 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/Progress.hpp"
 #include "bauvox/core/Volume.hpp"
+#include "bauvox/importers/UnstructuredMesh.hpp"
 
 namespace bauvox::importers::reader {
 
@@ -90,6 +91,21 @@ void writeVolumeHeader(MessageWriter& out, const Volume& volume);
 std::shared_ptr<Volume> readVolumeHeader(MessageReader& in);
 
 /// The child's end of the reply: frames to standard output.
+class ReaderChannel;
+/// The parent's view of a result.
+class ReplyStream;
+
+/// An unstructured mesh (VTK's and OpenFOAM's readers) as a result: a header with everything but
+/// the arrays (times, skipped cells, each field's name, location, components and steps, each
+/// array's length), written in this one place, then each array as bulk bytes: points, shapes,
+/// the cell and face offsets and ids, then every field's steps.
+void sendUnstructuredMesh(ReaderChannel& reply, const UnstructuredMesh& mesh);
+/// The other end of sendUnstructuredMesh: the arrays go from the pipe straight into the new mesh.
+/// @throws MalformedMessage (a bad header or cell shape), LimitError when the arrays exceed this
+/// process's memory cap; the caller validates the mesh's ids (UnstructuredMesh::validate).
+UnstructuredMesh receiveUnstructuredMesh(ReplyStream& reply);
+
+
 class ReaderChannel {
 public:
     explicit ReaderChannel(int fd) : fd_(fd) {}
@@ -124,6 +140,11 @@ public:
 /// The library that parses @p file, as a crash names it ("the HDF5 library", "bauvox's NRRD
 /// reader"): classifies the file (run it in the reader process: recognising may open the file).
 std::string libraryFor(const std::filesystem::path& file);
+
+/// Inside the reader process: names the library about to parse, which a crash from now on is
+/// blamed on (bauvox's legacy VTK reader handing an unstructured grid on to VTK's). Elsewhere it
+/// does nothing.
+void announceLibrary(std::string_view name);
 
 /// A job the reader process runs: reads @p file as @p request says and answers on @p reply.
 using ReaderJob = void (*)(const std::filesystem::path& file, MessageReader& request, ReaderChannel& reply);
