@@ -229,7 +229,8 @@ TEST(ReaderProtocol, UnstructuredMeshRoundTripsWhole) {
         ASSERT_EQ(b.steps.size(), a.steps.size()) << a.name;
         for (std::size_t s = 0; s < a.steps.size(); ++s) {
             ASSERT_EQ(b.steps[s].size(), a.steps[s].size()) << a.name << " step " << s;
-            // Bit for bit (NaN included).
+            // Bit for bit (NaN included); an empty step's data() may be null, which memcmp must not get.
+            if (a.steps[s].empty()) continue;
             EXPECT_EQ(std::memcmp(b.steps[s].data(), a.steps[s].data(), a.steps[s].size() * sizeof(float)), 0) << a.name << " step " << s;
         }
     }
