@@ -11,6 +11,7 @@ trap 'rm -rf "$tmp"' EXIT
 mkdir -p docs/images
 "$bauvox" render "$tmp/ventilated-room/scene.json" -o docs/images/ventilated-room.png --size 800x600
 "$bauvox" render "$tmp/concrete-specimen/scene.json" -o docs/images/concrete-specimen.png --size 800x600
+"$bauvox" render "$tmp/daylit-house/scene.json" -o docs/images/daylit-house.png --size 800x600
 # The viewer's pictures (docs/viewer.md): the viewer_tour program drives the window through the
 # tasks there and saves it after each, under its own virtual X server.
 if [ -x "$build_dir/tests/viewer_tour" ]; then

@@ -306,7 +306,15 @@ TEST_F(PanelsTest, ShowingLayersOnlyInARoomOfTheIfcHouse) {
     for (QTreeWidgetItemIterator it(model->tree()); *it; ++it) {
         if ((*it)->data(0, Qt::UserRole + 1).toInt() == static_cast<int>(kitchen)) {
             EXPECT_FALSE((*it)->flags() & Qt::ItemIsUserCheckable) << "a room has no check box: it is never drawn";
+            ASSERT_NE((*it)->parent(), nullptr);
+            EXPECT_TRUE((*it)->parent()->text(0).startsWith(QStringLiteral("Rooms"))) << "rooms are listed on their own";
         }
+    }
+    // Every storey keeps its check box (a room among its parts would leave it without one).
+    for (int g = 0; g < model->tree()->topLevelItemCount(); ++g) {
+        QTreeWidgetItem* group = model->tree()->topLevelItem(g);
+        if (group->text(0).startsWith(QStringLiteral("Rooms"))) continue;
+        EXPECT_TRUE(group->data(0, Qt::CheckStateRole).isValid()) << group->text(0).toStdString();
     }
     const Image before = viewImage();
     ASSERT_TRUE(model->showLayersOnlyInRoom(kitchen));

@@ -225,26 +225,43 @@ void ModelPanel::rebuildTree() {
         const bool byStorey = shownGrouping_ == 0;
         std::map<std::string, QTreeWidgetItem*> groups;
         std::vector<std::string> order;
+        // Rooms get a group of their own, without check boxes: a group's automatic check state is
+        // undefined (no box at all) once one child has none, so rooms among a storey's parts would
+        // take away the storey's box.
+        QTreeWidgetItem* rooms = nullptr;
         for (std::size_t i = 0; i < mesh->parts.size(); ++i) {
             const MeshPart& part = mesh->parts[i];
-            const std::string key = byStorey ? part.storey : part.type;
-            auto it = groups.find(key);
-            if (it == groups.end()) {
-                auto* group = new QTreeWidgetItem(tree_);
-                group->setText(0, key.empty() ? (byStorey ? tr("(no storey)") : tr("(no class)")) : QString::fromStdString(key));
-                group->setFlags(group->flags() | Qt::ItemIsUserCheckable | Qt::ItemIsAutoTristate);
-                group->setData(0, kPartIndexRole, -1);
-                it = groups.emplace(key, group).first;
+            QTreeWidgetItem* parent = nullptr;
+            if (isRoom(part)) {
+                if (!rooms) {
+                    rooms = new QTreeWidgetItem(tree_);
+                    rooms->setText(0, tr("Rooms"));
+                    rooms->setFlags(rooms->flags() & ~Qt::ItemIsUserCheckable);  // (on by default)
+                    rooms->setData(0, kPartIndexRole, -1);
+                }
+                parent = rooms;
+            } else {
+                const std::string key = byStorey ? part.storey : part.type;
+                auto it = groups.find(key);
+                if (it == groups.end()) {
+                    auto* group = new QTreeWidgetItem(tree_);
+                    group->setText(0, key.empty() ? (byStorey ? tr("(no storey)") : tr("(no class)")) : QString::fromStdString(key));
+                    group->setFlags(group->flags() | Qt::ItemIsUserCheckable | Qt::ItemIsAutoTristate);
+                    group->setData(0, kPartIndexRole, -1);
+                    it = groups.emplace(key, group).first;
+                }
+                parent = it->second;
             }
-            auto* item = new QTreeWidgetItem(it->second);
+            auto* item = new QTreeWidgetItem(parent);
             QString text = QString::fromStdString(part.name.empty() ? part.id : part.name);
-            const std::string& detail = byStorey ? part.type : part.storey;
+            if (isRoom(part) && !part.longName.empty()) text += QStringLiteral(" ") + QString::fromStdString(part.longName);
+            const std::string& detail = isRoom(part) || !byStorey ? part.storey : part.type;
             if (!detail.empty()) text += QStringLiteral("  (") + QString::fromStdString(detail) + QStringLiteral(")");
             item->setText(0, text);
             item->setData(0, kPartIndexRole, static_cast<int>(i));
             if (isRoom(part)) {
                 // Rooms are never drawn (they would hide the layers inside); they clip and frame.
-                item->setFlags(item->flags() & ~Qt::ItemIsUserCheckable);  // (on by default)
+                item->setFlags(item->flags() & ~Qt::ItemIsUserCheckable);
                 item->setToolTip(0, tr("%1\nA room: not drawn. Right-click to show layers only in it.").arg(QString::fromStdString(part.id)));
             } else {
                 item->setToolTip(0, QString::fromStdString(part.id));
@@ -252,6 +269,7 @@ void ModelPanel::rebuildTree() {
                 item->setCheckState(0, Qt::Checked);
             }
         }
+        if (rooms) rooms->setText(0, rooms->text(0) + QStringLiteral("  [%1]").arg(rooms->childCount()));
         for (auto& [key, group] : groups) group->setText(0, group->text(0) + QStringLiteral("  [%1]").arg(group->childCount()));
     }
     updatingTree_ = false;
