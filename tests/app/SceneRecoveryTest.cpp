@@ -8,6 +8,9 @@
 
 #include <fstream>
 #include <functional>
+#include <memory>
+#include <set>
+#include <vector>
 
 #include "TestSupport.hpp"
 #include "bauvox/core/Error.hpp"
@@ -93,6 +96,22 @@ TEST(SceneRecovery, ARunningSessionIsNotAnOrphanAndAlwaysIsAfterItEnds) {
     running.reset();
     EXPECT_FALSE(fs::exists(file));
     EXPECT_TRUE(other.orphans().empty());
+}
+
+TEST(SceneRecovery, SessionsOpenedWithinOneMillisecondEachGetTheirOwnLock) {
+    // Names once were the process id and the time in ms: two sessions opened in the same
+    // millisecond shared a lock file, and the second failed to take it.
+    test::TempDir dir;
+    const fs::path folder = dir / "recovery";
+    std::vector<std::unique_ptr<SceneRecovery>> open;
+    std::set<fs::path> files;
+    for (int i = 0; i < 64; ++i) {
+        open.push_back(std::make_unique<SceneRecovery>(folder));
+        files.insert(open.back()->file());
+    }
+    EXPECT_EQ(files.size(), open.size());
+    EXPECT_EQ(filesIn(folder), open.size()) << "one lock each";
+    EXPECT_TRUE(open.front()->orphans().empty()) << "every other session is alive";
 }
 
 TEST(SceneRecovery, DiscardRemovesTheAutosaveAndANewSceneHasNoOrigin) {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -55,10 +56,16 @@ std::string localTime(fs::file_time_type t) {
     return text;
 }
 
-/// A session name no other viewer uses: the process id and the start time.
+/// A session name no other viewer uses: the process id, the start time and a count of the sessions
+/// this process opened (two opened within one millisecond would otherwise share a name, and the
+/// second could not take the first one's lock).
 std::string sessionName() {
+    static std::atomic<unsigned> opened{0};
     const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-    return "session-" + std::to_string(::getpid()) + "-" + std::to_string(ms);
+    std::string name = "session-";
+    name.append(std::to_string(::getpid())).append("-").append(std::to_string(ms));
+    name.append("-").append(std::to_string(opened.fetch_add(1)));
+    return name;
 }
 
 }  // namespace
