@@ -8,11 +8,12 @@
 
 namespace bauvox {
 
-void MeshBuilder::beginPart(std::string name, const glm::vec4& colour, std::string type) {
+void MeshBuilder::beginPart(std::string name, const glm::vec4& colour, std::string type, std::string predefinedType) {
     MeshPart part;
     part.id = name;
     part.name = std::move(name);
     part.type = std::move(type);
+    part.predefinedType = std::move(predefinedType);
     part.colour = colour;
     part.firstIndex = static_cast<std::uint32_t>(mesh_.indices.size());
     mesh_.parts.push_back(std::move(part));

@@ -66,6 +66,7 @@ bool hitsBox(const Aabb& box, const glm::vec3& o, const glm::vec3& inv, float tM
 
 void Prepared::buildHierarchy() {
     triangles.clear();
+    triangleParts.clear();
     if (!mesh) return;
     for (std::size_t partIndex = 0; partIndex < mesh->parts.size(); ++partIndex) {
         const MeshPart& part = mesh->parts[partIndex];
@@ -76,6 +77,7 @@ void Prepared::buildHierarchy() {
             const float alpha = (mesh->colours[a].a + mesh->colours[b].a + mesh->colours[c].a) / 3.0f;
             if (alpha < Mesh::kSeeThroughOpacity) continue;
             triangles.push_back({a, b, c});
+            triangleParts.push_back(static_cast<std::uint32_t>(partIndex));
         }
     }
     nodes.clear();
@@ -122,8 +124,13 @@ void Prepared::buildHierarchy() {
         stack.push_back({left + 1, mid, task.end});
     }
     std::vector<std::array<std::uint32_t, 3>> sorted(triangles.size());
-    for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = triangles[order[i]];
+    std::vector<std::uint32_t> sortedParts(triangles.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+        sorted[i] = triangles[order[i]];
+        sortedParts[i] = triangleParts[order[i]];
+    }
     triangles = std::move(sorted);
+    triangleParts = std::move(sortedParts);
 }
 
 ReferenceRenderer::MeshHit ReferenceRenderer::traceMesh(const Prepared& p, const glm::vec3& d) {
@@ -192,6 +199,7 @@ ReferenceRenderer::MeshHit ReferenceRenderer::traceMesh(const Prepared& p, const
     const float specular = m.terms.z > 0.0f ? std::pow(std::max(glm::dot(n, glm::normalize(towardsLight - d)), 0.0f), m.terms.w) : 0.0f;
     result.hit = true;
     result.distance = best;
+    result.part = p.triangleParts[bestTriangle];
     result.colour = glm::clamp(albedo * (l.ambient * m.terms.x + l.diffuse * m.terms.y * diffuse) + glm::vec3(l.diffuse * m.terms.z * specular),
                                0.0f, 1.0f);
     return result;

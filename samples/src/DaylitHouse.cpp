@@ -140,11 +140,11 @@ Mesh buildMesh() {
     const double eaves = kUpperCeiling + kRoofSlab;  // the walls end under the roof
 
     MeshBuilder b;
-    b.beginPart("Slab-Ground", kSlabColour, "IfcSlab");
+    b.beginPart("Slab-Ground", kSlabColour, "IfcSlab", "FLOOR");
     b.addBox({f(-t), f(-t), f(kGroundFloor - kSlab)}, {f(L + t), f(W + t), f(kGroundFloor)});
-    b.beginPart("Slab-Upper", kSlabColour, "IfcSlab");
+    b.beginPart("Slab-Upper", kSlabColour, "IfcSlab", "FLOOR");
     b.addBox({0.0f, 0.0f, f(kGroundCeiling)}, {f(L), f(W), f(kUpperFloor)});
-    b.beginPart("Slab-Attic", kSlabColour, "IfcSlab");
+    b.beginPart("Slab-Attic", kSlabColour, "IfcSlab", "ROOF");  // IFC's slab that closes a roof
     b.addBox({0.0f, 0.0f, f(kUpperCeiling)}, {f(L), f(W), f(eaves)});
     const char* names[4] = {"South", "East", "North", "West"};
     for (int wall = 0; wall < 4; ++wall) {

@@ -67,18 +67,24 @@ std::string globalId(std::string_view key) {
     return id;
 }
 
-/// IFC4 entity and predefined type of a part by its class.
+/// IFC4 entity and predefined type (as a STEP enumeration, ".FLOOR.") of a part: the part's own
+/// MeshPart::predefinedType, or its class's usual one when it has none.
 struct ProductKind {
-    const char* entity;
-    const char* predefined;
+    std::string entity;
+    std::string predefined;
 };
 
 ProductKind kindOf(const MeshPart& part) {
-    if (part.type == "IfcSlab") return {"IFCSLAB", part.name.find("Attic") != std::string::npos ? ".ROOF." : ".FLOOR."};
-    if (part.type == "IfcRoof") return {"IFCROOF", ".GABLE_ROOF."};
-    if (part.type == "IfcWindow") return {"IFCWINDOW", ".WINDOW."};
-    if (part.type == "IfcSpace") return {"IFCSPACE", ".INTERNAL."};
-    return {"IFCWALL", ".SOLIDWALL."};
+    const auto kind = [&](const char* entity, const char* usual) {
+        std::string predefined(1, '.');
+        predefined.append(part.predefinedType.empty() ? usual : part.predefinedType).append(".");
+        return ProductKind{entity, predefined};
+    };
+    if (part.type == "IfcSlab") return kind("IFCSLAB", "FLOOR");
+    if (part.type == "IfcRoof") return kind("IFCROOF", "GABLE_ROOF");
+    if (part.type == "IfcWindow") return kind("IFCWINDOW", "WINDOW");
+    if (part.type == "IfcSpace") return kind("IFCSPACE", "INTERNAL");
+    return kind("IFCWALL", "SOLIDWALL");
 }
 
 class StepWriter {
@@ -150,6 +156,9 @@ void writeIfc4(const Mesh& mesh, const std::vector<IfcStoreyOut>& storeys, const
     for (std::size_t i = 0; i < mesh.parts.size(); ++i) {
         const MeshPart& part = mesh.parts[i];
         if (partStorey[i] >= storeys.size()) throw Error("writeIfc4: part " + part.name + " has no storey");
+        const bool enumeration = std::all_of(part.predefinedType.begin(), part.predefinedType.end(),
+                                             [](char c) { return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_'; });
+        if (!enumeration) throw Error("writeIfc4: part " + part.name + ": predefined type \"" + part.predefinedType + "\" is not an IFC enumeration");
         // The part's triangles as a faceted B-rep: its own points, one triangular face each.
         std::vector<std::string> points;
         std::vector<std::uint32_t> localOf(mesh.positions.size(), UINT32_MAX);

@@ -2,6 +2,8 @@
 // user would and checks that the scene model changed, that the view changed, and that the view
 // still shows what the CPU reference renderer draws for the new scene.
 
+#include <optional>
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -10,6 +12,7 @@
 #include <QPushButton>
 #include <QTimer>
 #include <QToolButton>
+#include <QTreeWidgetItemIterator>
 #include <QTreeWidget>
 
 #include <glm/trigonometric.hpp>
@@ -291,6 +294,54 @@ TEST_F(PanelsTest, IsolatingFramingAndDescribingAModelPart) {
     EXPECT_FALSE(model->showLayersOnlyInRoom(east)) << "a wall is not a room";
 }
 
+TEST_F(PanelsTest, ClickingTheModelInTheViewSelectsThePartAndADoubleClickFramesIt) {
+    openSample();
+    select(ParameterGroup::Light);  // any other panel: the click must bring up the Model panel
+    viewImage();
+    const auto mesh = document().mesh();
+    // Pixels over a model part (a wall, not a layer's cut in front of it) and over none.
+    std::optional<QPoint> onPart, offPart;
+    std::optional<std::size_t> expected;
+    for (int y = 4; y < view()->height() && !(onPart && offPart); y += 12) {
+        for (int x = 4; x < view()->width() && !(onPart && offPart); x += 12) {
+            const auto r = view()->probeAt(QPoint(x, y));
+            ASSERT_TRUE(r.has_value());
+            if (r->part && !onPart) {
+                onPart = QPoint(x, y);
+                expected = r->part;
+                // The probe's surface point lies on the part it names.
+                const Box3 bounds = mesh->partBounds(*r->part);
+                ASSERT_TRUE(r->surfacePoint.has_value());
+                for (int k = 0; k < 3; ++k) {
+                    EXPECT_GE((*r->surfacePoint)[k], bounds.min[k] - 1e-3) << mesh->parts[*r->part].name;
+                    EXPECT_LE((*r->surfacePoint)[k], bounds.max[k] + 1e-3) << mesh->parts[*r->part].name;
+                }
+            }
+            if (!r->part && !offPart) offPart = QPoint(x, y);
+        }
+    }
+    ASSERT_TRUE(onPart && offPart) << "the sample's view shows model parts and something else";
+    QTest::mouseClick(view(), Qt::LeftButton, {}, *onPart);
+    QCoreApplication::processEvents();
+    auto* model = qobject_cast<app::ModelPanel*>(window_->panels()->currentPanel());
+    ASSERT_NE(model, nullptr) << "the click shows the Model panel";
+    ASSERT_NE(model->tree()->currentItem(), nullptr);
+    EXPECT_EQ(model->tree()->currentItem()->data(0, Qt::UserRole + 1).toInt(), static_cast<int>(*expected));
+    const MeshPart& part = mesh->parts[*expected];
+    EXPECT_TRUE(model->details()->text().contains(QString::fromStdString("Name: " + part.name))) << model->details()->text().toStdString();
+    // A click beside the model clears the selection and keeps the panel.
+    QTest::mouseClick(view(), Qt::LeftButton, {}, *offPart);
+    QCoreApplication::processEvents();
+    EXPECT_EQ(window_->panels()->currentPanel(), model);
+    EXPECT_EQ(model->tree()->currentItem(), nullptr);
+    EXPECT_TRUE(model->details()->text().isEmpty());
+    // A double click frames the part: the camera looks at its centre.
+    QTest::mouseDClick(view(), Qt::LeftButton, {}, *onPart);
+    QCoreApplication::processEvents();
+    ASSERT_TRUE(document().scene().camera.has_value());
+    EXPECT_LT(glm::length(document().scene().camera->target - mesh->partBounds(*expected).center()), 1e-6);
+}
+
 TEST_F(PanelsTest, ShowingLayersOnlyInARoomOfTheIfcHouse) {
     // The daylit house's IFC4 model has rooms (IfcSpace): listed without a check box, and the
     // clip box they set keeps every layer inside the room while the model stays whole.
@@ -347,10 +398,18 @@ TEST_F(PanelsTest, ADerivedLayerIsEvaluatedFromItsOperandsAndDrawn) {
     std::size_t operand = 0;
     while (operand < layers.size() && (layers[operand].derived() || layers[derived].expression.find(layers[operand].name) == std::string::npos)) ++operand;
     ASSERT_LT(operand, layers.size());
+    const auto evaluated = document().layerVolume(derived);
+    Camera moved = document().scene().camera.value_or(Camera{});
+    moved.position += glm::dvec3(0.5, 0.0, 0.0);
+    document().setCamera(moved);
+    EXPECT_EQ(document().layerVolume(derived), evaluated) << "a camera move keeps the evaluated volume";
     document().edit(QStringLiteral("rename"), [&](Scene& s) { s.volumes[operand].name = "renamed"; });
     EXPECT_EQ(document().layerVolume(derived), nullptr);
     EXPECT_FALSE(document().layerError(derived).isEmpty());
     expectViewMatchesReference();
+    document().undoStack()->undo();
+    ASSERT_NE(document().layerVolume(derived), nullptr) << "undoing the rename brings the operand back";
+    EXPECT_TRUE(document().layerError(derived).isEmpty());
 }
 
 TEST_F(PanelsTest, TheLightPanelTurnsTheLight) {

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "RenderTestScenes.hpp"
+#include "bauvox/core/MeshBuilder.hpp"
 #include "bauvox/render/FrameSetup.hpp"
 #include "bauvox/render/ReferenceRenderer.hpp"
 #include "bauvox/samples/Samples.hpp"
@@ -62,6 +64,34 @@ TEST(ReferenceRenderer, MeshDistanceEndsTheRays) {
     EXPECT_NEAR(hit.distance, 5.0 - 0.01, 1e-4);
     const auto r = ReferenceRenderer::integrateLayer(p, 0, centralRay(f), hit.distance);
     EXPECT_NEAR(r.value, 0.5 * (1.0 - 0.01), 1e-4);
+}
+
+TEST(ReferenceRenderer, TheMeshHitNamesThePartOfTheTriangleHit) {
+    // 16 boxes in a 4 x 4 grid facing the eye, each its own part (the hierarchy reorders the
+    // triangles; the part must follow each triangle). Part 5 is hidden: its ray meets nothing.
+    MeshBuilder b;
+    const auto lowCorner = [](int k) { return glm::vec2(-2.0f + static_cast<float>(k % 4), -2.0f + static_cast<float>(k / 4)); };
+    for (int k = 0; k < 16; ++k) {
+        b.beginPart("box " + std::to_string(k), {0.5f, 0.5f, 0.5f, 1.0f}, "IfcColumn");
+        const glm::vec2 c = lowCorner(k);
+        b.addBox({-0.1f, c.x, c.y}, {0.1f, c.x + 0.8f, c.y + 0.8f});
+    }
+    SceneData s = test::slabScene(RenderMode::Accumulation, 2.0, 0.05);
+    s.mesh = std::make_shared<const Mesh>(b.build());
+    s.scene.model = ModelSettings{"boxes.obj", {"box 5"}};
+    const FrameSetup f = prepareFrame(s);
+    const auto p = ReferenceRenderer::prepare(f);
+    for (int k = 0; k < 16; ++k) {
+        const glm::vec2 c = lowCorner(k) + glm::vec2(0.3f, 0.55f);  // off the faces' diagonals
+        const auto hit = ReferenceRenderer::traceMesh(p, glm::normalize(glm::vec3(-0.1f, c.x, c.y) - f.rays.eye));
+        if (k == 5) {
+            EXPECT_FALSE(hit.hit);
+            continue;
+        }
+        ASSERT_TRUE(hit.hit) << k;
+        EXPECT_EQ(hit.part, static_cast<std::size_t>(k));
+        EXPECT_NEAR(hit.distance, glm::length(glm::vec3(-0.1f, c.x, c.y) - f.rays.eye), 1e-4);
+    }
 }
 
 TEST(ReferenceRenderer, AWallInFrontHidesTheVolume) {

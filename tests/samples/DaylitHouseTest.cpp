@@ -119,6 +119,9 @@ TEST(DaylitHouse, TheVolumeCoversTheRoomsAndTheSceneLoads) {
         if (p.type == "IfcWindow") {
             EXPECT_LT(p.colour.a, Mesh::kSeeThroughOpacity) << p.name;
         }
+        if (p.type == "IfcSlab") {
+            EXPECT_EQ(p.predefinedType, p.name == "Slab-Attic" ? "ROOF" : "FLOOR") << p.name;
+        }
         if (p.type == "IfcSpace") {
             EXPECT_FALSE(p.visible) << p.name;
             EXPECT_EQ(p.storey, p.name.rfind("0.", 0) == 0 ? "Ground floor" : "Upper floor") << p.name;
@@ -155,5 +158,9 @@ TEST(DaylitHouse, TheIfcFileIsTheSameBytesEveryRun) {
     EXPECT_NE(a.find("FILE_SCHEMA(('IFC4'));"), std::string::npos);
     std::vector<std::size_t> wrong(storey.size() - 1, 0);
     EXPECT_THROW(samples::writeIfc4(model, {{"Ground floor", 0.0}}, wrong, dir / "c.ifc", "x"), Error);
+    Mesh garbled = model;
+    garbled.parts[0].predefinedType = "FLOOR.,#1=X(";  // would break the STEP file
+    EXPECT_THROW(samples::writeIfc4(garbled, {{"Ground floor", 0.0}, {"Upper floor", kUpperFloor}}, storey, dir / "d.ifc", "x"), Error);
+    EXPECT_FALSE(std::filesystem::exists(dir / "d.ifc"));
     EXPECT_FALSE(std::filesystem::exists(dir / "c.ifc"));
 }

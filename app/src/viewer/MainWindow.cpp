@@ -118,6 +118,22 @@ MainWindow::MainWindow(QWidget* parent)
     connect(tree_, &SceneTree::groupSelected, panels_, &PanelArea::showGroup);
     if (auto* model = qobject_cast<ModelPanel*>(panels_->panel(ParameterGroup::Model))) {
         connect(model, &ModelPanel::frameBoxRequested, view_, &RenderView::frameBox);
+        connect(view_, &RenderView::modelPartClicked, this, [this, model](int part) {
+            // A click on the model shows what it is (the Model panel, the part selected); a
+            // click beside it only clears the selection, the panel shown stays.
+            if (part < 0) {
+                model->selectPart(std::nullopt);
+                return;
+            }
+            tree_->selectGroup(ParameterGroup::Model);
+            if (!model->selectPart(static_cast<std::size_t>(part))) return;
+            const auto mesh = document_->mesh();
+            if (!mesh || static_cast<std::size_t>(part) >= mesh->parts.size()) return;
+            const MeshPart& p = mesh->parts[static_cast<std::size_t>(part)];
+            statusBar()->showMessage(tr("%1 selected: double-click frames it, right-click it in the Model panel for more")
+                                         .arg(QString::fromStdString(p.name.empty() ? p.id : p.name)),
+                                     8000);
+        });
         connect(model, &ModelPanel::loadModelRequested, this, [this] {
             const QString file = QFileDialog::getOpenFileName(this, tr("Load a building model"), QString(),
                                                               fileFilterFor(ImportRequest::Kind::BuildingModel));

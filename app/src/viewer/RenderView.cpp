@@ -531,9 +531,32 @@ void RenderView::mouseReleaseEvent(QMouseEvent* event) {
         return;
     }
     if (drag_ == Drag::Light || drag_ == Drag::TurnClip || drag_ == Drag::SlideClip) document_.sealMerging();
+    const bool click = drag_ == Drag::Orbit && event->button() == Qt::LeftButton && (pos - pressPosition_).manhattanLength() <= 4;
     drag_ = Drag::None;
     stillTimer_.start();
+    if (click) {
+        // A click selects the part under it (the window shows what it is); the orbit did nothing.
+        const auto part = partAt(pos);
+        emit modelPartClicked(part ? static_cast<int>(*part) : -1);
+    }
     event->accept();
+}
+
+void RenderView::mouseDoubleClickEvent(QMouseEvent* event) {
+    // The first click of the pair already selected the part; the second frames it.
+    if (event->button() == Qt::LeftButton && !pick_) {
+        const auto mesh = document_.mesh();
+        if (const auto part = partAt(event->position().toPoint()); part && mesh) frameBox(mesh->partBounds(*part));
+    }
+    event->accept();
+}
+
+std::optional<std::size_t> RenderView::partAt(QPoint pos) {
+    const auto result = probeAt(pos);
+    if (!result || !result->part) return std::nullopt;
+    const auto mesh = document_.mesh();
+    if (!mesh || *result->part >= mesh->parts.size()) return std::nullopt;
+    return result->part;
 }
 
 void RenderView::wheelEvent(QWheelEvent* event) {
@@ -624,6 +647,12 @@ void RenderView::updateProbe() {
     if (result->surfacePoint) {
         const glm::dvec3 p = *result->surfacePoint;
         parts << tr("x %1  y %2  z %3 m").arg(p.x, 0, 'f', 2).arg(p.y, 0, 'f', 2).arg(p.z, 0, 'f', 2);
+    }
+    if (const auto mesh = document_.mesh(); mesh && result->part && *result->part < mesh->parts.size()) {
+        const MeshPart& part = mesh->parts[*result->part];
+        QString name = QString::fromStdString(part.name.empty() ? part.id : part.name);
+        if (!part.type.empty()) name += QStringLiteral(" (%1)").arg(QString::fromStdString(part.type));
+        parts << name;
     }
     for (const ValueProbe::LayerValue& v : result->layers) parts << QString::fromStdString(ValueProbe::describe(v));
     emit probeTextChanged(parts.join(QStringLiteral("   |   ")));

@@ -130,6 +130,9 @@ signals:
     void frameRendered(double milliseconds, bool fullQuality, int reduction);
     /// The text describing the values under the mouse cursor changed (empty: cursor left).
     void probeTextChanged(const QString& text);
+    /// A left click (not a drag, not while picking) on the model part @p part (index into
+    /// Mesh::parts), or on no part (-1): the window selects it. A double click also frames it.
+    void modelPartClicked(int part);
 
 protected:
     void initializeGL() override;
@@ -138,6 +141,7 @@ protected:
     void mousePressEvent(QMouseEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void mouseReleaseEvent(QMouseEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
     void keyPressEvent(QKeyEvent* event) override;
     void keyReleaseEvent(QKeyEvent* event) override;
@@ -150,6 +154,8 @@ private:
     void interacted();
     void paintOverlay(QPainter& painter, const render::FrameSetup& frame);
     void updateProbe();
+    /// The model part under window position @p pos (probeAt), if the model's surface is there.
+    std::optional<std::size_t> partAt(QPoint pos);
     /// The scene's bounds (model and loaded volumes), building coordinates.
     Box3 sceneBounds() const;
     int reductionFactor() const;

@@ -79,6 +79,7 @@ void SceneDocument::emitModifiedIfChanged() {
 void SceneDocument::reset(Scene scene, std::filesystem::path file) {
     undo_.clear();
     scene_ = std::move(scene);
+    ++contentRevision_;
     filePath_ = std::move(file);
     cameraModified_ = false;
     restoredUnsaved_ = false;
@@ -108,6 +109,7 @@ bool SceneDocument::edit(const QString& text, const std::function<void(Scene&)>&
     const bool merge = !mergeKey.isEmpty() && mergeKey == lastMergeKey_ && now - lastEditTime_ < kMergeWindow;
     Scene before = scene_;
     scene_ = next;
+    ++contentRevision_;
     lastEditTime_ = now;
     mergeAllowed_ = merge;  // consulted by SceneEditCommand::mergeWith during push
     undo_.push(new SceneEditCommand(*this, std::move(before), std::move(next), text, mergeKey));
@@ -132,6 +134,7 @@ void SceneDocument::applyFromUndo(const Scene& scene) {
     const std::optional<Camera> camera = scene_.camera;
     scene_ = scene;
     scene_.camera = camera;
+    ++contentRevision_;
     lastMergeKey_.clear();
     emit sceneChanged(false);
     emitModifiedIfChanged();
@@ -180,6 +183,9 @@ QString SceneDocument::layerError(std::size_t index) const {
 }
 
 const SceneDocument::DerivedLayers& SceneDocument::derivedLayers() const {
+    // Asked for every layer of every frame: the signature below is built only after a change.
+    if (derivedCheckedAt_ == contentRevision_) return derived_;
+    derivedCheckedAt_ = contentRevision_;
     // What the evaluation depends on: every layer's name, expression, grid choice and, for file
     // layers, the loaded volume and its placement. Not the time: as for `bauvox render`, a
     // derived layer's defaults and normals come from one evaluation, its drawn values from the
@@ -326,6 +332,7 @@ QString SceneDocument::meshError() const {
 void SceneDocument::addVolume(const VolumeKey& key, std::shared_ptr<const Volume> volume) {
     volumes_[key] = std::move(volume);
     volumeErrors_.erase(key);
+    ++contentRevision_;
     emit dataChanged();
 }
 
@@ -337,6 +344,7 @@ void SceneDocument::addMesh(const std::filesystem::path& file, std::shared_ptr<c
 
 void SceneDocument::setVolumeError(const VolumeKey& key, const QString& error) {
     volumeErrors_[key] = error;
+    ++contentRevision_;
     emit dataChanged();
 }
 

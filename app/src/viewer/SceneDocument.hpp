@@ -2,6 +2,7 @@
 
 #include <array>
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -181,6 +182,11 @@ private:
         QString error;
     };
     mutable DerivedLayers derived_;
+    /// Counts the changes that can alter a derived layer: every scene edit, reset or undo and every
+    /// volume loaded or failed (not the camera, which moves every frame of a drag).
+    std::uint64_t contentRevision_ = 0;
+    /// contentRevision_ when derived_ was last checked against its signature.
+    mutable std::uint64_t derivedCheckedAt_ = ~std::uint64_t{0};
     /// Evaluates the derived layers if the file layers or expressions changed since the last time.
     const DerivedLayers& derivedLayers() const;
     std::map<std::filesystem::path, std::shared_ptr<const Mesh>> meshes_;

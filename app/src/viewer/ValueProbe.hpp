@@ -52,6 +52,9 @@ public:
         /// The building point of the nearest opaque surface (the mesh or a shown layer's boundary
         /// or cut plane) under the pixel, if the ray meets one.
         std::optional<glm::dvec3> surfacePoint;
+        /// The model part (index into Mesh::parts) under the pixel, when the model's surface is
+        /// the nearest opaque surface there (not a layer's boundary or cut in front of it).
+        std::optional<std::size_t> part;
         std::vector<LayerValue> layers;
     };
 

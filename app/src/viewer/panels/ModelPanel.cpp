@@ -14,6 +14,7 @@
 #include <QMenu>
 #include <QPushButton>
 #include <QTreeWidget>
+#include <QTreeWidgetItemIterator>
 
 #include "viewer/SceneDocument.hpp"
 #include "viewer/widgets/ColourButton.hpp"
@@ -336,6 +337,22 @@ std::vector<std::size_t> ModelPanel::partsOf(QTreeWidgetItem* item) const {
         for (int c = 0; c < item->childCount(); ++c) parts.push_back(static_cast<std::size_t>(item->child(c)->data(0, kPartIndexRole).toInt()));
     }
     return parts;
+}
+
+bool ModelPanel::selectPart(std::optional<std::size_t> part) {
+    QTreeWidgetItem* found = nullptr;
+    for (QTreeWidgetItemIterator it(tree_); part && *it && !found; ++it) {
+        if ((*it)->data(0, kPartIndexRole).toInt() == static_cast<int>(*part)) found = *it;
+    }
+    if (!found) {
+        tree_->setCurrentItem(nullptr);
+        tree_->clearSelection();
+        details_->clear();
+        return false;
+    }
+    tree_->setCurrentItem(found);
+    tree_->scrollToItem(found);
+    return true;
 }
 
 void ModelPanel::showDetails(QTreeWidgetItem* item) {

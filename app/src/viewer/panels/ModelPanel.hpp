@@ -64,6 +64,9 @@ public:
     bool showLayersOnlyInRoom(std::size_t part);
     /// Emits frameBoxRequested with the bounds of @p parts; false when they have no triangles.
     bool frameParts(const std::vector<std::size_t>& parts);
+    /// Selects part @p part in the tree (scrolled to, its details shown); nullopt or an index
+    /// without an item clears the selection. False when nothing was selected.
+    bool selectPart(std::optional<std::size_t> part);
 
 signals:
     /// The "Load model…" button was pressed.

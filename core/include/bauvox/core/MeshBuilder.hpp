@@ -13,8 +13,9 @@ namespace bauvox {
 /// Faces are wound counter-clockwise seen from outside; normals point outwards.
 class MeshBuilder {
 public:
-    /// Starts a new part; the shapes added until the next beginPart() belong to it.
-    void beginPart(std::string name, const glm::vec4& colour, std::string type = {});
+    /// Starts a new part; the shapes added until the next beginPart() belong to it. @p type and
+    /// @p predefinedType are the IFC class and PredefinedType (MeshPart), for models written as IFC.
+    void beginPart(std::string name, const glm::vec4& colour, std::string type = {}, std::string predefinedType = {});
     /// A planar quad with corners a, b, c, d in counter-clockwise order seen from its front.
     void addQuad(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d);
     /// A triangle with corners a, b, c in counter-clockwise order seen from its front.

@@ -29,6 +29,8 @@ public:
         float distance = kNoHit;
         /// Lit colour of the surface (the background colour when nothing is hit).
         glm::vec3 colour{0.0f};
+        /// Index of the hit triangle's part in Mesh::parts (picking); meaningful when hit.
+        std::size_t part = 0;
     };
 
     /// What one unbounded layer contributes along one ray up to tEnd.
@@ -71,6 +73,8 @@ public:
         std::shared_ptr<const Mesh> mesh;
         /// Drawable triangles (visible parts, not see-through), in hierarchy order.
         std::vector<std::array<std::uint32_t, 3>> triangles;
+        /// The part (index into Mesh::parts) of each of `triangles`.
+        std::vector<std::uint32_t> triangleParts;
         /// Bounding-volume hierarchy node: an inner node's children are first and first + 1;
         /// a leaf (count > 0) holds triangles [first, first + count).
         struct Node {
