@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -15,8 +16,11 @@
 #include "VolumeSelection.hpp"
 #include "bauvox/core/DelimitedText.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/Mesh.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/importers/FileKind.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
+#include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/ReaderProcess.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
@@ -45,6 +49,11 @@ meshes resampled onto a regular grid: legacy VTK UNSTRUCTURED_GRID and curviline
   --spacing S            sample spacing (default: half the median cell size)
   --interpolation M      cell (the containing cell's value) or point (from the cell's points);
                          default: by where the field's values sit
+meshes, point clouds and sensor grids: the box of the grid (default: the data's bounds), in the
+data's own coordinates (a room's box is in building coordinates: use it for data in those)
+  --box X0,Y0,Z0,X1,Y1,Z1
+  --room NAME --model FILE   the bounds of a room (IfcSpace) of a building model: its number,
+                         name or GlobalId ("0.02", "Kitchen")
 
 measurements, in their own local frame (register them with bauvox register or a scene layer's
 "registration"):
@@ -85,6 +94,57 @@ std::size_t parseTimeStep(const std::string& text) {
         throw UsageError("--time wants a time step number 0, 1, ..., got \"" + text + "\"");
     }
     return k;
+}
+
+/// --box, or --room with --model, as given (resolved by gridBoxOf once the rest is checked).
+struct GridBoxOptions {
+    std::optional<std::string> box, room, model;
+};
+
+GridBoxOptions takeGridBoxOptions(Arguments& args) {
+    return {args.option("box"), args.option("room"), args.option("model")};
+}
+
+/// The grid box the options ask for, if any (--room reads the model, in the reader process).
+std::optional<Box3> gridBoxOf(const GridBoxOptions& options) {
+    const auto& [box, room, model] = options;
+    if (box && room) throw UsageError("give --box or --room, not both");
+    if (room.has_value() != model.has_value()) throw UsageError("--room names a room of the building model given with --model");
+    if (box) {
+        const std::vector<std::string> fields = delimited::splitFields(*box, ',');
+        double v[6] = {};
+        bool valid = fields.size() == 6;
+        for (std::size_t i = 0; valid && i < 6; ++i) {
+            const auto number = delimited::parseNumber(fields[i]);
+            valid = number && std::isfinite(*number);
+            if (valid) v[i] = *number;
+        }
+        if (!valid) throw UsageError("--box wants six numbers X0,Y0,Z0,X1,Y1,Z1, got \"" + *box + "\"");
+        Box3 out;
+        out.min = glm::dvec3(v[0], v[1], v[2]);
+        out.max = glm::dvec3(v[3], v[4], v[5]);
+        if (!(out.min.x < out.max.x && out.min.y < out.max.y && out.min.z < out.max.z)) {
+            throw UsageError("--box wants each of X0,Y0,Z0 below its X1,Y1,Z1, got \"" + *box + "\"");
+        }
+        return out;
+    }
+    if (!room) return std::nullopt;
+    const fs::path modelFile = *model;
+    const Mesh mesh = importers::loadMesh(modelFile);
+    std::size_t index = 0;
+    try {
+        index = mesh.findRoom(*room);
+    } catch (const FileError&) {
+        throw;
+    } catch (const Error& e) {
+        throw FileError(modelFile, e.what());
+    }
+    const Box3 bounds = mesh.partBounds(index);
+    if (bounds.empty()) throw FileError(modelFile, "room " + quoteForMessage(*room) + " has no geometry to take a box from");
+    const MeshPart& part = mesh.parts[index];
+    std::fprintf(stderr, "bauvox: grid box: room %s%s%s of %s, %s\n", quoteForMessage(part.name).c_str(), part.longName.empty() ? "" : " ",
+                 part.longName.empty() ? "" : quoteForMessage(part.longName).c_str(), modelFile.string().c_str(), boxForMessage(bounds).c_str());
+    return bounds;
 }
 
 /// The measurement options; @p given is set when any of them appeared on the command line.
@@ -167,12 +227,14 @@ int runImport(std::vector<std::string> raw) {
     }
     bool measurementOptions = false;
     importers::MeasurementImportOptions measurement = parseMeasurementOptions(args, measurementOptions);
+    const GridBoxOptions gridBoxOptions = takeGridBoxOptions(args);
     const fs::path input = args.positionals(1, "IN argument")[0];
     if (!output) throw UsageError("missing -o OUT.vdb (or OUT.h5)");
     if (!importers::isWritableVolumeFile(*output)) throw UsageError("the output must end in .vdb or .h5, got \"" + *output + "\"");
     if (name && (name->empty() || name->find('/') != std::string::npos)) throw UsageError("--name must be non-empty and without '/'");
     std::optional<std::size_t> timeStep;
     if (time) timeStep = parseTimeStep(*time);
+    const std::optional<Box3> gridBox = gridBoxOf(gridBoxOptions);
 
     const auto start = std::chrono::steady_clock::now();
     const importers::FileKind& fileKind = importers::fileKindOf(input);
@@ -182,6 +244,14 @@ int runImport(std::vector<std::string> raw) {
     std::string kind;
     std::vector<std::string> report;
     if (asMeasurement) {
+        if (gridBox) {
+            using importers::FileKindId;
+            if (fileKind.id != FileKindId::PointCloud && fileKind.id != FileKindId::PlyMesh && fileKind.id != FileKindId::SensorGrid) {
+                throw UsageError("--box and --room apply to point clouds, sensor grids and meshes bauvox resamples; " + input.string() +
+                                 " is a " + std::string(fileKind.label) + " (its grid follows the survey lines)");
+            }
+            measurement.resample.box = gridBox;
+        }
         measurement.progress = bar.callback();
         importers::MeasurementImport imported =
             importers::importMeasurementToVolumeFile(input, {.file = *output, .volumeName = name.value_or(""), .source = {}}, measurement);
@@ -191,10 +261,14 @@ int runImport(std::vector<std::string> raw) {
     } else {
         if (measurementOptions) throw UsageError("point-cloud and georadar options do not apply to volume files");
         const importers::VolumeImporter& importer = importers::volumeImporterFor(input);
+        if ((gridBox || spacing || interpolation) && !importer.readsMeshes()) {
+            throw UsageError("--spacing, --interpolation, --box and --room apply to meshes bauvox resamples; " + input.string() + " is a " +
+                             std::string(importer.displayName()) + " volume, already a regular grid");
+        }
         const std::string part = selectionFor(importer, selection);
         volume = importers::readVolume(input, {.grid = part, .timeStep = timeStep, .progress = bar.callback(0.0, 0.6),
                                        .spacing = spacing ? parsePositive(*spacing, "--spacing") : 0.0,
-                                       .interpolation = interpolation.value_or("")});
+                                       .interpolation = interpolation.value_or(""), .box = gridBox});
         kind = importer.displayName();
         volume->setName(importers::storableVolumeName(name.value_or(volume->name()), input));
         const Volume* list[] = {volume.get()};

@@ -241,11 +241,10 @@ json describeIfc(const fs::path& file, const InfoRequest& request) {
     for (const MeshPart& p : mesh.parts) classes[p.type] = classes.value(p.type, 0) + 1;
     j["classes"] = classes;
     json spaces = json::array();
-    for (const MeshPart& p : mesh.parts) {
-        if (p.type != "IfcSpace") continue;
-        Box3 box;
-        for (std::uint32_t i = p.firstIndex; i < p.firstIndex + p.indexCount; ++i) box.extend(glm::dvec3(mesh.positions[mesh.indices[i]]));
-        spaces.push_back({{"name", p.name}, {"long_name", p.longName}, {"storey", p.storey}, {"bounds", boxJson(box)}});
+    for (std::size_t i = 0; i < mesh.parts.size(); ++i) {
+        const MeshPart& p = mesh.parts[i];
+        if (!p.isRoom()) continue;
+        spaces.push_back({{"name", p.name}, {"long_name", p.longName}, {"storey", p.storey}, {"bounds", boxJson(mesh.partBounds(i))}});
     }
     j["spaces"] = spaces;
     // Recorded, not applied: the model's coordinates are the file's own frame (docs/formats.md).

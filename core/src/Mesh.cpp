@@ -2,6 +2,7 @@
 #include "bauvox/core/MessageText.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <string>
 
 #include "bauvox/core/Error.hpp"
@@ -35,6 +36,33 @@ Box3 Mesh::partBounds(std::size_t part) const noexcept {
 }
 
 Box3 Mesh::bounds() const noexcept { return boundsOf(*this, true); }
+
+std::size_t Mesh::findRoom(std::string_view name) const {
+    const auto lower = [](std::string_view text) {
+        std::string out(text);
+        std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        return out;
+    };
+    std::vector<std::size_t> exact, folded;
+    std::string rooms;  // the first dozen, for the message
+    std::size_t roomCount = 0;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+        const MeshPart& p = parts[i];
+        if (!p.isRoom()) continue;
+        if (++roomCount <= 12) {
+            if (!rooms.empty()) rooms += ", ";
+            rooms += quoteForMessage(p.longName.empty() ? p.name : p.name + " " + p.longName);
+        }
+        if (p.name == name || p.longName == name || p.id == name) exact.push_back(i);
+        else if (lower(p.name) == lower(name) || lower(p.longName) == lower(name)) folded.push_back(i);
+    }
+    if (roomCount > 12) rooms.append(", ... (").append(std::to_string(roomCount)).append(" in all)");
+    if (roomCount == 0) throw Error("the model has no rooms (IfcSpace) to find " + quoteForMessage(name) + " in");
+    const std::vector<std::size_t>& found = exact.empty() ? folded : exact;
+    if (found.size() == 1) return found.front();
+    if (found.empty()) throw Error("the model has no room " + quoteForMessage(name) + "; its rooms: " + rooms);
+    throw Error("several rooms are named " + quoteForMessage(name) + ": give one's number or GlobalId instead; its rooms: " + rooms);
+}
 
 Box3 Mesh::allBounds() const noexcept { return boundsOf(*this, false); }
 

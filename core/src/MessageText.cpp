@@ -1,5 +1,7 @@
 #include "bauvox/core/MessageText.hpp"
 
+#include <cstdio>
+
 namespace bauvox {
 
 namespace {
@@ -71,6 +73,14 @@ std::string quoteForMessage(std::string_view raw, std::size_t maxCharacters) {
     out += escape(raw, maxCharacters, true);
     out += '"';
     return out;
+}
+
+std::string boxForMessage(const Box3& box) {
+    if (box.empty()) return "empty";
+    char text[160];
+    std::snprintf(text, sizeof text, "(%.6g, %.6g, %.6g) to (%.6g, %.6g, %.6g)", box.min.x, box.min.y, box.min.z, box.max.x, box.max.y,
+                  box.max.z);
+    return text;
 }
 
 }  // namespace bauvox

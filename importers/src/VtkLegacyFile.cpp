@@ -325,6 +325,7 @@ std::shared_ptr<Volume> readAsMesh(const fs::path& file, const VtkReadOptions& o
     common.progress = options.progress;
     common.spacing = options.meshSpacing;
     common.interpolation = options.meshInterpolation;
+    common.box = options.meshBox;
     return readUnstructuredVolume(file, detail::unstructuredVolumeOptions(file, common));
 }
 
@@ -395,6 +396,9 @@ std::shared_ptr<Volume> readLegacy(const fs::path& file, const VtkReadOptions& o
         }
     }
 
+    if (options.meshBox) {
+        throw FileError(file, "is a regular " + vtk.dataset + ", not a mesh bauvox resamples: a grid box (--box, --room) does not apply");
+    }
     std::array<AxisPlan, 3> plans;
     bool uniform = true;
     if (vtk.dataset == "structured_points") {
@@ -434,12 +438,14 @@ public:
     std::string_view displayName() const noexcept override { return "legacy VTK"; }
     std::span<const std::string_view> extensions() const noexcept override { return kExtensions; }
     std::string_view selector() const noexcept override { return "array"; }
+    bool readsMeshes() const noexcept override { return true; }  // UNSTRUCTURED_GRID, curvilinear STRUCTURED_GRID
     bool sniff(std::string_view head) const noexcept override { return head.starts_with(kMagic); }
     std::string_view signatureDescription() const noexcept override { return "does not start with \"# vtk DataFile Version\""; }
     std::shared_ptr<Volume> read(const fs::path& file, const VolumeReadOptions& options) const override {
         if (options.timeStep && *options.timeStep != 0) throw FileError(file, "a legacy VTK file has one time step; step " + std::to_string(*options.timeStep) + " does not exist");
         return readVtkLegacy(file, {.array = options.grid, .maxUpsampling = 4, .progress = options.progress,
-                                    .meshSpacing = options.spacing, .meshInterpolation = options.interpolation});
+                                    .meshSpacing = options.spacing, .meshInterpolation = options.interpolation,
+                                    .meshBox = options.box});
     }
     VolumeFileContents contents(const fs::path& file) const override {
         if (detail::isLegacyUnstructuredGrid(file)) return detail::unstructuredContents(file);

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include <hdf5.h>
+#include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
 #include "TestSupport.hpp"
@@ -433,4 +434,63 @@ TEST(InfoCommand, BrokenIfcFilesFailWithTheFileAndTheReason) {
     EXPECT_EQ(r.exitCode, 1);
     EXPECT_NE(r.err.find("bauvox: error: " + half.string() + ": truncated"), std::string::npos) << r.err;
     EXPECT_TRUE(r.out.empty());
+}
+
+TEST(InfoImportCommand, APointCloudIsResampledOverARoomOfARealIfcModel) {
+    // buildingSMART's office (Revit, IFC2x3, 99 rooms): a scan in building coordinates filling
+    // one room's box and more; --room grids exactly that room's box.
+    const fs::path model = test::sharedData("ifc/Office_A_20110811.ifc");
+    const json info = infoJson(model);
+    ASSERT_GT(info["spaces"].size(), 10u);
+    json room;
+    for (const json& s : info["spaces"]) {
+        const auto same = std::count_if(info["spaces"].begin(), info["spaces"].end(), [&](const json& t) { return t["name"] == s["name"]; });
+        if (same == 1 && !s["bounds"].is_null()) {
+            room = s;
+            break;
+        }
+    }
+    ASSERT_FALSE(room.is_null()) << "a room with a unique number";
+    const auto corner = [&](int c) {
+        return glm::dvec3(room["bounds"][c][0].get<double>(), room["bounds"][c][1].get<double>(), room["bounds"][c][2].get<double>());
+    };
+    const glm::dvec3 lo = corner(0), hi = corner(1);
+    test::TempDir dir;
+    {
+        std::ofstream xyz(dir / "scan.xyz");
+        xyz.precision(10);
+        // Points 0.2 m apart over the room's box grown by a metre, valued by their height.
+        for (double z = lo.z - 1.0; z <= hi.z + 1.0; z += 0.2)
+            for (double y = lo.y - 1.0; y <= hi.y + 1.0; y += 0.2)
+                for (double x = lo.x - 1.0; x <= hi.x + 1.0; x += 0.2) xyz << x << ' ' << y << ' ' << z << ' ' << z << '\n';
+    }
+    const auto r = test::runBauvox({"import", (dir / "scan.xyz").string(), "--columns", "x,y,z,height", "--voxel-size", "0.25",
+                                    "--room", room["name"].get<std::string>(), "--model", model.string(), "-o", (dir / "room.vdb").string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("grid box: room \"" + room["name"].get<std::string>() + "\""), std::string::npos) << r.err;
+    const json volume = infoJson(dir / "room.vdb");
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(volume["origin"][k].get<double>(), lo[k], 1e-6) << "the grid starts at the room's corner";
+        const double last = volume["origin"][k].get<double>() + 0.25 * (volume["dims"][k].get<double>() - 1.0);
+        EXPECT_GE(last, hi[k] - 1e-6);
+        EXPECT_LT(last, hi[k] + 0.25) << "and ends at its far corner";
+    }
+
+    // Mistakes: a room that is not there (the message lists rooms), --room without a model, a
+    // box on a regular volume, two boxes.
+    const auto missing = test::runBauvox({"import", (dir / "scan.xyz").string(), "--columns", "x,y,z,height", "--room", "no such room",
+                                          "--model", model.string(), "-o", (dir / "x.vdb").string()});
+    EXPECT_EQ(missing.exitCode, 1);
+    EXPECT_NE(missing.err.find("has no room \"no such room\"; its rooms: "), std::string::npos) << missing.err;
+    EXPECT_NE(missing.err.find("Office_A_20110811.ifc"), std::string::npos) << missing.err;
+    const auto noModel = test::runBauvox({"import", (dir / "scan.xyz").string(), "--room", "1", "-o", (dir / "x.vdb").string()});
+    EXPECT_NE(noModel.exitCode, 0);
+    EXPECT_NE(noModel.err.find("--model"), std::string::npos) << noModel.err;
+    const auto regular = test::runBauvox({"import", (dir / "room.vdb").string(), "--box", "0,0,0,1,1,1", "-o", (dir / "x.vdb").string()});
+    EXPECT_NE(regular.exitCode, 0);
+    EXPECT_NE(regular.err.find("already a regular grid"), std::string::npos) << regular.err;
+    const auto inverted = test::runBauvox({"import", (dir / "scan.xyz").string(), "--box", "0,0,0,1,-1,1", "-o", (dir / "x.vdb").string()});
+    EXPECT_NE(inverted.exitCode, 0);
+    EXPECT_NE(inverted.err.find("below its X1,Y1,Z1"), std::string::npos) << inverted.err;
+    EXPECT_FALSE(fs::exists(dir / "x.vdb"));
 }

@@ -111,3 +111,43 @@ TEST(Mesh, HiddenPartPatternsMatchAWholeStorey) {
     EXPECT_TRUE(partMatches(p, "0. Erdgeschoss"));
     EXPECT_FALSE(partMatches(p, "1. Dachgeschoss"));
 }
+
+TEST(Mesh, RoomsAreFoundByNumberNameOrGlobalIdAndMistakesListTheRooms) {
+    MeshBuilder b;
+    std::vector<std::string> longNames;
+    const auto room = [&](const char* number, const char* longName, float x) {
+        b.beginPart(number, {1, 1, 1, 1}, "IfcSpace");
+        b.addBox({x, 0.0f, 0.0f}, {x + 3.0f, 4.0f, 2.5f});
+        longNames.push_back(longName);
+    };
+    room("0.01", "Living", 0.0f);
+    room("0.02", "Kitchen", 3.0f);
+    room("1.01", "Kitchen", 6.0f);  // two kitchens
+    b.beginPart("Wall", {1, 1, 1, 1}, "IfcWall");
+    b.addBox({0, 0, 0}, {1, 1, 1});
+    Mesh m = b.build();
+    for (std::size_t i = 0; i < 3; ++i) m.parts[i].longName = longNames[i];
+    m.parts[0].id = "2O2Fr$t4X7Zf8NOew3FLOH";
+    EXPECT_TRUE(m.parts[0].isRoom());
+    EXPECT_FALSE(m.parts[3].isRoom());
+    EXPECT_EQ(m.findRoom("0.02"), 1u);
+    EXPECT_EQ(m.findRoom("Living"), 0u);
+    EXPECT_EQ(m.findRoom("living"), 0u) << "case is ignored when nothing matches exactly";
+    EXPECT_EQ(m.findRoom("2O2Fr$t4X7Zf8NOew3FLOH"), 0u);
+    EXPECT_EQ(m.partBounds(m.findRoom("1.01")).min.x, 6.0);
+    try {
+        m.findRoom("Kitchen");
+        ADD_FAILURE() << "two rooms are named Kitchen";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("several rooms are named \"Kitchen\""), std::string::npos) << e.what();
+    }
+    try {
+        m.findRoom("Wall");
+        ADD_FAILURE() << "a wall is not a room";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("its rooms: \"0.01 Living\", \"0.02 Kitchen\", \"1.01 Kitchen\""), std::string::npos) << e.what();
+    }
+    Mesh noRooms = m;
+    for (MeshPart& p : noRooms.parts) p.type = "IfcWall";
+    EXPECT_THROW(noRooms.findRoom("0.01"), Error);
+}

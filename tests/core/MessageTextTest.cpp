@@ -76,3 +76,11 @@ TEST(MessageText, LongTextIsCutAtACharacterWithItsSizeSaid) {
     const std::string shownControls = escapeForMessage(std::string(1 << 20, '\x01'));
     EXPECT_EQ(shownControls.size(), 4 * kMessageTextLimit + std::string("... (1048576 bytes)").size());
 }
+
+TEST(MessageText, BoxesReadAsTheirTwoCorners) {
+    Box3 box;
+    EXPECT_EQ(boxForMessage(box), "empty");
+    box.extend(glm::dvec3(-0.3, 0.0, 1.5));
+    box.extend(glm::dvec3(12.25, 10.0, 1234567.0));
+    EXPECT_EQ(boxForMessage(box), "(-0.3, 0, 1.5) to (12.25, 10, 1.23457e+06)");
+}

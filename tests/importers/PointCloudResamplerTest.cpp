@@ -230,3 +230,47 @@ TEST(PointCloudResampler, RefusesBadRequestsAndCancels) {
     cancel.progress = [](double, std::string_view) { return false; };
     EXPECT_THROW(resamplePointCloud(cloud, cancel), Cancelled);
 }
+
+TEST(PointCloudResampler, AGivenBoxSetsTheGridAndKeepsTheValuesOfTheWholeCloudsGrid) {
+    const glm::dvec3 offset(100.0, 200.0, 0.0);
+    const PointCloud cloud = randomCloud(20000, offset, 7);
+    ResampleOptions options;
+    options.voxelSize = 0.05;
+    options.radius = 0.1;
+    const ResampleResult whole = resamplePointCloud(cloud, options);
+    // A box on the whole grid's points, 4 voxels in: the same samples, from a smaller grid.
+    Box3 box;
+    box.min = whole.volume->origin() + 0.05 * glm::dvec3(4.0);
+    box.max = box.min + glm::dvec3(0.4, 0.3, 0.2);
+    options.box = box;
+    const ResampleResult part = resamplePointCloud(cloud, options);
+    const Volume& a = *whole.volume;
+    const Volume& b = *part.volume;
+    EXPECT_EQ(b.origin(), box.min);
+    EXPECT_EQ(b.dims(), (Dims3{9, 7, 5}));
+    for (std::uint64_t z = 0; z < 5; ++z) {
+        for (std::uint64_t y = 0; y < 7; ++y) {
+            for (std::uint64_t x = 0; x < 9; ++x) {
+                EXPECT_NEAR(b.values<float>()[b.linearIndex(x, y, z)], a.values<float>()[a.linearIndex(x + 4, y + 4, z + 4)], 1e-4)
+                    << x << " " << y << " " << z;
+            }
+        }
+    }
+    // A box reaching past the points: the voxels beyond the radius of every point are empty.
+    box.min = cloud.bounds().min - glm::dvec3(0.5);
+    box.max = cloud.bounds().min + glm::dvec3(0.5);
+    options.box = box;
+    const ResampleResult past = resamplePointCloud(cloud, options);
+    EXPECT_TRUE(std::isnan(past.volume->values<float>()[0])) << "half a metre outside the cloud";
+    EXPECT_FALSE(std::isnan(past.volume->values<float>()[past.volume->voxelCount() - 1])) << "inside the cloud";
+    // A box in other coordinates (a room of the building, a scan still in the scanner's frame).
+    box.min = glm::dvec3(0.0);
+    box.max = glm::dvec3(5.0, 4.0, 2.5);
+    options.box = box;
+    try {
+        resamplePointCloud(cloud, options);
+        ADD_FAILURE() << "a box away from the points";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("does not overlap the points"), std::string::npos) << e.what();
+    }
+}

@@ -131,9 +131,21 @@ ResampleResult resampleSteps(const PointCloud& cloud, const T* stepValues, std::
     }
     if (!(options.shepardPower > 0.0) || !std::isfinite(options.shepardPower)) throw Error("the Shepard power must be positive");
 
-    // Make local: the grid origin (the cloud's minimum corner) is subtracted in double precision
-    // before anything becomes a float for PCL.
-    const Box3 bounds = cloud.bounds();
+    // Make local: the grid origin (the cloud's or the box's minimum corner) is subtracted in
+    // double precision before anything becomes a float for PCL.
+    const Box3 bounds = options.box.value_or(cloud.bounds());
+    if (options.box) {
+        if (options.box->empty() || !std::isfinite(options.box->min.x + options.box->min.y + options.box->min.z + options.box->max.x +
+                                                   options.box->max.y + options.box->max.z)) {
+            throw Error("the resampling box " + boxForMessage(*options.box) + " is empty or not finite");
+        }
+        // A box in other coordinates than the points (a room in building coordinates, a scan in
+        // the scanner's) is the likely mistake; a grid of nothing but NaN would hide it.
+        if (!options.box->intersects(cloud.bounds())) {
+            throw Error("the resampling box " + boxForMessage(*options.box) + " does not overlap the points (" +
+                        boxForMessage(cloud.bounds()) + "): are both in the same coordinates?");
+        }
+    }
     const glm::dvec3 origin = bounds.min;
     const glm::dvec3 extent = bounds.max - bounds.min;
     auto points = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();

@@ -39,12 +39,29 @@ std::string libraryOf(const VolumeImporter& importer) {
 
 // --- volume ----------------------------------------------------------------------------------
 
+void writeOptionalBox(MessageWriter& out, const std::optional<Box3>& box) {
+    out.flag(box.has_value());
+    if (box) {
+        out.vec3(box->min);
+        out.vec3(box->max);
+    }
+}
+
+std::optional<Box3> readOptionalBox(MessageReader& in) {
+    if (!in.flag()) return std::nullopt;
+    Box3 box;
+    box.min = in.vec3();
+    box.max = in.vec3();
+    return box;
+}
+
 void writeVolumeOptions(MessageWriter& out, const VolumeReadOptions& o) {
     out.text(o.grid);
     out.flag(o.timeStep.has_value());
     out.u64(o.timeStep.value_or(0));
     out.f64(o.spacing);
     out.text(o.interpolation);
+    writeOptionalBox(out, o.box);
 }
 
 VolumeReadOptions readVolumeOptions(MessageReader& in) {
@@ -55,6 +72,7 @@ VolumeReadOptions readVolumeOptions(MessageReader& in) {
     if (hasStep) o.timeStep = static_cast<std::size_t>(step);
     o.spacing = in.f64();
     o.interpolation = in.text();
+    o.box = readOptionalBox(in);
     return o;
 }
 
@@ -80,6 +98,7 @@ void writeMeasurementOptions(MessageWriter& out, const MeasurementImportOptions&
     out.f64(r.shepardPower);
     out.f64(r.gaussianSigma);
     out.u64(r.maxAutoVoxels);
+    writeOptionalBox(out, r.box);
     out.u64(r.threads);
     out.optionalF64(o.velocity);
     out.optionalF64(o.relativePermittivity);
@@ -110,6 +129,7 @@ MeasurementImportOptions readMeasurementOptions(MessageReader& in) {
     r.shepardPower = in.f64();
     r.gaussianSigma = in.f64();
     r.maxAutoVoxels = in.u64();
+    r.box = readOptionalBox(in);
     r.threads = static_cast<unsigned>(in.u64());
     o.velocity = in.optionalF64();
     o.relativePermittivity = in.optionalF64();

@@ -14,6 +14,7 @@
 #include <glm/mat3x3.hpp>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "CellGeometry.hpp"
 
@@ -211,6 +212,11 @@ UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, co
     const Prepared prep = prepare(mesh, options);
     const Box3 box = options.box.value_or(mesh.bounds());
     if (box.empty()) throw Error("the resampling box is empty");
+    if (options.box && !box.intersects(mesh.bounds())) {
+        // A room in building coordinates over a simulation in its own: a grid of nothing but NaN.
+        throw Error("the resampling box " + boxForMessage(box) + " does not overlap the mesh (" + boxForMessage(mesh.bounds()) +
+                    "): are both in the same coordinates?");
+    }
     const glm::dvec3 extent = box.size();
     const double longest = std::max({extent.x, extent.y, extent.z});
     double h = options.spacing;

@@ -285,6 +285,7 @@ public:
     std::span<const std::string_view> extensions() const noexcept override { return extensions_; }
     std::string_view selector() const noexcept override { return "array"; }
     std::string_view library() const noexcept override { return "the VTK library"; }
+    bool readsMeshes() const noexcept override { return true; }
     bool sniff(std::string_view head) const noexcept override {
         if (xmlType_.empty()) return head.find("FoamFile") != std::string_view::npos && head.find("controlDict") != std::string_view::npos;
         try {
@@ -358,6 +359,7 @@ std::shared_ptr<Volume> readUnstructuredVolume(const fs::path& file, const Unstr
         resample.interpolation = options.interpolation;
         resample.spacing = options.spacing;
         resample.samplesAlongLongestAxis = options.samplesAlongLongestAxis;
+        resample.box = options.box;
         resample.progress = scaled(0.4, 1.0);
         try {
             return resampleUnstructured(mesh, resample).volume;
@@ -394,6 +396,7 @@ UnstructuredVolumeOptions unstructuredVolumeOptions(const fs::path& file, const 
     out.field = options.grid;
     out.timeStep = options.timeStep;
     out.spacing = options.spacing;
+    out.box = options.box;
     if (!options.interpolation.empty()) {
         out.interpolation = cellInterpolationFromName(options.interpolation);
         if (!out.interpolation) throw FileError(file, "interpolation is cell or point, got \"" + options.interpolation + "\"");

@@ -58,7 +58,7 @@ std::vector<std::string> hiddenPartPatterns(const Mesh& mesh, const std::vector<
     return patterns;
 }
 
-bool isRoom(const MeshPart& part) noexcept { return part.type == "IfcSpace"; }
+bool isRoom(const MeshPart& part) noexcept { return part.isRoom(); }
 
 std::optional<ClipBox> roomClipBox(const Mesh& mesh, std::size_t part) {
     const Box3 bounds = mesh.partBounds(part);

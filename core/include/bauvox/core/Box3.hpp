@@ -32,6 +32,11 @@ struct Box3 {
         return p.x >= min.x && p.y >= min.y && p.z >= min.z && p.x <= max.x && p.y <= max.y &&
                p.z <= max.z;
     }
+    /// True when the two boxes share at least a point (touching counts); false if either is empty.
+    bool intersects(const Box3& o) const noexcept {
+        return !empty() && !o.empty() && min.x <= o.max.x && o.min.x <= max.x && min.y <= o.max.y && o.min.y <= max.y &&
+               min.z <= o.max.z && o.min.z <= max.z;
+    }
     /// The axis-aligned box around this box's eight corners mapped by the affine @p m.
     Box3 transformed(const glm::dmat4& m) const noexcept {
         Box3 out;

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -54,6 +55,8 @@ struct MeshPart {
     std::string predefinedType;
     /// IFC LongName of spatial elements: a room's name beside its number ("Kitchen").
     std::string longName;
+    /// True for an IFC room (IfcSpace): never drawn, a clip region and a grid box for imports.
+    bool isRoom() const noexcept { return type == "IfcSpace"; }
     /// Names of the element's materials, layers in order, each once.
     std::vector<std::string> materials;
     /// Property sets (IfcPropertySet), the element's own and its type's.
@@ -89,6 +92,10 @@ struct Mesh {
     Box3 partBounds(std::size_t part) const noexcept;
     /// Distinct storey names in the order they first appear.
     std::vector<std::string> storeys() const;
+    /// The room (IFC IfcSpace part) named @p name: its Name ("0.02"), LongName ("Kitchen") or
+    /// GlobalId, exactly, else ignoring case. @throws Error naming the rooms there are when none
+    /// or several match, or when the mesh has no rooms.
+    std::size_t findRoom(std::string_view name) const;
     /// @throws Error if sizes disagree, an index is out of range, or parts overlap or leave the index array.
     void validate() const;
 };

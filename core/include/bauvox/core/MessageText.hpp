@@ -4,6 +4,8 @@
 #include <string>
 #include <string_view>
 
+#include "bauvox/core/Box3.hpp"
+
 namespace bauvox {
 
 /// How much of a piece of file content a message shows by default (characters, not bytes).
@@ -20,5 +22,8 @@ std::string escapeForMessage(std::string_view raw, std::size_t maxCharacters = k
 /// escapeForMessage in double quotes, a `"` inside escaped as `\"`: how names from files appear
 /// in messages (`grid "temp\x1b[2J"`).
 std::string quoteForMessage(std::string_view raw, std::size_t maxCharacters = kMessageTextLimit);
+
+/// A box as messages show it: "(x, y, z) to (x, y, z)", six significant digits; "empty".
+std::string boxForMessage(const Box3& box);
 
 }  // namespace bauvox

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "bauvox/core/Box3.hpp"
 #include "bauvox/core/PointCloud.hpp"
 #include "bauvox/core/Progress.hpp"
 #include "bauvox/core/Volume.hpp"
@@ -46,6 +47,10 @@ struct ResampleOptions {
     double gaussianSigma = 0.0;
     /// Cap on the voxel count when the voxel size is chosen automatically.
     std::uint64_t maxAutoVoxels = std::uint64_t{1} << 24;
+    /// The box the grid covers, in the cloud's coordinates (a room of the building model, when
+    /// the scan is in building coordinates); nullopt: the cloud's bounds. Points outside it
+    /// still count for the voxels within the radius of them.
+    std::optional<Box3> box;
     /// Worker threads; 0: all hardware threads.
     unsigned threads = 0;
     /// Called from the calling thread, about every 0.1 s; returning false cancels.
@@ -68,8 +73,8 @@ struct ResampleResult {
 
 /// Resamples @p cloud into a regular float32 volume with PCL's kd-tree (FLANN), multithreaded.
 ///
-/// The grid's first sample sits at the cloud's minimum corner and the last at or just beyond its
-/// maximum; the volume's origin keeps the full double-precision position, and the points are made
+/// The grid's first sample sits at the cloud's (or the box's) minimum corner and the last at or
+/// just beyond its maximum; the volume's origin keeps the full double-precision position, and the points are made
 /// local (minus the origin) before they go to PCL's single-precision coordinates, so georeferenced
 /// offsets of 10^6 m keep sub-millimetre positions. Each voxel takes the kernel-weighted value of
 /// the points within the radius of its sample position; a voxel with no point within the radius

@@ -41,6 +41,8 @@ struct UnstructuredVolumeOptions {
     /// 0: samplesAlongLongestAxis, else half the median cell size.
     double spacing = 0.0;
     std::uint64_t samplesAlongLongestAxis = 0;
+    /// The box sampled, in the file's coordinates; nullopt: the mesh's bounds.
+    std::optional<Box3> box;
     ProgressCallback progress;
 };
 

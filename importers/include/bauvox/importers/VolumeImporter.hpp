@@ -33,6 +33,8 @@ struct VolumeReadOptions {
     double spacing = 0.0;
     /// Meshes: "cell" or "point"; empty: by where the field's values sit.
     std::string interpolation{};
+    /// Meshes: the box sampled, in the file's coordinates; nullopt: the mesh's bounds.
+    std::optional<Box3> box{};
 };
 
 /// One field of a mesh file, for `bauvox info`.
@@ -110,6 +112,9 @@ public:
     virtual std::string_view library() const noexcept { return {}; }
     /// False for formats without a signature (raw data): these are chosen by extension alone.
     virtual bool hasSignature() const noexcept { return true; }
+    /// True when the format's files can be meshes resampled onto a grid, so the mesh options of
+    /// VolumeReadOptions (spacing, interpolation, box) apply to them.
+    virtual bool readsMeshes() const noexcept { return false; }
     /// What the signature is, for the error on a file whose extension claims the format but whose
     /// bytes do not ("does not start with \"NRRD000\"").
     virtual std::string_view signatureDescription() const noexcept = 0;

@@ -38,6 +38,9 @@ struct VtkReadOptions {
     /// "cell"/"point" interpolation (empty: by the array's location).
     double meshSpacing = 0.0;
     std::string meshInterpolation{};
+    /// The box those meshes are sampled over (nullopt: their bounds). A regular grid given one is
+    /// refused: it is not resampled.
+    std::optional<Box3> meshBox{};
 };
 
 /// Reads a legacy VTK file (`.vtk`): DATASET STRUCTURED_POINTS, or STRUCTURED_GRID /
