@@ -58,6 +58,7 @@ add_library(bauvox_importers STATIC
     src/pointcloud/TextPointReader.cpp
     src/sensor/SensorGrid.cpp
     src/unstructured/CellGeometry.cpp
+    src/unstructured/MeshSeries.cpp
     src/unstructured/UnstructuredMesh.cpp
     src/unstructured/UnstructuredResampler.cpp
     src/vtk/UnstructuredImporters.cpp

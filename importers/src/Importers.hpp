@@ -24,6 +24,8 @@ const VolumeImporter& vtsImporter();
 const VolumeImporter& pvtuImporter();
 const VolumeImporter& pvtsImporter();
 const VolumeImporter& openFoamImporter();
+const VolumeImporter& pvdImporter();
+const VolumeImporter& meshSeriesImporter();
 
 /// The registry's common options as the unstructured reader's. @throws FileError for an unknown
 /// interpolation name.

@@ -27,11 +27,13 @@ std::span<const VolumeImporter* const> volumeImporters() {
     // Sniffing order: strong binary signatures first, then the text formats, then the raw sidecar
     // (a JSON file) last.
     // Fluent CFF files are HDF5 files with a known structure: checked before plain HDF5.
-    // VTK XML meshes (checked by their exact type) before ImageData, which takes any <VTKFile>.
-    static const std::array<const VolumeImporter*, 13> importers{
+    // VTK XML meshes and collections (checked by their exact type) before ImageData, which takes
+    // any <VTKFile>; the file-series JSON before the raw sidecar (both JSON, different keys).
+    static const std::array<const VolumeImporter*, 15> importers{
         &detail::vdbImporter(),       &detail::fluentImporter(),    &detail::hdf5Importer(), &detail::nrrdImporter(),
         &detail::vtkLegacyImporter(), &detail::vtuImporter(),       &detail::vtsImporter(),  &detail::pvtuImporter(),
-        &detail::pvtsImporter(),      &detail::vtiImporter(),       &detail::metaImageImporter(), &detail::rawImporter(),
+        &detail::pvtsImporter(),      &detail::pvdImporter(),       &detail::meshSeriesImporter(), &detail::vtiImporter(),
+        &detail::metaImageImporter(), &detail::rawImporter(),
         &detail::openFoamImporter()};
     return importers;
 }

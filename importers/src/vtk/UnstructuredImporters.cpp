@@ -17,6 +17,7 @@
 #include "io/Allocate.hpp"
 #include "io/InputFile.hpp"
 #include "io/MappedFile.hpp"
+#include "unstructured/MeshSeries.hpp"
 
 namespace bauvox::importers {
 
@@ -274,11 +275,22 @@ std::vector<VtkArrayInfo> fieldList(const UnstructuredMesh& mesh) {
     return out;
 }
 
+/// How a registered mesh format is recognised.
+enum class MeshSignature {
+    /// A VTK XML file whose root element has this `type`.
+    XmlType,
+    /// An OpenFOAM case, by its path (a folder has no bytes to sniff).
+    OpenFoamPath,
+    /// A VTK file-series JSON (`foo.vtu.series`).
+    FileSeriesJson,
+};
+
 /// One registered format read through VTK into the unstructured resampler.
 class UnstructuredImporter final : public VolumeImporter {
 public:
-    constexpr UnstructuredImporter(std::string_view format, std::string_view name, std::string_view xmlType, std::span<const std::string_view> extensions)
-        : format_(format), name_(name), xmlType_(xmlType), extensions_(extensions) {}
+    constexpr UnstructuredImporter(std::string_view format, std::string_view name, MeshSignature signature, std::string_view xmlType,
+                                   std::span<const std::string_view> extensions)
+        : format_(format), name_(name), signature_(signature), xmlType_(xmlType), extensions_(extensions) {}
 
     std::string_view format() const noexcept override { return format_; }
     std::string_view displayName() const noexcept override { return name_; }
@@ -286,22 +298,32 @@ public:
     std::string_view selector() const noexcept override { return "array"; }
     std::string_view library() const noexcept override { return "the VTK library"; }
     bool sniff(std::string_view head) const noexcept override {
-        if (xmlType_.empty()) return head.find("FoamFile") != std::string_view::npos && head.find("controlDict") != std::string_view::npos;
-        try {
-            return xmlType(head) == xmlType_;
-        } catch (...) {
-            return false;
+        switch (signature_) {
+        case MeshSignature::OpenFoamPath: return head.find("FoamFile") != std::string_view::npos && head.find("controlDict") != std::string_view::npos;
+        case MeshSignature::FileSeriesJson: return detail::isFileSeriesHead(head);
+        case MeshSignature::XmlType:
+            try {
+                return xmlType(head) == xmlType_;
+            } catch (...) {
+                return false;
+            }
         }
+        return false;
     }
     bool recognises(const fs::path& file, std::string_view head) const noexcept override {
         // An OpenFOAM case is found by its path (claimsPath); the controlDict alone is no volume.
-        if (xmlType_.empty()) return false;
+        if (signature_ == MeshSignature::OpenFoamPath) return false;
         (void)file;
         return sniff(head);
     }
-    bool claimsPath(const fs::path& path) const noexcept override { return xmlType_.empty() && isOpenFoamCase(path); }
+    bool claimsPath(const fs::path& path) const noexcept override { return signature_ == MeshSignature::OpenFoamPath && isOpenFoamCase(path); }
     std::string_view signatureDescription() const noexcept override {
-        return xmlType_.empty() ? "is not beside an OpenFOAM case's system/controlDict" : "is not a VTK XML file of this grid type";
+        switch (signature_) {
+        case MeshSignature::OpenFoamPath: return "is not beside an OpenFOAM case's system/controlDict";
+        case MeshSignature::FileSeriesJson: return "is not a JSON object with \"file-series-version\"";
+        case MeshSignature::XmlType: return "is not a VTK XML file of this grid type";
+        }
+        return {};
     }
     std::shared_ptr<Volume> read(const fs::path& file, const VolumeReadOptions& options) const override {
         return readUnstructuredVolume(file, detail::unstructuredVolumeOptions(file, options));
@@ -311,12 +333,15 @@ public:
     }
 
 private:
-    std::string_view format_, name_, xmlType_;
+    std::string_view format_, name_;
+    MeshSignature signature_;
+    std::string_view xmlType_;
     std::span<const std::string_view> extensions_;
 };
 
 constexpr std::array<std::string_view, 1> kVtu{".vtu"}, kVts{".vts"}, kPvtu{".pvtu"}, kPvts{".pvts"};
 constexpr std::array<std::string_view, 2> kFoam{".foam", ".openfoam"};
+constexpr std::array<std::string_view, 1> kPvd{".pvd"}, kSeries{".series"};
 
 }  // namespace
 
@@ -332,6 +357,7 @@ UnstructuredMesh readUnstructuredMesh(const fs::path& file, const UnstructuredRe
     return io::namingLimits(file, [&] {
         std::error_code ec;
         if (!fs::exists(file, ec)) throw FileError(file, "no such file");
+        if (const auto series = detail::meshSeriesFormat(file)) return detail::readMeshSeries(file, *series, options);
         const detail::VtkMeshFormat format = formatOf(file);
         switch (format) {
         case detail::VtkMeshFormat::LegacyUnstructured:
@@ -403,23 +429,31 @@ UnstructuredVolumeOptions unstructuredVolumeOptions(const fs::path& file, const 
 }
 
 const VolumeImporter& vtuImporter() {
-    static const UnstructuredImporter importer("vtu", "VTK XML UnstructuredGrid", "UnstructuredGrid", kVtu);
+    static const UnstructuredImporter importer("vtu", "VTK XML UnstructuredGrid", MeshSignature::XmlType, "UnstructuredGrid", kVtu);
     return importer;
 }
 const VolumeImporter& vtsImporter() {
-    static const UnstructuredImporter importer("vts", "VTK XML StructuredGrid", "StructuredGrid", kVts);
+    static const UnstructuredImporter importer("vts", "VTK XML StructuredGrid", MeshSignature::XmlType, "StructuredGrid", kVts);
     return importer;
 }
 const VolumeImporter& pvtuImporter() {
-    static const UnstructuredImporter importer("pvtu", "VTK XML PUnstructuredGrid", "PUnstructuredGrid", kPvtu);
+    static const UnstructuredImporter importer("pvtu", "VTK XML PUnstructuredGrid", MeshSignature::XmlType, "PUnstructuredGrid", kPvtu);
     return importer;
 }
 const VolumeImporter& pvtsImporter() {
-    static const UnstructuredImporter importer("pvts", "VTK XML PStructuredGrid", "PStructuredGrid", kPvts);
+    static const UnstructuredImporter importer("pvts", "VTK XML PStructuredGrid", MeshSignature::XmlType, "PStructuredGrid", kPvts);
     return importer;
 }
 const VolumeImporter& openFoamImporter() {
-    static const UnstructuredImporter importer("openfoam", "OpenFOAM case", "", kFoam);
+    static const UnstructuredImporter importer("openfoam", "OpenFOAM case", MeshSignature::OpenFoamPath, "", kFoam);
+    return importer;
+}
+const VolumeImporter& pvdImporter() {
+    static const UnstructuredImporter importer("pvd", "ParaView data collection", MeshSignature::XmlType, "Collection", kPvd);
+    return importer;
+}
+const VolumeImporter& meshSeriesImporter() {
+    static const UnstructuredImporter importer("vtk-series", "VTK file series", MeshSignature::FileSeriesJson, "", kSeries);
     return importer;
 }
 
