@@ -15,6 +15,10 @@ target_compile_definitions(bauvox_test_support PUBLIC
     BAUVOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BAUVOX_BINARY="$<TARGET_FILE:bauvox>")
 
+# The mesh tests' helpers (expectSameMesh, reading through the reader process): they need importers.
+add_library(bauvox_mesh_test_support STATIC support/MeshTestSupport.cpp)
+target_link_libraries(bauvox_mesh_test_support PUBLIC bauvox_test_support bauvox::importers PRIVATE bauvox_warnings)
+
 # bauvox_add_test(NAME <binary> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
 function(bauvox_add_test)
     cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -65,7 +69,7 @@ bauvox_add_test(NAME importers_tests LABELS importers
         importers/VolumeImporterTest.cpp
         importers/VtkFileTest.cpp
     # The fixtures are written through the libraries' own APIs (HDF5, OpenVDB, zlib).
-    LIBS bauvox::importers bauvox::samples hdf5::hdf5 OpenVDB::openvdb ZLIB::ZLIB)
+    LIBS bauvox::importers bauvox_mesh_test_support bauvox::samples hdf5::hdf5 OpenVDB::openvdb ZLIB::ZLIB)
 # ReaderProcessTest starts the bauvox executable as its reader process.
 add_dependencies(importers_tests bauvox)
 
@@ -91,9 +95,10 @@ add_dependencies(measurement_tests bauvox)
 # Unstructured meshes (closed-form resampling, VTK and OpenFOAM readers).
 bauvox_add_test(NAME unstructured_tests LABELS importers
     SOURCES
+        importers/MeshSeriesTest.cpp
         importers/UnstructuredFileTest.cpp
         importers/UnstructuredResamplerTest.cpp
-    LIBS bauvox::importers ZLIB::ZLIB)
+    LIBS bauvox::importers bauvox_mesh_test_support ZLIB::ZLIB)
 # The hostile VTK files and the mesh job run through the bauvox executable, its reader process.
 add_dependencies(unstructured_tests bauvox)
 

@@ -18,6 +18,7 @@
 
 #include "DamagedFiles.hpp"
 #include "ImporterTestSupport.hpp"
+#include "MeshTestSupport.hpp"
 #include "TestSupport.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SizeLimits.hpp"
@@ -209,31 +210,7 @@ TEST(ReaderProtocol, UnstructuredMeshRoundTripsWhole) {
     EXPECT_TRUE(reply.atEnd());
     EXPECT_TRUE(reply.header().atEnd());
     EXPECT_EQ(copy.validate(), std::nullopt);
-    EXPECT_EQ(copy.points, original.points);
-    EXPECT_EQ(copy.shapes, original.shapes);
-    EXPECT_EQ(copy.cellOffsets, original.cellOffsets);
-    EXPECT_EQ(copy.cellPoints, original.cellPoints);
-    EXPECT_EQ(copy.polyFaceOffsets, original.polyFaceOffsets);
-    EXPECT_EQ(copy.polyFaces, original.polyFaces);
-    EXPECT_EQ(copy.faceOffsets, original.faceOffsets);
-    EXPECT_EQ(copy.facePoints, original.facePoints);
-    EXPECT_EQ(copy.times, original.times);
-    EXPECT_EQ(copy.skippedCells, original.skippedCells);
-    ASSERT_EQ(copy.fields.size(), original.fields.size());
-    for (std::size_t f = 0; f < original.fields.size(); ++f) {
-        const UnstructuredField& a = original.fields[f];
-        const UnstructuredField& b = copy.fields[f];
-        EXPECT_EQ(b.name, a.name);
-        EXPECT_EQ(b.location, a.location);
-        EXPECT_EQ(b.components, a.components);
-        ASSERT_EQ(b.steps.size(), a.steps.size()) << a.name;
-        for (std::size_t s = 0; s < a.steps.size(); ++s) {
-            ASSERT_EQ(b.steps[s].size(), a.steps[s].size()) << a.name << " step " << s;
-            // Bit for bit (NaN included); an empty step's data() may be null, which memcmp must not get.
-            if (a.steps[s].empty()) continue;
-            EXPECT_EQ(std::memcmp(b.steps[s].data(), a.steps[s].data(), a.steps[s].size() * sizeof(float)), 0) << a.name << " step " << s;
-        }
-    }
+    test::expectSameMesh(copy, original, "sent and received");
 }
 
 TEST(ReaderProtocol, BadUnstructuredMeshRepliesAreRefused) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ImporterTestSupport.hpp"
+#include "MeshTestSupport.hpp"
 #include "TestSupport.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/importers/ReaderProcess.hpp"
@@ -29,6 +30,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::sharedData;
+using test::ThroughTheReaderProcess;
 using test::TempDir;
 using test::writeFile;
 
@@ -96,18 +98,6 @@ bool hasOneOf(const std::string& message, const std::string& fragments) {
 
 /// Reads through the reader process (the bauvox this test was built with) while it lives: VTK's
 /// readers crash on some damaged files, which in-process would end the test binary.
-struct ThroughTheReaderProcess {
-    explicit ThroughTheReaderProcess(bool trusted = false) {
-        setReaderExecutable(BAUVOX_BINARY);
-        setTrustedReads(trusted);
-    }
-    ~ThroughTheReaderProcess() {
-        setTrustedReads(false);
-        setReaderExecutable({});
-    }
-    ThroughTheReaderProcess(const ThroughTheReaderProcess&) = delete;
-    ThroughTheReaderProcess& operator=(const ThroughTheReaderProcess&) = delete;
-};
 
 TEST(OpenFoamCase, readsTheHotRoomMeshTimesAndFields) {
     const UnstructuredMesh mesh = readUnstructuredMesh(sharedData(kHotRoom.string()));
@@ -138,19 +128,7 @@ TEST(OpenFoamCase, theReaderProcessGivesTheSameMeshAsAnInProcessRead) {
         const ThroughTheReaderProcess reader(true);  // trusted: only VTK's read goes to the child
         viaReader = readUnstructuredMesh(hotRoom);
     }
-    EXPECT_EQ(viaReader.points, inProcess.points);
-    EXPECT_EQ(viaReader.shapes, inProcess.shapes);
-    EXPECT_EQ(viaReader.cellOffsets, inProcess.cellOffsets);
-    EXPECT_EQ(viaReader.cellPoints, inProcess.cellPoints);
-    EXPECT_EQ(viaReader.times, inProcess.times);
-    EXPECT_EQ(viaReader.skippedCells, inProcess.skippedCells);
-    ASSERT_EQ(viaReader.fields.size(), inProcess.fields.size());
-    for (std::size_t f = 0; f < inProcess.fields.size(); ++f) {
-        EXPECT_EQ(viaReader.fields[f].name, inProcess.fields[f].name);
-        EXPECT_EQ(viaReader.fields[f].location, inProcess.fields[f].location);
-        EXPECT_EQ(viaReader.fields[f].components, inProcess.fields[f].components);
-        EXPECT_EQ(viaReader.fields[f].steps, inProcess.fields[f].steps) << inProcess.fields[f].name;
-    }
+    test::expectSameMesh(viaReader, inProcess, "the reader process against in-process");
 }
 
 TEST(OpenFoamCase, contentsListCellsPointsFacesTimesAndFields) {
