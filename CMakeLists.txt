@@ -56,7 +56,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB" "/usr/lib/cmake/OpenVDB")
 # VTK (importers/src/vtk/ only) before OpenVDB: both find TBB, and VTK's FindTBB refuses a TBB
 # that OpenVDB's module defined partly.
-find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel IOLegacy IOXML IOGeometry)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel IOLegacy IOXML IOGeometry IOParallel ParallelCore)
 find_package(OpenVDB REQUIRED)
 # FindOpenVDB switches BUILD_SHARED_LIBS on for everyone; our libraries are static (declared so).
 

@@ -67,7 +67,9 @@ add_library(bauvox_importers STATIC
 add_library(bauvox::importers ALIAS bauvox_importers)
 
 # VTK 9.1 reads unstructured and curvilinear grids and OpenFOAM cases, behind src/vtk/ only: its
-# common, data-model and IO modules (IOGeometry brings RenderingCore's data classes, no GL, no Qt).
+# common, data-model and IO modules (IOGeometry brings RenderingCore's data classes, no GL, no Qt;
+# IOParallel's vtkPOpenFOAMReader reads decomposed cases, with ParallelCore's one-process dummy
+# controller: no MPI).
 # (Found at the top level, before OpenVDB: see there.)
 # (Imported targets' include directories are SYSTEM: VTK's headers raise no warnings of ours.)
 target_include_directories(bauvox_importers PUBLIC include PRIVATE src)
@@ -80,4 +82,4 @@ target_link_libraries(bauvox_importers
     PRIVATE bauvox::registration assimp::assimp OpenVDB::openvdb ${PCL_LIBRARIES} hdf5::hdf5 ZLIB::ZLIB
             nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads bauvox_warnings
             ${IFCPP_LIBRARY} ${IFCPP_CARVE_LIBRARY}
-            VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOLegacy VTK::IOXML VTK::IOGeometry)
+            VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOLegacy VTK::IOXML VTK::IOGeometry VTK::IOParallel VTK::ParallelCore)

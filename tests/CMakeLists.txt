@@ -96,6 +96,7 @@ add_dependencies(measurement_tests bauvox)
 bauvox_add_test(NAME unstructured_tests LABELS importers
     SOURCES
         importers/MeshSeriesTest.cpp
+        importers/OpenFoamDecomposedTest.cpp
         importers/UnstructuredFileTest.cpp
         importers/UnstructuredResamplerTest.cpp
     LIBS bauvox::importers bauvox_mesh_test_support ZLIB::ZLIB)

@@ -192,11 +192,21 @@ void checkFoamCounts(const fs::path& caseDir) {
             at = end + 1;
         }
     };
-    const fs::path mesh = caseDir / "constant" / "polyMesh";
-    for (const char* name : {"points", "faces", "owner", "neighbour"}) check(mesh / name, false);
-    for (const auto& entry : fs::directory_iterator(caseDir, ec)) {
-        if (!entry.is_directory(ec) || !leadingCount(entry.path().filename().string())) continue;
-        for (const auto& field : fs::directory_iterator(entry.path(), ec)) check(field.path(), true);
+    auto checkMeshAndTimes = [&](const fs::path& dir) {
+        const fs::path mesh = dir / "constant" / "polyMesh";
+        for (const char* name : {"points", "faces", "owner", "neighbour"}) check(mesh / name, false);
+        for (const auto& entry : fs::directory_iterator(dir, ec)) {
+            if (!entry.is_directory(ec) || !leadingCount(entry.path().filename().string())) continue;
+            for (const auto& field : fs::directory_iterator(entry.path(), ec)) check(field.path(), true);
+        }
+    };
+    checkMeshAndTimes(caseDir);
+    // A decomposed case: each processor folder has its own mesh and time directories.
+    if (detail::isDecomposedOpenFoamCase(caseDir)) {
+        for (const auto& entry : fs::directory_iterator(caseDir, ec)) {
+            const std::string name = entry.path().filename().string();
+            if (entry.is_directory(ec) && name.starts_with("processor") && leadingCount(name.substr(9))) checkMeshAndTimes(entry.path());
+        }
     }
 }
 

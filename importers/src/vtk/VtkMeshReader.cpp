@@ -9,6 +9,7 @@
 #include <mutex>
 #include <string>
 #include <type_traits>
+#include <unordered_map>
 #include <vector>
 
 #include <vtkCallbackCommand.h>
@@ -20,6 +21,7 @@
 #include <vtkDataReader.h>
 #include <vtkDataSet.h>
 #include <vtkDoubleArray.h>
+#include <vtkDummyController.h>
 #include <vtkFieldData.h>
 #include <vtkIdList.h>
 #include <vtkInformation.h>
@@ -28,6 +30,7 @@
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkOpenFOAMReader.h>
+#include <vtkPOpenFOAMReader.h>
 #include <vtkOutputWindow.h>
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
@@ -349,18 +352,75 @@ vtkUnstructuredGrid* internalMesh(vtkMultiBlockDataSet* blocks) {
     return nullptr;
 }
 
+/// Joins the points a decomposed case's processors each have a copy of (those on processor
+/// boundaries: decomposePar writes the same coordinates into every processor holding them), so
+/// that cell values averaged to points see all of a point's cells, as in the reconstructed mesh.
+/// Point fields keep the first copy's values.
+void mergeCoincidentPoints(UnstructuredMesh& mesh) {
+    struct Key {
+        glm::dvec3 p;
+        bool operator==(const Key& o) const noexcept { return p.x == o.p.x && p.y == o.p.y && p.z == o.p.z; }
+    };
+    struct KeyHash {
+        std::size_t operator()(const Key& k) const noexcept {
+            const std::hash<double> h;
+            return h(k.p.x) ^ (h(k.p.y) * 0x9E3779B97F4A7C15ull) ^ (h(k.p.z) * 0xC2B2AE3D27D4EB4Full);
+        }
+    };
+    std::unordered_map<Key, std::uint64_t, KeyHash> first;
+    first.reserve(mesh.points.size());
+    std::vector<std::uint64_t> newId(mesh.points.size());
+    std::vector<std::uint64_t> kept;
+    for (std::size_t p = 0; p < mesh.points.size(); ++p) {
+        const auto [at, inserted] = first.try_emplace(Key{mesh.points[p]}, kept.size());
+        if (inserted) kept.push_back(p);
+        newId[p] = at->second;
+    }
+    if (kept.size() == mesh.points.size()) return;
+    std::vector<glm::dvec3> points(kept.size());
+    for (std::size_t i = 0; i < kept.size(); ++i) points[i] = mesh.points[kept[i]];
+    mesh.points = std::move(points);
+    for (std::uint64_t& id : mesh.cellPoints) id = newId[id];
+    for (std::uint64_t& id : mesh.facePoints) id = newId[id];
+    for (UnstructuredField& f : mesh.fields) {
+        if (f.location != FieldLocation::Point) continue;
+        const auto components = static_cast<std::size_t>(f.components);
+        for (std::vector<float>& values : f.steps) {
+            if (values.empty()) continue;
+            std::vector<float> merged(kept.size() * components);
+            for (std::size_t i = 0; i < kept.size(); ++i) {
+                std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(kept[i] * components), components, merged.begin() + static_cast<std::ptrdiff_t>(i * components));
+            }
+            values = std::move(merged);
+        }
+    }
+}
+
 UnstructuredMesh readOpenFoam(const fs::path& file, const UnstructuredReadOptions& options) {
     const fs::path controlDict = openFoamControlDict(file);
-    vtkNew<vtkOpenFOAMReader> reader;
+    const bool decomposed = isDecomposedOpenFoamCase(controlDict.parent_path().parent_path());
+    vtkSmartPointer<vtkOpenFOAMReader> reader;
+    if (decomposed) {
+        // One process reads every processor directory and appends their meshes. Without MPI
+        // initialised there is no global controller, and the reader dereferences it (measured:
+        // SIGSEGV in RequestData): a dummy controller of one process stands in.
+        auto parallel = vtkSmartPointer<vtkPOpenFOAMReader>::New();
+        vtkNew<vtkDummyController> controller;
+        parallel->SetController(controller);
+        parallel->SetCaseType(vtkPOpenFOAMReader::DECOMPOSED_CASE);
+        reader = parallel;
+    } else {
+        reader = vtkSmartPointer<vtkOpenFOAMReader>::New();
+    }
     reader->SetFileName(controlDict.string().c_str());
     reader->SetSkipZeroTime(false);
     reader->SetCreateCellToPoint(0);   // the resampler averages to points itself when asked
     reader->SetDecomposePolyhedra(0);  // keep polyhedra whole: the resampler tests them exactly
     reader->SetCacheMesh(1);
     reader->SetReadZones(0);
-    ReaderGuard guard(file, reader);
+    ReaderGuard guard(file, reader.Get());
     reader->UpdateInformation();
-    guard.check("VTK could not read the OpenFOAM case");
+    guard.check(decomposed ? "VTK could not read the decomposed OpenFOAM case" : "VTK could not read the OpenFOAM case");
     reader->EnableAllCellArrays();
     reader->DisableAllPatchArrays();
     reader->SetPatchArrayStatus("internalMesh", 1);
@@ -387,7 +447,7 @@ UnstructuredMesh readOpenFoam(const fs::path& file, const UnstructuredReadOption
         reader->UpdateTimeStep(times[steps[i]]);
         guard.check("VTK could not read time " + timeName(times[steps[i]]));
         vtkUnstructuredGrid* grid = internalMesh(vtkMultiBlockDataSet::SafeDownCast(reader->GetOutputDataObject(0)));
-        if (!grid) throw FileError(file, "the case has no internal mesh (constant/polyMesh)");
+        if (!grid) throw FileError(file, decomposed ? "the decomposed case has no internal mesh (processor*/constant/polyMesh)" : "the case has no internal mesh (constant/polyMesh)");
         if (i == 0) {
             kept = copyGeometry(file, *grid, mesh);
             pointCount = grid->GetNumberOfPoints();
@@ -403,10 +463,18 @@ UnstructuredMesh readOpenFoam(const fs::path& file, const UnstructuredReadOption
     // Fields seen first at a later time have no entry for the earlier ones.
     for (UnstructuredField& f : mesh.fields) f.steps.resize(steps.size());
     orderFields(mesh);
+    if (decomposed) mergeCoincidentPoints(mesh);
     return mesh;
 }
 
 }  // namespace
+
+bool isDecomposedOpenFoamCase(const fs::path& caseDir) {
+    std::error_code ec;
+    const fs::path mesh = caseDir / "constant" / "polyMesh";
+    if (fs::exists(mesh / "faces", ec) || fs::exists(mesh / "faces.gz", ec)) return false;
+    return fs::is_directory(caseDir / "processor0", ec);
+}
 
 fs::path openFoamControlDict(const fs::path& path) {
     std::error_code ec;

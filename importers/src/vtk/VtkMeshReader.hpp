@@ -31,4 +31,9 @@ UnstructuredMesh readVtkMesh(const std::filesystem::path& file, VtkMeshFormat fo
 /// a `.foam` file in the case directory).
 std::filesystem::path openFoamControlDict(const std::filesystem::path& path);
 
+/// True if the OpenFOAM case in @p caseDir is decomposed: `processor0/` exists and there is no
+/// reconstructed mesh (`constant/polyMesh/faces`). Such a case is read from its processor*/
+/// folders (each with its own constant/polyMesh and time directories).
+bool isDecomposedOpenFoamCase(const std::filesystem::path& caseDir);
+
 }  // namespace bauvox::importers::detail
