@@ -245,11 +245,11 @@ void meshJob(const fs::path& file, MessageReader& request, ReaderChannel& reply)
     reply.result(out);
 }
 
-// --- unstructured mesh (VTK, OpenFOAM) -------------------------------------------------------
+// --- unstructured mesh (VTK, OpenFOAM, series) ----------------------------------------------------
 
 void unstructuredMeshJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
     const std::uint8_t format = request.u8();
-    if (format > static_cast<std::uint8_t>(VtkMeshFormat::OpenFoam)) throw reader::MalformedMessage();
+    if (format > static_cast<std::uint8_t>(kLastVtkMeshFormat)) throw reader::MalformedMessage();
     UnstructuredReadOptions options;
     const bool hasStep = request.flag();
     const std::uint64_t step = request.u64();

@@ -367,7 +367,13 @@ UnstructuredMesh readUnstructuredMesh(const fs::path& file, const UnstructuredRe
     return io::namingLimits(file, [&] {
         std::error_code ec;
         if (!fs::exists(file, ec)) throw FileError(file, "no such file");
-        if (const auto series = detail::meshSeriesFormat(file)) return detail::readMeshSeries(file, *series, options);
+        // A series' index goes to the reader process with its entries (one child for them all).
+        if (const auto series = detail::meshSeriesFormat(file)) {
+            switch (*series) {
+            case detail::MeshSeriesFormat::ParaViewCollection: return detail::readVtkMesh(file, detail::VtkMeshFormat::ParaViewCollection, options);
+            case detail::MeshSeriesFormat::FileSeriesJson: return detail::readVtkMesh(file, detail::VtkMeshFormat::FileSeries, options);
+            }
+        }
         const detail::VtkMeshFormat format = formatOf(file);
         switch (format) {
         case detail::VtkMeshFormat::LegacyUnstructured:
@@ -377,6 +383,9 @@ UnstructuredMesh readUnstructuredMesh(const fs::path& file, const UnstructuredRe
         case detail::VtkMeshFormat::XmlParallelUnstructured:
         case detail::VtkMeshFormat::XmlParallelStructured: checkXmlCounts(file); break;
         case detail::VtkMeshFormat::OpenFoam: checkFoamCounts(detail::openFoamControlDict(file).parent_path().parent_path()); break;
+        // (formatOf names no series: they are dispatched above, their entries checked one by one.)
+        case detail::VtkMeshFormat::ParaViewCollection:
+        case detail::VtkMeshFormat::FileSeries: break;
         }
         return detail::readVtkMesh(file, format, options);
     });

@@ -45,6 +45,7 @@
 
 #include "VtkMeshReader.hpp"
 #include "../reader/ReaderJobs.hpp"
+#include "../unstructured/MeshSeries.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
@@ -485,6 +486,14 @@ fs::path openFoamControlDict(const fs::path& path) {
 
 namespace {
 
+bool isSeries(VtkMeshFormat format) noexcept {
+    return format == VtkMeshFormat::ParaViewCollection || format == VtkMeshFormat::FileSeries;
+}
+
+bool hasOneTimeStep(VtkMeshFormat format) noexcept {
+    return format != VtkMeshFormat::OpenFoam && !isSeries(format);
+}
+
 UnstructuredMesh readInProcess(const fs::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options) {
     UnstructuredMesh mesh = [&] {
         switch (format) {
@@ -495,10 +504,12 @@ UnstructuredMesh readInProcess(const fs::path& file, VtkMeshFormat format, const
         case VtkMeshFormat::XmlParallelUnstructured: return readWith<vtkXMLPUnstructuredGridReader>(file, "VTK XML PUnstructuredGrid");
         case VtkMeshFormat::XmlParallelStructured: return readWith<vtkXMLPStructuredGridReader>(file, "VTK XML PStructuredGrid");
         case VtkMeshFormat::OpenFoam: return readOpenFoam(file, options);
+        case VtkMeshFormat::ParaViewCollection: return readMeshSeries(file, MeshSeriesFormat::ParaViewCollection, options);
+        case VtkMeshFormat::FileSeries: return readMeshSeries(file, MeshSeriesFormat::FileSeriesJson, options);
         }
         throw FileError(file, "unknown mesh format");
     }();
-    if (format != VtkMeshFormat::OpenFoam && options.timeStep && *options.timeStep != 0) {
+    if (hasOneTimeStep(format) && options.timeStep && *options.timeStep != 0) {
         throw FileError(file, "the file has one time step; step " + std::to_string(*options.timeStep) + " does not exist");
     }
     if (mesh.fields.empty()) throw FileError(file, "the mesh has no numeric point or cell fields");
@@ -514,6 +525,9 @@ UnstructuredMesh readVtkMesh(const fs::path& file, VtkMeshFormat format, const U
     // the reader process, trusted reads included; there (insideReaderProcess) they read directly.
     // Only a program that names no reader executable (library users, tests) runs VTK in-process.
     if (!insideReaderProcess() && !readerExecutable().empty()) return readVtkMeshInReader(file, format, options);
+    // A series is bauvox's own index: each entry comes back here for its VTK read (which takes
+    // the lock), so one reader process reads a whole series.
+    if (isSeries(format)) return readInProcess(file, format, options);
     const std::lock_guard lock(vtkMutex());
     outputWindow();
     // The reader process has one thread, and nothing else there uses TBB: keep VTK's SMP layer

@@ -18,7 +18,13 @@ enum class VtkMeshFormat {
     XmlParallelUnstructured,
     XmlParallelStructured,
     OpenFoam,
+    /// Time series of the formats above (their index parsed by bauvox, each entry read by VTK).
+    ParaViewCollection,
+    FileSeries,
 };
+
+/// The last enumerator (the reader protocol's range check).
+inline constexpr VtkMeshFormat kLastVtkMeshFormat = VtkMeshFormat::FileSeries;
 
 /// Reads @p file with VTK's reader for @p format into bauvox's mesh; VTK's messages are captured
 /// (never printed) and become the FileError's text. Where a reader executable is set the read runs
