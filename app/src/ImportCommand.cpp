@@ -40,7 +40,8 @@ MetaImage .mhd/.mha, legacy VTK .vtk, VTK XML ImageData .vti, raw + JSON sidecar
   --array NAME           VTK: the point-data array, Fluent: the cell field; NAME[k] for one component
   --time K               only time step K (default: every step)
 meshes resampled onto a regular grid: legacy VTK UNSTRUCTURED_GRID and curvilinear STRUCTURED_GRID,
-.vtu .vts .pvtu .pvts, OpenFOAM cases (the case directory, its system/controlDict or a .foam file)
+.vtu .vts .pvtu .pvts, their time series .pvd and .vtu.series/.vtk.series (one step per time),
+OpenFOAM cases (the case directory, its system/controlDict or a .foam file; decomposed cases too)
   --array NAME           the point or cell field (NAME[k] one component, a vector alone its magnitude)
   --spacing S            sample spacing (default: half the median cell size)
   --interpolation M      cell (the containing cell's value) or point (from the cell's points);

@@ -149,6 +149,12 @@ std::vector<Variant> vdbLengths(const std::string& valid) {
 
 const fs::path kRoomCfd = "cfd/fluent_room";
 
+/// A legacy unstructured grid of one hexahedron with a cell field.
+constexpr const char* kOneHexahedron =
+    "# vtk DataFile Version 3.0\nhex\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 8 float\n"
+    "0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1\nCELLS 1 9\n8 0 1 2 3 4 5 6 7\nCELL_TYPES 1\n12\n"
+    "CELL_DATA 1\nSCALARS T float 1\nLOOKUP_TABLE default\n21.5\n";
+
 std::vector<BadFileReader> readers() {
     using importers::readVolume;
     const auto readAsVolume = [](const fs::path& f) { readVolume(f, {}); };
@@ -204,14 +210,25 @@ std::vector<BadFileReader> readers() {
          },
          .read = readAsVolume, .headerBytes = 4096, .textual = false, .inReaderProcess = true},
         {.name = "VtkUnstructured", .fileName = "cells.vtk",
-         .valid = [](const fs::path&) {
-             return std::string("# vtk DataFile Version 3.0\nhex\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 8 float\n"
-                                "0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1\nCELLS 1 9\n8 0 1 2 3 4 5 6 7\nCELL_TYPES 1\n12\n"
-                                "CELL_DATA 1\nSCALARS T float 1\nLOOKUP_TABLE default\n21.5\n");
-         },
+         .valid = [](const fs::path&) { return std::string(kOneHexahedron); },
          .read = readAsVolume, .headerBytes = 100,
          .absurd = textFields({{"POINTS 8 float", "POINTS {} float"}, {"CELLS 1 9", "CELLS {} 9"}, {"CELL_DATA 1", "CELL_DATA {}"}}),
          .inReaderProcess = true},
+        // Time series: the index damaged, its one entry (the cell above) intact beside it.
+        {.name = "ParaViewCollection", .fileName = "steps.pvd",
+         .valid = [](const fs::path& folder) {
+             test::writeFile(folder / "step0.vtk", kOneHexahedron);
+             return std::string("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n"
+                                "<DataSet timestep=\"0.5\" part=\"0\" file=\"step0.vtk\"/>\n</Collection>\n</VTKFile>\n");
+         },
+         // (The signature is the root element, not the first bytes.)
+         .read = readAsVolume, .headerBytes = 100, .hasMagic = false, .inReaderProcess = true},
+        {.name = "VtkFileSeries", .fileName = "steps.vtk.series",
+         .valid = [](const fs::path& folder) {
+             test::writeFile(folder / "step0.vtk", kOneHexahedron);
+             return std::string(R"({"file-series-version": "1.0", "files": [{"name": "step0.vtk", "time": 0.5}]})");
+         },
+         .read = readAsVolume, .headerBytes = 60, .inReaderProcess = true},
         {.name = "Dzt", .fileName = "line.dzt",
          .valid = [](const fs::path&) { return test::readFile(test::sharedData("gpr/gssi_single/FILE____032.DZT")).substr(0, 1024 + 40 * 1024); },
          .read = [](const fs::path& f) { importers::readDzt(f); }, .headerBytes = 1024,

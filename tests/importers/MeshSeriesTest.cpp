@@ -229,6 +229,7 @@ TEST(MeshSeries, hostileIndexesEndInCleanErrors) {
         {"entity.pvd", collection({R"(timestep="0" file="a&bogus;.vtk")"}), "unknown XML entity"},
         {"unclosed.pvd", "<VTKFile type=\"Collection\"><Collection><DataSet timestep=\"0\" file=\"a.vtk", "is not closed"},
         {"nothing.pvd", collection({}), "the collection lists no DataSet"},
+        {"cut.pvd", collection({R"(timestep="0" file="a.vtk")"}).substr(0, collection({R"(timestep="0" file="a.vtk")"}).find("/>") + 2), "the collection does not end"},
         {"parts.pvd", collection(manyParts), "time 0 has more than 4096 parts"},
     };
     for (const Case& c : cases) {

@@ -118,6 +118,7 @@ std::map<std::string, std::string> parseAttributes(const fs::path& file, const s
 std::vector<SeriesEntry> parseCollection(const fs::path& file, std::string_view text) {
     if (!isParaViewCollectionHead(text.substr(0, 4096))) throw FileError(file, "not a ParaView data collection: no <VTKFile type=\"Collection\">");
     std::vector<SeriesEntry> entries;
+    std::size_t lastTagEnd = 0;
     for (std::size_t at = text.find('<'); at != std::string_view::npos; at = text.find('<', at + 1)) {
         if (text.substr(at, 4) == "<!--") {
             const std::size_t end = text.find("-->", at + 4);
@@ -140,8 +141,14 @@ std::vector<SeriesEntry> parseCollection(const fs::path& file, std::string_view 
         if (const auto t = attributes.find("timestep"); t != attributes.end()) entry.time = io::parseFinite(file, entry.where + " timestep", io::trim(t->second));
         if (const auto p = attributes.find("part"); p != attributes.end()) entry.part = io::parseCount(file, entry.where + " part", io::trim(p->second));
         entries.push_back(std::move(entry));
+        lastTagEnd = text.find('>', at);
     }
     if (entries.empty()) throw FileError(file, "the collection lists no DataSet");
+    // A cut file can end right after a DataSet and look whole: the closing tags must follow.
+    const std::size_t close = text.find("</Collection>", lastTagEnd);
+    if (close == std::string_view::npos || text.find("</VTKFile>", close) == std::string_view::npos) {
+        throw FileError(file, "the collection does not end (no </Collection> and </VTKFile> after the last DataSet): truncated?");
+    }
     return entries;
 }
 
