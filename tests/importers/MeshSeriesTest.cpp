@@ -182,6 +182,37 @@ TEST(MeshSeries, partsOfOneTimeAreJoinedIntoOneMesh) {
     EXPECT_EQ(checked, 2u * 17 * 9 * 9);
 }
 
+TEST(MeshSeries, curvilinearStructuredGridsMakeASeriesToo) {
+    // A sheared 3 x 2 x 2 .vts at two times (the field + 1 at the second): one mesh of two steps.
+    TempDir dir;
+    for (int t = 0; t < 2; ++t) {
+        std::string pts, values;
+        for (int k = 0; k < 2; ++k)
+            for (int j = 0; j < 2; ++j)
+                for (int i = 0; i < 3; ++i) {
+                    const glm::dvec3 p(i + 0.3 * j, j + 0.2 * k, k + 0.1 * i);
+                    pts += std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + " ";
+                    values += std::to_string(linear(p.x, p.y, p.z) + t) + " ";
+                }
+        writeFile(dir / ("sheared_" + std::to_string(t) + ".vts"),
+                  "<?xml version=\"1.0\"?>\n<VTKFile type=\"StructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">"
+                  "<StructuredGrid WholeExtent=\"0 2 0 1 0 1\"><Piece Extent=\"0 2 0 1 0 1\"><PointData>"
+                  "<DataArray type=\"Float64\" Name=\"f\" format=\"ascii\">" + values + "</DataArray></PointData>"
+                  "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">" + pts +
+                  "</DataArray></Points></Piece></StructuredGrid></VTKFile>\n");
+    }
+    const fs::path series = writeFile(dir / "sheared.vts.series", R"({"file-series-version":"1.0","files":[{"name":"sheared_0.vts","time":10},)"
+                                                                  R"({"name":"sheared_1.vts","time":20}]})");
+    const UnstructuredMesh mesh = readUnstructuredMesh(series);
+    EXPECT_EQ(mesh.times, (std::vector<double>{10.0, 20.0}));
+    EXPECT_EQ(mesh.cellCount(), 2u);
+    const UnstructuredField* f = mesh.field("f");
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(f->steps.size(), 2u);
+    ASSERT_EQ(f->steps[0].size(), f->steps[1].size());
+    for (std::size_t p = 0; p < f->steps[0].size(); ++p) EXPECT_NEAR(f->steps[1][p] - f->steps[0][p], 1.0f, 1e-5f);
+}
+
 TEST(MeshSeries, hostileIndexesEndInCleanErrors) {
     TempDir dir;
     writeFile(dir / "a.vtk", hexFile(0.0, 0.0));
