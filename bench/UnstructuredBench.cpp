@@ -8,10 +8,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <stdlib.h>
 
 #include "bauvox/importers/UnstructuredFile.hpp"
 #include "bauvox/importers/UnstructuredResampler.hpp"
@@ -65,8 +68,23 @@ int main(int argc, char** argv) {
     const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 7;
     std::printf("%u hardware threads, %d runs, medians\n\n", std::thread::hardware_concurrency(), runs);
     std::printf("| file | cells | VTK read (s) | resample (s) | samples | samples/s |\n|---|---|---|---|---|---|\n");
-    for (const char* name : {"cfd/openfoam_hotroom", "cfd/openfoam_hotroom/VTK/hotroom_1000.vtk", "cfd/kitchen.vtk", "cfd/office.binary.vtk"}) {
-        const fs::path file = data / name;
+    // The hotRoom's three foamToVTK files as a .vtk.series (links in a temporary folder: the shared
+    // data's own series names its files wrongly, docs/formats.md).
+    std::string folder = (fs::temp_directory_path() / "bauvox-series-bench-XXXXXX").string();
+    if (!::mkdtemp(folder.data())) {
+        std::perror("mkdtemp");
+        return 1;
+    }
+    const fs::path seriesDir(folder);
+    for (const char* t : {"0", "500", "1000"}) {
+        const std::string name = std::string("hotroom_") + t + ".vtk";
+        fs::create_symlink(fs::absolute(data / "cfd/openfoam_hotroom/VTK" / name), seriesDir / name);
+    }
+    std::ofstream(seriesDir / "hotroom.vtk.series") << R"({"file-series-version":"1.0","files":[{"name":"hotroom_0.vtk","time":0},)"
+                                                    << R"({"name":"hotroom_500.vtk","time":500},{"name":"hotroom_1000.vtk","time":1000}]})";
+    for (const std::string name : {"cfd/openfoam_hotroom", "cfd/openfoam_hotroom/VTK/hotroom_1000.vtk", "hotroom.vtk.series (3 times)", "cfd/kitchen.vtk",
+                                   "cfd/office.binary.vtk"}) {
+        const fs::path file = name.starts_with("hotroom.vtk.series") ? seriesDir / "hotroom.vtk.series" : data / name;
         std::vector<double> reads, resamples;
         UnstructuredMesh mesh;
         UnstructuredResampleResult result;
@@ -75,7 +93,7 @@ int main(int argc, char** argv) {
             resamples.push_back(seconds([&] { result = resampleUnstructured(mesh, {}); }));
         }
         const double samples = static_cast<double>(result.volume->voxelCount() * result.volume->timeStepCount());
-        std::printf("| %s | %zu | %.3f | %.3f | %.0f (%llu x %llu x %llu x %zu) | %.3g |\n", name, mesh.cellCount(), median(reads), median(resamples),
+        std::printf("| %s | %zu | %.3f | %.3f | %.0f (%llu x %llu x %llu x %zu) | %.3g |\n", name.c_str(), mesh.cellCount(), median(reads), median(resamples),
                     samples, static_cast<unsigned long long>(result.volume->dims()[0]), static_cast<unsigned long long>(result.volume->dims()[1]),
                     static_cast<unsigned long long>(result.volume->dims()[2]), result.volume->timeStepCount(), samples / median(resamples));
     }
@@ -94,5 +112,6 @@ int main(int argc, char** argv) {
                         static_cast<double>(result.volume->voxelCount()) / median(times));
         }
     }
+    fs::remove_all(seriesDir);
     return 0;
 }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -100,6 +101,25 @@ TEST(MeshSeries, hotRoomExportAsSeriesAndCollectionEqualsEachFileReadAlone) {
     ASSERT_TRUE(contents.mesh);
     EXPECT_EQ(contents.mesh->cells, 4000u);
     EXPECT_EQ(contents.mesh->times, (std::vector<double>{0.0, 500.0, 1000.0}));
+}
+
+TEST(MeshSeries, progressRunsForwardAndCancellingStopsTheRead) {
+    TempDir dir;
+    linkHotRoomExport(dir);
+    const fs::path series = writeFile(dir / "h.vtk.series", R"({"file-series-version":"1.0","files":[{"name":"hotroom_0.vtk","time":0},)"
+                                                            R"({"name":"hotroom_500.vtk","time":500},{"name":"hotroom_1000.vtk","time":1000}]})");
+    std::vector<double> fractions;
+    (void)readUnstructuredMesh(series, {.timeStep = std::nullopt, .progress = [&](double f, std::string_view) {
+                                            fractions.push_back(f);
+                                            return true;
+                                        }});
+    ASSERT_GE(fractions.size(), 3u);
+    EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+    EXPECT_LT(fractions.back(), 1.0);
+    EXPECT_GE(fractions.back(), 2.0 / 3.0);  // the last entry reached
+    int calls = 0;
+    EXPECT_THROW((void)readUnstructuredMesh(series, {.timeStep = std::nullopt, .progress = [&](double, std::string_view) { return ++calls < 2; }}), Cancelled);
+    EXPECT_EQ(calls, 2);
 }
 
 /// f = 2x + 3y - z + 1 (+ 10 per step): reproduced exactly by point interpolation in hexahedra.

@@ -298,8 +298,14 @@ UnstructuredMesh readMeshSeries(const fs::path& file, MeshSeriesFormat format, c
         const std::string where = "time " + timeText(step.time);
         UnstructuredMesh joined;
         for (std::size_t p = 0; p < step.parts.size(); ++p) {
-            reportProgress(options.progress, (static_cast<double>(i) + static_cast<double>(p) / static_cast<double>(step.parts.size())) /
-                                                 static_cast<double>(chosen.size()), "reading");
+            // This entry's share of the whole, so that a long entry reports (and can be cancelled).
+            const double from = (static_cast<double>(i) + static_cast<double>(p) / static_cast<double>(step.parts.size())) / static_cast<double>(chosen.size());
+            const double to = from + 1.0 / (static_cast<double>(step.parts.size()) * static_cast<double>(chosen.size()));
+            reportProgress(options.progress, from, "reading");
+            ProgressCallback entryProgress;
+            if (options.progress) {
+                entryProgress = [&options, from, to](double f, std::string_view stage) { return options.progress(from + (to - from) * f, stage); };
+            }
             const fs::path& part = step.parts[p];
             std::error_code ec;
             if (!fs::is_regular_file(part, ec)) {
@@ -310,7 +316,7 @@ UnstructuredMesh readMeshSeries(const fs::path& file, MeshSeriesFormat format, c
             }
             UnstructuredMesh mesh = [&] {
                 try {
-                    return readUnstructuredMesh(part, {.timeStep = std::nullopt, .progress = {}});
+                    return readUnstructuredMesh(part, {.timeStep = std::nullopt, .progress = entryProgress});
                 } catch (const FileError& e) {
                     // The entry's own error (it names the entry's file) under the series' name.
                     throw FileError(file, where + ": " + e.what());
