@@ -50,7 +50,7 @@ struct ResampleOptions {
     /// The box the grid covers, in the cloud's coordinates (a room of the building model, when
     /// the scan is in building coordinates); nullopt: the cloud's bounds. Points outside it
     /// still count for the voxels within the radius of them.
-    std::optional<Box3> box;
+    std::optional<Box3> box{};
     /// Worker threads; 0: all hardware threads.
     unsigned threads = 0;
     /// Called from the calling thread, about every 0.1 s; returning false cancels.

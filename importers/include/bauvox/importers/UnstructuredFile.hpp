@@ -42,7 +42,7 @@ struct UnstructuredVolumeOptions {
     double spacing = 0.0;
     std::uint64_t samplesAlongLongestAxis = 0;
     /// The box sampled, in the file's coordinates; nullopt: the mesh's bounds.
-    std::optional<Box3> box;
+    std::optional<Box3> box{};
     ProgressCallback progress;
 };
 
