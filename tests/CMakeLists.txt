@@ -31,6 +31,7 @@ bauvox_add_test(NAME core_tests LABELS core
         core/AnimationTest.cpp
         core/ColourTableTest.cpp
         core/DelimitedTextTest.cpp
+        core/DerivativesTest.cpp
         core/ExpressionTest.cpp
         core/HistogramTest.cpp
         core/ImageTest.cpp

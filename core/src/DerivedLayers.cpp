@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "bauvox/core/Derivatives.hpp"
 #include "bauvox/core/LayerResolution.hpp"
 
 namespace bauvox {
@@ -72,25 +73,51 @@ DerivedLayerEvaluator::DerivedLayerEvaluator(const SceneData& data) {
         if (l.derived) {
             l.expression = layerExpression(scene.volumes[i]);
             for (const std::string& name : l.expression.layers) l.operands.push_back(layerIndex(scene, name));
+            for (const ExpressionNode& n : l.expression.nodes) {
+                if (n.op != ExpressionOp::Layer && readsLayer(n.op) && scene.volumes[l.operands[n.layer]].derived()) {
+                    throw Error("derived layer \"" + scene.volumes[i].name + "\": " + std::string(functionName(n.op)) + " takes a layer read from a file, not derived layer \"" +
+                                l.expression.layers[n.layer] + "\"");
+                }
+            }
         }
     }
 }
 
-double DerivedLayerEvaluator::operandAt(std::size_t index, const glm::dvec3& p) const {
+double DerivedLayerEvaluator::operandAt(std::size_t index, ExpressionOp op, const glm::dvec3& p) const {
     const Layer& l = layers_[index];
     const glm::dvec3 q = glm::dvec3(l.buildingToIndex * glm::dvec4(p, 1.0));
     const double slack = kOperandBoxSlack;
     for (int a = 0; a < 3; ++a) {
         if (!(q[a] >= -slack && q[a] <= l.dims[a] - 1.0 + slack)) return std::numeric_limits<double>::quiet_NaN();
     }
-    if (l.derived) return valueAt(index, p);
-    const double first = sampleTrilinear(*l.volume, l.step, q);
-    return l.blend > 0.0 && l.blendStep != l.step ? first * (1.0 - l.blend) + sampleTrilinear(*l.volume, l.blendStep, q) * l.blend : first;
+    if (l.derived) return valueAt(index, p);  // only as a value: the constructor refused derivatives of derived layers
+    const auto stored = [&](const glm::dvec3& at) {
+        const double first = sampleTrilinear(*l.volume, l.step, at);
+        return l.blend > 0.0 && l.blendStep != l.step ? first * (1.0 - l.blend) + sampleTrilinear(*l.volume, l.blendStep, at) * l.blend : first;
+    };
+    const glm::dmat3 toBuilding = glm::transpose(glm::dmat3(l.buildingToIndex));
+    switch (op) {
+        case ExpressionOp::Gradient: return gradientMagnitudeAt<double>(stored, q, l.dims, toBuilding);
+        case ExpressionOp::Laplacian: return laplacianAt<double>(stored, q, l.dims, toBuilding);
+        case ExpressionOp::Layer:
+        case ExpressionOp::Number:
+        case ExpressionOp::Negate:
+        case ExpressionOp::Add:
+        case ExpressionOp::Subtract:
+        case ExpressionOp::Multiply:
+        case ExpressionOp::Divide:
+        case ExpressionOp::Abs:
+        case ExpressionOp::Min:
+        case ExpressionOp::Max:
+        case ExpressionOp::Mask: break;
+    }
+    return stored(q);
 }
 
 double DerivedLayerEvaluator::valueAt(std::size_t index, const glm::dvec3& p) const {
     const Layer& l = layers_[index];
-    return evaluateExpression<double>(l.expression, [&](std::size_t k) { return operandAt(l.operands[k], p); }, l.scratch);
+    return evaluateExpression<double>(
+        l.expression, [&](ExpressionOp op, std::size_t k) { return operandAt(l.operands[k], op, p); }, l.scratch);
 }
 
 void evaluateDerivedLayers(SceneData& data) {

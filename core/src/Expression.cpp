@@ -17,7 +17,9 @@ ExpressionError::ExpressionError(std::size_t position, const std::string& reason
 std::size_t operandCount(ExpressionOp op) noexcept {
     switch (op) {
         case ExpressionOp::Number:
-        case ExpressionOp::Layer: return 0;
+        case ExpressionOp::Layer:
+        case ExpressionOp::Gradient:
+        case ExpressionOp::Laplacian: return 0;
         case ExpressionOp::Negate:
         case ExpressionOp::Abs: return 1;
         case ExpressionOp::Add:
@@ -48,11 +50,13 @@ struct Function {
     std::string_view name;
     ExpressionOp op;
 };
-constexpr std::array<Function, 4> kFunctions{{
+constexpr std::array<Function, 6> kFunctions{{
     {"abs", ExpressionOp::Abs},
     {"min", ExpressionOp::Min},
     {"max", ExpressionOp::Max},
     {"mask", ExpressionOp::Mask},
+    {"grad", ExpressionOp::Gradient},
+    {"laplacian", ExpressionOp::Laplacian},
 }};
 
 /// Recursive descent: sum := product (('+' | '-') product)*, product := unary (('*' | '/') unary)*,
@@ -160,10 +164,11 @@ private:
         return primary(depth + 1);
     }
 
-    std::size_t layer(std::string name, std::size_t at) {
+    /// A node of @p op (Layer, Gradient, Laplacian) reading layer @p name, written at @p at.
+    std::size_t layer(std::string name, std::size_t at, ExpressionOp op = ExpressionOp::Layer) {
         if (name.empty()) throw ExpressionError(at, "a quoted layer name is empty");
         ExpressionNode n;
-        n.op = ExpressionOp::Layer;
+        n.op = op;
         n.position = at;
         const auto it = std::find(e_.layers.begin(), e_.layers.end(), name);
         n.layer = static_cast<std::size_t>(it - e_.layers.begin());
@@ -202,8 +207,11 @@ private:
             if (pos_ < text_.size() && text_[pos_] == '(') {
                 const auto f = std::find_if(kFunctions.begin(), kFunctions.end(), [&](const Function& fn) { return fn.name == name; });
                 if (f == kFunctions.end()) {
-                    throw ExpressionError(at, "unknown function " + quoteForMessage(name) + " (known: abs, min, max, mask)");
+                    std::string known;
+                    for (const Function& fn : kFunctions) known += (known.empty() ? "" : ", ") + std::string(fn.name);
+                    throw ExpressionError(at, "unknown function " + quoteForMessage(name) + " (known: " + known + ")");
                 }
+                if (readsLayer(f->op)) return derivative(f->name, f->op);
                 return call(f->name, f->op, at, depth);
             }
             return layer(std::move(name), at);
@@ -232,6 +240,33 @@ private:
                                           (wanted == 1 ? "" : "s") + ", got " + std::to_string(count));
         }
         return add(n);
+    }
+
+    /// grad(name) or laplacian(name): the argument is a layer name (plain or quoted), since the
+    /// derivative is taken on that layer's own grid; the node sits where the name does.
+    std::size_t derivative(std::string_view function, ExpressionOp op) {
+        expect('(', "'('");
+        skipSpace();
+        const std::size_t at = pos_;
+        std::string name;
+        if (pos_ < text_.size() && text_[pos_] == '"') {
+            const std::size_t close = text_.find('"', pos_ + 1);
+            if (close == std::string_view::npos) fail("a quoted layer name has no closing '\"'");
+            name = std::string(text_.substr(pos_ + 1, close - pos_ - 1));
+            pos_ = close + 1;
+        } else if (pos_ < text_.size() && isNameStart(text_[pos_])) {
+            std::size_t end = pos_;
+            while (end < text_.size() && isNameChar(text_[end])) ++end;
+            name = std::string(text_.substr(pos_, end - pos_));
+            pos_ = end;
+        } else {
+            fail(std::string(function) + " takes the name of a layer read from a file, found " + describeHere());
+        }
+        if (!accept(')')) {
+            skipSpace();
+            fail(std::string(function) + " takes the name of a layer read from a file, not an expression: expected ')', found " + describeHere());
+        }
+        return layer(std::move(name), at, op);
     }
 
     std::size_t number() {
@@ -268,6 +303,13 @@ private:
 };
 
 }  // namespace
+
+std::string_view functionName(ExpressionOp op) noexcept {
+    for (const Function& f : kFunctions) {
+        if (f.op == op) return f.name;
+    }
+    return {};
+}
 
 Expression parseExpression(std::string_view text) {
     if (text.size() > kMaxExpressionLength) {

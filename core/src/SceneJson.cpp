@@ -596,6 +596,15 @@ void checkDerivedLayers(const Node& root, const Scene& scene) {
             if (name == layer.name) fail(i, at + "a derived layer cannot read itself");
             if (!indexOf(name)) fail(i, at + "unknown layer " + quoteForMessage(name));
         }
+        // A derivative is taken on the operand's own grid, which a derived layer does not have.
+        for (const ExpressionNode& n : parsed[i]->nodes) {
+            if (n.op == ExpressionOp::Layer || !readsLayer(n.op)) continue;
+            const std::string& name = parsed[i]->layers[n.layer];
+            if (scene.volumes[*indexOf(name)].derived()) {
+                fail(i, "at character " + std::to_string(n.position + 1) + ": " + std::string(functionName(n.op)) +
+                            " takes a layer read from a file, not derived layer " + quoteForMessage(name));
+            }
+        }
         if (!layer.gridLayer.empty()) {
             const auto grid = indexOf(layer.gridLayer);
             if (!grid) layerNodes[i].at("grid_layer").fail("unknown layer " + quoteForMessage(layer.gridLayer));

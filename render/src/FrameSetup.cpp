@@ -208,6 +208,14 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
                 const std::size_t source = sceneIndexOf(name);
                 setup.operands.push_back(static_cast<int>(std::find(order.begin(), order.end(), source) - order.begin()));
             }
+            // Derivatives sample an operand's own grid (raycast/layers.glsl, operandGradient), which a
+            // derived layer has not; parseScene refuses this, a scene built in code gets it here.
+            for (const ExpressionNode& n : setup.expression->nodes) {
+                if (n.op != ExpressionOp::Layer && readsLayer(n.op) && scene.volumes[sceneIndexOf(setup.expression->layers[n.layer])].derived()) {
+                    throw Error("derived layer \"" + layer.name + "\": " + std::string(functionName(n.op)) +
+                                " takes a layer read from a file, not derived layer \"" + setup.expression->layers[n.layer] + "\"");
+                }
+            }
         }
         if (setup.drawn) {
             for (const LayerCondition& c : layer.conditions) {

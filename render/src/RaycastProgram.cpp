@@ -72,7 +72,26 @@ std::string derivedLayers(const FrameSetup& frame) {
             const bool nested = frame.layers[static_cast<std::size_t>(j)].derived();
             body += "    float o" + std::to_string(o) + " = " + (nested ? "derivedOperand" + source + "(p)" : "operandValue(" + source + ", p)") + ";\n";
         }
-        body += "    return " + expressionToGlsl(*l.expression, [](std::size_t o) { return std::string("o").append(std::to_string(o)); }) + ";\n}\n";
+        const auto leaf = [&](ExpressionOp op, std::size_t o) {
+            const std::string source = std::to_string(l.operands[o]);
+            switch (op) {
+                case ExpressionOp::Gradient: return "operandGradient(" + source + ", p)";
+                case ExpressionOp::Laplacian: return "operandLaplacian(" + source + ", p)";
+                case ExpressionOp::Layer:
+                case ExpressionOp::Number:
+                case ExpressionOp::Negate:
+                case ExpressionOp::Add:
+                case ExpressionOp::Subtract:
+                case ExpressionOp::Multiply:
+                case ExpressionOp::Divide:
+                case ExpressionOp::Abs:
+                case ExpressionOp::Min:
+                case ExpressionOp::Max:
+                case ExpressionOp::Mask: break;
+            }
+            return std::string("o").append(std::to_string(o));
+        };
+        body += "    return " + expressionToGlsl(*l.expression, leaf) + ";\n}\n";
         body += "float derivedOperand" + i + "(vec3 p) {\n    vec3 q;\n    return inOperandBox(" + i + ", p, q) ? derivedAt" + i + "(p) : nanValue();\n}\n";
         definitions += body;
         isDerived += " || i == " + i;

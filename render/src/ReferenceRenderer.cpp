@@ -11,6 +11,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vector_relational.hpp>
 
+#include "bauvox/core/Derivatives.hpp"
 #include "bauvox/core/DerivedLayers.hpp"
 #include "bauvox/render/Gradient.hpp"
 #include "bauvox/render/RayMath.hpp"
@@ -275,7 +276,24 @@ struct RayContext {
         const LayerSetup& l = layer(i);
         std::vector<float> scratch;
         return evaluateExpression<float>(
-            *l.expression, [&](std::size_t k) { return operandValue(static_cast<std::size_t>(l.operands[k]), pos); }, scratch);
+            *l.expression,
+            [&](ExpressionOp op, std::size_t k) {
+                const auto j = static_cast<std::size_t>(l.operands[k]);
+                return op == ExpressionOp::Layer ? operandValue(j, pos) : operandDerivative(j, op, pos);
+            },
+            scratch);
+    }
+
+    /// Mirrors operandGradient and operandLaplacian in raycast/layers.glsl: grad or laplacian (@p op)
+    /// of file layer j at building point pos (Derivatives.hpp), NaN outside its box.
+    float operandDerivative(std::size_t j, ExpressionOp op, const glm::vec3& pos) const {
+        const glm::vec3 q = glm::vec3(layer(j).buildingToIndex * glm::vec4(pos, 1.0f));
+        const bool outside = glm::any(glm::lessThan(q, glm::vec3(-kOperandBoxSlack))) ||
+                             glm::any(glm::greaterThan(q, layer(j).dims - 1.0f + kOperandBoxSlack));
+        if (outside) return std::numeric_limits<float>::quiet_NaN();
+        const auto stored = [&](const glm::vec3& at) { return sampleStored(j, at); };
+        return op == ExpressionOp::Gradient ? gradientMagnitudeAt<float>(stored, q, layer(j).dims, layer(j).normalMatrix)
+                                            : laplacianAt<float>(stored, q, layer(j).dims, layer(j).normalMatrix);
     }
 
     /// Mirrors operandValue in raycast/layers.glsl: layer j at building point pos, NaN outside its box.

@@ -131,6 +131,61 @@ float operandValue(int j, vec3 p) {
     return inOperandBox(j, p, q) ? sampleStored(j, q) : nanValue();
 }
 
+// grad(a) and laplacian(a) of file layer j at building point p, NaN outside its box: finite
+// differences one voxel wide along j's grid axes, turned into building space by its normal matrix.
+// GLSL mirror of gradientMagnitudeAt and laplacianAt in core/include/bauvox/core/Derivatives.hpp
+// (read the reasons there); NaN is tested explicitly, as for the expr* helpers.
+
+float operandGradient(int j, vec3 p) {
+    vec3 q;
+    if (!inOperandBox(j, p, q)) return nanValue();
+    vec3 dims = u_layers[j].dims.xyz;
+    q = clamp(q, vec3(0.0), dims - 1.0);
+    vec3 g = vec3(0.0);
+    for (int a = 0; a < 3; ++a) {
+        if (dims[a] < 2.0) continue;
+        vec3 lo = q, hi = q;
+        lo[a] = max(q[a] - 1.0, 0.0);
+        hi[a] = min(q[a] + 1.0, dims[a] - 1.0);
+        float upper = sampleStored(j, hi), lower = sampleStored(j, lo);
+        if (isnan(upper) || isnan(lower)) return nanValue();
+        g[a] = (upper - lower) / (hi[a] - lo[a]);
+    }
+    return length(mat3(u_layers[j].normalMatrix) * g);
+}
+
+float operandLaplacian(int j, vec3 p) {
+    vec3 q;
+    if (!inOperandBox(j, p, q)) return nanValue();
+    vec3 dims = u_layers[j].dims.xyz;
+    mat3 toBuilding = mat3(u_layers[j].normalMatrix);
+    bvec3 wide = greaterThanEqual(dims, vec3(3.0));
+    for (int a = 0; a < 3; ++a) q[a] = wide[a] ? clamp(q[a], 1.0, dims[a] - 2.0) : clamp(q[a], 0.0, max(dims[a] - 1.0, 0.0));
+    float centre = sampleStored(j, q);
+    if (isnan(centre)) return nanValue();
+    float sum = 0.0;
+    bool noData = false;
+    for (int a = 0; a < 3; ++a) {
+        if (!wide[a]) continue;
+        vec3 e = vec3(0.0);
+        e[a] = 1.0;
+        float up = sampleStored(j, q + e), down = sampleStored(j, q - e);
+        noData = noData || isnan(up) || isnan(down);
+        sum += dot(toBuilding[a], toBuilding[a]) * (up - 2.0 * centre + down);
+        for (int b = a + 1; b < 3; ++b) {
+            float metric = dot(toBuilding[a], toBuilding[b]);
+            if (!wide[b] || metric == 0.0) continue;
+            vec3 f = vec3(0.0);
+            f[b] = 1.0;
+            float pp = sampleStored(j, q + e + f), pm = sampleStored(j, q + e - f);
+            float mp = sampleStored(j, q - e + f), mm = sampleStored(j, q - e - f);
+            noData = noData || isnan(pp) || isnan(pm) || isnan(mp) || isnan(mm);
+            sum += 2.0 * metric * ((pp - pm - mp + mm) * 0.25);
+        }
+    }
+    return noData ? nanValue() : sum;
+}
+
 /// The data value of layer i at distance t along the segment's ray (trilinear).
 float sampleAt(int i, Segment s, float t) {
     if (layerIsDerived(i)) return derivedValue(i, s.origin + t * s.direction);

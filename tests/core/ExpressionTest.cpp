@@ -21,7 +21,7 @@ namespace {
 double eval(const std::string& text, const std::map<std::string, double>& values) {
     const Expression e = parseExpression(text);
     std::vector<double> scratch;
-    return evaluateExpression<double>(e, [&](std::size_t k) { return values.at(e.layers[k]); }, scratch);
+    return evaluateExpression<double>(e, [&](ExpressionOp, std::size_t k) { return values.at(e.layers[k]); }, scratch);
 }
 
 /// The error position (0-based) and reason of an expression that must not parse.
@@ -126,7 +126,7 @@ TEST(Expression, ErrorsSayWhereAndWhat) {
 
 TEST(Expression, GlslKeepsTheTreeAndTheNumbers) {
     const Expression e = parseExpression("abs(a - b) * 0.1 + mask(a, -1, 2) / max(b, 3)");
-    const std::string glsl = expressionToGlsl(e, [](std::size_t k) { return std::string("o").append(std::to_string(k)); });
+    const std::string glsl = expressionToGlsl(e, [](ExpressionOp, std::size_t k) { return std::string("o").append(std::to_string(k)); });
     EXPECT_EQ(glsl, "exprAdd(exprMul(abs(exprSub(o0, o1)), 0.1), exprDiv(exprMask(o0, (-1.0), 2.0), exprMax(o1, 3.0)))");
 }
 
@@ -178,4 +178,60 @@ TEST(DerivedLayerScene, CyclesAreRefusedWithTheChain) {
     EXPECT_EQ(derivedGridSource(s, 2), 1u) << "a's first operand b takes t_ref's grid";
     EXPECT_EQ(derivedGridSource(s, 3), 1u);
     EXPECT_EQ(derivedGridSource(s, 0), 0u);
+}
+
+TEST(Expression, GradAndLaplacianTakeALayerName) {
+    const Expression e = parseExpression("grad(t) * 2 + laplacian(\"air temperature\") - t");
+    ASSERT_EQ(e.layers.size(), 2u);
+    EXPECT_EQ(e.layers[0], "t");
+    EXPECT_EQ(e.layers[1], "air temperature");
+    EXPECT_EQ(e.layerPositions[0], 5u) << "the node sits where its layer's name does";
+    EXPECT_EQ(e.nodes[0].op, ExpressionOp::Gradient);
+    EXPECT_EQ(e.nodes[3].op, ExpressionOp::Laplacian);
+    EXPECT_EQ(e.nodes[3].layer, 1u);
+    // The leaf callback says which of a layer's quantities a node reads.
+    std::vector<double> scratch;
+    const double v = evaluateExpression<double>(
+        e,
+        [](ExpressionOp op, std::size_t k) {
+            if (op == ExpressionOp::Gradient) return 10.0 + static_cast<double>(k);
+            if (op == ExpressionOp::Laplacian) return 100.0 + static_cast<double>(k);
+            return 1000.0 + static_cast<double>(k);
+        },
+        scratch);
+    EXPECT_DOUBLE_EQ(v, 10.0 * 2 + 101.0 - 1000.0);
+    const std::string glsl = expressionToGlsl(e, [](ExpressionOp op, std::size_t k) {
+        return std::string(functionName(op).empty() ? "v" : functionName(op)).append(std::to_string(k));
+    });
+    EXPECT_EQ(glsl, "exprSub(exprAdd(exprMul(grad0, 2.0), laplacian1), v0)");
+}
+
+TEST(Expression, GradOfAnythingButANameIsAnErrorAtItsArgument) {
+    auto [at, why] = parseError("grad(t - 1)");
+    EXPECT_EQ(at, 7u);
+    EXPECT_EQ(why, "grad takes the name of a layer read from a file, not an expression: expected ')', found \"-\"");
+    std::tie(at, why) = parseError("2 * laplacian( 3)");
+    EXPECT_EQ(at, 15u);
+    EXPECT_EQ(why, "laplacian takes the name of a layer read from a file, found \"3\"");
+    std::tie(at, why) = parseError("grad(abs(t))");
+    EXPECT_EQ(at, 8u) << why;
+    std::tie(at, why) = parseError("grad()");
+    EXPECT_EQ(at, 5u);
+    EXPECT_EQ(why, "grad takes the name of a layer read from a file, found \")\"");
+    EXPECT_EQ(parseError("grad(t, u)").first, 6u);
+    EXPECT_EQ(parseExpression("grad + 1").layers[0], "grad") << "grad names a function only when called";
+    EXPECT_NE(parseError("sqrt(t)").second.find("known: abs, min, max, mask, grad, laplacian"), std::string::npos);
+}
+
+TEST(DerivedLayerScene, DerivativesOfDerivedLayersAreRefusedWithThePosition) {
+    EXPECT_EQ(sceneError(kFileLayers + R"J(, {"name": "d", "expression": "t - t_ref"}, {"name": "g", "expression": "t + grad(d)"})J"),
+              "volumes[3].expression: at character 10: grad takes a layer read from a file, not derived layer \"d\" (in \"t + grad(d)\")");
+    EXPECT_EQ(sceneError(kFileLayers + R"J(, {"name": "d", "expression": "laplacian(dx)"})J"),
+              "volumes[2].expression: at character 11: unknown layer \"dx\" (in \"laplacian(dx)\")");
+    EXPECT_EQ(sceneError(kFileLayers + R"J(, {"name": "d", "expression": "grad(d)"})J"),
+              "volumes[2].expression: at character 6: a derived layer cannot read itself (in \"grad(d)\")");
+    const Scene s = parseScene(R"({"bauvox_scene": 1, "volumes": [)" + kFileLayers +
+                                   R"J(, {"name": "g", "expression": "grad(t_ref) + laplacian(t)"}]})J",
+                               "/base");
+    EXPECT_EQ(derivedGridSource(s, 2), 1u) << "the grid of the first layer read, under grad too";
 }

@@ -28,10 +28,12 @@ Expression layerExpression(const VolumeLayer& layer);
 
 /// Evaluates a scene's derived layers at building points on the CPU, in double precision: each
 /// operand sampled trilinearly at its resolved time step(s) (the same as the renderers), NaN
-/// outside its box; a derived operand is evaluated at the point in turn (NaN outside its grid's box).
+/// outside its box; a derived operand is evaluated at the point in turn (NaN outside its grid's box);
+/// grad and laplacian of a file layer as in Derivatives.hpp.
 class DerivedLayerEvaluator {
 public:
     /// @p data's file layers must be loaded (data.volumes[i]); derived entries may be null.
+    /// @throws Error if grad or laplacian reads a derived layer (parseScene refuses such scenes).
     explicit DerivedLayerEvaluator(const SceneData& data);
 
     /// The value of derived layer @p index at building point @p p (no box test for the layer itself).
@@ -51,7 +53,8 @@ private:
         // Reused by valueAt; one per layer, since a layer is evaluated at most once on the stack (no cycles).
         mutable std::vector<double> scratch;
     };
-    double operandAt(std::size_t index, const glm::dvec3& p) const;
+    /// What a node of @p op (Layer, Gradient, Laplacian) reading layer @p index gives at @p p.
+    double operandAt(std::size_t index, ExpressionOp op, const glm::dvec3& p) const;
     std::vector<Layer> layers_;
 };
 

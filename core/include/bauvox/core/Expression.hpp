@@ -25,13 +25,20 @@ enum class ExpressionOp : std::uint8_t {
     Min,       ///< min(a, b); NaN if either is NaN
     Max,       ///< max(a, b); NaN if either is NaN
     Mask,      ///< mask(a, lo, hi): a where lo <= a <= hi, else NaN (transparent)
+    Gradient,  ///< grad(a): |gradient| of file layer a in building space, a's units per metre (Derivatives.hpp)
+    Laplacian, ///< laplacian(a): the Laplacian of file layer a in building space, a's units per m^2
 };
+
+/// True for the nodes that read a layer: its value (Layer) or a derivative of it (Gradient, Laplacian).
+constexpr bool readsLayer(ExpressionOp op) noexcept {
+    return op == ExpressionOp::Layer || op == ExpressionOp::Gradient || op == ExpressionOp::Laplacian;
+}
 
 /// One node of an Expression. Operands index Expression::nodes (always earlier nodes).
 struct ExpressionNode {
     ExpressionOp op = ExpressionOp::Number;
     double number = 0.0;
-    /// Layer nodes: index into Expression::layers.
+    /// Layer, Gradient and Laplacian nodes: index into Expression::layers.
     std::size_t layer = 0;
     std::size_t operands[3] = {0, 0, 0};
     /// Character offset of the node in the text (0-based), for messages.
@@ -73,9 +80,10 @@ inline constexpr std::size_t kMaxExpressionDepth = 64;
 
 /// Parses @p text: numbers, layer names (letters, digits, '_', '.', not starting with a digit; a
 /// name with other characters is written in double quotes), + - * / with the usual precedence,
-/// unary -, parentheses, abs(a), min(a, b), max(a, b), mask(a, lo, hi).
+/// unary -, parentheses, abs(a), min(a, b), max(a, b), mask(a, lo, hi), grad(name), laplacian(name).
 /// @throws ExpressionError for empty or garbled text, unknown functions, wrong argument counts,
-///         numbers beyond a double, an expression that reads no layer.
+///         grad or laplacian of anything but a layer name, numbers beyond a double, an expression
+///         that reads no layer. (Whether grad's layer is a file layer is the scene's check.)
 Expression parseExpression(std::string_view text);
 
 /// The GLSL/C++ semantics of one operation on already evaluated operands (NaN propagates; see
@@ -84,7 +92,9 @@ template <class T> T applyExpressionOp(ExpressionOp op, T a, T b, T c) noexcept 
     const T nan = std::numeric_limits<T>::quiet_NaN();
     switch (op) {
         case ExpressionOp::Number:
-        case ExpressionOp::Layer: return a;
+        case ExpressionOp::Layer:
+        case ExpressionOp::Gradient:
+        case ExpressionOp::Laplacian: return a;
         case ExpressionOp::Negate: return -a;
         case ExpressionOp::Add: return a + b;
         case ExpressionOp::Subtract: return a - b;
@@ -98,11 +108,16 @@ template <class T> T applyExpressionOp(ExpressionOp op, T a, T b, T c) noexcept 
     return nan;
 }
 
-/// How many operands @p op takes (0 for numbers and layers).
+/// The name @p op is written with in an expression ("abs", "grad", ...); empty for the operations
+/// written with symbols, numbers and layer names.
+std::string_view functionName(ExpressionOp op) noexcept;
+
+/// How many operands @p op takes (0 for numbers and the nodes that read a layer).
 std::size_t operandCount(ExpressionOp op) noexcept;
 
-/// Evaluates @p e with `layerValue(k)` the value of e.layers[k] at the sample (T: float in the
-/// reference renderer, double on the grid). @p scratch is reused between calls (nodes.size()).
+/// Evaluates @p e with `layerValue(op, k)` what a node reading e.layers[k] gives at the sample: its
+/// value (op Layer), its gradient magnitude (Gradient) or its Laplacian (Laplacian). T: float in the
+/// reference renderer, double on the grid. @p scratch is reused between calls (nodes.size()).
 template <class T, class LayerValue>
 T evaluateExpression(const Expression& e, LayerValue&& layerValue, std::vector<T>& scratch) {
     scratch.resize(e.nodes.size());
@@ -110,7 +125,9 @@ T evaluateExpression(const Expression& e, LayerValue&& layerValue, std::vector<T
         const ExpressionNode& n = e.nodes[i];
         switch (n.op) {
             case ExpressionOp::Number: scratch[i] = static_cast<T>(n.number); break;
-            case ExpressionOp::Layer: scratch[i] = layerValue(n.layer); break;
+            case ExpressionOp::Layer:
+            case ExpressionOp::Gradient:
+            case ExpressionOp::Laplacian: scratch[i] = layerValue(n.op, n.layer); break;
             case ExpressionOp::Negate:
             case ExpressionOp::Add:
             case ExpressionOp::Subtract:
@@ -131,7 +148,8 @@ T evaluateExpression(const Expression& e, LayerValue&& layerValue, std::vector<T
 /// or exponent).
 std::string glslFloatLiteral(double v);
 
-/// The expression as GLSL: `layerCode(k)` gives the GLSL expression of layer k's value (a float);
+/// The expression as GLSL: `layerCode(op, k)` gives the GLSL expression (a float) of what a node
+/// reading layer k gives (its value, gradient magnitude or Laplacian, as for evaluateExpression);
 /// the helpers (exprAdd, ..., exprMask) come from shaders/raycast/layers.glsl. The arithmetic goes
 /// through helpers that test for NaN because GLSL compilers fold 0 * x to 0 (Mesa does, `precise`
 /// or not), which would show what a NaN operand (outside its box, masked) must hide.
@@ -142,7 +160,9 @@ template <class LayerCode> std::string expressionToGlsl(const Expression& e, Lay
         const auto arg = [&](int k) -> const std::string& { return code[n.operands[k]]; };
         switch (n.op) {
             case ExpressionOp::Number: code[i] = glslFloatLiteral(n.number); break;
-            case ExpressionOp::Layer: code[i] = layerCode(n.layer); break;
+            case ExpressionOp::Layer:
+            case ExpressionOp::Gradient:
+            case ExpressionOp::Laplacian: code[i] = layerCode(n.op, n.layer); break;
             case ExpressionOp::Negate: code[i] = "(-" + arg(0) + ")"; break;
             case ExpressionOp::Add: code[i] = "exprAdd(" + arg(0) + ", " + arg(1) + ")"; break;
             case ExpressionOp::Subtract: code[i] = "exprSub(" + arg(0) + ", " + arg(1) + ")"; break;
