@@ -43,10 +43,10 @@ std::shared_ptr<Volume> placedField(const Field& f, const glm::dmat3& direction,
 SceneData sceneOf(std::shared_ptr<const Volume> volume, const std::string& expression) {
     SceneData data;
     VolumeLayer a;
-    a.name = "a";
+    a.name = std::string("a");  // (GCC 12 -Wrestrict false positive on a literal)
     a.file = "a.vdb";
     VolumeLayer d;
-    d.name = "d";
+    d.name = std::string("d");
     d.expression = expression;
     data.scene.volumes = {a, d};
     data.volumes = {std::move(volume), nullptr};
@@ -138,8 +138,8 @@ TEST(Derivatives, FlatAxesContributeNothingAndNanStaysNan) {
 TEST(Derivatives, ADerivativeOfADerivedLayerIsRefused) {
     SceneData data = sceneOf(placedField([](const glm::dvec3& p) { return p.x; }, glm::dmat3(1.0), glm::dmat4(1.0)), "a * 2");
     VolumeLayer g;
-    g.name = "g";
-    g.expression = "grad(d)";
+    g.name = std::string("g");
+    g.expression = std::string("grad(d)");
     data.scene.volumes.push_back(g);
     data.volumes.push_back(nullptr);
     EXPECT_THROW(DerivedLayerEvaluator{data}, Error);

@@ -1,6 +1,7 @@
 // Derived layers on the GPU: the expression compiled into the ray-casting program against the CPU
 // reference per pixel in every mode (the tolerances of GlModesTest.cpp), a nested derived layer with
-// a mask and a condition on a derived layer, and the closed form of a difference of two ramps.
+// a mask and a condition on a derived layer, grad and laplacian, and the closed forms of a
+// difference of two ramps, of a linear field's gradient and a quadratic field's Laplacian.
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,8 @@
 #include "GlTestFixture.hpp"
 #include "RenderTestScenes.hpp"
 #include "bauvox/core/Image.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
 
 using namespace bauvox;
 using namespace bauvox::render;
@@ -35,27 +38,95 @@ SceneData litScene(const VolumeLayer& derived) {
     return s;
 }
 
+/// A 21 x 17 x 25 grid, voxels 0.09 x 0.11 x 0.075 m, centred on the building origin, turned and
+/// scaled by 1.2 in the building; each sample holds @p f at its building position.
+template <class F> std::shared_ptr<Volume> turnedField(F&& f) {
+    auto v = test::constantVolume({21, 17, 25}, 0.0f);
+    v->setSpacing({0.09, 0.11, 0.075});
+    v->setOrigin({-0.9, -0.88, -0.9});
+    v->setLocalToBuilding(glm::scale(glm::rotate(glm::dmat4(1.0), 0.5, glm::normalize(glm::dvec3(1.0, -1.0, 2.0))), glm::dvec3(1.2)));
+    const glm::dmat4 toBuilding = v->indexToBuilding();
+    auto values = v->mutableValues<float>();
+    for (std::uint64_t z = 0; z < 25; ++z)
+        for (std::uint64_t y = 0; y < 17; ++y)
+            for (std::uint64_t x = 0; x < 21; ++x)
+                values[v->linearIndex(x, y, z)] = static_cast<float>(f(glm::dvec3(toBuilding * glm::dvec4(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z), 1.0))));
+    return v;
+}
+
+/// Checks the cross-section image of derived layer 0 (a probe layer over [lo, hi]) against @p expected,
+/// its value at every hit of the cut plane; returns how many pixels were checked.
+int expectCutShows(const Image& image, const FrameSetup& f, double lo, double hi, double expected, double tolerance) {
+    const ReferenceRenderer::Prepared prepared = ReferenceRenderer::prepare(f);
+    int checked = 0;
+    for (int y = 4; y < f.height; y += 6) {
+        for (int x = 4; x < f.width; x += 6) {
+            const glm::vec3 dir = f.rays.direction(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+            if (!ReferenceRenderer::boundedHit(prepared, 0, dir, kNoHit).hit) continue;
+            EXPECT_NEAR(test::greyAt(image, x, f.height - 1 - y) * (hi - lo) + lo, expected, tolerance) << x << ", " << y;
+            ++checked;
+        }
+    }
+    return checked;
+}
+
 }  // namespace
+
+TEST_F(GlRendererTest, DerivativesMatchTheReferenceInEveryMode) {
+    // 0.6 - |p| + 0.24 x: grad(a) = |p| for a = |p|^2 / 2, laplacian(b) = 1.2 x for b = 0.2 x^3, on
+    // two grids and placements (b's box is smaller and shifted: outside it nothing shows).
+    const auto a = test::fieldVolume([](const glm::dvec3& p) { return 0.5 * glm::dot(p, p); });
+    const auto b = test::shiftedFieldVolume([](const glm::dvec3& p) { return 0.2 * p.x * p.x * p.x; });
+    for (RenderMode mode : allRenderModes()) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        VolumeLayer layer = test::everyModeLayer("d", mode);
+        layer.expression = "0.6 - grad(a) + laplacian(b) * 0.2";
+        SceneData s = test::derivedScene(layer, a, b, {-4, -2.5, 1.5}, {0, 0, 0}, 96, test::wallAt(1.2f));
+        s.scene.light.direction = {-0.3, -0.6, 0.7};
+        const FrameSetup f = prepareFrame(s);
+        ASSERT_EQ(f.layers.size(), 3u);
+        const Image gl = renderGl(f);
+        test::expectModeMatchesReference(gl, f, mode, "0.6 - grad(a) + laplacian(b) * 0.2");
+        EXPECT_GT(test::distinctColours(gl), 20u);
+        keepImage(gl, "derived-derivatives-" + std::string(renderModeName(mode)));
+    }
+}
+
+TEST_F(GlRendererTest, GradientOfALinearFieldAndLaplacianOfAQuadraticShowTheirConstants) {
+    // On a turned, scaled grid with a different voxel size per axis: |grad| = |(1.5, -2, 0.75)| = 2.61,
+    // laplacian = 2 tr(A) = 7, everywhere in the box, faces included.
+    const glm::dvec3 c(1.5, -2.0, 0.75);
+    const glm::dmat3 quadratic(1.0, 0.4, -0.3, 0.4, 3.0, 0.8, -0.3, 0.8, -0.5);
+    const auto linear = turnedField([&](const glm::dvec3& p) { return glm::dot(c, p) + 4.0; });
+    const auto curved = turnedField([&](const glm::dvec3& p) { return glm::dot(p, quadratic * p) + p.y; });
+    struct Case {
+        const char* expression;
+        std::shared_ptr<Volume> volume;
+        double lo, hi, expected;
+    };
+    for (const Case& k : {Case{"grad(a)", linear, 2.0, 3.0, glm::length(c)}, Case{"laplacian(a)", curved, 6.0, 8.0, 7.0}}) {
+        SCOPED_TRACE(k.expression);
+        VolumeLayer layer = test::probeLayer("d", RenderMode::CrossSection, k.lo, k.hi);
+        layer.expression = k.expression;
+        layer.cuts = {CutPlane{true, 0.1}, CutPlane{true, 0.2}, CutPlane{true, -0.1}};  // the turned grid's planes, all three
+        const FrameSetup f = prepareFrame(test::derivedScene(layer, k.volume, test::sphereVolume(), {-4, -2.5, 1.5}, {0, 0, 0}, 96));
+        const Image image = renderGl(f);
+        test::expectMatchesReference(image, f, 0.5, 3);
+        keepImage(image, std::string("derived-closed-form-") + (k.expression[0] == 'g' ? "grad" : "laplacian"));
+        EXPECT_GT(expectCutShows(image, f, k.lo, k.hi, k.expected, 1.5 / 255.0 * (k.hi - k.lo)), 40) << "the cut covers part of the view";
+    }
+}
 
 TEST_F(GlRendererTest, DerivedLayerMatchesTheReferenceInEveryMode) {
     for (RenderMode mode : allRenderModes()) {
         SCOPED_TRACE(std::string(renderModeName(mode)));
-        VolumeLayer layer = test::surfaceLayer("d", mode, 0.0, 0.5);
+        VolumeLayer layer = test::everyModeLayer("d", mode);
         layer.expression = "a - b";
-        layer.valueRange = std::array<double, 2>{-0.8, 0.8};
-        layer.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.5, 0.05}, {1.0, 0.6}});
-        layer.cuts[1] = CutPlane{true, 0.1};
-        layer.opaqueSurface.threshold = 0.2;
-        layer.cloud = CloudSettings{true, 0.05};
-        const bool alongRay = traits(mode).unbounded == UnboundedKernel::AlongRay || mode == RenderMode::CrossSection;
-        if (alongRay) layer.transferFunction.setOpacityKnots({{0.0, 1.0}, {1.0, 1.0}});
         const FrameSetup f = prepareFrame(litScene(layer));
         ASSERT_EQ(f.layers.size(), 3u);
         ASSERT_TRUE(f.layers[0].derived());
         const Image gl = renderGl(f);
-        const test::ImageDifference d = alongRay ? test::expectMatchesReference(gl, f, 0.5, 3) : test::expectMatchesReference(gl, f, 1.0, 0, 0.02);
-        std::printf("[ measured ] %s: GL vs CPU mean %.3f/255, max %d/255, %.2f%% over 8/255\n", std::string(renderModeName(mode)).c_str(),
-                    d.meanAbs, d.maxAbs, 100.0 * d.fractionOver8);
+        test::expectModeMatchesReference(gl, f, mode, "a - b");
         EXPECT_GT(test::distinctColours(gl), 20u);
         // Not the first operand alone: b shifts what is drawn.
         VolumeLayer plain = layer;

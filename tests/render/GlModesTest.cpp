@@ -230,25 +230,13 @@ TEST_F(GlRendererTest, TimeBlendMatchesTheReferenceInEveryMode) {
                                       *test::fieldVolume([](const glm::dvec3& q) { return 0.8 - glm::length(q - glm::dvec3(0.0, 0.3, 0.1)); }));
     for (RenderMode mode : allRenderModes()) {
         SCOPED_TRACE(std::string(renderModeName(mode)));
-        VolumeLayer layer = test::surfaceLayer("series", mode, 0.0, 0.5);
-        layer.valueRange = std::array<double, 2>{-0.8, 0.8};
-        layer.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.5, 0.05}, {1.0, 0.6}});
-        layer.cuts[1] = CutPlane{true, 0.1};
-        layer.opaqueSurface.threshold = 0.2;
-        layer.cloud = CloudSettings{true, 0.05};
-        // The file header's tolerances: along-ray modes and cross-sections tight, surfaces and clouds looser.
-        const bool alongRay = traits(mode).unbounded == UnboundedKernel::AlongRay || mode == RenderMode::CrossSection;
-        if (alongRay) layer.transferFunction.setOpacityKnots({{0.0, 1.0}, {1.0, 1.0}});  // every value shows
+        const VolumeLayer layer = test::everyModeLayer("series", mode);
         const FrameSetup f = prepareFrame(atTime(sphereScene(layer, series), 0.3));
         ASSERT_EQ(f.layers.size(), 1u);
         ASSERT_TRUE(f.layers[0].blended());
         EXPECT_FLOAT_EQ(f.layers[0].timeBlend, 0.3f);
         const Image gl = renderGl(f);
-        if (!alongRay) {
-            test::expectMatchesReference(gl, f, 1.0, 0, 0.02);
-        } else {
-            test::expectMatchesReference(gl, f, 0.5, 3);
-        }
+        test::expectModeMatchesReference(gl, f, mode, "time blend");  // the file header's tolerances
         const Image first = renderGl(prepareFrame(atTime(sphereScene(layer, series), 0.0)));
         EXPECT_GT(test::compareImages(gl, first).meanAbs, 0.5) << "the second step shows";
         EXPECT_GT(test::distinctColours(gl), 20u);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "RenderTestScenes.hpp"
 #include "TestSupport.hpp"
 #include "bauvox/render/EglContext.hpp"
 #include "bauvox/render/FrameSetup.hpp"
@@ -65,6 +66,16 @@ inline ImageDifference expectMatchesReference(const Image& gl, const render::Fra
     } else {
         EXPECT_LE(d.maxAbs, maxTolerance) << "largest channel difference GL vs CPU";
     }
+    return d;
+}
+
+/// Checks @p gl against the CPU reference with GlModesTest's tolerance for @p mode (its file header:
+/// along-ray modes and cross-sections mean <= 0.5, max <= 3; surfaces and clouds mean <= 1.0, at
+/// most 2% of pixels off by more than 8), prints the measured difference under @p what and returns it.
+inline ImageDifference expectModeMatchesReference(const Image& gl, const render::FrameSetup& f, RenderMode mode, const std::string& what) {
+    const ImageDifference d = comparedTightly(mode) ? expectMatchesReference(gl, f, 0.5, 3) : expectMatchesReference(gl, f, 1.0, 0, 0.02);
+    std::printf("[ measured ] %s, %s: GL vs CPU mean %.3f/255, max %d/255, %.2f%% over 8/255\n", what.c_str(),
+                std::string(renderModeName(mode)).c_str(), d.meanAbs, d.maxAbs, 100.0 * d.fractionOver8);
     return d;
 }
 

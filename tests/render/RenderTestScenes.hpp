@@ -66,6 +66,27 @@ inline VolumeLayer surfaceLayer(const std::string& name, RenderMode mode, double
     return layer;
 }
 
+/// The modes GL must match the reference tightly in: along-ray modes and cross-sections (no
+/// threshold crossing that filtering precision can move by a sample).
+inline bool comparedTightly(RenderMode mode) {
+    return traits(mode).unbounded == UnboundedKernel::AlongRay || mode == RenderMode::CrossSection;
+}
+
+/// The layer the every-mode comparisons draw (GlModesTest's time blend, GlDerivedLayersTest): a lit
+/// surface layer in @p mode over values [-0.8, 0.8], surface at 0 (opacity 0.5), opaque surface at
+/// 0.2, a cut at local y = 0.1, cloud reference step 0.05 m, a mostly clear TF; in the modes compared
+/// tightly fully opaque, so every value shows.
+inline VolumeLayer everyModeLayer(const std::string& name, RenderMode mode) {
+    VolumeLayer layer = surfaceLayer(name, mode, 0.0, 0.5);
+    layer.valueRange = std::array<double, 2>{-0.8, 0.8};
+    layer.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.5, 0.05}, {1.0, 0.6}});
+    layer.cuts[1] = CutPlane{true, 0.1};
+    layer.opaqueSurface.threshold = 0.2;
+    layer.cloud = CloudSettings{true, 0.05};
+    if (comparedTightly(mode)) layer.transferFunction.setOpacityKnots({{0.0, 1.0}, {1.0, 1.0}});
+    return layer;
+}
+
 /// The ray parameter where eye + t d enters the sphere |p| = r about the origin (or -1).
 inline double raySphere(const glm::dvec3& eye, const glm::dvec3& d, double r) {
     const double b = glm::dot(eye, d);
