@@ -81,24 +81,41 @@ DerivedLayerEvaluator::DerivedLayerEvaluator(const SceneData& data) {
             }
         }
     }
+    // Earlier steps once every operand's current one is known.
+    for (Layer& l : layers_) {
+        if (!l.derived) continue;
+        l.earlier.resize(l.expression.nodes.size());
+        for (std::size_t k = 0; k < l.expression.nodes.size(); ++k) {
+            const ExpressionNode& n = l.expression.nodes[k];
+            if (!readsEarlierStep(n.op)) continue;
+            const Layer& operand = layers_[l.operands[n.layer]];
+            l.earlier[k] = earlierSample(*operand.volume, TimeSample{operand.step, operand.blendStep, operand.blend}, stepsBack(n));
+        }
+    }
 }
 
-double DerivedLayerEvaluator::operandAt(std::size_t index, ExpressionOp op, const glm::dvec3& p) const {
+double DerivedLayerEvaluator::operandAt(std::size_t index, const ExpressionNode& node, const std::optional<EarlierSample>& earlier,
+                                        const glm::dvec3& p) const {
     const Layer& l = layers_[index];
+    const double nan = std::numeric_limits<double>::quiet_NaN();
     const glm::dvec3 q = glm::dvec3(l.buildingToIndex * glm::dvec4(p, 1.0));
     const double slack = kOperandBoxSlack;
     for (int a = 0; a < 3; ++a) {
-        if (!(q[a] >= -slack && q[a] <= l.dims[a] - 1.0 + slack)) return std::numeric_limits<double>::quiet_NaN();
+        if (!(q[a] >= -slack && q[a] <= l.dims[a] - 1.0 + slack)) return nan;
     }
-    if (l.derived) return valueAt(index, p);  // only as a value: the constructor refused derivatives of derived layers
-    const auto stored = [&](const glm::dvec3& at) {
-        const double first = sampleTrilinear(*l.volume, l.step, at);
-        return l.blend > 0.0 && l.blendStep != l.step ? first * (1.0 - l.blend) + sampleTrilinear(*l.volume, l.blendStep, at) * l.blend : first;
+    if (l.derived) return valueAt(index, p);  // only as a value: the constructor refused the other nodes on derived layers
+    const auto blended = [&](const glm::dvec3& at, std::size_t step, std::size_t blendStep, double blend) {
+        const double first = sampleTrilinear(*l.volume, step, at);
+        return blend > 0.0 && blendStep != step ? first * (1.0 - blend) + sampleTrilinear(*l.volume, blendStep, at) * blend : first;
     };
+    const auto stored = [&](const glm::dvec3& at) { return blended(at, l.step, l.blendStep, l.blend); };
+    const auto then = [&]() { return earlier ? blended(q, earlier->sample.step, earlier->sample.blendStep, earlier->sample.blend) : nan; };
     const glm::dmat3 toBuilding = glm::transpose(glm::dmat3(l.buildingToIndex));
-    switch (op) {
+    switch (node.op) {
         case ExpressionOp::Gradient: return gradientMagnitudeAt<double>(stored, q, l.dims, toBuilding);
         case ExpressionOp::Laplacian: return laplacianAt<double>(stored, q, l.dims, toBuilding);
+        case ExpressionOp::Previous: return then();
+        case ExpressionOp::Rate: return earlier && earlier->timeBack > 0.0 ? (stored(q) - then()) / earlier->timeBack : nan;
         case ExpressionOp::Layer:
         case ExpressionOp::Number:
         case ExpressionOp::Negate:
@@ -117,7 +134,12 @@ double DerivedLayerEvaluator::operandAt(std::size_t index, ExpressionOp op, cons
 double DerivedLayerEvaluator::valueAt(std::size_t index, const glm::dvec3& p) const {
     const Layer& l = layers_[index];
     return evaluateExpression<double>(
-        l.expression, [&](ExpressionOp op, std::size_t k) { return operandAt(l.operands[k], op, p); }, l.scratch);
+        l.expression,
+        [&](const ExpressionNode& n) {
+            const auto k = static_cast<std::size_t>(&n - l.expression.nodes.data());
+            return operandAt(l.operands[n.layer], n, l.earlier[k], p);
+        },
+        l.scratch);
 }
 
 void evaluateDerivedLayers(SceneData& data) {

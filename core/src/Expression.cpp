@@ -4,6 +4,7 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <system_error>
 
@@ -19,7 +20,9 @@ std::size_t operandCount(ExpressionOp op) noexcept {
         case ExpressionOp::Number:
         case ExpressionOp::Layer:
         case ExpressionOp::Gradient:
-        case ExpressionOp::Laplacian: return 0;
+        case ExpressionOp::Laplacian:
+        case ExpressionOp::Previous:
+        case ExpressionOp::Rate: return 0;
         case ExpressionOp::Negate:
         case ExpressionOp::Abs: return 1;
         case ExpressionOp::Add:
@@ -50,13 +53,15 @@ struct Function {
     std::string_view name;
     ExpressionOp op;
 };
-constexpr std::array<Function, 6> kFunctions{{
+constexpr std::array<Function, 8> kFunctions{{
     {"abs", ExpressionOp::Abs},
     {"min", ExpressionOp::Min},
     {"max", ExpressionOp::Max},
     {"mask", ExpressionOp::Mask},
     {"grad", ExpressionOp::Gradient},
     {"laplacian", ExpressionOp::Laplacian},
+    {"prev", ExpressionOp::Previous},
+    {"rate", ExpressionOp::Rate},
 }};
 
 /// Recursive descent: sum := product (('+' | '-') product)*, product := unary (('*' | '/') unary)*,
@@ -211,7 +216,7 @@ private:
                     for (const Function& fn : kFunctions) known += (known.empty() ? "" : ", ") + std::string(fn.name);
                     throw ExpressionError(at, "unknown function " + quoteForMessage(name) + " (known: " + known + ")");
                 }
-                if (readsLayer(f->op)) return derivative(f->name, f->op);
+                if (readsLayer(f->op)) return layerFunction(f->name, f->op);
                 return call(f->name, f->op, at, depth);
             }
             return layer(std::move(name), at);
@@ -242,9 +247,10 @@ private:
         return add(n);
     }
 
-    /// grad(name) or laplacian(name): the argument is a layer name (plain or quoted), since the
-    /// derivative is taken on that layer's own grid; the node sits where the name does.
-    std::size_t derivative(std::string_view function, ExpressionOp op) {
+    /// grad(name), laplacian(name), rate(name), prev(name) or prev(name, k): the argument is a layer
+    /// name (plain or quoted), since the derivative is taken on that layer's own grid and the earlier
+    /// step is one of its own; the node sits where the name does.
+    std::size_t layerFunction(std::string_view function, ExpressionOp op) {
         expect('(', "'('");
         skipSpace();
         const std::size_t at = pos_;
@@ -262,11 +268,27 @@ private:
         } else {
             fail(std::string(function) + " takes the name of a layer read from a file, found " + describeHere());
         }
+        double steps = 1.0;
+        if (op == ExpressionOp::Previous && accept(',')) {
+            skipSpace();
+            const std::size_t countAt = pos_;
+            const std::string wanted = "prev(a, k) takes a whole number of steps k in 1.." + std::to_string(kMaxStepsBack);
+            if (pos_ >= text_.size() || !std::isdigit(static_cast<unsigned char>(text_[pos_]))) fail(wanted + ", found " + describeHere());
+            const ExpressionNode count = e_.nodes[number()];
+            e_.nodes.pop_back();
+            if (!(count.number >= 1.0 && count.number <= static_cast<double>(kMaxStepsBack)) || count.number != std::floor(count.number)) {
+                throw ExpressionError(countAt, wanted);
+            }
+            steps = count.number;
+        }
         if (!accept(')')) {
             skipSpace();
-            fail(std::string(function) + " takes the name of a layer read from a file, not an expression: expected ')', found " + describeHere());
+            fail(std::string(function) + " takes the name of a layer read from a file, not an expression: expected " +
+                 (op == ExpressionOp::Previous ? "',' or ')'" : "')'") + ", found " + describeHere());
         }
-        return layer(std::move(name), at, op);
+        const std::size_t node = layer(std::move(name), at, op);
+        if (readsEarlierStep(op)) e_.nodes[node].number = steps;
+        return node;
     }
 
     std::size_t number() {
@@ -303,6 +325,10 @@ private:
 };
 
 }  // namespace
+
+std::size_t stepsBack(const ExpressionNode& node) noexcept {
+    return readsEarlierStep(node.op) ? static_cast<std::size_t>(node.number) : 0;
+}
 
 std::string_view functionName(ExpressionOp op) noexcept {
     for (const Function& f : kFunctions) {

@@ -46,6 +46,20 @@ TimeSample sampleTime(const Volume& volume, double time, TimeInterpolation inter
     return {*before, *before, 0.0};
 }
 
+std::optional<EarlierSample> earlierSample(const Volume& volume, const TimeSample& now, std::size_t k) {
+    std::vector<std::size_t> order(volume.timeStepCount());
+    for (std::size_t s = 0; s < order.size(); ++s) order[s] = s;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return stepTime(volume, a) < stepTime(volume, b); });
+    const auto rank = [&](std::size_t step) { return static_cast<std::size_t>(std::find(order.begin(), order.end(), step) - order.begin()); };
+    const std::size_t stepRank = rank(now.step), blendRank = rank(now.blendStep);
+    if (k == 0 || stepRank >= order.size() || blendRank >= order.size() || stepRank < k || blendRank < k) return std::nullopt;
+    EarlierSample out;
+    out.sample = {order[stepRank - k], order[blendRank - k], now.blend};
+    out.timeBack = (1.0 - now.blend) * (stepTime(volume, now.step) - stepTime(volume, out.sample.step)) +
+                   now.blend * (stepTime(volume, now.blendStep) - stepTime(volume, out.sample.blendStep));
+    return out;
+}
+
 std::vector<double> stepSceneTimes(const VolumeLayer& layer, const Volume& volume) {
     std::vector<double> out;
     if (layer.time.frozenStep) return out;

@@ -10,6 +10,7 @@
 
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/LayerResolution.hpp"
+#include "bauvox/core/TimeLine.hpp"
 
 namespace bauvox::render {
 
@@ -158,6 +159,7 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
 
     double smallestSpacing = std::numeric_limits<double>::infinity();
     double largestDiagonal = 0.0;
+    std::vector<TimeSample> times;  // per frame layer: its step(s), as resolved
     std::size_t conditionCount = 0;
     for (std::size_t k = 0; k < order.size(); ++k) {
         const VolumeLayer& layer = scene.volumes[order[k]];
@@ -237,6 +239,48 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
             largestDiagonal = std::max(largestDiagonal, glm::length(diagonal));
         }
         frame.layers.push_back(std::move(setup));
+        times.push_back(TimeSample{resolved.timeStep, resolved.blendStep, resolved.timeBlend});
+    }
+    // Operands at an earlier step (prev, rate): a hidden copy of the operand's layer at that step,
+    // with its own texture, shared by every node that reads the same operand as far back.
+    const std::size_t sceneLayerCount = frame.layers.size();
+    for (std::size_t k = 0; k < sceneLayerCount; ++k) {
+        if (!frame.layers[k].derived()) continue;
+        const std::shared_ptr<const Expression> expression = frame.layers[k].expression;
+        for (const ExpressionNode& n : expression->nodes) {
+            if (!readsEarlierStep(n.op) || frame.layers[k].earlierOperand(n.layer, stepsBack(n)) >= 0) continue;
+            const int operand = frame.layers[k].operands[n.layer];
+            int copy = -1;
+            for (std::size_t j = sceneLayerCount; j < frame.layers.size(); ++j) {
+                if (frame.layers[j].earlierOf == operand && frame.layers[j].stepsBack == stepsBack(n)) copy = static_cast<int>(j);
+            }
+            if (copy < 0) {
+                LayerSetup earlier = frame.layers[static_cast<std::size_t>(operand)];
+                const auto then = earlierSample(*earlier.volume, times[static_cast<std::size_t>(operand)], stepsBack(n));
+                earlier.name += " " + std::to_string(stepsBack(n)) + " steps earlier";
+                earlier.drawn = false;
+                earlier.needsGradient = false;
+                earlier.conditions.clear();
+                earlier.clipMask = 0;
+                earlier.earlierOf = operand;
+                earlier.stepsBack = stepsBack(n);
+                if (then) {
+                    earlier.timeStep = then->sample.step;
+                    earlier.blendStep = then->sample.blendStep;
+                    earlier.timeBlend = static_cast<float>(then->sample.blend);
+                    earlier.gradientStep = then->sample.blend > 0.5 ? then->sample.blendStep : then->sample.step;
+                    earlier.timeBack = static_cast<float>(then->timeBack);
+                } else {
+                    earlier.timeBack = std::numeric_limits<float>::quiet_NaN();
+                }
+                frame.layers.push_back(std::move(earlier));
+                copy = static_cast<int>(frame.layers.size() - 1);
+            }
+            frame.layers[k].earlierOperands.push_back({n.layer, stepsBack(n), copy});
+        }
+    }
+    if (frame.layers.size() > static_cast<std::size_t>(kMaxLayers)) {
+        throw Error("a frame can show at most " + std::to_string(kMaxLayers) + " volume layers (visible ones plus the layers their conditions and derived layers sample, earlier steps included), this scene needs " + std::to_string(frame.layers.size()));
     }
     if (conditionCount > static_cast<std::size_t>(kMaxConditions)) {
         throw Error("more than " + std::to_string(kMaxConditions) + " conditions in one frame");

@@ -200,7 +200,7 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
         g.opaqueColour = glm::vec4(l.opaqueSurface.colour, l.opaqueSurface.opacity);
         g.opaqueTerms = l.opaqueSurface.terms;
         // A single step's texture has no green channel: the weight stays 0 so its samples are exact.
-        g.time = glm::vec4(l.blended() ? l.timeBlend : 0.0f, 0.0f, 0.0f, 0.0f);
+        g.time = glm::vec4(l.blended() ? l.timeBlend : 0.0f, l.timeBack, 0.0f, 0.0f);
         g.indexToBuilding = l.indexToBuilding;
         std::copy(l.transferTable.begin(), l.transferTable.end(), tables.begin() + static_cast<std::ptrdiff_t>(i * kTransferTableSize));
         const auto layerUnit = static_cast<GLuint>(i);

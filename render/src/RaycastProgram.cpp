@@ -72,11 +72,14 @@ std::string derivedLayers(const FrameSetup& frame) {
             const bool nested = frame.layers[static_cast<std::size_t>(j)].derived();
             body += "    float o" + std::to_string(o) + " = " + (nested ? "derivedOperand" + source + "(p)" : "operandValue(" + source + ", p)") + ";\n";
         }
-        const auto leaf = [&](ExpressionOp op, std::size_t o) {
-            const std::string source = std::to_string(l.operands[o]);
-            switch (op) {
+        const auto leaf = [&](const ExpressionNode& n) {
+            const std::string source = std::to_string(l.operands[n.layer]);
+            const auto earlier = [&] { return std::to_string(l.earlierOperand(n.layer, stepsBack(n))); };
+            switch (n.op) {
                 case ExpressionOp::Gradient: return "operandGradient(" + source + ", p)";
                 case ExpressionOp::Laplacian: return "operandLaplacian(" + source + ", p)";
+                case ExpressionOp::Previous: return "earlierValue(" + earlier() + ", p)";
+                case ExpressionOp::Rate: return "rateOfChange(" + source + ", " + earlier() + ", p)";
                 case ExpressionOp::Layer:
                 case ExpressionOp::Number:
                 case ExpressionOp::Negate:
@@ -89,7 +92,7 @@ std::string derivedLayers(const FrameSetup& frame) {
                 case ExpressionOp::Max:
                 case ExpressionOp::Mask: break;
             }
-            return std::string("o").append(std::to_string(o));
+            return std::string("o").append(std::to_string(n.layer));
         };
         body += "    return " + expressionToGlsl(*l.expression, leaf) + ";\n}\n";
         body += "float derivedOperand" + i + "(vec3 p) {\n    vec3 q;\n    return inOperandBox(" + i + ", p, q) ? derivedAt" + i + "(p) : nanValue();\n}\n";

@@ -277,11 +277,40 @@ struct RayContext {
         std::vector<float> scratch;
         return evaluateExpression<float>(
             *l.expression,
-            [&](ExpressionOp op, std::size_t k) {
-                const auto j = static_cast<std::size_t>(l.operands[k]);
-                return op == ExpressionOp::Layer ? operandValue(j, pos) : operandDerivative(j, op, pos);
+            [&](const ExpressionNode& n) {
+                const auto j = static_cast<std::size_t>(l.operands[n.layer]);
+                const auto earlier = [&] { return static_cast<std::size_t>(l.earlierOperand(n.layer, stepsBack(n))); };
+                switch (n.op) {
+                    case ExpressionOp::Gradient:
+                    case ExpressionOp::Laplacian: return operandDerivative(j, n.op, pos);
+                    case ExpressionOp::Previous: return earlierValue(earlier(), pos);
+                    case ExpressionOp::Rate: return rateOfChange(j, earlier(), pos);
+                    case ExpressionOp::Layer:
+                    case ExpressionOp::Number:
+                    case ExpressionOp::Negate:
+                    case ExpressionOp::Add:
+                    case ExpressionOp::Subtract:
+                    case ExpressionOp::Multiply:
+                    case ExpressionOp::Divide:
+                    case ExpressionOp::Abs:
+                    case ExpressionOp::Min:
+                    case ExpressionOp::Max:
+                    case ExpressionOp::Mask: break;
+                }
+                return operandValue(j, pos);
             },
             scratch);
+    }
+
+    /// Mirrors earlierValue in raycast/layers.glsl.
+    float earlierValue(std::size_t s, const glm::vec3& pos) const {
+        return std::isnan(layer(s).timeBack) ? std::numeric_limits<float>::quiet_NaN() : operandValue(s, pos);
+    }
+
+    /// Mirrors rateOfChange in raycast/layers.glsl.
+    float rateOfChange(std::size_t j, std::size_t s, const glm::vec3& pos) const {
+        const float dt = layer(s).timeBack;
+        return dt > 0.0f ? (operandValue(j, pos) - operandValue(s, pos)) / dt : std::numeric_limits<float>::quiet_NaN();
     }
 
     /// Mirrors operandGradient and operandLaplacian in raycast/layers.glsl: grad or laplacian (@p op)

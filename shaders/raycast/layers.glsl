@@ -19,7 +19,8 @@ struct Layer {
     vec4 surfaceTerms;     // ambient, diffuse, specular, shininess
     vec4 opaqueColour;
     vec4 opaqueTerms;
-    vec4 time;             // x: the weight of the second time step (the texture's green channel)
+    vec4 time;             // x: the weight of the second time step (the texture's green channel),
+                           // y: a copy at an earlier step (prev, rate): the time back, NaN if there is no such step
     mat4 indexToBuilding;  // continuous grid index -> building position (derived layers' sample points)
 };
 
@@ -184,6 +185,19 @@ float operandLaplacian(int j, vec3 p) {
         }
     }
     return noData ? nanValue() : sum;
+}
+
+/// prev(a, k): layer s, the hidden copy of an operand k steps earlier (LayerSetup::earlierOf), at
+/// building point p; NaN outside its box and where the operand has no step that far back.
+float earlierValue(int s, vec3 p) {
+    return isnan(u_layers[s].time.y) ? nanValue() : operandValue(s, p);
+}
+
+/// rate(a): (operand j - its copy s one step earlier) / the time between them; NaN where either is
+/// no data or that time is not positive.
+float rateOfChange(int j, int s, vec3 p) {
+    float dt = u_layers[s].time.y;
+    return dt > 0.0 ? exprDiv(exprSub(operandValue(j, p), operandValue(s, p)), dt) : nanValue();
 }
 
 /// The data value of layer i at distance t along the segment's ray (trilinear).

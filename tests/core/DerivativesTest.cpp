@@ -144,3 +144,34 @@ TEST(Derivatives, ADerivativeOfADerivedLayerIsRefused) {
     data.volumes.push_back(nullptr);
     EXPECT_THROW(DerivedLayerEvaluator{data}, Error);
 }
+
+TEST(TimeOperators, PrevAndRateAreTheClosedFormsOfTheSteps) {
+    // Three constant steps 1, 4, 10 at 0 s, 2 s and 5 s.
+    auto v = std::make_shared<Volume>(Dims3{4, 4, 4}, ScalarType::Float32, 3);
+    v->setTimes({0.0, 2.0, 5.0});
+    const float values[] = {1.0f, 4.0f, 10.0f};
+    for (std::size_t s = 0; s < 3; ++s)
+        for (float& x : v->mutableValues<float>(s)) x = values[s];
+    const glm::dvec3 inside(1.5, 1.5, 1.5);
+    const auto valueAt = [&](const std::string& expression, double time, TimeInterpolation interpolation) {
+        SceneData data = sceneOf(v, expression);
+        data.scene.time = SceneTime{time, interpolation};
+        return DerivedLayerEvaluator(data).valueAt(1, inside);
+    };
+    EXPECT_DOUBLE_EQ(valueAt("prev(a)", 5.0, TimeInterpolation::Nearest), 4.0);
+    EXPECT_DOUBLE_EQ(valueAt("prev(a, 2)", 5.0, TimeInterpolation::Nearest), 1.0);
+    EXPECT_DOUBLE_EQ(valueAt("a - prev(a)", 5.0, TimeInterpolation::Nearest), 6.0);
+    EXPECT_DOUBLE_EQ(valueAt("rate(a)", 5.0, TimeInterpolation::Nearest), 2.0) << "(10 - 4) / 3 s";
+    EXPECT_DOUBLE_EQ(valueAt("rate(a)", 2.0, TimeInterpolation::Nearest), 1.5) << "(4 - 1) / 2 s";
+    EXPECT_TRUE(std::isnan(valueAt("prev(a)", 0.0, TimeInterpolation::Nearest))) << "no step before the first";
+    EXPECT_TRUE(std::isnan(valueAt("rate(a)", 0.0, TimeInterpolation::Nearest)));
+    EXPECT_TRUE(std::isnan(valueAt("prev(a, 3)", 5.0, TimeInterpolation::Nearest)));
+    // Halfway between 2 s and 5 s, blended: a = 7, prev(a) = 2.5 (halfway between 1 and 4), 2.5 s earlier.
+    EXPECT_DOUBLE_EQ(valueAt("a", 3.5, TimeInterpolation::Linear), 7.0);
+    EXPECT_DOUBLE_EQ(valueAt("prev(a)", 3.5, TimeInterpolation::Linear), 2.5);
+    EXPECT_DOUBLE_EQ(valueAt("rate(a)", 3.5, TimeInterpolation::Linear), 4.5 / 2.5);
+    // A frozen layer steps back from its frozen step.
+    SceneData frozen = sceneOf(v, "prev(a)");
+    frozen.scene.volumes[0].time.frozenStep = 1;
+    EXPECT_DOUBLE_EQ(DerivedLayerEvaluator(frozen).valueAt(1, inside), 1.0);
+}

@@ -21,7 +21,7 @@ namespace {
 double eval(const std::string& text, const std::map<std::string, double>& values) {
     const Expression e = parseExpression(text);
     std::vector<double> scratch;
-    return evaluateExpression<double>(e, [&](ExpressionOp, std::size_t k) { return values.at(e.layers[k]); }, scratch);
+    return evaluateExpression<double>(e, [&](const ExpressionNode& n) { return values.at(e.layers[n.layer]); }, scratch);
 }
 
 /// The error position (0-based) and reason of an expression that must not parse.
@@ -126,7 +126,7 @@ TEST(Expression, ErrorsSayWhereAndWhat) {
 
 TEST(Expression, GlslKeepsTheTreeAndTheNumbers) {
     const Expression e = parseExpression("abs(a - b) * 0.1 + mask(a, -1, 2) / max(b, 3)");
-    const std::string glsl = expressionToGlsl(e, [](ExpressionOp, std::size_t k) { return std::string("o").append(std::to_string(k)); });
+    const std::string glsl = expressionToGlsl(e, [](const ExpressionNode& n) { return std::string("o").append(std::to_string(n.layer)); });
     EXPECT_EQ(glsl, "exprAdd(exprMul(abs(exprSub(o0, o1)), 0.1), exprDiv(exprMask(o0, (-1.0), 2.0), exprMax(o1, 3.0)))");
 }
 
@@ -193,15 +193,15 @@ TEST(Expression, GradAndLaplacianTakeALayerName) {
     std::vector<double> scratch;
     const double v = evaluateExpression<double>(
         e,
-        [](ExpressionOp op, std::size_t k) {
-            if (op == ExpressionOp::Gradient) return 10.0 + static_cast<double>(k);
-            if (op == ExpressionOp::Laplacian) return 100.0 + static_cast<double>(k);
-            return 1000.0 + static_cast<double>(k);
+        [](const ExpressionNode& n) {
+            if (n.op == ExpressionOp::Gradient) return 10.0 + static_cast<double>(n.layer);
+            if (n.op == ExpressionOp::Laplacian) return 100.0 + static_cast<double>(n.layer);
+            return 1000.0 + static_cast<double>(n.layer);
         },
         scratch);
     EXPECT_DOUBLE_EQ(v, 10.0 * 2 + 101.0 - 1000.0);
-    const std::string glsl = expressionToGlsl(e, [](ExpressionOp op, std::size_t k) {
-        return std::string(functionName(op).empty() ? "v" : functionName(op)).append(std::to_string(k));
+    const std::string glsl = expressionToGlsl(e, [](const ExpressionNode& n) {
+        return std::string(functionName(n.op).empty() ? "v" : functionName(n.op)).append(std::to_string(n.layer));
     });
     EXPECT_EQ(glsl, "exprSub(exprAdd(exprMul(grad0, 2.0), laplacian1), v0)");
 }
@@ -220,7 +220,7 @@ TEST(Expression, GradOfAnythingButANameIsAnErrorAtItsArgument) {
     EXPECT_EQ(why, "grad takes the name of a layer read from a file, found \")\"");
     EXPECT_EQ(parseError("grad(t, u)").first, 6u);
     EXPECT_EQ(parseExpression("grad + 1").layers[0], "grad") << "grad names a function only when called";
-    EXPECT_NE(parseError("sqrt(t)").second.find("known: abs, min, max, mask, grad, laplacian"), std::string::npos);
+    EXPECT_NE(parseError("sqrt(t)").second.find("known: abs, min, max, mask, grad, laplacian, prev, rate"), std::string::npos);
 }
 
 TEST(DerivedLayerScene, DerivativesOfDerivedLayersAreRefusedWithThePosition) {
@@ -234,4 +234,32 @@ TEST(DerivedLayerScene, DerivativesOfDerivedLayersAreRefusedWithThePosition) {
                                    R"J(, {"name": "g", "expression": "grad(t_ref) + laplacian(t)"}]})J",
                                "/base");
     EXPECT_EQ(derivedGridSource(s, 2), 1u) << "the grid of the first layer read, under grad too";
+}
+
+TEST(Expression, PrevAndRateReadEarlierSteps) {
+    const Expression e = parseExpression("prev(t) + prev(t, 3) * rate(\"t 2\")");
+    ASSERT_EQ(e.layers.size(), 2u);
+    EXPECT_EQ(e.nodes[0].op, ExpressionOp::Previous);
+    EXPECT_EQ(stepsBack(e.nodes[0]), 1u);
+    EXPECT_EQ(e.nodes[1].op, ExpressionOp::Previous);
+    EXPECT_EQ(stepsBack(e.nodes[1]), 3u);
+    EXPECT_EQ(e.nodes[2].op, ExpressionOp::Rate);
+    EXPECT_EQ(stepsBack(e.nodes[2]), 1u) << "rate looks one step back";
+    EXPECT_EQ(e.nodes[2].layer, 1u);
+    EXPECT_EQ(e.layerPositions[1], 28u) << "the opening quote";
+    EXPECT_EQ(stepsBack(parseExpression("grad(t)").nodes[0]), 0u);
+    EXPECT_EQ(parseError("prev(t, 0)"), std::make_pair(std::size_t{8}, std::string("prev(a, k) takes a whole number of steps k in 1..1000000")));
+    EXPECT_EQ(parseError("prev(t, 1.5)").first, 8u);
+    EXPECT_EQ(parseError("prev(t, 2000000)").first, 8u);
+    EXPECT_EQ(parseError("prev(t, k)"), std::make_pair(std::size_t{8}, std::string("prev(a, k) takes a whole number of steps k in 1..1000000, found \"k\"")));
+    EXPECT_EQ(parseError("prev(t, 2"), std::make_pair(std::size_t{9}, std::string("prev takes the name of a layer read from a file, not an expression: expected ',' or ')', found end of the expression")));
+    EXPECT_EQ(parseError("rate(t, 1)").second, "rate takes the name of a layer read from a file, not an expression: expected ')', found \",\"");
+    EXPECT_EQ(parseError("rate(2 * t)").first, 5u);
+}
+
+TEST(DerivedLayerScene, TimeOperatorsOfDerivedLayersAreRefused) {
+    EXPECT_EQ(sceneError(kFileLayers + R"J(, {"name": "d", "expression": "t - t_ref"}, {"name": "g", "expression": "rate(d)"})J"),
+              "volumes[3].expression: at character 6: rate takes a layer read from a file, not derived layer \"d\" (in \"rate(d)\")");
+    EXPECT_EQ(sceneError(kFileLayers + R"J(, {"name": "d", "expression": "t - t_ref"}, {"name": "g", "expression": "t - prev(d, 2)"})J"),
+              "volumes[3].expression: at character 10: prev takes a layer read from a file, not derived layer \"d\" (in \"t - prev(d, 2)\")");
 }

@@ -66,3 +66,31 @@ TEST(TimeLine, StepsAreTakenInTheOrderOfTheirTimes) {
     expectSample(sampleTime(v, -1.0, TimeInterpolation::Linear), 1, 1, 0.0);
     expectSample(sampleTime(v, 99.0, TimeInterpolation::Nearest), 0, 0, 0.0);
 }
+
+TEST(TimeLine, EarlierSampleStepsBackInTimeOrder) {
+    // Steps listed out of time order: times 0, 20, 10, 30 are steps 0, 2, 1, 3 in time.
+    Volume v({2, 2, 2}, ScalarType::Float32, 4);
+    v.setTimes({0.0, 20.0, 10.0, 30.0});
+    auto one = earlierSample(v, TimeSample{1, 1, 0.0}, 1);
+    ASSERT_TRUE(one);
+    EXPECT_EQ(one->sample.step, 2u);
+    EXPECT_EQ(one->sample.blendStep, 2u);
+    EXPECT_DOUBLE_EQ(one->timeBack, 10.0);
+    auto two = earlierSample(v, TimeSample{3, 3, 0.0}, 2);
+    ASSERT_TRUE(two);
+    EXPECT_EQ(two->sample.step, 2u);
+    EXPECT_DOUBLE_EQ(two->timeBack, 20.0);
+    // A blend of 20 s and 30 s at 0.25 steps back to a blend of 10 s and 20 s, 10 s earlier.
+    auto blended = earlierSample(v, TimeSample{1, 3, 0.25}, 1);
+    ASSERT_TRUE(blended);
+    EXPECT_EQ(blended->sample.step, 2u);
+    EXPECT_EQ(blended->sample.blendStep, 1u);
+    EXPECT_DOUBLE_EQ(blended->sample.blend, 0.25);
+    EXPECT_DOUBLE_EQ(blended->timeBack, 10.0);
+    EXPECT_FALSE(earlierSample(v, TimeSample{2, 2, 0.0}, 2)) << "step 2 has one step before it";
+    EXPECT_FALSE(earlierSample(v, TimeSample{0, 0, 0.0}, 1)) << "the first step has none";
+    EXPECT_FALSE(earlierSample(v, TimeSample{1, 1, 0.0}, 0));
+    // Without times a step's time is its index.
+    Volume indexed({2, 2, 2}, ScalarType::Float32, 3);
+    EXPECT_DOUBLE_EQ(earlierSample(indexed, TimeSample{2, 2, 0.0}, 2)->timeBack, 2.0);
+}

@@ -9,6 +9,7 @@
 
 #include "bauvox/core/Expression.hpp"
 #include "bauvox/core/Scene.hpp"
+#include "bauvox/core/TimeLine.hpp"
 #include "bauvox/core/Volume.hpp"
 
 namespace bauvox {
@@ -29,11 +30,11 @@ Expression layerExpression(const VolumeLayer& layer);
 /// Evaluates a scene's derived layers at building points on the CPU, in double precision: each
 /// operand sampled trilinearly at its resolved time step(s) (the same as the renderers), NaN
 /// outside its box; a derived operand is evaluated at the point in turn (NaN outside its grid's box);
-/// grad and laplacian of a file layer as in Derivatives.hpp.
+/// grad and laplacian of a file layer as in Derivatives.hpp; prev and rate from its earlierSample.
 class DerivedLayerEvaluator {
 public:
     /// @p data's file layers must be loaded (data.volumes[i]); derived entries may be null.
-    /// @throws Error if grad or laplacian reads a derived layer (parseScene refuses such scenes).
+    /// @throws Error if grad, laplacian, prev or rate reads a derived layer (parseScene refuses such scenes).
     explicit DerivedLayerEvaluator(const SceneData& data);
 
     /// The value of derived layer @p index at building point @p p (no box test for the layer itself).
@@ -50,11 +51,13 @@ private:
         bool derived = false;
         Expression expression;
         std::vector<std::size_t> operands;  // scene index per expression.layers entry
+        // Per node of the expression that reads an earlier step (prev, rate): that step, or none.
+        std::vector<std::optional<EarlierSample>> earlier;
         // Reused by valueAt; one per layer, since a layer is evaluated at most once on the stack (no cycles).
         mutable std::vector<double> scratch;
     };
-    /// What a node of @p op (Layer, Gradient, Laplacian) reading layer @p index gives at @p p.
-    double operandAt(std::size_t index, ExpressionOp op, const glm::dvec3& p) const;
+    /// What @p node (reading layer @p index; @p earlier its earlier step if it reads one) gives at @p p.
+    double operandAt(std::size_t index, const ExpressionNode& node, const std::optional<EarlierSample>& earlier, const glm::dvec3& p) const;
     std::vector<Layer> layers_;
 };
 

@@ -27,24 +27,37 @@ enum class ExpressionOp : std::uint8_t {
     Mask,      ///< mask(a, lo, hi): a where lo <= a <= hi, else NaN (transparent)
     Gradient,  ///< grad(a): |gradient| of file layer a in building space, a's units per metre (Derivatives.hpp)
     Laplacian, ///< laplacian(a): the Laplacian of file layer a in building space, a's units per m^2
+    Previous,  ///< prev(a, k): file layer a as it was k of its steps earlier (number: k); NaN if it has none
+    Rate,      ///< rate(a): (a - prev(a, 1)) / the time between them, a's units per second (per step without times)
 };
 
-/// True for the nodes that read a layer: its value (Layer) or a derivative of it (Gradient, Laplacian).
+/// Most steps back prev(a, k) reaches.
+inline constexpr std::size_t kMaxStepsBack = 1000000;
+
+/// True for the nodes that read a layer: its value (Layer), a derivative of it (Gradient,
+/// Laplacian) or an earlier step of it (Previous, Rate).
 constexpr bool readsLayer(ExpressionOp op) noexcept {
-    return op == ExpressionOp::Layer || op == ExpressionOp::Gradient || op == ExpressionOp::Laplacian;
+    return op == ExpressionOp::Layer || op == ExpressionOp::Gradient || op == ExpressionOp::Laplacian ||
+           op == ExpressionOp::Previous || op == ExpressionOp::Rate;
 }
+
+/// True for the nodes that read an earlier time step of their layer (Previous, Rate).
+constexpr bool readsEarlierStep(ExpressionOp op) noexcept { return op == ExpressionOp::Previous || op == ExpressionOp::Rate; }
 
 /// One node of an Expression. Operands index Expression::nodes (always earlier nodes).
 struct ExpressionNode {
     ExpressionOp op = ExpressionOp::Number;
     double number = 0.0;
-    /// Layer, Gradient and Laplacian nodes: index into Expression::layers.
+    /// The nodes that read a layer (readsLayer): index into Expression::layers.
     std::size_t layer = 0;
     std::size_t operands[3] = {0, 0, 0};
     /// Character offset of the node in the text (0-based), for messages.
     std::size_t position = 0;
     bool operator==(const ExpressionNode&) const = default;
 };
+
+/// How many steps back a Previous or Rate node reads (0 for the other nodes).
+std::size_t stepsBack(const ExpressionNode& node) noexcept;
 
 /// A parsed derived-layer expression (docs/scene-format.md, "Derived layers"): a small tree stored
 /// as a flat list, operands before the nodes that use them, the root last. No VTK, GL or Qt types:
@@ -80,10 +93,12 @@ inline constexpr std::size_t kMaxExpressionDepth = 64;
 
 /// Parses @p text: numbers, layer names (letters, digits, '_', '.', not starting with a digit; a
 /// name with other characters is written in double quotes), + - * / with the usual precedence,
-/// unary -, parentheses, abs(a), min(a, b), max(a, b), mask(a, lo, hi), grad(name), laplacian(name).
+/// unary -, parentheses, abs(a), min(a, b), max(a, b), mask(a, lo, hi), grad(name), laplacian(name),
+/// prev(name), prev(name, k), rate(name).
 /// @throws ExpressionError for empty or garbled text, unknown functions, wrong argument counts,
-///         grad or laplacian of anything but a layer name, numbers beyond a double, an expression
-///         that reads no layer. (Whether grad's layer is a file layer is the scene's check.)
+///         grad, laplacian, prev or rate of anything but a layer name, a step count k that is not
+///         an integer in 1..kMaxStepsBack, numbers beyond a double, an expression that reads no
+///         layer. (Whether their layer is a file layer is the scene's check.)
 Expression parseExpression(std::string_view text);
 
 /// The GLSL/C++ semantics of one operation on already evaluated operands (NaN propagates; see
@@ -94,7 +109,9 @@ template <class T> T applyExpressionOp(ExpressionOp op, T a, T b, T c) noexcept 
         case ExpressionOp::Number:
         case ExpressionOp::Layer:
         case ExpressionOp::Gradient:
-        case ExpressionOp::Laplacian: return a;
+        case ExpressionOp::Laplacian:
+        case ExpressionOp::Previous:
+        case ExpressionOp::Rate: return a;
         case ExpressionOp::Negate: return -a;
         case ExpressionOp::Add: return a + b;
         case ExpressionOp::Subtract: return a - b;
@@ -115,9 +132,10 @@ std::string_view functionName(ExpressionOp op) noexcept;
 /// How many operands @p op takes (0 for numbers and the nodes that read a layer).
 std::size_t operandCount(ExpressionOp op) noexcept;
 
-/// Evaluates @p e with `layerValue(op, k)` what a node reading e.layers[k] gives at the sample: its
-/// value (op Layer), its gradient magnitude (Gradient) or its Laplacian (Laplacian). T: float in the
-/// reference renderer, double on the grid. @p scratch is reused between calls (nodes.size()).
+/// Evaluates @p e with `layerValue(node)` what a node reading a layer (readsLayer) gives at the
+/// sample: the value of e.layers[node.layer] (op Layer), its gradient magnitude, Laplacian, value
+/// node.number steps earlier, rate of change. T: float in the reference renderer, double on the
+/// grid. @p scratch is reused between calls (nodes.size()).
 template <class T, class LayerValue>
 T evaluateExpression(const Expression& e, LayerValue&& layerValue, std::vector<T>& scratch) {
     scratch.resize(e.nodes.size());
@@ -127,7 +145,9 @@ T evaluateExpression(const Expression& e, LayerValue&& layerValue, std::vector<T
             case ExpressionOp::Number: scratch[i] = static_cast<T>(n.number); break;
             case ExpressionOp::Layer:
             case ExpressionOp::Gradient:
-            case ExpressionOp::Laplacian: scratch[i] = layerValue(n.op, n.layer); break;
+            case ExpressionOp::Laplacian:
+            case ExpressionOp::Previous:
+            case ExpressionOp::Rate: scratch[i] = layerValue(n); break;
             case ExpressionOp::Negate:
             case ExpressionOp::Add:
             case ExpressionOp::Subtract:
@@ -148,8 +168,8 @@ T evaluateExpression(const Expression& e, LayerValue&& layerValue, std::vector<T
 /// or exponent).
 std::string glslFloatLiteral(double v);
 
-/// The expression as GLSL: `layerCode(op, k)` gives the GLSL expression (a float) of what a node
-/// reading layer k gives (its value, gradient magnitude or Laplacian, as for evaluateExpression);
+/// The expression as GLSL: `layerCode(node)` gives the GLSL expression (a float) of what a node
+/// reading a layer gives (as for evaluateExpression);
 /// the helpers (exprAdd, ..., exprMask) come from shaders/raycast/layers.glsl. The arithmetic goes
 /// through helpers that test for NaN because GLSL compilers fold 0 * x to 0 (Mesa does, `precise`
 /// or not), which would show what a NaN operand (outside its box, masked) must hide.
@@ -162,7 +182,9 @@ template <class LayerCode> std::string expressionToGlsl(const Expression& e, Lay
             case ExpressionOp::Number: code[i] = glslFloatLiteral(n.number); break;
             case ExpressionOp::Layer:
             case ExpressionOp::Gradient:
-            case ExpressionOp::Laplacian: code[i] = layerCode(n.op, n.layer); break;
+            case ExpressionOp::Laplacian:
+            case ExpressionOp::Previous:
+            case ExpressionOp::Rate: code[i] = layerCode(n); break;
             case ExpressionOp::Negate: code[i] = "(-" + arg(0) + ")"; break;
             case ExpressionOp::Add: code[i] = "exprAdd(" + arg(0) + ", " + arg(1) + ")"; break;
             case ExpressionOp::Subtract: code[i] = "exprSub(" + arg(0) + ", " + arg(1) + ")"; break;

@@ -43,6 +43,20 @@ struct TimeSample {
 /// them with weight (t - ta) / (tb - ta) on tb.
 TimeSample sampleTime(const Volume& volume, double time, TimeInterpolation interpolation) noexcept;
 
+/// What a layer showed @p k of its steps earlier than @p now (prev(a, k), rate(a) in derived layers).
+struct EarlierSample {
+    /// Each of now's steps moved k places back in the order of the step times (steps with equal
+    /// times in file order), with now's blend weight.
+    TimeSample sample;
+    /// The time between now and then in the volume's unit: the difference of the step times,
+    /// blended with the same weight ((1 - w) (t_step - t_earlier) + w (t_blend - t_blendEarlier)).
+    double timeBack = 0.0;
+};
+
+/// @p now moved @p k steps back (k >= 1); nullopt when now's step has fewer than k steps before it
+/// (or k is 0), so the earlier value does not exist.
+std::optional<EarlierSample> earlierSample(const Volume& volume, const TimeSample& now, std::size_t k);
+
 /// The scene times at which @p layer (not frozen) shows each of @p volume's steps exactly: each
 /// step's time minus the layer's offset, in step order. Empty for a frozen layer.
 std::vector<double> stepSceneTimes(const VolumeLayer& layer, const Volume& volume);

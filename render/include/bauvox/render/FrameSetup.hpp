@@ -135,6 +135,29 @@ struct LayerSetup {
     std::shared_ptr<const Expression> expression;
     /// Per expression->layers entry: the operand's index in FrameSetup::layers.
     std::vector<int> operands;
+    /// A derived layer's operands at an earlier step (prev(a, k), rate(a)): expression->layers entry
+    /// `layer` k = `stepsBack` steps back is the hidden frame layer `frameLayer`, a copy of that
+    /// operand's layer at that step (earlierOf, timeBack).
+    struct EarlierOperand {
+        std::size_t layer = 0;
+        std::size_t stepsBack = 1;
+        int frameLayer = 0;
+    };
+    std::vector<EarlierOperand> earlierOperands;
+    /// The frame layer of expression->layers entry @p layer @p stepsBack steps earlier (-1: none).
+    int earlierOperand(std::size_t layer, std::size_t stepsBack) const noexcept {
+        for (const EarlierOperand& e : earlierOperands) {
+            if (e.layer == layer && e.stepsBack == stepsBack) return e.frameLayer;
+        }
+        return -1;
+    }
+    /// For such a copy: the frame layer it is an earlier step of (-1 for every other layer), how many
+    /// steps back, and the time between that layer's step(s) and this copy's (earlierSample's
+    /// timeBack, the layer's time unit); NaN when the layer has no step that far back (prev and
+    /// rate are no data then).
+    int earlierOf = -1;
+    std::size_t stepsBack = 0;
+    float timeBack = 0.0f;
     /// Continuous grid index -> building position (the inverse of buildingToIndex).
     glm::mat4 indexToBuilding{1.0f};
     bool derived() const noexcept { return expression != nullptr; }
@@ -176,14 +199,14 @@ struct FrameSetup {
     /// One flag per mesh part: drawn (1) or hidden (0), from the part and the scene's hidden_parts.
     std::vector<std::uint8_t> partVisible;
     /// The visible layers in scene order, then the invisible ones that conditions and derived
-    /// layers sample (drawn = false).
+    /// layers sample (drawn = false), then the copies of operands at earlier steps (earlierOf).
     std::vector<LayerSetup> layers;
 };
 
 /// Derives a frame from a loaded scene at @p width x @p height (0: the scene's render size).
 /// Without a scene camera the view frames the model and volumes from the south-west, above.
-/// @throws Error if more than kMaxLayers layers are needed (visible plus condition sources and the
-///         operands of derived layers), more
+/// @throws Error if more than kMaxLayers layers are needed (visible plus condition sources, the
+///         operands of derived layers and their earlier steps), more
 ///         than kMaxClipPlanes planes or kMaxConditions conditions are given, or a condition names
 ///         an unknown layer.
 FrameSetup prepareFrame(const SceneData& scene, int width = 0, int height = 0);
