@@ -252,18 +252,18 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
             const int operand = frame.layers[k].operands[n.layer];
             int copy = -1;
             for (std::size_t j = sceneLayerCount; j < frame.layers.size(); ++j) {
-                if (frame.layers[j].earlierOf == operand && frame.layers[j].stepsBack == stepsBack(n)) copy = static_cast<int>(j);
+                if (frame.layers[j].earlierOf == operand && frame.layers[j].stepsEarlier == stepsBack(n)) copy = static_cast<int>(j);
             }
             if (copy < 0) {
                 LayerSetup earlier = frame.layers[static_cast<std::size_t>(operand)];
                 const auto then = earlierSample(*earlier.volume, times[static_cast<std::size_t>(operand)], stepsBack(n));
-                earlier.name += " " + std::to_string(stepsBack(n)) + " steps earlier";
+                earlier.name.append(" ").append(std::to_string(stepsBack(n))).append(" steps earlier");  // (+= trips GCC 12's -Wrestrict)
                 earlier.drawn = false;
                 earlier.needsGradient = false;
                 earlier.conditions.clear();
                 earlier.clipMask = 0;
                 earlier.earlierOf = operand;
-                earlier.stepsBack = stepsBack(n);
+                earlier.stepsEarlier = stepsBack(n);
                 if (then) {
                     earlier.timeStep = then->sample.step;
                     earlier.blendStep = then->sample.blendStep;

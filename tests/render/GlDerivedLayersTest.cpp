@@ -203,3 +203,79 @@ TEST_F(GlRendererTest, DerivedCrossSectionShowsTheClosedFormDifference) {
     }
     EXPECT_GT(checked, 20) << "the plane covers part of the view";
 }
+
+namespace {
+
+/// A scene of the hidden series "a" (@p series) and the visible derived layer @p derived, at scene
+/// time @p time (@p interpolation), evaluated as the scene loader does.
+SceneData seriesScene(VolumeLayer derived, std::shared_ptr<const Volume> series, double time, TimeInterpolation interpolation) {
+    VolumeLayer a = test::probeLayer("a", RenderMode::Maximum, 0.0, 1.0);
+    a.visible = false;
+    derived.file.clear();
+    SceneData s = test::makeScene({derived, a}, {nullptr, std::move(series)}, test::wallAt(1.2f), {-4, -2.5, 1.5}, {0, 0, 0}, 0.01, 96);
+    s.scene.light.direction = {-0.3, -0.6, 0.7};
+    s.scene.time = SceneTime{time, interpolation};
+    evaluateDerivedLayers(s);
+    return s;
+}
+
+}  // namespace
+
+TEST_F(GlRendererTest, TimeOperatorsMatchTheReferenceInEveryMode) {
+    // Three fields at 0 s, 2 s and 3 s; at 2.6 s the layer blends steps 1 and 2 (0.6), its step back
+    // steps 0 and 1 with the same weight, 1.4 s earlier.
+    const auto series = test::timeSeries({test::sphereVolume(0.5), test::fieldVolume([](const glm::dvec3& q) { return 0.8 - glm::length(q - glm::dvec3(0.0, 0.3, 0.1)); }),
+                                          test::fieldVolume([](const glm::dvec3& q) { return 0.9 - glm::length(q + glm::dvec3(0.2, 0.0, 0.0)); })},
+                                         {0.0, 2.0, 3.0});
+    for (RenderMode mode : allRenderModes()) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        VolumeLayer layer = test::everyModeLayer("d", mode);
+        layer.expression = "rate(a) * 2 - 0.3 + prev(a, 2) * 0";
+        const FrameSetup f = prepareFrame(seriesScene(layer, series, 2.6, TimeInterpolation::Linear));
+        ASSERT_EQ(f.layers.size(), 4u) << "d, a and a one and two steps earlier";
+        EXPECT_EQ(f.layers[2].earlierOf, 1);
+        EXPECT_EQ(f.layers[2].timeStep, 0u);
+        EXPECT_EQ(f.layers[2].blendStep, 1u);
+        EXPECT_NEAR(f.layers[2].timeBack, 1.4f, 1e-6f);
+        EXPECT_TRUE(std::isnan(f.layers[3].timeBack)) << "two steps back from a blend of steps 1 and 2 is before the first";
+        // prev(a, 2) is no data, so is everything: the picture is the wall alone.
+        const Image gone = renderGl(f);
+        test::expectModeMatchesReference(gone, f, mode, "rate(a) * 2 - 0.3 + prev(a, 2) * 0");
+        layer.expression = "rate(a) * 2 - 0.3";
+        const FrameSetup rate = prepareFrame(seriesScene(layer, series, 2.6, TimeInterpolation::Linear));
+        const Image gl = renderGl(rate);
+        test::expectModeMatchesReference(gl, rate, mode, "rate(a) * 2 - 0.3");
+        EXPECT_GT(test::distinctColours(gl), 20u);
+        EXPECT_GT(test::compareImages(gl, gone).meanAbs, 0.5) << "the rate shows";
+        keepImage(gl, "derived-rate-" + std::string(renderModeName(mode)));
+    }
+}
+
+TEST_F(GlRendererTest, TimeOperatorsShowTheClosedFormsOfConstantSteps) {
+    // Steps of 1, 4 and 10 at 0 s, 2 s and 5 s: at 5 s prev(a) = 4, prev(a, 2) = 1, rate(a) = 2 /s.
+    std::vector<std::shared_ptr<const Volume>> steps;
+    for (float v : {1.0f, 4.0f, 10.0f}) steps.push_back(test::constantVolume({21, 21, 21}, v, 0.1, glm::dvec3(-1.0)));
+    const auto series = test::timeSeries(steps, {0.0, 2.0, 5.0});
+    struct Case {
+        const char* expression;
+        double time, expected;
+    };
+    for (const Case& k : {Case{"prev(a)", 5.0, 4.0}, Case{"prev(a, 2)", 5.0, 1.0}, Case{"rate(a)", 5.0, 2.0}, Case{"rate(a)", 2.0, 1.5},
+                          Case{"a - prev(a)", 4.0, 6.0}}) {
+        SCOPED_TRACE(std::string(k.expression) + " at " + std::to_string(k.time));
+        VolumeLayer layer = test::probeLayer("d", RenderMode::CrossSection, 0.0, 8.0);
+        layer.expression = k.expression;
+        layer.cuts = {CutPlane{true, 0.1}, CutPlane{true, 0.2}, CutPlane{true, -0.1}};
+        const FrameSetup f = prepareFrame(seriesScene(layer, series, k.time, TimeInterpolation::Nearest));
+        const Image image = renderGl(f);
+        test::expectMatchesReference(image, f, 0.5, 3);
+        EXPECT_GT(expectCutShows(image, f, 0.0, 8.0, k.expected, 1.5 / 255.0 * 8.0), 40);
+    }
+    // Before the second step there is no step back: nothing but the wall shows.
+    VolumeLayer layer = test::probeLayer("d", RenderMode::CrossSection, 0.0, 8.0);
+    layer.expression = "rate(a)";
+    layer.cuts[0] = CutPlane{true, 0.1};
+    const Image first = renderGl(prepareFrame(seriesScene(layer, series, 0.5, TimeInterpolation::Nearest)));
+    layer.visible = false;
+    EXPECT_EQ(test::compareImages(first, renderGl(prepareFrame(seriesScene(layer, series, 0.5, TimeInterpolation::Nearest)))).maxAbs, 0);
+}

@@ -207,13 +207,7 @@ namespace {
 
 /// A two-step series (step times 0 and 1, the index) over the box [-1, 1]^3: @p first and @p second.
 std::shared_ptr<Volume> twoStepSeries(const Volume& first, const Volume& second) {
-    auto v = std::make_shared<Volume>(first.dims(), first.scalarType(), 2);
-    v->setSpacing(first.spacing());
-    v->setOrigin(first.origin());
-    v->setName(first.name());
-    std::copy(first.bytes(0).begin(), first.bytes(0).end(), v->mutableBytes(0).begin());
-    std::copy(second.bytes(0).begin(), second.bytes(0).end(), v->mutableBytes(1).begin());
-    return v;
+    return test::timeSeries({std::make_shared<const Volume>(first), std::make_shared<const Volume>(second)});
 }
 
 /// @p data at scene time @p time, interpolated linearly.

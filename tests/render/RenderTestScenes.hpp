@@ -53,6 +53,19 @@ template <class F> std::shared_ptr<Volume> fieldVolume(F&& f, const std::string&
     return v;
 }
 
+/// One volume whose time steps are @p steps (same grid, spacing and origin as the first), at
+/// @p times (empty: the steps' indices).
+inline std::shared_ptr<Volume> timeSeries(const std::vector<std::shared_ptr<const Volume>>& steps, std::vector<double> times = {}) {
+    const Volume& first = *steps.front();
+    auto v = std::make_shared<Volume>(first.dims(), first.scalarType(), steps.size());
+    v->setSpacing(first.spacing());
+    v->setOrigin(first.origin());
+    v->setName(first.name());
+    for (std::size_t s = 0; s < steps.size(); ++s) std::copy(steps[s]->bytes(0).begin(), steps[s]->bytes(0).end(), v->mutableBytes(s).begin());
+    if (!times.empty()) v->setTimes(std::move(times));
+    return v;
+}
+
 /// 0.8 - |p|: positive inside the sphere of radius 0.8 about the origin.
 inline std::shared_ptr<Volume> sphereVolume(double radius = 0.8) {
     return fieldVolume([radius](const glm::dvec3& p) { return radius - glm::length(p); }, "sphere");

@@ -156,7 +156,7 @@ struct LayerSetup {
     /// timeBack, the layer's time unit); NaN when the layer has no step that far back (prev and
     /// rate are no data then).
     int earlierOf = -1;
-    std::size_t stepsBack = 0;
+    std::size_t stepsEarlier = 0;
     float timeBack = 0.0f;
     /// Continuous grid index -> building position (the inverse of buildingToIndex).
     glm::mat4 indexToBuilding{1.0f};
