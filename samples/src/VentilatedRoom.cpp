@@ -333,6 +333,24 @@ Scene derivedScene(const fs::path& folder) {
     return s;
 }
 
+Scene gradientScene(const fs::path& folder) {
+    Scene s = scene(folder);
+    s.name = "Ventilated room: how fast the temperature changes in space";
+    s.volumes[0].visible = false;
+    s.volumes[1].visible = false;  // the temperature: grad's operand only
+    VolumeLayer gradient;
+    gradient.name = "temperature gradient";
+    // K per metre of the building: the supply jet's edge, the plume and the person's skin layer.
+    gradient.expression = "grad(temperature)";
+    gradient.mode = RenderMode::CrossSection;
+    gradient.valueRange = std::array<double, 2>{0.0, 20.0};
+    gradient.transferFunction = TransferFunction::preset("viridis");
+    gradient.cuts = s.volumes[1].cuts;
+    gradient.subset = s.volumes[1].subset;
+    s.volumes.push_back(gradient);
+    return s;
+}
+
 fs::path write(const fs::path& folder) {
     fs::create_directories(folder);
     writeObj(buildMesh(), folder / "room.obj");
@@ -343,6 +361,7 @@ fs::path write(const fs::path& folder) {
     const fs::path sceneFile = folder / "scene.json";
     writeSceneFile(scene(fs::absolute(folder)), sceneFile);
     writeSceneFile(derivedScene(fs::absolute(folder)), folder / "scene-derived.json");
+    writeSceneFile(gradientScene(fs::absolute(folder)), folder / "scene-gradient.json");
     return sceneFile;
 }
 

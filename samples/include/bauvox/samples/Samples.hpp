@@ -44,7 +44,11 @@ Scene scene(const std::filesystem::path& folder);
 /// The same room with a derived layer (scene-derived.json): the air speed where the air is warmer
 /// than 23.5 degrees Celsius (the plume over the person), over the temperature cross-section.
 Scene derivedScene(const std::filesystem::path& folder);
-/// Writes the sample into @p folder (scene.json and scene-derived.json). @returns scene.json.
+/// The same room with the temperature gradient (scene-gradient.json): grad(temperature) in K/m on
+/// the cross-section of scene(), the temperature itself hidden.
+Scene gradientScene(const std::filesystem::path& folder);
+/// Writes the sample into @p folder (scene.json, scene-derived.json and scene-gradient.json).
+/// @returns scene.json.
 std::filesystem::path write(const std::filesystem::path& folder);
 
 }  // namespace ventilated_room
