@@ -32,6 +32,26 @@ TEST(CommandLine, SamplesThenRenderGiveANonTrivialPicture) {
     EXPECT_LE(test::compareImages(readPng(dir / "gl.png"), readPng(dir / "cpu.png")).meanAbs, 1.5);
 }
 
+TEST(CommandLine, GradientSampleRendersTheSameOnGlAndCpu) {
+    test::TempDir dir;
+    ASSERT_EQ(test::runBauvox({"samples", dir.path().string()}).exitCode, 0);
+    const fs::path scene = dir / "ventilated-room" / "scene-gradient.json";
+    ASSERT_TRUE(fs::exists(scene));
+    EXPECT_NE(test::readFile(scene).find("\"expression\": \"grad(temperature)\""), std::string::npos);
+    for (bool reference : {false, true}) {
+        std::vector<std::string> args{"render", scene.string(), "-o", (dir / (reference ? "cpu.png" : "gl.png")).string(), "--size", "96x72"};
+        if (reference) args.push_back("--reference");
+        const auto render = test::runBauvox(args);
+        ASSERT_EQ(render.exitCode, 0) << render.err;
+    }
+    EXPECT_LE(test::compareImages(readPng(dir / "gl.png"), readPng(dir / "cpu.png")).meanAbs, 1.5);
+    // The temperature's own section (same plane and subset) is another picture.
+    const auto plain = test::runBauvox({"render", (dir / "ventilated-room" / "scene.json").string(), "-o", (dir / "plain.png").string(), "--size",
+                                        "96x72", "--only", "temperature"});
+    ASSERT_EQ(plain.exitCode, 0) << plain.err;
+    EXPECT_GT(test::compareImages(readPng(dir / "gl.png"), readPng(dir / "plain.png")).meanAbs, 1.0);
+}
+
 TEST(CommandLine, DerivedLayerSampleRendersAndItsErrorsNameThePosition) {
     test::TempDir dir;
     ASSERT_EQ(test::runBauvox({"samples", dir.path().string()}).exitCode, 0);

@@ -86,3 +86,59 @@ TEST(ReferenceDerivedLayers, DefaultsComeFromTheGridEvaluation) {
     EXPECT_EQ(onB.volumes[0]->dims(), (Dims3{25, 25, 25}));
     EXPECT_NEAR(onB.volumes[0]->buildingBounds().min.x, -0.74, 1e-9);
 }
+
+TEST(ReferenceDerivedLayers, EarlierStepsAreHiddenCopiesSharedPerLayerAndStepCount) {
+    std::vector<std::shared_ptr<const Volume>> steps;
+    for (float v : {1.0f, 4.0f, 10.0f, 12.0f}) steps.push_back(test::constantVolume({5, 5, 5}, v, 0.5, glm::dvec3(-1.0)));
+    const auto series = test::timeSeries(steps, {0.0, 2.0, 5.0, 6.0});
+    VolumeLayer a = test::probeLayer("a", RenderMode::Maximum, 0.0, 1.0);
+    a.visible = false;
+    VolumeLayer d = derivedLayer("rate(a) + prev(a) - prev(a, 2) + prev(a, 1)", RenderMode::Average);
+    VolumeLayer e = derivedLayer("prev(a, 2) * 2", RenderMode::Average);
+    SceneData s = test::makeScene({d, e, a}, {nullptr, nullptr, series}, nullptr, {-5, 0, 0}, {0, 0, 0});
+    s.scene.volumes[0].file.clear();
+    s.scene.volumes[1].file.clear();
+    s.scene.time.current = 5.5;  // nearest: step 2 (5 s)
+    evaluateDerivedLayers(s);
+    const FrameSetup f = prepareFrame(s);
+    ASSERT_EQ(f.layers.size(), 5u) << "d, e, a, and a one and two steps back, once each";
+    EXPECT_EQ(f.layers[3].earlierOf, 2);
+    EXPECT_EQ(f.layers[3].stepsEarlier, 1u);
+    EXPECT_EQ(f.layers[3].timeStep, 1u);
+    EXPECT_FLOAT_EQ(f.layers[3].timeBack, 3.0f);
+    EXPECT_FALSE(f.layers[3].drawn);
+    EXPECT_EQ(f.layers[4].stepsEarlier, 2u);
+    EXPECT_EQ(f.layers[4].timeStep, 0u);
+    EXPECT_EQ(f.layers[1].earlierOperand(0, 2), 4) << "e shares d's copy two steps back";
+    // (10 - 4) / 3 + 4 - 1 + 4 along the ray, and 2 * 1.
+    const auto p = ReferenceRenderer::prepare(f);
+    EXPECT_NEAR(ReferenceRenderer::integrateLayer(p, 0, glm::vec3(1, 0, 0), kNoHit).value, 9.0, 1e-4);  // a float average
+    EXPECT_NEAR(ReferenceRenderer::integrateLayer(p, 1, glm::vec3(1, 0, 0), kNoHit).value, 2.0, 1e-5);
+    // The copies count towards the frame's layers.
+    s.scene.volumes[0].expression = "prev(a) + prev(a, 2) + prev(a, 3) + a";
+    for (int k = 0; k < 5; ++k) {
+        VolumeLayer extra = derivedLayer("a * " + std::to_string(k + 2), RenderMode::Average);
+        extra.name = "x" + std::to_string(k);
+        extra.file.clear();
+        s.scene.volumes.push_back(extra);
+        s.volumes.push_back(s.volumes[0]);
+    }
+    try {
+        prepareFrame(s);
+        ADD_FAILURE() << "11 layers accepted";
+    } catch (const Error& error) {
+        EXPECT_NE(std::string(error.what()).find("earlier steps included), this scene needs 11"), std::string::npos) << error.what();
+    }
+}
+
+TEST(ReferenceDerivedLayers, DerivativesOfADerivedLayerBuiltInCodeAreRefused) {
+    VolumeLayer inner = derivedLayer("a * 2", RenderMode::Average);
+    inner.name = "inner";
+    inner.visible = false;
+    SceneData s = test::derivedScene(derivedLayer("a", RenderMode::Average), test::fieldVolume(rampA), test::shiftedFieldVolume(rampB), {-5, 0, 0}, {0, 0, 0});
+    inner.file.clear();
+    s.scene.volumes.push_back(inner);
+    s.volumes.push_back(s.volumes[1]);
+    s.scene.volumes[0].expression = "grad(inner)";
+    EXPECT_THROW(prepareFrame(s), Error);
+}
