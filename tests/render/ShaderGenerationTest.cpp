@@ -119,6 +119,31 @@ TEST(RaycastProgram, DerivedLayersAreCompiledIntoFunctionsOfTheBuildingPoint) {
     EXPECT_NE(code.find("if (i == 0) return derivedAt0((u_layers[0].indexToBuilding * vec4(q, 1.0)).xyz);"), std::string::npos);
 }
 
+TEST(RaycastProgram, DerivativesAndEarlierStepsCallTheirHelpersAndDoNotDependOnTheTime) {
+    // d (frame layer 0) reads a (1), a one step earlier (2) and two steps earlier (3).
+    VolumeLayer d = test::probeLayer("d", RenderMode::Maximum, 0.0, 1.0);
+    d.expression = "grad(a) + laplacian(a) * rate(a) - prev(a, 2)";
+    d.file.clear();
+    VolumeLayer a = test::probeLayer("a", RenderMode::Maximum, 0.0, 1.0);
+    a.visible = false;
+    const auto series = test::timeSeries({test::sphereVolume(0.5), test::sphereVolume(0.6), test::sphereVolume(0.7), test::sphereVolume(0.8)});
+    std::string first;
+    for (double time : {0.0, 1.0, 3.0}) {
+        SCOPED_TRACE(time);
+        SceneData s = test::makeScene({d, a}, {nullptr, series}, nullptr, {-4, 0, 0}, {0, 0, 0});
+        s.scene.time.current = time;
+        evaluateDerivedLayers(s);
+        const FrameSetup f = prepareFrame(s, 8, 8);
+        ASSERT_EQ(f.layers.size(), 4u);
+        const std::string code = generateLayerCode(f);
+        EXPECT_NE(code.find("return exprSub(exprAdd(operandGradient(1, p), exprMul(operandLaplacian(1, p), rateOfChange(1, 2, p))), earlierValue(3, p));"),
+                  std::string::npos)
+            << code;
+        if (first.empty()) first = code;
+        EXPECT_EQ(code, first) << "the steps (and whether they exist) are uniforms: playing recompiles nothing";
+    }
+}
+
 TEST(ShaderLibrary, ExpandsIncludesOnceAndPutsTheDefinesAfterVersion) {
     const std::string code = generateLayerCode(frameOf({RenderMode::Maximum}));
     const std::string source = ShaderLibrary::load("raycast.frag", shader::shaderDefines(), {{"layers", code}});
