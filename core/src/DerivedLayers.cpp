@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "bauvox/core/Derivatives.hpp"
 #include "bauvox/core/LayerResolution.hpp"
 
 namespace bauvox {
@@ -72,25 +73,73 @@ DerivedLayerEvaluator::DerivedLayerEvaluator(const SceneData& data) {
         if (l.derived) {
             l.expression = layerExpression(scene.volumes[i]);
             for (const std::string& name : l.expression.layers) l.operands.push_back(layerIndex(scene, name));
+            for (const ExpressionNode& n : l.expression.nodes) {
+                if (n.op != ExpressionOp::Layer && readsLayer(n.op) && scene.volumes[l.operands[n.layer]].derived()) {
+                    throw Error("derived layer \"" + scene.volumes[i].name + "\": " + std::string(functionName(n.op)) + " takes a layer read from a file, not derived layer \"" +
+                                l.expression.layers[n.layer] + "\"");
+                }
+            }
+        }
+    }
+    // Earlier steps once every operand's current one is known.
+    for (Layer& l : layers_) {
+        if (!l.derived) continue;
+        l.earlier.resize(l.expression.nodes.size());
+        for (std::size_t k = 0; k < l.expression.nodes.size(); ++k) {
+            const ExpressionNode& n = l.expression.nodes[k];
+            if (!readsEarlierStep(n.op)) continue;
+            const Layer& operand = layers_[l.operands[n.layer]];
+            l.earlier[k] = earlierSample(*operand.volume, TimeSample{operand.step, operand.blendStep, operand.blend}, stepsBack(n));
         }
     }
 }
 
-double DerivedLayerEvaluator::operandAt(std::size_t index, const glm::dvec3& p) const {
+double DerivedLayerEvaluator::operandAt(std::size_t index, const ExpressionNode& node, const std::optional<EarlierSample>& earlier,
+                                        const glm::dvec3& p) const {
     const Layer& l = layers_[index];
+    const double nan = std::numeric_limits<double>::quiet_NaN();
     const glm::dvec3 q = glm::dvec3(l.buildingToIndex * glm::dvec4(p, 1.0));
     const double slack = kOperandBoxSlack;
     for (int a = 0; a < 3; ++a) {
-        if (!(q[a] >= -slack && q[a] <= l.dims[a] - 1.0 + slack)) return std::numeric_limits<double>::quiet_NaN();
+        if (!(q[a] >= -slack && q[a] <= l.dims[a] - 1.0 + slack)) return nan;
     }
-    if (l.derived) return valueAt(index, p);
-    const double first = sampleTrilinear(*l.volume, l.step, q);
-    return l.blend > 0.0 && l.blendStep != l.step ? first * (1.0 - l.blend) + sampleTrilinear(*l.volume, l.blendStep, q) * l.blend : first;
+    if (l.derived) return valueAt(index, p);  // only as a value: the constructor refused the other nodes on derived layers
+    const auto blended = [&](const glm::dvec3& at, std::size_t step, std::size_t blendStep, double blend) {
+        const double first = sampleTrilinear(*l.volume, step, at);
+        return blend > 0.0 && blendStep != step ? first * (1.0 - blend) + sampleTrilinear(*l.volume, blendStep, at) * blend : first;
+    };
+    const auto stored = [&](const glm::dvec3& at) { return blended(at, l.step, l.blendStep, l.blend); };
+    const auto then = [&]() { return earlier ? blended(q, earlier->sample.step, earlier->sample.blendStep, earlier->sample.blend) : nan; };
+    const glm::dmat3 toBuilding = glm::transpose(glm::dmat3(l.buildingToIndex));
+    switch (node.op) {
+        case ExpressionOp::Gradient: return gradientMagnitudeAt<double>(stored, q, l.dims, toBuilding);
+        case ExpressionOp::Laplacian: return laplacianAt<double>(stored, q, l.dims, toBuilding);
+        case ExpressionOp::Previous: return then();
+        case ExpressionOp::Rate: return earlier && earlier->timeBack > 0.0 ? (stored(q) - then()) / earlier->timeBack : nan;
+        case ExpressionOp::Layer:
+        case ExpressionOp::Number:
+        case ExpressionOp::Negate:
+        case ExpressionOp::Add:
+        case ExpressionOp::Subtract:
+        case ExpressionOp::Multiply:
+        case ExpressionOp::Divide:
+        case ExpressionOp::Abs:
+        case ExpressionOp::Min:
+        case ExpressionOp::Max:
+        case ExpressionOp::Mask: break;
+    }
+    return stored(q);
 }
 
 double DerivedLayerEvaluator::valueAt(std::size_t index, const glm::dvec3& p) const {
     const Layer& l = layers_[index];
-    return evaluateExpression<double>(l.expression, [&](std::size_t k) { return operandAt(l.operands[k], p); }, l.scratch);
+    return evaluateExpression<double>(
+        l.expression,
+        [&](const ExpressionNode& n) {
+            const auto k = static_cast<std::size_t>(&n - l.expression.nodes.data());
+            return operandAt(l.operands[n.layer], n, l.earlier[k], p);
+        },
+        l.scratch);
 }
 
 void evaluateDerivedLayers(SceneData& data) {

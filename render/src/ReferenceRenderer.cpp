@@ -11,6 +11,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vector_relational.hpp>
 
+#include "bauvox/core/Derivatives.hpp"
 #include "bauvox/core/DerivedLayers.hpp"
 #include "bauvox/render/Gradient.hpp"
 #include "bauvox/render/RayMath.hpp"
@@ -283,7 +284,53 @@ struct RayContext {
         const LayerSetup& l = layer(i);
         std::vector<float> scratch;
         return evaluateExpression<float>(
-            *l.expression, [&](std::size_t k) { return operandValue(static_cast<std::size_t>(l.operands[k]), pos); }, scratch);
+            *l.expression,
+            [&](const ExpressionNode& n) {
+                const auto j = static_cast<std::size_t>(l.operands[n.layer]);
+                const auto earlier = [&] { return static_cast<std::size_t>(l.earlierOperand(n.layer, stepsBack(n))); };
+                switch (n.op) {
+                    case ExpressionOp::Gradient:
+                    case ExpressionOp::Laplacian: return operandDerivative(j, n.op, pos);
+                    case ExpressionOp::Previous: return earlierValue(earlier(), pos);
+                    case ExpressionOp::Rate: return rateOfChange(j, earlier(), pos);
+                    case ExpressionOp::Layer:
+                    case ExpressionOp::Number:
+                    case ExpressionOp::Negate:
+                    case ExpressionOp::Add:
+                    case ExpressionOp::Subtract:
+                    case ExpressionOp::Multiply:
+                    case ExpressionOp::Divide:
+                    case ExpressionOp::Abs:
+                    case ExpressionOp::Min:
+                    case ExpressionOp::Max:
+                    case ExpressionOp::Mask: break;
+                }
+                return operandValue(j, pos);
+            },
+            scratch);
+    }
+
+    /// Mirrors earlierValue in raycast/layers.glsl.
+    float earlierValue(std::size_t s, const glm::vec3& pos) const {
+        return std::isnan(layer(s).timeBack) ? std::numeric_limits<float>::quiet_NaN() : operandValue(s, pos);
+    }
+
+    /// Mirrors rateOfChange in raycast/layers.glsl.
+    float rateOfChange(std::size_t j, std::size_t s, const glm::vec3& pos) const {
+        const float dt = layer(s).timeBack;
+        return dt > 0.0f ? (operandValue(j, pos) - operandValue(s, pos)) / dt : std::numeric_limits<float>::quiet_NaN();
+    }
+
+    /// Mirrors operandGradient and operandLaplacian in raycast/layers.glsl: grad or laplacian (@p op)
+    /// of file layer j at building point pos (Derivatives.hpp), NaN outside its box.
+    float operandDerivative(std::size_t j, ExpressionOp op, const glm::vec3& pos) const {
+        const glm::vec3 q = glm::vec3(layer(j).buildingToIndex * glm::vec4(pos, 1.0f));
+        const bool outside = glm::any(glm::lessThan(q, glm::vec3(-kOperandBoxSlack))) ||
+                             glm::any(glm::greaterThan(q, layer(j).dims - 1.0f + kOperandBoxSlack));
+        if (outside) return std::numeric_limits<float>::quiet_NaN();
+        const auto stored = [&](const glm::vec3& at) { return sampleStored(j, at); };
+        return op == ExpressionOp::Gradient ? gradientMagnitudeAt<float>(stored, q, layer(j).dims, layer(j).normalMatrix)
+                                            : laplacianAt<float>(stored, q, layer(j).dims, layer(j).normalMatrix);
     }
 
     /// Mirrors operandValue in raycast/layers.glsl: layer j at building point pos, NaN outside its box.

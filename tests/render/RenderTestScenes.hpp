@@ -53,6 +53,19 @@ template <class F> std::shared_ptr<Volume> fieldVolume(F&& f, const std::string&
     return v;
 }
 
+/// One volume whose time steps are @p steps (same grid, spacing and origin as the first), at
+/// @p times (empty: the steps' indices).
+inline std::shared_ptr<Volume> timeSeries(const std::vector<std::shared_ptr<const Volume>>& steps, std::vector<double> times = {}) {
+    const Volume& first = *steps.front();
+    auto v = std::make_shared<Volume>(first.dims(), first.scalarType(), steps.size());
+    v->setSpacing(first.spacing());
+    v->setOrigin(first.origin());
+    v->setName(first.name());
+    for (std::size_t s = 0; s < steps.size(); ++s) std::copy(steps[s]->bytes(0).begin(), steps[s]->bytes(0).end(), v->mutableBytes(s).begin());
+    if (!times.empty()) v->setTimes(std::move(times));
+    return v;
+}
+
 /// 0.8 - |p|: positive inside the sphere of radius 0.8 about the origin.
 inline std::shared_ptr<Volume> sphereVolume(double radius = 0.8) {
     return fieldVolume([radius](const glm::dvec3& p) { return radius - glm::length(p); }, "sphere");
@@ -63,6 +76,27 @@ inline VolumeLayer surfaceLayer(const std::string& name, RenderMode mode, double
     VolumeLayer layer = probeLayer(name, mode, -1.0, 1.0);
     layer.surface.threshold = threshold;
     layer.surface.material = Material{{1.0, 1.0, 1.0}, opacity, 0.3, 0.7, 0.0, 32.0};
+    return layer;
+}
+
+/// The modes GL must match the reference tightly in: along-ray modes and cross-sections (no
+/// threshold crossing that filtering precision can move by a sample).
+inline bool comparedTightly(RenderMode mode) {
+    return traits(mode).unbounded == UnboundedKernel::AlongRay || mode == RenderMode::CrossSection;
+}
+
+/// The layer the every-mode comparisons draw (GlModesTest's time blend, GlDerivedLayersTest): a lit
+/// surface layer in @p mode over values [-0.8, 0.8], surface at 0 (opacity 0.5), opaque surface at
+/// 0.2, a cut at local y = 0.1, cloud reference step 0.05 m, a mostly clear TF; in the modes compared
+/// tightly fully opaque, so every value shows.
+inline VolumeLayer everyModeLayer(const std::string& name, RenderMode mode) {
+    VolumeLayer layer = surfaceLayer(name, mode, 0.0, 0.5);
+    layer.valueRange = std::array<double, 2>{-0.8, 0.8};
+    layer.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.5, 0.05}, {1.0, 0.6}});
+    layer.cuts[1] = CutPlane{true, 0.1};
+    layer.opaqueSurface.threshold = 0.2;
+    layer.cloud = CloudSettings{true, 0.05};
+    if (comparedTightly(mode)) layer.transferFunction.setOpacityKnots({{0.0, 1.0}, {1.0, 1.0}});
     return layer;
 }
 
