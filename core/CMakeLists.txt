@@ -2,6 +2,7 @@
 add_library(bauvox_core STATIC
     src/Animation.cpp
     src/AtomicFile.cpp
+    src/BrickedVolume.cpp
     src/Camera.cpp
     src/DelimitedText.cpp
     src/DerivedLayers.cpp

@@ -29,6 +29,7 @@ endfunction()
 bauvox_add_test(NAME core_tests LABELS core
     SOURCES
         core/AnimationTest.cpp
+        core/BrickedVolumeTest.cpp
         core/ColourTableTest.cpp
         core/DelimitedTextTest.cpp
         core/ExpressionTest.cpp

@@ -7,6 +7,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "VolumeGrid.hpp"
 #include "bauvox/core/Error.hpp"
 
 namespace bauvox {
@@ -165,29 +166,22 @@ ValueRange Volume::valueRange() const noexcept {
 }
 
 void Volume::setSpacing(const glm::dvec3& spacing) {
-    if (!allFinite(&spacing.x, 3) || spacing.x <= 0 || spacing.y <= 0 || spacing.z <= 0) {
-        throw Error("volume spacing must be finite and positive, got (" + std::to_string(spacing.x) +
-                    ", " + std::to_string(spacing.y) + ", " + std::to_string(spacing.z) + ")");
-    }
+    detail::checkSpacing(spacing);
     spacing_ = spacing;
 }
 
 void Volume::setOrigin(const glm::dvec3& origin) {
-    if (!allFinite(&origin.x, 3)) throw Error("volume origin must be finite");
+    detail::checkOrigin(origin);
     origin_ = origin;
 }
 
 void Volume::setDirection(const glm::dmat3& direction) {
-    if (!allFinite(&direction[0][0], 9)) throw Error("volume direction matrix must be finite");
-    const double det = glm::determinant(direction);
-    if (!(std::abs(det) > 1e-12)) throw Error("volume direction matrix is singular");
+    detail::checkDirection(direction);
     direction_ = direction;
 }
 
 void Volume::setLocalToBuilding(const glm::dmat4& m) {
-    if (!isInvertibleAffine(m)) {
-        throw Error("local -> building transform must be an invertible affine matrix (last row 0 0 0 1)");
-    }
+    detail::checkLocalToBuilding(m);
     localToBuilding_ = m;
 }
 
@@ -199,14 +193,7 @@ void Volume::setTimes(std::vector<double> times) {
     times_ = std::move(times);
 }
 
-glm::dmat4 Volume::indexToLocal() const noexcept {
-    glm::dmat4 m(1.0);
-    for (int c = 0; c < 3; ++c) {
-        m[c] = glm::dvec4(direction_[c] * spacing_[c], 0.0);
-    }
-    m[3] = glm::dvec4(origin_, 1.0);
-    return m;
-}
+glm::dmat4 Volume::indexToLocal() const noexcept { return detail::indexToLocalMatrix(spacing_, origin_, direction_); }
 
 Box3 Volume::indexBounds() const noexcept {
     Box3 box;
@@ -219,6 +206,42 @@ Box3 Volume::indexBounds() const noexcept {
 Box3 Volume::localBounds() const noexcept { return indexBounds().transformed(indexToLocal()); }
 
 Box3 Volume::buildingBounds() const noexcept { return indexBounds().transformed(indexToBuilding()); }
+
+namespace detail {
+
+void checkSpacing(const glm::dvec3& spacing) {
+    if (!allFinite(&spacing.x, 3) || spacing.x <= 0 || spacing.y <= 0 || spacing.z <= 0) {
+        throw Error("volume spacing must be finite and positive, got (" + std::to_string(spacing.x) +
+                    ", " + std::to_string(spacing.y) + ", " + std::to_string(spacing.z) + ")");
+    }
+}
+
+void checkOrigin(const glm::dvec3& origin) {
+    if (!allFinite(&origin.x, 3)) throw Error("volume origin must be finite");
+}
+
+void checkDirection(const glm::dmat3& direction) {
+    if (!allFinite(&direction[0][0], 9)) throw Error("volume direction matrix must be finite");
+    const double det = glm::determinant(direction);
+    if (!(std::abs(det) > 1e-12)) throw Error("volume direction matrix is singular");
+}
+
+void checkLocalToBuilding(const glm::dmat4& m) {
+    if (!isInvertibleAffine(m)) {
+        throw Error("local -> building transform must be an invertible affine matrix (last row 0 0 0 1)");
+    }
+}
+
+glm::dmat4 indexToLocalMatrix(const glm::dvec3& spacing, const glm::dvec3& origin, const glm::dmat3& direction) noexcept {
+    glm::dmat4 m(1.0);
+    for (int c = 0; c < 3; ++c) {
+        m[c] = glm::dvec4(direction[c] * spacing[c], 0.0);
+    }
+    m[3] = glm::dvec4(origin, 1.0);
+    return m;
+}
+
+}  // namespace detail
 
 bool isInvertibleAffine(const glm::dmat4& m) noexcept {
     if (!allFinite(&m[0][0], 16)) return false;
