@@ -62,6 +62,7 @@ bauvox_add_test(NAME importers_tests LABELS importers
         importers/RawVolumeFileTest.cpp
         importers/ReaderProcessTest.cpp
         importers/SceneLoaderTest.cpp
+        importers/VdbBrickedTest.cpp
         importers/VdbFileTest.cpp
         importers/VolumeImporterTest.cpp
         importers/VtkFileTest.cpp

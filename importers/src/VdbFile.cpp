@@ -224,7 +224,9 @@ void requireRegularFile(const fs::path& file) {
 }
 
 /// The volume's geometry from the grid transform: spacing, direction and the origin of @p box.min().
-void applyTransform(const fs::path& file, const openvdb::GridBase& grid, const openvdb::CoordBBox& box, Volume& volume) {
+/// @p volume is a Volume or a BrickedVolume.
+template <class Target>
+void applyTransform(const fs::path& file, const openvdb::GridBase& grid, const openvdb::CoordBBox& box, Target& volume) {
     const auto map = grid.transform().baseMap()->getAffineMap();
     if (!grid.transform().isLinear() || !map) {
         throw FileError(file, "grid " + quoteForMessage(grid.getName()) + " has a non-linear (frustum) transform");
@@ -279,6 +281,56 @@ openvdb::CoordBBox volumeBox(const fs::path& file, const openvdb::GridBase& grid
     return box;
 }
 
+/// The grids that form the volume asked for: the grid named `name`, or the steps `<name>.tNNNN` of a
+/// time series. Without a name: the first grid, or the whole series the first grid belongs to.
+struct SelectedGrids {
+    std::string name;
+    std::vector<std::string> gridNames;
+};
+
+SelectedGrids selectGrids(const fs::path& file, const openvdb::GridPtrVec& metadata, const VdbReadOptions& options) {
+    if (metadata.empty()) throw FileError(file, "contains no grids");
+    std::string name = options.grid;
+    if (name.empty()) {
+        const auto& first = *metadata[0];
+        const auto step = meta<openvdb::Int32>(first, kMetaTimeStep);
+        name = first.getName();
+        if (step && *step >= 0) {
+            const std::string suffix = stepGridName("", static_cast<std::size_t>(*step));
+            if (name.size() > suffix.size() && name.ends_with(suffix)) name.resize(name.size() - suffix.size());
+        }
+    }
+    std::vector<std::string> gridNames;
+    std::map<int, std::string> steps;
+    for (const auto& g : metadata) {
+        if (g->getName() == name) gridNames = {name};
+        const auto step = meta<openvdb::Int32>(*g, kMetaTimeStep);
+        if (step && *step >= 0 && g->getName() == stepGridName(name, static_cast<std::size_t>(*step))) {
+            steps[*step] = g->getName();
+        }
+    }
+    if (gridNames.empty() && !steps.empty()) {
+        if (steps.begin()->first != 0 || steps.rbegin()->first != static_cast<int>(steps.size()) - 1) {
+            throw FileError(file, "time series " + quoteForMessage(name) + " has missing steps");
+        }
+        for (const auto& [step, n] : steps) gridNames.push_back(n);
+    }
+    if (gridNames.empty()) {
+        std::string known;
+        for (const auto& g : metadata) known += (known.empty() ? "" : ", ") + escapeForMessage(g->getName());
+        throw FileError(file, "no grid named " + quoteForMessage(name) + " (grids: " + known + ")");
+    }
+    if (options.timeStep) {
+        if (*options.timeStep >= gridNames.size()) {
+            throw FileError(file, "grid " + quoteForMessage(name) + " has " + std::to_string(gridNames.size()) +
+                                      " time step(s); step " + std::to_string(*options.timeStep) + " does not exist");
+        }
+        gridNames = {gridNames[*options.timeStep]};
+    }
+
+    return {std::move(name), std::move(gridNames)};
+}
+
 }  // namespace
 
 std::vector<VdbGridInfo> listVdbGrids(const fs::path& file) {
@@ -328,47 +380,10 @@ std::shared_ptr<Volume> readVdb(const fs::path& file, const VdbReadOptions& opti
         openvdb::io::File vdb(file.string());
         vdb.open(false);
         const auto metadata = vdb.readAllGridMetadata();
-        if (metadata->empty()) throw FileError(file, "contains no grids");
 
-        // Which grids form the volume: the grid named `name`, or the steps `<name>.tNNNN` of a time
-        // series. Without a name: the first grid, or the whole series the first grid belongs to.
-        std::string name = options.grid;
-        if (name.empty()) {
-            const auto& first = *(*metadata)[0];
-            const auto step = meta<openvdb::Int32>(first, kMetaTimeStep);
-            name = first.getName();
-            if (step && *step >= 0) {
-                const std::string suffix = stepGridName("", static_cast<std::size_t>(*step));
-                if (name.size() > suffix.size() && name.ends_with(suffix)) name.resize(name.size() - suffix.size());
-            }
-        }
-        std::vector<std::string> gridNames;
-        std::map<int, std::string> steps;
-        for (const auto& g : *metadata) {
-            if (g->getName() == name) gridNames = {name};
-            const auto step = meta<openvdb::Int32>(*g, kMetaTimeStep);
-            if (step && *step >= 0 && g->getName() == stepGridName(name, static_cast<std::size_t>(*step))) {
-                steps[*step] = g->getName();
-            }
-        }
-        if (gridNames.empty() && !steps.empty()) {
-            if (steps.begin()->first != 0 || steps.rbegin()->first != static_cast<int>(steps.size()) - 1) {
-                throw FileError(file, "time series " + quoteForMessage(name) + " has missing steps");
-            }
-            for (const auto& [step, n] : steps) gridNames.push_back(n);
-        }
-        if (gridNames.empty()) {
-            std::string known;
-            for (const auto& g : *metadata) known += (known.empty() ? "" : ", ") + escapeForMessage(g->getName());
-            throw FileError(file, "no grid named " + quoteForMessage(name) + " (grids: " + known + ")");
-        }
-        if (options.timeStep) {
-            if (*options.timeStep >= gridNames.size()) {
-                throw FileError(file, "grid " + quoteForMessage(name) + " has " + std::to_string(gridNames.size()) +
-                                          " time step(s); step " + std::to_string(*options.timeStep) + " does not exist");
-            }
-            gridNames = {gridNames[*options.timeStep]};
-        }
+        SelectedGrids selected = selectGrids(file, *metadata, options);
+        const std::string& name = selected.name;
+        const std::vector<std::string>& gridNames = selected.gridNames;
 
         std::shared_ptr<Volume> volume;
         std::vector<double> times;
@@ -401,6 +416,198 @@ std::shared_ptr<Volume> readVdb(const fs::path& file, const VdbReadOptions& opti
         vdb.close();
         if (times.size() == gridNames.size() && (gridNames.size() > 1 || options.timeStep)) volume->setTimes(std::move(times));
         return volume;
+    });
+}
+
+namespace {
+
+/// What the page table of a sparse read knows of a brick before its voxels are gathered.
+enum class BrickSource : std::uint8_t {
+    Background,  ///< no leaf or non-background tile reaches its stored voxels: uniform background
+    Tile,        ///< its stored voxels lie inside one tile: uniform with the tile's value (already set)
+    Nodes,       ///< leaves or tiles reach it: its voxels are gathered from the tree
+};
+
+/// On one axis, the bricks whose stored voxels (border included, clamped to [0, n - 1]) meet the
+/// voxels [lo, hi] (relative to the volume's first voxel), and whether brick b's lie inside them.
+struct AxisBricks {
+    std::uint64_t first;
+    std::uint64_t last;
+};
+
+AxisBricks bricksMeeting(std::int64_t lo, std::int64_t hi, std::uint64_t bricks) {
+    // Brick b stores voxels [b B - 1, b B + B].
+    const auto b = static_cast<std::int64_t>(kBrickSize);
+    const std::int64_t first = lo <= 0 ? 0 : (lo - 1) / b;
+    const std::int64_t last = std::min<std::int64_t>(static_cast<std::int64_t>(bricks) - 1, (hi + 1) / b);
+    return {static_cast<std::uint64_t>(first), static_cast<std::uint64_t>(std::max(first, last))};
+}
+
+bool storedVoxelsInside(std::uint64_t brick, std::int64_t lo, std::int64_t hi, std::uint64_t n) {
+    const auto start = std::max<std::int64_t>(0, static_cast<std::int64_t>(brick * kBrickSize) - 1);
+    const auto end = std::min<std::int64_t>(static_cast<std::int64_t>(n) - 1, static_cast<std::int64_t>(brick * kBrickSize + kBrickSize));
+    return start >= lo && end <= hi;
+}
+
+/// Fills @p bricked (type T) from @p grid over @p box, visiting only the tree's leaves and its tiles
+/// whose value is not the background; every voxel gets the value copyToDense would give it, so the
+/// bricks equal readVdb's dense volume voxel for voxel.
+template <class GridT, class T>
+void brickTree(const GridT& grid, const openvdb::CoordBBox& box, BrickedVolume& bricked, const ProgressCallback& progress) {
+    using TreeT = typename GridT::TreeType;
+    using LeafT = typename TreeT::LeafNodeType;
+    using ValueT = typename GridT::ValueType;
+    const TreeT& tree = grid.tree();
+    const Dims3& dims = bricked.dims();
+    const Dims3& bricks = bricked.brickGrid();
+    const ValueT background = tree.background();
+    const auto asBytes = [](const T& v) { return std::as_bytes(std::span<const T, 1>(&v, 1)); };
+
+    // One byte per brick, a quarter of the page table already allowed.
+    std::vector<BrickSource> source(bricked.pageTable().size(), BrickSource::Background);
+    const openvdb::Coord origin = box.min();
+    const auto relative = [&](const openvdb::CoordBBox& node, int a, std::int64_t& lo, std::int64_t& hi) {
+        lo = std::max<std::int64_t>(node.min()[a], box.min()[a]) - origin[a];
+        hi = std::min<std::int64_t>(node.max()[a], box.max()[a]) - origin[a];
+        return lo <= hi;
+    };
+    const auto mark = [&](const openvdb::CoordBBox& node, const ValueT* tileValue) {
+        std::array<std::int64_t, 3> lo{}, hi{};
+        for (int a = 0; a < 3; ++a) {
+            if (!relative(node, a, lo[static_cast<std::size_t>(a)], hi[static_cast<std::size_t>(a)])) return;
+        }
+        std::array<AxisBricks, 3> range{};
+        for (std::size_t a = 0; a < 3; ++a) range[a] = bricksMeeting(lo[a], hi[a], bricks[a]);
+        const T tile = tileValue ? static_cast<T>(*tileValue) : T{};
+        for (std::uint64_t bz = range[2].first; bz <= range[2].last; ++bz) {
+            const bool insideZ = tileValue && storedVoxelsInside(bz, lo[2], hi[2], dims[2]);
+            for (std::uint64_t by = range[1].first; by <= range[1].last; ++by) {
+                const bool insideYZ = insideZ && storedVoxelsInside(by, lo[1], hi[1], dims[1]);
+                for (std::uint64_t bx = range[0].first; bx <= range[0].last; ++bx) {
+                    BrickSource& s = source[bricked.brickIndex(bx, by, bz)];
+                    if (insideYZ && storedVoxelsInside(bx, lo[0], hi[0], dims[0])) {
+                        // Nothing else reaches voxels inside a tile: the brick is the tile's value.
+                        s = BrickSource::Tile;
+                        bricked.setUniformBrick(bx, by, bz, asBytes(tile));
+                    } else {
+                        s = BrickSource::Nodes;
+                    }
+                }
+            }
+        }
+    };
+    for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) mark(leaf->getNodeBoundingBox(), nullptr);
+    // Tiles at every level above the leaves (the leaves' voxels are not visited one by one).
+    auto tile = tree.cbeginValueAll();
+    tile.setMaxDepth(TreeT::ValueAllCIter::LEAF_DEPTH - 1);
+    for (; tile; ++tile) {
+        if (openvdb::math::isExactlyEqual(*tile, background)) continue;  // background: as if absent
+        openvdb::CoordBBox node;
+        tile.getBoundingBox(node);
+        const ValueT value = *tile;
+        mark(node, &value);
+    }
+
+    std::uint64_t toGather = 0;
+    for (const BrickSource s : source) toGather += s == BrickSource::Nodes ? 1 : 0;
+    const T backgroundValue = static_cast<T>(background);
+    std::vector<T> block(kStoredBrickVoxels);
+    typename GridT::ConstAccessor accessor = grid.getConstAccessor();
+    std::uint64_t gathered = 0;
+    for (std::uint64_t bz = 0; bz < bricks[2]; ++bz) {
+        for (std::uint64_t by = 0; by < bricks[1]; ++by) {
+            for (std::uint64_t bx = 0; bx < bricks[0]; ++bx) {
+                switch (source[bricked.brickIndex(bx, by, bz)]) {
+                    case BrickSource::Tile: continue;
+                    case BrickSource::Background: bricked.setUniformBrick(bx, by, bz, asBytes(backgroundValue)); continue;
+                    case BrickSource::Nodes: break;
+                }
+                // The stored voxels' grid coordinates on each axis, clamped to the box (the edge repeats).
+                std::array<std::array<int, kStoredBrickSize>, 3> at{};
+                const std::array<std::uint64_t, 3> b{bx, by, bz};
+                for (std::size_t a = 0; a < 3; ++a) {
+                    for (std::size_t i = 0; i < kStoredBrickSize; ++i) {
+                        const std::int64_t v = static_cast<std::int64_t>(b[a] * kBrickSize + i) - static_cast<std::int64_t>(kBrickBorder);
+                        at[a][i] = static_cast<int>(origin[static_cast<int>(a)] + std::clamp<std::int64_t>(v, 0, static_cast<std::int64_t>(dims[a]) - 1));
+                    }
+                }
+                std::size_t n = 0;
+                for (std::size_t k = 0; k < kStoredBrickSize; ++k) {
+                    for (std::size_t j = 0; j < kStoredBrickSize; ++j) {
+                        // Along the row, one leaf (or one tile value) per run of voxels in the same 8^3 node.
+                        std::size_t i = 0;
+                        while (i < kStoredBrickSize) {
+                            const openvdb::Coord first(at[0][i], at[1][j], at[2][k]);
+                            const int leafX = first[0] & ~static_cast<int>(LeafT::DIM - 1);
+                            std::size_t end = i + 1;
+                            while (end < kStoredBrickSize && (at[0][end] & ~static_cast<int>(LeafT::DIM - 1)) == leafX) ++end;
+                            if (const LeafT* leaf = accessor.probeConstLeaf(first)) {
+                                for (; i < end; ++i) {
+                                    const openvdb::Coord c(at[0][i], at[1][j], at[2][k]);
+                                    block[n++] = static_cast<T>(leaf->getValue(LeafT::coordToOffset(c)));
+                                }
+                            } else {
+                                const T value = static_cast<T>(accessor.getValue(first));
+                                for (; i < end; ++i) block[n++] = value;
+                            }
+                        }
+                    }
+                }
+                bricked.setBrick(bx, by, bz, std::as_bytes(std::span<const T>(block)));
+                if (++gathered % 256 == 0) reportProgress(progress, static_cast<double>(gathered) / static_cast<double>(toGather), "reading bricks");
+            }
+        }
+    }
+}
+
+}  // namespace
+
+std::shared_ptr<BrickedVolume> readVdbBricked(const fs::path& file, const VdbReadOptions& options) {
+    initialiseOpenVdb();
+    requireRegularFile(file);
+    reportProgress(options.progress, 0.0, "reading bricks");
+    return guardOpenVdb(file, "cannot read OpenVDB file", [&] {
+        openvdb::io::File vdb(file.string());
+        vdb.open(false);
+        const auto metadata = vdb.readAllGridMetadata();
+        const SelectedGrids selected = selectGrids(file, *metadata, options);
+        if (selected.gridNames.size() != 1) {
+            throw FileError(file, "time series " + quoteForMessage(selected.name) + " has " + std::to_string(selected.gridNames.size()) +
+                                      " steps; bricks are read one time step at a time");
+        }
+        const std::string& gridName = selected.gridNames.front();
+        const openvdb::GridBase::Ptr grid = vdb.readGrid(gridName);
+        vdb.close();
+        const auto type = scalarTypeFor(*grid);
+        if (!type) throw FileError(file, "grid " + quoteForMessage(gridName) + " has unsupported value type " + grid->valueType());
+        const openvdb::CoordBBox box = volumeBox(file, *grid);
+        const openvdb::Coord extent = box.dim();
+        const Dims3 d{static_cast<std::uint64_t>(extent[0]), static_cast<std::uint64_t>(extent[1]), static_cast<std::uint64_t>(extent[2])};
+        std::shared_ptr<BrickedVolume> bricked;
+        const auto limited = [&](auto&& body) {
+            try {
+                body();
+            } catch (const LimitError& e) {
+                throw FileError(file, "grid " + quoteForMessage(gridName) + ": active bounding box " + e.what());
+            }
+        };
+        limited([&] { bricked = std::make_shared<BrickedVolume>(d, *type); });
+        applyTransform(file, *grid, box, *bricked);
+        bricked->setName(selected.name);
+        if (auto unit = meta<std::string>(*grid, kMetaUnit)) bricked->setUnit(*unit);
+        const bool ok = visitScalarType(*type, [&]<class T>(T) {
+            const auto fill = [&]<class GridT>(const GridT*) {
+                if (!grid->isType<GridT>()) return false;
+                limited([&] { brickTree<GridT, T>(static_cast<const GridT&>(*grid), box, *bricked, options.progress); });
+                return true;
+            };
+            return fill(static_cast<const openvdb::FloatGrid*>(nullptr)) || fill(static_cast<const openvdb::DoubleGrid*>(nullptr)) ||
+                   fill(static_cast<const openvdb::Int32Grid*>(nullptr)) || fill(static_cast<const openvdb::Int64Grid*>(nullptr)) ||
+                   fill(static_cast<const openvdb::BoolGrid*>(nullptr));
+        });
+        if (!ok) throw FileError(file, "grid " + quoteForMessage(gridName) + " has unsupported value type " + grid->valueType());
+        reportProgress(options.progress, 1.0, "reading bricks");
+        return bricked;
     });
 }
 

@@ -11,6 +11,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Progress.hpp"
 #include "bauvox/core/Volume.hpp"
 
@@ -61,6 +62,20 @@ std::shared_ptr<Volume> readVdb(const std::filesystem::path& file, const VdbRead
 /// readVdb with only a grid name.
 std::shared_ptr<Volume> readVdb(const std::filesystem::path& file, const std::string& gridName = {},
                                 const ProgressCallback& progress = {});
+
+/// Reads one grid (or one time step of a bauvox time series) of a .vdb file into bricks, from the
+/// tree's leaf nodes and tiles, without ever allocating its dense box: what a sparse grid costs is
+/// its stored bricks (BrickedVolume::storedBytes()), not its active bounding box.
+///
+/// The bricked volume spans the same box with the same geometry, name and unit as readVdb's, and
+/// every voxel has readVdb's value (inactive voxels and the space outside the tree take the
+/// background value; bricks it fills, and bricks inside one tile, are stored as uniform entries).
+/// float, double, int32, int64 (as float64) and bool (as uint8) grids are read, as by readVdb.
+///
+/// Memory: the OpenVDB tree while reading, the stored bricks, and one byte per brick of the box.
+/// @throws FileError (the same messages as readVdb; a time series without options.timeStep; a page
+///         table or stored bricks over the memory limit); Cancelled.
+std::shared_ptr<BrickedVolume> readVdbBricked(const std::filesystem::path& file, const VdbReadOptions& options);
 
 /// Writes @p volumes (each with all its time steps) to one .vdb file, atomically. Each volume's
 /// name() is its grid name and must be unique and non-empty. @p sourceFile is recorded as metadata.
