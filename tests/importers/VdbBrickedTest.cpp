@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -49,6 +50,45 @@ void expectSameAsDense(const Volume& dense, const BrickedVolume& bricked) {
     EXPECT_EQ(std::memcmp(back.bytes().data(), dense.bytes().data(), dense.bytes().size()), 0);
 }
 
+/// The layout contract the GPU copies: every stored voxel of every brick, border included, is the
+/// dense volume's voxel at its clamped position; a uniform brick's constant is every such voxel.
+void expectBricksHoldTheirVoxels(const Volume& dense, const BrickedVolume& bricked) {
+    const Dims3& d = dense.dims();
+    const Dims3& grid = bricked.brickGrid();
+    std::size_t wrong = 0;
+    for (std::uint64_t bz = 0; bz < grid[2]; ++bz) {
+        for (std::uint64_t by = 0; by < grid[1]; ++by) {
+            for (std::uint64_t bx = 0; bx < grid[0]; ++bx) {
+                const std::uint32_t entry = bricked.pageTable()[bricked.brickIndex(bx, by, bz)];
+                const std::array<std::uint64_t, 3> b{bx, by, bz};
+                for (std::uint64_t k = 0; k < kStoredBrickSize; ++k) {
+                    for (std::uint64_t j = 0; j < kStoredBrickSize; ++j) {
+                        for (std::uint64_t i = 0; i < kStoredBrickSize; ++i) {
+                            const std::array<std::uint64_t, 3> s{i, j, k};
+                            std::array<std::uint64_t, 3> v{};
+                            for (std::size_t a = 0; a < 3; ++a) {
+                                const auto p = static_cast<std::int64_t>(b[a] * kBrickSize + s[a]) - 1;
+                                v[a] = static_cast<std::uint64_t>(std::clamp<std::int64_t>(p, 0, static_cast<std::int64_t>(d[a]) - 1));
+                            }
+                            const double expected = dense.valueAt(v[0], v[1], v[2]);
+                            double held = 0.0;
+                            if (BrickedVolume::isStored(entry)) {
+                                const std::byte* brick = bricked.storedBrick(entry).data();
+                                const std::size_t at = static_cast<std::size_t>((k * kStoredBrickSize + j) * kStoredBrickSize + i);
+                                held = visitScalarType(bricked.scalarType(), [&]<class T>(T) { return static_cast<double>(reinterpret_cast<const T*>(brick)[at]); });
+                            } else {
+                                held = bricked.uniformValue(entry & ~BrickedVolume::kUniformBrick);
+                            }
+                            if (!(held == expected || (std::isnan(held) && std::isnan(expected)))) ++wrong;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_EQ(wrong, 0u) << "stored voxels that differ from the dense volume";
+}
+
 /// Fills a ball of @p radius voxels around @p centre with values that vary inside it.
 void fillBall(openvdb::FloatGrid& grid, const openvdb::Coord& centre, int radius) {
     auto accessor = grid.getAccessor();
@@ -75,18 +115,23 @@ TEST(VdbBricked, EqualsTheDenseReadAtEveryVoxel) {
     grid->tree().addTile(2, openvdb::Coord(128, 0, 0), 7.5f, true);  // level 2: a 128^3 tile
     grid->getAccessor().setValueOn(openvdb::Coord(40, 40, 40), std::numeric_limits<float>::quiet_NaN());
     grid->getAccessor().setValueOn(openvdb::Coord(60, -5, 100), -2.0f);
+    // The box starts at -64, so the tile starts on a brick boundary (relative 192, 64, 64): a brick
+    // whose border reaches one voxel out of the tile must be gathered, not taken as the tile's value.
+    grid->getAccessor().setValueOn(openvdb::Coord(-64, -64, -64), 1.0f);
     grid->setTransform(openvdb::math::Transform::createLinearTransform(0.5));
     writeGrids(dir / "band.vdb", {grid});
 
     const auto dense = readVdb(dir / "band.vdb", "band");
     const auto bricked = readBricked(dir / "band.vdb", "band");
     expectSameAsDense(*dense, *bricked);
+    expectBricksHoldTheirVoxels(*dense, *bricked);
     // The box's first voxel, from the origin (index * 0.5).
     const glm::dvec3 first = dense->origin() / 0.5;
     const auto at = [&](int x, int y, int z) {
         return glm::u64vec3(static_cast<std::uint64_t>(x - first.x), static_cast<std::uint64_t>(y - first.y), static_cast<std::uint64_t>(z - first.z));
     };
-    EXPECT_EQ(dense->dims()[0], static_cast<std::uint64_t>(256 - first.x));
+    EXPECT_EQ(first, glm::dvec3(-64.0));
+    EXPECT_EQ(dense->dims(), (Dims3{320, 192, 192}));
     // Inside the active tile the bricks are not stored; at the sphere's centre (inside its interior
     // tiles, -3) neither; the band's bricks are.
     for (const glm::u64vec3 v : {at(192, 64, 64), at(0, 0, 0)}) {
@@ -133,7 +178,10 @@ TEST(VdbBricked, EveryValueTypeEqualsTheDenseRead) {
     writeVdb(dir / "all.vdb", pointers);
     for (const Volume& v : volumes) {
         SCOPED_TRACE(v.name());
-        expectSameAsDense(*readVdb(dir / "all.vdb", v.name()), *readBricked(dir / "all.vdb", v.name()));
+        const auto dense = readVdb(dir / "all.vdb", v.name());
+        const auto bricked = readBricked(dir / "all.vdb", v.name());
+        expectSameAsDense(*dense, *bricked);
+        expectBricksHoldTheirVoxels(*dense, *bricked);
     }
     // Other programs' int64 and bool grids.
     auto wide = openvdb::Int64Grid::create(-4);
