@@ -102,6 +102,9 @@ add_dependencies(unstructured_tests bauvox)
 # Benchmark, not a test: VTK's reading beside the resampling time (docs/formats.md, performance.md).
 add_executable(unstructured_bench ${PROJECT_SOURCE_DIR}/bench/UnstructuredBench.cpp)
 target_link_libraries(unstructured_bench PRIVATE bauvox::importers bauvox_warnings)
+# Sparse OpenVDB grids to bricks against their dense box (docs/performance.md); writes its grids itself.
+add_executable(bricked_vdb_bench ${PROJECT_SOURCE_DIR}/bench/BrickedVdbBench.cpp)
+target_link_libraries(bricked_vdb_bench PRIVATE bauvox::importers OpenVDB::openvdb bauvox_warnings)
 
 bauvox_add_test(NAME samples_tests LABELS samples
     SOURCES
