@@ -38,8 +38,9 @@ double seconds(const std::function<void()>& f) {
 
 double gib(double bytes) { return bytes / (1024.0 * 1024.0 * 1024.0); }
 
-/// Balls of radius extent / 16 at random centres (fully inside the box) until the active voxel
-/// count reaches @p share of extent^3. Leaves are filled directly (one probe per 8^3 leaf).
+/// Balls of radius extent / 16 until the active voxel count reaches @p share of extent^3: the first
+/// two in opposite corners (so the active box is the whole extent), the others at random centres
+/// (fully inside the box). Leaves are filled directly (one probe per 8^3 leaf).
 openvdb::FloatGrid::Ptr sparseGrid(int extent, double share, std::uint32_t seed) {
     auto grid = openvdb::FloatGrid::create(0.0f);
     grid->setName("density");
@@ -48,8 +49,9 @@ openvdb::FloatGrid::Ptr sparseGrid(int extent, double share, std::uint32_t seed)
     std::mt19937 random(seed);
     std::uniform_int_distribution<int> centre(radius, extent - 1 - radius);
     auto accessor = grid->getAccessor();
-    while (static_cast<double>(grid->tree().activeVoxelCount()) < target) {
-        const openvdb::Coord c(centre(random), centre(random), centre(random));
+    for (int ball = 0; ball < 2 || static_cast<double>(grid->tree().activeVoxelCount()) < target; ++ball) {
+        const int corner = ball == 0 ? radius : extent - 1 - radius;
+        const openvdb::Coord c = ball < 2 ? openvdb::Coord(corner, corner, corner) : openvdb::Coord(centre(random), centre(random), centre(random));
         const int r2max = radius * radius;
         for (int lz = (c.z() - radius) & ~7; lz <= c.z() + radius; lz += 8) {
             for (int ly = (c.y() - radius) & ~7; ly <= c.y() + radius; ly += 8) {

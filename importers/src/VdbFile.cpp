@@ -542,9 +542,19 @@ void brickTree(const GridT& grid, const openvdb::CoordBBox& box, BrickedVolume& 
                             std::size_t end = i + 1;
                             while (end < kStoredBrickSize && (at[0][end] & ~static_cast<int>(LeafT::DIM - 1)) == leafX) ++end;
                             if (const LeafT* leaf = accessor.probeConstLeaf(first)) {
-                                for (; i < end; ++i) {
-                                    const openvdb::Coord c(at[0][i], at[1][j], at[2][k]);
-                                    block[n++] = static_cast<T>(leaf->getValue(LeafT::coordToOffset(c)));
+                                if constexpr (std::is_same_v<ValueT, bool>) {
+                                    // A bool leaf is a bit mask: no value array to index.
+                                    for (; i < end; ++i) {
+                                        const openvdb::Coord c(at[0][i], at[1][j], at[2][k]);
+                                        block[n++] = static_cast<T>(leaf->getValue(LeafT::coordToOffset(c)));
+                                    }
+                                } else {
+                                    // LeafNode's offset is x * 64 + y * 8 + z (x slowest); the array once, not per voxel.
+                                    const ValueT* values = leaf->buffer().data();
+                                    const openvdb::Index yz = LeafT::coordToOffset(openvdb::Coord(0, at[1][j], at[2][k]));
+                                    for (; i < end; ++i) {
+                                        block[n++] = static_cast<T>(values[yz + (static_cast<openvdb::Index>(at[0][i] & (LeafT::DIM - 1)) << (2 * LeafT::LOG2DIM))]);
+                                    }
                                 }
                             } else {
                                 const T value = static_cast<T>(accessor.getValue(first));
