@@ -598,7 +598,8 @@ std::shared_ptr<BrickedVolume> readVdbBricked(const fs::path& file, const VdbRea
             try {
                 body();
             } catch (const LimitError& e) {
-                throw FileError(file, "grid " + quoteForMessage(gridName) + ": active bounding box " + e.what());
+                // e.what() names the bricked volume of the active box and what it needed.
+                throw FileError(file, "grid " + quoteForMessage(gridName) + ": bricks of the active bounding box: " + e.what());
             }
         };
         limited([&] { bricked = std::make_shared<BrickedVolume>(d, *type); });
