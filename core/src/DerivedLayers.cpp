@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "bauvox/core/BrickedVolume.hpp"  // sampleTrilinear, the one dense sampler
 #include "bauvox/core/Derivatives.hpp"
 #include "bauvox/core/LayerResolution.hpp"
 
@@ -16,27 +17,6 @@ std::size_t layerIndex(const Scene& scene, const std::string& name) {
         if (scene.volumes[i].name == name) return i;
     }
     throw Error("a derived layer names unknown layer \"" + name + "\"");
-}
-
-/// Trilinear at continuous index q, clamped to the box (ReferenceRenderer's sampleTrilinear in double).
-double sampleTrilinear(const Volume& v, std::size_t step, glm::dvec3 q) {
-    const auto& d = v.dims();
-    const glm::dvec3 hi(static_cast<double>(d[0] - 1), static_cast<double>(d[1] - 1), static_cast<double>(d[2] - 1));
-    q = glm::clamp(q, glm::dvec3(0.0), hi);
-    std::uint64_t lo[3], up[3];
-    double f[3];
-    for (int a = 0; a < 3; ++a) {
-        const std::uint64_t n = d[static_cast<std::size_t>(a)];
-        lo[a] = std::min(static_cast<std::uint64_t>(q[a]), n >= 2 ? n - 2 : 0);
-        up[a] = std::min(lo[a] + 1, n - 1);
-        f[a] = q[a] - static_cast<double>(lo[a]);
-    }
-    const auto at = [&](int x, int y, int z) { return v.valueAt(x ? up[0] : lo[0], y ? up[1] : lo[1], z ? up[2] : lo[2], step); };
-    const double c00 = at(0, 0, 0) * (1 - f[0]) + at(1, 0, 0) * f[0];
-    const double c10 = at(0, 1, 0) * (1 - f[0]) + at(1, 1, 0) * f[0];
-    const double c01 = at(0, 0, 1) * (1 - f[0]) + at(1, 0, 1) * f[0];
-    const double c11 = at(0, 1, 1) * (1 - f[0]) + at(1, 1, 1) * f[0];
-    return (c00 * (1 - f[1]) + c10 * f[1]) * (1 - f[2]) + (c01 * (1 - f[1]) + c11 * f[1]) * f[2];
 }
 
 }  // namespace
@@ -105,8 +85,8 @@ double DerivedLayerEvaluator::operandAt(std::size_t index, const ExpressionNode&
     }
     if (l.derived) return valueAt(index, p);  // only as a value: the constructor refused the other nodes on derived layers
     const auto blended = [&](const glm::dvec3& at, std::size_t step, std::size_t blendStep, double blend) {
-        const double first = sampleTrilinear(*l.volume, step, at);
-        return blend > 0.0 && blendStep != step ? first * (1.0 - blend) + sampleTrilinear(*l.volume, blendStep, at) * blend : first;
+        const double first = sampleTrilinear(*l.volume, at, step);
+        return blend > 0.0 && blendStep != step ? first * (1.0 - blend) + sampleTrilinear(*l.volume, at, blendStep) * blend : first;
     };
     const auto stored = [&](const glm::dvec3& at) { return blended(at, l.step, l.blendStep, l.blend); };
     const auto then = [&]() { return earlier ? blended(q, earlier->sample.step, earlier->sample.blendStep, earlier->sample.blend) : nan; };
