@@ -342,6 +342,60 @@ TEST_F(PanelsTest, ClickingTheModelInTheViewSelectsThePartAndADoubleClickFramesI
     EXPECT_LT(glm::length(document().scene().camera->target - mesh->partBounds(*expected).center()), 1e-6);
 }
 
+TEST_F(PanelsTest, TheModelTreeIsTheIfcSpatialStructureAndEachLevelHidesWhatIsUnderIt) {
+    ASSERT_TRUE(window_->openScene(samples_->path() / "daylit-house" / "scene.json")) << errors_.join("\n").toStdString();
+    waitUntilIdle();
+    const auto mesh = document().mesh();
+    ASSERT_TRUE(mesh);
+    auto* model = qobject_cast<app::ModelPanel*>(select(ParameterGroup::Model));
+    ASSERT_NE(model, nullptr);
+    ASSERT_EQ(model->grouping()->currentIndex(), 0) << "the spatial tree is the default";
+    // The path from the top to each element: project > site > building > storey > class > element.
+    const auto pathTo = [](QTreeWidgetItem* item) {
+        QStringList path;
+        for (QTreeWidgetItem* up = item->parent(); up; up = up->parent()) path.prepend(up->text(0).section(QStringLiteral("  ["), 0, 0));
+        return path;
+    };
+    std::size_t elements = 0;
+    QTreeWidgetItem* groundFloor = nullptr;
+    for (QTreeWidgetItemIterator it(model->tree()); *it; ++it) {
+        const int index = (*it)->data(0, Qt::UserRole + 1).toInt();
+        if (index < 0) {
+            if ((*it)->text(0).startsWith(QStringLiteral("Ground floor"))) groundFloor = *it;
+            continue;
+        }
+        const MeshPart& part = mesh->parts[static_cast<std::size_t>(index)];
+        if (part.isRoom()) continue;
+        ++elements;
+        const QStringList expected{QStringLiteral("Daylit house"), QStringLiteral("Site"), QStringLiteral("Daylit house"),
+                                   QString::fromStdString(part.storey), QString::fromStdString(part.type)};
+        EXPECT_EQ(pathTo(*it), expected) << part.name;
+    }
+    EXPECT_EQ(elements, static_cast<std::size_t>(std::count_if(mesh->parts.begin(), mesh->parts.end(), [](const MeshPart& p) { return !p.isRoom(); })));
+    // Opened down to the storeys, not further.
+    ASSERT_NE(groundFloor, nullptr);
+    EXPECT_TRUE(groundFloor->parent()->isExpanded());
+    EXPECT_FALSE(groundFloor->isExpanded());
+    // Unchecking the storey hides every element in it, and only those.
+    groundFloor->setCheckState(0, Qt::Unchecked);
+    ASSERT_TRUE(QTest::qWaitFor([&] { return !document().scene().model->hiddenParts.empty(); }, 2000));
+    for (const MeshPart& part : mesh->parts) {
+        if (part.isRoom()) continue;
+        bool hidden = false;
+        for (const std::string& pattern : document().scene().model->hiddenParts) hidden = hidden || partMatches(part, pattern);
+        EXPECT_EQ(hidden, part.storey == "Ground floor") << part.name;
+    }
+    document().undoStack()->undo();
+    EXPECT_TRUE(document().scene().model->hiddenParts.empty());
+    // By class: one level of classes above the elements.
+    model->grouping()->setCurrentIndex(1);
+    for (QTreeWidgetItemIterator it(model->tree()); *it; ++it) {
+        const int index = (*it)->data(0, Qt::UserRole + 1).toInt();
+        if (index < 0 || mesh->parts[static_cast<std::size_t>(index)].isRoom()) continue;
+        EXPECT_EQ(pathTo(*it), QStringList{QString::fromStdString(mesh->parts[static_cast<std::size_t>(index)].type)});
+    }
+}
+
 TEST_F(PanelsTest, ShowingLayersOnlyInARoomOfTheIfcHouse) {
     // The daylit house's IFC4 model has rooms (IfcSpace): listed without a check box, and the
     // clip box they set keeps every layer inside the room while the model stays whole.
@@ -361,11 +415,13 @@ TEST_F(PanelsTest, ShowingLayersOnlyInARoomOfTheIfcHouse) {
             EXPECT_TRUE((*it)->parent()->text(0).startsWith(QStringLiteral("Rooms"))) << "rooms are listed on their own";
         }
     }
-    // Every storey keeps its check box (a room among its parts would leave it without one).
-    for (int g = 0; g < model->tree()->topLevelItemCount(); ++g) {
-        QTreeWidgetItem* group = model->tree()->topLevelItem(g);
-        if (group->text(0).startsWith(QStringLiteral("Rooms"))) continue;
-        EXPECT_TRUE(group->data(0, Qt::CheckStateRole).isValid()) << group->text(0).toStdString();
+    // Every group outside "Rooms" keeps its check box (a room among a storey's parts would leave
+    // the storey, and every level above it, without one).
+    for (QTreeWidgetItemIterator it(model->tree()); *it; ++it) {
+        QTreeWidgetItem* top = *it;
+        while (top->parent()) top = top->parent();
+        if (top->text(0).startsWith(QStringLiteral("Rooms"))) continue;
+        EXPECT_TRUE((*it)->data(0, Qt::CheckStateRole).isValid()) << (*it)->text(0).toStdString();
     }
     const Image before = viewImage();
     ASSERT_TRUE(model->showLayersOnlyInRoom(kitchen));

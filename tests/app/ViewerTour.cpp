@@ -16,6 +16,7 @@
 #include <QSurfaceFormat>
 #include <QTest>
 #include <QTreeWidget>
+#include <QTreeWidgetItemIterator>
 
 #include <cstdio>
 #include <filesystem>
@@ -228,9 +229,8 @@ int main(int argc, char** argv) {
     window.startImport(house);
     tour.waitIdle();
     auto* model = tour.select<app::ModelPanel>(ParameterGroup::Model);
-    for (int g = 0; g < model->tree()->topLevelItemCount(); ++g) {
-        QTreeWidgetItem* group = model->tree()->topLevelItem(g);
-        if (group->text(0).contains(QStringLiteral("Dachgeschoss"))) group->setCheckState(0, Qt::Unchecked);
+    for (QTreeWidgetItemIterator it(model->tree()); *it; ++it) {
+        if ((*it)->text(0).startsWith(QStringLiteral("Dachgeschoss"))) (*it)->setCheckState(0, Qt::Unchecked);
     }
     QTest::qWait(100);
     window.view()->viewAll();

@@ -181,6 +181,28 @@ TEST(IfcModel, FzkHausStoreysByElevationWithWallsInThem) {
     EXPECT_EQ(model.mesh.storeys(), (std::vector<std::string>{"0. Erdgeschoss", "1. Dachgeschoss"}));
 }
 
+// Every part knows the spatial structure above it: project > site > building > storey.
+TEST(IfcModel, PartsKnowTheirBuildingSiteAndProject) {
+    const IfcModel house = loadIfcModel(test::sharedData("ifc/AC14-FZK-Haus.ifc"));
+    for (const MeshPart& p : house.mesh.parts) {
+        EXPECT_EQ(p.project, "Projekt") << p.name;
+        EXPECT_EQ(p.site, "Gel\u00e4nde") << p.name;  // 'Gel\S\dnde' in the file: ISO 8859-1 ä
+        EXPECT_EQ(p.building, "AC14-FZK-Haus") << p.name;
+    }
+    // Office_A's building has neither Name nor LongName: it is still a level, by its kind.
+    const IfcModel office = loadIfcModel(test::sharedData("ifc/Office_A_20110811.ifc"));
+    std::set<std::string> buildings, sites, projects;
+    for (const MeshPart& p : office.mesh.parts) {
+        if (p.storey.empty()) continue;
+        buildings.insert(p.building);
+        sites.insert(p.site);
+        projects.insert(p.project);
+    }
+    EXPECT_EQ(buildings, std::set<std::string>{"Building"});
+    EXPECT_EQ(sites, std::set<std::string>{"Default"});
+    EXPECT_EQ(projects, std::set<std::string>{"Project Number"});
+}
+
 // Colours come from the IFC surface styles; glazing keeps its transparency.
 TEST(IfcModel, StyleColoursAndGlazingTransparency) {
     const IfcModel model = loadIfcModel(test::sharedData("ifc/duplex.ifc"));

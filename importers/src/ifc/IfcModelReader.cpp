@@ -12,6 +12,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <ifcpp/IFC4/include/IfcBuilding.h>
 #include <ifcpp/IFC4/include/IfcBuildingStorey.h>
 #include <ifcpp/IFC4/include/IfcConversionBasedUnit.h>
 #include <ifcpp/IFC4/include/IfcElement.h>
@@ -26,6 +27,7 @@
 #include <ifcpp/IFC4/include/IfcRelAggregates.h>
 #include <ifcpp/IFC4/include/IfcRelContainedInSpatialStructure.h>
 #include <ifcpp/IFC4/include/IfcSIPrefix.h>
+#include <ifcpp/IFC4/include/IfcSite.h>
 #include <ifcpp/IFC4/include/IfcSIUnit.h>
 #include <ifcpp/IFC4/include/IfcSIUnitName.h>
 #include <ifcpp/IFC4/include/IfcSpace.h>
@@ -114,12 +116,38 @@ std::string lengthUnitName(const shared_ptr<IfcProject>& project) {
     return "METRE";  // IFC's default when the project assigns no length unit
 }
 
-/// The storey containing @p object: through spatial containment (an element in a storey or in a
-/// space of it) or aggregation (a space or a part of an aggregate). Null when there is none.
-shared_ptr<IfcBuildingStorey> storeyOf(shared_ptr<IfcObjectDefinition> object) {
+/// The name a spatial element is listed by: its Name, else its LongName, else @p fallback (an
+/// unnamed site still makes a level of the tree).
+template <typename Spatial>
+std::string spatialName(const Spatial& element, const char* fallback) {
+    std::string name = ifc::textOf(element.m_Name);
+    if (name.empty()) name = ifc::textOf(element.m_LongName);
+    return name.empty() ? std::string(fallback) : name;
+}
+
+/// Where an object sits in the IFC spatial structure: the storey, building, site and project
+/// above it (each null when there is none).
+struct SpatialPath {
+    shared_ptr<IfcBuildingStorey> storey;
+    shared_ptr<IfcBuilding> building;
+    shared_ptr<IfcSite> site;
+    shared_ptr<IfcProject> project;
+};
+
+/// The spatial structure above @p object, followed through spatial containment (an element in a
+/// storey or in a space of it) and aggregation (a space, a part of an aggregate, a storey in a
+/// building, a building in a site, a site in the project). The first element of each kind counts.
+SpatialPath spatialPathOf(shared_ptr<IfcObjectDefinition> object) {
+    SpatialPath path;
     // Containment chains are short; the bound guards against a cyclic (broken) file.
     for (int depth = 0; object && depth < 64; ++depth) {
-        if (auto storey = dynamic_pointer_cast<IfcBuildingStorey>(object)) return storey;
+        if (auto storey = dynamic_pointer_cast<IfcBuildingStorey>(object); storey && !path.storey) path.storey = storey;
+        if (auto building = dynamic_pointer_cast<IfcBuilding>(object); building && !path.building) path.building = building;
+        if (auto site = dynamic_pointer_cast<IfcSite>(object); site && !path.site) path.site = site;
+        if (auto project = dynamic_pointer_cast<IfcProject>(object)) {
+            path.project = project;
+            break;
+        }
         shared_ptr<IfcObjectDefinition> parent;
         if (const auto element = dynamic_pointer_cast<IfcElement>(object)) {
             for (const auto& weak : element->m_ContainedInStructure_inverse) {
@@ -139,7 +167,7 @@ shared_ptr<IfcBuildingStorey> storeyOf(shared_ptr<IfcObjectDefinition> object) {
         }
         object = parent;
     }
-    return nullptr;
+    return path;
 }
 
 /// Which representations are drawn: the body; the others (axis, footprint, bounding box, ...) are
@@ -423,10 +451,14 @@ IfcModel loadIfcModel(const fs::path& file, const IfcReadOptions& options) {
         if (part.id.empty()) part.id = "#" + std::to_string(id);
         // Ids must be unique even when a (broken) file repeats a GlobalId.
         if (const int n = idUses[part.id]++; n > 0) part.id.append("#").append(std::to_string(n));
-        if (const auto storey = storeyOf(product)) {
-            part.storey = ifc::textOf(storey->m_Name);
-            geometry.storeyRank = storeyRank[storey.get()];
+        const SpatialPath spatial = spatialPathOf(product);
+        if (spatial.storey) {
+            part.storey = ifc::textOf(spatial.storey->m_Name);
+            geometry.storeyRank = storeyRank[spatial.storey.get()];
         }
+        if (spatial.building) part.building = spatialName(*spatial.building, "Building");
+        if (spatial.site) part.site = spatialName(*spatial.site, "Site");
+        if (spatial.project) part.project = spatialName(*spatial.project, "Project");
         // Rooms are kept for lists, clipping and framing, not drawn over the building.
         part.visible = !dynamic_pointer_cast<IfcSpace>(product);
         ifc::describeProduct(*product, units, part);

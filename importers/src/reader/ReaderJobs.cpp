@@ -208,6 +208,9 @@ void writeMesh(MessageWriter& out, const Mesh& m) {
         out.text(p.name);
         out.text(p.type);
         out.text(p.storey);
+        out.text(p.building);
+        out.text(p.site);
+        out.text(p.project);
         out.text(p.id);
         out.raw(&p.colour, sizeof p.colour);
         out.u64(p.firstIndex);
@@ -234,6 +237,9 @@ Mesh readMesh(MessageReader& in) {
         p.name = in.text();
         p.type = in.text();
         p.storey = in.text();
+        p.building = in.text();
+        p.site = in.text();
+        p.project = in.text();
         p.id = in.text();
         in.raw(&p.colour, sizeof p.colour);
         p.firstIndex = static_cast<std::uint32_t>(in.u64());

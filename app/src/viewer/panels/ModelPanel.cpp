@@ -23,7 +23,10 @@
 namespace bauvox::app {
 
 namespace {
+/// An item's part index into the mesh, -1 for a group.
 constexpr int kPartIndexRole = Qt::UserRole + 1;
+/// A group's GroupLevel::Kind.
+constexpr int kGroupKindRole = Qt::UserRole + 2;
 }
 
 std::vector<std::string> hiddenPartPatterns(const Mesh& mesh, const std::vector<bool>& hidden,
@@ -57,8 +60,6 @@ std::vector<std::string> hiddenPartPatterns(const Mesh& mesh, const std::vector<
     }
     return patterns;
 }
-
-bool isRoom(const MeshPart& part) noexcept { return part.isRoom(); }
 
 std::optional<ClipBox> roomClipBox(const Mesh& mesh, std::size_t part) {
     const Box3 bounds = mesh.partBounds(part);
@@ -110,7 +111,7 @@ ModelPanel::ModelPanel(SceneDocument& document, QWidget* parent) : ScenePanel(do
     connect(load, &QPushButton::clicked, this, &ModelPanel::loadModelRequested);
 
     groupBy_ = new QComboBox(this);
-    groupBy_->addItems({tr("by storey"), tr("by class")});
+    groupBy_->addItems({tr("spatial tree"), tr("by class")});
     form->addRow(tr("Parts"), groupBy_);
     connect(groupBy_, &QComboBox::currentIndexChanged, this, [this] { rebuildTree(); });
 
@@ -216,6 +217,62 @@ void ModelPanel::showValues() {
     }
 }
 
+namespace {
+
+/// One level of a part's place in the tree: the group's name and what kind of group it is.
+struct GroupLevel {
+    enum class Kind { Project, Site, Building, Storey, Class };
+    std::string name;
+    Kind kind;
+};
+
+QString describeGroupKind(GroupLevel::Kind kind) {
+    switch (kind) {
+    case GroupLevel::Kind::Project: return ModelPanel::tr("Project (IfcProject)");
+    case GroupLevel::Kind::Site: return ModelPanel::tr("Site (IfcSite)");
+    case GroupLevel::Kind::Building: return ModelPanel::tr("Building (IfcBuilding)");
+    case GroupLevel::Kind::Storey: return ModelPanel::tr("Storey (IfcBuildingStorey)");
+    case GroupLevel::Kind::Class: return ModelPanel::tr("IFC class");
+    }
+    return {};
+}
+
+/// The groups above @p part in the tree, outermost first. The spatial tree is
+/// project > site > building > storey > class; levels a model does not have are left out (an OBJ
+/// has no project), except the storey, so every element sits in one.
+std::vector<GroupLevel> groupLevelsOf(const MeshPart& part, bool spatial) {
+    std::vector<GroupLevel> levels;
+    if (!spatial) {
+        levels.push_back({part.type.empty() ? ModelPanel::tr("(no class)").toStdString() : part.type, GroupLevel::Kind::Class});
+        return levels;
+    }
+    if (!part.project.empty()) levels.push_back({part.project, GroupLevel::Kind::Project});
+    if (!part.site.empty()) levels.push_back({part.site, GroupLevel::Kind::Site});
+    if (!part.building.empty()) levels.push_back({part.building, GroupLevel::Kind::Building});
+    levels.push_back({part.storey.empty() ? ModelPanel::tr("(no storey)").toStdString() : part.storey, GroupLevel::Kind::Storey});
+    if (!part.type.empty()) levels.push_back({part.type, GroupLevel::Kind::Class});
+    return levels;
+}
+
+/// Appends "  [n]" (the parts under it) to every group below @p item; returns its part count.
+int labelGroupCounts(QTreeWidgetItem* item) {
+    if (item->data(0, kPartIndexRole).toInt() >= 0) return 1;
+    int parts = 0;
+    for (int c = 0; c < item->childCount(); ++c) parts += labelGroupCounts(item->child(c));
+    item->setText(0, item->text(0) + QStringLiteral("  [%1]").arg(parts));
+    return parts;
+}
+
+/// Calls @p f for every part item (not the groups) of @p tree.
+template <typename F>
+void forEachPartItem(QTreeWidget* tree, F&& f) {
+    for (QTreeWidgetItemIterator it(tree); *it; ++it) {
+        if ((*it)->data(0, kPartIndexRole).toInt() >= 0) f(*it, static_cast<std::size_t>((*it)->data(0, kPartIndexRole).toInt()));
+    }
+}
+
+}  // namespace
+
 void ModelPanel::rebuildTree() {
     updatingTree_ = true;
     tree_->clear();
@@ -223,9 +280,9 @@ void ModelPanel::rebuildTree() {
     shownMesh_ = mesh.get();
     shownGrouping_ = groupBy_->currentIndex();
     if (mesh) {
-        const bool byStorey = shownGrouping_ == 0;
-        std::map<std::string, QTreeWidgetItem*> groups;
-        std::vector<std::string> order;
+        const bool spatial = shownGrouping_ == 0;
+        // Groups by their whole path of kind:name (two storeys of one name in two buildings stay apart).
+        std::map<std::vector<std::string>, QTreeWidgetItem*> groups;
         // Rooms get a group of their own, without check boxes: a group's automatic check state is
         // undefined (no box at all) once one child has none, so rooms among a storey's parts would
         // take away the storey's box.
@@ -233,7 +290,7 @@ void ModelPanel::rebuildTree() {
         for (std::size_t i = 0; i < mesh->parts.size(); ++i) {
             const MeshPart& part = mesh->parts[i];
             QTreeWidgetItem* parent = nullptr;
-            if (isRoom(part)) {
+            if (part.isRoom()) {
                 if (!rooms) {
                     rooms = new QTreeWidgetItem(tree_);
                     rooms->setText(0, tr("Rooms"));
@@ -242,25 +299,31 @@ void ModelPanel::rebuildTree() {
                 }
                 parent = rooms;
             } else {
-                const std::string key = byStorey ? part.storey : part.type;
-                auto it = groups.find(key);
-                if (it == groups.end()) {
-                    auto* group = new QTreeWidgetItem(tree_);
-                    group->setText(0, key.empty() ? (byStorey ? tr("(no storey)") : tr("(no class)")) : QString::fromStdString(key));
-                    group->setFlags(group->flags() | Qt::ItemIsUserCheckable | Qt::ItemIsAutoTristate);
-                    group->setData(0, kPartIndexRole, -1);
-                    it = groups.emplace(key, group).first;
+                std::vector<std::string> path;
+                for (const GroupLevel& level : groupLevelsOf(part, spatial)) {
+                    path.push_back(std::to_string(static_cast<int>(level.kind)) + ":" + level.name);
+                    auto it = groups.find(path);
+                    if (it == groups.end()) {
+                        auto* group = parent ? new QTreeWidgetItem(parent) : new QTreeWidgetItem(tree_);
+                        group->setText(0, QString::fromStdString(level.name));
+                        group->setToolTip(0, describeGroupKind(level.kind));
+                        group->setData(0, kGroupKindRole, static_cast<int>(level.kind));
+                        group->setFlags(group->flags() | Qt::ItemIsUserCheckable | Qt::ItemIsAutoTristate);
+                        group->setData(0, kPartIndexRole, -1);
+                        it = groups.emplace(path, group).first;
+                    }
+                    parent = it->second;
                 }
-                parent = it->second;
             }
             auto* item = new QTreeWidgetItem(parent);
             QString text = QString::fromStdString(part.name.empty() ? part.id : part.name);
-            if (isRoom(part) && !part.longName.empty()) text += QStringLiteral(" ") + QString::fromStdString(part.longName);
-            const std::string& detail = isRoom(part) || !byStorey ? part.storey : part.type;
+            if (part.isRoom() && !part.longName.empty()) text += QStringLiteral(" ") + QString::fromStdString(part.longName);
+            // What the groups above do not say already.
+            const std::string detail = part.isRoom() || !spatial ? part.storey : std::string();
             if (!detail.empty()) text += QStringLiteral("  (") + QString::fromStdString(detail) + QStringLiteral(")");
             item->setText(0, text);
             item->setData(0, kPartIndexRole, static_cast<int>(i));
-            if (isRoom(part)) {
+            if (part.isRoom()) {
                 // Rooms are never drawn (they would hide the layers inside); they clip and frame.
                 item->setFlags(item->flags() & ~Qt::ItemIsUserCheckable);
                 item->setToolTip(0, tr("%1\nA room: not drawn. Right-click to show layers only in it.").arg(QString::fromStdString(part.id)));
@@ -270,8 +333,15 @@ void ModelPanel::rebuildTree() {
                 item->setCheckState(0, Qt::Checked);
             }
         }
-        if (rooms) rooms->setText(0, rooms->text(0) + QStringLiteral("  [%1]").arg(rooms->childCount()));
-        for (auto& [key, group] : groups) group->setText(0, group->text(0) + QStringLiteral("  [%1]").arg(group->childCount()));
+        for (int g = 0; g < tree_->topLevelItemCount(); ++g) labelGroupCounts(tree_->topLevelItem(g));
+        // The spatial tree opens down to the storeys: project, site and building are one line each.
+        if (spatial) {
+            for (QTreeWidgetItemIterator it(tree_); *it; ++it) {
+                QTreeWidgetItem* item = *it;
+                const QVariant kind = item->data(0, kGroupKindRole);
+                if (kind.isValid() && kind.toInt() < static_cast<int>(GroupLevel::Kind::Storey)) item->setExpanded(true);
+            }
+        }
     }
     updatingTree_ = false;
     updateChecks();
@@ -282,24 +352,20 @@ void ModelPanel::updateChecks() {
     const Scene& scene = document_.scene();
     std::size_t hiddenCount = 0;
     updatingTree_ = true;
-    for (int g = 0; g < tree_->topLevelItemCount(); ++g) {
-        QTreeWidgetItem* group = tree_->topLevelItem(g);
-        for (int c = 0; c < group->childCount(); ++c) {
-            QTreeWidgetItem* item = group->child(c);
-            const auto& part = mesh->parts[static_cast<std::size_t>(item->data(0, kPartIndexRole).toInt())];
-            if (isRoom(part)) continue;
-            bool visible = true;
-            if (scene.model) {
-                for (const std::string& p : scene.model->hiddenParts) visible = visible && !partMatches(part, p);
-            }
-            if (!visible) ++hiddenCount;
-            const Qt::CheckState state = visible ? Qt::Checked : Qt::Unchecked;
-            if (item->checkState(0) != state) item->setCheckState(0, state);
+    forEachPartItem(tree_, [&](QTreeWidgetItem* item, std::size_t index) {
+        const MeshPart& part = mesh->parts[index];
+        if (part.isRoom()) return;
+        bool visible = true;
+        if (scene.model) {
+            for (const std::string& p : scene.model->hiddenParts) visible = visible && !partMatches(part, p);
         }
-    }
+        if (!visible) ++hiddenCount;
+        const Qt::CheckState state = visible ? Qt::Checked : Qt::Unchecked;
+        if (item->checkState(0) != state) item->setCheckState(0, state);
+    });
     updatingTree_ = false;
     if (mesh) {
-        const auto rooms = static_cast<std::size_t>(std::count_if(mesh->parts.begin(), mesh->parts.end(), [](const MeshPart& p) { return isRoom(p); }));
+        const auto rooms = static_cast<std::size_t>(std::count_if(mesh->parts.begin(), mesh->parts.end(), [](const MeshPart& p) { return p.isRoom(); }));
         QString text = tr("%1 of %2 parts shown. Hidden parts neither draw nor end rays; they are saved as "
                           "\"hidden_parts\" (part ids, or an IFC class when a whole class is hidden).")
                            .arg(mesh->parts.size() - rooms - hiddenCount)
@@ -315,14 +381,10 @@ void ModelPanel::commitChecks() {
     const auto mesh = document_.mesh();
     if (!mesh || !document_.scene().model) return;
     std::vector<bool> hidden(mesh->parts.size(), false);
-    for (int g = 0; g < tree_->topLevelItemCount(); ++g) {
-        QTreeWidgetItem* group = tree_->topLevelItem(g);
-        for (int c = 0; c < group->childCount(); ++c) {
-            QTreeWidgetItem* item = group->child(c);
-            if (!(item->flags() & Qt::ItemIsUserCheckable)) continue;  // a room
-            hidden[static_cast<std::size_t>(item->data(0, kPartIndexRole).toInt())] = item->checkState(0) != Qt::Checked;
-        }
-    }
+    forEachPartItem(tree_, [&](QTreeWidgetItem* item, std::size_t index) {
+        if (!(item->flags() & Qt::ItemIsUserCheckable)) return;  // a room
+        hidden[index] = item->checkState(0) != Qt::Checked;
+    });
     const auto patterns = hiddenPartPatterns(*mesh, hidden, document_.scene().model->hiddenParts);
     editScene(tr("Show or hide model parts"), [&](Scene& s) { s.model->hiddenParts = patterns; });
 }
@@ -334,7 +396,10 @@ std::vector<std::size_t> ModelPanel::partsOf(QTreeWidgetItem* item) const {
     if (index >= 0) {
         parts.push_back(static_cast<std::size_t>(index));
     } else {
-        for (int c = 0; c < item->childCount(); ++c) parts.push_back(static_cast<std::size_t>(item->child(c)->data(0, kPartIndexRole).toInt()));
+        // A group: every part below it, however deep (a building's storeys and their classes).
+        for (int c = 0; c < item->childCount(); ++c) {
+            for (std::size_t p : partsOf(item->child(c))) parts.push_back(p);
+        }
     }
     return parts;
 }
@@ -370,7 +435,7 @@ void ModelPanel::isolate(const std::vector<std::size_t>& parts) {
     if (!mesh || !document_.scene().model) return;
     std::vector<bool> hidden(mesh->parts.size(), true);
     for (std::size_t i = 0; i < mesh->parts.size(); ++i) {
-        if (isRoom(mesh->parts[i])) hidden[i] = false;  // not drawn anyway; no pattern needed
+        if (mesh->parts[i].isRoom()) hidden[i] = false;  // not drawn anyway; no pattern needed
     }
     for (std::size_t p : parts) {
         if (p < hidden.size()) hidden[p] = false;
@@ -381,7 +446,7 @@ void ModelPanel::isolate(const std::vector<std::size_t>& parts) {
 
 bool ModelPanel::showLayersOnlyInRoom(std::size_t part) {
     const auto mesh = document_.mesh();
-    if (!mesh || part >= mesh->parts.size() || !isRoom(mesh->parts[part])) return false;
+    if (!mesh || part >= mesh->parts.size() || !mesh->parts[part].isRoom()) return false;
     const auto box = roomClipBox(*mesh, part);
     if (!box) return false;
     const MeshPart& room = mesh->parts[part];
@@ -418,7 +483,7 @@ void ModelPanel::showContextMenu(const QPoint& position) {
     QMenu menu(this);
     menu.addAction(tr("Frame"), this, [this, parts] { frameParts(parts); });
     menu.addAction(tr("Isolate (hide every other part)"), this, [this, parts] { isolate(parts); });
-    if (parts.size() == 1 && parts[0] < mesh->parts.size() && isRoom(mesh->parts[parts[0]])) {
+    if (parts.size() == 1 && parts[0] < mesh->parts.size() && mesh->parts[parts[0]].isRoom()) {
         const std::size_t room = parts[0];
         menu.addAction(tr("Show layers only in this room"), this, [this, room] { showLayersOnlyInRoom(room); });
     }

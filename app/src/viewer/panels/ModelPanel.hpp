@@ -29,9 +29,6 @@ class NumberSlider;
 std::vector<std::string> hiddenPartPatterns(const Mesh& mesh, const std::vector<bool>& hidden,
                                             const std::vector<std::string>& previous);
 
-/// True for an IFC room (IfcSpace): listed in the tree, hidden by default, a clip region.
-bool isRoom(const MeshPart& part) noexcept;
-
 /// The clip box that shows layers only inside room @p part: the room's bounds, keeping the inside,
 /// cutting every layer and not the model (the walls around the room stay). A box, so an L-shaped
 /// room shows its bounding box; nullopt for a part without triangles.
@@ -42,7 +39,8 @@ std::optional<ClipBox> roomClipBox(const Mesh& mesh, std::size_t part);
 /// set): the details shown under the tree for the selected part.
 QString describePart(const MeshPart& part);
 
-/// "Model": the building model's file and its parts in a tree, grouped by storey or by IFC class,
+/// "Model": the building model's file and its parts in a tree — the IFC spatial structure
+/// (project > site > building > storey > class) or by IFC class —
 /// with a check box each: unchecking hides a part (it neither draws nor ends rays), so a storey or
 /// the roof can be taken away to look inside (the cutaway of the seed's daylight example); and the
 /// model's material (its shading, optionally one colour for the whole model).
@@ -52,7 +50,7 @@ public:
     explicit ModelPanel(SceneDocument& document, QWidget* parent = nullptr);
 
     QTreeWidget* tree() const noexcept { return tree_; }
-    /// 0: by storey, 1: by class.
+    /// 0: the spatial tree (project > site > building > storey > class), 1: by class.
     QComboBox* grouping() const noexcept { return groupBy_; }
     /// The details of the selected part (describePart).
     QLabel* details() const noexcept { return details_; }

@@ -38,6 +38,11 @@ struct MeshPart {
     std::string type;
     /// Name of the IfcBuildingStorey that contains the element; empty when there is none.
     std::string storey;
+    /// Names of the IfcBuilding, IfcSite and IfcProject above the element in the IFC spatial
+    /// structure (the tree project > site > building > storey); empty when there is none.
+    std::string building;
+    std::string site;
+    std::string project;
     /// IFC GlobalId where known, otherwise the node path; unique within a mesh.
     std::string id;
     /// Diffuse colour of the part's first material, RGBA in [0, 1] (for lists and legends; the
