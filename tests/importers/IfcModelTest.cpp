@@ -187,7 +187,8 @@ TEST(IfcModel, PartsKnowTheirBuildingSiteAndProject) {
     for (const MeshPart& p : house.mesh.parts) {
         EXPECT_EQ(p.project, "Projekt") << p.name;
         EXPECT_EQ(p.site, "Gel\u00e4nde") << p.name;  // 'Gel\S\dnde' in the file: ISO 8859-1 ä
-        EXPECT_EQ(p.building, "AC14-FZK-Haus") << p.name;
+        // The site's own terrain sits above the building, not in it.
+        EXPECT_EQ(p.building, p.type == "IfcSite" ? "" : "AC14-FZK-Haus") << p.name << " " << p.type;
     }
     // Office_A's building has neither Name nor LongName: it is still a level, by its kind.
     const IfcModel office = loadIfcModel(test::sharedData("ifc/Office_A_20110811.ifc"));
