@@ -1,12 +1,14 @@
 #include "bauvox/core/DerivedLayers.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
 #include "bauvox/core/BrickedVolume.hpp"  // sampleTrilinear, the one dense sampler
 #include "bauvox/core/Derivatives.hpp"
 #include "bauvox/core/LayerResolution.hpp"
+#include "bauvox/core/MessageText.hpp"
 
 namespace bauvox {
 
@@ -22,6 +24,79 @@ std::size_t layerIndex(const Scene& scene, const std::string& name) {
 }  // namespace
 
 Expression layerExpression(const VolumeLayer& layer) { return parseExpression(layer.expression); }
+
+std::optional<DerivedLayerProblem> findDerivedLayerProblem(const Scene& scene) {
+    using Field = DerivedLayerProblem::Field;
+    const auto indexOf = [&](const std::string& name) -> std::optional<std::size_t> {
+        for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
+            if (scene.volumes[i].name == name) return i;
+        }
+        return std::nullopt;
+    };
+    const auto at = [](std::size_t position) { return "at character " + std::to_string(position + 1) + ": "; };
+    std::vector<std::optional<Expression>> parsed(scene.volumes.size());
+    for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
+        const VolumeLayer& layer = scene.volumes[i];
+        if (!layer.derived()) continue;
+        try {
+            parsed[i] = parseExpression(layer.expression);
+        } catch (const ExpressionError& e) {
+            return DerivedLayerProblem{i, Field::Expression, e.what()};
+        }
+        for (std::size_t k = 0; k < parsed[i]->layers.size(); ++k) {
+            const std::string& name = parsed[i]->layers[k];
+            if (name == layer.name) return DerivedLayerProblem{i, Field::Expression, at(parsed[i]->layerPositions[k]) + "a derived layer cannot read itself"};
+            if (!indexOf(name)) return DerivedLayerProblem{i, Field::Expression, at(parsed[i]->layerPositions[k]) + "unknown layer " + quoteForMessage(name)};
+        }
+        // A derivative is taken on the operand's own grid, which a derived layer does not have.
+        for (const ExpressionNode& n : parsed[i]->nodes) {
+            if (n.op == ExpressionOp::Layer || !readsLayer(n.op)) continue;
+            const std::string& name = parsed[i]->layers[n.layer];
+            if (scene.volumes[*indexOf(name)].derived()) {
+                return DerivedLayerProblem{i, Field::Expression,
+                                           at(n.position) + std::string(functionName(n.op)) + " takes a layer read from a file, not derived layer " +
+                                               quoteForMessage(name)};
+            }
+        }
+        if (!layer.gridLayer.empty()) {
+            const auto grid = indexOf(layer.gridLayer);
+            if (!grid) return DerivedLayerProblem{i, Field::GridLayer, "unknown layer " + quoteForMessage(layer.gridLayer)};
+            if (scene.volumes[*grid].derived()) {
+                return DerivedLayerProblem{i, Field::GridLayer, "must name a layer read from a file, not derived layer " + quoteForMessage(layer.gridLayer)};
+            }
+        }
+    }
+    // Depth-first search over derived operands; a layer met again while on the path closes a cycle.
+    enum class Mark : std::uint8_t { Unvisited, OnPath, Done };
+    std::vector<Mark> marks(scene.volumes.size(), Mark::Unvisited);
+    std::vector<std::size_t> path;
+    const auto visit = [&](const auto& self, std::size_t i) -> std::optional<DerivedLayerProblem> {
+        marks[i] = Mark::OnPath;
+        path.push_back(i);
+        for (std::size_t k = 0; k < parsed[i]->layers.size(); ++k) {
+            const std::size_t j = *indexOf(parsed[i]->layers[k]);
+            if (!parsed[j]) continue;
+            if (marks[j] == Mark::OnPath) {
+                std::string chain;
+                for (auto it = std::find(path.begin(), path.end(), j); it != path.end(); ++it) chain += quoteForMessage(scene.volumes[*it].name) + " -> ";
+                chain += quoteForMessage(scene.volumes[j].name);
+                return DerivedLayerProblem{i, Field::Expression, at(parsed[i]->layerPositions[k]) + "derived layers read each other in a cycle: " + chain};
+            }
+            if (marks[j] == Mark::Unvisited) {
+                if (auto problem = self(self, j)) return problem;
+            }
+        }
+        path.pop_back();
+        marks[i] = Mark::Done;
+        return std::nullopt;
+    };
+    for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
+        if (parsed[i] && marks[i] == Mark::Unvisited) {
+            if (auto problem = visit(visit, i)) return problem;
+        }
+    }
+    return std::nullopt;
+}
 
 std::size_t derivedGridSource(const Scene& scene, std::size_t index) {
     // Bounded by the layer count: the scene's checks refuse cycles, this refuses them again.

@@ -49,6 +49,21 @@ namespace {
 bool isNameStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
 bool isNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; }
 
+/// Where the number starting at @p pos of @p text ends: digits and '.', then an optional exponent.
+std::size_t numberEnd(std::string_view text, std::size_t pos) {
+    std::size_t end = pos;
+    while (end < text.size() && (std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '.')) ++end;
+    if (end < text.size() && (text[end] == 'e' || text[end] == 'E')) {
+        std::size_t exponent = end + 1;
+        if (exponent < text.size() && (text[exponent] == '+' || text[exponent] == '-')) ++exponent;
+        if (exponent < text.size() && std::isdigit(static_cast<unsigned char>(text[exponent]))) {
+            end = exponent;
+            while (end < text.size() && std::isdigit(static_cast<unsigned char>(text[end]))) ++end;
+        }
+    }
+    return end;
+}
+
 struct Function {
     std::string_view name;
     ExpressionOp op;
@@ -293,16 +308,7 @@ private:
 
     std::size_t number() {
         const std::size_t at = pos_;
-        std::size_t end = pos_;
-        while (end < text_.size() && (std::isdigit(static_cast<unsigned char>(text_[end])) || text_[end] == '.')) ++end;
-        if (end < text_.size() && (text_[end] == 'e' || text_[end] == 'E')) {
-            std::size_t exponent = end + 1;
-            if (exponent < text_.size() && (text_[exponent] == '+' || text_[exponent] == '-')) ++exponent;
-            if (exponent < text_.size() && std::isdigit(static_cast<unsigned char>(text_[exponent]))) {
-                end = exponent;
-                while (end < text_.size() && std::isdigit(static_cast<unsigned char>(text_[end]))) ++end;
-            }
-        }
+        const std::size_t end = numberEnd(text_, pos_);
         const std::string_view token = text_.substr(at, end - at);
         double value = 0.0;
         const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
@@ -342,6 +348,59 @@ Expression parseExpression(std::string_view text) {
         throw ExpressionError(kMaxExpressionLength, "the expression is longer than " + std::to_string(kMaxExpressionLength) + " characters");
     }
     return Parser(text).parse();
+}
+
+std::string expressionLayerName(std::string_view name) {
+    if (name.empty()) throw Error("a layer name in an expression cannot be empty");
+    if (name.find('"') != std::string_view::npos) {
+        throw Error("layer name " + quoteForMessage(std::string(name)) + " has a '\"' and cannot be written in an expression");
+    }
+    // A function's name is still a layer name when no '(' follows, so only the character rules count.
+    const bool bare = isNameStart(name.front()) && std::all_of(name.begin(), name.end(), isNameChar);
+    if (bare) return std::string(name);
+    std::string quoted = "\"";
+    quoted.append(name).append("\"");
+    return quoted;
+}
+
+std::string renameLayerInExpression(std::string_view text, std::string_view from, std::string_view to) {
+    const std::string written = expressionLayerName(to);
+    std::string out;
+    out.reserve(text.size());
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+        const char c = text[pos];
+        if (c == '"') {
+            // A quoted name, or an unclosed quote (kept as it is: it does not parse anyway).
+            const std::size_t close = text.find('"', pos + 1);
+            if (close == std::string_view::npos) {
+                out.append(text.substr(pos));
+                break;
+            }
+            const std::string_view name = text.substr(pos + 1, close - pos - 1);
+            if (name == from) out += written;
+            else out.append(text.substr(pos, close + 1 - pos));
+            pos = close + 1;
+        } else if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
+            const std::size_t end = std::max(numberEnd(text, pos), pos + 1);
+            out.append(text.substr(pos, end - pos));
+            pos = end;
+        } else if (isNameStart(c)) {
+            std::size_t end = pos;
+            while (end < text.size() && isNameChar(text[end])) ++end;
+            const std::string_view name = text.substr(pos, end - pos);
+            std::size_t next = end;
+            while (next < text.size() && std::isspace(static_cast<unsigned char>(text[next]))) ++next;
+            const bool calls = next < text.size() && text[next] == '(';  // a function, not a layer
+            if (name == from && !calls) out += written;
+            else out.append(name);
+            pos = end;
+        } else {
+            out += c;
+            ++pos;
+        }
+    }
+    return out;
 }
 
 }  // namespace bauvox

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bauvox/core/AtomicFile.hpp"
+#include "bauvox/core/DerivedLayers.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/Expression.hpp"
 #include "bauvox/core/MessageText.hpp"
@@ -565,75 +566,15 @@ void checkLayerReferences(const Node& root, const Scene& scene) {
     }
 }
 
-/// Derived layers: each expression parses, names only layers of the scene (not itself), and no
-/// chain of derived layers leads back to where it started; a grid_layer names a layer.
+/// Derived layers (findDerivedLayerProblem), reported at the setting's JSON path.
 void checkDerivedLayers(const Node& root, const Scene& scene) {
-    const auto indexOf = [&](const std::string& name) -> std::optional<std::size_t> {
-        for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
-            if (scene.volumes[i].name == name) return i;
-        }
-        return std::nullopt;
-    };
-    std::vector<std::optional<Expression>> parsed(scene.volumes.size());
-    const auto layerNodes = [&]() {
-        const auto volumes = root.find("volumes");
-        return volumes ? volumes->elements() : std::vector<Node>{};
-    }();
-    const auto fail = [&](std::size_t i, const std::string& what) {
-        layerNodes[i].at("expression").fail(what + " (in " + quoteForMessage(scene.volumes[i].expression) + ")");
-    };
-    for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
-        const VolumeLayer& layer = scene.volumes[i];
-        if (!layer.derived()) continue;
-        try {
-            parsed[i] = parseExpression(layer.expression);
-        } catch (const ExpressionError& e) {
-            fail(i, e.what());
-        }
-        for (std::size_t k = 0; k < parsed[i]->layers.size(); ++k) {
-            const std::string& name = parsed[i]->layers[k];
-            const std::string at = "at character " + std::to_string(parsed[i]->layerPositions[k] + 1) + ": ";
-            if (name == layer.name) fail(i, at + "a derived layer cannot read itself");
-            if (!indexOf(name)) fail(i, at + "unknown layer " + quoteForMessage(name));
-        }
-        // A derivative is taken on the operand's own grid, which a derived layer does not have.
-        for (const ExpressionNode& n : parsed[i]->nodes) {
-            if (n.op == ExpressionOp::Layer || !readsLayer(n.op)) continue;
-            const std::string& name = parsed[i]->layers[n.layer];
-            if (scene.volumes[*indexOf(name)].derived()) {
-                fail(i, "at character " + std::to_string(n.position + 1) + ": " + std::string(functionName(n.op)) +
-                            " takes a layer read from a file, not derived layer " + quoteForMessage(name));
-            }
-        }
-        if (!layer.gridLayer.empty()) {
-            const auto grid = indexOf(layer.gridLayer);
-            if (!grid) layerNodes[i].at("grid_layer").fail("unknown layer " + quoteForMessage(layer.gridLayer));
-            if (scene.volumes[*grid].derived()) layerNodes[i].at("grid_layer").fail("must name a layer read from a file, not derived layer " + quoteForMessage(layer.gridLayer));
-        }
-    }
-    // Depth-first search over derived operands; a layer met again while on the path closes a cycle.
-    enum class Mark : std::uint8_t { Unvisited, OnPath, Done };
-    std::vector<Mark> marks(scene.volumes.size(), Mark::Unvisited);
-    std::vector<std::size_t> path;
-    const auto visit = [&](const auto& self, std::size_t i) -> void {
-        marks[i] = Mark::OnPath;
-        path.push_back(i);
-        for (std::size_t k = 0; k < parsed[i]->layers.size(); ++k) {
-            const std::size_t j = *indexOf(parsed[i]->layers[k]);
-            if (!parsed[j]) continue;
-            if (marks[j] == Mark::OnPath) {
-                std::string chain;
-                for (auto it = std::find(path.begin(), path.end(), j); it != path.end(); ++it) chain += quoteForMessage(scene.volumes[*it].name) + " -> ";
-                chain += quoteForMessage(scene.volumes[j].name);
-                fail(i, "at character " + std::to_string(parsed[i]->layerPositions[k] + 1) + ": derived layers read each other in a cycle: " + chain);
-            }
-            if (marks[j] == Mark::Unvisited) self(self, j);
-        }
-        path.pop_back();
-        marks[i] = Mark::Done;
-    };
-    for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
-        if (parsed[i] && marks[i] == Mark::Unvisited) visit(visit, i);
+    const auto problem = findDerivedLayerProblem(scene);
+    if (!problem) return;
+    const Node layer = root.at("volumes").elements().at(problem->layer);
+    switch (problem->field) {
+        case DerivedLayerProblem::Field::Expression:
+            layer.at("expression").fail(problem->message + " (in " + quoteForMessage(scene.volumes[problem->layer].expression) + ")");
+        case DerivedLayerProblem::Field::GridLayer: layer.at("grid_layer").fail(problem->message);
     }
 }
 

@@ -263,3 +263,63 @@ TEST(DerivedLayerScene, TimeOperatorsOfDerivedLayersAreRefused) {
     EXPECT_EQ(sceneError(kFileLayers + R"J(, {"name": "d", "expression": "t - t_ref"}, {"name": "g", "expression": "t - prev(d, 2)"})J"),
               "volumes[3].expression: at character 10: prev takes a layer read from a file, not derived layer \"d\" (in \"t - prev(d, 2)\")");
 }
+
+TEST(Expression, LayerNamesAreWrittenBareOrQuoted) {
+    EXPECT_EQ(expressionLayerName("t_ref"), "t_ref");
+    EXPECT_EQ(expressionLayerName("abs"), "abs") << "a function's name without '(' is a layer";
+    EXPECT_EQ(expressionLayerName("air velocity"), "\"air velocity\"");
+    EXPECT_EQ(expressionLayerName("2nd"), "\"2nd\"");
+    EXPECT_THROW(expressionLayerName(""), Error);
+    EXPECT_THROW(expressionLayerName("say \"hi\""), Error);
+    // What it writes reads back as the one layer.
+    for (const std::string name : {"t_ref", "air velocity", "2nd", "a-b", "x.y"}) {
+        const Expression e = parseExpression(expressionLayerName(name) + " * 2");
+        ASSERT_EQ(e.layers.size(), 1u) << name;
+        EXPECT_EQ(e.layers[0], name);
+    }
+}
+
+TEST(Expression, RenamingALayerRewritesEveryReferenceAndNothingElse) {
+    EXPECT_EQ(renameLayerInExpression("abs(t - t_ref) * 2 + grad(t) + prev( t , 2)", "t", "temperature"),
+              "abs(temperature - t_ref) * 2 + grad(temperature) + prev( temperature , 2)");
+    // Quoted references, a new name that needs quotes, numbers with exponents, functions of the old name.
+    EXPECT_EQ(renameLayerInExpression("\"t\" + 1e5 * t2 - max(t, 2.5e-3)", "t", "air temp"), "\"air temp\" + 1e5 * t2 - max(\"air temp\", 2.5e-3)");
+    EXPECT_EQ(renameLayerInExpression("abs(abs)", "abs", "speed"), "abs(speed)") << "the function stays, the layer named abs is renamed";
+    EXPECT_EQ(renameLayerInExpression("e + 2e3", "e", "energy"), "energy + 2e3") << "an exponent is not a layer";
+    EXPECT_EQ(renameLayerInExpression("t - \"unclosed", "t", "u"), "u - \"unclosed");
+    // The renamed text parses to the same tree with the new name.
+    const std::string before = "mask(a, 0, 1) / (rate(a) + b)";
+    Expression renamed = parseExpression(renameLayerInExpression(before, "a", "air speed"));
+    Expression original = parseExpression(before);
+    ASSERT_EQ(renamed.layers.size(), original.layers.size());
+    EXPECT_EQ(renamed.layers[0], "air speed");
+    renamed.layers[0] = "a";
+    renamed.layerPositions = original.layerPositions;
+    for (std::size_t i = 0; i < renamed.nodes.size(); ++i) renamed.nodes[i].position = original.nodes[i].position;
+    EXPECT_EQ(renamed, original);
+}
+
+TEST(DerivedLayerScene, TheProblemFinderNamesTheLayerAndTheSetting) {
+    Scene scene;
+    scene.volumes.resize(3);
+    scene.volumes[0].name = "t";
+    scene.volumes[0].file = "t.vdb";
+    scene.volumes[1].name = "d";
+    scene.volumes[1].expression = "t * 2";
+    scene.volumes[2].name = "e";
+    scene.volumes[2].expression = "d - t";
+    EXPECT_FALSE(findDerivedLayerProblem(scene).has_value());
+    scene.volumes[2].gridLayer = "d";
+    auto problem = findDerivedLayerProblem(scene);
+    ASSERT_TRUE(problem.has_value());
+    EXPECT_EQ(problem->layer, 2u);
+    EXPECT_EQ(problem->field, DerivedLayerProblem::Field::GridLayer);
+    EXPECT_EQ(problem->message, "must name a layer read from a file, not derived layer \"d\"");
+    scene.volumes[2].gridLayer.clear();
+    scene.volumes[1].expression = "t * (2 +";
+    problem = findDerivedLayerProblem(scene);
+    ASSERT_TRUE(problem.has_value());
+    EXPECT_EQ(problem->layer, 1u);
+    EXPECT_EQ(problem->field, DerivedLayerProblem::Field::Expression);
+    EXPECT_EQ(problem->message, "at character 9: expected a number, a layer name, a function or '(', found end of the expression");
+}

@@ -2,6 +2,8 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -26,6 +28,21 @@ std::size_t derivedGridSource(const Scene& scene, std::size_t index);
 
 /// The parsed expression of derived layer @p layer (parseExpression of its text).
 Expression layerExpression(const VolumeLayer& layer);
+
+/// What is wrong with one derived layer of a scene: the layer, which of its settings, and why
+/// ("at character 7: unknown layer \"temp\""; the expression's own errors keep their position).
+struct DerivedLayerProblem {
+    enum class Field { Expression, GridLayer };
+    std::size_t layer = 0;
+    Field field = Field::Expression;
+    std::string message;
+};
+
+/// The first problem of @p scene's derived layers, in layer order, or nullopt: an expression that
+/// does not parse, names the layer itself or an unknown layer, takes grad/laplacian/prev/rate of a
+/// derived layer; a grid_layer that is unknown or derived; derived layers reading each other in a
+/// cycle. The one check the scene file's reader and the viewer's expression field both apply.
+std::optional<DerivedLayerProblem> findDerivedLayerProblem(const Scene& scene);
 
 /// Evaluates a scene's derived layers at building points on the CPU, in double precision: each
 /// operand sampled trilinearly at its resolved time step(s) (the same as the renderers), NaN

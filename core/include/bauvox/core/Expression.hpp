@@ -101,6 +101,18 @@ inline constexpr std::size_t kMaxExpressionDepth = 64;
 ///         layer. (Whether their layer is a file layer is the scene's check.)
 Expression parseExpression(std::string_view text);
 
+/// Layer @p name as an expression writes it: bare when parseExpression reads it as a name
+/// (letters, digits, '_', '.', not starting with a digit, not a function name followed by '('),
+/// else in double quotes. @throws Error for a name that cannot be written (empty, or with a '"').
+std::string expressionLayerName(std::string_view name);
+
+/// @p text with every reference to layer @p from (bare or quoted, also inside grad(...) and the
+/// other functions) written as layer @p to, the rest unchanged character for character: what a
+/// rename does to the expressions that read the layer. Text that does not parse is still renamed
+/// where its names can be told apart.
+/// @throws Error if @p to cannot be written (expressionLayerName).
+std::string renameLayerInExpression(std::string_view text, std::string_view from, std::string_view to);
+
 /// The GLSL/C++ semantics of one operation on already evaluated operands (NaN propagates; see
 /// ExpressionOp). The one place both the CPU evaluation and the tests take them from.
 template <class T> T applyExpressionOp(ExpressionOp op, T a, T b, T c) noexcept {
