@@ -8,7 +8,9 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLineEdit>
 #include <QListWidget>
+#include <QMenu>
 #include <QPushButton>
 #include <QTimer>
 #include <QToolButton>
@@ -466,6 +468,83 @@ TEST_F(PanelsTest, ADerivedLayerIsEvaluatedFromItsOperandsAndDrawn) {
     document().undoStack()->undo();
     ASSERT_NE(document().layerVolume(derived), nullptr) << "undoing the rename brings the operand back";
     EXPECT_TRUE(document().layerError(derived).isEmpty());
+}
+
+TEST_F(PanelsTest, DerivedLayersAreMadeAndTheirExpressionsEditedInTheShaderPanel) {
+    ASSERT_TRUE(window_->openScene(sampleFolder() / "scene-derived.json")) << errors_.join("\n").toStdString();
+    waitUntilIdle();
+    const std::size_t temperature = layerIndex("temperature");
+    window_->tree()->addDerivedLayer(temperature);
+    QCoreApplication::processEvents();
+    const std::size_t made = temperature + 1;
+    ASSERT_EQ(document().scene().volumes.at(made).name, "temperature derived");
+    EXPECT_EQ(document().scene().volumes[made].expression, "temperature");
+    auto* shader = qobject_cast<app::ShaderPanel*>(window_->panels()->currentPanel());
+    ASSERT_NE(shader, nullptr) << "the new layer's Shader panel is shown";
+    QLineEdit* edit = shader->expressionEdit();
+    EXPECT_TRUE(edit->isVisibleTo(shader));
+    EXPECT_EQ(edit->text(), QStringLiteral("temperature"));
+    waitUntilIdle();
+    ASSERT_NE(document().layerVolume(made), nullptr) << document().layerError(made).toStdString();
+
+    // An expression that names no layer of the scene says where and is not applied.
+    edit->clear();
+    QTest::keyClicks(edit, QStringLiteral("temperature - nope"));
+    EXPECT_EQ(shader->expressionProblemLabel()->text(), QStringLiteral("at character 15: unknown layer \"nope\""));
+    QTest::keyClick(edit, Qt::Key_Return);
+    EXPECT_EQ(document().scene().volumes[made].expression, "temperature") << "the scene keeps the last sound expression";
+    EXPECT_EQ(edit->text(), QStringLiteral("temperature - nope")) << "the text stays to be mended";
+
+    // A sound one is applied as one undo step and evaluated.
+    edit->clear();
+    QTest::keyClicks(edit, QStringLiteral("2 * temperature - 20"));
+    EXPECT_TRUE(shader->expressionProblemLabel()->text().isEmpty());
+    QTest::keyClick(edit, Qt::Key_Return);
+    ASSERT_EQ(document().scene().volumes[made].expression, "2 * temperature - 20");
+    waitUntilIdle();
+    const auto derived = document().layerVolume(made);
+    const auto source = document().layerVolume(temperature);
+    ASSERT_TRUE(derived && source) << document().layerError(made).toStdString();
+    // On the operand's own grid: voxel for voxel 2 T - 20.
+    ASSERT_EQ(derived->dims(), source->dims());
+    for (std::uint64_t i = 0; i < 5; ++i) {
+        const std::uint64_t x = i * (source->dims()[0] - 1) / 4, y = i * (source->dims()[1] - 1) / 4, z = (4 - i) * (source->dims()[2] - 1) / 4;
+        EXPECT_NEAR(derived->valueAt(x, y, z), 2.0 * source->valueAt(x, y, z, document().layerTimeStep(temperature)) - 20.0, 1e-4);
+    }
+    expectViewMatchesReference();
+    document().undoStack()->undo();
+    EXPECT_EQ(document().scene().volumes[made].expression, "temperature");
+
+    // The Insert menu lists the other layers (quoted where they need it) and the functions.
+    QMenu* menu = shader->insertButton()->menu();
+    ASSERT_NE(menu, nullptr);
+    emit menu->aboutToShow();
+    QStringList entries;
+    for (QAction* a : menu->actions()) entries << a->text();
+    EXPECT_TRUE(entries.contains(QStringLiteral("air velocity"))) << entries.join(", ").toStdString();
+    EXPECT_TRUE(entries.contains(QStringLiteral("mask(, lo, hi)"))) << entries.join(", ").toStdString();
+    EXPECT_FALSE(entries.contains(QStringLiteral("temperature derived"))) << "not the layer itself";
+    edit->setText(QStringLiteral("temperature + "));
+    edit->setCursorPosition(static_cast<int>(edit->text().size()));
+    for (QAction* a : menu->actions()) {
+        if (a->text() == QStringLiteral("air velocity")) a->trigger();
+    }
+    EXPECT_EQ(edit->text(), QStringLiteral("temperature + \"air velocity\""));
+
+    // Renaming an operand rewrites every expression that reads it: the layers still evaluate.
+    auto* operand = qobject_cast<app::ShaderPanel*>(select(ParameterGroup::Shader, temperature));
+    ASSERT_NE(operand, nullptr);
+    operand->nameEdit()->setText(QStringLiteral("room air"));
+    emit operand->nameEdit()->editingFinished();
+    waitUntilIdle();
+    for (std::size_t i = 0; i < document().scene().volumes.size(); ++i) {
+        const VolumeLayer& l = document().scene().volumes[i];
+        if (!l.derived()) continue;
+        EXPECT_EQ(l.expression.find("temperature"), std::string::npos) << l.expression;
+        EXPECT_TRUE(document().layerError(i).isEmpty()) << l.name << ": " << document().layerError(i).toStdString();
+        EXPECT_NE(document().layerVolume(i), nullptr) << l.name;
+    }
+    EXPECT_EQ(document().scene().volumes[made].expression, "\"room air\"");
 }
 
 TEST_F(PanelsTest, TheLightPanelTurnsTheLight) {

@@ -305,6 +305,9 @@ void MainWindow::createActions() {
     edit->addAction(tr("Remove the selected layer"), this, [this] {
         if (const auto g = tree_->selectedGroup(); g && isLayerGroup(g->first)) tree_->removeLayer(g->second);
     });
+    edit->addAction(tr("New derived layer from the selected layer"), this, [this] {
+        if (const auto g = tree_->selectedGroup(); g && isLayerGroup(g->first)) tree_->addDerivedLayer(g->second);
+    });
 
     // ------------------------------------------------------------ View
     QMenu* viewMenu = menuBar()->addMenu(tr("&View"));

@@ -1,8 +1,12 @@
 #include "viewer/SceneTree.hpp"
 
+#include <algorithm>
+
 #include <QHeaderView>
 #include <QMenu>
 
+#include "bauvox/core/Error.hpp"
+#include "bauvox/core/Expression.hpp"
 #include "viewer/SceneDocument.hpp"
 
 namespace bauvox::app {
@@ -169,6 +173,29 @@ void SceneTree::duplicateLayer(std::size_t index) {
     selectGroup(ParameterGroup::Shader, index + 1);
 }
 
+void SceneTree::addDerivedLayer(std::size_t index) {
+    const auto& layers = document_.scene().volumes;
+    if (index >= layers.size()) return;
+    const VolumeLayer& source = layers[index];
+    VolumeLayer derived;
+    try {
+        derived.expression = expressionLayerName(source.name);
+    } catch (const Error&) {
+        return;  // a name with a '"' cannot be read by an expression (a rename mends it)
+    }
+    derived.mode = source.mode;
+    derived.transferFunction = source.transferFunction;
+    derived.surface = source.surface;
+    derived.cuts = source.cuts;
+    const std::string base = source.name + " derived";
+    derived.name = base;
+    for (int n = 2; std::any_of(layers.begin(), layers.end(), [&](const VolumeLayer& l) { return l.name == derived.name; }); ++n) {
+        derived.name = base + " " + std::to_string(n);
+    }
+    document_.edit(tr("New derived layer"), [&](Scene& s) { s.volumes.insert(s.volumes.begin() + static_cast<std::ptrdiff_t>(index) + 1, derived); });
+    selectGroup(ParameterGroup::Shader, index + 1);
+}
+
 void SceneTree::showContextMenu(const QPoint& pos) {
     QTreeWidgetItem* item = itemAt(pos);
     if (!item) return;
@@ -182,6 +209,7 @@ void SceneTree::showContextMenu(const QPoint& pos) {
     menu.addAction(tr("Move down"), this, [this, index] { moveLayer(index, +1); })
         ->setEnabled(index + 1 < document_.scene().volumes.size());
     menu.addAction(tr("Duplicate"), this, [this, index] { duplicateLayer(index); });
+    menu.addAction(tr("New derived layer from this"), this, [this, index] { addDerivedLayer(index); });
     menu.addSeparator();
     menu.addAction(tr("Remove"), this, [this, index] { removeLayer(index); });
     menu.exec(viewport()->mapToGlobal(pos));

@@ -31,6 +31,9 @@ public:
     void removeLayer(std::size_t index);
     void moveLayer(std::size_t index, int delta);
     void duplicateLayer(std::size_t index);
+    /// Adds a derived layer after layer @p index whose expression is that layer ("speed derived" =
+    /// speed), shown like it, and selects its Shader panel, where the expression is edited.
+    void addDerivedLayer(std::size_t index);
 
 signals:
     void groupSelected(ParameterGroup group, std::size_t layer);

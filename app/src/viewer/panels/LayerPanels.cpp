@@ -11,6 +11,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QSpinBox>
@@ -19,6 +20,8 @@
 #include <QTimer>
 #include <QToolButton>
 
+#include "bauvox/core/DerivedLayers.hpp"
+#include "bauvox/core/Error.hpp"
 #include "bauvox/core/SceneSchema.hpp"
 #include "bauvox/core/TimeLine.hpp"
 #include "viewer/LayerPlacement.hpp"
@@ -35,7 +38,7 @@ QString renderModeLabel(RenderMode mode) {
 // ------------------------------------------------------------------ Shader
 
 ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(document, ParameterGroup::Shader, parent) {
-    auto* form = new QFormLayout;
+    auto* form = form_ = new QFormLayout;
     content()->addLayout(form);
     name_ = new QLineEdit(this);
     form->addRow(tr("Name"), name_);
@@ -50,10 +53,24 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
             return;
         }
         const std::string old = l->name;
-        // Conditions and clips name layers: they follow the rename.
+        // Derived layers' expressions name layers too: they are rewritten first, since a name an
+        // expression cannot hold (one with a '"') refuses the rename.
+        std::vector<std::string> expressions;
+        try {
+            for (const VolumeLayer& v : layers) expressions.push_back(v.derived() ? renameLayerInExpression(v.expression, old, name) : std::string());
+        } catch (const Error& e) {
+            name_->setText(QString::fromStdString(l->name));
+            name_->setToolTip(QString::fromStdString(e.what()));
+            return;
+        }
+        name_->setToolTip(QString());
+        // Conditions, clips and derived layers name layers: they follow the rename.
         editScene(tr("Rename layer"), [&](Scene& s) {
             s.volumes[layerIndex()].name = name;
-            for (VolumeLayer& v : s.volumes) {
+            for (std::size_t i = 0; i < s.volumes.size(); ++i) {
+                VolumeLayer& v = s.volumes[i];
+                if (v.derived()) v.expression = expressions[i];
+                if (v.gridLayer == old) v.gridLayer = name;
                 for (LayerCondition& c : v.conditions) {
                     if (c.layer == old) c.layer = name;
                 }
@@ -62,6 +79,34 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
             if (s.clipping.box) std::replace(s.clipping.box->layers.begin(), s.clipping.box->layers.end(), old, name);
         });
     });
+
+    // A derived layer's expression: checked as it is typed, applied when it is finished and sound.
+    expression_ = new QLineEdit(this);
+    expression_->setPlaceholderText(tr("e.g. abs(temperature - reference) or mask(speed, 0.2, 1)"));
+    expression_->setToolTip(tr("An expression of other layers, sampled at each building point: numbers, layer names "
+                               "(in double quotes if they have spaces), + - * /, abs, min, max, mask(a, lo, hi), "
+                               "grad, laplacian, prev(a[, k]) and rate. Enter applies it."));
+    insert_ = new QToolButton(this);
+    insert_->setText(tr("Insert"));
+    insert_->setPopupMode(QToolButton::InstantPopup);
+    insert_->setToolTip(tr("Insert a layer's name or a function at the cursor"));
+    auto* insertMenu = new QMenu(insert_);
+    insert_->setMenu(insertMenu);
+    connect(insertMenu, &QMenu::aboutToShow, this, [this, insertMenu] { fillInsertMenu(insertMenu); });
+    auto* expressionRow = new QHBoxLayout;
+    expressionRow->addWidget(expression_, 1);
+    expressionRow->addWidget(insert_);
+    expressionRowWidget_ = new QWidget(this);
+    expressionRowWidget_->setLayout(expressionRow);
+    expressionRow->setContentsMargins(0, 0, 0, 0);
+    form->addRow(tr("Expression"), expressionRowWidget_);
+    expressionProblem_ = new QLabel(this);
+    expressionProblem_->setWordWrap(true);
+    expressionProblem_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    expressionProblem_->setStyleSheet(QStringLiteral("color: #b00020;"));
+    form->addRow(QString(), expressionProblem_);
+    connect(expression_, &QLineEdit::textEdited, this, [this] { showExpressionProblem(checkExpression(expression_->text())); });
+    connect(expression_, &QLineEdit::editingFinished, this, &ShaderPanel::commitExpression);
 
     visible_ = new QCheckBox(tr("shown"), this);
     form->addRow(tr("Visible"), visible_);
@@ -179,6 +224,67 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
     content()->addWidget(info_);
 }
 
+QString ShaderPanel::checkExpression(const QString& text) const {
+    const VolumeLayer* l = layer();
+    if (!l || !l->derived()) return {};
+    Scene candidate = document_.scene();
+    candidate.volumes[layerIndex()].expression = text.trimmed().toStdString();
+    if (candidate.volumes[layerIndex()].expression.empty()) return tr("A derived layer needs an expression.");
+    const auto problem = findDerivedLayerProblem(candidate);
+    if (!problem) return {};
+    QString message = QString::fromStdString(problem->message);
+    // The edit can break another layer (a cycle closes there, or its derivative now reads a derived layer).
+    if (problem->layer != layerIndex()) message = tr("in layer \"%1\": %2").arg(QString::fromStdString(candidate.volumes[problem->layer].name), message);
+    return message;
+}
+
+void ShaderPanel::showExpressionProblem(const QString& problem) {
+    expressionProblem_->setText(problem);
+    form_->setRowVisible(expressionProblem_, !problem.isEmpty());
+}
+
+void ShaderPanel::commitExpression() {
+    const VolumeLayer* l = layer();
+    if (!l || !l->derived()) return;
+    const std::string text = expression_->text().trimmed().toStdString();
+    const QString problem = checkExpression(expression_->text());
+    showExpressionProblem(problem);
+    // An unsound expression stays in the field to be mended; the scene keeps the last sound one.
+    if (!problem.isEmpty() || text == l->expression) return;
+    editLayer(tr("Edit expression"), [&](VolumeLayer& v) { v.expression = text; });
+}
+
+void ShaderPanel::fillInsertMenu(QMenu* menu) {
+    menu->clear();
+    const VolumeLayer* l = layer();
+    if (!l) return;
+    const auto insert = [this](const QString& text, int cursorBack) {
+        expression_->insert(text);
+        expression_->setCursorPosition(expression_->cursorPosition() - cursorBack);
+        expression_->setFocus();
+        showExpressionProblem(checkExpression(expression_->text()));
+    };
+    menu->addSection(tr("Layers"));
+    for (const VolumeLayer& other : document_.scene().volumes) {
+        if (other.name == l->name) continue;
+        QString text;
+        try {
+            text = QString::fromStdString(expressionLayerName(other.name));
+        } catch (const Error&) {
+            continue;  // a name with a '"' cannot be written in an expression
+        }
+        menu->addAction(QString::fromStdString(other.name) + (other.derived() ? tr("  (derived)") : QString()), this,
+                        [insert, text] { insert(text, 0); });
+    }
+    menu->addSection(tr("Functions"));
+    // Each inserted with its parentheses, the cursor left where the first argument goes.
+    const std::pair<const char*, int> functions[] = {{"abs()", 1},          {"min(, )", 3},    {"max(, )", 3}, {"mask(, lo, hi)", 9},
+                                                     {"grad()", 1},         {"laplacian()", 1}, {"prev()", 1},  {"rate()", 1}};
+    for (const auto& [text, back] : functions) {
+        menu->addAction(QString::fromLatin1(text), this, [insert, text = QString::fromLatin1(text), back = back] { insert(text, back); });
+    }
+}
+
 void ShaderPanel::editRange(bool dragging) {
     double lo = min_->value(), hi = max_->value();
     // The transfer function needs min < max: the end being moved stops just short of the other.
@@ -196,6 +302,14 @@ void ShaderPanel::showValues() {
     setEnabled(l != nullptr);
     if (!l) return;
     name_->setText(QString::fromStdString(l->name));
+    // While the field is being edited, the scene's expression does not overwrite what is typed.
+    if (!expression_->hasFocus() || shownExpressionLayer_ != layerIndex()) {
+        expression_->setText(QString::fromStdString(l->expression));
+        showExpressionProblem(QString());
+    }
+    shownExpressionLayer_ = layerIndex();
+    form_->setRowVisible(expressionRowWidget_, l->derived());
+    form_->setRowVisible(expressionProblem_, l->derived() && !expressionProblem_->text().isEmpty());
     visible_->setChecked(l->visible);
     for (int i = 0; i < mode_->count(); ++i) {
         if (mode_->itemData(i, Qt::UserRole).toInt() == static_cast<int>(l->mode)) mode_->setCurrentIndex(i);

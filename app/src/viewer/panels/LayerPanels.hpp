@@ -5,8 +5,10 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QLineEdit;
+class QMenu;
 class QPushButton;
 class QSpinBox;
 class QTimer;
@@ -19,7 +21,7 @@ class NumberSlider;
 /// The label the mode combo shows for @p mode ("Transparent boundary").
 QString renderModeLabel(RenderMode mode);
 
-/// "Shader × name": whether the layer is shown, its render mode (all nine listed; those this
+/// "Shader × name": a derived layer's expression, whether the layer is shown, its render mode (all nine listed; those this
 /// build's renderer cannot draw are disabled), the value range its transfer function spans, the
 /// time step, the accumulation scale, and what the data is.
 class ShaderPanel : public ScenePanel {
@@ -27,11 +29,17 @@ class ShaderPanel : public ScenePanel {
 public:
     explicit ShaderPanel(SceneDocument& document, QWidget* parent = nullptr);
 
+    QLineEdit* nameEdit() const noexcept { return name_; }
     QComboBox* modeCombo() const noexcept { return mode_; }
     NumberSlider* rangeMinSlider() const noexcept { return min_; }
     NumberSlider* rangeMaxSlider() const noexcept { return max_; }
     QCheckBox* dataRangeCheck() const noexcept { return dataRange_; }
     QCheckBox* visibleCheck() const noexcept { return visible_; }
+    /// A derived layer's expression (hidden for file layers), and what is wrong with the typed one.
+    QLineEdit* expressionEdit() const noexcept { return expression_; }
+    QLabel* expressionProblemLabel() const noexcept { return expressionProblem_; }
+    /// The "Insert" button's menu of layer names and functions.
+    QToolButton* insertButton() const noexcept { return insert_; }
     /// The layer's time offset (added to the scene's time, in the layer's unit).
     QDoubleSpinBox* timeOffsetBox() const noexcept { return timeOffset_; }
     /// Frozen at a step (the step box) instead of following the scene's time.
@@ -45,8 +53,20 @@ protected:
 
 private:
     void editRange(bool dragging);
+    /// What is wrong with the scene if this layer's expression were @p text (findDerivedLayerProblem); empty if nothing.
+    QString checkExpression(const QString& text) const;
+    void showExpressionProblem(const QString& problem);
+    /// Applies the typed expression when it is sound (one undo step); else says why and keeps it.
+    void commitExpression();
+    void fillInsertMenu(QMenu* menu);
 
+    QFormLayout* form_;
     QLineEdit* name_;
+    QLineEdit* expression_;
+    QToolButton* insert_;
+    QWidget* expressionRowWidget_;
+    QLabel* expressionProblem_;
+    std::size_t shownExpressionLayer_ = static_cast<std::size_t>(-1);
     QCheckBox* visible_;
     QComboBox* mode_;
     QCheckBox* dataRange_;
