@@ -15,6 +15,7 @@
 #include <QStandardPaths>
 #include <QSurfaceFormat>
 #include <QTest>
+#include <QLineEdit>
 #include <QTreeWidget>
 #include <QTreeWidgetItemIterator>
 
@@ -243,6 +244,19 @@ int main(int argc, char** argv) {
     window.tree()->collapseItem(window.tree()->itemFor(ParameterGroup::Shader, tour.layer("ultrasound")));
     tour.hover(0.5, 0.5);
     tour.shoot("viewer-registration");
+
+    // 10. A derived layer: the temperature's distance from 22.5 degrees, typed in the Shader panel.
+    if (!window.openScene(samples / "ventilated-room" / "scene.json")) fail("cannot open the sample");
+    tour.waitIdle();
+    window.tree()->addDerivedLayer(tour.layer("temperature"));
+    auto* derived = tour.select<app::ShaderPanel>(ParameterGroup::Shader, tour.layer("temperature derived"));
+    derived->expressionEdit()->setText(QStringLiteral("abs(temperature - 22.5)"));
+    emit derived->expressionEdit()->editingFinished();
+    tour.select<app::ShaderPanel>(ParameterGroup::Shader, tour.layer("temperature"))->visibleCheck()->setChecked(false);
+    tour.select<app::ShaderPanel>(ParameterGroup::Shader, tour.layer("temperature derived"));
+    tour.waitIdle();
+    tour.hover(0.5, 0.5);
+    tour.shoot("viewer-derived");
 
     doc.reset(Scene{}, {});
     std::error_code ec;

@@ -364,8 +364,17 @@ void ShaderPanel::showValues() {
         w->setVisible(cloud);
     }
 
-    QString info = tr("File: %1").arg(QString::fromStdString(l->file.filename().string()));
-    if (!l->grid.empty()) info += tr(" · grid %1").arg(QString::fromStdString(l->grid));
+    QString info;
+    if (l->derived()) {
+        // Its grid is another layer's; which one is only known once the expression is sound.
+        const Scene& scene = document_.scene();
+        info = findDerivedLayerProblem(scene) ? tr("Derived layer")
+                                              : tr("Derived layer, evaluated on the grid of \"%1\"")
+                                                    .arg(QString::fromStdString(scene.volumes[derivedGridSource(scene, layerIndex())].name));
+    } else {
+        info = tr("File: %1").arg(QString::fromStdString(l->file.filename().string()));
+        if (!l->grid.empty()) info += tr(" · grid %1").arg(QString::fromStdString(l->grid));
+    }
     if (volume) {
         const auto& d = volume->dims();
         const auto& s = volume->spacing();
