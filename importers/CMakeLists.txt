@@ -15,6 +15,7 @@ find_library(IFCPP_CARVE_LIBRARY carve REQUIRED)
 add_library(bauvox_importers STATIC
     src/ByteCursor.cpp
     src/FileKind.cpp
+    src/FileSurvey.cpp
     src/FluentCffFile.cpp
     src/Hdf5File.cpp
     src/Hdf5Support.cpp

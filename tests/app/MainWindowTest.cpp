@@ -8,6 +8,7 @@
 #include <QDropEvent>
 #include <QMimeData>
 #include <QUrl>
+#include <QLabel>
 #include <QLineEdit>
 
 #include <sys/wait.h>
@@ -20,12 +21,15 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "DamagedFiles.hpp"
 #include "ViewerFixture.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/SceneJson.hpp"
 #include "viewer/BackgroundTask.hpp"
 #include "viewer/ImportDialog.hpp"
 #include "viewer/SceneRecovery.hpp"
+#include "bauvox/importers/FileSurvey.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
 
 using namespace bauvox;
@@ -152,20 +156,25 @@ TEST_F(MainWindowTest, TheImportDialogListsTheArraysAndDatasetsOfRealFiles) {
     EXPECT_GT(dialog.gridCombo()->count(), 2);
 
     // An HDF5 file: its numeric datasets by path, the default first.
-    const app::VolumePartList h5 = app::listVolumeParts(test::sharedData("volume/hdf5/PMA_1x1x1.h5"));
+    const importers::FileSurvey h5 = importers::surveyFile(test::sharedData("volume/hdf5/PMA_1x1x1.h5"));
+    ASSERT_NE(h5.kind, nullptr);
+    EXPECT_EQ(h5.kind->id, importers::FileKindId::Volume);
     EXPECT_EQ(h5.selector, "dataset");
-    ASSERT_EQ(h5.names.size(), 1u);
-    EXPECT_EQ(h5.names[0], "/data");
+    ASSERT_EQ(h5.parts.size(), 1u);
+    EXPECT_EQ(h5.parts[0], "/data");
     // A single-volume format has no parts to choose.
-    const app::VolumePartList mha = app::listVolumeParts(test::sharedData("volume/metaimage/HeadMRVolume.mhd"));
+    const importers::FileSurvey mha = importers::surveyFile(test::sharedData("volume/metaimage/HeadMRVolume.mhd"));
     EXPECT_TRUE(mha.selector.empty());
-    EXPECT_TRUE(mha.names.empty());
-    // Not a volume: the error names the file.
+    EXPECT_TRUE(mha.parts.empty());
+    // A file that only claims a format: the error names the file.
+    test::TempDir bad;
+    const fs::path fake = bad / "fake.h5";
+    std::ofstream(fake) << "not an HDF5 file at all";
     try {
-        app::listVolumeParts(test::sharedData("volume/hdf5/PMA_materials.txt"));
-        ADD_FAILURE() << "a text file listed as a volume";
+        importers::surveyFile(fake);
+        ADD_FAILURE() << "a text file surveyed as HDF5";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("PMA_materials.txt"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(fake.string()), std::string::npos) << e.what();
     }
 
     openSample();
@@ -183,6 +192,26 @@ TEST_F(MainWindowTest, TheImportDialogListsTheArraysAndDatasetsOfRealFiles) {
     EXPECT_EQ(shown->dims(), (Dims3{109, 93, 65}));
     EXPECT_GT(shown->valueRange().max, 0.0) << "the speed of the velocity vectors";
     expectViewMatchesReference();
+}
+
+TEST_F(MainWindowTest, TheImportDialogLooksAtAFileThatCrashesLibhdf5InTheReaderProcess) {
+    // docs/fuzzing.md's libhdf5 crash, only chosen in the dialog: recognising and listing an HDF5
+    // file opens it with the library, so that runs in the reader process too, and the dialog
+    // says what happened instead of the viewer going down.
+    test::TempDir dir;
+    const fs::path damaged = test::damagedHdf5(dir.path());
+    importers::setReaderExecutable(BAUVOX_BINARY);
+    test::withPerturbedHeap();
+    app::ImportDialog dialog({"air velocity"}, dir.path(), window_.get());
+    dialog.setFile(damaged);
+    importers::setReaderExecutable({});
+    const QString info = dialog.infoLabel()->text();
+    EXPECT_TRUE(info.contains(QString::fromStdString(damaged.string()) + QStringLiteral(": the HDF5 library crashed while reading it (SIGSEGV)")))
+        << info.toStdString();
+    EXPECT_EQ(dialog.gridCombo()->count(), 0);
+    // The dialog still works: another file is recognised and listed.
+    dialog.setFile(test::sharedData("volume/hdf5/PMA_1x1x1.h5"));
+    EXPECT_EQ(dialog.gridCombo()->count(), 1);
 }
 
 TEST_F(MainWindowTest, APointCloudIsResampledWrittenAndShown) {

@@ -17,10 +17,8 @@
 #include <QVBoxLayout>
 
 #include "bauvox/core/Error.hpp"
-#include "bauvox/importers/Hdf5File.hpp"
-#include "bauvox/importers/VdbFile.hpp"
+#include "bauvox/importers/FileSurvey.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
-#include "bauvox/importers/VtkFile.hpp"
 #include "bauvox/render/FrameSetup.hpp"
 #include "viewer/panels/LayerPanels.hpp"
 
@@ -54,41 +52,9 @@ QStringList patternsFor(FileUse use) {
 
 }  // namespace
 
-VolumePartList listVolumeParts(const std::filesystem::path& file) {
-    const importers::VolumeImporter& importer = importers::volumeImporterFor(file);
-    VolumePartList parts;
-    parts.selector = importer.selector();
-    if (parts.selector.empty()) return parts;
-    const importers::VolumeFileContents contents = importer.contents(file);
-    const auto add = [&](const std::string& name) {
-        if (!name.empty() && std::find(parts.names.begin(), parts.names.end(), name) == parts.names.end()) parts.names.push_back(name);
-    };
-    for (const importers::VdbGridInfo& g : contents.grids) {
-        // A bauvox time series (name.t0000, ...) is one volume named after its prefix.
-        add(g.timeStep >= 0 ? g.name.substr(0, g.name.rfind(".t")) : g.name);
-    }
-    if (contents.hdf5) {
-        const importers::Hdf5Tree& tree = *contents.hdf5;
-        add(tree.defaultVolume);
-        std::vector<std::string> inSeries;
-        for (const importers::Hdf5Series& series : tree.series) {
-            add(series.group);
-            for (const std::string& step : series.steps) inSeries.push_back(series.group + (series.group.ends_with('/') ? "" : "/") + step);
-        }
-        for (const importers::Hdf5Dataset& d : tree.datasets) {
-            // Numeric datasets of two or more axes read as volumes; a series' steps come with it.
-            if (!d.numeric || d.shape.size() < 2) continue;
-            if (std::find(inSeries.begin(), inSeries.end(), d.path) != inSeries.end()) continue;
-            add(d.path);
-        }
-    }
-    for (const importers::VtkArrayInfo& a : contents.arrays) add(a.name);
-    return parts;
-}
-
 ImportRequest::Kind guessImportKind(const std::filesystem::path& file) {
     try {
-        if (const importers::FileKind* kind = importers::classifyFile(file)) return kind->primaryUse;
+        if (const importers::FileKind* kind = importers::surveyFile(file).kind) return kind->primaryUse;
     } catch (const Error&) {
         // Unreadable: the volume page's read names the problem.
     }
@@ -260,40 +226,34 @@ void ImportDialog::fileChanged() {
     grid_->clear();
     info_->clear();
     // The importers say what the file is and what it can become; the other choices are disabled.
-    const importers::FileKind* kind = nullptr;
+    // Looking may open the file with a library, so it is looked at in the reader process.
+    importers::FileSurvey survey;
     try {
-        kind = importers::classifyFile(file);
-        if (!kind) info_->setText(tr("bauvox does not recognise this file."));
+        survey = importers::surveyFile(file);
+        if (!survey.kind) info_->setText(tr("bauvox does not recognise this file."));
     } catch (const Error& e) {
         info_->setText(QString::fromStdString(e.what()));
     }
+    const importers::FileKind* kind = survey.kind;
     if (auto* kinds = qobject_cast<QStandardItemModel*>(kind_->model())) {
         for (const FileUse use : kKindOfIndex) kinds->item(kindIndex(use))->setEnabled(!kind || kind->allows(use));
     }
     setKind(kind ? kind->primaryUse : FileUse::Volume);
     const fs::path folder = outputDirectory_.empty() ? fs::absolute(file).parent_path() : outputDirectory_;
     output_->setText(QString::fromStdString((folder / (file.stem().string() + ".vdb")).string()));
-    if (kind && kind->primaryUse == FileUse::Volume) {
-        // The grids, datasets or arrays a layer can show, from the file's header (fast); the
-        // file's default volume first.
-        try {
-            const VolumePartList parts = listVolumeParts(file);
-            for (const std::string& name : parts.names) grid_->addItem(QString::fromStdString(name));
-            if (!parts.selector.empty()) {
-                QString label = QString::fromStdString(std::string(parts.selector));
-                label[0] = label[0].toUpper();
-                gridLabel_->setText(label);
-            }
-            if (!parts.selector.empty()) {
-                info_->setText(tr("%1 %2%3 in the file.")
-                                   .arg(parts.names.size())
-                                   .arg(QString::fromStdString(std::string(parts.selector)))
-                                   .arg(parts.names.size() == 1 ? QString() : QStringLiteral("s")));
-            }
-        } catch (const Error& e) {
-            info_->setText(QString::fromStdString(e.what()));
-        }
+    // The grids, datasets or arrays a layer can show, from the file's header; the file's default
+    // volume first.
+    for (const std::string& name : survey.parts) grid_->addItem(QString::fromStdString(name));
+    if (!survey.selector.empty()) {
+        QString label = QString::fromStdString(survey.selector);
+        label[0] = label[0].toUpper();
+        gridLabel_->setText(label);
+        info_->setText(tr("%1 %2%3 in the file.")
+                           .arg(survey.parts.size())
+                           .arg(QString::fromStdString(survey.selector))
+                           .arg(survey.parts.size() == 1 ? QString() : QStringLiteral("s")));
     }
+    if (!survey.partsError.empty()) info_->setText(QString::fromStdString(survey.partsError));
     const std::string base = grid_->count() > 0 ? grid_->currentText().toStdString() : file.stem().string();
     name_->setText(QString::fromStdString(uniqueName(base)));
 }

@@ -50,23 +50,9 @@ QString importFileFilter();
 /// A filter of the files that allow @p use only ("Building models (*.ifc ...);;All files (*)").
 QString fileFilterFor(ImportRequest::Kind use);
 
-/// What importing @p file does by default: the primary use of its kind (importers::classifyFile);
+/// What importing @p file does by default: the primary use of its kind (importers::surveyFile);
 /// Volume for a file of no kind or one that cannot be read (the volume read then says why).
 ImportRequest::Kind guessImportKind(const std::filesystem::path& file);
-
-/// The parts of a volume file one layer can show, for the import dialog's list.
-struct VolumePartList {
-    /// What a part is called in this format ("grid", "dataset", "array"); empty when the format
-    /// holds one volume (NRRD, MetaImage, raw).
-    std::string_view selector;
-    /// Grid names (a bauvox time series once, by its prefix), HDF5 dataset paths and numbered
-    /// series groups, or VTK point-data arrays; the file's default volume first for HDF5.
-    std::vector<std::string> names;
-};
-
-/// Lists the parts of @p file from its header, without reading the voxels.
-/// @throws FileError when the file is unreadable or not a volume file.
-VolumePartList listVolumeParts(const std::filesystem::path& file);
 
 /// The importer options dialog: the file, whether it is a volume or a building model, and the
 /// options of each (grid and layer name and mode; up axis). The work itself is done by the main
@@ -88,6 +74,8 @@ public:
     QLineEdit* fileEdit() const noexcept { return file_; }
     QComboBox* kindCombo() const noexcept { return kind_; }
     QComboBox* gridCombo() const noexcept { return grid_; }
+    /// What the dialog says about the file (its parts, or why it cannot be read).
+    QLabel* infoLabel() const noexcept { return info_; }
     QLineEdit* nameEdit() const noexcept { return name_; }
     QLineEdit* outputEdit() const noexcept { return output_; }
     QDoubleSpinBox* voxelSizeBox() const noexcept { return voxelSize_; }

@@ -336,6 +336,7 @@ void addImporterJobs(std::map<std::string, ReaderJob, std::less<>>& table) {
     table.emplace("measurement", &measurementJob);
     table.emplace("mesh", &meshJob);
     table.emplace("unstructured-mesh", &unstructuredMeshJob);
+    table.emplace("survey", &surveyJob);
 }
 
 }  // namespace bauvox::importers::detail

@@ -32,6 +32,9 @@ Mesh loadMeshInReader(const std::filesystem::path& file, const MeshImportOptions
 /// the file (a crash: "the VTK library crashed while reading it"); Cancelled.
 UnstructuredMesh readVtkMeshInReader(const std::filesystem::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options);
 
+/// The job "survey" (FileSurvey.cpp): classifies the file and lists its parts in the child.
+void surveyJob(const std::filesystem::path& file, MessageReader& request, ReaderChannel& reply);
+
 /// Adds the jobs above to the reader process's table.
 void addImporterJobs(std::map<std::string, ReaderJob, std::less<>>& table);
 
