@@ -19,6 +19,7 @@
 #include "bauvox/core/Mesh.hpp"
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/importers/FileKind.hpp"
+#include "bauvox/importers/FileSurvey.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/ReaderProcess.hpp"
@@ -238,7 +239,8 @@ int runImport(std::vector<std::string> raw) {
     const std::optional<Box3> gridBox = gridBoxOf(gridBoxOptions);
 
     const auto start = std::chrono::steady_clock::now();
-    const importers::FileKind& fileKind = importers::fileKindOf(input);
+    // Recognising a file may open it with a library: in the reader process, as the read.
+    const importers::FileKind& fileKind = importers::surveyedKindOf(input);
     const bool asMeasurement = importsAsMeasurement(input, fileKind, !selection.empty() || timeStep.has_value());
     ProgressBar bar(stderr, ProgressBar::interactive(stderr));
     std::shared_ptr<Volume> volume;

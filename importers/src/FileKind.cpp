@@ -141,11 +141,15 @@ const FileKind* classifyFile(const fs::path& file) {
     return nullptr;
 }
 
+FileError noKindError(const fs::path& file) {
+    std::error_code ec;
+    if (fs::is_directory(file, ec)) return FileError(file, "is a folder, not a file bauvox reads");
+    return FileError(file, "not a file bauvox reads (" + describeReadableFiles() + ")");
+}
+
 const FileKind& fileKindOf(const fs::path& file) {
     if (const FileKind* kind = classifyFile(file)) return *kind;
-    std::error_code ec;
-    if (fs::is_directory(file, ec)) throw FileError(file, "is a folder, not a file bauvox reads");
-    throw FileError(file, "not a file bauvox reads (" + describeReadableFiles() + ")");
+    throw noKindError(file);
 }
 
 std::vector<std::string> extensionsFor(FileUse use) {

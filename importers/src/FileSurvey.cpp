@@ -46,10 +46,10 @@ void listVolumeParts(const fs::path& file, FileSurvey& survey) {
 }
 
 /// The survey made here, in whichever process this is.
-FileSurvey surveyHere(const fs::path& file) {
+FileSurvey surveyHere(const fs::path& file, bool listParts) {
     FileSurvey survey;
     survey.kind = classifyFile(file);
-    if (survey.kind && survey.kind->primaryUse == FileUse::Volume) {
+    if (listParts && survey.kind && survey.kind->primaryUse == FileUse::Volume) {
         try {
             listVolumeParts(file, survey);
         } catch (const Error& e) {
@@ -66,9 +66,10 @@ FileSurvey surveyHere(const fs::path& file) {
 
 namespace detail {
 
-void surveyJob(const fs::path& file, MessageReader&, ReaderChannel& reply) {
+void surveyJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
+    const bool listParts = request.flag();
     reply.library(reader::libraryFor(file));
-    const FileSurvey survey = surveyHere(file);
+    const FileSurvey survey = surveyHere(file, listParts);
     MessageWriter out;
     out.flag(survey.kind != nullptr);
     out.u64(survey.kind ? static_cast<std::uint64_t>(survey.kind->id) : 0);
@@ -81,10 +82,12 @@ void surveyJob(const fs::path& file, MessageReader&, ReaderChannel& reply) {
 
 }  // namespace detail
 
-FileSurvey surveyFile(const fs::path& file) {
-    if (!readsInReaderProcess()) return surveyHere(file);
+FileSurvey surveyFile(const fs::path& file, bool listParts) {
+    if (!readsInReaderProcess()) return surveyHere(file, listParts);
     FileSurvey survey;
-    reader::runReaderJob(file, "survey", reader::MessageWriter{}, {}, [&](reader::ReplyStream& reply) {
+    reader::MessageWriter request;
+    request.flag(listParts);
+    reader::runReaderJob(file, "survey", request, {}, [&](reader::ReplyStream& reply) {
         reader::MessageReader& in = reply.header();
         const bool known = in.flag();
         const std::uint64_t id = in.u64();
@@ -100,6 +103,12 @@ FileSurvey surveyFile(const fs::path& file) {
         survey.partsError = in.text();
     });
     return survey;
+}
+
+const FileKind& surveyedKindOf(const fs::path& file) {
+    if (!readsInReaderProcess()) return fileKindOf(file);
+    if (const FileKind* kind = surveyFile(file, false).kind) return *kind;
+    throw noKindError(file);  // without classifying again here
 }
 
 }  // namespace bauvox::importers

@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "bauvox/core/Error.hpp"
+
 namespace bauvox::importers {
 
 /// What bauvox can make of a file: the three things the viewer's import dialog offers.
@@ -78,6 +80,9 @@ const FileKind* classifyFile(const std::filesystem::path& file);
 
 /// classifyFile, but a file of no kind is an error listing what bauvox reads. @throws FileError.
 const FileKind& fileKindOf(const std::filesystem::path& file);
+
+/// The error fileKindOf throws for @p file, which no kind recognises (a folder, or what bauvox reads).
+FileError noKindError(const std::filesystem::path& file);
 
 /// The extensions of every kind that allows @p use, each once, in registry order ("*.ext" is the
 /// caller's business).

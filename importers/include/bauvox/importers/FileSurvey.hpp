@@ -27,10 +27,14 @@ struct FileSurvey {
     std::string partsError;
 };
 
-/// Surveys @p file: classifies it and lists a volume file's parts from its header, without reading
-/// the voxels; in the reader process when readsInReaderProcess().
+/// Surveys @p file: classifies it and (@p listParts) lists a volume file's parts from its header,
+/// without reading the voxels; in the reader process when readsInReaderProcess().
 /// @throws FileError naming the file when it is missing, empty, claims a format its bytes lack, or
-///         a library crashes on it (in the reader process); Cancelled never (no progress).
-FileSurvey surveyFile(const std::filesystem::path& file);
+///         a library crashes on it (in the reader process).
+FileSurvey surveyFile(const std::filesystem::path& file, bool listParts = true);
+
+/// fileKindOf (a file of no kind is an error listing what bauvox reads), classified as surveyFile
+/// does: in the reader process when reads go there. What `bauvox import` asks first.
+const FileKind& surveyedKindOf(const std::filesystem::path& file);
 
 }  // namespace bauvox::importers
