@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <span>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,7 @@
 #include "Importers.hpp"
 #include "VtkCommon.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "io/Allocate.hpp"
 #include "io/TextParsing.hpp"
@@ -166,6 +169,39 @@ int columnsOf(const fs::path& file, hid_t handle, const std::string& path) {
     throw FileError(file, "dataset " + path + " is not a list of cell values");
 }
 
+/// What /meshes/1 says about the case: its dimension and counts (each at least 1).
+struct MeshHeader {
+    std::uint64_t dimension = 0, nodes = 0, faces = 0, cells = 0;
+};
+
+MeshHeader readHeader(const fs::path& file, hid_t handle) {
+    const Hid mesh = checked(file, H5Oopen(handle, kMesh, H5P_DEFAULT), H5Oclose, "open " + std::string(kMesh));
+    MeshHeader h;
+    h.dimension = requiredCount(file, mesh.get(), kMesh, "dimension");
+    if (h.dimension != 2 && h.dimension != 3) {
+        throw FileError(file, std::string(kMesh) + ": attribute dimension is " + std::to_string(h.dimension) + ", not 2 or 3");
+    }
+    h.nodes = requiredCount(file, mesh.get(), kMesh, "nodeCount");
+    h.faces = requiredCount(file, mesh.get(), kMesh, "faceCount");
+    h.cells = requiredCount(file, mesh.get(), kMesh, "cellCount");
+    if (h.nodes == 0 || h.faces == 0 || h.cells == 0) throw FileError(file, "the mesh is empty");
+    return h;
+}
+
+/// The cells on one side (`c0` or `c1`) of every face: 1-based cell ids, 0 where a section gives
+/// none (a boundary face has no c1).
+std::vector<std::uint64_t> faceCells(const fs::path& file, hid_t handle, const char* side, std::uint64_t faces, std::uint64_t cells) {
+    std::vector<std::uint64_t> out(static_cast<std::size_t>(faces), 0);
+    for (const Section& s : sections(file, handle, std::string(kMesh) + "/faces/" + side, faces)) {
+        const auto ids = readNumbers<std::uint64_t>(file, handle, s.path, H5T_NATIVE_UINT64, s.count());
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+            if (ids[i] > cells) throw FileError(file, s.path + ": cell id " + std::to_string(ids[i]) + " is out of range");
+            out[static_cast<std::size_t>(s.minId - 1) + i] = ids[i];
+        }
+    }
+    return out;
+}
+
 /// The 2-D mesh: node coordinates and, per face, its two nodes and the cells on either side.
 struct Mesh2D {
     std::uint64_t cells = 0;
@@ -174,17 +210,11 @@ struct Mesh2D {
     std::vector<std::uint64_t> c0, c1;       ///< cell ids, 1-based; 0: none (a boundary)
 };
 
-Mesh2D readMesh(const fs::path& file, hid_t handle) {
-    const Hid mesh = checked(file, H5Oopen(handle, kMesh, H5P_DEFAULT), H5Oclose, "open " + std::string(kMesh));
-    const std::uint64_t dimension = requiredCount(file, mesh.get(), kMesh, "dimension");
-    if (dimension != 2) {
-        throw FileError(file, "is a " + std::to_string(dimension) + "-D Fluent case; bauvox rasterises 2-D cases only");
-    }
+Mesh2D readMesh2D(const fs::path& file, hid_t handle, const MeshHeader& header) {
     Mesh2D m;
-    const std::uint64_t nodes = requiredCount(file, mesh.get(), kMesh, "nodeCount");
-    const std::uint64_t faces = requiredCount(file, mesh.get(), kMesh, "faceCount");
-    m.cells = requiredCount(file, mesh.get(), kMesh, "cellCount");
-    if (nodes == 0 || faces == 0 || m.cells == 0) throw FileError(file, "the mesh is empty");
+    const std::uint64_t nodes = header.nodes;
+    const std::uint64_t faces = header.faces;
+    m.cells = header.cells;
     io::namingLimits(file, [&] {
         checkAllocation(checkedMultiply(checkedMultiply(faces, 4, "faces"), sizeof(std::uint64_t), "faces"), "the mesh's faces");
         checkAllocation(checkedMultiply(nodes, 2 * sizeof(double), "nodes"), "the mesh's nodes");
@@ -206,24 +236,239 @@ Mesh2D readMesh(const fs::path& file, hid_t handle) {
             m.faceNodes[static_cast<std::size_t>(2 * (s.minId - 1)) + i] = ids[i] - 1;
         }
     }
-    const auto cellsOf = [&](const char* side, std::vector<std::uint64_t>& out) {
-        out.assign(static_cast<std::size_t>(faces), 0);
-        for (const Section& s : sections(file, handle, std::string(kMesh) + "/faces/" + side, faces)) {
-            const auto ids = readNumbers<std::uint64_t>(file, handle, s.path, H5T_NATIVE_UINT64, s.count());
-            for (std::size_t i = 0; i < ids.size(); ++i) {
-                if (ids[i] > m.cells) throw FileError(file, s.path + ": cell id " + std::to_string(ids[i]) + " is out of range");
-                out[static_cast<std::size_t>(s.minId - 1) + i] = ids[i];
-            }
-        }
-    };
-    cellsOf("c0", m.c0);
-    cellsOf("c1", m.c1);
+    m.c0 = faceCells(file, handle, "c0", faces, m.cells);
+    m.c1 = faceCells(file, handle, "c1", faces, m.cells);
     for (std::size_t f = 0; f < m.faceNodes.size(); ++f) {
         if (m.faceNodes[f] == nodes) throw FileError(file, "face " + std::to_string(f / 2 + 1) + " has no nodes");
         if (!std::isfinite(m.xy[static_cast<std::size_t>(2 * m.faceNodes[f])])) {
             throw FileError(file, "node " + std::to_string(m.faceNodes[f] + 1) + " has no (finite) coordinates");
         }
     }
+    return m;
+}
+
+/// Fluent's cell types: the `elementType` of a /meshes/1/cells/ctype section, or per cell in the
+/// `cell-types` dataset of a mixed section (type 0).
+enum class FluentCellType : std::uint8_t { Mixed = 0, Triangle = 1, Tetra = 2, Quadrilateral = 3, Hexahedron = 4, Pyramid = 5, Wedge = 6, Polyhedron = 7 };
+constexpr std::uint64_t kLastCellType = 7;
+
+std::string_view cellTypeName(FluentCellType type) noexcept {
+    switch (type) {
+    case FluentCellType::Mixed: return "mixed";
+    case FluentCellType::Triangle: return "triangle";
+    case FluentCellType::Tetra: return "tetrahedron";
+    case FluentCellType::Quadrilateral: return "quadrilateral";
+    case FluentCellType::Hexahedron: return "hexahedron";
+    case FluentCellType::Pyramid: return "pyramid";
+    case FluentCellType::Wedge: return "wedge";
+    case FluentCellType::Polyhedron: return "polyhedron";
+    }
+    return "unknown";
+}
+
+/// The faces a conformal cell of @p type has; 0 for any number (polyhedra: at least 4).
+std::uint64_t expectedFaces(FluentCellType type) noexcept {
+    switch (type) {
+    case FluentCellType::Tetra: return 4;
+    case FluentCellType::Hexahedron: return 6;
+    case FluentCellType::Pyramid:
+    case FluentCellType::Wedge: return 5;
+    case FluentCellType::Polyhedron:
+    case FluentCellType::Mixed:
+    case FluentCellType::Triangle:
+    case FluentCellType::Quadrilateral: return 0;
+    }
+    return 0;
+}
+
+/// The most nodes one face may have: Fluent stores the count as int16; far beyond real polygons.
+constexpr std::uint64_t kMaxFaceNodes = 4096;
+
+/// Groups whose meaning bauvox does not reconstruct: refused rather than read wrong.
+constexpr std::array<std::pair<const char*, const char*>, 4> kUnsupported{{
+    {"/meshes/1/cells/tree", "hanging-node adaption (a cell tree, /meshes/1/cells/tree)"},
+    {"/meshes/1/faces/tree", "hanging-node adaption (a face tree, /meshes/1/faces/tree)"},
+    {"/meshes/1/faces/interface", "non-conformal interfaces (/meshes/1/faces/interface)"},
+    {"/special/Overset_DCI", "an overset mesh (/special/Overset_DCI)"},
+}};
+
+/// Per cell its Fluent type (from /meshes/1/cells/ctype), every cell covered.
+std::vector<FluentCellType> readCellTypes(const fs::path& file, hid_t handle, std::uint64_t cells) {
+    const std::string group = std::string(kMesh) + "/cells/ctype";
+    constexpr auto unset = static_cast<std::uint8_t>(255);
+    std::vector<std::uint8_t> types(static_cast<std::size_t>(cells), unset);
+    for (const Section& s : sections(file, handle, group, cells)) {
+        const Hid object = checked(file, H5Oopen(handle, s.path.c_str(), H5P_DEFAULT), H5Oclose, "open " + s.path);
+        const std::uint64_t elementType = requiredCount(file, object.get(), s.path, "elementType");
+        if (elementType > kLastCellType) throw FileError(file, s.path + ": elementType " + std::to_string(elementType) + " is not a Fluent cell type");
+        if (elementType != 0) {
+            std::fill_n(types.begin() + static_cast<std::ptrdiff_t>(s.minId - 1), s.count(), static_cast<std::uint8_t>(elementType));
+            continue;
+        }
+        const std::string path = s.path + "/cell-types";
+        const auto perCell = readNumbers<std::uint64_t>(file, handle, path, H5T_NATIVE_UINT64, s.count());
+        for (std::size_t i = 0; i < perCell.size(); ++i) {
+            if (perCell[i] < 1 || perCell[i] > kLastCellType) {
+                throw FileError(file, path + ": cell " + std::to_string(s.minId + i) + " has type " + std::to_string(perCell[i]) + ", not a Fluent cell type");
+            }
+            types[static_cast<std::size_t>(s.minId - 1) + i] = static_cast<std::uint8_t>(perCell[i]);
+        }
+    }
+    std::vector<FluentCellType> out(types.size());
+    for (std::size_t c = 0; c < types.size(); ++c) {
+        if (types[c] == unset) throw FileError(file, "cell " + std::to_string(c + 1) + " has no type (no section of " + group + " covers it)");
+        out[c] = static_cast<FluentCellType>(types[c]);
+    }
+    return out;
+}
+
+/// The 3-D mesh in bauvox's model, without fields: Fluent's faces as the model's faces (shared by
+/// the cells on both sides), each cell's faces gathered from c0 and c1. Tetrahedra become
+/// tetrahedra, every other cell a polyhedron of its faces. Fluent orders a face's nodes so that its
+/// right-hand normal leaves c0 (into c1); CellGeometry orients every polyhedron from its edges
+/// anyway, so a face shared by two cells needs no copy per side.
+UnstructuredMesh readMesh3D(const fs::path& file, hid_t handle, const MeshHeader& header, const ProgressCallback& progress) {
+    for (const auto& [path, what] : kUnsupported) {
+        if (exists(handle, path)) throw FileError(file, std::string("uses ") + what + ", which bauvox does not read");
+    }
+    const std::uint64_t nodes = header.nodes, faces = header.faces, cells = header.cells;
+    io::namingLimits(file, [&] {
+        checkAllocation(checkedMultiply(nodes, sizeof(glm::dvec3), "nodes"), "the mesh's nodes");
+        // c0, c1, the face offsets and the cells' face lists: 8 bytes each, 5 per face.
+        checkAllocation(checkedMultiply(faces, 5 * sizeof(std::uint64_t), "faces"), "the mesh's faces");
+        checkAllocation(checkedMultiply(cells, 4 * sizeof(std::uint64_t), "cells"), "the mesh's cells");
+    });
+    UnstructuredMesh m;
+
+    // Nodes: (n, 3) per section; every node must be given.
+    const std::string coords = std::string(kMesh) + "/nodes/coords";
+    m.points.assign(static_cast<std::size_t>(nodes), glm::dvec3(std::numeric_limits<double>::quiet_NaN()));
+    for (const Section& s : sections(file, handle, coords, nodes)) {
+        if (const int columns = columnsOf(file, handle, s.path); columns != 3) {
+            throw FileError(file, "dataset " + s.path + " has " + std::to_string(columns) + " coordinates per node, a 3-D case 3");
+        }
+        const auto values = readNumbers<double>(file, handle, s.path, H5T_NATIVE_DOUBLE, checkedMultiply(s.count(), 3, s.path));
+        for (std::uint64_t i = 0; i < s.count(); ++i) {
+            m.points[static_cast<std::size_t>(s.minId - 1 + i)] = glm::dvec3(values[3 * i], values[3 * i + 1], values[3 * i + 2]);
+        }
+    }
+    for (std::size_t n = 0; n < m.points.size(); ++n) {
+        const glm::dvec3& p = m.points[n];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+            throw FileError(file, "node " + std::to_string(n + 1) + " has no (finite) coordinates in " + coords);
+        }
+    }
+    reportProgress(progress, 0.2, "reading");
+
+    // Faces: per section the node counts, then the concatenated node lists.
+    const std::string faceGroup = std::string(kMesh) + "/faces/nodes";
+    std::vector<Section> faceSections = sections(file, handle, faceGroup, faces);
+    std::vector<std::vector<std::uint64_t>> counts;
+    std::vector<std::uint64_t> faceSize(static_cast<std::size_t>(faces), 0);
+    for (const Section& s : faceSections) {
+        const std::string path = s.path + "/nnodes";
+        auto n = readNumbers<std::uint64_t>(file, handle, path, H5T_NATIVE_UINT64, s.count());
+        for (std::size_t i = 0; i < n.size(); ++i) {
+            if (n[i] < 3 || n[i] > kMaxFaceNodes) {
+                throw FileError(file, path + ": face " + std::to_string(s.minId + i) + " has " + std::to_string(n[i]) + " nodes, a 3-D face 3 to " +
+                                          std::to_string(kMaxFaceNodes));
+            }
+            faceSize[static_cast<std::size_t>(s.minId - 1) + i] = n[i];
+        }
+        counts.push_back(std::move(n));
+    }
+    m.faceOffsets.assign(static_cast<std::size_t>(faces + 1), 0);
+    for (std::size_t f = 0; f < faceSize.size(); ++f) {
+        if (faceSize[f] == 0) throw FileError(file, "face " + std::to_string(f + 1) + " has no nodes (no section of " + faceGroup + " covers it)");
+        m.faceOffsets[f + 1] = m.faceOffsets[f] + faceSize[f];  // at most 4096 * faces: no overflow
+    }
+    io::namingLimits(file, [&] { checkAllocation(checkedMultiply(m.faceOffsets.back(), sizeof(std::uint64_t), "face nodes"), "the faces' node lists"); });
+    m.facePoints.resize(static_cast<std::size_t>(m.faceOffsets.back()));
+    for (std::size_t k = 0; k < faceSections.size(); ++k) {
+        const Section& s = faceSections[k];
+        std::uint64_t total = 0;
+        for (const std::uint64_t n : counts[k]) total += n;
+        const std::string path = s.path + "/nodes";
+        const auto ids = readNumbers<std::uint64_t>(file, handle, path, H5T_NATIVE_UINT64, total);
+        std::size_t at = 0;
+        for (std::uint64_t i = 0; i < s.count(); ++i) {
+            const std::uint64_t face = s.minId - 1 + i;
+            for (std::uint64_t j = m.faceOffsets[face]; j < m.faceOffsets[face + 1]; ++j, ++at) {
+                if (ids[at] < 1 || ids[at] > nodes) {
+                    throw FileError(file, path + ": face " + std::to_string(face + 1) + " has node id " + std::to_string(ids[at]) + ", outside 1 to " +
+                                              std::to_string(nodes));
+                }
+                m.facePoints[j] = ids[at] - 1;
+            }
+        }
+    }
+    counts.clear();
+    faceSize.clear();
+    faceSize.shrink_to_fit();
+    reportProgress(progress, 0.5, "reading");
+
+    // Cells: their faces from c0 and c1.
+    const std::vector<std::uint64_t> c0 = faceCells(file, handle, "c0", faces, cells);
+    const std::vector<std::uint64_t> c1 = faceCells(file, handle, "c1", faces, cells);
+    std::vector<std::uint64_t> cellFaceOffsets(static_cast<std::size_t>(cells + 1), 0);
+    for (std::size_t f = 0; f < c0.size(); ++f) {
+        if (c0[f] == 0) throw FileError(file, "face " + std::to_string(f + 1) + " has no cell on its c0 side (" + std::string(kMesh) + "/faces/c0)");
+        if (c0[f] == c1[f]) throw FileError(file, "face " + std::to_string(f + 1) + " has cell " + std::to_string(c0[f]) + " on both sides");
+        ++cellFaceOffsets[static_cast<std::size_t>(c0[f])];
+        if (c1[f] != 0) ++cellFaceOffsets[static_cast<std::size_t>(c1[f])];
+    }
+    const std::vector<FluentCellType> types = readCellTypes(file, handle, cells);
+    for (std::size_t c = 0; c < types.size(); ++c) {
+        const std::uint64_t n = cellFaceOffsets[c + 1];
+        const FluentCellType type = types[c];
+        if (type == FluentCellType::Triangle || type == FluentCellType::Quadrilateral) {
+            throw FileError(file, "cell " + std::to_string(c + 1) + " is a " + std::string(cellTypeName(type)) + ", a 2-D cell in a 3-D case");
+        }
+        const std::uint64_t expected = expectedFaces(type);
+        if ((expected != 0 && n != expected) || n < 4) {
+            throw FileError(file, "cell " + std::to_string(c + 1) + " is a " + std::string(cellTypeName(type)) + " with " + std::to_string(n) +
+                                      " faces (from c0/c1); " + (n < 4 ? "a cell needs at least 4" : "the mesh is not conformal"));
+        }
+    }
+    for (std::size_t c = 0; c < cells; ++c) cellFaceOffsets[c + 1] += cellFaceOffsets[c];
+    std::vector<std::uint64_t> cellFaces(static_cast<std::size_t>(cellFaceOffsets.back()));
+    {
+        std::vector<std::uint64_t> fill(cellFaceOffsets.begin(), cellFaceOffsets.end() - 1);
+        for (std::size_t f = 0; f < c0.size(); ++f) {
+            cellFaces[static_cast<std::size_t>(fill[static_cast<std::size_t>(c0[f] - 1)]++)] = f;
+            if (c1[f] != 0) cellFaces[static_cast<std::size_t>(fill[static_cast<std::size_t>(c1[f] - 1)]++)] = f;
+        }
+    }
+
+    // Into the model: the distinct nodes of each cell, its faces for a polyhedron.
+    m.shapes.reserve(static_cast<std::size_t>(cells));
+    m.cellOffsets.reserve(static_cast<std::size_t>(cells + 1));
+    m.polyFaceOffsets.reserve(static_cast<std::size_t>(cells + 1));
+    std::vector<std::uint64_t> distinct;
+    for (std::size_t c = 0; c < cells; ++c) {
+        distinct.clear();
+        bool triangles = true;
+        for (std::uint64_t k = cellFaceOffsets[c]; k < cellFaceOffsets[c + 1]; ++k) {
+            const std::uint64_t f = cellFaces[k];
+            triangles = triangles && m.faceOffsets[f + 1] - m.faceOffsets[f] == 3;
+            distinct.insert(distinct.end(), m.facePoints.begin() + static_cast<std::ptrdiff_t>(m.faceOffsets[f]),
+                            m.facePoints.begin() + static_cast<std::ptrdiff_t>(m.faceOffsets[f + 1]));
+        }
+        std::sort(distinct.begin(), distinct.end());
+        distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+        if (distinct.size() < 4) throw FileError(file, "cell " + std::to_string(c + 1) + " has " + std::to_string(distinct.size()) + " distinct nodes, a 3-D cell at least 4");
+        const bool tetra = types[c] == FluentCellType::Tetra || (types[c] == FluentCellType::Polyhedron && cellFaceOffsets[c + 1] - cellFaceOffsets[c] == 4);
+        if (tetra && (!triangles || distinct.size() != 4)) {
+            throw FileError(file, "cell " + std::to_string(c + 1) + " has 4 faces but is no tetrahedron (" + std::to_string(distinct.size()) + " nodes)");
+        }
+        m.shapes.push_back(tetra ? CellShape::Tetra : CellShape::Polyhedron);
+        m.cellPoints.insert(m.cellPoints.end(), distinct.begin(), distinct.end());
+        m.cellOffsets.push_back(m.cellPoints.size());
+        if (!tetra) m.polyFaces.insert(m.polyFaces.end(), cellFaces.begin() + static_cast<std::ptrdiff_t>(cellFaceOffsets[c]),
+                                       cellFaces.begin() + static_cast<std::ptrdiff_t>(cellFaceOffsets[c + 1]));
+        m.polyFaceOffsets.push_back(m.polyFaces.size());
+    }
+    reportProgress(progress, 0.8, "reading");
     return m;
 }
 
@@ -267,11 +512,13 @@ std::vector<double> cellValues(const fs::path& file, hid_t data, const VtkArrayI
     return out;
 }
 
-std::shared_ptr<Volume> read(const fs::path& file, const FluentReadOptions& options) {
-    silenceHdf5();
-    const FluentPair pair = openPair(file);
-    reportProgress(options.progress, 0.0, "reading");
-    const Mesh2D mesh = readMesh(pair.casePath, pair.caseFile.get());
+/// The field to read: `options.field`, else SV_T, else the first single-component field.
+struct ChosenField {
+    VtkArrayInfo info;
+    detail::ArraySelection selection;
+};
+
+ChosenField chooseField(const FluentPair& pair, const std::string& requested) {
     const std::vector<VtkArrayInfo> fields = fieldInfos(pair.dataPath, pair.dataFile.get());
     std::size_t defaultIndex = 0;
     const auto t = std::find_if(fields.begin(), fields.end(), [](const VtkArrayInfo& f) { return f.name == "SV_T"; });
@@ -281,9 +528,71 @@ std::shared_ptr<Volume> read(const fs::path& file, const FluentReadOptions& opti
         const auto single = std::find_if(fields.begin(), fields.end(), [](const VtkArrayInfo& f) { return f.components == 1; });
         if (single != fields.end()) defaultIndex = static_cast<std::size_t>(single - fields.begin());
     }
-    const detail::ArraySelection selection = detail::parseArraySelection(options.field);
+    const detail::ArraySelection selection = detail::parseArraySelection(requested);
     const std::size_t index = detail::chooseArray(pair.dataPath, fields, selection, defaultIndex);
-    const VtkArrayInfo& field = fields[index];
+    return {fields[index], selection};
+}
+
+/// Every tuple of @p field per cell, as the unstructured model holds it (0-based cells,
+/// cells * components values; NaN for a cell no section gives).
+UnstructuredField cellField(const fs::path& file, hid_t data, const VtkArrayInfo& field, std::uint64_t cells) {
+    const auto components = static_cast<std::uint64_t>(field.components);
+    io::namingLimits(file, [&] { checkAllocation(checkedMultiply(checkedMultiply(cells, components, field.name), sizeof(float), field.name), "field " + quoteForMessage(field.name)); });
+    UnstructuredField out{field.name, FieldLocation::Cell, field.components, {}};
+    std::vector<float> values(static_cast<std::size_t>(cells * components), std::numeric_limits<float>::quiet_NaN());
+    for (const Section& s : sections(file, data, std::string(kCells) + "/" + field.name, cells)) {
+        if (columnsOf(file, data, s.path) != field.components) throw FileError(file, s.path + ": another number of components than section 1");
+        const auto section = readNumbers<float>(file, data, s.path, H5T_NATIVE_FLOAT, checkedMultiply(s.count(), components, s.path));
+        std::copy(section.begin(), section.end(), values.begin() + static_cast<std::ptrdiff_t>((s.minId - 1) * components));
+    }
+    out.steps.push_back(std::move(values));
+    return out;
+}
+
+ProgressCallback scaledProgress(const ProgressCallback& progress, double from, double to) {
+    if (!progress) return {};
+    return [&progress, from, to](double f, std::string_view stage) { return progress(from + (to - from) * f, stage); };
+}
+
+std::shared_ptr<Volume> read3D(const FluentPair& pair, const MeshHeader& header, const FluentReadOptions& options) {
+    UnstructuredMesh mesh = readMesh3D(pair.casePath, pair.caseFile.get(), header, scaledProgress(options.progress, 0.0, 0.3));
+    const ChosenField chosen = chooseField(pair, options.field);
+    mesh.fields.push_back(cellField(pair.dataPath, pair.dataFile.get(), chosen.info, header.cells));
+    reportProgress(options.progress, 0.3, "reading");
+    UnstructuredResampleOptions resample;
+    resample.field = chosen.selection.component >= 0 ? chosen.info.name + "[" + std::to_string(chosen.selection.component) + "]" : chosen.info.name;
+    resample.interpolation = options.interpolation;
+    resample.spacing = options.spacing;
+    resample.box = options.box;
+    resample.progress = scaledProgress(options.progress, 0.3, 1.0);
+    try {
+        UnstructuredResampleResult result = resampleUnstructured(mesh, resample);
+        result.volume->setName(result.field);
+        return result.volume;
+    } catch (const LimitError&) {
+        throw;
+    } catch (const Cancelled&) {
+        throw;
+    } catch (const FileError&) {
+        throw;
+    } catch (const Error& e) {
+        throw FileError(pair.casePath, e.what());
+    }
+}
+
+std::shared_ptr<Volume> read(const fs::path& file, const FluentReadOptions& options) {
+    silenceHdf5();
+    const FluentPair pair = openPair(file);
+    reportProgress(options.progress, 0.0, "reading");
+    const MeshHeader header = readHeader(pair.casePath, pair.caseFile.get());
+    if (header.dimension == 3) return read3D(pair, header, options);
+    if ((options.interpolation && *options.interpolation != CellInterpolation::Cell) || options.box) {
+        throw FileError(pair.casePath, "is a 2-D Fluent case, rasterised cell by cell over its bounds: point interpolation and a box apply to 3-D cases");
+    }
+    const Mesh2D mesh = readMesh2D(pair.casePath, pair.caseFile.get(), header);
+    const ChosenField chosen = chooseField(pair, options.field);
+    const VtkArrayInfo& field = chosen.info;
+    const detail::ArraySelection& selection = chosen.selection;
     const std::vector<double> values = cellValues(pair.dataPath, pair.dataFile.get(), field, selection.component, mesh.cells);
     reportProgress(options.progress, 0.3, "reading");
 
@@ -352,6 +661,8 @@ public:
     std::span<const std::string_view> extensions() const noexcept override { return {}; }
     std::string_view selector() const noexcept override { return "array"; }
     std::string_view library() const noexcept override { return "the HDF5 library"; }
+    // 3-D cases go through the unstructured resampler (2-D ones take --spacing only).
+    bool readsMeshes() const noexcept override { return true; }
     bool sniff(std::string_view head) const noexcept override { return detail::hdf5Importer().sniff(head); }
     bool recognises(const fs::path& file, std::string_view head) const noexcept override {
         return sniff(head) && isFluentCff(file);
@@ -361,12 +672,33 @@ public:
         if (options.timeStep && *options.timeStep != 0) {
             throw FileError(file, "a Fluent data file has one time step; step " + std::to_string(*options.timeStep) + " does not exist");
         }
-        return readFluentCff(file, {.field = options.grid, .spacing = 0.0, .progress = options.progress});
+        FluentReadOptions fluent{.field = options.grid, .spacing = options.spacing, .progress = options.progress, .interpolation = {}, .box = options.box};
+        if (!options.interpolation.empty()) {
+            fluent.interpolation = cellInterpolationFromName(options.interpolation);
+            if (!fluent.interpolation) throw FileError(file, "interpolation is cell or point, got " + quoteForMessage(options.interpolation));
+        }
+        return readFluentCff(file, fluent);
     }
     VolumeFileContents contents(const fs::path& file) const override {
-        VolumeFileContents c;
-        c.arrays = listFluentFields(file);
-        return c;
+        return io::namingLimits(file, [&] {
+            silenceHdf5();
+            const FluentPair pair = openPair(file);
+            VolumeFileContents c;
+            c.arrays = fieldInfos(pair.dataPath, pair.dataFile.get());
+            const MeshHeader header = readHeader(pair.casePath, pair.caseFile.get());
+            if (header.dimension == 3) {
+                const UnstructuredMesh mesh = readMesh3D(pair.casePath, pair.caseFile.get(), header, {});
+                MeshContents m;
+                m.cells = mesh.cellCount();
+                m.points = mesh.points.size();
+                m.faces = header.faces;
+                m.times = mesh.times;
+                m.bounds = mesh.bounds();
+                for (const VtkArrayInfo& a : c.arrays) m.fields.push_back({a.name, a.kind, a.components, mesh.times});
+                c.mesh = std::move(m);
+            }
+            return c;
+        });
     }
 };
 
@@ -391,6 +723,21 @@ std::vector<VtkArrayInfo> listFluentFields(const fs::path& file) {
         silenceHdf5();
         const FluentPair pair = openPair(file);
         return fieldInfos(pair.dataPath, pair.dataFile.get());
+    });
+}
+
+UnstructuredMesh readFluentMesh(const fs::path& file, const ProgressCallback& progress) {
+    return io::namingLimits(file, [&] {
+        silenceHdf5();
+        const FluentPair pair = openPair(file);
+        const MeshHeader header = readHeader(pair.casePath, pair.caseFile.get());
+        if (header.dimension != 3) throw FileError(pair.casePath, "is a 2-D Fluent case: it has no 3-D cells (it is read as a rasterised slab)");
+        UnstructuredMesh mesh = readMesh3D(pair.casePath, pair.caseFile.get(), header, scaledProgress(progress, 0.0, 0.8));
+        for (const VtkArrayInfo& f : fieldInfos(pair.dataPath, pair.dataFile.get())) {
+            mesh.fields.push_back(cellField(pair.dataPath, pair.dataFile.get(), f, header.cells));
+        }
+        reportProgress(progress, 1.0, "reading");
+        return mesh;
     });
 }
 

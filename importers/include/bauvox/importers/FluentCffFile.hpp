@@ -2,11 +2,14 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "bauvox/core/Box3.hpp"
 #include "bauvox/core/Progress.hpp"
 #include "bauvox/core/Volume.hpp"
+#include "bauvox/importers/UnstructuredResampler.hpp"
 #include "bauvox/importers/VtkFile.hpp"
 
 namespace bauvox::importers {
@@ -17,29 +20,42 @@ struct FluentReadOptions {
     /// multi-component field named alone gives its magnitude). Empty: `SV_T` if present, else the
     /// first single-component field.
     std::string field;
-    /// Sample spacing of the raster in the case's units (metres); 0: automatic, about 16 samples
-    /// per average cell.
+    /// Sample spacing of the raster in the case's units (metres); 0: automatic (2-D: about 16
+    /// samples per average cell; 3-D: the unstructured resampler's choice, half the median cell).
     double spacing = 0.0;
     /// Reports progress; returning false cancels with Cancelled.
     ProgressCallback progress;
+    /// 3-D cases: cell (the default: the value of the cell a sample lies in) or point (the cell
+    /// values averaged to the nodes, then interpolated inside each cell). 2-D cases: cell only.
+    std::optional<CellInterpolation> interpolation{};
+    /// 3-D cases: the box sampled, in the case's coordinates; nullopt: the mesh's bounds.
+    std::optional<Box3> box{};
 };
 
 /// True if @p file is an ANSYS Fluent CFF (HDF5) case or data file: /settings/Origin names
 /// ANSYS_FLUENT. Never throws (false for unreadable files).
 bool isFluentCff(const std::filesystem::path& file) noexcept;
 
-/// Reads a cell field of a 2-D Fluent CFF case (`.cas.h5`, the mesh) and its data file (`.dat.h5`,
-/// the results): either may be given, the other is found beside it (the data file's
-/// `/settings/Case File`, else the name with `.dat.h5` <-> `.cas.h5`). The unstructured cells are
-/// rasterised onto a regular grid over the mesh's bounding box: each sample takes the value of
-/// the cell containing it; samples outside every cell are NaN ("no data"). The 2-D result is a
-/// slab of two identical layers one sample apart (z = 0 and z = spacing) so that it renders.
-/// @throws FileError (3-D cases, a missing partner file, a missing field, inconsistent mesh
-///         ids, too large); Cancelled.
+/// Reads a cell field of a 2-D or 3-D Fluent CFF case (`.cas.h5`, the mesh) and its data file
+/// (`.dat.h5`, the results): either may be given, the other is found beside it (the data file's
+/// `/settings/Case File`, else the name with `.dat.h5` <-> `.cas.h5`).
+/// 2-D: the cells are rasterised onto a regular grid over the mesh's bounding box, each sample
+/// taking the value of the cell containing it; the result is a slab of two identical layers one
+/// sample apart (z = 0 and z = spacing) so that it renders.
+/// 3-D: every cell is built from its faces (c0/c1) into an UnstructuredMesh (tetrahedra as such,
+/// every other cell as a polyhedron) and resampled with resampleUnstructured.
+/// Samples outside every cell are NaN ("no data").
+/// @throws FileError (a missing partner file, a missing field, inconsistent mesh ids, hanging
+///         nodes or non-conformal interfaces in 3-D, too large); Cancelled.
 std::shared_ptr<Volume> readFluentCff(const std::filesystem::path& file, const FluentReadOptions& options = {});
 
 /// The cell fields of a Fluent CFF data file (or of the data file beside a case), as arrays of
 /// kind "cell_data". @throws FileError.
 std::vector<VtkArrayInfo> listFluentFields(const std::filesystem::path& file);
+
+/// The mesh of a 3-D Fluent case (either file of the pair) with every cell field of its data file
+/// (phase-1), in bauvox's unstructured model: what readFluentCff resamples.
+/// @throws FileError (also for a 2-D case: it has no 3-D cells); Cancelled.
+UnstructuredMesh readFluentMesh(const std::filesystem::path& file, const ProgressCallback& progress = {});
 
 }  // namespace bauvox::importers
