@@ -7,6 +7,8 @@
 #include "ImporterTestSupport.hpp"
 #include "TestSupport.hpp"
 #include "bauvox/importers/FluentCffFile.hpp"
+#include "FluentCffTestFiles.hpp"
+#include "bauvox/importers/UnstructuredResampler.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
 
 using namespace bauvox;
@@ -95,4 +97,175 @@ TEST(FluentCffFile, MissingPartnersAndFieldsAreClearErrors) {
                           "no point-data array named \"SV_NOPE\" (arrays: SV_BF_V, SV_D");
     test::expectFileError([&] { readFluentCff(data, {.field = "", .spacing = 1e-7, .progress = {}}); },
                           test::sharedData("cfd/fluent_room/room.cas.h5"), "far too fine");
+}
+
+// ---- 3-D cases, written by the tests in Fluent's layout (FluentCffTestFiles.hpp) ----
+
+namespace {
+
+namespace fl = bauvox::test::fluent;
+
+/// The sample positions of a volume (its grid points).
+glm::dvec3 samplePosition(const Volume& v, std::uint64_t x, std::uint64_t y, std::uint64_t z) {
+    return v.origin() + v.spacing() * glm::dvec3(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z));
+}
+
+}  // namespace
+
+TEST(FluentCffFile, ThreeDimensionalHexahedraGiveTheContainingCellsValue) {
+    test::TempDir dir;
+    const double h = 0.5;
+    fl::Case box = fl::boxCase(4, 3, 2, h, false);
+    box.faceSections = 3;  // several face sections, placed by their ids
+    fl::write(box, fl::linearFields(box), dir.path(), "hexes");
+    const fs::path cas = dir / "hexes.cas.h5", dat = dir / "hexes.dat.h5";
+    EXPECT_TRUE(isFluentCff(cas));
+
+    const UnstructuredMesh mesh = readFluentMesh(dat);
+    ASSERT_EQ(mesh.cellCount(), 24u);
+    EXPECT_EQ(mesh.points.size(), 5u * 4u * 3u);
+    EXPECT_EQ(mesh.faceOffsets.size() - 1, box.faces.size());
+    EXPECT_EQ(mesh.shapes[0], CellShape::Polyhedron);
+    ASSERT_EQ(mesh.fields.size(), 2u);
+    EXPECT_EQ(mesh.fields[1].name, "SV_U");
+    EXPECT_EQ(mesh.fields[1].components, 3);
+
+    // Samples at cell quarters (never on a face), one column of samples beyond x = 2 outside.
+    const Box3 grid{glm::dvec3(0.25 * h), glm::dvec3(4 * h + 0.5 * h, 3 * h - 0.25 * h, 2 * h - 0.25 * h)};
+    const auto volume = readFluentCff(cas, {.field = "", .spacing = 0.5 * h, .progress = {}, .interpolation = {}, .box = grid});
+    EXPECT_EQ(volume->name(), "SV_T");
+    const Dims3 d = volume->dims();
+    ASSERT_EQ(d, (Dims3{9, 6, 4}));
+    const auto v = volume->values<float>();
+    for (std::uint64_t z = 0; z < d[2]; ++z) {
+        for (std::uint64_t y = 0; y < d[1]; ++y) {
+            for (std::uint64_t x = 0; x < d[0]; ++x) {
+                const glm::dvec3 p = samplePosition(*volume, x, y, z);
+                const float got = v[volume->linearIndex(x, y, z)];
+                if (p.x > 4 * h) {
+                    EXPECT_TRUE(std::isnan(got)) << p.x;
+                    continue;
+                }
+                const glm::dvec3 centre = (glm::floor(p / h) + 0.5) * h;
+                EXPECT_NEAR(got, fl::linear(centre), 1e-5) << p.x << " " << p.y << " " << p.z;
+            }
+        }
+    }
+    // The vector's magnitude (3 T) and one component (2 T) from the data file.
+    const auto magnitude = readFluentCff(dat, {.field = "SV_U", .spacing = 0.5 * h, .progress = {}, .interpolation = {}, .box = grid});
+    const auto component = readFluentCff(dat, {.field = "SV_U[1]", .spacing = 0.5 * h, .progress = {}, .interpolation = {}, .box = grid});
+    EXPECT_EQ(magnitude->name(), "SV_U");
+    EXPECT_EQ(component->name(), "SV_U[1]");
+    const std::uint64_t at = volume->linearIndex(3, 2, 1);
+    EXPECT_NEAR(magnitude->values<float>()[at], 3.0 * v[at], 1e-4);
+    EXPECT_NEAR(component->values<float>()[at], 2.0 * v[at], 1e-4);
+
+}
+
+TEST(FluentCffFile, PointInterpolationIsExactInsideAHexahedronBox) {
+    test::TempDir dir;
+    fl::Case box = fl::boxCase(4, 4, 4, 1.0, false);
+    fl::write(box, fl::linearFields(box), dir.path(), "cube");
+    // Nodes of the inner 3 x 3 x 3 cubes (1 to 3) are interior: their averaged value is the field there.
+    const Box3 grid{glm::dvec3(1.05, 1.1, 1.15), glm::dvec3(2.95, 2.95, 2.95)};
+    const auto point = readFluentCff(dir / "cube.cas.h5", {.field = "SV_T", .spacing = 0.3, .progress = {}, .interpolation = CellInterpolation::Point, .box = grid});
+    const Dims3 d = point->dims();
+    ASSERT_GT(d[0] * d[1] * d[2], 100u);
+    for (std::uint64_t z = 0; z < d[2]; ++z) {
+        for (std::uint64_t y = 0; y < d[1]; ++y) {
+            for (std::uint64_t x = 0; x < d[0]; ++x) {
+                const glm::dvec3 p = samplePosition(*point, x, y, z);
+                EXPECT_NEAR(point->values<float>()[point->linearIndex(x, y, z)], fl::linear(p), 1e-4) << p.x << " " << p.y << " " << p.z;
+            }
+        }
+    }
+}
+
+TEST(FluentCffFile, ThreeDimensionalTetrahedraGiveTheContainingCellsValue) {
+    test::TempDir dir;
+    fl::Case box = fl::boxCase(3, 3, 3, 1.0, true);
+    fl::write(box, fl::linearFields(box), dir.path(), "tets");
+    const UnstructuredMesh mesh = readFluentMesh(dir / "tets.cas.h5");
+    ASSERT_EQ(mesh.cellCount(), 6u * 27u);
+    EXPECT_TRUE(std::all_of(mesh.shapes.begin(), mesh.shapes.end(), [](CellShape s) { return s == CellShape::Tetra; }));
+
+    // Samples at odd offsets (off the Kuhn planes x = y, y = z, x = z in almost every cube).
+    const Box3 grid{glm::dvec3(0.11, 0.13, 0.17), glm::dvec3(3.3, 3.0, 3.0)};  // no sample on x = 3
+    const auto volume = readFluentCff(dir / "tets.dat.h5", {.field = "", .spacing = 0.29, .progress = {}, .interpolation = {}, .box = grid});
+    const Dims3 d = volume->dims();
+    std::uint64_t checked = 0, outside = 0;
+    for (std::uint64_t z = 0; z < d[2]; ++z) {
+        for (std::uint64_t y = 0; y < d[1]; ++y) {
+            for (std::uint64_t x = 0; x < d[0]; ++x) {
+                const glm::dvec3 p = samplePosition(*volume, x, y, z);
+                const float got = volume->values<float>()[volume->linearIndex(x, y, z)];
+                if (p.x > 3.0) {
+                    EXPECT_TRUE(std::isnan(got)) << p.x;
+                    ++outside;
+                    continue;
+                }
+                const glm::dvec3 cube = glm::floor(p), f = p - cube;
+                if (std::abs(f.x - f.y) < 1e-3 || std::abs(f.y - f.z) < 1e-3 || std::abs(f.x - f.z) < 1e-3) continue;  // on a shared face
+                // The Kuhn tetrahedron holding p: its axes in decreasing order of p's fraction.
+                std::array<int, 3> order{0, 1, 2};
+                std::sort(order.begin(), order.end(), [&](int a, int b) { return f[a] > f[b]; });
+                glm::dvec3 centre = cube;
+                centre[order[0]] += 0.75;
+                centre[order[1]] += 0.5;
+                centre[order[2]] += 0.25;
+                EXPECT_NEAR(got, fl::linear(centre), 1e-5) << p.x << " " << p.y << " " << p.z;
+                ++checked;
+            }
+        }
+    }
+    EXPECT_GE(checked, 900u);
+    EXPECT_GT(outside, 0u);
+}
+
+TEST(FluentCffFile, MixedAndPolyhedralCellsAndTheCommandLine) {
+    test::TempDir dir;
+    const fl::Case mixed = fl::mixedCase();
+    fl::write(mixed, fl::linearFields(mixed), dir.path(), "mixed");
+    const UnstructuredMesh mesh = readFluentMesh(dir / "mixed.cas.h5");
+    ASSERT_EQ(mesh.cellCount(), 4u);
+    EXPECT_EQ(mesh.shapes[3], CellShape::Tetra);
+    EXPECT_EQ(mesh.shapes[2], CellShape::Polyhedron);
+    EXPECT_EQ(mesh.cellOffsets[3] - mesh.cellOffsets[2], 10u);  // the pentagonal prism's 10 nodes
+    EXPECT_EQ(mesh.polyFaceOffsets[3] - mesh.polyFaceOffsets[2], 7u);
+
+    // A point inside each cell gets its value; points outside every cell are NaN.
+    const std::vector<glm::dvec3> at{{0.3, 0.6, 0.4}, {0.5, 0.45, 1.2}, {2.2, 0.5, 0.7}, {2.7, 0.6, 0.6}, {0.5, 0.5, -0.5}, {2.4, 0.95, 0.5}, {0.05, 0.05, 1.4}};
+    UnstructuredResampleOptions options;
+    options.field = "SV_T";
+    const std::vector<double> got = sampleUnstructured(mesh, at, options);
+    for (std::size_t c = 0; c < 4; ++c) EXPECT_NEAR(got[c], fl::linear(mixed.centroids[c]), 1e-5) << c;
+    for (std::size_t i = 4; i < at.size(); ++i) EXPECT_TRUE(std::isnan(got[i])) << i << ": " << got[i];
+
+    // bauvox info --json: the mesh's counts and fields.
+    const auto info = test::runBauvox({"info", (dir / "mixed.cas.h5").string(), "--json"});
+    ASSERT_EQ(info.exitCode, 0) << info.err;
+    for (const char* key : {"\"kind\":\"volume\"", "\"format\":\"fluent-cff\"", "\"cells\":4", "\"points\":17", "\"name\":\"SV_U\""}) {
+        EXPECT_NE(info.out.find(key), std::string::npos) << key << " in " << info.out;
+    }
+    EXPECT_NE(info.out.find("\"faces\":" + std::to_string(mixed.faces.size())), std::string::npos) << info.out;
+
+    // bauvox import: resampled with point interpolation at a given spacing.
+    const auto imported = test::runBauvox({"import", (dir / "mixed.dat.h5").string(), "--array", "SV_U", "--spacing", "0.05",
+                                           "--interpolation", "point", "-o", (dir / "mixed.vdb").string()});
+    ASSERT_EQ(imported.exitCode, 0) << imported.err;
+    const auto vdb = readVolume(dir / "mixed.vdb");
+    EXPECT_NEAR(vdb->spacing().x, 0.05, 1e-9);
+    EXPECT_EQ(vdb->dims()[0], 61u);  // x from 0 to 3
+    const ValueRange r = vdb->valueRange();
+    EXPECT_GT(r.max, r.min);
+    const auto bad = test::runBauvox({"import", (dir / "mixed.dat.h5").string(), "--interpolation", "nearest", "-o", (dir / "x.vdb").string()});
+    EXPECT_NE(bad.exitCode, 0);
+    EXPECT_NE(bad.err.find("bauvox: error: "), std::string::npos) << bad.err;
+}
+
+TEST(FluentCffFile, TwoDimensionalCasesRefuseThreeDimensionalOptions) {
+    const fs::path data = test::sharedData("cfd/fluent_room/room.dat.h5");
+    test::expectFileError([&] { readFluentCff(data, {.field = "", .spacing = 0.0, .progress = {}, .interpolation = CellInterpolation::Point, .box = {}}); },
+                          test::sharedData("cfd/fluent_room/room.cas.h5"), "is a 2-D Fluent case");
+    test::expectFileError([&] { readFluentMesh(data); }, test::sharedData("cfd/fluent_room/room.cas.h5"), "has no 3-D cells");
 }
