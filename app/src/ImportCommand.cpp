@@ -37,7 +37,7 @@ constexpr const char* kImportHelp = R"(usage: bauvox import IN -o OUT.vdb|OUT.h5
 Converts a volume file or a measurement into bauvox's volume file, OpenVDB (.vdb) or HDF5 (.h5),
 written atomically; the input's path is recorded in it.
 
-volume files: OpenVDB .vdb, HDF5 .h5, ANSYS Fluent CFF .cas.h5/.dat.h5 (2-D), NRRD .nrrd/.nhdr,
+volume files: OpenVDB .vdb, HDF5 .h5, ANSYS Fluent CFF .cas.h5/.dat.h5, NRRD .nrrd/.nhdr,
 MetaImage .mhd/.mha, legacy VTK .vtk, VTK XML ImageData .vti, raw + JSON sidecar (docs/formats.md)
   --dataset PATH         HDF5: the dataset or numbered series group (default: the first 3-D one)
   --grid NAME            OpenVDB: the grid (default: the first)
@@ -45,7 +45,8 @@ MetaImage .mhd/.mha, legacy VTK .vtk, VTK XML ImageData .vti, raw + JSON sidecar
   --time K               only time step K (default: every step)
 meshes resampled onto a regular grid: legacy VTK UNSTRUCTURED_GRID and curvilinear STRUCTURED_GRID,
 .vtu .vts .pvtu .pvts, their time series .pvd and .vtu.series/.vtk.series (one step per time),
-OpenFOAM cases (the case directory, its system/controlDict or a .foam file; decomposed cases too)
+OpenFOAM cases (the case directory, its system/controlDict or a .foam file; decomposed cases too),
+3-D Fluent CFF cases (2-D ones are rasterised cell by cell and take --spacing only)
   --array NAME           the point or cell field (NAME[k] one component, a vector alone its magnitude)
   --spacing S            sample spacing (default: half the median cell size)
   --interpolation M      cell (the containing cell's value) or point (from the cell's points);

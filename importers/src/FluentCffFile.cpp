@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <span>
 #include <utility>
 #include <string>
@@ -472,9 +473,25 @@ UnstructuredMesh readMesh3D(const fs::path& file, hid_t handle, const MeshHeader
     return m;
 }
 
-std::vector<std::string> fieldNames(const fs::path& file, hid_t data) {
-    const auto list = stringDataset(data, (std::string(kCells) + "/fields").c_str());
-    if (!list) throw FileError(file, std::string("has no cell field list (") + kCells + "/fields)");
+/// Phases after the first are looked for up to this number (Fluent numbers them from 1).
+constexpr int kMaxPhases = 64;
+
+/// The cell results of phase @p phase: `/results/1/phase-<k>/cells`.
+std::string phaseCells(int phase) { return "/results/1/phase-" + std::to_string(phase) + "/cells"; }
+
+/// The group of a field as fieldInfos names it: phase 1's by their own name, the other phases'
+/// as `phase-<k>/<name>`.
+std::string fieldGroup(const std::string& name) {
+    if (name.starts_with("phase-")) {
+        if (const std::size_t slash = name.find('/'); slash != std::string::npos) return "/results/1/" + name.substr(0, slash) + "/cells/" + name.substr(slash + 1);
+    }
+    return std::string(kCells) + "/" + name;
+}
+
+/// The names in a phase's `fields` list (`SV_T;SV_U;...`); nullopt if the phase has none.
+std::optional<std::vector<std::string>> fieldNames(hid_t data, int phase) {
+    const auto list = stringDataset(data, (phaseCells(phase) + "/fields").c_str());
+    if (!list) return std::nullopt;
     std::vector<std::string> names;
     std::size_t start = 0;
     while (start < list->size()) {
@@ -486,14 +503,23 @@ std::vector<std::string> fieldNames(const fs::path& file, hid_t data) {
     return names;
 }
 
+/// The cell fields of every phase: phase 1's by name, the others' as `phase-<k>/<name>`.
 std::vector<VtkArrayInfo> fieldInfos(const fs::path& file, hid_t data) {
     std::vector<VtkArrayInfo> out;
-    for (const std::string& name : fieldNames(file, data)) {
-        const std::string first = std::string(kCells) + "/" + name + "/1";
-        if (!exists(data, first)) continue;
-        const Hid d = checked(file, H5Dopen2(data, first.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + first);
-        const Hid type = checked(file, H5Dget_type(d.get()), H5Tclose, "get the type of " + first);
-        out.push_back({name, typeName(type.get()), columnsOf(file, data, first), "cell_data"});
+    for (int phase = 1; phase <= kMaxPhases; ++phase) {
+        const auto names = fieldNames(data, phase);
+        if (!names) {
+            if (phase == 1) throw FileError(file, std::string("has no cell field list (") + kCells + "/fields)");
+            break;
+        }
+        for (const std::string& listed : *names) {
+            const std::string name = phase == 1 ? listed : "phase-" + std::to_string(phase) + "/" + listed;
+            const std::string first = fieldGroup(name) + "/1";
+            if (!exists(data, first)) continue;
+            const Hid d = checked(file, H5Dopen2(data, first.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + first);
+            const Hid type = checked(file, H5Dget_type(d.get()), H5Tclose, "get the type of " + first);
+            out.push_back({name, typeName(type.get()), columnsOf(file, data, first), "cell_data"});
+        }
     }
     return out;
 }
@@ -501,7 +527,7 @@ std::vector<VtkArrayInfo> fieldInfos(const fs::path& file, hid_t data) {
 /// One value per cell (1-based ids; index 0 unused): the field's magnitude or one component.
 std::vector<double> cellValues(const fs::path& file, hid_t data, const VtkArrayInfo& field, int component, std::uint64_t cells) {
     std::vector<double> out(static_cast<std::size_t>(cells + 1), std::numeric_limits<double>::quiet_NaN());
-    const std::string group = std::string(kCells) + "/" + field.name;
+    const std::string group = fieldGroup(field.name);
     for (const Section& s : sections(file, data, group, cells)) {
         if (columnsOf(file, data, s.path) != field.components) throw FileError(file, s.path + ": another number of components than section 1");
         const auto values = readNumbers<double>(file, data, s.path, H5T_NATIVE_DOUBLE,
@@ -540,13 +566,25 @@ UnstructuredField cellField(const fs::path& file, hid_t data, const VtkArrayInfo
     io::namingLimits(file, [&] { checkAllocation(checkedMultiply(checkedMultiply(cells, components, field.name), sizeof(float), field.name), "field " + quoteForMessage(field.name)); });
     UnstructuredField out{field.name, FieldLocation::Cell, field.components, {}};
     std::vector<float> values(static_cast<std::size_t>(cells * components), std::numeric_limits<float>::quiet_NaN());
-    for (const Section& s : sections(file, data, std::string(kCells) + "/" + field.name, cells)) {
+    for (const Section& s : sections(file, data, fieldGroup(field.name), cells)) {
         if (columnsOf(file, data, s.path) != field.components) throw FileError(file, s.path + ": another number of components than section 1");
         const auto section = readNumbers<float>(file, data, s.path, H5T_NATIVE_FLOAT, checkedMultiply(s.count(), components, s.path));
         std::copy(section.begin(), section.end(), values.begin() + static_cast<std::ptrdiff_t>((s.minId - 1) * components));
     }
     out.steps.push_back(std::move(values));
     return out;
+}
+
+/// The model counts cells from 0, Fluent from 1: a message of the resampler that starts with
+/// "cell N:" names Fluent's id N + 1 instead.
+std::string withFluentCellId(const std::string& message) {
+    constexpr std::string_view prefix = "cell ";
+    if (!message.starts_with(prefix)) return message;
+    std::size_t end = prefix.size();
+    std::uint64_t id = 0;
+    while (end < message.size() && end < prefix.size() + 18 && message[end] >= '0' && message[end] <= '9') id = id * 10 + static_cast<std::uint64_t>(message[end++] - '0');
+    if (end == prefix.size() || end >= message.size() || message[end] != ':') return message;
+    return std::string(prefix) + std::to_string(id + 1) + message.substr(end);
 }
 
 ProgressCallback scaledProgress(const ProgressCallback& progress, double from, double to) {
@@ -576,7 +614,7 @@ std::shared_ptr<Volume> read3D(const FluentPair& pair, const MeshHeader& header,
     } catch (const FileError&) {
         throw;
     } catch (const Error& e) {
-        throw FileError(pair.casePath, e.what());
+        throw FileError(pair.casePath, withFluentCellId(e.what()));
     }
 }
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "FluentCffTestFiles.hpp"
 #include "TestSupport.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/MessageText.hpp"
@@ -207,6 +208,14 @@ std::vector<BadFileReader> readers() {
          .valid = [](const fs::path& folder) {
              fs::copy_file(test::sharedData((kRoomCfd / "room.dat.h5").string()), folder / "room.dat.h5");
              return test::readFile(test::sharedData((kRoomCfd / "room.cas.h5").string()));
+         },
+         .read = readAsVolume, .headerBytes = 4096, .textual = false, .inReaderProcess = true},
+        // A 3-D case of mixed cells and faces, written in Fluent's layout by the tests.
+        {.name = "FluentCff3D", .fileName = "mixed.cas.h5",
+         .valid = [](const fs::path& folder) {
+             const test::fluent::Case mixed = test::fluent::mixedCase();
+             test::fluent::write(mixed, test::fluent::linearFields(mixed), folder, "mixed");
+             return test::readFile(folder / "mixed.cas.h5");
          },
          .read = readAsVolume, .headerBytes = 4096, .textual = false, .inReaderProcess = true},
         {.name = "VtkUnstructured", .fileName = "cells.vtk",

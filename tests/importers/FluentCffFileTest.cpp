@@ -2,7 +2,9 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <functional>
 #include <set>
+#include <type_traits>
 
 #include "ImporterTestSupport.hpp"
 #include "TestSupport.hpp"
@@ -225,8 +227,16 @@ TEST(FluentCffFile, ThreeDimensionalTetrahedraGiveTheContainingCellsValue) {
 TEST(FluentCffFile, MixedAndPolyhedralCellsAndTheCommandLine) {
     test::TempDir dir;
     const fl::Case mixed = fl::mixedCase();
-    fl::write(mixed, fl::linearFields(mixed), dir.path(), "mixed");
+    std::vector<fl::Field> fields = fl::linearFields(mixed);
+    fields.push_back({"SV_VOF", 1, {0.25, 0.5, 0.75, 1.0}, 2});  // a second phase's volume fraction
+    fl::write(mixed, fields, dir.path(), "mixed");
     const UnstructuredMesh mesh = readFluentMesh(dir / "mixed.cas.h5");
+    ASSERT_EQ(mesh.fields.size(), 3u);
+    EXPECT_EQ(mesh.fields[2].name, "phase-2/SV_VOF");
+    const auto vof = readFluentCff(dir / "mixed.cas.h5", {.field = "phase-2/SV_VOF", .spacing = 0.05, .progress = {}, .interpolation = {}, .box = {}});
+    EXPECT_EQ(vof->name(), "phase-2/SV_VOF");
+    EXPECT_EQ(vof->valueRange().min, 0.25f);
+    EXPECT_EQ(vof->valueRange().max, 1.0f);
     ASSERT_EQ(mesh.cellCount(), 4u);
     EXPECT_EQ(mesh.shapes[3], CellShape::Tetra);
     EXPECT_EQ(mesh.shapes[2], CellShape::Polyhedron);
@@ -268,4 +278,164 @@ TEST(FluentCffFile, TwoDimensionalCasesRefuseThreeDimensionalOptions) {
     test::expectFileError([&] { readFluentCff(data, {.field = "", .spacing = 0.0, .progress = {}, .interpolation = CellInterpolation::Point, .box = {}}); },
                           test::sharedData("cfd/fluent_room/room.cas.h5"), "is a 2-D Fluent case");
     test::expectFileError([&] { readFluentMesh(data); }, test::sharedData("cfd/fluent_room/room.cas.h5"), "has no 3-D cells");
+}
+
+namespace {
+
+/// Replaces dataset @p path of @p file by @p values (as uint64 or float64 of shape @p dims),
+/// keeping its minId/maxId attributes when it had them.
+template <class T>
+void replaceDataset(const fs::path& file, const std::string& path, const std::vector<T>& values, std::vector<hsize_t> dims) {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    std::uint64_t ids[2] = {0, 0};
+    const hid_t old = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
+    ASSERT_GE(old, 0) << path;
+    for (int i = 0; i < 2; ++i) {
+        const char* name = i == 0 ? "minId" : "maxId";
+        if (H5Aexists(old, name) > 0) {
+            const hid_t a = H5Aopen(old, name, H5P_DEFAULT);
+            H5Aread(a, H5T_NATIVE_UINT64, &ids[i]);
+            H5Aclose(a);
+        }
+    }
+    H5Dclose(old);
+    H5Ldelete(f, path.c_str(), H5P_DEFAULT);
+    H5Fclose(f);
+    const hid_t again = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t type = std::is_floating_point_v<T> ? H5T_NATIVE_DOUBLE : H5T_NATIVE_UINT64;
+    fl::detail::dataset(again, path, type, type, values, dims, ids[0], ids[1]);
+    H5Fclose(again);
+}
+
+/// Sets the uint64 attribute @p name of object @p path.
+void setAttribute(const fs::path& file, const std::string& path, const char* name, std::uint64_t value) {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t object = H5Oopen(f, path.c_str(), H5P_DEFAULT);
+    if (H5Aexists(object, name) > 0) H5Adelete(object, name);
+    fl::detail::attribute(object, name, H5T_NATIVE_UINT64, &value);
+    H5Oclose(object);
+    H5Fclose(f);
+}
+
+/// The uint64 values of dataset @p path.
+std::vector<std::uint64_t> datasetValues(const fs::path& file, const std::string& path) {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t d = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
+    const hid_t space = H5Dget_space(d);
+    std::vector<std::uint64_t> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+    H5Dread(d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Sclose(space);
+    H5Dclose(d);
+    H5Fclose(f);
+    return v;
+}
+
+}  // namespace
+
+TEST(FluentCffFile, DamagedThreeDimensionalCasesAreCleanErrorsNamingTheDataset) {
+    test::TempDir dir;
+    const fl::Case mixed = fl::mixedCase();
+    const std::uint64_t faces = mixed.faces.size();
+    fl::write(mixed, fl::linearFields(mixed), dir.path(), "valid");
+    const std::vector<std::uint64_t> nnodes = datasetValues(dir / "valid.cas.h5", "/meshes/1/faces/nodes/1/nnodes");
+    const std::vector<std::uint64_t> faceNodes = datasetValues(dir / "valid.cas.h5", "/meshes/1/faces/nodes/1/nodes");
+    const std::vector<std::uint64_t> c0 = datasetValues(dir / "valid.cas.h5", "/meshes/1/faces/c0/1");
+
+    struct Damage {
+        const char* name;
+        std::function<void(const fs::path& cas, const fs::path& dat)> apply;
+        bool inData;  ///< the message names the data file
+        std::string fragment;
+    };
+    const auto shorter = [](std::vector<std::uint64_t> v) {
+        v.pop_back();
+        return v;
+    };
+    const auto changed = [](std::vector<std::uint64_t> v, std::size_t at, std::uint64_t value) {
+        v[at] = value;
+        return v;
+    };
+    const std::vector<Damage> damages{
+        {"truncated face node counts",
+         [&](const fs::path& cas, const fs::path&) { replaceDataset(cas, "/meshes/1/faces/nodes/1/nnodes", shorter(nnodes), {nnodes.size() - 1}); }, false,
+         "dataset /meshes/1/faces/nodes/1/nnodes has " + std::to_string(faces - 1) + " values, its ids need " + std::to_string(faces)},
+        {"truncated face node lists",
+         [&](const fs::path& cas, const fs::path&) { replaceDataset(cas, "/meshes/1/faces/nodes/1/nodes", shorter(faceNodes), {faceNodes.size() - 1}); },
+         false, "dataset /meshes/1/faces/nodes/1/nodes has " + std::to_string(faceNodes.size() - 1) + " values"},
+        {"a face of two nodes",
+         [&](const fs::path& cas, const fs::path&) { replaceDataset(cas, "/meshes/1/faces/nodes/1/nnodes", changed(nnodes, 2, 2), {nnodes.size()}); }, false,
+         "/meshes/1/faces/nodes/1/nnodes: face 3 has 2 nodes, a 3-D face 3 to 4096"},
+        {"an absurd face node count",
+         [&](const fs::path& cas, const fs::path&) { replaceDataset(cas, "/meshes/1/faces/nodes/1/nnodes", changed(nnodes, 0, 30000), {nnodes.size()}); },
+         false, "face 1 has 30000 nodes"},
+        {"a node id out of range",
+         [&](const fs::path& cas, const fs::path&) { replaceDataset(cas, "/meshes/1/faces/nodes/1/nodes", changed(faceNodes, 5, 999), {faceNodes.size()}); },
+         false, "/meshes/1/faces/nodes/1/nodes: face 2 has node id 999, outside 1 to 17"},
+        {"a cell id out of range",
+         [&](const fs::path& cas, const fs::path&) { replaceDataset(cas, "/meshes/1/faces/c0/1", changed(c0, 4, 77), {c0.size()}); }, false,
+         "/meshes/1/faces/c0/1: cell id 77 is out of range"},
+        {"a face without its c0 cell",
+         [&](const fs::path& cas, const fs::path&) { replaceDataset(cas, "/meshes/1/faces/c0/1", changed(c0, 4, 0), {c0.size()}); }, false,
+         "face 5 has no cell on its c0 side"},
+        {"c0 ids for fewer faces than their section",
+         [&](const fs::path& cas, const fs::path&) { replaceDataset(cas, "/meshes/1/faces/c0/1", shorter(c0), {c0.size() - 1}); }, false,
+         "dataset /meshes/1/faces/c0/1 has " + std::to_string(faces - 1) + " values"},
+        {"a section beyond the face count",
+         [&](const fs::path& cas, const fs::path&) { setAttribute(cas, "/meshes/1/faces/c0/1", "maxId", faces + 5); }, false,
+         "/meshes/1/faces/c0/1: ids 1 to " + std::to_string(faces + 5) + " are outside 1 to " + std::to_string(faces)},
+        {"two coordinates per node",
+         [&](const fs::path& cas, const fs::path&) { replaceDataset(cas, "/meshes/1/nodes/coords/1", std::vector<double>(34, 0.5), {17, 2}); }, false,
+         "dataset /meshes/1/nodes/coords/1 has 2 coordinates per node, a 3-D case 3"},
+        {"missing nodes",
+         [&](const fs::path& cas, const fs::path&) {
+             replaceDataset(cas, "/meshes/1/nodes/coords/1", std::vector<double>(48, 0.5), {16, 3});
+             setAttribute(cas, "/meshes/1/nodes/coords/1", "maxId", 16);
+         },
+         false, "node 17 has no (finite) coordinates in /meshes/1/nodes/coords"},
+        {"an absurd node count", [&](const fs::path& cas, const fs::path&) { setAttribute(cas, "/meshes/1", "nodeCount", std::uint64_t{1} << 50); }, false,
+         "the mesh's nodes"},
+        {"an absurd face count", [&](const fs::path& cas, const fs::path&) { setAttribute(cas, "/meshes/1", "faceCount", std::uint64_t{1} << 50); }, false,
+         "the mesh's faces"},
+        {"a cell count beyond any file", [&](const fs::path& cas, const fs::path&) { setAttribute(cas, "/meshes/1", "cellCount", std::uint64_t{1} << 62); },
+         false, "/meshes/1: attribute cellCount is missing or not a count"},
+        {"a hexahedron with five faces",
+         [&](const fs::path& cas, const fs::path&) {
+             replaceDataset(cas, "/meshes/1/cells/ctype/1/cell-types", std::vector<std::uint64_t>{4, 4, 7, 2}, {4});
+         },
+         false, "cell 2 is a hexahedron with 5 faces (from c0/c1); the mesh is not conformal"},
+        {"an unknown cell type",
+         [&](const fs::path& cas, const fs::path&) { replaceDataset(cas, "/meshes/1/cells/ctype/1/cell-types", std::vector<std::uint64_t>{4, 5, 9, 2}, {4}); },
+         false, "cell-types: cell 3 has type 9, not a Fluent cell type"},
+        {"a polyhedron that is not closed",
+         [&](const fs::path& cas, const fs::path&) {
+             // Every cell a polyhedron, and the prism's bottom pentagon (face 11) given to the cube instead.
+             replaceDataset(cas, "/meshes/1/cells/ctype/1/cell-types", std::vector<std::uint64_t>{7, 7, 7, 7}, {4});
+             replaceDataset(cas, "/meshes/1/faces/c0/1", changed(c0, 10, 1), {c0.size()});
+         },
+         false, "cell 1: the polyhedron is not closed"},
+        {"hanging nodes",
+         [&](const fs::path& cas, const fs::path&) {
+             const hid_t f = H5Fopen(cas.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+             H5Gclose(H5Gcreate2(f, "/meshes/1/cells/tree", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+             H5Fclose(f);
+         },
+         false, "uses hanging-node adaption (a cell tree, /meshes/1/cells/tree), which bauvox does not read"},
+        {"a field shorter than the cells",
+         [&](const fs::path&, const fs::path& dat) { replaceDataset(dat, "/results/1/phase-1/cells/SV_T/1", std::vector<double>{1, 2, 3}, {3}); }, true,
+         "dataset /results/1/phase-1/cells/SV_T/1 has 3 values, its ids need 4"},
+        {"a field section beyond the cells",
+         [&](const fs::path&, const fs::path& dat) { setAttribute(dat, "/results/1/phase-1/cells/SV_T/1", "maxId", 9); }, true,
+         "/results/1/phase-1/cells/SV_T/1: ids 1 to 9 are outside 1 to 4"},
+    };
+    for (const Damage& damage : damages) {
+        SCOPED_TRACE(damage.name);
+        const fs::path folder = dir / std::to_string(&damage - damages.data());
+        fs::create_directory(folder);
+        fs::copy_file(dir / "valid.cas.h5", folder / "valid.cas.h5");
+        fs::copy_file(dir / "valid.dat.h5", folder / "valid.dat.h5");
+        damage.apply(folder / "valid.cas.h5", folder / "valid.dat.h5");
+        const fs::path named = damage.inData ? folder / "valid.dat.h5" : folder / "valid.cas.h5";
+        test::expectFileError([&] { readVolume(folder / "valid.dat.h5"); }, named, damage.fragment);
+    }
 }

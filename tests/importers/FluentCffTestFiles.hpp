@@ -206,11 +206,12 @@ inline void text(hid_t file, const std::string& path, const std::string& value) 
 
 }  // namespace detail
 
-/// A cell field: components per cell and cells * components values.
+/// A cell field: components per cell and cells * components values, of phase 1, 2, ...
 struct Field {
     std::string name;
     int components = 1;
     std::vector<double> values;
+    int phase = 1;
 };
 
 /// Writes @p c as `<stem>.cas.h5` and @p fields as `<stem>.dat.h5` in @p folder.
@@ -294,13 +295,14 @@ inline void write(const Case& c, const std::vector<Field>& fields, const std::fi
         const hid_t f = H5Fcreate((folder / (stem + ".dat.h5")).c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
         text(f, "/settings/Origin", origin);
         text(f, "/settings/Case File", stem + ".cas.h5");
-        std::string list;
+        std::map<int, std::string> lists;
         for (const Field& field : fields) {
-            list += field.name + ";";
+            const std::string cellsGroup = "/results/1/phase-" + std::to_string(field.phase) + "/cells/";
+            lists[field.phase] += field.name + ";";
             const std::vector<hsize_t> dims = field.components == 1 ? std::vector<hsize_t>{cells} : std::vector<hsize_t>{cells, static_cast<hsize_t>(field.components)};
-            dataset(f, "/results/1/phase-1/cells/" + field.name + "/1", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, field.values, dims, 1, cells);
+            dataset(f, cellsGroup + field.name + "/1", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, field.values, dims, 1, cells);
         }
-        text(f, "/results/1/phase-1/cells/fields", list);
+        for (const auto& [phase, list] : lists) text(f, "/results/1/phase-" + std::to_string(phase) + "/cells/fields", list);
         H5Fclose(f);
     }
 }
@@ -310,7 +312,7 @@ inline double linear(const glm::dvec3& p) { return 1.0 + 2.0 * p.x + 3.0 * p.y +
 
 /// SV_T (the linear field at each cell's centroid) and SV_U (a vector (T, 2T, 2T): magnitude 3T).
 inline std::vector<Field> linearFields(const Case& c) {
-    Field t{"SV_T", 1, {}}, u{"SV_U", 3, {}};
+    Field t{"SV_T", 1, {}, 1}, u{"SV_U", 3, {}, 1};
     for (const glm::dvec3& centre : c.centroids) {
         const double v = linear(centre);
         t.values.push_back(v);
