@@ -109,6 +109,10 @@ add_dependencies(unstructured_tests bauvox)
 # Benchmark, not a test: VTK's reading beside the resampling time (docs/formats.md, performance.md).
 add_executable(unstructured_bench ${PROJECT_SOURCE_DIR}/bench/UnstructuredBench.cpp)
 target_link_libraries(unstructured_bench PRIVATE bauvox::importers bauvox_warnings)
+# Benchmark, not a test: 3-D Fluent CFF cases (written by the tests' writer) read and resampled.
+add_executable(fluent_bench ${PROJECT_SOURCE_DIR}/bench/FluentBench.cpp)
+target_include_directories(fluent_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/importers)
+target_link_libraries(fluent_bench PRIVATE bauvox::importers hdf5::hdf5 bauvox_warnings)
 # Sparse OpenVDB grids to bricks against their dense box (docs/performance.md); writes its grids itself.
 add_executable(bricked_vdb_bench ${PROJECT_SOURCE_DIR}/bench/BrickedVdbBench.cpp)
 target_link_libraries(bricked_vdb_bench PRIVATE bauvox::importers OpenVDB::openvdb bauvox_warnings)

@@ -137,7 +137,10 @@ std::vector<Section> sections(const fs::path& file, hid_t handle, const std::str
         }
         out.push_back(s);
     }
-    if (out.empty() && exists(handle, group)) return out;
+    // Not silently short: a file with more sections than that is refused.
+    if (out.size() == kMaxSections && exists(handle, group + "/" + std::to_string(kMaxSections + 1))) {
+        throw FileError(file, group + " has more than " + std::to_string(kMaxSections) + " sections");
+    }
     return out;
 }
 

@@ -409,9 +409,10 @@ TEST(FluentCffFile, DamagedThreeDimensionalCasesAreCleanErrorsNamingTheDataset) 
          false, "cell-types: cell 3 has type 9, not a Fluent cell type"},
         {"a polyhedron that is not closed",
          [&](const fs::path& cas, const fs::path&) {
-             // Every cell a polyhedron, and the prism's bottom pentagon (face 11) given to the cube instead.
+             // Every cell a polyhedron, and one of the prism's pentagons given to the cube instead.
+             const auto pentagon = std::find_if(mixed.faces.begin(), mixed.faces.end(), [](const auto& f) { return f.size() == 5; });
              replaceDataset(cas, "/meshes/1/cells/ctype/1/cell-types", std::vector<std::uint64_t>{7, 7, 7, 7}, {4});
-             replaceDataset(cas, "/meshes/1/faces/c0/1", changed(c0, 10, 1), {c0.size()});
+             replaceDataset(cas, "/meshes/1/faces/c0/1", changed(c0, static_cast<std::size_t>(pentagon - mixed.faces.begin()), 1), {c0.size()});
          },
          false, "cell 1: the polyhedron is not closed"},
         {"hanging nodes",

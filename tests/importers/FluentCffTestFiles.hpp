@@ -74,7 +74,24 @@ public:
             c_.c1.push_back(0);
         }
     }
-    Case take() { return std::move(c_); }
+    /// The case, interior faces first (as Fluent orders its face zones: one c1 section for them).
+    Case take() {
+        std::vector<std::size_t> order(c_.faces.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::stable_partition(order.begin(), order.end(), [&](std::size_t f) { return c_.c1[f] != 0; });
+        Case out = std::move(c_);
+        std::vector<std::vector<std::uint64_t>> faces;
+        std::vector<std::uint64_t> c0, c1;
+        for (const std::size_t f : order) {
+            faces.push_back(std::move(out.faces[f]));
+            c0.push_back(out.c0[f]);
+            c1.push_back(out.c1[f]);
+        }
+        out.faces = std::move(faces);
+        out.c0 = std::move(c0);
+        out.c1 = std::move(c1);
+        return out;
+    }
 
 private:
     Case c_;
