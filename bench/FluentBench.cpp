@@ -2,7 +2,8 @@
 // their faces) beside the resampling time, for a box of hexahedra and one of tetrahedra written in
 // Fluent's layout by the tests' writer. Prints medians in Markdown.
 //
-// usage: fluent_bench [CUBES_PER_AXIS] [RUNS]
+// usage: fluent_bench [CUBES_PER_AXIS] [RUNS] [KEEP_FOLDER]
+// (KEEP_FOLDER: the cases are written there and kept, to import or look at.)
 
 #include <algorithm>
 #include <chrono>
@@ -42,13 +43,14 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
     const int n = argc > 1 ? std::max(2, std::atoi(argv[1])) : 60;
     const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
-    const fs::path folder = fs::temp_directory_path() / ("bauvox-fluent-bench-" + std::to_string(getpid()));
+    const bool keep = argc > 3;
+    const fs::path folder = keep ? fs::path(argv[3]) : fs::temp_directory_path() / ("bauvox-fluent-bench-" + std::to_string(getpid()));
     fs::create_directories(folder);
     std::printf("%u hardware threads, %d runs, medians\n\n", std::thread::hardware_concurrency(), runs);
     std::printf("| case | cells | faces | file MB | read (s) | resample onto 128^3, cell (s) | samples/s |\n|---|---|---|---|---|---|---|\n");
     for (const bool tets : {false, true}) {
         const int cubes = tets ? std::max(2, static_cast<int>(n / 1.82)) : n;  // about as many cells either way
-        const test::fluent::Case c = test::fluent::boxCase(cubes, cubes, cubes, 1.0, tets);
+        const test::fluent::Case c = test::fluent::boxCase(cubes, cubes, cubes, 1.0, tets ? test::fluent::BoxCells::Tetrahedra : test::fluent::BoxCells::Hexahedra);
         const std::string stem = tets ? "tets" : "hexes";
         test::fluent::write(c, test::fluent::linearFields(c), folder, stem);
         const double megabytes = static_cast<double>(fs::file_size(folder / (stem + ".cas.h5")) + fs::file_size(folder / (stem + ".dat.h5"))) / 1e6;
@@ -64,9 +66,9 @@ int main(int argc, char** argv) {
             resamples.push_back(seconds([&] { (void)resampleUnstructured(mesh, options); }));
         }
         const double samples = 128.0 * 128.0 * 128.0;
-        std::printf("| %s | %zu | %zu | %.1f | %.2f | %.2f | %.3g |\n", tets ? "tetrahedra" : "hexahedra (as polyhedra)", cells, c.faces.size(), megabytes,
+        std::printf("| %s | %zu | %zu | %.1f | %.2f | %.2f | %.3g |\n", tets ? "tetrahedra" : "hexahedra", cells, c.faces.size(), megabytes,
                     median(reads), median(resamples), samples / median(resamples));
     }
-    fs::remove_all(folder);
+    if (!keep) fs::remove_all(folder);
     return 0;
 }

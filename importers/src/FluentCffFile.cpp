@@ -285,6 +285,21 @@ std::uint64_t expectedFaces(FluentCellType type) noexcept {
     return 0;
 }
 
+/// The model's shape for the Fluent cell types it has as such (tetrahedra are told by their faces).
+std::optional<CellShape> linearShape(FluentCellType type) noexcept {
+    switch (type) {
+    case FluentCellType::Hexahedron: return CellShape::Hexahedron;
+    case FluentCellType::Wedge: return CellShape::Wedge;
+    case FluentCellType::Pyramid: return CellShape::Pyramid;
+    case FluentCellType::Tetra:
+    case FluentCellType::Polyhedron:
+    case FluentCellType::Mixed:
+    case FluentCellType::Triangle:
+    case FluentCellType::Quadrilateral: return std::nullopt;
+    }
+    return std::nullopt;
+}
+
 /// The most nodes one face may have: Fluent stores the count as int16; far beyond real polygons.
 constexpr std::uint64_t kMaxFaceNodes = 4096;
 
@@ -326,11 +341,58 @@ std::vector<FluentCellType> readCellTypes(const fs::path& file, hid_t handle, st
     return out;
 }
 
+/// The corners of a hexahedron, wedge or pyramid in VTK's order (UnstructuredMesh.hpp), found from
+/// its faces: a base face (a quad of a hexahedron or pyramid, a triangle of a wedge) turned by c0/c1
+/// (Fluent's node order gives a normal out of c0) so that its normal points into the cell for a
+/// hexahedron and pyramid, out of it for a wedge (VTK's conventions), then each base node's edge
+/// to the opposite face, or the apex. False when the faces do not form that shape (the cell then
+/// stays a polyhedron).
+bool vtkCorners(const UnstructuredMesh& m, FluentCellType type, std::uint64_t cell, std::span<const std::uint64_t> faces,
+                const std::vector<std::uint64_t>& c0, std::span<const std::uint64_t> distinct, std::vector<std::uint64_t>& corners) {
+    const std::size_t baseSize = type == FluentCellType::Wedge ? 3 : 4;
+    const std::size_t nodes = type == FluentCellType::Hexahedron ? 8 : type == FluentCellType::Wedge ? 6 : 5;
+    if (distinct.size() != nodes) return false;
+    const auto faceNodes = [&](std::uint64_t f) {
+        return std::span<const std::uint64_t>(m.facePoints.data() + m.faceOffsets[f], static_cast<std::size_t>(m.faceOffsets[f + 1] - m.faceOffsets[f]));
+    };
+    const auto base = std::find_if(faces.begin(), faces.end(), [&](std::uint64_t f) { return faceNodes(f).size() == baseSize; });
+    if (base == faces.end()) return false;
+    corners.assign(faceNodes(*base).begin(), faceNodes(*base).end());
+    const bool outward = c0[static_cast<std::size_t>(*base)] == cell + 1;  // as stored, the normal leaves this cell
+    const bool wantOutward = type == FluentCellType::Wedge;
+    if (outward != wantOutward) std::reverse(corners.begin(), corners.end());
+    const auto inBase = [&](std::uint64_t n) { return std::find(corners.begin(), corners.begin() + static_cast<std::ptrdiff_t>(baseSize), n) != corners.begin() + static_cast<std::ptrdiff_t>(baseSize); };
+    if (type == FluentCellType::Pyramid) {
+        const auto apex = std::find_if(distinct.begin(), distinct.end(), [&](std::uint64_t n) { return !inBase(n); });
+        corners.push_back(*apex);
+        return true;
+    }
+    for (std::size_t i = 0; i < baseSize; ++i) {
+        std::uint64_t opposite = std::numeric_limits<std::uint64_t>::max();
+        for (const std::uint64_t f : faces) {
+            const auto ids = faceNodes(f);
+            for (std::size_t k = 0; k < ids.size(); ++k) {
+                const std::uint64_t a = ids[k], b = ids[(k + 1) % ids.size()];
+                const std::uint64_t other = a == corners[i] ? b : b == corners[i] ? a : std::numeric_limits<std::uint64_t>::max();
+                if (other == std::numeric_limits<std::uint64_t>::max() || inBase(other)) continue;
+                if (opposite != std::numeric_limits<std::uint64_t>::max() && opposite != other) return false;
+                opposite = other;
+            }
+        }
+        if (opposite == std::numeric_limits<std::uint64_t>::max()) return false;
+        corners.push_back(opposite);
+    }
+    std::vector<std::uint64_t> sorted(corners);
+    std::sort(sorted.begin(), sorted.end());
+    return std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
+}
+
 /// The 3-D mesh in bauvox's model, without fields: Fluent's faces as the model's faces (shared by
-/// the cells on both sides), each cell's faces gathered from c0 and c1. Tetrahedra become
-/// tetrahedra, every other cell a polyhedron of its faces. Fluent orders a face's nodes so that its
-/// right-hand normal leaves c0 (into c1); CellGeometry orients every polyhedron from its edges
-/// anyway, so a face shared by two cells needs no copy per side.
+/// the cells on both sides), each cell's faces gathered from c0 and c1. Tetrahedra, hexahedra,
+/// wedges and pyramids become those shapes (their corners in VTK's order from the faces), every
+/// other cell a polyhedron of its faces. Fluent orders a face's nodes so that its right-hand normal
+/// leaves c0 (into c1); CellGeometry orients every polyhedron from its edges anyway, so a face
+/// shared by two cells needs no copy per side.
 UnstructuredMesh readMesh3D(const fs::path& file, hid_t handle, const MeshHeader& header, const ProgressCallback& progress) {
     for (const auto& [path, what] : kUnsupported) {
         if (exists(handle, path)) throw FileError(file, std::string("uses ") + what + ", which bauvox does not read");
@@ -448,7 +510,7 @@ UnstructuredMesh readMesh3D(const fs::path& file, hid_t handle, const MeshHeader
     m.shapes.reserve(static_cast<std::size_t>(cells));
     m.cellOffsets.reserve(static_cast<std::size_t>(cells + 1));
     m.polyFaceOffsets.reserve(static_cast<std::size_t>(cells + 1));
-    std::vector<std::uint64_t> distinct;
+    std::vector<std::uint64_t> distinct, corners;
     for (std::size_t c = 0; c < cells; ++c) {
         distinct.clear();
         bool triangles = true;
@@ -465,11 +527,18 @@ UnstructuredMesh readMesh3D(const fs::path& file, hid_t handle, const MeshHeader
         if (tetra && (!triangles || distinct.size() != 4)) {
             throw FileError(file, "cell " + std::to_string(c + 1) + " has 4 faces but is no tetrahedron (" + std::to_string(distinct.size()) + " nodes)");
         }
-        m.shapes.push_back(tetra ? CellShape::Tetra : CellShape::Polyhedron);
-        m.cellPoints.insert(m.cellPoints.end(), distinct.begin(), distinct.end());
+        const std::span<const std::uint64_t> faceList(cellFaces.data() + cellFaceOffsets[c], static_cast<std::size_t>(cellFaceOffsets[c + 1] - cellFaceOffsets[c]));
+        const std::optional<CellShape> shape = tetra ? std::optional(CellShape::Tetra) : linearShape(types[c]);
+        if (shape && (tetra || vtkCorners(m, types[c], c, faceList, c0, distinct, corners))) {
+            m.shapes.push_back(*shape);
+            const std::vector<std::uint64_t>& ids = tetra ? distinct : corners;
+            m.cellPoints.insert(m.cellPoints.end(), ids.begin(), ids.end());
+        } else {
+            m.shapes.push_back(CellShape::Polyhedron);
+            m.cellPoints.insert(m.cellPoints.end(), distinct.begin(), distinct.end());
+            m.polyFaces.insert(m.polyFaces.end(), faceList.begin(), faceList.end());
+        }
         m.cellOffsets.push_back(m.cellPoints.size());
-        if (!tetra) m.polyFaces.insert(m.polyFaces.end(), cellFaces.begin() + static_cast<std::ptrdiff_t>(cellFaceOffsets[c]),
-                                       cellFaces.begin() + static_cast<std::ptrdiff_t>(cellFaceOffsets[c + 1]));
         m.polyFaceOffsets.push_back(m.polyFaces.size());
     }
     reportProgress(progress, 0.8, "reading");

@@ -117,7 +117,7 @@ glm::dvec3 samplePosition(const Volume& v, std::uint64_t x, std::uint64_t y, std
 TEST(FluentCffFile, ThreeDimensionalHexahedraGiveTheContainingCellsValue) {
     test::TempDir dir;
     const double h = 0.5;
-    fl::Case box = fl::boxCase(4, 3, 2, h, false);
+    fl::Case box = fl::boxCase(4, 3, 2, h, fl::BoxCells::Hexahedra);
     box.faceSections = 3;  // several face sections, placed by their ids
     fl::write(box, fl::linearFields(box), dir.path(), "hexes");
     const fs::path cas = dir / "hexes.cas.h5", dat = dir / "hexes.dat.h5";
@@ -127,7 +127,7 @@ TEST(FluentCffFile, ThreeDimensionalHexahedraGiveTheContainingCellsValue) {
     ASSERT_EQ(mesh.cellCount(), 24u);
     EXPECT_EQ(mesh.points.size(), 5u * 4u * 3u);
     EXPECT_EQ(mesh.faceOffsets.size() - 1, box.faces.size());
-    EXPECT_EQ(mesh.shapes[0], CellShape::Polyhedron);
+    EXPECT_TRUE(std::all_of(mesh.shapes.begin(), mesh.shapes.end(), [](CellShape s) { return s == CellShape::Hexahedron; }));
     ASSERT_EQ(mesh.fields.size(), 2u);
     EXPECT_EQ(mesh.fields[1].name, "SV_U");
     EXPECT_EQ(mesh.fields[1].components, 3);
@@ -166,7 +166,7 @@ TEST(FluentCffFile, ThreeDimensionalHexahedraGiveTheContainingCellsValue) {
 
 TEST(FluentCffFile, PointInterpolationIsExactInsideAHexahedronBox) {
     test::TempDir dir;
-    fl::Case box = fl::boxCase(4, 4, 4, 1.0, false);
+    fl::Case box = fl::boxCase(4, 4, 4, 1.0, fl::BoxCells::Hexahedra);
     fl::write(box, fl::linearFields(box), dir.path(), "cube");
     // Nodes of the inner 3 x 3 x 3 cubes (1 to 3) are interior: their averaged value is the field there.
     const Box3 grid{glm::dvec3(1.05, 1.1, 1.15), glm::dvec3(2.95, 2.95, 2.95)};
@@ -185,7 +185,7 @@ TEST(FluentCffFile, PointInterpolationIsExactInsideAHexahedronBox) {
 
 TEST(FluentCffFile, ThreeDimensionalTetrahedraGiveTheContainingCellsValue) {
     test::TempDir dir;
-    fl::Case box = fl::boxCase(3, 3, 3, 1.0, true);
+    fl::Case box = fl::boxCase(3, 3, 3, 1.0, fl::BoxCells::Tetrahedra);
     fl::write(box, fl::linearFields(box), dir.path(), "tets");
     const UnstructuredMesh mesh = readFluentMesh(dir / "tets.cas.h5");
     ASSERT_EQ(mesh.cellCount(), 6u * 27u);
@@ -224,6 +224,43 @@ TEST(FluentCffFile, ThreeDimensionalTetrahedraGiveTheContainingCellsValue) {
     EXPECT_GT(outside, 0u);
 }
 
+TEST(FluentCffFile, ThreeDimensionalWedgesGiveTheContainingCellsValue) {
+    test::TempDir dir;
+    fl::Case box = fl::boxCase(4, 4, 4, 1.0, fl::BoxCells::Wedges);
+    fl::write(box, fl::linearFields(box), dir.path(), "wedges");
+    const UnstructuredMesh mesh = readFluentMesh(dir / "wedges.cas.h5");
+    ASSERT_EQ(mesh.cellCount(), 128u);
+    EXPECT_TRUE(std::all_of(mesh.shapes.begin(), mesh.shapes.end(), [](CellShape s) { return s == CellShape::Wedge; }));
+    const Box3 grid{glm::dvec3(0.05, 0.11, 0.13), glm::dvec3(4.0, 4.0, 4.0)};
+    const auto volume = readFluentCff(dir / "wedges.cas.h5", {.field = "", .spacing = 0.23, .progress = {}, .interpolation = {}, .box = grid});
+    const Dims3 d = volume->dims();
+    std::uint64_t checked = 0;
+    for (std::uint64_t z = 0; z < d[2]; ++z) {
+        for (std::uint64_t y = 0; y < d[1]; ++y) {
+            for (std::uint64_t x = 0; x < d[0]; ++x) {
+                const glm::dvec3 p = samplePosition(*volume, x, y, z);
+                const glm::dvec3 cube = glm::floor(p), f = p - cube;
+                if (std::abs(f.x - f.y) < 1e-3) continue;  // on the wedges' shared face
+                // The wedge's node mean: its triangle's mean, half-way up.
+                const glm::dvec3 centre = cube + (f.x > f.y ? glm::dvec3(2.0 / 3, 1.0 / 3, 0.5) : glm::dvec3(1.0 / 3, 2.0 / 3, 0.5));
+                EXPECT_NEAR(volume->values<float>()[volume->linearIndex(x, y, z)], fl::linear(centre), 1e-5) << p.x << " " << p.y << " " << p.z;
+                ++checked;
+            }
+        }
+    }
+    EXPECT_GE(checked, 1500u);
+    // Point interpolation in the cubes whose nodes are all interior (1 to 3): the cell values
+    // averaged there are the linear field, which the wedges' shape functions reproduce.
+    const Box3 inner{glm::dvec3(1.05, 1.1, 1.15), glm::dvec3(2.95, 2.95, 2.95)};
+    const auto point = readFluentCff(dir / "wedges.cas.h5", {.field = "SV_T", .spacing = 0.3, .progress = {}, .interpolation = CellInterpolation::Point, .box = inner});
+    const auto v = point->values<float>();
+    for (std::uint64_t i = 0; i < v.size(); ++i) {
+        const Dims3 pd = point->dims();
+        const glm::dvec3 p = samplePosition(*point, i % pd[0], (i / pd[0]) % pd[1], i / (pd[0] * pd[1]));
+        EXPECT_NEAR(v[i], fl::linear(p), 1e-4) << p.x << " " << p.y << " " << p.z;
+    }
+}
+
 TEST(FluentCffFile, MixedAndPolyhedralCellsAndTheCommandLine) {
     test::TempDir dir;
     const fl::Case mixed = fl::mixedCase();
@@ -238,8 +275,10 @@ TEST(FluentCffFile, MixedAndPolyhedralCellsAndTheCommandLine) {
     EXPECT_EQ(vof->valueRange().min, 0.25f);
     EXPECT_EQ(vof->valueRange().max, 1.0f);
     ASSERT_EQ(mesh.cellCount(), 4u);
-    EXPECT_EQ(mesh.shapes[3], CellShape::Tetra);
+    EXPECT_EQ(mesh.shapes[0], CellShape::Hexahedron);
+    EXPECT_EQ(mesh.shapes[1], CellShape::Pyramid);
     EXPECT_EQ(mesh.shapes[2], CellShape::Polyhedron);
+    EXPECT_EQ(mesh.shapes[3], CellShape::Tetra);
     EXPECT_EQ(mesh.cellOffsets[3] - mesh.cellOffsets[2], 10u);  // the pentagonal prism's 10 nodes
     EXPECT_EQ(mesh.polyFaceOffsets[3] - mesh.polyFaceOffsets[2], 7u);
 

@@ -104,10 +104,18 @@ inline std::vector<std::vector<std::uint64_t>> hexFaces(const std::array<std::ui
             {v[1], v[2], v[6], v[5]}, {v[2], v[3], v[7], v[6]}, {v[3], v[0], v[4], v[7]}};
 }
 
-/// nx x ny x nz cubes of edge @p h from the origin: hexahedra, or each cube as the six tetrahedra
-/// of its Kuhn subdivision (conformal across cubes; the tetrahedron holding a point is set by the
-/// order of its coordinates inside the cube, the largest first).
-inline Case boxCase(int nx, int ny, int nz, double h, bool tetrahedra) {
+/// How boxCase fills each cube.
+enum class BoxCells {
+    Hexahedra,
+    /// The six tetrahedra of its Kuhn subdivision (conformal across cubes; the tetrahedron holding
+    /// a point is set by the order of its coordinates inside the cube, the largest first).
+    Tetrahedra,
+    /// Two wedges split by the vertical plane x = y of the cube (x > y: the first).
+    Wedges,
+};
+
+/// nx x ny x nz cubes of edge @p h from the origin, filled with @p cells.
+inline Case boxCase(int nx, int ny, int nz, double h, BoxCells cells) {
     CaseBuilder b;
     const auto id = [&](int i, int j, int k) { return static_cast<std::uint64_t>(i + (nx + 1) * (j + (ny + 1) * k)); };
     for (int k = 0; k <= nz; ++k)
@@ -116,21 +124,30 @@ inline Case boxCase(int nx, int ny, int nz, double h, bool tetrahedra) {
     for (int k = 0; k < nz; ++k) {
         for (int j = 0; j < ny; ++j) {
             for (int i = 0; i < nx; ++i) {
-                if (!tetrahedra) {
-                    b.cell(Hexahedron, hexFaces({id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
-                                                 id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)}));
+                const std::array<std::uint64_t, 8> v{id(i, j, k),     id(i + 1, j, k),     id(i + 1, j + 1, k),     id(i, j + 1, k),
+                                                     id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)};
+                if (cells == BoxCells::Hexahedra) {
+                    b.cell(Hexahedron, hexFaces(v));
+                    continue;
+                }
+                if (cells == BoxCells::Wedges) {
+                    // Triangles (0, 1, 2) and (0, 2, 3) of the bottom square, extruded.
+                    for (const auto& t : {std::array<std::size_t, 3>{0, 1, 2}, std::array<std::size_t, 3>{0, 2, 3}}) {
+                        const std::uint64_t a = v[t[0]], bb = v[t[1]], c = v[t[2]], d = v[t[0] + 4], e = v[t[1] + 4], f = v[t[2] + 4];
+                        b.cell(Wedge, {{a, bb, c}, {d, e, f}, {a, bb, e, d}, {bb, c, f, e}, {c, a, d, f}});
+                    }
                     continue;
                 }
                 const std::array<std::array<int, 3>, 6> orders{{{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
                 for (const auto& order : orders) {
                     std::array<int, 3> at{i, j, k};
-                    std::array<std::uint64_t, 4> v{};
-                    v[0] = id(at[0], at[1], at[2]);
+                    std::array<std::uint64_t, 4> corners{};
+                    corners[0] = id(at[0], at[1], at[2]);
                     for (int s = 0; s < 3; ++s) {
                         ++at[static_cast<std::size_t>(order[static_cast<std::size_t>(s)])];
-                        v[static_cast<std::size_t>(s + 1)] = id(at[0], at[1], at[2]);
+                        corners[static_cast<std::size_t>(s + 1)] = id(at[0], at[1], at[2]);
                     }
-                    b.cell(Tetra, {{v[0], v[1], v[2]}, {v[0], v[1], v[3]}, {v[0], v[2], v[3]}, {v[1], v[2], v[3]}});
+                    b.cell(Tetra, {{corners[0], corners[1], corners[2]}, {corners[0], corners[1], corners[3]}, {corners[0], corners[2], corners[3]}, {corners[1], corners[2], corners[3]}});
                 }
             }
         }
