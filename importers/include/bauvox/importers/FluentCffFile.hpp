@@ -42,8 +42,9 @@ bool isFluentCff(const std::filesystem::path& file) noexcept;
 /// 2-D: the cells are rasterised onto a regular grid over the mesh's bounding box, each sample
 /// taking the value of the cell containing it; the result is a slab of two identical layers one
 /// sample apart (z = 0 and z = spacing) so that it renders.
-/// 3-D: every cell is built from its faces (c0/c1) into an UnstructuredMesh (tetrahedra as such,
-/// every other cell as a polyhedron) and resampled with resampleUnstructured.
+/// 3-D: every cell is built from its faces (c0/c1) into an UnstructuredMesh (tetrahedra,
+/// hexahedra, wedges and pyramids as those shapes, polyhedra as polyhedra) and resampled with
+/// resampleUnstructured.
 /// Samples outside every cell are NaN ("no data").
 /// @throws FileError (a missing partner file, a missing field, inconsistent mesh ids, hanging
 ///         nodes or non-conformal interfaces in 3-D, too large); Cancelled.
