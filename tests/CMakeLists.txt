@@ -138,6 +138,7 @@ target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src
 
 bauvox_add_test(NAME render_gl_tests LABELS gl
     SOURCES
+        render/GlBrickedTest.cpp
         render/GlDerivedLayersTest.cpp
         render/GlModesTest.cpp
         render/GlRendererTest.cpp

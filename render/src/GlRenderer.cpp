@@ -75,6 +75,8 @@ struct GlRenderer::Impl {
     RaycastPass raycast;
     VolumeTextureCache textures;
     bool emptySpaceSkipping = true;
+    /// Per layer of the last frame synced: drawn from bricks.
+    std::vector<bool> bricked;
 
     // Off-screen targets, recreated when the frame size changes.
     int width = 0, height = 0;
@@ -124,6 +126,8 @@ struct GlRenderer::Impl {
         if (frame.mesh && mesh.keepAlive != frame.mesh) mesh = uploadMesh(frame.mesh);
         if (!frame.mesh) mesh = {};
         textures.sync(frame);
+        bricked.assign(frame.layers.size(), false);
+        for (std::size_t i = 0; i < frame.layers.size(); ++i) bricked[i] = textures.at(frame.layers[i]).bricked;
     }
 
     void drawMesh(const FrameSetup& frame) {
@@ -248,6 +252,18 @@ unsigned GlRenderer::resultFramebuffer() const noexcept { return impl_->resultTa
 const std::vector<bool>& GlRenderer::lastEmptySpaceSkipping() const noexcept { return impl_->raycast.lastSkipping(); }
 
 void GlRenderer::setEmptySpaceSkipping(bool enabled) noexcept { impl_->emptySpaceSkipping = enabled; }
+
+void GlRenderer::setBricking(Bricking bricking) { impl_->textures.setBricking(bricking); }
+
+int GlRenderer::max3dTextureSize() const {
+    GLint size = 0;
+    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &size);
+    return size;
+}
+
+std::vector<bool> GlRenderer::lastBricked() const { return impl_->bricked; }
+
+std::uint64_t GlRenderer::residentVolumeBytes() const noexcept { return impl_->textures.residentBytes(); }
 
 void GlRenderer::setTimingEnabled(bool enabled) noexcept { impl_->timing = enabled; }
 

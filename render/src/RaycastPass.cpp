@@ -35,6 +35,7 @@ struct GlLayer {
     glm::vec4 opaqueColour, opaqueTerms;
     glm::vec4 time;
     glm::mat4 indexToBuilding;
+    glm::vec4 bricks;
 };
 static_assert(offsetof(GlLayer, buildingToIndex) == 0);
 static_assert(offsetof(GlLayer, buildingToLocal) == 64);
@@ -54,7 +55,8 @@ static_assert(offsetof(GlLayer, opaqueColour) == 368);
 static_assert(offsetof(GlLayer, opaqueTerms) == 384);
 static_assert(offsetof(GlLayer, time) == 400);
 static_assert(offsetof(GlLayer, indexToBuilding) == 416);
-static_assert(sizeof(GlLayer) == 480, "an array of Layer has a stride of 480 bytes in std140");
+static_assert(offsetof(GlLayer, bricks) == 480);
+static_assert(sizeof(GlLayer) == 496, "an array of Layer has a stride of 496 bytes in std140");
 
 /// std140 mirror of ClipBlock in shaders/raycast/masks.glsl.
 struct GlClip {
@@ -202,6 +204,7 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
         // A single step's texture has no green channel: the weight stays 0 so its samples are exact.
         g.time = glm::vec4(l.blended() ? l.timeBlend : 0.0f, l.timeBack, 0.0f, 0.0f);
         g.indexToBuilding = l.indexToBuilding;
+        g.bricks = glm::vec4(tex.poolSlots, tex.gradientSlots);
         std::copy(l.transferTable.begin(), l.transferTable.end(), tables.begin() + static_cast<std::ptrdiff_t>(i * kTransferTableSize));
         const auto layerUnit = static_cast<GLuint>(i);
         glBindTextureUnit(shader::kUnitVolumes + layerUnit, tex.texture.id());
@@ -234,7 +237,9 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
     // The pass writes every pixel's depth (gl_FragDepth); the test must be on for the write.
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_ALWAYS);
-    const RaycastPassProgram& program = programs_.get(generateLayerCode(frame, skipEmptySpace));
+    std::vector<bool> bricked(frame.layers.size(), false);
+    for (std::size_t i = 0; i < frame.layers.size(); ++i) bricked[i] = textures.at(frame.layers[i]).bricked;
+    const RaycastPassProgram& program = programs_.get(generateLayerCode(frame, skipEmptySpace, bricked));
     skippingUsed_ = std::move(skipEmptySpace);
     glUseProgram(program.id());
     program.setRays(frame.rays, frame.width, frame.height, frame.viewProjection);

@@ -104,9 +104,19 @@ std::string derivedLayers(const FrameSetup& frame) {
            "float derivedValue(int i, vec3 q) {\n" + dispatch + "    return 0.0;\n}\n\n";
 }
 
+/// layerIsBricked (raycast/layers.glsl declares it): constant for a literal index, so a dense
+/// layer's sampling compiles to its one texture fetch.
+std::string brickedLayers(const FrameSetup& frame, const std::vector<bool>& bricked) {
+    std::string isBricked = "false";
+    for (std::size_t k = 0; k < frame.layers.size() && k < bricked.size(); ++k) {
+        if (bricked[k]) isBricked += " || i == " + std::to_string(k);
+    }
+    return "bool layerIsBricked(int i) { return " + isBricked + "; }\n\n";
+}
+
 }  // namespace
 
-std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace) {
+std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace, const std::vector<bool>& bricked) {
     std::string bounded, unbounded;
     std::vector<int> interleaved;
     for (std::size_t k = 0; k < frame.layers.size(); ++k) {
@@ -149,7 +159,7 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
                 break;
         }
     }
-    std::string code = derivedLayers(frame);
+    std::string code = brickedLayers(frame, bricked) + derivedLayers(frame);
     if (!interleaved.empty()) {
         code += interleavedClouds(frame, interleaved);
         unbounded += "    merge(m, interleavedClouds(direction, tEnd));\n";

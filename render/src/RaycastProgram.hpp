@@ -16,6 +16,10 @@ namespace bauvox::render {
 /// @p skipEmptySpace[k] (missing: false) compiles layer k (cloud, maximum, minimum) with empty-space
 /// skipping: a check per sample of the block's value range, which pays off for clouds only where the
 /// transfer function leaves enough of the volume transparent, so the renderer decides per frame.
-std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace = {});
+///
+/// @p bricked[k] (missing: false): layer k is drawn from a brick pool through its page table
+/// (VolumeTexture::bricked), so its samples go through layerIsBricked's branch of the sampling.
+std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace = {},
+                              const std::vector<bool>& bricked = {});
 
 }  // namespace bauvox::render

@@ -68,6 +68,15 @@ inline constexpr int kLayerSubset = 4;
 /// samples that cannot change the result (SKIP_BLOCK in the shaders).
 inline constexpr int kSkipBlock = 8;
 
+/// A bricked layer's bricks (core's BrickedVolume: kBrickSize cells plus kBrickBorder on each side,
+/// kStoredBrickSize stored): BRICK_SIZE, BRICK_BORDER and STORED_BRICK_SIZE in the shaders.
+inline constexpr int kBrickCells = 32;
+inline constexpr int kBrickBorderCells = 1;
+inline constexpr int kStoredBrickCells = kBrickCells + 2 * kBrickBorderCells;
+/// Texels per brick in a bricked layer's page table (VolumeTextureCache.cpp, pageTableTexels):
+/// the value entries, the range and gradient slot, the uniform gradient.
+inline constexpr int kPageTexelsPerBrick = 3;
+
 /// The GLSL constant of an along-ray reduction ("REDUCE_MAXIMUM"); the argument integrateAlongRay
 /// (shaders/modes/along_ray.glsl) switches on.
 std::string_view reductionMacro(AlongRayReduction reduction) noexcept;

@@ -7,6 +7,8 @@
 #include <limits>
 #include <string>
 
+#include <glm/gtc/packing.hpp>
+
 #include "ShaderInterface.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/render/Gradient.hpp"
@@ -138,14 +140,24 @@ std::vector<glm::vec2> keyBlockRanges(const Volume& v, const VolumeTextureKey& k
     return out;
 }
 
-/// The CPU work for @p layer's texture: converted texels, and the gradient and block ranges when
-/// its mode needs them. Thread-safe (reads the volume only; its range cache locks).
-StagedTexture stage(const LayerSetup& layer) {
+/// The CPU work for @p layer's texture: converted texels (@p bricked: the bricks of its step or
+/// steps), and the gradient and block ranges when its mode needs them. Thread-safe (reads the volume
+/// only; its range cache locks).
+StagedTexture stage(const LayerSetup& layer, bool bricked) {
     StagedTexture out;
     out.volume = layer.volume;
     out.key = textureKey(layer);
     const Volume& v = *layer.volume;
     const int channels = out.key.blendStep != out.key.step ? 2 : 1;
+    if (bricked) {
+        out.bricks = std::make_shared<const BrickedVolume>(BrickedVolume::fromVolume(v, out.key.step));
+        if (channels == 2) out.blendBricks = std::make_shared<const BrickedVolume>(BrickedVolume::fromVolume(v, out.key.blendStep));
+        if (layer.needsGradient) {
+            out.gradient = computeGradient(v, layer.gradientStep);
+            out.gradientStep = layer.gradientStep;
+        }
+        return out;  // the bricks' own ranges serve skipping
+    }
     if (!uploadsAsStored(v.scalarType(), channels)) {
         switch (v.scalarType()) {
             case ScalarType::UInt8: out.texels = convertedTexels<std::uint8_t>(v, out.key.step, out.key.blendStep, channels); break;
@@ -194,12 +206,225 @@ gl::Texture uploadGradient(const Volume& volume, const std::vector<glm::vec3>& g
     return tex;
 }
 
-/// The GL half: the texture of @p staged's step (one channel) or steps (red and green), with its
-/// gradient and block ranges when staged. @throws Error when the volume exceeds the GPU's 3D texture size.
-VolumeTexture upload(StagedTexture staged) {
+static_assert(shader::kBrickCells == static_cast<int>(kBrickSize) && shader::kBrickBorderCells == static_cast<int>(kBrickBorder),
+              "the shaders' bricks are core's BrickedVolume bricks");
+
+/// Slots of a brick pool: along x, y and z of its 3D texture, x fastest.
+struct PoolSlots {
+    std::size_t x = 1, y = 1, z = 1;
+};
+
+/// The slot grid for @p count bricks (at least one slot) in a 3D texture of at most @p maxSize per
+/// side: as few rows and layers as fit. @throws Error when even maxSize^3 cannot hold them.
+PoolSlots poolSlots(std::size_t count, int maxSize, const std::string& what) {
+    const std::size_t perAxis = static_cast<std::size_t>(maxSize) / kStoredBrickSize;
+    const std::size_t n = std::max<std::size_t>(count, 1);
+    PoolSlots s;
+    s.x = std::min(n, perAxis);
+    s.y = std::min((n + s.x - 1) / s.x, perAxis);
+    s.z = (n + s.x * s.y - 1) / (s.x * s.y);
+    if (perAxis == 0 || s.z > perAxis) {
+        throw Error(what + ": its " + std::to_string(count) + " stored bricks do not fit one brick pool of " + std::to_string(perAxis) +
+                    "^3 slots (the GPU's 3D texture size is " + std::to_string(maxSize) + ")");
+    }
+    return s;
+}
+
+/// The texel offset of slot @p slot in a pool of @p s slots.
+std::array<GLint, 3> slotOrigin(std::size_t slot, const PoolSlots& s) {
+    const auto edge = static_cast<std::size_t>(kStoredBrickSize);
+    return {static_cast<GLint>(slot % s.x * edge), static_cast<GLint>(slot / s.x % s.y * edge), static_cast<GLint>(slot / (s.x * s.y) * edge)};
+}
+
+/// A 3D texture of @p s slots of kStoredBrickSize^3 texels, filtered linearly (filtering stays
+/// inside a slot: the shader samples between the centres of a brick's stored voxels).
+gl::Texture createPool(const PoolSlots& s, GLenum internal) {
+    const auto edge = static_cast<std::size_t>(kStoredBrickSize);
+    gl::Texture tex = gl::createTexture(GL_TEXTURE_3D);
+    glTextureStorage3D(tex.id(), 1, internal, static_cast<GLsizei>(s.x * edge), static_cast<GLsizei>(s.y * edge), static_cast<GLsizei>(s.z * edge));
+    glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) glTextureParameteri(tex.id(), wrap, GL_CLAMP_TO_EDGE);
+    return tex;
+}
+
+/// Bytes of a pool of @p s slots with @p texelBytes per texel.
+std::uint64_t poolBytes(const PoolSlots& s, std::uint64_t texelBytes) {
+    return static_cast<std::uint64_t>(s.x * s.y * s.z) * kStoredBrickVoxels * texelBytes;
+}
+
+/// Index of the first texel of brick (bx, by, bz) in the page table (kPageTexelsPerBrick along x).
+std::size_t pageTexel(const Dims3& grid, std::uint64_t bx, std::uint64_t by, std::uint64_t bz) {
+    return static_cast<std::size_t>(((bz * grid[1] + by) * grid[0] + bx) * shader::kPageTexelsPerBrick);
+}
+
+/// Uploads the page table @p texels of brick grid @p grid as an RGBA32F texture (texelFetch only).
+gl::Texture uploadPageTable(const Dims3& grid, const std::vector<glm::vec4>& texels, int maxSize, const std::string& what) {
+    const std::uint64_t width = grid[0] * shader::kPageTexelsPerBrick;
+    if (width > static_cast<std::uint64_t>(maxSize) || grid[1] > static_cast<std::uint64_t>(maxSize) || grid[2] > static_cast<std::uint64_t>(maxSize)) {
+        throw Error(what + ": its page table of " + std::to_string(grid[0]) + " x " + std::to_string(grid[1]) + " x " + std::to_string(grid[2]) +
+                    " bricks exceeds the GPU's 3D texture size of " + std::to_string(maxSize));
+    }
+    gl::Texture tex = gl::createTexture(GL_TEXTURE_3D);
+    glTextureStorage3D(tex.id(), 1, GL_RGBA32F, static_cast<GLsizei>(width), static_cast<GLsizei>(grid[1]), static_cast<GLsizei>(grid[2]));
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage3D(tex.id(), 0, 0, 0, 0, static_cast<GLsizei>(width), static_cast<GLsizei>(grid[1]), static_cast<GLsizei>(grid[2]), GL_RGBA,
+                        GL_FLOAT, texels.data());
+    glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl::checkGlError("uploading a page table");
+    return tex;
+}
+
+/// The layer's name for messages.
+std::string volumeName(const Volume& volume) { return "volume \"" + volume.name() + "\""; }
+
+/// Bricks @p gradient (computeGradient of @p volume, one vec3 per voxel) into @p tex's gradient
+/// pool: a brick whose 34^3 bordered gradients are all equal is not stored (its page-table texel 2
+/// holds that gradient, rounded to half as the pool's texels are), every other brick gets a slot.
+/// Writes the slots into tex.pageTable (texel 1, z) and uploads the page table again.
+void uploadBrickedGradient(VolumeTexture& tex, const Volume& volume, const std::vector<glm::vec3>& gradient, int maxSize) {
+    if (gradient.size() != volume.voxelCount()) throw Error(volumeName(volume) + ": its gradient does not match its grid");
+    const Dims3& d = volume.dims();
+    const Dims3 grid{(d[0] + kBrickSize - 1) / kBrickSize, (d[1] + kBrickSize - 1) / kBrickSize, (d[2] + kBrickSize - 1) / kBrickSize};
+    const auto edge = static_cast<std::int64_t>(kStoredBrickSize);
+    // The bordered gradients of one brick, coordinates clamped into the volume (BrickedVolume's layout).
+    const auto gather = [&](std::uint64_t bx, std::uint64_t by, std::uint64_t bz, std::vector<glm::vec3>& out) {
+        out.resize(kStoredBrickVoxels);
+        std::size_t n = 0;
+        for (std::int64_t k = 0; k < edge; ++k) {
+            const auto z = static_cast<std::uint64_t>(std::clamp<std::int64_t>(static_cast<std::int64_t>(bz * kBrickSize) - 1 + k, 0, static_cast<std::int64_t>(d[2]) - 1));
+            for (std::int64_t j = 0; j < edge; ++j) {
+                const auto y = static_cast<std::uint64_t>(std::clamp<std::int64_t>(static_cast<std::int64_t>(by * kBrickSize) - 1 + j, 0, static_cast<std::int64_t>(d[1]) - 1));
+                const glm::vec3* row = gradient.data() + (z * d[1] + y) * d[0];
+                for (std::int64_t i = 0; i < edge; ++i) {
+                    out[n++] = row[std::clamp<std::int64_t>(static_cast<std::int64_t>(bx * kBrickSize) - 1 + i, 0, static_cast<std::int64_t>(d[0]) - 1)];
+                }
+            }
+        }
+    };
+    const auto uniform = [](const std::vector<glm::vec3>& b) {
+        return std::all_of(b.begin(), b.end(), [&](const glm::vec3& g) { return g == b.front(); });
+    };
+    const auto half = [](float v) { return glm::unpackHalf1x16(glm::packHalf1x16(v)); };
+    std::vector<glm::vec3> brick;
+    std::vector<std::array<std::uint64_t, 3>> stored;
+    for (std::uint64_t bz = 0; bz < grid[2]; ++bz) {
+        for (std::uint64_t by = 0; by < grid[1]; ++by) {
+            for (std::uint64_t bx = 0; bx < grid[0]; ++bx) {
+                gather(bx, by, bz, brick);
+                const std::size_t t = pageTexel(grid, bx, by, bz);
+                if (uniform(brick)) {
+                    tex.pageTable[t + 1].z = -1.0f;
+                    tex.pageTable[t + 2] = glm::vec4(half(brick[0].x), half(brick[0].y), half(brick[0].z), 0.0f);
+                } else {
+                    tex.pageTable[t + 1].z = static_cast<float>(stored.size());
+                    stored.push_back({bx, by, bz});
+                }
+            }
+        }
+    }
+    const PoolSlots slots = poolSlots(stored.size(), maxSize, volumeName(volume) + "'s gradient");
+    tex.gradient = createPool(slots, GL_RGBA16F);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    for (std::size_t k = 0; k < stored.size(); ++k) {
+        gather(stored[k][0], stored[k][1], stored[k][2], brick);
+        const auto o = slotOrigin(k, slots);
+        glTextureSubImage3D(tex.gradient.id(), 0, o[0], o[1], o[2], static_cast<GLsizei>(edge), static_cast<GLsizei>(edge), static_cast<GLsizei>(edge),
+                            GL_RGB, GL_FLOAT, brick.data());
+    }
+    gl::checkGlError("uploading a gradient brick pool");
+    tex.gradientSlots = glm::vec2(static_cast<float>(slots.x), static_cast<float>(slots.y));
+    tex.blocks = uploadPageTable(grid, tex.pageTable, maxSize, volumeName(volume));
+    tex.gradientBytes = poolBytes(slots, 8);  // RGBA16F
+}
+
+/// The GL half of a bricked layer: every stored brick of @p staged's step (and blended step) copied
+/// into one pool as it is (8- and 16-bit integers and float32 keep their bytes; other types become
+/// float, as the dense texture's do), the page table (per brick: slot or uniform value of each
+/// step, its range, its gradient's slot), and the bricked gradient when staged.
+VolumeTexture uploadBricked(StagedTexture staged, int maxSize) {
     const Volume& volume = *staged.volume;
-    GLint maxSize = 0;
-    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &maxSize);
+    const BrickedVolume& a = *staged.bricks;
+    const BrickedVolume* b = staged.blendBricks.get();
+    const TexelFormat f = texelFormat(volume.scalarType(), 1);
+    VolumeTexture out;
+    out.keepAlive = staged.volume;
+    out.bricked = true;
+    out.valueScale = f.valueScale;
+    const std::size_t count = a.storedBrickCount() + (b ? b->storedBrickCount() : 0);
+    const PoolSlots slots = poolSlots(count, maxSize, volumeName(volume));
+    out.texture = createPool(slots, f.internal);
+    out.poolSlots = glm::vec2(static_cast<float>(slots.x), static_cast<float>(slots.y));
+    const bool asStored = uploadsAsStored(volume.scalarType(), 1);
+    std::vector<float> converted(asStored ? 0 : kStoredBrickVoxels);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    const auto edge = static_cast<GLsizei>(kStoredBrickSize);
+    const auto copyBricks = [&](const BrickedVolume& bricks, std::size_t firstSlot) {
+        for (std::uint32_t k = 0; k < bricks.storedBrickCount(); ++k) {
+            const std::span<const std::byte> bytes = bricks.storedBrick(k);
+            const void* texels = bytes.data();
+            if (!asStored) {
+                visitScalarType(bricks.scalarType(), [&]<class T>(T) {
+                    const T* in = reinterpret_cast<const T*>(bytes.data());
+                    for (std::size_t v = 0; v < converted.size(); ++v) converted[v] = static_cast<float>(in[v]);
+                });
+                texels = converted.data();
+            }
+            const auto o = slotOrigin(firstSlot + k, slots);
+            glTextureSubImage3D(out.texture.id(), 0, o[0], o[1], o[2], edge, edge, edge, f.format, f.type, texels);
+        }
+    };
+    copyBricks(a, 0);
+    if (b) copyBricks(*b, a.storedBrickCount());
+    gl::checkGlError("uploading a brick pool");
+    // Page table: texel 0 (slot or -1, uniform value) of each step, texel 1 (range, gradient slot),
+    // texel 2 (the uniform gradient). A single step's second entry is the uniform 0 the dense
+    // texture's green channel reads, so the blend returns the first exactly.
+    const Dims3& grid = a.brickGrid();
+    out.pageTable.assign(static_cast<std::size_t>(grid[0] * grid[1] * grid[2]) * shader::kPageTexelsPerBrick, glm::vec4(0.0f));
+    out.blockValues.resize(static_cast<std::size_t>(grid[0] * grid[1] * grid[2]));
+    const auto entry = [&](const BrickedVolume& bricks, std::uint32_t e, std::size_t firstSlot) {
+        if (BrickedVolume::isStored(e)) return glm::vec2(static_cast<float>(firstSlot + e), 0.0f);
+        return glm::vec2(-1.0f, static_cast<float>(bricks.uniformValue(e & ~BrickedVolume::kUniformBrick) / static_cast<double>(f.valueScale)));
+    };
+    const float inf = std::numeric_limits<float>::infinity();
+    for (std::uint64_t bz = 0; bz < grid[2]; ++bz) {
+        for (std::uint64_t by = 0; by < grid[1]; ++by) {
+            for (std::uint64_t bx = 0; bx < grid[0]; ++bx) {
+                const std::uint64_t index = a.brickIndex(bx, by, bz);
+                const glm::vec2 first = entry(a, a.pageTable()[index], 0);
+                const glm::vec2 second = b ? entry(*b, b->pageTable()[index], a.storedBrickCount()) : glm::vec2(-1.0f, 0.0f);
+                // The range any sample in the brick can take (of both steps: a blend lies between them);
+                // a brick of only NaN has the empty range, as blockRanges gives.
+                glm::vec2 range(inf, -inf);
+                for (const BrickedVolume* v : {&a, b}) {
+                    if (!v) continue;
+                    const ValueRange r = v->brickRange(bx, by, bz);
+                    if (r.valid()) range = glm::vec2(std::min(range.x, static_cast<float>(r.min)), std::max(range.y, static_cast<float>(r.max)));
+                }
+                const std::size_t t = pageTexel(grid, bx, by, bz);
+                out.pageTable[t] = glm::vec4(first, second);
+                out.pageTable[t + 1] = glm::vec4(range, -1.0f, 0.0f);
+                out.blockValues[static_cast<std::size_t>(index)] = range;
+            }
+        }
+    }
+    out.blocks = uploadPageTable(grid, out.pageTable, maxSize, volumeName(volume));
+    out.gpuBytes = poolBytes(slots, f.bytesPerChannel) + out.pageTable.size() * sizeof(glm::vec4);
+    if (staged.gradient) {
+        uploadBrickedGradient(out, volume, *staged.gradient, maxSize);
+        out.gradientStep = staged.gradientStep;
+    }
+    return out;
+}
+
+/// The GL half: the texture of @p staged's step (one channel) or steps (red and green), with its
+/// gradient and block ranges when staged; bricked when staged so. @throws Error when a dense volume
+/// exceeds the GPU's 3D texture size @p maxSize (the cache bricks those) or a brick pool does not fit.
+VolumeTexture upload(StagedTexture staged, int maxSize) {
+    if (staged.bricks) return uploadBricked(std::move(staged), maxSize);
+    const Volume& volume = *staged.volume;
     const Dims3& d = volume.dims();
     for (std::uint64_t n : d) {
         if (n > static_cast<std::uint64_t>(maxSize)) {
@@ -226,13 +451,16 @@ VolumeTexture upload(StagedTexture staged) {
         glTextureParameteri(tex, wrap, GL_CLAMP_TO_EDGE);
     }
     gl::checkGlError("uploading a volume texture");
+    out.gpuBytes = volume.voxelCount() * static_cast<std::uint64_t>(channels) * f.bytesPerChannel;
     if (staged.gradient) {
         out.gradient = uploadGradient(volume, *staged.gradient);
         out.gradientStep = staged.gradientStep;
+        out.gradientBytes = volume.voxelCount() * 8;  // RGBA16F
     }
     if (staged.blocks) {
         out.blocks = uploadBlocks(volume, *staged.blocks);
         out.blockValues = std::move(*staged.blocks);
+        out.gpuBytes += out.blockValues.size() * sizeof(glm::vec2);
     }
     return out;
 }
@@ -244,6 +472,38 @@ VolumeTextureKey textureKey(const LayerSetup& layer) noexcept {
 }
 
 VolumeTextureCache::VolumeTextureCache() = default;
+
+int VolumeTextureCache::maxTextureSize() {
+    if (max3dTextureSize_ == 0) glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3dTextureSize_);
+    return max3dTextureSize_;
+}
+
+bool VolumeTextureCache::bricks(const Volume& volume) {
+    switch (bricking_) {
+        case Bricking::Always: return true;
+        case Bricking::WhereNeeded: break;
+    }
+    const Dims3& d = volume.dims();
+    const auto limit = static_cast<std::uint64_t>(maxTextureSize());
+    return d[0] > limit || d[1] > limit || d[2] > limit;
+}
+
+void VolumeTextureCache::setBricking(Bricking bricking) {
+    if (bricking == bricking_) return;
+    bricking_ = bricking;
+    for (auto& [key, job] : pending_) {
+        if (job.valid()) job.wait();
+    }
+    pending_.clear();
+    ahead_.clear();
+    textures_.clear();
+}
+
+std::uint64_t VolumeTextureCache::residentBytes() const noexcept {
+    std::uint64_t bytes = 0;
+    for (const auto& [key, tex] : textures_) bytes += tex.gpuBytes + tex.gradientBytes;
+    return bytes;
+}
 
 VolumeTextureCache::~VolumeTextureCache() {
     // Workers read volumes the futures keep alive; wait for them before the textures go.
@@ -267,11 +527,11 @@ void VolumeTextureCache::sync(const FrameSetup& frame) {
             ++aheadHits_;
         } else if (auto job = pending_.find(key); job != pending_.end()) {
             // Staged on the worker: at most the rest of its work is waited for, then only the upload.
-            kept.emplace(key, upload(job->second.get()));
+            kept.emplace(key, upload(job->second.get(), maxTextureSize()));
             pending_.erase(job);
             ++aheadHits_;
         } else {
-            kept.emplace(key, upload(stage(layer)));
+            kept.emplace(key, upload(stage(layer, bricks(*layer.volume)), maxTextureSize()));
             ++misses_;
         }
     }
@@ -279,13 +539,19 @@ void VolumeTextureCache::sync(const FrameSetup& frame) {
         VolumeTexture& tex = kept.at(textureKey(layer));
         // A texture staged for another mode (or weight) may lack what this layer needs.
         if (layer.needsGradient && (!tex.gradient || tex.gradientStep != layer.gradientStep)) {
-            tex.gradient = uploadGradient(*layer.volume, computeGradient(*layer.volume, layer.gradientStep));
+            if (tex.bricked) {
+                uploadBrickedGradient(tex, *layer.volume, computeGradient(*layer.volume, layer.gradientStep), maxTextureSize());
+            } else {
+                tex.gradient = uploadGradient(*layer.volume, computeGradient(*layer.volume, layer.gradientStep));
+                tex.gradientBytes = layer.volume->voxelCount() * 8;
+            }
             tex.gradientStep = layer.gradientStep;
         }
         const bool skips = traits(layer.mode).skipping != EmptySpaceSkipping::None;
-        if (skips && !tex.blocks) {
+        if (skips && !tex.blocks) {  // (a bricked texture always has its page table and ranges)
             tex.blockValues = keyBlockRanges(*layer.volume, textureKey(layer));
             tex.blocks = uploadBlocks(*layer.volume, tex.blockValues);
+            tex.gpuBytes += tex.blockValues.size() * sizeof(glm::vec2);
         }
     }
     textures_ = std::move(kept);
@@ -298,7 +564,8 @@ void VolumeTextureCache::prefetch(const FrameSetup& next) {
         wanted.insert(key);
         if (textures_.count(key) || ahead_.count(key) || pending_.count(key)) continue;
         // Copies: the worker must not see the frame change under it.
-        pending_.emplace(key, std::async(std::launch::async, [layer] { return stage(layer); }));
+        const bool bricked = bricks(*layer.volume);
+        pending_.emplace(key, std::async(std::launch::async, [layer, bricked] { return stage(layer, bricked); }));
     }
     // Double-buffered: what the current frame shows plus the next frame's; older guesses go.
     for (auto it = ahead_.begin(); it != ahead_.end();) it = wanted.count(it->first) ? std::next(it) : ahead_.erase(it);
@@ -308,7 +575,7 @@ void VolumeTextureCache::prefetch(const FrameSetup& next) {
             it = pending_.erase(it);
         } else if (it->second.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
             // Staged: upload it now, between frames, so the frame that needs it does not wait.
-            ahead_.emplace(it->first, upload(it->second.get()));
+            ahead_.emplace(it->first, upload(it->second.get(), maxTextureSize()));
             it = pending_.erase(it);
         } else {
             ++it;

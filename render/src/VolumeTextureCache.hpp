@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <future>
 #include <map>
 #include <memory>
@@ -10,9 +11,12 @@
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
+#include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Volume.hpp"
 #include "bauvox/render/FrameSetup.hpp"
+#include "bauvox/render/GlRenderer.hpp"
 #include "gl/Handle.hpp"
 
 namespace bauvox::render {
@@ -29,11 +33,18 @@ struct VolumeTextureKey {
 /// The texture key of @p layer: its step, with the blended one while it blends two.
 VolumeTextureKey textureKey(const LayerSetup& layer) noexcept;
 
+
 /// The GPU copy of one time step of a volume (or of the two steps a layer blends, red and green),
 /// with what the modes that draw it need besides.
+///
+/// Bricked (`bricked`): `texture` is the brick pool (the stored bricks of BrickedVolume, 34^3 texels
+/// each with their border, in slots x fastest, poolSlots along x and y), `gradient` the pool of the
+/// gradient's bricks (gradientSlots), and `blocks` the page table: kPageTexelsPerBrick RGBA32F
+/// texels per brick along x (pageTableTexels in VolumeTextureCache.cpp).
 struct VolumeTexture {
     std::shared_ptr<const Volume> keepAlive;
     /// R: the step's values; blending, RG: the two steps' (the shader blends the filtered pair).
+    /// Bricked: the brick pool (R; the two steps' bricks side by side).
     gl::Texture texture;
     /// Multiplies the filtered texel to give the data value (normalised integer formats).
     float valueScale = 1.0f;
@@ -45,7 +56,16 @@ struct VolumeTexture {
     /// union of both steps' ranges (a blend lies between its two values).
     gl::Texture blocks;
     /// The same ranges on the CPU (to decide whether skipping pays under a transfer function).
+    /// Bricked: per brick (the union of both steps' ranges when blending).
     std::vector<glm::vec2> blockValues;
+
+    bool bricked = false;
+    /// Bricked: the page table's texels as uploaded (kept to add the gradient's entries later).
+    std::vector<glm::vec4> pageTable;
+    glm::vec2 poolSlots{0.0f}, gradientSlots{0.0f};
+    /// GPU bytes of the value texture (or brick pool) with its block ranges (or page table), and of
+    /// the gradient (or its pool).
+    std::uint64_t gpuBytes = 0, gradientBytes = 0;
 };
 
 /// The CPU half of a volume texture: everything but the GL calls, so it can be made on a worker
@@ -58,6 +78,8 @@ struct StagedTexture {
     std::optional<std::vector<glm::vec3>> gradient;
     std::size_t gradientStep = 0;
     std::optional<std::vector<glm::vec2>> blocks;
+    /// Drawn from bricks: the step's (and the blended step's) bricks.
+    std::shared_ptr<const BrickedVolume> bricks, blendBricks;
 };
 
 /// The volume textures of the frames being drawn: a frame's layers are uploaded when first seen
@@ -72,7 +94,7 @@ public:
 
     /// Uploads what @p frame needs (taking what prefetch made ready) and drops what it does not, so
     /// only this frame's steps (and the prefetched next ones) are resident. @throws Error when a
-    /// volume exceeds the GPU's 3D texture size.
+    /// bricked volume's stored bricks do not fit one pool texture, LimitError past the memory cap.
     void sync(const FrameSetup& frame);
     /// Playback: the frame after the one just drawn will be @p next (the next time step). Its
     /// textures' CPU work (conversion, interleaving two steps, gradient, block ranges) starts on a
@@ -84,8 +106,19 @@ public:
     std::size_t misses() const noexcept { return misses_; }
     /// The texture of @p layer (after sync of a frame that holds it).
     const VolumeTexture& at(const LayerSetup& layer) const { return textures_.at(textureKey(layer)); }
+    /// Which volumes go bricked; a change drops every texture (the next sync makes them anew).
+    void setBricking(Bricking bricking);
+    Bricking bricking() const noexcept { return bricking_; }
+    /// GPU bytes of the resident textures (what the last sync kept).
+    std::uint64_t residentBytes() const noexcept;
 
 private:
+    /// Whether @p volume goes bricked under the current policy (queries the GL limit once).
+    bool bricks(const Volume& volume);
+    /// GL_MAX_3D_TEXTURE_SIZE, queried on first use (on the GL thread).
+    int maxTextureSize();
+    Bricking bricking_ = Bricking::WhereNeeded;
+    int max3dTextureSize_ = 0;
     std::map<VolumeTextureKey, VolumeTexture> textures_;
     /// Uploaded ahead by prefetch, not yet drawn.
     std::map<VolumeTextureKey, VolumeTexture> ahead_;

@@ -22,14 +22,14 @@ vec4 integrateAlongRay(int i, Segment s, vec3 direction, int reduction, bool mas
         // (the result is the same; the CPU reference samples everything). Samples k < n - 1 span
         // whole steps (sampleLayout); the shorter last one follows the loop.
         vec3 inverseDirection = 1.0 / safeDirection(s.direction);
-        ivec3 blocks = textureSize(u_blockRanges[i], 0);
+        ivec3 blocks = skipGrid(i);
         int k = 0;
         while (k < n - 1) {
             float t = fullStepSample(s.t0, k);
-            ivec3 block = skipBlockAt(s, blocks, t);
-            vec2 range = texelFetch(u_blockRanges[i], block, 0).xy;
+            ivec3 block = skipBlockAt(i, s, blocks, t);
+            vec2 range = skipRange(i, block);
             if (reduction == REDUCE_MAXIMUM ? range.y <= extreme : range.x >= extreme) {
-                k = lastSampleInBlock(s, inverseDirection, block, k, n) + 1;
+                k = lastSampleInBlock(i, s, inverseDirection, block, k, n) + 1;
                 continue;
             }
             for (int j = 0; j < SAMPLES_PER_CHECK; ++j) {

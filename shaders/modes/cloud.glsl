@@ -37,15 +37,15 @@ vec4 integrateCloud(int i, Segment s, vec3 direction, bool masked, bool lighting
     vec3 sum = vec3(0.0);
     float transmittance = 1.0;
     vec3 inverseDirection = 1.0 / safeDirection(s.direction);
-    ivec3 blocks = skipEmpty ? textureSize(u_blockRanges[i], 0) : ivec3(1);
+    ivec3 blocks = skipEmpty ? skipGrid(i) : ivec3(1);
     // Every sample but the last spans a whole step (sampleLayout); the last one follows the loop.
     for (int k = 0; k < n - 1 && transmittance > 1.0 - CLOUD_OPAQUE; ++k) {
         float t = fullStepSample(s.t0, k);
         // Empty-space skipping: blocks the transfer function makes transparent add nothing.
         if (skipEmpty) {
-            ivec3 block = skipBlockAt(s, blocks, t);
-            if (transparentRange(i, texelFetch(u_blockRanges[i], block, 0).xy)) {
-                k = lastSampleInBlock(s, inverseDirection, block, k, n);
+            ivec3 block = skipBlockAt(i, s, blocks, t);
+            if (transparentRange(i, skipRange(i, block))) {
+                k = lastSampleInBlock(i, s, inverseDirection, block, k, n);
                 continue;
             }
         }

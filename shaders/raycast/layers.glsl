@@ -22,6 +22,7 @@ struct Layer {
     vec4 time;             // x: the weight of the second time step (the texture's green channel),
                            // y: a copy at an earlier step (prev, rate): the time back, NaN if there is no such step
     mat4 indexToBuilding;  // continuous grid index -> building position (derived layers' sample points)
+    vec4 bricks;           // bricked layers: xy: brick-pool slots along x and y, zw: the same of the gradient pool
 };
 
 layout(std140, binding = BINDING_LAYERS) uniform LayerBlock {
@@ -29,10 +30,12 @@ layout(std140, binding = BINDING_LAYERS) uniform LayerBlock {
 };
 
 layout(binding = UNIT_TRANSFER_TABLES) uniform sampler1DArray u_transferFunctions;  // one table per layer (array layer i)
+// A bricked layer (layerIsBricked) has its brick pool here, its gradient pool on u_gradients and its
+// page table on u_blockRanges (VolumeTextureCache.cpp; docs/design.md, "Bricked volumes").
 layout(binding = UNIT_VOLUMES) uniform sampler3D u_volumes[MAX_LAYERS];
 layout(binding = UNIT_GRADIENTS) uniform sampler3D u_gradients[MAX_LAYERS];
 // Per block of SKIP_BLOCK^3 cells: the smallest and largest data value any sample in it can take
-// (blockRanges in GlRenderer.cpp). Bound only for the modes that skip (maximum, minimum, cloud).
+// (blockRanges in VolumeTextureCache.cpp). Bound only for the modes that skip (maximum, minimum, cloud).
 layout(binding = UNIT_BLOCK_RANGES) uniform sampler3D u_blockRanges[MAX_LAYERS];
 // Per layer (array layer i) and transfer-table entry j: the first entry at or after j whose opacity
 // is not zero (TRANSFER_TABLE_SIZE if none), so a range of entries is transparent in one fetch.
@@ -95,8 +98,61 @@ float blendedTexel(int i, vec3 tc) {
     return rg.x * (1.0 - w) + rg.y * w;
 }
 
+// Bricked layers: generated per frame (RaycastProgram.cpp), constant for a literal i.
+bool layerIsBricked(int i);
+
+/// The brick holding the lower corner of the trilinear cell at continuous index q (clamped into the
+/// box, as the dense sampler's clamp to edge), and q inside that brick's stored voxels (+ 0.5: texel
+/// centres). The lower corner is min(floor(q), dims - 2), so the upper one is at most the border:
+/// filtering inside one stored brick reads what the dense texture's filtering reads.
+ivec3 brickAt(int i, vec3 q, out vec3 inBrick) {
+    vec3 dims = u_layers[i].dims.xyz;
+    q = clamp(q, vec3(0.0), dims - 1.0);
+    ivec3 lower = max(min(ivec3(floor(q)), ivec3(dims) - 2), ivec3(0));
+    ivec3 brick = lower / BRICK_SIZE;
+    inBrick = q - vec3(brick * BRICK_SIZE) + float(BRICK_BORDER) + 0.5;
+    return brick;
+}
+
+/// Page-table texel c of brick b (PAGE_TEXELS_PER_BRICK per brick along x).
+vec4 pageEntry(int i, ivec3 b, int c) {
+    return texelFetch(u_blockRanges[i], ivec3(b.x * PAGE_TEXELS_PER_BRICK + c, b.y, b.z), 0);
+}
+
+/// Pool coordinate of slot `slot` (slots x fastest, `slots` of them along x and y) at inBrick.
+vec3 poolCoordinate(float slot, vec2 slots, vec3 inBrick, vec3 poolSize) {
+    int s = int(slot), sx = int(slots.x), sy = int(slots.y);
+    ivec3 cell = ivec3(s % sx, (s / sx) % sy, s / (sx * sy));
+    return (vec3(cell * STORED_BRICK_SIZE) + inBrick) / poolSize;
+}
+
+/// One step's filtered texel of a bricked layer: the pool's where the brick is stored (slot >= 0),
+/// else the brick's one value.
+float brickTexel(int i, float slot, float uniformValue, vec3 inBrick) {
+    if (slot < 0.0) return uniformValue;
+    return texture(u_volumes[i], poolCoordinate(slot, u_layers[i].bricks.xy, inBrick, vec3(textureSize(u_volumes[i], 0)))).r;
+}
+
+/// blendedTexel of a bricked layer at continuous index q: both steps through the page table.
+float brickedTexel(int i, vec3 q) {
+    vec3 inBrick;
+    vec4 e = pageEntry(i, brickAt(i, q, inBrick), 0);
+    float w = u_layers[i].time.x;
+    return brickTexel(i, e.x, e.y, inBrick) * (1.0 - w) + brickTexel(i, e.z, e.w, inBrick) * w;
+}
+
+/// The precomputed gradient of a bricked layer at q, from its gradient pool (or the brick's one gradient).
+vec3 brickedGradient(int i, vec3 q) {
+    vec3 inBrick;
+    ivec3 b = brickAt(i, q, inBrick);
+    float slot = pageEntry(i, b, 1).z;
+    if (slot < 0.0) return pageEntry(i, b, 2).xyz;
+    return texture(u_gradients[i], poolCoordinate(slot, u_layers[i].bricks.zw, inBrick, vec3(textureSize(u_gradients[i], 0)))).xyz;
+}
+
 /// A file layer's data value at continuous grid index q (samples at integer indices, trilinear).
 float sampleStored(int i, vec3 q) {
+    if (layerIsBricked(i)) return brickedTexel(i, q) * u_layers[i].valueMap.x;
     vec3 dims = u_layers[i].dims.xyz;
     return blendedTexel(i, (q + 0.5) / dims) * u_layers[i].valueMap.x;
 }
@@ -203,6 +259,7 @@ float rateOfChange(int j, int s, vec3 p) {
 /// The data value of layer i at distance t along the segment's ray (trilinear).
 float sampleAt(int i, Segment s, float t) {
     if (layerIsDerived(i)) return derivedValue(i, s.origin + t * s.direction);
+    if (layerIsBricked(i)) return brickedTexel(i, s.origin + t * s.direction) * u_layers[i].valueMap.x;
     return blendedTexel(i, s.tcOrigin + t * s.tcDirection) * u_layers[i].valueMap.x;
 }
 
@@ -214,6 +271,7 @@ float sampleLayer(int i, vec3 q) {
 
 /// The index-space gradient of the normalised value at q (precomputed central differences).
 vec3 sampleGradient(int i, vec3 q) {
+    if (layerIsBricked(i)) return brickedGradient(i, q);
     vec3 dims = u_layers[i].dims.xyz;
     return texture(u_gradients[i], (q + 0.5) / dims).xyz;
 }
@@ -244,19 +302,35 @@ int sampleCount(float len) {
 }
 
 // Empty-space skipping (maximum, minimum, cloud): the ray is walked in blocks of SKIP_BLOCK^3 cells
-// whose value range tells whether any of their samples can matter.
+// (a bricked layer's: its bricks, BRICK_SIZE^3) whose value range tells whether any of their
+// samples can matter.
 
-/// The block holding the sample at distance t (`blocks`: the size of the range grid).
-ivec3 skipBlockAt(Segment s, ivec3 blocks, float t) {
-    return clamp(ivec3((s.origin + t * s.direction) * (1.0 / SKIP_BLOCK)), ivec3(0), blocks - 1);
+/// The edge of layer i's skipping blocks in cells.
+float skipBlockSize(int i) { return layerIsBricked(i) ? float(BRICK_SIZE) : SKIP_BLOCK; }
+
+/// The size of layer i's grid of skipping blocks.
+ivec3 skipGrid(int i) {
+    ivec3 size = textureSize(u_blockRanges[i], 0);
+    return layerIsBricked(i) ? ivec3(size.x / PAGE_TEXELS_PER_BRICK, size.yz) : size;
+}
+
+/// The value range (min, max) of layer i's skipping block b.
+vec2 skipRange(int i, ivec3 b) {
+    return layerIsBricked(i) ? pageEntry(i, b, 1).xy : texelFetch(u_blockRanges[i], b, 0).xy;
+}
+
+/// The block of layer i holding the sample at distance t (`blocks`: skipGrid(i)).
+ivec3 skipBlockAt(int i, Segment s, ivec3 blocks, float t) {
+    return clamp(ivec3((s.origin + t * s.direction) * (1.0 / skipBlockSize(i))), ivec3(0), blocks - 1);
 }
 
 /// The index of the last sample before the first one beyond @p block's exit, for a loop that
 /// continues with k + 1. Samples sit at t0 + (k + 0.5) step; the last one of the segment (its
 /// step is shorter) is always taken, and the loop always moves on by at least one sample.
-int lastSampleInBlock(Segment s, vec3 inverseDirection, ivec3 block, int k, int n) {
-    vec3 lo = vec3(block) * SKIP_BLOCK;
-    vec3 far = max((lo - s.origin) * inverseDirection, (lo + SKIP_BLOCK - s.origin) * inverseDirection);
+int lastSampleInBlock(int i, Segment s, vec3 inverseDirection, ivec3 block, int k, int n) {
+    float size = skipBlockSize(i);
+    vec3 lo = vec3(block) * size;
+    vec3 far = max((lo - s.origin) * inverseDirection, (lo + size - s.origin) * inverseDirection);
     float tExit = min(min(far.x, far.y), far.z);
     int next = int(floor((tExit - s.t0) * (1.0 / u_step) - 0.5)) + 1;
     return max(k, min(next, n - 1) - 1);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -8,6 +9,14 @@
 
 namespace bauvox::render {
 
+/// When a layer is drawn from bricks (docs/design.md, "Bricked volumes", the GL side).
+enum class Bricking {
+    /// Only volumes that one 3D texture cannot hold (a side beyond GL_MAX_3D_TEXTURE_SIZE); the
+    /// rest stay one dense texture, which uploads and samples faster (docs/performance.md).
+    WhereNeeded,
+    /// Every file layer (for comparisons: the picture is the same either way).
+    Always,
+};
 /// GPU time of the two passes of the last frame, in milliseconds (0 when timing is off).
 struct PassTimings {
     double meshMs = 0.0;
@@ -32,7 +41,7 @@ public:
     GlRenderer& operator=(const GlRenderer&) = delete;
 
     /// Draws @p frame into the renderer's own framebuffer (resized to the frame).
-    /// @throws Error on a GL error or if a volume exceeds the GPU's 3D texture size.
+    /// @throws Error on a GL error or if a bricked volume's stored bricks exceed one pool texture.
     void render(const FrameSetup& frame);
 
     /// Draws only GL rows [@p firstRow, @p firstRow + @p rowCount) of @p frame (row 0 at the
@@ -70,6 +79,16 @@ public:
     void setEmptySpaceSkipping(bool enabled) noexcept;
     /// Per layer of the last frame: whether it was drawn with empty-space skipping.
     const std::vector<bool>& lastEmptySpaceSkipping() const noexcept;
+
+    /// Which layers are drawn from bricks (WhereNeeded by default); a change uploads every layer anew.
+    void setBricking(Bricking bricking);
+    /// GL_MAX_3D_TEXTURE_SIZE of the current context: the longest side a dense layer may have.
+    int max3dTextureSize() const;
+    /// Per layer of the last frame: whether it was drawn from bricks.
+    std::vector<bool> lastBricked() const;
+    /// GPU bytes of the volume textures the last frame kept resident (dense textures, or brick pools
+    /// and page tables, with gradients and block ranges).
+    std::uint64_t residentVolumeBytes() const noexcept;
 
     /// Turns GPU timer queries on or off (they make render() wait for the GPU).
     void setTimingEnabled(bool enabled) noexcept;

@@ -1,0 +1,217 @@
+// Bricked layers on the GPU (docs/design.md, "Bricked volumes"): a layer drawn from a brick pool
+// through its page table gives the dense texture's picture per pixel, and both the CPU reference's,
+// in every mode (one step, two blended steps, derived layers over bricked operands); a volume longer
+// than the GPU's 3D texture size renders bricked and matches the reference; skipping by brick
+// ranges changes nothing.
+//
+// Bricked vs dense tolerance: the two differ only in where the hardware filter's texture coordinate
+// is rounded (pool vs whole texture), so along-ray modes and cross-sections agree to 2/255 per
+// channel; surfaces and clouds, whose threshold crossings that rounding can move by one sample,
+// to a mean of 0.3/255 with at most 0.5% of pixels off by more than 8/255.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "GlTestFixture.hpp"
+#include "RenderTestScenes.hpp"
+#include "bauvox/core/BrickedVolume.hpp"
+#include "bauvox/core/Image.hpp"
+
+using namespace bauvox;
+using namespace bauvox::render;
+using bauvox::test::GlRendererTest;
+
+namespace {
+
+void keepImage(const Image& image, const std::string& name) {
+    if (const char* dir = std::getenv("BAUVOX_TEST_IMAGES")) writePng(image, std::filesystem::path(dir) / (name + ".png"));
+}
+
+/// 96^3 samples 0.02 m apart over [-0.95, 0.95]^3: a blob 0.6 - 1.5 |p - c| about c = (-0.45, -0.4,
+/// -0.35), clamped below at -0.5, so the bricks far from it (more than half of the 27) are uniform.
+std::shared_ptr<Volume> blobVolume(glm::dvec3 centre = {-0.45, -0.4, -0.35}) {
+    const std::uint64_t n = 96;
+    auto v = test::constantVolume({n, n, n}, 0.0f, 0.02, glm::dvec3(-0.95));
+    auto values = v->mutableValues<float>();
+    for (std::uint64_t z = 0; z < n; ++z)
+        for (std::uint64_t y = 0; y < n; ++y)
+            for (std::uint64_t x = 0; x < n; ++x) {
+                const glm::dvec3 p = glm::dvec3(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)) * 0.02 - 0.95;
+                values[v->linearIndex(x, y, z)] = static_cast<float>(std::max(-0.5, 0.6 - 1.5 * glm::length(p - centre)));
+            }
+    v->setName("blob");
+    return v;
+}
+
+SceneData blobScene(const VolumeLayer& layer, std::shared_ptr<const Volume> volume, int size = 96) {
+    SceneData s = test::makeScene({layer}, {std::move(volume)}, test::wallAt(1.2f), {-4, -2.5, 1.5}, {0, 0, 0}, 0.01, size);
+    s.scene.light.direction = {-0.3, -0.6, 0.7};
+    return s;
+}
+
+/// Checks bricked @p bricked against dense @p dense with the file header's tolerance for @p mode.
+void expectBrickedMatchesDense(const Image& bricked, const Image& dense, RenderMode mode, const std::string& what) {
+    const test::ImageDifference d = test::compareImages(bricked, dense);
+    if (test::comparedTightly(mode)) {
+        EXPECT_LE(d.maxAbs, 2) << "bricked vs dense, largest channel difference";
+    } else {
+        EXPECT_LE(d.meanAbs, 0.3) << "bricked vs dense, mean";
+        EXPECT_LE(d.fractionOver8, 0.005) << "bricked vs dense, share of pixels off by more than 8/255";
+    }
+    std::printf("[ measured ] %s, %s: bricked vs dense mean %.3f/255, max %d/255, %.2f%% over 8/255\n", what.c_str(),
+                std::string(renderModeName(mode)).c_str(), d.meanAbs, d.maxAbs, 100.0 * d.fractionOver8);
+}
+
+}  // namespace
+
+/// Renders @p f dense (as by default for a small volume) and bricked, checks both layers went the way
+/// asked, and returns {dense, bricked}.
+class GlBrickedTest : public GlRendererTest {
+protected:
+    static std::pair<Image, Image> renderBoth(const FrameSetup& f) {
+        renderer_->setBricking(Bricking::WhereNeeded);
+        Image dense = renderGl(f);
+        for (bool b : renderer_->lastBricked()) EXPECT_FALSE(b) << "a small volume stays one texture";
+        renderer_->setBricking(Bricking::Always);
+        Image bricked = renderGl(f);
+        for (bool b : renderer_->lastBricked()) EXPECT_TRUE(b);
+        renderer_->setBricking(Bricking::WhereNeeded);
+        return {std::move(dense), std::move(bricked)};
+    }
+};
+
+TEST_F(GlBrickedTest, BrickedEqualsDenseAndTheReferenceInEveryMode) {
+    const auto volume = blobVolume();
+    const BrickedVolume bricks = BrickedVolume::fromVolume(*volume);
+    ASSERT_EQ(bricks.brickGrid()[0], 3u);
+    EXPECT_GE(27 - bricks.storedBrickCount(), 10u) << "uniform bricks are tested too";
+    EXPECT_GT(bricks.storedBrickCount(), 4u);
+    for (RenderMode mode : allRenderModes()) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        const FrameSetup f = prepareFrame(blobScene(test::everyModeLayer("blob", mode), volume));
+        const auto [dense, bricked] = renderBoth(f);
+        expectBrickedMatchesDense(bricked, dense, mode, "one step");
+        test::expectModeMatchesReference(bricked, f, mode, "bricked");
+        test::expectModeMatchesReference(dense, f, mode, "dense");
+        EXPECT_GT(test::distinctColours(bricked), 20u);
+        keepImage(bricked, "bricked-" + std::string(renderModeName(mode)));
+    }
+}
+
+TEST_F(GlBrickedTest, BrickedTimeBlendEqualsDenseInEveryMode) {
+    // Two steps with their blobs apart: their uniform bricks differ, so each step has its own entries.
+    const auto series = test::timeSeries({blobVolume(), blobVolume({0.3, 0.35, 0.2})});
+    for (RenderMode mode : allRenderModes()) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        SceneData s = blobScene(test::everyModeLayer("series", mode), series);
+        s.scene.time = SceneTime{0.3, TimeInterpolation::Linear};
+        const FrameSetup f = prepareFrame(s);
+        ASSERT_TRUE(f.layers[0].blended());
+        const auto [dense, bricked] = renderBoth(f);
+        expectBrickedMatchesDense(bricked, dense, mode, "time blend");
+        test::expectModeMatchesReference(bricked, f, mode, "bricked time blend");
+        keepImage(bricked, "bricked-blend-" + std::string(renderModeName(mode)));
+    }
+}
+
+TEST_F(GlBrickedTest, DerivedLayerOverBrickedOperandsEqualsDenseInEveryMode) {
+    const auto b = test::shiftedFieldVolume([](const glm::dvec3& p) { return 0.3 * p.x + 0.1 * p.z; });
+    for (RenderMode mode : allRenderModes()) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        VolumeLayer layer = test::everyModeLayer("d", mode);
+        layer.expression = "a - b + grad(a) * 0.1";
+        SceneData s = test::derivedScene(layer, blobVolume(), b, {-4, -2.5, 1.5}, {0, 0, 0}, 96, test::wallAt(1.2f));
+        s.scene.light.direction = {-0.3, -0.6, 0.7};
+        const FrameSetup f = prepareFrame(s);
+        ASSERT_EQ(f.layers.size(), 3u);
+        const auto [dense, bricked] = renderBoth(f);
+        expectBrickedMatchesDense(bricked, dense, mode, "derived");
+        test::expectModeMatchesReference(bricked, f, mode, "bricked operands");
+        EXPECT_GT(test::distinctColours(bricked), 20u);
+    }
+}
+
+TEST_F(GlBrickedTest, SkippingByBrickRangesChangesNothing) {
+    // A big enough volume for maximum and minimum to skip (2 Mi voxels), and a cloud whose TF hides
+    // the background: bricks of only background are left out. Minimum sees the blob negated (a dip).
+    const std::uint64_t n = 130;
+    auto high = test::constantVolume({n, n, n}, 0.0f, 0.015, glm::dvec3(-0.97));
+    auto low = test::constantVolume({n, n, n}, 0.0f, 0.015, glm::dvec3(-0.97));
+    for (std::uint64_t z = 0; z < n; ++z)
+        for (std::uint64_t y = 0; y < n; ++y)
+            for (std::uint64_t x = 0; x < n; ++x) {
+                const glm::dvec3 p = glm::dvec3(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)) * 0.015 - 0.97;
+                const auto value = static_cast<float>(std::max(-0.5, 0.6 - 2.0 * glm::length(p - glm::dvec3(0.2, 0.1, -0.1))));
+                high->mutableValues<float>()[high->linearIndex(x, y, z)] = value;
+                low->mutableValues<float>()[low->linearIndex(x, y, z)] = -value;
+            }
+    renderer_->setBricking(Bricking::Always);
+    for (RenderMode mode : {RenderMode::Maximum, RenderMode::Minimum, RenderMode::Cloud}) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        VolumeLayer layer = test::everyModeLayer("v", mode);
+        if (mode == RenderMode::Cloud) layer.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.3, 0.0}, {0.6, 0.3}, {1.0, 0.8}});
+        const FrameSetup f = prepareFrame(blobScene(layer, mode == RenderMode::Minimum ? low : high, 64));
+        const Image skipped = renderGl(f);
+        ASSERT_TRUE(renderer_->lastBricked().at(0));
+        EXPECT_TRUE(renderer_->lastEmptySpaceSkipping().at(0)) << "the bricked layer skipped";
+        const Image all = renderGlWithoutSkipping(f);
+        EXPECT_LE(test::compareImages(skipped, all).maxAbs, 1) << "skipping changes nothing";
+        test::expectModeMatchesReference(skipped, f, mode, "bricked, skipping");
+        EXPECT_GT(test::distinctColours(skipped), 10u);
+    }
+    renderer_->setBricking(Bricking::WhereNeeded);
+}
+
+TEST_F(GlBrickedTest, CorridorLongerThanTheTextureLimitRendersBrickedAndMatchesTheReference) {
+    // A few voxels thick, 40 longer than GL_MAX_3D_TEXTURE_SIZE: one dense texture cannot hold it.
+    const int limit = renderer_->max3dTextureSize();
+    ASSERT_GT(limit, 0);
+    const std::uint64_t length = static_cast<std::uint64_t>(limit) + 40;
+    auto v = test::constantVolume({length, 4, 5}, 0.0f);
+    const double dx = 8.0 / static_cast<double>(length - 1);
+    v->setSpacing({dx, 0.4, 0.3});
+    v->setOrigin({-4.0, -0.6, -0.6});
+    auto values = v->mutableValues<float>();
+    for (std::uint64_t z = 0; z < 5; ++z)
+        for (std::uint64_t y = 0; y < 4; ++y)
+            for (std::uint64_t x = 0; x < length; ++x) {
+                const double px = -4.0 + dx * static_cast<double>(x);
+                values[v->linearIndex(x, y, z)] = static_cast<float>(0.6 * std::sin(2.0 * px) * (1.0 - 0.3 * static_cast<double>(y)) + 0.1 * static_cast<double>(z) - 0.2);
+            }
+    v->setName("corridor");
+    for (RenderMode mode : allRenderModes()) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        SceneData s = test::makeScene({test::everyModeLayer("corridor", mode)}, {v}, nullptr, {0.5, -9.0, 2.0}, {0, 0, 0}, 0.01, 128);
+        s.scene.light.direction = {-0.3, -0.6, 0.7};
+        s.scene.render.height = 48;
+        const FrameSetup f = prepareFrame(s);
+        const Image gl = renderGl(f);
+        ASSERT_TRUE(renderer_->lastBricked().at(0)) << "too long for one texture: bricked";
+        test::expectModeMatchesReference(gl, f, mode, "corridor");
+        EXPECT_GT(test::distinctColours(gl), 8u);
+        keepImage(gl, "corridor-" + std::string(renderModeName(mode)));
+    }
+}
+
+TEST_F(GlBrickedTest, GpuBytesOfABrickedLayerAreItsStoredBricks) {
+    // A slab in a 256 x 64 x 64 box of background: 4 of the 32 bricks stored.
+    auto v = test::constantVolume({256, 64, 64}, -0.5f, 0.02, glm::dvec3(-2.5, -0.6, -0.6));
+    auto values = v->mutableValues<float>();
+    for (std::uint64_t z = 0; z < 64; ++z)
+        for (std::uint64_t y = 0; y < 64; ++y)
+            for (std::uint64_t x = 0; x < 20; ++x) values[v->linearIndex(x + 100, y, z)] = 0.4f;
+    const BrickedVolume bricks = BrickedVolume::fromVolume(*v);
+    renderer_->setBricking(Bricking::Always);
+    const FrameSetup f = prepareFrame(test::makeScene({test::probeLayer("v", RenderMode::Maximum, -0.5, 0.5)}, {v}, nullptr, {0, -6, 0}, {0, 0, 0}, 0.02, 64));
+    const Image gl = renderGl(f);
+    const std::uint64_t pool = bricks.storedBrickCount() * kStoredBrickVoxels * sizeof(float);
+    const std::uint64_t pageTable = 8 * 2 * 2 * 3 * 16;
+    EXPECT_EQ(renderer_->residentVolumeBytes(), pool + pageTable) << bricks.storedBrickCount() << " stored bricks";
+    EXPECT_LT(renderer_->residentVolumeBytes(), v->bytes(0).size() / 2) << "less than the dense texture";
+    test::expectMatchesReference(gl, f, 0.5, 3);
+    renderer_->setBricking(Bricking::WhereNeeded);
+}
