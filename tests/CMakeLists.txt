@@ -142,7 +142,8 @@ bauvox_add_test(NAME render_gl_tests LABELS gl
         render/GlDerivedLayersTest.cpp
         render/GlModesTest.cpp
         render/GlRendererTest.cpp
-    LIBS bauvox::render bauvox::importers bauvox::samples)
+    # GlBrickedTest writes its sparse grid through OpenVDB.
+    LIBS bauvox::render bauvox::importers bauvox::samples OpenVDB::openvdb)
 
 bauvox_add_test(NAME app_tests LABELS app
     SOURCES

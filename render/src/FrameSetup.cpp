@@ -10,6 +10,7 @@
 
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/LayerResolution.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/TimeLine.hpp"
 
 namespace bauvox::render {
@@ -299,6 +300,30 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         for (glm::vec4& entry : layer.transferTable) entry.a = 1.0f - std::pow(1.0f - std::min(entry.a, 1.0f), exponent);
     }
     return frame;
+}
+
+void drawFromBricks(FrameSetup& frame, std::size_t index, std::shared_ptr<const BrickedVolume> bricks) {
+    LayerSetup& layer = frame.layers.at(index);
+    const std::string name = quoteForMessage(layer.name);
+    if (layer.derived()) throw Error("layer " + name + ": a derived layer cannot be drawn from bricks");
+    if (layer.needsGradient) throw Error("layer " + name + ": lighting a layer kept only as bricks is not supported yet; draw it in an unlit mode");
+    const glm::dmat4 indexToBuilding = bricks->localToBuilding() * bricks->indexToLocal();
+    const glm::dvec3 dims(static_cast<double>(bricks->dims()[0]), static_cast<double>(bricks->dims()[1]), static_cast<double>(bricks->dims()[2]));
+    const double diagonal = glm::length(glm::dmat3(indexToBuilding) * (dims - 1.0));
+    if (static_cast<double>(frame.stepSize) < diagonal / (kMaxSamplesPerRay - 1)) {
+        throw Error("layer " + name + ": a step of " + std::to_string(frame.stepSize) + " m takes more than " + std::to_string(kMaxSamplesPerRay) +
+                    " samples across its bricks' grid");
+    }
+    const glm::dmat4 buildingToIndex = glm::inverse(indexToBuilding);
+    layer.volume = nullptr;
+    layer.bricks = std::move(bricks);
+    layer.timeStep = layer.blendStep = layer.gradientStep = 0;
+    layer.timeBlend = 0.0f;
+    layer.buildingToIndex = glm::mat4(buildingToIndex);
+    layer.indexToBuilding = glm::mat4(indexToBuilding);
+    layer.buildingToLocal = glm::mat4(glm::inverse(layer.bricks->localToBuilding()));
+    layer.normalMatrix = glm::mat3(glm::transpose(glm::dmat3(buildingToIndex)));
+    layer.dims = glm::vec3(dims);
 }
 
 }  // namespace bauvox::render

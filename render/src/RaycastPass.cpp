@@ -36,6 +36,7 @@ struct GlLayer {
     glm::vec4 time;
     glm::mat4 indexToBuilding;
     glm::vec4 bricks;
+    glm::ivec4 pages;
 };
 static_assert(offsetof(GlLayer, buildingToIndex) == 0);
 static_assert(offsetof(GlLayer, buildingToLocal) == 64);
@@ -56,7 +57,8 @@ static_assert(offsetof(GlLayer, opaqueTerms) == 384);
 static_assert(offsetof(GlLayer, time) == 400);
 static_assert(offsetof(GlLayer, indexToBuilding) == 416);
 static_assert(offsetof(GlLayer, bricks) == 480);
-static_assert(sizeof(GlLayer) == 496, "an array of Layer has a stride of 496 bytes in std140");
+static_assert(offsetof(GlLayer, pages) == 496);
+static_assert(sizeof(GlLayer) == 512, "an array of Layer has a stride of 512 bytes in std140");
 
 /// std140 mirror of ClipBlock in shaders/raycast/masks.glsl.
 struct GlClip {
@@ -117,7 +119,7 @@ bool skipsEmptySpace(const LayerSetup& l, const VolumeTexture& tex, const float*
     if (l.derived()) return false;
     switch (traits(l.mode).skipping) {
         case EmptySpaceSkipping::None: return false;
-        case EmptySpaceSkipping::RunningExtreme: return l.volume->voxelCount() >= kSkipWorthwhileVoxels;
+        case EmptySpaceSkipping::RunningExtreme: return static_cast<double>(l.dims.x) * l.dims.y * l.dims.z >= static_cast<double>(kSkipWorthwhileVoxels);
         case EmptySpaceSkipping::TransparentBlocks: return transparentBlockShare(tex, l, opaqueFrom) >= kSkipWorthwhileShare;
     }
     return false;
@@ -205,6 +207,7 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
         g.time = glm::vec4(l.blended() ? l.timeBlend : 0.0f, l.timeBack, 0.0f, 0.0f);
         g.indexToBuilding = l.indexToBuilding;
         g.bricks = glm::vec4(tex.poolSlots, tex.gradientSlots);
+        g.pages = glm::ivec4(tex.pageTexelsPerBrick, 0, 0, 0);
         std::copy(l.transferTable.begin(), l.transferTable.end(), tables.begin() + static_cast<std::ptrdiff_t>(i * kTransferTableSize));
         const auto layerUnit = static_cast<GLuint>(i);
         glBindTextureUnit(shader::kUnitVolumes + layerUnit, tex.texture.id());

@@ -217,6 +217,12 @@ Prepared ReferenceRenderer::prepare(const FrameSetup& frame) {
     p.mesh = frame.mesh;
     p.buildHierarchy();
     for (const LayerSetup& layer : frame.layers) {
+        if (layer.bricks) {  // sampled through the bricks (sampleStored)
+            p.voxels.emplace_back();
+            p.blendVoxels.emplace_back();
+            p.gradients.emplace_back();
+            continue;
+        }
         const Volume& v = *layer.volume;
         const auto floats = [&](std::size_t step) {
             std::vector<float> values(static_cast<std::size_t>(v.voxelCount()));
@@ -344,6 +350,7 @@ struct RayContext {
 
     /// Mirrors blendedTexel: each step filtered, then blended by the layer's weight.
     float sampleStored(std::size_t i, const glm::vec3& q) const {
+        if (layer(i).bricks) return static_cast<float>(layer(i).bricks->sampleIndex(glm::dvec3(q)));
         const float first = sampleTrilinear(p.voxels[i], layer(i).dims, q);
         if (p.blendVoxels[i].empty()) return first;
         const float w = layer(i).timeBlend;

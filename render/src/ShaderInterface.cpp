@@ -62,7 +62,6 @@ constexpr std::pair<std::string_view, int> kIntegerConstants[] = {
     {"BRICK_SIZE", kBrickCells},
     {"BRICK_BORDER", kBrickBorderCells},
     {"STORED_BRICK_SIZE", kStoredBrickCells},
-    {"PAGE_TEXELS_PER_BRICK", kPageTexelsPerBrick},
     {"MAX_LAYERS", kMaxLayers},
     {"TRANSFER_TABLE_SIZE", kTransferTableSize},
     {"MAX_SAMPLES", kMaxSamplesPerRay},

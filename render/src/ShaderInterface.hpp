@@ -73,9 +73,11 @@ inline constexpr int kSkipBlock = 8;
 inline constexpr int kBrickCells = 32;
 inline constexpr int kBrickBorderCells = 1;
 inline constexpr int kStoredBrickCells = kBrickCells + 2 * kBrickBorderCells;
-/// Texels per brick in a bricked layer's page table (VolumeTextureCache.cpp, pageTableTexels):
-/// the value entries, the range and gradient slot, the uniform gradient.
-inline constexpr int kPageTexelsPerBrick = 3;
+/// Texels per brick in a bricked layer's page table (VolumeTextureCache.cpp, uploadBricked): one
+/// (slot or uniform value, range) for one unlit step; three for two steps or lighting (the second
+/// step's entry and the gradient's slot, the uniform gradient).
+inline constexpr int kPageTexelsOneStep = 1;
+inline constexpr int kPageTexelsFull = 3;
 
 /// The GLSL constant of an along-ray reduction ("REDUCE_MAXIMUM"); the argument integrateAlongRay
 /// (shaders/modes/along_ray.glsl) switches on.

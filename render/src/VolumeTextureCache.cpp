@@ -11,6 +11,7 @@
 
 #include "ShaderInterface.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/MessageText.hpp"
 #include "bauvox/render/Gradient.hpp"
 #include "gl/ProgramBuilder.hpp"
 
@@ -140,6 +141,13 @@ std::vector<glm::vec2> keyBlockRanges(const Volume& v, const VolumeTextureKey& k
     return out;
 }
 
+/// Refuses lighting a layer kept only as bricks: its gradient needs the dense grid (not yet bricked).
+void requireDenseForGradient(const LayerSetup& layer) {
+    if (!layer.volume) {
+        throw Error("layer " + quoteForMessage(layer.name) + ": lighting a layer kept only as bricks (a sparse grid) is not supported yet; draw it in an unlit mode");
+    }
+}
+
 /// The CPU work for @p layer's texture: converted texels (@p bricked: the bricks of its step or
 /// steps), and the gradient and block ranges when its mode needs them. Thread-safe (reads the volume
 /// only; its range cache locks).
@@ -147,6 +155,11 @@ StagedTexture stage(const LayerSetup& layer, bool bricked) {
     StagedTexture out;
     out.volume = layer.volume;
     out.key = textureKey(layer);
+    if (layer.bricks) {  // kept only as bricks: nothing to make
+        if (layer.needsGradient) requireDenseForGradient(layer);
+        out.bricks = layer.bricks;
+        return out;
+    }
     const Volume& v = *layer.volume;
     const int channels = out.key.blendStep != out.key.step ? 2 : 1;
     if (bricked) {
@@ -253,14 +266,26 @@ std::uint64_t poolBytes(const PoolSlots& s, std::uint64_t texelBytes) {
     return static_cast<std::uint64_t>(s.x * s.y * s.z) * kStoredBrickVoxels * texelBytes;
 }
 
-/// Index of the first texel of brick (bx, by, bz) in the page table (kPageTexelsPerBrick along x).
-std::size_t pageTexel(const Dims3& grid, std::uint64_t bx, std::uint64_t by, std::uint64_t bz) {
-    return static_cast<std::size_t>(((bz * grid[1] + by) * grid[0] + bx) * shader::kPageTexelsPerBrick);
+/// Index of the first texel of brick (bx, by, bz) in a page table of @p perBrick texels per brick.
+std::size_t pageTexel(const Dims3& grid, int perBrick, std::uint64_t bx, std::uint64_t by, std::uint64_t bz) {
+    return static_cast<std::size_t>(((bz * grid[1] + by) * grid[0] + bx) * static_cast<std::uint64_t>(perBrick));
+}
+
+/// Gives a one-texel page table the full layout (the gradient's entries need texels 1 and 2).
+void widenPageTable(VolumeTexture& tex) {
+    if (tex.pageTexelsPerBrick == shader::kPageTexelsFull) return;
+    std::vector<glm::vec4> wide(tex.pageTable.size() * shader::kPageTexelsFull, glm::vec4(0.0f));
+    for (std::size_t b = 0; b < tex.pageTable.size(); ++b) {
+        wide[b * shader::kPageTexelsFull] = tex.pageTable[b];
+        wide[b * shader::kPageTexelsFull + 1] = glm::vec4(-1.0f, 0.0f, -1.0f, 0.0f);
+    }
+    tex.pageTable = std::move(wide);
+    tex.pageTexelsPerBrick = shader::kPageTexelsFull;
 }
 
 /// Uploads the page table @p texels of brick grid @p grid as an RGBA32F texture (texelFetch only).
-gl::Texture uploadPageTable(const Dims3& grid, const std::vector<glm::vec4>& texels, int maxSize, const std::string& what) {
-    const std::uint64_t width = grid[0] * shader::kPageTexelsPerBrick;
+gl::Texture uploadPageTable(const Dims3& grid, int perBrick, const std::vector<glm::vec4>& texels, int maxSize, const std::string& what) {
+    const std::uint64_t width = grid[0] * static_cast<std::uint64_t>(perBrick);
     if (width > static_cast<std::uint64_t>(maxSize) || grid[1] > static_cast<std::uint64_t>(maxSize) || grid[2] > static_cast<std::uint64_t>(maxSize)) {
         throw Error(what + ": its page table of " + std::to_string(grid[0]) + " x " + std::to_string(grid[1]) + " x " + std::to_string(grid[2]) +
                     " bricks exceeds the GPU's 3D texture size of " + std::to_string(maxSize));
@@ -276,15 +301,16 @@ gl::Texture uploadPageTable(const Dims3& grid, const std::vector<glm::vec4>& tex
     return tex;
 }
 
-/// The layer's name for messages.
-std::string volumeName(const Volume& volume) { return "volume \"" + volume.name() + "\""; }
+/// A volume's name for messages.
+std::string volumeName(const std::string& name) { return "volume \"" + escapeForMessage(name) + "\""; }
+
 
 /// Bricks @p gradient (computeGradient of @p volume, one vec3 per voxel) into @p tex's gradient
 /// pool: a brick whose 34^3 bordered gradients are all equal is not stored (its page-table texel 2
 /// holds that gradient, rounded to half as the pool's texels are), every other brick gets a slot.
 /// Writes the slots into tex.pageTable (texel 1, z) and uploads the page table again.
 void uploadBrickedGradient(VolumeTexture& tex, const Volume& volume, const std::vector<glm::vec3>& gradient, int maxSize) {
-    if (gradient.size() != volume.voxelCount()) throw Error(volumeName(volume) + ": its gradient does not match its grid");
+    if (gradient.size() != volume.voxelCount()) throw Error(volumeName(volume.name()) + ": its gradient does not match its grid");
     const Dims3& d = volume.dims();
     const Dims3 grid{(d[0] + kBrickSize - 1) / kBrickSize, (d[1] + kBrickSize - 1) / kBrickSize, (d[2] + kBrickSize - 1) / kBrickSize};
     const auto edge = static_cast<std::int64_t>(kStoredBrickSize);
@@ -307,13 +333,14 @@ void uploadBrickedGradient(VolumeTexture& tex, const Volume& volume, const std::
         return std::all_of(b.begin(), b.end(), [&](const glm::vec3& g) { return g == b.front(); });
     };
     const auto half = [](float v) { return glm::unpackHalf1x16(glm::packHalf1x16(v)); };
+    widenPageTable(tex);
     std::vector<glm::vec3> brick;
     std::vector<std::array<std::uint64_t, 3>> stored;
     for (std::uint64_t bz = 0; bz < grid[2]; ++bz) {
         for (std::uint64_t by = 0; by < grid[1]; ++by) {
             for (std::uint64_t bx = 0; bx < grid[0]; ++bx) {
                 gather(bx, by, bz, brick);
-                const std::size_t t = pageTexel(grid, bx, by, bz);
+                const std::size_t t = pageTexel(grid, tex.pageTexelsPerBrick, bx, by, bz);
                 if (uniform(brick)) {
                     tex.pageTable[t + 1].z = -1.0f;
                     tex.pageTable[t + 2] = glm::vec4(half(brick[0].x), half(brick[0].y), half(brick[0].z), 0.0f);
@@ -324,7 +351,7 @@ void uploadBrickedGradient(VolumeTexture& tex, const Volume& volume, const std::
             }
         }
     }
-    const PoolSlots slots = poolSlots(stored.size(), maxSize, volumeName(volume) + "'s gradient");
+    const PoolSlots slots = poolSlots(stored.size(), maxSize, volumeName(volume.name()) + "'s gradient");
     tex.gradient = createPool(slots, GL_RGBA16F);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     for (std::size_t k = 0; k < stored.size(); ++k) {
@@ -335,7 +362,8 @@ void uploadBrickedGradient(VolumeTexture& tex, const Volume& volume, const std::
     }
     gl::checkGlError("uploading a gradient brick pool");
     tex.gradientSlots = glm::vec2(static_cast<float>(slots.x), static_cast<float>(slots.y));
-    tex.blocks = uploadPageTable(grid, tex.pageTable, maxSize, volumeName(volume));
+    tex.blocks = uploadPageTable(grid, tex.pageTexelsPerBrick, tex.pageTable, maxSize, volumeName(volume.name()));
+    tex.gpuBytes = tex.valueBytes + tex.pageTable.size() * sizeof(glm::vec4);
     tex.gradientBytes = poolBytes(slots, 8);  // RGBA16F
 }
 
@@ -344,19 +372,20 @@ void uploadBrickedGradient(VolumeTexture& tex, const Volume& volume, const std::
 /// float, as the dense texture's do), the page table (per brick: slot or uniform value of each
 /// step, its range, its gradient's slot), and the bricked gradient when staged.
 VolumeTexture uploadBricked(StagedTexture staged, int maxSize) {
-    const Volume& volume = *staged.volume;
     const BrickedVolume& a = *staged.bricks;
     const BrickedVolume* b = staged.blendBricks.get();
-    const TexelFormat f = texelFormat(volume.scalarType(), 1);
+    const std::string name = volumeName(staged.volume ? staged.volume->name() : a.name());
+    const TexelFormat f = texelFormat(a.scalarType(), 1);
     VolumeTexture out;
     out.keepAlive = staged.volume;
+    out.keepBricks = staged.bricks;
     out.bricked = true;
     out.valueScale = f.valueScale;
     const std::size_t count = a.storedBrickCount() + (b ? b->storedBrickCount() : 0);
-    const PoolSlots slots = poolSlots(count, maxSize, volumeName(volume));
+    const PoolSlots slots = poolSlots(count, maxSize, name);
     out.texture = createPool(slots, f.internal);
     out.poolSlots = glm::vec2(static_cast<float>(slots.x), static_cast<float>(slots.y));
-    const bool asStored = uploadsAsStored(volume.scalarType(), 1);
+    const bool asStored = uploadsAsStored(a.scalarType(), 1);
     std::vector<float> converted(asStored ? 0 : kStoredBrickVoxels);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     const auto edge = static_cast<GLsizei>(kStoredBrickSize);
@@ -378,11 +407,12 @@ VolumeTexture uploadBricked(StagedTexture staged, int maxSize) {
     copyBricks(a, 0);
     if (b) copyBricks(*b, a.storedBrickCount());
     gl::checkGlError("uploading a brick pool");
-    // Page table: texel 0 (slot or -1, uniform value) of each step, texel 1 (range, gradient slot),
-    // texel 2 (the uniform gradient). A single step's second entry is the uniform 0 the dense
-    // texture's green channel reads, so the blend returns the first exactly.
+    // Page table (pageEntry in layers.glsl): texel 0: the step's slot (or -1) and uniform value, the
+    // brick's range; texel 1 (two steps or lit): the blended step's entry, the gradient's slot;
+    // texel 2: the uniform gradient. One unlit step needs texel 0 only.
     const Dims3& grid = a.brickGrid();
-    out.pageTable.assign(static_cast<std::size_t>(grid[0] * grid[1] * grid[2]) * shader::kPageTexelsPerBrick, glm::vec4(0.0f));
+    out.pageTexelsPerBrick = b || staged.gradient ? shader::kPageTexelsFull : shader::kPageTexelsOneStep;
+    out.pageTable.assign(static_cast<std::size_t>(grid[0] * grid[1] * grid[2]) * static_cast<std::size_t>(out.pageTexelsPerBrick), glm::vec4(0.0f));
     out.blockValues.resize(static_cast<std::size_t>(grid[0] * grid[1] * grid[2]));
     const auto entry = [&](const BrickedVolume& bricks, std::uint32_t e, std::size_t firstSlot) {
         if (BrickedVolume::isStored(e)) return glm::vec2(static_cast<float>(firstSlot + e), 0.0f);
@@ -403,17 +433,18 @@ VolumeTexture uploadBricked(StagedTexture staged, int maxSize) {
                     const ValueRange r = v->brickRange(bx, by, bz);
                     if (r.valid()) range = glm::vec2(std::min(range.x, static_cast<float>(r.min)), std::max(range.y, static_cast<float>(r.max)));
                 }
-                const std::size_t t = pageTexel(grid, bx, by, bz);
-                out.pageTable[t] = glm::vec4(first, second);
-                out.pageTable[t + 1] = glm::vec4(range, -1.0f, 0.0f);
+                const std::size_t t = pageTexel(grid, out.pageTexelsPerBrick, bx, by, bz);
+                out.pageTable[t] = glm::vec4(first, range);
+                if (out.pageTexelsPerBrick == shader::kPageTexelsFull) out.pageTable[t + 1] = glm::vec4(second, -1.0f, 0.0f);
                 out.blockValues[static_cast<std::size_t>(index)] = range;
             }
         }
     }
-    out.blocks = uploadPageTable(grid, out.pageTable, maxSize, volumeName(volume));
-    out.gpuBytes = poolBytes(slots, f.bytesPerChannel) + out.pageTable.size() * sizeof(glm::vec4);
+    out.blocks = uploadPageTable(grid, out.pageTexelsPerBrick, out.pageTable, maxSize, name);
+    out.valueBytes = poolBytes(slots, f.bytesPerChannel);
+    out.gpuBytes = out.valueBytes + out.pageTable.size() * sizeof(glm::vec4);
     if (staged.gradient) {
-        uploadBrickedGradient(out, volume, *staged.gradient, maxSize);
+        uploadBrickedGradient(out, *staged.volume, *staged.gradient, maxSize);
         out.gradientStep = staged.gradientStep;
     }
     return out;
@@ -468,7 +499,7 @@ VolumeTexture upload(StagedTexture staged, int maxSize) {
 }  // namespace
 
 VolumeTextureKey textureKey(const LayerSetup& layer) noexcept {
-    return {layer.volume.get(), layer.timeStep, layer.blended() ? layer.blendStep : layer.timeStep};
+    return {layer.volume.get(), layer.bricks.get(), layer.timeStep, layer.blended() ? layer.blendStep : layer.timeStep};
 }
 
 VolumeTextureCache::VolumeTextureCache() = default;
@@ -478,7 +509,9 @@ int VolumeTextureCache::maxTextureSize() {
     return max3dTextureSize_;
 }
 
-bool VolumeTextureCache::bricks(const Volume& volume) {
+bool VolumeTextureCache::bricks(const LayerSetup& layer) {
+    if (layer.bricks) return true;
+    const Volume& volume = *layer.volume;
     switch (bricking_) {
         case Bricking::Always: return true;
         case Bricking::WhereNeeded: break;
@@ -531,7 +564,7 @@ void VolumeTextureCache::sync(const FrameSetup& frame) {
             pending_.erase(job);
             ++aheadHits_;
         } else {
-            kept.emplace(key, upload(stage(layer, bricks(*layer.volume)), maxTextureSize()));
+            kept.emplace(key, upload(stage(layer, bricks(layer)), maxTextureSize()));
             ++misses_;
         }
     }
@@ -539,6 +572,7 @@ void VolumeTextureCache::sync(const FrameSetup& frame) {
         VolumeTexture& tex = kept.at(textureKey(layer));
         // A texture staged for another mode (or weight) may lack what this layer needs.
         if (layer.needsGradient && (!tex.gradient || tex.gradientStep != layer.gradientStep)) {
+            requireDenseForGradient(layer);
             if (tex.bricked) {
                 uploadBrickedGradient(tex, *layer.volume, computeGradient(*layer.volume, layer.gradientStep), maxTextureSize());
             } else {
@@ -564,7 +598,7 @@ void VolumeTextureCache::prefetch(const FrameSetup& next) {
         wanted.insert(key);
         if (textures_.count(key) || ahead_.count(key) || pending_.count(key)) continue;
         // Copies: the worker must not see the frame change under it.
-        const bool bricked = bricks(*layer.volume);
+        const bool bricked = bricks(layer);
         pending_.emplace(key, std::async(std::launch::async, [layer, bricked] { return stage(layer, bricked); }));
     }
     // Double-buffered: what the current frame shows plus the next frame's; older guesses go.

@@ -17,6 +17,7 @@
 #include "bauvox/core/Volume.hpp"
 #include "bauvox/render/FrameSetup.hpp"
 #include "bauvox/render/GlRenderer.hpp"
+#include "ShaderInterface.hpp"
 #include "gl/Handle.hpp"
 
 namespace bauvox::render {
@@ -24,6 +25,8 @@ namespace bauvox::render {
 /// Which voxels a volume texture holds: one time step, or two (blended) in its red and green channels.
 struct VolumeTextureKey {
     const Volume* volume = nullptr;
+    /// A layer kept only as bricks (LayerSetup::bricks; volume is null).
+    const BrickedVolume* bricks = nullptr;
     std::size_t step = 0;
     /// == step for a single step.
     std::size_t blendStep = 0;
@@ -39,10 +42,11 @@ VolumeTextureKey textureKey(const LayerSetup& layer) noexcept;
 ///
 /// Bricked (`bricked`): `texture` is the brick pool (the stored bricks of BrickedVolume, 34^3 texels
 /// each with their border, in slots x fastest, poolSlots along x and y), `gradient` the pool of the
-/// gradient's bricks (gradientSlots), and `blocks` the page table: kPageTexelsPerBrick RGBA32F
-/// texels per brick along x (pageTableTexels in VolumeTextureCache.cpp).
+/// gradient's bricks (gradientSlots), and `blocks` the page table: pageTexelsPerBrick RGBA32F
+/// texels per brick along x (uploadBricked in VolumeTextureCache.cpp; pageEntry in layers.glsl).
 struct VolumeTexture {
     std::shared_ptr<const Volume> keepAlive;
+    std::shared_ptr<const BrickedVolume> keepBricks;
     /// R: the step's values; blending, RG: the two steps' (the shader blends the filtered pair).
     /// Bricked: the brick pool (R; the two steps' bricks side by side).
     gl::Texture texture;
@@ -63,9 +67,12 @@ struct VolumeTexture {
     /// Bricked: the page table's texels as uploaded (kept to add the gradient's entries later).
     std::vector<glm::vec4> pageTable;
     glm::vec2 poolSlots{0.0f}, gradientSlots{0.0f};
+    int pageTexelsPerBrick = shader::kPageTexelsOneStep;
     /// GPU bytes of the value texture (or brick pool) with its block ranges (or page table), and of
     /// the gradient (or its pool).
     std::uint64_t gpuBytes = 0, gradientBytes = 0;
+    /// Bricked: the brick pool's bytes alone (gpuBytes adds the page table).
+    std::uint64_t valueBytes = 0;
 };
 
 /// The CPU half of a volume texture: everything but the GL calls, so it can be made on a worker
@@ -113,8 +120,8 @@ public:
     std::uint64_t residentBytes() const noexcept;
 
 private:
-    /// Whether @p volume goes bricked under the current policy (queries the GL limit once).
-    bool bricks(const Volume& volume);
+    /// Whether @p layer goes bricked: kept only as bricks, or by the policy (queries the GL limit once).
+    bool bricks(const LayerSetup& layer);
     /// GL_MAX_3D_TEXTURE_SIZE, queried on first use (on the GL thread).
     int maxTextureSize();
     Bricking bricking_ = Bricking::WhereNeeded;

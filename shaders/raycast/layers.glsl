@@ -23,6 +23,7 @@ struct Layer {
                            // y: a copy at an earlier step (prev, rate): the time back, NaN if there is no such step
     mat4 indexToBuilding;  // continuous grid index -> building position (derived layers' sample points)
     vec4 bricks;           // bricked layers: xy: brick-pool slots along x and y, zw: the same of the gradient pool
+    ivec4 pages;           // bricked layers: x: page-table texels per brick (1: one unlit step, 3)
 };
 
 layout(std140, binding = BINDING_LAYERS) uniform LayerBlock {
@@ -114,9 +115,11 @@ ivec3 brickAt(int i, vec3 q, out vec3 inBrick) {
     return brick;
 }
 
-/// Page-table texel c of brick b (PAGE_TEXELS_PER_BRICK per brick along x).
+/// Page-table texel c of brick b (pages.x per brick along x): 0: the step's slot (or -1) and
+/// uniform value, the brick's range; 1: the blended step's slot and uniform value, the gradient's
+/// slot (or -1); 2: the brick's uniform gradient.
 vec4 pageEntry(int i, ivec3 b, int c) {
-    return texelFetch(u_blockRanges[i], ivec3(b.x * PAGE_TEXELS_PER_BRICK + c, b.y, b.z), 0);
+    return texelFetch(u_blockRanges[i], ivec3(b.x * u_layers[i].pages.x + c, b.y, b.z), 0);
 }
 
 /// Pool coordinate of slot `slot` (slots x fastest, `slots` of them along x and y) at inBrick.
@@ -136,9 +139,13 @@ float brickTexel(int i, float slot, float uniformValue, vec3 inBrick) {
 /// blendedTexel of a bricked layer at continuous index q: both steps through the page table.
 float brickedTexel(int i, vec3 q) {
     vec3 inBrick;
-    vec4 e = pageEntry(i, brickAt(i, q, inBrick), 0);
+    ivec3 b = brickAt(i, q, inBrick);
+    vec4 e = pageEntry(i, b, 0);
+    float first = brickTexel(i, e.x, e.y, inBrick);
     float w = u_layers[i].time.x;
-    return brickTexel(i, e.x, e.y, inBrick) * (1.0 - w) + brickTexel(i, e.z, e.w, inBrick) * w;
+    if (w == 0.0) return first;  // one step (as the dense texture's r * 1 + 0 * 0)
+    vec4 f = pageEntry(i, b, 1);
+    return first * (1.0 - w) + brickTexel(i, f.x, f.y, inBrick) * w;
 }
 
 /// The precomputed gradient of a bricked layer at q, from its gradient pool (or the brick's one gradient).
@@ -311,12 +318,12 @@ float skipBlockSize(int i) { return layerIsBricked(i) ? float(BRICK_SIZE) : SKIP
 /// The size of layer i's grid of skipping blocks.
 ivec3 skipGrid(int i) {
     ivec3 size = textureSize(u_blockRanges[i], 0);
-    return layerIsBricked(i) ? ivec3(size.x / PAGE_TEXELS_PER_BRICK, size.yz) : size;
+    return layerIsBricked(i) ? ivec3(size.x / u_layers[i].pages.x, size.yz) : size;
 }
 
 /// The value range (min, max) of layer i's skipping block b.
 vec2 skipRange(int i, ivec3 b) {
-    return layerIsBricked(i) ? pageEntry(i, b, 1).xy : texelFetch(u_blockRanges[i], b, 0).xy;
+    return layerIsBricked(i) ? pageEntry(i, b, 0).zw : texelFetch(u_blockRanges[i], b, 0).xy;
 }
 
 /// The block of layer i holding the sample at distance t (`blocks`: skipGrid(i)).

@@ -18,8 +18,12 @@
 
 #include "GlTestFixture.hpp"
 #include "RenderTestScenes.hpp"
+#include <openvdb/openvdb.h>
+
 #include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Image.hpp"
+#include "bauvox/core/SizeLimits.hpp"
+#include "bauvox/importers/VdbFile.hpp"
 
 using namespace bauvox;
 using namespace bauvox::render;
@@ -209,9 +213,84 @@ TEST_F(GlBrickedTest, GpuBytesOfABrickedLayerAreItsStoredBricks) {
     const FrameSetup f = prepareFrame(test::makeScene({test::probeLayer("v", RenderMode::Maximum, -0.5, 0.5)}, {v}, nullptr, {0, -6, 0}, {0, 0, 0}, 0.02, 64));
     const Image gl = renderGl(f);
     const std::uint64_t pool = bricks.storedBrickCount() * kStoredBrickVoxels * sizeof(float);
-    const std::uint64_t pageTable = 8 * 2 * 2 * 3 * 16;
+    const std::uint64_t pageTable = 8 * 2 * 2 * 16;  // one RGBA32F texel per brick (one unlit step)
     EXPECT_EQ(renderer_->residentVolumeBytes(), pool + pageTable) << bricks.storedBrickCount() << " stored bricks";
     EXPECT_LT(renderer_->residentVolumeBytes(), v->bytes(0).size() / 2) << "less than the dense texture";
     test::expectMatchesReference(gl, f, 0.5, 3);
     renderer_->setBricking(Bricking::WhereNeeded);
+}
+
+namespace {
+
+/// Lowers the volume memory cap for one test.
+struct MemoryCap {
+    explicit MemoryCap(std::uint64_t bytes) { setVolumeMemoryLimit(bytes); }
+    ~MemoryCap() { setVolumeMemoryLimit(0); }
+    MemoryCap(const MemoryCap&) = delete;
+    MemoryCap& operator=(const MemoryCap&) = delete;
+};
+
+/// A ball of @p radius voxels about @p centre, 1 at the centre falling to 0.2 at the rim.
+void fillBall(openvdb::FloatGrid& grid, const openvdb::Coord& centre, int radius) {
+    auto accessor = grid.getAccessor();
+    for (int z = -radius; z <= radius; ++z)
+        for (int y = -radius; y <= radius; ++y)
+            for (int x = -radius; x <= radius; ++x) {
+                const int r2 = x * x + y * y + z * z;
+                if (r2 <= radius * radius) accessor.setValueOn(centre.offsetBy(x, y, z), 1.0f - 0.8f * static_cast<float>(r2) / static_cast<float>(radius * radius));
+            }
+}
+
+}  // namespace
+
+TEST_F(GlBrickedTest, SparseVdbOfTwoFarBallsInA4096BoxRendersWithinTheMemoryCap) {
+    // Two balls 4055 voxels apart: the box is 4088^3 (254 GiB as dense float32); under a 256 MiB cap
+    // the bricks load (readVdbBricked) and the GPU holds their pool and a page table, nothing of the box.
+    test::TempDir dir;
+    openvdb::initialize();
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setName("balls");
+    fillBall(*grid, openvdb::Coord(20, 20, 20), 16);
+    fillBall(*grid, openvdb::Coord(4075, 4075, 4075), 16);
+    {
+        openvdb::io::File out((dir.path() / "far.vdb").string());
+        out.write({grid});
+    }
+    MemoryCap cap(std::uint64_t{256} << 20);
+    importers::VdbReadOptions options;
+    options.grid = "balls";
+    const std::shared_ptr<const BrickedVolume> bricks = importers::readVdbBricked(dir.path() / "far.vdb", options);
+    ASSERT_EQ(bricks->dims(), (Dims3{4088, 4088, 4088}));
+    // The layer's settings come from a scene over a stand-in volume; drawFromBricks swaps in the grid.
+    struct View {
+        RenderMode mode;
+        glm::dvec3 eye, target;
+    };
+    const glm::dvec3 near(20.0), far(4075.0);
+    for (const View& view : {View{RenderMode::Maximum, near + glm::dvec3(-60, -45, 35), near}, View{RenderMode::Maximum, far + glm::dvec3(60, 45, -35), far},
+                             View{RenderMode::Cloud, near + glm::dvec3(-60, -45, 35), near}}) {
+        SCOPED_TRACE(std::string(renderModeName(view.mode)) + (view.target == near ? " near" : " far"));
+        VolumeLayer layer = test::probeLayer("balls", view.mode, 0.0, 1.0);
+        layer.cloud = CloudSettings{false, 2.0};
+        if (view.mode == RenderMode::Cloud) layer.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.1, 0.0}, {1.0, 0.5}});
+        SceneData s = test::makeScene({layer}, {test::constantVolume({2, 2, 2}, 0.0f)}, nullptr, view.eye, view.target, 0.5, 64);
+        FrameSetup f = prepareFrame(s);
+        drawFromBricks(f, 0, bricks);
+        const Image gl = renderGl(f);
+        ASSERT_TRUE(renderer_->lastBricked().at(0));
+        EXPECT_EQ(renderer_->residentVolumeBytes(), bricks->storedBrickCount() * kStoredBrickVoxels * sizeof(float) + 128u * 128u * 128u * 16u)
+            << "the pool of the " << bricks->storedBrickCount() << " stored bricks and one page-table texel per brick";
+        test::expectModeMatchesReference(gl, f, view.mode, "sparse 4088^3");
+        EXPECT_GT(test::distinctColours(gl), 8u) << "the ball shows";
+        keepImage(gl, std::string("sparse-") + std::string(renderModeName(view.mode)) + (view.target == near ? "-near" : "-far"));
+    }
+    // Lit modes need a gradient, which a grid kept only as bricks has not yet: refused, clearly.
+    FrameSetup lit = prepareFrame(test::makeScene({test::surfaceLayer("balls", RenderMode::Boundary, 0.5)}, {test::constantVolume({2, 2, 2}, 0.0f)},
+                                                  nullptr, near + glm::dvec3(-60, -45, 35), near, 0.5, 64));
+    try {
+        drawFromBricks(lit, 0, bricks);
+        ADD_FAILURE() << "a lit mode on bricks alone was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("lighting a layer kept only as bricks is not supported yet"), std::string::npos) << e.what();
+    }
 }

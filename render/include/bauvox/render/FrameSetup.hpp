@@ -11,6 +11,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Camera.hpp"
 #include "bauvox/core/Expression.hpp"
 #include "bauvox/core/Mesh.hpp"
@@ -161,6 +162,11 @@ struct LayerSetup {
     /// Continuous grid index -> building position (the inverse of buildingToIndex).
     glm::mat4 indexToBuilding{1.0f};
     bool derived() const noexcept { return expression != nullptr; }
+
+    /// A file layer kept only as bricks (a sparse grid, readVdbBricked): one time step, drawn from
+    /// its brick pool on the GPU and sampled through BrickedVolume::sampleIndex by the CPU
+    /// reference; `volume` is null then (drawFromBricks). Unlit modes only for now.
+    std::shared_ptr<const BrickedVolume> bricks;
 };
 
 /// The model's own material.
@@ -210,5 +216,12 @@ struct FrameSetup {
 ///         than kMaxClipPlanes planes or kMaxConditions conditions are given, or a condition names
 ///         an unknown layer.
 FrameSetup prepareFrame(const SceneData& scene, int width = 0, int height = 0);
+
+/// Makes layer @p index of @p frame draw @p bricks instead of its volume: grid, placement (the
+/// bricks' local -> building) and time step (0, not blended) become the bricks'; mode, transfer
+/// function and value range stay as prepared. For grids too large to hold densely, which scenes do
+/// not load yet. @throws Error for a derived layer, a lit mode (no gradient of bricks yet), or a
+/// frame step too short for the grid (more than kMaxSamplesPerRay samples along its diagonal).
+void drawFromBricks(FrameSetup& frame, std::size_t index, std::shared_ptr<const BrickedVolume> bricks);
 
 }  // namespace bauvox::render
