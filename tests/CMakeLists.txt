@@ -112,6 +112,9 @@ target_link_libraries(unstructured_bench PRIVATE bauvox::importers bauvox_warnin
 # Sparse OpenVDB grids to bricks against their dense box (docs/performance.md); writes its grids itself.
 add_executable(bricked_vdb_bench ${PROJECT_SOURCE_DIR}/bench/BrickedVdbBench.cpp)
 target_link_libraries(bricked_vdb_bench PRIVATE bauvox::importers OpenVDB::openvdb bauvox_warnings)
+# Layers drawn from bricks against one dense texture: first frame (upload) and frame time (docs/performance.md).
+add_executable(bricked_render_bench ${PROJECT_SOURCE_DIR}/bench/BrickedRenderBench.cpp)
+target_link_libraries(bricked_render_bench PRIVATE bauvox::render bauvox::importers OpenVDB::openvdb bauvox_warnings)
 
 bauvox_add_test(NAME samples_tests LABELS samples
     SOURCES

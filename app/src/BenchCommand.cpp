@@ -42,8 +42,11 @@ nearest bounded hit) per second at the median frame time.
   --warmup K      untimed frames first (default 2)
   --azimuth DEG   orbit per frame, degrees (default 1)
   --no-skipping   turn empty-space skipping off (the picture is the same; for comparisons)
+  --bricked       draw every layer from bricks (a brick pool through a page table), not only those
+                  longer than the GPU's 3D texture size (the picture is the same; for comparisons)
 
-"empty_space_skipping" lists, per layer, whether its rays skipped empty blocks in the last frame.
+"empty_space_skipping" lists, per layer, whether its rays skipped empty blocks in the last frame;
+"bricked", whether it was drawn from bricks; "gpu_volume_bytes" the volume textures held on the GPU.
 
   --time-series   play the scene's time line instead of orbiting: frame k shows the k-th scene time
                   at which a visible layer reaches one of its steps (in a loop), with the next
@@ -149,6 +152,7 @@ int runBench(std::vector<std::string> raw) {
     const int warmup = parseCount(args.option("warmup"), 2, "--warmup", 1);
     const auto azimuthText = args.option("azimuth");
     const bool noSkipping = args.flag("no-skipping");
+    const bool bricked = args.flag("bricked");
     const bool timeSeries = args.flag("time-series");
     const bool noPrefetch = args.flag("no-prefetch");
     const SceneOverrides overrides = SceneOverrides::parse(args);
@@ -174,6 +178,7 @@ int runBench(std::vector<std::string> raw) {
     render::GlRenderer renderer;
     renderer.setTimingEnabled(true);
     renderer.setEmptySpaceSkipping(!noSkipping);
+    if (bricked) renderer.setBricking(render::Bricking::Always);
     using Clock = std::chrono::steady_clock;
     double firstMs = 0.0;
     for (int k = 0; k < warmup; ++k) {
@@ -207,6 +212,8 @@ int runBench(std::vector<std::string> raw) {
     out["first_ms"] = firstMs;
     out["layers"] = base.layers.size();
     out["empty_space_skipping"] = renderer.lastEmptySpaceSkipping();
+    out["bricked"] = renderer.lastBricked();
+    out["gpu_volume_bytes"] = renderer.residentVolumeBytes();
     out["renderer"] = context.description();
     std::printf("%s\n", out.dump().c_str());
     return 0;

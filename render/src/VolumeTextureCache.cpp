@@ -228,18 +228,21 @@ struct PoolSlots {
 };
 
 /// The slot grid for @p count bricks (at least one slot) in a 3D texture of at most @p maxSize per
-/// side: as few rows and layers as fit. @throws Error when even maxSize^3 cannot hold them.
+/// side, with few slots to spare: r = ceil(n / perAxis) rows of ceil(n / r) slots (one row holds
+/// up to perAxis bricks exactly), in z = ceil(r / perAxis) layers of ceil(r / z) rows. Spare
+/// slots: fewer than one per row plus one layer's last rows. @throws Error when even maxSize^3 cannot hold them.
 PoolSlots poolSlots(std::size_t count, int maxSize, const std::string& what) {
     const std::size_t perAxis = static_cast<std::size_t>(maxSize) / kStoredBrickSize;
     const std::size_t n = std::max<std::size_t>(count, 1);
-    PoolSlots s;
-    s.x = std::min(n, perAxis);
-    s.y = std::min((n + s.x - 1) / s.x, perAxis);
-    s.z = (n + s.x * s.y - 1) / (s.x * s.y);
-    if (perAxis == 0 || s.z > perAxis) {
+    if (perAxis == 0 || n > perAxis * perAxis * perAxis) {  // (perAxis <= 2^16 / 34: no overflow)
         throw Error(what + ": its " + std::to_string(count) + " stored bricks do not fit one brick pool of " + std::to_string(perAxis) +
                     "^3 slots (the GPU's 3D texture size is " + std::to_string(maxSize) + ")");
     }
+    const std::size_t rows = (n + perAxis - 1) / perAxis;
+    PoolSlots s;
+    s.x = (n + rows - 1) / rows;
+    s.z = (rows + perAxis - 1) / perAxis;  // rows <= perAxis^2, so z <= perAxis
+    s.y = (rows + s.z - 1) / s.z;
     return s;
 }
 
