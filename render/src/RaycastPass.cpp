@@ -206,7 +206,7 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
         // A single step's texture has no green channel: the weight stays 0 so its samples are exact.
         g.time = glm::vec4(l.blended() ? l.timeBlend : 0.0f, l.timeBack, 0.0f, 0.0f);
         g.indexToBuilding = l.indexToBuilding;
-        g.bricks = glm::vec4(tex.poolSlots, tex.gradientSlots);
+        g.bricks = glm::vec4(tex.poolScale, 0.0f);
         g.pages = glm::ivec4(tex.pageTexelsPerBrick, 0, 0, 0);
         std::copy(l.transferTable.begin(), l.transferTable.end(), tables.begin() + static_cast<std::ptrdiff_t>(i * kTransferTableSize));
         const auto layerUnit = static_cast<GLuint>(i);

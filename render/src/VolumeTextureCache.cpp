@@ -222,6 +222,9 @@ gl::Texture uploadGradient(const Volume& volume, const std::vector<glm::vec3>& g
 static_assert(shader::kBrickCells == static_cast<int>(kBrickSize) && shader::kBrickBorderCells == static_cast<int>(kBrickBorder),
               "the shaders' bricks are core's BrickedVolume bricks");
 
+/// Most slots along one side of a brick pool (so a slot's cell packs into a float: packedSlot).
+constexpr std::size_t kMaxSlotsPerAxis = 256;
+
 /// Slots of a brick pool: along x, y and z of its 3D texture, x fastest.
 struct PoolSlots {
     std::size_t x = 1, y = 1, z = 1;
@@ -232,7 +235,7 @@ struct PoolSlots {
 /// up to perAxis bricks exactly), in z = ceil(r / perAxis) layers of ceil(r / z) rows. Spare
 /// slots: fewer than one per row plus one layer's last rows. @throws Error when even maxSize^3 cannot hold them.
 PoolSlots poolSlots(std::size_t count, int maxSize, const std::string& what) {
-    const std::size_t perAxis = static_cast<std::size_t>(maxSize) / kStoredBrickSize;
+    const std::size_t perAxis = std::min<std::size_t>(static_cast<std::size_t>(maxSize) / kStoredBrickSize, kMaxSlotsPerAxis);
     const std::size_t n = std::max<std::size_t>(count, 1);
     if (perAxis == 0 || n > perAxis * perAxis * perAxis) {  // (perAxis <= 2^16 / 34: no overflow)
         throw Error(what + ": its " + std::to_string(count) + " stored bricks do not fit one brick pool of " + std::to_string(perAxis) +
@@ -244,6 +247,19 @@ PoolSlots poolSlots(std::size_t count, int maxSize, const std::string& what) {
     s.z = (rows + perAxis - 1) / perAxis;  // rows <= perAxis^2, so z <= perAxis
     s.y = (rows + s.z - 1) / s.z;
     return s;
+}
+
+/// The page table's name of slot @p slot of a pool of @p s slots: its cell (cx, cy, cz) packed as
+/// cx + 256 cy + 65536 cz, exact in a float, which the shader unpacks with power-of-two scales
+/// (slotCell in layers.glsl) instead of integer division per sample.
+float packedSlot(std::size_t slot, const PoolSlots& s) {
+    return static_cast<float>(slot % s.x + kMaxSlotsPerAxis * (slot / s.x % s.y) + kMaxSlotsPerAxis * kMaxSlotsPerAxis * (slot / (s.x * s.y)));
+}
+
+/// 1 / the pool texture's size in texels (the shader's texel -> texture coordinate scale).
+glm::vec3 poolScale(const PoolSlots& s) {
+    const auto edge = static_cast<float>(kStoredBrickSize);
+    return glm::vec3(1.0f) / (glm::vec3(static_cast<float>(s.x), static_cast<float>(s.y), static_cast<float>(s.z)) * edge);
 }
 
 /// The texel offset of slot @p slot in a pool of @p s slots.
@@ -339,6 +355,7 @@ void uploadBrickedGradient(VolumeTexture& tex, const Volume& volume, const std::
     widenPageTable(tex);
     std::vector<glm::vec3> brick;
     std::vector<std::array<std::uint64_t, 3>> stored;
+    std::vector<std::size_t> storedTexels;  // their page-table texels, for the slots once the pool is laid out
     for (std::uint64_t bz = 0; bz < grid[2]; ++bz) {
         for (std::uint64_t by = 0; by < grid[1]; ++by) {
             for (std::uint64_t bx = 0; bx < grid[0]; ++bx) {
@@ -348,7 +365,7 @@ void uploadBrickedGradient(VolumeTexture& tex, const Volume& volume, const std::
                     tex.pageTable[t + 1].z = -1.0f;
                     tex.pageTable[t + 2] = glm::vec4(half(brick[0].x), half(brick[0].y), half(brick[0].z), 0.0f);
                 } else {
-                    tex.pageTable[t + 1].z = static_cast<float>(stored.size());
+                    storedTexels.push_back(t);
                     stored.push_back({bx, by, bz});
                 }
             }
@@ -364,7 +381,7 @@ void uploadBrickedGradient(VolumeTexture& tex, const Volume& volume, const std::
                             GL_RGB, GL_FLOAT, brick.data());
     }
     gl::checkGlError("uploading a gradient brick pool");
-    tex.gradientSlots = glm::vec2(static_cast<float>(slots.x), static_cast<float>(slots.y));
+    for (std::size_t k = 0; k < stored.size(); ++k) tex.pageTable[storedTexels[k] + 1].z = packedSlot(k, slots);
     tex.blocks = uploadPageTable(grid, tex.pageTexelsPerBrick, tex.pageTable, maxSize, volumeName(volume.name()));
     tex.gpuBytes = tex.valueBytes + tex.pageTable.size() * sizeof(glm::vec4);
     tex.gradientBytes = poolBytes(slots, 8);  // RGBA16F
@@ -387,7 +404,7 @@ VolumeTexture uploadBricked(StagedTexture staged, int maxSize) {
     const std::size_t count = a.storedBrickCount() + (b ? b->storedBrickCount() : 0);
     const PoolSlots slots = poolSlots(count, maxSize, name);
     out.texture = createPool(slots, f.internal);
-    out.poolSlots = glm::vec2(static_cast<float>(slots.x), static_cast<float>(slots.y));
+    out.poolScale = poolScale(slots);
     const bool asStored = uploadsAsStored(a.scalarType(), 1);
     std::vector<float> converted(asStored ? 0 : kStoredBrickVoxels);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -418,7 +435,7 @@ VolumeTexture uploadBricked(StagedTexture staged, int maxSize) {
     out.pageTable.assign(static_cast<std::size_t>(grid[0] * grid[1] * grid[2]) * static_cast<std::size_t>(out.pageTexelsPerBrick), glm::vec4(0.0f));
     out.blockValues.resize(static_cast<std::size_t>(grid[0] * grid[1] * grid[2]));
     const auto entry = [&](const BrickedVolume& bricks, std::uint32_t e, std::size_t firstSlot) {
-        if (BrickedVolume::isStored(e)) return glm::vec2(static_cast<float>(firstSlot + e), 0.0f);
+        if (BrickedVolume::isStored(e)) return glm::vec2(packedSlot(firstSlot + e, slots), 0.0f);
         return glm::vec2(-1.0f, static_cast<float>(bricks.uniformValue(e & ~BrickedVolume::kUniformBrick) / static_cast<double>(f.valueScale)));
     };
     const float inf = std::numeric_limits<float>::infinity();

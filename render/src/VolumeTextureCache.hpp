@@ -41,8 +41,8 @@ VolumeTextureKey textureKey(const LayerSetup& layer) noexcept;
 /// with what the modes that draw it need besides.
 ///
 /// Bricked (`bricked`): `texture` is the brick pool (the stored bricks of BrickedVolume, 34^3 texels
-/// each with their border, in slots x fastest, poolSlots along x and y), `gradient` the pool of the
-/// gradient's bricks (gradientSlots), and `blocks` the page table: pageTexelsPerBrick RGBA32F
+/// each with their border, in slots x fastest; poolScale: 1 / its size in texels), `gradient` the
+/// pool of the gradient's bricks, and `blocks` the page table: pageTexelsPerBrick RGBA32F
 /// texels per brick along x (uploadBricked in VolumeTextureCache.cpp; pageEntry in layers.glsl).
 struct VolumeTexture {
     std::shared_ptr<const Volume> keepAlive;
@@ -66,7 +66,7 @@ struct VolumeTexture {
     bool bricked = false;
     /// Bricked: the page table's texels as uploaded (kept to add the gradient's entries later).
     std::vector<glm::vec4> pageTable;
-    glm::vec2 poolSlots{0.0f}, gradientSlots{0.0f};
+    glm::vec3 poolScale{0.0f};
     int pageTexelsPerBrick = shader::kPageTexelsOneStep;
     /// GPU bytes of the value texture (or brick pool) with its block ranges (or page table), and of
     /// the gradient (or its pool).

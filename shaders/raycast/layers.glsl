@@ -22,7 +22,7 @@ struct Layer {
     vec4 time;             // x: the weight of the second time step (the texture's green channel),
                            // y: a copy at an earlier step (prev, rate): the time back, NaN if there is no such step
     mat4 indexToBuilding;  // continuous grid index -> building position (derived layers' sample points)
-    vec4 bricks;           // bricked layers: xy: brick-pool slots along x and y, zw: the same of the gradient pool
+    vec4 bricks;           // bricked layers: xyz: 1 / the brick pool's size in texels
     ivec4 pages;           // bricked layers: x: page-table texels per brick (1: one unlit step, 3)
 };
 
@@ -122,18 +122,25 @@ vec4 pageEntry(int i, ivec3 b, int c) {
     return texelFetch(u_blockRanges[i], ivec3(b.x * u_layers[i].pages.x + c, b.y, b.z), 0);
 }
 
-/// Pool coordinate of slot `slot` (slots x fastest, `slots` of them along x and y) at inBrick.
-vec3 poolCoordinate(float slot, vec2 slots, vec3 inBrick, vec3 poolSize) {
-    int s = int(slot), sx = int(slots.x), sy = int(slots.y);
-    ivec3 cell = ivec3(s % sx, (s / sx) % sy, s / (sx * sy));
-    return (vec3(cell * STORED_BRICK_SIZE) + inBrick) / poolSize;
+/// The pool cell of a page-table slot: cx + 256 cy + 65536 cz (packedSlot in VolumeTextureCache.cpp),
+/// unpacked with exact power-of-two scales.
+vec3 slotCell(float slot) {
+    float z = floor(slot * (1.0 / 65536.0));
+    float rest = slot - z * 65536.0;
+    float y = floor(rest * (1.0 / 256.0));
+    return vec3(rest - y * 256.0, y, z);
+}
+
+/// Pool texture coordinate of `slot` at inBrick (`scale`: 1 / the pool's size in texels).
+vec3 poolCoordinate(float slot, vec3 inBrick, vec3 scale) {
+    return (slotCell(slot) * float(STORED_BRICK_SIZE) + inBrick) * scale;
 }
 
 /// One step's filtered texel of a bricked layer: the pool's where the brick is stored (slot >= 0),
 /// else the brick's one value.
 float brickTexel(int i, float slot, float uniformValue, vec3 inBrick) {
     if (slot < 0.0) return uniformValue;
-    return texture(u_volumes[i], poolCoordinate(slot, u_layers[i].bricks.xy, inBrick, vec3(textureSize(u_volumes[i], 0)))).r;
+    return texture(u_volumes[i], poolCoordinate(slot, inBrick, u_layers[i].bricks.xyz)).r;
 }
 
 /// blendedTexel of a bricked layer at continuous index q: both steps through the page table.
@@ -154,7 +161,7 @@ vec3 brickedGradient(int i, vec3 q) {
     ivec3 b = brickAt(i, q, inBrick);
     float slot = pageEntry(i, b, 1).z;
     if (slot < 0.0) return pageEntry(i, b, 2).xyz;
-    return texture(u_gradients[i], poolCoordinate(slot, u_layers[i].bricks.zw, inBrick, vec3(textureSize(u_gradients[i], 0)))).xyz;
+    return texture(u_gradients[i], poolCoordinate(slot, inBrick, 1.0 / vec3(textureSize(u_gradients[i], 0)))).xyz;
 }
 
 /// A file layer's data value at continuous grid index q (samples at integer indices, trilinear).
