@@ -116,6 +116,9 @@ target_link_libraries(fluent_bench PRIVATE bauvox::importers hdf5::hdf5 bauvox_w
 # Sparse OpenVDB grids to bricks against their dense box (docs/performance.md); writes its grids itself.
 add_executable(bricked_vdb_bench ${PROJECT_SOURCE_DIR}/bench/BrickedVdbBench.cpp)
 target_link_libraries(bricked_vdb_bench PRIVATE bauvox::importers OpenVDB::openvdb bauvox_warnings)
+# Layers drawn from bricks against one dense texture: first frame (upload) and frame time (docs/performance.md).
+add_executable(bricked_render_bench ${PROJECT_SOURCE_DIR}/bench/BrickedRenderBench.cpp)
+target_link_libraries(bricked_render_bench PRIVATE bauvox::render bauvox::importers OpenVDB::openvdb bauvox_warnings)
 
 bauvox_add_test(NAME samples_tests LABELS samples
     SOURCES
@@ -142,10 +145,12 @@ target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src
 
 bauvox_add_test(NAME render_gl_tests LABELS gl
     SOURCES
+        render/GlBrickedTest.cpp
         render/GlDerivedLayersTest.cpp
         render/GlModesTest.cpp
         render/GlRendererTest.cpp
-    LIBS bauvox::render bauvox::importers bauvox::samples)
+    # GlBrickedTest writes its sparse grid through OpenVDB.
+    LIBS bauvox::render bauvox::importers bauvox::samples OpenVDB::openvdb)
 
 bauvox_add_test(NAME app_tests LABELS app
     SOURCES

@@ -22,6 +22,8 @@ struct Layer {
     vec4 time;             // x: the weight of the second time step (the texture's green channel),
                            // y: a copy at an earlier step (prev, rate): the time back, NaN if there is no such step
     mat4 indexToBuilding;  // continuous grid index -> building position (derived layers' sample points)
+    vec4 bricks;           // bricked layers: xyz: 1 / the brick pool's size in texels
+    ivec4 pages;           // bricked layers: x: page-table texels per brick (1: one unlit step, 3)
 };
 
 layout(std140, binding = BINDING_LAYERS) uniform LayerBlock {
@@ -29,10 +31,12 @@ layout(std140, binding = BINDING_LAYERS) uniform LayerBlock {
 };
 
 layout(binding = UNIT_TRANSFER_TABLES) uniform sampler1DArray u_transferFunctions;  // one table per layer (array layer i)
+// A bricked layer (layerIsBricked) has its brick pool here, its gradient pool on u_gradients and its
+// page table on u_blockRanges (VolumeTextureCache.cpp; docs/design.md, "Bricked volumes").
 layout(binding = UNIT_VOLUMES) uniform sampler3D u_volumes[MAX_LAYERS];
 layout(binding = UNIT_GRADIENTS) uniform sampler3D u_gradients[MAX_LAYERS];
 // Per block of SKIP_BLOCK^3 cells: the smallest and largest data value any sample in it can take
-// (blockRanges in GlRenderer.cpp). Bound only for the modes that skip (maximum, minimum, cloud).
+// (blockRanges in VolumeTextureCache.cpp). Bound only for the modes that skip (maximum, minimum, cloud).
 layout(binding = UNIT_BLOCK_RANGES) uniform sampler3D u_blockRanges[MAX_LAYERS];
 // Per layer (array layer i) and transfer-table entry j: the first entry at or after j whose opacity
 // is not zero (TRANSFER_TABLE_SIZE if none), so a range of entries is transparent in one fetch.
@@ -95,8 +99,74 @@ float blendedTexel(int i, vec3 tc) {
     return rg.x * (1.0 - w) + rg.y * w;
 }
 
+// Bricked layers: generated per frame (RaycastProgram.cpp), constant for a literal i.
+bool layerIsBricked(int i);
+
+/// The brick holding the lower corner of the trilinear cell at continuous index q (clamped into the
+/// box, as the dense sampler's clamp to edge), and q inside that brick's stored voxels (+ 0.5: texel
+/// centres). The lower corner is min(floor(q), dims - 2), so the upper one is at most the border:
+/// filtering inside one stored brick reads what the dense texture's filtering reads.
+ivec3 brickAt(int i, vec3 q, out vec3 inBrick) {
+    vec3 dims = u_layers[i].dims.xyz;
+    q = clamp(q, vec3(0.0), dims - 1.0);
+    ivec3 lower = max(min(ivec3(floor(q)), ivec3(dims) - 2), ivec3(0));
+    ivec3 brick = lower / BRICK_SIZE;
+    inBrick = q - vec3(brick * BRICK_SIZE) + float(BRICK_BORDER) + 0.5;
+    return brick;
+}
+
+/// Page-table texel c of brick b (pages.x per brick along x): 0: the step's slot (or -1) and
+/// uniform value, the brick's range; 1: the blended step's slot and uniform value, the gradient's
+/// slot (or -1); 2: the brick's uniform gradient.
+vec4 pageEntry(int i, ivec3 b, int c) {
+    return texelFetch(u_blockRanges[i], ivec3(b.x * u_layers[i].pages.x + c, b.y, b.z), 0);
+}
+
+/// The pool cell of a page-table slot: cx + 256 cy + 65536 cz (packedSlot in VolumeTextureCache.cpp),
+/// unpacked with exact power-of-two scales.
+vec3 slotCell(float slot) {
+    float z = floor(slot * (1.0 / 65536.0));
+    float rest = slot - z * 65536.0;
+    float y = floor(rest * (1.0 / 256.0));
+    return vec3(rest - y * 256.0, y, z);
+}
+
+/// Pool texture coordinate of `slot` at inBrick (`scale`: 1 / the pool's size in texels).
+vec3 poolCoordinate(float slot, vec3 inBrick, vec3 scale) {
+    return (slotCell(slot) * float(STORED_BRICK_SIZE) + inBrick) * scale;
+}
+
+/// One step's filtered texel of a bricked layer: the pool's where the brick is stored (slot >= 0),
+/// else the brick's one value.
+float brickTexel(int i, float slot, float uniformValue, vec3 inBrick) {
+    if (slot < 0.0) return uniformValue;
+    return texture(u_volumes[i], poolCoordinate(slot, inBrick, u_layers[i].bricks.xyz)).r;
+}
+
+/// blendedTexel of a bricked layer at continuous index q: both steps through the page table.
+float brickedTexel(int i, vec3 q) {
+    vec3 inBrick;
+    ivec3 b = brickAt(i, q, inBrick);
+    vec4 e = pageEntry(i, b, 0);
+    float first = brickTexel(i, e.x, e.y, inBrick);
+    float w = u_layers[i].time.x;
+    if (w == 0.0) return first;  // one step (as the dense texture's r * 1 + 0 * 0)
+    vec4 f = pageEntry(i, b, 1);
+    return first * (1.0 - w) + brickTexel(i, f.x, f.y, inBrick) * w;
+}
+
+/// The precomputed gradient of a bricked layer at q, from its gradient pool (or the brick's one gradient).
+vec3 brickedGradient(int i, vec3 q) {
+    vec3 inBrick;
+    ivec3 b = brickAt(i, q, inBrick);
+    float slot = pageEntry(i, b, 1).z;
+    if (slot < 0.0) return pageEntry(i, b, 2).xyz;
+    return texture(u_gradients[i], poolCoordinate(slot, inBrick, 1.0 / vec3(textureSize(u_gradients[i], 0)))).xyz;
+}
+
 /// A file layer's data value at continuous grid index q (samples at integer indices, trilinear).
 float sampleStored(int i, vec3 q) {
+    if (layerIsBricked(i)) return brickedTexel(i, q) * u_layers[i].valueMap.x;
     vec3 dims = u_layers[i].dims.xyz;
     return blendedTexel(i, (q + 0.5) / dims) * u_layers[i].valueMap.x;
 }
@@ -203,6 +273,7 @@ float rateOfChange(int j, int s, vec3 p) {
 /// The data value of layer i at distance t along the segment's ray (trilinear).
 float sampleAt(int i, Segment s, float t) {
     if (layerIsDerived(i)) return derivedValue(i, s.origin + t * s.direction);
+    if (layerIsBricked(i)) return brickedTexel(i, s.origin + t * s.direction) * u_layers[i].valueMap.x;
     return blendedTexel(i, s.tcOrigin + t * s.tcDirection) * u_layers[i].valueMap.x;
 }
 
@@ -214,6 +285,7 @@ float sampleLayer(int i, vec3 q) {
 
 /// The index-space gradient of the normalised value at q (precomputed central differences).
 vec3 sampleGradient(int i, vec3 q) {
+    if (layerIsBricked(i)) return brickedGradient(i, q);
     vec3 dims = u_layers[i].dims.xyz;
     return texture(u_gradients[i], (q + 0.5) / dims).xyz;
 }
@@ -244,19 +316,35 @@ int sampleCount(float len) {
 }
 
 // Empty-space skipping (maximum, minimum, cloud): the ray is walked in blocks of SKIP_BLOCK^3 cells
-// whose value range tells whether any of their samples can matter.
+// (a bricked layer's: its bricks, BRICK_SIZE^3) whose value range tells whether any of their
+// samples can matter.
 
-/// The block holding the sample at distance t (`blocks`: the size of the range grid).
-ivec3 skipBlockAt(Segment s, ivec3 blocks, float t) {
-    return clamp(ivec3((s.origin + t * s.direction) * (1.0 / SKIP_BLOCK)), ivec3(0), blocks - 1);
+/// The edge of layer i's skipping blocks in cells.
+float skipBlockSize(int i) { return layerIsBricked(i) ? float(BRICK_SIZE) : SKIP_BLOCK; }
+
+/// The size of layer i's grid of skipping blocks.
+ivec3 skipGrid(int i) {
+    ivec3 size = textureSize(u_blockRanges[i], 0);
+    return layerIsBricked(i) ? ivec3(size.x / u_layers[i].pages.x, size.yz) : size;
+}
+
+/// The value range (min, max) of layer i's skipping block b.
+vec2 skipRange(int i, ivec3 b) {
+    return layerIsBricked(i) ? pageEntry(i, b, 0).zw : texelFetch(u_blockRanges[i], b, 0).xy;
+}
+
+/// The block of layer i holding the sample at distance t (`blocks`: skipGrid(i)).
+ivec3 skipBlockAt(int i, Segment s, ivec3 blocks, float t) {
+    return clamp(ivec3((s.origin + t * s.direction) * (1.0 / skipBlockSize(i))), ivec3(0), blocks - 1);
 }
 
 /// The index of the last sample before the first one beyond @p block's exit, for a loop that
 /// continues with k + 1. Samples sit at t0 + (k + 0.5) step; the last one of the segment (its
 /// step is shorter) is always taken, and the loop always moves on by at least one sample.
-int lastSampleInBlock(Segment s, vec3 inverseDirection, ivec3 block, int k, int n) {
-    vec3 lo = vec3(block) * SKIP_BLOCK;
-    vec3 far = max((lo - s.origin) * inverseDirection, (lo + SKIP_BLOCK - s.origin) * inverseDirection);
+int lastSampleInBlock(int i, Segment s, vec3 inverseDirection, ivec3 block, int k, int n) {
+    float size = skipBlockSize(i);
+    vec3 lo = vec3(block) * size;
+    vec3 far = max((lo - s.origin) * inverseDirection, (lo + size - s.origin) * inverseDirection);
     float tExit = min(min(far.x, far.y), far.z);
     int next = int(floor((tExit - s.t0) * (1.0 / u_step) - 0.5)) + 1;
     return max(k, min(next, n - 1) - 1);
