@@ -97,8 +97,8 @@ TEST(ModelRooms, ARoomClipsEveryLayerToItsBoundsAndKeepsTheWalls) {
     b.beginPart("R-101", {1, 1, 1, 1}, "IfcSpace");
     b.addBox({0, 0, 0}, {4, 5, 2.8f});
     const Mesh m = b.build();
-    EXPECT_FALSE(isRoom(m.parts[0]));
-    ASSERT_TRUE(isRoom(m.parts[1]));
+    EXPECT_FALSE(m.parts[0].isRoom());
+    ASSERT_TRUE(m.parts[1].isRoom());
     const auto box = roomClipBox(m, 1);
     ASSERT_TRUE(box.has_value());
     EXPECT_NEAR(box->min.x, 0.0, 1e-6);
