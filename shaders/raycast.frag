@@ -9,6 +9,11 @@
 //    boundary, cloud; cloud layers together when compositing is interleaved) and combined with
 //    VoluViz's merge operator over what lies behind:
 //      A = 1 - prod(1 - a_i),  C = sum(c_i a_i) / sum(a_i),  out = C A + behind (1 - A).
+// 3. Translucent surfaces (glazing, x-rayed parts; peeled by the mesh pass) in front of t_end cut
+//    the ray into segments. The depth-ordered contributions (transparent surfaces, clouds) are
+//    merged per segment, and segments and surfaces composited front to back:
+//      out = sum_s T_s A_s C_s + sum_k T'_k a_k c_k + T behind.
+//    The along-ray projections have no depth: they span [0, t_end] and merge into the first segment.
 // ReferenceRenderer::tracePixel is the CPU mirror.
 
 #define RAYCAST_LAYERS 1
@@ -23,6 +28,9 @@
 
 layout(binding = UNIT_MESH_COLOUR) uniform sampler2D u_meshColour;
 layout(binding = UNIT_MESH_DISTANCE) uniform sampler2D u_meshDistance;
+layout(binding = UNIT_TRANSLUCENT_COLOURS) uniform sampler2DArray u_translucentColours;
+layout(binding = UNIT_TRANSLUCENT_DISTANCES) uniform sampler2DArray u_translucentDistances;
+layout(location = LOC_RAYCAST_TRANSLUCENT_LAYERS) uniform int u_translucentLayers;
 
 layout(location = OUT_COLOUR) out vec4 o_colour;
 layout(location = OUT_DISTANCE) out float o_distance;
@@ -72,21 +80,29 @@ vec4 alongRayLayer(int i, vec3 direction, float tEnd, int reduction, bool masked
     return layerSegment(i, u_eye, direction, tEnd, s) ? integrateAlongRay(i, s, direction, reduction, masked, skipEmpty) : vec4(0.0);
 }
 
-vec4 transparentLayer(int i, vec3 direction, float tEnd, bool masked) {
+/// Layer i's segment from tStart (a translucent surface, or 0) on.
+bool layerSegmentFrom(int i, vec3 direction, float tStart, float tEnd, out Segment s) {
+    if (!layerSegment(i, u_eye, direction, tEnd, s)) return false;
+    s.t0 = max(s.t0, tStart);
+    return s.t1 > s.t0;
+}
+
+vec4 transparentLayer(int i, vec3 direction, float tStart, float tEnd, bool masked) {
     Segment s;
-    if (!layerSegment(i, u_eye, direction, tEnd, s)) return vec4(0.0);
+    if (!layerSegmentFrom(i, direction, tStart, tEnd, s)) return vec4(0.0);
     return transparentSurfaces(i, s, direction, u_layers[i].thresholds.x, u_layers[i].surfaceColour,
                                u_layers[i].surfaceTerms, masked);
 }
 
-vec4 cloudLayer(int i, vec3 direction, float tEnd, bool masked, bool lighting, bool skipEmpty) {
+vec4 cloudLayer(int i, vec3 direction, float tStart, float tEnd, bool masked, bool lighting, bool skipEmpty) {
     Segment s;
-    return layerSegment(i, u_eye, direction, tEnd, s) ? integrateCloud(i, s, direction, masked, lighting, skipEmpty) : vec4(0.0);
+    return layerSegmentFrom(i, direction, tStart, tEnd, s) ? integrateCloud(i, s, direction, masked, lighting, skipEmpty) : vec4(0.0);
 }
 
 // Generated per frame configuration (RaycastProgram.cpp):
 //   void boundedLayers(vec3 direction, inout float tEnd, inout vec3 behind);  step 1
-//   void unboundedLayers(vec3 direction, float tEnd, inout Merge m);          step 2
+//   void projectionLayers(vec3 direction, float tEnd, inout Merge m);                  step 2, along-ray
+//   void depthOrderedLayers(vec3 direction, float tStart, float tEnd, inout Merge m);  step 2, the rest
 #pragma bauvox insert layers
 
 void main() {
@@ -96,12 +112,25 @@ void main() {
     vec3 direction = pixelRayDirection(gl_FragCoord.xy);
 
     boundedLayers(direction, tEnd, behind);
-    Merge m = Merge(vec3(0.0), 0.0, 1.0);
-    unboundedLayers(direction, tEnd, m);
-
-    float alpha = 1.0 - m.transmittance;
-    vec3 colour = m.alphaSum > 0.0 ? m.weighted / m.alphaSum : vec3(0.0);
-    o_colour = vec4(colour * alpha + behind * (1.0 - alpha), 1.0);
+    // Front to back: segment k ends at translucent layer k (the layers are sorted by distance).
+    vec3 colour = vec3(0.0);
+    float transmittance = 1.0;
+    float tStart = 0.0;
+    for (int k = 0; k <= u_translucentLayers; ++k) {
+        float tSurface = k < u_translucentLayers ? texelFetch(u_translucentDistances, ivec3(pixel, k), 0).r : NO_HIT;
+        bool surface = tSurface < tEnd;
+        Merge m = Merge(vec3(0.0), 0.0, 1.0);
+        if (k == 0) projectionLayers(direction, tEnd, m);
+        depthOrderedLayers(direction, tStart, surface ? tSurface : tEnd, m);
+        if (m.alphaSum > 0.0) colour += transmittance * (1.0 - m.transmittance) * (m.weighted / m.alphaSum);
+        transmittance *= m.transmittance;
+        if (!surface) break;
+        vec4 pane = texelFetch(u_translucentColours, ivec3(pixel, k), 0);
+        colour += transmittance * pane.a * pane.rgb;
+        transmittance *= 1.0 - pane.a;
+        tStart = tSurface;
+    }
+    o_colour = vec4(colour + transmittance * behind, 1.0);
 
     // The nearest opaque surface (mesh or bounded hit): its distance, and its depth for the depth test.
     o_distance = tEnd;

@@ -131,6 +131,7 @@ bauvox_add_test(NAME render_tests LABELS render
         render/ReferenceDerivedLayersTest.cpp
         render/ReferenceModesTest.cpp
         render/ReferenceRendererTest.cpp
+        render/ReferenceTranslucentTest.cpp
         render/ShaderGenerationTest.cpp
     LIBS bauvox::render bauvox::samples)
 # The shader generator and library are private to render/: their tests see its src/.
@@ -141,6 +142,7 @@ bauvox_add_test(NAME render_gl_tests LABELS gl
         render/GlDerivedLayersTest.cpp
         render/GlModesTest.cpp
         render/GlRendererTest.cpp
+        render/GlTranslucentTest.cpp
     LIBS bauvox::render bauvox::importers bauvox::samples)
 
 bauvox_add_test(NAME app_tests LABELS app

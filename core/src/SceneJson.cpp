@@ -845,10 +845,11 @@ Scene parseScene(std::string_view text, const fs::path& baseDirectory) {
     Scene scene;
     if (auto n = root.find("name")) scene.name = n->string();
     if (auto n = root.find("model")) {
-        n->allowOnly({"file", "hidden_parts", "material"});
+        n->allowOnly({"file", "hidden_parts", "xray_parts", "material"});
         ModelSettings model;
         model.file = resolvePath(n->at("file"), baseDirectory);
         if (auto h = n->find("hidden_parts")) model.hiddenParts = parseNames(*h);
+        if (auto x = n->find("xray_parts")) model.xrayParts = parseNames(*x);
         if (auto m = n->find("material")) {
             m->allowOnly({"colour", "ambient", "diffuse", "specular", "shininess"});
             parseMaterialKeys(*m, model.material);
@@ -883,6 +884,7 @@ std::string sceneToJson(const Scene& scene, const fs::path& baseDirectory) {
         ordered_json model = ordered_json::object();
         model["file"] = relativePath(scene.model->file, baseDirectory);
         if (!scene.model->hiddenParts.empty()) model["hidden_parts"] = scene.model->hiddenParts;
+        if (!scene.model->xrayParts.empty()) model["xray_parts"] = scene.model->xrayParts;
         const Material& m = scene.model->material;
         if (m != ModelSettings{}.material || scene.model->overrideColour) {
             ordered_json material = ordered_json::object();

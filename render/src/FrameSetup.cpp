@@ -91,6 +91,11 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
                 for (const std::string& pattern : scene.model->hiddenParts) visible = visible && !partMatches(part, pattern);
             }
             frame.partVisible.push_back(visible ? 1 : 0);
+            bool xray = false;
+            if (scene.model) {
+                for (const std::string& pattern : scene.model->xrayParts) xray = xray || partMatches(part, pattern);
+            }
+            frame.partXray.push_back(xray ? 1 : 0);
         }
     }
     if (scene.model) {

@@ -1,5 +1,6 @@
 #include "bauvox/render/GlRenderer.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -26,11 +27,15 @@ struct MeshBuffers {
     std::shared_ptr<const Mesh> keepAlive;
     gl::VertexArray vao;
     gl::Buffer positions, normals, colours, indices;
+    /// Whether any vertex's material is translucent (without x-rayed parts, peeling is skipped otherwise).
+    bool hasTranslucentMaterial = false;
 };
 
 MeshBuffers uploadMesh(const std::shared_ptr<const Mesh>& mesh) {
     MeshBuffers b;
     b.keepAlive = mesh;
+    b.hasTranslucentMaterial = std::any_of(mesh->colours.begin(), mesh->colours.end(),
+                                           [](const glm::vec4& c) { return Mesh::isTranslucent(c.a); });
     b.vao = gl::createVertexArray();
     const auto upload = [](gl::Buffer& buffer, const auto& data) {
         buffer = gl::createBuffer();
@@ -68,6 +73,28 @@ gl::Texture makeTarget(GLenum format, int width, int height) {
     return t;
 }
 
+gl::Texture makeLayeredTarget(GLenum format, int width, int height, int layers) {
+    gl::Texture t = gl::createTexture(GL_TEXTURE_2D_ARRAY);
+    glTextureStorage3D(t.id(), 1, format, width, height, layers);
+    glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    return t;
+}
+
+/// The index ranges of the parts one multi-draw call draws.
+struct PartRanges {
+    std::vector<GLsizei> counts;
+    std::vector<const void*> offsets;
+    void add(const MeshPart& part) {
+        counts.push_back(static_cast<GLsizei>(part.indexCount));
+        offsets.push_back(reinterpret_cast<const void*>(static_cast<std::uintptr_t>(part.firstIndex) * sizeof(std::uint32_t)));
+    }
+    void draw() const {
+        if (counts.empty()) return;
+        glMultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(), static_cast<GLsizei>(counts.size()));
+    }
+};
+
 }  // namespace
 
 struct GlRenderer::Impl {
@@ -79,7 +106,11 @@ struct GlRenderer::Impl {
     // Off-screen targets, recreated when the frame size changes.
     int width = 0, height = 0;
     gl::Texture meshColour, meshDistance, meshDepth, result, resultDistance, resultDepth;
-    gl::Framebuffer meshTarget, resultTarget;
+    // Depth peeling: each translucent layer is drawn into the peel target, then copied into its
+    // layer of the arrays the ray caster reads (a pass cannot sample the image it draws into).
+    gl::Texture peelColour, peelDistance, peelDepth, translucentColours, translucentDistances;
+    gl::Framebuffer meshTarget, resultTarget, peelTarget;
+    int translucentLayers = 0;
 
     MeshBuffers mesh;
 
@@ -108,12 +139,22 @@ struct GlRenderer::Impl {
         glNamedFramebufferTexture(meshTarget.id(), GL_DEPTH_ATTACHMENT, meshDepth.id(), 0);
         const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
         glNamedFramebufferDrawBuffers(meshTarget.id(), 2, buffers);
+        peelColour = makeTarget(GL_RGBA8, w, h);
+        peelDistance = makeTarget(GL_R32F, w, h);
+        peelDepth = makeTarget(GL_DEPTH_COMPONENT32F, w, h);
+        translucentColours = makeLayeredTarget(GL_RGBA8, w, h, kMaxTranslucentLayers);
+        translucentDistances = makeLayeredTarget(GL_R32F, w, h, kMaxTranslucentLayers);
+        peelTarget = gl::createFramebuffer();
+        glNamedFramebufferTexture(peelTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutColour, peelColour.id(), 0);
+        glNamedFramebufferTexture(peelTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutDistance, peelDistance.id(), 0);
+        glNamedFramebufferTexture(peelTarget.id(), GL_DEPTH_ATTACHMENT, peelDepth.id(), 0);
+        glNamedFramebufferDrawBuffers(peelTarget.id(), 2, buffers);
         resultTarget = gl::createFramebuffer();
         glNamedFramebufferTexture(resultTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutColour, result.id(), 0);
         glNamedFramebufferTexture(resultTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutDistance, resultDistance.id(), 0);
         glNamedFramebufferTexture(resultTarget.id(), GL_DEPTH_ATTACHMENT, resultDepth.id(), 0);
         glNamedFramebufferDrawBuffers(resultTarget.id(), 2, buffers);
-        for (GLuint fbo : {meshTarget.id(), resultTarget.id()}) {
+        for (GLuint fbo : {meshTarget.id(), resultTarget.id(), peelTarget.id()}) {
             if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
                 throw Error("off-screen framebuffer " + std::to_string(w) + " x " + std::to_string(h) + " is incomplete");
             }
@@ -133,8 +174,16 @@ struct GlRenderer::Impl {
         glClearNamedFramebufferfv(meshTarget.id(), GL_COLOR, shader::kOutColour, background);
         glClearNamedFramebufferfv(meshTarget.id(), GL_COLOR, shader::kOutDistance, noHit);
         glClearNamedFramebufferfv(meshTarget.id(), GL_DEPTH, 0, &farDepth);
+        translucentLayers = 0;
         if (!frame.mesh) return;
-        glBindFramebuffer(GL_FRAMEBUFFER, meshTarget.id());
+        // Visible parts drawn as their material says, and x-rayed ones (translucent at most kXrayOpacity).
+        PartRanges plain, xrayed;
+        for (std::size_t i = 0; i < frame.mesh->parts.size(); ++i) {
+            const MeshPart& part = frame.mesh->parts[i];
+            if (i >= frame.partVisible.size() || !frame.partVisible[i] || part.indexCount == 0) continue;
+            const bool xray = i < frame.partXray.size() && frame.partXray[i];
+            (xray ? xrayed : plain).add(part);
+        }
         glViewport(0, 0, width, height);
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
@@ -144,23 +193,41 @@ struct GlRenderer::Impl {
         meshProgram.setView(frame.viewProjection, frame.rays.eye);
         meshProgram.setLighting(frame.lighting);
         meshProgram.setMaterial(frame.meshMaterial);
-        std::vector<GLsizei> counts;
-        std::vector<const void*> offsets;
-        for (std::size_t i = 0; i < frame.mesh->parts.size(); ++i) {
-            const MeshPart& part = frame.mesh->parts[i];
-            if (i >= frame.partVisible.size() || !frame.partVisible[i] || part.indexCount == 0) continue;
-            counts.push_back(static_cast<GLsizei>(part.indexCount));
-            offsets.push_back(reinterpret_cast<const void*>(static_cast<std::uintptr_t>(part.firstIndex) * sizeof(std::uint32_t)));
-        }
         glBindVertexArray(mesh.vao.id());
-        glMultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(), static_cast<GLsizei>(counts.size()));
+        const auto drawParts = [&](int peelLayer) {
+            meshProgram.setPeeling(peelLayer, 1.0f);
+            plain.draw();
+            meshProgram.setPeeling(peelLayer, Mesh::kXrayOpacity);
+            xrayed.draw();
+        };
+        glBindFramebuffer(GL_FRAMEBUFFER, meshTarget.id());
+        drawParts(-1);
+        if (mesh.hasTranslucentMaterial || !xrayed.counts.empty()) {
+            glBindFramebuffer(GL_FRAMEBUFFER, peelTarget.id());
+            glBindTextureUnit(shader::kUnitPeelOpaqueDistance, meshDistance.id());
+            glBindTextureUnit(shader::kUnitPeelDistances, translucentDistances.id());
+            const float clearColour[4] = {0, 0, 0, 0};
+            for (int k = 0; k < kMaxTranslucentLayers; ++k) {
+                glClearNamedFramebufferfv(peelTarget.id(), GL_COLOR, shader::kOutColour, clearColour);
+                glClearNamedFramebufferfv(peelTarget.id(), GL_COLOR, shader::kOutDistance, noHit);
+                glClearNamedFramebufferfv(peelTarget.id(), GL_DEPTH, 0, &farDepth);
+                drawParts(k);
+                glCopyImageSubData(peelColour.id(), GL_TEXTURE_2D, 0, 0, 0, 0, translucentColours.id(), GL_TEXTURE_2D_ARRAY, 0, 0, 0, k,
+                                   width, height, 1);
+                glCopyImageSubData(peelDistance.id(), GL_TEXTURE_2D, 0, 0, 0, 0, translucentDistances.id(), GL_TEXTURE_2D_ARRAY, 0, 0, 0,
+                                   k, width, height, 1);
+            }
+            translucentLayers = kMaxTranslucentLayers;
+        }
         glDisable(GL_DEPTH_TEST);
     }
 
     void drawVolumes(const FrameSetup& frame) {
         glBindFramebuffer(GL_FRAMEBUFFER, resultTarget.id());
         glViewport(0, 0, width, height);
-        raycast.draw(frame, textures, meshColour.id(), meshDistance.id(), emptySpaceSkipping);
+        raycast.draw(frame, textures,
+                     {meshColour.id(), meshDistance.id(), translucentColours.id(), translucentDistances.id(), translucentLayers},
+                     emptySpaceSkipping);
     }
 };
 

@@ -42,6 +42,11 @@ void MeshPassProgram::setMaterial(const MeshMaterial& material) const {
                        material.overrideColour ? 1.0f : 0.0f);
 }
 
+void MeshPassProgram::setPeeling(int peelLayer, float opacityCap) const {
+    glProgramUniform1i(id(), shader::kMeshPeelLayer, peelLayer);
+    glProgramUniform1f(id(), shader::kMeshOpacityCap, opacityCap);
+}
+
 RaycastPassProgram::RaycastPassProgram(const std::string& layerCode)
     : program_(buildFromLibrary("fullscreen.vert", "raycast.frag", {{"layers", layerCode}})) {}
 
@@ -56,6 +61,10 @@ void RaycastPassProgram::setRays(const PixelRays& rays, int width, int height, c
 }
 
 void RaycastPassProgram::setStep(float step) const { glProgramUniform1f(id(), shader::kRaycastStep, step); }
+
+void RaycastPassProgram::setTranslucentLayers(int count) const {
+    glProgramUniform1i(id(), shader::kRaycastTranslucentLayers, count);
+}
 
 void RaycastPassProgram::setLighting(const MeshLighting& lighting) const {
     glProgramUniform3fv(id(), shader::kRaycastTowardsLight, 1, glm::value_ptr(lighting.towardsLight));

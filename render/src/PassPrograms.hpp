@@ -21,6 +21,9 @@ public:
     void setView(const glm::mat4& viewProjection, const glm::vec3& eye) const;
     void setLighting(const MeshLighting& lighting) const;
     void setMaterial(const MeshMaterial& material) const;
+    /// Which pass draws: @p peelLayer -1 the opaque surfaces, k >= 0 translucent layer k; and the
+    /// opacity cap of the parts drawn next (1, or Mesh::kXrayOpacity for x-rayed parts).
+    void setPeeling(int peelLayer, float opacityCap) const;
 
 private:
     gl::Program program_;
@@ -37,6 +40,8 @@ public:
     void setRays(const PixelRays& rays, int width, int height, const glm::mat4& viewProjection) const;
     /// Building metres between samples.
     void setStep(float step) const;
+    /// How many translucent layers the mesh pass peeled this frame (0 to kMaxTranslucentLayers).
+    void setTranslucentLayers(int count) const;
     void setLighting(const MeshLighting& lighting) const;
 
 private:

@@ -167,8 +167,7 @@ void RaycastPass::uploadClipping(const FrameSetup& frame) {
     glBindBufferBase(GL_UNIFORM_BUFFER, shader::kBindingClip, clipBlock_.id());
 }
 
-void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textures, GLuint meshColour, GLuint meshDistance,
-                       bool skipping) {
+void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textures, const MeshTargets& mesh, bool skipping) {
     std::array<GlLayer, kMaxLayers> block{};
     std::array<GlCondition, kMaxConditions> conditions{};
     std::vector<glm::vec4> tables(static_cast<std::size_t>(kTransferTableSize * kMaxLayers), glm::vec4(0.0f));
@@ -242,8 +241,11 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
     program.setLighting(frame.lighting);
     glBindBufferBase(GL_UNIFORM_BUFFER, shader::kBindingLayers, layerBlock_.id());
     glBindBufferBase(GL_UNIFORM_BUFFER, shader::kBindingConditions, conditionBlock_.id());
-    glBindTextureUnit(shader::kUnitMeshColour, meshColour);
-    glBindTextureUnit(shader::kUnitMeshDistance, meshDistance);
+    program.setTranslucentLayers(mesh.translucentLayers);
+    glBindTextureUnit(shader::kUnitMeshColour, mesh.colour);
+    glBindTextureUnit(shader::kUnitMeshDistance, mesh.distance);
+    glBindTextureUnit(shader::kUnitTranslucentColours, mesh.translucentColours);
+    glBindTextureUnit(shader::kUnitTranslucentDistances, mesh.translucentDistances);
     glBindTextureUnit(shader::kUnitTransferTables, transferTables_.id());
     glBindTextureUnit(shader::kUnitOpaqueFrom, opaqueFromTables_.id());
     glBindVertexArray(emptyVao_.id());

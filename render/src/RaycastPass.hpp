@@ -21,10 +21,17 @@ public:
     /// The clip planes and box of @p frame (the mesh pass reads them too).
     void uploadClipping(const FrameSetup& frame);
 
-    /// Draws @p frame's layers into the bound framebuffer. @p meshColour and @p meshDistance are
-    /// the mesh pass's targets; @p skipping allows empty-space skipping where it pays.
-    void draw(const FrameSetup& frame, const VolumeTextureCache& textures, GLuint meshColour, GLuint meshDistance,
-              bool skipping);
+    /// What the mesh pass leaves for the ray caster: the opaque surface's colour and distance, and
+    /// the peeled translucent layers (2D arrays, the first `translucentLayers` of them filled).
+    struct MeshTargets {
+        GLuint colour = 0, distance = 0;
+        GLuint translucentColours = 0, translucentDistances = 0;
+        int translucentLayers = 0;
+    };
+
+    /// Draws @p frame's layers into the bound framebuffer over the mesh pass's @p mesh targets;
+    /// @p skipping allows empty-space skipping where it pays.
+    void draw(const FrameSetup& frame, const VolumeTextureCache& textures, const MeshTargets& mesh, bool skipping);
 
     /// Per layer of the last frame drawn: whether it was compiled with empty-space skipping.
     const std::vector<bool>& lastSkipping() const noexcept { return skippingUsed_; }

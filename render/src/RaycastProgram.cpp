@@ -14,10 +14,10 @@ bool isMasked(const LayerSetup& layer) { return layer.clipMask != 0 || !layer.co
 
 /// The interleaved march over the cloud layers @p clouds (indices into the frame's layers).
 std::string interleavedClouds(const FrameSetup& frame, const std::vector<int>& clouds) {
-    std::string code = "vec4 interleavedClouds(vec3 direction, float tEnd) {\n";
+    std::string code = "vec4 interleavedClouds(vec3 direction, float tStart, float tEnd) {\n";
     for (int i : clouds) {
         const std::string n = std::to_string(i);
-        code += "    Segment s" + n + ";\n    bool p" + n + " = layerSegment(" + n + ", u_eye, direction, tEnd, s" + n + ");\n";
+        code += "    Segment s" + n + ";\n    bool p" + n + " = layerSegmentFrom(" + n + ", direction, tStart, tEnd, s" + n + ");\n";
     }
     code += "    float t0 = 3.402823e38, t1 = -3.402823e38;\n";
     for (int i : clouds) {
@@ -107,7 +107,9 @@ std::string derivedLayers(const FrameSetup& frame) {
 }  // namespace
 
 std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace) {
-    std::string bounded, unbounded;
+    // The along-ray projections span the whole ray; the depth-ordered contributions are marched per
+    // segment between translucent surfaces (raycast.frag's main).
+    std::string bounded, projections, depthOrdered;
     std::vector<int> interleaved;
     for (std::size_t k = 0; k < frame.layers.size(); ++k) {
         const LayerSetup& l = frame.layers[k];
@@ -133,17 +135,17 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
         switch (mode.unbounded) {
             case UnboundedKernel::None: break;
             case UnboundedKernel::AlongRay:
-                unbounded += "    merge(m, alongRayLayer(" + i + ", direction, tEnd, " + std::string(shader::reductionMacro(mode.reduction)) +
+                projections += "    merge(m, alongRayLayer(" + i + ", direction, tEnd, " + std::string(shader::reductionMacro(mode.reduction)) +
                              ", " + masked + ", " + skip + "));\n";
                 break;
             case UnboundedKernel::TransparentSurfaces:
-                unbounded += "    merge(m, transparentLayer(" + i + ", direction, tEnd, " + masked + "));\n";
+                depthOrdered += "    merge(m, transparentLayer(" + i + ", direction, tStart, tEnd, " + masked + "));\n";
                 break;
             case UnboundedKernel::Cloud:
                 if (frame.compositing == Compositing::Interleaved) {
                     interleaved.push_back(static_cast<int>(k));
                 } else {
-                    unbounded += "    merge(m, cloudLayer(" + i + ", direction, tEnd, " + masked + ", " +
+                    depthOrdered += "    merge(m, cloudLayer(" + i + ", direction, tStart, tEnd, " + masked + ", " +
                                  literal(l.cloudLighting) + ", " + skip + "));\n";
                 }
                 break;
@@ -152,10 +154,11 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
     std::string code = derivedLayers(frame);
     if (!interleaved.empty()) {
         code += interleavedClouds(frame, interleaved);
-        unbounded += "    merge(m, interleavedClouds(direction, tEnd));\n";
+        depthOrdered += "    merge(m, interleavedClouds(direction, tStart, tEnd));\n";
     }
     code += "void boundedLayers(vec3 direction, inout float tEnd, inout vec3 behind) {\n" + bounded + "}\n\n";
-    code += "void unboundedLayers(vec3 direction, float tEnd, inout Merge m) {\n" + unbounded + "}\n";
+    code += "void projectionLayers(vec3 direction, float tEnd, inout Merge m) {\n" + projections + "}\n\n";
+    code += "void depthOrderedLayers(vec3 direction, float tStart, float tEnd, inout Merge m) {\n" + depthOrdered + "}\n";
     return code;
 }
 

@@ -65,28 +65,18 @@ bool hitsBox(const Aabb& box, const glm::vec3& o, const glm::vec3& inv, float tM
 
 }  // namespace
 
-void Prepared::buildHierarchy() {
-    triangles.clear();
-    triangleParts.clear();
-    if (!mesh) return;
-    for (std::size_t partIndex = 0; partIndex < mesh->parts.size(); ++partIndex) {
-        const MeshPart& part = mesh->parts[partIndex];
-        if (partIndex >= frame.partVisible.size() || !frame.partVisible[partIndex]) continue;
-        for (std::uint32_t i = part.firstIndex; i < part.firstIndex + part.indexCount; i += 3) {
-            const std::uint32_t a = mesh->indices[i], b = mesh->indices[i + 1], c = mesh->indices[i + 2];
-            // See-through surfaces (glazing) are not drawn and do not end rays, as in the GL mesh pass.
-            const float alpha = (mesh->colours[a].a + mesh->colours[b].a + mesh->colours[c].a) / 3.0f;
-            if (alpha < Mesh::kSeeThroughOpacity) continue;
-            triangles.push_back({a, b, c});
-            triangleParts.push_back(static_cast<std::uint32_t>(partIndex));
-        }
-    }
-    nodes.clear();
-    if (triangles.empty()) return;
+namespace {
+
+using Triangle = std::array<std::uint32_t, 3>;
+
+/// Orders @p triangles (and their @p parts) into a bounding-volume hierarchy and returns its nodes.
+std::vector<Prepared::Node> buildNodes(const Mesh& mesh, std::vector<Triangle>& triangles, std::vector<std::uint32_t>& parts) {
+    std::vector<Prepared::Node> nodes;
+    if (triangles.empty()) return nodes;
     std::vector<glm::vec3> centroid(triangles.size());
     for (std::size_t t = 0; t < triangles.size(); ++t) {
         const auto& tri = triangles[t];
-        centroid[t] = (mesh->positions[tri[0]] + mesh->positions[tri[1]] + mesh->positions[tri[2]]) / 3.0f;
+        centroid[t] = (mesh.positions[tri[0]] + mesh.positions[tri[1]] + mesh.positions[tri[2]]) / 3.0f;
     }
     std::vector<std::uint32_t> order(triangles.size());
     std::iota(order.begin(), order.end(), 0u);
@@ -101,7 +91,7 @@ void Prepared::buildHierarchy() {
         Aabb bounds, centres;
         for (std::uint32_t i = task.begin; i < task.end; ++i) {
             const auto& tri = triangles[order[i]];
-            for (int k = 0; k < 3; ++k) bounds.extend(mesh->positions[tri[static_cast<std::size_t>(k)]]);
+            for (int k = 0; k < 3; ++k) bounds.extend(mesh.positions[tri[static_cast<std::size_t>(k)]]);
             centres.extend(centroid[order[i]]);
         }
         nodes[task.node].lo = bounds.lo;
@@ -124,43 +114,37 @@ void Prepared::buildHierarchy() {
         stack.push_back({left, task.begin, mid});
         stack.push_back({left + 1, mid, task.end});
     }
-    std::vector<std::array<std::uint32_t, 3>> sorted(triangles.size());
+    std::vector<Triangle> sorted(triangles.size());
     std::vector<std::uint32_t> sortedParts(triangles.size());
     for (std::size_t i = 0; i < order.size(); ++i) {
         sorted[i] = triangles[order[i]];
-        sortedParts[i] = triangleParts[order[i]];
+        sortedParts[i] = parts[order[i]];
     }
     triangles = std::move(sorted);
-    triangleParts = std::move(sortedParts);
+    parts = std::move(sortedParts);
+    return nodes;
 }
 
-ReferenceRenderer::MeshHit ReferenceRenderer::traceMesh(const Prepared& p, const glm::vec3& d) {
-    MeshHit result;
-    result.colour = p.frame.background;
-    if (p.nodes.empty()) return result;
-    const glm::vec3 o = p.frame.rays.eye;
+/// Calls visit(triangle, t, u, v) for every crossing of the unit ray o + t d with a triangle of the
+/// hierarchy for tNear < t < tMax, not clipped away; tMax may shrink while visiting (nearest hit).
+template <class Visit>
+void forEachCrossing(const Prepared& p, const std::vector<Prepared::Node>& nodes, const std::vector<Triangle>& triangles,
+                     const glm::vec3& o, const glm::vec3& d, float tNear, const float& tMax, Visit&& visit) {
+    if (nodes.empty()) return;
     const glm::vec3 inv = 1.0f / safeDirection(d);
-    // GL clips geometry outside [near, far] in eye depth; eye depth = t * cos(angle to the view axis).
-    const float cosine = glm::dot(d, p.frame.rays.forward);
-    const float tNear = static_cast<float>(p.frame.camera.nearPlane) / cosine;
-    float best = static_cast<float>(p.frame.camera.farPlane) / cosine;
-    std::size_t bestTriangle = 0;
-    float bestU = 0, bestV = 0;
-    bool found = false;
-
     std::uint32_t stack[64];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
-        const Prepared::Node& node = p.nodes[stack[--top]];
-        if (!hitsBox({node.lo, node.hi}, o, inv, best)) continue;
+        const Prepared::Node& node = nodes[stack[--top]];
+        if (!hitsBox({node.lo, node.hi}, o, inv, tMax)) continue;
         if (node.count == 0) {
             stack[top++] = node.first;
             stack[top++] = node.first + 1;
             continue;
         }
         for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
-            const auto& tri = p.triangles[i];
+            const auto& tri = triangles[i];
             const glm::vec3& a = p.mesh->positions[tri[0]];
             const glm::vec3 e1 = p.mesh->positions[tri[1]] - a, e2 = p.mesh->positions[tri[2]] - a;
             // Möller-Trumbore.
@@ -175,35 +159,107 @@ ReferenceRenderer::MeshHit ReferenceRenderer::traceMesh(const Prepared& p, const
             const float v = glm::dot(d, r) * invDet;
             if (v < 0.0f || u + v > 1.0f) continue;
             const float t = glm::dot(e2, r) * invDet;
-            if (t > tNear && t < best && !modelClipped(p.frame.clipping, o + t * d)) {
-                best = t;
-                bestTriangle = i;
-                bestU = u;
-                bestV = v;
-                found = true;
-            }
+            if (t > tNear && t < tMax && !modelClipped(p.frame.clipping, o + t * d)) visit(i, t, u, v);
         }
     }
-    if (!found) return result;
+}
 
-    const auto& tri = p.triangles[bestTriangle];
-    const float w = 1.0f - bestU - bestV;
-    glm::vec3 n = glm::normalize(w * p.mesh->normals[tri[0]] + bestU * p.mesh->normals[tri[1]] + bestV * p.mesh->normals[tri[2]]);
+/// GL clips geometry outside [near, far] in eye depth; eye depth = t * cos(angle to the view axis).
+std::pair<float, float> clipRange(const Prepared& p, const glm::vec3& d) {
+    const float cosine = glm::dot(d, p.frame.rays.forward);
+    return {static_cast<float>(p.frame.camera.nearPlane) / cosine, static_cast<float>(p.frame.camera.farPlane) / cosine};
+}
+
+/// The shaded colour and interpolated material opacity of triangle @p tri at barycentric (u, v),
+/// seen along @p d: shaders/mesh.frag's two-sided Blinn-Phong with the model's material.
+glm::vec4 shadeMesh(const Prepared& p, const Triangle& tri, float u, float v, const glm::vec3& d) {
+    const float w = 1.0f - u - v;
+    glm::vec3 n = glm::normalize(w * p.mesh->normals[tri[0]] + u * p.mesh->normals[tri[1]] + v * p.mesh->normals[tri[2]]);
+    const glm::vec4 vertexColour = w * p.mesh->colours[tri[0]] + u * p.mesh->colours[tri[1]] + v * p.mesh->colours[tri[2]];
     const MeshMaterial& m = p.frame.meshMaterial;
-    const glm::vec3 albedo = m.overrideColour ? m.colour
-                                              : glm::vec3(w * p.mesh->colours[tri[0]] + bestU * p.mesh->colours[tri[1]] + bestV * p.mesh->colours[tri[2]]);
-    // Same shading as shaders/mesh.frag: two-sided Blinn-Phong with the model's material.
+    const glm::vec3 albedo = m.overrideColour ? m.colour : glm::vec3(vertexColour);
     if (glm::dot(n, d) > 0.0f) n = -n;
     const MeshLighting& l = p.frame.lighting;
     const glm::vec3 towardsLight = l.headlight ? -d : l.towardsLight;
     const float diffuse = std::max(glm::dot(n, towardsLight), 0.0f);
     const float specular = m.terms.z > 0.0f ? std::pow(std::max(glm::dot(n, glm::normalize(towardsLight - d)), 0.0f), m.terms.w) : 0.0f;
+    const glm::vec3 c = albedo * (l.ambient * m.terms.x + l.diffuse * m.terms.y * diffuse) + glm::vec3(l.diffuse * m.terms.z * specular);
+    return {glm::clamp(c, 0.0f, 1.0f), vertexColour.a};
+}
+
+}  // namespace
+
+void Prepared::buildHierarchy() {
+    triangles.clear();
+    triangleParts.clear();
+    translucentTriangles.clear();
+    translucentParts.clear();
+    nodes.clear();
+    translucentNodes.clear();
+    if (!mesh) return;
+    for (std::size_t partIndex = 0; partIndex < mesh->parts.size(); ++partIndex) {
+        const MeshPart& part = mesh->parts[partIndex];
+        if (partIndex >= frame.partVisible.size() || !frame.partVisible[partIndex]) continue;
+        const bool xray = partIndex < frame.partXray.size() && frame.partXray[partIndex];
+        for (std::uint32_t i = part.firstIndex; i < part.firstIndex + part.indexCount; i += 3) {
+            const std::uint32_t a = mesh->indices[i], b = mesh->indices[i + 1], c = mesh->indices[i + 2];
+            // Translucent surfaces (glazing, x-rayed parts) do not end rays; they are composited
+            // over the volumes (translucentHits), as the GL mesh pass peels them.
+            const float alpha = (mesh->colours[a].a + mesh->colours[b].a + mesh->colours[c].a) / 3.0f;
+            const bool translucent = xray || Mesh::isTranslucent(alpha);
+            (translucent ? translucentTriangles : triangles).push_back({a, b, c});
+            (translucent ? translucentParts : triangleParts).push_back(static_cast<std::uint32_t>(partIndex));
+        }
+    }
+    nodes = buildNodes(*mesh, triangles, triangleParts);
+    translucentNodes = buildNodes(*mesh, translucentTriangles, translucentParts);
+}
+
+ReferenceRenderer::MeshHit ReferenceRenderer::traceMesh(const Prepared& p, const glm::vec3& d) {
+    MeshHit result;
+    result.colour = p.frame.background;
+    const auto [tNear, tFar] = clipRange(p, d);
+    float best = tFar;
+    std::size_t bestTriangle = 0;
+    float bestU = 0, bestV = 0;
+    bool found = false;
+    forEachCrossing(p, p.nodes, p.triangles, p.frame.rays.eye, d, tNear, best, [&](std::uint32_t i, float t, float u, float v) {
+        best = t;
+        bestTriangle = i;
+        bestU = u;
+        bestV = v;
+        found = true;
+    });
+    if (!found) return result;
     result.hit = true;
     result.distance = best;
     result.part = p.triangleParts[bestTriangle];
-    result.colour = glm::clamp(albedo * (l.ambient * m.terms.x + l.diffuse * m.terms.y * diffuse) + glm::vec3(l.diffuse * m.terms.z * specular),
-                               0.0f, 1.0f);
+    result.colour = glm::vec3(shadeMesh(p, p.triangles[bestTriangle], bestU, bestV, d));
     return result;
+}
+
+std::vector<ReferenceRenderer::TranslucentHit> ReferenceRenderer::translucentHits(const Prepared& p, const glm::vec3& d,
+                                                                                   float tOpaque) {
+    std::vector<TranslucentHit> hits;
+    const auto [tNear, tFar] = clipRange(p, d);
+    const float tMax = std::min(tFar, tOpaque);
+    forEachCrossing(p, p.translucentNodes, p.translucentTriangles, p.frame.rays.eye, d, tNear, tMax,
+                    [&](std::uint32_t i, float t, float u, float v) {
+                        const glm::vec4 c = shadeMesh(p, p.translucentTriangles[i], u, v, d);
+                        const std::uint32_t part = p.translucentParts[i];
+                        const bool xray = part < p.frame.partXray.size() && p.frame.partXray[part];
+                        hits.push_back({t, glm::vec3(c), xray ? std::min(c.a, Mesh::kXrayOpacity) : c.a, part});
+                    });
+    std::sort(hits.begin(), hits.end(), [](const TranslucentHit& a, const TranslucentHit& b) { return a.distance < b.distance; });
+    // A ray through an edge meets both triangles at one distance; rasterisation draws one of them
+    // (and peeling keeps one fragment per distance).
+    std::vector<TranslucentHit> layers;
+    for (const TranslucentHit& h : hits) {
+        if (!layers.empty() && h.distance - layers.back().distance <= 1e-6f * std::max(1.0f, h.distance)) continue;
+        layers.push_back(h);
+        if (layers.size() == static_cast<std::size_t>(kMaxTranslucentLayers)) break;
+    }
+    return layers;
 }
 
 // ------------------------------------------------------------------ volumes
@@ -357,6 +413,12 @@ struct RayContext {
 
     bool layerSegment(std::size_t i, float tEnd, Segment& s) const {
         return render::layerSegment(layer(i), eye, d, tEnd, s.t0, s.t1, s.origin, s.direction);
+    }
+    /// raycast.frag's layerSegmentFrom: the segment from a translucent surface (or 0) on.
+    bool layerSegmentFrom(std::size_t i, float tStart, float tEnd, Segment& s) const {
+        if (!layerSegment(i, tEnd, s)) return false;
+        s.t0 = std::max(s.t0, tStart);
+        return s.t1 > s.t0;
     }
 
     // raycast/masks.glsl
@@ -565,13 +627,14 @@ struct RayContext {
         return result;
     }
 
-    LayerResult integrateInterleavedClouds(float tEnd) const {
+    LayerResult integrateInterleavedClouds(float tStart, float tEnd) const {
         LayerResult result;
         std::vector<Segment> segments(p.frame.layers.size());
         std::vector<char> present(p.frame.layers.size(), 0);
         float t0 = std::numeric_limits<float>::max(), t1 = -std::numeric_limits<float>::max();
         for (std::size_t i = 0; i < p.frame.layers.size(); ++i) {
-            present[i] = layer(i).drawn && traits(layer(i).mode).unbounded == UnboundedKernel::Cloud && layerSegment(i, tEnd, segments[i]);
+            present[i] = layer(i).drawn && traits(layer(i).mode).unbounded == UnboundedKernel::Cloud &&
+                         layerSegmentFrom(i, tStart, tEnd, segments[i]);
             if (present[i]) {
                 t0 = std::min(t0, segments[i].t0);
                 t1 = std::max(t1, segments[i].t1);
@@ -616,12 +679,12 @@ bool interleavedCloud(const FrameSetup& frame, const LayerSetup& l) {
 }  // namespace
 
 ReferenceRenderer::LayerResult ReferenceRenderer::integrateLayer(const Prepared& p, std::size_t index,
-                                                                  const glm::vec3& d, float tEnd) {
+                                                                  const glm::vec3& d, float tEnd, float tStart) {
     const RayContext ray{p, p.frame.rays.eye, d};
     const LayerSetup& l = ray.layer(index);
     const UnboundedKernel kernel = traits(l.mode).unbounded;
     Segment s;
-    if (kernel == UnboundedKernel::None || !ray.layerSegment(index, tEnd, s)) return {};
+    if (kernel == UnboundedKernel::None || !ray.layerSegmentFrom(index, tStart, tEnd, s)) return {};
     switch (kernel) {
         case UnboundedKernel::None: return {};
         case UnboundedKernel::AlongRay: return ray.integrateAlongRay(index, s);
@@ -658,8 +721,8 @@ ReferenceRenderer::BoundedHit ReferenceRenderer::boundedHit(const Prepared& p, s
     return hit;
 }
 
-ReferenceRenderer::LayerResult ReferenceRenderer::interleavedClouds(const Prepared& p, const glm::vec3& d, float tEnd) {
-    return RayContext{p, p.frame.rays.eye, d}.integrateInterleavedClouds(tEnd);
+ReferenceRenderer::LayerResult ReferenceRenderer::interleavedClouds(const Prepared& p, const glm::vec3& d, float tEnd, float tStart) {
+    return RayContext{p, p.frame.rays.eye, d}.integrateInterleavedClouds(tStart, tEnd);
 }
 
 ReferenceRenderer::PixelResult ReferenceRenderer::tracePixel(const Prepared& p, float fragX, float fragY) {
@@ -677,23 +740,41 @@ ReferenceRenderer::PixelResult ReferenceRenderer::tracePixel(const Prepared& p, 
         }
     }
     const bool interleaved = p.frame.compositing == Compositing::Interleaved;
-    glm::vec3 weighted(0.0f);
-    float alphaSum = 0.0f, transmittance = 1.0f;
-    const auto merge = [&](const LayerResult& r) {
-        if (!r.contributes) return;
-        weighted += glm::vec3(r.rgba) * r.rgba.a;
-        alphaSum += r.rgba.a;
-        transmittance *= 1.0f - r.rgba.a;
-    };
-    for (std::size_t i = 0; i < p.frame.layers.size(); ++i) {
-        const LayerSetup& l = p.frame.layers[i];
-        if (!l.drawn || !traits(l.mode).isUnbounded() || interleavedCloud(p.frame, l)) continue;
-        merge(integrateLayer(p, i, d, tEnd));
+    const std::vector<TranslucentHit> surfaces = translucentHits(p, d, mesh.distance);
+    // Front to back: segment k ends at translucent surface k; along-ray projections have no depth
+    // and merge into the first segment over the whole ray.
+    glm::vec3 colour(0.0f);
+    float transmittance = 1.0f, tStart = 0.0f;
+    for (std::size_t k = 0; k <= surfaces.size(); ++k) {
+        const bool surface = k < surfaces.size() && surfaces[k].distance < tEnd;
+        const float tStop = surface ? surfaces[k].distance : tEnd;
+        glm::vec3 weighted(0.0f);
+        float alphaSum = 0.0f, keep = 1.0f;
+        const auto merge = [&](const LayerResult& r) {
+            if (!r.contributes) return;
+            weighted += glm::vec3(r.rgba) * r.rgba.a;
+            alphaSum += r.rgba.a;
+            keep *= 1.0f - r.rgba.a;
+        };
+        for (std::size_t i = 0; i < p.frame.layers.size() && k == 0; ++i) {
+            const LayerSetup& l = p.frame.layers[i];
+            if (l.drawn && traits(l.mode).unbounded == UnboundedKernel::AlongRay) merge(integrateLayer(p, i, d, tEnd));
+        }
+        for (std::size_t i = 0; i < p.frame.layers.size(); ++i) {
+            const LayerSetup& l = p.frame.layers[i];
+            const UnboundedKernel kernel = traits(l.mode).unbounded;
+            if (!l.drawn || kernel == UnboundedKernel::None || kernel == UnboundedKernel::AlongRay || interleavedCloud(p.frame, l)) continue;
+            merge(integrateLayer(p, i, d, tStop, tStart));
+        }
+        if (interleaved) merge(interleavedClouds(p, d, tStop, tStart));
+        if (alphaSum > 0.0f) colour += transmittance * (1.0f - keep) * (weighted / alphaSum);
+        transmittance *= keep;
+        if (!surface) break;
+        colour += transmittance * surfaces[k].opacity * surfaces[k].colour;
+        transmittance *= 1.0f - surfaces[k].opacity;
+        tStart = tStop;
     }
-    if (interleaved) merge(interleavedClouds(p, d, tEnd));
-    const float alpha = 1.0f - transmittance;
-    const glm::vec3 colour = alphaSum > 0.0f ? weighted / alphaSum : glm::vec3(0.0f);
-    return {colour * alpha + behind * (1.0f - alpha), tEnd};
+    return {colour + transmittance * behind, tEnd};
 }
 
 Image ReferenceRenderer::render(const FrameSetup& frame) const {

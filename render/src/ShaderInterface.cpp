@@ -35,12 +35,15 @@ constexpr std::pair<std::string_view, int> kIntegerConstants[] = {
     {"LOC_RAYCAST_TOWARDS_LIGHT", kRaycastTowardsLight},
     {"LOC_RAYCAST_LIGHT_TERMS", kRaycastLightTerms},
     {"LOC_RAYCAST_VIEW_PROJECTION", kRaycastViewProjection},
+    {"LOC_RAYCAST_TRANSLUCENT_LAYERS", kRaycastTranslucentLayers},
     {"LOC_MESH_VIEW_PROJECTION", kMeshViewProjection},
     {"LOC_MESH_EYE", kMeshEye},
     {"LOC_MESH_TOWARDS_LIGHT", kMeshTowardsLight},
     {"LOC_MESH_LIGHT_TERMS", kMeshLightTerms},
     {"LOC_MESH_MATERIAL_TERMS", kMeshMaterialTerms},
     {"LOC_MESH_OVERRIDE_COLOUR", kMeshOverrideColour},
+    {"LOC_MESH_PEEL_LAYER", kMeshPeelLayer},
+    {"LOC_MESH_OPACITY_CAP", kMeshOpacityCap},
     {"ATTRIB_POSITION", kAttribPosition},
     {"ATTRIB_NORMAL", kAttribNormal},
     {"ATTRIB_COLOUR", kAttribColour},
@@ -53,6 +56,10 @@ constexpr std::pair<std::string_view, int> kIntegerConstants[] = {
     {"UNIT_GRADIENTS", kUnitGradients},
     {"UNIT_BLOCK_RANGES", kUnitBlockRanges},
     {"UNIT_OPAQUE_FROM", kUnitOpaqueFrom},
+    {"UNIT_TRANSLUCENT_COLOURS", kUnitTranslucentColours},
+    {"UNIT_TRANSLUCENT_DISTANCES", kUnitTranslucentDistances},
+    {"UNIT_PEEL_OPAQUE_DISTANCE", kUnitPeelOpaqueDistance},
+    {"UNIT_PEEL_DISTANCES", kUnitPeelDistances},
     {"BINDING_LAYERS", kBindingLayers},
     {"BINDING_CLIP", kBindingClip},
     {"BINDING_CONDITIONS", kBindingConditions},
@@ -64,6 +71,7 @@ constexpr std::pair<std::string_view, int> kIntegerConstants[] = {
     {"MAX_SAMPLES", kMaxSamplesPerRay},
     {"MAX_CLIP_PLANES", kMaxClipPlanes},
     {"MAX_CONDITIONS", kMaxConditions},
+    {"MAX_TRANSLUCENT_LAYERS", kMaxTranslucentLayers},
     {"COMPOSITING_MERGE", static_cast<int>(Compositing::Merge)},
     {"COMPOSITING_INTERLEAVED", static_cast<int>(Compositing::Interleaved)},
 };
@@ -78,7 +86,6 @@ std::string shaderDefines() {
     for (const auto& [name, value] : kIntegerConstants) d += "#define " + std::string(name) + " " + std::to_string(value) + "\n";
     // Floats keep the spelling the shaders always had (SKIP_BLOCK is used in float arithmetic).
     d += "#define SKIP_BLOCK " + std::to_string(kSkipBlock) + ".0\n";
-    d += "#define SEE_THROUGH_OPACITY " + std::to_string(Mesh::kSeeThroughOpacity) + "\n";
     d += "#define NO_HIT " + std::to_string(kNoHit) + "\n";
     d += "#define OPERAND_BOX_SLACK " + glslFloatLiteral(kOperandBoxSlack) + "\n";
     for (AlongRayReduction r : kReductions) d += "#define " + std::string(reductionMacro(r)) + " " + std::to_string(static_cast<int>(r)) + "\n";

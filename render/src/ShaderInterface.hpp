@@ -23,6 +23,7 @@ inline constexpr int kRaycastStep = 6;
 inline constexpr int kRaycastTowardsLight = 8;
 inline constexpr int kRaycastLightTerms = 9;
 inline constexpr int kRaycastViewProjection = 11;
+inline constexpr int kRaycastTranslucentLayers = 12;
 
 // Uniform locations of the mesh program (shaders/mesh.vert, shaders/mesh.frag).
 inline constexpr int kMeshViewProjection = 0;
@@ -31,6 +32,8 @@ inline constexpr int kMeshTowardsLight = 2;
 inline constexpr int kMeshLightTerms = 3;
 inline constexpr int kMeshMaterialTerms = 4;
 inline constexpr int kMeshOverrideColour = 5;
+inline constexpr int kMeshPeelLayer = 6;    ///< int: -1 for the opaque pass, k for translucent layer k
+inline constexpr int kMeshOpacityCap = 7;   ///< float: 1, or Mesh::kXrayOpacity for x-rayed parts
 
 // Vertex attributes of the mesh program (shaders/mesh.vert).
 inline constexpr int kAttribPosition = 0;
@@ -51,8 +54,16 @@ inline constexpr int kUnitVolumes = 3;
 inline constexpr int kUnitGradients = kUnitVolumes + kMaxLayers;
 inline constexpr int kUnitBlockRanges = kUnitGradients + kMaxLayers;
 inline constexpr int kUnitOpaqueFrom = kUnitBlockRanges + kMaxLayers;
+/// The translucent layers the mesh pass peeled (2D array textures, kMaxTranslucentLayers layers):
+/// shaded colour and opacity, and eye distance (kNoHit where a layer has no surface).
+inline constexpr int kUnitTranslucentColours = kUnitOpaqueFrom + 1;
+inline constexpr int kUnitTranslucentDistances = kUnitTranslucentColours + 1;
 /// Texture units the ray caster needs in all.
-inline constexpr int kTextureUnitCount = kUnitOpaqueFrom + 1;
+inline constexpr int kTextureUnitCount = kUnitTranslucentDistances + 1;
+
+// Texture units of the mesh program's peeling passes (shaders/mesh.frag).
+inline constexpr int kUnitPeelOpaqueDistance = 0;  ///< the opaque pass's eye distance
+inline constexpr int kUnitPeelDistances = 1;       ///< the layers peeled so far (2D array)
 
 // Uniform-buffer bindings.
 inline constexpr int kBindingLayers = 0;      ///< LayerBlock (raycast/layers.glsl), GlLayer[kMaxLayers]

@@ -175,7 +175,7 @@ Mesh buildMesh() {
     b.beginPart("Gable-East", kWallColour, "IfcWall");
     b.addTriangle({f(L + t), f(-t), f(eaves)}, {f(L + t), f(W + t), f(eaves)}, {f(L + t), f(ym), f(ridge)});
 
-    // Glazing in the middle of each reveal; see-through (opacity below Mesh::kSeeThroughOpacity).
+    // Glazing in the middle of each reveal; translucent (opacity below 1: Mesh::isTranslucent).
     for (const Window& w : windows) {
         b.beginPart(w.name, kGlassColour, "IfcWindow");
         const WallPlane plane = wallPlane(w.wall);

@@ -16,6 +16,7 @@ Scene fullScene(const fs::path& base) {
     Scene s;
     s.name = "round trip";
     s.model = ModelSettings{base / "models" / "house.ifc", {"IfcWindow", "Wall 3"}};
+    s.model->xrayParts = {"IfcSlab", "2O2Fr$t4X7Zf8NOew3FLOH"};
     VolumeLayer a;
     a.name = "air velocity";
     a.file = base / "data" / "cfd.vdb";

@@ -190,7 +190,7 @@ TEST(IfcModel, StyleColoursAndGlazingTransparency) {
         for (std::uint32_t i = p.firstIndex; i < p.firstIndex + p.indexCount; ++i) {
             const glm::vec4 c = model.mesh.colours[model.mesh.indices[i]];
             colours.emplace(int(c.r * 255), int(c.g * 255), int(c.b * 255));
-            if (p.type == "IfcWindow" && c.a < Mesh::kSeeThroughOpacity) glazing = true;
+            if (p.type == "IfcWindow" && Mesh::isTranslucent(c.a)) glazing = true;
         }
     }
     EXPECT_GE(colours.size(), 5u);

@@ -142,7 +142,7 @@ TEST(MeshImporter, DuplexLoadsWithPartNames) {
     EXPECT_GT(b.size().x + b.size().y, 2.0 * b.size().z);
     // Glazing is kept, flagged as see-through by its opacity.
     bool seeThrough = false;
-    for (const glm::vec4& c : m.colours) seeThrough = seeThrough || c.a < Mesh::kSeeThroughOpacity;
+    for (const glm::vec4& c : m.colours) seeThrough = seeThrough || Mesh::isTranslucent(c.a);
     EXPECT_TRUE(seeThrough);
 }
 

@@ -35,6 +35,23 @@ inline std::shared_ptr<const Mesh> wallAt(float x) {
     return std::make_shared<const Mesh>(b.build());
 }
 
+/// One translucent pane of a scene: a single quad across the view at x (one surface, so one hit).
+struct Pane {
+    float x;
+    glm::vec4 colour;
+};
+
+/// Panes (IfcWindow parts "pane 0", "pane 1", ...), 4 m square, in one mesh.
+inline std::shared_ptr<const Mesh> panesAt(const std::vector<Pane>& panes) {
+    MeshBuilder b;
+    for (std::size_t i = 0; i < panes.size(); ++i) {
+        const float x = panes[i].x;
+        b.beginPart("pane " + std::to_string(i), panes[i].colour, "IfcWindow");
+        b.addQuad({x, -2.0f, -2.0f}, {x, 2.0f, -2.0f}, {x, 2.0f, 2.0f}, {x, -2.0f, 2.0f});
+    }
+    return std::make_shared<const Mesh>(b.build());
+}
+
 }  // namespace bauvox::test
 
 namespace bauvox::test {

@@ -55,13 +55,13 @@ TEST(RaycastProgram, EachModeCallsItsKernelsWithLiteralArguments) {
 
     const std::string both = generateLayerCode(frameOf({RenderMode::TransparentOpaqueBoundary}));
     EXPECT_NE(both.find("boundedBoundary(0, direction, tEnd, behind, true, false);"), std::string::npos) << both;
-    EXPECT_NE(both.find("merge(m, transparentLayer(0, direction, tEnd, false));"), std::string::npos) << both;
+    EXPECT_NE(both.find("merge(m, transparentLayer(0, direction, tStart, tEnd, false));"), std::string::npos) << both;
 
     const std::string cut = generateLayerCode(frameOf({RenderMode::CrossSection}));
     EXPECT_NE(cut.find("boundedCrossSection(0, direction, tEnd, behind, false);"), std::string::npos) << cut;
 
     const std::string cloud = generateLayerCode(frameOf({RenderMode::Cloud}));
-    EXPECT_NE(cloud.find("merge(m, cloudLayer(0, direction, tEnd, false, true, false));"), std::string::npos) << cloud;
+    EXPECT_NE(cloud.find("merge(m, cloudLayer(0, direction, tStart, tEnd, false, true, false));"), std::string::npos) << cloud;
 }
 
 TEST(RaycastProgram, EveryModeProducesCodeForItsKernelsOnly) {
@@ -82,8 +82,8 @@ TEST(RaycastProgram, SkippingMaskingAndInterleavingAreCompiledIn) {
     EXPECT_NE(generateLayerCode(prepareFrame(s, 8, 8)).find("REDUCE_MAXIMUM, true, false)"), std::string::npos) << "masked";
 
     const std::string interleaved = generateLayerCode(frameOf({RenderMode::Cloud, RenderMode::Cloud, RenderMode::Maximum}, Compositing::Interleaved));
-    EXPECT_NE(interleaved.find("vec4 interleavedClouds(vec3 direction, float tEnd) {"), std::string::npos);
-    EXPECT_EQ(count(interleaved, "merge(m, interleavedClouds(direction, tEnd));"), 1u);
+    EXPECT_NE(interleaved.find("vec4 interleavedClouds(vec3 direction, float tStart, float tEnd) {"), std::string::npos);
+    EXPECT_EQ(count(interleaved, "merge(m, interleavedClouds(direction, tStart, tEnd));"), 1u);
     EXPECT_EQ(count(interleaved, "addCloudSample(c, cloudSample("), 2u);
     EXPECT_EQ(interleaved.find("cloudLayer("), std::string::npos) << "interleaved clouds are not also merged one by one";
     EXPECT_NE(interleaved.find("alongRayLayer(2,"), std::string::npos);

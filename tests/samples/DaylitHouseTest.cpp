@@ -117,7 +117,7 @@ TEST(DaylitHouse, TheVolumeCoversTheRoomsAndTheSceneLoads) {
         ids.insert(p.id);
         EXPECT_FALSE(p.storey.empty()) << p.name;
         if (p.type == "IfcWindow") {
-            EXPECT_LT(p.colour.a, Mesh::kSeeThroughOpacity) << p.name;
+            EXPECT_TRUE(Mesh::isTranslucent(p.colour.a)) << p.name;
         }
         if (p.type == "IfcSlab") {
             EXPECT_EQ(p.predefinedType, p.name == "Slab-Attic" ? "ROOF" : "FLOOR") << p.name;

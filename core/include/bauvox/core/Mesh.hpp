@@ -69,10 +69,14 @@ struct MeshPart {
 /// normal and one material colour per vertex, split into named parts. Plain data; the renderer
 /// owns the GPU copy.
 ///
-/// Surfaces whose material opacity is below kSeeThroughOpacity (glazing) are treated as
-/// see-through: not drawn, and they do not end rays.
+/// Surfaces whose material opacity is below 1 (glazing) are translucent: both renderers draw them
+/// over the volumes in depth order and they do not end rays (docs/design.md, "Translucent parts").
 struct Mesh {
-    static constexpr float kSeeThroughOpacity = 0.5f;
+    /// The opacity at which an x-rayed part (ModelSettings::xrayParts) is drawn; glazing that is
+    /// already more transparent keeps its own.
+    static constexpr float kXrayOpacity = 0.25f;
+    /// True if a surface of material opacity @p opacity is translucent rather than opaque.
+    static constexpr bool isTranslucent(float opacity) noexcept { return opacity < 1.0f; }
 
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;

@@ -180,6 +180,9 @@ struct ModelSettings {
     std::filesystem::path file;
     /// Parts not drawn: matched against each part's id, name or IFC type.
     std::vector<std::string> hiddenParts;
+    /// Parts drawn translucent ("x-ray", opacity Mesh::kXrayOpacity) instead of opaque: matched as
+    /// hiddenParts are. A part both hidden and x-rayed is hidden.
+    std::vector<std::string> xrayParts{};
     /// How the model reflects light; its colour is ignored (the file's colours are kept) unless
     /// `overrideColour` is set. Defaults give plain Lambert shading.
     Material material{{0.8, 0.8, 0.8}, 1.0, 1.0, 1.0, 0.0, 32.0};

@@ -30,6 +30,10 @@ inline constexpr int kMaxSamplesPerRay = 16384;
 inline constexpr float kNoHit = 1e30f;
 /// Most clip planes in a scene.
 inline constexpr int kMaxClipPlanes = 6;
+/// Translucent surfaces (glazing, x-rayed parts) drawn per pixel, nearest first: the GL mesh pass
+/// peels this many depth layers; surfaces further back along the same ray are not drawn (both
+/// renderers), the volumes behind them still are.
+inline constexpr int kMaxTranslucentLayers = 6;
 /// Most conditions over all layers of a frame.
 inline constexpr int kMaxConditions = 32;
 
@@ -198,6 +202,9 @@ struct FrameSetup {
     std::shared_ptr<const Mesh> mesh;
     /// One flag per mesh part: drawn (1) or hidden (0), from the part and the scene's hidden_parts.
     std::vector<std::uint8_t> partVisible;
+    /// One flag per mesh part: x-rayed (1: drawn translucent, opacity at most Mesh::kXrayOpacity)
+    /// or as its material says (0), from the scene's xray_parts.
+    std::vector<std::uint8_t> partXray;
     /// The visible layers in scene order, then the invisible ones that conditions and derived
     /// layers sample (drawn = false), then the copies of operands at earlier steps (earlierOf).
     std::vector<LayerSetup> layers;

@@ -33,6 +33,17 @@ public:
         std::size_t part = 0;
     };
 
+    /// A translucent surface (glazing, an x-rayed part) along a ray: the GL mesh pass's peeled layers.
+    struct TranslucentHit {
+        float distance = kNoHit;
+        /// Lit colour, as an opaque surface there would have.
+        glm::vec3 colour{0.0f};
+        /// The material's opacity (at most Mesh::kXrayOpacity for an x-rayed part).
+        float opacity = 0.0f;
+        /// Index of its part in Mesh::parts.
+        std::size_t part = 0;
+    };
+
     /// What one unbounded layer contributes along one ray up to tEnd.
     struct LayerResult {
         /// False when the ray misses the layer before tEnd or no sample contributes.
@@ -71,7 +82,7 @@ public:
     public:
         FrameSetup frame;
         std::shared_ptr<const Mesh> mesh;
-        /// Drawable triangles (visible parts, not see-through), in hierarchy order.
+        /// Opaque triangles of visible parts (what ends rays), in hierarchy order.
         std::vector<std::array<std::uint32_t, 3>> triangles;
         /// The part (index into Mesh::parts) of each of `triangles`.
         std::vector<std::uint32_t> triangleParts;
@@ -82,6 +93,11 @@ public:
             std::uint32_t first = 0, count = 0;
         };
         std::vector<Node> nodes;
+        /// Translucent triangles of visible parts (glazing, x-rayed parts), their parts and their
+        /// own hierarchy.
+        std::vector<std::array<std::uint32_t, 3>> translucentTriangles;
+        std::vector<std::uint32_t> translucentParts;
+        std::vector<Node> translucentNodes;
         /// Per layer: the shown time step's values as float, x fastest.
         std::vector<std::vector<float>> voxels;
         /// Per layer: the values of the step it blends in (LayerSetup::blendStep), else empty.
@@ -98,17 +114,20 @@ public:
     static Prepared prepare(const FrameSetup& frame);
     /// The mesh along the unit ray eye + t * direction.
     static MeshHit traceMesh(const Prepared& prepared, const glm::vec3& direction);
-    /// The unbounded contribution of layer @p layerIndex along eye + t * direction for t up to
-    /// @p tEnd (for transparent-opaque boundary: its transparent surface). Bounded-only modes
-    /// (boundary, cross-section) contribute nothing here.
+    /// The translucent surfaces along the unit ray nearer than @p tOpaque (the opaque mesh hit),
+    /// nearest first, at most kMaxTranslucentLayers, one per distance.
+    static std::vector<TranslucentHit> translucentHits(const Prepared& prepared, const glm::vec3& direction, float tOpaque);
+    /// The unbounded contribution of layer @p layerIndex along eye + t * direction for t in
+    /// [@p tStart, @p tEnd] (for transparent-opaque boundary: its transparent surface). Bounded-only
+    /// modes (boundary, cross-section) contribute nothing here.
     static LayerResult integrateLayer(const Prepared& prepared, std::size_t layerIndex,
-                                      const glm::vec3& direction, float tEnd);
+                                      const glm::vec3& direction, float tEnd, float tStart = 0.0f);
     /// The hit of a bounded layer before @p tEnd. With @p refine false the threshold crossing is
     /// not interpolated (the first sample at or above it), to measure what refinement gains.
     static BoundedHit boundedHit(const Prepared& prepared, std::size_t layerIndex, const glm::vec3& direction,
                                  float tEnd, bool refine = true);
     /// Every cloud layer composited together in depth order (Compositing::Interleaved).
-    static LayerResult interleavedClouds(const Prepared& prepared, const glm::vec3& direction, float tEnd);
+    static LayerResult interleavedClouds(const Prepared& prepared, const glm::vec3& direction, float tEnd, float tStart = 0.0f);
     /// The pixel whose centre is at window position (fragX, fragY).
     static PixelResult tracePixel(const Prepared& prepared, float fragX, float fragY);
     /// tracePixel's colour.
