@@ -31,7 +31,7 @@ void main() {
     vec3 toPoint = v_position - u_eye;
     float distance = length(toPoint);
     float opacity = min(v_colour.a, u_opacityCap);
-    bool translucent = opacity < 1.0;  // Mesh::isTranslucent
+    bool translucent = opacity < OPAQUE_OPACITY;  // Mesh::isTranslucent
     if (u_peelLayer < 0) {
         if (translucent) discard;
     } else {

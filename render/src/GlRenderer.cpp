@@ -27,15 +27,20 @@ struct MeshBuffers {
     std::shared_ptr<const Mesh> keepAlive;
     gl::VertexArray vao;
     gl::Buffer positions, normals, colours, indices;
-    /// Whether any vertex's material is translucent (without x-rayed parts, peeling is skipped otherwise).
-    bool hasTranslucentMaterial = false;
+    /// Per part: whether any of its vertices' materials is translucent. Only such parts and x-rayed
+    /// ones are drawn again by the peeling passes (none: no peeling).
+    std::vector<char> partTranslucent;
 };
 
 MeshBuffers uploadMesh(const std::shared_ptr<const Mesh>& mesh) {
     MeshBuffers b;
     b.keepAlive = mesh;
-    b.hasTranslucentMaterial = std::any_of(mesh->colours.begin(), mesh->colours.end(),
-                                           [](const glm::vec4& c) { return Mesh::isTranslucent(c.a); });
+    for (const MeshPart& part : mesh->parts) {
+        const auto first = mesh->indices.begin() + part.firstIndex;
+        b.partTranslucent.push_back(std::any_of(first, first + part.indexCount, [&](std::uint32_t v) {
+            return Mesh::isTranslucent(mesh->colours[v].a);
+        }) ? 1 : 0);
+    }
     b.vao = gl::createVertexArray();
     const auto upload = [](gl::Buffer& buffer, const auto& data) {
         buffer = gl::createBuffer();
@@ -177,12 +182,13 @@ struct GlRenderer::Impl {
         translucentLayers = 0;
         if (!frame.mesh) return;
         // Visible parts drawn as their material says, and x-rayed ones (translucent at most kXrayOpacity).
-        PartRanges plain, xrayed;
+        PartRanges plain, xrayed, glazed;  // glazed: the plain parts with translucent triangles
         for (std::size_t i = 0; i < frame.mesh->parts.size(); ++i) {
             const MeshPart& part = frame.mesh->parts[i];
             if (i >= frame.partVisible.size() || !frame.partVisible[i] || part.indexCount == 0) continue;
             const bool xray = i < frame.partXray.size() && frame.partXray[i];
             (xray ? xrayed : plain).add(part);
+            if (!xray && mesh.partTranslucent[i]) glazed.add(part);
         }
         glViewport(0, 0, width, height);
         glEnable(GL_DEPTH_TEST);
@@ -196,16 +202,20 @@ struct GlRenderer::Impl {
         glBindVertexArray(mesh.vao.id());
         const auto drawParts = [&](int peelLayer) {
             meshProgram.setPeeling(peelLayer, 1.0f);
-            plain.draw();
+            (peelLayer < 0 ? plain : glazed).draw();
             meshProgram.setPeeling(peelLayer, Mesh::kXrayOpacity);
             xrayed.draw();
         };
+        // The program's samplers need textures of their types on their units even where the
+        // opaque pass does not read them (the ray caster leaves 2D textures there), and none that
+        // the pass draws into.
+        glBindTextureUnit(shader::kUnitPeelOpaqueDistance, peelDistance.id());
+        glBindTextureUnit(shader::kUnitPeelDistances, translucentDistances.id());
         glBindFramebuffer(GL_FRAMEBUFFER, meshTarget.id());
         drawParts(-1);
-        if (mesh.hasTranslucentMaterial || !xrayed.counts.empty()) {
+        if (!glazed.counts.empty() || !xrayed.counts.empty()) {
             glBindFramebuffer(GL_FRAMEBUFFER, peelTarget.id());
             glBindTextureUnit(shader::kUnitPeelOpaqueDistance, meshDistance.id());
-            glBindTextureUnit(shader::kUnitPeelDistances, translucentDistances.id());
             const float clearColour[4] = {0, 0, 0, 0};
             for (int k = 0; k < kMaxTranslucentLayers; ++k) {
                 glClearNamedFramebufferfv(peelTarget.id(), GL_COLOR, shader::kOutColour, clearColour);

@@ -87,6 +87,7 @@ std::string shaderDefines() {
     // Floats keep the spelling the shaders always had (SKIP_BLOCK is used in float arithmetic).
     d += "#define SKIP_BLOCK " + std::to_string(kSkipBlock) + ".0\n";
     d += "#define NO_HIT " + std::to_string(kNoHit) + "\n";
+    d += "#define OPAQUE_OPACITY " + glslFloatLiteral(Mesh::kOpaqueOpacity) + "\n";
     d += "#define OPERAND_BOX_SLACK " + glslFloatLiteral(kOperandBoxSlack) + "\n";
     for (AlongRayReduction r : kReductions) d += "#define " + std::string(reductionMacro(r)) + " " + std::to_string(static_cast<int>(r)) + "\n";
     return d;

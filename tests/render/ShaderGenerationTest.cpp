@@ -74,6 +74,18 @@ TEST(RaycastProgram, EveryModeProducesCodeForItsKernelsOnly) {
     }
 }
 
+TEST(RaycastProgram, ProjectionsSpanTheRayAndTheRestIsMarchedPerTranslucentSegment) {
+    const std::string code = generateLayerCode(frameOf({RenderMode::Maximum, RenderMode::Cloud, RenderMode::TransparentBoundary}));
+    const std::size_t projections = code.find("void projectionLayers(vec3 direction, float tEnd, inout Merge m) {");
+    const std::size_t depthOrdered = code.find("void depthOrderedLayers(vec3 direction, float tStart, float tEnd, inout Merge m) {");
+    ASSERT_NE(projections, std::string::npos) << code;
+    ASSERT_NE(depthOrdered, std::string::npos) << code;
+    const std::size_t along = code.find("alongRayLayer(0, direction, tEnd,");
+    EXPECT_TRUE(along > projections && along < depthOrdered) << code;
+    EXPECT_GT(code.find("cloudLayer(1, direction, tStart, tEnd,"), depthOrdered) << code;
+    EXPECT_GT(code.find("transparentLayer(2, direction, tStart, tEnd,"), depthOrdered) << code;
+}
+
 TEST(RaycastProgram, SkippingMaskingAndInterleavingAreCompiledIn) {
     EXPECT_NE(generateLayerCode(frameOf({RenderMode::Maximum}), {true}).find("REDUCE_MAXIMUM, false, true)"), std::string::npos);
 
@@ -172,5 +184,5 @@ TEST(ShaderInterface, ShadersUseNamesNotNumbersAndEveryNameIsDefined) {
     }
     EXPECT_NE(defines.find("#define LOC_RAYCAST_EYE " + std::to_string(shader::kRaycastEye) + "\n"), std::string::npos);
     EXPECT_NE(defines.find("#define UNIT_OPAQUE_FROM " + std::to_string(shader::kUnitOpaqueFrom) + "\n"), std::string::npos);
-    EXPECT_EQ(shader::kTextureUnitCount, 4 + 3 * kMaxLayers);
+    EXPECT_EQ(shader::kTextureUnitCount, 4 + 3 * kMaxLayers + 2) << "mesh targets, tables, per-layer textures, the translucent layers";
 }

@@ -69,14 +69,17 @@ struct MeshPart {
 /// normal and one material colour per vertex, split into named parts. Plain data; the renderer
 /// owns the GPU copy.
 ///
-/// Surfaces whose material opacity is below 1 (glazing) are translucent: both renderers draw them
+/// Surfaces whose material opacity is below 1 (kOpaqueOpacity; glazing) are translucent: both renderers draw them
 /// over the volumes in depth order and they do not end rays (docs/design.md, "Translucent parts").
 struct Mesh {
     /// The opacity at which an x-rayed part (ModelSettings::xrayParts) is drawn; glazing that is
     /// already more transparent keeps its own.
     static constexpr float kXrayOpacity = 0.25f;
+    /// Opacities from here up are opaque: 1 less a margin, as the GPU's interpolation of three
+    /// vertex opacities of 1 can come out a rounding error below 1.
+    static constexpr float kOpaqueOpacity = 0.999f;
     /// True if a surface of material opacity @p opacity is translucent rather than opaque.
-    static constexpr bool isTranslucent(float opacity) noexcept { return opacity < 1.0f; }
+    static constexpr bool isTranslucent(float opacity) noexcept { return opacity < kOpaqueOpacity; }
 
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;
