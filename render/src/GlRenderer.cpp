@@ -121,10 +121,12 @@ struct GlRenderer::Impl {
 
     bool timing = false;
     std::array<gl::Query, 2> queries;
+    gl::Query peelQuery;  // did a peeling pass find any surface?
     PassTimings timings;
 
     Impl() {
         for (gl::Query& q : queries) q = gl::createQuery(GL_TIME_ELAPSED);
+        peelQuery = gl::createQuery(GL_ANY_SAMPLES_PASSED);
         gl::checkGlError("creating the renderer");
     }
 
@@ -221,13 +223,19 @@ struct GlRenderer::Impl {
                 glClearNamedFramebufferfv(peelTarget.id(), GL_COLOR, shader::kOutColour, clearColour);
                 glClearNamedFramebufferfv(peelTarget.id(), GL_COLOR, shader::kOutDistance, noHit);
                 glClearNamedFramebufferfv(peelTarget.id(), GL_DEPTH, 0, &farDepth);
+                glBeginQuery(GL_ANY_SAMPLES_PASSED, peelQuery.id());
                 drawParts(k);
+                glEndQuery(GL_ANY_SAMPLES_PASSED);
+                // No pixel has a surface behind layer k - 1: the layers so far are all there are.
+                GLuint found = 0;
+                glGetQueryObjectuiv(peelQuery.id(), GL_QUERY_RESULT, &found);
+                if (!found) break;
                 glCopyImageSubData(peelColour.id(), GL_TEXTURE_2D, 0, 0, 0, 0, translucentColours.id(), GL_TEXTURE_2D_ARRAY, 0, 0, 0, k,
                                    width, height, 1);
                 glCopyImageSubData(peelDistance.id(), GL_TEXTURE_2D, 0, 0, 0, 0, translucentDistances.id(), GL_TEXTURE_2D_ARRAY, 0, 0, 0,
                                    k, width, height, 1);
+                translucentLayers = k + 1;
             }
-            translucentLayers = kMaxTranslucentLayers;
         }
         glDisable(GL_DEPTH_TEST);
     }
