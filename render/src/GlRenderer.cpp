@@ -27,20 +27,31 @@ struct MeshBuffers {
     std::shared_ptr<const Mesh> keepAlive;
     gl::VertexArray vao;
     gl::Buffer positions, normals, colours, indices;
-    /// Per part: whether any of its vertices' materials is translucent. Only such parts and x-rayed
-    /// ones are drawn again by the peeling passes (none: no peeling).
-    std::vector<char> partTranslucent;
+    /// The triangles with a translucent vertex, grouped by part as in `indices`, and each part's
+    /// range in it (MeshPart::firstIndex/indexCount style): what the peeling passes draw of parts
+    /// that are not x-rayed (no range anywhere: no peeling without x-ray).
+    gl::Buffer translucentIndices;
+    std::vector<MeshPart> translucentRanges;
+    bool hasTranslucentTriangles = false;
 };
 
 MeshBuffers uploadMesh(const std::shared_ptr<const Mesh>& mesh) {
     MeshBuffers b;
     b.keepAlive = mesh;
+    std::vector<std::uint32_t> translucent;
     for (const MeshPart& part : mesh->parts) {
-        const auto first = mesh->indices.begin() + part.firstIndex;
-        b.partTranslucent.push_back(std::any_of(first, first + part.indexCount, [&](std::uint32_t v) {
-            return Mesh::isTranslucent(mesh->colours[v].a);
-        }) ? 1 : 0);
+        MeshPart range;
+        range.firstIndex = static_cast<std::uint32_t>(translucent.size());
+        for (std::uint32_t i = part.firstIndex; i + 2 < part.firstIndex + part.indexCount; i += 3) {
+            const std::uint32_t* t = mesh->indices.data() + i;
+            if (std::any_of(t, t + 3, [&](std::uint32_t v) { return Mesh::isTranslucent(mesh->colours[v].a); })) {
+                translucent.insert(translucent.end(), t, t + 3);
+            }
+        }
+        range.indexCount = static_cast<std::uint32_t>(translucent.size()) - range.firstIndex;
+        b.translucentRanges.push_back(std::move(range));
     }
+    b.hasTranslucentTriangles = !translucent.empty();
     b.vao = gl::createVertexArray();
     const auto upload = [](gl::Buffer& buffer, const auto& data) {
         buffer = gl::createBuffer();
@@ -50,6 +61,7 @@ MeshBuffers uploadMesh(const std::shared_ptr<const Mesh>& mesh) {
     upload(b.normals, mesh->normals);
     upload(b.colours, mesh->colours);
     upload(b.indices, mesh->indices);
+    if (b.hasTranslucentTriangles) upload(b.translucentIndices, translucent);
     const GLuint vao = b.vao.id();
     struct Attribute {
         GLuint location;
@@ -190,7 +202,7 @@ struct GlRenderer::Impl {
             if (i >= frame.partVisible.size() || !frame.partVisible[i] || part.indexCount == 0) continue;
             const bool xray = i < frame.partXray.size() && frame.partXray[i];
             (xray ? xrayed : plain).add(part);
-            if (!xray && mesh.partTranslucent[i]) glazed.add(part);
+            if (!xray && mesh.translucentRanges[i].indexCount > 0) glazed.add(mesh.translucentRanges[i]);
         }
         glViewport(0, 0, width, height);
         glEnable(GL_DEPTH_TEST);
@@ -204,7 +216,13 @@ struct GlRenderer::Impl {
         glBindVertexArray(mesh.vao.id());
         const auto drawParts = [&](int peelLayer) {
             meshProgram.setPeeling(peelLayer, 1.0f);
-            (peelLayer < 0 ? plain : glazed).draw();
+            if (peelLayer < 0) {
+                plain.draw();
+            } else if (!glazed.counts.empty()) {
+                glVertexArrayElementBuffer(mesh.vao.id(), mesh.translucentIndices.id());
+                glazed.draw();
+                glVertexArrayElementBuffer(mesh.vao.id(), mesh.indices.id());
+            }
             meshProgram.setPeeling(peelLayer, Mesh::kXrayOpacity);
             xrayed.draw();
         };
