@@ -398,6 +398,44 @@ TEST_F(PanelsTest, TheModelTreeIsTheIfcSpatialStructureAndEachLevelHidesWhatIsUn
     }
 }
 
+TEST_F(PanelsTest, XRayingTheWallsOfTheIfcHouseShowsTheDaylightBehindThem) {
+    ASSERT_TRUE(window_->openScene(samples_->path() / "daylit-house" / "scene.json")) << errors_.join("\n").toStdString();
+    waitUntilIdle();
+    const auto mesh = document().mesh();
+    ASSERT_TRUE(mesh);
+    auto* model = qobject_cast<app::ModelPanel*>(select(ParameterGroup::Model));
+    ASSERT_NE(model, nullptr);
+    std::vector<std::size_t> walls;
+    std::string wallClass;
+    for (std::size_t i = 0; i < mesh->parts.size(); ++i) {
+        if (mesh->parts[i].type.starts_with("IfcWall")) {
+            walls.push_back(i);
+            wallClass = mesh->parts[i].type;
+        }
+    }
+    ASSERT_FALSE(walls.empty());
+    const Image before = viewImage();
+    model->setXray(walls, true);
+    ASSERT_TRUE(document().scene().model.has_value());
+    EXPECT_EQ(document().scene().model->xrayParts, std::vector<std::string>{wallClass}) << "the whole class, by its name";
+    for (std::size_t i = 0; i < mesh->parts.size(); ++i) EXPECT_EQ(model->isXrayed(i), mesh->parts[i].type == wallClass) << mesh->parts[i].name;
+    // Drawn see-through, as the reference draws it, and marked in the tree.
+    const Image after = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, after), 1.0) << "the walls are see-through";
+    for (QTreeWidgetItemIterator it(model->tree()); *it; ++it) {
+        const int index = (*it)->data(0, Qt::UserRole + 1).toInt();
+        if (index < 0) continue;
+        EXPECT_EQ((*it)->font(0).italic(), mesh->parts[static_cast<std::size_t>(index)].type == wallClass);
+    }
+    // One wall solid again: the others stay x-rayed, by their ids now.
+    model->setXray({walls[0]}, false);
+    EXPECT_FALSE(model->isXrayed(walls[0]));
+    for (std::size_t k = 1; k < walls.size(); ++k) EXPECT_TRUE(model->isXrayed(walls[k]));
+    document().undoStack()->undo();
+    document().undoStack()->undo();
+    EXPECT_TRUE(document().scene().model->xrayParts.empty());
+}
+
 TEST_F(PanelsTest, ShowingLayersOnlyInARoomOfTheIfcHouse) {
     // The daylit house's IFC4 model has rooms (IfcSpace): listed without a check box, and the
     // clip box they set keeps every layer inside the room while the model stays whole.

@@ -76,17 +76,17 @@ std::vector<bool> hiddenBy(const Mesh& m, const std::vector<std::string>& patter
 TEST(HiddenPartPatterns, HideExactlyTheFlaggedPartsUsingClassesWhereWhole) {
     const Mesh m = modelWithClasses();
     const std::vector<bool> hidden{true, true, false, true, false};
-    const auto patterns = hiddenPartPatterns(m, hidden, {});
+    const auto patterns = partPatterns(m, hidden, {});
     EXPECT_EQ(hiddenBy(m, patterns), hidden);
     EXPECT_EQ(patterns, (std::vector<std::string>{"IfcRoof", "IfcWall"})) << "whole classes by name";
     const std::vector<bool> oneWall{false, true, false, false, false};
-    EXPECT_EQ(hiddenPartPatterns(m, oneWall, {}), std::vector<std::string>{"w2"});
-    EXPECT_TRUE(hiddenPartPatterns(m, std::vector<bool>(5, false), {"IfcWall"}).empty()) << "showing all drops the class";
+    EXPECT_EQ(partPatterns(m, oneWall, {}), std::vector<std::string>{"w2"});
+    EXPECT_TRUE(partPatterns(m, std::vector<bool>(5, false), {"IfcWall"}).empty()) << "showing all drops the class";
 }
 
 TEST(HiddenPartPatterns, KeepPatternsThatMatchNoPart) {
     const Mesh m = modelWithClasses();
-    const auto patterns = hiddenPartPatterns(m, {false, false, true, false, false}, {"IfcFurniture", "w1"});
+    const auto patterns = partPatterns(m, {false, false, true, false, false}, {"IfcFurniture", "w1"});
     EXPECT_EQ(patterns, (std::vector<std::string>{"IfcFurniture", "IfcWindow"}));
 }
 

@@ -51,6 +51,7 @@ void ValueProbe::update(const SceneData& data, const std::vector<std::size_t>& s
     }
     key.mesh = frame.mesh.get();
     key.partVisible = frame.partVisible;
+    key.partXray = frame.partXray;
     if (prepared_ && key == key_) {
         // Same voxels, gradients and triangles: only the view and the parameters changed.
         prepared_->frame = std::move(frame);

@@ -83,6 +83,8 @@ private:
         std::vector<std::tuple<const Volume*, std::size_t, std::size_t, std::size_t>> volumes;
         const Mesh* mesh = nullptr;
         std::vector<std::uint8_t> partVisible;
+        /// X-rayed parts go into their own hierarchy (they no longer end rays): a change re-prepares.
+        std::vector<std::uint8_t> partXray;
         /// Which layers carry a gradient (it depends on the mode).
         std::vector<bool> gradients;
         bool operator==(const Key&) const = default;

@@ -5,6 +5,7 @@
 #include <set>
 
 #include <QComboBox>
+#include <QFont>
 #include <QCheckBox>
 #include <QFormLayout>
 #include <QGroupBox>
@@ -29,7 +30,7 @@ constexpr int kPartIndexRole = Qt::UserRole + 1;
 constexpr int kGroupKindRole = Qt::UserRole + 2;
 }
 
-std::vector<std::string> hiddenPartPatterns(const Mesh& mesh, const std::vector<bool>& hidden,
+std::vector<std::string> partPatterns(const Mesh& mesh, const std::vector<bool>& hidden,
                                             const std::vector<std::string>& previous) {
     std::vector<std::string> patterns;
     // Patterns that match nothing in this mesh stay (they are not ours to drop).
@@ -350,7 +351,7 @@ void ModelPanel::rebuildTree() {
 void ModelPanel::updateChecks() {
     const auto mesh = document_.mesh();
     const Scene& scene = document_.scene();
-    std::size_t hiddenCount = 0;
+    std::size_t hiddenCount = 0, xrayCount = 0;
     updatingTree_ = true;
     forEachPartItem(tree_, [&](QTreeWidgetItem* item, std::size_t index) {
         const MeshPart& part = mesh->parts[index];
@@ -362,6 +363,14 @@ void ModelPanel::updateChecks() {
         if (!visible) ++hiddenCount;
         const Qt::CheckState state = visible ? Qt::Checked : Qt::Unchecked;
         if (item->checkState(0) != state) item->setCheckState(0, state);
+        // X-rayed parts in italics (drawn see-through, Mesh::kXrayOpacity).
+        const bool xray = isXrayed(index);
+        if (xray) ++xrayCount;
+        if (item->font(0).italic() != xray) {
+            QFont font = item->font(0);
+            font.setItalic(xray);
+            item->setFont(0, font);
+        }
     });
     updatingTree_ = false;
     if (mesh) {
@@ -370,6 +379,7 @@ void ModelPanel::updateChecks() {
                           "\"hidden_parts\" (part ids, or an IFC class when a whole class is hidden).")
                            .arg(mesh->parts.size() - rooms - hiddenCount)
                            .arg(mesh->parts.size() - rooms);
+        if (xrayCount > 0) text += tr(" %n part(s) x-rayed (in italics): drawn see-through; right-click for \"Solid again\".", nullptr, static_cast<int>(xrayCount));
         if (rooms > 0) text += tr(" %n room(s), not drawn: right-click one to show layers only in it.", nullptr, static_cast<int>(rooms));
         summary_->setText(text);
     } else {
@@ -385,7 +395,7 @@ void ModelPanel::commitChecks() {
         if (!(item->flags() & Qt::ItemIsUserCheckable)) return;  // a room
         hidden[index] = item->checkState(0) != Qt::Checked;
     });
-    const auto patterns = hiddenPartPatterns(*mesh, hidden, document_.scene().model->hiddenParts);
+    const auto patterns = partPatterns(*mesh, hidden, document_.scene().model->hiddenParts);
     editScene(tr("Show or hide model parts"), [&](Scene& s) { s.model->hiddenParts = patterns; });
 }
 
@@ -440,8 +450,29 @@ void ModelPanel::isolate(const std::vector<std::size_t>& parts) {
     for (std::size_t p : parts) {
         if (p < hidden.size()) hidden[p] = false;
     }
-    const auto patterns = hiddenPartPatterns(*mesh, hidden, document_.scene().model->hiddenParts);
+    const auto patterns = partPatterns(*mesh, hidden, document_.scene().model->hiddenParts);
     editScene(tr("Isolate model parts"), [&](Scene& s) { s.model->hiddenParts = patterns; });
+}
+
+bool ModelPanel::isXrayed(std::size_t part) const {
+    const auto mesh = document_.mesh();
+    const Scene& scene = document_.scene();
+    if (!mesh || part >= mesh->parts.size() || !scene.model) return false;
+    return std::any_of(scene.model->xrayParts.begin(), scene.model->xrayParts.end(),
+                       [&](const std::string& pattern) { return partMatches(mesh->parts[part], pattern); });
+}
+
+void ModelPanel::setXray(const std::vector<std::size_t>& parts, bool on) {
+    const auto mesh = document_.mesh();
+    if (!mesh || !document_.scene().model) return;
+    std::vector<bool> xray(mesh->parts.size(), false);
+    for (std::size_t i = 0; i < mesh->parts.size(); ++i) xray[i] = isXrayed(i);
+    for (std::size_t p : parts) {
+        if (p < xray.size() && !mesh->parts[p].isRoom()) xray[p] = on;
+    }
+    // The same patterns as hidden parts: a whole IFC class by its name, else the parts' ids.
+    const auto patterns = partPatterns(*mesh, xray, document_.scene().model->xrayParts);
+    editScene(on ? tr("X-ray model parts") : tr("Model parts solid again"), [&](Scene& s) { s.model->xrayParts = patterns; });
 }
 
 bool ModelPanel::showLayersOnlyInRoom(std::size_t part) {
@@ -483,6 +514,9 @@ void ModelPanel::showContextMenu(const QPoint& position) {
     QMenu menu(this);
     menu.addAction(tr("Frame"), this, [this, parts] { frameParts(parts); });
     menu.addAction(tr("Isolate (hide every other part)"), this, [this, parts] { isolate(parts); });
+    const bool allXrayed = std::all_of(parts.begin(), parts.end(), [&](std::size_t p) { return isXrayed(p); });
+    menu.addAction(allXrayed ? tr("Solid again (end x-ray)") : tr("X-ray (draw see-through)"), this,
+                   [this, parts, allXrayed] { setXray(parts, !allXrayed); });
     if (parts.size() == 1 && parts[0] < mesh->parts.size() && mesh->parts[parts[0]].isRoom()) {
         const std::size_t room = parts[0];
         menu.addAction(tr("Show layers only in this room"), this, [this, room] { showLayersOnlyInRoom(room); });

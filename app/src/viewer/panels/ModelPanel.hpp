@@ -22,12 +22,12 @@ namespace bauvox::app {
 class ColourButton;
 class NumberSlider;
 
-/// The hidden-part patterns that hide exactly the parts of @p mesh flagged in @p hidden (one flag
-/// per part): an IFC class name where every part of that class is hidden, the part ids of the
-/// rest. Entries of @p previous that match no part of the mesh are kept (they may name parts of
-/// another version of the model).
-std::vector<std::string> hiddenPartPatterns(const Mesh& mesh, const std::vector<bool>& hidden,
-                                            const std::vector<std::string>& previous);
+/// The part patterns (hidden_parts, xray_parts) that select exactly the parts of @p mesh flagged
+/// in @p flagged (one flag per part): an IFC class name where every part of that class is
+/// flagged, the part ids of the rest. Entries of @p previous that match no part of the mesh are
+/// kept (they may name parts of another version of the model).
+std::vector<std::string> partPatterns(const Mesh& mesh, const std::vector<bool>& flagged,
+                                      const std::vector<std::string>& previous);
 
 /// The clip box that shows layers only inside room @p part: the room's bounds, keeping the inside,
 /// cutting every layer and not the model (the walls around the room stay). A box, so an L-shaped
@@ -58,6 +58,10 @@ public:
     // What the tree's context menu does (public for tests and shortcuts); part indices into the mesh.
     /// Hides every part but @p parts (rooms stay as they are: hidden unless shown).
     void isolate(const std::vector<std::size_t>& parts);
+    /// Draws @p parts see-through (x-ray, the scene's xray_parts) or solid again; rooms are skipped.
+    void setXray(const std::vector<std::size_t>& parts, bool on);
+    /// Whether part @p part is x-rayed by the scene's xray_parts.
+    bool isXrayed(std::size_t part) const;
     /// Sets the scene's clip box to roomClipBox of @p part; false if the part is not a room or empty.
     bool showLayersOnlyInRoom(std::size_t part);
     /// Emits frameBoxRequested with the bounds of @p parts; false when they have no triangles.
