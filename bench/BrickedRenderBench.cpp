@@ -23,6 +23,7 @@
 
 #include <openvdb/openvdb.h>
 
+#include "BenchSupport.hpp"
 #include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/importers/VdbFile.hpp"
@@ -34,16 +35,13 @@ namespace fs = std::filesystem;
 using namespace bauvox;
 using namespace bauvox::render;
 
+using bauvox::bench::median;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 /// An N^3 float32 volume over the box [-1, 1]^3, value f(p).
 template <class F> std::shared_ptr<Volume> field(std::uint64_t n, F&& f) {

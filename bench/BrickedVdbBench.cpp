@@ -20,6 +20,7 @@
 
 #include <openvdb/openvdb.h>
 
+#include "BenchSupport.hpp"
 #include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/importers/VdbFile.hpp"
@@ -28,13 +29,9 @@ namespace fs = std::filesystem;
 using namespace bauvox;
 using namespace bauvox::importers;
 
-namespace {
+using bauvox::bench::seconds;
 
-double seconds(const std::function<void()>& f) {
-    const auto start = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+namespace {
 
 double gib(double bytes) { return bytes / (1024.0 * 1024.0 * 1024.0); }
 

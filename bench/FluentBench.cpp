@@ -17,6 +17,7 @@
 
 #include <unistd.h>
 
+#include "BenchSupport.hpp"
 #include "FluentCffTestFiles.hpp"
 #include "bauvox/importers/FluentCffFile.hpp"
 #include "bauvox/importers/UnstructuredResampler.hpp"
@@ -25,18 +26,10 @@ namespace fs = std::filesystem;
 using namespace bauvox;
 using namespace bauvox::importers;
 
+using bauvox::bench::median;
+using bauvox::bench::seconds;
+
 namespace {
-
-double seconds(const std::function<void()>& f) {
-    const auto start = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 }  // namespace
 

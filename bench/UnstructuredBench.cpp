@@ -16,6 +16,7 @@
 
 #include <stdlib.h>
 
+#include "BenchSupport.hpp"
 #include "bauvox/importers/UnstructuredFile.hpp"
 #include "bauvox/importers/UnstructuredResampler.hpp"
 
@@ -23,18 +24,10 @@ namespace fs = std::filesystem;
 using namespace bauvox;
 using namespace bauvox::importers;
 
+using bauvox::bench::median;
+using bauvox::bench::seconds;
+
 namespace {
-
-double seconds(const std::function<void()>& f) {
-    const auto start = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 /// n^3 unit hexahedra, or each cube as 6 tetrahedra, with a linear point field "f".
 UnstructuredMesh gridMesh(int n, bool tetrahedra) {
