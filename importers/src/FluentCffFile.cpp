@@ -675,19 +675,9 @@ std::shared_ptr<Volume> read3D(const FluentPair& pair, const MeshHeader& header,
     resample.spacing = options.spacing;
     resample.box = options.box;
     resample.progress = scaledProgress(options.progress, 0.3, 1.0);
-    try {
-        UnstructuredResampleResult result = resampleUnstructured(mesh, resample);
-        result.volume->setName(result.field);
-        return result.volume;
-    } catch (const LimitError&) {
-        throw;
-    } catch (const Cancelled&) {
-        throw;
-    } catch (const FileError&) {
-        throw;
-    } catch (const Error& e) {
-        throw FileError(pair.casePath, withFluentCellId(e.what()));
-    }
+    UnstructuredResampleResult result = resampleUnstructuredFile(pair.casePath, mesh, resample, withFluentCellId);
+    result.volume->setName(result.field);
+    return result.volume;
 }
 
 std::shared_ptr<Volume> read(const fs::path& file, const FluentReadOptions& options) {

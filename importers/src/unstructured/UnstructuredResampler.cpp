@@ -356,6 +356,22 @@ UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, co
     return {volume, prep.choice.label, prep.choice.field->location, prep.interpolation, h, filled.load()};
 }
 
+UnstructuredResampleResult resampleUnstructuredFile(const std::filesystem::path& file, const UnstructuredMesh& mesh,
+                                                    const UnstructuredResampleOptions& options,
+                                                    const std::function<std::string(const std::string&)>& describeProblem) {
+    try {
+        return resampleUnstructured(mesh, options);
+    } catch (const LimitError&) {
+        throw;
+    } catch (const Cancelled&) {
+        throw;
+    } catch (const FileError&) {
+        throw;
+    } catch (const Error& e) {
+        throw FileError(file, describeProblem ? describeProblem(e.what()) : std::string(e.what()));
+    }
+}
+
 std::vector<double> sampleUnstructured(const UnstructuredMesh& mesh, std::span<const glm::dvec3> positions, const UnstructuredResampleOptions& options) {
     const Prepared prep = prepare(mesh, options);
     std::vector<double> out;

@@ -1,6 +1,6 @@
 // Unstructured-mesh files as volumes: the registry's importers for VTK XML unstructured and
 // curvilinear grids and OpenFOAM cases (legacy .vtk comes through VtkLegacyFile.cpp), all reading
-// through VtkMeshReader and resampling with resampleUnstructured.
+// through VtkMeshReader and resampling with resampleUnstructuredFile.
 
 #include <array>
 #include <cstdint>
@@ -406,17 +406,7 @@ std::shared_ptr<Volume> readUnstructuredVolume(const fs::path& file, const Unstr
         resample.samplesAlongLongestAxis = options.samplesAlongLongestAxis;
         resample.box = options.box;
         resample.progress = scaled(0.4, 1.0);
-        try {
-            return resampleUnstructured(mesh, resample).volume;
-        } catch (const LimitError&) {
-            throw;
-        } catch (const Cancelled&) {
-            throw;
-        } catch (const FileError&) {
-            throw;
-        } catch (const Error& e) {
-            throw FileError(file, e.what());
-        }
+        return resampleUnstructuredFile(file, mesh, resample).volume;
     });
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -83,6 +85,14 @@ struct UnstructuredResampleResult {
 ///         non-positive spacing; LimitError when the grid or its buffers exceed the memory cap;
 ///         Cancelled.
 UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, const UnstructuredResampleOptions& options);
+
+/// resampleUnstructured for a mesh read from @p file, as the readers call it: a problem of the
+/// mesh (an inconsistent cell, an unknown field) becomes a FileError naming the file, its message
+/// first passed through @p describeProblem when given (Fluent renumbers cells as its files count
+/// them); the memory cap, cancelling and errors that already name a file pass unchanged.
+UnstructuredResampleResult resampleUnstructuredFile(const std::filesystem::path& file, const UnstructuredMesh& mesh,
+                                                    const UnstructuredResampleOptions& options,
+                                                    const std::function<std::string(const std::string&)>& describeProblem = {});
 
 /// The field's values at arbitrary @p positions (NaN outside every cell), the same rules as the
 /// resampler, at options.timeStep (nullopt: the first step); for checks against a solver's probes. Each position scans every cell's bounding
