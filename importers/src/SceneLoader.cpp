@@ -22,9 +22,7 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
     if (scene.model) {
         Mesh mesh = loadMesh(scene.model->file, {.upAxis = std::nullopt, .progress = {}});
         for (MeshPart& part : mesh.parts) {
-            for (const std::string& pattern : scene.model->hiddenParts) {
-                if (partMatches(part, pattern)) part.visible = false;
-            }
+            if (partMatchesAny(part, scene.model->hiddenParts)) part.visible = false;
         }
         data.mesh = std::make_shared<const Mesh>(std::move(mesh));
     }

@@ -87,15 +87,9 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
     frame.mesh = data.mesh;
     if (data.mesh) {
         for (const MeshPart& part : data.mesh->parts) {
-            bool visible = part.visible;
-            if (scene.model) {
-                for (const std::string& pattern : scene.model->hiddenParts) visible = visible && !partMatches(part, pattern);
-            }
+            const bool visible = part.visible && !(scene.model && partMatchesAny(part, scene.model->hiddenParts));
             frame.partVisible.push_back(visible ? 1 : 0);
-            bool xray = false;
-            if (scene.model) {
-                for (const std::string& pattern : scene.model->xrayParts) xray = xray || partMatches(part, pattern);
-            }
+            const bool xray = scene.model && partMatchesAny(part, scene.model->xrayParts);
             frame.partXray.push_back(xray ? 1 : 0);
         }
     }

@@ -112,6 +112,17 @@ TEST(Mesh, HiddenPartPatternsMatchAWholeStorey) {
     EXPECT_FALSE(partMatches(p, "1. Dachgeschoss"));
 }
 
+TEST(Mesh, APartMatchesAPatternListWhenAnyPatternMatchesIt) {
+    MeshPart p;
+    p.name = "Fenster-1";
+    p.type = "IfcWindow";
+    p.storey = "0. Erdgeschoss";
+    EXPECT_FALSE(partMatchesAny(p, {}));
+    EXPECT_FALSE(partMatchesAny(p, {"IfcWall", "1. Dachgeschoss"}));
+    EXPECT_TRUE(partMatchesAny(p, {"IfcWall", "IfcWindow"}));
+    EXPECT_TRUE(partMatchesAny(p, {"0. Erdgeschoss", "IfcWall"}));
+}
+
 TEST(Mesh, RoomsAreFoundByNumberNameOrGlobalIdAndMistakesListTheRooms) {
     MeshBuilder b;
     std::vector<std::string> longNames;

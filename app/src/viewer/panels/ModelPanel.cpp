@@ -356,10 +356,7 @@ void ModelPanel::updateChecks() {
     forEachPartItem(tree_, [&](QTreeWidgetItem* item, std::size_t index) {
         const MeshPart& part = mesh->parts[index];
         if (part.isRoom()) return;
-        bool visible = true;
-        if (scene.model) {
-            for (const std::string& p : scene.model->hiddenParts) visible = visible && !partMatches(part, p);
-        }
+        const bool visible = !(scene.model && partMatchesAny(part, scene.model->hiddenParts));
         if (!visible) ++hiddenCount;
         const Qt::CheckState state = visible ? Qt::Checked : Qt::Unchecked;
         if (item->checkState(0) != state) item->setCheckState(0, state);
@@ -458,8 +455,7 @@ bool ModelPanel::isXrayed(std::size_t part) const {
     const auto mesh = document_.mesh();
     const Scene& scene = document_.scene();
     if (!mesh || part >= mesh->parts.size() || !scene.model) return false;
-    return std::any_of(scene.model->xrayParts.begin(), scene.model->xrayParts.end(),
-                       [&](const std::string& pattern) { return partMatches(mesh->parts[part], pattern); });
+    return partMatchesAny(mesh->parts[part], scene.model->xrayParts);
 }
 
 void ModelPanel::setXray(const std::vector<std::size_t>& parts, bool on) {

@@ -290,6 +290,10 @@ struct SceneData {
 /// class or storey name.
 bool partMatches(const MeshPart& part, const std::string& pattern) noexcept;
 
+/// True if any of @p patterns matches @p part (partMatches): whether a part is hidden by
+/// `model.hidden_parts` or x-rayed by `model.xray_parts`.
+bool partMatchesAny(const MeshPart& part, const std::vector<std::string>& patterns) noexcept;
+
 /// True if a clip's layer list names @p layerName or "*".
 bool clipAppliesToLayer(const std::vector<std::string>& layers, const std::string& layerName) noexcept;
 
