@@ -524,6 +524,8 @@ TEST_F(PanelsTest, DerivedLayersAreMadeAndTheirExpressionsEditedInTheShaderPanel
     EXPECT_EQ(edit->text(), QStringLiteral("temperature"));
     waitUntilIdle();
     ASSERT_NE(document().layerVolume(made), nullptr) << document().layerError(made).toStdString();
+    EXPECT_EQ(document().derivedGridLayer(made), std::optional<std::size_t>(temperature)) << "evaluated on its operand's grid";
+    EXPECT_EQ(document().derivedGridLayer(temperature), std::nullopt) << "a file layer has its own grid";
 
     // An expression that names no layer of the scene says where and is not applied.
     edit->clear();

@@ -176,6 +176,14 @@ std::shared_ptr<const Volume> SceneDocument::layerVolume(std::size_t index) cons
     return index < derived.volumes.size() ? derived.volumes[index] : nullptr;
 }
 
+std::optional<std::size_t> SceneDocument::derivedGridLayer(std::size_t index) const {
+    if (index >= scene_.volumes.size() || !scene_.volumes[index].derived()) return std::nullopt;
+    // Evaluated means the expression and its grid_layer passed the scene's checks.
+    const DerivedLayers& derived = derivedLayers();
+    if (index >= derived.volumes.size() || !derived.volumes[index]) return std::nullopt;
+    return derivedGridSource(scene_, index);
+}
+
 QString SceneDocument::layerError(std::size_t index) const {
     if (index >= scene_.volumes.size()) return {};
     if (!scene_.volumes[index].derived()) return volumeError(volumeKeyOf(scene_.volumes[index]));

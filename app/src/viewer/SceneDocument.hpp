@@ -91,6 +91,9 @@ public:
     /// derived layer: its expression evaluated on its grid (evaluateDerivedLayers) once every file
     /// layer is loaded, cached until a layer's file, grid, placement or expression changes.
     std::shared_ptr<const Volume> layerVolume(std::size_t index) const;
+    /// The file layer whose grid derived layer @p index was evaluated on (derivedGridSource), once
+    /// layerVolume(index) holds its evaluation; nullopt for a file layer or one not evaluated.
+    std::optional<std::size_t> derivedGridLayer(std::size_t index) const;
     /// Why layer @p index has no volume: its file failed to load, or its expression cannot be
     /// evaluated (an operand failed, a renamed operand); empty otherwise.
     QString layerError(std::size_t index) const;

@@ -366,11 +366,10 @@ void ShaderPanel::showValues() {
 
     QString info;
     if (l->derived()) {
-        // Its grid is another layer's; which one is only known once the expression is sound.
-        const Scene& scene = document_.scene();
-        info = findDerivedLayerProblem(scene) ? tr("Derived layer")
-                                              : tr("Derived layer, evaluated on the grid of \"%1\"")
-                                                    .arg(QString::fromStdString(scene.volumes[derivedGridSource(scene, layerIndex())].name));
+        // Its grid is another layer's; which one is known once the expression is evaluated.
+        const std::optional<std::size_t> grid = document_.derivedGridLayer(layerIndex());
+        info = grid ? tr("Derived layer, evaluated on the grid of \"%1\"").arg(QString::fromStdString(document_.scene().volumes[*grid].name))
+                    : tr("Derived layer");
     } else {
         info = tr("File: %1").arg(QString::fromStdString(l->file.filename().string()));
         if (!l->grid.empty()) info += tr(" · grid %1").arg(QString::fromStdString(l->grid));
