@@ -47,6 +47,7 @@ add_executable(bauvox
     src/AnimateCommand.cpp
     src/Arguments.cpp
     src/BenchCommand.cpp
+    src/FileDescription.cpp
     src/ImportCommand.cpp
     src/InfoCommand.cpp
     src/ProcessGroup.cpp
@@ -64,6 +65,18 @@ target_compile_definitions(bauvox PRIVATE BAUVOX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bauvox PRIVATE bauvox::core bauvox::importers bauvox::registration bauvox::render bauvox::samples bauvox::viewer
     nlohmann_json::nlohmann_json bauvox_warnings)
 set_target_properties(bauvox PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+
+# The reader process bauvox starts for each read (bauvox finds it beside itself; without it,
+# bauvox is its own reader). Only the readers: no Qt, renderer or viewer, so it starts faster.
+add_executable(bauvox-reader
+    src/Arguments.cpp
+    src/FileDescription.cpp
+    src/ReaderMain.cpp
+    src/VolumeSelection.cpp
+)
+target_link_libraries(bauvox-reader PRIVATE bauvox::core bauvox::importers nlohmann_json::nlohmann_json bauvox_warnings)
+set_target_properties(bauvox-reader PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+add_dependencies(bauvox bauvox-reader)
 
 # `bauvox animate` writes MP4 (H.264) through FFmpeg's libraries (Debian's libavcodec with libx264).
 # GLOBAL: the app tests read the videos back with libavformat.

@@ -73,8 +73,12 @@ bauvox_add_test(NAME importers_tests LABELS importers
         importers/VtkFileTest.cpp
     # The fixtures are written through the libraries' own APIs (HDF5, OpenVDB, zlib).
     LIBS bauvox::importers bauvox_mesh_test_support bauvox::samples hdf5::hdf5 OpenVDB::openvdb ZLIB::ZLIB)
-# ReaderProcessTest starts the bauvox executable as its reader process.
-add_dependencies(importers_tests bauvox)
+# ReaderProcessTest starts the bauvox executable as its reader process, and for the sandbox's
+# write checks a probe: the same reader process with a job that tries to write.
+add_executable(reader_sandbox_probe importers/ReaderSandboxProbe.cpp)
+target_link_libraries(reader_sandbox_probe PRIVATE bauvox::importers bauvox_warnings)
+add_dependencies(importers_tests bauvox reader_sandbox_probe)
+target_compile_definitions(importers_tests PRIVATE BAUVOX_SANDBOX_PROBE="$<TARGET_FILE:reader_sandbox_probe>")
 
 # Measurements: point clouds, sensor grids, georadar, the scene's control points, the bad-input
 # harness, and the corpus of bad files for every reader (BadFilesTest).

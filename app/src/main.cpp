@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include <unistd.h>
+
 #include "Arguments.hpp"
 #include "Commands.hpp"
 #include "bauvox/core/Error.hpp"
@@ -49,11 +51,15 @@ options:
 int main(int argc, char** argv) {
     // The reader process (internal, not in the usage): one read under limits, answered on stdout.
     if (argc == 2 && std::string_view(argv[1]) == "__reader") return bauvox::importers::runReaderProcess();
-    // Every read of a user's file runs in a child: this executable with the command above.
+    // Every read of a user's file runs in a child: bauvox-reader beside this executable (the
+    // readers without Qt and the renderer: a faster start), else this executable itself.
     {
         std::error_code ec;
         const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-        if (!ec) bauvox::importers::setReaderExecutable(self);
+        if (!ec) {
+            const std::filesystem::path reader = self.parent_path() / "bauvox-reader";
+            bauvox::importers::setReaderExecutable(::access(reader.c_str(), X_OK) == 0 ? reader : self);
+        }
     }
     std::vector<std::string> args(argv + 1, argv + argc);
     if (args.empty() && bauvox::app::displayAvailable()) args.push_back("view");

@@ -13,6 +13,8 @@
 #include <cstring>
 #include <optional>
 #include <span>
+#include <string>
+#include <vector>
 
 #include <openvdb/openvdb.h>
 
@@ -80,11 +82,14 @@ void expectSameVolume(const Volume& a, const Volume& b) {
     }
 }
 
-/// Reads through the reader process (the bauvox this test was built with) for each test.
+/// The reader executable bauvox starts (app/src/ReaderMain.cpp), built beside bauvox.
+fs::path bauvoxReader() { return fs::path(BAUVOX_BINARY).parent_path() / "bauvox-reader"; }
+
+/// Reads through the reader process (the bauvox-reader built with this test) for each test.
 class ReaderProcess : public ::testing::Test {
 protected:
     void SetUp() override {
-        setReaderExecutable(BAUVOX_BINARY);
+        setReaderExecutable(bauvoxReader());
         setReaderLimits({});
         folder_ = fs::temp_directory_path() / ("bauvox-reader-test-" + std::to_string(::getpid()));
         fs::create_directories(folder_);
@@ -322,6 +327,64 @@ TEST_F(ReaderProcess, OpenVdbTrustingACorruptLengthIsAnError) {
     const std::string message = readError(file);
     EXPECT_NE(message.find(file.string() + ": "), std::string::npos) << message;
     EXPECT_EQ(message.find("crashed"), std::string::npos) << message;
+}
+
+TEST_F(ReaderProcess, BauvoxIsItsOwnReaderWithoutBauvoxReader) {
+    // bauvox starts bauvox-reader when it lies beside it, else itself (`bauvox __reader`): both
+    // hold the same jobs, the volume read and info's description among them.
+    const fs::path file = folder_ / "v.h5";
+    const Volume original = describedVolume();
+    const Volume* list[] = {&original};
+    writeVolumes(file, list, "test");
+    setTrustedReads(true);
+    const auto direct = readVolume(file);
+    setTrustedReads(false);
+    for (const fs::path& reader : {bauvoxReader(), fs::path(BAUVOX_BINARY)}) {
+        SCOPED_TRACE(reader.string());
+        setReaderExecutable(reader);
+        expectSameVolume(*direct, *readVolume(file));
+    }
+    // The command line finds bauvox-reader itself: info's description is made there.
+    const test::CommandResult info = test::runBauvox({"info", file.string(), "--json"});
+    EXPECT_EQ(info.exitCode, 0) << info.err;
+    EXPECT_NE(info.out.find("\"dims\":[5,4,3]"), std::string::npos) << info.out;
+}
+
+TEST_F(ReaderProcess, TheReaderWritesNothingOutsideItsPrivateFolder) {
+    // A library parsing a hostile file must not be able to leave or change files: the reader
+    // process may create files only in the read's private folder (Landlock, where the kernel has it).
+    setReaderExecutable(BAUVOX_SANDBOX_PROBE);
+    const fs::path input = test::writeFile(folder_ / "input.bin", "any");
+    const fs::path kept = test::writeFile(folder_ / "kept.txt", "the user's data");
+    const fs::path created = folder_ / "created.txt";
+    const fs::path inTmp = fs::temp_directory_path() / ("bauvox-sandbox-probe-" + std::to_string(::getpid()));
+    struct Attempt {
+        std::string path;
+        bool create;
+    };
+    const std::vector<Attempt> attempts = {{created.string(), true}, {kept.string(), false}, {inTmp.string(), true}, {"TMPDIR/scratch", true}};
+    reader::MessageWriter request;
+    request.u64(attempts.size());
+    for (const Attempt& a : attempts) {
+        request.text(a.path);
+        request.flag(a.create);
+    }
+    std::vector<int> errors;
+    reader::runReaderJob(input, "try-writes", request, {}, [&](reader::ReplyStream& reply) {
+        const std::uint64_t n = reply.header().u64();
+        for (std::uint64_t i = 0; i < n; ++i) errors.push_back(static_cast<int>(reply.header().u64()));
+    });
+    std::error_code ec;
+    fs::remove(inTmp, ec);
+    const std::string sandbox = lastReaderSandbox();
+    if (sandbox.starts_with("no Landlock")) GTEST_SKIP() << "the kernel gives the reader no file-system sandbox here: " << sandbox;
+    ASSERT_EQ(errors.size(), attempts.size());
+    EXPECT_EQ(errors[0], EACCES) << "creating a file beside the input: " << std::strerror(errors[0]);
+    EXPECT_FALSE(fs::exists(created));
+    EXPECT_EQ(errors[1], EACCES) << "truncating the user's file: " << std::strerror(errors[1]);
+    EXPECT_EQ(test::readFile(kept), "the user's data");
+    EXPECT_EQ(errors[2], EACCES) << "creating a file in the shared temporary folder: " << std::strerror(errors[2]);
+    EXPECT_EQ(errors[3], 0) << "the private folder stays writable (TMPDIR for libraries' scratch files): " << std::strerror(errors[3]);
 }
 
 TEST_F(ReaderProcess, RunningOutOfMemoryIsAnError) {

@@ -38,7 +38,8 @@ void setReaderExecutable(const std::filesystem::path& executable);
 const std::filesystem::path& readerExecutable();
 
 /// True: read files in the calling process even when a reader executable is set (`--trusted`,
-/// a scene's "trusted_files"). Process-wide.
+/// the viewer's File ▸ Read files in this process). Process-wide. A scene file cannot set it:
+/// it is as untrusted as the files it names.
 void setTrustedReads(bool trusted);
 bool trustedReads();
 
