@@ -2,6 +2,7 @@
 // real file, background work and cancelling it, drag and drop, snapshots, the values under the
 // cursor, `bauvox view --screenshot`, and restoring the autosave after a crash.
 
+#include <QAction>
 #include <QComboBox>
 #include <QStandardItemModel>
 #include <QDragEnterEvent>
@@ -212,6 +213,29 @@ TEST_F(MainWindowTest, TheImportDialogLooksAtAFileThatCrashesLibhdf5InTheReaderP
     // The dialog still works: another file is recognised and listed.
     dialog.setFile(test::sharedData("volume/hdf5/PMA_1x1x1.h5"));
     EXPECT_EQ(dialog.gridCombo()->count(), 1);
+}
+
+TEST_F(MainWindowTest, TheUserTrustsFilesForTheSessionFromTheFileMenu) {
+    // The same damaged file, read in-process once the user says its files are trusted: then the
+    // survey is not isolated (the crash would be the viewer's). Checked through the flag it sets,
+    // not by crashing the test.
+    QAction* trusted = window_->trustedReadsAction();
+    ASSERT_NE(trusted, nullptr);
+    EXPECT_TRUE(trusted->isCheckable());
+    EXPECT_FALSE(trusted->isChecked()) << "untrusted by default";
+    importers::setReaderExecutable(BAUVOX_BINARY);
+    EXPECT_TRUE(importers::readsInReaderProcess());
+    trusted->setChecked(true);
+    EXPECT_TRUE(importers::trustedReads());
+    EXPECT_FALSE(importers::readsInReaderProcess());
+    // A trusted survey of a sound file works in-process as it did in the child.
+    app::ImportDialog dialog({"air velocity"}, fs::temp_directory_path(), window_.get());
+    dialog.setFile(test::sharedData("volume/hdf5/PMA_1x1x1.h5"));
+    EXPECT_EQ(dialog.gridCombo()->count(), 1);
+    trusted->setChecked(false);
+    EXPECT_FALSE(importers::trustedReads());
+    EXPECT_TRUE(importers::readsInReaderProcess());
+    importers::setReaderExecutable({});
 }
 
 TEST_F(MainWindowTest, APointCloudIsResampledWrittenAndShown) {

@@ -31,6 +31,7 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/Image.hpp"
 #include "bauvox/core/SceneJson.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
 #include "viewer/ImportController.hpp"
 #include "viewer/PanelArea.hpp"
 #include "viewer/RenderView.hpp"
@@ -284,6 +285,15 @@ void MainWindow::createActions() {
     QAction* importAction = file->addAction(letterIcon(QStringLiteral("V+"), QColor(60, 140, 90)), tr("&Import volume…"), this,
                                             [this] { openImportDialog(); });
     importAction->setShortcut(Qt::CTRL | Qt::Key_I);
+    // Trust is the user's to give, for this session only: a scene file cannot grant it (it is as
+    // untrusted as the files it names), and a setting kept across sessions would be forgotten.
+    trustedReads_ = file->addAction(tr("Read files in this process (&trusted)"));
+    trustedReads_->setCheckable(true);
+    trustedReads_->setChecked(importers::trustedReads());
+    trustedReads_->setToolTip(tr("Faster reads without the limited reader process. A damaged file can then take the viewer down: "
+                                 "only for files you made or trust. VTK's mesh readers stay in the reader process."));
+    trustedReads_->setStatusTip(trustedReads_->toolTip());
+    connect(trustedReads_, &QAction::toggled, this, [](bool on) { importers::setTrustedReads(on); });
     file->addSeparator();
     QAction* snapshotAction = file->addAction(snapshotIcon(), tr("Snapshot to &PNG…"), this, &MainWindow::openSnapshotDialog);
     snapshotAction->setShortcut(Qt::CTRL | Qt::SHIFT | Qt::Key_P);

@@ -55,6 +55,8 @@ public:
     TimeBar* timeBar() const noexcept { return timeBar_; }
     SceneTree* tree() const noexcept { return tree_; }
     PanelArea* panels() const noexcept { return panels_; }
+    /// File ▸ Read files in this process (trusted): checked while reads skip the reader process.
+    QAction* trustedReadsAction() const noexcept { return trustedReads_; }
 
     /// Where errors go: a message box by default; tests and `--screenshot` collect them instead.
     void setErrorReporter(std::function<void(const QString& title, const QString& message)> reporter);
@@ -140,6 +142,7 @@ private:
     QLabel* frameLabel_;
     QProgressBar* progress_;
     QMenu* recentMenu_ = nullptr;
+    QAction* trustedReads_ = nullptr;
     /// The layer just imported whose whereabouts the status bar is still to tell, with its report.
     std::optional<std::size_t> announcedLayer_;
     QString announceReport_;
