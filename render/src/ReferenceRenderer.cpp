@@ -262,6 +262,13 @@ std::vector<ReferenceRenderer::TranslucentHit> ReferenceRenderer::translucentHit
     return layers;
 }
 
+ReferenceRenderer::PickedPart ReferenceRenderer::pickPart(const Prepared& p, const glm::vec3& d, const MeshHit& opaque, float tEnd) {
+    const std::vector<TranslucentHit> panes = translucentHits(p, d, std::min(tEnd, opaque.distance));
+    if (!panes.empty()) return {true, panes.front().distance, panes.front().part, true};
+    if (opaque.hit && opaque.distance <= tEnd) return {true, opaque.distance, opaque.part, false};
+    return {};
+}
+
 // ------------------------------------------------------------------ volumes
 //
 // Each function below mirrors the GLSL function of the same name in shaders/ line by line; keep

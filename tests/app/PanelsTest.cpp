@@ -311,12 +311,12 @@ TEST_F(PanelsTest, ClickingTheModelInTheViewSelectsThePartAndADoubleClickFramesI
             if (r->part && !onPart) {
                 onPart = QPoint(x, y);
                 expected = r->part;
-                // The probe's surface point lies on the part it names.
+                // The probe's part point lies on the part it names.
                 const Box3 bounds = mesh->partBounds(*r->part);
-                ASSERT_TRUE(r->surfacePoint.has_value());
+                ASSERT_TRUE(r->partPoint.has_value());
                 for (int k = 0; k < 3; ++k) {
-                    EXPECT_GE((*r->surfacePoint)[k], bounds.min[k] - 1e-3) << mesh->parts[*r->part].name;
-                    EXPECT_LE((*r->surfacePoint)[k], bounds.max[k] + 1e-3) << mesh->parts[*r->part].name;
+                    EXPECT_GE((*r->partPoint)[k], bounds.min[k] - 1e-3) << mesh->parts[*r->part].name;
+                    EXPECT_LE((*r->partPoint)[k], bounds.max[k] + 1e-3) << mesh->parts[*r->part].name;
                 }
             }
             if (!r->part && !offPart) offPart = QPoint(x, y);
@@ -342,6 +342,59 @@ TEST_F(PanelsTest, ClickingTheModelInTheViewSelectsThePartAndADoubleClickFramesI
     QCoreApplication::processEvents();
     ASSERT_TRUE(document().scene().camera.has_value());
     EXPECT_LT(glm::length(document().scene().camera->target - mesh->partBounds(*expected).center()), 1e-6);
+}
+
+TEST_F(PanelsTest, ClickingAGlazedWindowSelectsItAndTheProbeStillReadsTheDataBehindIt) {
+    ASSERT_TRUE(window_->openScene(samples_->path() / "daylit-house" / "scene.json")) << errors_.join("\n").toStdString();
+    waitUntilIdle();
+    select(ParameterGroup::Light);
+    viewImage();
+    const auto mesh = document().mesh();
+    ASSERT_TRUE(mesh);
+    // A pixel whose nearest surface is a translucent pane of the IFC model's glazing, with an
+    // opaque surface (a wall, a floor) behind it.
+    std::optional<QPoint> onPane;
+    std::optional<app::ValueProbe::Result> paneProbe;
+    for (int y = 2; y < view()->height() && !onPane; y += 6) {
+        for (int x = 2; x < view()->width() && !onPane; x += 6) {
+            auto r = view()->probeAt(QPoint(x, y));
+            ASSERT_TRUE(r.has_value());
+            if (r->part && r->partTranslucent && r->surfacePoint) {
+                onPane = QPoint(x, y);
+                paneProbe = std::move(r);
+            }
+        }
+    }
+    ASSERT_TRUE(onPane) << "the daylit house's view shows glazing in front of a wall or floor";
+    const std::size_t paneIndex = *paneProbe->part;
+    const MeshPart& pane = mesh->parts[paneIndex];
+    EXPECT_EQ(pane.type, "IfcWindow") << pane.name;
+    ASSERT_TRUE(paneProbe->partPoint.has_value());
+    const Box3 bounds = mesh->partBounds(paneIndex);
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_GE((*paneProbe->partPoint)[k], bounds.min[k] - 1e-3) << pane.name;
+        EXPECT_LE((*paneProbe->partPoint)[k], bounds.max[k] + 1e-3) << pane.name;
+    }
+    // The values are those of the ray through the pane: it ends behind the glass, not on it.
+    const glm::dvec3 eye = view()->currentCamera().position;
+    EXPECT_GT(glm::length(*paneProbe->surfacePoint - eye), glm::length(*paneProbe->partPoint - eye) + 1e-3);
+    EXPECT_FALSE(paneProbe->layers.empty());
+    // A click on the pane selects the window in the tree and shows what it is.
+    QTest::mouseClick(view(), Qt::LeftButton, {}, *onPane);
+    QCoreApplication::processEvents();
+    auto* model = qobject_cast<app::ModelPanel*>(window_->panels()->currentPanel());
+    ASSERT_NE(model, nullptr) << "the click shows the Model panel";
+    ASSERT_NE(model->tree()->currentItem(), nullptr);
+    EXPECT_EQ(model->tree()->currentItem()->data(0, Qt::UserRole + 1).toInt(), static_cast<int>(paneIndex));
+    const QString details = model->details()->text();
+    EXPECT_TRUE(details.contains(QString::fromStdString(pane.id))) << details.toStdString();
+    EXPECT_TRUE(details.contains(QStringLiteral("IfcWindow"))) << details.toStdString();
+    // Hidden, the window no longer takes the click: what lay behind it does.
+    document().edit(QStringLiteral("hide the window"), [&](Scene& s) { s.model->hiddenParts.push_back(pane.id); });
+    QCoreApplication::processEvents();
+    const auto behind = view()->probeAt(*onPane);
+    ASSERT_TRUE(behind.has_value());
+    EXPECT_NE(behind->part, std::optional<std::size_t>(paneIndex));
 }
 
 TEST_F(PanelsTest, TheModelTreeIsTheIfcSpatialStructureAndEachLevelHidesWhatIsUnderIt) {

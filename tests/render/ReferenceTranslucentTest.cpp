@@ -183,3 +183,51 @@ TEST(ReferenceTranslucent, SurfacesPastTheLayerLimitAreNotDrawn) {
     const RR::Prepared limit = RR::prepare(prepareFrame(cloudSlab(test::panesAt(panes))));
     expectColour(centre(all), centre(limit), "the nearest kMaxTranslucentLayers panes");
 }
+
+TEST(ReferenceTranslucent, PickSelectsThePaneInFrontAndTheWallBesideAndBehindIt) {
+    // A 1 m pane at x = -3.5 in front of a 4 m wall at x = -2, seen from x = -5.
+    MeshBuilder b;
+    b.beginPart("pane", kRed, "IfcWindow");
+    b.addQuad({-3.5f, -0.5f, -0.5f}, {-3.5f, 0.5f, -0.5f}, {-3.5f, 0.5f, 0.5f}, {-3.5f, -0.5f, 0.5f});
+    b.beginPart("wall", {0.5f, 0.5f, 0.5f, 1.0f}, "IfcWall");
+    b.addBox({-2.01f, -2.0f, -2.0f}, {-1.99f, 2.0f, 2.0f});
+    SceneData s = cloudSlab(std::make_shared<const Mesh>(b.build()));
+    const glm::vec3 throughPane{1, 0, 0};
+    const glm::vec3 besidePane = glm::normalize(glm::vec3(1, 0, 0.5f));  // z = 0.75 at the pane, 1.5 at the wall
+    const auto pick = [](const RR::Prepared& p, const glm::vec3& d, float tEnd = kNoHit) {
+        return RR::pickPart(p, d, RR::traceMesh(p, d), tEnd);
+    };
+
+    const RR::Prepared both = RR::prepare(prepareFrame(s));
+    RR::PickedPart picked = pick(both, throughPane);
+    ASSERT_TRUE(picked.hit);
+    EXPECT_EQ(picked.part, 0u) << "the pane, not the wall it does not hide";
+    EXPECT_TRUE(picked.translucent);
+    EXPECT_NEAR(picked.distance, 1.5f, 1e-5f);
+    picked = pick(both, besidePane);
+    ASSERT_TRUE(picked.hit);
+    EXPECT_EQ(picked.part, 1u);
+    EXPECT_FALSE(picked.translucent);
+    EXPECT_NEAR(picked.distance, 2.99f * glm::length(glm::vec3(1, 0, 0.5f)), 1e-4f);
+    EXPECT_FALSE(pick(both, throughPane, 1.0f).hit) << "a layer's surface 1 m away ends the ray before the pane";
+    EXPECT_EQ(pick(both, {-1, 0, 0}).hit, false) << "nothing behind the eye";
+
+    // X-rayed, the wall is selected where no pane is in front of it, still as a translucent part.
+    s.scene.model->xrayParts = {"IfcWall"};
+    const RR::Prepared xray = RR::prepare(prepareFrame(s));
+    EXPECT_EQ(pick(xray, throughPane).part, 0u);
+    picked = pick(xray, besidePane);
+    ASSERT_TRUE(picked.hit);
+    EXPECT_EQ(picked.part, 1u);
+    EXPECT_TRUE(picked.translucent);
+
+    // With the pane hidden the click reaches the wall behind it.
+    s.scene.model->xrayParts.clear();
+    s.scene.model->hiddenParts = {"pane"};
+    const RR::Prepared wallOnly = RR::prepare(prepareFrame(s));
+    picked = pick(wallOnly, throughPane);
+    ASSERT_TRUE(picked.hit);
+    EXPECT_EQ(picked.part, 1u);
+    EXPECT_FALSE(picked.translucent);
+    EXPECT_NEAR(picked.distance, 2.99f, 1e-5f);
+}

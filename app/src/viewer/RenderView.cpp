@@ -652,6 +652,8 @@ void RenderView::updateProbe() {
         const MeshPart& part = mesh->parts[*result->part];
         QString name = QString::fromStdString(part.name.empty() ? part.id : part.name);
         if (!part.type.empty()) name += QStringLiteral(" (%1)").arg(QString::fromStdString(part.type));
+        // The values and the point are those behind the pane: say so beside its name.
+        if (result->partTranslucent) name += tr(" [translucent: values behind it]");
         parts << name;
     }
     for (const ValueProbe::LayerValue& v : result->layers) parts << QString::fromStdString(ValueProbe::describe(v));

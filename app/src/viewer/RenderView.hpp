@@ -154,7 +154,8 @@ private:
     void interacted();
     void paintOverlay(QPainter& painter, const render::FrameSetup& frame);
     void updateProbe();
-    /// The model part under window position @p pos (probeAt), if the model's surface is there.
+    /// The model part a click at window position @p pos selects (probeAt's part: the nearest model
+    /// surface, a translucent pane included), if the model's surface is there.
     std::optional<std::size_t> partAt(QPoint pos);
     /// The scene's bounds (model and loaded volumes), building coordinates.
     Box3 sceneBounds() const;

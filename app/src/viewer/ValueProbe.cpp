@@ -78,7 +78,11 @@ ValueProbe::Result ValueProbe::probe(float fragX, float fragY) const {
         if (templates_[i].visible && hits[i].hit) tEnd = std::min(tEnd, hits[i].distance);
     }
     if (tEnd < render::kNoHit) result.surfacePoint = glm::dvec3(p.frame.rays.eye + tEnd * d);
-    if (mesh.hit && mesh.distance <= tEnd) result.part = mesh.part;
+    if (const auto picked = ReferenceRenderer::pickPart(p, d, mesh, tEnd); picked.hit) {
+        result.part = picked.part;
+        result.partPoint = glm::dvec3(p.frame.rays.eye + picked.distance * d);
+        result.partTranslucent = picked.translucent;
+    }
     for (std::size_t i = 0; i < count; ++i) {
         LayerValue v = templates_[i];
         const RenderMode mode = p.frame.layers[i].mode;

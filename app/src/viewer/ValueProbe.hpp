@@ -14,13 +14,15 @@
 
 namespace bauvox::app {
 
-/// What lies under one pixel: the building point of the nearest opaque surface there and, for every
+/// What lies under one pixel: the model part a click there selects, the building point of the
+/// nearest opaque surface there and, for every
 /// loaded layer, a value in data units: what the layer's mode computes along the pixel's ray for
 /// the modes that reduce a ray to one value (the maximum of a maximum layer, and so on), the value
 /// at the layer's own hit for boundary and cross-section, and the maximum along the ray for the
 /// compositing modes (transparent boundary, cloud). Computed with the CPU reference renderer's
 /// equations on the frame the view shows (conditions and clipping included), so the numbers are
-/// those the colours come from.
+/// those the colours come from. Translucent parts (glazing, x-rayed parts) do not end the ray for
+/// the values: the values are those of the data behind the pane, while the part is the pane.
 class ValueProbe {
 public:
     /// What a probed value is.
@@ -52,9 +54,15 @@ public:
         /// The building point of the nearest opaque surface (the mesh or a shown layer's boundary
         /// or cut plane) under the pixel, if the ray meets one.
         std::optional<glm::dvec3> surfacePoint;
-        /// The model part (index into Mesh::parts) under the pixel, when the model's surface is
-        /// the nearest opaque surface there (not a layer's boundary or cut in front of it).
+        /// The model part (index into Mesh::parts) a click on the pixel selects: the nearest model
+        /// surface there, translucent (glazing, an x-rayed part) or opaque, unless a layer's
+        /// boundary or cut lies in front of it (ReferenceRenderer::pickPart).
         std::optional<std::size_t> part;
+        /// Where the ray meets that part, building coordinates (set with `part`).
+        std::optional<glm::dvec3> partPoint;
+        /// True when `part` is translucent: the layers' values and surfacePoint are then those of
+        /// the ray through it (what a user probing data behind glass asks for), not of the pane.
+        bool partTranslucent = false;
         std::vector<LayerValue> layers;
     };
 

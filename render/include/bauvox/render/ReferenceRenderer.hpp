@@ -44,6 +44,17 @@ public:
         std::size_t part = 0;
     };
 
+    /// What a click on a pixel selects: the nearest model surface along the ray, translucent or not.
+    struct PickedPart {
+        bool hit = false;
+        /// Distance from the eye along the (unit) ray; kNoHit when nothing is hit.
+        float distance = kNoHit;
+        /// Index of its part in Mesh::parts; meaningful when hit.
+        std::size_t part = 0;
+        /// True for glazing and x-rayed parts (peeled surfaces, which do not end the ray).
+        bool translucent = false;
+    };
+
     /// What one unbounded layer contributes along one ray up to tEnd.
     struct LayerResult {
         /// False when the ray misses the layer before tEnd or no sample contributes.
@@ -117,6 +128,12 @@ public:
     /// The translucent surfaces along the unit ray nearer than @p tOpaque (the opaque mesh hit),
     /// nearest first, at most kMaxTranslucentLayers, one per distance.
     static std::vector<TranslucentHit> translucentHits(const Prepared& prepared, const glm::vec3& direction, float tOpaque);
+    /// The part a click selects along the unit ray: the nearest translucent surface in front of
+    /// both @p opaque (traceMesh's hit on the same ray) and @p tEnd (where a layer's boundary or cut
+    /// ends the ray), else @p opaque when it lies at or before @p tEnd; nothing otherwise. The same
+    /// surfaces as the peeled layers the image shows, so a glazed window or an x-rayed wall is
+    /// selected, not what lies behind it.
+    static PickedPart pickPart(const Prepared& prepared, const glm::vec3& direction, const MeshHit& opaque, float tEnd);
     /// The unbounded contribution of layer @p layerIndex along eye + t * direction for t in
     /// [@p tStart, @p tEnd] (for transparent-opaque boundary: its transparent surface). Bounded-only
     /// modes (boundary, cross-section) contribute nothing here.
