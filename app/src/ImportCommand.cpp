@@ -249,8 +249,7 @@ int runImport(std::vector<std::string> raw) {
     std::vector<std::string> report;
     if (asMeasurement) {
         if (gridBox) {
-            using importers::FileKindId;
-            if (fileKind.id != FileKindId::PointCloud && fileKind.id != FileKindId::PlyMesh && fileKind.id != FileKindId::SensorGrid) {
+            if (!importers::takesGridBox(fileKind, importers::FileUse::Measurement, input)) {
                 throw UsageError("--box and --room apply to point clouds, sensor grids and meshes bauvox resamples; " + input.string() +
                                  " is a " + std::string(fileKind.label) + " (its grid follows the survey lines)");
             }

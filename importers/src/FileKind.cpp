@@ -163,6 +163,20 @@ std::vector<std::string> extensionsFor(FileUse use) {
     return out;
 }
 
+bool takesGridBox(const FileKind& kind, FileUse use, const std::filesystem::path& file) {
+    if (!kind.allows(use)) return false;
+    switch (use) {
+        case FileUse::Measurement:
+            return kind.id == FileKindId::PointCloud || kind.id == FileKindId::PlyMesh || kind.id == FileKindId::SensorGrid;
+        case FileUse::Volume: {
+            const VolumeImporter* importer = findVolumeImporter(file);
+            return importer && importer->readsMeshes();
+        }
+        case FileUse::BuildingModel: return false;
+    }
+    return false;
+}
+
 std::string describeReadableFiles() {
     const auto join = [](const std::vector<std::string>& list) {
         std::string out;

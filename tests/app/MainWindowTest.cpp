@@ -3,6 +3,7 @@
 // cursor, `bauvox view --screenshot`, and restoring the autosave after a crash.
 
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QStandardItemModel>
 #include <QDragEnterEvent>
 #include <QDropEvent>
@@ -241,6 +242,89 @@ TEST_F(MainWindowTest, APointCloudIsResampledWrittenAndShown) {
     EXPECT_EQ(reread->dims(), shown->dims());
     EXPECT_GT(shown->voxelCount(), 1000u);
     expectViewMatchesReference();
+}
+
+TEST_F(MainWindowTest, TheImportDialogOffersTheModelsRoomsAsTheGridBoxOfAResampledImport) {
+    ASSERT_TRUE(window_->openScene(samples_->path() / "daylit-house" / "scene.json")) << errors_.join("\n").toStdString();
+    waitUntilIdle();
+    const auto mesh = document().mesh();
+    ASSERT_TRUE(mesh);
+    std::vector<std::size_t> rooms;
+    for (std::size_t i = 0; i < mesh->parts.size(); ++i) {
+        if (mesh->parts[i].isRoom() && !mesh->partBounds(i).empty()) rooms.push_back(i);
+    }
+    ASSERT_GE(rooms.size(), 2u) << "the daylit house's IFC model has rooms";
+    const std::size_t volumesBefore = document().scene().volumes.size();
+    test::TempDir dir;
+    app::ImportDialog dialog({}, dir.path(), window_.get());
+    dialog.setModelRooms(mesh.get());
+    const fs::path cloud = test::sharedData("pointcloud/bunny.pcd");
+    dialog.setFile(cloud);
+    ASSERT_TRUE(dialog.offersGridBox()) << "a point cloud is resampled onto a box";
+    QComboBox* boxes = dialog.gridBoxCombo();
+    ASSERT_EQ(boxes->count(), static_cast<int>(1 + rooms.size()));
+    EXPECT_EQ(boxes->itemText(0), QStringLiteral("the data's bounds"));
+    EXPECT_FALSE(dialog.request().gridBox) << "by default the cloud's own bounds";
+    const MeshPart& room = mesh->parts[rooms[1]];
+    EXPECT_TRUE(boxes->itemText(2).startsWith(QStringLiteral("room: ") + QString::fromStdString(room.name)))
+        << boxes->itemText(2).toStdString();
+    boxes->setCurrentIndex(2);
+    dialog.voxelSizeBox()->setValue(0.25);
+    app::ImportRequest request = dialog.request();
+    ASSERT_TRUE(request.gridBox);
+    const Box3 roomBox = mesh->partBounds(rooms[1]);
+    EXPECT_EQ(request.gridBox->min, roomBox.min);
+    EXPECT_EQ(request.gridBox->max, roomBox.max);
+    // The resampler gets the room's box: the bunny (in its own small frame) is nowhere near it.
+    window_->startImport(request);
+    waitUntilIdle();
+    ASSERT_EQ(errors_.size(), 1);
+    EXPECT_TRUE(errors_[0].contains(QStringLiteral("does not overlap the points"))) << errors_[0].toStdString();
+    errors_.clear();
+    EXPECT_EQ(document().scene().volumes.size(), volumesBefore);
+    // A scan in building coordinates, spread over the room and beyond it: the new layer's grid
+    // starts at the room's corner and covers the room, not the points' bounds.
+    const fs::path scan = dir / "scan.csv";
+    {
+        std::ofstream out(scan);
+        out << "x,y,z,temperature\n";
+        const glm::dvec3 lo = roomBox.min - 0.5, size = roomBox.size() + 1.0;
+        for (int i = 0; i <= 10; ++i)
+            for (int j = 0; j <= 10; ++j)
+                for (int k = 0; k <= 10; ++k) {
+                    const glm::dvec3 p = lo + size * glm::dvec3(i, j, k) / 10.0;
+                    out << p.x << ',' << p.y << ',' << p.z << ',' << 20.0 + p.z << '\n';
+                }
+    }
+    dialog.setFile(scan);
+    ASSERT_TRUE(dialog.offersGridBox());
+    boxes->setCurrentIndex(2);
+    dialog.voxelSizeBox()->setValue(0.25);
+    request = dialog.request();
+    ASSERT_TRUE(request.gridBox);
+    window_->startImport(request);
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    ASSERT_EQ(document().scene().volumes.size(), volumesBefore + 1);
+    const auto volume = document().layerVolume(volumesBefore);
+    ASSERT_TRUE(volume);
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(volume->origin()[k], roomBox.min[k], 1e-9) << "axis " << k;
+        const double end = volume->origin()[k] + static_cast<double>(volume->dims()[k] - 1) * volume->spacing()[k];
+        EXPECT_GE(end, roomBox.max[k] - volume->spacing()[k] - 1e-9) << "axis " << k;
+        EXPECT_LE(end, roomBox.max[k] + volume->spacing()[k] + 1e-9) << "axis " << k;
+    }
+
+    // Files that are no resampled data take no box: a regular grid, and any file without a model.
+    dialog.setFile(test::sharedData("volume/metaimage/HeadMRVolume.mhd"));
+    EXPECT_FALSE(dialog.offersGridBox());
+    EXPECT_FALSE(dialog.request().gridBox);
+    dialog.setFile(test::sharedData("cfd/kitchen.vtk"));
+    EXPECT_TRUE(dialog.offersGridBox()) << "a curvilinear grid is resampled onto a box";
+    app::ImportDialog noModel({}, dir.path(), window_.get());
+    noModel.setModelRooms(nullptr);
+    noModel.setFile(cloud);
+    EXPECT_FALSE(noModel.offersGridBox());
 }
 
 TEST_F(MainWindowTest, ARealGeoradarProfileBecomesALayer) {

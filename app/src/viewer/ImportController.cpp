@@ -195,6 +195,7 @@ void ImportController::importMeasurement(const ImportRequest& request, const fs:
         const fs::path output = fs::absolute(request.output.empty() ? fs::path(file).replace_extension(".vdb") : request.output).lexically_normal();
         auto imported = std::make_shared<importers::MeasurementImport>();
         importers::MeasurementImportOptions options = request.measurement;
+        options.resample.box = request.gridBox;
         const importers::VolumeFileTarget target{.file = output, .volumeName = request.layerName, .source = file.string()};
         auto* task = new BackgroundTask(
             tr("Importing %1").arg(QString::fromStdString(file.filename().string())),
@@ -227,9 +228,11 @@ void ImportController::addImportedLayer(const ImportRequest& request, const fs::
 void ImportController::importVolume(const ImportRequest& request, const fs::path& file) {
     auto volume = std::make_shared<std::shared_ptr<const Volume>>();
     const std::string grid = request.grid;
+    const std::optional<Box3> box = request.gridBox;
     auto* task = new BackgroundTask(tr("Importing %1").arg(QString::fromStdString(file.filename().string())),
-                                    [file, grid, volume](const ProgressCallback& progress) {
-                                        *volume = importers::readVolume(file, {.grid = grid, .timeStep = std::nullopt, .progress = progress});
+                                    [file, grid, box, volume](const ProgressCallback& progress) {
+                                        *volume = importers::readVolume(file, {.grid = grid, .timeStep = std::nullopt, .progress = progress,
+                                                                               .box = box});
                                     },
                                     dialogParent_);
     track(task);

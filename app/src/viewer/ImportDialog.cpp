@@ -86,6 +86,7 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, std::f
     setWindowTitle(tr("Import"));
     auto* layout = new QVBoxLayout(this);
     auto* form = new QFormLayout;
+    form_ = form;
     layout->addLayout(form);
 
     file_ = new QLineEdit(this);
@@ -128,6 +129,11 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, std::f
     volumeForm->addRow(gridLabel_, grid_);
     form->addRow(tr("Layer name"), name_);
     form->addRow(tr("Mode"), mode_);
+    gridBox_ = new QComboBox(this);
+    gridBox_->addItem(tr("the data's bounds"));
+    gridBox_->setToolTip(tr("The box the data are resampled onto. A room's box is in building coordinates: "
+                            "use it for data in those (bauvox import --room)."));
+    form->addRow(tr("Grid box"), gridBox_);
     options_->addWidget(volumePage);
 
     auto* measurementPage = new QWidget;
@@ -191,6 +197,8 @@ ImportDialog::ImportDialog(const std::vector<std::string>& existingNames, std::f
     };
     connect(kind_, &QComboBox::currentIndexChanged, this, showLayerRows);
     showLayerRows(kind_->currentIndex());
+    connect(kind_, &QComboBox::currentIndexChanged, this, &ImportDialog::updateGridBoxRow);
+    updateGridBoxRow();
 
     info_ = new QLabel(this);
     info_->setWordWrap(true);
@@ -220,6 +228,35 @@ void ImportDialog::setFile(const std::filesystem::path& file) {
 
 void ImportDialog::setKind(ImportRequest::Kind kind) { kind_->setCurrentIndex(kindIndex(kind)); }
 
+void ImportDialog::setModelRooms(const Mesh* model) {
+    while (gridBox_->count() > 1) gridBox_->removeItem(gridBox_->count() - 1);
+    roomBoxes_.clear();
+    if (model) {
+        for (std::size_t i = 0; i < model->parts.size(); ++i) {
+            const MeshPart& part = model->parts[i];
+            const Box3 bounds = model->partBounds(i);
+            if (!part.isRoom() || bounds.empty()) continue;
+            QString label = QString::fromStdString(part.name.empty() ? part.id : part.name);
+            if (!part.longName.empty()) label += QStringLiteral(" ") + QString::fromStdString(part.longName);
+            gridBox_->addItem(tr("room: %1").arg(label));
+            roomBoxes_.push_back(bounds);
+        }
+    }
+    updateGridBoxRow();
+}
+
+void ImportDialog::updateGridBoxRow() {
+    const FileUse use = kKindOfIndex[std::clamp(kind_->currentIndex(), 0, 2)];
+    bool takesBox = false;
+    try {
+        takesBox = fileKind_ && importers::takesGridBox(*fileKind_, use, file_->text().trimmed().toStdString());
+    } catch (const Error&) {
+        // A file whose format cannot be told takes no box; the import says what is wrong with it.
+    }
+    gridBoxOffered_ = takesBox && !roomBoxes_.empty();
+    form_->setRowVisible(gridBox_, gridBoxOffered_);
+}
+
 void ImportDialog::fileChanged() {
     const std::filesystem::path file = file_->text().trimmed().toStdString();
     if (file.empty()) return;
@@ -235,6 +272,7 @@ void ImportDialog::fileChanged() {
         info_->setText(QString::fromStdString(e.what()));
     }
     const importers::FileKind* kind = survey.kind;
+    fileKind_ = kind;
     if (auto* kinds = qobject_cast<QStandardItemModel*>(kind_->model())) {
         for (const FileUse use : kKindOfIndex) kinds->item(kindIndex(use))->setEnabled(!kind || kind->allows(use));
     }
@@ -256,6 +294,7 @@ void ImportDialog::fileChanged() {
     if (!survey.partsError.empty()) info_->setText(QString::fromStdString(survey.partsError));
     const std::string base = grid_->count() > 0 ? grid_->currentText().toStdString() : file.stem().string();
     name_->setText(QString::fromStdString(uniqueName(base)));
+    updateGridBoxRow();
 }
 
 ImportRequest ImportDialog::request() const {
@@ -273,6 +312,11 @@ ImportRequest ImportDialog::request() const {
     if (velocity_->value() > 0.0) r.measurement.velocity = velocity_->value();
     r.measurement.processing.envelope = envelope_->isChecked();
     r.output = output_->text().trimmed().toStdString();
+    // Only where the row is offered: a box the file does not take would be refused by the import.
+    const int box = gridBox_->currentIndex();
+    if (gridBoxOffered_ && box > 0 && static_cast<std::size_t>(box) <= roomBoxes_.size()) {
+        r.gridBox = roomBoxes_[static_cast<std::size_t>(box) - 1];
+    }
     if (upAxis_->currentIndex() == 1) r.upAxis = importers::UpAxis::Z;
     if (upAxis_->currentIndex() == 2) r.upAxis = importers::UpAxis::Y;
     return r;

@@ -8,6 +8,8 @@
 
 #include <QDialog>
 
+#include "bauvox/core/Box3.hpp"
+#include "bauvox/core/Mesh.hpp"
 #include "bauvox/core/RenderMode.hpp"
 #include "bauvox/importers/FileKind.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
@@ -17,6 +19,7 @@ class QCheckBox;
 class QComboBox;
 class QDialogButtonBox;
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QLineEdit;
 class QStackedWidget;
@@ -39,6 +42,10 @@ struct ImportRequest {
     /// by the import), and the .vdb file the volume is written to (scenes name files).
     importers::MeasurementImportOptions measurement;
     std::filesystem::path output;
+    /// Point clouds, sensor grids and meshes resampled onto a grid (importers::takesGridBox): the
+    /// box sampled, in the data's coordinates (a room's box is in building coordinates); nullopt:
+    /// the data's bounds. What `bauvox import --box` / `--room` give.
+    std::optional<Box3> gridBox;
     /// Building models: the file's up axis (nullopt: by format).
     std::optional<importers::UpAxis> upAxis;
 };
@@ -70,6 +77,9 @@ public:
     void setFile(const std::filesystem::path& file);
     void setKind(ImportRequest::Kind kind);
     ImportRequest request() const;
+    /// Offers the rooms (IfcSpace parts with geometry) of @p model, the scene's building model, as
+    /// grid boxes beside the data's bounds; nullptr or a model without rooms offers none.
+    void setModelRooms(const Mesh* model);
 
     QLineEdit* fileEdit() const noexcept { return file_; }
     QComboBox* kindCombo() const noexcept { return kind_; }
@@ -79,10 +89,17 @@ public:
     QLineEdit* nameEdit() const noexcept { return name_; }
     QLineEdit* outputEdit() const noexcept { return output_; }
     QDoubleSpinBox* voxelSizeBox() const noexcept { return voxelSize_; }
+    /// "Grid box": the data's bounds, then "room: <name>" per room of the model (setModelRooms);
+    /// shown when the file is resampled onto a box and the model has rooms.
+    QComboBox* gridBoxCombo() const noexcept { return gridBox_; }
+    /// Whether the grid box row is offered (the file takes a box and the model has rooms).
+    bool offersGridBox() const noexcept { return gridBoxOffered_; }
 
 private:
     void fileChanged();
     std::string uniqueName(const std::string& base) const;
+    /// Shows the grid box row when the file, imported as the chosen kind, takes a box.
+    void updateGridBoxRow();
 
     std::vector<std::string> existing_;
     std::filesystem::path outputDirectory_;
@@ -102,6 +119,13 @@ private:
     QDoubleSpinBox* velocity_;
     QCheckBox* envelope_;
     QLineEdit* output_;
+    QComboBox* gridBox_;
+    /// The box of each gridBox_ entry after the first (the data's bounds).
+    std::vector<Box3> roomBoxes_;
+    /// The file's kind as fileChanged found it (nullptr: none or unreadable).
+    const importers::FileKind* fileKind_ = nullptr;
+    bool gridBoxOffered_ = false;
+    QFormLayout* form_;
     QLabel* info_;
     QDialogButtonBox* buttons_;
 };

@@ -560,6 +560,8 @@ void MainWindow::openImportDialog(const fs::path& file) {
     for (const VolumeLayer& l : document_->scene().volumes) names.push_back(l.name);
     // A measurement's volume goes beside the scene (or, for an unsaved scene, beside the input).
     ImportDialog dialog(names, document_->filePath().empty() ? fs::path() : document_->filePath().parent_path(), this);
+    const auto model = document_->mesh();
+    dialog.setModelRooms(model.get());  // its rooms are offered as the grid box
     if (!file.empty()) dialog.setFile(file);
     if (dialog.exec() == QDialog::Accepted) startImport(dialog.request());
 }

@@ -88,6 +88,13 @@ FileError noKindError(const std::filesystem::path& file);
 /// caller's business).
 std::vector<std::string> extensionsFor(FileUse use);
 
+/// Whether importing @p file, of kind @p kind, as @p use resamples it onto a grid box the user may
+/// choose (`bauvox import --box` / `--room`, the import dialog's "Grid box"): point clouds, PLY
+/// meshes' vertices and sensor grids as measurements; volume files whose importer reads meshes
+/// (unstructured, curvilinear, OpenFOAM, Fluent). A georadar survey's grid follows its lines.
+/// @throws FileError as findVolumeImporter does.
+bool takesGridBox(const FileKind& kind, FileUse use, const std::filesystem::path& file);
+
 /// What bauvox reads, for error messages: "volumes: .vdb, .h5, ...; point clouds: ...".
 std::string describeReadableFiles();
 
