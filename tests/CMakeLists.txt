@@ -109,6 +109,9 @@ add_dependencies(unstructured_tests bauvox)
 # Benchmark, not a test: VTK's reading beside the resampling time (docs/formats.md, performance.md).
 add_executable(unstructured_bench ${PROJECT_SOURCE_DIR}/bench/UnstructuredBench.cpp)
 target_link_libraries(unstructured_bench PRIVATE bauvox::importers bauvox_warnings)
+# Benchmark, not a test: an IFC file through IFC++ or through Assimp, in-process (docs/performance.md).
+add_executable(ifc_read_bench ${PROJECT_SOURCE_DIR}/bench/IfcReadBench.cpp)
+target_link_libraries(ifc_read_bench PRIVATE bauvox::importers bauvox_warnings)
 # Benchmark, not a test: 3-D Fluent CFF cases (written by the tests' writer) read and resampled.
 add_executable(fluent_bench ${PROJECT_SOURCE_DIR}/bench/FluentBench.cpp)
 target_include_directories(fluent_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/importers)
