@@ -2,6 +2,7 @@
 // ray caster's segments between the peeled layers, against the CPU reference in every mode and
 // against a closed form.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -100,4 +101,49 @@ TEST_F(GlRendererTest, PeelingStopsAtTheLayerLimitAsTheReferenceDoes) {
     s.scene.model = ModelSettings{"panes.obj", {}};
     const FrameSetup f = prepareFrame(s, 48, 48);
     test::expectModeMatchesReference(renderGl(f), f, RenderMode::Cloud, "8 panes");
+}
+
+TEST_F(GlRendererTest, TheViewsPickSelectsThePaneWhereTheGpuDrawsItAndTheWallElsewhere) {
+    // A 1 m pane in front of a 4 m wall (the sphere layer hidden, so only the mesh shows): wherever
+    // the GPU draws the pane, the pick (ReferenceRenderer::pickPart, what a click in the viewer
+    // selects) names the pane; everywhere else on the wall, the wall.
+    MeshBuilder b;
+    b.beginPart("pane", kRed, "IfcWindow");
+    b.addQuad({-1.5f, -0.5f, -0.5f}, {-1.5f, 0.5f, -0.5f}, {-1.5f, 0.5f, 0.5f}, {-1.5f, -0.5f, 0.5f});
+    b.beginPart("wall", {0.5f, 0.5f, 0.5f, 1.0f}, "IfcWall");
+    b.addBox({1.19f, -2.0f, -2.0f}, {1.21f, 2.0f, 2.0f});
+    SceneData s = test::makeScene({test::everyModeLayer("sphere", RenderMode::Maximum)}, {test::sphereVolume()},
+                                  std::make_shared<const Mesh>(b.build()), {-4, -0.5, 0.3}, {0, 0, 0}, 0.01, 96);
+    s.scene.volumes[0].visible = false;
+    const FrameSetup f = prepareFrame(s);
+    const Image gl = renderGl(f);
+    keepImage(gl, "pick-pane-before-wall");
+    SceneData withoutPane = s;
+    withoutPane.scene.model->hiddenParts = {"pane"};
+    const Image wallOnly = renderGl(prepareFrame(withoutPane));
+    const ReferenceRenderer::Prepared p = ReferenceRenderer::prepare(f);
+    int onPane = 0, onWall = 0, disagreements = 0;
+    for (int row = 0; row < gl.height; ++row) {
+        for (int x = 0; x < gl.width; ++x) {
+            const glm::vec3 d = f.rays.direction(static_cast<float>(x) + 0.5f, static_cast<float>(gl.height - 1 - row) + 0.5f);
+            const auto picked = ReferenceRenderer::pickPart(p, d, ReferenceRenderer::traceMesh(p, d), kNoHit);
+            const std::uint8_t* a = gl.pixel(x, row);
+            const std::uint8_t* c = wallOnly.pixel(x, row);
+            int difference = 0;
+            for (int k = 0; k < 3; ++k) difference = std::max(difference, std::abs(int(a[k]) - int(c[k])));
+            const bool paneDrawn = difference > 8;
+            const bool panePicked = picked.hit && picked.part == 0;
+            if (panePicked) {
+                ++onPane;
+                EXPECT_TRUE(picked.translucent);
+            } else if (picked.hit && picked.part == 1) {
+                ++onWall;
+            }
+            if (paneDrawn != panePicked) ++disagreements;
+        }
+    }
+    EXPECT_GT(onPane, 200) << "the pane covers part of the view";
+    EXPECT_GT(onWall, 200) << "the wall shows beside the pane";
+    // Rasterisation and the ray tracer may differ on the pane's edge pixels only.
+    EXPECT_LE(disagreements, 40) << onPane << " pane pixels";
 }
