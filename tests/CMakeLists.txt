@@ -153,6 +153,8 @@ bauvox_add_test(NAME render_gl_tests LABELS gl
         render/GlTranslucentTest.cpp
     # GlBrickedTest writes its sparse grid through OpenVDB.
     LIBS bauvox::render bauvox::importers bauvox::samples OpenVDB::openvdb)
+# GlBrickedTest renders a sparse scene with the bauvox executable too.
+add_dependencies(render_gl_tests bauvox)
 
 bauvox_add_test(NAME app_tests LABELS app
     SOURCES

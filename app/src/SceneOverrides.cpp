@@ -146,8 +146,9 @@ void reportResolvedDefaults(const SceneData& data) {
         const VolumeLayer& layer = data.scene.volumes[i];
         if (!layer.visible) continue;
         const ResolvedLayer r = resolveLayer(data, i);
-        const Volume& volume = *data.volumes[i];
-        if (volume.timeStepCount() > 1) {
+        // A layer kept only as bricks has one step (data.volumes[i] is null then).
+        if (data.volumes[i] && data.volumes[i]->timeStepCount() > 1) {
+            const Volume& volume = *data.volumes[i];
             const std::string unit(timeUnitSymbol(r.timeUnit));
             if (r.frozen) {
                 std::fprintf(stderr, "bauvox: layer \"%s\": frozen at step %zu (t = %g %s)\n", layer.name.c_str(), r.timeStep, r.time,

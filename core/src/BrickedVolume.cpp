@@ -107,6 +107,86 @@ double BrickedVolume::uniformValue(std::uint32_t index) const noexcept {
     });
 }
 
+std::span<const std::byte> BrickedVolume::uniformValueBytes(std::uint32_t index) const noexcept {
+    return std::span<const std::byte>(uniformValues_).subspan(static_cast<std::size_t>(index) * scalarSize(type_), scalarSize(type_));
+}
+
+ValueRange BrickedVolume::valueRange() const noexcept {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    const auto extend = [&](const ValueRange& r) {
+        if (!r.valid()) return;
+        lo = std::min(lo, r.min);
+        hi = std::max(hi, r.max);
+    };
+    for (const ValueRange& r : storedRanges_) extend(r);
+    // Only the uniform values some brick uses (the constructor's 0 may have been replaced everywhere).
+    std::vector<std::uint8_t> used(uniformValueCount(), 0);
+    for (const std::uint32_t entry : pageTable_) {
+        if (!isStored(entry)) used[entry & ~kUniformBrick] = 1;
+    }
+    for (std::uint32_t u = 0; u < used.size(); ++u) {
+        const double v = uniformValue(u);
+        if (used[u] && std::isfinite(v)) extend(ValueRange{v, v});
+    }
+    return lo <= hi ? ValueRange{lo, hi} : ValueRange{std::nan(""), std::nan("")};
+}
+
+std::array<double, 3> BrickedVolume::largestLineSums() const {
+    std::array<double, 3> largest{0.0, 0.0, 0.0};
+    // The sums of one column of bricks along axis a: one per line through its kBrickSize^2 cross-section.
+    std::vector<double> lines(kBrickSize * kBrickSize);
+    for (std::size_t a = 0; a < 3; ++a) {
+        const std::size_t u = (a + 1) % 3, v = (a + 2) % 3;
+        for (std::uint64_t bv = 0; bv < brickGrid_[v]; ++bv) {
+            for (std::uint64_t bu = 0; bu < brickGrid_[u]; ++bu) {
+                const std::uint64_t widthU = std::min(kBrickSize, dims_[u] - bu * kBrickSize);
+                const std::uint64_t widthV = std::min(kBrickSize, dims_[v] - bv * kBrickSize);
+                std::fill(lines.begin(), lines.end(), 0.0);
+                double everyLine = 0.0;  // what the column's uniform bricks add to each of its lines
+                for (std::uint64_t ba = 0; ba < brickGrid_[a]; ++ba) {
+                    std::array<std::uint64_t, 3> b{};
+                    b[a] = ba;
+                    b[u] = bu;
+                    b[v] = bv;
+                    const std::uint32_t entry = pageTable_[brickIndex(b[0], b[1], b[2])];
+                    const std::uint64_t length = std::min(kBrickSize, dims_[a] - ba * kBrickSize);
+                    if (!isStored(entry)) {
+                        const double value = uniformValue(entry & ~kUniformBrick);
+                        if (std::isfinite(value)) everyLine += value * static_cast<double>(length);
+                        continue;
+                    }
+                    visitScalarType(type_, [&]<class T>(T) {
+                        const T* data = reinterpret_cast<const T*>(brickData(entry));
+                        std::array<std::uint64_t, 3> stride{1, kStoredBrickSize, kStoredBrickSize * kStoredBrickSize};
+                        for (std::uint64_t j = 0; j < widthV; ++j) {
+                            for (std::uint64_t i = 0; i < widthU; ++i) {
+                                const T* line = data + (i + kBrickBorder) * stride[u] + (j + kBrickBorder) * stride[v] + kBrickBorder * stride[a];
+                                double sum = 0.0;
+                                for (std::uint64_t k = 0; k < length; ++k) {
+                                    const auto value = static_cast<double>(line[k * stride[a]]);
+                                    if (std::isfinite(value)) sum += value;
+                                }
+                                lines[j * kBrickSize + i] += sum;
+                            }
+                        }
+                    });
+                }
+                for (std::uint64_t j = 0; j < widthV; ++j) {
+                    for (std::uint64_t i = 0; i < widthU; ++i) largest[a] = std::max(largest[a], lines[j * kBrickSize + i] + everyLine);
+                }
+            }
+        }
+    }
+    return largest;
+}
+
+Box3 BrickedVolume::localBounds() const noexcept {
+    Box3 box;
+    box.extend(glm::dvec3(0.0));
+    box.extend(glm::dvec3(static_cast<double>(dims_[0] - 1), static_cast<double>(dims_[1] - 1), static_cast<double>(dims_[2] - 1)));
+    return box.transformed(indexToLocal());
+}
+
 std::byte* BrickedVolume::brickData(std::uint32_t index) noexcept {
     const ChunkPlace place = chunkPlace(index);
     return chunks_[place.chunk].get() + place.offset * storedBrickBytes();

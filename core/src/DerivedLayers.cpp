@@ -114,6 +114,21 @@ DerivedLayerEvaluator::DerivedLayerEvaluator(const SceneData& data) {
     for (std::size_t i = 0; i < scene.volumes.size(); ++i) {
         Layer& l = layers_[i];
         const std::size_t source = derivedGridSource(scene, i);
+        if (layerBricks(data, i) && !scene.volumes[i].derived()) continue;  // no expression may read it (below)
+        if (scene.volumes[i].derived()) {
+            // Expressions sample their operands' dense volumes (their grids, earlier steps, derivatives):
+            // a layer kept only as bricks is refused by name, not densified behind the user's back.
+            for (const std::string& name : layerExpression(scene.volumes[i]).layers) {
+                if (layerBricks(data, layerIndex(scene, name))) {
+                    throw SceneError("volumes[" + std::to_string(i) + "].expression",
+                                     "reads layer " + quoteForMessage(name) + ", which is kept only as bricks (a sparse OpenVDB grid too large to hold densely); derived layers read dense layers only");
+                }
+            }
+            if (layerBricks(data, source)) {
+                throw SceneError("volumes[" + std::to_string(i) + "].grid_layer", "layer " + quoteForMessage(scene.volumes[source].name) +
+                                                                                    " is kept only as bricks; a derived layer's grid must be a dense layer");
+            }
+        }
         if (source >= data.volumes.size() || !data.volumes[source]) throw Error("layer \"" + scene.volumes[source].name + "\" is not loaded");
         l.volume = data.volumes[source].get();
         const ResolvedLayer r = resolveLayer(scene.volumes[source], *l.volume,

@@ -12,7 +12,7 @@ namespace bauvox {
 namespace {
 
 /// The axis (0, 1, 2) along which the volume's box is thinnest, in building metres.
-int shortestAxis(const Volume& volume, const glm::dmat4& localToBuilding) {
+template <class Grid> int shortestAxis(const Grid& volume, const glm::dmat4& localToBuilding) {
     const glm::dmat3 indexToBuilding(localToBuilding * volume.indexToLocal());
     int best = 0;
     double shortest = std::numeric_limits<double>::infinity();
@@ -27,14 +27,15 @@ int shortestAxis(const Volume& volume, const glm::dmat4& localToBuilding) {
     return best;
 }
 
-/// The automatic accumulation scale: along every axis of the layer, the brightest grid line (the
-/// largest integral of the value, building metres) reaches at least @p top, the top of the value
-/// range. So looking along any axis, the strongest feature shows in full colour, whether the data
-/// fill the box (a room's air) or are sparse (georadar reflections); looking along a longer axis
-/// saturates sooner. 1 / the box diagonal when the data hold no positive integral.
-double automaticAccumulationScale(const Volume& volume, std::size_t step, const glm::dmat4& localToBuilding, double top) {
+/// The automatic accumulation scale of a grid whose largest line sums are @p sums: along every axis
+/// of the layer, the brightest grid line (the largest integral of the value, building metres)
+/// reaches at least @p top, the top of the value range. So looking along any axis, the strongest
+/// feature shows in full colour, whether the data fill the box (a room's air) or are sparse
+/// (georadar reflections); looking along a longer axis saturates sooner. 1 / the box diagonal when
+/// the data hold no positive integral.
+template <class Grid>
+double automaticAccumulationScale(const Grid& volume, const std::array<double, 3>& sums, const glm::dmat4& localToBuilding, double top) {
     const glm::dmat3 indexToBuilding(localToBuilding * volume.indexToLocal());
-    const std::array<double, 3> sums = volume.largestLineSums(step);
     double weakestAxis = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a) {
         const double integral = sums[static_cast<std::size_t>(a)] * glm::length(indexToBuilding[a]);
@@ -45,6 +46,33 @@ double automaticAccumulationScale(const Volume& volume, std::size_t step, const 
     return diagonal > 0.0 ? 1.0 / diagonal : 1.0;
 }
 
+/// What resolveLayer reads of a dense volume: its steps, their ranges and line sums.
+struct DenseSteps {
+    const Volume& volume;
+    TimeUnit unit() const noexcept { return timeUnit(volume); }
+    std::size_t count() const noexcept { return volume.timeStepCount(); }
+    double time(std::size_t step) const noexcept { return stepTime(volume, step); }
+    TimeSample sample(double t, TimeInterpolation interpolation) const noexcept { return sampleTime(volume, t, interpolation); }
+    ValueRange range(std::size_t step) const noexcept { return volume.valueRange(step); }
+    double accumulationScale(std::size_t step, const glm::dmat4& localToBuilding, double top) const {
+        return automaticAccumulationScale(volume, volume.largestLineSums(step), localToBuilding, top);
+    }
+};
+
+/// The same of a layer kept only as bricks: one step, counted in steps (readVdbBricked reads one
+/// grid, never a series), so whatever the scene time, step 0 is shown.
+struct BrickedStep {
+    const BrickedVolume& volume;
+    TimeUnit unit() const noexcept { return TimeUnit::Step; }
+    std::size_t count() const noexcept { return 1; }
+    double time(std::size_t) const noexcept { return 0.0; }
+    TimeSample sample(double, TimeInterpolation) const noexcept { return TimeSample{0, 0, 0.0}; }
+    ValueRange range(std::size_t) const noexcept { return volume.valueRange(); }
+    double accumulationScale(std::size_t, const glm::dmat4& localToBuilding, double top) const {
+        return automaticAccumulationScale(volume, volume.largestLineSums(), localToBuilding, top);
+    }
+};
+
 }  // namespace
 
 std::array<double, 2> resolveSurfaceThresholds(const VolumeLayer& layer, const std::array<double, 2>& valueRange) {
@@ -53,23 +81,26 @@ std::array<double, 2> resolveSurfaceThresholds(const VolumeLayer& layer, const s
             layer.opaqueSurface.threshold.value_or(lo + kAutomaticOpaqueSurfaceFraction * span)};
 }
 
-ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume, const std::optional<glm::dmat4>& registeredPlacement,
-                           const SceneTime& sceneTime) {
+namespace {
+
+template <class Grid, class Steps>
+ResolvedLayer resolveGrid(const VolumeLayer& layer, const Grid& volume, const Steps& steps, const std::optional<glm::dmat4>& registeredPlacement,
+                          const SceneTime& sceneTime) {
     ResolvedLayer r;
-    r.timeUnit = timeUnit(volume);
+    r.timeUnit = steps.unit();
     if (layer.time.frozenStep) {
         r.frozen = true;
-        r.timeStep = r.blendStep = std::min(*layer.time.frozenStep, volume.timeStepCount() - 1);
-        r.time = stepTime(volume, r.timeStep);
+        r.timeStep = r.blendStep = std::min(*layer.time.frozenStep, steps.count() - 1);
+        r.time = steps.time(r.timeStep);
     } else {
         r.time = sceneTime.current + layer.time.offset;
-        const TimeSample sample = sampleTime(volume, r.time, sceneTime.interpolation);
+        const TimeSample sample = steps.sample(r.time, sceneTime.interpolation);
         r.timeStep = sample.step;
         r.blendStep = sample.blendStep;
         r.timeBlend = sample.blend;
     }
     const auto stepRange = [&](std::size_t step) -> std::optional<std::array<double, 2>> {
-        const ValueRange data = volume.valueRange(step);
+        const ValueRange data = steps.range(step);
         if (!data.valid()) return std::nullopt;
         return std::array<double, 2>{data.min, data.max > data.min ? data.max : data.min + 1.0};
     };
@@ -95,9 +126,9 @@ ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume, const
         // Only accumulation layers pay for the line sums (the scale of other modes is never read).
         r.accumulationScale = 1.0;
         if (traits(layer.mode).uses(kSettingAccumulation)) {
-            r.accumulationScale = automaticAccumulationScale(volume, r.timeStep, r.localToBuilding, r.valueRange[1]);
+            r.accumulationScale = steps.accumulationScale(r.timeStep, r.localToBuilding, r.valueRange[1]);
             if (r.timeBlend > 0.0) {
-                const double next = automaticAccumulationScale(volume, r.blendStep, r.localToBuilding, r.valueRange[1]);
+                const double next = steps.accumulationScale(r.blendStep, r.localToBuilding, r.valueRange[1]);
                 r.accumulationScale = (1.0 - r.timeBlend) * r.accumulationScale + r.timeBlend * next;
             }
         }
@@ -120,8 +151,21 @@ ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume, const
     return r;
 }
 
+}  // namespace
+
+ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume, const std::optional<glm::dmat4>& registeredPlacement,
+                           const SceneTime& sceneTime) {
+    return resolveGrid(layer, volume, DenseSteps{volume}, registeredPlacement, sceneTime);
+}
+
+ResolvedLayer resolveLayer(const VolumeLayer& layer, const BrickedVolume& bricks, const std::optional<glm::dmat4>& registeredPlacement,
+                           const SceneTime& sceneTime) {
+    return resolveGrid(layer, bricks, BrickedStep{bricks}, registeredPlacement, sceneTime);
+}
+
 ResolvedLayer resolveLayer(const SceneData& data, std::size_t index) {
     const std::optional<glm::dmat4> placement = index < data.placements.size() ? data.placements[index] : std::nullopt;
+    if (const BrickedVolume* bricks = layerBricks(data, index)) return resolveLayer(data.scene.volumes[index], *bricks, placement, data.scene.time);
     return resolveLayer(data.scene.volumes[index], *data.volumes[index], placement, data.scene.time);
 }
 

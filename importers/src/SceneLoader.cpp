@@ -8,12 +8,39 @@
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SceneJson.hpp"
+#include "Importers.hpp"
+#include "reader/ReaderJobs.hpp"
+#include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
+#include "bauvox/importers/ReaderProcess.hpp"
+#include "bauvox/importers/VdbFile.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
 #include "bauvox/registration/ControlPointRegistration.hpp"
 #include "bauvox/registration/RegistrationError.hpp"
 
 namespace bauvox::importers {
+
+bool keepsOnlyAsBricks(const VdbGridShape& shape) noexcept {
+    if (shape.timeSteps != 1) return false;
+    // Sides come from OpenVDB's 32-bit coordinates, so the product can pass 2^64: compare in double.
+    const double boxVoxels = static_cast<double>(shape.dims[0]) * static_cast<double>(shape.dims[1]) * static_cast<double>(shape.dims[2]);
+    const double denseBytes = boxVoxels * static_cast<double>(scalarSize(shape.scalarType));
+    if (denseBytes > static_cast<double>(volumeMemoryLimit())) return true;
+    return boxVoxels > static_cast<double>(kSparseGridMinimumVoxels) &&
+           static_cast<double>(shape.activeVoxels) * static_cast<double>(kSparseGridActiveRatio) < boxVoxels;
+}
+
+LayerGrid readLayerGrid(const std::filesystem::path& file, const std::string& grid) {
+    if (findVolumeImporter(file) == &detail::vdbImporter()) {
+        const VdbReadOptions vdb{.grid = grid, .timeStep = std::nullopt, .progress = {}};
+        // OpenVDB trusts the lengths a file claims: both steps run in the reader process when reads go there.
+        const bool inReader = readsInReaderProcess();
+        if (keepsOnlyAsBricks(inReader ? detail::vdbGridShapeInReader(file, vdb) : vdbGridShape(file, vdb))) {
+            return {nullptr, inReader ? detail::readVdbBrickedInReader(file, vdb) : readVdbBricked(file, vdb)};
+        }
+    }
+    return {readVolume(file, {.grid = grid, .timeStep = std::nullopt, .progress = {}}), nullptr};
+}
 
 SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
     SceneData data;
@@ -34,14 +61,27 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
         if (layer.derived()) {
             // Evaluated below, once every file layer is loaded.
             data.volumes.push_back(nullptr);
+            data.bricks.push_back(nullptr);
             data.placements.push_back(std::nullopt);
             continue;
         }
-        auto volume = readVolume(layer.file, {.grid = layer.grid, .timeStep = std::nullopt, .progress = {}});
-        if (layer.time.frozenStep && *layer.time.frozenStep >= volume->timeStepCount()) {
+        LayerGrid grid = readLayerGrid(layer.file, layer.grid);
+        const std::shared_ptr<const Volume> volume = std::move(grid.volume);
+        const std::shared_ptr<const BrickedVolume> bricks = std::move(grid.bricks);
+        if (bricks) {
+            // Lighting needs the gradient, which is computed from the dense grid (not yet from bricks).
+            const GradientUse gradient = traits(layer.mode).gradient;
+            if (layer.visible && (gradient == GradientUse::Always || (gradient == GradientUse::WhenCloudLit && layer.cloud.lighting))) {
+                throw SceneError("volumes[" + std::to_string(i) + "].mode",
+                                 "layer " + quoteForMessage(layer.name) + " is kept only as bricks (a sparse OpenVDB grid) and cannot be lit yet; choose an unlit mode" +
+                                     std::string(gradient == GradientUse::WhenCloudLit ? " or cloud.lighting false" : ""));
+            }
+        }
+        const std::size_t stepCount = bricks ? 1 : volume->timeStepCount();
+        if (layer.time.frozenStep && *layer.time.frozenStep >= stepCount) {
             throw FileError(layer.file, "layer " + quoteForMessage(layer.name) + " is frozen at time step " +
                                             std::to_string(*layer.time.frozenStep) + " but the volume has " +
-                                            std::to_string(volume->timeStepCount()));
+                                            std::to_string(stepCount));
         }
         std::optional<glm::dmat4> placement;
         if (layer.registration) {
@@ -54,6 +94,7 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
             }
         }
         data.volumes.push_back(std::move(volume));
+        data.bricks.push_back(std::move(bricks));
         data.placements.push_back(placement);
         reportProgress(progress, static_cast<double>(i + 2) / steps, "loading");
     }

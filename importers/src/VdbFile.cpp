@@ -368,6 +368,45 @@ std::vector<VdbGridInfo> listVdbGrids(const fs::path& file) {
     });
 }
 
+VdbGridShape vdbGridShape(const fs::path& file, const VdbReadOptions& options) {
+    initialiseOpenVdb();
+    requireRegularFile(file);
+    return guardOpenVdb(file, "cannot read OpenVDB file", [&] {
+        openvdb::io::File vdb(file.string());
+        vdb.open(false);
+        const auto metadata = vdb.readAllGridMetadata();
+        const SelectedGrids selected = selectGrids(file, *metadata, options);
+        openvdb::GridBase::ConstPtr first;
+        for (const auto& g : *metadata) {
+            if (g->getName() == selected.gridNames.front()) first = g;
+        }
+        const auto type = scalarTypeFor(*first);
+        if (!type) throw FileError(file, "grid " + quoteForMessage(first->getName()) + " has unsupported value type " + first->valueType());
+        VdbGridShape shape;
+        shape.scalarType = *type;
+        shape.timeSteps = selected.gridNames.size();
+        const auto count = meta<openvdb::Int64>(*first, openvdb::GridBase::META_FILE_VOXEL_COUNT);
+        const auto lo = meta<openvdb::Vec3i>(*first, openvdb::GridBase::META_FILE_BBOX_MIN);
+        const auto hi = meta<openvdb::Vec3i>(*first, openvdb::GridBase::META_FILE_BBOX_MAX);
+        openvdb::CoordBBox box;
+        if (count && lo && hi && *count >= 0) {
+            shape.activeVoxels = static_cast<std::uint64_t>(*count);
+            // volumeBox on the metadata: bauvox's recorded box, else the file's statistics' active box.
+            box = meta<openvdb::Vec3i>(*first, kMetaDims) ? volumeBox(file, *first) : openvdb::CoordBBox(openvdb::Coord(*lo), openvdb::Coord(*hi));
+            if (box.empty()) throw FileError(file, "grid " + quoteForMessage(first->getName()) + " has no active voxels");
+        } else {
+            // Written without per-grid statistics: read the grid to count.
+            const openvdb::GridBase::Ptr grid = vdb.readGrid(first->getName());
+            shape.activeVoxels = grid->activeVoxelCount();
+            box = volumeBox(file, *grid);
+        }
+        vdb.close();
+        const openvdb::Coord extent = box.dim();
+        shape.dims = {static_cast<std::uint64_t>(extent[0]), static_cast<std::uint64_t>(extent[1]), static_cast<std::uint64_t>(extent[2])};
+        return shape;
+    });
+}
+
 std::shared_ptr<Volume> readVdb(const fs::path& file, const std::string& gridName, const ProgressCallback& progress) {
     return readVdb(file, VdbReadOptions{.grid = gridName, .timeStep = std::nullopt, .progress = progress});
 }

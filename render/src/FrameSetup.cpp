@@ -27,8 +27,10 @@ Box3 sceneBounds(const SceneData& data) {
     Box3 box;
     if (data.mesh) box.extend(data.mesh->bounds());
     for (std::size_t i = 0; i < data.volumes.size() && i < data.scene.volumes.size(); ++i) {
-        if (!data.volumes[i]) continue;  // prepareFrame reports it if the frame needs it
-        box.extend(data.volumes[i]->localBounds().transformed(resolveLayer(data, i).localToBuilding));
+        const BrickedVolume* bricks = layerBricks(data, i);
+        if (!data.volumes[i] && !bricks) continue;  // prepareFrame reports it if the frame needs it
+        const Box3 local = bricks ? bricks->localBounds() : data.volumes[i]->localBounds();
+        box.extend(local.transformed(resolveLayer(data, i).localToBuilding));
     }
     return box;
 }
@@ -169,16 +171,19 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
     std::size_t conditionCount = 0;
     for (std::size_t k = 0; k < order.size(); ++k) {
         const VolumeLayer& layer = scene.volumes[order[k]];
-        if (!data.volumes[order[k]]) {
+        // A layer kept only as bricks is drawn from them (its volume is null); every other from its volume.
+        const BrickedVolume* bricks = layerBricks(data, order[k]);
+        if (!data.volumes[order[k]] && !bricks) {
             throw Error("layer \"" + layer.name + "\" has no volume" + (layer.derived() ? " (a derived layer is evaluated by evaluateDerivedLayers)" : ""));
         }
-        const Volume& volume = *data.volumes[order[k]];
         const ResolvedLayer resolved = resolveLayer(data, order[k]);
-        const glm::dmat4 indexToBuilding = resolved.localToBuilding * volume.indexToLocal();
+        const Dims3 gridDims = bricks ? bricks->dims() : data.volumes[order[k]]->dims();
+        const glm::dmat4 indexToBuilding = resolved.localToBuilding * (bricks ? bricks->indexToLocal() : data.volumes[order[k]]->indexToLocal());
         const glm::dmat4 buildingToIndex = glm::inverse(indexToBuilding);
         LayerSetup setup;
         setup.name = layer.name;
         setup.volume = data.volumes[order[k]];
+        if (bricks) setup.bricks = data.bricks[order[k]];
         setup.timeStep = resolved.timeStep;
         setup.blendStep = resolved.blendStep;
         setup.timeBlend = static_cast<float>(resolved.timeBlend);
@@ -188,8 +193,7 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         setup.buildingToIndex = glm::mat4(buildingToIndex);
         setup.buildingToLocal = glm::mat4(glm::inverse(resolved.localToBuilding));
         setup.normalMatrix = glm::mat3(glm::transpose(glm::dmat3(buildingToIndex)));
-        setup.dims = glm::vec3(static_cast<float>(volume.dims()[0]), static_cast<float>(volume.dims()[1]),
-                               static_cast<float>(volume.dims()[2]));
+        setup.dims = glm::vec3(static_cast<float>(gridDims[0]), static_cast<float>(gridDims[1]), static_cast<float>(gridDims[2]));
         setup.rangeMin = static_cast<float>(resolved.valueRange[0]);
         setup.rangeMax = static_cast<float>(resolved.valueRange[1]);
         setup.accumulationScale = static_cast<float>(resolved.accumulationScale);
@@ -209,11 +213,20 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         setup.cloudLighting = layer.cloud.lighting;
         setup.cloudReferenceStep = static_cast<float>(layer.cloud.referenceStep > 0.0 ? layer.cloud.referenceStep : layerSpacing);
         setup.needsGradient = setup.drawn && modeNeedsGradient(layer);
+        if (bricks && setup.needsGradient) {
+            throw Error("layer " + quoteForMessage(layer.name) + ": lighting a layer kept only as bricks is not supported yet; draw it in an unlit mode");
+        }
         setup.indexToBuilding = glm::mat4(indexToBuilding);
         if (layer.derived()) {
             setup.expression = expressions[order[k]];
             for (const std::string& name : setup.expression->layers) {
                 const std::size_t source = sceneIndexOf(name);
+                // The expression's grid and its earlier steps need the operand's dense volume (the
+                // scene loader says so with the JSON path; a scene built in code hears it here).
+                if (layerBricks(data, source)) {
+                    throw Error("derived layer " + quoteForMessage(layer.name) + " reads layer " + quoteForMessage(name) +
+                                ", which is kept only as bricks (a sparse grid): derived layers read dense layers only");
+                }
                 setup.operands.push_back(static_cast<int>(std::find(order.begin(), order.end(), source) - order.begin()));
             }
             // Derivatives sample an operand's own grid (raycast/layers.glsl, operandGradient), which a

@@ -206,3 +206,51 @@ TEST(BrickedVolume, RefusesAbsurdSizesBeforeAllocating) {
     setVolumeMemoryLimit(0);
     EXPECT_THROW(BrickedVolume({0, 4, 4}, ScalarType::UInt8), LimitError);
 }
+
+TEST(BrickedVolume, RangeLineSumsAndBoundsAreTheDenseVolumes) {
+    for (ScalarType type : kAllTypes) {
+        SCOPED_TRACE(std::string(scalarTypeName(type)));
+        const Volume dense = patterned(type);
+        const BrickedVolume bricked = BrickedVolume::fromVolume(dense);
+        const ValueRange d = dense.valueRange(0), b = bricked.valueRange();
+        EXPECT_EQ(b.min, d.min);
+        EXPECT_EQ(b.max, d.max);
+        // Summed in another order (uniform bricks at once): equal up to rounding.
+        const auto denseSums = dense.largestLineSums(0), brickedSums = bricked.largestLineSums();
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_GT(denseSums[static_cast<std::size_t>(a)], 0.0);
+            EXPECT_NEAR(brickedSums[static_cast<std::size_t>(a)], denseSums[static_cast<std::size_t>(a)], 1e-9 * denseSums[static_cast<std::size_t>(a)]) << "axis " << a;
+        }
+        EXPECT_EQ(bricked.localBounds().min, dense.localBounds().min);
+        EXPECT_EQ(bricked.localBounds().max, dense.localBounds().max);
+    }
+    // A uniform brick's constant counts (a volume of one value has no stored brick), a NaN-only volume has no range.
+    Volume constant({40, 33, 65}, ScalarType::Float32);
+    for (float& v : constant.mutableValues<float>()) v = 2.5f;
+    const BrickedVolume uniform = BrickedVolume::fromVolume(constant);
+    EXPECT_EQ(uniform.storedBrickCount(), 0u);
+    EXPECT_EQ(uniform.valueRange().min, 2.5);
+    EXPECT_EQ(uniform.valueRange().max, 2.5);
+    const auto sums = uniform.largestLineSums();
+    EXPECT_EQ(sums[0], 2.5 * 40);
+    EXPECT_EQ(sums[1], 2.5 * 33);
+    EXPECT_EQ(sums[2], 2.5 * 65);
+    for (float& v : constant.mutableValues<float>()) v = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_FALSE(BrickedVolume::fromVolume(constant).valueRange().valid());
+    EXPECT_EQ(BrickedVolume::fromVolume(constant).largestLineSums()[0], 0.0);
+}
+
+TEST(BrickedVolume, UniformValueBytesAreWhatSetUniformBrickTook) {
+    BrickedVolume bricks({70, 40, 40}, ScalarType::Int16);
+    const std::int16_t value = -1234;
+    bricks.setUniformBrick(1, 0, 1, std::as_bytes(std::span(&value, 1)));
+    const std::uint32_t entry = bricks.pageTable()[bricks.brickIndex(1, 0, 1)];
+    ASSERT_FALSE(BrickedVolume::isStored(entry));
+    const auto bytes = bricks.uniformValueBytes(entry & ~BrickedVolume::kUniformBrick);
+    ASSERT_EQ(bytes.size(), sizeof value);
+    std::int16_t back = 0;
+    std::memcpy(&back, bytes.data(), sizeof back);
+    EXPECT_EQ(back, value);
+    EXPECT_EQ(bricks.valueRange().min, -1234.0);
+    EXPECT_EQ(bricks.valueRange().max, 0.0);
+}

@@ -26,6 +26,7 @@
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/ReaderProcess.hpp"
 #include "bauvox/importers/ReaderProtocol.hpp"
+#include "bauvox/importers/SceneLoader.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
 #include "bauvox/importers/VolumeWriter.hpp"
 
@@ -362,4 +363,52 @@ TEST_F(ReaderProcess, CancellingKillsTheChild) {
     EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), -1);
     EXPECT_EQ(errno, ECHILD);
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
+}
+
+TEST_F(ReaderProcess, SparseSceneGridComesBackAsTheSameBricks) {
+    // A grid the sparse-grid rule keeps as bricks (its 30007 x 9 x 5 box, 5.2 MiB, is over a 4 MiB cap; its bricks take about 1 MiB): its
+    // shape and its bricks travel from the child (jobs vdb-shape, vdb-bricks), equal to a trusted read.
+    openvdb::initialize();
+    auto grid = openvdb::FloatGrid::create(-1.0f);
+    grid->setName("pair");
+    for (int x = -3; x <= 3; ++x) {
+        grid->getAccessor().setValueOn(openvdb::Coord(x, 1, 2), static_cast<float>(x) * 0.5f);
+        grid->getAccessor().setValueOn(openvdb::Coord(30000 + x, -2, 3), std::nanf(""));
+    }
+    grid->getAccessor().setValueOn(openvdb::Coord(1000, 6, 6), 7.0f);
+    const fs::path file = folder_ / "pair.vdb";
+    {
+        openvdb::io::File out(file.string());
+        out.write({grid});
+    }
+    test::ScopedMemoryLimit cap(std::uint64_t{4} << 20);
+    setTrustedReads(true);
+    const LayerGrid direct = readLayerGrid(file, "pair");
+    setTrustedReads(false);
+    ASSERT_TRUE(readsInReaderProcess());
+    const LayerGrid isolated = readLayerGrid(file, "pair");
+    ASSERT_NE(direct.bricks, nullptr);
+    ASSERT_NE(isolated.bricks, nullptr);
+    EXPECT_EQ(isolated.volume, nullptr);
+    const BrickedVolume& a = *direct.bricks;
+    const BrickedVolume& b = *isolated.bricks;
+    ASSERT_EQ(b.dims(), a.dims());
+    EXPECT_EQ(b.scalarType(), a.scalarType());
+    EXPECT_EQ(b.name(), a.name());
+    EXPECT_EQ(b.indexToLocal(), a.indexToLocal());
+    EXPECT_EQ(b.localToBuilding(), a.localToBuilding());
+    EXPECT_EQ(b.storedBrickCount(), a.storedBrickCount());
+    EXPECT_GT(a.storedBrickCount(), 0u);
+    EXPECT_EQ(b.storedBytes(), a.storedBytes());
+    for (std::uint64_t z = 0; z < a.dims()[2]; ++z)
+        for (std::uint64_t y = 0; y < a.dims()[1]; ++y)
+            for (std::uint64_t x = 0; x < a.dims()[0]; ++x) {
+                const double va = a.valueAt(x, y, z), vb = b.valueAt(x, y, z);
+                ASSERT_TRUE(std::memcmp(&va, &vb, sizeof va) == 0) << x << ", " << y << ", " << z;
+            }
+    // A small grid is read densely, through the child as before.
+    test::ScopedMemoryLimit wide(std::uint64_t{64} << 20);
+    const LayerGrid dense = readLayerGrid(file, "pair");
+    EXPECT_NE(dense.volume, nullptr);
+    EXPECT_EQ(dense.bricks, nullptr);
 }

@@ -13,6 +13,9 @@
 #include "TestSupport.hpp"
 #include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/LayerResolution.hpp"
+#include "bauvox/core/SceneJson.hpp"
+#include "bauvox/importers/SceneLoader.hpp"
 #include "bauvox/importers/VdbFile.hpp"
 
 using namespace bauvox;
@@ -279,4 +282,111 @@ TEST(VdbBricked, HostileBoxesAreRefusedCleanly) {
     writeVdb(dir / "series.vdb", list);
     test::expectFileError([&] { readBricked(dir / "series.vdb"); }, dir / "series.vdb", "one time step at a time");
     EXPECT_EQ(readBricked(dir / "series.vdb", "series", 1)->dims(), (Dims3{3, 3, 3}));
+}
+
+// Scenes (loadSceneData) keep an OpenVDB grid as bricks under the sparse-grid rule (keepsOnlyAsBricks).
+
+namespace {
+
+/// A scene of the layers @p layersJson (a JSON array's contents) over files in @p dir.
+Scene sceneOf(const std::filesystem::path& dir, const std::string& layersJson) {
+    return parseScene(R"({"bauvox_scene": 1, "volumes": [)" + layersJson + "]}", dir);
+}
+
+}  // namespace
+
+TEST(VdbBricked, SceneKeepsAGridTooLargeToDensifyAsBricksAndTheRestDense) {
+    test::TempDir dir;
+    openvdb::initialize();
+    auto far = openvdb::FloatGrid::create(0.0f);
+    far->setName("spheres");
+    fillBall(*far, openvdb::Coord(20, 20, 20), 16);
+    fillBall(*far, openvdb::Coord(4075, 4075, 4075), 16);
+    writeGrids(dir / "far.vdb", {far});
+    auto near = openvdb::FloatGrid::create(0.0f);
+    near->setName("ball");
+    fillBall(*near, openvdb::Coord(0, 0, 0), 10);
+    writeGrids(dir / "near.vdb", {near});
+
+    test::ScopedMemoryLimit cap(std::uint64_t{256} << 20);
+    const SceneData data = loadSceneData(sceneOf(dir.path(), R"({"name": "far", "file": "far.vdb", "mode": "maximum"},
+                                                               {"name": "near", "file": "near.vdb", "mode": "maximum"})"));
+    ASSERT_EQ(data.volumes.size(), 2u);
+    EXPECT_EQ(data.volumes[0], nullptr) << "the 4088^3 box is never densified";
+    ASSERT_NE(layerBricks(data, 0), nullptr);
+    EXPECT_EQ(layerBricks(data, 0)->dims(), (Dims3{4088, 4088, 4088}));
+    EXPECT_LT(layerBricks(data, 0)->storedBytes(), std::uint64_t{32} << 20);
+    ASSERT_NE(data.volumes[1], nullptr) << "a small grid stays dense";
+    EXPECT_EQ(layerBricks(data, 1), nullptr);
+
+    // Resolution reads the bricks: the range is the balls' (background 0 to a rim of 1 + 0.01 * 256),
+    // the box is the grid's, one step.
+    const ResolvedLayer r = resolveLayer(data, 0);
+    EXPECT_EQ(r.valueRange[0], 0.0);
+    EXPECT_FLOAT_EQ(static_cast<float>(r.valueRange[1]), 1.0f + 0.01f * 256.0f);
+    EXPECT_EQ(r.timeStep, 0u);
+    EXPECT_EQ(r.timeBlend, 0.0);
+    const Box3 box = layerBricks(data, 0)->localBounds();
+    EXPECT_EQ(box.min, glm::dvec3(4.0));
+    EXPECT_EQ(box.max, glm::dvec3(4091.0));
+}
+
+TEST(VdbBricked, SparseGridRuleNamesItsThresholds) {
+    const std::uint64_t cap = std::uint64_t{256} << 20;
+    test::ScopedMemoryLimit limit(cap);
+    VdbGridShape shape;
+    shape.scalarType = ScalarType::Float32;
+    // Fits the cap, small box: dense however empty.
+    shape.dims = {256, 256, 256};
+    shape.activeVoxels = 1;
+    EXPECT_FALSE(keepsOnlyAsBricks(shape));
+    // Over the cap (4 bytes a voxel): bricks, even when full.
+    shape.dims = {512, 512, 257};
+    shape.activeVoxels = 512 * 512 * 257;
+    EXPECT_TRUE(keepsOnlyAsBricks(shape));
+    // Under the cap, more than kSparseGridMinimumVoxels: bricks below 1 active in kSparseGridActiveRatio.
+    test::ScopedMemoryLimit wide(std::uint64_t{8} << 30);
+    shape.dims = {1024, 512, 257};
+    const std::uint64_t box = 1024ull * 512 * 257;
+    shape.activeVoxels = box / kSparseGridActiveRatio - 1;
+    EXPECT_TRUE(keepsOnlyAsBricks(shape));
+    shape.activeVoxels = box / kSparseGridActiveRatio + 1;
+    EXPECT_FALSE(keepsOnlyAsBricks(shape));
+    // A time series stays dense (the bricked reader reads one grid).
+    shape.activeVoxels = 1;
+    shape.timeSteps = 2;
+    EXPECT_FALSE(keepsOnlyAsBricks(shape));
+    // Sides whose product passes 2^64 are compared without overflow.
+    shape.timeSteps = 1;
+    shape.dims = {std::uint64_t{1} << 31, std::uint64_t{1} << 31, std::uint64_t{1} << 31};
+    EXPECT_TRUE(keepsOnlyAsBricks(shape));
+}
+
+TEST(VdbBricked, SceneRefusesDerivedLayersAndLightingOverBricksByJsonPath) {
+    test::TempDir dir;
+    openvdb::initialize();
+    auto far = openvdb::FloatGrid::create(0.0f);
+    far->setName("spheres");
+    fillBall(*far, openvdb::Coord(0, 0, 0), 4);
+    fillBall(*far, openvdb::Coord(2000, 0, 0), 4);
+    writeGrids(dir / "far.vdb", {far});
+    // The box, 2009 x 9 x 9 float32 voxels (636 KiB), is over a 512 KiB cap: kept as bricks.
+    test::ScopedMemoryLimit cap(std::uint64_t{512} << 10);
+    const auto expectSceneError = [&](const std::string& layers, const std::string& path, const std::string& words) {
+        try {
+            loadSceneData(sceneOf(dir.path(), layers));
+            ADD_FAILURE() << "accepted: " << layers;
+        } catch (const SceneError& e) {
+            EXPECT_EQ(e.jsonPath(), path) << e.what();
+            EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+        }
+    };
+    expectSceneError(R"({"name": "far", "file": "far.vdb", "mode": "maximum"},
+                        {"name": "twice", "expression": "2 * far", "mode": "maximum"})",
+                     "volumes[1].expression", "reads layer \"far\", which is kept only as bricks");
+    expectSceneError(R"({"name": "far", "file": "far.vdb", "mode": "boundary"})", "volumes[0].mode", "cannot be lit yet");
+    // Unlit, it loads as bricks.
+    const SceneData data = loadSceneData(sceneOf(dir.path(), R"({"name": "far", "file": "far.vdb", "mode": "cross-section"})"));
+    ASSERT_NE(layerBricks(data, 0), nullptr);
+    EXPECT_EQ(layerBricks(data, 0)->dims(), (Dims3{2009, 9, 9}));
 }

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "GlTestFixture.hpp"
 #include "RenderTestScenes.hpp"
@@ -23,11 +24,13 @@
 #include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Image.hpp"
 #include "bauvox/core/SizeLimits.hpp"
+#include "bauvox/importers/SceneLoader.hpp"
 #include "bauvox/importers/VdbFile.hpp"
 
 using namespace bauvox;
 using namespace bauvox::render;
 using bauvox::test::GlRendererTest;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -293,4 +296,49 @@ TEST_F(GlBrickedTest, SparseVdbOfTwoFarBallsInA4096BoxRendersWithinTheMemoryCap)
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("lighting a layer kept only as bricks is not supported yet"), std::string::npos) << e.what();
     }
+}
+
+TEST_F(GlBrickedTest, SceneWithASparse4096GridRendersFromItsBricksNeverDensified) {
+    // The same two balls in a 4088^3 box, now named by a scene file: loadSceneData keeps the grid as
+    // bricks (the sparse-grid rule: 254 GiB dense is over the cap), prepareFrame draws it from them,
+    // and `bauvox render` does the same under the cap given through the environment.
+    test::TempDir dir;
+    openvdb::initialize();
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setName("balls");
+    fillBall(*grid, openvdb::Coord(20, 20, 20), 16);
+    fillBall(*grid, openvdb::Coord(4075, 4075, 4075), 16);
+    {
+        openvdb::io::File out((dir.path() / "far.vdb").string());
+        out.write({grid});
+    }
+    const fs::path scene = dir.path() / "scene.json";
+    {
+        std::ofstream out(scene);
+        out << R"({"bauvox_scene": 1, "camera": {"position": [-40, -25, 55], "target": [20, 20, 20]},
+                   "render": {"size": [64, 64], "step": 0.5, "background": [0, 0, 0]},
+                   "volumes": [{"name": "balls", "file": "far.vdb", "mode": "maximum", "value_range": [0, 1]}]})";
+    }
+    MemoryCap cap(std::uint64_t{256} << 20);
+    const SceneData data = importers::loadSceneFile(scene);
+    ASSERT_EQ(data.volumes.at(0), nullptr) << "never densified";
+    ASSERT_NE(layerBricks(data, 0), nullptr);
+    const FrameSetup f = prepareFrame(data);
+    ASSERT_EQ(f.layers.size(), 1u);
+    ASSERT_EQ(f.layers[0].bricks.get(), layerBricks(data, 0));
+    EXPECT_EQ(f.layers[0].dims, glm::vec3(4088.0f));
+    EXPECT_EQ(f.layers[0].rangeMax, 1.0f);
+    const Image gl = renderGl(f);
+    ASSERT_TRUE(renderer_->lastBricked().at(0));
+    EXPECT_EQ(renderer_->residentVolumeBytes(), layerBricks(data, 0)->storedBrickCount() * kStoredBrickVoxels * sizeof(float) + 128u * 128u * 128u * 16u);
+    test::expectModeMatchesReference(gl, f, RenderMode::Maximum, "sparse 4088^3 scene");
+    EXPECT_GT(test::distinctColours(gl), 8u) << "the ball shows";
+    keepImage(gl, "sparse-scene-maximum");
+
+    ::setenv("BAUVOX_MEMORY_LIMIT_MB", "256", 1);
+    const auto run = test::runBauvox({"render", scene.string(), "-o", (dir.path() / "cli.png").string()});
+    ::unsetenv("BAUVOX_MEMORY_LIMIT_MB");
+    ASSERT_EQ(run.exitCode, 0) << run.err;
+    const test::ImageDifference d = test::compareImages(readPng(dir.path() / "cli.png"), gl);
+    EXPECT_LE(d.maxAbs, 2) << "bauvox render draws what this process drew";
 }

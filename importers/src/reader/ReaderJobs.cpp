@@ -1,5 +1,8 @@
 #include "ReaderJobs.hpp"
 
+#include <algorithm>
+#include <array>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -30,7 +33,117 @@ std::shared_ptr<Volume> receiveVolume(ReplyStream& reply, const std::function<vo
     return volume;
 }
 
+void sendBricks(ReaderChannel& reply, const BrickedVolume& bricks) {
+    MessageWriter header;
+    for (const std::uint64_t d : bricks.dims()) header.u64(d);
+    header.u8(static_cast<std::uint8_t>(bricks.scalarType()));
+    header.text(bricks.name());
+    header.text(bricks.unit());
+    header.vec3(bricks.spacing());
+    header.vec3(bricks.origin());
+    header.mat3(bricks.direction());
+    header.mat4(bricks.localToBuilding());
+    header.u64(bricks.uniformValueCount());
+    for (std::uint32_t u = 0; u < bricks.uniformValueCount(); ++u) {
+        const auto value = bricks.uniformValueBytes(u);
+        header.raw(value.data(), value.size());
+    }
+    header.u64(bricks.storedBrickCount());
+    reply.result(header);
+    reply.bulk(std::as_bytes(bricks.pageTable()));
+    for (std::uint32_t k = 0; k < bricks.storedBrickCount(); ++k) reply.bulk(bricks.storedBrick(k));
+}
+
+std::shared_ptr<BrickedVolume> receiveBricks(ReplyStream& reply) {
+    MessageReader& in = reply.header();
+    Dims3 dims{};
+    for (std::uint64_t& d : dims) d = in.u64();
+    const std::uint8_t type = in.u8();
+    if (type > static_cast<std::uint8_t>(ScalarType::Float64)) throw reader::MalformedMessage();
+    std::string name = in.text();
+    std::string unit = in.text();
+    const glm::dvec3 spacing = in.vec3();
+    const glm::dvec3 origin = in.vec3();
+    const glm::dmat3 direction = in.mat3();
+    const glm::dmat4 localToBuilding = in.mat4();
+    const std::size_t valueSize = scalarSize(static_cast<ScalarType>(type));
+    std::vector<std::byte> uniformValues(static_cast<std::size_t>(in.count(valueSize)) * valueSize);
+    in.raw(uniformValues.data(), uniformValues.size());
+    const std::uint64_t stored = in.u64();
+    // The constructor checks the page table against this process's cap before allocating it.
+    auto bricks = std::make_shared<BrickedVolume>(dims, static_cast<ScalarType>(type));
+    bricks->setName(std::move(name));
+    bricks->setUnit(std::move(unit));
+    bricks->setSpacing(spacing);
+    bricks->setOrigin(origin);
+    bricks->setDirection(direction);
+    bricks->setLocalToBuilding(localToBuilding);
+    const std::uint64_t brickCount = bricks->pageTable().size();
+    if (stored > brickCount) throw reader::MalformedMessage();
+    std::vector<std::uint32_t> table(static_cast<std::size_t>(brickCount));
+    reply.bulk(std::as_writable_bytes(std::span(table)));
+    // Where each stored brick goes (each stored index exactly once), and the uniform bricks at once.
+    constexpr std::uint64_t kNowhere = ~std::uint64_t{0};
+    std::vector<std::uint64_t> placeOf(static_cast<std::size_t>(stored), kNowhere);
+    const Dims3& grid = bricks->brickGrid();
+    const auto brickAt = [&](std::uint64_t i) { return std::array<std::uint64_t, 3>{i % grid[0], i / grid[0] % grid[1], i / (grid[0] * grid[1])}; };
+    for (std::uint64_t i = 0; i < brickCount; ++i) {
+        const std::uint32_t entry = table[static_cast<std::size_t>(i)];
+        if (BrickedVolume::isStored(entry)) {
+            if (entry >= stored || placeOf[entry] != kNowhere) throw reader::MalformedMessage();
+            placeOf[entry] = i;
+            continue;
+        }
+        const std::uint32_t u = entry & ~BrickedVolume::kUniformBrick;
+        if (static_cast<std::size_t>(u) * valueSize >= uniformValues.size()) throw reader::MalformedMessage();
+        const auto b = brickAt(i);
+        bricks->setUniformBrick(b[0], b[1], b[2], std::span<const std::byte>(uniformValues).subspan(u * valueSize, valueSize));
+    }
+    if (std::find(placeOf.begin(), placeOf.end(), kNowhere) != placeOf.end()) throw reader::MalformedMessage();
+    std::vector<std::byte> brick(bricks->storedBrickBytes());
+    for (std::uint64_t k = 0; k < stored; ++k) {
+        reply.bulk(brick);
+        const auto b = brickAt(placeOf[static_cast<std::size_t>(k)]);
+        bricks->setBrick(b[0], b[1], b[2], brick);  // checks the cap before storing
+    }
+    return bricks;
+}
+
 namespace {
+
+void writeVdbOptions(MessageWriter& out, const VdbReadOptions& o) {
+    out.text(o.grid);
+    out.flag(o.timeStep.has_value());
+    out.u64(o.timeStep.value_or(0));
+}
+
+VdbReadOptions readVdbOptions(MessageReader& in) {
+    VdbReadOptions o;
+    o.grid = in.text();
+    const bool hasStep = in.flag();
+    const std::uint64_t step = in.u64();
+    if (hasStep) o.timeStep = static_cast<std::size_t>(step);
+    return o;
+}
+
+void vdbShapeJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
+    const VdbReadOptions options = readVdbOptions(request);
+    reply.library("the OpenVDB library");
+    const VdbGridShape shape = vdbGridShape(file, options);
+    MessageWriter out;
+    for (const std::uint64_t d : shape.dims) out.u64(d);
+    out.u8(static_cast<std::uint8_t>(shape.scalarType));
+    out.u64(shape.activeVoxels);
+    out.u64(shape.timeSteps);
+    reply.result(out);
+}
+
+void vdbBricksJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
+    VdbReadOptions options = readVdbOptions(request);
+    reply.library("the OpenVDB library");
+    options.progress = reply.progressCallback();
+    sendBricks(reply, *readVdbBricked(file, options));
+}
 
 std::string libraryOf(const VolumeImporter& importer) {
     if (!importer.library().empty()) return std::string(importer.library());
@@ -331,7 +444,34 @@ UnstructuredMesh readVtkMeshInReader(const fs::path& file, VtkMeshFormat format,
     return mesh;
 }
 
+VdbGridShape vdbGridShapeInReader(const fs::path& file, const VdbReadOptions& options) {
+    MessageWriter request;
+    writeVdbOptions(request, options);
+    VdbGridShape shape;
+    runReaderJob(file, "vdb-shape", request, {}, [&](ReplyStream& reply) {
+        MessageReader& in = reply.header();
+        for (std::uint64_t& d : shape.dims) d = in.u64();
+        const std::uint8_t type = in.u8();
+        if (type > static_cast<std::uint8_t>(ScalarType::Float64)) throw reader::MalformedMessage();
+        shape.scalarType = static_cast<ScalarType>(type);
+        shape.activeVoxels = in.u64();
+        shape.timeSteps = static_cast<std::size_t>(in.u64());
+    });
+    return shape;
+}
+
+std::shared_ptr<BrickedVolume> readVdbBrickedInReader(const fs::path& file, const VdbReadOptions& options) {
+    MessageWriter request;
+    writeVdbOptions(request, options);
+    std::shared_ptr<BrickedVolume> bricks;
+    runReaderJob(file, "vdb-bricks", request, options.progress, [&](ReplyStream& reply) { bricks = receiveBricks(reply); });
+    reportProgress(options.progress, 1.0, "reading");
+    return bricks;
+}
+
 void addImporterJobs(std::map<std::string, ReaderJob, std::less<>>& table) {
+    table.emplace("vdb-shape", &vdbShapeJob);
+    table.emplace("vdb-bricks", &vdbBricksJob);
     table.emplace("volume", &volumeJob);
     table.emplace("measurement", &measurementJob);
     table.emplace("mesh", &meshJob);

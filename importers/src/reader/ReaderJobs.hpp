@@ -10,10 +10,12 @@
 #include <memory>
 #include <string>
 
+#include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Mesh.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/ReaderProtocol.hpp"
+#include "bauvox/importers/VdbFile.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
 #include "../vtk/VtkMeshReader.hpp"
 
@@ -31,6 +33,19 @@ Mesh loadMeshInReader(const std::filesystem::path& file, const MeshImportOptions
 /// readVtkMesh's read in a reader process (the job "unstructured-mesh"). @throws FileError naming
 /// the file (a crash: "the VTK library crashed while reading it"); Cancelled.
 UnstructuredMesh readVtkMeshInReader(const std::filesystem::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options);
+
+/// vdbGridShape and readVdbBricked in a reader process (the jobs "vdb-shape" and "vdb-bricks"), for
+/// scene layers kept only as bricks (readLayerGrid). @throws FileError naming the file; Cancelled.
+VdbGridShape vdbGridShapeInReader(const std::filesystem::path& file, const VdbReadOptions& options);
+std::shared_ptr<BrickedVolume> readVdbBrickedInReader(const std::filesystem::path& file, const VdbReadOptions& options);
+
+/// A bricked volume as a result: geometry, name, unit, the uniform values and the counts in the
+/// header; then the page table and each stored brick (in stored order) as bulk bytes.
+void sendBricks(ReaderChannel& reply, const BrickedVolume& bricks);
+/// The other end of sendBricks: the page table is checked (every stored index once, every uniform
+/// index known) and the bricks rebuilt with setBrick / setUniformBrick, under this process's cap.
+/// @throws MalformedMessage; LimitError.
+std::shared_ptr<BrickedVolume> receiveBricks(ReplyStream& reply);
 
 /// The job "survey" (FileSurvey.cpp): classifies the file and lists its parts in the child.
 void surveyJob(const std::filesystem::path& file, MessageReader& request, ReaderChannel& reply);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -85,6 +86,8 @@ public:
     static bool isStored(std::uint32_t entry) noexcept { return (entry & kUniformBrick) == 0; }
     /// The constant of uniform-value index @p index (entry & ~kUniformBrick), converted to double.
     double uniformValue(std::uint32_t index) const noexcept;
+    /// The scalarSize() raw bytes of uniform-value index @p index (what setUniformBrick takes).
+    std::span<const std::byte> uniformValueBytes(std::uint32_t index) const noexcept;
     /// How many distinct uniform values the page table uses.
     std::size_t uniformValueCount() const noexcept { return uniformValues_.size() / scalarSize(type_); }
 
@@ -99,6 +102,16 @@ public:
     /// Finite min/max over the voxels (border included) of brick (bx, by, bz), stored or uniform:
     /// what a trilinear sample whose lower corner lies in the brick can reach.
     ValueRange brickRange(std::uint64_t bx, std::uint64_t by, std::uint64_t bz) const noexcept;
+    /// Finite min/max over every voxel (NaN and infinities ignored; invalid when none is finite): the
+    /// same as Volume::valueRange of the dense volume, from the bricks' ranges (the border repeats
+    /// voxels of the volume, so it adds none).
+    ValueRange valueRange() const noexcept;
+    /// Per axis, the largest sum of finite values along one grid line: what Volume::largestLineSums
+    /// gives for the dense volume (a uniform brick adds its value times its length to all its lines at
+    /// once, so the cost is the stored voxels plus one step per brick).
+    std::array<double, 3> largestLineSums() const;
+    /// The box [0, dims - 1] of continuous indices in the local frame (as Volume::localBounds).
+    Box3 localBounds() const noexcept;
     /// Bytes held: stored bricks, page table, ranges and uniform values. What the memory cap counts.
     std::uint64_t storedBytes() const noexcept;
 

@@ -7,6 +7,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Scene.hpp"
 #include "bauvox/core/TimeLine.hpp"
 #include "bauvox/core/Volume.hpp"
@@ -75,8 +76,14 @@ ResolvedLayer resolveLayer(const VolumeLayer& layer, const Volume& volume,
                            const std::optional<glm::dmat4>& registeredPlacement = std::nullopt,
                            const SceneTime& sceneTime = {});
 
+/// resolveLayer for a layer kept only as bricks: one step (frozen or not, step 0 is shown), its
+/// value range and line sums from the bricks (BrickedVolume::valueRange, largestLineSums).
+ResolvedLayer resolveLayer(const VolumeLayer& layer, const BrickedVolume& bricks,
+                           const std::optional<glm::dmat4>& registeredPlacement = std::nullopt,
+                           const SceneTime& sceneTime = {});
+
 /// The resolution of scene layer @p index of @p data (its placement from data.placements, the time
-/// from data.scene.time).
+/// from data.scene.time), dense or kept only as bricks.
 ResolvedLayer resolveLayer(const SceneData& data, std::size_t index);
 
 }  // namespace bauvox

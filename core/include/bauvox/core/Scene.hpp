@@ -13,6 +13,7 @@
 #include <glm/vec3.hpp>
 
 #include "bauvox/core/Animation.hpp"
+#include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Camera.hpp"
 #include "bauvox/core/LayerRegistration.hpp"
 #include "bauvox/core/Mesh.hpp"
@@ -279,12 +280,22 @@ struct Scene {
 struct SceneData {
     Scene scene;
     std::shared_ptr<const Mesh> mesh;
+    /// Null for a layer kept only as bricks (bricks[i]).
     std::vector<std::shared_ptr<const Volume>> volumes;
+    /// bricks[i]: scene.volumes[i] kept only as bricks, never densified (a sparse OpenVDB grid,
+    /// loadSceneData's rule), volumes[i] being null then; null (or missing) for every other layer.
+    /// resolveLayer and prepareFrame read either; layerBricks() says which.
+    std::vector<std::shared_ptr<const BrickedVolume>> bricks;
     /// placements[i]: the local -> building transform that scene.volumes[i]'s control points
     /// determine, in place of the file's own; nullopt (or missing) when the layer has none. The
     /// volume's own transform is never overwritten: resolveLayer applies this.
     std::vector<std::optional<glm::dmat4>> placements;
 };
+
+/// Layer @p index of @p data when it is kept only as bricks (SceneData::bricks), else null.
+inline const BrickedVolume* layerBricks(const SceneData& data, std::size_t index) noexcept {
+    return index < data.bricks.size() ? data.bricks[index].get() : nullptr;
+}
 
 /// True if a mesh part matches a hidden-part pattern: equal to its id (IFC GlobalId), name, IFC
 /// class or storey name.

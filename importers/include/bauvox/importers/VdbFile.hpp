@@ -77,6 +77,22 @@ std::shared_ptr<Volume> readVdb(const std::filesystem::path& file, const std::st
 ///         table or stored bricks over the memory limit); Cancelled.
 std::shared_ptr<BrickedVolume> readVdbBricked(const std::filesystem::path& file, const VdbReadOptions& options);
 
+/// What readVdb would allocate for the grid (or time series) @p options selects, learnt from the
+/// grids' metadata (the tree is read only when the file lacks OpenVDB's per-grid statistics).
+struct VdbGridShape {
+    /// The box readVdb and readVdbBricked span (bauvox's recorded box, else the active voxels' box).
+    Dims3 dims{};
+    ScalarType scalarType = ScalarType::Float32;
+    /// Active voxels of the first selected grid.
+    std::uint64_t activeVoxels = 0;
+    /// Grids selected: 1, or a time series' steps.
+    std::size_t timeSteps = 1;
+};
+
+/// The shape of the volume @p options selects (the same selection and messages as readVdb).
+/// @throws FileError (missing grid, unsupported value type, no active voxels, corrupt file).
+VdbGridShape vdbGridShape(const std::filesystem::path& file, const VdbReadOptions& options);
+
 /// Writes @p volumes (each with all its time steps) to one .vdb file, atomically. Each volume's
 /// name() is its grid name and must be unique and non-empty. @p sourceFile is recorded as metadata.
 /// @throws FileError.
