@@ -344,12 +344,12 @@ VolumeLayer parseLayer(const Node& node, const fs::path& base) {
         if (auto r = n->find("reference_step")) layer.cloud.referenceStep = readField(*r, schema::kCloudReferenceStep);
     }
     if (auto n = node.find("operator")) {
-        const std::string name = n->string();
-        const auto parsed = rgbaOperatorFromName(name);
+        const std::string op = n->string();
+        const auto parsed = rgbaOperatorFromName(op);
         if (!parsed) {
             std::vector<std::string_view> names;
             for (const RgbaOperatorTraits& t : kRgbaOperatorTraits) names.push_back(t.name);
-            n->fail("unknown operator \"" + name + "\" (known: " + joinNames(names) + ")");
+            n->fail("unknown operator \"" + op + "\" (known: " + joinNames(names) + ")");
         }
         layer.rgbaOperator = *parsed;
     }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -66,6 +67,12 @@ constexpr glm::vec2 porterDuffWeights(RgbaOperator op, float layerAlpha, float b
     }
     return {1.0f, 1.0f};
 }
+
+/// The order in which contributions with operators @p ops (the scene's order: the top layer first)
+/// are combined: `layer op (the layers below it)` needs the layers below first, so bottom to top;
+/// a run of merged layers is order-free and keeps the scene's order, so a scene whose layers all
+/// merge sums them as it always did. The GLSL generator and the CPU reference both follow it.
+std::vector<std::size_t> compositionOrder(const std::vector<RgbaOperator>& ops);
 
 /// The composite of the contributions combined so far, bottom layer first. It is kept as the merge
 /// operator's running sums, so a run of merged layers stays order-free and a scene whose layers all
