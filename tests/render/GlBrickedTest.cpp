@@ -244,21 +244,25 @@ void fillBall(openvdb::FloatGrid& grid, const openvdb::Coord& centre, int radius
             }
 }
 
+/// The grid "balls" of two balls of radius 16 at (20, 20, 20) and (4075, 4075, 4075): a 4088^3
+/// box (254 GiB as dense float32) with a few hundred kilobytes active.
+void writeTwoFarBalls(const fs::path& file) {
+    openvdb::initialize();
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setName("balls");
+    fillBall(*grid, openvdb::Coord(20, 20, 20), 16);
+    fillBall(*grid, openvdb::Coord(4075, 4075, 4075), 16);
+    openvdb::io::File out(file.string());
+    out.write({grid});
+}
+
 }  // namespace
 
 TEST_F(GlBrickedTest, SparseVdbOfTwoFarBallsInA4096BoxRendersWithinTheMemoryCap) {
     // Two balls 4055 voxels apart: the box is 4088^3 (254 GiB as dense float32); under a 256 MiB cap
     // the bricks load (readVdbBricked) and the GPU holds their pool and a page table, nothing of the box.
     test::TempDir dir;
-    openvdb::initialize();
-    auto grid = openvdb::FloatGrid::create(0.0f);
-    grid->setName("balls");
-    fillBall(*grid, openvdb::Coord(20, 20, 20), 16);
-    fillBall(*grid, openvdb::Coord(4075, 4075, 4075), 16);
-    {
-        openvdb::io::File out((dir.path() / "far.vdb").string());
-        out.write({grid});
-    }
+    writeTwoFarBalls(dir.path() / "far.vdb");
     MemoryCap cap(std::uint64_t{256} << 20);
     importers::VdbReadOptions options;
     options.grid = "balls";
@@ -303,15 +307,7 @@ TEST_F(GlBrickedTest, SceneWithASparse4096GridRendersFromItsBricksNeverDensified
     // bricks (the sparse-grid rule: 254 GiB dense is over the cap), prepareFrame draws it from them,
     // and `bauvox render` does the same under the cap given through the environment.
     test::TempDir dir;
-    openvdb::initialize();
-    auto grid = openvdb::FloatGrid::create(0.0f);
-    grid->setName("balls");
-    fillBall(*grid, openvdb::Coord(20, 20, 20), 16);
-    fillBall(*grid, openvdb::Coord(4075, 4075, 4075), 16);
-    {
-        openvdb::io::File out((dir.path() / "far.vdb").string());
-        out.write({grid});
-    }
+    writeTwoFarBalls(dir.path() / "far.vdb");
     const fs::path scene = dir.path() / "scene.json";
     {
         std::ofstream out(scene);
