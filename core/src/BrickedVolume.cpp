@@ -112,6 +112,7 @@ std::span<const std::byte> BrickedVolume::uniformValueBytes(std::uint32_t index)
 }
 
 ValueRange BrickedVolume::valueRange() const noexcept {
+    if (const auto cached = rangeCache_.find(0)) return *cached;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     const auto extend = [&](const ValueRange& r) {
         if (!r.valid()) return;
@@ -128,10 +129,13 @@ ValueRange BrickedVolume::valueRange() const noexcept {
         const double v = uniformValue(u);
         if (used[u] && std::isfinite(v)) extend(ValueRange{v, v});
     }
-    return lo <= hi ? ValueRange{lo, hi} : ValueRange{std::nan(""), std::nan("")};
+    const ValueRange range = lo <= hi ? ValueRange{lo, hi} : ValueRange{std::nan(""), std::nan("")};
+    rangeCache_.store(0, range);
+    return range;
 }
 
 std::array<double, 3> BrickedVolume::largestLineSums() const {
+    if (const auto cached = rangeCache_.findLineSums(0)) return *cached;
     std::array<double, 3> largest{0.0, 0.0, 0.0};
     // The sums of one column of bricks along axis a: one per line through its kBrickSize^2 cross-section.
     std::vector<double> lines(kBrickSize * kBrickSize);
@@ -177,6 +181,7 @@ std::array<double, 3> BrickedVolume::largestLineSums() const {
             }
         }
     }
+    rangeCache_.storeLineSums(0, largest);
     return largest;
 }
 
@@ -220,6 +225,7 @@ bool BrickedVolume::setBrick(std::uint64_t bx, std::uint64_t by, std::uint64_t b
     assert(bordered.size() == storedBrickBytes());
     std::uint32_t& entry = pageTable_[brickIndex(bx, by, bz)];
     assert(!isStored(entry));
+    rangeCache_.forget();
     const std::size_t valueBytes = scalarSize(type_);
     bool uniform = true;
     for (std::size_t offset = valueBytes; offset < bordered.size() && uniform; offset += valueBytes) {
@@ -251,6 +257,7 @@ void BrickedVolume::setUniformBrick(std::uint64_t bx, std::uint64_t by, std::uin
     assert(value.size() == scalarSize(type_));
     std::uint32_t& entry = pageTable_[brickIndex(bx, by, bz)];
     assert(!isStored(entry));
+    rangeCache_.forget();
     entry = kUniformBrick | uniformIndex(value);
 }
 

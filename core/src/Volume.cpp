@@ -79,12 +79,12 @@ double Volume::valueAt(std::uint64_t x, std::uint64_t y, std::uint64_t z, std::s
     return visitScalarType(type_, [&]<class T>(T) { return static_cast<double>(values<T>(step)[i]); });
 }
 
-std::optional<ValueRange> Volume::RangeCache::find(std::size_t step) const noexcept {
+std::optional<ValueRange> StepRangeCache::find(std::size_t step) const noexcept {
     const std::lock_guard lock(mutex_);
     return step < entries_.size() ? entries_[step].range : std::nullopt;
 }
 
-void Volume::RangeCache::store(std::size_t step, const ValueRange& range) const noexcept {
+void StepRangeCache::store(std::size_t step, const ValueRange& range) const noexcept {
     const std::lock_guard lock(mutex_);
     try {
         if (entries_.size() <= step) entries_.resize(step + 1);
@@ -94,12 +94,12 @@ void Volume::RangeCache::store(std::size_t step, const ValueRange& range) const 
     }
 }
 
-std::optional<std::array<double, 3>> Volume::RangeCache::findLineSums(std::size_t step) const noexcept {
+std::optional<std::array<double, 3>> StepRangeCache::findLineSums(std::size_t step) const noexcept {
     const std::lock_guard lock(mutex_);
     return step < entries_.size() ? entries_[step].lineSums : std::nullopt;
 }
 
-void Volume::RangeCache::storeLineSums(std::size_t step, const std::array<double, 3>& sums) const noexcept {
+void StepRangeCache::storeLineSums(std::size_t step, const std::array<double, 3>& sums) const noexcept {
     const std::lock_guard lock(mutex_);
     try {
         if (entries_.size() <= step) entries_.resize(step + 1);
@@ -109,7 +109,7 @@ void Volume::RangeCache::storeLineSums(std::size_t step, const std::array<double
     }
 }
 
-void Volume::RangeCache::forget(std::optional<std::size_t> step) noexcept {
+void StepRangeCache::forget(std::optional<std::size_t> step) noexcept {
     const std::lock_guard lock(mutex_);
     if (!step) entries_.clear();
     else if (*step < entries_.size()) entries_[*step] = Entry{};

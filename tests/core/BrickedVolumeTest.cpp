@@ -254,3 +254,23 @@ TEST(BrickedVolume, UniformValueBytesAreWhatSetUniformBrickTook) {
     EXPECT_EQ(bricks.valueRange().min, -1234.0);
     EXPECT_EQ(bricks.valueRange().max, 0.0);
 }
+
+TEST(BrickedVolume, TheCachedRangeAndLineSumsFollowTheBricksSetAfterwards) {
+    BrickedVolume bricks({40, 32, 32}, ScalarType::Float32);
+    EXPECT_EQ(bricks.valueRange().max, 0.0);
+    EXPECT_EQ(bricks.largestLineSums()[0], 0.0);
+    // A stored brick (not all one value) and a uniform one, set after both were asked for once.
+    std::vector<float> bordered(kStoredBrickVoxels, 1.0f);
+    bordered[5 + kStoredBrickSize * (5 + kStoredBrickSize * 5)] = 7.0f;  // inside, not on the border
+    EXPECT_TRUE(bricks.setBrick(0, 0, 0, std::as_bytes(std::span<const float>(bordered))));
+    EXPECT_EQ(bricks.valueRange().max, 7.0);
+    EXPECT_EQ(bricks.largestLineSums()[0], 31.0 + 7.0);
+    const float minusThree = -3.0f;
+    bricks.setUniformBrick(1, 0, 0, std::as_bytes(std::span(&minusThree, 1)));
+    EXPECT_EQ(bricks.valueRange().min, -3.0);
+    EXPECT_EQ(bricks.valueRange().max, 7.0);
+    // A copy starts with its own (empty) cache and gives the same answers.
+    const BrickedVolume copy = bricks;
+    EXPECT_EQ(copy.valueRange().min, -3.0);
+    EXPECT_EQ(copy.largestLineSums(), bricks.largestLineSums());
+}

@@ -104,7 +104,8 @@ public:
     ValueRange brickRange(std::uint64_t bx, std::uint64_t by, std::uint64_t bz) const noexcept;
     /// Finite min/max over every voxel (NaN and infinities ignored; invalid when none is finite): the
     /// same as Volume::valueRange of the dense volume, from the bricks' ranges (the border repeats
-    /// voxels of the volume, so it adds none).
+    /// voxels of the volume, so it adds none). Cached until a brick is set, as are the line sums
+    /// (resolveLayer asks for both on every frame).
     ValueRange valueRange() const noexcept;
     /// Per axis, the largest sum of finite values along one grid line: what Volume::largestLineSums
     /// gives for the dense volume (a uniform brick adds its value times its length to all its lines at
@@ -175,6 +176,7 @@ private:
     glm::dmat4 localToBuilding_{1.0};
     std::string name_;
     std::string unit_;
+    StepRangeCache rangeCache_;
 };
 
 /// Trilinear value of step @p step of @p volume at continuous index @p q: q is clamped to

@@ -29,6 +29,32 @@ struct ValueRange {
     bool valid() const noexcept { return min == min && max == max; }
 };
 
+/// The value range and line sums of each time step of a grid once computed (Volume, BrickedVolume).
+/// A copy starts empty (the mutex is not copyable, and the copy may be changed independently).
+class StepRangeCache {
+public:
+    StepRangeCache() = default;
+    StepRangeCache(const StepRangeCache&) noexcept {}
+    StepRangeCache& operator=(const StepRangeCache&) noexcept {
+        forget();
+        return *this;
+    }
+    std::optional<ValueRange> find(std::size_t step) const noexcept;
+    void store(std::size_t step, const ValueRange& range) const noexcept;
+    std::optional<std::array<double, 3>> findLineSums(std::size_t step) const noexcept;
+    void storeLineSums(std::size_t step, const std::array<double, 3>& sums) const noexcept;
+    /// Forgets @p step (every step when omitted).
+    void forget(std::optional<std::size_t> step = std::nullopt) noexcept;
+
+private:
+    struct Entry {
+        std::optional<ValueRange> range;
+        std::optional<std::array<double, 3>> lineSums;
+    };
+    mutable std::mutex mutex_;
+    mutable std::vector<Entry> entries_;
+};
+
 /// A regular 3D grid of scalar samples with its geometry: the measured or simulated data of one
 /// volume layer.
 ///
@@ -135,32 +161,6 @@ private:
     /// The box [0, n-1] on each axis in continuous index space.
     Box3 indexBounds() const noexcept;
 
-    /// The value range of each step once computed. A copy of a volume starts with an empty cache
-    /// (the mutex is not copyable, and the copy may be changed independently).
-    class RangeCache {
-    public:
-        RangeCache() = default;
-        RangeCache(const RangeCache&) noexcept {}
-        RangeCache& operator=(const RangeCache&) noexcept {
-            forget();
-            return *this;
-        }
-        std::optional<ValueRange> find(std::size_t step) const noexcept;
-        void store(std::size_t step, const ValueRange& range) const noexcept;
-        std::optional<std::array<double, 3>> findLineSums(std::size_t step) const noexcept;
-        void storeLineSums(std::size_t step, const std::array<double, 3>& sums) const noexcept;
-        /// Forgets @p step (every step when omitted).
-        void forget(std::optional<std::size_t> step = std::nullopt) noexcept;
-
-    private:
-        struct Entry {
-            std::optional<ValueRange> range;
-            std::optional<std::array<double, 3>> lineSums;
-        };
-        mutable std::mutex mutex_;
-        mutable std::vector<Entry> entries_;
-    };
-
     Dims3 dims_;
     ScalarType type_;
     std::uint64_t voxelCount_;
@@ -172,7 +172,7 @@ private:
     std::string name_;
     std::string unit_;
     std::vector<double> times_;
-    RangeCache rangeCache_;
+    StepRangeCache rangeCache_;
 };
 
 /// True if @p m is an affine transform (last row 0 0 0 1) with finite entries and a
