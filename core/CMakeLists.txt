@@ -18,6 +18,7 @@ add_library(bauvox_core STATIC
     src/MeshBuilder.cpp
     src/PointCloud.cpp
     src/RenderMode.cpp
+    src/RgbaOperator.cpp
     src/ScalarType.cpp
     src/Scene.cpp
     src/SceneJson.cpp

@@ -33,6 +33,7 @@ set(BAUVOX_SHADER_FILES
     raycast/frame.glsl
     raycast/layers.glsl
     raycast/masks.glsl
+    raycast/operators.glsl
     raycast/shading.glsl
 )
 bauvox_embed_shaders(TARGET bauvox_render ROOT "${PROJECT_SOURCE_DIR}/shaders" FILES ${BAUVOX_SHADER_FILES})

@@ -6,8 +6,9 @@
 //    lies behind everything else. Hits of different layers occlude each other by depth.
 // 2. Unbounded contributions are integrated up to t_end, each on its own (accumulation, maximum,
 //    minimum, average, transparent boundary, the transparent surface of transparent-opaque
-//    boundary, cloud; cloud layers together when compositing is interleaved) and combined with
-//    VoluViz's merge operator over what lies behind:
+//    boundary, cloud; cloud layers together when compositing is interleaved) and combined by
+//    each layer's RGBA operator with the layers below it (raycast/operators.glsl; by default
+//    VoluViz's order-free merge), then laid over what lies behind:
 //      A = 1 - prod(1 - a_i),  C = sum(c_i a_i) / sum(a_i),  out = C A + behind (1 - A).
 // 3. Translucent surfaces (glazing, x-rayed parts; peeled by the mesh pass) in front of t_end cut
 //    the ray into segments. The depth-ordered contributions (transparent surfaces, clouds) are
@@ -20,6 +21,7 @@
 #include "raycast/frame.glsl"
 #include "raycast/layers.glsl"
 #include "raycast/masks.glsl"
+#include "raycast/operators.glsl"
 #include "raycast/shading.glsl"
 #include "modes/along_ray.glsl"
 #include "modes/boundary.glsl"
@@ -34,19 +36,6 @@ layout(location = LOC_RAYCAST_TRANSLUCENT_LAYERS) uniform int u_translucentLayer
 
 layout(location = OUT_COLOUR) out vec4 o_colour;
 layout(location = OUT_DISTANCE) out float o_distance;
-
-/// The merge operator's running sums over the unbounded contributions.
-struct Merge {
-    vec3 weighted;  // sum of c_i a_i
-    float alphaSum;
-    float transmittance;  // prod(1 - a_i)
-};
-
-void merge(inout Merge m, vec4 c) {
-    m.weighted += c.rgb * c.a;
-    m.alphaSum += c.a;
-    m.transmittance *= 1.0 - c.a;
-}
 
 // The per-layer steps the generated code calls. Every `i`, `reduction`, `opaque`, `masked`, `lighting` and `skipEmpty`
 // argument there is a literal, so each layer is compiled for its own mode with constant sampler indices.
@@ -101,8 +90,9 @@ vec4 cloudLayer(int i, vec3 direction, float tStart, float tEnd, bool masked, bo
 
 // Generated per frame configuration (RaycastProgram.cpp):
 //   void boundedLayers(vec3 direction, inout float tEnd, inout vec3 behind);  step 1
-//   void projectionLayers(vec3 direction, float tEnd, inout Merge m);                  step 2, along-ray
-//   void depthOrderedLayers(vec3 direction, float tStart, float tEnd, inout Merge m);  step 2, the rest
+//   void segmentLayers(vec3 direction, float tStart, float tStop, float tEnd, bool wholeRay, inout Merge m);
+//     step 2: the contributions of [tStart, tStop] (and, when wholeRay, the along-ray projections
+//     over [0, tEnd]), each composed with the layers below it by its operator (raycast/operators.glsl)
 #pragma bauvox insert layers
 
 void main() {
@@ -120,8 +110,7 @@ void main() {
         float tSurface = k < u_translucentLayers ? texelFetch(u_translucentDistances, ivec3(pixel, k), 0).r : NO_HIT;
         bool surface = tSurface < tEnd;
         Merge m = Merge(vec3(0.0), 0.0, 1.0);
-        if (k == 0) projectionLayers(direction, tEnd, m);
-        depthOrderedLayers(direction, tStart, surface ? tSurface : tEnd, m);
+        segmentLayers(direction, tStart, surface ? tSurface : tEnd, tEnd, k == 0, m);
         if (m.alphaSum > 0.0) colour += transmittance * (1.0 - m.transmittance) * (m.weighted / m.alphaSum);
         transmittance *= m.transmittance;
         if (!surface) break;

@@ -145,6 +145,7 @@ bauvox_add_test(NAME render_tests LABELS render
         render/ReferenceDerivedLayersTest.cpp
         render/ReferenceModesTest.cpp
         render/ReferenceRendererTest.cpp
+        render/ReferenceRgbaOperatorsTest.cpp
         render/ReferenceTranslucentTest.cpp
         render/ShaderGenerationTest.cpp
     LIBS bauvox::render bauvox::samples)
@@ -156,6 +157,7 @@ bauvox_add_test(NAME render_gl_tests LABELS gl
         render/GlBrickedTest.cpp
         render/GlDerivedLayersTest.cpp
         render/GlModesTest.cpp
+        render/GlRgbaOperatorsTest.cpp
         render/GlRendererTest.cpp
         render/GlTranslucentTest.cpp
     # GlBrickedTest writes its sparse grid through OpenVDB.

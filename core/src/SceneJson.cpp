@@ -281,7 +281,7 @@ SceneTime parseSceneTime(const Node& node) {
 VolumeLayer parseLayer(const Node& node, const fs::path& base) {
     node.allowOnly({"name", "file", "expression", "grid_layer", "grid", "time", "time_step", "visible", "mode", "value_range", "transfer_function",
                     "transform", "accumulation", "surface", "opaque_surface", "max_hits", "cross_section", "cloud",
-                    "subset", "conditions", "registration"});
+                    "operator", "subset", "conditions", "registration"});
     VolumeLayer layer;
     const Node name = node.at("name");
     layer.name = name.string();
@@ -342,6 +342,16 @@ VolumeLayer parseLayer(const Node& node, const fs::path& base) {
         n->allowOnly({"lighting", "reference_step"});
         if (auto l = n->find("lighting")) layer.cloud.lighting = l->boolean();
         if (auto r = n->find("reference_step")) layer.cloud.referenceStep = readField(*r, schema::kCloudReferenceStep);
+    }
+    if (auto n = node.find("operator")) {
+        const std::string op = n->string();
+        const auto parsed = rgbaOperatorFromName(op);
+        if (!parsed) {
+            std::vector<std::string_view> names;
+            for (const RgbaOperatorTraits& t : kRgbaOperatorTraits) names.push_back(t.name);
+            n->fail("unknown operator \"" + op + "\" (known: " + joinNames(names) + ")");
+        }
+        layer.rgbaOperator = *parsed;
     }
     if (auto n = node.find("subset")) {
         n->allowOnly({"min", "max"});
@@ -655,6 +665,7 @@ ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
     if (layer.surface != defaults.surface) out["surface"] = toJson(layer.surface);
     if (layer.opaqueSurface != defaults.opaqueSurface) out["opaque_surface"] = toJson(layer.opaqueSurface);
     if (layer.maxHits != defaults.maxHits) out["max_hits"] = layer.maxHits;
+    if (layer.rgbaOperator != defaults.rgbaOperator) out["operator"] = std::string(rgbaOperatorName(layer.rgbaOperator));
     if (layer.cuts != defaults.cuts) {
         ordered_json cuts = ordered_json::object();
         const char* axes[3] = {"x", "y", "z"};

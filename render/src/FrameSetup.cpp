@@ -205,6 +205,7 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         double layerSpacing = std::numeric_limits<double>::infinity();
         for (int c = 0; c < 3; ++c) layerSpacing = std::min(layerSpacing, glm::length(glm::dvec3(indexToBuilding[c])));
         setup.cloudLighting = layer.cloud.lighting;
+        setup.rgbaOperator = layer.rgbaOperator;
         setup.cloudReferenceStep = static_cast<float>(layer.cloud.referenceStep > 0.0 ? layer.cloud.referenceStep : layerSpacing);
         setup.needsGradient = setup.drawn && modeNeedsGradient(layer);
         if (bricks && setup.needsGradient) {

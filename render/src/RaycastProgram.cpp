@@ -12,6 +12,21 @@ const char* literal(bool b) { return b ? "true" : "false"; }
 
 bool isMasked(const LayerSetup& layer) { return layer.clipMask != 0 || !layer.conditions.empty(); }
 
+/// One layer's contribution to a composite and its operator, in the scene's order (top first).
+struct Contribution {
+    RgbaOperator op;
+    std::string code;
+};
+
+/// The contributions' code in the order they are combined (compositionOrder: bottom to top).
+std::string composeBottomUp(const std::vector<Contribution>& contributions) {
+    std::vector<RgbaOperator> ops;
+    for (const Contribution& c : contributions) ops.push_back(c.op);
+    std::string code;
+    for (std::size_t k : compositionOrder(ops)) code += contributions[k].code;
+    return code;
+}
+
 /// The interleaved march over the cloud layers @p clouds (indices into the frame's layers).
 std::string interleavedClouds(const FrameSetup& frame, const std::vector<int>& clouds) {
     std::string code = "vec4 interleavedClouds(vec3 direction, float tStart, float tEnd) {\n";
@@ -32,18 +47,24 @@ std::string interleavedClouds(const FrameSetup& frame, const std::vector<int>& c
     for (int k = 0; k < n && transmittance > 1.0 - CLOUD_OPAQUE; ++k) {
         float t, w;
         sampleLayout(t0, len, k, n, t, w);
-        CloudStep c = CloudStep(vec3(0.0), 0.0, 1.0);
+        Merge c = Merge(vec3(0.0), 0.0, 1.0);
+        vec4 x;
 )";
+    std::vector<Contribution> samples;
     for (int i : clouds) {
         const std::string n = std::to_string(i);
         const LayerSetup& l = frame.layers[static_cast<std::size_t>(i)];
-        code += "        if (p" + n + " && t >= s" + n + ".t0 && t <= s" + n + ".t1) addCloudSample(c, cloudSample(" + n +
-                ", s" + n + ", direction, t, w, " + literal(isMasked(l)) + ", " + literal(l.cloudLighting) + ", false));\n";
+        // A cloud absent at this sample is transparent there: a Porter-Duff operator still applies.
+        samples.push_back({l.rgbaOperator, "        x = p" + n + " && t >= s" + n + ".t0 && t <= s" + n + ".t1 ? cloudSample(" + n + ", s" + n +
+                                               ", direction, t, w, " + literal(isMasked(l)) + ", " + literal(l.cloudLighting) +
+                                               ", false) : vec4(0.0);\n        composePremultiplied(c, x.rgb, x.a, " +
+                                               std::string(shader::rgbaOperatorMacro(l.rgbaOperator)) + ");\n"});
     }
-    code += R"(        float a = 1.0 - c.keep;
+    code += composeBottomUp(samples);
+    code += R"(        float a = 1.0 - c.transmittance;
         if (a <= 0.0) continue;
         sum += transmittance * (c.weighted / c.alphaSum) * a;
-        transmittance *= c.keep;
+        transmittance *= c.transmittance;
     }
     float alpha = 1.0 - transmittance;
     return alpha > 0.0 ? vec4(sum / alpha, alpha) : vec4(0.0);
@@ -117,10 +138,15 @@ std::string brickedLayers(const FrameSetup& frame, const std::vector<bool>& bric
 }  // namespace
 
 std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace, const std::vector<bool>& bricked) {
-    // The along-ray projections span the whole ray; the depth-ordered contributions are marched per
-    // segment between translucent surfaces (raycast.frag's main).
-    std::string bounded, projections, depthOrdered;
+    // The along-ray projections span the whole ray and count in the first segment only; the
+    // depth-ordered contributions are marched per segment between translucent surfaces
+    // (raycast.frag's main). Each is composed with the layers below it by its operator.
+    std::string bounded;
+    std::vector<Contribution> contributions;
     std::vector<int> interleaved;
+    const auto compose = [](RgbaOperator op, const std::string& value) {
+        return Contribution{op, "    compose(m, " + value + ", " + std::string(shader::rgbaOperatorMacro(op)) + ");\n"};
+    };
     for (std::size_t k = 0; k < frame.layers.size(); ++k) {
         const LayerSetup& l = frame.layers[k];
         if (!l.drawn) continue;
@@ -145,30 +171,31 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
         switch (mode.unbounded) {
             case UnboundedKernel::None: break;
             case UnboundedKernel::AlongRay:
-                projections += "    merge(m, alongRayLayer(" + i + ", direction, tEnd, " + std::string(shader::reductionMacro(mode.reduction)) +
-                             ", " + masked + ", " + skip + "));\n";
+                contributions.push_back(compose(l.rgbaOperator, "wholeRay ? alongRayLayer(" + i + ", direction, tEnd, " +
+                                                                    std::string(shader::reductionMacro(mode.reduction)) + ", " + masked + ", " + skip +
+                                                                    ") : vec4(0.0)"));
                 break;
             case UnboundedKernel::TransparentSurfaces:
-                depthOrdered += "    merge(m, transparentLayer(" + i + ", direction, tStart, tEnd, " + masked + "));\n";
+                contributions.push_back(compose(l.rgbaOperator, "transparentLayer(" + i + ", direction, tStart, tStop, " + masked + ")"));
                 break;
             case UnboundedKernel::Cloud:
                 if (frame.compositing == Compositing::Interleaved) {
+                    // The clouds marched together are one contribution, merged where the first of them is;
+                    // their operators apply among them at every sample.
+                    if (interleaved.empty()) contributions.push_back(compose(RgbaOperator::Merge, "interleavedClouds(direction, tStart, tStop)"));
                     interleaved.push_back(static_cast<int>(k));
                 } else {
-                    depthOrdered += "    merge(m, cloudLayer(" + i + ", direction, tStart, tEnd, " + masked + ", " +
-                                 literal(l.cloudLighting) + ", " + skip + "));\n";
+                    contributions.push_back(compose(l.rgbaOperator, "cloudLayer(" + i + ", direction, tStart, tStop, " + masked + ", " +
+                                                                        literal(l.cloudLighting) + ", " + skip + ")"));
                 }
                 break;
         }
     }
     std::string code = brickedLayers(frame, bricked) + derivedLayers(frame);
-    if (!interleaved.empty()) {
-        code += interleavedClouds(frame, interleaved);
-        depthOrdered += "    merge(m, interleavedClouds(direction, tStart, tEnd));\n";
-    }
+    if (!interleaved.empty()) code += interleavedClouds(frame, interleaved);
     code += "void boundedLayers(vec3 direction, inout float tEnd, inout vec3 behind) {\n" + bounded + "}\n\n";
-    code += "void projectionLayers(vec3 direction, float tEnd, inout Merge m) {\n" + projections + "}\n\n";
-    code += "void depthOrderedLayers(vec3 direction, float tStart, float tEnd, inout Merge m) {\n" + depthOrdered + "}\n";
+    code += "void segmentLayers(vec3 direction, float tStart, float tStop, float tEnd, bool wholeRay, inout Merge m) {\n" +
+            composeBottomUp(contributions) + "}\n";
     return code;
 }
 

@@ -657,24 +657,32 @@ struct RayContext {
         if (!(t1 > t0)) return result;
         const float len = t1 - t0;
         const int n = std::min(sampleCount(len, step()), kMaxSamplesPerRay);
+        // The clouds, in the scene's order, combined at every sample by their operators.
+        std::vector<std::size_t> clouds;
+        std::vector<RgbaOperator> ops;
+        for (std::size_t i = 0; i < segments.size(); ++i) {
+            if (!layer(i).drawn || traits(layer(i).mode).unbounded != UnboundedKernel::Cloud) continue;
+            clouds.push_back(i);
+            ops.push_back(layer(i).rgbaOperator);
+        }
+        const std::vector<std::size_t> order = compositionOrder(ops);
         glm::vec3 sum(0.0f);
         float transmittance = 1.0f;
         for (int k = 0; k < n && transmittance > 1.0f - kCloudOpaque; ++k) {
             const float w = k == n - 1 ? len - static_cast<float>(n - 1) * step() : step();
             const float t = t0 + static_cast<float>(k) * step() + 0.5f * w;
-            glm::vec3 weighted(0.0f);
-            float alphaSum = 0.0f, keep = 1.0f;
-            for (std::size_t i = 0; i < segments.size(); ++i) {
-                if (!present[i] || t < segments[i].t0 || t > segments[i].t1) continue;
-                const glm::vec4 c = cloudSample(i, segments[i], t, w);
-                weighted += glm::vec3(c);
-                alphaSum += c.a;
-                keep *= 1.0f - c.a;
+            RgbaStack stack;
+            for (std::size_t c : order) {
+                const std::size_t i = clouds[c];
+                // A cloud absent here is transparent here: a Porter-Duff operator still applies.
+                const bool inside = present[i] && t >= segments[i].t0 && t <= segments[i].t1;
+                const glm::vec4 sample = inside ? cloudSample(i, segments[i], t, w) : glm::vec4(0.0f);
+                stack.add(ops[c], glm::vec3(sample), sample.a);
             }
-            const float a = 1.0f - keep;
+            const float a = stack.alpha();
             if (a <= 0.0f) continue;
-            sum += transmittance * (weighted / alphaSum) * a;
-            transmittance *= keep;
+            sum += transmittance * (stack.weighted / stack.alphaSum) * a;
+            transmittance *= stack.keep;
         }
         const float alpha = 1.0f - transmittance;
         if (alpha > 0.0f) {
@@ -753,7 +761,6 @@ ReferenceRenderer::PixelResult ReferenceRenderer::tracePixel(const Prepared& p, 
             behind = hit.colour;
         }
     }
-    const bool interleaved = p.frame.compositing == Compositing::Interleaved;
     const std::vector<TranslucentHit> surfaces = translucentHits(p, d, mesh.distance);
     // Front to back: segment k ends at translucent surface k; along-ray projections have no depth
     // and merge into the first segment over the whole ray.
@@ -762,27 +769,37 @@ ReferenceRenderer::PixelResult ReferenceRenderer::tracePixel(const Prepared& p, 
     for (std::size_t k = 0; k <= surfaces.size(); ++k) {
         const bool surface = k < surfaces.size() && surfaces[k].distance < tEnd;
         const float tStop = surface ? surfaces[k].distance : tEnd;
-        glm::vec3 weighted(0.0f);
-        float alphaSum = 0.0f, keep = 1.0f;
-        const auto merge = [&](const LayerResult& r) {
-            if (!r.contributes) return;
-            weighted += glm::vec3(r.rgba) * r.rgba.a;
-            alphaSum += r.rgba.a;
-            keep *= 1.0f - r.rgba.a;
-        };
-        for (std::size_t i = 0; i < p.frame.layers.size() && k == 0; ++i) {
-            const LayerSetup& l = p.frame.layers[i];
-            if (l.drawn && traits(l.mode).unbounded == UnboundedKernel::AlongRay) merge(integrateLayer(p, i, d, tEnd));
-        }
+        // Each contribution, in the scene's order, with its operator (the interleaved clouds: one,
+        // merged where the first of them is); combined bottom to top (compositionOrder).
+        std::vector<LayerResult> contributions;
+        std::vector<RgbaOperator> ops;
+        bool interleavedAdded = false;
         for (std::size_t i = 0; i < p.frame.layers.size(); ++i) {
             const LayerSetup& l = p.frame.layers[i];
             const UnboundedKernel kernel = traits(l.mode).unbounded;
-            if (!l.drawn || kernel == UnboundedKernel::None || kernel == UnboundedKernel::AlongRay || interleavedCloud(p.frame, l)) continue;
-            merge(integrateLayer(p, i, d, tStop, tStart));
+            if (!l.drawn || kernel == UnboundedKernel::None) continue;
+            if (interleavedCloud(p.frame, l)) {
+                if (interleavedAdded) continue;
+                interleavedAdded = true;
+                contributions.push_back(interleavedClouds(p, d, tStop, tStart));
+                ops.push_back(RgbaOperator::Merge);
+                continue;
+            }
+            if (kernel == UnboundedKernel::AlongRay) {
+                contributions.push_back(k == 0 ? integrateLayer(p, i, d, tEnd) : LayerResult{});
+            } else {
+                contributions.push_back(integrateLayer(p, i, d, tStop, tStart));
+            }
+            ops.push_back(l.rgbaOperator);
         }
-        if (interleaved) merge(interleavedClouds(p, d, tStop, tStart));
-        if (alphaSum > 0.0f) colour += transmittance * (1.0f - keep) * (weighted / alphaSum);
-        transmittance *= keep;
+        RgbaStack stack;
+        for (std::size_t c : compositionOrder(ops)) {
+            // A layer that misses the segment is transparent there: a Porter-Duff operator still applies.
+            const glm::vec4 rgba = contributions[c].contributes ? contributions[c].rgba : glm::vec4(0.0f);
+            stack.add(ops[c], glm::vec3(rgba) * rgba.a, rgba.a);
+        }
+        if (stack.alphaSum > 0.0f) colour += transmittance * stack.alpha() * stack.colour();
+        transmittance *= stack.keep;
         if (!surface) break;
         colour += transmittance * surfaces[k].opacity * surfaces[k].colour;
         transmittance *= 1.0f - surfaces[k].opacity;

@@ -20,6 +20,18 @@ std::string_view reductionMacro(AlongRayReduction reduction) noexcept {
     return "REDUCE_NONE";
 }
 
+std::string_view rgbaOperatorMacro(RgbaOperator op) noexcept {
+    switch (op) {
+        case RgbaOperator::Merge: return "RGBA_MERGE";
+        case RgbaOperator::Over: return "RGBA_OVER";
+        case RgbaOperator::In: return "RGBA_IN";
+        case RgbaOperator::Out: return "RGBA_OUT";
+        case RgbaOperator::Atop: return "RGBA_ATOP";
+        case RgbaOperator::Xor: return "RGBA_XOR";
+    }
+    return "RGBA_MERGE";
+}
+
 namespace {
 
 /// Every integer the shaders see by name, with that name: the one place where a C++ constant meets
@@ -93,6 +105,9 @@ std::string shaderDefines() {
     d += "#define OPAQUE_OPACITY " + glslFloatLiteral(Mesh::kOpaqueOpacity) + "\n";
     d += "#define OPERAND_BOX_SLACK " + glslFloatLiteral(kOperandBoxSlack) + "\n";
     for (AlongRayReduction r : kReductions) d += "#define " + std::string(reductionMacro(r)) + " " + std::to_string(static_cast<int>(r)) + "\n";
+    for (const RgbaOperatorTraits& t : kRgbaOperatorTraits) {
+        d += "#define " + std::string(rgbaOperatorMacro(t.op)) + " " + std::to_string(static_cast<int>(t.op)) + "\n";
+    }
     return d;
 }
 

@@ -94,8 +94,12 @@ inline constexpr int kPageTexelsFull = 3;
 /// (shaders/modes/along_ray.glsl) switches on.
 std::string_view reductionMacro(AlongRayReduction reduction) noexcept;
 
+/// The GLSL constant of an RGBA operator between layers ("RGBA_ATOP"); the literal argument of
+/// compose (shaders/raycast/operators.glsl) in the generated code.
+std::string_view rgbaOperatorMacro(RgbaOperator op) noexcept;
+
 /// The #define lines every shader gets after its #version: every constant above under its GLSL
-/// name (LOC_*, UNIT_*, BINDING_*, LAYER_*), the reductions (REDUCE_*) and the limits
+/// name (LOC_*, UNIT_*, BINDING_*, LAYER_*), the reductions (REDUCE_*), the RGBA operators (RGBA_*) and the limits
 /// (MAX_LAYERS, TRANSFER_TABLE_SIZE, ...).
 std::string shaderDefines();
 

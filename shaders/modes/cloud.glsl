@@ -64,16 +64,3 @@ vec4 integrateCloud(int i, Segment s, vec3 direction, bool masked, bool lighting
     return alpha > 0.0 ? vec4(sum / alpha, alpha) : vec4(0.0);
 }
 
-/// Accumulates the samples of the cloud layers present at one step of the interleaved march:
-/// merged as A = 1 - prod(1 - a_i), C = sum(c_i a_i) / sum(a_i).
-struct CloudStep {
-    vec3 weighted;  // sum of premultiplied colours
-    float alphaSum;
-    float keep;     // prod(1 - a_i)
-};
-
-void addCloudSample(inout CloudStep step, vec4 c) {
-    step.weighted += c.rgb;
-    step.alphaSum += c.a;
-    step.keep *= 1.0 - c.a;
-}

@@ -116,6 +116,26 @@ TEST_F(PanelsTest, SwitchingAModeChangesSceneAndView) {
     }
 }
 
+TEST_F(PanelsTest, TheOperatorComboCombinesALayerWithTheLayersBelowIt) {
+    openSample();
+    const std::size_t velocity = layerIndex("air velocity");
+    const std::size_t temperature = layerIndex("temperature");
+    ASSERT_LT(velocity, temperature) << "the temperature lies below the air velocity";
+    auto* below = qobject_cast<app::ShaderPanel*>(select(ParameterGroup::Shader, temperature));
+    ASSERT_NE(below, nullptr);
+    EXPECT_FALSE(below->rgbaOperatorCombo()->isEnabled()) << "a cross-section ends rays: nothing to combine";
+    chooseMode(below->modeCombo(), RenderMode::Cloud);
+    EXPECT_TRUE(below->rgbaOperatorCombo()->isEnabled());
+    auto* shader = qobject_cast<app::ShaderPanel*>(select(ParameterGroup::Shader, velocity));
+    ASSERT_NE(shader, nullptr);
+    EXPECT_EQ(shader->rgbaOperatorCombo()->currentData().toInt(), static_cast<int>(RgbaOperator::Merge));
+    const Image merged = viewImage();
+    shader->rgbaOperatorCombo()->setCurrentIndex(shader->rgbaOperatorCombo()->findData(static_cast<int>(RgbaOperator::In)));
+    EXPECT_EQ(document().scene().volumes[velocity].rgbaOperator, RgbaOperator::In);
+    const Image in = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(merged, in), 1.0) << "the air velocity only where the temperature cloud is, and the cloud gone";
+}
+
 TEST_F(PanelsTest, HidingALayerByItsTreeCheckBoxRemovesItFromTheView) {
     openSample();
     const std::size_t velocity = layerIndex("air velocity");

@@ -43,6 +43,7 @@ Scene fullScene(const fs::path& base) {
     b.cuts[0] = CutPlane{true, 2.5};
     b.cuts[2] = CutPlane{false, 1.25};
     b.cloud = CloudSettings{false, 0.05};
+    b.rgbaOperator = RgbaOperator::Atop;
     b.subset = SubsetBox{{0.5, 0.5, 0.0}, {4.0, 3.0, 2.5}};
     b.conditions = {LayerCondition{"air velocity", 0.1, 0.4, false}, LayerCondition{"air velocity", 0.0, 2.0, true}};
     s.volumes = {a, b};
@@ -135,6 +136,26 @@ TEST(SceneJson, EveryModeNameParses) {
     }
 }
 
+TEST(SceneJson, EveryRgbaOperatorRoundTripsAndMergeIsTheDefault) {
+    EXPECT_EQ(parseScene(withLayers(kMinimalLayer), "/").volumes[0].rgbaOperator, RgbaOperator::Merge);
+    for (const RgbaOperatorTraits& t : kRgbaOperatorTraits) {
+        const std::string json = withLayers(R"({"name": "a", "file": "a.vdb", "operator": ")" + std::string(t.name) + "\"}");
+        const Scene parsed = parseScene(json, "/");
+        EXPECT_EQ(parsed.volumes[0].rgbaOperator, t.op) << t.name;
+        EXPECT_EQ(parseScene(sceneToJson(parsed, "/"), "/"), parsed) << t.name;
+    }
+}
+
+TEST(SceneJson, UnknownRgbaOperatorNamesThePathAndTheOperators) {
+    const std::string e = errorOf(withLayers(kMinimalLayer + R"(, {"name": "b", "file": "b.vdb", "operator": "under"})"));
+    EXPECT_EQ(e.rfind(R"(volumes[1].operator: unknown operator "under" (known: merge, over, in, out, atop, xor))", 0), 0u) << e;
+    const std::string notText = errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "operator": 3})"));
+    EXPECT_EQ(notText.rfind("volumes[0].operator: ", 0), 0u) << notText;
+    const std::string hostile = errorOf(withLayers(R"({"name": "a", "file": "a.vdb", "operator": "over\u001b[2J"})"));
+    EXPECT_EQ(hostile.find('\x1b'), std::string::npos) << hostile;
+    EXPECT_NE(hostile.find(R"(unknown operator "over\x1B[2J")"), std::string::npos) << hostile;
+}
+
 TEST(SceneJson, ReportsEachKindOfError) {
     EXPECT_EQ(errorOf(R"({"volumes": []})"), "bauvox_scene: missing");
     EXPECT_EQ(errorOf(R"({"bauvox_scene": 7})").rfind("bauvox_scene: format version 7 is newer", 0), 0u);
@@ -198,7 +219,7 @@ TEST(SceneJson, ReportsErrorsInModeParametersClippingAndConditions) {
 TEST(SceneJson, DefaultModeParametersAreNotWritten) {
     const Scene s = parseScene(withLayers(kMinimalLayer), "/base");
     const std::string text = sceneToJson(s, "/base");
-    for (const char* key : {"surface", "opaque_surface", "cross_section", "cloud", "subset", "conditions", "clipping"}) {
+    for (const char* key : {"surface", "opaque_surface", "cross_section", "cloud", "operator", "subset", "conditions", "clipping"}) {
         EXPECT_EQ(text.find(std::string("\"") + key + "\""), std::string::npos) << key << " in\n" << text;
     }
 }

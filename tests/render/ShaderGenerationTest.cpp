@@ -41,7 +41,7 @@ std::size_t count(const std::string& text, const std::string& what) {
 
 TEST(RaycastProgram, EachModeCallsItsKernelsWithLiteralArguments) {
     const std::string maximum = generateLayerCode(frameOf({RenderMode::Maximum}));
-    EXPECT_NE(maximum.find("merge(m, alongRayLayer(0, direction, tEnd, REDUCE_MAXIMUM, false, false));"), std::string::npos) << maximum;
+    EXPECT_NE(maximum.find("compose(m, wholeRay ? alongRayLayer(0, direction, tEnd, REDUCE_MAXIMUM, false, false) : vec4(0.0), RGBA_MERGE);"), std::string::npos) << maximum;
     EXPECT_EQ(maximum.find("behind, "), std::string::npos) << "maximum ends no rays: boundedLayers stays empty";
 
     const std::string accumulation = generateLayerCode(frameOf({RenderMode::Accumulation}));
@@ -51,17 +51,17 @@ TEST(RaycastProgram, EachModeCallsItsKernelsWithLiteralArguments) {
 
     const std::string boundary = generateLayerCode(frameOf({RenderMode::Boundary}));
     EXPECT_NE(boundary.find("    boundedBoundary(0, direction, tEnd, behind, false, false);"), std::string::npos) << boundary;
-    EXPECT_EQ(boundary.find("merge(m"), std::string::npos) << "boundary contributes nothing along the ray";
+    EXPECT_EQ(boundary.find("compose(m"), std::string::npos) << "boundary contributes nothing along the ray";
 
     const std::string both = generateLayerCode(frameOf({RenderMode::TransparentOpaqueBoundary}));
     EXPECT_NE(both.find("boundedBoundary(0, direction, tEnd, behind, true, false);"), std::string::npos) << both;
-    EXPECT_NE(both.find("merge(m, transparentLayer(0, direction, tStart, tEnd, false));"), std::string::npos) << both;
+    EXPECT_NE(both.find("compose(m, transparentLayer(0, direction, tStart, tStop, false), RGBA_MERGE);"), std::string::npos) << both;
 
     const std::string cut = generateLayerCode(frameOf({RenderMode::CrossSection}));
     EXPECT_NE(cut.find("boundedCrossSection(0, direction, tEnd, behind, false);"), std::string::npos) << cut;
 
     const std::string cloud = generateLayerCode(frameOf({RenderMode::Cloud}));
-    EXPECT_NE(cloud.find("merge(m, cloudLayer(0, direction, tStart, tEnd, false, true, false));"), std::string::npos) << cloud;
+    EXPECT_NE(cloud.find("compose(m, cloudLayer(0, direction, tStart, tStop, false, true, false), RGBA_MERGE);"), std::string::npos) << cloud;
 }
 
 TEST(RaycastProgram, EveryModeProducesCodeForItsKernelsOnly) {
@@ -70,20 +70,47 @@ TEST(RaycastProgram, EveryModeProducesCodeForItsKernelsOnly) {
         const std::string code = generateLayerCode(frameOf({mode}));
         const RenderModeTraits& t = traits(mode);
         EXPECT_EQ(count(code, "(0, direction, tEnd, behind"), t.isBounded() ? 1u : 0u) << code;
-        EXPECT_EQ(count(code, "merge(m, "), t.isUnbounded() ? 1u : 0u) << code;
+        EXPECT_EQ(count(code, "compose(m, "), t.isUnbounded() ? 1u : 0u) << code;
     }
 }
 
 TEST(RaycastProgram, ProjectionsSpanTheRayAndTheRestIsMarchedPerTranslucentSegment) {
     const std::string code = generateLayerCode(frameOf({RenderMode::Maximum, RenderMode::Cloud, RenderMode::TransparentBoundary}));
-    const std::size_t projections = code.find("void projectionLayers(vec3 direction, float tEnd, inout Merge m) {");
-    const std::size_t depthOrdered = code.find("void depthOrderedLayers(vec3 direction, float tStart, float tEnd, inout Merge m) {");
-    ASSERT_NE(projections, std::string::npos) << code;
-    ASSERT_NE(depthOrdered, std::string::npos) << code;
-    const std::size_t along = code.find("alongRayLayer(0, direction, tEnd,");
-    EXPECT_TRUE(along > projections && along < depthOrdered) << code;
-    EXPECT_GT(code.find("cloudLayer(1, direction, tStart, tEnd,"), depthOrdered) << code;
-    EXPECT_GT(code.find("transparentLayer(2, direction, tStart, tEnd,"), depthOrdered) << code;
+    const std::size_t segment = code.find("void segmentLayers(vec3 direction, float tStart, float tStop, float tEnd, bool wholeRay, inout Merge m) {");
+    ASSERT_NE(segment, std::string::npos) << code;
+    EXPECT_GT(code.find("wholeRay ? alongRayLayer(0, direction, tEnd,"), segment) << "projections: the whole ray, first segment only\n" << code;
+    EXPECT_GT(code.find("cloudLayer(1, direction, tStart, tStop,"), segment) << code;
+    EXPECT_GT(code.find("transparentLayer(2, direction, tStart, tStop,"), segment) << code;
+}
+
+TEST(RaycastProgram, RgbaOperatorsAreCompiledBottomLayerFirst) {
+    SceneData s = test::slabScene(RenderMode::Maximum, 1.0, 0.05);
+    const auto volume = s.volumes[0];
+    s.scene.volumes.clear();
+    s.volumes.clear();
+    const RgbaOperator ops[] = {RgbaOperator::Atop, RgbaOperator::Merge, RgbaOperator::Merge, RgbaOperator::Xor};
+    for (int i = 0; i < 4; ++i) {
+        s.scene.volumes.push_back(test::probeLayer("layer " + std::to_string(i), RenderMode::Cloud, 0.0, 1.0));
+        s.scene.volumes.back().rgbaOperator = ops[i];
+        s.volumes.push_back(volume);
+    }
+    const std::string code = generateLayerCode(prepareFrame(s, 8, 8));
+    const auto at = [&](int layer, const char* op) {
+        const std::size_t p = code.find("cloudLayer(" + std::to_string(layer) + ", direction, tStart, tStop, false, true, false), " + op + ");");
+        EXPECT_NE(p, std::string::npos) << layer << " " << op << "\n" << code;
+        return p;
+    };
+    // layer 0 atop (1 merge 2 merge (3 xor nothing)): 3 first, the merged run 1, 2 in the scene's order, 0 last.
+    const std::size_t p0 = at(0, "RGBA_ATOP"), p1 = at(1, "RGBA_MERGE"), p2 = at(2, "RGBA_MERGE"), p3 = at(3, "RGBA_XOR");
+    EXPECT_LT(p3, p1);
+    EXPECT_LT(p1, p2);
+    EXPECT_LT(p2, p0);
+
+    s.scene.render.compositing = Compositing::Interleaved;
+    const std::string interleaved = generateLayerCode(prepareFrame(s, 8, 8));
+    EXPECT_NE(interleaved.find("composePremultiplied(c, x.rgb, x.a, RGBA_ATOP);"), std::string::npos) << "per sample\n" << interleaved;
+    EXPECT_LT(interleaved.find("composePremultiplied(c, x.rgb, x.a, RGBA_XOR);"), interleaved.find("composePremultiplied(c, x.rgb, x.a, RGBA_ATOP);"));
+    EXPECT_EQ(count(interleaved, "compose(m, interleavedClouds(direction, tStart, tStop), RGBA_MERGE);"), 1u) << interleaved;
 }
 
 TEST(RaycastProgram, SkippingMaskingAndInterleavingAreCompiledIn) {
@@ -95,8 +122,8 @@ TEST(RaycastProgram, SkippingMaskingAndInterleavingAreCompiledIn) {
 
     const std::string interleaved = generateLayerCode(frameOf({RenderMode::Cloud, RenderMode::Cloud, RenderMode::Maximum}, Compositing::Interleaved));
     EXPECT_NE(interleaved.find("vec4 interleavedClouds(vec3 direction, float tStart, float tEnd) {"), std::string::npos);
-    EXPECT_EQ(count(interleaved, "merge(m, interleavedClouds(direction, tStart, tEnd));"), 1u);
-    EXPECT_EQ(count(interleaved, "addCloudSample(c, cloudSample("), 2u);
+    EXPECT_EQ(count(interleaved, "compose(m, interleavedClouds(direction, tStart, tStop), RGBA_MERGE);"), 1u);
+    EXPECT_EQ(count(interleaved, ": vec4(0.0);\n        composePremultiplied(c, x.rgb, x.a, RGBA_MERGE);"), 2u);
     EXPECT_EQ(interleaved.find("cloudLayer("), std::string::npos) << "interleaved clouds are not also merged one by one";
     EXPECT_NE(interleaved.find("alongRayLayer(2,"), std::string::npos);
 

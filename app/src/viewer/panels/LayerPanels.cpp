@@ -129,6 +129,17 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
         editLayer(tr("Render mode"), [&](VolumeLayer& v) { v.mode = m; });
     });
 
+    rgbaOperator_ = new QComboBox(this);
+    for (const RgbaOperatorTraits& t : kRgbaOperatorTraits) rgbaOperator_->addItem(tr(t.label.data()), static_cast<int>(t.op));
+    rgbaOperator_->setToolTip(tr("How this layer combines with the layers below it in the list: merge (order-free) or "
+                                 "Porter-Duff over, in, out, atop, xor. Hits that end rays (boundary, cross-section) are not combined."));
+    form->addRow(tr("Operator"), rgbaOperator_);
+    connect(rgbaOperator_, &QComboBox::currentIndexChanged, this, [this](int index) {
+        if (index < 0) return;
+        const auto op = static_cast<RgbaOperator>(rgbaOperator_->itemData(index).toInt());
+        editLayer(tr("RGBA operator"), [&](VolumeLayer& v) { v.rgbaOperator = op; });
+    });
+
     dataRange_ = new QCheckBox(tr("the data's range"), this);
     form->addRow(tr("Value range"), dataRange_);
     min_ = new NumberSlider(this);
@@ -314,6 +325,9 @@ void ShaderPanel::showValues() {
     for (int i = 0; i < mode_->count(); ++i) {
         if (mode_->itemData(i, Qt::UserRole).toInt() == static_cast<int>(l->mode)) mode_->setCurrentIndex(i);
     }
+    rgbaOperator_->setCurrentIndex(rgbaOperator_->findData(static_cast<int>(l->rgbaOperator)));
+    // Only what is laid along the ray is combined; a boundary or cross-section hit ends the ray.
+    rgbaOperator_->setEnabled(traits(l->mode).isUnbounded());
     const auto volume = document_.layerVolume(layerIndex());
     const std::array<double, 2> shown = document_.layerValueRange(layerIndex());
     double lo = shown[0], hi = shown[1];

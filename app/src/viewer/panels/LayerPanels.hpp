@@ -31,6 +31,8 @@ public:
 
     QLineEdit* nameEdit() const noexcept { return name_; }
     QComboBox* modeCombo() const noexcept { return mode_; }
+    /// How the layer combines with the layers below it (RgbaOperator); enabled for the modes laid along the ray.
+    QComboBox* rgbaOperatorCombo() const noexcept { return rgbaOperator_; }
     NumberSlider* rangeMinSlider() const noexcept { return min_; }
     NumberSlider* rangeMaxSlider() const noexcept { return max_; }
     QCheckBox* dataRangeCheck() const noexcept { return dataRange_; }
@@ -69,6 +71,7 @@ private:
     std::size_t shownExpressionLayer_ = static_cast<std::size_t>(-1);
     QCheckBox* visible_;
     QComboBox* mode_;
+    QComboBox* rgbaOperator_;
     QCheckBox* dataRange_;
     NumberSlider* min_;
     NumberSlider* max_;

@@ -18,6 +18,7 @@
 #include "bauvox/core/LayerRegistration.hpp"
 #include "bauvox/core/Mesh.hpp"
 #include "bauvox/core/RenderMode.hpp"
+#include "bauvox/core/RgbaOperator.hpp"
 #include "bauvox/core/SceneSchema.hpp"
 #include "bauvox/core/TransferFunction.hpp"
 #include "bauvox/core/Volume.hpp"
@@ -162,6 +163,9 @@ struct VolumeLayer {
     /// middle across its shortest axis (resolveLayer).
     std::array<CutPlane, 3> cuts;
     CloudSettings cloud;
+    /// How the layer's unbounded contribution (along-ray, transparent surfaces, cloud) is combined
+    /// with the composite of the layers below it in the list; bounded hits ignore it (they end rays).
+    RgbaOperator rgbaOperator = RgbaOperator::Merge;
     /// Only this part of the volume is drawn; nullopt: all of it.
     std::optional<SubsetBox> subset;
     /// All must hold for a sample to be shown (AND).

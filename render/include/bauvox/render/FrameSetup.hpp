@@ -126,6 +126,8 @@ struct LayerSetup {
     bool hasSubset = false;
     glm::vec3 subsetMin{0.0f}, subsetMax{0.0f};
     bool cloudLighting = true;
+    /// How its unbounded contribution combines with the drawn layers after it (the scene's layers below it).
+    RgbaOperator rgbaOperator = RgbaOperator::Merge;
     /// Path length the TF opacity refers to in cloud mode, building metres (> 0).
     float cloudReferenceStep = 1.0f;
     std::vector<ConditionSetup> conditions;
