@@ -4,12 +4,11 @@
 #include <optional>
 #include <string>
 
+#include "Importers.hpp"
 #include "bauvox/core/DerivedLayers.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SceneJson.hpp"
-#include "Importers.hpp"
-#include "reader/ReaderJobs.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/ReaderProcess.hpp"
@@ -17,6 +16,7 @@
 #include "bauvox/importers/VolumeReader.hpp"
 #include "bauvox/registration/ControlPointRegistration.hpp"
 #include "bauvox/registration/RegistrationError.hpp"
+#include "reader/ReaderJobs.hpp"
 
 namespace bauvox::importers {
 
@@ -30,14 +30,21 @@ bool keepsOnlyAsBricks(const VdbGridShape& shape) noexcept {
            static_cast<double>(shape.activeVoxels) * static_cast<double>(kSparseGridActiveRatio) < boxVoxels;
 }
 
+namespace detail {
+
+LayerGrid readVdbLayerGrid(const std::filesystem::path& file, const VdbReadOptions& options) {
+    if (keepsOnlyAsBricks(vdbGridShape(file, options))) return {nullptr, readVdbBricked(file, options)};
+    return {readVolume(file, {.grid = options.grid, .timeStep = options.timeStep, .progress = options.progress}), nullptr};
+}
+
+}  // namespace detail
+
 LayerGrid readLayerGrid(const std::filesystem::path& file, const std::string& grid) {
     if (findVolumeImporter(file) == &detail::vdbImporter()) {
         const VdbReadOptions vdb{.grid = grid, .timeStep = std::nullopt, .progress = {}};
-        // OpenVDB trusts the lengths a file claims: both steps run in the reader process when reads go there.
-        const bool inReader = readsInReaderProcess();
-        if (keepsOnlyAsBricks(inReader ? detail::vdbGridShapeInReader(file, vdb) : vdbGridShape(file, vdb))) {
-            return {nullptr, inReader ? detail::readVdbBrickedInReader(file, vdb) : readVdbBricked(file, vdb)};
-        }
+        // OpenVDB trusts the lengths a file claims: the look at the shape and the read both run in
+        // one reader process when reads go there.
+        return readsInReaderProcess() ? detail::readVdbLayerGridInReader(file, vdb) : detail::readVdbLayerGrid(file, vdb);
     }
     return {readVolume(file, {.grid = grid, .timeStep = std::nullopt, .progress = {}}), nullptr};
 }

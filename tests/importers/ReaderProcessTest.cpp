@@ -430,7 +430,7 @@ TEST_F(ReaderProcess, CancellingKillsTheChild) {
 
 TEST_F(ReaderProcess, SparseSceneGridComesBackAsTheSameBricks) {
     // A grid the sparse-grid rule keeps as bricks (its 30007 x 9 x 5 box, 5.2 MiB, is over a 4 MiB cap; its bricks take about 1 MiB): its
-    // shape and its bricks travel from the child (jobs vdb-shape, vdb-bricks), equal to a trusted read.
+    // bricks travel from the one child that looked at its shape (job vdb-layer-grid), equal to a trusted read.
     openvdb::initialize();
     auto grid = openvdb::FloatGrid::create(-1.0f);
     grid->setName("pair");
@@ -472,6 +472,10 @@ TEST_F(ReaderProcess, SparseSceneGridComesBackAsTheSameBricks) {
     // A small grid is read densely, through the child as before.
     test::ScopedMemoryLimit wide(std::uint64_t{64} << 20);
     const LayerGrid dense = readLayerGrid(file, "pair");
-    EXPECT_NE(dense.volume, nullptr);
+    ASSERT_NE(dense.volume, nullptr);
     EXPECT_EQ(dense.bricks, nullptr);
+    ASSERT_EQ(dense.volume->dims(), a.dims());
+    EXPECT_EQ(dense.volume->indexToLocal(), a.indexToLocal());
+    EXPECT_EQ(dense.volume->valueAt(1003, 8, 4), 7.0) << "voxel (1000, 6, 6) of a box from (-3, -2, 2)";
+    EXPECT_EQ(a.valueAt(1003, 8, 4), 7.0);
 }

@@ -18,31 +18,26 @@ using reader::readVolumeHeader;
 using reader::runReaderJob;
 using reader::writeVolumeHeader;
 
-void sendVolume(ReaderChannel& reply, const Volume& volume, const MessageWriter& extra) {
+void sendVolume(ReaderChannel& reply, const Volume& volume, const MessageWriter& lead) {
     MessageWriter header;
+    header.raw(lead.bytes().data(), lead.bytes().size());
     writeVolumeHeader(header, volume);
-    header.raw(extra.bytes().data(), extra.bytes().size());
     reply.result(header);
     for (std::size_t s = 0; s < volume.timeStepCount(); ++s) reply.bulk(volume.bytes(s));
 }
 
-std::shared_ptr<Volume> receiveVolume(ReplyStream& reply, const std::function<void(MessageReader&)>& extra) {
+std::shared_ptr<Volume> receiveVolume(ReplyStream& reply) {
     std::shared_ptr<Volume> volume = readVolumeHeader(reply.header());
-    if (extra) extra(reply.header());
     for (std::size_t s = 0; s < volume->timeStepCount(); ++s) reply.bulk(volume->mutableBytes(s));
     return volume;
 }
 
-void sendBricks(ReaderChannel& reply, const BrickedVolume& bricks) {
+void sendBricks(ReaderChannel& reply, const BrickedVolume& bricks, const MessageWriter& lead) {
     MessageWriter header;
+    header.raw(lead.bytes().data(), lead.bytes().size());
     for (const std::uint64_t d : bricks.dims()) header.u64(d);
     header.u8(static_cast<std::uint8_t>(bricks.scalarType()));
-    header.text(bricks.name());
-    header.text(bricks.unit());
-    header.vec3(bricks.spacing());
-    header.vec3(bricks.origin());
-    header.mat3(bricks.direction());
-    header.mat4(bricks.localToBuilding());
+    reader::writeGridPlacement(header, bricks);
     header.u64(bricks.uniformValueCount());
     for (std::uint32_t u = 0; u < bricks.uniformValueCount(); ++u) {
         const auto value = bricks.uniformValueBytes(u);
@@ -60,24 +55,13 @@ std::shared_ptr<BrickedVolume> receiveBricks(ReplyStream& reply) {
     for (std::uint64_t& d : dims) d = in.u64();
     const std::uint8_t type = in.u8();
     if (type > static_cast<std::uint8_t>(ScalarType::Float64)) throw reader::MalformedMessage();
-    std::string name = in.text();
-    std::string unit = in.text();
-    const glm::dvec3 spacing = in.vec3();
-    const glm::dvec3 origin = in.vec3();
-    const glm::dmat3 direction = in.mat3();
-    const glm::dmat4 localToBuilding = in.mat4();
+    // The constructor checks the page table against this process's cap before allocating it.
+    auto bricks = std::make_shared<BrickedVolume>(dims, static_cast<ScalarType>(type));
+    reader::readGridPlacement(in, *bricks);
     const std::size_t valueSize = scalarSize(static_cast<ScalarType>(type));
     std::vector<std::byte> uniformValues(static_cast<std::size_t>(in.count(valueSize)) * valueSize);
     in.raw(uniformValues.data(), uniformValues.size());
     const std::uint64_t stored = in.u64();
-    // The constructor checks the page table against this process's cap before allocating it.
-    auto bricks = std::make_shared<BrickedVolume>(dims, static_cast<ScalarType>(type));
-    bricks->setName(std::move(name));
-    bricks->setUnit(std::move(unit));
-    bricks->setSpacing(spacing);
-    bricks->setOrigin(origin);
-    bricks->setDirection(direction);
-    bricks->setLocalToBuilding(localToBuilding);
     const std::uint64_t brickCount = bricks->pageTable().size();
     if (stored > brickCount) throw reader::MalformedMessage();
     std::vector<std::uint32_t> table(static_cast<std::size_t>(brickCount));
@@ -126,23 +110,16 @@ VdbReadOptions readVdbOptions(MessageReader& in) {
     return o;
 }
 
-void vdbShapeJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
-    const VdbReadOptions options = readVdbOptions(request);
-    reply.library("the OpenVDB library");
-    const VdbGridShape shape = vdbGridShape(file, options);
-    MessageWriter out;
-    for (const std::uint64_t d : shape.dims) out.u64(d);
-    out.u8(static_cast<std::uint8_t>(shape.scalarType));
-    out.u64(shape.activeVoxels);
-    out.u64(shape.timeSteps);
-    reply.result(out);
-}
-
-void vdbBricksJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
+void vdbLayerGridJob(const fs::path& file, MessageReader& request, ReaderChannel& reply) {
     VdbReadOptions options = readVdbOptions(request);
     reply.library("the OpenVDB library");
     options.progress = reply.progressCallback();
-    sendBricks(reply, *readVdbBricked(file, options));
+    // The child looks at the grid's shape and reads it as the rule says: one process, one open.
+    const LayerGrid grid = readVdbLayerGrid(file, options);
+    MessageWriter lead;
+    lead.flag(grid.bricks != nullptr);
+    if (grid.bricks) sendBricks(reply, *grid.bricks, lead);
+    else sendVolume(reply, *grid.volume, lead);
 }
 
 std::string libraryOf(const VolumeImporter& importer) {
@@ -415,10 +392,10 @@ MeasurementImport importMeasurementInReader(const fs::path& file, const Measurem
     writeMeasurementOptions(request, options);
     MeasurementImport imported;
     runReaderJob(file, "measurement", request, options.progress, [&](ReplyStream& reply) {
-        imported.volume = receiveVolume(reply, [&](MessageReader& in) {
-            imported.report.resize(static_cast<std::size_t>(in.count(sizeof(std::uint64_t))));
-            for (std::string& line : imported.report) line = in.text();
-        });
+        MessageReader& in = reply.header();
+        imported.report.resize(static_cast<std::size_t>(in.count(sizeof(std::uint64_t))));
+        for (std::string& line : imported.report) line = in.text();
+        imported.volume = receiveVolume(reply);
     });
     return imported;
 }
@@ -444,34 +421,20 @@ UnstructuredMesh readVtkMeshInReader(const fs::path& file, VtkMeshFormat format,
     return mesh;
 }
 
-VdbGridShape vdbGridShapeInReader(const fs::path& file, const VdbReadOptions& options) {
+LayerGrid readVdbLayerGridInReader(const fs::path& file, const VdbReadOptions& options) {
     MessageWriter request;
     writeVdbOptions(request, options);
-    VdbGridShape shape;
-    runReaderJob(file, "vdb-shape", request, {}, [&](ReplyStream& reply) {
-        MessageReader& in = reply.header();
-        for (std::uint64_t& d : shape.dims) d = in.u64();
-        const std::uint8_t type = in.u8();
-        if (type > static_cast<std::uint8_t>(ScalarType::Float64)) throw reader::MalformedMessage();
-        shape.scalarType = static_cast<ScalarType>(type);
-        shape.activeVoxels = in.u64();
-        shape.timeSteps = static_cast<std::size_t>(in.u64());
+    LayerGrid grid;
+    runReaderJob(file, "vdb-layer-grid", request, options.progress, [&](ReplyStream& reply) {
+        if (reply.header().flag()) grid.bricks = receiveBricks(reply);
+        else grid.volume = receiveVolume(reply);
     });
-    return shape;
-}
-
-std::shared_ptr<BrickedVolume> readVdbBrickedInReader(const fs::path& file, const VdbReadOptions& options) {
-    MessageWriter request;
-    writeVdbOptions(request, options);
-    std::shared_ptr<BrickedVolume> bricks;
-    runReaderJob(file, "vdb-bricks", request, options.progress, [&](ReplyStream& reply) { bricks = receiveBricks(reply); });
     reportProgress(options.progress, 1.0, "reading");
-    return bricks;
+    return grid;
 }
 
 void addImporterJobs(std::map<std::string, ReaderJob, std::less<>>& table) {
-    table.emplace("vdb-shape", &vdbShapeJob);
-    table.emplace("vdb-bricks", &vdbBricksJob);
+    table.emplace("vdb-layer-grid", &vdbLayerGridJob);
     table.emplace("volume", &volumeJob);
     table.emplace("measurement", &measurementJob);
     table.emplace("mesh", &meshJob);

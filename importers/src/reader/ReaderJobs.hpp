@@ -15,6 +15,7 @@
 #include "bauvox/importers/MeasurementImport.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
 #include "bauvox/importers/ReaderProtocol.hpp"
+#include "bauvox/importers/SceneLoader.hpp"
 #include "bauvox/importers/VdbFile.hpp"
 #include "bauvox/importers/VolumeImporter.hpp"
 #include "../vtk/VtkMeshReader.hpp"
@@ -34,15 +35,19 @@ Mesh loadMeshInReader(const std::filesystem::path& file, const MeshImportOptions
 /// the file (a crash: "the VTK library crashed while reading it"); Cancelled.
 UnstructuredMesh readVtkMeshInReader(const std::filesystem::path& file, VtkMeshFormat format, const UnstructuredReadOptions& options);
 
-/// vdbGridShape and readVdbBricked in a reader process (the jobs "vdb-shape" and "vdb-bricks"), for
-/// scene layers kept only as bricks (readLayerGrid). @throws FileError naming the file; Cancelled.
-VdbGridShape vdbGridShapeInReader(const std::filesystem::path& file, const VdbReadOptions& options);
-std::shared_ptr<BrickedVolume> readVdbBrickedInReader(const std::filesystem::path& file, const VdbReadOptions& options);
+/// A scene layer's OpenVDB grid as the sparse-grid rule keeps it (keepsOnlyAsBricks on
+/// vdbGridShape: bricks from readVdbBricked, else the dense readVolume), read in this process
+/// (SceneLoader.cpp).
+LayerGrid readVdbLayerGrid(const std::filesystem::path& file, const VdbReadOptions& options);
+/// readVdbLayerGrid in a reader process (the job "vdb-layer-grid": the shape is looked at and the
+/// grid read by one child). @throws FileError naming the file; Cancelled.
+LayerGrid readVdbLayerGridInReader(const std::filesystem::path& file, const VdbReadOptions& options);
 
-/// A bricked volume as a result: geometry, name, unit, the uniform values and the counts in the
-/// header; then the page table and each stored brick (in stored order) as bulk bytes.
-void sendBricks(ReaderChannel& reply, const BrickedVolume& bricks);
-/// The other end of sendBricks: the page table is checked (every stored index once, every uniform
+/// A bricked volume as a result: @p lead's fields, then dims, scalar type, writeGridPlacement's
+/// fields, the uniform values and the counts in the header; then the page table and each stored
+/// brick (in stored order) as bulk bytes.
+void sendBricks(ReaderChannel& reply, const BrickedVolume& bricks, const MessageWriter& lead = {});
+/// The other end of sendBricks (the caller has read the lead's fields): the page table is checked (every stored index once, every uniform
 /// index known) and the bricks rebuilt with setBrick / setUniformBrick, under this process's cap.
 /// @throws MalformedMessage; LimitError.
 std::shared_ptr<BrickedVolume> receiveBricks(ReplyStream& reply);
@@ -53,10 +58,11 @@ void surveyJob(const std::filesystem::path& file, MessageReader& request, Reader
 /// Adds the jobs above to the reader process's table.
 void addImporterJobs(std::map<std::string, ReaderJob, std::less<>>& table);
 
-/// A volume as a result: its header (writeVolumeHeader), then each step's voxels as bulk bytes.
-void sendVolume(ReaderChannel& reply, const Volume& volume, const MessageWriter& extra);
-/// The other end of sendVolume: @p extra reads what sendVolume's @p extra wrote, then the voxels
-/// go straight from the pipe into the new volume's buffers.
-std::shared_ptr<Volume> receiveVolume(ReplyStream& reply, const std::function<void(MessageReader&)>& extra = {});
+/// A volume as a result: @p lead's fields and the volume's header (writeVolumeHeader), then each
+/// step's voxels as bulk bytes.
+void sendVolume(ReaderChannel& reply, const Volume& volume, const MessageWriter& lead = {});
+/// The other end of sendVolume (the caller has read the lead's fields): the voxels go straight from
+/// the pipe into the new volume's buffers.
+std::shared_ptr<Volume> receiveVolume(ReplyStream& reply);
 
 }  // namespace bauvox::importers::detail

@@ -80,18 +80,40 @@ std::optional<double> MessageReader::optionalF64() {
     return f64();
 }
 
+namespace {
+
+template <class Grid> void writePlacementOf(MessageWriter& out, const Grid& g) {
+    out.text(g.name());
+    out.text(g.unit());
+    out.vec3(g.spacing());
+    out.vec3(g.origin());
+    out.mat3(g.direction());
+    out.mat4(g.localToBuilding());
+}
+
+template <class Grid> void readPlacementInto(MessageReader& in, Grid& g) {
+    g.setName(in.text());
+    g.setUnit(in.text());
+    g.setSpacing(in.vec3());
+    g.setOrigin(in.vec3());
+    g.setDirection(in.mat3());
+    g.setLocalToBuilding(in.mat4());
+}
+
+}  // namespace
+
+void writeGridPlacement(MessageWriter& out, const Volume& volume) { writePlacementOf(out, volume); }
+void writeGridPlacement(MessageWriter& out, const BrickedVolume& bricks) { writePlacementOf(out, bricks); }
+void readGridPlacement(MessageReader& in, Volume& volume) { readPlacementInto(in, volume); }
+void readGridPlacement(MessageReader& in, BrickedVolume& bricks) { readPlacementInto(in, bricks); }
+
 void writeVolumeHeader(MessageWriter& out, const Volume& v) {
     for (const std::uint64_t d : v.dims()) out.u64(d);
     out.u8(static_cast<std::uint8_t>(v.scalarType()));
     out.u64(v.timeStepCount());
-    out.text(v.name());
-    out.text(v.unit());
     out.u64(v.times().size());
     for (const double t : v.times()) out.f64(t);
-    out.vec3(v.spacing());
-    out.vec3(v.origin());
-    out.mat3(v.direction());
-    out.mat4(v.localToBuilding());
+    writeGridPlacement(out, v);
 }
 
 std::shared_ptr<Volume> readVolumeHeader(MessageReader& in) {
@@ -100,24 +122,13 @@ std::shared_ptr<Volume> readVolumeHeader(MessageReader& in) {
     const std::uint8_t type = in.u8();
     if (type > static_cast<std::uint8_t>(ScalarType::Float64)) malformed();
     const std::uint64_t steps = in.u64();
-    std::string name = in.text();
-    std::string unit = in.text();
     std::vector<double> times(static_cast<std::size_t>(in.count(sizeof(double))));
     for (double& t : times) t = in.f64();
-    const glm::dvec3 spacing = in.vec3();
-    const glm::dvec3 origin = in.vec3();
-    const glm::dmat3 direction = in.mat3();
-    const glm::dmat4 localToBuilding = in.mat4();
     if (steps == 0 || steps > (std::uint64_t{1} << 32)) malformed();
     // The constructor checks the byte count against this process's cap before allocating.
     auto volume = std::make_shared<Volume>(dims, static_cast<ScalarType>(type), static_cast<std::size_t>(steps));
-    volume->setName(std::move(name));
-    volume->setUnit(std::move(unit));
     volume->setTimes(std::move(times));
-    volume->setSpacing(spacing);
-    volume->setOrigin(origin);
-    volume->setDirection(direction);
-    volume->setLocalToBuilding(localToBuilding);
+    readGridPlacement(in, *volume);
     return volume;
 }
 

@@ -19,6 +19,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/Progress.hpp"
 #include "bauvox/core/Volume.hpp"
@@ -83,8 +84,16 @@ private:
     std::size_t at_ = 0;
 };
 
+/// What every grid carries besides its voxels and shape, written and read in one place for Volume
+/// and BrickedVolume: name, unit, spacing, origin, direction, localToBuilding. Reading applies the
+/// setters' checks (@throws Error for a spacing or transform they refuse).
+void writeGridPlacement(MessageWriter& out, const Volume& volume);
+void writeGridPlacement(MessageWriter& out, const BrickedVolume& bricks);
+void readGridPlacement(MessageReader& in, Volume& volume);
+void readGridPlacement(MessageReader& in, BrickedVolume& bricks);
+
 /// Every piece of a Volume except its voxels, written in one place: dims, scalar type, step
-/// count, name, unit, times, spacing, origin, direction, localToBuilding.
+/// count, times, then writeGridPlacement's fields.
 void writeVolumeHeader(MessageWriter& out, const Volume& volume);
 /// A zero-filled Volume with the header's metadata, its voxels to be filled by the caller.
 /// @throws Error for a malformed header, LimitError when the volume exceeds this process's cap.
