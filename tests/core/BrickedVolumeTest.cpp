@@ -269,8 +269,9 @@ TEST(BrickedVolume, TheCachedRangeAndLineSumsFollowTheBricksSetAfterwards) {
     bricks.setUniformBrick(1, 0, 0, std::as_bytes(std::span(&minusThree, 1)));
     EXPECT_EQ(bricks.valueRange().min, -3.0);
     EXPECT_EQ(bricks.valueRange().max, 7.0);
-    // A copy starts with its own (empty) cache and gives the same answers.
-    const BrickedVolume copy = bricks;
-    EXPECT_EQ(copy.valueRange().min, -3.0);
-    EXPECT_EQ(copy.largestLineSums(), bricks.largestLineSums());
+    // A moved-to volume starts with an empty cache and gives the same answers.
+    const std::array<double, 3> sums = bricks.largestLineSums();
+    const BrickedVolume moved = std::move(bricks);
+    EXPECT_EQ(moved.valueRange().min, -3.0);
+    EXPECT_EQ(moved.largestLineSums(), sums);
 }
