@@ -30,6 +30,33 @@
 
 namespace bauvox::app {
 
+namespace {
+
+/// A word-wrapped label for a QFormLayout row that gives its height for its current width as its
+/// size hint rather than through heightForWidth. Qt 6.4's QFormLayout::heightForWidth (used as soon
+/// as one row has a height-for-width item) indexes its rows with the positions hidden rows had when
+/// they were last shown and writes past its array (valgrind: "Invalid write" in
+/// QFormLayout::heightForWidth); the heap corruption crashed later viewer tests at random.
+class FormWrappedLabel : public QLabel {
+public:
+    explicit FormWrappedLabel(QWidget* parent) : QLabel(parent) { setWordWrap(true); }
+    bool hasHeightForWidth() const override { return false; }
+    QSize sizeHint() const override { return {minimumSizeHint().width(), heightFor(width())}; }
+    QSize minimumSizeHint() const override { return {QLabel::minimumSizeHint().width(), text().isEmpty() ? 0 : heightFor(width())}; }
+
+protected:
+    void resizeEvent(QResizeEvent* event) override {
+        QLabel::resizeEvent(event);
+        // A new width may need another number of lines: ask the layout again.
+        if (heightFor(width()) != height()) updateGeometry();
+    }
+
+private:
+    int heightFor(int w) const { return text().isEmpty() ? 0 : QLabel::heightForWidth(std::max(w, 120)); }
+};
+
+}  // namespace
+
 QString renderModeLabel(RenderMode mode) {
     const std::string_view label = traits(mode).label;
     return QString::fromUtf8(label.data(), static_cast<qsizetype>(label.size()));
@@ -100,8 +127,7 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
     expressionRowWidget_->setLayout(expressionRow);
     expressionRow->setContentsMargins(0, 0, 0, 0);
     form->addRow(tr("Expression"), expressionRowWidget_);
-    expressionProblem_ = new QLabel(this);
-    expressionProblem_->setWordWrap(true);
+    expressionProblem_ = new FormWrappedLabel(this);
     expressionProblem_->setTextInteractionFlags(Qt::TextSelectableByMouse);
     expressionProblem_->setStyleSheet(QStringLiteral("color: #b00020;"));
     form->addRow(QString(), expressionProblem_);
@@ -169,8 +195,7 @@ ShaderPanel::ShaderPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
     frozenRow->addWidget(frozen_);
     frozenRow->addWidget(frozenStep_, 1);
     form->addRow(tr("Time"), frozenRow);
-    time_ = new QLabel(this);
-    time_->setWordWrap(true);  // its text changes with the time: it must not widen the panel
+    time_ = new FormWrappedLabel(this);  // its text changes with the time: it must not widen the panel
     form->addRow(QString(), time_);
     connect(timeOffset_, &QDoubleSpinBox::valueChanged, this, [this](double offset) {
         editLayer(tr("Time offset"), [&](VolumeLayer& v) { v.time.offset = offset; }, QStringLiteral("time offset"));
