@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <string>
 
 #include "bauvox/core/Error.hpp"
@@ -39,6 +40,59 @@ Histogram computeHistogram(const Volume& volume, std::size_t step, double min, d
             } else {
                 const auto b = std::min(static_cast<std::int64_t>((v - min) * scale), last);
                 ++h.counts[static_cast<std::size_t>(b)];
+            }
+        }
+    });
+    return h;
+}
+
+Histogram computeHistogram(const BrickedVolume& bricks, double min, double max, std::size_t bins) {
+    if (bins == 0) throw Error("histogram needs at least one bin");
+    if (!std::isfinite(min) || !std::isfinite(max) || !(min < max)) {
+        throw Error("histogram range [" + std::to_string(min) + ", " + std::to_string(max) + "] is empty or not finite");
+    }
+    Histogram h;
+    h.min = min;
+    h.max = max;
+    h.counts.assign(bins, 0);
+    const double scale = static_cast<double>(bins) / (max - min);
+    const auto last = static_cast<std::int64_t>(bins) - 1;
+    const auto add = [&](double v, std::uint64_t count) {
+        if (v != v) {
+            h.noData += count;
+        } else if (v < min) {
+            h.below += count;
+        } else if (v > max) {
+            h.above += count;
+        } else {
+            h.counts[static_cast<std::size_t>(std::min(static_cast<std::int64_t>((v - min) * scale), last))] += count;
+        }
+    };
+    const Dims3& dims = bricks.dims();
+    const Dims3& grid = bricks.brickGrid();
+    const std::span<const std::uint32_t> table = bricks.pageTable();
+    visitScalarType(bricks.scalarType(), [&]<class T>(T) {
+        for (std::uint64_t bz = 0; bz < grid[2]; ++bz) {
+            for (std::uint64_t by = 0; by < grid[1]; ++by) {
+                for (std::uint64_t bx = 0; bx < grid[0]; ++bx) {
+                    // The voxels the brick owns: fewer than kBrickSize in the last brick of an axis.
+                    const std::uint64_t n[3] = {std::min(kBrickSize, dims[0] - bx * kBrickSize),
+                                                std::min(kBrickSize, dims[1] - by * kBrickSize),
+                                                std::min(kBrickSize, dims[2] - bz * kBrickSize)};
+                    const std::uint32_t entry = table[bricks.brickIndex(bx, by, bz)];
+                    if (!BrickedVolume::isStored(entry)) {
+                        add(bricks.uniformValue(entry & ~BrickedVolume::kUniformBrick), n[0] * n[1] * n[2]);
+                        continue;
+                    }
+                    const auto* values = reinterpret_cast<const T*>(bricks.storedBrick(entry).data());
+                    for (std::uint64_t k = 0; k < n[2]; ++k) {
+                        for (std::uint64_t j = 0; j < n[1]; ++j) {
+                            // Stored voxel (i + border, ...) is the brick's own voxel i.
+                            const T* row = values + kBrickBorder + kStoredBrickSize * ((j + kBrickBorder) + kStoredBrickSize * (k + kBrickBorder));
+                            for (std::uint64_t i = 0; i < n[0]; ++i) add(static_cast<double>(row[i]), 1);
+                        }
+                    }
+                }
             }
         }
     });

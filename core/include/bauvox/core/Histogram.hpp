@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Volume.hpp"
 
 namespace bauvox {
@@ -28,5 +29,10 @@ struct Histogram {
 /// Bins the voxels of time step @p step of @p volume into @p bins equal bins over [min, max].
 /// O(voxels). @throws Error unless bins > 0, min < max (both finite) and step < timeStepCount().
 Histogram computeHistogram(const Volume& volume, std::size_t step, double min, double max, std::size_t bins);
+
+/// computeHistogram of the dense volume @p bricks stand for (BrickedVolume::toVolume), without
+/// densifying it: each stored brick's own voxels (not its border) are binned, and each uniform brick
+/// adds its voxel count to its value's bin. O(stored voxels + bricks). @throws Error as above.
+Histogram computeHistogram(const BrickedVolume& bricks, double min, double max, std::size_t bins);
 
 }  // namespace bauvox
