@@ -196,9 +196,12 @@ add_executable(viewer_tests
     app/RegistrationPanelTest.cpp
     app/SceneDocumentTest.cpp
     app/TransferFunctionEditorTest.cpp
+    app/ViewerBricksTest.cpp
     support/QtTestMain.cpp)
 find_package(Qt6 REQUIRED COMPONENTS Test)
-target_link_libraries(viewer_tests PRIVATE bauvox::viewer bauvox::samples bauvox_test_support Qt6::Test GTest::gtest bauvox_warnings)
+# ViewerBricksTest writes its sparse grid through OpenVDB.
+target_link_libraries(viewer_tests PRIVATE bauvox::viewer bauvox::samples bauvox_test_support Qt6::Test GTest::gtest bauvox_warnings
+                      OpenVDB::openvdb)
 # ImportControllerTest reads through the bauvox executable as its reader process.
 add_dependencies(viewer_tests bauvox)
 set_target_properties(viewer_tests PROPERTIES AUTOMOC ON

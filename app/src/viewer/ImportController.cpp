@@ -12,6 +12,7 @@
 #include "bauvox/core/SceneJson.hpp"
 #include "bauvox/importers/MeasurementImport.hpp"
 #include "bauvox/importers/MeshImporter.hpp"
+#include "bauvox/importers/SceneLoader.hpp"
 #include "bauvox/importers/VolumeReader.hpp"
 #include "viewer/BackgroundTask.hpp"
 #include "viewer/SceneDocument.hpp"
@@ -99,7 +100,7 @@ void ImportController::loadMissingData() {
     struct Result {
         std::shared_ptr<const Mesh> mesh;
         std::string meshError;
-        std::vector<std::pair<VolumeKey, std::shared_ptr<const Volume>>> loaded;
+        std::vector<std::pair<VolumeKey, importers::LayerGrid>> loaded;
         std::vector<std::pair<VolumeKey, std::string>> failed;
     };
     auto result = std::make_shared<Result>();
@@ -122,7 +123,8 @@ void ImportController::loadMissingData() {
         for (const VolumeKey& key : volumes) {
             reportProgress(progress, done / total, "reading " + key.file.filename().string());
             try {
-                result->loaded.emplace_back(key, importers::readVolume(key.file, {.grid = key.grid, .timeStep = std::nullopt, .progress = part("reading " + key.file.filename().string())}));
+                // As `bauvox render` loads a layer: a sparse OpenVDB grid is kept only as bricks.
+                result->loaded.emplace_back(key, importers::readLayerGrid(key.file, key.grid));
             } catch (const Cancelled&) {
                 throw;
             } catch (const std::exception& e) {
@@ -139,14 +141,17 @@ void ImportController::loadMissingData() {
             if (result->mesh) document_.addMesh(*mesh, result->mesh);
             else document_.setMeshError(*mesh, QString::fromStdString(result->meshError.empty() ? "loading was cancelled" : result->meshError));
         }
-        for (auto& [key, v] : result->loaded) document_.addVolume(key, v);
+        for (auto& [key, grid] : result->loaded) {
+            if (grid.bricks) document_.addBricks(key, grid.bricks);
+            else document_.addVolume(key, grid.volume);
+        }
         for (auto& [key, error] : result->failed) document_.setVolumeError(key, QString::fromStdString(error));
         QStringList errors;
         if (!result->meshError.empty()) errors << QString::fromStdString(result->meshError);
         for (auto& [key, error] : result->failed) errors << QString::fromStdString(error);
         if (cancelled) {
             for (const VolumeKey& key : volumes) {
-                if (!document_.volume(key) && document_.volumeError(key).isEmpty()) document_.setVolumeError(key, tr("loading was cancelled"));
+                if (!document_.volume(key) && !document_.bricks(key) && document_.volumeError(key).isEmpty()) document_.setVolumeError(key, tr("loading was cancelled"));
             }
         }
         if (!errors.isEmpty()) reportError(tr("Loading the scene"), errors.join(QStringLiteral("\n")));
@@ -208,36 +213,51 @@ void ImportController::importMeasurement(const ImportRequest& request, const fs:
         connect(task, &BackgroundTask::succeeded, this, [this, request, output, imported] {
             QStringList lines;
             for (const std::string& line : imported->report) lines << QString::fromStdString(line);
-            addImportedLayer(request, output, imported->volume->name(), imported->volume, lines.join(QStringLiteral("; ")));
+            addImportedLayer(request, output, imported->volume->name(), {imported->volume, nullptr}, lines.join(QStringLiteral("; ")));
         });
         connect(task, &BackgroundTask::failed, this, [this](const QString& m) { reportError(tr("Import"), m); });
 }
 
 void ImportController::addImportedLayer(const ImportRequest& request, const fs::path& file, const std::string& grid,
-                                        std::shared_ptr<const Volume> volume, const QString& report) {
+                                        const importers::LayerGrid& loaded, const QString& report) {
     VolumeLayer layer;
     layer.name = request.layerName;
     layer.file = file;
     layer.grid = grid;
     layer.mode = request.mode;
-    document_.addVolume(volumeKeyOf(layer), std::move(volume));
+    if (loaded.bricks) {
+        document_.addBricks(volumeKeyOf(layer), loaded.bricks);
+        // A lit mode cannot draw bricks yet (the edit below would be refused): start unlit.
+        if (lightsSamples(layer)) {
+            if (traits(layer.mode).gradient == GradientUse::WhenCloudLit) layer.cloud.lighting = false;
+            else layer.mode = RenderMode::Maximum;
+        }
+    } else {
+        document_.addVolume(volumeKeyOf(layer), loaded.volume);
+    }
     document_.edit(tr("Import %1").arg(QString::fromStdString(layer.name)), [&](Scene& s) { s.volumes.push_back(layer); });
     emit layerImported(document_.scene().volumes.size() - 1, report);
 }
 
 void ImportController::importVolume(const ImportRequest& request, const fs::path& file) {
-    auto volume = std::make_shared<std::shared_ptr<const Volume>>();
+    auto loaded = std::make_shared<importers::LayerGrid>();
     const std::string grid = request.grid;
     const std::optional<Box3> box = request.gridBox;
     auto* task = new BackgroundTask(tr("Importing %1").arg(QString::fromStdString(file.filename().string())),
-                                    [file, grid, box, volume](const ProgressCallback& progress) {
-                                        *volume = importers::readVolume(file, {.grid = grid, .timeStep = std::nullopt, .progress = progress,
-                                                                               .box = box});
+                                    [file, grid, box, loaded](const ProgressCallback& progress) {
+                                        if (box) {
+                                            // A chosen box is read densely (the bricked reader spans the whole grid).
+                                            loaded->volume = importers::readVolume(file, {.grid = grid, .timeStep = std::nullopt,
+                                                                                          .progress = progress, .box = box});
+                                        } else {
+                                            // As the scene will load it again: a sparse grid stays bricks.
+                                            *loaded = importers::readLayerGrid(file, grid);
+                                        }
                                     },
                                     dialogParent_);
     track(task);
-    connect(task, &BackgroundTask::succeeded, this, [this, request, file, volume] {
-        addImportedLayer(request, file, request.grid, *volume, QString());
+    connect(task, &BackgroundTask::succeeded, this, [this, request, file, loaded] {
+        addImportedLayer(request, file, request.grid, *loaded, QString());
     });
     connect(task, &BackgroundTask::failed, this, [this](const QString& m) { reportError(tr("Import volume"), m); });
 }

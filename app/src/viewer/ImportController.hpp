@@ -11,6 +11,7 @@
 #include <QPointer>
 #include <QString>
 
+#include "bauvox/importers/SceneLoader.hpp"
 #include "viewer/ImportDialog.hpp"
 
 class QWidget;
@@ -71,10 +72,11 @@ private:
     void importModel(const ImportRequest& request, const std::filesystem::path& file);
     void importMeasurement(const ImportRequest& request, const std::filesystem::path& file);
     void importVolume(const ImportRequest& request, const std::filesystem::path& file);
-    /// Adds the imported @p volume (file @p file, grid @p grid) as a new layer in one undo step and
-    /// announces it with @p report.
+    /// Adds the imported @p loaded (file @p file, grid @p grid; dense or kept only as bricks) as a new
+    /// layer in one undo step and announces it with @p report. A lit mode asked for a grid kept only
+    /// as bricks becomes maximum (bricks cannot be lit yet).
     void addImportedLayer(const ImportRequest& request, const std::filesystem::path& file, const std::string& grid,
-                          std::shared_ptr<const Volume> volume, const QString& report);
+                          const importers::LayerGrid& loaded, const QString& report);
 
     SceneDocument& document_;
     std::function<void(const QString&, const QString&)> reporter_;

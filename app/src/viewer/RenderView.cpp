@@ -131,6 +131,7 @@ void RenderView::viewAll() {
         shown.scene.volumes.back().visible = false;  // only their boxes count, not their modes
         shown.scene.volumes.back().conditions.clear();
         shown.volumes.push_back(sceneData.volumes[i]);
+        shown.bricks.push_back(i < sceneData.bricks.size() ? sceneData.bricks[i] : nullptr);
         shown.placements.push_back(i < sceneData.placements.size() ? sceneData.placements[i] : std::nullopt);
     }
     Camera framed = render::prepareFrame(shown, std::max(1, width()), std::max(1, height())).camera;

@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include <QCoreApplication>
 #include <QUndoCommand>
 
 #include <glm/matrix.hpp>
@@ -57,6 +58,30 @@ private:
 
 VolumeKey volumeKeyOf(const VolumeLayer& layer) { return {layer.file.lexically_normal(), layer.grid}; }
 
+bool lightsSamples(const VolumeLayer& layer) noexcept {
+    if (!layer.visible) return false;
+    switch (traits(layer.mode).gradient) {
+        case GradientUse::Never: return false;
+        case GradientUse::Always: return true;
+        case GradientUse::WhenCloudLit: return layer.cloud.lighting;
+    }
+    return false;
+}
+
+namespace {
+
+/// Why a layer kept only as bricks cannot be shown as @p layer asks (loadSceneData's words).
+QString litBricksMessage(const VolumeLayer& layer) {
+    return QCoreApplication::translate("bauvox::app::SceneDocument",
+                                       "layer \"%1\" is kept only as bricks (a sparse OpenVDB grid) and cannot be lit yet; choose an unlit mode%2")
+        .arg(QString::fromStdString(layer.name),
+             traits(layer.mode).gradient == GradientUse::WhenCloudLit
+                 ? QCoreApplication::translate("bauvox::app::SceneDocument", " or turn cloud lighting off")
+                 : QString());
+}
+
+}  // namespace
+
 SceneDocument::SceneDocument(QObject* parent) : QObject(parent) {
     connect(&undo_, &QUndoStack::cleanChanged, this, [this] { emitModifiedIfChanged(); });
 }
@@ -88,6 +113,7 @@ void SceneDocument::reset(Scene scene, std::filesystem::path file) {
     std::set<VolumeKey> used;
     for (const VolumeLayer& layer : scene_.volumes) used.insert(volumeKeyOf(layer));
     std::erase_if(volumes_, [&](const auto& entry) { return !used.count(entry.first); });
+    std::erase_if(bricks_, [&](const auto& entry) { return !used.count(entry.first); });
     volumeErrors_.clear();
     meshErrors_.clear();
     const std::filesystem::path model = scene_.model ? scene_.model->file.lexically_normal() : std::filesystem::path();
@@ -105,6 +131,10 @@ bool SceneDocument::edit(const QString& text, const std::function<void(Scene&)>&
     Scene next = scene_;
     change(next);
     if (next == scene_) return false;
+    if (const QString why = refusal(scene_, next); !why.isEmpty()) {
+        emit editRefused(text, why);
+        return false;
+    }
     const auto now = std::chrono::steady_clock::now();
     const bool merge = !mergeKey.isEmpty() && mergeKey == lastMergeKey_ && now - lastEditTime_ < kMergeWindow;
     Scene before = scene_;
@@ -126,6 +156,19 @@ bool SceneDocument::editLayer(std::size_t index, const QString& text, const std:
     return edit(
         text, [&](Scene& s) { change(s.volumes[index]); }, mergeKey.isEmpty() ? QString() : mergeKey + "@" + QString::number(index),
         interactive);
+}
+
+QString SceneDocument::refusal(const Scene& before, const Scene& next) const {
+    for (std::size_t i = 0; i < next.volumes.size(); ++i) {
+        const VolumeLayer& layer = next.volumes[i];
+        if (layer.derived() || !lightsSamples(layer) || !bricks(volumeKeyOf(layer))) continue;
+        // A scene opened with such a layer keeps it (it is reported, not drawn) until it is changed
+        // to something drawable; only an edit that makes it lit is refused.
+        const bool wasLit = i < before.volumes.size() && lightsSamples(before.volumes[i]) &&
+                            volumeKeyOf(before.volumes[i]) == volumeKeyOf(layer);
+        if (!wasLit) return litBricksMessage(layer);
+    }
+    return {};
 }
 
 void SceneDocument::applyFromUndo(const Scene& scene) {
@@ -169,6 +212,47 @@ std::shared_ptr<const Volume> SceneDocument::volume(const VolumeKey& key) const 
     return it == volumes_.end() ? nullptr : it->second;
 }
 
+std::shared_ptr<const BrickedVolume> SceneDocument::bricks(const VolumeKey& key) const {
+    const auto it = bricks_.find(key);
+    return it == bricks_.end() ? nullptr : it->second;
+}
+
+std::shared_ptr<const BrickedVolume> SceneDocument::layerBricks(std::size_t index) const {
+    if (index >= scene_.volumes.size() || scene_.volumes[index].derived()) return nullptr;
+    return bricks(volumeKeyOf(scene_.volumes[index]));
+}
+
+std::optional<LayerGridInfo> SceneDocument::layerGrid(std::size_t index) const {
+    LayerGridInfo info;
+    if (const auto v = layerVolume(index)) {
+        info.dims = v->dims();
+        info.spacing = v->spacing();
+        info.scalarType = v->scalarType();
+        info.unit = v->unit();
+        info.timeStepCount = v->timeStepCount();
+        info.localBounds = v->localBounds();
+        return info;
+    }
+    const auto b = layerBricks(index);
+    if (!b) return std::nullopt;
+    info.dims = b->dims();
+    info.spacing = b->spacing();
+    info.scalarType = b->scalarType();
+    info.unit = b->unit();
+    info.timeStepCount = 1;
+    info.localBounds = b->localBounds();
+    info.bricked = true;
+    info.storedBricks = b->storedBrickCount();
+    info.storedBytes = b->storedBytes();
+    return info;
+}
+
+ValueRange SceneDocument::layerDataRange(std::size_t index) const {
+    if (const auto v = layerVolume(index)) return dataRange(*v, layerTimeStep(index));
+    if (const auto b = layerBricks(index)) return b->valueRange();
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+}
+
 std::shared_ptr<const Volume> SceneDocument::layerVolume(std::size_t index) const {
     if (index >= scene_.volumes.size()) return nullptr;
     if (!scene_.volumes[index].derived()) return volume(volumeKeyOf(scene_.volumes[index]));
@@ -186,7 +270,11 @@ std::optional<std::size_t> SceneDocument::derivedGridLayer(std::size_t index) co
 
 QString SceneDocument::layerError(std::size_t index) const {
     if (index >= scene_.volumes.size()) return {};
-    if (!scene_.volumes[index].derived()) return volumeError(volumeKeyOf(scene_.volumes[index]));
+    const VolumeLayer& layer = scene_.volumes[index];
+    if (!layer.derived()) {
+        if (lightsSamples(layer) && layerBricks(index)) return litBricksMessage(layer);
+        return volumeError(volumeKeyOf(layer));
+    }
     return derivedLayers().error;
 }
 
@@ -209,13 +297,14 @@ const SceneDocument::DerivedLayers& SceneDocument::derivedLayers() const {
             continue;
         }
         const auto v = volume(volumeKeyOf(layer));
-        if (!v) {
+        const auto b = bricks(volumeKeyOf(layer));
+        if (!v && !b) {
             allLoaded = false;
             if (const QString e = volumeError(volumeKeyOf(layer)); !e.isEmpty() && failed.isEmpty()) {
                 failed = tr("layer \"%1\" failed to load, so the expression cannot be evaluated").arg(QString::fromStdString(layer.name));
             }
         }
-        key << v.get() << '\x1f';
+        key << v.get() << '\x1f' << b.get() << '\x1f';
         const glm::dmat4 placement = scene_.volumes[i].transform * layerLocalToBuilding(i);
         for (int c = 0; c < 4; ++c) key << placement[c][0] << ',' << placement[c][1] << ',' << placement[c][2] << ',' << placement[c][3] << ';';
         key << '\x1e';
@@ -231,6 +320,8 @@ const SceneDocument::DerivedLayers& SceneDocument::derivedLayers() const {
     data.scene = scene_;
     for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
         data.volumes.push_back(scene_.volumes[i].derived() ? nullptr : volume(volumeKeyOf(scene_.volumes[i])));
+        // Operands kept only as bricks go along so that evaluateDerivedLayers refuses them by name.
+        data.bricks.push_back(scene_.volumes[i].derived() ? nullptr : bricks(volumeKeyOf(scene_.volumes[i])));
         data.placements.push_back(scene_.volumes[i].derived() ? std::nullopt : registeredPlacement(i));
     }
     try {
@@ -268,9 +359,9 @@ std::optional<glm::dmat4> SceneDocument::registeredPlacement(std::size_t index) 
 }
 
 std::optional<ResolvedLayer> SceneDocument::resolvedLayer(std::size_t index) const {
-    const auto v = layerVolume(index);
-    if (!v) return std::nullopt;
-    return resolveLayer(scene_.volumes[index], *v, registeredPlacement(index), scene_.time);
+    if (const auto v = layerVolume(index)) return resolveLayer(scene_.volumes[index], *v, registeredPlacement(index), scene_.time);
+    if (const auto b = layerBricks(index)) return resolveLayer(scene_.volumes[index], *b, registeredPlacement(index), scene_.time);
+    return std::nullopt;
 }
 
 std::array<double, 2> SceneDocument::layerValueRange(std::size_t index) const {
@@ -285,9 +376,9 @@ std::size_t SceneDocument::layerTimeStep(std::size_t index) const {
 }
 
 glm::dmat4 SceneDocument::layerLocalToBuilding(std::size_t index) const {
-    const auto v = layerVolume(index);
-    if (!v) return glm::dmat4(1.0);
-    return registeredPlacement(index).value_or(v->localToBuilding());
+    if (const auto v = layerVolume(index)) return registeredPlacement(index).value_or(v->localToBuilding());
+    if (const auto b = layerBricks(index)) return registeredPlacement(index).value_or(b->localToBuilding());
+    return glm::dmat4(1.0);
 }
 
 QString SceneDocument::registrationError(std::size_t index) const {
@@ -304,8 +395,7 @@ Box3 SceneDocument::bounds() const {
     Box3 box;
     if (const auto m = mesh()) box.extend(m->bounds());
     for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
-        const auto v = layerVolume(i);
-        if (v) box.extend(v->localBounds().transformed(scene_.volumes[i].transform * layerLocalToBuilding(i)));
+        if (const auto b = layerBounds(i)) box.extend(*b);
     }
     return box;
 }
@@ -321,9 +411,9 @@ Box3 SceneDocument::visibleBounds() const {
 }
 
 std::optional<Box3> SceneDocument::layerBounds(std::size_t index) const {
-    const auto v = layerVolume(index);
-    if (!v) return std::nullopt;
-    return v->localBounds().transformed(scene_.volumes[index].transform * layerLocalToBuilding(index));
+    const auto grid = layerGrid(index);
+    if (!grid) return std::nullopt;
+    return grid->localBounds.transformed(scene_.volumes[index].transform * layerLocalToBuilding(index));
 }
 
 QString SceneDocument::volumeError(const VolumeKey& key) const {
@@ -339,6 +429,15 @@ QString SceneDocument::meshError() const {
 
 void SceneDocument::addVolume(const VolumeKey& key, std::shared_ptr<const Volume> volume) {
     volumes_[key] = std::move(volume);
+    bricks_.erase(key);
+    volumeErrors_.erase(key);
+    ++contentRevision_;
+    emit dataChanged();
+}
+
+void SceneDocument::addBricks(const VolumeKey& key, std::shared_ptr<const BrickedVolume> bricks) {
+    bricks_[key] = std::move(bricks);
+    volumes_.erase(key);
     volumeErrors_.erase(key);
     ++contentRevision_;
     emit dataChanged();
@@ -366,7 +465,7 @@ std::vector<VolumeKey> SceneDocument::missingVolumes() const {
     for (const VolumeLayer& layer : scene_.volumes) {
         if (layer.derived()) continue;  // evaluated from the others, not read (layerVolume)
         const VolumeKey key = volumeKeyOf(layer);
-        if (volumes_.count(key) || volumeErrors_.count(key)) continue;
+        if (volumes_.count(key) || bricks_.count(key) || volumeErrors_.count(key)) continue;
         if (std::find(out.begin(), out.end(), key) == out.end()) out.push_back(key);
     }
     return out;
@@ -388,9 +487,13 @@ SceneData SceneDocument::renderData(std::vector<std::size_t>* layerIndices) cons
     for (std::size_t i = 0; i < scene_.volumes.size(); ++i) {
         const VolumeLayer& layer = scene_.volumes[i];
         const auto v = layerVolume(i);
-        if (!v) continue;
+        const auto b = v ? nullptr : layerBricks(i);
+        if (!v && !b) continue;
+        // Bricks cannot be lit yet (layerError says so): left out rather than failing the frame.
+        if (b && lightsSamples(layer)) continue;
         data.scene.volumes.push_back(layer);
         data.volumes.push_back(v);
+        data.bricks.push_back(b);
         data.placements.push_back(registeredPlacement(i));
         if (layerIndices) layerIndices->push_back(i);
     }

@@ -16,6 +16,7 @@
 #include <QString>
 #include <QUndoStack>
 
+#include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Mesh.hpp"
 #include "bauvox/core/LayerResolution.hpp"
 #include "bauvox/core/Scene.hpp"
@@ -32,6 +33,27 @@ struct VolumeKey {
 
 /// The key of @p layer's volume.
 VolumeKey volumeKeyOf(const VolumeLayer& layer);
+
+/// What the panels show of a loaded layer's grid, the same for a dense volume and for one kept only
+/// as bricks (a sparse OpenVDB grid, importers::readLayerGrid), so they need not ask which.
+struct LayerGridInfo {
+    Dims3 dims{};
+    glm::dvec3 spacing{1.0};
+    ScalarType scalarType = ScalarType::Float32;
+    std::string unit;
+    std::size_t timeStepCount = 1;
+    /// The grid's box in its own frame (metres).
+    Box3 localBounds;
+    /// Kept only as bricks (SceneDocument::layerBricks); the two counts below are then set.
+    bool bricked = false;
+    std::size_t storedBricks = 0;
+    /// BrickedVolume::storedBytes: what the bricks hold in memory.
+    std::uint64_t storedBytes = 0;
+};
+
+/// True when @p layer, drawn, lights its samples (needs the gradient, which is not computed from
+/// bricks yet): the rule loadSceneData and prepareFrame apply to a layer kept only as bricks.
+bool lightsSamples(const VolumeLayer& layer) noexcept;
 
 /// The scene being viewed and edited: the model the panels, the tree and the 3D view share.
 ///
@@ -61,7 +83,8 @@ public:
     void reset(Scene scene, std::filesystem::path file);
 
     /// Applies @p change to a copy of the scene and, if that differs, records it as one undo step
-    /// named @p text. Calls with the same non-empty @p mergeKey less than a second apart merge into
+    /// named @p text. An edit that would light a layer kept only as bricks (lightsSamples: a lit
+    /// mode, cloud lighting, or showing such a layer) is refused: editRefused, and false. Calls with the same non-empty @p mergeKey less than a second apart merge into
     /// one step. @p interactive marks a change made while dragging (the view may render it at reduced
     /// quality). Returns true when the scene changed.
     bool edit(const QString& text, const std::function<void(Scene&)>& change, const QString& mergeKey = {},
@@ -87,8 +110,18 @@ public:
 
     /// The loaded volume for @p key, or null.
     std::shared_ptr<const Volume> volume(const VolumeKey& key) const;
-    /// The loaded volume of layer @p index, or null (not loaded, failed, or no such layer). For a
-    /// derived layer: its expression evaluated on its grid (evaluateDerivedLayers) once every file
+    /// The loaded bricks for @p key (a grid kept only as bricks), or null.
+    std::shared_ptr<const BrickedVolume> bricks(const VolumeKey& key) const;
+    /// The bricks of file layer @p index when its grid is kept only as bricks (layerVolume is null
+    /// then), else null.
+    std::shared_ptr<const BrickedVolume> layerBricks(std::size_t index) const;
+    /// Layer @p index's grid as the panels show it (dense or bricks); nullopt while not loaded.
+    std::optional<LayerGridInfo> layerGrid(std::size_t index) const;
+    /// The finite value range of the time step layer @p index shows (dataRange, or the bricks'
+    /// BrickedVolume::valueRange); NaN when it is not loaded or has no such step.
+    ValueRange layerDataRange(std::size_t index) const;
+    /// The loaded volume of layer @p index, or null (not loaded, failed, kept only as bricks
+    /// (layerBricks), or no such layer). For a derived layer: its expression evaluated on its grid (evaluateDerivedLayers) once every file
     /// layer is loaded, cached until a layer's file, grid, placement or expression changes.
     std::shared_ptr<const Volume> layerVolume(std::size_t index) const;
     /// The file layer whose grid derived layer @p index was evaluated on (derivedGridSource), once
@@ -132,6 +165,9 @@ public:
 
     /// Hands over a loaded volume / model (emits dataChanged).
     void addVolume(const VolumeKey& key, std::shared_ptr<const Volume> volume);
+    /// Hands over a grid kept only as bricks (importers::readLayerGrid; emits dataChanged). It
+    /// replaces a dense volume of the same key, as addVolume replaces bricks.
+    void addBricks(const VolumeKey& key, std::shared_ptr<const BrickedVolume> bricks);
     void addMesh(const std::filesystem::path& file, std::shared_ptr<const Mesh> mesh);
     /// Records that loading failed, so it is reported instead of retried.
     void setVolumeError(const VolumeKey& key, const QString& error);
@@ -158,6 +194,9 @@ signals:
     void dataChanged();
     /// The modified flag or the file changed.
     void modifiedChanged(bool modified);
+    /// edit() refused the change named @p text, for the reason @p message (the panels show the
+    /// document's values again).
+    void editRefused(const QString& text, const QString& message);
 
 private:
     friend class SceneEditCommand;
@@ -176,7 +215,11 @@ private:
     std::chrono::steady_clock::time_point lastEditTime_{};
 
     std::map<VolumeKey, std::shared_ptr<const Volume>> volumes_;
+    std::map<VolumeKey, std::shared_ptr<const BrickedVolume>> bricks_;
     std::map<VolumeKey, QString> volumeErrors_;
+    /// Why @p next must not be applied over @p before (it lights a layer kept only as bricks that
+    /// @p before did not), or empty.
+    QString refusal(const Scene& before, const Scene& next) const;
     /// The derived layers' evaluated volumes (or why they cannot be evaluated) for the scene's
     /// file layers and expressions as in derivedSignature_; recomputed when that changes.
     struct DerivedLayers {

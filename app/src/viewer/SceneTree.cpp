@@ -103,7 +103,7 @@ void SceneTree::updateItems() {
             const VolumeLayer& layer = scene.volumes[index];
             QString text = groupTitle(group, layer.name);
             const QString error = document_.layerError(index);
-            if (!error.isEmpty()) text += tr(" (failed to load)");
+            if (!error.isEmpty()) text += document_.layerBricks(index) ? tr(" (not drawn)") : tr(" (failed to load)");
             item->setText(0, text);
             item->setToolTip(0, !error.isEmpty() ? error
                                 : layer.derived() ? QString::fromStdString("= " + layer.expression)

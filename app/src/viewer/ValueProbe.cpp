@@ -35,18 +35,21 @@ void ValueProbe::update(const SceneData& data, const std::vector<std::size_t>& s
         }
         probeData.scene.volumes.push_back(std::move(shown));
         probeData.volumes.push_back(data.volumes[i]);
+        const std::shared_ptr<const BrickedVolume> bricks = i < data.bricks.size() ? data.bricks[i] : nullptr;
+        probeData.bricks.push_back(bricks);
         probeData.placements.push_back(i < data.placements.size() ? data.placements[i] : std::nullopt);
         t.sceneIndex = i < sceneIndices.size() ? sceneIndices[i] : i;
         t.name = layer.name;
         t.mode = layer.mode;
         t.visible = layer.visible;
-        t.unit = data.volumes[i]->unit();
+        t.unit = data.volumes[i] ? data.volumes[i]->unit() : bricks->unit();
         templates.push_back(std::move(t));
     }
     render::FrameSetup frame = render::prepareFrame(probeData, width, height);
     Key key;
     for (const render::LayerSetup& l : frame.layers) {
-        key.volumes.emplace_back(l.volume.get(), l.timeStep, l.blended() ? l.blendStep : l.timeStep, l.gradientStep);
+        const void* grid = l.volume ? static_cast<const void*>(l.volume.get()) : static_cast<const void*>(l.bricks.get());
+        key.volumes.emplace_back(grid, l.timeStep, l.blended() ? l.blendStep : l.timeStep, l.gradientStep);
         key.gradients.push_back(l.needsGradient);
     }
     key.mesh = frame.mesh.get();

@@ -87,8 +87,9 @@ public:
 
 private:
     struct Key {
-        /// Per layer: its volume, time step, blended step and gradient step (what prepare reads).
-        std::vector<std::tuple<const Volume*, std::size_t, std::size_t, std::size_t>> volumes;
+        /// Per layer: its volume (or its bricks), time step, blended step and gradient step (what
+        /// prepare reads).
+        std::vector<std::tuple<const void*, std::size_t, std::size_t, std::size_t>> volumes;
         const Mesh* mesh = nullptr;
         std::vector<std::uint8_t> partVisible;
         /// X-rayed parts go into their own hierarchy (they no longer end rays): a change re-prepares.

@@ -140,16 +140,18 @@ void ColourPanel::saveColourTable(const QString& file) const {
 void ColourPanel::requestHistogram() {
     const VolumeLayer* l = layer();
     const auto volume = document_.layerVolume(layerIndex());
+    // A layer kept only as bricks is binned from its bricks (never densified).
+    const auto bricks = volume ? nullptr : document_.layerBricks(layerIndex());
     histogramShown_ = false;
     const auto resolved = document_.resolvedLayer(layerIndex());
-    if (!l || !volume || !resolved) {
+    if (!l || (!volume && !bricks) || !resolved) {
         editor_->setHistogram(std::nullopt);
         return;
     }
     const auto range = document_.layerValueRange(layerIndex());
     // The histogram of the step shown (the earlier one while two are blended).
     const std::size_t step = resolved->timeStep;
-    const HistogramKey key{volume.get(), step, range[0], range[1]};
+    const HistogramKey key{volume ? static_cast<const void*>(volume.get()) : static_cast<const void*>(bricks.get()), step, range[0], range[1]};
     if (const auto it = histograms_.find(key); it != histograms_.end()) {
         if (shownKey_ != key) editor_->setHistogram(it->second);
         shownKey_ = key;
@@ -159,8 +161,9 @@ void ColourPanel::requestHistogram() {
     if (pending_) return;  // one at a time; the next refresh asks again
     pending_ = key;
     // The shared pointer keeps the voxels alive while the worker reads them.
-    watcher_.setFuture(QtConcurrent::run([volume, step, range] {
+    watcher_.setFuture(QtConcurrent::run([volume, bricks, step, range] {
         try {
+            if (bricks) return computeHistogram(*bricks, range[0], range[1], kHistogramBins);
             return computeHistogram(*volume, step, range[0], range[1], kHistogramBins);
         } catch (const Error&) {
             return Histogram{};  // drawn as no histogram
@@ -176,8 +179,8 @@ void ColourPanel::showValues() {
     const std::string preset = l->transferFunction.presetName();
     preset_->setCurrentIndex(preset.empty() ? 0 : preset_->findText(QString::fromStdString(preset)));
     const auto range = document_.layerValueRange(layerIndex());
-    const auto volume = document_.layerVolume(layerIndex());
-    const std::string unit = volume ? volume->unit() : std::string();
+    const auto grid = document_.layerGrid(layerIndex());
+    const std::string unit = grid ? grid->unit : std::string();
     editor_->setDomain(range[0], range[1], unit);
     legend_->setLegend(l->transferFunction, range[0], range[1], unit);
     requestHistogram();

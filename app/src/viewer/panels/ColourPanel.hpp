@@ -47,7 +47,8 @@ protected:
     void showValues() override;
 
 private:
-    using HistogramKey = std::tuple<const Volume*, std::size_t, double, double>;
+    /// The grid (a Volume or a BrickedVolume), its step and the binned range.
+    using HistogramKey = std::tuple<const void*, std::size_t, double, double>;
     void requestHistogram();
 
     TransferFunctionEditor* editor_;

@@ -347,29 +347,38 @@ void ShaderPanel::showValues() {
     form_->setRowVisible(expressionRowWidget_, l->derived());
     form_->setRowVisible(expressionProblem_, l->derived() && !expressionProblem_->text().isEmpty());
     visible_->setChecked(l->visible);
+    const std::optional<LayerGridInfo> grid = document_.layerGrid(layerIndex());
+    const bool bricked = grid && grid->bricked;
+    auto* modes = static_cast<QStandardItemModel*>(mode_->model());
     for (int i = 0; i < mode_->count(); ++i) {
-        if (mode_->itemData(i, Qt::UserRole).toInt() == static_cast<int>(l->mode)) mode_->setCurrentIndex(i);
+        const auto m = static_cast<RenderMode>(mode_->itemData(i, Qt::UserRole).toInt());
+        // Bricks have no gradient yet: the modes that always light their samples are not offered.
+        const bool lit = traits(m).gradient == GradientUse::Always;
+        modes->item(i)->setEnabled(!(bricked && lit));
+        modes->item(i)->setToolTip(bricked && lit ? tr("Not available: this layer is kept only as bricks (a sparse OpenVDB grid), "
+                                                       "which cannot be lit yet")
+                                                  : QString());
+        if (m == l->mode) mode_->setCurrentIndex(i);
     }
     rgbaOperator_->setCurrentIndex(rgbaOperator_->findData(static_cast<int>(l->rgbaOperator)));
     // Only what is laid along the ray is combined; a boundary or cross-section hit ends the ray.
     rgbaOperator_->setEnabled(traits(l->mode).isUnbounded());
-    const auto volume = document_.layerVolume(layerIndex());
     const std::array<double, 2> shown = document_.layerValueRange(layerIndex());
     double lo = shown[0], hi = shown[1];
-    if (volume) {
-        const ValueRange range = document_.dataRange(*volume, document_.layerTimeStep(layerIndex()));
+    if (grid) {
+        const ValueRange range = document_.layerDataRange(layerIndex());
         if (range.valid()) {
             lo = std::min(lo, range.min);
             hi = std::max(hi, range.max);
         }
     }
     const double pad = (hi - lo) * 0.1 + 1e-9;
-    for (NumberSlider* s : {min_, max_}) s->setSpan(lo - pad, hi + pad, unitSuffix(volume ? volume->unit() : std::string()));
+    for (NumberSlider* s : {min_, max_}) s->setSpan(lo - pad, hi + pad, unitSuffix(grid ? grid->unit : std::string()));
     min_->setValue(shown[0]);
     max_->setValue(shown[1]);
     dataRange_->setChecked(!l->valueRange.has_value());
 
-    const std::size_t steps = volume ? volume->timeStepCount() : 1;
+    const std::size_t steps = grid ? grid->timeStepCount : 1;
     timeOffset_->setValue(l->time.offset);
     frozen_->setChecked(l->time.frozenStep.has_value());
     frozenStep_->setRange(0, static_cast<int>(steps) - 1);
@@ -398,6 +407,9 @@ void ShaderPanel::showValues() {
     scaleAutomatic_->setVisible(accumulation);
     const bool cloud = mode.uses(kSettingCloud);
     cloudLighting_->setChecked(l->cloud.lighting);
+    // Turning lighting on is refused for bricks (SceneDocument::edit); turning it off stays possible.
+    cloudLighting_->setEnabled(!bricked || l->cloud.lighting);
+    cloudLighting_->setToolTip(bricked ? tr("A layer kept only as bricks (a sparse OpenVDB grid) cannot be lit yet") : QString());
     cloudStep_->setValue(l->cloud.referenceStep);
     for (QWidget* w : {static_cast<QWidget*>(cloudLighting_), static_cast<QWidget*>(cloudStep_), static_cast<QWidget*>(cloudStepLabel_)}) {
         w->setVisible(cloud);
@@ -406,30 +418,36 @@ void ShaderPanel::showValues() {
     QString info;
     if (l->derived()) {
         // Its grid is another layer's; which one is known once the expression is evaluated.
-        const std::optional<std::size_t> grid = document_.derivedGridLayer(layerIndex());
-        info = grid ? tr("Derived layer, evaluated on the grid of \"%1\"").arg(QString::fromStdString(document_.scene().volumes[*grid].name))
+        const std::optional<std::size_t> gridLayer = document_.derivedGridLayer(layerIndex());
+        info = gridLayer ? tr("Derived layer, evaluated on the grid of \"%1\"").arg(QString::fromStdString(document_.scene().volumes[*gridLayer].name))
                     : tr("Derived layer");
     } else {
         info = tr("File: %1").arg(QString::fromStdString(l->file.filename().string()));
         if (!l->grid.empty()) info += tr(" · grid %1").arg(QString::fromStdString(l->grid));
     }
-    if (volume) {
-        const auto& d = volume->dims();
-        const auto& s = volume->spacing();
+    if (grid) {
+        const auto& d = grid->dims;
+        const auto& s = grid->spacing;
         info += tr("\n%1 × %2 × %3 voxels of %4, spacing %5 × %6 × %7 m")
                     .arg(d[0])
                     .arg(d[1])
                     .arg(d[2])
-                    .arg(QString::fromUtf8(scalarTypeName(volume->scalarType()).data()))
+                    .arg(QString::fromUtf8(scalarTypeName(grid->scalarType).data()))
                     .arg(s.x, 0, 'g', 4)
                     .arg(s.y, 0, 'g', 4)
                     .arg(s.z, 0, 'g', 4);
-        const ValueRange range = document_.dataRange(*volume, document_.layerTimeStep(layerIndex()));
+        if (grid->bricked) {
+            info += tr("\nkept only as bricks (a sparse OpenVDB grid): %1 stored bricks of 32³, %2 MiB; unlit modes only")
+                        .arg(grid->storedBricks)
+                        .arg(static_cast<double>(grid->storedBytes) / (1024.0 * 1024.0), 0, 'f', 1);
+        }
+        const ValueRange range = document_.layerDataRange(layerIndex());
         if (range.valid()) {
-            info += tr("\ndata from %1 to %2 %3").arg(range.min, 0, 'g', 5).arg(range.max, 0, 'g', 5).arg(QString::fromStdString(volume->unit()));
+            info += tr("\ndata from %1 to %2 %3").arg(range.min, 0, 'g', 5).arg(range.max, 0, 'g', 5).arg(QString::fromStdString(grid->unit));
         } else {
             info += tr("\nthe shown step holds no data");
         }
+        if (const QString error = document_.layerError(layerIndex()); !error.isEmpty()) info += QStringLiteral("\n") + error;
     } else if (const QString error = document_.layerError(layerIndex()); !error.isEmpty()) {
         info += QStringLiteral("\n") + error;
     } else {
@@ -493,9 +511,9 @@ LocationPanel::LocationPanel(SceneDocument& document, QWidget* parent) : ScenePa
 }
 
 glm::dvec3 LocationPanel::pivot() const {
-    const auto volume = document_.layerVolume(layerIndex());
-    if (!volume) return glm::dvec3(0.0);
-    return glm::dvec3(document_.layerLocalToBuilding(layerIndex()) * glm::dvec4(volume->localBounds().center(), 1.0));
+    const auto grid = document_.layerGrid(layerIndex());
+    if (!grid) return glm::dvec3(0.0);
+    return glm::dvec3(document_.layerLocalToBuilding(layerIndex()) * glm::dvec4(grid->localBounds.center(), 1.0));
 }
 
 void LocationPanel::commit(int changedField) {

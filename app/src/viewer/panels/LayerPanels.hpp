@@ -31,6 +31,8 @@ public:
 
     QLineEdit* nameEdit() const noexcept { return name_; }
     QComboBox* modeCombo() const noexcept { return mode_; }
+    /// What the layer's grid is: file, voxels, data range, whether it is kept only as bricks, errors.
+    QLabel* infoLabel() const noexcept { return info_; }
     /// How the layer combines with the layers below it (RgbaOperator); enabled for the modes laid along the ray.
     QComboBox* rgbaOperatorCombo() const noexcept { return rgbaOperator_; }
     NumberSlider* rangeMinSlider() const noexcept { return min_; }

@@ -61,8 +61,8 @@ void SurfacePanel::showValues() {
     if (!l) return;
     const auto range = document_.layerValueRange(layerIndex());
     const auto thresholds = resolveSurfaceThresholds(*l, range);
-    const auto volume = document_.layerVolume(layerIndex());
-    const std::string unit = volume ? volume->unit() : std::string();
+    const auto grid = document_.layerGrid(layerIndex());
+    const std::string unit = grid ? grid->unit : std::string();
     const RenderModeTraits& mode = traits(l->mode);
     const bool boundary = mode.uses(kSettingSurfaceThreshold);
     const bool transparent = mode.uses(kSettingSurfaceOpacity);
@@ -82,6 +82,11 @@ void SurfacePanel::showValues() {
         note_->setText(tr("Surfaces are drawn by the boundary modes; this layer is shown as %1.").arg(renderModeLabel(l->mode)));
     }
     switchMode_->setVisible(!mode.uses(kSettingSurfaceMaterial));
+    // The boundary mode lights its surface, which bricks cannot be yet (the edit would be refused).
+    const bool bricked = grid && grid->bricked;
+    switchMode_->setEnabled(!bricked);
+    switchMode_->setToolTip(bricked ? tr("Not available: this layer is kept only as bricks (a sparse OpenVDB grid), which cannot be lit yet")
+                                    : QString());
 }
 
 // ------------------------------------------------------------------ Cuts
@@ -120,9 +125,9 @@ void CutsPanel::showValues() {
     const VolumeLayer* l = layer();
     setEnabled(l != nullptr);
     if (!l) return;
-    const auto volume = document_.layerVolume(layerIndex());
+    const auto grid = document_.layerGrid(layerIndex());
     const auto resolved = document_.resolvedLayer(layerIndex());
-    const Box3 bounds = volume ? volume->localBounds() : Box3{};
+    const Box3 bounds = grid ? grid->localBounds : Box3{};
     for (int a = 0; a < 3; ++a) {
         const CutPlane& cut = l->cuts[static_cast<std::size_t>(a)];
         const double lo = bounds.empty() ? 0.0 : bounds.min[a], hi = bounds.empty() ? 1.0 : bounds.max[a];
@@ -158,12 +163,12 @@ MinMaxPanel::MinMaxPanel(SceneDocument& document, QWidget* parent) : ScenePanel(
         connect(bounds_[i], &NumberSlider::valueEdited, this, [this, i](double, bool dragging) { commit(i, dragging); });
     }
     connect(enabled_, &QCheckBox::toggled, this, [this](bool on) {
-        const auto volume = document_.layerVolume(layerIndex());
+        const auto shape = document_.layerGrid(layerIndex());
         editLayer(tr("Subset box"), [&](VolumeLayer& v) {
             if (!on) {
                 v.subset.reset();
-            } else if (volume) {
-                v.subset = SubsetBox{volume->localBounds().min, volume->localBounds().max};
+            } else if (shape) {
+                v.subset = SubsetBox{shape->localBounds.min, shape->localBounds.max};
             }
         });
     });
@@ -190,10 +195,10 @@ void MinMaxPanel::showValues() {
     const VolumeLayer* l = layer();
     setEnabled(l != nullptr);
     if (!l) return;
-    const auto volume = document_.layerVolume(layerIndex());
-    const Box3 bounds = volume ? volume->localBounds() : Box3{};
+    const auto grid = document_.layerGrid(layerIndex());
+    const Box3 bounds = grid ? grid->localBounds : Box3{};
     enabled_->setChecked(l->subset.has_value());
-    enabled_->setEnabled(volume != nullptr);
+    enabled_->setEnabled(grid.has_value());
     for (int i = 0; i < 6; ++i) {
         const int a = i % 3;
         const double lo = bounds.empty() ? 0.0 : bounds.min[a], hi = bounds.empty() ? 1.0 : bounds.max[a];
@@ -325,18 +330,18 @@ void ConditionPanel::showValues() {
             r.layer->setCurrentIndex(at);
         }
         std::array<double, 2> range{std::min(c.min, 0.0), std::max(c.max, 1.0)};
-        std::shared_ptr<const Volume> source;
+        std::optional<LayerGridInfo> source;
         for (std::size_t k = 0; k < layers.size(); ++k) {
             if (layers[k].name != c.layer) continue;
-            source = document_.layerVolume(k);
+            source = document_.layerGrid(k);
             range = document_.layerValueRange(k);
             if (source) {
-                const ValueRange dr = document_.dataRange(*source, document_.layerTimeStep(k));
+                const ValueRange dr = document_.layerDataRange(k);
                 if (dr.valid()) range = {std::min(range[0], dr.min), std::max(range[1], dr.max)};
             }
         }
         const double lo = std::min({range[0], c.min}), hi = std::max({range[1], c.max, lo + 1e-9});
-        for (NumberSlider* s : {r.min, r.max}) s->setSpan(lo, hi, unitSuffix(source ? source->unit() : std::string()));
+        for (NumberSlider* s : {r.min, r.max}) s->setSpan(lo, hi, unitSuffix(source ? source->unit : std::string()));
         r.min->setValue(c.min);
         r.max->setValue(c.max);
         r.outside->setCurrentIndex(c.passOutside ? 1 : 0);
