@@ -197,7 +197,7 @@ TEST_F(ViewerBricksTest, AGridOfA4096BoxOpensAsBricksWithinTheMemoryCap) {
     ASSERT_NE(bricks, nullptr);
     EXPECT_EQ(bricks->dims(), (Dims3{4088, 4088, 4088}));
     EXPECT_LT(bricks->storedBytes(), std::uint64_t{256} << 20);
-    const Image shown = viewImage();
+    const Image shown = expectViewMatchesReference();
     EXPECT_GT(distinctColours(shown), 8u) << "the near ball shows";
     if (const char* keep = std::getenv("BAUVOX_KEEP_IMAGES")) writePng(shown, fs::path(keep) / "viewer-bricks-4096.png");
     const Box3 box = *document().layerBounds(0);
