@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/Histogram.hpp"
@@ -40,4 +41,32 @@ TEST(Histogram, RefusesEmptyRangesNoBinsAndMissingSteps) {
     EXPECT_THROW(computeHistogram(v, 0, 0.0, std::nan(""), 8), Error);
     EXPECT_THROW(computeHistogram(v, 0, 0.0, 1.0, 0), Error);
     EXPECT_THROW(computeHistogram(v, 1, 0.0, 1.0, 8), Error);
+}
+
+TEST(Histogram, OfBricksEqualsTheDenseGridsWithoutDensifying) {
+    // 70 x 40 x 33: partial bricks on every axis; a NaN, values outside the range, a stored region and
+    // uniform bricks (zero, and a constant block of 2) around it.
+    Volume v({70, 40, 33}, ScalarType::Float32);
+    auto values = v.mutableValues<float>();
+    const auto at = [&](std::size_t x, std::size_t y, std::size_t z) -> float& { return values[x + 70 * (y + 40 * z)]; };
+    for (std::size_t z = 0; z < 10; ++z)
+        for (std::size_t y = 0; y < 10; ++y)
+            for (std::size_t x = 0; x < 10; ++x) at(x + 30, y + 5, z + 20) = static_cast<float>(x + y + z) / 27.0f;
+    for (std::size_t z = 0; z < 33; ++z)
+        for (std::size_t y = 32; y < 40; ++y)
+            for (std::size_t x = 64; x < 70; ++x) at(x, y, z) = 2.0f;
+    at(3, 3, 3) = std::numeric_limits<float>::quiet_NaN();
+    at(69, 0, 32) = -1.0f;
+    const BrickedVolume bricks = BrickedVolume::fromVolume(v);
+    ASSERT_LT(bricks.storedBrickCount(), bricks.pageTable().size()) << "some bricks are uniform";
+    for (const auto& [lo, hi] : {std::pair{0.0, 1.0}, std::pair{-2.0, 3.0}}) {
+        const Histogram dense = computeHistogram(v, 0, lo, hi, 16);
+        const Histogram fromBricks = computeHistogram(bricks, lo, hi, 16);
+        EXPECT_EQ(fromBricks.counts, dense.counts);
+        EXPECT_EQ(fromBricks.below, dense.below);
+        EXPECT_EQ(fromBricks.above, dense.above);
+        EXPECT_EQ(fromBricks.noData, dense.noData);
+    }
+    EXPECT_THROW(computeHistogram(bricks, 1.0, 1.0, 8), Error);
+    EXPECT_THROW(computeHistogram(bricks, 0.0, 1.0, 0), Error);
 }
