@@ -39,14 +39,14 @@ LayerGrid readVdbLayerGrid(const std::filesystem::path& file, const VdbReadOptio
 
 }  // namespace detail
 
-LayerGrid readLayerGrid(const std::filesystem::path& file, const std::string& grid) {
+LayerGrid readLayerGrid(const std::filesystem::path& file, const std::string& grid, const ProgressCallback& progress) {
     if (findVolumeImporter(file) == &detail::vdbImporter()) {
-        const VdbReadOptions vdb{.grid = grid, .timeStep = std::nullopt, .progress = {}};
+        const VdbReadOptions vdb{.grid = grid, .timeStep = std::nullopt, .progress = progress};
         // OpenVDB trusts the lengths a file claims: the look at the shape and the read both run in
         // one reader process when reads go there.
         return readsInReaderProcess() ? detail::readVdbLayerGridInReader(file, vdb) : detail::readVdbLayerGrid(file, vdb);
     }
-    return {readVolume(file, {.grid = grid, .timeStep = std::nullopt, .progress = {}}), nullptr};
+    return {readVolume(file, {.grid = grid, .timeStep = std::nullopt, .progress = progress}), nullptr};
 }
 
 SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
@@ -70,7 +70,11 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
             data.placements.push_back(std::nullopt);
             continue;
         }
-        LayerGrid grid = readLayerGrid(layer.file, layer.grid);
+        // The layer's read fills its share of the bar, and cancelling stops it mid-file.
+        const ProgressCallback layerProgress = [&](double f, std::string_view) {
+            return !progress || progress((static_cast<double>(i + 1) + f) / steps, "loading");
+        };
+        LayerGrid grid = readLayerGrid(layer.file, layer.grid, layerProgress);
         const std::shared_ptr<const Volume> volume = std::move(grid.volume);
         const std::shared_ptr<const BrickedVolume> bricks = std::move(grid.bricks);
         if (bricks) {

@@ -479,3 +479,27 @@ TEST_F(ReaderProcess, SparseSceneGridComesBackAsTheSameBricks) {
     EXPECT_EQ(dense.volume->valueAt(1003, 8, 4), 7.0) << "voxel (1000, 6, 6) of a box from (-3, -2, 2)";
     EXPECT_EQ(a.valueAt(1003, 8, 4), 7.0);
 }
+
+TEST_F(ReaderProcess, ALayerGridReadReportsProgressAndCanBeCancelled) {
+    openvdb::initialize();
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setName("ramp");
+    for (int x = 0; x < 40; ++x) grid->getAccessor().setValueOn(openvdb::Coord(x, x % 7, x % 5), static_cast<float>(x));
+    const fs::path file = folder_ / "ramp.vdb";
+    {
+        openvdb::io::File out(file.string());
+        out.write({grid});
+    }
+    ASSERT_TRUE(readsInReaderProcess());
+    int calls = 0;
+    const LayerGrid read = readLayerGrid(file, "ramp", [&](double fraction, std::string_view) {
+        EXPECT_GE(fraction, 0.0);
+        EXPECT_LE(fraction, 1.0);
+        ++calls;
+        return true;
+    });
+    ASSERT_NE(read.volume, nullptr);
+    EXPECT_GT(calls, 0) << "the read through the child reports its progress";
+    EXPECT_THROW(readLayerGrid(file, "ramp", [](double, std::string_view) { return false; }), Cancelled);
+    EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), -1) << "the cancelled child is reaped";
+}

@@ -124,7 +124,7 @@ void ImportController::loadMissingData() {
             reportProgress(progress, done / total, "reading " + key.file.filename().string());
             try {
                 // As `bauvox render` loads a layer: a sparse OpenVDB grid is kept only as bricks.
-                result->loaded.emplace_back(key, importers::readLayerGrid(key.file, key.grid));
+                result->loaded.emplace_back(key, importers::readLayerGrid(key.file, key.grid, part("reading " + key.file.filename().string())));
             } catch (const Cancelled&) {
                 throw;
             } catch (const std::exception& e) {
@@ -251,7 +251,7 @@ void ImportController::importVolume(const ImportRequest& request, const fs::path
                                                                                           .progress = progress, .box = box});
                                         } else {
                                             // As the scene will load it again: a sparse grid stays bricks.
-                                            *loaded = importers::readLayerGrid(file, grid);
+                                            *loaded = importers::readLayerGrid(file, grid, progress);
                                         }
                                     },
                                     dialogParent_);

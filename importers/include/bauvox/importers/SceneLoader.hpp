@@ -31,9 +31,11 @@ struct LayerGrid {
 
 /// Reads grid @p grid of @p file for a scene layer: an OpenVDB grid the sparse-grid rule keeps as
 /// bricks with readVdbBricked, every other volume with readVolume; both (and the look at the grid's
-/// shape the rule needs) in the reader process when reads go there.
-/// @throws FileError; LimitError-derived FileErrors when even the bricks exceed the memory cap.
-LayerGrid readLayerGrid(const std::filesystem::path& file, const std::string& grid);
+/// shape the rule needs) in one reader process when reads go there. @p progress sees the read
+/// and may cancel it.
+/// @throws FileError; LimitError-derived FileErrors when even the bricks exceed the memory cap;
+///         Cancelled.
+LayerGrid readLayerGrid(const std::filesystem::path& file, const std::string& grid, const ProgressCallback& progress = {});
 
 /// Loads the files a scene refers to: the building model (hidden parts marked invisible) and one
 /// volume per layer (or its bricks: keepsOnlyAsBricks). A layer with a `registration` gets the local -> building transform estimated
