@@ -75,6 +75,15 @@ struct BrickedStep {
 
 }  // namespace
 
+bool layerNeedsGradient(const VolumeLayer& layer) noexcept {
+    switch (traits(layer.mode).gradient) {
+        case GradientUse::Never: return false;
+        case GradientUse::Always: return true;
+        case GradientUse::WhenCloudLit: return layer.cloud.lighting;
+    }
+    return false;
+}
+
 std::array<double, 2> resolveSurfaceThresholds(const VolumeLayer& layer, const std::array<double, 2>& valueRange) {
     const double lo = valueRange[0], span = valueRange[1] - valueRange[0];
     return {layer.surface.threshold.value_or(lo + kAutomaticSurfaceFraction * span),

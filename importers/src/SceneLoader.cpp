@@ -7,6 +7,7 @@
 #include "Importers.hpp"
 #include "bauvox/core/DerivedLayers.hpp"
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/LayerResolution.hpp"
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SceneJson.hpp"
 #include "bauvox/core/SizeLimits.hpp"
@@ -80,7 +81,7 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
         if (bricks) {
             // Lighting needs the gradient, which is computed from the dense grid (not yet from bricks).
             const GradientUse gradient = traits(layer.mode).gradient;
-            if (layer.visible && (gradient == GradientUse::Always || (gradient == GradientUse::WhenCloudLit && layer.cloud.lighting))) {
+            if (layer.visible && layerNeedsGradient(layer)) {
                 throw SceneError("volumes[" + std::to_string(i) + "].mode",
                                  "layer " + quoteForMessage(layer.name) + " is kept only as bricks (a sparse OpenVDB grid) and cannot be lit yet; choose an unlit mode" +
                                      std::string(gradient == GradientUse::WhenCloudLit ? " or cloud.lighting false" : ""));

@@ -45,15 +45,6 @@ SurfaceSetup surfaceSetup(const SurfaceSettings& s, double threshold) {
     return out;
 }
 
-bool modeNeedsGradient(const VolumeLayer& layer) {
-    switch (traits(layer.mode).gradient) {
-        case GradientUse::Never: return false;
-        case GradientUse::Always: return true;
-        case GradientUse::WhenCloudLit: return layer.cloud.lighting;
-    }
-    return false;
-}
-
 ClipSetup clipSetup(const Clipping& clipping) {
     if (clipping.planes.size() > static_cast<std::size_t>(kMaxClipPlanes)) {
         throw Error("more than " + std::to_string(kMaxClipPlanes) + " clip planes");
@@ -207,7 +198,7 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         setup.cloudLighting = layer.cloud.lighting;
         setup.rgbaOperator = layer.rgbaOperator;
         setup.cloudReferenceStep = static_cast<float>(layer.cloud.referenceStep > 0.0 ? layer.cloud.referenceStep : layerSpacing);
-        setup.needsGradient = setup.drawn && modeNeedsGradient(layer);
+        setup.needsGradient = setup.drawn && layerNeedsGradient(layer);
         if (bricks && setup.needsGradient) {
             throw Error("layer " + quoteForMessage(layer.name) + ": lighting a layer kept only as bricks is not supported yet; draw it in an unlit mode");
         }

@@ -219,3 +219,24 @@ TEST(LayerResolution, SceneDataResolvesAtItsScenesTime) {
     EXPECT_EQ(r.blendStep, 2u);
     EXPECT_DOUBLE_EQ(r.timeBlend, 0.5);
 }
+
+TEST(LayerNeedsGradient, TheBoundaryModesAlwaysAndACloudOnlyWhenLit) {
+    VolumeLayer layer;
+    for (const RenderMode mode : {RenderMode::Boundary, RenderMode::TransparentBoundary, RenderMode::TransparentOpaqueBoundary}) {
+        layer.mode = mode;
+        EXPECT_TRUE(layerNeedsGradient(layer)) << renderModeName(mode);
+    }
+    for (const RenderMode mode : {RenderMode::Maximum, RenderMode::Minimum, RenderMode::Accumulation, RenderMode::CrossSection}) {
+        layer.mode = mode;
+        EXPECT_FALSE(layerNeedsGradient(layer)) << renderModeName(mode);
+    }
+    layer.mode = RenderMode::Cloud;
+    layer.cloud.lighting = true;
+    EXPECT_TRUE(layerNeedsGradient(layer));
+    layer.cloud.lighting = false;
+    EXPECT_FALSE(layerNeedsGradient(layer));
+    // Hidden or not: whether it is drawn is the caller's question.
+    layer.cloud.lighting = true;
+    layer.visible = false;
+    EXPECT_TRUE(layerNeedsGradient(layer));
+}

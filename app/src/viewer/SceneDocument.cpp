@@ -58,15 +58,7 @@ private:
 
 VolumeKey volumeKeyOf(const VolumeLayer& layer) { return {layer.file.lexically_normal(), layer.grid}; }
 
-bool lightsSamples(const VolumeLayer& layer) noexcept {
-    if (!layer.visible) return false;
-    switch (traits(layer.mode).gradient) {
-        case GradientUse::Never: return false;
-        case GradientUse::Always: return true;
-        case GradientUse::WhenCloudLit: return layer.cloud.lighting;
-    }
-    return false;
-}
+bool lightsSamples(const VolumeLayer& layer) noexcept { return layer.visible && layerNeedsGradient(layer); }
 
 namespace {
 

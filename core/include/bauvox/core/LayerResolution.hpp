@@ -64,6 +64,12 @@ struct ResolvedLayer {
     std::optional<int> automaticCutAxis;
 };
 
+/// True when @p layer's mode, with its settings, lights the samples and so needs the volume's
+/// gradient (the boundary modes always, a cloud when cloud.lighting), whether or not it is visible:
+/// the one rule prepareFrame, the scene loader and the viewer apply (a layer kept only as bricks has
+/// no gradient yet, so a lit one is refused).
+bool layerNeedsGradient(const VolumeLayer& layer) noexcept;
+
 /// The surface and opaque-surface thresholds of @p layer over the transfer-function domain
 /// @p valueRange: its own, else kAutomaticSurfaceFraction / kAutomaticOpaqueSurfaceFraction of it.
 std::array<double, 2> resolveSurfaceThresholds(const VolumeLayer& layer, const std::array<double, 2>& valueRange);
