@@ -4,6 +4,7 @@
 #include <cmath>
 #include <span>
 #include <string>
+#include <utility>
 
 #include "bauvox/core/Error.hpp"
 
@@ -13,61 +14,62 @@ std::uint64_t Histogram::peak() const noexcept {
     return counts.empty() ? 0 : *std::max_element(counts.begin(), counts.end());
 }
 
-Histogram computeHistogram(const Volume& volume, std::size_t step, double min, double max, std::size_t bins) {
-    if (bins == 0) throw Error("histogram needs at least one bin");
-    if (!std::isfinite(min) || !std::isfinite(max) || !(min < max)) {
-        throw Error("histogram range [" + std::to_string(min) + ", " + std::to_string(max) + "] is empty or not finite");
+namespace {
+
+/// An empty histogram of @p bins over [min, max] that counts values into its bins, below, above
+/// or no-data: the one binning rule for dense and bricked volumes.
+class Binner {
+public:
+    Binner(double min, double max, std::size_t bins) {
+        if (bins == 0) throw Error("histogram needs at least one bin");
+        if (!std::isfinite(min) || !std::isfinite(max) || !(min < max)) {
+            throw Error("histogram range [" + std::to_string(min) + ", " + std::to_string(max) + "] is empty or not finite");
+        }
+        h_.min = min;
+        h_.max = max;
+        h_.counts.assign(bins, 0);
+        scale_ = static_cast<double>(bins) / (max - min);
+        last_ = static_cast<std::int64_t>(bins) - 1;
     }
+
+    /// Counts @p count voxels of value @p v.
+    void add(double v, std::uint64_t count) noexcept {
+        if (v != v) {
+            h_.noData += count;
+        } else if (v < h_.min) {
+            h_.below += count;
+        } else if (v > h_.max) {
+            h_.above += count;
+        } else {
+            h_.counts[static_cast<std::size_t>(std::min(static_cast<std::int64_t>((v - h_.min) * scale_), last_))] += count;
+        }
+    }
+
+    Histogram take() { return std::move(h_); }
+
+private:
+    Histogram h_;
+    double scale_ = 1.0;
+    std::int64_t last_ = 0;
+};
+
+}  // namespace
+
+Histogram computeHistogram(const Volume& volume, std::size_t step, double min, double max, std::size_t bins) {
+    Binner binner(min, max, bins);
     if (step >= volume.timeStepCount()) {
         throw Error("histogram of time step " + std::to_string(step) + " of a volume with " +
                     std::to_string(volume.timeStepCount()) + " steps");
     }
-    Histogram h;
-    h.min = min;
-    h.max = max;
-    h.counts.assign(bins, 0);
-    const double scale = static_cast<double>(bins) / (max - min);
-    const auto last = static_cast<std::int64_t>(bins) - 1;
     visitScalarType(volume.scalarType(), [&]<class T>(T) {
-        for (const T raw : volume.values<T>(step)) {
-            const double v = static_cast<double>(raw);
-            if (v != v) {
-                ++h.noData;
-            } else if (v < min) {
-                ++h.below;
-            } else if (v > max) {
-                ++h.above;
-            } else {
-                const auto b = std::min(static_cast<std::int64_t>((v - min) * scale), last);
-                ++h.counts[static_cast<std::size_t>(b)];
-            }
-        }
+        for (const T raw : volume.values<T>(step)) binner.add(static_cast<double>(raw), 1);
     });
-    return h;
+    return binner.take();
 }
 
 Histogram computeHistogram(const BrickedVolume& bricks, double min, double max, std::size_t bins) {
-    if (bins == 0) throw Error("histogram needs at least one bin");
-    if (!std::isfinite(min) || !std::isfinite(max) || !(min < max)) {
-        throw Error("histogram range [" + std::to_string(min) + ", " + std::to_string(max) + "] is empty or not finite");
-    }
-    Histogram h;
-    h.min = min;
-    h.max = max;
-    h.counts.assign(bins, 0);
-    const double scale = static_cast<double>(bins) / (max - min);
-    const auto last = static_cast<std::int64_t>(bins) - 1;
-    const auto add = [&](double v, std::uint64_t count) {
-        if (v != v) {
-            h.noData += count;
-        } else if (v < min) {
-            h.below += count;
-        } else if (v > max) {
-            h.above += count;
-        } else {
-            h.counts[static_cast<std::size_t>(std::min(static_cast<std::int64_t>((v - min) * scale), last))] += count;
-        }
-    };
+    Binner binner(min, max, bins);
+    const auto add = [&](double v, std::uint64_t count) { binner.add(v, count); };
     const Dims3& dims = bricks.dims();
     const Dims3& grid = bricks.brickGrid();
     const std::span<const std::uint32_t> table = bricks.pageTable();
@@ -96,7 +98,7 @@ Histogram computeHistogram(const BrickedVolume& bricks, double min, double max, 
             }
         }
     });
-    return h;
+    return binner.take();
 }
 
 }  // namespace bauvox
