@@ -11,6 +11,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "VdbTestGrids.hpp"
 #include "ViewerFixture.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/SceneLoader.hpp"
@@ -22,36 +23,6 @@ namespace bauvox::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// Sets the memory cap for the test's lifetime (0: the default again).
-struct MemoryCap {
-    explicit MemoryCap(std::uint64_t bytes) { setVolumeMemoryLimit(bytes); }
-    ~MemoryCap() { setVolumeMemoryLimit(0); }
-    MemoryCap(const MemoryCap&) = delete;
-    MemoryCap& operator=(const MemoryCap&) = delete;
-};
-
-/// Active voxels of a ball of radius @p radius at @p centre, 1 in the middle falling to 0.2 at the rim.
-void fillBall(openvdb::FloatGrid& grid, const openvdb::Coord& centre, int radius) {
-    auto accessor = grid.getAccessor();
-    for (int z = -radius; z <= radius; ++z)
-        for (int y = -radius; y <= radius; ++y)
-            for (int x = -radius; x <= radius; ++x) {
-                const int r2 = x * x + y * y + z * z;
-                if (r2 <= radius * radius) accessor.setValueOn(centre.offsetBy(x, y, z), 1.0f - 0.8f * static_cast<float>(r2) / static_cast<float>(radius * radius));
-            }
-}
-
-/// The grid "balls": balls of radius 16 at (20, 20, 20) and at @p far (on the diagonal).
-void writeTwoBalls(const fs::path& file, int far) {
-    openvdb::initialize();
-    auto grid = openvdb::FloatGrid::create(0.0f);
-    grid->setName("balls");
-    fillBall(*grid, openvdb::Coord(20, 20, 20), 16);
-    fillBall(*grid, openvdb::Coord(far, far, far), 16);
-    openvdb::io::File out(file.string());
-    out.write({grid});
-}
 
 /// A scene of the one layer "balls" (maximum over [0, 1]) looked at from @p eye towards the first ball.
 void writeScene(const fs::path& file, const std::string& mode, const std::string& eye) {
@@ -75,9 +46,9 @@ TEST_F(ViewerBricksTest, ASparseVdbLayerOpensAsBricksAndDrawsAsTheReference) {
     // Balls 200 voxels apart: a 233^3 box (the active one), 48 MiB as dense float32, over a 24 MiB cap; the bricks
     // (a few dozen of 34^3) fit, so the viewer keeps it as `bauvox render` does: bricks only.
     test::TempDir dir;
-    writeTwoBalls(dir.path() / "balls.vdb", 220);
+    writeTwoFarBalls(dir.path() / "balls.vdb", 220);
     writeScene(dir.path() / "scene.json", "maximum", "[-40, -25, 55]");
-    auto cap = std::make_unique<MemoryCap>(std::uint64_t{24} << 20);
+    auto cap = std::make_unique<ScopedMemoryLimit>(std::uint64_t{24} << 20);
     ASSERT_TRUE(window_->openScene(dir.path() / "scene.json"));
     waitUntilIdle();
     ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
@@ -130,9 +101,9 @@ TEST_F(ViewerBricksTest, ASparseVdbLayerOpensAsBricksAndDrawsAsTheReference) {
 
 TEST_F(ViewerBricksTest, LitModesAreRefusedForALayerKeptOnlyAsBricks) {
     test::TempDir dir;
-    writeTwoBalls(dir.path() / "balls.vdb", 220);
+    writeTwoFarBalls(dir.path() / "balls.vdb", 220);
     writeScene(dir.path() / "scene.json", "maximum", "[-40, -25, 55]");
-    MemoryCap cap(std::uint64_t{24} << 20);
+    ScopedMemoryLimit cap(std::uint64_t{24} << 20);
     ASSERT_TRUE(window_->openScene(dir.path() / "scene.json"));
     waitUntilIdle();
     ASSERT_TRUE(document().layerBricks(0));
@@ -187,9 +158,9 @@ TEST_F(ViewerBricksTest, LitModesAreRefusedForALayerKeptOnlyAsBricks) {
 TEST_F(ViewerBricksTest, AGridOfA4096BoxOpensAsBricksWithinTheMemoryCap) {
     // Two balls 4055 voxels apart: 254 GiB as dense float32. The viewer holds only the bricks.
     test::TempDir dir;
-    writeTwoBalls(dir.path() / "balls.vdb", 4075);
+    writeTwoFarBalls(dir.path() / "balls.vdb", 4075);
     writeScene(dir.path() / "scene.json", "maximum", "[-40, -25, 55]");
-    MemoryCap cap(std::uint64_t{256} << 20);
+    ScopedMemoryLimit cap(std::uint64_t{256} << 20);
     ASSERT_TRUE(window_->openScene(dir.path() / "scene.json"));
     waitUntilIdle();
     ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();

@@ -76,13 +76,5 @@ inline void expectFileError(const std::function<void()>& read, const std::filesy
     }
 }
 
-/// Lowers the volume memory limit for one test and restores the default afterwards.
-class ScopedMemoryLimit {
-public:
-    explicit ScopedMemoryLimit(std::uint64_t bytes) { setVolumeMemoryLimit(bytes); }
-    ~ScopedMemoryLimit() { setVolumeMemoryLimit(0); }
-    ScopedMemoryLimit(const ScopedMemoryLimit&) = delete;
-    ScopedMemoryLimit& operator=(const ScopedMemoryLimit&) = delete;
-};
 
 }  // namespace bauvox::test

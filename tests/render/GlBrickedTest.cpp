@@ -19,6 +19,7 @@
 
 #include "GlTestFixture.hpp"
 #include "RenderTestScenes.hpp"
+#include "VdbTestGrids.hpp"
 #include <openvdb/openvdb.h>
 
 #include "bauvox/core/BrickedVolume.hpp"
@@ -223,47 +224,12 @@ TEST_F(GlBrickedTest, GpuBytesOfABrickedLayerAreItsStoredBricks) {
     renderer_->setBricking(Bricking::WhereNeeded);
 }
 
-namespace {
-
-/// Lowers the volume memory cap for one test.
-struct MemoryCap {
-    explicit MemoryCap(std::uint64_t bytes) { setVolumeMemoryLimit(bytes); }
-    ~MemoryCap() { setVolumeMemoryLimit(0); }
-    MemoryCap(const MemoryCap&) = delete;
-    MemoryCap& operator=(const MemoryCap&) = delete;
-};
-
-/// A ball of @p radius voxels about @p centre, 1 at the centre falling to 0.2 at the rim.
-void fillBall(openvdb::FloatGrid& grid, const openvdb::Coord& centre, int radius) {
-    auto accessor = grid.getAccessor();
-    for (int z = -radius; z <= radius; ++z)
-        for (int y = -radius; y <= radius; ++y)
-            for (int x = -radius; x <= radius; ++x) {
-                const int r2 = x * x + y * y + z * z;
-                if (r2 <= radius * radius) accessor.setValueOn(centre.offsetBy(x, y, z), 1.0f - 0.8f * static_cast<float>(r2) / static_cast<float>(radius * radius));
-            }
-}
-
-/// The grid "balls" of two balls of radius 16 at (20, 20, 20) and (4075, 4075, 4075): a 4088^3
-/// box (254 GiB as dense float32) with a few hundred kilobytes active.
-void writeTwoFarBalls(const fs::path& file) {
-    openvdb::initialize();
-    auto grid = openvdb::FloatGrid::create(0.0f);
-    grid->setName("balls");
-    fillBall(*grid, openvdb::Coord(20, 20, 20), 16);
-    fillBall(*grid, openvdb::Coord(4075, 4075, 4075), 16);
-    openvdb::io::File out(file.string());
-    out.write({grid});
-}
-
-}  // namespace
-
 TEST_F(GlBrickedTest, SparseVdbOfTwoFarBallsInA4096BoxRendersWithinTheMemoryCap) {
     // Two balls 4055 voxels apart: the box is 4088^3 (254 GiB as dense float32); under a 256 MiB cap
     // the bricks load (readVdbBricked) and the GPU holds their pool and a page table, nothing of the box.
     test::TempDir dir;
-    writeTwoFarBalls(dir.path() / "far.vdb");
-    MemoryCap cap(std::uint64_t{256} << 20);
+    test::writeTwoFarBalls(dir.path() / "far.vdb");
+    test::ScopedMemoryLimit cap(std::uint64_t{256} << 20);
     importers::VdbReadOptions options;
     options.grid = "balls";
     const std::shared_ptr<const BrickedVolume> bricks = importers::readVdbBricked(dir.path() / "far.vdb", options);
@@ -307,7 +273,7 @@ TEST_F(GlBrickedTest, SceneWithASparse4096GridRendersFromItsBricksNeverDensified
     // bricks (the sparse-grid rule: 254 GiB dense is over the cap), prepareFrame draws it from them,
     // and `bauvox render` does the same under the cap given through the environment.
     test::TempDir dir;
-    writeTwoFarBalls(dir.path() / "far.vdb");
+    test::writeTwoFarBalls(dir.path() / "far.vdb");
     const fs::path scene = dir.path() / "scene.json";
     {
         std::ofstream out(scene);
@@ -315,7 +281,7 @@ TEST_F(GlBrickedTest, SceneWithASparse4096GridRendersFromItsBricksNeverDensified
                    "render": {"size": [64, 64], "step": 0.5, "background": [0, 0, 0]},
                    "volumes": [{"name": "balls", "file": "far.vdb", "mode": "maximum", "value_range": [0, 1]}]})";
     }
-    MemoryCap cap(std::uint64_t{256} << 20);
+    test::ScopedMemoryLimit cap(std::uint64_t{256} << 20);
     const SceneData data = importers::loadSceneFile(scene);
     ASSERT_EQ(data.volumes.at(0), nullptr) << "never densified";
     ASSERT_NE(layerBricks(data, 0), nullptr);

@@ -3,6 +3,7 @@
 // Helpers shared by the test suites: temporary folders, the shared sample data, small synthetic
 // volumes and scenes, image comparison and running the bauvox executable.
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "bauvox/core/Image.hpp"
 #include "bauvox/core/Scene.hpp"
+#include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/core/Volume.hpp"
 
 namespace bauvox::test {
@@ -76,5 +78,14 @@ struct CommandResult {
 CommandResult runBauvox(const std::vector<std::string>& args);
 /// Runs @p program (a path, or a name looked up on PATH) with @p args, as runBauvox.
 CommandResult runProgram(const std::string& program, const std::vector<std::string>& args);
+
+/// Lowers the volume memory limit for one test and restores the default afterwards.
+class ScopedMemoryLimit {
+public:
+    explicit ScopedMemoryLimit(std::uint64_t bytes) { setVolumeMemoryLimit(bytes); }
+    ~ScopedMemoryLimit() { setVolumeMemoryLimit(0); }
+    ScopedMemoryLimit(const ScopedMemoryLimit&) = delete;
+    ScopedMemoryLimit& operator=(const ScopedMemoryLimit&) = delete;
+};
 
 }  // namespace bauvox::test
