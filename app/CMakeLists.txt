@@ -3,6 +3,8 @@ find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGLWidgets Concurrent)
 
 # The viewer as a library, so the viewer tests drive the very same widgets.
 add_library(bauvox_viewer STATIC
+    src/AnimationExport.cpp
+    src/VideoWriter.cpp
     src/viewer/BackgroundTask.cpp
     src/viewer/CameraNavigator.cpp
     src/viewer/ClipPlaneTools.cpp
@@ -56,7 +58,6 @@ add_executable(bauvox
     src/RenderCommand.cpp
     src/SamplesCommand.cpp
     src/SceneOverrides.cpp
-    src/VideoWriter.cpp
     src/ViewCommand.cpp
     src/VolumeSelection.cpp
     src/main.cpp
@@ -83,6 +84,8 @@ add_dependencies(bauvox bauvox-reader)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET GLOBAL libavformat libavcodec libswscale libavutil)
 target_link_libraries(bauvox PRIVATE PkgConfig::FFMPEG)
+# The viewer exports animations through the same code (AnimationExport, VideoWriter).
+target_link_libraries(bauvox_viewer PRIVATE PkgConfig::FFMPEG)
 # MPI is optional: found -> `mpirun -n N bauvox animate` splits the frames over the ranks.
 find_package(MPI COMPONENTS C)
 if(MPI_C_FOUND)

@@ -6,8 +6,7 @@
 #include <limits>
 #include <optional>
 
-#include <glm/geometric.hpp>
-
+#include "AnimationExport.hpp"
 #include "Arguments.hpp"
 #include "Commands.hpp"
 #include "ProcessGroup.hpp"
@@ -19,11 +18,6 @@
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SceneJson.hpp"
 #include "bauvox/importers/ReaderProcess.hpp"
-#include "bauvox/importers/SceneLoader.hpp"
-#include "bauvox/render/EglContext.hpp"
-#include "bauvox/render/FrameSetup.hpp"
-#include "bauvox/render/GlRenderer.hpp"
-#include "bauvox/render/ReferenceRenderer.hpp"
 
 namespace bauvox::app {
 
@@ -50,45 +44,6 @@ Under MPI (`mpirun -n N bauvox animate ...`, when bauvox was built with MPI) the
 over the ranks: rank r renders frames A+r, A+r+N, ...; rank 0 writes the video in frame order, or
 each rank writes its own PNGs. The result is the same file(s) byte for byte as one process writes.
 )";
-
-/// `OUT_%04d.png`: the text around one %d (optionally zero-padded to a width).
-struct PngPattern {
-    std::string prefix, suffix;
-    int width = 0;
-
-    std::string fileFor(long long frame) const {
-        std::string digits = std::to_string(frame);
-        if (digits.size() < static_cast<std::size_t>(width)) digits.insert(0, static_cast<std::size_t>(width) - digits.size(), '0');
-        return prefix + digits + suffix;
-    }
-};
-
-bool endsWith(const std::string& text, std::string_view end) {
-    if (text.size() < end.size()) return false;
-    return std::equal(end.begin(), end.end(), text.end() - static_cast<std::ptrdiff_t>(end.size()),
-                      [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b)); });
-}
-
-/// Parses the %d of a PNG output (never handed to printf: the name is the user's text).
-PngPattern parsePngPattern(const std::string& text) {
-    const std::size_t percent = text.find('%');
-    const auto bad = [&](const std::string& why) {
-        return UsageError("-o " + escapeForMessage(text) + ": " + why + " (write OUT_%04d.png: %d or %0Nd, N up to 9, once)");
-    };
-    if (percent == std::string::npos) throw bad("a PNG sequence needs the frame number in the name");
-    std::size_t i = percent + 1;
-    int width = 0;
-    if (i < text.size() && text[i] == '0') {
-        ++i;
-        if (i >= text.size() || text[i] < '1' || text[i] > '9') throw bad("%0 wants a width digit");
-        width = text[i] - '0';
-        ++i;
-    }
-    if (i >= text.size() || text[i] != 'd') throw bad("only %d or %0Nd may follow %");
-    PngPattern pattern{text.substr(0, percent), text.substr(i + 1), width};
-    if (pattern.suffix.find('%') != std::string::npos) throw bad("more than one %");
-    return pattern;
-}
 
 /// Frames [first, last] of @p count from "A:B" (A: and :B open at one end).
 std::pair<long long, long long> parseFrameRange(const std::string& text, long long count) {
@@ -118,14 +73,9 @@ std::pair<long long, long long> parseFrameRange(const std::string& text, long lo
 
 /// What one process needs to render frames: set up identically on every rank.
 struct AnimationJob {
-    fs::path output;
-    std::optional<PngPattern> png;
+    AnimationOutput output;
     bool reference = false;
-    SceneData data;
-    Animation animation;
-    Camera baseCamera;
-    double baseTime = 0.0;
-    int width = 0, height = 0;
+    AnimationFrames frames;
     long long first = 0, last = 0;
 };
 
@@ -140,12 +90,7 @@ AnimationJob setUp(std::vector<std::string> raw) {
     importers::setTrustedReads(args.flag("trusted"));
     const auto positional = args.positionals(1, "SCENE argument");
     if (!output) throw UsageError("missing -o OUT.mp4 or -o OUT_%04d.png");
-    job.output = *output;
-    if (endsWith(*output, ".png")) {
-        job.png = parsePngPattern(*output);
-    } else if (!endsWith(*output, ".mp4")) {
-        throw UsageError("-o " + escapeForMessage(*output) + ": write OUT.mp4 (a video) or OUT_%04d.png (one PNG per frame)");
-    }
+    job.output = parseAnimationOutput(*output);
     int fpsValue = 0;
     if (fps) {
         std::size_t used = 0;
@@ -158,70 +103,31 @@ AnimationJob setUp(std::vector<std::string> raw) {
             throw UsageError("--fps wants a whole number of frames per second in 1..240, got " + escapeForMessage(*fps));
         }
     }
-    if (size) std::tie(job.width, job.height) = parseSize(*size);
+    int width = 0, height = 0;
+    if (size) std::tie(width, height) = parseSize(*size);
 
     const fs::path sceneFile = positional[0];
     Scene description = readSceneFile(sceneFile);
     if (!description.animation) throw FileError(sceneFile, "has no \"animation\" object to render (docs/scene-format.md, \"animation\")");
-    job.animation = *description.animation;
+    Animation animation = *description.animation;
     if (fps) {
         try {
-            job.animation = withFps(job.animation, fpsValue);
+            animation = withFps(animation, fpsValue);
         } catch (const Error& e) {
             throw UsageError(std::string("--fps ") + *fps + ": " + e.what());
         }
     }
-    std::tie(job.first, job.last) = frames ? parseFrameRange(*frames, job.animation.frameCount)
-                                           : std::pair<long long, long long>{0, job.animation.frameCount - 1};
-    const int checkWidth = job.width ? job.width : description.render.width;
-    const int checkHeight = job.height ? job.height : description.render.height;
-    if (!job.png && (checkWidth % 2 || checkHeight % 2)) {
+    std::tie(job.first, job.last) = frames ? parseFrameRange(*frames, animation.frameCount)
+                                           : std::pair<long long, long long>{0, animation.frameCount - 1};
+    const int checkWidth = width ? width : description.render.width;
+    const int checkHeight = height ? height : description.render.height;
+    if (!job.output.png && (checkWidth % 2 || checkHeight % 2)) {
         throw UsageError("an MP4 (H.264, 4:2:0) needs an even width and height, got " + std::to_string(checkWidth) + " x " +
                          std::to_string(checkHeight) + " (--size)");
     }
-    job.data = importers::loadSceneData(description);
-    // The framed camera of the first frame stays the base: an orbit turns about a fixed target.
-    const render::FrameSetup base = render::prepareFrame(job.data, job.width, job.height);
-    job.baseCamera = base.camera;
-    job.baseTime = description.time.current;
-    job.width = base.width;
-    job.height = base.height;
+    job.frames = prepareAnimation(description, std::move(animation), width, height);
     return job;
 }
-
-/// Renders frames of one job, keeping the GL context and renderer between them.
-class FrameRenderer {
-public:
-    explicit FrameRenderer(const AnimationJob& job) : job_(job) {
-        if (!job.reference) {
-            context_.emplace();
-            gl_.emplace();
-        }
-    }
-
-    Image render(long long frame) {
-        SceneData data = job_.data;
-        const FrameState state = frameState(job_.animation, job_.baseCamera, job_.baseTime, frame);
-        // Keys and actions are checked one by one when read; the curve between them can still
-        // bring the camera onto its target or its up onto the view direction.
-        const glm::dvec3 forward = state.camera.target - state.camera.position;
-        if (glm::length(forward) < 1e-9 || glm::length(glm::cross(forward, state.camera.up)) < 1e-9 * glm::length(forward)) {
-            throw Error("frame " + std::to_string(frame) + ": the animated camera reaches its target or looks along its up vector; move a keyframe");
-        }
-        applyFrameState(state, data.scene);
-        const render::FrameSetup setup = render::prepareFrame(data, job_.width, job_.height);
-        if (!gl_) return render::ReferenceRenderer().render(setup);
-        gl_->render(setup);
-        return gl_->readImage();
-    }
-
-    std::string description() const { return context_ ? context_->description() : "CPU reference renderer"; }
-
-private:
-    const AnimationJob& job_;
-    std::optional<render::EglContext> context_;
-    std::optional<render::GlRenderer> gl_;
-};
 
 /// The rank that renders frame @p frame: frames go round the ranks so that rank 0, writing the
 /// video in order, always has the next frame coming.
@@ -230,18 +136,19 @@ int ownerOf(const AnimationJob& job, long long frame, int ranks) { return static
 /// Renders this rank's frames and writes them (rank 0 the video, every rank its PNGs).
 void renderFrames(const AnimationJob& job, const ProcessGroup& group, ProgressBar& bar) {
     // The video file opens first, so that an unwritable output fails before any frame is rendered.
+    const AnimationFrames& frames = job.frames;
     std::optional<VideoWriter> video;
-    if (!job.png && group.rank() == 0) video.emplace(job.output, job.width, job.height, job.animation.fps);
-    FrameRenderer renderer(job);
+    if (!job.output.png && group.rank() == 0) video.emplace(job.output.file, frames.width, frames.height, frames.animation.fps);
+    AnimationFrameRenderer renderer(frames, job.reference);
     const long long total = job.last - job.first + 1;
     const auto progress = bar.callback();
     const auto start = std::chrono::steady_clock::now();
     long long done = 0;
     std::string encoder;
-    if (job.png) {
+    if (job.output.png) {
         for (long long f = job.first; f <= job.last; ++f) {
             if (ownerOf(job, f, group.size()) != group.rank()) continue;
-            const fs::path file = job.png->fileFor(f);
+            const fs::path file = job.output.png->fileFor(f);
             writePng(renderer.render(f), file);
             std::printf("%s\n", fs::absolute(file).string().c_str());
             // This rank's share is about 1 / size of the frames.
@@ -251,11 +158,11 @@ void renderFrames(const AnimationJob& job, const ProcessGroup& group, ProgressBa
         encoder = video->encoderName();
         for (long long f = job.first; f <= job.last; ++f) {
             const int owner = ownerOf(job, f, group.size());
-            video->write(owner == 0 ? renderer.render(f) : group.receive(owner, job.width, job.height));
+            video->write(owner == 0 ? renderer.render(f) : group.receive(owner, frames.width, frames.height));
             progress(static_cast<double>(++done) / static_cast<double>(total), "rendering frames");
         }
         video->finish();
-        std::printf("%s\n", fs::absolute(job.output).string().c_str());
+        std::printf("%s\n", fs::absolute(job.output.file).string().c_str());
     } else {
         for (long long f = job.first; f <= job.last; ++f) {
             if (ownerOf(job, f, group.size()) == group.rank()) group.send(renderer.render(f), 0);
@@ -265,7 +172,7 @@ void renderFrames(const AnimationJob& job, const ProcessGroup& group, ProgressBa
     if (group.rank() == 0) {
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::fprintf(stderr, "bauvox: animated frames %lld..%lld (%lld at %d frames/s, %.3f s of video) at %d x %d with %s%s%s on %d process%s in %.2f s\n",
-                     job.first, job.last, total, job.animation.fps, static_cast<double>(total) / job.animation.fps, job.width, job.height,
+                     job.first, job.last, total, frames.animation.fps, static_cast<double>(total) / frames.animation.fps, frames.width, frames.height,
                      renderer.description().c_str(), encoder.empty() ? "" : ", encoded with ", encoder.c_str(), group.size(),
                      group.size() == 1 ? "" : "es", seconds);
     }
@@ -286,7 +193,7 @@ int runAnimate(std::vector<std::string> raw) {
     std::exception_ptr failure;
     try {
         job = setUp(std::move(raw));
-        if (group.rank() == 0) reportResolvedDefaults(job->data);
+        if (group.rank() == 0) reportResolvedDefaults(job->frames.data);
     } catch (...) {
         failure = std::current_exception();
     }
