@@ -5,6 +5,8 @@ find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGLWidgets Concurrent)
 add_library(bauvox_viewer STATIC
     src/AnimationExport.cpp
     src/VideoWriter.cpp
+    src/viewer/AnimationKeys.cpp
+    src/viewer/AnimationPanel.cpp
     src/viewer/BackgroundTask.cpp
     src/viewer/CameraNavigator.cpp
     src/viewer/ClipPlaneTools.cpp

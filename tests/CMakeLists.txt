@@ -184,12 +184,14 @@ add_dependencies(app_tests bauvox)
 # Mesa (llvmpipe without a GPU), and drive the same MainWindow `bauvox view` opens.
 bauvox_add_test(NAME viewer_unit_tests LABELS viewer
     SOURCES
+        app/AnimationKeysTest.cpp
         app/ViewerGeometryTest.cpp
         app/ViewerPiecesTest.cpp
         app/SceneRecoveryTest.cpp
     LIBS bauvox::viewer)
 
 add_executable(viewer_tests
+    app/AnimationPanelTest.cpp
     app/ImportControllerTest.cpp
     app/MainWindowTest.cpp
     app/PanelsTest.cpp

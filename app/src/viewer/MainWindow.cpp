@@ -32,6 +32,7 @@
 #include "bauvox/core/Image.hpp"
 #include "bauvox/core/SceneJson.hpp"
 #include "bauvox/importers/ReaderProcess.hpp"
+#include "viewer/AnimationPanel.hpp"
 #include "viewer/ImportController.hpp"
 #include "viewer/PanelArea.hpp"
 #include "viewer/RenderView.hpp"
@@ -115,6 +116,18 @@ MainWindow::MainWindow(QWidget* parent)
     dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
     dock->setMinimumWidth(380);
     addDockWidget(Qt::RightDockWidgetArea, dock);
+    // The animation's keyframes, preview and export: a tab beside the scene's controls.
+    animation_ = new AnimationPanel(*document_, *view_);
+    animationDock_ = new QDockWidget(tr("Animation"), this);
+    animationDock_->setObjectName(QStringLiteral("animationDock"));
+    animationDock_->setWidget(animation_);
+    animationDock_->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable | QDockWidget::DockWidgetClosable);
+    addDockWidget(Qt::RightDockWidgetArea, animationDock_);
+    tabifyDockWidget(dock, animationDock_);
+    dock->raise();
+    animation_->setDialogParent(this);
+    connect(animation_, &AnimationPanel::errorOccurred, this, [this](const QString& title, const QString& message) { reportError(title, message); });
+    connect(animation_, &AnimationPanel::statusMessage, this, [this](const QString& message) { statusBar()->showMessage(message, 6000); });
 
     connect(tree_, &SceneTree::groupSelected, panels_, &PanelArea::showGroup);
     if (auto* model = qobject_cast<ModelPanel*>(panels_->panel(ParameterGroup::Model))) {
@@ -240,6 +253,7 @@ void MainWindow::setErrorReporter(std::function<void(const QString&, const QStri
     reporter_ = std::move(reporter);
     // Collected errors (tests, --screenshot) come without progress dialogs.
     controller_->setDialogParent(reporter_ ? nullptr : this);
+    animation_->setDialogParent(reporter_ ? nullptr : this);
 }
 
 void MainWindow::reportError(const QString& title, const QString& message) {
@@ -298,6 +312,7 @@ void MainWindow::createActions() {
     file->addSeparator();
     QAction* snapshotAction = file->addAction(snapshotIcon(), tr("Snapshot to &PNG…"), this, &MainWindow::openSnapshotDialog);
     snapshotAction->setShortcut(Qt::CTRL | Qt::SHIFT | Qt::Key_P);
+    file->addAction(tr("Export &animation…"), animation_, &AnimationPanel::openExportDialog);
     file->addSeparator();
     QAction* quitAction = file->addAction(tr("&Quit"), this, &QWidget::close);
     quitAction->setShortcut(QKeySequence::Quit);
@@ -352,6 +367,17 @@ void MainWindow::createActions() {
     resetClip->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_R));
     resetClip->setShortcutContext(Qt::WidgetWithChildrenShortcut);
     view_->addAction(resetClip);
+    viewMenu->addSeparator();
+    viewMenu->addAction(tr("Add camera &keyframe"), this, [this] {
+        animationDock_->show();
+        animationDock_->raise();
+        animation_->addCameraKeyframe();
+    })->setShortcut(Qt::CTRL | Qt::Key_K);
+    viewMenu->addAction(tr("&Preview the animation (again: stop)"), this, [this] {
+        if (animation_->isPreviewing()) animation_->stopPreview();
+        else animation_->startPreview();
+    });
+    viewMenu->addAction(animationDock_->toggleViewAction());
     viewMenu->addSeparator();
     QAction* axes = viewMenu->addAction(tr("Show the axes"));
     axes->setCheckable(true);

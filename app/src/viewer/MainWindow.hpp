@@ -17,12 +17,14 @@
 #include "viewer/SceneRecovery.hpp"
 
 class QAction;
+class QDockWidget;
 class QLabel;
 class QMenu;
 class QProgressBar;
 
 namespace bauvox::app {
 
+class AnimationPanel;
 class ImportController;
 class PanelArea;
 class RenderView;
@@ -55,6 +57,8 @@ public:
     TimeBar* timeBar() const noexcept { return timeBar_; }
     SceneTree* tree() const noexcept { return tree_; }
     PanelArea* panels() const noexcept { return panels_; }
+    /// The Animation dock: keyframes, preview, export.
+    AnimationPanel* animationPanel() const noexcept { return animation_; }
     /// File ▸ Read files in this process (trusted): checked while reads skip the reader process.
     QAction* trustedReadsAction() const noexcept { return trustedReads_; }
 
@@ -138,6 +142,8 @@ private:
     TimeBar* timeBar_;
     SceneTree* tree_;
     PanelArea* panels_;
+    AnimationPanel* animation_;
+    QDockWidget* animationDock_;
     QLabel* probeLabel_;
     QLabel* frameLabel_;
     QProgressBar* progress_;

@@ -109,6 +109,14 @@ Camera RenderView::currentCamera() const {
     return render::prepareFrame(sceneData, std::max(1, width()), std::max(1, height())).camera;
 }
 
+void RenderView::setAnimationFrame(std::optional<FrameState> state) {
+    animationFrame_ = std::move(state);
+    // Frames follow each other at the animation's rate: reduced quality, as while dragging.
+    if (animationFrame_) interacted();
+    invalidateFrame();
+    update();
+}
+
 void RenderView::resetView() {
     if (homeCamera_) {
         document_.setCamera(*homeCamera_);
@@ -260,6 +268,7 @@ void RenderView::paintGL() {
                 invalidateFrame();
             }
             SceneData sceneData = document_.renderData();
+            if (animationFrame_) applyFrameState(*animationFrame_, sceneData.scene);
             frame = render::prepareFrame(sceneData, std::max(1, w / factor), std::max(1, h / factor));
             if (!sceneData.scene.camera) framedCamera_ = frame->camera;
             if (factor > 1) {

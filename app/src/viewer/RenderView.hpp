@@ -12,6 +12,7 @@
 #include <QPoint>
 #include <QTimer>
 
+#include "bauvox/core/Animation.hpp"
 #include "bauvox/core/Camera.hpp"
 #include "bauvox/core/Image.hpp"
 #include "bauvox/render/FrameSetup.hpp"
@@ -62,6 +63,15 @@ public:
 
     /// The camera the view shows: the scene's, or the automatic framing when the scene has none.
     Camera currentCamera() const;
+    /// Shows @p state (one frame of the scene's animation: camera, scene time, layer opacities, as
+    /// applyFrameState sets them) instead of the document's camera and time, without changing the
+    /// document, at reduced quality like an interaction; nullopt shows the document again (the
+    /// camera the user had). The animation preview drives it.
+    void setAnimationFrame(std::optional<FrameState> state);
+    /// The frame set by setAnimationFrame, or nullopt.
+    const std::optional<FrameState>& animationFrame() const noexcept { return animationFrame_; }
+    /// The camera drawn: the animation frame's while one is shown, else currentCamera().
+    Camera shownCamera() const { return animationFrame_ ? animationFrame_->camera : currentCamera(); }
     /// The view saved with the scene when it was opened (or framing everything when it had none).
     void resetView();
     /// Frames the model and every visible loaded layer (from the default direction).
@@ -175,6 +185,7 @@ private:
     QString renderError_;
 
     std::optional<Camera> framedCamera_;
+    std::optional<FrameState> animationFrame_;
     std::optional<Camera> homeCamera_;
 
     Drag drag_ = Drag::None;
