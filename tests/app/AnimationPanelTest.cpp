@@ -9,6 +9,8 @@
 #include "ViewerFixture.hpp"
 #include "bauvox/core/Animation.hpp"
 #include "bauvox/core/SceneJson.hpp"
+#include "bauvox/importers/VdbFile.hpp"
+#include "viewer/ImportDialog.hpp"
 #include "viewer/AnimationPanel.hpp"
 #include "viewer/BackgroundTask.hpp"
 
@@ -196,6 +198,78 @@ TEST_F(AnimationPanelTest, exportedPngsAreTheBytesBauvoxAnimateWrites) {
             fs::copy_file(dir / name, fs::path(keep) / name, fs::copy_options::overwrite_existing);
         }
     }
+}
+
+TEST_F(AnimationPanelTest, aSceneWithTimeStepsGetsTimeKeysThatThePreviewFollows) {
+    openSample();
+    // A two-step series inside the room.
+    TempDir dir;
+    Volume series({12, 10, 8}, ScalarType::Float32, 2);
+    for (std::size_t step = 0; step < 2; ++step) {
+        const auto values = series.mutableValues<float>(step);
+        for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(step) + 0.5f;
+    }
+    series.setName("series");
+    series.setSpacing(glm::dvec3(0.2));
+    series.setOrigin(glm::dvec3(1.0, 1.0, 0.5));
+    series.setTimes({0.0, 60.0});
+    const Volume* volumes[] = {&series};
+    importers::writeVdb(dir.path() / "series.vdb", volumes, "test");
+    app::ImportRequest request;
+    request.file = dir.path() / "series.vdb";
+    request.grid = "series";
+    request.layerName = "series";
+    request.mode = RenderMode::Maximum;
+    window_->startImport(request);
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+
+    document().edit(QStringLiteral("time"), [](Scene& s) { s.time.current = 10.0; });
+    ASSERT_TRUE(panel()->addCameraKeyframe());
+    view()->viewAlongAxis(0);
+    document().edit(QStringLiteral("time"), [](Scene& s) { s.time.current = 50.0; });
+    ASSERT_TRUE(panel()->addCameraKeyframe());
+    const Animation animation = *document().scene().animation;
+    EXPECT_EQ(animation.time, (std::vector<ValueKeyframe>{{0.0, 10.0}, {2.0, 50.0}}));
+    EXPECT_EQ(panel()->rows().size(), 4u);
+
+    panel()->showPreviewFrame(25);
+    ASSERT_TRUE(view()->animationFrame());
+    EXPECT_DOUBLE_EQ(view()->animationFrame()->sceneTime, 30.0) << "halfway between the time keys";
+    EXPECT_EQ(view()->animationFrame()->sceneTime, frameState(animation, view()->currentCamera(), 50.0, 25).sceneTime);
+    EXPECT_EQ(document().scene().time.current, 50.0) << "the preview does not move the document's time";
+    panel()->stopPreview();
+    EXPECT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+}
+
+TEST_F(AnimationPanelTest, anMp4ExportWritesAVideoAndACancelledOneLeavesNothing) {
+    openSample();
+    recordTwoViews();
+    document().edit(QStringLiteral("short"), [](Scene& s) {
+        s.animation->fps = 2;
+        s.animation->frameCount = 5;
+    });
+    TempDir dir;
+    const auto run = [&](const fs::path& file, bool cancel) {
+        app::BackgroundTask* task = panel()->startExport(file.string(), 64, 48);
+        EXPECT_TRUE(task) << errors_.join("\n").toStdString();
+        if (!task) return std::string("none");
+        std::string outcome;
+        QObject::connect(task, &app::BackgroundTask::succeeded, [&] { outcome = "succeeded"; });
+        QObject::connect(task, &app::BackgroundTask::cancelled, [&] { outcome = "cancelled"; });
+        QObject::connect(task, &app::BackgroundTask::failed, [&](const QString& m) { outcome = "failed: " + m.toStdString(); });
+        if (cancel) task->cancel();
+        EXPECT_TRUE(QTest::qWaitFor([&] { return !outcome.empty(); }, 300000));
+        return outcome;
+    };
+    EXPECT_EQ(run(dir / "film.mp4", false), "succeeded");
+    EXPECT_GT(fs::file_size(dir / "film.mp4"), 0u);
+    EXPECT_EQ(run(dir / "cancelled.mp4", true), "cancelled");
+    EXPECT_FALSE(fs::exists(dir / "cancelled.mp4"));
+    EXPECT_FALSE(fs::exists(dir / "cancelled.mp4.partial"));
+    // An unwritable place fails with a message.
+    EXPECT_EQ(run(dir / "no such folder" / "film.mp4", false).rfind("failed: ", 0), 0u);
+    EXPECT_EQ(errors_.size(), 1) << errors_.join("\n").toStdString();
 }
 
 TEST_F(AnimationPanelTest, exportErrorsAreReported) {

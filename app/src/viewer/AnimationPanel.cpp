@@ -132,6 +132,11 @@ AnimationPanel::AnimationPanel(SceneDocument& document, RenderView& view, QWidge
     connect(&previewTimer_, &QTimer::timeout, this, &AnimationPanel::previewTick);
     connect(&document_, &SceneDocument::sceneChanged, this, [this] { refresh(); });
     connect(&document_, &SceneDocument::documentReset, this, &AnimationPanel::stopPreview);
+    // Moving the view while the preview plays takes the view back (the preview never moves the
+    // document's camera, so this is the user).
+    connect(&document_, &SceneDocument::cameraChanged, this, [this] {
+        if (isPreviewing()) stopPreview();
+    });
     refresh(true);
 }
 
