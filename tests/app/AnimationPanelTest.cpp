@@ -127,10 +127,17 @@ TEST_F(AnimationPanelTest, previewShowsTheCoreEvaluationAndStopRestoresTheView) 
     // Between the keys, on neither.
     EXPECT_NE(shown.position, first_.position);
     EXPECT_NE(shown.position, second_.position);
-    // The view draws it without error.
-    QCoreApplication::processEvents();
-    view()->grabCompleteFrame();
-    EXPECT_TRUE(view()->renderError().isEmpty()) << view()->renderError().toStdString();
+    // The view draws that frame: at full quality once still, it matches the CPU reference of the
+    // scene with the frame applied (as `bauvox animate` applies it).
+    const Image shownImage = viewImage();
+    SceneData data = document().renderData();
+    applyFrameState(expected, data.scene);
+    const Image reference = render::ReferenceRenderer().render(render::prepareFrame(data, view()->width(), view()->height()));
+    ASSERT_EQ(shownImage.width, reference.width);
+    ASSERT_EQ(shownImage.height, reference.height);
+    const ImageDifference d = compareImages(shownImage, reference);
+    EXPECT_LE(d.meanAbs, 1.0) << "preview frame vs CPU reference";
+    EXPECT_LE(d.fractionOver8, 0.02);
 
     panel()->stopPreview();
     EXPECT_FALSE(view()->animationFrame());
