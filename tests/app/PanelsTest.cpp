@@ -7,6 +7,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QFormLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
@@ -113,6 +114,25 @@ TEST_F(PanelsTest, SwitchingAModeChangesSceneAndView) {
         chooseMode(shader->modeCombo(), mode);
         EXPECT_EQ(document().scene().volumes[velocity].mode, mode);
         expectViewMatchesReference();
+    }
+}
+
+TEST_F(PanelsTest, TheShaderPanelsFormHasNoHeightForWidthRows) {
+    // Qt 6.4's QFormLayout::heightForWidth writes past its row array when rows are hidden
+    // (docs/design.md, "A Qt 6.4 heap overflow"): a form that hides rows must not ask it.
+    openSample();
+    const std::size_t velocity = layerIndex("air velocity");
+    auto* shader = qobject_cast<app::ShaderPanel*>(select(ParameterGroup::Shader, velocity));
+    ASSERT_NE(shader, nullptr);
+    const auto forms = shader->findChildren<QFormLayout*>();
+    ASSERT_FALSE(forms.isEmpty());
+    for (QFormLayout* form : forms) {
+        for (int i = 0; i < form->count(); ++i) {
+            QLayoutItem* item = form->itemAt(i);
+            ASSERT_NE(item, nullptr);
+            const QWidget* widget = item->widget();
+            EXPECT_FALSE(item->hasHeightForWidth()) << "row item " << i << (widget ? std::string(" (") + widget->metaObject()->className() + ")" : std::string());
+        }
     }
 }
 
