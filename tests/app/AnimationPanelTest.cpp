@@ -220,16 +220,7 @@ TEST_F(AnimationPanelTest, aSceneWithTimeStepsGetsTimeKeysThatThePreviewFollows)
     series.setSpacing(glm::dvec3(0.2));
     series.setOrigin(glm::dvec3(1.0, 1.0, 0.5));
     series.setTimes({0.0, 60.0});
-    const Volume* volumes[] = {&series};
-    importers::writeVdb(dir.path() / "series.vdb", volumes, "test");
-    app::ImportRequest request;
-    request.file = dir.path() / "series.vdb";
-    request.grid = "series";
-    request.layerName = "series";
-    request.mode = RenderMode::Maximum;
-    window_->startImport(request);
-    waitUntilIdle();
-    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    importVolumeAsLayer(series, dir.path() / "series.vdb", RenderMode::Maximum);
 
     document().edit(QStringLiteral("time"), [](Scene& s) { s.time.current = 10.0; });
     ASSERT_TRUE(panel()->addCameraKeyframe());

@@ -768,16 +768,7 @@ TEST_F(PanelsTest, TheTimeBarPlaysStepsOffsetsAndFreezesLayers) {
     series.setSpacing(glm::dvec3(0.1));
     series.setOrigin(glm::dvec3(1.0, 1.0, 0.5));
     series.setTimes({0.0, 60.0, 120.0});
-    const Volume* volumes[] = {&series};
-    importers::writeVdb(dir.path() / "series.vdb", volumes, "test");
-    app::ImportRequest request;
-    request.file = dir.path() / "series.vdb";
-    request.grid = "series";
-    request.layerName = "series";
-    request.mode = RenderMode::Maximum;
-    window_->startImport(request);
-    waitUntilIdle();
-    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    importVolumeAsLayer(series, dir.path() / "series.vdb", RenderMode::Maximum);
     const std::size_t layer = layerIndex("series");
     auto* shader = qobject_cast<app::ShaderPanel*>(select(ParameterGroup::Shader, layer));
     ASSERT_NE(shader, nullptr);

@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "TestSupport.hpp"
+#include "bauvox/importers/VdbFile.hpp"
 #include "bauvox/render/FrameSetup.hpp"
 #include "bauvox/render/ReferenceRenderer.hpp"
 #include "bauvox/samples/Samples.hpp"
@@ -134,6 +135,21 @@ protected:
         }
         ADD_FAILURE() << "no layer " << name;
         return 0;
+    }
+
+    /// Writes @p volume to @p file as OpenVDB (its grid named as the volume) and imports it, as the
+    /// import dialog does, as a layer of the same name in @p mode; no error may be reported.
+    void importVolumeAsLayer(const Volume& volume, const std::filesystem::path& file, RenderMode mode) {
+        const Volume* volumes[] = {&volume};
+        importers::writeVdb(file, volumes, "test");
+        app::ImportRequest request;
+        request.file = file;
+        request.grid = volume.name();
+        request.layerName = volume.name();
+        request.mode = mode;
+        window_->startImport(request);
+        waitUntilIdle();
+        ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
     }
 
     bool interacting() const { return window_->view()->isInteracting(); }
