@@ -6,6 +6,7 @@
 #include <QComboBox>
 #include <QLabel>
 #include <QStandardItemModel>
+#include <QStatusBar>
 
 #include <cstdlib>
 #include <fstream>
@@ -153,6 +154,28 @@ TEST_F(ViewerBricksTest, LitModesAreRefusedForALayerKeptOnlyAsBricks) {
         << "changing it to an unlit mode is allowed";
     EXPECT_EQ(document().renderData().scene.volumes.size(), 1u);
     EXPECT_TRUE(document().layerError(0).isEmpty());
+}
+
+TEST_F(ViewerBricksTest, ImportingASparseGridInALitModeFallsBackAndSaysSo) {
+    test::TempDir dir;
+    writeTwoFarBalls(dir.path() / "balls.vdb", 220);
+    ScopedMemoryLimit cap(std::uint64_t{24} << 20);
+    openSample();
+    const std::size_t before = document().scene().volumes.size();
+    app::ImportRequest request;
+    request.file = dir.path() / "balls.vdb";
+    request.grid = "balls";
+    request.layerName = "balls";
+    request.mode = RenderMode::Boundary;
+    window_->startImport(request);
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    ASSERT_EQ(document().scene().volumes.size(), before + 1);
+    const std::size_t balls = layerIndex("balls");
+    ASSERT_TRUE(document().layerBricks(balls));
+    EXPECT_EQ(document().scene().volumes[balls].mode, RenderMode::Maximum);
+    const QString said = window_->statusBar()->currentMessage();
+    EXPECT_TRUE(said.contains(QStringLiteral("kept as bricks")) && said.contains(QStringLiteral("Boundary"))) << said.toStdString();
 }
 
 TEST_F(ViewerBricksTest, AGridOfA4096BoxOpensAsBricksWithinTheMemoryCap) {

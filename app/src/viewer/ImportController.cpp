@@ -16,6 +16,7 @@
 #include "bauvox/importers/VolumeReader.hpp"
 #include "viewer/BackgroundTask.hpp"
 #include "viewer/SceneDocument.hpp"
+#include "viewer/panels/LayerPanels.hpp"
 
 namespace bauvox::app {
 
@@ -225,18 +226,27 @@ void ImportController::addImportedLayer(const ImportRequest& request, const fs::
     layer.file = file;
     layer.grid = grid;
     layer.mode = request.mode;
+    QString said = report;
     if (loaded.bricks) {
         document_.addBricks(volumeKeyOf(layer), loaded.bricks);
-        // A lit mode cannot draw bricks yet (the edit below would be refused): start unlit.
+        // A lit mode cannot draw bricks yet (the edit below would be refused): start unlit, and say so.
         if (lightsSamples(layer)) {
-            if (traits(layer.mode).gradient == GradientUse::WhenCloudLit) layer.cloud.lighting = false;
-            else layer.mode = RenderMode::Maximum;
+            QString fallback;
+            if (traits(layer.mode).gradient == GradientUse::WhenCloudLit) {
+                layer.cloud.lighting = false;
+                fallback = tr("kept as bricks (a sparse grid), so the cloud is drawn unlit");
+            } else {
+                fallback = tr("kept as bricks (a sparse grid), so it is drawn in %1 mode, not %2: lit modes need the dense grid")
+                               .arg(renderModeLabel(RenderMode::Maximum), renderModeLabel(layer.mode));
+                layer.mode = RenderMode::Maximum;
+            }
+            said = said.isEmpty() ? fallback : said + QStringLiteral("; ") + fallback;
         }
     } else {
         document_.addVolume(volumeKeyOf(layer), loaded.volume);
     }
     document_.edit(tr("Import %1").arg(QString::fromStdString(layer.name)), [&](Scene& s) { s.volumes.push_back(layer); });
-    emit layerImported(document_.scene().volumes.size() - 1, report);
+    emit layerImported(document_.scene().volumes.size() - 1, said);
 }
 
 void ImportController::importVolume(const ImportRequest& request, const fs::path& file) {
