@@ -4,6 +4,9 @@
 #include <cstdint>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "bauvox/core/BrickedVolume.hpp"  // sampleTrilinear, the one dense sampler
 #include "bauvox/core/Derivatives.hpp"
@@ -212,6 +215,71 @@ double DerivedLayerEvaluator::valueAt(std::size_t index, const glm::dvec3& p) co
         l.scratch);
 }
 
+namespace {
+
+/// What one node's values are measured in: a plain number, a named unit, or nothing bauvox names.
+struct NodeUnit {
+    bool number = false;
+    std::string unit;  // empty: none known (unless number)
+};
+
+std::string derivedLayerUnitAt(const SceneData& data, std::size_t index, std::size_t depth) {
+    // findDerivedLayerProblem refuses cycles; the depth guard keeps a bad scene from recursing forever.
+    if (depth > data.scene.volumes.size()) return {};
+    const Expression e = layerExpression(data.scene.volumes[index]);
+    const auto operandUnit = [&](std::size_t layer) -> std::pair<std::string, bool> {
+        const std::size_t i = layerIndex(data.scene, e.layers[layer]);
+        if (data.scene.volumes[i].derived()) return {derivedLayerUnitAt(data, i, depth + 1), false};
+        if (i < data.volumes.size() && data.volumes[i]) return {data.volumes[i]->unit(), !data.volumes[i]->times().empty()};
+        if (i < data.bricks.size() && data.bricks[i]) return {data.bricks[i]->unit(), false};
+        return {std::string(), false};
+    };
+    const auto per = [](const std::string& unit, const char* denominator) { return unit.empty() ? std::string() : unit + "/" + denominator; };
+    std::vector<NodeUnit> units(e.nodes.size());
+    for (std::size_t k = 0; k < e.nodes.size(); ++k) {
+        const ExpressionNode& n = e.nodes[k];
+        const NodeUnit& a = units[n.operands[0]];
+        const NodeUnit& b = units[n.operands[1]];
+        NodeUnit& u = units[k];
+        switch (n.op) {
+            case ExpressionOp::Number: u.number = true; break;
+            case ExpressionOp::Layer:
+            case ExpressionOp::Previous: u.unit = operandUnit(n.layer).first; break;
+            case ExpressionOp::Gradient: u.unit = per(operandUnit(n.layer).first, "m"); break;
+            case ExpressionOp::Laplacian: u.unit = per(operandUnit(n.layer).first, "m^2"); break;
+            case ExpressionOp::Rate: {
+                const auto [unit, timed] = operandUnit(n.layer);
+                u.unit = per(unit, timed ? "s" : "step");
+                break;
+            }
+            case ExpressionOp::Negate:
+            case ExpressionOp::Abs:
+            case ExpressionOp::Mask: u = a; break;
+            case ExpressionOp::Add:
+            case ExpressionOp::Subtract:
+            case ExpressionOp::Min:
+            case ExpressionOp::Max:
+                if (a.number && b.number) u.number = true;
+                else if (a.number) u = b;
+                else if (b.number || a.unit == b.unit) u = a;
+                break;
+            case ExpressionOp::Multiply:
+                if (a.number) u = b;
+                else if (b.number) u = a;
+                break;
+            case ExpressionOp::Divide:
+                if (b.number) u = a;
+                break;
+        }
+    }
+    const NodeUnit& root = units[e.root()];
+    return root.number ? std::string() : root.unit;
+}
+
+}  // namespace
+
+std::string derivedLayerUnit(const SceneData& data, std::size_t index) { return derivedLayerUnitAt(data, index, 0); }
+
 void evaluateDerivedLayers(SceneData& data) {
     const Scene& scene = data.scene;
     data.volumes.resize(scene.volumes.size());
@@ -224,6 +292,7 @@ void evaluateDerivedLayers(SceneData& data) {
         const ResolvedLayer placed = resolveLayer(data, source);
         auto out = std::make_shared<Volume>(grid.dims(), ScalarType::Float32);
         out->setName(scene.volumes[i].name);
+        out->setUnit(derivedLayerUnit(data, i));
         out->setSpacing(grid.spacing());
         out->setOrigin(grid.origin());
         out->setDirection(grid.direction());

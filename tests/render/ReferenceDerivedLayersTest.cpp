@@ -142,3 +142,46 @@ TEST(ReferenceDerivedLayers, DerivativesOfADerivedLayerBuiltInCodeAreRefused) {
     s.scene.volumes[0].expression = "grad(inner)";
     EXPECT_THROW(prepareFrame(s), Error);
 }
+
+TEST(ReferenceDerivedLayers, ADerivedLayersUnitFollowsItsExpression) {
+    const auto unitOf = [](const std::string& expression, const std::string& unitA, const std::string& unitB) {
+        auto a = test::fieldVolume(rampA);
+        a->setUnit(unitA);
+        auto b = test::shiftedFieldVolume(rampB);
+        b->setUnit(unitB);
+        const SceneData s = test::derivedScene(derivedLayer(expression, RenderMode::Maximum), a, b, {-5, 0, 0}, {0, 0, 0});
+        EXPECT_EQ(s.volumes[0]->unit(), derivedLayerUnit(s, 0)) << "the evaluated grid carries it (the status bar's and the legend's unit)";
+        return s.volumes[0]->unit();
+    };
+    EXPECT_EQ(unitOf("a - b", "degC", "degC"), "degC");
+    EXPECT_EQ(unitOf("abs(a - b) * 2 + 1", "degC", "degC"), "degC");
+    EXPECT_EQ(unitOf("-min(a, b)", "degC", "degC"), "degC");
+    EXPECT_EQ(unitOf("max(a, 0.5)", "m/s", ""), "m/s");
+    EXPECT_EQ(unitOf("mask(a, 0, 1)", "m/s", ""), "m/s");
+    EXPECT_EQ(unitOf("a / 2", "m/s", ""), "m/s");
+    EXPECT_EQ(unitOf("grad(a)", "degC", ""), "degC/m");
+    EXPECT_EQ(unitOf("laplacian(a)", "degC", ""), "degC/m^2");
+    // Nothing bauvox names: different units added, products and quotients of units, no unit at all.
+    EXPECT_EQ(unitOf("a - b", "degC", "m/s"), "");
+    EXPECT_EQ(unitOf("a * b", "m/s", "m/s"), "");
+    EXPECT_EQ(unitOf("a / b", "m/s", "m/s"), "");
+    EXPECT_EQ(unitOf("2 / a", "m/s", ""), "");
+    EXPECT_EQ(unitOf("grad(a)", "", ""), "");
+}
+
+TEST(ReferenceDerivedLayers, ARatesUnitIsPerSecondWithStepTimesAndPerStepWithout) {
+    std::vector<std::shared_ptr<const Volume>> steps;
+    for (float v : {1.0f, 4.0f}) steps.push_back(test::constantVolume({5, 5, 5}, v, 0.5, glm::dvec3(-1.0)));
+    for (const bool timed : {true, false}) {
+        auto series = test::timeSeries(steps, timed ? std::vector<double>{0.0, 2.0} : std::vector<double>{});
+        series->setUnit("degC");
+        VolumeLayer a = test::probeLayer("a", RenderMode::Maximum, 0.0, 1.0);
+        a.visible = false;
+        VolumeLayer d = derivedLayer("rate(a)", RenderMode::Average);
+        SceneData s = test::makeScene({d, a}, {nullptr, series}, nullptr, {-5, 0, 0}, {0, 0, 0});
+        s.scene.volumes[0].file.clear();
+        s.scene.time.current = timed ? 2.0 : 1.0;
+        evaluateDerivedLayers(s);
+        EXPECT_EQ(s.volumes[0]->unit(), timed ? "degC/s" : "degC/step");
+    }
+}

@@ -78,6 +78,15 @@ private:
     std::vector<Layer> layers_;
 };
 
+/// The unit of derived layer @p index's values, from the units of the layers it reads: negation,
+/// abs, min, max, mask, prev and sums or differences of one unit keep it (a number added or
+/// multiplied keeps it too); grad(a) is a's unit per metre ("K/m"), laplacian(a) per square metre
+/// ("K/m^2"), rate(a) per second ("K/s"; "K/step" when a has no step times). Anything else (a
+/// product or quotient of two units, a sum of different ones, an operand without a unit) has no
+/// unit bauvox names: "". @p data's file layers must be loaded (volumes or bricks); derived
+/// operands are followed.
+std::string derivedLayerUnit(const SceneData& data, std::size_t index);
+
 /// Fills data.volumes[i] (and a nullopt placement) for every derived layer of data.scene: its
 /// expression evaluated at every sample of its grid (derivedGridSource's, placed where that layer is
 /// drawn) at the scene's current time, as float32. The renderers take the layer's defaults (value
