@@ -153,11 +153,14 @@ void forEachCrossing(const Prepared& p, const std::vector<Prepared::Node>& nodes
             if (std::abs(det) < 1e-20f) continue;
             const float invDet = 1.0f / det;
             const glm::vec3 s = o - a;
+            // A ray through an edge two triangles share must meet one of them (GL's fill rule draws
+            // exactly one): rounding may put it just outside both, so the edges get a slack.
+            constexpr float kEdgeSlack = 1e-6f;
             const float u = glm::dot(s, q) * invDet;
-            if (u < 0.0f || u > 1.0f) continue;
+            if (u < -kEdgeSlack || u > 1.0f + kEdgeSlack) continue;
             const glm::vec3 r = glm::cross(s, e1);
             const float v = glm::dot(d, r) * invDet;
-            if (v < 0.0f || u + v > 1.0f) continue;
+            if (v < -kEdgeSlack || u + v > 1.0f + kEdgeSlack) continue;
             const float t = glm::dot(e2, r) * invDet;
             if (t > tNear && t < tMax && !modelClipped(p.frame.clipping, o + t * d)) visit(i, t, u, v);
         }

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "RenderTestScenes.hpp"
+#include "bauvox/core/MeshBuilder.hpp"
 #include "bauvox/render/FrameSetup.hpp"
 #include "bauvox/render/ReferenceRenderer.hpp"
 
@@ -230,4 +231,28 @@ TEST(ReferenceTranslucent, PickSelectsThePaneInFrontAndTheWallBesideAndBehindIt)
     EXPECT_EQ(picked.part, 1u);
     EXPECT_FALSE(picked.translucent);
     EXPECT_NEAR(picked.distance, 2.99f, 1e-5f);
+}
+
+TEST(ReferenceMesh, RaysAlongAQuadsSharedDiagonalHitIt) {
+    // An oblique quad whose two triangles share the diagonal a-c: rays from the eye through points of
+    // it must meet one of them (GL's fill rule draws exactly one), not slip between them by rounding.
+    const glm::vec3 a(-3.0f, -1.7f, -2.1f), b(-3.1f, 2.3f, -1.9f), c(-2.6f, 1.9f, 2.2f), d(-3.3f, -2.0f, 1.8f);
+    MeshBuilder builder;
+    builder.beginPart("quad", {0.8f, 0.8f, 0.8f, 1.0f}, "IfcWall");
+    builder.addQuad(a, b, c, d);
+    const RR::Prepared p = RR::prepare(prepareFrame(cloudSlab(std::make_shared<const Mesh>(builder.build()))));
+    const glm::vec3 eye = p.frame.rays.eye;
+    int misses = 0;
+    constexpr int kRays = 2001;
+    for (int k = 1; k < kRays; ++k) {
+        const glm::vec3 onDiagonal = a + (c - a) * (static_cast<float>(k) / static_cast<float>(kRays));
+        const glm::vec3 dir = glm::normalize(onDiagonal - eye);
+        const RR::MeshHit hit = RR::traceMesh(p, dir);
+        if (!hit.hit) {
+            ++misses;
+            continue;
+        }
+        EXPECT_NEAR(hit.distance, glm::length(onDiagonal - eye), 1e-4f) << k;
+    }
+    EXPECT_EQ(misses, 0) << "of " << kRays - 1 << " rays through the diagonal";
 }
