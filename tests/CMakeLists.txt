@@ -130,6 +130,7 @@ target_link_libraries(bricked_render_bench PRIVATE bauvox::render bauvox::import
 bauvox_add_test(NAME samples_tests LABELS samples
     SOURCES
         samples/ConcreteSpecimenTest.cpp
+        samples/VentilatedRoomTest.cpp
         samples/DaylitHouseTest.cpp
     LIBS bauvox::samples bauvox::importers bauvox::registration)
 

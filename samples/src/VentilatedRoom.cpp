@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
@@ -108,7 +109,14 @@ struct Flow {
     double plume;    // 0..1: plume strength
 };
 
-Flow flowAt(const glm::dvec3& p) {
+/// How far the person's plume has developed: its strength (0..1, of the steady plume) and the
+/// height of its rising front (none: the steady plume, which reaches the ceiling).
+struct PlumeState {
+    double strength = 1.0;
+    std::optional<double> front;
+};
+
+Flow flowAt(const glm::dvec3& p, const PlumeState& state = {}) {
     // 1. Supply jet from the intake, blowing towards -x, rising to the ceiling (Coanda effect).
     const double supply = 1.6;  // m/s at the diffuser face
     const double s = std::max(kLength - p.x, 0.0);
@@ -135,7 +143,10 @@ Flow flowAt(const glm::dvec3& p) {
         const double radius = 0.10 + 0.16 * height;
         plumeStrength = smoothstep(0.0, 0.35, height) * std::exp(-std::pow(r / radius, 2.0)) / (1.0 + 0.35 * height);
     }
-    const double bodyLayer = std::exp(-std::pow(std::max(distanceToPerson(p), 0.0) / 0.05, 2.0));
+    // A starting plume: weaker while the body's convective output builds up, nothing above its front.
+    if (state.front) plumeStrength *= state.strength * (1.0 - smoothstep(*state.front - 0.4, *state.front, p.z));
+    double bodyLayer = std::exp(-std::pow(std::max(distanceToPerson(p), 0.0) / 0.05, 2.0));
+    if (state.front) bodyLayer *= state.strength;
     const double plume = 0.26 * plumeStrength + 0.10 * bodyLayer * smoothstep(0.3, 0.8, p.z);
 
     // 4. Sink flow into the exhaust grille: Q / (2 pi d^2), capped at the grille face.
@@ -152,29 +163,65 @@ Flow flowAt(const glm::dvec3& p) {
     return {speed, std::clamp(jetProfile / (1.0 + s / 0.9), 0.0, 1.0), plumeStrength};
 }
 
-Volume makeGrid(const char* name, const char* unit) {
-    const auto n = [](double extent) { return static_cast<std::uint64_t>(std::llround(extent / kSpacing)) + 1; };
-    Volume v({n(kLength), n(kWidth), n(kHeight)}, ScalarType::Float32);
-    v.setSpacing(glm::dvec3(kSpacing));
+Volume makeGrid(const char* name, const char* unit, double spacing = kSpacing, std::size_t steps = 1) {
+    const auto n = [spacing](double extent) { return static_cast<std::uint64_t>(std::llround(extent / spacing)) + 1; };
+    Volume v({n(kLength), n(kWidth), n(kHeight)}, ScalarType::Float32, steps);
+    v.setSpacing(glm::dvec3(spacing));
     v.setOrigin(glm::dvec3(0.0));
     v.setName(name);
     v.setUnit(unit);
     return v;
 }
 
-template <class F> Volume sampleField(const char* name, const char* unit, F&& f) {
-    Volume v = makeGrid(name, unit);
-    const auto values = v.mutableValues<float>();
+/// Fills step @p step of @p v with f(p) at every voxel centre p.
+template <class F> void fillStep(Volume& v, std::size_t step, F&& f) {
+    const auto values = v.mutableValues<float>(step);
     const Dims3& d = v.dims();
+    const double spacing = v.spacing().x;
     for (std::uint64_t z = 0; z < d[2]; ++z) {
         for (std::uint64_t y = 0; y < d[1]; ++y) {
             for (std::uint64_t x = 0; x < d[0]; ++x) {
-                const glm::dvec3 p = glm::dvec3(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)) * kSpacing;
+                const glm::dvec3 p = glm::dvec3(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)) * spacing;
                 values[v.linearIndex(x, y, z)] = static_cast<float>(f(p));
             }
         }
     }
+}
+
+template <class F> Volume sampleField(const char* name, const char* unit, F&& f) {
+    Volume v = makeGrid(name, unit);
+    fillStep(v, 0, f);
     return v;
+}
+
+/// The transient fields: @p f(p, plume, warmth) at every step's time on the coarse grid.
+template <class F> Volume sampleSeries(const char* name, const char* unit, F&& f) {
+    Volume v = makeGrid(name, unit, transient::kSpacing, transient::kSteps);
+    std::vector<double> times;
+    for (std::size_t step = 0; step < transient::kSteps; ++step) {
+        const double t = transient::stepTime(step);
+        const PlumeState plume{transient::plumeStrength(t), transient::plumeFront(t)};
+        const double warmth = transient::warmth(t);
+        fillStep(v, step, [&](const glm::dvec3& p) { return f(p, plume, warmth); });
+        times.push_back(t);
+    }
+    v.setTimes(std::move(times));
+    return v;
+}
+
+/// The air temperature (degrees Celsius) at @p p. @p warmth (0..1) is how far the stratification
+/// has built up over the well-mixed 21 degrees the room starts from (none: the steady field).
+double temperatureAt(const glm::dvec3& p, const PlumeState& state = {}, std::optional<double> warmth = std::nullopt) {
+    const Flow f = flowAt(p, state);
+    const double room = warmth ? 21.0 + *warmth * (1.0 + 0.7 * (p.z - 1.1))  // stratifying
+                               : 22.0 + 0.7 * (p.z - 1.1);                    // stratification
+    const double supplyAir = 17.0;
+    double t = room + (supplyAir - room) * f.jetMix;         // the jet is cooler
+    t += 2.8 * f.plume;                                       // the plume is warmer
+    const double person = distanceToPerson(p);
+    if (person <= 0.0) return 34.0;                            // body
+    t += (31.0 - t) * std::exp(-person / 0.035);              // warm skin boundary layer
+    return t;
 }
 
 }  // namespace
@@ -245,18 +292,27 @@ Volume airVelocity() {
 }
 
 Volume temperature() {
-    return sampleField("temperature", "degC", [](const glm::dvec3& p) {
-        const Flow f = flowAt(p);
-        const double room = 22.0 + 0.7 * (p.z - 1.1);           // stratification
-        const double supplyAir = 17.0;
-        double t = room + (supplyAir - room) * f.jetMix;         // the jet is cooler
-        t += 2.8 * f.plume;                                       // the plume is warmer
-        const double person = distanceToPerson(p);
-        if (person <= 0.0) return 34.0;                            // body
-        t += (31.0 - t) * std::exp(-person / 0.035);              // warm skin boundary layer
-        return t;
+    return sampleField("temperature", "degC", [](const glm::dvec3& p) { return temperatureAt(p); });
+}
+
+namespace transient {
+
+double plumeStrength(double t) { return 1.0 - std::exp(-t / kPlumeTime); }
+double plumeFront(double t) { return kPlumeBase + (kHeight + 0.4 - kPlumeBase) * (1.0 - std::exp(-t / kFrontTime)); }
+double warmth(double t) { return 1.0 - std::exp(-t / kAirChangeTime); }
+
+Volume airVelocity() {
+    return sampleSeries("air_velocity", "m/s",
+                        [](const glm::dvec3& p, const PlumeState& plume, double) { return flowAt(p, plume).speed; });
+}
+
+Volume temperature() {
+    return sampleSeries("temperature", "degC", [](const glm::dvec3& p, const PlumeState& plume, double stratified) {
+        return temperatureAt(p, plume, stratified);
     });
 }
+
+}  // namespace transient
 
 Scene scene(const fs::path& folder) {
     Scene s;
@@ -351,6 +407,26 @@ Scene gradientScene(const fs::path& folder) {
     return s;
 }
 
+Scene transientScene(const fs::path& folder) {
+    Scene s = scene(folder);
+    s.name = "Ventilated room: the first minutes after the person sits down";
+    for (VolumeLayer& layer : s.volumes) layer.file = folder / "room_transient.vdb";
+    // The temperature a minute behind the air speed: the cross-section shows how the room stood
+    // when the plume above it was a minute younger.
+    s.volumes[1].time.offset = transient::kTemperatureOffset;
+    s.time.current = -transient::kTemperatureOffset;
+    s.time.interpolation = TimeInterpolation::Linear;
+    // 12 s of video at 10 frames/s: the scene time runs from 60 s (the temperature at 0 s) to the
+    // last step, 270 s.
+    Animation animation;
+    animation.fps = 10;
+    animation.duration = 12.0;
+    animation.frameCount = 120;
+    animation.time = {{0.0, -transient::kTemperatureOffset}, {12.0, transient::stepTime(transient::kSteps - 1)}};
+    s.animation = animation;
+    return s;
+}
+
 fs::path write(const fs::path& folder) {
     fs::create_directories(folder);
     writeObj(buildMesh(), folder / "room.obj");
@@ -362,6 +438,11 @@ fs::path write(const fs::path& folder) {
     writeSceneFile(scene(fs::absolute(folder)), sceneFile);
     writeSceneFile(derivedScene(fs::absolute(folder)), folder / "scene-derived.json");
     writeSceneFile(gradientScene(fs::absolute(folder)), folder / "scene-gradient.json");
+    const Volume velocitySeries = transient::airVelocity();
+    const Volume temperatureSeries = transient::temperature();
+    const Volume* series[] = {&velocitySeries, &temperatureSeries};
+    importers::writeVdb(folder / "room_transient.vdb", series, "bauvox samples: ventilated room, transient (analytic model)");
+    writeSceneFile(transientScene(fs::absolute(folder)), folder / "scene-transient.json");
     return sceneFile;
 }
 
@@ -370,7 +451,7 @@ fs::path write(const fs::path& folder) {
 namespace bauvox::samples {
 
 std::vector<SampleInfo> availableSamples() {
-    return {{"ventilated-room", "a ventilated room with a seated person: air velocity and temperature"},
+    return {{"ventilated-room", "a ventilated room with a seated person: air velocity and temperature, steady and in its first minutes"},
             {"concrete-specimen", "a concrete test specimen with rebar and pipes: georadar and ultrasound, registered by control points"},
             {"daylit-house", "a two-storey house cut open: the daylight factor under an overcast sky in every room"}};
 }

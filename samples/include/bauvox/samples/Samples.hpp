@@ -47,8 +47,45 @@ Scene derivedScene(const std::filesystem::path& folder);
 /// The same room with the temperature gradient (scene-gradient.json): grad(temperature) in K/m on
 /// the cross-section of scene(), the temperature itself hidden.
 Scene gradientScene(const std::filesystem::path& folder);
-/// Writes the sample into @p folder (scene.json, scene-derived.json and scene-gradient.json).
-/// @returns scene.json.
+
+/// The same room in its first minutes: the person sits down at t = 0 in the ventilated room, whose
+/// air is well mixed at 21 degrees Celsius. The plume over the person grows (its strength and its
+/// rising front), and the room stratifies towards the steady fields with the air-change time V / Q
+/// (the supply 0.8 x 0.3 m at 1.6 m/s into 60 m^3). Closed-form, as the steady fields are.
+namespace transient {
+
+/// Steps, every kInterval seconds from 0 s, on a kSpacing grid over the interior.
+inline constexpr std::size_t kSteps = 10;
+inline constexpr double kInterval = 30.0;
+inline constexpr double kSpacing = 0.1;
+/// Time constants (s): the plume's strength, its front's rise, the air change (60 / 0.384).
+inline constexpr double kPlumeTime = 45.0, kFrontTime = 70.0, kAirChangeTime = 156.25;
+/// Height (m) the plume front starts from: above the seated person's head.
+inline constexpr double kPlumeBase = 1.3;
+/// The temperature layer's time offset in scene-transient.json (s): a minute behind the air speed.
+inline constexpr double kTemperatureOffset = -60.0;
+
+/// The time of step @p step in seconds.
+constexpr double stepTime(std::size_t step) { return kInterval * static_cast<double>(step); }
+/// The plume's strength at time @p t (s), 0..1 of the steady plume's.
+double plumeStrength(double t);
+/// The height (m) of the plume's rising front at time @p t; above the ceiling it no longer limits.
+double plumeFront(double t);
+/// How far the stratification has built up at time @p t, 0..1.
+double warmth(double t);
+/// Air speed in m/s (grid "air_velocity"), kSteps steps with their times in seconds.
+Volume airVelocity();
+/// Air temperature in degrees Celsius (grid "temperature"), the same steps.
+Volume temperature();
+
+}  // namespace transient
+
+/// The transient room (scene-transient.json, room_transient.vdb): both layers of scene() on the
+/// scene's one time line, the temperature with an offset of kTemperatureOffset, linear
+/// interpolation between steps, and an animation of the time running from 60 s to the last step.
+Scene transientScene(const std::filesystem::path& folder);
+/// Writes the sample into @p folder (scene.json, scene-derived.json, scene-gradient.json and
+/// scene-transient.json). @returns scene.json.
 std::filesystem::path write(const std::filesystem::path& folder);
 
 }  // namespace ventilated_room
