@@ -845,3 +845,52 @@ TEST_F(PanelsTest, TheTimeBarPlaysStepsOffsetsAndFreezesLayers) {
     EXPECT_NEAR(document().scene().time.current, 120.0, 120.0 / track->width() * 2.0);
 }
 
+TEST_F(PanelsTest, TheTransientRoomShowsBothLayersOnOneTimeLineTheTemperatureAMinuteBehind) {
+    // The bundled transient sample: the air speed on the time line, the temperature offset by -60 s.
+    ASSERT_TRUE(window_->openScene(sampleFolder() / "scene-transient.json")) << errors_.join("\n").toStdString();
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    const std::size_t velocity = layerIndex("air velocity"), temperature = layerIndex("temperature");
+    app::TimeBar* bar = window_->timeBar();
+    ASSERT_NE(bar, nullptr);
+    EXPECT_EQ(bar->unitLabel()->text(), QStringLiteral("s"));
+    ASSERT_TRUE(bar->playButton()->isEnabled());
+    EXPECT_EQ(bar->interpolationCombo()->currentIndex(), 1) << "linear, as the scene says";
+    const auto expectSteps = [&](double sceneTime, std::size_t speedStep, std::size_t temperatureStep, double blend) {
+        SCOPED_TRACE("scene time " + std::to_string(sceneTime));
+        EXPECT_EQ(document().scene().time.current, sceneTime);
+        const auto speed = document().resolvedLayer(velocity), temp = document().resolvedLayer(temperature);
+        ASSERT_TRUE(speed && temp);
+        EXPECT_EQ(speed->time, sceneTime);
+        EXPECT_EQ(temp->time, sceneTime - 60.0) << "the offset";
+        EXPECT_EQ(speed->timeStep, speedStep);
+        EXPECT_EQ(temp->timeStep, temperatureStep);
+        EXPECT_DOUBLE_EQ(speed->timeBlend, blend);
+        EXPECT_DOUBLE_EQ(temp->timeBlend, blend);
+        EXPECT_EQ(document().layerTimeStep(velocity), speedStep);
+        EXPECT_EQ(document().layerTimeStep(temperature), temperatureStep);
+    };
+    // Opened at 60 s: the air speed's step 2 (60 s), the temperature's step 0 (0 s).
+    expectSteps(60.0, 2, 0, 0.0);
+    expectViewMatchesReference();
+
+    // 210 s on the time bar: steps 7 (210 s) and 5 (150 s); the plume has grown, the room stratified.
+    bar->timeBox()->setValue(210.0);
+    expectSteps(210.0, 7, 5, 0.0);
+    const Image later = expectViewMatchesReference();
+
+    // Between steps both layers blend their two neighbours: 135 s is halfway from 4 to 5, and
+    // 75 s halfway from 2 to 3.
+    bar->timeBox()->setValue(135.0);
+    expectSteps(135.0, 4, 2, 0.5);
+    expectViewMatchesReference();
+
+    // Back at 60 s (the window's layout settled since the first frame, so the sizes agree): the
+    // younger plume and the unstratified room look different from 210 s.
+    bar->timeBox()->setValue(60.0);
+    expectSteps(60.0, 2, 0, 0.0);
+    const Image start = viewImage();
+    ASSERT_EQ(start.height, later.height);
+    EXPECT_GT(changeBetween(start, later), 0.1) << "the view shows the later steps";
+}
+
