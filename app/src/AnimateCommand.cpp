@@ -121,9 +121,10 @@ AnimationJob setUp(std::vector<std::string> raw) {
                                            : std::pair<long long, long long>{0, animation.frameCount - 1};
     const int checkWidth = width ? width : description.render.width;
     const int checkHeight = height ? height : description.render.height;
-    if (!job.output.png && (checkWidth % 2 || checkHeight % 2)) {
-        throw UsageError("an MP4 (H.264, 4:2:0) needs an even width and height, got " + std::to_string(checkWidth) + " x " +
-                         std::to_string(checkHeight) + " (--size)");
+    try {
+        checkAnimationSize(job.output, checkWidth, checkHeight);
+    } catch (const UsageError& e) {
+        throw UsageError(std::string(e.what()) + " (--size)");
     }
     job.frames = prepareAnimation(description, std::move(animation), width, height);
     return job;

@@ -62,6 +62,12 @@ AnimationOutput parseAnimationOutput(const std::string& text) {
     return output;
 }
 
+void checkAnimationSize(const AnimationOutput& output, int width, int height) {
+    if (!output.png && (width % 2 || height % 2)) {
+        throw UsageError("an MP4 (H.264, 4:2:0) needs an even width and height, got " + std::to_string(width) + " x " + std::to_string(height));
+    }
+}
+
 AnimationFrames prepareAnimation(const Scene& scene, Animation animation, int width, int height, const ProgressCallback& progress) {
     AnimationFrames frames;
     frames.animation = std::move(animation);

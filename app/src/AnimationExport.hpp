@@ -34,6 +34,10 @@ struct AnimationOutput {
 /// @throws UsageError naming what is wrong.
 AnimationOutput parseAnimationOutput(const std::string& text);
 
+/// Checks, before any file is read, that @p output can take frames of @p width x @p height: an MP4
+/// (H.264, 4:2:0) needs both even. @throws UsageError saying so.
+void checkAnimationSize(const AnimationOutput& output, int width, int height);
+
 /// What rendering an animation's frames needs, the same for `bauvox animate` and the viewer's export.
 struct AnimationFrames {
     SceneData data;

@@ -286,8 +286,10 @@ BackgroundTask* AnimationPanel::startExport(const std::string& output, int width
     }
     const int w = width > 0 ? width : scene.render.width;
     const int h = height > 0 ? height : scene.render.height;
-    if (!target.png && (w % 2 || h % 2)) {
-        emit errorOccurred(title, tr("an MP4 (H.264, 4:2:0) needs an even width and height, got %1 × %2").arg(w).arg(h));
+    try {
+        checkAnimationSize(target, w, h);
+    } catch (const Error& e) {
+        emit errorOccurred(title, QString::fromStdString(e.what()));
         return nullptr;
     }
     // The worker gets its own copy: the user may go on editing while it renders.

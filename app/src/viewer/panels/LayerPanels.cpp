@@ -437,8 +437,9 @@ void ShaderPanel::showValues() {
                     .arg(s.y, 0, 'g', 4)
                     .arg(s.z, 0, 'g', 4);
         if (grid->bricked) {
-            info += tr("\nkept only as bricks (a sparse OpenVDB grid): %1 stored bricks of 32³, %2 MiB; unlit modes only")
+            info += tr("\nkept only as bricks (a sparse OpenVDB grid): %1 stored bricks of %2³, %3 MiB; unlit modes only")
                         .arg(grid->storedBricks)
+                        .arg(kBrickSize)
                         .arg(static_cast<double>(grid->storedBytes) / (1024.0 * 1024.0), 0, 'f', 1);
         }
         const ValueRange range = document_.layerDataRange(layerIndex());
