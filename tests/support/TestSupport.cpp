@@ -11,6 +11,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace bauvox::test {
 
@@ -42,8 +43,14 @@ fs::path writeFile(const fs::path& file, const std::string& bytes) {
 }
 
 std::string readFile(const fs::path& file) {
+    // Throws rather than returning "": a missing fixture (../shared not beside the checkout) then
+    // fails the test with the file's name instead of feeding an empty buffer to code that divides
+    // by its size or indexes into it.
     std::ifstream in(file, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
+    if (!in) throw std::runtime_error("test::readFile: cannot open " + file.string());
+    std::string bytes{std::istreambuf_iterator<char>(in), {}};
+    if (in.bad()) throw std::runtime_error("test::readFile: cannot read " + file.string());
+    return bytes;
 }
 
 std::shared_ptr<Volume> constantVolume(const Dims3& dims, float value, double spacing, const glm::dvec3& origin) {

@@ -36,7 +36,8 @@ std::filesystem::path sharedData(const std::string& relative);
 /// Writes @p bytes to @p file (replacing it) and returns the path: fixtures for reader tests.
 std::filesystem::path writeFile(const std::filesystem::path& file, const std::string& bytes);
 
-/// The whole content of @p file (empty when it cannot be read).
+/// The whole content of @p file. Throws std::runtime_error naming the file when it cannot be
+/// opened or read (the test then fails with that message; gtest catches it).
 std::string readFile(const std::filesystem::path& file);
 
 /// A float32 volume of @p dims filled with @p value; spacing 1, origin 0 unless given.
