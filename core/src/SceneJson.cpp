@@ -104,7 +104,12 @@ glm::dmat4 parseMatrix(const Node& node) {
 double readField(const Node& node, const schema::NumberField& field) {
     if (field.integer) return static_cast<double>(node.integer(static_cast<long long>(field.min), static_cast<long long>(field.max)));
     const double v = field.minExclusive ? node.number() : node.number(field.min, field.max);
-    if (field.minExclusive && !field.allows(v)) node.fail(field.min == 0.0 ? "must be positive" : "must be above " + std::to_string(field.min));
+    if (field.minExclusive && !(v > field.min)) node.fail(field.min == 0.0 ? "must be positive" : "must be above " + std::to_string(field.min));
+    if (field.minExclusive && v > field.max) {
+        std::ostringstream why;
+        why << "must be at most " << field.max << (field.unit.empty() ? "" : " ") << field.unit << ", got " << v;
+        node.fail(why.str());
+    }
     if (!field.allows(v)) {
         std::ostringstream why;
         why << "must be 0 (automatic) or at least " << field.smallestNonZero << ' ' << field.unit;
@@ -171,6 +176,25 @@ std::vector<LayerCondition> parseConditions(const Node& node) {
         out.push_back(std::move(c));
     }
     return out;
+}
+
+ContourSettings parseContours(const Node& node) {
+    node.allowOnly({"layer", "step", "base", "width_px", "colour"});
+    ContourSettings c;
+    if (auto n = node.find("layer")) {
+        c.layer = n->string();
+        if (c.layer.empty()) n->fail("must not be empty (leave \"layer\" out to contour this layer)");
+    }
+    c.step = readField(node.at("step"), schema::kContourStep);
+    if (auto n = node.find("base")) c.base = n->number();
+    if (auto n = node.find("width_px")) c.widthPx = readField(*n, schema::kContourWidth);
+    if (auto n = node.find("colour")) {
+        const auto components = n->elements();
+        if (components.size() != 3 && components.size() != 4) n->fail("must be [r, g, b] or [r, g, b, a]");
+        for (std::size_t k = 0; k < components.size(); ++k) c.colour[static_cast<int>(k)] = components[k].number(0.0, 1.0);
+        if (components.size() == 3) c.colour.a = 1.0;
+    }
+    return c;
 }
 
 glm::dvec3 parseNonZero(const Node& node) {
@@ -281,7 +305,7 @@ SceneTime parseSceneTime(const Node& node) {
 VolumeLayer parseLayer(const Node& node, const fs::path& base) {
     node.allowOnly({"name", "file", "expression", "grid_layer", "grid", "time", "time_step", "visible", "mode", "value_range", "transfer_function",
                     "transform", "accumulation", "surface", "opaque_surface", "max_hits", "cross_section", "cloud",
-                    "operator", "subset", "conditions", "registration"});
+                    "operator", "subset", "conditions", "registration", "contours"});
     VolumeLayer layer;
     const Node name = node.at("name");
     layer.name = name.string();
@@ -360,6 +384,7 @@ VolumeLayer parseLayer(const Node& node, const fs::path& base) {
         layer.subset = box;
     }
     if (auto n = node.find("conditions")) layer.conditions = parseConditions(*n);
+    if (auto n = node.find("contours")) layer.contours = parseContours(*n);
     if (auto n = node.find("registration")) layer.registration = parseRegistrationNode(*n);
     return layer;
 }
@@ -546,6 +571,10 @@ void checkLayerReferences(const Node& root, const Scene& scene) {
                     ref.fail("unknown layer \"" + conditions[c].layer + "\"");
                 }
             }
+            const auto& contours = scene.volumes[i].contours;
+            if (contours && !contours->layer.empty() && !names.count(contours->layer)) {
+                layers[i].at("contours").at("layer").fail("unknown layer \"" + contours->layer + "\"");
+            }
         }
     }
     if (scene.animation && !scene.animation->opacity.empty()) {
@@ -688,6 +717,17 @@ ordered_json toJson(const VolumeLayer& layer, const fs::path& base) {
             conditions.push_back({{"layer", c.layer}, {"range", {c.min, c.max}}, {"outside", c.passOutside ? "show" : "hide"}});
         }
         out["conditions"] = conditions;
+    }
+    if (layer.contours) {
+        const ContourSettings& c = *layer.contours;
+        ordered_json contours = ordered_json::object();
+        if (!c.layer.empty()) contours["layer"] = c.layer;
+        contours["step"] = c.step;
+        contours["base"] = c.base;
+        contours["width_px"] = c.widthPx;
+        contours["colour"] = c.colour.a == 1.0 ? ordered_json::array({c.colour.r, c.colour.g, c.colour.b})
+                                               : ordered_json::array({c.colour.r, c.colour.g, c.colour.b, c.colour.a});
+        out["contours"] = contours;
     }
     if (layer.registration) out["registration"] = toJson(*layer.registration);
     return out;

@@ -1,7 +1,10 @@
 #include "bauvox/importers/SceneLoader.hpp"
 
+#include <array>
+#include <cmath>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "Importers.hpp"
@@ -30,6 +33,33 @@ bool keepsOnlyAsBricks(const VdbGridShape& shape) noexcept {
     return boxVoxels > static_cast<double>(kSparseGridMinimumVoxels) &&
            static_cast<double>(shape.activeVoxels) * static_cast<double>(kSparseGridActiveRatio) < boxVoxels;
 }
+
+namespace {
+
+/// Contours whose step puts more than schema::kMaxContourLevels levels across the contour layer's
+/// value range (its transfer-function domain) are refused: lines closer than a voxel are noise.
+void checkContourSteps(const SceneData& data) {
+    const auto& layers = data.scene.volumes;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        if (!layers[i].contours) continue;
+        const ContourSettings& c = *layers[i].contours;
+        const std::string& sourceName = c.layer.empty() ? layers[i].name : c.layer;
+        std::size_t j = 0;
+        while (j < layers.size() && layers[j].name != sourceName) ++j;
+        if (j == layers.size()) throw SceneError("volumes[" + std::to_string(i) + "].contours.layer", "unknown layer " + quoteForMessage(sourceName));
+        const std::array<double, 2> range = resolveLayer(data, j).valueRange;
+        const double levels = (range[1] - range[0]) / c.step;
+        if (levels > schema::kMaxContourLevels) {
+            std::ostringstream why;
+            why << "a step of " << c.step << " puts " << std::llround(levels) << " levels across the value range [" << range[0] << ", "
+                << range[1] << "] of layer " << quoteForMessage(sourceName) << " (at most " << schema::kMaxContourLevels
+                << "; a step of at least " << (range[1] - range[0]) / schema::kMaxContourLevels << ")";
+            throw SceneError("volumes[" + std::to_string(i) + "].contours.step", why.str());
+        }
+    }
+}
+
+}  // namespace
 
 namespace detail {
 
@@ -109,6 +139,7 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
         reportProgress(progress, static_cast<double>(i + 2) / steps, "loading");
     }
     evaluateDerivedLayers(data);
+    checkContourSteps(data);
     return data;
 }
 

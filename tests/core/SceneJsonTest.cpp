@@ -46,6 +46,8 @@ Scene fullScene(const fs::path& base) {
     b.rgbaOperator = RgbaOperator::Atop;
     b.subset = SubsetBox{{0.5, 0.5, 0.0}, {4.0, 3.0, 2.5}};
     b.conditions = {LayerCondition{"air velocity", 0.1, 0.4, false}, LayerCondition{"air velocity", 0.0, 2.0, true}};
+    b.contours = ContourSettings{"air velocity", 0.05, 0.01, 2.5, {0.1, 0.2, 0.3, 0.75}};
+    a.contours = ContourSettings{"", 0.5, 0.0, 1.5, {1.0, 1.0, 1.0, 1.0}};
     s.volumes = {a, b};
     s.model->material.specular = 0.25;
     s.model->material.colour = {0.5, 0.5, 0.5};
@@ -216,10 +218,31 @@ TEST(SceneJson, ReportsErrorsInModeParametersClippingAndConditions) {
               R"(render.compositing: must be "merge" or "interleaved", got "over")");
 }
 
+TEST(SceneJson, ContoursAreReadWithDefaultsAndChecked) {
+    const std::string two = kMinimalLayer + R"(, {"name": "b", "file": "b.vdb")";
+    const Scene s = parseScene(withLayers(two + R"(, "contours": {"step": 0.5}})"), "/base");
+    ASSERT_TRUE(s.volumes[1].contours);
+    EXPECT_EQ(*s.volumes[1].contours, (ContourSettings{"", 0.5, 0.0, 1.5, {0.0, 0.0, 0.0, 1.0}})) << "this layer, black, 1.5 px";
+    EXPECT_FALSE(s.volumes[0].contours) << "absent: no contours";
+    const Scene rgb = parseScene(withLayers(two + R"(, "contours": {"layer": "a", "step": 2, "base": -1, "width_px": 20, "colour": [1, 0.5, 0]}})"), "/base");
+    EXPECT_EQ(*rgb.volumes[1].contours, (ContourSettings{"a", 2.0, -1.0, 20.0, {1.0, 0.5, 0.0, 1.0}}));
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "contours": {"layer": "c", "step": 1}})")), R"(volumes[1].contours.layer: unknown layer "c")");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "contours": {"layer": "", "step": 1}})")),
+              R"(volumes[1].contours.layer: must not be empty (leave "layer" out to contour this layer))");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "contours": {}})")), "volumes[1].contours.step: missing");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "contours": {"step": 0}})")), "volumes[1].contours.step: must be positive");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "contours": {"step": -0.5}})")), "volumes[1].contours.step: must be positive");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "contours": {"step": 1, "width_px": 0}})")), "volumes[1].contours.width_px: must be positive");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "contours": {"step": 1, "width_px": 20.5}})")), "volumes[1].contours.width_px: must be at most 20 pixels, got 20.5");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "contours": {"step": 1, "colour": [1, 0]}})")), "volumes[1].contours.colour: must be [r, g, b] or [r, g, b, a]");
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "contours": {"step": 1, "colour": [1, 0, 2]}})")).rfind("volumes[1].contours.colour[2]: must be between 0 and 1", 0), 0u);
+    EXPECT_EQ(errorOf(withLayers(two + R"(, "contours": {"step": 1, "levels": 3}})")).rfind(R"(volumes[1].contours.levels: unknown key "levels")", 0), 0u);
+}
+
 TEST(SceneJson, DefaultModeParametersAreNotWritten) {
     const Scene s = parseScene(withLayers(kMinimalLayer), "/base");
     const std::string text = sceneToJson(s, "/base");
-    for (const char* key : {"surface", "opaque_surface", "cross_section", "cloud", "operator", "subset", "conditions", "clipping"}) {
+    for (const char* key : {"surface", "opaque_surface", "cross_section", "cloud", "operator", "subset", "conditions", "clipping", "contours"}) {
         EXPECT_EQ(text.find(std::string("\"") + key + "\""), std::string::npos) << key << " in\n" << text;
     }
 }

@@ -11,6 +11,7 @@
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "bauvox/core/Animation.hpp"
 #include "bauvox/core/BrickedVolume.hpp"
@@ -56,6 +57,24 @@ struct SurfaceSettings {
     std::optional<double> threshold;
     Material material;
     bool operator==(const SurfaceSettings&) const = default;
+};
+
+/// Iso-lines of a layer drawn on a layer's cross-section and boundary surfaces (VoluViz's contour
+/// operator): a line of `widthPx` pixels wherever the contour layer's value crosses a level
+/// base + k * step.
+struct ContourSettings {
+    /// The layer whose values are contoured (sampled at the same building point); empty: the layer
+    /// the contours sit on.
+    std::string layer;
+    /// Distance between levels, the contour layer's data units; > 0.
+    double step = 1.0;
+    /// The levels are base + k * step for every integer k.
+    double base = 0.0;
+    /// Line width on screen, pixels.
+    double widthPx = schema::kContourWidth.defaultValue;
+    /// Line colour, RGBA in [0, 1], blended over the surface's colour with its alpha.
+    glm::dvec4 colour{0.0, 0.0, 0.0, 1.0};
+    bool operator==(const ContourSettings&) const = default;
 };
 
 /// One axis-aligned cut plane of the cross-section mode, in the volume's local frame.
@@ -166,6 +185,8 @@ struct VolumeLayer {
     /// How the layer's unbounded contribution (along-ray, transparent surfaces, cloud) is combined
     /// with the composite of the layers below it in the list; bounded hits ignore it (they end rays).
     RgbaOperator rgbaOperator = RgbaOperator::Merge;
+    /// Iso-lines drawn on this layer's cross-section and boundary surfaces; nullopt: none.
+    std::optional<ContourSettings> contours;
     /// Only this part of the volume is drawn; nullopt: all of it.
     std::optional<SubsetBox> subset;
     /// All must hold for a sample to be shown (AND).

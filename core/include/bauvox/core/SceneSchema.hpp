@@ -78,13 +78,20 @@ inline constexpr NumberField kMaterialAmbient{"material", "ambient", kDerived, 0
 inline constexpr NumberField kMaterialDiffuse{"material", "diffuse", kDerived, 0, 1, false, false, ""};
 inline constexpr NumberField kMaterialSpecular{"material", "specular", kDerived, 0, 1, false, false, ""};
 inline constexpr NumberField kMaterialShininess{"material", "shininess", kDerived, 1, 1024, false, false, ""};
+// Contours (iso-lines on a layer's cross-sections and boundary surfaces).
+/// Levels are base + k * step (the contour layer's data units, base any number); step has no default.
+inline constexpr NumberField kContourStep{"volumes[i].contours", "step", kDerived, 0, kUnbounded, true, false, ""};
+inline constexpr NumberField kContourWidth{"volumes[i].contours", "width_px", 1.5, 0, 20, true, false, "pixels"};
+/// The most levels a contour step may put across the contour layer's value range.
+inline constexpr double kMaxContourLevels = 1000;
 
 /// Every field above (the docs test walks them).
-inline constexpr std::array<const NumberField*, 22> kNumberFields{
+inline constexpr std::array<const NumberField*, 24> kNumberFields{
     &kTimeStep,    &kTimeOffset,      &kFrozenStep,        &kTimeCurrent,    &kMaxHits,         &kAccumulationScale, &kCloudReferenceStep, &kFovY,
     &kLightAmbient, &kLightDiffuse,   &kRenderWidth,       &kRenderHeight,       &kRenderStep,
     &kMaterialOpacity, &kMaterialAmbient, &kMaterialDiffuse, &kMaterialSpecular, &kMaterialShininess,
     &kAnimationFps, &kAnimationDuration, &kAnimationFrames, &kKeyframeTime,
+    &kContourStep, &kContourWidth,
 };
 
 }  // namespace bauvox::schema
