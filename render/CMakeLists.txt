@@ -28,6 +28,7 @@ set(BAUVOX_SHADER_FILES
     modes/along_ray.glsl
     modes/boundary.glsl
     modes/cloud.glsl
+    modes/contours.glsl
     modes/cross_section.glsl
     raycast.frag
     raycast/frame.glsl

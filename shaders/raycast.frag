@@ -23,6 +23,7 @@
 #include "raycast/masks.glsl"
 #include "raycast/operators.glsl"
 #include "raycast/shading.glsl"
+#include "modes/contours.glsl"
 #include "modes/along_ray.glsl"
 #include "modes/boundary.glsl"
 #include "modes/cross_section.glsl"
@@ -49,7 +50,8 @@ void boundedBoundary(int i, vec3 direction, inout float tEnd, inout vec3 behind,
         vec4 colour = opaque ? u_layers[i].opaqueColour : u_layers[i].surfaceColour;
         vec4 terms = opaque ? u_layers[i].opaqueTerms : u_layers[i].surfaceTerms;
         tEnd = tHit;
-        behind = shadeSurface(colour.rgb, terms, layerNormal(i, s.origin + tHit * s.direction, direction), direction);
+        vec3 n = layerNormal(i, s.origin + tHit * s.direction, direction);
+        behind = contourOver(i, shadeSurface(colour.rgb, terms, n, direction), u_eye + tHit * direction, tHit, direction, n);
     }
 }
 

@@ -143,6 +143,7 @@ bauvox_add_test(NAME registration_tests LABELS registration
 bauvox_add_test(NAME render_tests LABELS render
     SOURCES
         render/FrameSetupTest.cpp
+        render/ReferenceContoursTest.cpp
         render/ReferenceDerivedLayersTest.cpp
         render/ReferenceModesTest.cpp
         render/ReferenceRendererTest.cpp
@@ -156,6 +157,7 @@ target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src
 bauvox_add_test(NAME render_gl_tests LABELS gl
     SOURCES
         render/GlBrickedTest.cpp
+        render/GlContoursTest.cpp
         render/GlDerivedLayersTest.cpp
         render/GlModesTest.cpp
         render/GlRgbaOperatorsTest.cpp

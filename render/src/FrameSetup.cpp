@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -22,6 +23,12 @@ glm::vec3 PixelRays::direction(float fragX, float fragY) const noexcept {
 }
 
 namespace {
+
+/// The modes that draw surfaces contours lie on: cut planes and threshold surfaces (bounded or transparent).
+bool showsContours(RenderMode mode) noexcept {
+    const RenderModeTraits& t = traits(mode);
+    return t.bounded != BoundedKernel::None || t.unbounded == UnboundedKernel::TransparentSurfaces;
+}
 
 Box3 sceneBounds(const SceneData& data) {
     Box3 box;
@@ -128,10 +135,19 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         }
         throw Error("a condition or expression names unknown layer \"" + name + "\"");
     };
+    // The layer a drawn layer's contours follow (contourSource; itself by default) is sampled as a condition's source is.
+    const auto contourSource = [&](std::size_t i) -> std::optional<std::size_t> {
+        const VolumeLayer& layer = scene.volumes[i];
+        if (!layer.contours || !showsContours(layer.mode)) return std::nullopt;
+        return layer.contours->layer.empty() ? i : sceneIndexOf(layer.contours->layer);
+    };
     for (std::size_t k = 0; k < drawnCount; ++k) {
         for (const LayerCondition& c : scene.volumes[order[k]].conditions) {
             const std::size_t source = sceneIndexOf(c.layer);
             if (std::find(order.begin(), order.end(), source) == order.end()) order.push_back(source);
+        }
+        if (const auto source = contourSource(order[k]); source && std::find(order.begin(), order.end(), *source) == order.end()) {
+            order.push_back(*source);
         }
     }
     // The operands of derived layers (also of derived condition sources and derived operands).
@@ -245,6 +261,19 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         }
         frame.layers.push_back(std::move(setup));
         times.push_back(TimeSample{resolved.timeStep, resolved.blendStep, resolved.timeBlend});
+    }
+    for (std::size_t k = 0; k < drawnCount; ++k) {
+        const auto source = contourSource(order[k]);
+        if (!source) continue;
+        const ContourSettings& c = *scene.volumes[order[k]].contours;
+        ContourSetup& contours = frame.layers[k].contours;
+        contours.source = static_cast<int>(std::find(order.begin(), order.end(), *source) - order.begin());
+        contours.base = static_cast<float>(c.base);
+        contours.step = static_cast<float>(c.step);
+        contours.widthPx = static_cast<float>(c.widthPx);
+        const glm::mat4& toBuilding = frame.layers[static_cast<std::size_t>(contours.source)].indexToBuilding;
+        contours.spacing = std::min({glm::length(glm::vec3(toBuilding[0])), glm::length(glm::vec3(toBuilding[1])), glm::length(glm::vec3(toBuilding[2]))});
+        contours.colour = glm::vec4(c.colour);
     }
     // Operands at an earlier step (prev, rate): a hidden copy of the operand's layer at that step,
     // with its own texture, shared by every node that reads the same operand as far back.

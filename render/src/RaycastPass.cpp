@@ -37,6 +37,8 @@ struct GlLayer {
     glm::mat4 indexToBuilding;
     glm::vec4 bricks;
     glm::ivec4 pages;
+    glm::vec4 contourLevels;
+    glm::vec4 contourColour;
 };
 static_assert(offsetof(GlLayer, buildingToIndex) == 0);
 static_assert(offsetof(GlLayer, buildingToLocal) == 64);
@@ -58,7 +60,9 @@ static_assert(offsetof(GlLayer, time) == 400);
 static_assert(offsetof(GlLayer, indexToBuilding) == 416);
 static_assert(offsetof(GlLayer, bricks) == 480);
 static_assert(offsetof(GlLayer, pages) == 496);
-static_assert(sizeof(GlLayer) == 512, "an array of Layer has a stride of 512 bytes in std140");
+static_assert(offsetof(GlLayer, contourLevels) == 512);
+static_assert(offsetof(GlLayer, contourColour) == 528);
+static_assert(sizeof(GlLayer) == 544, "an array of Layer has a stride of 544 bytes in std140");
 
 /// std140 mirror of ClipBlock in shaders/raycast/masks.glsl.
 struct GlClip {
@@ -207,6 +211,8 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
         g.indexToBuilding = l.indexToBuilding;
         g.bricks = glm::vec4(tex.poolScale, 0.0f);
         g.pages = glm::ivec4(tex.pageTexelsPerBrick, 0, 0, 0);
+        g.contourLevels = glm::vec4(l.contours.base, l.contours.step, l.contours.widthPx, l.contours.spacing);
+        g.contourColour = l.contours.colour;
         std::copy(l.transferTable.begin(), l.transferTable.end(), tables.begin() + static_cast<std::ptrdiff_t>(i * kTransferTableSize));
         const auto layerUnit = static_cast<GLuint>(i);
         glBindTextureUnit(shader::kUnitVolumes + layerUnit, tex.texture.id());

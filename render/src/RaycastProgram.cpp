@@ -125,6 +125,22 @@ std::string derivedLayers(const FrameSetup& frame) {
            "float derivedValue(int i, vec3 q) {\n" + dispatch + "    return 0.0;\n}\n\n";
 }
 
+/// layerHasContours and contourValue (modes/contours.glsl declares them): per layer with contours,
+/// its contour source's value at building point p (a derived source through derivedOperand<j>).
+std::string contourLayers(const FrameSetup& frame) {
+    std::string has = "false", dispatch;
+    for (std::size_t k = 0; k < frame.layers.size(); ++k) {
+        const LayerSetup& l = frame.layers[k];
+        if (!l.drawn || !l.contours.enabled()) continue;
+        const std::string i = std::to_string(k), j = std::to_string(l.contours.source);
+        const bool derived = frame.layers[static_cast<std::size_t>(l.contours.source)].derived();
+        has += " || i == " + i;
+        dispatch += "    if (i == " + i + ") return " + (derived ? "derivedOperand" + j + "(p)" : "operandValue(" + j + ", p)") + ";\n";
+    }
+    return "bool layerHasContours(int i) { return " + has + "; }\n" + "float contourValue(int i, vec3 p) {\n" + dispatch +
+           "    return nanValue();\n}\n\n";
+}
+
 /// layerIsBricked (raycast/layers.glsl declares it): constant for a literal index, so a dense
 /// layer's sampling compiles to its one texture fetch.
 std::string brickedLayers(const FrameSetup& frame, const std::vector<bool>& bricked) {
@@ -191,7 +207,7 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
                 break;
         }
     }
-    std::string code = brickedLayers(frame, bricked) + derivedLayers(frame);
+    std::string code = brickedLayers(frame, bricked) + derivedLayers(frame) + contourLayers(frame);
     if (!interleaved.empty()) code += interleavedClouds(frame, interleaved);
     code += "void boundedLayers(vec3 direction, inout float tEnd, inout vec3 behind) {\n" + bounded + "}\n\n";
     code += "void segmentLayers(vec3 direction, float tStart, float tStop, float tEnd, bool wholeRay, inout Merge m) {\n" +

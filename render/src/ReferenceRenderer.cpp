@@ -488,6 +488,38 @@ struct RayContext {
         return len > 1e-20f ? -g / len : -d;
     }
 
+    // modes/contours.glsl
+    float pixelFootprint(float t) const {
+        return t * glm::dot(d, p.frame.rays.forward) * 2.0f * p.frame.rays.tanHalfFovY / static_cast<float>(p.frame.rays.height);
+    }
+
+    /// The generated contourValue: layer i's contour source at building point pos (NaN outside its box).
+    float contourValue(std::size_t i, const glm::vec3& pos) const {
+        return operandValue(static_cast<std::size_t>(layer(i).contours.source), pos);
+    }
+
+    glm::vec3 contourOver(std::size_t i, const glm::vec3& colour, const glm::vec3& pos, float t, const glm::vec3& n) const {
+        const ContourSetup& c = layer(i).contours;
+        if (!layer(i).drawn || !c.enabled()) return colour;
+        const float v = contourValue(i, pos);
+        if (std::isnan(v)) return colour;
+        const float h = c.spacing;
+        glm::vec3 g(0.0f);
+        for (int a = 0; a < 3; ++a) {
+            glm::vec3 e(0.0f);
+            e[a] = h;
+            const float up = contourValue(i, pos + e), down = contourValue(i, pos - e);
+            if (std::isnan(up) && std::isnan(down)) return colour;
+            g[a] = std::isnan(up) ? (v - down) / h : std::isnan(down) ? (up - v) / h : (up - down) / (2.0f * h);
+        }
+        const float slope = glm::length(g - glm::dot(g, n) * n);
+        if (!(slope > 0.0f)) return colour;
+        const float k = std::floor((v - c.base) / c.step + 0.5f);
+        const float distancePx = std::abs(v - (c.base + k * c.step)) / slope / pixelFootprint(t);
+        const float cover = std::clamp(0.5f * c.widthPx + 0.5f - distancePx, 0.0f, 1.0f) * c.colour.a;
+        return colour + (glm::vec3(c.colour) - colour) * cover;
+    }
+
     // modes/along_ray.glsl
     LayerResult integrateAlongRay(std::size_t i, const Segment& s) const {
         LayerResult result;
@@ -564,7 +596,8 @@ struct RayContext {
             }
             if (previous && ((prevV < surface.threshold) != (v < surface.threshold))) {
                 const float tc = prevT + (t - prevT) * ((surface.threshold - prevV) / (v - prevV));
-                const glm::vec3 c = shadeSurface(surface.colour, surface.terms, layerNormal(i, s.origin + tc * s.direction));
+                const glm::vec3 normal = layerNormal(i, s.origin + tc * s.direction);
+                const glm::vec3 c = contourOver(i, shadeSurface(surface.colour, surface.terms, normal), eye + tc * d, tc, normal);
                 sum += transmittance * surface.opacity * c;
                 transmittance *= 1.0f - surface.opacity;
                 ++result.hits;
@@ -588,6 +621,7 @@ struct RayContext {
         const glm::vec3 o = glm::vec3(l.buildingToLocal * glm::vec4(eye, 1.0f));
         const glm::vec3 dl = glm::mat3(l.buildingToLocal) * d;
         float tHit = s.t1;
+        int axis = 0;
         for (int a = 0; a < 3; ++a) {
             if (!l.cutEnabled[static_cast<std::size_t>(a)] || std::abs(dl[a]) < 1e-12f) continue;
             const float t = (l.cutPosition[a] - o[a]) / dl[a];
@@ -599,6 +633,13 @@ struct RayContext {
             hit.distance = t;
             hit.value = v;
             hit.colour = glm::vec3(transfer(i, v));
+            axis = a;
+        }
+        if (hit.hit && l.contours.enabled()) {
+            // The plane's normal in the building frame: row `axis` of the building -> local map.
+            const glm::mat3 toLocal(l.buildingToLocal);
+            const glm::vec3 n = glm::normalize(glm::vec3(toLocal[0][axis], toLocal[1][axis], toLocal[2][axis]));
+            hit.colour = contourOver(i, hit.colour, eye + tHit * d, tHit, n);
         }
         return hit;
     }
@@ -742,7 +783,7 @@ ReferenceRenderer::BoundedHit ReferenceRenderer::boundedHit(const Prepared& p, s
     hit.distance = t;
     hit.value = ray.sampleLayer(index, q);
     hit.normal = ray.layerNormal(index, q);
-    hit.colour = ray.shadeSurface(surface.colour, surface.terms, hit.normal);
+    hit.colour = ray.contourOver(index, ray.shadeSurface(surface.colour, surface.terms, hit.normal), p.frame.rays.eye + t * d, t, hit.normal);
     return hit;
 }
 

@@ -51,7 +51,8 @@ vec4 transparentSurfaces(int i, Segment s, vec3 direction, float threshold, vec4
         if (previous && ((prevV < threshold) != (v < threshold))) {
             float tc = mix(prevT, t, (threshold - prevV) / (v - prevV));
             vec3 q = s.origin + tc * s.direction;
-            vec3 c = shadeSurface(colour.rgb, terms, layerNormal(i, q, direction), direction);
+            vec3 normal = layerNormal(i, q, direction);
+            vec3 c = contourOver(i, shadeSurface(colour.rgb, terms, normal, direction), u_eye + tc * direction, tc, direction, normal);
             sum += transmittance * colour.a * c;
             transmittance *= 1.0 - colour.a;
             ++hits;

@@ -24,6 +24,8 @@ struct Layer {
     mat4 indexToBuilding;  // continuous grid index -> building position (derived layers' sample points)
     vec4 bricks;           // bricked layers: xyz: 1 / the brick pool's size in texels
     ivec4 pages;           // bricked layers: x: page-table texels per brick (1: one unlit step, 3)
+    vec4 contourLevels;    // contours (modes/contours.glsl): base, step, width in pixels, difference spacing (m)
+    vec4 contourColour;    // rgba
 };
 
 layout(std140, binding = BINDING_LAYERS) uniform LayerBlock {

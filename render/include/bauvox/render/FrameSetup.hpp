@@ -47,6 +47,22 @@ struct SurfaceSetup {
     glm::vec4 terms{1.0f, 1.0f, 0.3f, 32.0f};
 };
 
+/// Iso-lines on a layer's cross-section and boundary surfaces (core's ContourSettings, resolved).
+struct ContourSetup {
+    /// The layer whose values are contoured, an index into FrameSetup::layers; -1: no contours.
+    int source = -1;
+    /// Levels base + k * step, the source's data units (step > 0).
+    float base = 0.0f, step = 1.0f;
+    /// Line width on screen, pixels.
+    float widthPx = 1.5f;
+    /// Distance (building metres) of the central differences that give the source's gradient: its
+    /// smallest voxel spacing.
+    float spacing = 1.0f;
+    /// RGBA, blended over the surface colour with its alpha.
+    glm::vec4 colour{0.0f, 0.0f, 0.0f, 1.0f};
+    bool enabled() const noexcept { return source >= 0; }
+};
+
 /// A condition of a layer on another: `source` indexes FrameSetup::layers.
 struct ConditionSetup {
     int source = 0;
@@ -133,6 +149,8 @@ struct LayerSetup {
     std::vector<ConditionSetup> conditions;
     /// Which clips cut this layer: bit p for clip plane p, ClipSetup::kBoxBit for the box.
     std::uint32_t clipMask = 0;
+    /// Iso-lines of a layer drawn on this one's cross-section and boundary surfaces.
+    ContourSetup contours;
     /// Whether the renderers need the precomputed gradient of this layer (lit modes).
     bool needsGradient = false;
 
