@@ -33,6 +33,7 @@ add_library(bauvox_viewer STATIC
     src/viewer/widgets/ColourButton.cpp
     src/viewer/widgets/ColourLegend.cpp
     src/viewer/widgets/ColourMath.cpp
+    src/viewer/widgets/ContourEditor.cpp
     src/viewer/widgets/LayerChecklist.cpp
     src/viewer/widgets/LegendTicks.cpp
     src/viewer/widgets/NumberSlider.cpp

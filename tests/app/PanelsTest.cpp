@@ -29,6 +29,7 @@
 #include "viewer/panels/LayerPanels.hpp"
 #include "viewer/panels/ModePanels.hpp"
 #include "viewer/panels/ModelPanel.hpp"
+#include "viewer/widgets/ContourEditor.hpp"
 #include "viewer/widgets/NumberSlider.hpp"
 #include "viewer/widgets/SurfaceEditor.hpp"
 #include "viewer/widgets/TransferFunctionEditor.hpp"
@@ -213,6 +214,38 @@ TEST_F(PanelsTest, MovingACrossSectionMovesTheCut) {
     cuts->enabledCheck(0)->setChecked(true);
     EXPECT_TRUE(document().scene().volumes[temperature].cuts[0].enabled);
     expectViewMatchesReference();
+}
+
+TEST_F(PanelsTest, ContoursOnTheCrossSection) {
+    openSample();
+    const std::size_t temperature = layerIndex("temperature");
+    ASSERT_FALSE(document().scene().volumes[temperature].contours);
+    const Image before = viewImage();
+    auto* cuts = qobject_cast<app::CutsPanel*>(select(ParameterGroup::Cuts, temperature));
+    ASSERT_NE(cuts, nullptr);
+    app::ContourEditor* editor = cuts->contourEditor();
+    ASSERT_TRUE(editor->isVisible()) << "a cross-section layer has contours to set";
+    const int undoBefore = document().undoStack()->count();
+    editor->setChecked(true);
+    ASSERT_TRUE(document().scene().volumes[temperature].contours) << "turning them on sets the scene's contours";
+    EXPECT_EQ(document().undoStack()->count(), undoBefore + 1) << "one undo step";
+    const ContourSettings on = *document().scene().volumes[temperature].contours;
+    EXPECT_TRUE(on.layer.empty()) << "this layer's own values by default";
+    EXPECT_EQ(on.step, app::ContourEditor::defaultStep(document().layerValueRange(temperature)));
+    const Image lined = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(before, lined), 0.2) << "the lines show on the cut";
+    const double step = on.step == 0.25 ? 0.5 : 0.25;
+    editor->stepBox()->setValue(step);
+    EXPECT_DOUBLE_EQ(document().scene().volumes[temperature].contours->step, step);
+    EXPECT_EQ(document().undoStack()->count(), undoBefore + 2);
+    editor->widthBox()->setValue(3.0);
+    EXPECT_DOUBLE_EQ(document().scene().volumes[temperature].contours->widthPx, 3.0);
+    const Image wider = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(lined, wider), 0.1);
+    // Undo, step by step, back to no contours.
+    for (int i = 0; i < 3; ++i) document().undoStack()->undo();
+    EXPECT_FALSE(document().scene().volumes[temperature].contours);
+    EXPECT_FALSE(editor->isChecked());
 }
 
 TEST_F(PanelsTest, AConditionGatesOneLayerByAnothersRange) {

@@ -15,6 +15,7 @@
 
 #include "viewer/SceneDocument.hpp"
 #include "viewer/panels/LayerPanels.hpp"
+#include "viewer/widgets/ContourEditor.hpp"
 #include "viewer/widgets/NumberSlider.hpp"
 #include "viewer/widgets/SurfaceEditor.hpp"
 
@@ -23,6 +24,20 @@ namespace bauvox::app {
 namespace {
 
 const char* const kAxisNames[3] = {"X", "Y", "Z"};
+
+/// Shows layer @p index's contours in @p editor, with the scene's layers to choose the source from.
+void showContours(ContourEditor* editor, const SceneDocument& document, std::size_t index) {
+    const auto& volumes = document.scene().volumes;
+    std::vector<std::string> names;
+    for (const VolumeLayer& v : volumes) names.push_back(v.name);
+    editor->setContours(volumes[index].contours, volumes[index].name, names, [&document](const std::string& name) {
+        const auto& layers = document.scene().volumes;
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            if (layers[i].name == name) return document.layerValueRange(i);
+        }
+        return std::array<double, 2>{0.0, 1.0};
+    });
+}
 
 }  // namespace
 
@@ -53,6 +68,11 @@ SurfacePanel::SurfacePanel(SceneDocument& document, QWidget* parent) : ScenePane
     content()->addLayout(form);
     connect(maxHits_, &QSpinBox::valueChanged, this,
             [this](int n) { editLayer(tr("Most surfaces per ray"), [&](VolumeLayer& v) { v.maxHits = n; }); });
+    contours_ = new ContourEditor(this);
+    content()->addWidget(contours_);
+    connect(contours_, &ContourEditor::edited, this, [this](const std::optional<ContourSettings>& c) {
+        editLayer(tr("Contours"), [&](VolumeLayer& v) { v.contours = c; });
+    });
 }
 
 void SurfacePanel::showValues() {
@@ -74,6 +94,8 @@ void SurfacePanel::showValues() {
     maxHits_->setValue(l->maxHits);
     maxHits_->setVisible(mode.uses(kSettingMaxHits));
     maxHitsLabel_->setVisible(mode.uses(kSettingMaxHits));
+    showContours(contours_, document_, layerIndex());
+    contours_->setVisible(boundary);
     if (boundary) {
         note_->setText(tr("Where the value crosses the threshold, the surface is lit with this material."));
     } else if (mode.uses(kSettingSurfaceMaterial)) {
@@ -119,6 +141,11 @@ CutsPanel::CutsPanel(SceneDocument& document, QWidget* parent) : ScenePanel(docu
     }
     addNote(tr("Positions are in the volume's own frame (metres), as in the scene file. The nearest enabled cut "
                "along each ray shows the colour of the value there."));
+    contours_ = new ContourEditor(this);
+    content()->addWidget(contours_);
+    connect(contours_, &ContourEditor::edited, this, [this](const std::optional<ContourSettings>& c) {
+        editLayer(tr("Contours"), [&](VolumeLayer& v) { v.contours = c; });
+    });
 }
 
 void CutsPanel::showValues() {
@@ -145,6 +172,8 @@ void CutsPanel::showValues() {
     }
     note_->setText(note);
     switchMode_->setVisible(!crossSection);
+    showContours(contours_, document_, layerIndex());
+    contours_->setVisible(crossSection);
 }
 
 // ------------------------------------------------------------------ Min Max

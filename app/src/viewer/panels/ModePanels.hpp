@@ -14,19 +14,21 @@ class QVBoxLayout;
 
 namespace bauvox::app {
 
+class ContourEditor;
 class NumberSlider;
 class SurfaceEditor;
 
 /// "Surface": the threshold surface(s) of the boundary modes and their materials: one surface for
 /// boundary and transparent boundary (with its opacity), a transparent and an opaque one for
-/// transparent-opaque boundary; the most surfaces shaded per ray. The cloud mode's lighting
-/// uses the same material.
+/// transparent-opaque boundary; the most surfaces shaded per ray; contours on the surfaces. The cloud
+/// mode's lighting uses the same material.
 class SurfacePanel : public ScenePanel {
     Q_OBJECT
 public:
     explicit SurfacePanel(SceneDocument& document, QWidget* parent = nullptr);
     SurfaceEditor* surfaceEditor() const noexcept { return surface_; }
     SurfaceEditor* opaqueSurfaceEditor() const noexcept { return opaque_; }
+    ContourEditor* contourEditor() const noexcept { return contours_; }
 
 protected:
     void showValues() override;
@@ -38,16 +40,18 @@ private:
     SurfaceEditor* opaque_;
     QSpinBox* maxHits_;
     QLabel* maxHitsLabel_;
+    ContourEditor* contours_;
 };
 
 /// "Cuts": the cross-section mode's X, Y and Z cut planes in the volume's own frame, each on or off
-/// with its position (the middle of the volume unless set).
+/// with its position (the middle of the volume unless set); contours on the planes.
 class CutsPanel : public ScenePanel {
     Q_OBJECT
 public:
     explicit CutsPanel(SceneDocument& document, QWidget* parent = nullptr);
     QCheckBox* enabledCheck(int axis) const noexcept { return enabled_[axis]; }
     NumberSlider* positionSlider(int axis) const noexcept { return position_[axis]; }
+    ContourEditor* contourEditor() const noexcept { return contours_; }
 
 protected:
     void showValues() override;
@@ -57,6 +61,7 @@ private:
     QPushButton* switchMode_;
     QCheckBox* enabled_[3];
     NumberSlider* position_[3];
+    ContourEditor* contours_;
 };
 
 /// "Min Max": the layer's subset box in its own frame; only the part inside is drawn.
