@@ -44,6 +44,23 @@ TEST(SceneLoader, HiddenPartsAreMarkedInvisible) {
     EXPECT_EQ(hidden, (std::vector<std::string>{"Ceiling", "Air-Intake", "Exhaust"}));
 }
 
+TEST(SceneLoader, ContoursWithTooManyLevelsAreAnError) {
+    test::TempDir dir;
+    Scene scene = samples::ventilated_room::scene(dir.path());
+    samples::ventilated_room::write(dir.path());
+    scene.volumes[0].contours = ContourSettings{"temperature", 0.5, 0.0, 1.5, {0.0, 0.0, 0.0, 1.0}};
+    EXPECT_NO_THROW(importers::loadSceneData(scene));
+    scene.volumes[0].contours->step = 1e-4;
+    try {
+        importers::loadSceneData(scene);
+        FAIL() << "a step of 1e-4 K puts tens of thousands of levels across the temperature's range";
+    } catch (const SceneError& e) {
+        EXPECT_EQ(e.jsonPath(), "volumes[0].contours.step");
+        EXPECT_NE(e.reason().find("levels across the value range"), std::string::npos) << e.what();
+        EXPECT_NE(e.reason().find("at most 1000"), std::string::npos) << e.what();
+    }
+}
+
 TEST(SceneLoader, TimeStepBeyondTheVolumeIsAnError) {
     test::TempDir dir;
     Scene scene = samples::ventilated_room::scene(dir.path());
