@@ -213,3 +213,29 @@ TEST(ShaderInterface, ShadersUseNamesNotNumbersAndEveryNameIsDefined) {
     EXPECT_NE(defines.find("#define UNIT_OPAQUE_FROM " + std::to_string(shader::kUnitOpaqueFrom) + "\n"), std::string::npos);
     EXPECT_EQ(shader::kTextureUnitCount, 4 + 3 * kMaxLayers + 2) << "mesh targets, tables, per-layer textures, the translucent layers";
 }
+
+TEST(RaycastProgram, ContoursAreCompiledInForTheLayersThatHaveThem) {
+    const std::string none = generateLayerCode(frameOf({RenderMode::CrossSection}));
+    EXPECT_NE(none.find("bool layerHasContours(int i) { return false; }"), std::string::npos) << none;
+    // Layer 0 contoured by itself, layer 1 (a boundary) by the derived layer 2 (hidden).
+    SceneData s = test::slabScene(RenderMode::CrossSection, 1.0, 0.05);
+    s.scene.volumes[0].contours = ContourSettings{"", 0.1, 0.0, 1.5, {0.0, 0.0, 0.0, 1.0}};
+    VolumeLayer boundary = test::probeLayer("boundary", RenderMode::Boundary, 0.0, 1.0);
+    boundary.contours = ContourSettings{"twice", 0.2, 0.0, 1.5, {0.0, 0.0, 0.0, 1.0}};
+    VolumeLayer twice = test::probeLayer("twice", RenderMode::Maximum, 0.0, 2.0);
+    twice.expression = "slab * 2";
+    twice.visible = false;
+    s.scene.volumes.push_back(boundary);
+    s.scene.volumes.push_back(twice);
+    s.volumes.push_back(s.volumes[0]);
+    s.volumes.push_back(nullptr);
+    evaluateDerivedLayers(s);
+    const FrameSetup f = prepareFrame(s, 8, 8);
+    ASSERT_EQ(f.layers.size(), 3u);
+    EXPECT_EQ(f.layers[0].contours.source, 0);
+    EXPECT_EQ(f.layers[1].contours.source, 2);
+    const std::string code = generateLayerCode(f);
+    EXPECT_NE(code.find("return false || i == 0 || i == 1; }"), std::string::npos) << code;
+    EXPECT_NE(code.find("if (i == 0) return operandValue(0, p);"), std::string::npos) << code;
+    EXPECT_NE(code.find("if (i == 1) return derivedOperand2(p);"), std::string::npos) << code;
+}
