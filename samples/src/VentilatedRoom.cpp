@@ -407,6 +407,17 @@ Scene gradientScene(const fs::path& folder) {
     return s;
 }
 
+Scene contoursScene(const fs::path& folder) {
+    Scene s = scene(folder);
+    s.name = "Ventilated room: isotherms";
+    // Isotherms every 0.5 K on the temperature's cross-section, and every 1 K on the jet's
+    // surface (the air speed's boundary), which they cross as the jet warms up.
+    s.volumes[1].contours = ContourSettings{"", 0.5, 0.0, 1.5, {1.0, 1.0, 1.0, 0.9}};
+    s.volumes[0].mode = RenderMode::Boundary;
+    s.volumes[0].contours = ContourSettings{"temperature", 1.0, 0.0, 2.0, {0.1, 0.1, 0.1, 1.0}};
+    return s;
+}
+
 Scene transientScene(const fs::path& folder) {
     Scene s = scene(folder);
     s.name = "Ventilated room: the first minutes after the person sits down";
@@ -438,6 +449,7 @@ fs::path write(const fs::path& folder) {
     writeSceneFile(scene(fs::absolute(folder)), sceneFile);
     writeSceneFile(derivedScene(fs::absolute(folder)), folder / "scene-derived.json");
     writeSceneFile(gradientScene(fs::absolute(folder)), folder / "scene-gradient.json");
+    writeSceneFile(contoursScene(fs::absolute(folder)), folder / "scene-contours.json");
     const Volume velocitySeries = transient::airVelocity();
     const Volume temperatureSeries = transient::temperature();
     const Volume* series[] = {&velocitySeries, &temperatureSeries};

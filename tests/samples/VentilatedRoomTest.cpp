@@ -149,3 +149,23 @@ TEST(VentilatedRoomTransient, TheSceneLoadsWithTheTemperatureAMinuteBehind) {
     EXPECT_NE(contents(transientFile).find("room_transient.vdb"), std::string::npos);
     EXPECT_EQ(sceneFile, dir.path() / "scene.json");
 }
+
+TEST(VentilatedRoomContours, TheSceneLoadsWithIsothermsOnTheCutAndTheJet) {
+    test::TempDir dir;
+    write(dir.path());
+    const fs::path file = dir.path() / "scene-contours.json";
+    ASSERT_TRUE(fs::exists(file));
+    const SceneData data = importers::loadSceneFile(file);  // the step is checked against the range here
+    const auto& volumes = data.scene.volumes;
+    ASSERT_EQ(volumes.size(), 2u);
+    ASSERT_TRUE(volumes[1].contours);
+    EXPECT_EQ(volumes[1].mode, RenderMode::CrossSection);
+    EXPECT_TRUE(volumes[1].contours->layer.empty()) << "the temperature's own isotherms";
+    EXPECT_EQ(volumes[1].contours->step, 0.5);
+    ASSERT_TRUE(volumes[0].contours);
+    EXPECT_EQ(volumes[0].mode, RenderMode::Boundary);
+    EXPECT_EQ(volumes[0].contours->layer, "temperature");
+    // Several isotherms cross the cut: the temperature spans more than a few steps.
+    const auto range = resolveLayer(data, 1).valueRange;
+    EXPECT_GT((range[1] - range[0]) / volumes[1].contours->step, 4.0);
+}
