@@ -163,7 +163,7 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         expressions[order[k]] = std::move(expression);
     }
     if (order.size() > static_cast<std::size_t>(kMaxLayers)) {
-        throw Error("a frame can show at most " + std::to_string(kMaxLayers) + " volume layers (visible ones plus the layers their conditions and derived layers sample), this scene needs " + std::to_string(order.size()));
+        throw Error("a frame can show at most " + std::to_string(kMaxLayers) + " volume layers (visible ones plus the layers their conditions, contours and derived layers sample), this scene needs " + std::to_string(order.size()));
     }
 
     double smallestSpacing = std::numeric_limits<double>::infinity();
@@ -314,7 +314,7 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         }
     }
     if (frame.layers.size() > static_cast<std::size_t>(kMaxLayers)) {
-        throw Error("a frame can show at most " + std::to_string(kMaxLayers) + " volume layers (visible ones plus the layers their conditions and derived layers sample, earlier steps included), this scene needs " + std::to_string(frame.layers.size()));
+        throw Error("a frame can show at most " + std::to_string(kMaxLayers) + " volume layers (visible ones plus the layers their conditions, contours and derived layers sample, earlier steps included), this scene needs " + std::to_string(frame.layers.size()));
     }
     if (conditionCount > static_cast<std::size_t>(kMaxConditions)) {
         throw Error("more than " + std::to_string(kMaxConditions) + " conditions in one frame");

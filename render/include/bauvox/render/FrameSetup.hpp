@@ -231,15 +231,15 @@ struct FrameSetup {
     /// One flag per mesh part: x-rayed (1: drawn translucent, opacity at most Mesh::kXrayOpacity)
     /// or as its material says (0), from the scene's xray_parts.
     std::vector<std::uint8_t> partXray;
-    /// The visible layers in scene order, then the invisible ones that conditions and derived
-    /// layers sample (drawn = false), then the copies of operands at earlier steps (earlierOf).
+    /// The visible layers in scene order, then the invisible ones that conditions, contours and
+    /// derived layers sample (drawn = false), then the copies of operands at earlier steps (earlierOf).
     std::vector<LayerSetup> layers;
 };
 
 /// Derives a frame from a loaded scene at @p width x @p height (0: the scene's render size); a layer
 /// kept only as bricks (layerBricks) is drawn from them.
 /// Without a scene camera the view frames the model and volumes from the south-west, above.
-/// @throws Error if more than kMaxLayers layers are needed (visible plus condition sources, the
+/// @throws Error if more than kMaxLayers layers are needed (visible plus condition and contour sources, the
 ///         operands of derived layers and their earlier steps), a lit layer or a derived layer's
 ///         operand kept only as bricks, more
 ///         than kMaxClipPlanes planes or kMaxConditions conditions are given, or a condition names
