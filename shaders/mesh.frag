@@ -3,13 +3,15 @@
 // and the distance from the eye along the pixel's ray, which ends the rays of pass 2.
 // Run once for the opaque surfaces (u_peelLayer < 0), then once per translucent layer k
 // (depth peeling): the nearest translucent surface in front of the opaque one and behind layer
-// k - 1. ReferenceRenderer::traceMesh and translucentHits compute the same.
+// k - 1. ReferenceRenderer::traceMesh and translucentHits compute the same. Both write the
+// part's index + 1 to the part-id target (the opaque pass's and peeled layer 0's: picking).
 
 #include "raycast/masks.glsl"
 
 in vec3 v_position;
 in vec3 v_normal;
 in vec4 v_colour;
+flat in uint v_part;
 
 layout(location = LOC_MESH_EYE) uniform vec3 u_eye;
 layout(location = LOC_MESH_TOWARDS_LIGHT) uniform vec3 u_towardsLight;
@@ -24,6 +26,7 @@ layout(binding = UNIT_PEEL_DISTANCES) uniform sampler2DArray u_peeledDistances;
 
 layout(location = OUT_COLOUR) out vec4 o_colour;
 layout(location = OUT_DISTANCE) out float o_distance;
+layout(location = OUT_PART) out uint o_part;
 
 void main() {
     // Clipped parts are neither drawn nor end rays.
@@ -51,4 +54,5 @@ void main() {
              vec3(u_lightTerms.y * u_materialTerms.z * specular);
     o_colour = vec4(clamp(c, 0.0, 1.0), translucent ? opacity : 1.0);
     o_distance = distance;
+    o_part = v_part + 1u;
 }

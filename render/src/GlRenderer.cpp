@@ -33,6 +33,10 @@ struct MeshBuffers {
     gl::Buffer translucentIndices;
     std::vector<MeshPart> translucentRanges;
     bool hasTranslucentTriangles = false;
+    /// 0, 1, ..., parts - 1: the per-instance part index (shader::kAttribPart) each part's draw
+    /// picks with its base instance, so the mesh pass knows the part of every fragment without a
+    /// per-vertex copy (and without assuming parts share no vertices).
+    gl::Buffer partIndices;
 };
 
 MeshBuffers uploadMesh(const std::shared_ptr<const Mesh>& mesh) {
@@ -62,6 +66,9 @@ MeshBuffers uploadMesh(const std::shared_ptr<const Mesh>& mesh) {
     upload(b.colours, mesh->colours);
     upload(b.indices, mesh->indices);
     if (b.hasTranslucentTriangles) upload(b.translucentIndices, translucent);
+    std::vector<std::uint32_t> partIndices(std::max<std::size_t>(mesh->parts.size(), 1));
+    for (std::size_t i = 0; i < partIndices.size(); ++i) partIndices[i] = static_cast<std::uint32_t>(i);
+    upload(b.partIndices, partIndices);
     const GLuint vao = b.vao.id();
     struct Attribute {
         GLuint location;
@@ -77,6 +84,11 @@ MeshBuffers uploadMesh(const std::shared_ptr<const Mesh>& mesh) {
         glVertexArrayAttribBinding(vao, a.location, a.location);
         glEnableVertexArrayAttrib(vao, a.location);
     }
+    glVertexArrayVertexBuffer(vao, shader::kAttribPart, b.partIndices.id(), 0, static_cast<GLsizei>(sizeof(std::uint32_t)));
+    glVertexArrayAttribIFormat(vao, shader::kAttribPart, 1, GL_UNSIGNED_INT, 0);
+    glVertexArrayAttribBinding(vao, shader::kAttribPart, shader::kAttribPart);
+    glVertexArrayBindingDivisor(vao, shader::kAttribPart, 1);
+    glEnableVertexArrayAttrib(vao, shader::kAttribPart);
     glVertexArrayElementBuffer(vao, b.indices.id());
     gl::checkGlError("uploading the mesh");
     return b;
@@ -98,17 +110,29 @@ gl::Texture makeLayeredTarget(GLenum format, int width, int height, int layers) 
     return t;
 }
 
-/// The index ranges of the parts one multi-draw call draws.
+/// One glMultiDrawElementsIndirect command (the layout GL reads).
+struct DrawCommand {
+    GLuint count = 0;
+    GLuint instanceCount = 1;
+    GLuint firstIndex = 0;
+    GLint baseVertex = 0;
+    /// The part's index: the instance attribute shader::kAttribPart reads element baseInstance.
+    GLuint baseInstance = 0;
+};
+
+/// The index ranges of the parts one multi-draw call draws, each with its part's index.
 struct PartRanges {
-    std::vector<GLsizei> counts;
-    std::vector<const void*> offsets;
-    void add(const MeshPart& part) {
-        counts.push_back(static_cast<GLsizei>(part.indexCount));
-        offsets.push_back(reinterpret_cast<const void*>(static_cast<std::uintptr_t>(part.firstIndex) * sizeof(std::uint32_t)));
+    std::vector<DrawCommand> commands;
+    /// Where the commands start in the frame's indirect buffer (set when it is filled).
+    std::size_t first = 0;
+    void add(const MeshPart& range, std::size_t part) {
+        commands.push_back({range.indexCount, 1, range.firstIndex, 0, static_cast<GLuint>(part)});
     }
+    /// Draws them; the frame's indirect buffer is bound to GL_DRAW_INDIRECT_BUFFER.
     void draw() const {
-        if (counts.empty()) return;
-        glMultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(), static_cast<GLsizei>(counts.size()));
+        if (commands.empty()) return;
+        glMultiDrawElementsIndirect(GL_TRIANGLES, GL_UNSIGNED_INT, reinterpret_cast<const void*>(first * sizeof(DrawCommand)),
+                                    static_cast<GLsizei>(commands.size()), 0);
     }
 };
 
@@ -125,6 +149,8 @@ struct GlRenderer::Impl {
     // Off-screen targets, recreated when the frame size changes.
     int width = 0, height = 0;
     gl::Texture meshColour, meshDistance, meshDepth, result, resultDistance, resultDepth;
+    // Part ids (R32UI, index + 1, 0 for none) of the opaque pass and of peeled layer 0: picking.
+    gl::Texture meshPart, translucentPart;
     // Depth peeling: each translucent layer is drawn into the peel target, then copied into its
     // layer of the arrays the ray caster reads (a pass cannot sample the image it draws into).
     gl::Texture peelColour, peelDistance, peelDepth, translucentColours, translucentDistances;
@@ -132,6 +158,9 @@ struct GlRenderer::Impl {
     int translucentLayers = 0;
 
     MeshBuffers mesh;
+    /// The frame's draw commands (GL_DRAW_INDIRECT_BUFFER) and how many it has room for.
+    gl::Buffer drawCommands;
+    std::size_t drawCommandCapacity = 0;
 
     bool timing = false;
     std::array<gl::Query, 2> queries;
@@ -151,15 +180,18 @@ struct GlRenderer::Impl {
         meshColour = makeTarget(GL_RGBA8, w, h);
         meshDistance = makeTarget(GL_R32F, w, h);
         meshDepth = makeTarget(GL_DEPTH_COMPONENT32F, w, h);
+        meshPart = makeTarget(GL_R32UI, w, h);
+        translucentPart = makeTarget(GL_R32UI, w, h);
         result = makeTarget(GL_RGBA8, w, h);
         resultDistance = makeTarget(GL_R32F, w, h);
         resultDepth = makeTarget(GL_DEPTH_COMPONENT32F, w, h);
         meshTarget = gl::createFramebuffer();
         glNamedFramebufferTexture(meshTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutColour, meshColour.id(), 0);
         glNamedFramebufferTexture(meshTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutDistance, meshDistance.id(), 0);
+        glNamedFramebufferTexture(meshTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutPart, meshPart.id(), 0);
         glNamedFramebufferTexture(meshTarget.id(), GL_DEPTH_ATTACHMENT, meshDepth.id(), 0);
-        const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-        glNamedFramebufferDrawBuffers(meshTarget.id(), 2, buffers);
+        const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+        glNamedFramebufferDrawBuffers(meshTarget.id(), 3, buffers);
         peelColour = makeTarget(GL_RGBA8, w, h);
         peelDistance = makeTarget(GL_R32F, w, h);
         peelDepth = makeTarget(GL_DEPTH_COMPONENT32F, w, h);
@@ -168,8 +200,10 @@ struct GlRenderer::Impl {
         peelTarget = gl::createFramebuffer();
         glNamedFramebufferTexture(peelTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutColour, peelColour.id(), 0);
         glNamedFramebufferTexture(peelTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutDistance, peelDistance.id(), 0);
+        // Layer 0's part ids go straight to their target: the later layers do not write them.
+        glNamedFramebufferTexture(peelTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutPart, translucentPart.id(), 0);
         glNamedFramebufferTexture(peelTarget.id(), GL_DEPTH_ATTACHMENT, peelDepth.id(), 0);
-        glNamedFramebufferDrawBuffers(peelTarget.id(), 2, buffers);
+        glNamedFramebufferDrawBuffers(peelTarget.id(), 3, buffers);
         resultTarget = gl::createFramebuffer();
         glNamedFramebufferTexture(resultTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutColour, result.id(), 0);
         glNamedFramebufferTexture(resultTarget.id(), GL_COLOR_ATTACHMENT0 + shader::kOutDistance, resultDistance.id(), 0);
@@ -190,12 +224,33 @@ struct GlRenderer::Impl {
         for (std::size_t i = 0; i < frame.layers.size(); ++i) bricked[i] = textures.at(frame.layers[i]).bricked;
     }
 
-    void drawMesh(const FrameSetup& frame) {
+    /// Uploads the commands of @p lists into the frame's indirect buffer, one after another.
+    void fillDrawCommands(const std::array<PartRanges*, 3>& lists) {
+        std::vector<DrawCommand> all;
+        for (PartRanges* list : lists) {
+            list->first = all.size();
+            all.insert(all.end(), list->commands.begin(), list->commands.end());
+        }
+        if (all.empty()) return;
+        if (all.size() > drawCommandCapacity) {
+            drawCommandCapacity = std::max(all.size(), 2 * drawCommandCapacity);
+            drawCommands = gl::createBuffer();
+            glNamedBufferStorage(drawCommands.id(), static_cast<GLsizeiptr>(drawCommandCapacity * sizeof(DrawCommand)), nullptr,
+                                 GL_DYNAMIC_STORAGE_BIT);
+        }
+        glNamedBufferSubData(drawCommands.id(), 0, static_cast<GLsizeiptr>(all.size() * sizeof(DrawCommand)), all.data());
+    }
+
+    /// Rows [firstRow, firstRow + rowCount) are the band being drawn (GL rows, bottom first).
+    void drawMesh(const FrameSetup& frame, int firstRow, int rowCount) {
         const float background[4] = {frame.background.r, frame.background.g, frame.background.b, 1.0f};
         const float noHit[4] = {kNoHit, 0, 0, 0};
+        const GLuint noPart[4] = {0, 0, 0, 0};
         const float farDepth = 1.0f;
         glClearNamedFramebufferfv(meshTarget.id(), GL_COLOR, shader::kOutColour, background);
         glClearNamedFramebufferfv(meshTarget.id(), GL_COLOR, shader::kOutDistance, noHit);
+        glClearNamedFramebufferuiv(meshTarget.id(), GL_COLOR, shader::kOutPart, noPart);
+        glClearNamedFramebufferuiv(peelTarget.id(), GL_COLOR, shader::kOutPart, noPart);
         glClearNamedFramebufferfv(meshTarget.id(), GL_DEPTH, 0, &farDepth);
         translucentLayers = 0;
         if (!frame.mesh) return;
@@ -205,9 +260,10 @@ struct GlRenderer::Impl {
             const MeshPart& part = frame.mesh->parts[i];
             if (i >= frame.partVisible.size() || !frame.partVisible[i] || part.indexCount == 0) continue;
             const bool xray = i < frame.partXray.size() && frame.partXray[i];
-            (xray ? xrayed : plain).add(part);
-            if (!xray && mesh.translucentRanges[i].indexCount > 0) glazed.add(mesh.translucentRanges[i]);
+            (xray ? xrayed : plain).add(part, i);
+            if (!xray && mesh.translucentRanges[i].indexCount > 0) glazed.add(mesh.translucentRanges[i], i);
         }
+        fillDrawCommands({&plain, &xrayed, &glazed});
         glViewport(0, 0, width, height);
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
@@ -218,11 +274,12 @@ struct GlRenderer::Impl {
         meshProgram.setLighting(frame.lighting);
         meshProgram.setMaterial(frame.meshMaterial);
         glBindVertexArray(mesh.vao.id());
+        glBindBuffer(GL_DRAW_INDIRECT_BUFFER, drawCommands.id());
         const auto drawParts = [&](int peelLayer) {
             meshProgram.setPeeling(peelLayer, 1.0f);
             if (peelLayer < 0) {
                 plain.draw();
-            } else if (!glazed.counts.empty()) {
+            } else if (!glazed.commands.empty()) {
                 glVertexArrayElementBuffer(mesh.vao.id(), mesh.translucentIndices.id());
                 glazed.draw();
                 glVertexArrayElementBuffer(mesh.vao.id(), mesh.indices.id());
@@ -237,11 +294,16 @@ struct GlRenderer::Impl {
         glBindTextureUnit(shader::kUnitPeelDistances, translucentDistances.id());
         glBindFramebuffer(GL_FRAMEBUFFER, meshTarget.id());
         drawParts(-1);
-        if (!glazed.counts.empty() || !xrayed.counts.empty()) {
+        if (!glazed.commands.empty() || !xrayed.commands.empty()) {
             glBindFramebuffer(GL_FRAMEBUFFER, peelTarget.id());
             glBindTextureUnit(shader::kUnitPeelOpaqueDistance, meshDistance.id());
             const float clearColour[4] = {0, 0, 0, 0};
+            // Only the band's rows: the rest keep the layers of the bands drawn before.
+            const int y0 = std::clamp(firstRow, 0, height);
+            const int rows = std::clamp(firstRow + rowCount, 0, height) - y0;
             for (int k = 0; k < kMaxTranslucentLayers; ++k) {
+                // Layer 0's part ids stay (the target was cleared above); deeper layers leave them.
+                if (k == 1) glColorMaski(shader::kOutPart, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
                 glClearNamedFramebufferfv(peelTarget.id(), GL_COLOR, shader::kOutColour, clearColour);
                 glClearNamedFramebufferfv(peelTarget.id(), GL_COLOR, shader::kOutDistance, noHit);
                 glClearNamedFramebufferfv(peelTarget.id(), GL_DEPTH, 0, &farDepth);
@@ -252,13 +314,17 @@ struct GlRenderer::Impl {
                 GLuint found = 0;
                 glGetQueryObjectuiv(peelQuery.id(), GL_QUERY_RESULT, &found);
                 if (!found) break;
-                glCopyImageSubData(peelColour.id(), GL_TEXTURE_2D, 0, 0, 0, 0, translucentColours.id(), GL_TEXTURE_2D_ARRAY, 0, 0, 0, k,
-                                   width, height, 1);
-                glCopyImageSubData(peelDistance.id(), GL_TEXTURE_2D, 0, 0, 0, 0, translucentDistances.id(), GL_TEXTURE_2D_ARRAY, 0, 0, 0,
-                                   k, width, height, 1);
+                if (rows > 0) {
+                    glCopyImageSubData(peelColour.id(), GL_TEXTURE_2D, 0, 0, y0, 0, translucentColours.id(), GL_TEXTURE_2D_ARRAY, 0, 0, y0,
+                                       k, width, rows, 1);
+                    glCopyImageSubData(peelDistance.id(), GL_TEXTURE_2D, 0, 0, y0, 0, translucentDistances.id(), GL_TEXTURE_2D_ARRAY, 0, 0,
+                                       y0, k, width, rows, 1);
+                }
                 translucentLayers = k + 1;
             }
+            glColorMaski(shader::kOutPart, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
         }
+        glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
         glDisable(GL_DEPTH_TEST);
     }
 
@@ -296,7 +362,7 @@ void GlRenderer::renderRows(const FrameSetup& frame, int firstRow, int rowCount)
     r.syncResources(frame);
     r.raycast.uploadClipping(frame);
     if (r.timing) glBeginQuery(GL_TIME_ELAPSED, r.queries[0].id());
-    r.drawMesh(frame);
+    r.drawMesh(frame, firstRow, rowCount);
     if (r.timing) {
         glEndQuery(GL_TIME_ELAPSED);
         glBeginQuery(GL_TIME_ELAPSED, r.queries[1].id());
@@ -348,6 +414,58 @@ std::vector<float> GlRenderer::readDistances() const {
         std::memcpy(out.data() + static_cast<std::size_t>(r.height - 1 - y) * w, rows.data() + static_cast<std::size_t>(y) * w, w * sizeof(float));
     }
     return out;
+}
+
+PixelParts GlRenderer::partsAt(int x, int y) const {
+    const Impl& r = *impl_;
+    if (x < 0 || y < 0 || x >= r.width || y >= r.height) {
+        throw Error("pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") lies outside the last frame of " +
+                    std::to_string(r.width) + " x " + std::to_string(r.height));
+    }
+    const int row = r.height - 1 - y;  // GL's rows run bottom to top
+    const auto readUint = [&](const gl::Texture& t) {
+        GLuint v = 0;
+        glGetTextureSubImage(t.id(), 0, x, row, 0, 1, 1, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, sizeof v, &v);
+        return static_cast<std::uint32_t>(v);
+    };
+    const auto readFloat = [&](const gl::Texture& t, int layer) {
+        float v = kNoHit;
+        glGetTextureSubImage(t.id(), 0, x, row, layer, 1, 1, 1, GL_RED, GL_FLOAT, sizeof v, &v);
+        return v;
+    };
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    PixelParts parts;
+    parts.opaquePart = readUint(r.meshPart);
+    parts.opaqueDistance = readFloat(r.meshDistance, 0);
+    // The part target is cleared every frame; the peeled distances only where a layer was peeled.
+    parts.translucentPart = readUint(r.translucentPart);
+    if (parts.translucentPart > 0) parts.translucentDistance = readFloat(r.translucentDistances, 0);
+    parts.surfaceDistance = readFloat(r.resultDistance, 0);
+    gl::checkGlError("reading a pixel's parts back");
+    return parts;
+}
+
+PartIds GlRenderer::readPartIds() const {
+    const Impl& r = *impl_;
+    PartIds ids;
+    ids.width = r.width;
+    ids.height = r.height;
+    const auto w = static_cast<std::size_t>(r.width);
+    const auto read = [&](const gl::Texture& t) {
+        std::vector<std::uint32_t> rows(w * static_cast<std::size_t>(r.height));
+        glPixelStorei(GL_PACK_ALIGNMENT, 4);
+        glGetTextureImage(t.id(), 0, GL_RED_INTEGER, GL_UNSIGNED_INT, static_cast<GLsizei>(rows.size() * sizeof(std::uint32_t)), rows.data());
+        std::vector<std::uint32_t> out(rows.size());
+        for (int y = 0; y < r.height; ++y) {
+            std::memcpy(out.data() + static_cast<std::size_t>(r.height - 1 - y) * w, rows.data() + static_cast<std::size_t>(y) * w,
+                        w * sizeof(std::uint32_t));
+        }
+        return out;
+    };
+    ids.opaque = read(r.meshPart);
+    ids.translucent = read(r.translucentPart);
+    gl::checkGlError("reading the part ids back");
+    return ids;
 }
 
 unsigned GlRenderer::resultFramebuffer() const noexcept { return impl_->resultTarget.id(); }

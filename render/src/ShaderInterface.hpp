@@ -39,10 +39,15 @@ inline constexpr int kMeshOpacityCap = 7;   ///< float: 1, or Mesh::kXrayOpacity
 inline constexpr int kAttribPosition = 0;
 inline constexpr int kAttribNormal = 1;
 inline constexpr int kAttribColour = 2;
+/// uint: the part's index in Mesh::parts, one per instance (each part is drawn as instance 0 with
+/// its index as base instance), for the part-id target.
+inline constexpr int kAttribPart = 3;
 
 // Fragment outputs of both programs: the colour and the ray distance targets (draw buffers 0 and 1).
 inline constexpr int kOutColour = 0;
 inline constexpr int kOutDistance = 1;
+/// The mesh program's part-id target (draw buffer 2, R32UI): part index + 1, 0 where no part.
+inline constexpr int kOutPart = 2;
 
 // Texture units of the ray-casting program (shaders/raycast.frag, shaders/raycast/layers.glsl).
 inline constexpr int kUnitMeshColour = 0;

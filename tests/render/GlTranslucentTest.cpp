@@ -3,9 +3,12 @@
 // against a closed form.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <vector>
 
 #include "GlTestFixture.hpp"
 #include "bauvox/core/Image.hpp"
@@ -146,4 +149,107 @@ TEST_F(GlRendererTest, TheViewsPickSelectsThePaneWhereTheGpuDrawsItAndTheWallEls
     EXPECT_GT(onWall, 200) << "the wall shows beside the pane";
     // Rasterisation and the ray tracer may differ on the pane's edge pixels only.
     EXPECT_LE(disagreements, 40) << onPane << " pane pixels";
+}
+
+namespace {
+
+/// A distinct, saturated colour per part id (0: black), for looking at a part-id image.
+std::array<std::uint8_t, 3> falseColour(std::uint32_t id) {
+    if (id == 0) return {0, 0, 0};
+    const std::uint32_t h = id * 2654435761u;
+    return {static_cast<std::uint8_t>(64 + (h >> 24) % 192), static_cast<std::uint8_t>(64 + (h >> 16) % 192),
+            static_cast<std::uint8_t>(64 + (h >> 8) % 192)};
+}
+
+}  // namespace
+
+TEST_F(GlRendererTest, ThePartIdTargetsSelectWhatTheReferencePickSelectsPerPixel) {
+    // A small pane in front of the sphere's boundary, a pane through the sphere (hidden where the
+    // boundary lies in front of it: the layer wins there), an x-rayed column and the opaque wall,
+    // at 96 x 96.
+    MeshBuilder b;
+    b.beginPart("pane front", kRed, "IfcWindow");
+    b.addQuad({-1.5f, -1.2f, -0.6f}, {-1.5f, 0.2f, -0.6f}, {-1.5f, 0.2f, 0.8f}, {-1.5f, -1.2f, 0.8f});
+    b.beginPart("pane through", kBlue, "IfcWindow");  // the lower part of the view: the wall shows above
+    b.addQuad({0.2f, -2.0f, -2.0f}, {0.2f, 2.0f, -2.0f}, {0.2f, 2.0f, 0.3f}, {0.2f, -2.0f, 0.3f});
+    b.beginPart("column", {0.6f, 0.4f, 0.3f, 1.0f}, "IfcColumn");
+    b.addBox({-1.0f, 0.5f, -2.0f}, {-0.7f, 0.9f, 2.0f});
+    b.beginPart("wall", {0.5f, 0.5f, 0.5f, 1.0f}, "IfcWall");
+    b.addBox({1.19f, -2.0f, -2.0f}, {1.21f, 2.0f, 2.0f});
+    SceneData s = test::makeScene({test::everyModeLayer("sphere", RenderMode::Boundary)}, {test::sphereVolume()},
+                                  std::make_shared<const Mesh>(b.build()), {-4, -2.5, 1.5}, {0, 0, 0}, 0.01, 96);
+    s.scene.model->xrayParts = {"column"};
+    const FrameSetup f = prepareFrame(s, 96, 96);
+    ASSERT_EQ(f.partXray, (std::vector<std::uint8_t>{0, 0, 1, 0}));
+    const Image gl = renderGl(f);
+    const PartIds ids = renderer_->readPartIds();
+    ASSERT_EQ(ids.width, 96);
+    ASSERT_EQ(ids.height, 96);
+    const ReferenceRenderer::Prepared p = ReferenceRenderer::prepare(f);
+    std::array<int, 5> selected{};  // per part, and [4]: nothing
+    int idDisagreements = 0, pickDisagreements = 0;
+    std::vector<PixelParts> whole;
+    Image picture(ids.width, ids.height);
+    for (int row = 0; row < ids.height; ++row) {
+        for (int x = 0; x < ids.width; ++x) {
+            const float fx = static_cast<float>(x) + 0.5f, fy = static_cast<float>(ids.height - 1 - row) + 0.5f;
+            const glm::vec3 d = f.rays.direction(fx, fy);
+            const auto mesh = ReferenceRenderer::traceMesh(p, d);
+            const auto panes = ReferenceRenderer::translucentHits(p, d, mesh.distance);
+            const float tEnd = ReferenceRenderer::tracePixel(p, fx, fy).distance;
+            const auto picked = ReferenceRenderer::pickPart(p, d, mesh, tEnd);
+            const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(ids.width) + static_cast<std::size_t>(x);
+            const std::uint32_t opaque = mesh.hit ? static_cast<std::uint32_t>(mesh.part) + 1 : 0;
+            const std::uint32_t translucent = panes.empty() ? 0 : static_cast<std::uint32_t>(panes.front().part) + 1;
+            if (ids.opaque[i] != opaque || ids.translucent[i] != translucent) ++idDisagreements;
+            const PixelParts parts = renderer_->partsAt(x, row);
+            whole.push_back(parts);
+            EXPECT_EQ(parts.opaquePart, ids.opaque[i]);
+            EXPECT_EQ(parts.translucentPart, ids.translucent[i]);
+            const auto glPick = parts.selected();
+            if (glPick.has_value() != picked.hit || (glPick && (glPick->part != picked.part || glPick->translucent != picked.translucent))) {
+                ++pickDisagreements;
+            } else if (glPick) {
+                EXPECT_NEAR(glPick->distance, picked.distance, 1e-4f * picked.distance) << "pixel " << x << ", " << row;
+            }
+            ++selected[glPick ? glPick->part : 4];
+            const auto c = falseColour(glPick ? static_cast<std::uint32_t>(glPick->part) + 1 : 0);
+            std::uint8_t* out = picture.pixel(x, row);
+            for (int k = 0; k < 3; ++k) out[k] = glPick && glPick->translucent ? static_cast<std::uint8_t>(c[k] / 2 + 127) : c[k];
+            out[3] = 255;
+        }
+    }
+    std::printf("[ measured ] part ids: %d of %d pixels differ from the reference's hits, %d picks; selected per part %d %d %d %d, none %d\n",
+                idDisagreements, ids.width * ids.height, pickDisagreements, selected[0], selected[1], selected[2], selected[3], selected[4]);
+    keepImage(gl, "pick-ids-frame");
+    keepImage(picture, "pick-ids-selected");
+    // Every case shows: the front pane, the pane through the sphere beside it, the x-rayed column,
+    // the wall and the sphere's boundary in front of the pane through it (nothing selected).
+    for (std::size_t part = 0; part < 5; ++part) EXPECT_GT(selected[part], 60) << "selection " << part;
+
+    // Drawn in bands over another frame (without the panes), as the viewer's progressive frame is:
+    // every band keeps its own peeled layer 0, so each pixel reads back as in the whole frame.
+    SceneData other = s;
+    other.scene.model->hiddenParts = {"IfcWindow"};
+    renderGl(prepareFrame(other, 96, 96));
+    renderer_->renderRows(f, 0, 40);
+    renderer_->renderRows(f, 40, 33);
+    renderer_->renderRows(f, 73, 23);
+    int differing = 0;
+    for (int row = 0; row < 96; ++row) {
+        for (int x = 0; x < 96; ++x) {
+            const PixelParts banded = renderer_->partsAt(x, row);
+            const PixelParts& once = whole[static_cast<std::size_t>(row) * 96 + static_cast<std::size_t>(x)];
+            if (banded.opaquePart != once.opaquePart || banded.translucentPart != once.translucentPart ||
+                banded.opaqueDistance != once.opaqueDistance || banded.translucentDistance != once.translucentDistance ||
+                banded.surfaceDistance != once.surfaceDistance) {
+                ++differing;
+            }
+        }
+    }
+    EXPECT_EQ(differing, 0) << "pixels whose parts or distances differ after drawing in bands";
+    // Rasterisation and the ray tracer may differ on edge pixels only (and the boundary's hit where
+    // it grazes the pane through it).
+    EXPECT_LE(idDisagreements, 40);
+    EXPECT_LE(pickDisagreements, 40);
 }

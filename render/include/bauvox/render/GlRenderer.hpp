@@ -1,7 +1,9 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "bauvox/core/Image.hpp"
@@ -21,6 +23,44 @@ enum class Bricking {
 struct PassTimings {
     double meshMs = 0.0;
     double volumeMs = 0.0;
+};
+
+/// What the last frame shows under one pixel, from the mesh pass's part-id targets and the
+/// distances along the pixel's ray (building metres from the eye; kNoHit where there is none).
+struct PixelParts {
+    /// Index + 1 in Mesh::parts of the nearest opaque mesh surface; 0 where there is none.
+    std::uint32_t opaquePart = 0;
+    float opaqueDistance = kNoHit;
+    /// Index + 1 of the nearest translucent surface (glazing, an x-rayed part) in front of the
+    /// opaque one (the first peeled layer); 0 where there is none.
+    std::uint32_t translucentPart = 0;
+    float translucentDistance = kNoHit;
+    /// The nearest opaque surface, the mesh or a drawn layer's boundary or cut (readDistances).
+    float surfaceDistance = kNoHit;
+
+    /// A part a click selects and where along the ray.
+    struct Selection {
+        std::size_t part = 0;
+        float distance = kNoHit;
+        bool translucent = false;
+    };
+    /// What a click on the pixel selects, by ReferenceRenderer::pickPart's rule: the translucent
+    /// surface if it lies in front of the surface, else the opaque part if nothing (a layer's
+    /// boundary or cut) lies in front of it; nothing otherwise.
+    std::optional<Selection> selected() const noexcept {
+        if (translucentPart > 0 && translucentDistance < surfaceDistance) return Selection{translucentPart - 1u, translucentDistance, true};
+        if (opaquePart > 0 && opaqueDistance <= surfaceDistance) return Selection{opaquePart - 1u, opaqueDistance, false};
+        return std::nullopt;
+    }
+};
+
+/// The last frame's part-id targets, top row first: part index + 1, 0 where there is none.
+struct PartIds {
+    int width = 0, height = 0;
+    /// The nearest opaque mesh surface's part.
+    std::vector<std::uint32_t> opaque;
+    /// The nearest translucent surface's part in front of it (the first peeled layer).
+    std::vector<std::uint32_t> translucent;
 };
 
 /// The OpenGL 4.5 renderer. Pass 1 draws the building mesh into an off-screen framebuffer
@@ -67,6 +107,14 @@ public:
     /// layer's hit; kNoHit where there is none), building metres along each pixel's ray, top row
     /// first. For picking and tests.
     std::vector<float> readDistances() const;
+
+    /// The parts of the last frame under pixel (@p x, @p y), row @p y counted from the top as in
+    /// readImage(): one pixel read back from each target (for a click in the viewer).
+    /// @throws Error if the pixel lies outside the last frame.
+    PixelParts partsAt(int x, int y) const;
+
+    /// The last frame's part-id targets, whole (for tests and debugging pictures).
+    PartIds readPartIds() const;
 
     /// The GL framebuffer name holding the last frame's colour (attachment 0), for blitting.
     unsigned resultFramebuffer() const noexcept;
