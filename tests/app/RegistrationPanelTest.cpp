@@ -6,9 +6,17 @@
 #include <QPushButton>
 #include <QTableWidget>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
 #include "ViewerFixture.hpp"
+#include "viewer/RenderView.hpp"
+#include "viewer/ValueProbe.hpp"
 #include "viewer/panels/RegistrationPanel.hpp"
 
 using namespace bauvox;
@@ -81,7 +89,7 @@ TEST_F(RegistrationPanelTest, PointsArePickedInTheView) {
     panel->table()->selectRow(0);
     const QPoint centre = view()->rect().center();
     const auto expected = view()->probeAt(centre);
-    ASSERT_TRUE(expected && expected->surfacePoint);
+    ASSERT_TRUE(expected && expected->selectedPoint());
 
     QPushButton* pickModel = nullptr;
     QPushButton* pickLayer = nullptr;
@@ -95,7 +103,7 @@ TEST_F(RegistrationPanelTest, PointsArePickedInTheView) {
     QTest::mouseClick(view(), Qt::LeftButton, Qt::NoModifier, centre);
     EXPECT_FALSE(view()->isPicking());
     const glm::dvec3 building = panel->draft().at(0).building;
-    EXPECT_LT(glm::length(building - *expected->surfacePoint), 1e-3) << "the surface under the click";
+    EXPECT_LT(glm::length(building - *expected->selectedPoint()), 1e-3) << "the surface the click selects";
 
     pickLayer->click();
     QTest::mouseClick(view(), Qt::LeftButton, Qt::NoModifier, centre);
@@ -111,6 +119,100 @@ TEST_F(RegistrationPanelTest, PointsArePickedInTheView) {
     QTest::keyClick(view(), Qt::Key_Escape);
     EXPECT_FALSE(view()->isPicking());
     EXPECT_EQ(panel->draft().at(0).building, building);
+}
+
+namespace {
+
+/// Distance from @p point to the nearest of @p part's triangles whose plane it projects inside.
+double distanceToPartSurface(const Mesh& mesh, std::size_t part, const glm::dvec3& point) {
+    double nearest = std::numeric_limits<double>::infinity();
+    const MeshPart& p = mesh.parts[part];
+    for (std::uint32_t i = p.firstIndex; i + 2 < p.firstIndex + p.indexCount; i += 3) {
+        const glm::dvec3 a(mesh.positions[mesh.indices[i]]), b(mesh.positions[mesh.indices[i + 1]]), c(mesh.positions[mesh.indices[i + 2]]);
+        const glm::dvec3 n = glm::cross(b - a, c - a);
+        if (glm::length(n) < 1e-12) continue;
+        const glm::dvec3 u = glm::normalize(n);
+        const double planeDistance = glm::dot(point - a, u);
+        const glm::dvec3 q = point - planeDistance * u;
+        // Barycentric coordinates of the projection, with a little slack for points on an edge.
+        const double area = glm::dot(n, n);
+        const double wa = glm::dot(glm::cross(c - b, q - b), n) / area;
+        const double wb = glm::dot(glm::cross(a - c, q - c), n) / area;
+        const double wc = 1.0 - wa - wb;
+        if (wa < -1e-3 || wb < -1e-3 || wc < -1e-3) continue;
+        nearest = std::min(nearest, std::abs(planeDistance));
+    }
+    return nearest;
+}
+
+}  // namespace
+
+TEST_F(RegistrationPanelTest, PickingOnTheModelThroughAPaneGivesThePointOnTheGlass) {
+    // The daylit house's view shows glazing in front of walls and floors. A click on a pane selects
+    // the pane, so "Pick on the model" takes the point on the glass, not the surface behind it.
+    ASSERT_TRUE(window_->openScene(samples_->path() / "daylit-house" / "scene.json")) << errors_.join("\n").toStdString();
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    viewImage();
+    const auto mesh = document().mesh();
+    ASSERT_TRUE(mesh);
+    // The CPU pick of the same view, to hold the GPU's part ids against.
+    app::ValueProbe cpu;
+    std::vector<std::size_t> indices;
+    SceneData data = document().renderData(&indices);
+    data.scene.camera = view()->currentCamera();
+    cpu.update(data, indices, view()->width(), view()->height());
+    std::optional<QPoint> onPane;
+    std::optional<app::RenderView::GpuPick> panePick;
+    int compared = 0, disagreements = 0;
+    for (int y = 3; y < view()->height(); y += 7) {
+        for (int x = 3; x < view()->width(); x += 7) {
+            const auto gpu = view()->gpuPickAt(QPoint(x, y));
+            ASSERT_TRUE(gpu.has_value()) << "the complete frame answers from its part-id targets";
+            const auto reference = cpu.probe(static_cast<float>(x) + 0.5f, static_cast<float>(view()->height() - y) - 0.5f);
+            ++compared;
+            if (gpu->part != reference.part || gpu->translucent != reference.partTranslucent) {
+                ++disagreements;
+                continue;
+            }
+            if (gpu->part) {
+                ASSERT_TRUE(gpu->point && reference.partPoint);
+                EXPECT_LT(glm::length(*gpu->point - *reference.partPoint), 1e-3) << x << ", " << y;
+            }
+            if (!onPane && gpu->translucent && reference.surfacePoint) {
+                onPane = QPoint(x, y);
+                panePick = gpu;
+            }
+        }
+    }
+    std::printf("[ measured ] daylit house: GPU and CPU picks differ on %d of %d pixels\n", disagreements, compared);
+    EXPECT_LE(disagreements, compared / 50) << "GPU and CPU picks differ only on edges (" << compared << " compared)";
+    ASSERT_TRUE(onPane) << "the daylit house's view shows glazing in front of a wall or floor";
+    const std::size_t pane = *panePick->part;
+    EXPECT_EQ(mesh->parts[pane].type, "IfcWindow") << mesh->parts[pane].name;
+    const auto probed = view()->probeAt(*onPane);
+    ASSERT_TRUE(probed && probed->part && probed->surfacePoint);
+    EXPECT_EQ(*probed->part, pane) << "the probe names the part the GPU selects";
+
+    auto* panel = openPanel(0);
+    ASSERT_NE(panel, nullptr);
+    panel->setDraft({ControlPoint{"A", glm::dvec3(0.0), glm::dvec3(0.0)}});
+    panel->table()->selectRow(0);
+    QPushButton* pickModel = nullptr;
+    for (QPushButton* b : panel->findChildren<QPushButton*>()) {
+        if (b->text() == QStringLiteral("Pick on the model")) pickModel = b;
+    }
+    ASSERT_TRUE(pickModel);
+    pickModel->click();
+    QTest::mouseClick(view(), Qt::LeftButton, Qt::NoModifier, *onPane);
+    EXPECT_FALSE(view()->isPicking());
+    const glm::dvec3 building = panel->draft().at(0).building;
+    const double offPane = distanceToPartSurface(*mesh, pane, building);
+    std::printf("[ measured ] picked point %.2e m from the pane's surface\n", offPane);
+    EXPECT_LT(offPane, 1e-3) << "the point lies on the pane";
+    EXPECT_LT(glm::length(building - *panePick->point), 1e-6) << "where the GPU's pick meets the pane";
+    const glm::dvec3 eye = view()->currentCamera().position;
+    EXPECT_LT(glm::length(building - eye), glm::length(*probed->surfacePoint - eye) - 1e-3) << "in front of the surface behind the glass";
 }
 
 TEST_F(RegistrationPanelTest, TheSpecimensControlPointsLoadWithTheirResiduals) {

@@ -191,6 +191,7 @@ int RenderView::reductionFactor() const {
 void RenderView::invalidateFrame() {
     compositeComplete_ = false;
     nextBand_ = 0;
+    pickRays_.reset();
 }
 
 void RenderView::resizeGL(int, int) { invalidateFrame(); }
@@ -237,6 +238,8 @@ bool RenderView::renderBands(const render::FrameSetup& frame, bool complete, dou
     renderMs = progressMs_;
     if (nextBand_ < bandCount_) return false;
     nextBand_ = 0;
+    pickRays_ = frame.rays;
+    pickFrameSize_ = QSize(w, h);
     return true;
 }
 
@@ -562,11 +565,44 @@ void RenderView::mouseDoubleClickEvent(QMouseEvent* event) {
 }
 
 std::optional<std::size_t> RenderView::partAt(QPoint pos) {
-    const auto result = probeAt(pos);
-    if (!result || !result->part) return std::nullopt;
+    // The GL frame answers without the CPU probe (which builds the mesh's ray-tracing hierarchy).
+    std::optional<std::size_t> part;
+    if (const auto gpu = gpuPickAt(pos)) {
+        part = gpu->part;
+    } else if (const auto result = probeAt(pos)) {
+        part = result->part;
+    }
     const auto mesh = document_.mesh();
-    if (!mesh || *result->part >= mesh->parts.size()) return std::nullopt;
-    return result->part;
+    if (!part || !mesh || *part >= mesh->parts.size()) return std::nullopt;
+    return part;
+}
+
+std::optional<RenderView::GpuPick> RenderView::gpuPickAt(QPoint pos) {
+    if (!renderer_ || !pickRays_ || !compositeComplete_ || width() <= 0 || height() <= 0) return std::nullopt;
+    if (pos.x() < 0 || pos.y() < 0 || pos.x() >= width() || pos.y() >= height()) return std::nullopt;
+    // Logical pixel -> the device pixel under its centre.
+    const int w = pickFrameSize_.width(), h = pickFrameSize_.height();
+    const int x = std::clamp(static_cast<int>((pos.x() + 0.5) * w / width()), 0, w - 1);
+    const int y = std::clamp(static_cast<int>((pos.y() + 0.5) * h / height()), 0, h - 1);
+    render::PixelParts parts;
+    try {
+        makeCurrent();
+        struct Done {
+            RenderView* view;
+            ~Done() { view->doneCurrent(); }
+        } done{this};
+        parts = renderer_->partsAt(x, y);
+    } catch (const Error&) {
+        return std::nullopt;
+    }
+    GpuPick pick;
+    if (const auto selected = parts.selected()) {
+        const glm::vec3 d = pickRays_->direction(static_cast<float>(x) + 0.5f, static_cast<float>(h - 1 - y) + 0.5f);
+        pick.part = selected->part;
+        pick.point = glm::dvec3(pickRays_->eye) + static_cast<double>(selected->distance) * glm::dvec3(d);
+        pick.translucent = selected->translucent;
+    }
+    return pick;
 }
 
 void RenderView::wheelEvent(QWheelEvent* event) {
@@ -644,7 +680,13 @@ std::optional<ValueProbe::Result> RenderView::probeAt(QPoint pos) {
     } catch (const Error&) {
         return std::nullopt;
     }
-    return probe_.probe(static_cast<float>(pos.x()) + 0.5f, static_cast<float>(height() - pos.y()) - 0.5f);
+    ValueProbe::Result result = probe_.probe(static_cast<float>(pos.x()) + 0.5f, static_cast<float>(height() - pos.y()) - 0.5f);
+    if (const auto gpu = gpuPickAt(pos)) {
+        result.part = gpu->part;
+        result.partPoint = gpu->point;
+        result.partTranslucent = gpu->translucent;
+    }
+    return result;
 }
 
 void RenderView::updateProbe() {
@@ -680,6 +722,7 @@ Image RenderView::renderImage(int width, int height) {
     SceneData sceneData = document_.renderData();
     sceneData.scene.camera = currentCamera();
     const render::FrameSetup frame = render::prepareFrame(sceneData, width, height);
+    pickRays_.reset();  // the targets now hold this image, not the view's frame
     renderer_->render(frame);
     Image image = renderer_->readImage();
     context()->extraFunctions()->glPixelStorei(GL_UNPACK_ALIGNMENT, 4);

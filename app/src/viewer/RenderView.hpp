@@ -126,8 +126,24 @@ public:
     /// Why the last frame could not be drawn (shown in the view as well), or empty.
     const QString& renderError() const noexcept { return renderError_; }
 
-    /// The values under window position @p pos (logical pixels, origin top-left).
+    /// The values under window position @p pos (logical pixels, origin top-left). The part (and
+    /// its point) comes from the GL frame's part-id targets where gpuPickAt() answers, else from
+    /// the CPU pick (ReferenceRenderer::pickPart).
     std::optional<ValueProbe::Result> probeAt(QPoint pos);
+
+    /// What a click at window position @p pos selects, as the GL renderer drew it.
+    struct GpuPick {
+        /// The part (index into Mesh::parts), none where the click meets no part or a layer's
+        /// boundary or cut lies in front of it.
+        std::optional<std::size_t> part;
+        /// Where the pixel's ray meets that part, building coordinates (set with `part`).
+        std::optional<glm::dvec3> point;
+        bool translucent = false;
+    };
+    /// The click's selection read back from the renderer's part-id targets (GlRenderer::partsAt),
+    /// or nullopt where the renderer cannot answer for the scene shown: no GL renderer, a reduced
+    /// or unfinished frame, or an image exported since the frame was drawn.
+    std::optional<GpuPick> gpuPickAt(QPoint pos);
 
     /// Picking: the next left click in the view (without dragging) calls @p picked with what lies
     /// under it, instead of orbiting; Escape or another request cancels. @p prompt is shown in the view.
@@ -213,6 +229,11 @@ private:
     double lastFullFrameMs_ = 0.0;
     bool lastFrameFull_ = false;
     int frameCount_ = 0;
+
+    /// The rays of the complete full-quality frame the renderer's targets hold (what gpuPickAt
+    /// reads), and its size in device pixels; none while no such frame is there.
+    std::optional<render::PixelRays> pickRays_;
+    QSize pickFrameSize_;
 
     std::function<void(const ValueProbe::Result&)> pick_;
     QString pickPrompt_;

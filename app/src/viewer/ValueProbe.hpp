@@ -64,6 +64,11 @@ public:
         /// the ray through it (what a user probing data behind glass asks for), not of the pane.
         bool partTranslucent = false;
         std::vector<LayerValue> layers;
+
+        /// The building point of the surface a click on the pixel selects: where the ray meets the
+        /// selected part (on the glass for a translucent pane), else the nearest opaque surface (a
+        /// layer's boundary or cut in front of the model). Registration's "Pick on the model".
+        std::optional<glm::dvec3> selectedPoint() const { return part && partPoint ? partPoint : surfacePoint; }
     };
 
     /// Prepares probing of @p data (the document's render data) seen with the frame geometry of

@@ -215,7 +215,8 @@ void RegistrationPanel::pick(bool local) {
                        [this, local, row, index, name](const ValueProbe::Result& result) {
                            if (!layer() || layer()->name != name) return;
                            if (!local) {
-                               if (result.surfacePoint) setPointCoordinates(row, false, *result.surfacePoint);
+                               // The surface the click selects: a pane's glass, not the wall behind it.
+                               if (const auto point = result.selectedPoint()) setPointCoordinates(row, false, *point);
                                else summary_->setText(tr("Nothing under that click."));
                                return;
                            }
