@@ -298,12 +298,14 @@ struct GlRenderer::Impl {
             glBindFramebuffer(GL_FRAMEBUFFER, peelTarget.id());
             glBindTextureUnit(shader::kUnitPeelOpaqueDistance, meshDistance.id());
             const float clearColour[4] = {0, 0, 0, 0};
+            const GLenum peelBuffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
             // Only the band's rows: the rest keep the layers of the bands drawn before.
             const int y0 = std::clamp(firstRow, 0, height);
             const int rows = std::clamp(firstRow + rowCount, 0, height) - y0;
             for (int k = 0; k < kMaxTranslucentLayers; ++k) {
-                // Layer 0's part ids stay (the target was cleared above); deeper layers leave them.
-                if (k == 1) glColorMaski(shader::kOutPart, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+                // Layer 0's part ids stay (the target was cleared above); deeper layers do not write
+                // them (no draw buffer: cheaper than a colour mask, which still runs the output).
+                if (k == 1) glNamedFramebufferDrawBuffers(peelTarget.id(), 2, peelBuffers);
                 glClearNamedFramebufferfv(peelTarget.id(), GL_COLOR, shader::kOutColour, clearColour);
                 glClearNamedFramebufferfv(peelTarget.id(), GL_COLOR, shader::kOutDistance, noHit);
                 glClearNamedFramebufferfv(peelTarget.id(), GL_DEPTH, 0, &farDepth);
@@ -322,7 +324,7 @@ struct GlRenderer::Impl {
                 }
                 translucentLayers = k + 1;
             }
-            glColorMaski(shader::kOutPart, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+            glNamedFramebufferDrawBuffers(peelTarget.id(), 3, peelBuffers);
         }
         glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
         glDisable(GL_DEPTH_TEST);
