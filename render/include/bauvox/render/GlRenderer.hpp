@@ -64,7 +64,7 @@ struct PartIds {
 };
 
 /// The OpenGL 4.5 renderer. Pass 1 draws the building mesh into an off-screen framebuffer
-/// (colour plus the eye distance of each pixel); pass 2 ray-casts the volume layers over it,
+/// (colour, the eye distance and the part id of each pixel); pass 2 ray-casts the volume layers over it,
 /// ending every ray at the mesh. It works in whatever 4.5 core context is current (an
 /// EglContext headless, or the viewer's widget) and owns the GPU copies of meshes and volumes,
 /// uploading them once and reusing them while the same objects are drawn.
