@@ -213,6 +213,21 @@ TEST_F(RegistrationPanelTest, PickingOnTheModelThroughAPaneGivesThePointOnTheGla
     EXPECT_LT(glm::length(building - *panePick->point), 1e-6) << "where the GPU's pick meets the pane";
     const glm::dvec3 eye = view()->currentCamera().position;
     EXPECT_LT(glm::length(building - eye), glm::length(*probed->surfacePoint - eye) - 1e-3) << "in front of the surface behind the glass";
+
+    // The renderer answers only for the frame it holds: not after an export drew another image
+    // into its targets, nor once the scene changed, until the view's frame is complete again.
+    view()->renderImage(64, 48);
+    EXPECT_FALSE(view()->gpuPickAt(*onPane).has_value()) << "an export replaced the view's frame";
+    ASSERT_TRUE(view()->probeAt(*onPane).has_value());
+    EXPECT_EQ(view()->probeAt(*onPane)->part, std::optional<std::size_t>(pane)) << "the CPU pick answers meanwhile";
+    viewImage();
+    ASSERT_TRUE(view()->gpuPickAt(*onPane).has_value());
+    EXPECT_EQ(view()->gpuPickAt(*onPane)->part, std::optional<std::size_t>(pane));
+    document().edit(QStringLiteral("hide the window"), [&](Scene& scene) { scene.model->hiddenParts.push_back(mesh->parts[pane].id); });
+    EXPECT_FALSE(view()->gpuPickAt(*onPane).has_value()) << "the scene changed since the frame was drawn";
+    viewImage();
+    ASSERT_TRUE(view()->gpuPickAt(*onPane).has_value());
+    EXPECT_NE(view()->gpuPickAt(*onPane)->part, std::optional<std::size_t>(pane)) << "what lies behind the hidden window";
 }
 
 TEST_F(RegistrationPanelTest, TheSpecimensControlPointsLoadWithTheirResiduals) {

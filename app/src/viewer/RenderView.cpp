@@ -722,7 +722,9 @@ Image RenderView::renderImage(int width, int height) {
     SceneData sceneData = document_.renderData();
     sceneData.scene.camera = currentCamera();
     const render::FrameSetup frame = render::prepareFrame(sceneData, width, height);
-    pickRays_.reset();  // the targets now hold this image, not the view's frame
+    // The renderer's targets now hold this image: the next paint draws the view's frame into them
+    // again (the picture would not change, but clicks read those targets).
+    invalidateFrame();
     renderer_->render(frame);
     Image image = renderer_->readImage();
     context()->extraFunctions()->glPixelStorei(GL_UNPACK_ALIGNMENT, 4);

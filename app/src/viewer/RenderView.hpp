@@ -142,7 +142,8 @@ public:
     };
     /// The click's selection read back from the renderer's part-id targets (GlRenderer::partsAt),
     /// or nullopt where the renderer cannot answer for the scene shown: no GL renderer, a reduced
-    /// or unfinished frame, or an image exported since the frame was drawn.
+    /// or unfinished frame, or an image exported since the frame was drawn (until the view has
+    /// drawn its frame again).
     std::optional<GpuPick> gpuPickAt(QPoint pos);
 
     /// Picking: the next left click in the view (without dragging) calls @p picked with what lies
