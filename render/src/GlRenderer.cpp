@@ -456,7 +456,8 @@ PartIds GlRenderer::readPartIds() const {
     const auto read = [&](const gl::Texture& t) {
         std::vector<std::uint32_t> rows(w * static_cast<std::size_t>(r.height));
         glPixelStorei(GL_PACK_ALIGNMENT, 4);
-        glGetTextureImage(t.id(), 0, GL_RED_INTEGER, GL_UNSIGNED_INT, static_cast<GLsizei>(rows.size() * sizeof(std::uint32_t)), rows.data());
+        glGetTextureImage(t.id(), 0, GL_RED_INTEGER, GL_UNSIGNED_INT, static_cast<GLsizei>(rows.size() * sizeof(std::uint32_t)),
+                          rows.data());
         std::vector<std::uint32_t> out(rows.size());
         for (int y = 0; y < r.height; ++y) {
             std::memcpy(out.data() + static_cast<std::size_t>(r.height - 1 - y) * w, rows.data() + static_cast<std::size_t>(y) * w,

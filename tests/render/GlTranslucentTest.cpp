@@ -207,7 +207,9 @@ TEST_F(GlRendererTest, ThePartIdTargetsSelectWhatTheReferencePickSelectsPerPixel
             EXPECT_EQ(parts.opaquePart, ids.opaque[i]);
             EXPECT_EQ(parts.translucentPart, ids.translucent[i]);
             const auto glPick = parts.selected();
-            if (glPick.has_value() != picked.hit || (glPick && (glPick->part != picked.part || glPick->translucent != picked.translucent))) {
+            const bool samePick =
+                glPick ? picked.hit && glPick->part == picked.part && glPick->translucent == picked.translucent : !picked.hit;
+            if (!samePick) {
                 ++pickDisagreements;
             } else if (glPick) {
                 EXPECT_NEAR(glPick->distance, picked.distance, 1e-4f * picked.distance) << "pixel " << x << ", " << row;
@@ -219,8 +221,10 @@ TEST_F(GlRendererTest, ThePartIdTargetsSelectWhatTheReferencePickSelectsPerPixel
             out[3] = 255;
         }
     }
-    std::printf("[ measured ] part ids: %d of %d pixels differ from the reference's hits, %d picks; selected per part %d %d %d %d, none %d\n",
-                idDisagreements, ids.width * ids.height, pickDisagreements, selected[0], selected[1], selected[2], selected[3], selected[4]);
+    std::printf("[ measured ] part ids: %d of %d pixels differ from the reference's hits, %d picks; "
+                "selected per part %d %d %d %d, none %d\n",
+                idDisagreements, ids.width * ids.height, pickDisagreements, selected[0], selected[1], selected[2], selected[3],
+                selected[4]);
     keepImage(gl, "pick-ids-frame");
     keepImage(picture, "pick-ids-selected");
     // Every case shows: the front pane, the pane through the sphere beside it, the x-rayed column,
