@@ -142,6 +142,7 @@ bauvox_add_test(NAME registration_tests LABELS registration
 
 bauvox_add_test(NAME render_tests LABELS render
     SOURCES
+        render/BrickedGradientTest.cpp
         render/FrameSetupTest.cpp
         render/ReferenceDerivedLayersTest.cpp
         render/ReferenceModesTest.cpp
@@ -149,7 +150,8 @@ bauvox_add_test(NAME render_tests LABELS render
         render/ReferenceRgbaOperatorsTest.cpp
         render/ReferenceTranslucentTest.cpp
         render/ShaderGenerationTest.cpp
-    LIBS bauvox::render bauvox::samples)
+    # BrickedGradientTest writes and reads a sparse grid through OpenVDB.
+    LIBS bauvox::render bauvox::samples bauvox::importers OpenVDB::openvdb)
 # The shader generator and library are private to render/: their tests see its src/.
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 

@@ -199,9 +199,6 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
         setup.rgbaOperator = layer.rgbaOperator;
         setup.cloudReferenceStep = static_cast<float>(layer.cloud.referenceStep > 0.0 ? layer.cloud.referenceStep : layerSpacing);
         setup.needsGradient = setup.drawn && layerNeedsGradient(layer);
-        if (bricks && setup.needsGradient) {
-            throw Error("layer " + quoteForMessage(layer.name) + ": lighting a layer kept only as bricks is not supported yet; draw it in an unlit mode");
-        }
         setup.indexToBuilding = glm::mat4(indexToBuilding);
         if (layer.derived()) {
             setup.expression = expressions[order[k]];
@@ -310,7 +307,6 @@ void drawFromBricks(FrameSetup& frame, std::size_t index, std::shared_ptr<const 
     LayerSetup& layer = frame.layers.at(index);
     const std::string name = quoteForMessage(layer.name);
     if (layer.derived()) throw Error("layer " + name + ": a derived layer cannot be drawn from bricks");
-    if (layer.needsGradient) throw Error("layer " + name + ": lighting a layer kept only as bricks is not supported yet; draw it in an unlit mode");
     const glm::dmat4 indexToBuilding = bricks->localToBuilding() * bricks->indexToLocal();
     const glm::dvec3 dims(static_cast<double>(bricks->dims()[0]), static_cast<double>(bricks->dims()[1]), static_cast<double>(bricks->dims()[2]));
     const double diagonal = glm::length(glm::dmat3(indexToBuilding) * (dims - 1.0));

@@ -283,10 +283,11 @@ Prepared ReferenceRenderer::prepare(const FrameSetup& frame) {
     p.mesh = frame.mesh;
     p.buildHierarchy();
     for (const LayerSetup& layer : frame.layers) {
-        if (layer.bricks) {  // sampled through the bricks (sampleStored)
+        if (layer.bricks) {  // sampled through the bricks (sampleStored, sampleGradient)
             p.voxels.emplace_back();
             p.blendVoxels.emplace_back();
             p.gradients.emplace_back();
+            p.brickedGradients.push_back(layer.needsGradient ? computeBrickedGradient(*layer.bricks) : BrickedGradient{});
             continue;
         }
         const Volume& v = *layer.volume;
@@ -301,6 +302,7 @@ Prepared ReferenceRenderer::prepare(const FrameSetup& frame) {
         p.voxels.push_back(floats(layer.timeStep));
         p.blendVoxels.push_back(layer.blended() ? floats(layer.blendStep) : std::vector<float>{});
         p.gradients.push_back(layer.needsGradient ? computeGradient(v, layer.gradientStep) : std::vector<glm::vec3>{});
+        p.brickedGradients.emplace_back();
     }
     return p;
 }
@@ -422,7 +424,10 @@ struct RayContext {
         const float w = layer(i).timeBlend;
         return first * (1.0f - w) + sampleTrilinear(p.blendVoxels[i], layer(i).dims, q) * w;
     }
-    glm::vec3 sampleGradient(std::size_t i, const glm::vec3& q) const { return sampleTrilinear(p.gradients[i], layer(i).dims, q); }
+    glm::vec3 sampleGradient(std::size_t i, const glm::vec3& q) const {
+        if (layer(i).bricks) return p.brickedGradients[i].sampleIndex(q);
+        return sampleTrilinear(p.gradients[i], layer(i).dims, q);
+    }
     glm::vec4 transfer(std::size_t i, float v) const {
         const LayerSetup& l = layer(i);
         return lookupTransfer(l.transferTable, (v - l.rangeMin) / (l.rangeMax - l.rangeMin));

@@ -141,11 +141,11 @@ std::vector<glm::vec2> keyBlockRanges(const Volume& v, const VolumeTextureKey& k
     return out;
 }
 
-/// Refuses lighting a layer kept only as bricks: its gradient needs the dense grid (not yet bricked).
-void requireDenseForGradient(const LayerSetup& layer) {
-    if (!layer.volume) {
-        throw Error("layer " + quoteForMessage(layer.name) + ": lighting a layer kept only as bricks (a sparse grid) is not supported yet; draw it in an unlit mode");
-    }
+/// The bricked gradient of @p layer's gradientStep: from the bricks of a layer kept only as bricks
+/// (never densified), else bricked from its dense volume's gradient.
+BrickedGradient layerBrickedGradient(const LayerSetup& layer) {
+    if (!layer.volume) return computeBrickedGradient(*layer.bricks);
+    return brickGradient(*layer.volume, computeGradient(*layer.volume, layer.gradientStep));
 }
 
 /// The CPU work for @p layer's texture: converted texels (@p bricked: the bricks of its step or
@@ -155,9 +155,12 @@ StagedTexture stage(const LayerSetup& layer, bool bricked) {
     StagedTexture out;
     out.volume = layer.volume;
     out.key = textureKey(layer);
-    if (layer.bricks) {  // kept only as bricks: nothing to make
-        if (layer.needsGradient) requireDenseForGradient(layer);
+    if (layer.bricks) {  // kept only as bricks: only the gradient to make
         out.bricks = layer.bricks;
+        if (layer.needsGradient) {
+            out.brickedGradient = layerBrickedGradient(layer);
+            out.gradientStep = layer.gradientStep;
+        }
         return out;
     }
     const Volume& v = *layer.volume;
@@ -166,7 +169,7 @@ StagedTexture stage(const LayerSetup& layer, bool bricked) {
         out.bricks = std::make_shared<const BrickedVolume>(BrickedVolume::fromVolume(v, out.key.step));
         if (channels == 2) out.blendBricks = std::make_shared<const BrickedVolume>(BrickedVolume::fromVolume(v, out.key.blendStep));
         if (layer.needsGradient) {
-            out.gradient = computeGradient(v, layer.gradientStep);
+            out.brickedGradient = layerBrickedGradient(layer);
             out.gradientStep = layer.gradientStep;
         }
         return out;  // the bricks' own ranges serve skipping
@@ -324,65 +327,39 @@ gl::Texture uploadPageTable(const Dims3& grid, int perBrick, const std::vector<g
 std::string volumeName(const std::string& name) { return "volume \"" + escapeForMessage(name) + "\""; }
 
 
-/// Bricks @p gradient (computeGradient of @p volume, one vec3 per voxel) into @p tex's gradient
-/// pool: a brick whose 34^3 bordered gradients are all equal is not stored (its page-table texel 2
-/// holds that gradient, rounded to half as the pool's texels are), every other brick gets a slot.
-/// Writes the slots into tex.pageTable (texel 1, z) and uploads the page table again.
-void uploadBrickedGradient(VolumeTexture& tex, const Volume& volume, const std::vector<glm::vec3>& gradient, int maxSize) {
-    if (gradient.size() != volume.voxelCount()) throw Error(volumeName(volume.name()) + ": its gradient does not match its grid");
-    const Dims3& d = volume.dims();
-    const Dims3 grid{(d[0] + kBrickSize - 1) / kBrickSize, (d[1] + kBrickSize - 1) / kBrickSize, (d[2] + kBrickSize - 1) / kBrickSize};
-    const auto edge = static_cast<std::int64_t>(kStoredBrickSize);
-    // The bordered gradients of one brick, coordinates clamped into the volume (BrickedVolume's layout).
-    const auto gather = [&](std::uint64_t bx, std::uint64_t by, std::uint64_t bz, std::vector<glm::vec3>& out) {
-        out.resize(kStoredBrickVoxels);
-        std::size_t n = 0;
-        for (std::int64_t k = 0; k < edge; ++k) {
-            const auto z = static_cast<std::uint64_t>(std::clamp<std::int64_t>(static_cast<std::int64_t>(bz * kBrickSize) - 1 + k, 0, static_cast<std::int64_t>(d[2]) - 1));
-            for (std::int64_t j = 0; j < edge; ++j) {
-                const auto y = static_cast<std::uint64_t>(std::clamp<std::int64_t>(static_cast<std::int64_t>(by * kBrickSize) - 1 + j, 0, static_cast<std::int64_t>(d[1]) - 1));
-                const glm::vec3* row = gradient.data() + (z * d[1] + y) * d[0];
-                for (std::int64_t i = 0; i < edge; ++i) {
-                    out[n++] = row[std::clamp<std::int64_t>(static_cast<std::int64_t>(bx * kBrickSize) - 1 + i, 0, static_cast<std::int64_t>(d[0]) - 1)];
-                }
-            }
-        }
-    };
-    const auto uniform = [](const std::vector<glm::vec3>& b) {
-        return std::all_of(b.begin(), b.end(), [&](const glm::vec3& g) { return g == b.front(); });
-    };
+/// Uploads @p gradient (brickGradient of a dense volume, or computeBrickedGradient of a layer kept
+/// only as bricks) as @p tex's gradient pool: every stored gradient brick gets a slot (in brick
+/// order); a uniform brick's gradient goes in its page-table texel 2, rounded to half as the pool's
+/// texels are. Writes the slots into tex.pageTable (texel 1, z) and uploads the page table again.
+void uploadBrickedGradient(VolumeTexture& tex, const BrickedGradient& gradient, const std::string& name, int maxSize) {
+    const Dims3& grid = gradient.grid;
+    const auto edge = static_cast<GLsizei>(kStoredBrickSize);
     const auto half = [](float v) { return glm::unpackHalf1x16(glm::packHalf1x16(v)); };
     widenPageTable(tex);
-    std::vector<glm::vec3> brick;
-    std::vector<std::array<std::uint64_t, 3>> stored;
-    std::vector<std::size_t> storedTexels;  // their page-table texels, for the slots once the pool is laid out
+    const PoolSlots slots = poolSlots(gradient.bricks.size(), maxSize, name + "'s gradient");
+    tex.gradient = createPool(slots, GL_RGBA16F);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    for (std::size_t k = 0; k < gradient.bricks.size(); ++k) {
+        const auto o = slotOrigin(k, slots);
+        glTextureSubImage3D(tex.gradient.id(), 0, o[0], o[1], o[2], edge, edge, edge, GL_RGB, GL_FLOAT, gradient.bricks[k].data());
+    }
+    gl::checkGlError("uploading a gradient brick pool");
+    std::size_t b = 0;
     for (std::uint64_t bz = 0; bz < grid[2]; ++bz) {
         for (std::uint64_t by = 0; by < grid[1]; ++by) {
-            for (std::uint64_t bx = 0; bx < grid[0]; ++bx) {
-                gather(bx, by, bz, brick);
+            for (std::uint64_t bx = 0; bx < grid[0]; ++bx, ++b) {
                 const std::size_t t = pageTexel(grid, tex.pageTexelsPerBrick, bx, by, bz);
-                if (uniform(brick)) {
+                if (gradient.stored[b] < 0) {
+                    const glm::vec3& g = gradient.uniform[b];
                     tex.pageTable[t + 1].z = -1.0f;
-                    tex.pageTable[t + 2] = glm::vec4(half(brick[0].x), half(brick[0].y), half(brick[0].z), 0.0f);
+                    tex.pageTable[t + 2] = glm::vec4(half(g.x), half(g.y), half(g.z), 0.0f);
                 } else {
-                    storedTexels.push_back(t);
-                    stored.push_back({bx, by, bz});
+                    tex.pageTable[t + 1].z = packedSlot(static_cast<std::size_t>(gradient.stored[b]), slots);
                 }
             }
         }
     }
-    const PoolSlots slots = poolSlots(stored.size(), maxSize, volumeName(volume.name()) + "'s gradient");
-    tex.gradient = createPool(slots, GL_RGBA16F);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    for (std::size_t k = 0; k < stored.size(); ++k) {
-        gather(stored[k][0], stored[k][1], stored[k][2], brick);
-        const auto o = slotOrigin(k, slots);
-        glTextureSubImage3D(tex.gradient.id(), 0, o[0], o[1], o[2], static_cast<GLsizei>(edge), static_cast<GLsizei>(edge), static_cast<GLsizei>(edge),
-                            GL_RGB, GL_FLOAT, brick.data());
-    }
-    gl::checkGlError("uploading a gradient brick pool");
-    for (std::size_t k = 0; k < stored.size(); ++k) tex.pageTable[storedTexels[k] + 1].z = packedSlot(k, slots);
-    tex.blocks = uploadPageTable(grid, tex.pageTexelsPerBrick, tex.pageTable, maxSize, volumeName(volume.name()));
+    tex.blocks = uploadPageTable(grid, tex.pageTexelsPerBrick, tex.pageTable, maxSize, name);
     tex.gpuBytes = tex.valueBytes + tex.pageTable.size() * sizeof(glm::vec4);
     tex.gradientBytes = poolBytes(slots, 8);  // RGBA16F
 }
@@ -431,7 +408,7 @@ VolumeTexture uploadBricked(StagedTexture staged, int maxSize) {
     // brick's range; texel 1 (two steps or lit): the blended step's entry, the gradient's slot;
     // texel 2: the uniform gradient. One unlit step needs texel 0 only.
     const Dims3& grid = a.brickGrid();
-    out.pageTexelsPerBrick = b || staged.gradient ? shader::kPageTexelsFull : shader::kPageTexelsOneStep;
+    out.pageTexelsPerBrick = b || staged.brickedGradient ? shader::kPageTexelsFull : shader::kPageTexelsOneStep;
     out.pageTable.assign(static_cast<std::size_t>(grid[0] * grid[1] * grid[2]) * static_cast<std::size_t>(out.pageTexelsPerBrick), glm::vec4(0.0f));
     out.blockValues.resize(static_cast<std::size_t>(grid[0] * grid[1] * grid[2]));
     const auto entry = [&](const BrickedVolume& bricks, std::uint32_t e, std::size_t firstSlot) {
@@ -463,8 +440,8 @@ VolumeTexture uploadBricked(StagedTexture staged, int maxSize) {
     out.blocks = uploadPageTable(grid, out.pageTexelsPerBrick, out.pageTable, maxSize, name);
     out.valueBytes = poolBytes(slots, f.bytesPerChannel);
     out.gpuBytes = out.valueBytes + out.pageTable.size() * sizeof(glm::vec4);
-    if (staged.gradient) {
-        uploadBrickedGradient(out, *staged.volume, *staged.gradient, maxSize);
+    if (staged.brickedGradient) {
+        uploadBrickedGradient(out, *staged.brickedGradient, name, maxSize);
         out.gradientStep = staged.gradientStep;
     }
     return out;
@@ -592,9 +569,9 @@ void VolumeTextureCache::sync(const FrameSetup& frame) {
         VolumeTexture& tex = kept.at(textureKey(layer));
         // A texture staged for another mode (or weight) may lack what this layer needs.
         if (layer.needsGradient && (!tex.gradient || tex.gradientStep != layer.gradientStep)) {
-            requireDenseForGradient(layer);
             if (tex.bricked) {
-                uploadBrickedGradient(tex, *layer.volume, computeGradient(*layer.volume, layer.gradientStep), maxTextureSize());
+                uploadBrickedGradient(tex, layerBrickedGradient(layer), volumeName(layer.volume ? layer.volume->name() : layer.bricks->name()),
+                                      maxTextureSize());
             } else {
                 tex.gradient = uploadGradient(*layer.volume, computeGradient(*layer.volume, layer.gradientStep));
                 tex.gradientBytes = layer.volume->voxelCount() * 8;

@@ -17,6 +17,7 @@
 #include "bauvox/core/Volume.hpp"
 #include "bauvox/render/FrameSetup.hpp"
 #include "bauvox/render/GlRenderer.hpp"
+#include "bauvox/render/Gradient.hpp"
 #include "ShaderInterface.hpp"
 #include "gl/Handle.hpp"
 
@@ -82,7 +83,10 @@ struct StagedTexture {
     VolumeTextureKey key;
     /// Converted or interleaved texels (empty when the step's bytes upload as stored).
     std::vector<std::byte> texels;
+    /// A dense texture's gradient (computeGradient).
     std::optional<std::vector<glm::vec3>> gradient;
+    /// A bricked texture's gradient (brickGradient, or computeBrickedGradient for bricks alone).
+    std::optional<BrickedGradient> brickedGradient;
     std::size_t gradientStep = 0;
     std::optional<std::vector<glm::vec2>> blocks;
     /// Drawn from bricks: the step's (and the blended step's) bricks.

@@ -27,6 +27,7 @@
 #include "bauvox/core/SizeLimits.hpp"
 #include "bauvox/importers/SceneLoader.hpp"
 #include "bauvox/importers/VdbFile.hpp"
+#include "bauvox/render/Gradient.hpp"
 
 using namespace bauvox;
 using namespace bauvox::render;
@@ -257,14 +258,59 @@ TEST_F(GlBrickedTest, SparseVdbOfTwoFarBallsInA4096BoxRendersWithinTheMemoryCap)
         EXPECT_GT(test::distinctColours(gl), 8u) << "the ball shows";
         keepImage(gl, std::string("sparse-") + std::string(renderModeName(view.mode)) + (view.target == near ? "-near" : "-far"));
     }
-    // Lit modes need a gradient, which a grid kept only as bricks has not yet: refused, clearly.
-    FrameSetup lit = prepareFrame(test::makeScene({test::surfaceLayer("balls", RenderMode::Boundary, 0.5)}, {test::constantVolume({2, 2, 2}, 0.0f)},
-                                                  nullptr, near + glm::dvec3(-60, -45, 35), near, 0.5, 64));
-    try {
-        drawFromBricks(lit, 0, bricks);
-        ADD_FAILURE() << "a lit mode on bricks alone was accepted";
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("lighting a layer kept only as bricks is not supported yet"), std::string::npos) << e.what();
+    // Lit: the boundary of the near ball, shaded with the gradient computed from the bricks; the GPU
+    // holds besides the gradient bricks that are not uniform (a few around each ball) and two more
+    // page-table texels per brick.
+    SceneData litScene = test::makeScene({test::surfaceLayer("balls", RenderMode::Boundary, 0.5)}, {test::constantVolume({2, 2, 2}, 0.0f)}, nullptr,
+                                         near + glm::dvec3(-60, -45, 35), near, 0.5, 64);
+    litScene.scene.light.direction = {-0.3, -0.6, 0.7};
+    FrameSetup lit = prepareFrame(litScene);
+    drawFromBricks(lit, 0, bricks);
+    const Image gl = renderGl(lit);
+    const std::size_t gradientBricks = computeBrickedGradient(*bricks).bricks.size();
+    ASSERT_LE(gradientBricks, 60u) << "one row of slots: the pool's bytes are exact";
+    EXPECT_EQ(renderer_->residentVolumeBytes(), bricks->storedBrickCount() * kStoredBrickVoxels * sizeof(float) + 128u * 128u * 128u * 3u * 16u +
+                                                    gradientBricks * kStoredBrickVoxels * 8u)
+        << gradientBricks << " gradient bricks (RGBA16F) and three page-table texels per brick";
+    test::expectModeMatchesReference(gl, lit, RenderMode::Boundary, "sparse 4088^3");
+    EXPECT_GT(test::distinctColours(gl), 20u) << "the ball's surface shows lit";
+    keepImage(gl, "sparse-boundary-near");
+}
+
+TEST_F(GlBrickedTest, LitModesOfALayerKeptOnlyAsBricksEqualTheDenseLayerAndTheReference) {
+    // Two balls 40 voxels apart (a 73^3 box of 3^3 bricks): every mode drawn from the bricks alone
+    // (drawFromBricks: gradient from the bricks) against the same grid read densely, and the reference.
+    test::TempDir dir;
+    test::writeTwoFarBalls(dir.path() / "balls.vdb", 60);
+    importers::VdbReadOptions options;
+    options.grid = "balls";
+    const std::shared_ptr<const BrickedVolume> bricks = importers::readVdbBricked(dir.path() / "balls.vdb", options);
+    const std::shared_ptr<const Volume> dense = importers::readVdb(dir.path() / "balls.vdb", options);
+    for (RenderMode mode : allRenderModes()) {
+        SCOPED_TRACE(std::string(renderModeName(mode)));
+        VolumeLayer layer = test::everyModeLayer("balls", mode);
+        layer.valueRange = std::array<double, 2>{0.0, 1.0};
+        layer.surface.threshold = 0.5;
+        layer.opaqueSurface.threshold = 0.7;
+        layer.cuts[1] = CutPlane{mode == RenderMode::CrossSection, 20.0};  // through the near ball
+        layer.cloud = CloudSettings{true, 1.0};
+        SceneData s = test::makeScene({layer}, {dense}, nullptr, {-30, -25, 45}, {40, 40, 40}, 0.5, 80);
+        s.scene.light.direction = {-0.3, -0.6, 0.7};
+        const FrameSetup denseFrame = prepareFrame(s);
+        FrameSetup brickFrame = denseFrame;
+        drawFromBricks(brickFrame, 0, bricks);
+        renderer_->setBricking(Bricking::WhereNeeded);
+        const Image fromDense = renderGl(denseFrame);
+        ASSERT_FALSE(renderer_->lastBricked().at(0));
+        const Image fromBricks = renderGl(brickFrame);
+        ASSERT_TRUE(renderer_->lastBricked().at(0));
+        expectBrickedMatchesDense(fromBricks, fromDense, mode, "kept only as bricks");
+        test::expectModeMatchesReference(fromBricks, brickFrame, mode, "kept only as bricks");
+        // (Every ray's minimum is the background's 0: one colour.)
+        if (mode != RenderMode::Minimum) {
+            EXPECT_GT(test::distinctColours(fromBricks), 20u);
+        }
+        keepImage(fromBricks, "bricks-only-" + std::string(renderModeName(mode)));
     }
 }
 

@@ -171,7 +171,8 @@ struct LayerSetup {
 
     /// A file layer kept only as bricks (a sparse grid, readVdbBricked; SceneData::bricks, or
     /// drawFromBricks): one time step, drawn from its brick pool on the GPU and sampled through
-    /// BrickedVolume::sampleIndex by the CPU reference; `volume` is null then. Unlit modes only for now.
+    /// BrickedVolume::sampleIndex by the CPU reference; `volume` is null then. Lit modes shade it with
+    /// the gradient computed from the bricks (computeBrickedGradient).
     std::shared_ptr<const BrickedVolume> bricks;
 };
 
@@ -222,8 +223,8 @@ struct FrameSetup {
 /// kept only as bricks (layerBricks) is drawn from them.
 /// Without a scene camera the view frames the model and volumes from the south-west, above.
 /// @throws Error if more than kMaxLayers layers are needed (visible plus condition sources, the
-///         operands of derived layers and their earlier steps), a lit layer or a derived layer's
-///         operand kept only as bricks, more
+///         operands of derived layers and their earlier steps), a derived layer's operand kept
+///         only as bricks, more
 ///         than kMaxClipPlanes planes or kMaxConditions conditions are given, or a condition names
 ///         an unknown layer.
 FrameSetup prepareFrame(const SceneData& scene, int width = 0, int height = 0);
@@ -231,7 +232,7 @@ FrameSetup prepareFrame(const SceneData& scene, int width = 0, int height = 0);
 /// Makes layer @p index of @p frame draw @p bricks instead of its volume: grid, placement (the
 /// bricks' local -> building) and time step (0, not blended) become the bricks'; mode, transfer
 /// function and value range stay as prepared. For frames built in code (a scene's layers kept as
-/// bricks are prepared from them by prepareFrame). @throws Error for a derived layer, a lit mode (no gradient of bricks yet), or a
+/// bricks are prepared from them by prepareFrame). @throws Error for a derived layer or a
 /// frame step too short for the grid (more than kMaxSamplesPerRay samples along its diagonal).
 void drawFromBricks(FrameSetup& frame, std::size_t index, std::shared_ptr<const BrickedVolume> bricks);
 

@@ -10,6 +10,7 @@
 
 #include "bauvox/core/Image.hpp"
 #include "bauvox/render/FrameSetup.hpp"
+#include "bauvox/render/Gradient.hpp"
 
 namespace bauvox::render {
 
@@ -115,6 +116,9 @@ public:
         std::vector<std::vector<float>> blendVoxels;
         /// Per layer: the index-space gradient of its gradientStep (computeGradient) where the layer needs one, else empty.
         std::vector<std::vector<glm::vec3>> gradients;
+        /// Per layer kept only as bricks that needs a gradient: computeBrickedGradient of its bricks
+        /// (what the GPU's gradient pool holds), else empty.
+        std::vector<BrickedGradient> brickedGradients;
 
     private:
         friend class ReferenceRenderer;
