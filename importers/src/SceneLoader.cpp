@@ -78,15 +78,6 @@ SceneData loadSceneData(const Scene& scene, const ProgressCallback& progress) {
         LayerGrid grid = readLayerGrid(layer.file, layer.grid, layerProgress);
         const std::shared_ptr<const Volume> volume = std::move(grid.volume);
         const std::shared_ptr<const BrickedVolume> bricks = std::move(grid.bricks);
-        if (bricks) {
-            // Lighting needs the gradient, which is computed from the dense grid (not yet from bricks).
-            const GradientUse gradient = traits(layer.mode).gradient;
-            if (layer.visible && layerNeedsGradient(layer)) {
-                throw SceneError("volumes[" + std::to_string(i) + "].mode",
-                                 "layer " + quoteForMessage(layer.name) + " is kept only as bricks (a sparse OpenVDB grid) and cannot be lit yet; choose an unlit mode" +
-                                     std::string(gradient == GradientUse::WhenCloudLit ? " or cloud.lighting false" : ""));
-            }
-        }
         const std::size_t stepCount = bricks ? 1 : volume->timeStepCount();
         if (layer.time.frozenStep && *layer.time.frozenStep >= stepCount) {
             throw FileError(layer.file, "layer " + quoteForMessage(layer.name) + " is frozen at time step " +

@@ -362,7 +362,7 @@ TEST(VdbBricked, SparseGridRuleNamesItsThresholds) {
     EXPECT_TRUE(keepsOnlyAsBricks(shape));
 }
 
-TEST(VdbBricked, SceneRefusesDerivedLayersAndLightingOverBricksByJsonPath) {
+TEST(VdbBricked, SceneRefusesDerivedLayersOverBricksByJsonPathAndLoadsLitOnes) {
     test::TempDir dir;
     openvdb::initialize();
     auto far = openvdb::FloatGrid::create(0.0f);
@@ -384,9 +384,12 @@ TEST(VdbBricked, SceneRefusesDerivedLayersAndLightingOverBricksByJsonPath) {
     expectSceneError(R"({"name": "far", "file": "far.vdb", "mode": "maximum"},
                         {"name": "twice", "expression": "2 * far", "mode": "maximum"})",
                      "volumes[1].expression", "reads layer \"far\", which is kept only as bricks");
-    expectSceneError(R"({"name": "far", "file": "far.vdb", "mode": "boundary"})", "volumes[0].mode", "cannot be lit yet");
-    // Unlit, it loads as bricks.
-    const SceneData data = loadSceneData(sceneOf(dir.path(), R"({"name": "far", "file": "far.vdb", "mode": "cross-section"})"));
-    ASSERT_NE(layerBricks(data, 0), nullptr);
-    EXPECT_EQ(layerBricks(data, 0)->dims(), (Dims3{2009, 9, 9}));
+    // Lit or unlit, it loads as bricks (a lit mode's gradient is computed from them).
+    for (const char* mode : {"cross-section", "boundary", "cloud"}) {
+        SCOPED_TRACE(mode);
+        const SceneData data = loadSceneData(sceneOf(dir.path(), std::string(R"({"name": "far", "file": "far.vdb", "mode": ")") + mode + R"("})"));
+        ASSERT_NE(layerBricks(data, 0), nullptr);
+        EXPECT_EQ(data.volumes.at(0), nullptr);
+        EXPECT_EQ(layerBricks(data, 0)->dims(), (Dims3{2009, 9, 9}));
+    }
 }
