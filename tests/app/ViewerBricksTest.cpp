@@ -1,6 +1,6 @@
 // The viewer on a sparse OpenVDB layer kept only as bricks (the sparse-grid rule,
-// importers::readLayerGrid): it opens without densifying, draws as the CPU reference does, the panels
-// show the bricks' values, and lit modes are refused as the scene loader refuses them.
+// importers::readLayerGrid): it opens without densifying, draws as the CPU reference does in every
+// mode (lit ones from the gradient computed from the bricks), and the panels show the bricks' values.
 #include <openvdb/openvdb.h>
 
 #include <QComboBox>
@@ -100,7 +100,9 @@ TEST_F(ViewerBricksTest, ASparseVdbLayerOpensAsBricksAndDrawsAsTheReference) {
     EXPECT_GT(probe->layers[0].value, 0.5);
 }
 
-TEST_F(ViewerBricksTest, LitModesAreRefusedForALayerKeptOnlyAsBricks) {
+TEST_F(ViewerBricksTest, LitModesDrawALayerKeptOnlyAsBricks) {
+    // The gradient is computed from the bricks: every mode is offered, and a lit one draws as the
+    // reference does, from the bricks alone.
     test::TempDir dir;
     writeTwoFarBalls(dir.path() / "balls.vdb", 220);
     writeScene(dir.path() / "scene.json", "maximum", "[-40, -25, 55]");
@@ -109,54 +111,48 @@ TEST_F(ViewerBricksTest, LitModesAreRefusedForALayerKeptOnlyAsBricks) {
     waitUntilIdle();
     ASSERT_TRUE(document().layerBricks(0));
 
-    // The mode combo does not offer the modes that always light; picking one anyway is refused.
     auto* shader = qobject_cast<app::ShaderPanel*>(select(app::ParameterGroup::Shader, 0));
     ASSERT_NE(shader, nullptr);
     QComboBox* combo = shader->modeCombo();
-    const int boundary = combo->findData(static_cast<int>(RenderMode::Boundary), Qt::UserRole);
-    const int cloud = combo->findData(static_cast<int>(RenderMode::Cloud), Qt::UserRole);
-    ASSERT_GE(boundary, 0);
-    ASSERT_GE(cloud, 0);
     auto* model = static_cast<QStandardItemModel*>(combo->model());
-    EXPECT_FALSE(model->item(boundary)->isEnabled());
-    EXPECT_TRUE(model->item(cloud)->isEnabled()) << "an unlit cloud draws bricks";
+    for (int i = 0; i < combo->count(); ++i) EXPECT_TRUE(model->item(i)->isEnabled()) << combo->itemText(i).toStdString();
+    const int boundary = combo->findData(static_cast<int>(RenderMode::Boundary), Qt::UserRole);
+    ASSERT_GE(boundary, 0);
     combo->setCurrentIndex(boundary);
     QCoreApplication::processEvents();
-    EXPECT_EQ(document().scene().volumes[0].mode, RenderMode::Maximum);
-    EXPECT_EQ(combo->currentData(Qt::UserRole).toInt(), static_cast<int>(RenderMode::Maximum)) << "the combo shows the scene again";
-    ASSERT_EQ(errors_.size(), 1);
-    EXPECT_TRUE(errors_[0].contains(QStringLiteral("kept only as bricks"))) << errors_[0].toStdString();
-    errors_.clear();
+    EXPECT_EQ(document().scene().volumes[0].mode, RenderMode::Boundary);
+    ASSERT_EQ(document().renderData().scene.volumes.size(), 1u);
+    const Image surface = expectViewMatchesReference();
+    EXPECT_GT(distinctColours(surface), 20u) << "the near ball's surface, lit";
+    if (const char* keep = std::getenv("BAUVOX_KEEP_IMAGES")) writePng(surface, fs::path(keep) / "viewer-bricks-boundary-edited.png");
 
-    // A lit cloud is refused too; an unlit one draws.
-    EXPECT_FALSE(document().editLayer(0, QStringLiteral("Cloud"), [](VolumeLayer& v) {
+    // A lit cloud draws too.
+    EXPECT_TRUE(document().editLayer(0, QStringLiteral("Cloud"), [](VolumeLayer& v) {
         v.mode = RenderMode::Cloud;
         v.cloud.lighting = true;
     }));
-    EXPECT_EQ(errors_.size(), 1);
-    EXPECT_TRUE(errors_.join("\n").contains(QStringLiteral("cloud lighting"))) << errors_.join("\n").toStdString();
-    errors_.clear();
-    EXPECT_TRUE(document().editLayer(0, QStringLiteral("Cloud"), [](VolumeLayer& v) {
-        v.mode = RenderMode::Cloud;
-        v.cloud.lighting = false;
-    }));
     expectViewMatchesReference();
-
-    // A scene file asking for a lit mode on bricks opens (as a new document: nothing asks to save); the layer is not drawn and says why.
-    writeScene(dir.path() / "lit.json", "boundary", "[-40, -25, 55]");
-    document().reset(Scene{}, {});
-    ASSERT_TRUE(window_->openScene(dir.path() / "lit.json"));
-    waitUntilIdle();
-    EXPECT_TRUE(document().renderData().scene.volumes.empty()) << "the lit layer is left out, not drawn wrong";
-    EXPECT_TRUE(document().layerError(0).contains(QStringLiteral("cannot be lit yet"))) << document().layerError(0).toStdString();
-    viewImage();  // no render error
-    EXPECT_TRUE(document().editLayer(0, QStringLiteral("Render mode"), [](VolumeLayer& v) { v.mode = RenderMode::Maximum; }))
-        << "changing it to an unlit mode is allowed";
-    EXPECT_EQ(document().renderData().scene.volumes.size(), 1u);
-    EXPECT_TRUE(document().layerError(0).isEmpty());
+    EXPECT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
 }
 
-TEST_F(ViewerBricksTest, ImportingASparseGridInALitModeFallsBackAndSaysSo) {
+TEST_F(ViewerBricksTest, ASceneWithABricksOnlyLayerInBoundaryModeOpensLit) {
+    test::TempDir dir;
+    writeTwoFarBalls(dir.path() / "balls.vdb", 220);
+    writeScene(dir.path() / "lit.json", "boundary", "[-40, -25, 55]");
+    ScopedMemoryLimit cap(std::uint64_t{24} << 20);
+    ASSERT_TRUE(window_->openScene(dir.path() / "lit.json"));
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    ASSERT_EQ(document().layerVolume(0), nullptr) << "never densified";
+    ASSERT_TRUE(document().layerBricks(0));
+    EXPECT_TRUE(document().layerError(0).isEmpty()) << document().layerError(0).toStdString();
+    ASSERT_EQ(document().renderData().scene.volumes.size(), 1u) << "the lit layer is drawn";
+    const Image shown = expectViewMatchesReference();
+    EXPECT_GT(distinctColours(shown), 20u) << "the near ball's surface, lit";
+    if (const char* keep = std::getenv("BAUVOX_KEEP_IMAGES")) writePng(shown, fs::path(keep) / "viewer-bricks-boundary.png");
+}
+
+TEST_F(ViewerBricksTest, ImportingASparseGridInALitModeKeepsTheModeAndSaysItIsBricks) {
     test::TempDir dir;
     writeTwoFarBalls(dir.path() / "balls.vdb", 220);
     ScopedMemoryLimit cap(std::uint64_t{24} << 20);
@@ -173,9 +169,9 @@ TEST_F(ViewerBricksTest, ImportingASparseGridInALitModeFallsBackAndSaysSo) {
     ASSERT_EQ(document().scene().volumes.size(), before + 1);
     const std::size_t balls = layerIndex("balls");
     ASSERT_TRUE(document().layerBricks(balls));
-    EXPECT_EQ(document().scene().volumes[balls].mode, RenderMode::Maximum);
+    EXPECT_EQ(document().scene().volumes[balls].mode, RenderMode::Boundary);
     const QString said = window_->statusBar()->currentMessage();
-    EXPECT_TRUE(said.contains(QStringLiteral("kept as bricks")) && said.contains(QStringLiteral("Boundary"))) << said.toStdString();
+    EXPECT_TRUE(said.contains(QStringLiteral("kept as bricks"))) << said.toStdString();
 }
 
 TEST_F(ViewerBricksTest, AGridOfA4096BoxOpensAsBricksWithinTheMemoryCap) {

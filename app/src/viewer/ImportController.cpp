@@ -229,19 +229,8 @@ void ImportController::addImportedLayer(const ImportRequest& request, const fs::
     QString said = report;
     if (loaded.bricks) {
         document_.addBricks(volumeKeyOf(layer), loaded.bricks);
-        // A lit mode cannot draw bricks yet (the edit below would be refused): start unlit, and say so.
-        if (lightsSamples(layer)) {
-            QString fallback;
-            if (traits(layer.mode).gradient == GradientUse::WhenCloudLit) {
-                layer.cloud.lighting = false;
-                fallback = tr("kept as bricks (a sparse grid), so the cloud is drawn unlit");
-            } else {
-                fallback = tr("kept as bricks (a sparse grid), so it is drawn in %1 mode, not %2: lit modes need the dense grid")
-                               .arg(renderModeLabel(RenderMode::Maximum), renderModeLabel(layer.mode));
-                layer.mode = RenderMode::Maximum;
-            }
-            said = said.isEmpty() ? fallback : said + QStringLiteral("; ") + fallback;
-        }
+        const QString kept = tr("kept as bricks (a sparse grid)");
+        said = said.isEmpty() ? kept : said + QStringLiteral("; ") + kept;
     } else {
         document_.addVolume(volumeKeyOf(layer), loaded.volume);
     }

@@ -73,8 +73,7 @@ private:
     void importMeasurement(const ImportRequest& request, const std::filesystem::path& file);
     void importVolume(const ImportRequest& request, const std::filesystem::path& file);
     /// Adds the imported @p loaded (file @p file, grid @p grid; dense or kept only as bricks) as a new
-    /// layer in one undo step and announces it with @p report. A lit mode asked for a grid kept only
-    /// as bricks becomes maximum (bricks cannot be lit yet).
+    /// layer in one undo step and announces it with @p report (and, for bricks, that they are kept so).
     void addImportedLayer(const ImportRequest& request, const std::filesystem::path& file, const std::string& grid,
                           const importers::LayerGrid& loaded, const QString& report);
 

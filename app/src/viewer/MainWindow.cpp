@@ -189,7 +189,6 @@ MainWindow::MainWindow(QWidget* parent)
 
     connect(document_, &SceneDocument::modifiedChanged, this, &MainWindow::updateTitle);
     connect(document_, &SceneDocument::sceneChanged, this, &MainWindow::updateTitle);
-    connect(document_, &SceneDocument::editRefused, this, [this](const QString& text, const QString& message) { reportError(text, message); });
 
     controller_->setErrorReporter([this](const QString& title, const QString& message) { reportError(title, message); });
     controller_->setDialogParent(this);

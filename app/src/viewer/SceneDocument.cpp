@@ -5,7 +5,6 @@
 #include <set>
 #include <sstream>
 
-#include <QCoreApplication>
 #include <QUndoCommand>
 
 #include <glm/matrix.hpp>
@@ -58,22 +57,6 @@ private:
 
 VolumeKey volumeKeyOf(const VolumeLayer& layer) { return {layer.file.lexically_normal(), layer.grid}; }
 
-bool lightsSamples(const VolumeLayer& layer) noexcept { return layer.visible && layerNeedsGradient(layer); }
-
-namespace {
-
-/// Why a layer kept only as bricks cannot be shown as @p layer asks (loadSceneData's words).
-QString litBricksMessage(const VolumeLayer& layer) {
-    return QCoreApplication::translate("bauvox::app::SceneDocument",
-                                       "layer \"%1\" is kept only as bricks (a sparse OpenVDB grid) and cannot be lit yet; choose an unlit mode%2")
-        .arg(QString::fromStdString(layer.name),
-             traits(layer.mode).gradient == GradientUse::WhenCloudLit
-                 ? QCoreApplication::translate("bauvox::app::SceneDocument", " or turn cloud lighting off")
-                 : QString());
-}
-
-}  // namespace
-
 SceneDocument::SceneDocument(QObject* parent) : QObject(parent) {
     connect(&undo_, &QUndoStack::cleanChanged, this, [this] { emitModifiedIfChanged(); });
 }
@@ -123,10 +106,6 @@ bool SceneDocument::edit(const QString& text, const std::function<void(Scene&)>&
     Scene next = scene_;
     change(next);
     if (next == scene_) return false;
-    if (const QString why = refusal(scene_, next); !why.isEmpty()) {
-        emit editRefused(text, why);
-        return false;
-    }
     const auto now = std::chrono::steady_clock::now();
     const bool merge = !mergeKey.isEmpty() && mergeKey == lastMergeKey_ && now - lastEditTime_ < kMergeWindow;
     Scene before = scene_;
@@ -148,19 +127,6 @@ bool SceneDocument::editLayer(std::size_t index, const QString& text, const std:
     return edit(
         text, [&](Scene& s) { change(s.volumes[index]); }, mergeKey.isEmpty() ? QString() : mergeKey + "@" + QString::number(index),
         interactive);
-}
-
-QString SceneDocument::refusal(const Scene& before, const Scene& next) const {
-    for (std::size_t i = 0; i < next.volumes.size(); ++i) {
-        const VolumeLayer& layer = next.volumes[i];
-        if (layer.derived() || !lightsSamples(layer) || !bricks(volumeKeyOf(layer))) continue;
-        // A scene opened with such a layer keeps it (it is reported, not drawn) until it is changed
-        // to something drawable; only an edit that makes it lit is refused.
-        const bool wasLit = i < before.volumes.size() && lightsSamples(before.volumes[i]) &&
-                            volumeKeyOf(before.volumes[i]) == volumeKeyOf(layer);
-        if (!wasLit) return litBricksMessage(layer);
-    }
-    return {};
 }
 
 void SceneDocument::applyFromUndo(const Scene& scene) {
@@ -263,10 +229,7 @@ std::optional<std::size_t> SceneDocument::derivedGridLayer(std::size_t index) co
 QString SceneDocument::layerError(std::size_t index) const {
     if (index >= scene_.volumes.size()) return {};
     const VolumeLayer& layer = scene_.volumes[index];
-    if (!layer.derived()) {
-        if (lightsSamples(layer) && layerBricks(index)) return litBricksMessage(layer);
-        return volumeError(volumeKeyOf(layer));
-    }
+    if (!layer.derived()) return volumeError(volumeKeyOf(layer));
     return derivedLayers().error;
 }
 
@@ -481,8 +444,6 @@ SceneData SceneDocument::renderData(std::vector<std::size_t>* layerIndices) cons
         const auto v = layerVolume(i);
         const auto b = v ? nullptr : layerBricks(i);
         if (!v && !b) continue;
-        // Bricks cannot be lit yet (layerError says so): left out rather than failing the frame.
-        if (b && lightsSamples(layer)) continue;
         data.scene.volumes.push_back(layer);
         data.volumes.push_back(v);
         data.bricks.push_back(b);

@@ -51,10 +51,6 @@ struct LayerGridInfo {
     std::uint64_t storedBytes = 0;
 };
 
-/// True when @p layer, drawn, lights its samples (needs the gradient, which is not computed from
-/// bricks yet): the rule loadSceneData and prepareFrame apply to a layer kept only as bricks.
-bool lightsSamples(const VolumeLayer& layer) noexcept;
-
 /// The scene being viewed and edited: the model the panels, the tree and the 3D view share.
 ///
 /// Every parameter change goes through edit(), which records an undo step (consecutive changes of
@@ -83,8 +79,7 @@ public:
     void reset(Scene scene, std::filesystem::path file);
 
     /// Applies @p change to a copy of the scene and, if that differs, records it as one undo step
-    /// named @p text. An edit that would light a layer kept only as bricks (lightsSamples: a lit
-    /// mode, cloud lighting, or showing such a layer) is refused: editRefused, and false. Calls with the same non-empty @p mergeKey less than a second apart merge into
+    /// named @p text. Calls with the same non-empty @p mergeKey less than a second apart merge into
     /// one step. @p interactive marks a change made while dragging (the view may render it at reduced
     /// quality). Returns true when the scene changed.
     bool edit(const QString& text, const std::function<void(Scene&)>& change, const QString& mergeKey = {},
@@ -194,9 +189,6 @@ signals:
     void dataChanged();
     /// The modified flag or the file changed.
     void modifiedChanged(bool modified);
-    /// edit() refused the change named @p text, for the reason @p message (the panels show the
-    /// document's values again).
-    void editRefused(const QString& text, const QString& message);
 
 private:
     friend class SceneEditCommand;
@@ -217,9 +209,6 @@ private:
     std::map<VolumeKey, std::shared_ptr<const Volume>> volumes_;
     std::map<VolumeKey, std::shared_ptr<const BrickedVolume>> bricks_;
     std::map<VolumeKey, QString> volumeErrors_;
-    /// Why @p next must not be applied over @p before (it lights a layer kept only as bricks that
-    /// @p before did not), or empty.
-    QString refusal(const Scene& before, const Scene& next) const;
     /// The derived layers' evaluated volumes (or why they cannot be evaluated) for the scene's
     /// file layers and expressions as in derivedSignature_; recomputed when that changes.
     struct DerivedLayers {

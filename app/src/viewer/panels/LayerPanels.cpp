@@ -348,17 +348,8 @@ void ShaderPanel::showValues() {
     form_->setRowVisible(expressionProblem_, l->derived() && !expressionProblem_->text().isEmpty());
     visible_->setChecked(l->visible);
     const std::optional<LayerGridInfo> grid = document_.layerGrid(layerIndex());
-    const bool bricked = grid && grid->bricked;
-    auto* modes = static_cast<QStandardItemModel*>(mode_->model());
     for (int i = 0; i < mode_->count(); ++i) {
-        const auto m = static_cast<RenderMode>(mode_->itemData(i, Qt::UserRole).toInt());
-        // Bricks have no gradient yet: the modes that always light their samples are not offered.
-        const bool lit = traits(m).gradient == GradientUse::Always;
-        modes->item(i)->setEnabled(!(bricked && lit));
-        modes->item(i)->setToolTip(bricked && lit ? tr("Not available: this layer is kept only as bricks (a sparse OpenVDB grid), "
-                                                       "which cannot be lit yet")
-                                                  : QString());
-        if (m == l->mode) mode_->setCurrentIndex(i);
+        if (static_cast<RenderMode>(mode_->itemData(i, Qt::UserRole).toInt()) == l->mode) mode_->setCurrentIndex(i);
     }
     rgbaOperator_->setCurrentIndex(rgbaOperator_->findData(static_cast<int>(l->rgbaOperator)));
     // Only what is laid along the ray is combined; a boundary or cross-section hit ends the ray.
@@ -407,9 +398,6 @@ void ShaderPanel::showValues() {
     scaleAutomatic_->setVisible(accumulation);
     const bool cloud = mode.uses(kSettingCloud);
     cloudLighting_->setChecked(l->cloud.lighting);
-    // Turning lighting on is refused for bricks (SceneDocument::edit); turning it off stays possible.
-    cloudLighting_->setEnabled(!bricked || l->cloud.lighting);
-    cloudLighting_->setToolTip(bricked ? tr("A layer kept only as bricks (a sparse OpenVDB grid) cannot be lit yet") : QString());
     cloudStep_->setValue(l->cloud.referenceStep);
     for (QWidget* w : {static_cast<QWidget*>(cloudLighting_), static_cast<QWidget*>(cloudStep_), static_cast<QWidget*>(cloudStepLabel_)}) {
         w->setVisible(cloud);
@@ -437,7 +425,7 @@ void ShaderPanel::showValues() {
                     .arg(s.y, 0, 'g', 4)
                     .arg(s.z, 0, 'g', 4);
         if (grid->bricked) {
-            info += tr("\nkept only as bricks (a sparse OpenVDB grid): %1 stored bricks of %2³, %3 MiB; unlit modes only")
+            info += tr("\nkept only as bricks (a sparse OpenVDB grid): %1 stored bricks of %2³, %3 MiB")
                         .arg(grid->storedBricks)
                         .arg(kBrickSize)
                         .arg(static_cast<double>(grid->storedBytes) / (1024.0 * 1024.0), 0, 'f', 1);

@@ -82,11 +82,6 @@ void SurfacePanel::showValues() {
         note_->setText(tr("Surfaces are drawn by the boundary modes; this layer is shown as %1.").arg(renderModeLabel(l->mode)));
     }
     switchMode_->setVisible(!mode.uses(kSettingSurfaceMaterial));
-    // The boundary mode lights its surface, which bricks cannot be yet (the edit would be refused).
-    const bool bricked = grid && grid->bricked;
-    switchMode_->setEnabled(!bricked);
-    switchMode_->setToolTip(bricked ? tr("Not available: this layer is kept only as bricks (a sparse OpenVDB grid), which cannot be lit yet")
-                                    : QString());
 }
 
 // ------------------------------------------------------------------ Cuts

@@ -26,10 +26,6 @@ ScenePanel::ScenePanel(SceneDocument& document, ParameterGroup group, QWidget* p
     connect(&document_, &SceneDocument::dataChanged, this, [this] {
         if (isVisible()) refresh();
     });
-    // A refused edit leaves the scene as it was: show that again (a combo box already shows the choice).
-    connect(&document_, &SceneDocument::editRefused, this, [this] {
-        if (isVisible()) refresh();
-    });
 }
 
 void ScenePanel::setLayer(std::size_t index) {
