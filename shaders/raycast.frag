@@ -40,12 +40,12 @@ layout(location = OUT_DISTANCE) out float o_distance;
 // The per-layer steps the generated code calls. Every `i`, `reduction`, `opaque`, `masked`, `lighting` and `skipEmpty`
 // argument there is a literal, so each layer is compiled for its own mode with constant sampler indices.
 
-void boundedBoundary(int i, vec3 direction, inout float tEnd, inout vec3 behind, bool opaque, bool masked) {
+void boundedBoundary(int i, vec3 direction, inout float tEnd, inout vec3 behind, bool opaque, bool masked, bool skipEmpty) {
     Segment s;
     if (!layerSegment(i, u_eye, direction, tEnd, s)) return;
     float threshold = opaque ? u_layers[i].thresholds.y : u_layers[i].thresholds.x;
     float tHit;
-    if (firstRisingCrossing(i, s, direction, threshold, masked, tHit) && tHit < tEnd) {
+    if (firstRisingCrossing(i, s, direction, threshold, masked, skipEmpty, tHit) && tHit < tEnd) {
         vec4 colour = opaque ? u_layers[i].opaqueColour : u_layers[i].surfaceColour;
         vec4 terms = opaque ? u_layers[i].opaqueTerms : u_layers[i].surfaceTerms;
         tEnd = tHit;

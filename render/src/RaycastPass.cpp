@@ -117,6 +117,14 @@ bool skipsEmptySpace(const LayerSetup& l, const VolumeTexture& tex, const float*
     // A derived layer's block ranges are those of its grid evaluation, not of the expression between
     // grid points (operands on other grids): they do not bound what a sample can be.
     if (l.derived()) return false;
+    // A bricked layer's surface search leaps the bricks whose largest value is below its threshold
+    // (their page-table ranges; a dense texture keeps no block ranges for the boundary modes).
+    switch (traits(l.mode).bounded) {
+        case BoundedKernel::SurfaceCrossing:
+        case BoundedKernel::OpaqueSurfaceCrossing: return tex.bricked;
+        case BoundedKernel::None:
+        case BoundedKernel::CutPlanes: break;
+    }
     switch (traits(l.mode).skipping) {
         case EmptySpaceSkipping::None: return false;
         case EmptySpaceSkipping::RunningExtreme: return static_cast<double>(l.dims.x) * l.dims.y * l.dims.z >= static_cast<double>(kSkipWorthwhileVoxels);

@@ -159,10 +159,10 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
         switch (mode.bounded) {
             case BoundedKernel::None: break;
             case BoundedKernel::SurfaceCrossing:
-                bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, false, " + masked + ");\n";
+                bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, false, " + masked + ", " + skip + ");\n";
                 break;
             case BoundedKernel::OpaqueSurfaceCrossing:
-                bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, true, " + masked + ");\n";
+                bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, true, " + masked + ", " + skip + ");\n";
                 break;
             case BoundedKernel::CutPlanes:
                 bounded += "    boundedCrossSection(" + i + ", direction, tEnd, behind, " + masked + ");\n";

@@ -4,15 +4,36 @@
 // by linear interpolation between the last sample on one side and the first on the other.
 // Mirrors firstRisingCrossing / transparentSurfaces in ReferenceRenderer.cpp.
 
+/// The last sample k' >= k (samples at t0 + k' step, k' < n - 1) before the ray leaves @p block.
+int lastSurfaceSampleInBlock(int i, Segment s, vec3 inverseDirection, ivec3 block, int k, int n) {
+    float size = skipBlockSize(i);
+    vec3 lo = vec3(block) * size;
+    vec3 far = max((lo - s.origin) * inverseDirection, (lo + size - s.origin) * inverseDirection);
+    float tExit = min(min(far.x, far.y), far.z);
+    return clamp(int(ceil((tExit - s.t0) * (1.0 / u_step))) - 1, k, n - 2);
+}
+
 /// The first place along the segment where the value reaches `threshold` from below; a segment
 /// that starts at or above the threshold is hit at its start (the box or clip face caps it).
-bool firstRisingCrossing(int i, Segment s, vec3 direction, float threshold, bool masked, out float tHit) {
+/// `skipEmpty` (a literal; bricked layers): a brick whose largest value is below the threshold is
+/// leapt to its last sample, which the crossing after it interpolates from, so the hit is the same
+/// (its other samples are all below the threshold, or NaN, or masked: none is a hit).
+bool firstRisingCrossing(int i, Segment s, vec3 direction, float threshold, bool masked, bool skipEmpty, out float tHit) {
     float len = s.t1 - s.t0;
     int n = sampleCount(len);
     bool previous = false;
     float prevV = 0.0, prevT = 0.0;
+    vec3 inverseDirection = skipEmpty ? 1.0 / safeDirection(s.direction) : vec3(0.0);
+    ivec3 blocks = skipEmpty ? skipGrid(i) : ivec3(0);
     for (int k = 0; k <= n; ++k) {
         float t = k == n ? s.t1 : s.t0 + float(k) * u_step;
+        if (skipEmpty && k < n - 1) {
+            ivec3 block = skipBlockAt(i, s, blocks, t);
+            if (skipRange(i, block).y < threshold) {
+                k = lastSurfaceSampleInBlock(i, s, inverseDirection, block, k, n);
+                t = s.t0 + float(k) * u_step;
+            }
+        }
         float v;
         if (!keptValue(i, s, direction, t, masked, v)) {
             previous = false;

@@ -159,7 +159,9 @@ TEST_F(GlBrickedTest, SkippingByBrickRangesChangesNothing) {
                 low->mutableValues<float>()[low->linearIndex(x, y, z)] = -value;
             }
     renderer_->setBricking(Bricking::Always);
-    for (RenderMode mode : {RenderMode::Maximum, RenderMode::Minimum, RenderMode::Cloud}) {
+    // The boundary modes leap the bricks whose largest value is below the threshold (the surface at 0
+    // and the opaque one at 0.2: every brick of only background, -0.5).
+    for (RenderMode mode : {RenderMode::Maximum, RenderMode::Minimum, RenderMode::Cloud, RenderMode::Boundary, RenderMode::TransparentOpaqueBoundary}) {
         SCOPED_TRACE(std::string(renderModeName(mode)));
         VolumeLayer layer = test::everyModeLayer("v", mode);
         if (mode == RenderMode::Cloud) layer.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.3, 0.0}, {0.6, 0.3}, {1.0, 0.8}});
@@ -168,9 +170,11 @@ TEST_F(GlBrickedTest, SkippingByBrickRangesChangesNothing) {
         ASSERT_TRUE(renderer_->lastBricked().at(0));
         EXPECT_TRUE(renderer_->lastEmptySpaceSkipping().at(0)) << "the bricked layer skipped";
         const Image all = renderGlWithoutSkipping(f);
-        EXPECT_LE(test::compareImages(skipped, all).maxAbs, 1) << "skipping changes nothing";
+        const int tolerance = traits(mode).bounded == BoundedKernel::None ? 1 : 0;
+        EXPECT_LE(test::compareImages(skipped, all).maxAbs, tolerance) << "skipping changes nothing";
         test::expectModeMatchesReference(skipped, f, mode, "bricked, skipping");
         EXPECT_GT(test::distinctColours(skipped), 10u);
+        keepImage(skipped, "skipping-" + std::string(renderModeName(mode)));
     }
     renderer_->setBricking(Bricking::WhereNeeded);
 }

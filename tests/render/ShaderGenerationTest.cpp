@@ -50,11 +50,11 @@ TEST(RaycastProgram, EachModeCallsItsKernelsWithLiteralArguments) {
     EXPECT_NE(generateLayerCode(frameOf({RenderMode::Minimum})).find("REDUCE_MINIMUM"), std::string::npos);
 
     const std::string boundary = generateLayerCode(frameOf({RenderMode::Boundary}));
-    EXPECT_NE(boundary.find("    boundedBoundary(0, direction, tEnd, behind, false, false);"), std::string::npos) << boundary;
+    EXPECT_NE(boundary.find("    boundedBoundary(0, direction, tEnd, behind, false, false, false);"), std::string::npos) << boundary;
     EXPECT_EQ(boundary.find("compose(m"), std::string::npos) << "boundary contributes nothing along the ray";
 
     const std::string both = generateLayerCode(frameOf({RenderMode::TransparentOpaqueBoundary}));
-    EXPECT_NE(both.find("boundedBoundary(0, direction, tEnd, behind, true, false);"), std::string::npos) << both;
+    EXPECT_NE(both.find("boundedBoundary(0, direction, tEnd, behind, true, false, false);"), std::string::npos) << both;
     EXPECT_NE(both.find("compose(m, transparentLayer(0, direction, tStart, tStop, false), RGBA_MERGE);"), std::string::npos) << both;
 
     const std::string cut = generateLayerCode(frameOf({RenderMode::CrossSection}));
