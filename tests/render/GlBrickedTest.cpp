@@ -2,7 +2,9 @@
 // through its page table gives the dense texture's picture per pixel, and both the CPU reference's,
 // in every mode (one step, two blended steps, derived layers over bricked operands); a volume longer
 // than the GPU's 3D texture size renders bricked and matches the reference; skipping by brick
-// ranges changes nothing.
+// ranges changes nothing (the boundary modes' leap over bricks below the threshold included); a layer
+// kept only as bricks draws every mode, lit ones with the gradient computed from its bricks, as the
+// same grid read densely does.
 //
 // Bricked vs dense tolerance: the two differ only in where the hardware filter's texture coordinate
 // is rounded (pool vs whole texture), so along-ray modes and cross-sections agree to 2/255 per
