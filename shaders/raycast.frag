@@ -76,11 +76,11 @@ bool layerSegmentFrom(int i, vec3 direction, float tStart, float tEnd, out Segme
     return s.t1 > s.t0;
 }
 
-vec4 transparentLayer(int i, vec3 direction, float tStart, float tEnd, bool masked) {
+vec4 transparentLayer(int i, vec3 direction, float tStart, float tEnd, bool masked, bool skipEmpty) {
     Segment s;
     if (!layerSegmentFrom(i, direction, tStart, tEnd, s)) return vec4(0.0);
     return transparentSurfaces(i, s, direction, u_layers[i].thresholds.x, u_layers[i].surfaceColour,
-                               u_layers[i].surfaceTerms, masked);
+                               u_layers[i].surfaceTerms, masked, skipEmpty);
 }
 
 vec4 cloudLayer(int i, vec3 direction, float tStart, float tEnd, bool masked, bool lighting, bool skipEmpty) {

@@ -117,13 +117,19 @@ bool skipsEmptySpace(const LayerSetup& l, const VolumeTexture& tex, const float*
     // A derived layer's block ranges are those of its grid evaluation, not of the expression between
     // grid points (operands on other grids): they do not bound what a sample can be.
     if (l.derived()) return false;
-    // A bricked layer's surface search leaps the bricks whose largest value is below its threshold
-    // (their page-table ranges; a dense texture keeps no block ranges for the boundary modes).
+    // A bricked layer's surface searches leap the bricks their threshold cannot cross in (their
+    // page-table ranges; a dense texture keeps no block ranges for the boundary modes).
     switch (traits(l.mode).bounded) {
         case BoundedKernel::SurfaceCrossing:
         case BoundedKernel::OpaqueSurfaceCrossing: return tex.bricked;
         case BoundedKernel::None:
         case BoundedKernel::CutPlanes: break;
+    }
+    switch (traits(l.mode).unbounded) {
+        case UnboundedKernel::TransparentSurfaces: return tex.bricked;
+        case UnboundedKernel::None:
+        case UnboundedKernel::AlongRay:
+        case UnboundedKernel::Cloud: break;
     }
     switch (traits(l.mode).skipping) {
         case EmptySpaceSkipping::None: return false;

@@ -176,7 +176,7 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
                                                                     ") : vec4(0.0)"));
                 break;
             case UnboundedKernel::TransparentSurfaces:
-                contributions.push_back(compose(l.rgbaOperator, "transparentLayer(" + i + ", direction, tStart, tStop, " + masked + ")"));
+                contributions.push_back(compose(l.rgbaOperator, "transparentLayer(" + i + ", direction, tStart, tStop, " + masked + ", " + skip + ")"));
                 break;
             case UnboundedKernel::Cloud:
                 if (frame.compositing == Compositing::Interleaved) {

@@ -53,7 +53,10 @@ bool firstRisingCrossing(int i, Segment s, vec3 direction, float threshold, bool
 /// Every crossing of `threshold` (rising and falling) along the segment, shaded with the given
 /// material and composited front to back with its opacity; at most maxHits. Returns the
 /// contribution as colour and opacity (not premultiplied).
-vec4 transparentSurfaces(int i, Segment s, vec3 direction, float threshold, vec4 colour, vec4 terms, bool masked) {
+/// `skipEmpty` (a literal; bricked layers): after a sample in a brick whose values all lie on one
+/// side of the threshold, the walk goes on at the brick's last sample: the samples between cross
+/// nothing (a crossing into the brick was found at the first, one out of it is found from the last).
+vec4 transparentSurfaces(int i, Segment s, vec3 direction, float threshold, vec4 colour, vec4 terms, bool masked, bool skipEmpty) {
     float len = s.t1 - s.t0;
     int n = sampleCount(len);
     int maxHits = u_layers[i].info.w;
@@ -62,11 +65,20 @@ vec4 transparentSurfaces(int i, Segment s, vec3 direction, float threshold, vec4
     float transmittance = 1.0;
     bool previous = false;
     float prevV = 0.0, prevT = 0.0;
+    vec3 inverseDirection = skipEmpty ? 1.0 / safeDirection(s.direction) : vec3(0.0);
+    ivec3 blocks = skipEmpty ? skipGrid(i) : ivec3(0);
+    int skipTo = -1;
     for (int k = 0; k <= n && hits < maxHits; ++k) {
         float t = k == n ? s.t1 : s.t0 + float(k) * u_step;
+        if (skipEmpty && k < n - 1) {
+            ivec3 block = skipBlockAt(i, s, blocks, t);
+            vec2 range = skipRange(i, block);
+            if (range.y < threshold || range.x >= threshold) skipTo = lastSurfaceSampleInBlock(i, s, inverseDirection, block, k, n);
+        }
         float v;
         if (!keptValue(i, s, direction, t, masked, v)) {
             previous = false;
+            if (skipTo > k) k = skipTo - 1;
             continue;
         }
         if (previous && ((prevV < threshold) != (v < threshold))) {
@@ -80,6 +92,7 @@ vec4 transparentSurfaces(int i, Segment s, vec3 direction, float threshold, vec4
         previous = true;
         prevV = v;
         prevT = t;
+        if (skipTo > k) k = skipTo - 1;
     }
     float alpha = 1.0 - transmittance;
     return alpha > 0.0 ? vec4(sum / alpha, alpha) : vec4(0.0);

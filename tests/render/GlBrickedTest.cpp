@@ -163,7 +163,8 @@ TEST_F(GlBrickedTest, SkippingByBrickRangesChangesNothing) {
     renderer_->setBricking(Bricking::Always);
     // The boundary modes leap the bricks whose largest value is below the threshold (the surface at 0
     // and the opaque one at 0.2: every brick of only background, -0.5).
-    for (RenderMode mode : {RenderMode::Maximum, RenderMode::Minimum, RenderMode::Cloud, RenderMode::Boundary, RenderMode::TransparentOpaqueBoundary}) {
+    for (RenderMode mode : {RenderMode::Maximum, RenderMode::Minimum, RenderMode::Cloud, RenderMode::Boundary, RenderMode::TransparentBoundary,
+                            RenderMode::TransparentOpaqueBoundary}) {
         SCOPED_TRACE(std::string(renderModeName(mode)));
         VolumeLayer layer = test::everyModeLayer("v", mode);
         if (mode == RenderMode::Cloud) layer.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.3, 0.0}, {0.6, 0.3}, {1.0, 0.8}});
@@ -172,7 +173,9 @@ TEST_F(GlBrickedTest, SkippingByBrickRangesChangesNothing) {
         ASSERT_TRUE(renderer_->lastBricked().at(0));
         EXPECT_TRUE(renderer_->lastEmptySpaceSkipping().at(0)) << "the bricked layer skipped";
         const Image all = renderGlWithoutSkipping(f);
-        const int tolerance = traits(mode).bounded == BoundedKernel::None ? 1 : 0;
+        // (The surface searches skip exactly: the same samples decide every crossing.)
+        const bool surfaces = traits(mode).bounded != BoundedKernel::None || traits(mode).unbounded == UnboundedKernel::TransparentSurfaces;
+        const int tolerance = surfaces ? 0 : 1;
         EXPECT_LE(test::compareImages(skipped, all).maxAbs, tolerance) << "skipping changes nothing";
         test::expectModeMatchesReference(skipped, f, mode, "bricked, skipping");
         EXPECT_GT(test::distinctColours(skipped), 10u);

@@ -55,7 +55,7 @@ TEST(RaycastProgram, EachModeCallsItsKernelsWithLiteralArguments) {
 
     const std::string both = generateLayerCode(frameOf({RenderMode::TransparentOpaqueBoundary}));
     EXPECT_NE(both.find("boundedBoundary(0, direction, tEnd, behind, true, false, false);"), std::string::npos) << both;
-    EXPECT_NE(both.find("compose(m, transparentLayer(0, direction, tStart, tStop, false), RGBA_MERGE);"), std::string::npos) << both;
+    EXPECT_NE(both.find("compose(m, transparentLayer(0, direction, tStart, tStop, false, false), RGBA_MERGE);"), std::string::npos) << both;
 
     const std::string cut = generateLayerCode(frameOf({RenderMode::CrossSection}));
     EXPECT_NE(cut.find("boundedCrossSection(0, direction, tEnd, behind, false);"), std::string::npos) << cut;
