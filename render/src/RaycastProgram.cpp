@@ -175,10 +175,10 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
         switch (mode.bounded) {
             case BoundedKernel::None: break;
             case BoundedKernel::SurfaceCrossing:
-                bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, false, " + masked + ");\n";
+                bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, false, " + masked + ", " + skip + ");\n";
                 break;
             case BoundedKernel::OpaqueSurfaceCrossing:
-                bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, true, " + masked + ");\n";
+                bounded += "    boundedBoundary(" + i + ", direction, tEnd, behind, true, " + masked + ", " + skip + ");\n";
                 break;
             case BoundedKernel::CutPlanes:
                 bounded += "    boundedCrossSection(" + i + ", direction, tEnd, behind, " + masked + ");\n";
@@ -192,7 +192,7 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
                                                                     ") : vec4(0.0)"));
                 break;
             case UnboundedKernel::TransparentSurfaces:
-                contributions.push_back(compose(l.rgbaOperator, "transparentLayer(" + i + ", direction, tStart, tStop, " + masked + ")"));
+                contributions.push_back(compose(l.rgbaOperator, "transparentLayer(" + i + ", direction, tStart, tStop, " + masked + ", " + skip + ")"));
                 break;
             case UnboundedKernel::Cloud:
                 if (frame.compositing == Compositing::Interleaved) {
