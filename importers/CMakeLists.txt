@@ -49,6 +49,7 @@ add_library(bauvox_importers STATIC
     src/io/TextParsing.cpp
     src/reader/ReaderJobs.cpp
     src/reader/ReaderProcess.cpp
+    src/reader/ReaderServer.cpp
     src/reader/ReaderProtocol.cpp
     src/pointcloud/LasReader.cpp
     src/pointcloud/PcdReader.cpp

@@ -10,6 +10,8 @@
 
 int main(int argc, char** argv) {
     if (argc == 2 && std::string_view(argv[1]) == "__reader") return bauvox::importers::runReaderProcess();
+    // The fork server: started once, forks the child of each read (ReaderProcess.hpp).
+    if (argc == 3 && std::string_view(argv[1]) == "__reader-server") return bauvox::importers::runReaderServer(argv[2]);
     std::fputs("bauvox-reader: started by bauvox for each file it reads; not a command of its own (see bauvox --help)\n", stderr);
     return 2;
 }

@@ -1,5 +1,6 @@
 // bauvox: the command-line entry point. Each subcommand lives in its own *Command.cpp.
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -51,6 +52,7 @@ options:
 int main(int argc, char** argv) {
     // The reader process (internal, not in the usage): one read under limits, answered on stdout.
     if (argc == 2 && std::string_view(argv[1]) == "__reader") return bauvox::importers::runReaderProcess();
+    if (argc == 3 && std::string_view(argv[1]) == "__reader-server") return bauvox::importers::runReaderServer(argv[2]);
     // Every read of a user's file runs in a child: bauvox-reader beside this executable (the
     // readers without Qt and the renderer: a faster start), else this executable itself.
     {
@@ -73,6 +75,13 @@ int main(int argc, char** argv) {
     }
     const std::string command = args[0];
     args.erase(args.begin());
+    // The reader's fork server starts now, beside bauvox's own start, for the commands that read
+    // files (not for --trusted reads, which start it only when VTK's part needs it).
+    if ((command == "info" || command == "import" || command == "render" || command == "view" || command == "register" ||
+         command == "bench" || command == "animate") &&
+        std::find(args.begin(), args.end(), "--trusted") == args.end()) {
+        bauvox::importers::startReaderServer();
+    }
     try {
         if (command == "render") return bauvox::app::runRender(std::move(args));
         if (command == "animate") return bauvox::app::runAnimate(std::move(args));

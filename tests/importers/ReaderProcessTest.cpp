@@ -4,16 +4,23 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <optional>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <openvdb/openvdb.h>
@@ -37,6 +44,8 @@
 #else
 #define BAUVOX_HAS_ADDRESS_SANITIZER 0
 #endif
+
+extern char** environ;
 
 using namespace bauvox;
 using namespace bauvox::importers;
@@ -91,6 +100,8 @@ class ReaderProcess : public ::testing::Test {
 protected:
     void SetUp() override {
         setReaderExecutable(bauvoxReader());
+        // The fork server on, with a fresh chance to start (a test before may have failed it).
+        setReaderServerEnabled(true);
         setReaderLimits({});
         folder_ = fs::temp_directory_path() / ("bauvox-reader-test-" + std::to_string(::getpid()));
         fs::create_directories(folder_);
@@ -117,6 +128,48 @@ std::string readError(const fs::path& file, const VolumeReadOptions& options = {
     }
     ADD_FAILURE() << "no error reading " << file;
     return {};
+}
+
+/// The command line of process @p pid, its arguments joined by spaces; empty when it is gone or a
+/// zombie (ended, waiting to be reaped: no longer running).
+std::string runningCommandLine(long pid) {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    if (!std::getline(stat, line)) return {};
+    const std::size_t close = line.rfind(')');
+    if (close == std::string::npos || close + 2 >= line.size() || line[close + 2] == 'Z' || line[close + 2] == 'X') return {};
+    std::ifstream in("/proc/" + std::to_string(pid) + "/cmdline", std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (char& c : text) {
+        if (c == '\0') c = ' ';
+    }
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    return text;
+}
+
+/// After a read ended early: its child was killed and reaped, and this process has no other
+/// child than the fork server it came from.
+void expectTheChildIsGone(const ReaderStart& start) {
+    if (start.serverPid == 0) {
+        // fork + exec: bauvox itself reaped it.
+        EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), -1);
+        EXPECT_EQ(errno, ECHILD);
+        return;
+    }
+    // The server reaped it before it reported the end, and the server runs on.
+    EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), 0) << "the fork server is this process's only child, still running";
+    EXPECT_EQ(readerServerPid(), start.serverPid);
+    EXPECT_EQ(::kill(static_cast<pid_t>(start.childPid), 0), -1) << "child " << start.childPid << " still exists";
+    EXPECT_EQ(errno, ESRCH);
+}
+
+/// A volume file for the fork server's tests.
+fs::path smallVolumeFile(const fs::path& folder) {
+    const Volume original = describedVolume();
+    const Volume* list[] = {&original};
+    const fs::path file = folder / "v.h5";
+    writeVolumes(file, list, "test");
+    return file;
 }
 
 }  // namespace
@@ -320,6 +373,8 @@ TEST_F(ReaderProcess, TheHdf5LibraryCrashIsAnError) {
     test::withPerturbedHeap();
     const std::string message = readError(file);
     EXPECT_NE(message.find("the HDF5 library crashed while reading it (SIGSEGV); the file is probably damaged"), std::string::npos) << message;
+    // A child of the fork server (restarted for the new MALLOC_PERTURB_, if one ran before).
+    EXPECT_TRUE(lastReaderStart().how.starts_with("fork server")) << lastReaderStart().how;
 }
 
 TEST_F(ReaderProcess, OpenVdbTrustingACorruptLengthIsAnError) {
@@ -377,6 +432,7 @@ TEST_F(ReaderProcess, TheReaderWritesNothingOutsideItsPrivateFolder) {
     });
     std::error_code ec;
     fs::remove(inTmp, ec);
+    EXPECT_TRUE(lastReaderStart().how.starts_with("fork server")) << "the probe's own server: " << lastReaderStart().how;
     const std::string sandbox = lastReaderSandbox();
     if (sandbox.starts_with("no Landlock")) GTEST_SKIP() << "the kernel gives the reader no file-system sandbox here: " << sandbox;
     ASSERT_EQ(errors.size(), attempts.size());
@@ -400,6 +456,7 @@ TEST_F(ReaderProcess, RunningOutOfMemoryIsAnError) {
     setReaderLimits({.memoryBytes = 64u << 20, .cpuSeconds = 0, .wallSeconds = 0});
     const std::string message = readError(file);
     EXPECT_NE(message.find(file.string() + ": reading it needs more memory than the limit of 64 MiB"), std::string::npos) << message;
+    EXPECT_TRUE(lastReaderStart().how.starts_with("fork server")) << lastReaderStart().how;
 }
 
 TEST_F(ReaderProcess, TheTimeLimitIsAnError) {
@@ -409,6 +466,9 @@ TEST_F(ReaderProcess, TheTimeLimitIsAnError) {
     writeVolumes(file, list, "test");
     setReaderLimits({.memoryBytes = 0, .cpuSeconds = 0, .wallSeconds = 1e-6});
     EXPECT_NE(readError(file).find("took longer than the reader's time limit of 1e-06 s"), std::string::npos);
+    const ReaderStart start = lastReaderStart();
+    EXPECT_TRUE(start.how.starts_with("fork server")) << start.how;
+    expectTheChildIsGone(start);
 }
 
 TEST_F(ReaderProcess, CancellingKillsTheChild) {
@@ -422,9 +482,10 @@ TEST_F(ReaderProcess, CancellingKillsTheChild) {
     EXPECT_THROW(readVolume(file, {.grid = {}, .timeStep = std::nullopt, .progress = [&](double, std::string_view) { return ++calls < 2; }}),
                  Cancelled);
     EXPECT_EQ(calls, 2);
-    // Killed and reaped: this process has no child left.
-    EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), -1);
-    EXPECT_EQ(errno, ECHILD);
+    // Killed and reaped: only the fork server is left.
+    const ReaderStart started = lastReaderStart();
+    EXPECT_TRUE(started.how.starts_with("fork server")) << started.how;
+    expectTheChildIsGone(started);
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
 }
 
@@ -501,5 +562,147 @@ TEST_F(ReaderProcess, ALayerGridReadReportsProgressAndCanBeCancelled) {
     ASSERT_NE(read.volume, nullptr);
     EXPECT_GT(calls, 0) << "the read through the child reports its progress";
     EXPECT_THROW(readLayerGrid(file, "ramp", [](double, std::string_view) { return false; }), Cancelled);
-    EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), -1) << "the cancelled child is reaped";
+    expectTheChildIsGone(lastReaderStart());
+}
+
+// --- the fork server ---------------------------------------------------------------------------
+
+TEST_F(ReaderProcess, ReadsForkTheirChildrenFromOneServer) {
+    const fs::path file = smallVolumeFile(folder_);
+    setTrustedReads(true);
+    const auto direct = readVolume(file);
+    setTrustedReads(false);
+    // The first read from a thread that then ends: the server must outlive the thread that
+    // started it (PR_SET_PDEATHSIG fires when that thread ends).
+    ReaderStart first;
+    std::thread reader([&] {
+        expectSameVolume(*direct, *readVolume(file));
+        first = lastReaderStart();
+    });
+    reader.join();
+    expectSameVolume(*direct, *readVolume(file));
+    const ReaderStart second = lastReaderStart();
+    EXPECT_TRUE(first.how.starts_with("fork server")) << first.how;
+    EXPECT_EQ(second.how, "fork server");
+    EXPECT_GT(first.serverPid, 0);
+    EXPECT_EQ(second.serverPid, first.serverPid) << "one server";
+    EXPECT_EQ(readerServerPid(), first.serverPid);
+    EXPECT_NE(second.childPid, first.childPid) << "each read its own child";
+    EXPECT_NE(first.childPid, first.serverPid);
+    EXPECT_NE(runningCommandLine(first.serverPid).find("bauvox-reader __reader-server " + std::to_string(::getpid())), std::string::npos)
+        << runningCommandLine(first.serverPid);
+    // The sandbox is the same as a fork + exec child's.
+    EXPECT_FALSE(lastReaderSandbox().empty());
+}
+
+TEST_F(ReaderProcess, AKilledServerIsRestartedForTheNextRead) {
+    const fs::path file = smallVolumeFile(folder_);
+    setTrustedReads(true);
+    const auto direct = readVolume(file);
+    setTrustedReads(false);
+    expectSameVolume(*direct, *readVolume(file));
+    const long killed = lastReaderStart().serverPid;
+    ASSERT_GT(killed, 0);
+    ASSERT_EQ(::kill(static_cast<pid_t>(killed), SIGKILL), 0);
+    expectSameVolume(*direct, *readVolume(file));
+    const ReaderStart after = lastReaderStart();
+    EXPECT_TRUE(after.how.starts_with("fork server (restarted: the previous one (pid " + std::to_string(killed) + ") failed")) << after.how;
+    EXPECT_NE(after.how.find("it ended: SIGKILL"), std::string::npos) << after.how;
+    EXPECT_GT(after.serverPid, 0);
+    EXPECT_NE(after.serverPid, killed);
+    EXPECT_EQ(runningCommandLine(killed), "") << "the killed server was reaped";
+}
+
+TEST_F(ReaderProcess, AServerThatCannotStartFallsBackToForkAndExec) {
+    // A reader executable that knows `__reader` but not `__reader-server` (an older build).
+    const fs::path script = test::writeFile(folder_ / "old-reader", "#!/bin/sh\nif [ \"$1\" = __reader ]; then exec \"" +
+                                                                        bauvoxReader().string() + "\" __reader; fi\nexit 2\n");
+    fs::permissions(script, fs::perms::owner_all);
+    setReaderExecutable(script);
+    const fs::path file = smallVolumeFile(folder_);
+    EXPECT_EQ(readVolume(file)->dims(), (Dims3{5, 4, 3}));
+    const ReaderStart start = lastReaderStart();
+    EXPECT_EQ(start.how, "fork + exec per read (the fork server could not start: its socket closed (it ended: exit status 2))");
+    EXPECT_EQ(start.serverPid, 0);
+    EXPECT_GT(start.childPid, 0);
+    // And the next read does not try again.
+    EXPECT_EQ(readVolume(file)->dims(), (Dims3{5, 4, 3}));
+    EXPECT_EQ(lastReaderStart().how, start.how);
+    EXPECT_EQ(readerServerPid(), 0);
+}
+
+TEST_F(ReaderProcess, TheServerCanBeTurnedOff) {
+    const fs::path file = smallVolumeFile(folder_);
+    setReaderServerEnabled(false);
+    EXPECT_EQ(readVolume(file)->dims(), (Dims3{5, 4, 3}));
+    EXPECT_EQ(lastReaderStart().how, "fork + exec per read (the fork server is off)");
+    EXPECT_EQ(readerServerPid(), 0);
+    setReaderServerEnabled(true);
+}
+
+/// The other half of AParentThatEndsLeavesNoServerBehind: run as a child of that test, it reads
+/// a file through the reader process, prints its fork server's pid and waits to be killed.
+TEST(ReaderServerParent, ReadsAndWaits) {
+    const char* file = std::getenv("BAUVOX_TEST_READ_AND_WAIT");
+    if (!file) GTEST_SKIP() << "run by ReaderProcess.AParentThatEndsLeavesNoServerBehind";
+    setReaderExecutable(bauvoxReader());
+    (void)readVolume(file);
+    std::printf("server %ld\n", lastReaderStart().serverPid);
+    std::fflush(stdout);
+    // Killed long before this ends (a bound, should the test that runs it fail first).
+    std::this_thread::sleep_for(std::chrono::seconds(60));
+}
+
+TEST_F(ReaderProcess, AParentThatEndsLeavesNoServerBehind) {
+    const fs::path file = smallVolumeFile(folder_);
+    int out[2];
+    ASSERT_EQ(::pipe(out), 0);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
+    posix_spawn_file_actions_addclose(&actions, out[0]);
+    std::string self = fs::read_symlink("/proc/self/exe").string();
+    std::string filter = "--gtest_filter=ReaderServerParent.ReadsAndWaits";
+    char* argv[] = {self.data(), filter.data(), nullptr};
+    ::setenv("BAUVOX_TEST_READ_AND_WAIT", file.c_str(), 1);
+    pid_t parent = 0;
+    const int spawned = ::posix_spawn(&parent, self.c_str(), &actions, nullptr, argv, environ);
+    ::unsetenv("BAUVOX_TEST_READ_AND_WAIT");
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(out[1]);
+    ASSERT_EQ(spawned, 0);
+    // Killed and reaped however this test ends.
+    struct Reaper {
+        pid_t pid;
+        ~Reaper() {
+            if (pid > 0) {
+                ::kill(pid, SIGKILL);
+                ::waitpid(pid, nullptr, 0);
+            }
+        }
+    } reaper{parent};
+    // Its output up to the server's pid.
+    std::string text;
+    char c = 0;
+    long server = 0;
+    while (::read(out[0], &c, 1) == 1) {
+        text += c;
+        if (c != '\n') continue;
+        if (text.rfind("server ", 0) == 0 || text.find("\nserver ") != std::string::npos) break;
+    }
+    ::close(out[0]);
+    if (const std::size_t at = text.rfind("server "); at != std::string::npos) server = std::strtol(text.c_str() + at + 7, nullptr, 10);
+    ASSERT_GT(server, 0) << text;
+    const std::string serverCommand = "bauvox-reader __reader-server " + std::to_string(parent);
+    EXPECT_NE(runningCommandLine(server).find(serverCommand), std::string::npos) << "the server runs while its parent does";
+    ::kill(parent, SIGKILL);
+    int status = 0;
+    ASSERT_EQ(::waitpid(parent, &status, 0), parent);
+    reaper.pid = 0;
+    // The server sees its socket close (and PR_SET_PDEATHSIG): it ends within moments.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (runningCommandLine(server).find(serverCommand) != std::string::npos && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    EXPECT_EQ(runningCommandLine(server).find(serverCommand), std::string::npos) << "the server outlived its parent";
 }

@@ -50,5 +50,10 @@ int main(int argc, char** argv) {
         reader::registerReaderJob("try-writes", &tryWrites);
         return runReaderProcess();
     }
+    // Its fork server: the children it forks inherit the job.
+    if (argc == 3 && std::string_view(argv[1]) == "__reader-server") {
+        reader::registerReaderJob("try-writes", &tryWrites);
+        return runReaderServer(argv[2]);
+    }
     return 2;
 }

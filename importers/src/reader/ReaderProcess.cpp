@@ -8,6 +8,10 @@
 // posix_spawn does the fork + exec (glibc: clone(CLONE_VM | CLONE_VFORK), so a parent holding
 // gigabytes of volumes does not copy its page tables) and runs nothing but dup2/open between the
 // two. The limits are set by the child itself after exec, before it opens the file.
+//
+// The exec is paid once, not per read, through the fork server (ReaderServer.cpp): one
+// bauvox-reader started this way, single-threaded, forks each read's child, which then sets the
+// same limits on itself. Where the server cannot start or keeps failing, each read is fork + exec.
 
 #include <fcntl.h>
 #include <malloc.h>
@@ -31,11 +35,14 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <new>
+#include <optional>
 #include <thread>
 
 #include "ReaderJobs.hpp"
+#include "ReaderServer.hpp"
 #include "bauvox/core/Error.hpp"
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
@@ -62,6 +69,7 @@ struct Settings {
     fs::path executable;
     ReaderLimits limits;
     std::string lastSandbox;
+    ReaderStart lastStart;
 };
 
 Settings& settings() {
@@ -139,21 +147,35 @@ private:
 /// Why the child ended early, as the parent saw it.
 enum class Ending { Running, Cancelled, TimedOut };
 
-/// One running child: kills and reaps it unless it was reaped already.
+/// One running child, spawned (fork + exec) or forked by the fork server: kills and reaps it
+/// unless it was reaped already.
 class Child {
 public:
-    Child(pid_t pid) : pid_(pid) {}
+    explicit Child(pid_t pid) : pid_(pid) {}
+    explicit Child(std::unique_ptr<reader::ServerChild> forked) : forked_(std::move(forked)) {}
     ~Child() {
-        if (pid_ > 0) {
-            ::kill(pid_, SIGKILL);
+        if (pid_ > 0 || forked_) {
+            kill();
             reap();
         }
     }
     Child(const Child&) = delete;
     Child& operator=(const Child&) = delete;
-    void kill() { ::kill(pid_, SIGKILL); }
-    /// Waits for the child; its wait status.
-    int reap() {
+    void kill() {
+        if (forked_) {
+            forked_->kill();
+        } else if (pid_ > 0) {
+            ::kill(pid_, SIGKILL);
+        }
+    }
+    /// Waits for the child; its wait status, nullopt when its fork server ended first (the child
+    /// died with it).
+    std::optional<int> reap() {
+        if (forked_) {
+            const std::optional<int> status = forked_->reap();
+            forked_.reset();
+            return status;
+        }
         int status = 0;
         while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
         }
@@ -162,7 +184,8 @@ public:
     }
 
 private:
-    pid_t pid_;
+    pid_t pid_ = -1;
+    std::unique_ptr<reader::ServerChild> forked_;
 };
 
 /// The parent's end of the reply pipe: frames and bulk bytes, with the deadline and cancelling
@@ -270,11 +293,13 @@ void writeRequest(int fd, const std::string& bytes) {
 }
 
 /// The error for a child that ended without an answer, from how it ended.
-FileError endingError(const fs::path& file, int status, Ending ending, const std::string& library, const ReaderLimits& limits) {
+FileError endingError(const fs::path& file, std::optional<int> known, Ending ending, const std::string& library, const ReaderLimits& limits) {
     if (ending == Ending::TimedOut) {
         return FileError(file, "reading it took longer than the reader's time limit of " + seconds(limits.wallSeconds) +
                                    " (BAUVOX_READER_TIMEOUT_S sets it)");
     }
+    if (!known) return FileError(file, "the reader process ended without a result: the fork server it came from ended");
+    const int status = *known;
     if (WIFSIGNALED(status)) {
         const int sig = WTERMSIG(status);
         if (sig == SIGXCPU) return FileError(file, "reading it used more than the reader's CPU-time limit of " + seconds(limits.cpuSeconds));
@@ -411,6 +436,29 @@ std::string lastReaderSandbox() {
     return settings().lastSandbox;
 }
 
+ReaderStart lastReaderStart() {
+    const std::lock_guard lock(settings().mutex);
+    return settings().lastStart;
+}
+
+void startReaderServer() {
+    if (readsInReaderProcess()) reader::startServer(readerExecutable());
+}
+
+void setReaderServerEnabled(bool enabled) { reader::setServerEnabled(enabled); }
+
+long readerServerPid() { return reader::serverPid(); }
+
+int runReaderServer(const char* parentPid) {
+    const long parent = parentPid ? std::strtol(parentPid, nullptr, 10) : 0;
+    if (parent <= 0) {
+        std::fputs("bauvox-reader: __reader-server is started by bauvox\n", stderr);
+        return 2;
+    }
+    g_inside = true;
+    return reader::runServer(static_cast<pid_t>(parent));
+}
+
 namespace reader {
 
 void registerReaderJob(std::string_view name, ReaderJob job) { jobs()[std::string(name)] = job; }
@@ -445,21 +493,45 @@ void runReaderJob(const fs::path& file, std::string_view job, const MessageWrite
     // A bigger pipe: fewer wake-ups for the voxels (best effort).
     ::fcntl(outRead.get(), F_SETPIPE_SZ, 1 << 20);
 
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, inRead.get(), STDIN_FILENO);
-    posix_spawn_file_actions_adddup2(&actions, outWrite.get(), STDOUT_FILENO);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    std::string exe = executable.string();
-    std::string command = "__reader";
-    char* argv[] = {exe.data(), command.data(), nullptr};
-    pid_t pid = 0;
-    const int spawned = ::posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv, environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (spawned != 0) {
-        throw FileError(file, "cannot start the reader process " + quoteForMessage(exe) + ": " + std::strerror(spawned));
+    // The child's standard error goes to a file in the private folder (forwarded after a read).
+    const Fd logFile(::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600));
+    if (logFile.get() < 0) throw FileError(file, std::string("cannot start the reader process: ") + std::strerror(errno));
+    ReaderStart start;
+    std::optional<Child> started;
+    if (reader::serverEnabled()) {
+        reader::ServerFork forked = reader::forkFromServer(executable, inRead.get(), outWrite.get(), logFile.get());
+        start.how = std::move(forked.note);
+        if (forked.child) {
+            start.serverPid = forked.serverPid;
+            start.childPid = forked.child->pid();
+            started.emplace(std::move(forked.child));
+        }
+    } else {
+        start.how = "fork + exec per read (the fork server is off)";
     }
-    Child child(pid);
+    if (!started) {
+        posix_spawn_file_actions_t actions;
+        posix_spawn_file_actions_init(&actions);
+        posix_spawn_file_actions_adddup2(&actions, inRead.get(), STDIN_FILENO);
+        posix_spawn_file_actions_adddup2(&actions, outWrite.get(), STDOUT_FILENO);
+        posix_spawn_file_actions_adddup2(&actions, logFile.get(), STDERR_FILENO);
+        std::string exe = executable.string();
+        std::string command = "__reader";
+        char* argv[] = {exe.data(), command.data(), nullptr};
+        pid_t pid = 0;
+        const int spawned = ::posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv, environ);
+        posix_spawn_file_actions_destroy(&actions);
+        if (spawned != 0) {
+            throw FileError(file, "cannot start the reader process " + quoteForMessage(exe) + ": " + std::strerror(spawned));
+        }
+        start.childPid = pid;
+        started.emplace(pid);
+    }
+    {
+        const std::lock_guard lock(settings().mutex);
+        settings().lastStart = start;
+    }
+    Child& child = *started;
     outWrite.reset();
     writeRequest(inWrite.get(), whole.bytes());
     inWrite.reset();
@@ -526,9 +598,9 @@ void runReaderJob(const fs::path& file, std::string_view job, const MessageWrite
     // Anything else (Cancelled, the parent's own cap refusing the volume's buffer, the receiver's
     // errors) goes to the caller; the Child kills and reaps the process on the way.
     outRead.reset();
-    const int status = child.reap();
+    const std::optional<int> status = child.reap();
     if (pipe.ending() == Ending::Cancelled) throw Cancelled();
-    const bool crashed = WIFSIGNALED(status) || pipe.ending() == Ending::TimedOut;
+    const bool crashed = (status && WIFSIGNALED(*status)) || pipe.ending() == Ending::TimedOut;
     if (crashed || (!answered && !fault && !limit)) throw endingError(file, status, pipe.ending(), library, limits);
     if (limit) throw *limit;
     if (fault) throw *fault;

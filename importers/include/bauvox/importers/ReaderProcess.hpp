@@ -55,6 +55,35 @@ bool insideReaderProcess();
 /// bench` and the docs.
 std::string lastReaderSandbox();
 
+/// How the last read's child started (the fork server's diagnostics, like lastReaderSandbox).
+struct ReaderStart {
+    /// "fork server"; "fork server (restarted: why)" when the server was found dead or stale;
+    /// "fork + exec per read (why)" when there is no server to fork from. Empty before the first.
+    std::string how;
+    /// The fork server the child came from; 0 for fork + exec.
+    long serverPid = 0;
+    /// The child that read the file.
+    long childPid = 0;
+};
+ReaderStart lastReaderStart();
+
+/// Starts the fork server for the reader executable now, in the background, so that its start
+/// overlaps the caller's (bauvox's main); the first read waits for it. Without it the first read
+/// starts it. Does nothing when reads do not go through the reader process.
+void startReaderServer();
+
+/// Whether reads fork their child from the fork server (true, the default, unless
+/// BAUVOX_READER_SERVER=0) or fork + exec the reader executable per read. false stops the server;
+/// true gives a server that failed to start a fresh chance.
+void setReaderServerEnabled(bool enabled);
+
+/// The running fork server's pid; 0 when none runs.
+long readerServerPid();
+
+/// The internal command `EXE __reader-server PARENT_PID`: the fork server's loop on the socket at
+/// fd 3 (docs/design.md, "The reader process"). @returns the exit status.
+int runReaderServer(const char* parentPid);
+
 /// The internal command `bauvox __reader`: reads one request from standard input, runs it under
 /// its limits and writes the reply to standard output. @returns the exit status.
 int runReaderProcess();
