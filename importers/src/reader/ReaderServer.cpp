@@ -148,8 +148,24 @@ struct Server {
     /// Set once the server failed for good: why reads fork + exec.
     std::string disabled;
     int enabled = -1;  // -1: BAUVOX_READER_SERVER decides
+    /// The process that started the server: a fork of bauvox (a test's child) inherits this
+    /// state but not the server as its child, and starts its own.
+    pid_t owner = 0;
 
-    ~Server() { drop(); }
+    ~Server() {
+        if (owner == ::getpid()) drop();
+    }
+
+    /// Forgets a server inherited through a fork (its socket is closed, the server left alone).
+    void forgetInherited() {
+        if (pid > 0 && owner != ::getpid()) {
+            ::close(socket);
+            pid = 0;
+            socket = -1;
+            ready = false;
+            starts = 0;
+        }
+    }
 
     /// Closes the socket, kills and reaps the server. @returns how it ended.
     std::string drop() {
@@ -197,6 +213,7 @@ struct Server {
         pid = spawned;
         socket = pair[0];
         ready = false;
+        owner = ::getpid();
         ++starts;
         return {};
     }
@@ -330,6 +347,7 @@ std::optional<int> ServerChild::reap() {
 ServerFork forkFromServer(const fs::path& executable, int in, int out, int err) {
     Server& s = server();
     const std::lock_guard lock(s.mutex);
+    s.forgetInherited();
     if (!enabledLocked(s)) return {nullptr, 0, "fork + exec per read (the fork server is off: BAUVOX_READER_SERVER=0)"};
     if (!s.disabled.empty()) return {nullptr, 0, "fork + exec per read (" + s.disabled + ")"};
     // A server started early (startServer) that has not answered yet.
@@ -403,6 +421,7 @@ ServerFork forkFromServer(const fs::path& executable, int in, int out, int err) 
 void startServer(const fs::path& executable) {
     Server& s = server();
     const std::lock_guard lock(s.mutex);
+    s.forgetInherited();
     if (!enabledLocked(s) || !s.disabled.empty() || s.pid > 0 || executable.empty()) return;
     if (const std::string why = s.start(executable); why.empty()) {
         s.key = keyFor(executable);
@@ -414,15 +433,8 @@ void startServer(const fs::path& executable) {
 pid_t serverPid() {
     Server& s = server();
     const std::lock_guard lock(s.mutex);
+    s.forgetInherited();
     return s.pid;
-}
-
-void stopServer() {
-    Server& s = server();
-    const std::lock_guard lock(s.mutex);
-    s.drop();
-    s.starts = 0;
-    s.disabled.clear();
 }
 
 bool serverEnabled() {
@@ -435,6 +447,7 @@ void setServerEnabled(bool enabled) {
     Server& s = server();
     const std::lock_guard lock(s.mutex);
     s.enabled = enabled ? 1 : 0;
+    s.forgetInherited();
     if (!enabled) {
         s.drop();
     } else {

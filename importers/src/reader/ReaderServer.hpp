@@ -59,9 +59,6 @@ void startServer(const std::filesystem::path& executable);
 /// The running server's pid, 0 when none.
 pid_t serverPid();
 
-/// Stops the server (closes its socket, kills and reaps it).
-void stopServer();
-
 /// Whether reads go through the server: true unless setServerEnabled(false) or
 /// BAUVOX_READER_SERVER=0.
 bool serverEnabled();
