@@ -613,6 +613,41 @@ TEST_F(ReaderProcess, AKilledServerIsRestartedForTheNextRead) {
     EXPECT_EQ(runningCommandLine(killed), "") << "the killed server was reaped";
 }
 
+TEST_F(ReaderProcess, AServerThatDiesMidReadEndsTheReadWithAClearError) {
+    // The probe's "hold" job reports half its progress, then takes 30 s.
+    setReaderExecutable(BAUVOX_SANDBOX_PROBE);
+    const fs::path input = test::writeFile(folder_ / "input.bin", "any");
+    long child = 0;
+    long killed = 0;
+    const auto start = std::chrono::steady_clock::now();
+    try {
+        reader::runReaderJob(
+            input, "hold", reader::MessageWriter(),
+            [&](double fraction, std::string_view) {
+                if (fraction == 0.5 && killed == 0) {
+                    child = lastReaderStart().childPid;
+                    killed = readerServerPid();
+                    ::kill(static_cast<pid_t>(killed), SIGKILL);
+                }
+                return true;
+            },
+            [](reader::ReplyStream&) { ADD_FAILURE() << "the child died with its server: no result"; });
+        ADD_FAILURE() << "no error";
+    } catch (const FileError& e) {
+        EXPECT_EQ(std::string(e.what()), input.string() + ": the reader process ended without a result: the fork server it came from ended");
+    }
+    ASSERT_GT(killed, 0);
+    EXPECT_GT(child, 0);
+    EXPECT_NE(child, killed);
+    // The child died with the server (PR_SET_PDEATHSIG), long before its 30 s.
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+    // The next read starts a new server.
+    setReaderExecutable(bauvoxReader());
+    EXPECT_EQ(readVolume(smallVolumeFile(folder_))->dims(), (Dims3{5, 4, 3}));
+    EXPECT_TRUE(lastReaderStart().how.starts_with("fork server")) << lastReaderStart().how;
+    EXPECT_NE(lastReaderStart().serverPid, killed);
+}
+
 TEST_F(ReaderProcess, AServerThatCannotStartFallsBackToForkAndExec) {
     // A reader executable that knows `__reader` but not `__reader-server` (an older build).
     const fs::path script = test::writeFile(folder_ / "old-reader", "#!/bin/sh\nif [ \"$1\" = __reader ]; then exec \"" +

@@ -1,6 +1,8 @@
 // A reader executable for ReaderProcessTest's sandbox checks: bauvox's own reader process
 // (runReaderProcess, the same limits and Landlock rules) with one more job, "try-writes", that
-// tries to write where a library parsing a hostile file might. bauvox itself has no such job.
+// tries to write where a library parsing a hostile file might, and "hold", a read that reports
+// half its progress and then takes 30 s (for the fork server's death mid-read). bauvox itself has
+// no such jobs.
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -43,16 +45,28 @@ void tryWrites(const std::filesystem::path&, reader::MessageReader& request, rea
     reply.result(result);
 }
 
+/// Reports 0.5 ("holding"), then waits 30 s before an empty result: a read in progress.
+void hold(const std::filesystem::path&, reader::MessageReader&, reader::ReaderChannel& reply) {
+    reply.progress(0.5, "holding");
+    ::sleep(30);
+    reply.result(reader::MessageWriter());
+}
+
+void registerJobs() {
+    reader::registerReaderJob("try-writes", &tryWrites);
+    reader::registerReaderJob("hold", &hold);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     if (argc == 2 && std::string_view(argv[1]) == "__reader") {
-        reader::registerReaderJob("try-writes", &tryWrites);
+        registerJobs();
         return runReaderProcess();
     }
-    // Its fork server: the children it forks inherit the job.
+    // Its fork server: the children it forks inherit the jobs.
     if (argc == 3 && std::string_view(argv[1]) == "__reader-server") {
-        reader::registerReaderJob("try-writes", &tryWrites);
+        registerJobs();
         return runReaderServer(argv[2]);
     }
     return 2;
