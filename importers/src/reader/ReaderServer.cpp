@@ -363,6 +363,7 @@ ServerFork forkFromServer(const fs::path& executable, int in, int out, int err) 
         s.drop();
         restarted = "restarted: the executable, working folder or environment changed";
     }
+    std::string failure;
     for (int attempt = 0; attempt < 2; ++attempt) {
         if (s.pid <= 0) {
             if (s.starts >= kMaxStarts) {
@@ -379,7 +380,7 @@ ServerFork forkFromServer(const fs::path& executable, int in, int out, int err) 
         }
         int pair[2];
         if (::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, pair) != 0) {
-            return {nullptr, 0, std::string("fork + exec (socketpair: ") + std::strerror(errno) + ")"};
+            return {nullptr, 0, std::string("fork + exec for this read (socketpair: ") + std::strerror(errno) + ")"};
         }
         const int fds[4] = {pair[1], in, out, err};
         char tag = 'F';
@@ -413,9 +414,10 @@ ServerFork forkFromServer(const fs::path& executable, int in, int out, int err) 
         ::close(pair[0]);
         const pid_t previous = s.pid;
         const std::string ended = s.drop();
-        restarted = "restarted: the previous one (pid " + std::to_string(previous) + ") failed: " + why + "; it ended: " + ended;
+        failure = "the previous one (pid " + std::to_string(previous) + ") failed: " + why + "; it ended: " + ended;
+        restarted = "restarted: " + failure;
     }
-    return {nullptr, 0, "fork + exec per read (" + restarted + ")"};
+    return {nullptr, 0, "fork + exec for this read (a restarted fork server failed too: " + failure + ")"};
 }
 
 void startServer(const fs::path& executable) {

@@ -58,7 +58,8 @@ std::string lastReaderSandbox();
 /// How the last read's child started (the fork server's diagnostics, like lastReaderSandbox).
 struct ReaderStart {
     /// "fork server"; "fork server (restarted: why)" when the server was found dead or stale;
-    /// "fork + exec per read (why)" when there is no server to fork from. Empty before the first.
+    /// "fork + exec per read (why)" when there is no server to fork from (off, or it could not
+    /// start), "fork + exec for this read (why)" when a restarted one failed too. Empty before the first.
     std::string how;
     /// The fork server the child came from; 0 for fork + exec.
     long serverPid = 0;
