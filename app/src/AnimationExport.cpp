@@ -85,6 +85,7 @@ AnimationFrameRenderer::AnimationFrameRenderer(const AnimationFrames& frames, bo
     if (!reference) {
         context_.emplace();
         gl_.emplace();
+        gl_->setPartIdsEnabled(false);  // video frames are never picked
     }
 }
 

@@ -63,6 +63,7 @@ int runRender(std::vector<std::string> raw) {
         render::EglContext context;
         renderer = context.description();
         render::GlRenderer gl;
+        gl.setPartIdsEnabled(false);  // nothing picks in a rendered image
         gl.render(frame);
         image = gl.readImage();
     }

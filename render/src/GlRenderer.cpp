@@ -151,6 +151,8 @@ struct GlRenderer::Impl {
     gl::Texture meshColour, meshDistance, meshDepth, result, resultDistance, resultDepth;
     // Part ids (R32UI, index + 1, 0 for none) of the opaque pass and of peeled layer 0: picking.
     gl::Texture meshPart, translucentPart;
+    /// Whether the mesh passes write the part ids (setPartIdsEnabled), and whether the last frame did.
+    bool partIds = true, partIdsDrawn = false;
     // Depth peeling: each translucent layer is drawn into the peel target, then copied into its
     // layer of the arrays the ray caster reads (a pass cannot sample the image it draws into).
     gl::Texture peelColour, peelDistance, peelDepth, translucentColours, translucentDistances;
@@ -249,8 +251,18 @@ struct GlRenderer::Impl {
         const float farDepth = 1.0f;
         glClearNamedFramebufferfv(meshTarget.id(), GL_COLOR, shader::kOutColour, background);
         glClearNamedFramebufferfv(meshTarget.id(), GL_COLOR, shader::kOutDistance, noHit);
-        glClearNamedFramebufferuiv(meshTarget.id(), GL_COLOR, shader::kOutPart, noPart);
-        glClearNamedFramebufferuiv(peelTarget.id(), GL_COLOR, shader::kOutPart, noPart);
+        // Without part ids the third draw buffer is GL_NONE: the fragment shader's id output is
+        // dropped before any write (on llvmpipe the writes cost up to 80 % of a glazed model's mesh
+        // pass), and the targets are neither cleared nor read.
+        const GLenum drawBuffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+        const GLsizei firstPassBuffers = partIds ? 3 : 2;
+        glNamedFramebufferDrawBuffers(meshTarget.id(), firstPassBuffers, drawBuffers);
+        glNamedFramebufferDrawBuffers(peelTarget.id(), firstPassBuffers, drawBuffers);
+        partIdsDrawn = partIds;
+        if (partIds) {
+            glClearNamedFramebufferuiv(meshTarget.id(), GL_COLOR, shader::kOutPart, noPart);
+            glClearNamedFramebufferuiv(peelTarget.id(), GL_COLOR, shader::kOutPart, noPart);
+        }
         glClearNamedFramebufferfv(meshTarget.id(), GL_DEPTH, 0, &farDepth);
         translucentLayers = 0;
         if (!frame.mesh) return;
@@ -298,14 +310,13 @@ struct GlRenderer::Impl {
             glBindFramebuffer(GL_FRAMEBUFFER, peelTarget.id());
             glBindTextureUnit(shader::kUnitPeelOpaqueDistance, meshDistance.id());
             const float clearColour[4] = {0, 0, 0, 0};
-            const GLenum peelBuffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
             // Only the band's rows: the rest keep the layers of the bands drawn before.
             const int y0 = std::clamp(firstRow, 0, height);
             const int rows = std::clamp(firstRow + rowCount, 0, height) - y0;
             for (int k = 0; k < kMaxTranslucentLayers; ++k) {
                 // Layer 0's part ids stay (the target was cleared above); deeper layers do not write
                 // them (no draw buffer: cheaper than a colour mask, which still runs the output).
-                if (k == 1) glNamedFramebufferDrawBuffers(peelTarget.id(), 2, peelBuffers);
+                if (k == 1) glNamedFramebufferDrawBuffers(peelTarget.id(), 2, drawBuffers);
                 glClearNamedFramebufferfv(peelTarget.id(), GL_COLOR, shader::kOutColour, clearColour);
                 glClearNamedFramebufferfv(peelTarget.id(), GL_COLOR, shader::kOutDistance, noHit);
                 glClearNamedFramebufferfv(peelTarget.id(), GL_DEPTH, 0, &farDepth);
@@ -324,7 +335,6 @@ struct GlRenderer::Impl {
                 }
                 translucentLayers = k + 1;
             }
-            glNamedFramebufferDrawBuffers(peelTarget.id(), 3, peelBuffers);
         }
         glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
         glDisable(GL_DEPTH_TEST);
@@ -418,8 +428,17 @@ std::vector<float> GlRenderer::readDistances() const {
     return out;
 }
 
+namespace {
+
+void requirePartIds(bool drawn) {
+    if (!drawn) throw Error("the last frame was drawn without part ids (GlRenderer::setPartIdsEnabled(false))");
+}
+
+}  // namespace
+
 PixelParts GlRenderer::partsAt(int x, int y) const {
     const Impl& r = *impl_;
+    requirePartIds(r.partIdsDrawn);
     if (x < 0 || y < 0 || x >= r.width || y >= r.height) {
         throw Error("pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") lies outside the last frame of " +
                     std::to_string(r.width) + " x " + std::to_string(r.height));
@@ -449,6 +468,7 @@ PixelParts GlRenderer::partsAt(int x, int y) const {
 
 PartIds GlRenderer::readPartIds() const {
     const Impl& r = *impl_;
+    requirePartIds(r.partIdsDrawn);
     PartIds ids;
     ids.width = r.width;
     ids.height = r.height;
@@ -491,11 +511,14 @@ std::uint64_t GlRenderer::residentVolumeBytes() const noexcept { return impl_->t
 
 void GlRenderer::setTimingEnabled(bool enabled) noexcept { impl_->timing = enabled; }
 
+void GlRenderer::setPartIdsEnabled(bool enabled) noexcept { impl_->partIds = enabled; }
+
 PassTimings GlRenderer::lastTimings() const noexcept { return impl_->timings; }
 
 Image renderHeadless(const FrameSetup& frame) {
     EglContext context;
     GlRenderer renderer;
+    renderer.setPartIdsEnabled(false);  // nothing picks in a one-off render
     renderer.render(frame);
     return renderer.readImage();
 }

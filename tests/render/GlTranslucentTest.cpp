@@ -257,3 +257,29 @@ TEST_F(GlRendererTest, ThePartIdTargetsSelectWhatTheReferencePickSelectsPerPixel
     EXPECT_LE(idDisagreements, 40);
     EXPECT_LE(pickDisagreements, 40);
 }
+
+TEST_F(GlRendererTest, WithoutPartIdsTheFrameIsTheSameAndThePickIsRefused) {
+    // What `bauvox render` and `animate` draw: the id writes left out change no pixel of the image
+    // (a pane in front of a wall, peeled), and a pick on such a frame is an error, not a stale id.
+    MeshBuilder b;
+    b.beginPart("pane", kRed, "IfcWindow");
+    b.addQuad({-1.5f, -1.2f, -0.6f}, {-1.5f, 0.2f, -0.6f}, {-1.5f, 0.2f, 0.8f}, {-1.5f, -1.2f, 0.8f});
+    b.beginPart("wall", {0.5f, 0.5f, 0.5f, 1.0f}, "IfcWall");
+    b.addBox({1.19f, -2.0f, -2.0f}, {1.21f, 2.0f, 2.0f});
+    const SceneData s = test::makeScene({test::everyModeLayer("sphere", RenderMode::Cloud)}, {test::sphereVolume()},
+                                        std::make_shared<const Mesh>(b.build()), {-4, -2.5, 1.5}, {0, 0, 0}, 0.01, 64);
+    const FrameSetup f = prepareFrame(s, 64, 64);
+    const Image withIds = renderGl(f);
+    const PixelParts centre = renderer_->partsAt(32, 32);
+    EXPECT_GT(centre.translucentPart + centre.opaquePart, 0u) << "the centre pixel shows the pane or the wall";
+    renderer_->setPartIdsEnabled(false);
+    const Image withoutIds = renderGl(f);
+    EXPECT_THROW(renderer_->partsAt(32, 32), Error);
+    EXPECT_THROW(renderer_->readPartIds(), Error);
+    ASSERT_EQ(withIds.width, withoutIds.width);
+    const test::ImageDifference d = test::compareImages(withIds, withoutIds);
+    EXPECT_EQ(d.maxAbs, 0) << "mean " << d.meanAbs;
+    renderer_->setPartIdsEnabled(true);
+    renderGl(f);
+    EXPECT_EQ(renderer_->partsAt(32, 32).opaquePart, centre.opaquePart);
+}

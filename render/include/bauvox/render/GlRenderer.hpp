@@ -138,6 +138,11 @@ public:
     /// and page tables, with gradients and block ranges).
     std::uint64_t residentVolumeBytes() const noexcept;
 
+    /// Whether the mesh passes write the part-id targets (on by default; partsAt and readPartIds
+    /// need them). Headless renders that never pick turn them off: the id writes are not free
+    /// (docs/performance.md, "Part-id targets (picking)").
+    void setPartIdsEnabled(bool enabled) noexcept;
+
     /// Turns GPU timer queries on or off (they make render() wait for the GPU).
     void setTimingEnabled(bool enabled) noexcept;
     PassTimings lastTimings() const noexcept;
