@@ -424,8 +424,14 @@ struct RayContext {
         const float w = layer(i).timeBlend;
         return first * (1.0f - w) + sampleTrilinear(p.blendVoxels[i], layer(i).dims, q) * w;
     }
+    /// Zero for a layer prepared without its gradient (needsGradient false, as the viewer's value
+    /// probe prepares lit layers: values and hits do not need the normals): unlit there.
     glm::vec3 sampleGradient(std::size_t i, const glm::vec3& q) const {
-        if (layer(i).bricks) return p.brickedGradients[i].sampleIndex(q);
+        if (layer(i).bricks) {
+            const BrickedGradient& g = p.brickedGradients[i];
+            return g.stored.empty() ? glm::vec3(0.0f) : g.sampleIndex(q);
+        }
+        if (p.gradients[i].empty()) return glm::vec3(0.0f);
         return sampleTrilinear(p.gradients[i], layer(i).dims, q);
     }
     glm::vec4 transfer(std::size_t i, float v) const {

@@ -7,6 +7,9 @@
 
 #include "TestSupport.hpp"
 #include "bauvox/core/MeshBuilder.hpp"
+#include "bauvox/core/Volume.hpp"
+#include "bauvox/render/FrameSetup.hpp"
+#include "bauvox/render/ReferenceRenderer.hpp"
 #include "viewer/ImportDialog.hpp"
 #include "viewer/ValueProbe.hpp"
 #include "viewer/panels/ModelPanel.hpp"
@@ -178,4 +181,44 @@ TEST(ValueProbe, DescribesEachKindOfValue) {
     EXPECT_EQ(ValueProbe::describe(v), "air velocity max 0.423 m/s along the ray [hidden]");
     v.hit = false;
     EXPECT_EQ(ValueProbe::describe(v), "air velocity – [hidden]");
+}
+
+TEST(ValueProbe, ALitLayerIsProbedWithoutItsGradientAndGivesTheReferencesValues) {
+    // A boundary (lit) layer over a radial field 1 - |p| (sphere of radius 0.5 at the threshold
+    // 0.5): the probe prepares no gradient (a large layer's would cost seconds on the GUI thread),
+    // and its hit value and point are those of the reference prepared with the gradient.
+    auto volume = std::make_shared<Volume>(Dims3{33, 33, 33}, ScalarType::Float32);
+    volume->setSpacing(glm::dvec3(1.0 / 16.0));
+    volume->setOrigin(glm::dvec3(-1.0));
+    auto values = volume->mutableValues<float>();
+    for (std::int64_t z = 0; z < 33; ++z)
+        for (std::int64_t y = 0; y < 33; ++y)
+            for (std::int64_t x = 0; x < 33; ++x) {
+                const glm::dvec3 p = glm::dvec3(x, y, z) / 16.0 - 1.0;
+                values[static_cast<std::size_t>((z * 33 + y) * 33 + x)] = static_cast<float>(1.0 - glm::length(p));
+            }
+    volume->setName("field");
+    VolumeLayer layer = test::probeLayer("field", RenderMode::Boundary, 0.0, 1.0);
+    layer.surface.threshold = 0.5;
+    const SceneData data = test::makeScene({layer}, {volume}, nullptr, {0, -3, 0}, {0, 0, 0}, 0.01, 48);
+
+    ValueProbe probe;
+    probe.update(data, {0}, 48, 48);
+    ASSERT_TRUE(probe.ready());
+    EXPECT_EQ(probe.gradientBytes(), 0u);
+    const ValueProbe::Result r = probe.probe(24.0f, 24.0f);
+    ASSERT_EQ(r.layers.size(), 1u);
+    ASSERT_TRUE(r.layers[0].hit);
+
+    const render::FrameSetup frame = render::prepareFrame(data, 48, 48);
+    ASSERT_TRUE(frame.layers[0].needsGradient) << "the layer is lit: the view needs its gradient";
+    const auto lit = render::ReferenceRenderer::prepare(frame);
+    ASSERT_FALSE(lit.gradients[0].empty());
+    const glm::vec3 d = lit.frame.rays.direction(24.0f, 24.0f);
+    const auto hit = render::ReferenceRenderer::boundedHit(lit, 0, d, render::kNoHit);
+    ASSERT_TRUE(hit.hit);
+    EXPECT_FLOAT_EQ(static_cast<float>(r.layers[0].value), hit.value);
+    ASSERT_TRUE(r.layers[0].layerPoint);
+    EXPECT_LT(glm::distance(*r.layers[0].layerPoint, glm::dvec3(lit.frame.rays.eye + hit.distance * d)), 1e-6);
+    EXPECT_NEAR(glm::length(*r.layers[0].layerPoint), 0.5, 0.02) << "the hit lies on the sphere |p| = 0.5";
 }

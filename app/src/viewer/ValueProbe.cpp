@@ -46,23 +46,33 @@ void ValueProbe::update(const SceneData& data, const std::vector<std::size_t>& s
         templates.push_back(std::move(t));
     }
     render::FrameSetup frame = render::prepareFrame(probeData, width, height);
+    // Values, hits, crossings and parts do not depend on the lighting: no gradient is computed for
+    // the probe (seconds on the GUI thread for a large lit layer; the GPU has its own copy).
+    for (render::LayerSetup& l : frame.layers) l.needsGradient = false;
     Key key;
     for (const render::LayerSetup& l : frame.layers) {
         const void* grid = l.volume ? static_cast<const void*>(l.volume.get()) : static_cast<const void*>(l.bricks.get());
-        key.volumes.emplace_back(grid, l.timeStep, l.blended() ? l.blendStep : l.timeStep, l.gradientStep);
-        key.gradients.push_back(l.needsGradient);
+        key.volumes.emplace_back(grid, l.timeStep, l.blended() ? l.blendStep : l.timeStep);
     }
     key.mesh = frame.mesh.get();
     key.partVisible = frame.partVisible;
     key.partXray = frame.partXray;
     if (prepared_ && key == key_) {
-        // Same voxels, gradients and triangles: only the view and the parameters changed.
+        // Same voxels and triangles: only the view and the parameters changed.
         prepared_->frame = std::move(frame);
     } else {
         prepared_ = render::ReferenceRenderer::prepare(frame);
         key_ = std::move(key);
     }
     templates_ = std::move(templates);
+}
+
+std::size_t ValueProbe::gradientBytes() const noexcept {
+    if (!prepared_) return 0;
+    std::size_t bytes = 0;
+    for (const auto& g : prepared_->gradients) bytes += g.size() * sizeof(glm::vec3);
+    for (const auto& g : prepared_->brickedGradients) bytes += static_cast<std::size_t>(g.bytes());
+    return bytes;
 }
 
 ValueProbe::Result ValueProbe::probe(float fragX, float fragY) const {

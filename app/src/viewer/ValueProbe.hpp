@@ -84,6 +84,8 @@ public:
 
     /// True once update() succeeded.
     bool ready() const noexcept { return prepared_.has_value(); }
+    /// Bytes of layer gradients the probe's CPU state holds: 0 (it prepares none; for tests).
+    std::size_t gradientBytes() const noexcept;
 
     /// Formats @p value for display: 3 significant digits, with @p unit ("0.423 m/s").
     static std::string formatValue(double value, const std::string& unit);
@@ -92,15 +94,13 @@ public:
 
 private:
     struct Key {
-        /// Per layer: its volume (or its bricks), time step, blended step and gradient step (what
-        /// prepare reads).
-        std::vector<std::tuple<const void*, std::size_t, std::size_t, std::size_t>> volumes;
+        /// Per layer: its volume (or its bricks), time step and blended step (what prepare reads;
+        /// the probe prepares no gradients).
+        std::vector<std::tuple<const void*, std::size_t, std::size_t>> volumes;
         const Mesh* mesh = nullptr;
         std::vector<std::uint8_t> partVisible;
         /// X-rayed parts go into their own hierarchy (they no longer end rays): a change re-prepares.
         std::vector<std::uint8_t> partXray;
-        /// Which layers carry a gradient (it depends on the mode).
-        std::vector<bool> gradients;
         bool operator==(const Key&) const = default;
     };
     std::optional<render::ReferenceRenderer::Prepared> prepared_;
