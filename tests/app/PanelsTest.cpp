@@ -29,6 +29,7 @@
 #include "viewer/panels/LayerPanels.hpp"
 #include "viewer/panels/ModePanels.hpp"
 #include "viewer/panels/ModelPanel.hpp"
+#include "viewer/widgets/ColourButton.hpp"
 #include "viewer/widgets/ContourEditor.hpp"
 #include "viewer/widgets/NumberSlider.hpp"
 #include "viewer/widgets/SurfaceEditor.hpp"
@@ -242,8 +243,18 @@ TEST_F(PanelsTest, ContoursOnTheCrossSection) {
     EXPECT_DOUBLE_EQ(document().scene().volumes[temperature].contours->widthPx, 3.0);
     const Image wider = expectViewMatchesReference();
     EXPECT_GT(changeBetween(lined, wider), 0.1);
+    // A half-transparent red from the colour dialog (it edits alpha for contours): kept whole.
+    ASSERT_TRUE(editor->colourButton()->alphaEditable());
+    emit editor->colourButton()->colourPicked(QColor::fromRgbF(1.0f, 0.0f, 0.0f, 0.5f));
+    const auto colour = document().scene().volumes[temperature].contours->colour;
+    EXPECT_DOUBLE_EQ(colour.r, 1.0);
+    EXPECT_DOUBLE_EQ(colour.g, 0.0);
+    EXPECT_NEAR(colour.a, 0.5, 1e-4);  // QColor keeps 16 bits a channel
+    EXPECT_EQ(document().undoStack()->count(), undoBefore + 4);
+    const Image translucent = expectViewMatchesReference();
+    EXPECT_GT(changeBetween(wider, translucent), 0.05);
     // Undo, step by step, back to no contours.
-    for (int i = 0; i < 3; ++i) document().undoStack()->undo();
+    for (int i = 0; i < 4; ++i) document().undoStack()->undo();
     EXPECT_FALSE(document().scene().volumes[temperature].contours);
     EXPECT_FALSE(editor->isChecked());
 }

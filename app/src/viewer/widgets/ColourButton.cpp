@@ -9,7 +9,8 @@ namespace bauvox::app {
 ColourButton::ColourButton(QWidget* parent) : QToolButton(parent) {
     setIconSize(QSize(40, 16));
     connect(this, &QToolButton::clicked, this, [this] {
-        const QColor picked = QColorDialog::getColor(colour_, this, tr("Choose a colour"));
+        const QColor picked = QColorDialog::getColor(colour_, this, tr("Choose a colour"),
+                                                     alphaEditable_ ? QColorDialog::ShowAlphaChannel : QColorDialog::ColorDialogOptions());
         if (picked.isValid() && picked != colour_) {
             setColour(picked);
             emit colourPicked(picked);
@@ -26,7 +27,7 @@ void ColourButton::setColour(const QColor& colour) {
     p.setPen(QColor(90, 90, 90));
     p.drawRect(swatch.rect().adjusted(0, 0, -1, -1));
     setIcon(QIcon(swatch));
-    setToolTip(colour.name());
+    setToolTip(colour.alpha() < 255 ? colour.name(QColor::HexArgb) : colour.name());
 }
 
 }  // namespace bauvox::app

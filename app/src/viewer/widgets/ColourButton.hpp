@@ -13,6 +13,9 @@ public:
     /// Shows @p colour without emitting colourPicked.
     void setColour(const QColor& colour);
     QColor colour() const noexcept { return colour_; }
+    /// Whether the dialog also edits the colour's alpha (off by default: opaque colours).
+    void setAlphaEditable(bool editable) noexcept { alphaEditable_ = editable; }
+    bool alphaEditable() const noexcept { return alphaEditable_; }
 
 signals:
     /// The user picked a colour in the dialog.
@@ -20,6 +23,7 @@ signals:
 
 private:
     QColor colour_{Qt::white};
+    bool alphaEditable_ = false;
 };
 
 }  // namespace bauvox::app

@@ -30,6 +30,7 @@ ContourEditor::ContourEditor(QWidget* parent) : QGroupBox(tr("Contours"), parent
     width_->setKeyboardTracking(false);
     form->addRow(tr("Width"), width_);
     colour_ = new ColourButton(this);
+    colour_->setAlphaEditable(true);  // a half-transparent line over the surface
     form->addRow(tr("Colour"), colour_);
 
     connect(this, &QGroupBox::toggled, this, [this](bool on) {
@@ -56,7 +57,7 @@ ContourEditor::ContourEditor(QWidget* parent) : QGroupBox(tr("Contours"), parent
     });
     connect(colour_, &ColourButton::colourPicked, this, [this](const QColor& c) {
         if (updating_) return;
-        settings_.colour = {c.redF(), c.greenF(), c.blueF(), settings_.colour.a};  // the dialog picks no alpha: kept
+        settings_.colour = glm::dvec4(c.redF(), c.greenF(), c.blueF(), c.alphaF());
         emit edited(settings_);
     });
 }
