@@ -34,13 +34,10 @@
 using namespace bauvox;
 using namespace bauvox::render;
 using bauvox::test::GlRendererTest;
+using bauvox::test::keepImage;
 namespace fs = std::filesystem;
 
 namespace {
-
-void keepImage(const Image& image, const std::string& name) {
-    if (const char* dir = std::getenv("BAUVOX_TEST_IMAGES")) writePng(image, std::filesystem::path(dir) / (name + ".png"));
-}
 
 /// 96^3 samples 0.02 m apart over [-0.95, 0.95]^3: a blob 0.6 - 1.5 |p - c| about c = (-0.45, -0.4,
 /// -0.35), clamped below at -0.5, so the bricks far from it (more than half of the 27) are uniform.

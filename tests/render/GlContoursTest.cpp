@@ -19,12 +19,9 @@
 using namespace bauvox;
 using namespace bauvox::render;
 using bauvox::test::GlRendererTest;
+using bauvox::test::keepImage;
 
 namespace {
-
-void keepImage(const Image& image, const std::string& name) {
-    if (const char* dir = std::getenv("BAUVOX_TEST_IMAGES")) writePng(image, std::filesystem::path(dir) / (name + ".png"));
-}
 
 /// Layer 0 (@p mode, everyModeLayer, on a: 0.8 - |p|) contoured by @p source: "b" (a shifted ramp
 /// 0.3 x + 0.1 z + 0.4 y), or the derived "d" = a - b; hidden layers a, b and d; a wall behind.

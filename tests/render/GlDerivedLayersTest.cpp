@@ -18,12 +18,9 @@
 using namespace bauvox;
 using namespace bauvox::render;
 using bauvox::test::GlRendererTest;
+using bauvox::test::keepImage;
 
 namespace {
-
-void keepImage(const Image& image, const std::string& name) {
-    if (const char* dir = std::getenv("BAUVOX_TEST_IMAGES")) writePng(image, std::filesystem::path(dir) / (name + ".png"));
-}
 
 /// a: 0.8 - |p| on fieldVolume's grid; b: a gentle ramp on the shifted grid; so a - b is a sphere-like
 /// blob pushed along x, cut off where b's box ends.

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -17,6 +19,12 @@
 #include "bauvox/render/ReferenceRenderer.hpp"
 
 namespace bauvox::test {
+
+/// Writes @p image as NAME.png into $BAUVOX_TEST_IMAGES when it is set: the tests' pictures, to
+/// look at (a comparison can pass on a black image).
+inline void keepImage(const Image& image, const std::string& name) {
+    if (const char* dir = std::getenv("BAUVOX_TEST_IMAGES")) writePng(image, std::filesystem::path(dir) / (name + ".png"));
+}
 
 class GlRendererTest : public ::testing::Test {
 protected:

@@ -16,6 +16,7 @@
 using namespace bauvox;
 using namespace bauvox::render;
 using bauvox::test::GlRendererTest;
+using bauvox::test::keepImage;
 
 namespace {
 
@@ -38,9 +39,6 @@ SceneData panesAroundSphere(const VolumeLayer& layer) {
     return s;
 }
 
-void keepImage(const Image& image, const std::string& name) {
-    if (const char* dir = std::getenv("BAUVOX_TEST_IMAGES")) writePng(image, std::filesystem::path(dir) / (name + ".png"));
-}
 
 }  // namespace
 
