@@ -85,10 +85,7 @@ reader::ReaderChannel* g_reply = nullptr;
 /// Error kinds in an error frame.
 enum class ErrorKind : std::uint8_t { File = 1, Limit = 2, OutOfMemory = 3, Other = 4 };
 
-std::string signalName(int sig) {
-    if (const char* abbrev = ::sigabbrev_np(sig)) return std::string("SIG") + abbrev;
-    return "signal " + std::to_string(sig);
-}
+using reader::signalName;
 
 std::string mebibytes(std::uint64_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
 

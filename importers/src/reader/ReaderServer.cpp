@@ -48,6 +48,11 @@ namespace bauvox::importers::reader {
 
 namespace fs = std::filesystem;
 
+std::string signalName(int sig) {
+    if (const char* abbrev = ::sigabbrev_np(sig)) return std::string("SIG") + abbrev;
+    return "signal " + std::to_string(sig);
+}
+
 namespace {
 
 /// The server's socket in the server.
@@ -58,11 +63,7 @@ constexpr int kAnswerMilliseconds = 30000;
 constexpr int kMaxStarts = 4;
 
 std::string describeStatus(int status) {
-    if (WIFSIGNALED(status)) {
-        const int sig = WTERMSIG(status);
-        if (const char* abbrev = ::sigabbrev_np(sig)) return std::string("SIG") + abbrev;
-        return "signal " + std::to_string(sig);
-    }
+    if (WIFSIGNALED(status)) return signalName(WTERMSIG(status));
     if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
     return "wait status " + std::to_string(status);
 }

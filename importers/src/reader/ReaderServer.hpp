@@ -14,6 +14,10 @@
 
 namespace bauvox::importers::reader {
 
+/// "SIGSEGV" for a signal number (sigabbrev_np), else "signal N": how the reader's errors and the
+/// server's diagnostics name a child's end.
+std::string signalName(int sig);
+
 /// A read's child forked by the server. The socket is this read's own line to the server: a 'K'
 /// on it (or closing it) makes the server kill the child, and the server writes the child's wait
 /// status on it once it has reaped it. The server is the child's parent and reaps it only after
