@@ -1,6 +1,5 @@
 #include "bauvox/importers/MeasurementImport.hpp"
 
-#include <cstdio>
 
 #include "bauvox/core/Error.hpp"
 #include "bauvox/importers/DztFile.hpp"
@@ -10,6 +9,7 @@
 #include "bauvox/importers/ReaderProcess.hpp"
 #include "bauvox/importers/SensorGrid.hpp"
 #include "bauvox/importers/VolumeWriter.hpp"
+#include "io/FormatText.hpp"
 #include "reader/ReaderJobs.hpp"
 
 namespace bauvox::importers {
@@ -18,14 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string format(const char* pattern, auto... values) {
-    char text[512];
-    std::snprintf(text, sizeof text, pattern, values...);
-    return text;
-}
-
 std::string describe(const Volume& v) {
-    return format("%llu x %llu x %llu voxels", static_cast<unsigned long long>(v.dims()[0]),
+    return formatText("%llu x %llu x %llu voxels", static_cast<unsigned long long>(v.dims()[0]),
                   static_cast<unsigned long long>(v.dims()[1]), static_cast<unsigned long long>(v.dims()[2]));
 }
 
@@ -33,7 +27,7 @@ MeasurementImport fromSurvey(const GprSurvey& survey, const ProgressCallback& pr
     const GprVolumeResult built = buildGprVolume(survey, progress);
     MeasurementImport out;
     out.volume = built.volume;
-    out.report.push_back(format("georadar: %zu line(s), velocity %.4f m/ns, line spacing %.4f m -> %s of %.4g x %.4g x %.4g m",
+    out.report.push_back(formatText("georadar: %zu line(s), velocity %.4f m/ns, line spacing %.4f m -> %s of %.4g x %.4g x %.4g m",
                                 survey.lines.size(), built.velocity, built.lineSpacing, describe(*built.volume).c_str(),
                                 built.volume->spacing().x, built.volume->spacing().y, built.volume->spacing().z));
     out.report.push_back(describeGprCoverage(built.plan));
@@ -42,7 +36,7 @@ MeasurementImport fromSurvey(const GprSurvey& survey, const ProgressCallback& pr
         minZero = std::min(minZero, t);
         maxZero = std::max(maxZero, t);
     }
-    if (survey.processing.timeZero) out.report.push_back(format("time zero %.3f..%.3f ns", minZero, maxZero));
+    if (survey.processing.timeZero) out.report.push_back(formatText("time zero %.3f..%.3f ns", minZero, maxZero));
     return out;
 }
 
@@ -86,12 +80,12 @@ MeasurementImport fromPointCloud(const fs::path& file, const MeasurementImportOp
     MeasurementImport out;
     out.volume = r.volume;
     out.volume->setName(r.field);
-    out.report.push_back(format("read %zu points (%s, %llu invalid dropped)", cloud.cloud.size(), cloud.format.c_str(),
+    out.report.push_back(formatText("read %zu points (%s, %llu invalid dropped)", cloud.cloud.size(), cloud.format.c_str(),
                                 static_cast<unsigned long long>(cloud.invalidPoints)));
-    out.report.push_back(format("resampled field \"%s\" with the %s kernel, radius %.6g, voxel %.6g (median point spacing %.6g) -> %s",
+    out.report.push_back(formatText("resampled field \"%s\" with the %s kernel, radius %.6g, voxel %.6g (median point spacing %.6g) -> %s",
                                 r.field.c_str(), std::string(resampleKernelName(resample.kernel)).c_str(), r.radius,
                                 r.voxelSize, r.medianSpacing, describe(*r.volume).c_str()));
-    out.report.push_back(format("coverage %.2f %% (%llu of %llu voxels have a point within the radius; the rest are empty)",
+    out.report.push_back(formatText("coverage %.2f %% (%llu of %llu voxels have a point within the radius; the rest are empty)",
                                 100.0 * r.coverage, static_cast<unsigned long long>(r.filledVoxels),
                                 static_cast<unsigned long long>(r.volume->voxelCount())));
     return out;

@@ -316,6 +316,55 @@ TEST(UnstructuredResampler, spacingIsChosenFromTheMedianCellSizeOrTheSampleCount
     EXPECT_EQ(result.volume->dims(), (Dims3{11, 11, 11}));
 }
 
+TEST(UnstructuredResampler, anOutlyingPointIsRefusedWhenTheSpacingIsAutomatic) {
+    // One corner of a 2^3 grid of unit cubes moved 1e12 away (what a damaged coordinate looks like):
+    // a grid over those bounds under the automatic cap would be one sample thick and miss the cells.
+    UnstructuredMesh mesh = cubeMesh(2, asHexahedron);
+    mesh.points[node(2, 2, 2, 2)] = glm::dvec3(1e12, 2.0, 2.0);
+    UnstructuredResampleOptions options;
+    options.field = "id";
+    options.interpolation = CellInterpolation::Cell;
+    try {
+        resampleUnstructured(mesh, options);
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find("median cell sizes (1) across"), std::string::npos) << message;
+        EXPECT_NE(message.find("give the spacing and the box"), std::string::npos) << message;
+    }
+    // Given the box (and so the spacing's reference), the cubes are sampled as usual.
+    options.box = Box3{glm::dvec3(0.0), glm::dvec3(2.0)};
+    const auto result = resampleUnstructured(mesh, options);
+    EXPECT_DOUBLE_EQ(result.spacing, 0.5);
+    EXPECT_EQ(result.volume->valueAt(1, 1, 1), 1.0f);  // (0.5, 0.5, 0.5): cube 0, id 10 * 0 + 1
+}
+
+TEST(UnstructuredResampler, aGridWithNoSampleInsideACellIsAnError) {
+    // Two slabs 0.01 thick at x = 0 and x = 0.99, sampled from x = 0.02 at 0.3: every sample lies between them.
+    UnstructuredMesh mesh;
+    for (const double x0 : {0.0, 0.99}) {
+        const std::uint64_t first = mesh.points.size();
+        for (int k = 0; k <= 1; ++k)
+            for (int j = 0; j <= 1; ++j)
+                for (int i = 0; i <= 1; ++i) mesh.points.emplace_back(x0 + 0.01 * i, j, k);
+        auto id = [&](int i, int j, int k) { return first + static_cast<std::uint64_t>(i + 2 * (j + 2 * k)); };
+        mesh.addCell(CellShape::Hexahedron, {id(0, 0, 0), id(1, 0, 0), id(1, 1, 0), id(0, 1, 0), id(0, 0, 1), id(1, 0, 1), id(1, 1, 1), id(0, 1, 1)});
+    }
+    addFields(mesh);
+    UnstructuredResampleOptions options;
+    options.field = "f";
+    options.spacing = 0.3;
+    options.box = Box3{glm::dvec3(0.02, 0.0, 0.0), glm::dvec3(1.0, 1.0, 1.0)};
+    try {
+        resampleUnstructured(mesh, options);
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("no sample of the 4 x 4 x 4 grid (spacing 0.3 over"), std::string::npos) << e.what();
+    }
+    options.box = Box3{glm::dvec3(0.0), glm::dvec3(1.0)};  // from x = 0: the first slab holds samples
+    EXPECT_GT(resampleUnstructured(mesh, options).filledVoxels, 0u);
+}
+
 TEST(UnstructuredResampler, progressIsReportedAndCanCancel) {
     const UnstructuredMesh mesh = cubeMesh(4, asTetrahedra);
     UnstructuredResampleOptions options;

@@ -17,6 +17,7 @@
 #include "bauvox/core/MessageText.hpp"
 #include "bauvox/core/SizeLimits.hpp"
 #include "CellGeometry.hpp"
+#include "io/FormatText.hpp"
 
 namespace bauvox::importers {
 
@@ -37,6 +38,9 @@ std::optional<CellInterpolation> cellInterpolationFromName(std::string_view name
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// The widest automatic spacing, in median cell sizes: graded CFD meshes (fine cells at walls, a
+/// coarse far field) stay well under it; wider means bounds far beyond the cells.
+constexpr double kMaxAutoSpacingInCells = 256.0;
 
 /// `name` or `name[k]`.
 struct FieldChoice {
@@ -226,7 +230,8 @@ UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, co
         if (options.samplesAlongLongestAxis >= 2) {
             h = longest / static_cast<double>(options.samplesAlongLongestAxis - 1);
         } else {
-            h = 0.5 * medianCellSize(mesh);
+            const double median = medianCellSize(mesh);
+            h = 0.5 * median;
             // Widen until the grid fits the automatic cap (each step shrinks it by about 2^3/1.26^3 = 2).
             auto voxels = [&](double s) {
                 double n = 1.0;
@@ -234,6 +239,16 @@ UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, co
                 return n;
             };
             while (h > 0.0 && voxels(h) > static_cast<double>(options.maxAutoVoxels)) h *= 1.26;
+            // Graded CFD meshes widen a few times; a spacing of many median cells means bounds far
+            // beyond the cells (an outlying or damaged point): such a grid would lose the cells and
+            // spend its time testing millions of samples against a few huge slivers.
+            if (h > kMaxAutoSpacingInCells * median && !options.box) {
+                throw Error(formatText("the mesh's bounds %s are %.3g median cell sizes (%.6g) across: a grid under the automatic "
+                                   "limit of %llu samples would need a spacing of %.6g, %.0f median cells, and miss the cells "
+                                   "(a point far from the others?); give the spacing and the box to sample",
+                                   boxForMessage(box).c_str(), longest / median, median,
+                                   static_cast<unsigned long long>(options.maxAutoVoxels), h, h / median));
+            }
         }
         if (!(h > 0.0)) throw Error("cannot choose a spacing: the cells have no extent (give one)");
     }
@@ -345,6 +360,13 @@ UnstructuredResampleResult resampleUnstructured(const UnstructuredMesh& mesh, co
     for (std::thread& t : workers) t.join();
     if (failure) std::rethrow_exception(failure);
     if (cancelled) throw Cancelled();
+    if (filled.load() == 0) {
+        // A volume of nothing but NaN would draw nothing and look like a rendering fault.
+        throw Error(formatText("no sample of the %llu x %llu x %llu grid (spacing %.6g over %s) lies inside a cell: the cells are "
+                           "thinner than the spacing or lie between the samples; give a finer spacing",
+                           static_cast<unsigned long long>(dims[0]), static_cast<unsigned long long>(dims[1]),
+                           static_cast<unsigned long long>(dims[2]), h, boxForMessage(box).c_str()));
+    }
 
     volume->setSpacing(glm::dvec3(h));
     volume->setOrigin(origin);
