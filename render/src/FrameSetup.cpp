@@ -332,6 +332,20 @@ FrameSetup prepareFrame(const SceneData& data, int width, int height) {
     return frame;
 }
 
+void coarsenForInteraction(FrameSetup& frame, int factor) {
+    if (factor < 1) throw Error("an interactive frame cannot be finer than the frame (factor " + std::to_string(factor) + ")");
+    if (factor == 1) return;
+    const auto f = static_cast<float>(factor);
+    frame.stepSize *= f;
+    frame.detailLevel = std::log2(f);
+    // The tables hold 1 - (1 - a)^e for the frame's step; for a step f times as long the
+    // opacity is 1 - (1 - a)^(e f) = 1 - (1 - table)^f.
+    for (LayerSetup& layer : frame.layers) {
+        if (traits(layer.mode).unbounded != UnboundedKernel::Cloud) continue;
+        for (glm::vec4& entry : layer.transferTable) entry.a = 1.0f - std::pow(1.0f - std::min(entry.a, 1.0f), f);
+    }
+}
+
 void drawFromBricks(FrameSetup& frame, std::size_t index, std::shared_ptr<const BrickedVolume> bricks) {
     LayerSetup& layer = frame.layers.at(index);
     const std::string name = quoteForMessage(layer.name);

@@ -499,6 +499,8 @@ void GlRenderer::setEmptySpaceSkipping(bool enabled) noexcept { impl_->emptySpac
 
 void GlRenderer::setBricking(Bricking bricking) { impl_->textures.setBricking(bricking); }
 
+void GlRenderer::setLevelOfDetail(bool enabled) { impl_->textures.setMipmaps(enabled); }
+
 int GlRenderer::max3dTextureSize() const {
     GLint size = 0;
     glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &size);

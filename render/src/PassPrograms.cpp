@@ -62,6 +62,8 @@ void RaycastPassProgram::setRays(const PixelRays& rays, int width, int height, c
 
 void RaycastPassProgram::setStep(float step) const { glProgramUniform1f(id(), shader::kRaycastStep, step); }
 
+void RaycastPassProgram::setDetailLevel(float level) const { glProgramUniform1f(id(), shader::kRaycastDetailLevel, level); }
+
 void RaycastPassProgram::setTranslucentLayers(int count) const {
     glProgramUniform1i(id(), shader::kRaycastTranslucentLayers, count);
 }

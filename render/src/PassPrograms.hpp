@@ -40,6 +40,8 @@ public:
     void setRays(const PixelRays& rays, int width, int height, const glm::mat4& viewProjection) const;
     /// Building metres between samples.
     void setStep(float step) const;
+    /// The mip level dense volumes and gradients are sampled at (FrameSetup::detailLevel).
+    void setDetailLevel(float level) const;
     /// How many translucent layers the mesh pass peeled this frame (0 to kMaxTranslucentLayers).
     void setTranslucentLayers(int count) const;
     void setLighting(const MeshLighting& lighting) const;

@@ -266,6 +266,7 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
     glUseProgram(program.id());
     program.setRays(frame.rays, frame.width, frame.height, frame.viewProjection);
     program.setStep(frame.stepSize);
+    program.setDetailLevel(frame.detailLevel);
     program.setLighting(frame.lighting);
     glBindBufferBase(GL_UNIFORM_BUFFER, shader::kBindingLayers, layerBlock_.id());
     glBindBufferBase(GL_UNIFORM_BUFFER, shader::kBindingConditions, conditionBlock_.id());

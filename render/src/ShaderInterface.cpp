@@ -44,6 +44,7 @@ constexpr std::pair<std::string_view, int> kIntegerConstants[] = {
     {"LOC_RAYCAST_VIEWPORT", kRaycastViewport},
     {"LOC_RAYCAST_PROJECTION", kRaycastProjection},
     {"LOC_RAYCAST_STEP", kRaycastStep},
+    {"LOC_RAYCAST_DETAIL_LEVEL", kRaycastDetailLevel},
     {"LOC_RAYCAST_TOWARDS_LIGHT", kRaycastTowardsLight},
     {"LOC_RAYCAST_LIGHT_TERMS", kRaycastLightTerms},
     {"LOC_RAYCAST_VIEW_PROJECTION", kRaycastViewProjection},

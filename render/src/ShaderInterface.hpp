@@ -20,6 +20,7 @@ inline constexpr int kRaycastForward = 3;
 inline constexpr int kRaycastViewport = 4;
 inline constexpr int kRaycastProjection = 5;
 inline constexpr int kRaycastStep = 6;
+inline constexpr int kRaycastDetailLevel = 7;  ///< float: the mip level dense volumes are sampled at
 inline constexpr int kRaycastTowardsLight = 8;
 inline constexpr int kRaycastLightTerms = 9;
 inline constexpr int kRaycastViewProjection = 11;

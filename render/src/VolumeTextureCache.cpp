@@ -207,15 +207,46 @@ gl::Texture uploadBlocks(const Volume& volume, const std::vector<glm::vec2>& ran
     return tex;
 }
 
-/// A gradient (computeGradient) as a half-float RGBA texture.
-gl::Texture uploadGradient(const Volume& volume, const std::vector<glm::vec3>& gradient) {
+/// Mip levels a dense texture keeps below its base with mipmaps on: factors 2, 4 and 8, the viewer's
+/// coarsest interactive frames (RenderView::reductionFactor).
+constexpr GLsizei kCoarserLevels = 3;
+
+/// Texture levels of a dense texture of @p d: 1, or with mip levels the base and up to
+/// kCoarserLevels halvings (each side at least 1), what coarsenForInteraction's factors up to 8 sample.
+GLsizei textureLevels(const Dims3& d, bool mipmaps) {
+    if (!mipmaps) return 1;
+    const std::uint64_t longest = std::max({d[0], d[1], d[2]});
+    GLsizei levels = 1;
+    while (levels <= kCoarserLevels && (longest >> levels) >= 1) ++levels;
+    return levels;
+}
+
+/// GPU bytes of the levels of a texture of @p d with @p texelBytes per texel.
+std::uint64_t levelBytes(const Dims3& d, GLsizei levels, std::uint64_t texelBytes) {
+    std::uint64_t bytes = 0;
+    for (GLsizei l = 0; l < levels; ++l) {
+        bytes += std::max<std::uint64_t>(1, d[0] >> l) * std::max<std::uint64_t>(1, d[1] >> l) * std::max<std::uint64_t>(1, d[2] >> l) * texelBytes;
+    }
+    return bytes;
+}
+
+/// Filters a dense texture uploaded at level 0: the coarser levels, when it has them, from GL's
+/// box filter, and trilinear within the level a sample names (textureLod).
+void setDenseFiltering(GLuint tex, GLsizei levels) {
+    if (levels > 1) glGenerateTextureMipmap(tex);
+    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+}
+
+/// A gradient (computeGradient) as a half-float RGBA texture, with coarser levels when @p mipmaps.
+gl::Texture uploadGradient(const Volume& volume, const std::vector<glm::vec3>& gradient, bool mipmaps) {
     const Dims3& d = volume.dims();
     const auto nx = static_cast<GLsizei>(d[0]), ny = static_cast<GLsizei>(d[1]), nz = static_cast<GLsizei>(d[2]);
     gl::Texture tex = gl::createTexture(GL_TEXTURE_3D);
-    glTextureStorage3D(tex.id(), 1, GL_RGBA16F, nx, ny, nz);
+    const GLsizei levels = textureLevels(d, mipmaps);
+    glTextureStorage3D(tex.id(), levels, GL_RGBA16F, nx, ny, nz);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTextureSubImage3D(tex.id(), 0, 0, 0, 0, nx, ny, nz, GL_RGB, GL_FLOAT, gradient.data());
-    glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    setDenseFiltering(tex.id(), levels);
     glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) glTextureParameteri(tex.id(), wrap, GL_CLAMP_TO_EDGE);
     gl::checkGlError("uploading a gradient texture");
@@ -450,7 +481,7 @@ VolumeTexture uploadBricked(StagedTexture staged, int maxSize) {
 /// The GL half: the texture of @p staged's step (one channel) or steps (red and green), with its
 /// gradient and block ranges when staged; bricked when staged so. @throws Error when a dense volume
 /// exceeds the GPU's 3D texture size @p maxSize (the cache bricks those) or a brick pool does not fit.
-VolumeTexture upload(StagedTexture staged, int maxSize) {
+VolumeTexture upload(StagedTexture staged, int maxSize, bool mipmaps) {
     if (staged.bricks) return uploadBricked(std::move(staged), maxSize);
     const Volume& volume = *staged.volume;
     const Dims3& d = volume.dims();
@@ -469,21 +500,22 @@ VolumeTexture upload(StagedTexture staged, int maxSize) {
     const GLuint tex = out.texture.id();
     const auto nx = static_cast<GLsizei>(d[0]), ny = static_cast<GLsizei>(d[1]), nz = static_cast<GLsizei>(d[2]);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTextureStorage3D(tex, 1, f.internal, nx, ny, nz);
+    const GLsizei levels = textureLevels(d, mipmaps);
+    glTextureStorage3D(tex, levels, f.internal, nx, ny, nz);
     const void* texels = staged.texels.empty() ? static_cast<const void*>(volume.bytes(staged.key.step).data())
                                                : static_cast<const void*>(staged.texels.data());
     glTextureSubImage3D(tex, 0, 0, 0, 0, nx, ny, nz, f.format, f.type, texels);
-    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    setDenseFiltering(tex, levels);
     glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) {
         glTextureParameteri(tex, wrap, GL_CLAMP_TO_EDGE);
     }
     gl::checkGlError("uploading a volume texture");
-    out.gpuBytes = volume.voxelCount() * static_cast<std::uint64_t>(channels) * f.bytesPerChannel;
+    out.gpuBytes = levelBytes(d, levels, static_cast<std::uint64_t>(channels) * f.bytesPerChannel);
     if (staged.gradient) {
-        out.gradient = uploadGradient(volume, *staged.gradient);
+        out.gradient = uploadGradient(volume, *staged.gradient, mipmaps);
         out.gradientStep = staged.gradientStep;
-        out.gradientBytes = volume.voxelCount() * 8;  // RGBA16F
+        out.gradientBytes = levelBytes(d, levels, 8);  // RGBA16F
     }
     if (staged.blocks) {
         out.blocks = uploadBlocks(volume, *staged.blocks);
@@ -521,6 +553,16 @@ bool VolumeTextureCache::bricks(const LayerSetup& layer) {
 void VolumeTextureCache::setBricking(Bricking bricking) {
     if (bricking == bricking_) return;
     bricking_ = bricking;
+    dropTextures();
+}
+
+void VolumeTextureCache::setMipmaps(bool on) {
+    if (on == mipmaps_) return;
+    mipmaps_ = on;
+    dropTextures();
+}
+
+void VolumeTextureCache::dropTextures() {
     for (auto& [key, job] : pending_) {
         if (job.valid()) job.wait();
     }
@@ -557,11 +599,11 @@ void VolumeTextureCache::sync(const FrameSetup& frame) {
             ++aheadHits_;
         } else if (auto job = pending_.find(key); job != pending_.end()) {
             // Staged on the worker: at most the rest of its work is waited for, then only the upload.
-            kept.emplace(key, upload(job->second.get(), maxTextureSize()));
+            kept.emplace(key, upload(job->second.get(), maxTextureSize(), mipmaps_));
             pending_.erase(job);
             ++aheadHits_;
         } else {
-            kept.emplace(key, upload(stage(layer, bricks(layer)), maxTextureSize()));
+            kept.emplace(key, upload(stage(layer, bricks(layer)), maxTextureSize(), mipmaps_));
             ++misses_;
         }
     }
@@ -573,8 +615,9 @@ void VolumeTextureCache::sync(const FrameSetup& frame) {
                 uploadBrickedGradient(tex, layerBrickedGradient(layer), volumeName(layer.volume ? layer.volume->name() : layer.bricks->name()),
                                       maxTextureSize());
             } else {
-                tex.gradient = uploadGradient(*layer.volume, computeGradient(*layer.volume, layer.gradientStep));
-                tex.gradientBytes = layer.volume->voxelCount() * 8;
+                tex.gradient = uploadGradient(*layer.volume, computeGradient(*layer.volume, layer.gradientStep), mipmaps_);
+                const Dims3& d = layer.volume->dims();
+                tex.gradientBytes = levelBytes(d, textureLevels(d, mipmaps_), 8);
             }
             tex.gradientStep = layer.gradientStep;
         }
@@ -606,7 +649,7 @@ void VolumeTextureCache::prefetch(const FrameSetup& next) {
             it = pending_.erase(it);
         } else if (it->second.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
             // Staged: upload it now, between frames, so the frame that needs it does not wait.
-            ahead_.emplace(it->first, upload(it->second.get(), maxTextureSize()));
+            ahead_.emplace(it->first, upload(it->second.get(), maxTextureSize(), mipmaps_));
             it = pending_.erase(it);
         } else {
             ++it;

@@ -120,6 +120,9 @@ public:
     /// Which volumes go bricked; a change drops every texture (the next sync makes them anew).
     void setBricking(Bricking bricking);
     Bricking bricking() const noexcept { return bricking_; }
+    /// Whether dense textures get coarser mip levels (for FrameSetup::detailLevel > 0); a change
+    /// drops every texture (the next sync makes them anew).
+    void setMipmaps(bool on);
     /// GPU bytes of the resident textures (what the last sync kept).
     std::uint64_t residentBytes() const noexcept;
 
@@ -128,7 +131,10 @@ private:
     bool bricks(const LayerSetup& layer);
     /// GL_MAX_3D_TEXTURE_SIZE, queried on first use (on the GL thread).
     int maxTextureSize();
+    /// Drops every texture and staged job (after a change of how textures are made).
+    void dropTextures();
     Bricking bricking_ = Bricking::WhereNeeded;
+    bool mipmaps_ = false;
     int max3dTextureSize_ = 0;
     std::map<VolumeTextureKey, VolumeTexture> textures_;
     /// Uploaded ahead by prefetch, not yet drawn.

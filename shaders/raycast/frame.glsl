@@ -7,6 +7,7 @@ layout(location = LOC_RAYCAST_FORWARD) uniform vec3 u_forward;
 layout(location = LOC_RAYCAST_VIEWPORT) uniform vec2 u_viewport;     // width, height in pixels
 layout(location = LOC_RAYCAST_PROJECTION) uniform vec2 u_projection;   // tan(fovY / 2), aspect
 layout(location = LOC_RAYCAST_STEP) uniform float u_step;        // building metres between samples
+layout(location = LOC_RAYCAST_DETAIL_LEVEL) uniform float u_detailLevel; // mip level of dense volumes (0: full detail)
 layout(location = LOC_RAYCAST_TOWARDS_LIGHT) uniform vec3 u_towardsLight; // unit, building frame
 layout(location = LOC_RAYCAST_LIGHT_TERMS) uniform vec3 u_lightTerms;   // light ambient, light diffuse, headlight (0 or 1)
 layout(location = LOC_RAYCAST_VIEW_PROJECTION) uniform mat4 u_viewProjection;

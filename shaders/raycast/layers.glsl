@@ -96,7 +96,7 @@ bool layerSegment(int i, vec3 eye, vec3 direction, float tEnd, out Segment s) {
 /// green, each filtered) their blend by the layer's weight w: r (1 - w) + g w. A single step's
 /// texture reads g = 0 and w = 0, so r comes back exactly. Mirrors RayContext::sampleLayer.
 float blendedTexel(int i, vec3 tc) {
-    vec2 rg = texture(u_volumes[i], tc).rg;
+    vec2 rg = textureLod(u_volumes[i], tc, u_detailLevel).rg;
     float w = u_layers[i].time.x;
     return rg.x * (1.0 - w) + rg.y * w;
 }
@@ -289,7 +289,7 @@ float sampleLayer(int i, vec3 q) {
 vec3 sampleGradient(int i, vec3 q) {
     if (layerIsBricked(i)) return brickedGradient(i, q);
     vec3 dims = u_layers[i].dims.xyz;
-    return texture(u_gradients[i], (q + 0.5) / dims).xyz;
+    return textureLod(u_gradients[i], (q + 0.5) / dims, u_detailLevel).xyz;
 }
 
 /// The transfer function of layer i at data value v (mirrors lookupTransfer()).

@@ -79,3 +79,34 @@ TEST(FrameSetup, RefusesTooManyLayersAndPreparesEveryMode) {
         EXPECT_EQ(frame.layers[0].needsGradient, traits(mode).gradient != GradientUse::Never) << renderModeName(mode);
     }
 }
+
+TEST(FrameSetup, AnInteractiveFrameIsTheFrameOfALongerStepThroughACoarserLevel) {
+    // A cloud (opacity tables corrected for the step) beside a maximum layer (no correction).
+    SceneData scene = test::makeScene({test::everyModeLayer("cloud", RenderMode::Cloud), test::probeLayer("max", RenderMode::Maximum, 0.0, 1.0)},
+                                      {test::sphereVolume(), test::sphereVolume()}, nullptr, {-5, 0, 0}, {0, 0, 0}, 0.02);
+    FrameSetup coarse = prepareFrame(scene);
+    coarsenForInteraction(coarse, 4);
+    scene.scene.render.stepSize = 0.08;
+    const FrameSetup longer = prepareFrame(scene);
+    EXPECT_FLOAT_EQ(coarse.stepSize, longer.stepSize);
+    EXPECT_EQ(coarse.detailLevel, 2.0f);  // log2(4)
+    EXPECT_EQ(longer.detailLevel, 0.0f);
+    ASSERT_EQ(coarse.layers.size(), longer.layers.size());
+    double largest = 0.0, cloudAlpha = 0.0;
+    for (std::size_t l = 0; l < coarse.layers.size(); ++l) {
+        ASSERT_EQ(coarse.layers[l].transferTable.size(), longer.layers[l].transferTable.size());
+        for (std::size_t k = 0; k < coarse.layers[l].transferTable.size(); ++k) {
+            const glm::vec4 a = coarse.layers[l].transferTable[k], b = longer.layers[l].transferTable[k];
+            for (int c = 0; c < 4; ++c) largest = std::max(largest, static_cast<double>(std::abs(a[c] - b[c])));
+            if (l == 0) cloudAlpha = std::max(cloudAlpha, static_cast<double>(b.a));
+        }
+    }
+    EXPECT_LE(largest, 2e-6);
+    EXPECT_GT(cloudAlpha, 0.1);  // the cloud's table is not trivially transparent
+
+    FrameSetup same = prepareFrame(scene);
+    coarsenForInteraction(same, 1);  // factor 1: the frame as it is
+    EXPECT_EQ(same.stepSize, longer.stepSize);
+    EXPECT_EQ(same.detailLevel, 0.0f);
+    EXPECT_THROW(coarsenForInteraction(same, 0), Error);
+}

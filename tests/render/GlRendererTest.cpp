@@ -172,3 +172,48 @@ TEST_F(GlRendererTest, DaylitHouseMatchesTheReference) {
     const FrameSetup f = prepareFrame(importers::loadSceneFile(samples::daylit_house::write(dir / "daylit-house")), 160, 120);
     expectSampleMatchesReference(renderGl(f), f, "daylit house");
 }
+
+TEST_F(GlRendererTest, InteractiveFramesSampleCoarserLevelsAndFullDetailStaysAsItWas) {
+    // A 32^3 checkerboard (0 and 1 voxel by voxel): every 2^3 texel block of level 1 averages to
+    // exactly 0.5, so the maximum along every ray through level 1 is 0.5; through level 0 it is near 1.
+    auto checks = test::constantVolume({32, 32, 32}, 0.0f, 0.06, glm::dvec3(-0.93));
+    for (std::uint64_t z = 0; z < 32; ++z)
+        for (std::uint64_t y = 0; y < 32; ++y)
+            for (std::uint64_t x = 0; x < 32; ++x) checks->mutableValues<float>()[checks->linearIndex(x, y, z)] = static_cast<float>((x + y + z) % 2);
+    const SceneData scene = test::makeScene({test::probeLayer("checks", RenderMode::Maximum, 0.0, 1.0)}, {checks}, nullptr, {-5, 0, 0}, {0, 0, 0}, 0.02);
+    const FrameSetup full = prepareFrame(scene);
+    FrameSetup coarse = full;
+    coarsenForInteraction(coarse, 2);
+
+    const Image withoutLevels = renderGl(full);
+    renderer_->setLevelOfDetail(true);
+    const Image atLevel0 = renderGl(full);
+    const Image atLevel1 = renderGl(coarse);
+    // A lit surface and a cloud at full detail read the same texels with or without coarser levels.
+    const SceneData sphere = test::makeScene({test::surfaceLayer("sphere", RenderMode::Boundary, 0.0)}, {test::sphereVolume()}, nullptr,
+                                             {-3, 1, 1}, {0, 0, 0}, 0.02);
+    const SceneData cloud = test::makeScene({test::everyModeLayer("sphere", RenderMode::Cloud)}, {test::sphereVolume()}, nullptr,
+                                            {-3, 1, 1}, {0, 0, 0}, 0.02);
+    const Image litWithLevels = renderGl(prepareFrame(sphere));
+    const Image cloudWithLevels = renderGl(prepareFrame(cloud));
+    renderer_->setLevelOfDetail(false);
+    EXPECT_EQ(test::compareImages(litWithLevels, renderGl(prepareFrame(sphere))).maxAbs, 0);
+    EXPECT_EQ(test::compareImages(cloudWithLevels, renderGl(prepareFrame(cloud))).maxAbs, 0);
+    EXPECT_EQ(test::compareImages(atLevel0, withoutLevels).maxAbs, 0);
+    // Without coarser levels the coarse frame's level is clamped to the only one: level 0.
+    const Image coarseWithoutLevels = renderGl(coarse);
+    test::keepImage(atLevel0, "lod_checks_level0");
+    test::keepImage(atLevel1, "lod_checks_level1");
+
+    EXPECT_GT(test::greyAt(atLevel0, 32, 32), 0.8);
+    EXPECT_GT(test::greyAt(coarseWithoutLevels, 32, 32), 0.8);
+    int covered = 0;
+    for (int y = 0; y < atLevel1.height; ++y)
+        for (int x = 0; x < atLevel1.width; ++x) {
+            const double grey = test::greyAt(atLevel1, x, y);
+            if (grey < 0.05) continue;  // the black background beside the box
+            ++covered;
+            ASSERT_NEAR(grey, 0.5, 1.5 / 255.0) << "pixel " << x << ", " << y;
+        }
+    EXPECT_GT(covered, 600);  // the box covers the middle of the 64 x 64 view
+}

@@ -91,6 +91,7 @@ void RenderView::initializeGL() {
                         std::to_string(f.minorVersion()));
         }
         renderer_ = std::make_unique<render::GlRenderer>();
+        renderer_->setLevelOfDetail(true);  // interactive frames sample coarser levels (coarsenForInteraction)
         renderError_.clear();
     } catch (const Error& e) {
         renderer_.reset();
@@ -275,8 +276,9 @@ void RenderView::paintGL() {
             frame = render::prepareFrame(sceneData, std::max(1, w / factor), std::max(1, h / factor));
             if (!sceneData.scene.camera) framedCamera_ = frame->camera;
             if (factor > 1) {
-                // Interacting: the whole reduced frame at once, stretched over the view.
-                frame->stepSize *= static_cast<float>(factor);
+                // Interacting: the whole reduced frame at once, stretched over the view, with a
+                // longer step (clouds keep their opacity) through coarser levels of the volumes.
+                render::coarsenForInteraction(*frame, factor);
                 const auto start = std::chrono::steady_clock::now();
                 renderer_->render(*frame);
                 gl->glFinish();

@@ -220,6 +220,10 @@ struct FrameSetup {
     PixelRays rays;
     /// Distance between samples along a ray, building metres.
     float stepSize = 0.01f;
+    /// The mip level dense volumes (and their gradients) are sampled at: 0, full detail, except in
+    /// the viewer's interactive frames (coarsenForInteraction), whose renderer keeps mip levels
+    /// (GlRenderer::setLevelOfDetail). Bricked layers are always sampled at full detail.
+    float detailLevel = 0.0f;
     glm::vec3 background{1.0f};
     MeshLighting lighting;
     MeshMaterial meshMaterial;
@@ -253,5 +257,12 @@ FrameSetup prepareFrame(const SceneData& scene, int width = 0, int height = 0);
 /// bricks are prepared from them by prepareFrame). @throws Error for a derived layer or a
 /// frame step too short for the grid (more than kMaxSamplesPerRay samples along its diagonal).
 void drawFromBricks(FrameSetup& frame, std::size_t index, std::shared_ptr<const BrickedVolume> bricks);
+
+/// Makes @p frame an interactive preview @p factor (>= 1) times coarser along the rays: the step
+/// grows by the factor, the cloud layers' opacity tables are corrected for the longer step (so a
+/// cloud keeps its opacity: the same frame as a scene whose step is factor times as long), and the
+/// dense volumes are sampled at mip level log2(factor), whose texels average what the longer step
+/// would skip over.
+void coarsenForInteraction(FrameSetup& frame, int factor);
 
 }  // namespace bauvox::render

@@ -130,6 +130,10 @@ public:
 
     /// Which layers are drawn from bricks (WhereNeeded by default); a change uploads every layer anew.
     void setBricking(Bricking bricking);
+    /// Coarser mip levels for dense layers (off by default), so frames with FrameSetup::detailLevel
+    /// > 0 (the viewer's interactive previews) sample them; they cost 1/7 more GPU memory and
+    /// their generation at upload. Off, a detail level is level 0. A change uploads every layer anew.
+    void setLevelOfDetail(bool enabled);
     /// GL_MAX_3D_TEXTURE_SIZE of the current context: the longest side a dense layer may have.
     int max3dTextureSize() const;
     /// Per layer of the last frame: whether it was drawn from bricks.
