@@ -44,6 +44,10 @@ nearest bounded hit) per second at the median frame time.
   --no-skipping   turn empty-space skipping off (the picture is the same; for comparisons)
   --bricked       draw every layer from bricks (a brick pool through a page table), not only those
                   longer than the GPU's 3D texture size (the picture is the same; for comparisons)
+  --interactive F the viewer's interactive frames F (2, 4 or 8) times coarser along the rays: the
+                  step F times as long through mip level log2(F) of dense layers (their levels made
+                  at upload, in first_ms); give the reduced --size the viewer would draw
+  --no-lod        with --interactive: the longer step only, at level 0 (for comparisons)
 
 "empty_space_skipping" lists, per layer, whether its rays skipped empty blocks in the last frame;
 "bricked", whether it was drawn from bricks; "gpu_volume_bytes" the volume textures held on the GPU.
@@ -155,6 +159,11 @@ int runBench(std::vector<std::string> raw) {
     const bool bricked = args.flag("bricked");
     const bool timeSeries = args.flag("time-series");
     const bool noPrefetch = args.flag("no-prefetch");
+    const int interactive = parseCount(args.option("interactive"), 1, "--interactive", 1);
+    const bool noLevelOfDetail = args.flag("no-lod");
+    if (interactive != 1 && interactive != 2 && interactive != 4 && interactive != 8) throw UsageError("--interactive wants 2, 4 or 8");
+    if (noLevelOfDetail && interactive == 1) throw UsageError("--no-lod goes with --interactive");
+    if (timeSeries && interactive > 1) throw UsageError("--interactive orbits: it does not go with --time-series");
     const SceneOverrides overrides = SceneOverrides::parse(args);
     const auto positional = args.positionals(1, "SCENE argument");
     double azimuth = 1.0;
@@ -171,14 +180,16 @@ int runBench(std::vector<std::string> raw) {
     Scene description = readSceneFile(positional[0]);
     overrides.apply(description);
     SceneData scene = importers::loadSceneData(description);
-    const render::FrameSetup base = render::prepareFrame(scene, width, height);
+    render::FrameSetup base = render::prepareFrame(scene, width, height);
     scene.scene.camera = base.camera;  // a framed camera stays fixed while orbiting
+    render::coarsenForInteraction(base, interactive);
 
     render::EglContext context;
     render::GlRenderer renderer;
     renderer.setTimingEnabled(true);
     renderer.setEmptySpaceSkipping(!noSkipping);
     if (bricked) renderer.setBricking(render::Bricking::Always);
+    renderer.setLevelOfDetail(interactive > 1 && !noLevelOfDetail);
     using Clock = std::chrono::steady_clock;
     double firstMs = 0.0;
     for (int k = 0; k < warmup; ++k) {
@@ -192,7 +203,8 @@ int runBench(std::vector<std::string> raw) {
     std::uint64_t samples = 0;
     for (int k = 0; k < frames; ++k) {
         scene.scene.camera = orbited(base.camera, azimuth * (k + 1));
-        const render::FrameSetup frame = render::prepareFrame(scene, base.width, base.height);
+        render::FrameSetup frame = render::prepareFrame(scene, base.width, base.height);
+        render::coarsenForInteraction(frame, interactive);
         const auto t = Clock::now();
         renderer.render(frame);  // with timing on, this waits for the GPU's queries (a finish)
         wall.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
@@ -214,6 +226,7 @@ int runBench(std::vector<std::string> raw) {
     out["empty_space_skipping"] = renderer.lastEmptySpaceSkipping();
     out["bricked"] = renderer.lastBricked();
     out["gpu_volume_bytes"] = renderer.residentVolumeBytes();
+    if (interactive > 1) out["interactive"] = {{"factor", interactive}, {"detail_level", base.detailLevel}, {"mip_levels", !noLevelOfDetail}};
     out["renderer"] = context.description();
     std::printf("%s\n", out.dump().c_str());
     return 0;

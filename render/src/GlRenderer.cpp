@@ -501,6 +501,13 @@ void GlRenderer::setBricking(Bricking bricking) { impl_->textures.setBricking(br
 
 void GlRenderer::setLevelOfDetail(bool enabled) { impl_->textures.setMipmaps(enabled); }
 
+bool GlRenderer::softwareRasterizer() const {
+    const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string renderer = name ? name : "";
+    return renderer.find("llvmpipe") != std::string::npos || renderer.find("softpipe") != std::string::npos ||
+           renderer.find("swrast") != std::string::npos;
+}
+
 int GlRenderer::max3dTextureSize() const {
     GLint size = 0;
     glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &size);

@@ -231,10 +231,11 @@ std::uint64_t levelBytes(const Dims3& d, GLsizei levels, std::uint64_t texelByte
 }
 
 /// Filters a dense texture uploaded at level 0: the coarser levels, when it has them, from GL's
-/// box filter, and trilinear within the level a sample names (textureLod).
+/// box filter, and trilinear within the level a sample names (textureLod; the nearest level, as
+/// the detail levels are whole numbers: no second level fetched).
 void setDenseFiltering(GLuint tex, GLsizei levels) {
     if (levels > 1) glGenerateTextureMipmap(tex);
-    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, levels > 1 ? GL_LINEAR_MIPMAP_NEAREST : GL_LINEAR);
 }
 
 /// A gradient (computeGradient) as a half-float RGBA texture, with coarser levels when @p mipmaps.

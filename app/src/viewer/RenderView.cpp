@@ -91,7 +91,9 @@ void RenderView::initializeGL() {
                         std::to_string(f.minorVersion()));
         }
         renderer_ = std::make_unique<render::GlRenderer>();
-        renderer_->setLevelOfDetail(true);  // interactive frames sample coarser levels (coarsenForInteraction)
+        // Interactive frames sample coarser levels (coarsenForInteraction), except in software GL,
+        // where mip-mapped sampling made the reduced frames slower (docs/performance.md).
+        renderer_->setLevelOfDetail(!renderer_->softwareRasterizer());
         renderError_.clear();
     } catch (const Error& e) {
         renderer_.reset();

@@ -134,6 +134,9 @@ public:
     /// > 0 (the viewer's interactive previews) sample them; they cost 1/7 more GPU memory and
     /// their generation at upload. Off, a detail level is level 0. A change uploads every layer anew.
     void setLevelOfDetail(bool enabled);
+    /// True when the current context rasterises in software (Mesa's llvmpipe, softpipe or swrast),
+    /// where mip-mapped sampling costs more than the coarser level saves (docs/performance.md).
+    bool softwareRasterizer() const;
     /// GL_MAX_3D_TEXTURE_SIZE of the current context: the longest side a dense layer may have.
     int max3dTextureSize() const;
     /// Per layer of the last frame: whether it was drawn from bricks.
