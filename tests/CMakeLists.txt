@@ -126,6 +126,9 @@ target_link_libraries(bricked_vdb_bench PRIVATE bauvox::importers OpenVDB::openv
 # Layers drawn from bricks against one dense texture: first frame (upload) and frame time (docs/performance.md).
 add_executable(bricked_render_bench ${PROJECT_SOURCE_DIR}/bench/BrickedRenderBench.cpp)
 target_link_libraries(bricked_render_bench PRIVATE bauvox::render bauvox::importers OpenVDB::openvdb bauvox_warnings)
+# How cost grows with the data: dense 128^3-1024^3, the corridor, sparse grids (docs/performance.md).
+add_executable(growth_bench ${PROJECT_SOURCE_DIR}/bench/GrowthBench.cpp)
+target_link_libraries(growth_bench PRIVATE bauvox::render bauvox::importers OpenVDB::openvdb nlohmann_json::nlohmann_json bauvox_warnings)
 
 bauvox_add_test(NAME samples_tests LABELS samples
     SOURCES
