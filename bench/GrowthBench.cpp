@@ -158,7 +158,8 @@ openvdb::FloatGrid::Ptr sparseGrid(int extent, double share) {
     std::uniform_int_distribution<int> centre(radius, extent - 1 - radius);
     auto accessor = grid->getAccessor();
     const double target = share * std::pow(static_cast<double>(extent), 3.0);
-    for (int ball = 0; ball < 2 || static_cast<double>(grid->tree().activeVoxelCount()) < target; ++ball) {
+    double active = 0.0;  // counted here: the tree's activeVoxelCount() walks every leaf, per ball
+    for (int ball = 0; ball < 2 || active < target; ++ball) {
         const int corner = ball == 0 ? radius : extent - 1 - radius;
         const openvdb::Coord c = ball < 2 ? openvdb::Coord(corner, corner, corner) : openvdb::Coord(centre(random), centre(random), centre(random));
         for (int lz = (c.z() - radius) & ~7; lz <= c.z() + radius; lz += 8)
@@ -172,7 +173,9 @@ openvdb::FloatGrid::Ptr sparseGrid(int extent, double share) {
                                 const int r2 = dx * dx + dy * dy + dz * dz;
                                 if (r2 > r2max) continue;
                                 if (!leaf) leaf = accessor.touchLeaf(openvdb::Coord(lx, ly, lz));
-                                leaf->setValueOn(openvdb::Coord(x, y, z), 1.0f - 0.8f * static_cast<float>(r2) / static_cast<float>(r2max));
+                                const openvdb::Coord xyz(x, y, z);
+                                if (!leaf->isValueOn(xyz)) active += 1.0;
+                                leaf->setValueOn(xyz, 1.0f - 0.8f * static_cast<float>(r2) / static_cast<float>(r2max));
                             }
                 }
     }
@@ -218,10 +221,13 @@ using Lookup = std::function<double(const glm::dvec3&)>;
 
 /// The share of the samples inside the box (every 4th pixel's ray, step 0.5 voxels) whose value is
 /// above the cloud's transparent range: the samples that are not empty space.
-double nonEmptyShare(const FrameSetup& frame, const Dims3& dims, const glm::dvec3& origin, const Lookup& normalised) {
+/// @p inStored (may be null): whether a sample lies in a stored brick; @p storedShare gets the share
+/// of the samples that do.
+double nonEmptyShare(const FrameSetup& frame, const Dims3& dims, const glm::dvec3& origin, const Lookup& normalised,
+                     const std::function<bool(const glm::dvec3&)>& inStored, double& storedShare) {
     const glm::dmat4 inverse = glm::inverse(glm::dmat4(frame.viewProjection));
     const glm::dvec3 hi = glm::dvec3(static_cast<double>(dims[0] - 1), static_cast<double>(dims[1] - 1), static_cast<double>(dims[2] - 1));
-    std::uint64_t inside = 0, nonEmpty = 0;
+    std::uint64_t inside = 0, nonEmpty = 0, stored = 0;
     for (int py = 2; py < frame.height; py += 4)
         for (int px = 2; px < frame.width; px += 4) {
             const double nx = 2.0 * (px + 0.5) / frame.width - 1.0, ny = 1.0 - 2.0 * (py + 0.5) / frame.height;
@@ -242,8 +248,10 @@ double nonEmptyShare(const FrameSetup& frame, const Dims3& dims, const glm::dvec
             for (double t = t0; t < t1; t += 0.5) {
                 ++inside;
                 if (normalised(p0 + t * dir) > kTransparentBelow) ++nonEmpty;
+                if (inStored && inStored(p0 + t * dir)) ++stored;
             }
         }
+    storedShare = inside ? static_cast<double>(stored) / static_cast<double>(inside) : 0.0;
     return inside ? static_cast<double>(nonEmpty) / static_cast<double>(inside) : 0.0;
 }
 
@@ -404,7 +412,7 @@ void run(const Case& c, const Options& options, bool forceBricks, bool& bricked)
             const Dims3& d = c.volume->dims();
             return (c.volume->valueAt(at(q.x, d[0]), at(q.y, d[1]), at(q.z, d[2])) - c.range[0]) / (c.range[1] - c.range[0]);
         };
-    double share = -1.0;  // the same in every mode: computed at the first
+    double share = -1.0, storedShare = 0.0;  // the same in every mode: computed at the first
     int empty = 0;
     for (RenderMode mode : options.modes) {
         // Sparse cases: the layer's volume is a placeholder, replaced by the bricks.
@@ -424,7 +432,17 @@ void run(const Case& c, const Options& options, bool forceBricks, bool& bricked)
         }
         const double frameMs = median(ms);
         const std::uint64_t samples = countRaySamples(frame, renderer.readDistances());
-        if (share < 0.0) share = nonEmptyShare(frame, bricksOnly ? c.bricks->dims() : c.volume->dims(), c.origin, lookup);
+        if (share < 0.0) {
+            std::function<bool(const glm::dvec3&)> inStored;
+            if (bricksOnly)
+                inStored = [&](const glm::dvec3& q) {
+                    const auto brick = [](double v) { return static_cast<std::uint64_t>(std::max(0.0, v) / static_cast<double>(kBrickSize)); };
+                    const Dims3& g = c.bricks->brickGrid();
+                    const std::uint64_t bx = std::min(brick(q.x), g[0] - 1), by = std::min(brick(q.y), g[1] - 1), bz = std::min(brick(q.z), g[2] - 1);
+                    return BrickedVolume::isStored(c.bricks->pageTable()[c.bricks->brickIndex(bx, by, bz)]);
+                };
+            share = nonEmptyShare(frame, bricksOnly ? c.bricks->dims() : c.volume->dims(), c.origin, lookup, inStored, storedShare);
+        }
         const std::uint64_t covered = coveredPixels(image);
         if (covered == 0) ++empty;
         const std::string mname(renderModeName(mode));
@@ -434,8 +452,12 @@ void run(const Case& c, const Options& options, bool forceBricks, bool& bricked)
         }
         const std::vector<bool> drawn = renderer.lastBricked();
         std::string way = bricksOnly ? "bricks only" : (!drawn.empty() && drawn[0] ? "bricked" : "dense");
-        if (bricksOnly) way += " (" + std::to_string(c.bricks->storedBrickCount()) + " bricks)";
-        std::printf("| %s | %s | %s | %.0f | %.0f | %.1f | %.0f | %.1f | %.1f | %.1f | %.2f | %.1f | %llu |\n", c.name.c_str(), way.c_str(), mname.c_str(),
+        if (bricksOnly) {
+            char text[96];
+            std::snprintf(text, sizeof text, " (%zu bricks, %.0f %% of the samples in them)", c.bricks->storedBrickCount(), 100.0 * storedShare);
+            way += text;
+        }
+        std::printf("| %s | %s | %s | %.0f | %.0f | %.1f | %.0f | %.1f | %.1f | %.1f | %.3f | %.1f | %llu |\n", c.name.c_str(), way.c_str(), mname.c_str(),
                     c.makeMs, firstMs, frameMs, std::max(0.0, firstMs - frameMs), static_cast<double>(renderer.residentVolumeBytes()) / (1 << 20),
                     static_cast<double>(c.cpuBytes) / (1 << 20), static_cast<double>(samples) / (frameMs * 1e-3) / 1e6, share,
                     static_cast<double>(samples) * share / (frameMs * 1e-3) / 1e6, static_cast<unsigned long long>(covered));
