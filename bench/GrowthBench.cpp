@@ -508,20 +508,24 @@ int main(int argc, char** argv) {
     std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     int failures = 0;
     for (const std::string& name : cases) {
+        std::string made;  // what a failed case had made, for its error row
         try {
             const Case c = makeCase(name, options);
+            if (c.bricks) made = " (" + std::to_string(c.bricks->storedBrickCount()) + " bricks, " + std::to_string(c.cpuBytes >> 20) + " MiB stored)";
             if (!options.exportDir.empty() && c.volume) exportCase(c, options);
             bool bricked = false;
             try {
                 run(c, options, false, bricked);
             } catch (const Error& e) {
-                // A dense texture the driver refuses (llvmpipe: none over 1 GiB) is drawn from bricks.
+                // A dense texture the driver refuses (llvmpipe: none over 2 GiB) is drawn from bricks.
                 if (bricked) throw;
                 std::printf("| %s | dense: %s | | | | | | | | | | | |\n", name.c_str(), e.what());
+                std::fflush(stdout);
                 run(c, options, true, bricked);
             }
         } catch (const Error& e) {
-            std::printf("| %s | error: %s | | | | | | | | | | | |\n", name.c_str(), e.what());
+            std::printf("| %s%s | error: %s | | | | | | | | | | | |\n", name.c_str(), made.c_str(), e.what());
+            std::fflush(stdout);
             ++failures;
         }
     }
