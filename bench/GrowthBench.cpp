@@ -2,18 +2,20 @@
 // the data"; docs/performance.md). Per case it makes one volume, draws it headless in a fixed set of
 // modes at a fixed size and camera, and prints one Markdown row per case and mode: how the layer was
 // stored (dense texture or bricks), the first frame (upload and mode preparation; the programs were
-// compiled before on a tiny volume of the same type), the median frame, GPU bytes resident, CPU bytes
-// stored, the nominal samples per second, the share of those samples that fall where the layer is not
-// empty, and how many pixels differ from the background (a black or empty frame shows as 0).
+// compiled before on a 160^3 volume of the same field, type and way), the median frame, GPU bytes
+// resident, CPU bytes stored, the nominal samples per second, the share of the box's samples along
+// the rays where the layer is not empty (and, for sparse grids, in stored bricks), and how many
+// pixels differ from the background (a case with a mode that draws only background fails).
 //
 // The field (dense and corridor cases): in units of the volume's shortest side s (p = voxel / (s - 1),
 // so [0, 1]^3 for a cube, [0, 10] x [0, 1] x [0, 1] for the 3000 x 300 x 300 corridor), eight
 // Gaussian blobs (sigma 0.06-0.12, peak 0.55-1) per unit cube, repeated along the long axis,
 // modulated by 0.8 + 0.2 sin sin sin (a ripple of 5-7 periods per unit), clamped to [0, 1], values
-// below 0.02 set to 0 (so the space between blobs is exactly empty and its bricks uniform). About a
-// quarter of the box is above the cloud transfer function's transparent range (0.15): skipping is
-// neither trivial nor impossible, and the field is the same at every resolution, so only the voxel
-// count grows. uint8 cases store round(255 f).
+// below 0.02 set to 0 (so the space between blobs is exactly empty and its bricks uniform). From the
+// bench's camera 17 % of the samples along the rays are above the cloud transfer function's
+// transparent range (0.15), the blobs filling the middle of the box: skipping is neither trivial
+// nor impossible, and the field is the same at every resolution, so only the voxel count grows.
+// uint8 cases store round(255 f).
 // Sparse cases: an OpenVDB float grid of balls (radius extent / 64, 1 at the centre falling to 0.2
 // at the rim) covering P % of an E^3 box, read with readVdbBricked and drawn from its bricks only.
 //
