@@ -125,6 +125,11 @@ void addContents(json& j, const importers::VolumeFileContents& c) {
         j["fields"] = fields;
         j["bounds"] = boxJson(c.mesh->bounds);
     }
+    if (!c.zones.empty()) {
+        json zones = json::array();
+        for (const auto& z : c.zones) zones.push_back({{"name", z.name}, {"id", z.id}, {"cells", z.cells}});
+        j["zones"] = zones;
+    }
     if (!c.arrays.empty()) {
         json arrays = json::array();
         for (const auto& a : c.arrays) {

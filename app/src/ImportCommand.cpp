@@ -1,6 +1,7 @@
 // `bauvox import IN -o OUT.vdb|OUT.h5`: a volume file of any supported format, or a measurement
 // (point cloud, georadar survey or profile), into a bauvox volume file.
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -52,6 +53,8 @@ OpenFOAM cases (the case directory, its system/controlDict or a .foam file; deco
   --spacing S            sample spacing (default: half the median cell size)
   --interpolation M      cell (the containing cell's value) or point (from the cell's points);
                          default: by where the field's values sit
+  --zone NAME[,NAME]     Fluent CFF: only the cells of these cell zones (bauvox info lists
+                         them); samples in other zones are NaN (transparent)
 meshes, point clouds and sensor grids: the box of the grid (default: the data's bounds), in the
 data's own coordinates (a room's box is in building coordinates: use it for data in those)
   --box X0,Y0,Z0,X1,Y1,Z1
@@ -225,6 +228,14 @@ int runImport(std::vector<std::string> raw) {
     const auto time = args.option("time");
     const auto spacing = args.option("spacing");
     const auto interpolation = args.option("interpolation");
+    const auto zoneList = args.option("zone");
+    std::vector<std::string> zones;
+    if (zoneList) {
+        zones = delimited::splitFields(*zoneList, ',');
+        if (zones.empty() || std::any_of(zones.begin(), zones.end(), [](const std::string& z) { return z.empty(); })) {
+            throw UsageError("--zone wants cell zone names separated by commas, got \"" + *zoneList + "\"");
+        }
+    }
     if (interpolation && *interpolation != "cell" && *interpolation != "point") {
         throw UsageError("--interpolation is cell or point, got \"" + *interpolation + "\"");
     }
@@ -248,6 +259,7 @@ int runImport(std::vector<std::string> raw) {
     std::string kind;
     std::vector<std::string> report;
     if (asMeasurement) {
+        if (!zones.empty()) throw UsageError("--zone applies to Fluent CFF cases; " + input.string() + " is a " + std::string(fileKind.label));
         if (gridBox) {
             if (!importers::takesGridBox(fileKind, importers::FileUse::Measurement, input)) {
                 throw UsageError("--box and --room apply to point clouds, sensor grids and meshes bauvox resamples; " + input.string() +
@@ -268,10 +280,13 @@ int runImport(std::vector<std::string> raw) {
             throw UsageError("--spacing, --interpolation, --box and --room apply to meshes bauvox resamples; " + input.string() + " is a " +
                              std::string(importer.displayName()) + " volume, already a regular grid");
         }
+        if (!zones.empty() && importer.format() != "fluent-cff") {
+            throw UsageError("--zone applies to Fluent CFF cases; " + input.string() + " is a " + std::string(importer.displayName()) + " file");
+        }
         const std::string part = selectionFor(importer, selection);
         volume = importers::readVolume(input, {.grid = part, .timeStep = timeStep, .progress = bar.callback(0.0, 0.6),
                                        .spacing = spacing ? parsePositive(*spacing, "--spacing") : 0.0,
-                                       .interpolation = interpolation.value_or(""), .box = gridBox});
+                                       .interpolation = interpolation.value_or(""), .box = gridBox, .zones = zones});
         kind = importer.displayName();
         volume->setName(importers::storableVolumeName(name.value_or(volume->name()), input));
         const Volume* list[] = {volume.get()};

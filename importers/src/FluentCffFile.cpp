@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -52,12 +53,6 @@ bool exists(hid_t handle, const std::string& path) {
     return found;
 }
 
-/// A Fluent case and data file pair, both open.
-struct FluentPair {
-    fs::path casePath, dataPath;
-    Hid caseFile, dataFile;
-};
-
 fs::path replaceSuffix(const fs::path& file, std::string_view from, std::string_view to) {
     std::string name = file.filename().string();
     if (name.size() > from.size() && name.ends_with(from)) {
@@ -67,46 +62,181 @@ fs::path replaceSuffix(const fs::path& file, std::string_view from, std::string_
     return {};
 }
 
-FluentPair openPair(const fs::path& file) {
+/// One data file of a case and its flow time.
+struct DataStep {
+    fs::path path;
+    double time = 0.0;
+};
+
+/// A Fluent case (open) and its data files in flow-time order (opened when read: a long series
+/// would hold a file descriptor per step).
+struct FluentSeries {
+    fs::path casePath;
+    Hid caseFile;
+    std::vector<DataStep> steps;
+};
+
+/// A flow time as messages show it: the shortest text that reads back to it.
+std::string timeText(double t) {
+    char buffer[32];
+    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), t);
+    return ec == std::errc{} ? std::string(buffer, end) : std::to_string(t);
+}
+
+/// Data files scanned beside a case at most: far beyond real series, so that a folder of
+/// millions of files cannot keep bauvox opening them.
+constexpr std::size_t kMaxDataFiles = 100000;
+
+/// The flow time a data file records: the `(flow-time T)` entry of its `/settings/Data Variables`
+/// (Fluent's rpvars, a Scheme list); nullopt without one.
+std::optional<double> flowTime(hid_t data) {
+    const auto vars = stringDataset(data, "/settings/Data Variables");
+    if (!vars) return std::nullopt;
+    constexpr std::string_view key = "(flow-time";
+    for (std::size_t at = vars->find(key); at != std::string::npos; at = vars->find(key, at + 1)) {
+        std::size_t p = at + key.size();
+        const auto blank = [&](std::size_t i) { return (*vars)[i] == ' ' || (*vars)[i] == '\t' || (*vars)[i] == '\n'; };
+        if (p >= vars->size() || !blank(p)) continue;  // (flow-time-step ...
+        while (p < vars->size() && blank(p)) ++p;
+        double t = 0.0;
+        const auto [end, ec] = std::from_chars(vars->data() + p, vars->data() + vars->size(), t);
+        if (ec != std::errc{} || end == vars->data() + vars->size() || *end != ')' || !std::isfinite(t)) continue;
+        return t;
+    }
+    return std::nullopt;
+}
+
+/// True for `<stem>.dat.h5` and Fluent's autosave names `<stem>-<digits and dashes>.dat.h5`.
+bool autosaveName(const std::string& name, const std::string& stem) {
+    if (stem.empty()) return false;
+    if (name == stem + ".dat.h5") return true;
+    constexpr std::string_view suffix = ".dat.h5";
+    if (!name.starts_with(stem + "-") || !name.ends_with(suffix) || name.size() <= stem.size() + 1 + suffix.size()) return false;
+    const std::string_view middle = std::string_view(name).substr(stem.size() + 1, name.size() - stem.size() - 1 - suffix.size());
+    return std::all_of(middle.begin(), middle.end(), [](char c) { return (c >= '0' && c <= '9') || c == '-'; });
+}
+
+/// The data files of the case @p casePath in its folder: each `*.dat.h5` with cell results whose
+/// `/settings/Case File` names the case, or named `<stem>.dat.h5` / `<stem>-<digits>.dat.h5` when the
+/// case it names is not in the folder (renamed files). @p given (a data file the user named) is
+/// always one of them. Sorted by path.
+std::vector<fs::path> caseDataFiles(const fs::path& casePath, const std::optional<fs::path>& given) {
+    const std::string caseName = casePath.filename().string();
+    const std::string stem = caseName.ends_with(".cas.h5") ? caseName.substr(0, caseName.size() - 7) : std::string();
+    const fs::path folder = casePath.parent_path().empty() ? fs::path(".") : casePath.parent_path();
+    std::vector<fs::path> out;
+    std::error_code ec;
+    std::size_t scanned = 0;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (!name.ends_with(".dat.h5") || !it->is_regular_file(ec)) continue;
+        if (++scanned > kMaxDataFiles) throw FileError(casePath, "has more than " + std::to_string(kMaxDataFiles) + " data files (*.dat.h5) beside it");
+        const fs::path path = casePath.parent_path() / name;
+        if (given && path == *given) continue;
+        const bool byName = autosaveName(name, stem);
+        std::optional<std::string> named;
+        try {
+            const Hid data = openFile(path);
+            if (!isFluent(data.get()) || !exists(data.get(), kCells)) continue;
+            named = stringDataset(data.get(), "/settings/Case File");
+        } catch (const FileError&) {
+            if (byName) throw;  // named as the case's own: a damaged step, not another file
+            continue;
+        }
+        const std::string namedCase = named ? fs::path(*named).filename().string() : std::string();
+        if (namedCase == caseName || (byName && (namedCase.empty() || !fs::is_regular_file(folder / namedCase, ec)))) out.push_back(path);
+    }
+    if (ec) throw FileError(folder, "cannot list the folder of the case for its data files: " + ec.message());
+    if (given) out.push_back(*given);
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+/// The case @p file is or belongs to, with its data files ordered by flow time. A lone data file
+/// without a flow time is at time 0; in a series of several each must have one, all different.
+FluentSeries openSeries(const fs::path& file) {
     Hid handle = openFile(file);
     if (!isFluent(handle.get())) throw FileError(file, "not an ANSYS Fluent CFF file (no /settings/Origin naming ANSYS_FLUENT)");
-    FluentPair pair;
+    FluentSeries series;
+    std::optional<fs::path> given;
     std::error_code ec;
     if (exists(handle.get(), kMesh)) {
-        pair.casePath = file;
-        pair.caseFile = std::move(handle);
-        pair.dataPath = replaceSuffix(file, ".cas.h5", ".dat.h5");
-        if (pair.dataPath.empty() || !fs::is_regular_file(pair.dataPath, ec)) {
-            throw FileError(file, "is a Fluent case (the mesh); its data file " +
-                                      (pair.dataPath.empty() ? std::string("<name>.dat.h5") : pair.dataPath.filename().string()) +
-                                      " with the cell fields is not beside it");
-        }
-        pair.dataFile = openFile(pair.dataPath);
+        series.casePath = file;
+        series.caseFile = std::move(handle);
     } else if (exists(handle.get(), kCells)) {
-        pair.dataPath = file;
+        given = file;
         std::vector<fs::path> candidates;
         if (auto named = stringDataset(handle.get(), "/settings/Case File")) {
             candidates.push_back(file.parent_path() / fs::path(*named).filename());
         }
         if (auto sibling = replaceSuffix(file, ".dat.h5", ".cas.h5"); !sibling.empty()) candidates.push_back(sibling);
+        // An autosaved step `<stem>-<digits and dashes>.dat.h5`: the case `<stem>.cas.h5`, the
+        // longest stem first (`run-1-00100.dat.h5`: run-1.cas.h5, then run.cas.h5).
+        const std::string name = file.filename().string();
+        for (std::size_t dash = name.rfind('-'); dash != std::string::npos && dash > 0; dash = name.rfind('-', dash - 1)) {
+            const std::string stem = name.substr(0, dash);
+            if (autosaveName(name, stem)) candidates.push_back(file.parent_path() / (stem + ".cas.h5"));
+        }
         for (const fs::path& c : candidates) {
             if (fs::is_regular_file(c, ec)) {
-                pair.casePath = c;
+                series.casePath = c;
                 break;
             }
         }
-        if (pair.casePath.empty()) {
+        if (series.casePath.empty()) {
             std::string names;
             for (const fs::path& c : candidates) names += (names.empty() ? "" : " or ") + c.filename().string();
             throw FileError(file, "is a Fluent data file; its case file (the mesh) " + (names.empty() ? std::string("<name>.cas.h5") : names) +
                                       " is not beside it");
         }
-        pair.dataFile = std::move(handle);
-        pair.caseFile = openFile(pair.casePath);
+        handle = Hid();
+        series.caseFile = openFile(series.casePath);
     } else {
         throw FileError(file, "Fluent CFF file with neither a mesh (" + std::string(kMesh) + ") nor cell results (" + kCells + ")");
     }
-    return pair;
+    const std::vector<fs::path> dataFiles = caseDataFiles(series.casePath, given);
+    if (dataFiles.empty()) {
+        const fs::path expected = replaceSuffix(file, ".cas.h5", ".dat.h5");
+        throw FileError(file, "is a Fluent case (the mesh); its data file " + (expected.empty() ? std::string("<name>.dat.h5") : expected.filename().string()) +
+                                  " with the cell fields is not beside it (nor a data file naming it in /settings/Case File)");
+    }
+    for (const fs::path& path : dataFiles) {
+        const Hid data = openFile(path);
+        const std::optional<double> t = flowTime(data.get());
+        if (!t && dataFiles.size() > 1) {
+            throw FileError(path, "has no flow time (no (flow-time T) in /settings/Data Variables); each of the " + std::to_string(dataFiles.size()) +
+                                      " data files of " + series.casePath.filename().string() + " needs one to order the series");
+        }
+        series.steps.push_back({path, t.value_or(0.0)});
+    }
+    std::stable_sort(series.steps.begin(), series.steps.end(), [](const DataStep& a, const DataStep& b) { return a.time < b.time; });
+    for (std::size_t k = 1; k < series.steps.size(); ++k) {
+        if (series.steps[k].time == series.steps[k - 1].time) {
+            throw FileError(series.steps[k].path, "has flow time " + timeText(series.steps[k].time) + ", as " + series.steps[k - 1].path.filename().string() +
+                                                      " has: two data files of " + series.casePath.filename().string() + " at one time");
+        }
+    }
+    return series;
+}
+
+/// The flow times of the series' steps.
+std::vector<double> seriesTimes(const FluentSeries& series) {
+    std::vector<double> out;
+    for (const DataStep& s : series.steps) out.push_back(s.time);
+    return out;
+}
+
+/// Keeps only step @p step (an index into the flow times) when one is asked for.
+void selectStep(const fs::path& file, FluentSeries& series, const std::optional<std::size_t>& step) {
+    if (!step) return;
+    if (*step >= series.steps.size()) {
+        std::string times;
+        for (const DataStep& s : series.steps) times += (times.empty() ? "" : ", ") + timeText(s.time);
+        throw FileError(file, "the case has " + std::to_string(series.steps.size()) + " data file" + (series.steps.size() == 1 ? "" : "s") +
+                                  " (flow times " + times + "); time step " + std::to_string(*step) + " does not exist");
+    }
+    DataStep chosen = series.steps[*step];
+    series.steps = {std::move(chosen)};
 }
 
 std::uint64_t requiredCount(const fs::path& file, hid_t object, const std::string& path, const char* name) {
@@ -560,19 +690,24 @@ std::string fieldGroup(const std::string& name) {
     return std::string(kCells) + "/" + name;
 }
 
-/// The names in a phase's `fields` list (`SV_T;SV_U;...`); nullopt if the phase has none.
-std::optional<std::vector<std::string>> fieldNames(hid_t data, int phase) {
-    const auto list = stringDataset(data, (phaseCells(phase) + "/fields").c_str());
-    if (!list) return std::nullopt;
+/// The names of a `;`-separated list (`SV_T;SV_U;...`, `fluid;solid`), blanks trimmed.
+std::vector<std::string> splitList(std::string_view list) {
     std::vector<std::string> names;
     std::size_t start = 0;
-    while (start < list->size()) {
-        const std::size_t end = std::min(list->find(';', start), list->size());
-        const std::string name(io::trim(std::string_view(*list).substr(start, end - start)));
+    while (start < list.size()) {
+        const std::size_t end = std::min(list.find(';', start), list.size());
+        const std::string name(io::trim(list.substr(start, end - start)));
         if (!name.empty()) names.push_back(name);
         start = end + 1;
     }
     return names;
+}
+
+/// The names in a phase's `fields` list (`SV_T;SV_U;...`); nullopt if the phase has none.
+std::optional<std::vector<std::string>> fieldNames(hid_t data, int phase) {
+    const auto list = stringDataset(data, (phaseCells(phase) + "/fields").c_str());
+    if (!list) return std::nullopt;
+    return splitList(*list);
 }
 
 /// The cell fields of every phase: phase 1's by name, the others' as `phase-<k>/<name>`.
@@ -610,14 +745,16 @@ std::vector<double> cellValues(const fs::path& file, hid_t data, const VtkArrayI
     return out;
 }
 
-/// The field to read: `options.field`, else SV_T, else the first single-component field.
+/// The field to read: `options.field`, else SV_T, else the first single-component field (of the
+/// series' first data file).
 struct ChosenField {
     VtkArrayInfo info;
     detail::ArraySelection selection;
 };
 
-ChosenField chooseField(const FluentPair& pair, const std::string& requested) {
-    const std::vector<VtkArrayInfo> fields = fieldInfos(pair.dataPath, pair.dataFile.get());
+ChosenField chooseField(const FluentSeries& series, const std::string& requested) {
+    const fs::path& first = series.steps.front().path;
+    const std::vector<VtkArrayInfo> fields = fieldInfos(first, openFile(first).get());
     std::size_t defaultIndex = 0;
     const auto t = std::find_if(fields.begin(), fields.end(), [](const VtkArrayInfo& f) { return f.name == "SV_T"; });
     if (t != fields.end()) {
@@ -627,36 +764,188 @@ ChosenField chooseField(const FluentPair& pair, const std::string& requested) {
         if (single != fields.end()) defaultIndex = static_cast<std::size_t>(single - fields.begin());
     }
     const detail::ArraySelection selection = detail::parseArraySelection(requested);
-    const std::size_t index = detail::chooseArray(pair.dataPath, fields, selection, defaultIndex);
+    const std::size_t index = detail::chooseArray(first, fields, selection, defaultIndex);
     return {fields[index], selection};
 }
 
-/// Every tuple of @p field per cell, as the unstructured model holds it (0-based cells,
-/// cells * components values; NaN for a cell no section gives).
-UnstructuredField cellField(const fs::path& file, hid_t data, const VtkArrayInfo& field, std::uint64_t cells) {
-    const auto components = static_cast<std::uint64_t>(field.components);
-    io::namingLimits(file, [&] { checkAllocation(checkedMultiply(checkedMultiply(cells, components, field.name), sizeof(float), field.name), "field " + quoteForMessage(field.name)); });
-    UnstructuredField out{field.name, FieldLocation::Cell, field.components, {}};
-    std::vector<float> values(static_cast<std::size_t>(cells * components), std::numeric_limits<float>::quiet_NaN());
+/// The id ranges of @p field's sections in one data file, as text ("1 to 300, 301 to 420").
+std::string sectionRanges(const fs::path& file, hid_t data, const VtkArrayInfo& field, std::uint64_t cells) {
+    std::string out;
     for (const Section& s : sections(file, data, fieldGroup(field.name), cells)) {
-        if (columnsOf(file, data, s.path) != field.components) throw FileError(file, s.path + ": another number of components than section 1");
-        const auto section = readNumbers<float>(file, data, s.path, H5T_NATIVE_FLOAT, checkedMultiply(s.count(), components, s.path));
-        std::copy(section.begin(), section.end(), values.begin() + static_cast<std::ptrdiff_t>((s.minId - 1) * components));
+        out += (out.empty() ? "" : ", ") + std::to_string(s.minId) + " to " + std::to_string(s.maxId);
     }
-    out.steps.push_back(std::move(values));
     return out;
 }
 
+/// Every data file of the series has @p field over the same cells as the first (a data file of
+/// another mesh, or one cut short, is an error naming it; each one's ids are checked against the
+/// case's cell count as they are read).
+void checkSeriesField(const FluentSeries& series, const VtkArrayInfo& field, std::uint64_t cells) {
+    if (series.steps.size() < 2) return;
+    const DataStep& first = series.steps.front();
+    const std::string expected = sectionRanges(first.path, openFile(first.path).get(), field, cells);
+    for (std::size_t k = 1; k < series.steps.size(); ++k) {
+        const DataStep& step = series.steps[k];
+        const Hid data = openFile(step.path);
+        if (!exists(data.get(), fieldGroup(field.name) + "/1")) {
+            throw FileError(step.path, "has no cell field " + quoteForMessage(field.name) + " (" + fieldGroup(field.name) + "/1), which " +
+                                           first.path.filename().string() + " of the same case has");
+        }
+        const std::string got = sectionRanges(step.path, data.get(), field, cells);
+        if (got != expected) {
+            throw FileError(step.path, "field " + quoteForMessage(field.name) + " has cells " + got + ", " + first.path.filename().string() + " has cells " +
+                                           expected + ": not a data file of the same mesh");
+        }
+    }
+}
+
+/// Every tuple of @p field per cell and per step of @p series, as the unstructured model holds it
+/// (0-based cells, cells * components values; NaN for a cell no section gives; an empty step where
+/// a data file lacks the field).
+UnstructuredField cellField(const FluentSeries& series, const VtkArrayInfo& field, std::uint64_t cells) {
+    const auto components = static_cast<std::uint64_t>(field.components);
+    UnstructuredField out{field.name, FieldLocation::Cell, field.components, {}};
+    for (const DataStep& step : series.steps) {
+        const fs::path& file = step.path;
+        const Hid data = openFile(file);
+        if (!exists(data.get(), fieldGroup(field.name) + "/1")) {
+            out.steps.emplace_back();
+            continue;
+        }
+        io::namingLimits(file, [&] {
+            checkAllocation(checkedMultiply(checkedMultiply(cells, components, field.name), sizeof(float), field.name), "field " + quoteForMessage(field.name));
+        });
+        std::vector<float> values(static_cast<std::size_t>(cells * components), std::numeric_limits<float>::quiet_NaN());
+        for (const Section& s : sections(file, data.get(), fieldGroup(field.name), cells)) {
+            if (columnsOf(file, data.get(), s.path) != field.components) throw FileError(file, s.path + ": another number of components than section 1");
+            const auto section = readNumbers<float>(file, data.get(), s.path, H5T_NATIVE_FLOAT, checkedMultiply(s.count(), components, s.path));
+            std::copy(section.begin(), section.end(), values.begin() + static_cast<std::ptrdiff_t>((s.minId - 1) * components));
+        }
+        out.steps.push_back(std::move(values));
+    }
+    return out;
+}
+
+// ---- cell zones ----
+
+constexpr const char* kZones = "/meshes/1/cells/zoneTopology";
+
+/// One cell zone: its cells are the ids minId to maxId.
+struct CellZone {
+    std::string name;
+    std::int64_t id = 0;
+    std::uint64_t minId = 0, maxId = 0;
+};
+
+/// The cell zones of /meshes/1/cells/zoneTopology (the `nZones` attribute; datasets `id`,
+/// `minId`, `maxId` of one entry per zone and `name`, the names joined by `;`), each a range of
+/// cell ids inside the case, no two overlapping. A case without zone topology: one zone `all` of
+/// every cell.
+std::vector<CellZone> readCellZones(const fs::path& file, hid_t handle, std::uint64_t cells) {
+    if (!exists(handle, kZones)) return {{"all", 0, 1, cells}};
+    const std::string group = kZones;
+    const Hid object = checked(file, H5Oopen(handle, kZones, H5P_DEFAULT), H5Oclose, "open " + group);
+    const std::uint64_t n = requiredCount(file, object.get(), group, "nZones");
+    if (n == 0 || n > cells) throw FileError(file, group + ": attribute nZones is " + std::to_string(n) + ", not 1 to the " + std::to_string(cells) + " cells");
+    const auto ids = readNumbers<std::int64_t>(file, handle, group + "/id", H5T_NATIVE_INT64, n);
+    const auto minIds = readNumbers<std::uint64_t>(file, handle, group + "/minId", H5T_NATIVE_UINT64, n);
+    const auto maxIds = readNumbers<std::uint64_t>(file, handle, group + "/maxId", H5T_NATIVE_UINT64, n);
+    const auto list = stringDataset(handle, (group + "/name").c_str());
+    if (!list) throw FileError(file, group + "/name is missing or not a string");
+    const std::vector<std::string> names = splitList(*list);
+    if (names.size() != n) {
+        throw FileError(file, group + "/name lists " + std::to_string(names.size()) + " names for " + std::to_string(n) + " zones");
+    }
+    std::vector<CellZone> zones;
+    for (std::size_t z = 0; z < n; ++z) {
+        if (minIds[z] < 1 || maxIds[z] < minIds[z] || maxIds[z] > cells) {
+            throw FileError(file, group + ": zone " + quoteForMessage(names[z]) + " has cells " + std::to_string(minIds[z]) + " to " + std::to_string(maxIds[z]) +
+                                      ", outside 1 to " + std::to_string(cells));
+        }
+        zones.push_back({names[z], ids[z], minIds[z], maxIds[z]});
+    }
+    std::vector<const CellZone*> order;
+    for (const CellZone& z : zones) order.push_back(&z);
+    std::sort(order.begin(), order.end(), [](const CellZone* a, const CellZone* b) { return a->minId < b->minId; });
+    for (std::size_t k = 1; k < order.size(); ++k) {
+        if (order[k]->minId <= order[k - 1]->maxId) {
+            throw FileError(file, group + ": zones " + quoteForMessage(order[k - 1]->name) + " and " + quoteForMessage(order[k]->name) + " share cell " +
+                                      std::to_string(order[k]->minId));
+        }
+    }
+    return zones;
+}
+
+/// Per cell (0-based) whether it lies in one of the zones named @p names; empty when @p names is
+/// (every cell is read). @throws FileError for a name no zone has, listing the zones.
+std::vector<std::uint8_t> selectedCells(const fs::path& file, const std::vector<CellZone>& zones, const std::vector<std::string>& names, std::uint64_t cells) {
+    if (names.empty()) return {};
+    std::vector<std::uint8_t> keep(static_cast<std::size_t>(cells), 0);
+    for (const std::string& name : names) {
+        bool found = false;
+        for (const CellZone& z : zones) {
+            if (z.name != name) continue;
+            found = true;
+            std::fill(keep.begin() + static_cast<std::ptrdiff_t>(z.minId - 1), keep.begin() + static_cast<std::ptrdiff_t>(z.maxId), std::uint8_t{1});
+        }
+        if (!found) {
+            std::string list;
+            for (const CellZone& z : zones) list += (list.empty() ? "" : ", ") + z.name;
+            throw FileError(file, "has no cell zone named " + quoteForMessage(name) + " (zones: " + list + ")");
+        }
+    }
+    return keep;
+}
+
+/// Drops the cells of @p mesh that @p keep does not mark, with their cell field values; points and
+/// faces stay. Returns the Fluent id (1-based) of each cell kept, in order.
+std::vector<std::uint64_t> keepCells(UnstructuredMesh& mesh, const std::vector<std::uint8_t>& keep) {
+    UnstructuredMesh kept;
+    std::vector<std::uint64_t> ids;
+    for (std::size_t c = 0; c < mesh.cellCount(); ++c) {
+        if (!keep[c]) continue;
+        ids.push_back(c + 1);
+        kept.shapes.push_back(mesh.shapes[c]);
+        kept.cellPoints.insert(kept.cellPoints.end(), mesh.cellPoints.begin() + static_cast<std::ptrdiff_t>(mesh.cellOffsets[c]),
+                               mesh.cellPoints.begin() + static_cast<std::ptrdiff_t>(mesh.cellOffsets[c + 1]));
+        kept.cellOffsets.push_back(kept.cellPoints.size());
+        kept.polyFaces.insert(kept.polyFaces.end(), mesh.polyFaces.begin() + static_cast<std::ptrdiff_t>(mesh.polyFaceOffsets[c]),
+                              mesh.polyFaces.begin() + static_cast<std::ptrdiff_t>(mesh.polyFaceOffsets[c + 1]));
+        kept.polyFaceOffsets.push_back(kept.polyFaces.size());
+    }
+    for (UnstructuredField& field : mesh.fields) {
+        const auto components = static_cast<std::size_t>(field.components);
+        for (std::vector<float>& step : field.steps) {
+            if (step.empty()) continue;
+            std::vector<float> values;
+            values.reserve(ids.size() * components);
+            for (const std::uint64_t id : ids) {
+                const auto from = step.begin() + static_cast<std::ptrdiff_t>((id - 1) * components);
+                values.insert(values.end(), from, from + static_cast<std::ptrdiff_t>(components));
+            }
+            step = std::move(values);
+        }
+    }
+    mesh.shapes = std::move(kept.shapes);
+    mesh.cellOffsets = std::move(kept.cellOffsets);
+    mesh.cellPoints = std::move(kept.cellPoints);
+    mesh.polyFaceOffsets = std::move(kept.polyFaceOffsets);
+    mesh.polyFaces = std::move(kept.polyFaces);
+    return ids;
+}
+
 /// The model counts cells from 0, Fluent from 1: a message of the resampler that starts with
-/// "cell N:" names Fluent's id N + 1 instead.
-std::string withFluentCellId(const std::string& message) {
+/// "cell N:" names Fluent's id instead (@p ids: the Fluent id of each model cell when cells were
+/// dropped; empty: N + 1).
+std::string withFluentCellId(const std::string& message, const std::vector<std::uint64_t>& ids) {
     constexpr std::string_view prefix = "cell ";
     if (!message.starts_with(prefix)) return message;
     std::size_t end = prefix.size();
     std::uint64_t id = 0;
     while (end < message.size() && end < prefix.size() + 18 && message[end] >= '0' && message[end] <= '9') id = id * 10 + static_cast<std::uint64_t>(message[end++] - '0');
     if (end == prefix.size() || end >= message.size() || message[end] != ':') return message;
-    return std::string(prefix) + std::to_string(id + 1) + message.substr(end);
+    const std::uint64_t fluentId = ids.empty() ? id + 1 : id < ids.size() ? ids[static_cast<std::size_t>(id)] : id + 1;
+    return std::string(prefix) + std::to_string(fluentId) + message.substr(end);
 }
 
 ProgressCallback scaledProgress(const ProgressCallback& progress, double from, double to) {
@@ -664,10 +953,14 @@ ProgressCallback scaledProgress(const ProgressCallback& progress, double from, d
     return [&progress, from, to](double f, std::string_view stage) { return progress(from + (to - from) * f, stage); };
 }
 
-std::shared_ptr<Volume> read3D(const FluentPair& pair, const MeshHeader& header, const FluentReadOptions& options) {
-    UnstructuredMesh mesh = readMesh3D(pair.casePath, pair.caseFile.get(), header, scaledProgress(options.progress, 0.0, 0.3));
-    const ChosenField chosen = chooseField(pair, options.field);
-    mesh.fields.push_back(cellField(pair.dataPath, pair.dataFile.get(), chosen.info, header.cells));
+std::shared_ptr<Volume> read3D(const FluentSeries& series, const MeshHeader& header, const FluentReadOptions& options) {
+    UnstructuredMesh mesh = readMesh3D(series.casePath, series.caseFile.get(), header, scaledProgress(options.progress, 0.0, 0.3));
+    const std::vector<std::uint8_t> keep =
+        selectedCells(series.casePath, readCellZones(series.casePath, series.caseFile.get(), header.cells), options.zones, header.cells);
+    const ChosenField chosen = chooseField(series, options.field);
+    checkSeriesField(series, chosen.info, header.cells);
+    mesh.fields.push_back(cellField(series, chosen.info, header.cells));
+    mesh.times = seriesTimes(series);
     reportProgress(options.progress, 0.3, "reading");
     UnstructuredResampleOptions resample;
     resample.field = chosen.selection.component >= 0 ? chosen.info.name + "[" + std::to_string(chosen.selection.component) + "]" : chosen.info.name;
@@ -675,28 +968,46 @@ std::shared_ptr<Volume> read3D(const FluentPair& pair, const MeshHeader& header,
     resample.spacing = options.spacing;
     resample.box = options.box;
     resample.progress = scaledProgress(options.progress, 0.3, 1.0);
-    UnstructuredResampleResult result = resampleUnstructuredFile(pair.casePath, mesh, resample, withFluentCellId);
+    // The zones' cells only, on the grid of the whole mesh (its bounds by default), so that a
+    // zone's volume lines up with the case's.
+    if (!resample.box) resample.box = mesh.bounds();
+    std::vector<std::uint64_t> ids;
+    if (!keep.empty()) {
+        ids = keepCells(mesh, keep);
+        if (ids.empty()) throw FileError(series.casePath, "the zones asked for have no cells");
+    }
+    UnstructuredResampleResult result =
+        resampleUnstructuredFile(series.casePath, mesh, resample, [&ids](const std::string& message) { return withFluentCellId(message, ids); });
     result.volume->setName(result.field);
     return result.volume;
 }
 
 std::shared_ptr<Volume> read(const fs::path& file, const FluentReadOptions& options) {
     silenceHdf5();
-    const FluentPair pair = openPair(file);
+    FluentSeries series = openSeries(file);
+    selectStep(file, series, options.timeStep);
     reportProgress(options.progress, 0.0, "reading");
-    const MeshHeader header = readHeader(pair.casePath, pair.caseFile.get());
-    if (header.dimension == 3) return read3D(pair, header, options);
+    const MeshHeader header = readHeader(series.casePath, series.caseFile.get());
+    if (header.dimension == 3) return read3D(series, header, options);
     if ((options.interpolation && *options.interpolation != CellInterpolation::Cell) || options.box) {
-        throw FileError(pair.casePath, "is a 2-D Fluent case, rasterised cell by cell over its bounds: point interpolation and a box apply to 3-D cases");
+        throw FileError(series.casePath, "is a 2-D Fluent case, rasterised cell by cell over its bounds: point interpolation and a box apply to 3-D cases");
     }
-    const Mesh2D mesh = readMesh2D(pair.casePath, pair.caseFile.get(), header);
-    const ChosenField chosen = chooseField(pair, options.field);
+    const Mesh2D mesh = readMesh2D(series.casePath, series.caseFile.get(), header);
+    const std::vector<std::uint8_t> keep =
+        selectedCells(series.casePath, readCellZones(series.casePath, series.caseFile.get(), header.cells), options.zones, header.cells);
+    const auto kept = [&keep](std::uint64_t cell) { return cell != 0 && (keep.empty() || keep[static_cast<std::size_t>(cell - 1)] != 0); };
+    const ChosenField chosen = chooseField(series, options.field);
     const VtkArrayInfo& field = chosen.info;
     const detail::ArraySelection& selection = chosen.selection;
-    const std::vector<double> values = cellValues(pair.dataPath, pair.dataFile.get(), field, selection.component, mesh.cells);
+    checkSeriesField(series, field, mesh.cells);
+    std::vector<std::vector<double>> values;
+    for (const DataStep& step : series.steps) {
+        values.push_back(cellValues(step.path, openFile(step.path).get(), field, selection.component, mesh.cells));
+    }
     reportProgress(options.progress, 0.3, "reading");
 
-    // The raster over the nodes' bounding box.
+    // The raster over the nodes' bounding box (also when zones are chosen: it lines up with the
+    // whole case's).
     double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
     for (std::size_t n = 0; n < mesh.xy.size(); n += 2) {
         if (!std::isfinite(mesh.xy[n]) || !std::isfinite(mesh.xy[n + 1])) continue;
@@ -705,20 +1016,25 @@ std::shared_ptr<Volume> read(const fs::path& file, const FluentReadOptions& opti
         y0 = std::min(y0, mesh.xy[n + 1]);
         y1 = std::max(y1, mesh.xy[n + 1]);
     }
-    if (!(x1 > x0 && y1 > y0)) throw FileError(pair.casePath, "the mesh has no area");
+    if (!(x1 > x0 && y1 > y0)) throw FileError(series.casePath, "the mesh has no area");
     double spacing = options.spacing;
     if (!(spacing > 0)) spacing = std::sqrt((x1 - x0) * (y1 - y0) / (kSamplesPerCell * static_cast<double>(mesh.cells)));
     const double nxReal = std::floor((x1 - x0) / spacing) + 1, nyReal = std::floor((y1 - y0) / spacing) + 1;
-    if (!(nxReal * nyReal < 1e12)) throw FileError(pair.casePath, "a raster spacing of " + std::to_string(spacing) + " is far too fine");
+    if (!(nxReal * nyReal < 1e12)) throw FileError(series.casePath, "a raster spacing of " + std::to_string(spacing) + " is far too fine");
     const Dims3 dims{static_cast<std::uint64_t>(nxReal), static_cast<std::uint64_t>(nyReal), 2};
-    auto volume = io::allocateVolume(pair.casePath, dims, ScalarType::Float32);
-    io::setGeometry(pair.casePath, *volume, glm::dvec3(spacing), glm::dvec3(x0, y0, 0.0));
+    auto volume = io::allocateVolume(series.casePath, dims, ScalarType::Float32, series.steps.size());
+    io::setGeometry(series.casePath, *volume, glm::dvec3(spacing), glm::dvec3(x0, y0, 0.0));
     volume->setName(selection.component >= 0 ? field.name + "[" + std::to_string(selection.component) + "]" : field.name);
+    volume->setTimes(seriesTimes(series));
 
     // Scanlines: every face crossing a row's y adds its x to the cells on both sides; between the
-    // sorted crossings of one cell lie its samples (even-odd rule, half-open in y and x).
-    auto out = volume->mutableValues<float>();
-    std::fill(out.begin(), out.end(), std::numeric_limits<float>::quiet_NaN());
+    // sorted crossings of one cell lie its samples (even-odd rule, half-open in y and x). Cells of
+    // zones not read are skipped: their samples stay NaN.
+    std::vector<std::span<float>> out;
+    for (std::size_t k = 0; k < series.steps.size(); ++k) {
+        out.push_back(volume->mutableValues<float>(k));
+        std::fill(out[k].begin(), out[k].end(), std::numeric_limits<float>::quiet_NaN());
+    }
     std::vector<std::pair<std::uint64_t, double>> crossings;
     const std::size_t faces = mesh.c0.size();
     for (std::uint64_t j = 0; j < dims[1]; ++j) {
@@ -729,8 +1045,8 @@ std::shared_ptr<Volume> read(const fs::path& file, const FluentReadOptions& opti
             const double ya = mesh.xy[a + 1], yb = mesh.xy[b + 1];
             if (!((ya <= y && y < yb) || (yb <= y && y < ya))) continue;
             const double x = mesh.xy[a] + (y - ya) * (mesh.xy[b] - mesh.xy[a]) / (yb - ya);
-            if (mesh.c0[f] != 0) crossings.emplace_back(mesh.c0[f], x);
-            if (mesh.c1[f] != 0) crossings.emplace_back(mesh.c1[f], x);
+            if (kept(mesh.c0[f])) crossings.emplace_back(mesh.c0[f], x);
+            if (kept(mesh.c1[f])) crossings.emplace_back(mesh.c1[f], x);
         }
         std::sort(crossings.begin(), crossings.end());
         for (std::size_t k = 0; k + 1 < crossings.size();) {
@@ -738,20 +1054,28 @@ std::shared_ptr<Volume> read(const fs::path& file, const FluentReadOptions& opti
                 ++k;  // an odd crossing (a degenerate cell): skipped
                 continue;
             }
-            const double value = values[static_cast<std::size_t>(crossings[k].first)];
+            const auto cell = static_cast<std::size_t>(crossings[k].first);
             const double from = crossings[k].second, to = crossings[k + 1].second;
             const auto i0 = static_cast<std::int64_t>(std::ceil((from - x0) / spacing));
             const auto i1 = static_cast<std::int64_t>(std::ceil((to - x0) / spacing));  // exclusive
             for (std::int64_t i = std::max<std::int64_t>(i0, 0); i < std::min<std::int64_t>(i1, static_cast<std::int64_t>(dims[0])); ++i) {
-                const float v = static_cast<float>(value);
-                out[volume->linearIndex(static_cast<std::uint64_t>(i), j, 0)] = v;
-                out[volume->linearIndex(static_cast<std::uint64_t>(i), j, 1)] = v;
+                for (std::size_t step = 0; step < out.size(); ++step) {
+                    const float v = static_cast<float>(values[step][cell]);
+                    out[step][volume->linearIndex(static_cast<std::uint64_t>(i), j, 0)] = v;
+                    out[step][volume->linearIndex(static_cast<std::uint64_t>(i), j, 1)] = v;
+                }
             }
             k += 2;
         }
         reportProgress(options.progress, 0.3 + 0.7 * static_cast<double>(j + 1) / static_cast<double>(dims[1]), "rasterising");
     }
     return volume;
+}
+
+/// Every cell field of the series' first data file, as arrays of kind "cell_data".
+std::vector<VtkArrayInfo> seriesFields(const FluentSeries& series) {
+    const fs::path& first = series.steps.front().path;
+    return fieldInfos(first, openFile(first).get());
 }
 
 class FluentImporter final : public VolumeImporter {
@@ -769,10 +1093,8 @@ public:
     }
     std::string_view signatureDescription() const noexcept override { return "is not a Fluent CFF (HDF5) file"; }
     std::shared_ptr<Volume> read(const fs::path& file, const VolumeReadOptions& options) const override {
-        if (options.timeStep && *options.timeStep != 0) {
-            throw FileError(file, "a Fluent data file has one time step; step " + std::to_string(*options.timeStep) + " does not exist");
-        }
-        FluentReadOptions fluent{.field = options.grid, .spacing = options.spacing, .progress = options.progress, .interpolation = {}, .box = options.box};
+        FluentReadOptions fluent{.field = options.grid, .spacing = options.spacing, .progress = options.progress, .interpolation = {}, .box = options.box,
+                                 .timeStep = options.timeStep, .zones = options.zones};
         if (!options.interpolation.empty()) {
             fluent.interpolation = cellInterpolationFromName(options.interpolation);
             if (!fluent.interpolation) throw FileError(file, "interpolation is cell or point, got " + quoteForMessage(options.interpolation));
@@ -782,19 +1104,28 @@ public:
     VolumeFileContents contents(const fs::path& file) const override {
         return io::namingLimits(file, [&] {
             silenceHdf5();
-            const FluentPair pair = openPair(file);
+            const FluentSeries series = openSeries(file);
             VolumeFileContents c;
-            c.arrays = fieldInfos(pair.dataPath, pair.dataFile.get());
-            const MeshHeader header = readHeader(pair.casePath, pair.caseFile.get());
+            c.arrays = seriesFields(series);
+            const MeshHeader header = readHeader(series.casePath, series.caseFile.get());
+            for (const CellZone& z : readCellZones(series.casePath, series.caseFile.get(), header.cells)) {
+                c.zones.push_back({z.name, z.id, z.maxId - z.minId + 1});
+            }
             if (header.dimension == 3) {
-                const UnstructuredMesh mesh = readMesh3D(pair.casePath, pair.caseFile.get(), header, {});
+                const UnstructuredMesh mesh = readMesh3D(series.casePath, series.caseFile.get(), header, {});
                 MeshContents m;
                 m.cells = mesh.cellCount();
                 m.points = mesh.points.size();
                 m.faces = header.faces;
-                m.times = mesh.times;
+                m.times = seriesTimes(series);
                 m.bounds = mesh.bounds();
-                for (const VtkArrayInfo& a : c.arrays) m.fields.push_back({a.name, a.kind, a.components, mesh.times});
+                for (const VtkArrayInfo& a : c.arrays) {
+                    std::vector<double> times;
+                    for (const DataStep& step : series.steps) {
+                        if (exists(openFile(step.path).get(), fieldGroup(a.name) + "/1")) times.push_back(step.time);
+                    }
+                    m.fields.push_back({a.name, a.kind, a.components, times});
+                }
                 c.mesh = std::move(m);
             }
             return c;
@@ -821,21 +1152,30 @@ std::shared_ptr<Volume> readFluentCff(const fs::path& file, const FluentReadOpti
 std::vector<VtkArrayInfo> listFluentFields(const fs::path& file) {
     return io::namingLimits(file, [&] {
         silenceHdf5();
-        const FluentPair pair = openPair(file);
-        return fieldInfos(pair.dataPath, pair.dataFile.get());
+        return seriesFields(openSeries(file));
+    });
+}
+
+std::vector<CellZoneInfo> listFluentZones(const fs::path& file) {
+    return io::namingLimits(file, [&] {
+        silenceHdf5();
+        const FluentSeries series = openSeries(file);
+        const MeshHeader header = readHeader(series.casePath, series.caseFile.get());
+        std::vector<CellZoneInfo> out;
+        for (const CellZone& z : readCellZones(series.casePath, series.caseFile.get(), header.cells)) out.push_back({z.name, z.id, z.maxId - z.minId + 1});
+        return out;
     });
 }
 
 UnstructuredMesh readFluentMesh(const fs::path& file, const ProgressCallback& progress) {
     return io::namingLimits(file, [&] {
         silenceHdf5();
-        const FluentPair pair = openPair(file);
-        const MeshHeader header = readHeader(pair.casePath, pair.caseFile.get());
-        if (header.dimension != 3) throw FileError(pair.casePath, "is a 2-D Fluent case: it has no 3-D cells (it is read as a rasterised slab)");
-        UnstructuredMesh mesh = readMesh3D(pair.casePath, pair.caseFile.get(), header, scaledProgress(progress, 0.0, 0.8));
-        for (const VtkArrayInfo& f : fieldInfos(pair.dataPath, pair.dataFile.get())) {
-            mesh.fields.push_back(cellField(pair.dataPath, pair.dataFile.get(), f, header.cells));
-        }
+        const FluentSeries series = openSeries(file);
+        const MeshHeader header = readHeader(series.casePath, series.caseFile.get());
+        if (header.dimension != 3) throw FileError(series.casePath, "is a 2-D Fluent case: it has no 3-D cells (it is read as a rasterised slab)");
+        UnstructuredMesh mesh = readMesh3D(series.casePath, series.caseFile.get(), header, scaledProgress(progress, 0.0, 0.8));
+        mesh.times = seriesTimes(series);
+        for (const VtkArrayInfo& f : seriesFields(series)) mesh.fields.push_back(cellField(series, f, header.cells));
         reportProgress(progress, 1.0, "reading");
         return mesh;
     });

@@ -479,3 +479,329 @@ TEST(FluentCffFile, DamagedThreeDimensionalCasesAreCleanErrorsNamingTheDataset) 
         test::expectFileError([&] { readVolume(folder / "valid.dat.h5"); }, named, damage.fragment);
     }
 }
+
+// ---- cell zones and series of data files ----
+
+namespace {
+
+/// Two zones of a 4 x 2 x 2 box of hexahedra (edge 0.5): "lower" the cells at z < 0.5 (ids 1 to 8,
+/// zone id 7), "upper" those above (ids 9 to 16, zone id 9), with different linear fields.
+fl::Case twoZoneCase() {
+    fl::Case c = fl::boxCase(4, 2, 2, 0.5, fl::BoxCells::Hexahedra);
+    c.zones = {{"lower", 7, 1, 8}, {"upper", 9, 9, 16}};
+    return c;
+}
+
+double upperField(const glm::dvec3& p) { return 100.0 - 5.0 * p.x + 7.0 * p.y + 3.0 * p.z; }
+
+/// SV_T: linear() in the lower zone, upperField() in the upper one (at each cell's centroid).
+std::vector<fl::Field> twoZoneFields(const fl::Case& c) {
+    fl::Field t{"SV_T", 1, {}, 1};
+    for (std::size_t i = 0; i < c.centroids.size(); ++i) t.values.push_back(i < 8 ? fl::linear(c.centroids[i]) : upperField(c.centroids[i]));
+    return {t};
+}
+
+/// Replaces the string dataset @p path of @p file by @p value (created if missing).
+void replaceText(const fs::path& file, const std::string& path, const std::string& value) {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    if (H5Lexists(f, path.c_str(), H5P_DEFAULT) > 0) H5Ldelete(f, path.c_str(), H5P_DEFAULT);
+    fl::detail::text(f, path, value);
+    H5Fclose(f);
+}
+
+}  // namespace
+
+TEST(FluentCffFile, ZonesAreListedAndReadAlone) {
+    test::TempDir dir;
+    const fl::Case c = twoZoneCase();
+    fl::write(c, twoZoneFields(c), dir.path(), "zones");
+    const fs::path cas = dir / "zones.cas.h5", dat = dir / "zones.dat.h5";
+
+    const std::vector<CellZoneInfo> zones = listFluentZones(dat);
+    ASSERT_EQ(zones.size(), 2u);
+    EXPECT_EQ(zones[0].name, "lower");
+    EXPECT_EQ(zones[0].id, 7);
+    EXPECT_EQ(zones[0].cells, 8u);
+    EXPECT_EQ(zones[1].name, "upper");
+    EXPECT_EQ(zones[1].id, 9);
+
+    // Samples at cell quarters over the whole box: the zone read has its cell's value, the other is NaN.
+    const Box3 grid{glm::dvec3(0.125), glm::dvec3(1.875, 0.875, 0.875)};
+    const auto whole = readFluentCff(cas, {.field = "", .spacing = 0.25, .progress = {}, .interpolation = {}, .box = grid});
+    for (const char* zone : {"lower", "upper"}) {
+        SCOPED_TRACE(zone);
+        const bool upper = std::string(zone) == "upper";
+        const auto volume = readFluentCff(cas, {.field = "", .spacing = 0.25, .progress = {}, .interpolation = {}, .box = grid, .timeStep = {}, .zones = {zone}});
+        const Dims3 d = volume->dims();
+        ASSERT_EQ(d, (Dims3{8, 4, 4}));
+        ASSERT_EQ(d, whole->dims());
+        std::uint64_t inZone = 0;
+        for (std::uint64_t z = 0; z < d[2]; ++z) {
+            for (std::uint64_t y = 0; y < d[1]; ++y) {
+                for (std::uint64_t x = 0; x < d[0]; ++x) {
+                    const glm::dvec3 p = samplePosition(*volume, x, y, z);
+                    const float got = volume->values<float>()[volume->linearIndex(x, y, z)];
+                    const glm::dvec3 centre = (glm::floor(p / 0.5) + 0.5) * 0.5;
+                    const bool sampleUpper = p.z > 0.5;
+                    EXPECT_NEAR(whole->values<float>()[whole->linearIndex(x, y, z)], sampleUpper ? upperField(centre) : fl::linear(centre), 1e-4);
+                    if (sampleUpper != upper) {
+                        EXPECT_TRUE(std::isnan(got)) << p.x << " " << p.y << " " << p.z << ": " << got;
+                        continue;
+                    }
+                    ++inZone;
+                    EXPECT_NEAR(got, upper ? upperField(centre) : fl::linear(centre), 1e-4) << p.x << " " << p.y << " " << p.z;
+                }
+            }
+        }
+        EXPECT_EQ(inZone, 8u * 4u * 2u);
+    }
+    // Both zones: the whole case, sample for sample (the default grid is the whole mesh's).
+    const auto both = readFluentCff(dat, {.field = "", .spacing = 0.25, .progress = {}, .interpolation = {}, .box = {}, .timeStep = {}, .zones = {"upper", "lower"}});
+    const auto all = readFluentCff(dat, {.field = "", .spacing = 0.25, .progress = {}, .interpolation = {}, .box = {}});
+    ASSERT_EQ(both->dims(), all->dims());
+    EXPECT_EQ(both->origin(), all->origin());
+    EXPECT_EQ(std::memcmp(both->bytes().data(), all->bytes().data(), all->bytes().size()), 0);
+
+    test::expectFileError([&] { readFluentCff(dat, {.field = "", .spacing = 0.25, .progress = {}, .interpolation = {}, .box = {}, .timeStep = {}, .zones = {"upper", "middle"}}); },
+                          cas, "has no cell zone named \"middle\" (zones: lower, upper)");
+
+    // The command line: info lists the zones, import --zone reads one, other files refuse it.
+    const auto info = test::runBauvox({"info", cas.string(), "--json"});
+    ASSERT_EQ(info.exitCode, 0) << info.err;
+    EXPECT_NE(info.out.find(R"("zones":[{"name":"lower","id":7,"cells":8},{"name":"upper","id":9,"cells":8}])"), std::string::npos) << info.out;
+    const auto imported = test::runBauvox({"import", dat.string(), "--zone", "upper", "--spacing", "0.25", "-o", (dir / "upper.vdb").string()});
+    ASSERT_EQ(imported.exitCode, 0) << imported.err;
+    const auto vdb = readVolume(dir / "upper.vdb");
+    EXPECT_EQ(vdb->dims(), all->dims());
+    const ValueRange r = vdb->valueRange();
+    EXPECT_GE(r.min, 100.0f - 5.0f * 1.75f + 7.0f * 0.25f + 3.0f * 0.75f - 1e-3f);  // only the upper zone's values
+    const auto unknown = test::runBauvox({"import", dat.string(), "--zone", "nope", "-o", (dir / "x.vdb").string()});
+    EXPECT_NE(unknown.exitCode, 0);
+    EXPECT_NE(unknown.err.find("has no cell zone named \"nope\" (zones: lower, upper)"), std::string::npos) << unknown.err;
+    const auto notFluent = test::runBauvox({"import", test::sharedData("volume/hdf5/PMA_1x1x1.h5").string(), "--zone", "upper", "-o", (dir / "x.vdb").string()});
+    EXPECT_NE(notFluent.exitCode, 0);
+    EXPECT_NE(notFluent.err.find("--zone applies to Fluent CFF cases"), std::string::npos) << notFluent.err;
+
+    // Without zone topology every cell is one zone, "all".
+    fl::Case plain = fl::boxCase(1, 1, 1, 1.0, fl::BoxCells::Hexahedra);
+    fl::write(plain, fl::linearFields(plain), dir.path(), "plain");
+    const std::vector<CellZoneInfo> one = listFluentZones(dir / "plain.cas.h5");
+    ASSERT_EQ(one.size(), 1u);
+    EXPECT_EQ(one[0].name, "all");
+    EXPECT_EQ(one[0].cells, 1u);
+}
+
+TEST(FluentCffFile, DamagedZoneTopologyIsAnErrorNamingTheCase) {
+    test::TempDir dir;
+    fl::Case c = twoZoneCase();
+    c.zones[1].minId = 8;  // overlaps "lower"
+    fl::write(c, twoZoneFields(c), dir.path(), "overlap");
+    test::expectFileError([&] { listFluentZones(dir / "overlap.dat.h5"); }, dir / "overlap.cas.h5",
+                          "/meshes/1/cells/zoneTopology: zones \"lower\" and \"upper\" share cell 8");
+    c = twoZoneCase();
+    c.zones[1].maxId = 17;
+    fl::write(c, twoZoneFields(c), dir.path(), "beyond");
+    test::expectFileError([&] { readFluentCff(dir / "beyond.cas.h5"); }, dir / "beyond.cas.h5", "zone \"upper\" has cells 9 to 17, outside 1 to 16");
+    c = twoZoneCase();
+    fl::write(c, twoZoneFields(c), dir.path(), "names");
+    replaceText(dir / "names.cas.h5", "/meshes/1/cells/zoneTopology/name", "lower");
+    test::expectFileError([&] { readFluentCff(dir / "names.cas.h5"); }, dir / "names.cas.h5", "zoneTopology/name lists 1 names for 2 zones");
+}
+
+TEST(FluentCffFile, TheRoomHasOneZoneAndTwoDimensionalZonesFilterCells) {
+    const fs::path data = test::sharedData("cfd/fluent_room/room.dat.h5");
+    const std::vector<CellZoneInfo> zones = listFluentZones(data);
+    ASSERT_EQ(zones.size(), 1u);
+    EXPECT_EQ(zones[0].name, "fluid");
+    EXPECT_EQ(zones[0].id, 2);
+    EXPECT_EQ(zones[0].cells, 4338u);
+    const auto whole = readFluentCff(data, {.field = "", .spacing = 0.05, .progress = {}});
+    ASSERT_EQ(whole->times(), std::vector<double>{0.0});  // the room's flow time
+
+    // A copy whose cells 1 to 2000 are zone "a" and the rest zone "b": each zone's samples are
+    // the whole room's, the other zone's NaN, and together they are the room.
+    test::TempDir dir;
+    fs::copy_file(test::sharedData("cfd/fluent_room/room.cas.h5"), dir / "room.cas.h5");
+    fs::copy_file(data, dir / "room.dat.h5");
+    {
+        const hid_t f = H5Fopen((dir / "room.cas.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        ASSERT_GE(f, 0);
+        H5Ldelete(f, "/meshes/1/cells/zoneTopology", H5P_DEFAULT);
+        H5Fclose(f);
+    }
+    {
+        // The zone group alone, in the writer's layout.
+        const hid_t f = H5Fopen((dir / "room.cas.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        fl::detail::group(f, "/meshes/1/cells/zoneTopology");
+        const hid_t zt = H5Gopen2(f, "/meshes/1/cells/zoneTopology", H5P_DEFAULT);
+        const std::uint64_t n = 2;
+        fl::detail::attribute(zt, "nZones", H5T_NATIVE_UINT64, &n);
+        H5Gclose(zt);
+        fl::detail::dataset(f, "/meshes/1/cells/zoneTopology/id", H5T_STD_I32LE, H5T_NATIVE_INT32, std::vector<std::int32_t>{2, 3}, {2});
+        fl::detail::dataset(f, "/meshes/1/cells/zoneTopology/minId", H5T_STD_U64LE, H5T_NATIVE_UINT64, std::vector<std::uint64_t>{1, 2001}, {2});
+        fl::detail::dataset(f, "/meshes/1/cells/zoneTopology/maxId", H5T_STD_U64LE, H5T_NATIVE_UINT64, std::vector<std::uint64_t>{2000, 4338}, {2});
+        fl::detail::text(f, "/meshes/1/cells/zoneTopology/name", "a;b");
+        H5Fclose(f);
+    }
+    const auto a = readFluentCff(dir / "room.cas.h5", {.field = "", .spacing = 0.05, .progress = {}, .interpolation = {}, .box = {}, .timeStep = {}, .zones = {"a"}});
+    const auto b = readFluentCff(dir / "room.cas.h5", {.field = "", .spacing = 0.05, .progress = {}, .interpolation = {}, .box = {}, .timeStep = {}, .zones = {"b"}});
+    ASSERT_EQ(a->dims(), whole->dims());
+    ASSERT_EQ(b->dims(), whole->dims());
+    EXPECT_EQ(a->origin(), whole->origin());
+    const auto va = a->values<float>(), vb = b->values<float>(), vw = whole->values<float>();
+    std::uint64_t inA = 0, inB = 0;
+    for (std::size_t i = 0; i < vw.size(); ++i) {
+        EXPECT_FALSE(!std::isnan(va[i]) && !std::isnan(vb[i])) << i;
+        if (!std::isnan(va[i])) {
+            ++inA;
+            EXPECT_EQ(va[i], vw[i]) << i;
+        } else if (!std::isnan(vb[i])) {
+            ++inB;
+            EXPECT_EQ(vb[i], vw[i]) << i;
+        } else {
+            EXPECT_TRUE(std::isnan(vw[i])) << i;
+        }
+    }
+    EXPECT_GT(inA, 100u);
+    EXPECT_GT(inB, 100u);
+    test::expectFileError([&] { readFluentCff(dir / "room.dat.h5", {.field = "", .spacing = 0.05, .progress = {}, .interpolation = {}, .box = {}, .timeStep = {}, .zones = {"fluid"}}); },
+                          dir / "room.cas.h5", "has no cell zone named \"fluid\" (zones: a, b)");
+}
+
+namespace {
+
+/// SV_T at a time: linear() at each centroid plus 10 t; SV_U (T, 0, 0).
+std::vector<fl::Field> fieldsAt(const fl::Case& c, double t) {
+    fl::Field temperature{"SV_T", 1, {}, 1}, u{"SV_U", 3, {}, 1};
+    for (const glm::dvec3& centre : c.centroids) {
+        temperature.values.push_back(fl::linear(centre) + 10.0 * t);
+        u.values.insert(u.values.end(), {fl::linear(centre) + 10.0 * t, 0.0, 0.0});
+    }
+    return {temperature, u};
+}
+
+}  // namespace
+
+TEST(FluentCffFile, DataFilesBesideACaseAreATimeSeriesByFlowTime) {
+    test::TempDir dir;
+    const fl::Case c = fl::boxCase(2, 2, 2, 1.0, fl::BoxCells::Hexahedra);
+    fl::writeCase(c, dir.path(), "run");
+    // Out of filename order: run-1 is the latest, run-2 the first.
+    const std::vector<std::pair<std::string, double>> files{{"run-1-00300.dat.h5", 0.5}, {"run-1-00100.dat.h5", 0.1}, {"run-1-00200.dat.h5", 0.25}};
+    for (const auto& [name, t] : files) fl::writeData(8, fieldsAt(c, t), dir / name, "run.cas.h5", t);
+    // Not part of the series: a data file of another case in the same folder.
+    fl::writeData(8, fieldsAt(c, 9.0), dir / "other.dat.h5", "other.cas.h5", 9.0);
+
+    const Box3 grid{glm::dvec3(0.25), glm::dvec3(1.75)};
+    for (const fs::path& given : {dir / "run.cas.h5", dir / "run-1-00300.dat.h5"}) {
+        SCOPED_TRACE(given.filename().string());
+        const auto volume = readFluentCff(given, {.field = "", .spacing = 0.5, .progress = {}, .interpolation = {}, .box = grid});
+        ASSERT_EQ(volume->timeStepCount(), 3u);
+        EXPECT_EQ(volume->times(), (std::vector<double>{0.1, 0.25, 0.5}));
+        const Dims3 d = volume->dims();
+        ASSERT_EQ(d, (Dims3{4, 4, 4}));
+        for (std::size_t step = 0; step < 3; ++step) {
+            for (std::uint64_t i = 0; i < d[0] * d[1] * d[2]; ++i) {
+                const glm::dvec3 p = samplePosition(*volume, i % d[0], (i / d[0]) % d[1], i / (d[0] * d[1]));
+                const glm::dvec3 centre = glm::floor(p) + 0.5;
+                EXPECT_NEAR(volume->values<float>(step)[i], fl::linear(centre) + 10.0 * volume->times()[step], 1e-4) << step << ": " << p.x << " " << p.y << " " << p.z;
+            }
+        }
+        // One step by its index in flow-time order.
+        const auto second = readFluentCff(given, {.field = "", .spacing = 0.5, .progress = {}, .interpolation = {}, .box = grid, .timeStep = 1});
+        ASSERT_EQ(second->timeStepCount(), 1u);
+        EXPECT_EQ(second->times(), std::vector<double>{0.25});
+        EXPECT_EQ(std::memcmp(second->bytes().data(), volume->bytes(1).data(), second->bytes().size()), 0);
+    }
+    test::expectFileError([&] { readFluentCff(dir / "run.cas.h5", {.field = "", .spacing = 0.5, .progress = {}, .interpolation = {}, .box = {}, .timeStep = 3}); },
+                          dir / "run.cas.h5", "the case has 3 data files (flow times 0.1, 0.25, 0.5); time step 3 does not exist");
+    const UnstructuredMesh mesh = readFluentMesh(dir / "run.cas.h5");
+    EXPECT_EQ(mesh.times, (std::vector<double>{0.1, 0.25, 0.5}));
+    ASSERT_EQ(mesh.fields.size(), 2u);
+    ASSERT_EQ(mesh.fields[0].steps.size(), 3u);
+    EXPECT_NEAR(mesh.fields[0].steps[2][0], fl::linear(c.centroids[0]) + 5.0, 1e-4);
+
+    // info lists the times; import writes every step with its time.
+    const auto info = test::runBauvox({"info", (dir / "run-1-00100.dat.h5").string(), "--json"});
+    ASSERT_EQ(info.exitCode, 0) << info.err;
+    EXPECT_NE(info.out.find(R"("times":[0.1,0.25,0.5])"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find(R"("timesteps":3)"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find(R"("zones":[{"name":"all","id":0,"cells":8}])"), std::string::npos) << info.out;
+    const auto imported = test::runBauvox({"import", (dir / "run.cas.h5").string(), "--spacing", "0.5", "-o", (dir / "run.h5").string()});
+    ASSERT_EQ(imported.exitCode, 0) << imported.err;
+    const auto back = readVolume(dir / "run.h5");
+    EXPECT_EQ(back->times(), (std::vector<double>{0.1, 0.25, 0.5}));
+    const auto one = test::runBauvox({"import", (dir / "run.cas.h5").string(), "--time", "2", "--spacing", "0.5", "-o", (dir / "last.h5").string()});
+    ASSERT_EQ(one.exitCode, 0) << one.err;
+    const auto last = readVolume(dir / "last.h5");  // one volume: the .h5 writer keeps times for series only
+    ASSERT_EQ(last->timeStepCount(), 1u);
+    ASSERT_EQ(last->dims(), back->dims());
+    EXPECT_EQ(std::memcmp(last->bytes().data(), back->bytes(2).data(), last->bytes().size()), 0);
+}
+
+TEST(FluentCffFile, BadDataFilesOfASeriesAreErrorsNamingTheFile) {
+    const fl::Case c = fl::boxCase(2, 2, 2, 1.0, fl::BoxCells::Hexahedra);
+    const fl::Case small = fl::boxCase(2, 2, 1, 1.0, fl::BoxCells::Hexahedra);
+    const fl::Case large = fl::boxCase(2, 2, 4, 1.0, fl::BoxCells::Hexahedra);
+    struct Bad {
+        const char* name;
+        std::function<void(const fs::path& folder)> write;  ///< adds run-9.dat.h5 (or breaks one)
+        std::string fragment;
+    };
+    const std::vector<Bad> bad{
+        {"fewer cells", [&](const fs::path& folder) { fl::writeData(4, fieldsAt(small, 0.7), folder / "run-9.dat.h5", "run.cas.h5", 0.7); },
+         "field \"SV_T\" has cells 1 to 4, run-1.dat.h5 has cells 1 to 8: not a data file of the same mesh"},
+        {"more cells", [&](const fs::path& folder) { fl::writeData(16, fieldsAt(large, 0.7), folder / "run-9.dat.h5", "run.cas.h5", 0.7); },
+         "/results/1/phase-1/cells/SV_T/1: ids 1 to 16 are outside 1 to 8"},
+        {"no flow time", [&](const fs::path& folder) { fl::writeData(8, fieldsAt(c, 0.7), folder / "run-9.dat.h5", "run.cas.h5"); },
+         "has no flow time (no (flow-time T) in /settings/Data Variables); each of the 3 data files of run.cas.h5 needs one"},
+        {"a time twice", [&](const fs::path& folder) { fl::writeData(8, fieldsAt(c, 0.2), folder / "run-9.dat.h5", "run.cas.h5", 0.2); },
+         "has flow time 0.2, as run-2.dat.h5 has: two data files of run.cas.h5 at one time"},
+        {"a field missing", [&](const fs::path& folder) { fl::writeData(8, {fieldsAt(c, 0.7)[1]}, folder / "run-9.dat.h5", "run.cas.h5", 0.7); },
+         "has no cell field \"SV_T\" (/results/1/phase-1/cells/SV_T/1), which run-1.dat.h5 of the same case has"},
+    };
+    test::TempDir dir;
+    for (const Bad& b : bad) {
+        SCOPED_TRACE(b.name);
+        const fs::path folder = dir / std::to_string(&b - bad.data());
+        fs::create_directory(folder);
+        fl::writeCase(c, folder, "run");
+        fl::writeData(8, fieldsAt(c, 0.1), folder / "run-1.dat.h5", "run.cas.h5", 0.1);
+        fl::writeData(8, fieldsAt(c, 0.2), folder / "run-2.dat.h5", "run.cas.h5", 0.2);
+        b.write(folder);
+        test::expectFileError([&] { readFluentCff(folder / "run.cas.h5", {.field = "SV_T", .spacing = 0.5, .progress = {}}); }, folder / "run-9.dat.h5", b.fragment);
+    }
+}
+
+TEST(FluentCffFile, TwoDimensionalSeriesRasteriseEachStep) {
+    // Two renamed copies of the room's data file (their Case File names roomsp.cas.h5, which is not
+    // here: they belong to room.cas.h5 by name), the second with SV_T + 1 at flow time 2.5.
+    test::TempDir dir;
+    fs::copy_file(test::sharedData("cfd/fluent_room/room.cas.h5"), dir / "room.cas.h5");
+    fs::copy_file(test::sharedData("cfd/fluent_room/room.dat.h5"), dir / "room-0100.dat.h5");
+    fs::copy_file(test::sharedData("cfd/fluent_room/room.dat.h5"), dir / "room-0050.dat.h5");
+    const std::string path = "/results/1/phase-1/cells/SV_T/1";
+    std::vector<float> t = cellField(dir / "room-0100.dat.h5", path);
+    std::vector<double> plusOne(t.begin(), t.end());
+    for (double& v : plusOne) v += 1.0;
+    replaceDataset(dir / "room-0100.dat.h5", path, plusOne, {plusOne.size()});
+    replaceText(dir / "room-0100.dat.h5", "/settings/Data Variables", "(37 (\n (flow-time 2.5)\n (time-step 100)))");
+    replaceText(dir / "room-0050.dat.h5", "/settings/Data Variables", "(37 (\n (flow-time 1.25)\n (time-step 50)))");
+    const auto volume = readFluentCff(dir / "room-0050.dat.h5", {.field = "", .spacing = 0.05, .progress = {}});
+    ASSERT_EQ(volume->timeStepCount(), 2u);
+    EXPECT_EQ(volume->times(), (std::vector<double>{1.25, 2.5}));
+    const auto first = volume->values<float>(0), second = volume->values<float>(1);
+    std::uint64_t inside = 0;
+    for (std::size_t i = 0; i < first.size(); ++i) {
+        EXPECT_EQ(std::isnan(first[i]), std::isnan(second[i])) << i;
+        if (std::isnan(first[i])) continue;
+        ++inside;
+        EXPECT_NEAR(second[i], first[i] + 1.0f, 1e-3f) << i;
+    }
+    EXPECT_GT(inside, 1000u);
+    const auto info = test::runBauvox({"info", (dir / "room.cas.h5").string(), "--json"});
+    ASSERT_EQ(info.exitCode, 0) << info.err;
+    EXPECT_NE(info.out.find(R"("times":[1.25,2.5])"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find(R"("zones":[{"name":"fluid","id":2,"cells":4338}])"), std::string::npos) << info.out;
+}

@@ -12,7 +12,9 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <cstdio>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,6 +36,13 @@ struct Case {
     std::vector<glm::dvec3> centroids;              ///< per cell (the mean of its nodes)
     /// Faces are written in this many sections (split evenly).
     int faceSections = 1;
+    /// Cell zones (/meshes/1/cells/zoneTopology); none: the group is not written.
+    struct Zone {
+        std::string name;
+        int id = 0;
+        std::uint64_t minId = 0, maxId = 0;
+    };
+    std::vector<Zone> zones;
 };
 
 /// Builds the shared faces of cells given as faces of 0-based node ids (any orientation; the
@@ -248,10 +257,12 @@ struct Field {
     int phase = 1;
 };
 
-/// Writes @p c as `<stem>.cas.h5` and @p fields as `<stem>.dat.h5` in @p folder.
-inline void write(const Case& c, const std::vector<Field>& fields, const std::filesystem::path& folder, const std::string& stem) {
+inline const std::string kOrigin = "ANSYS_FLUENT 20.2 Build 10176 (written by bauvox's tests)";
+
+/// Writes @p c as `<stem>.cas.h5` in @p folder.
+inline void writeCase(const Case& c, const std::filesystem::path& folder, const std::string& stem) {
     using namespace detail;
-    const std::string origin = "ANSYS_FLUENT 20.2 Build 10176 (written by bauvox's tests)";
+    const std::string& origin = kOrigin;
     const std::uint64_t nodes = c.nodes.size(), faces = c.faces.size(), cells = c.cellTypes.size();
     {
         const hid_t f = H5Fcreate((folder / (stem + ".cas.h5")).c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -323,12 +334,49 @@ inline void write(const Case& c, const std::vector<Field>& fields, const std::fi
             dataset(f, "/meshes/1/cells/ctype/1/cell-types", H5T_STD_I16LE, H5T_NATIVE_INT16, types, {cells});
         }
         sectionCount(f, "/meshes/1/cells/ctype", 1);
+        if (!c.zones.empty()) {
+            // Fluent's layout (as the 2-D room writes it): one entry per zone, the names joined by ';'.
+            group(f, "/meshes/1/cells/zoneTopology");
+            const hid_t zt = H5Gopen2(f, "/meshes/1/cells/zoneTopology", H5P_DEFAULT);
+            const std::uint64_t nZones = c.zones.size();
+            attribute(zt, "nZones", H5T_NATIVE_UINT64, &nZones);
+            H5Gclose(zt);
+            std::vector<std::int32_t> ids, dims;
+            std::vector<std::uint64_t> mins, maxs;
+            std::string names;
+            for (const Case::Zone& z : c.zones) {
+                ids.push_back(z.id);
+                dims.push_back(3);
+                mins.push_back(z.minId);
+                maxs.push_back(z.maxId);
+                names += (names.empty() ? "" : ";") + z.name;
+            }
+            dataset(f, "/meshes/1/cells/zoneTopology/id", H5T_STD_I32LE, H5T_NATIVE_INT32, ids, {nZones});
+            dataset(f, "/meshes/1/cells/zoneTopology/dimension", H5T_STD_I32LE, H5T_NATIVE_INT32, dims, {nZones});
+            dataset(f, "/meshes/1/cells/zoneTopology/minId", H5T_STD_U64LE, H5T_NATIVE_UINT64, mins, {nZones});
+            dataset(f, "/meshes/1/cells/zoneTopology/maxId", H5T_STD_U64LE, H5T_NATIVE_UINT64, maxs, {nZones});
+            text(f, "/meshes/1/cells/zoneTopology/name", names);
+        }
         H5Fclose(f);
     }
+}
+
+/// Writes @p fields of @p cells cells as the data file @p file, naming @p caseName in
+/// /settings/Case File and, when given, @p flowTime in /settings/Data Variables.
+inline void writeData(std::uint64_t cells, const std::vector<Field>& fields, const std::filesystem::path& file, const std::string& caseName,
+                      std::optional<double> flowTime = std::nullopt) {
+    using namespace detail;
+    const std::string& origin = kOrigin;
     {
-        const hid_t f = H5Fcreate((folder / (stem + ".dat.h5")).c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+        const hid_t f = H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
         text(f, "/settings/Origin", origin);
-        text(f, "/settings/Case File", stem + ".cas.h5");
+        text(f, "/settings/Case File", caseName);
+        if (flowTime) {
+            // Fluent's rpvars as the room's data file has them: a Scheme list, the flow time first.
+            char t[64];
+            std::snprintf(t, sizeof(t), "%.17g", *flowTime);
+            text(f, "/settings/Data Variables", std::string("(37 (\n           (flow-time ") + t + ")\n           (solvertime 0.)\n           (time-step 0)\n           (flow-time-step . 0)\n))");
+        }
         std::map<int, std::string> lists;
         for (const Field& field : fields) {
             const std::string cellsGroup = "/results/1/phase-" + std::to_string(field.phase) + "/cells/";
@@ -339,6 +387,13 @@ inline void write(const Case& c, const std::vector<Field>& fields, const std::fi
         for (const auto& [phase, list] : lists) text(f, "/results/1/phase-" + std::to_string(phase) + "/cells/fields", list);
         H5Fclose(f);
     }
+}
+
+
+/// Writes @p c as `<stem>.cas.h5` and @p fields as `<stem>.dat.h5` in @p folder.
+inline void write(const Case& c, const std::vector<Field>& fields, const std::filesystem::path& folder, const std::string& stem) {
+    writeCase(c, folder, stem);
+    writeData(c.cellTypes.size(), fields, folder / (stem + ".dat.h5"), stem + ".cas.h5");
 }
 
 /// The linear field the tests sample: exact for cell centroids and point interpolation.

@@ -152,6 +152,8 @@ void writeVolumeOptions(MessageWriter& out, const VolumeReadOptions& o) {
     out.f64(o.spacing);
     out.text(o.interpolation);
     writeOptionalBox(out, o.box);
+    out.u64(o.zones.size());
+    for (const std::string& zone : o.zones) out.text(zone);
 }
 
 VolumeReadOptions readVolumeOptions(MessageReader& in) {
@@ -163,6 +165,8 @@ VolumeReadOptions readVolumeOptions(MessageReader& in) {
     o.spacing = in.f64();
     o.interpolation = in.text();
     o.box = readOptionalBox(in);
+    o.zones.resize(static_cast<std::size_t>(in.count(8)));
+    for (std::string& zone : o.zones) zone = in.text();
     return o;
 }
 

@@ -35,6 +35,16 @@ struct VolumeReadOptions {
     std::string interpolation{};
     /// Meshes: the box sampled, in the file's coordinates; nullopt: the mesh's bounds.
     std::optional<Box3> box{};
+    /// Fluent CFF: only the cells of these cell zones (by name); empty: every cell.
+    std::vector<std::string> zones{};
+};
+
+/// One cell zone of a mesh file (Fluent CFF's /meshes/1/cells/zoneTopology), for `bauvox info`.
+struct CellZoneInfo {
+    std::string name;
+    /// The solver's zone id.
+    std::int64_t id = 0;
+    std::uint64_t cells = 0;
 };
 
 /// One field of a mesh file, for `bauvox info`.
@@ -72,6 +82,8 @@ struct VolumeFileContents {
     std::vector<VtkArrayInfo> arrays;
     /// Meshes: cells, points, times and fields.
     std::optional<MeshContents> mesh;
+    /// Fluent CFF: the cell zones (a case without zone topology: one zone of every cell).
+    std::vector<CellZoneInfo> zones;
     /// False when the file holds nothing readable as a volume by default (an HDF5 file without a
     /// 1-D to 4-D numeric dataset of more than one sample per axis used).
     bool hasDefaultVolume = true;
