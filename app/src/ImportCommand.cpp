@@ -48,7 +48,8 @@ MetaImage .mhd/.mha, legacy VTK .vtk, VTK XML ImageData .vti, raw + JSON sidecar
 meshes resampled onto a regular grid: legacy VTK UNSTRUCTURED_GRID and curvilinear STRUCTURED_GRID,
 .vtu .vts .pvtu .pvts, their time series .pvd and .vtu.series/.vtk.series (one step per time),
 OpenFOAM cases (the case directory, its system/controlDict or a .foam file; decomposed cases too),
-3-D Fluent CFF cases (2-D ones are rasterised cell by cell and take --spacing only)
+3-D Fluent CFF cases (2-D ones are rasterised cell by cell and take --spacing only); a Fluent
+case's data files beside it are its time steps, in flow-time order
   --array NAME           the point or cell field (NAME[k] one component, a vector alone its magnitude)
   --spacing S            sample spacing (default: half the median cell size)
   --interpolation M      cell (the containing cell's value) or point (from the cell's points);
