@@ -1119,12 +1119,12 @@ public:
                 m.faces = header.faces;
                 m.times = seriesTimes(series);
                 m.bounds = mesh.bounds();
-                for (const VtkArrayInfo& a : c.arrays) {
-                    std::vector<double> times;
-                    for (const DataStep& step : series.steps) {
-                        if (exists(openFile(step.path).get(), fieldGroup(a.name) + "/1")) times.push_back(step.time);
+                for (const VtkArrayInfo& a : c.arrays) m.fields.push_back({a.name, a.kind, a.components, {}});
+                for (const DataStep& step : series.steps) {
+                    const Hid data = openFile(step.path);
+                    for (MeshFieldInfo& f : m.fields) {
+                        if (exists(data.get(), fieldGroup(f.name) + "/1")) f.times.push_back(step.time);
                     }
-                    m.fields.push_back({a.name, a.kind, a.components, times});
                 }
                 c.mesh = std::move(m);
             }

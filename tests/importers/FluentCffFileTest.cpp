@@ -563,6 +563,16 @@ TEST(FluentCffFile, ZonesAreListedAndReadAlone) {
     EXPECT_EQ(both->origin(), all->origin());
     EXPECT_EQ(std::memcmp(both->bytes().data(), all->bytes().data(), all->bytes().size()), 0);
 
+    // Point interpolation averages only the zone's cells to the nodes: next to the node (1, 0.5, 0.5)
+    // on the zones' interface, the four upper cells around it (centroids at z = 0.75), not the lower ones.
+    const Box3 nearNode{glm::dvec3(1.0, 0.5, 0.5 + 1e-6), glm::dvec3(1.01, 0.51, 0.51)};
+    const auto point = readFluentCff(cas, {.field = "", .spacing = 0.01, .progress = {}, .interpolation = CellInterpolation::Point, .box = nearNode, .timeStep = {}, .zones = {"upper"}});
+    ASSERT_GE(point->voxelCount(), 4u);
+    for (std::uint64_t i = 0; i < point->voxelCount(); ++i) EXPECT_NEAR(point->values<float>()[i], upperField({1.0, 0.5, 0.75}), 0.1) << i;
+    // Every zone: the interface nodes average both zones' cells, far from the upper field.
+    const auto mixed = readFluentCff(cas, {.field = "", .spacing = 0.01, .progress = {}, .interpolation = CellInterpolation::Point, .box = nearNode});
+    EXPECT_GT(std::abs(mixed->values<float>()[0] - upperField({1.0, 0.5, 0.75})), 10.0);
+
     test::expectFileError([&] { readFluentCff(dat, {.field = "", .spacing = 0.25, .progress = {}, .interpolation = {}, .box = {}, .timeStep = {}, .zones = {"upper", "middle"}}); },
                           cas, "has no cell zone named \"middle\" (zones: lower, upper)");
 
