@@ -129,7 +129,8 @@ std::vector<fs::path> caseDataFiles(const fs::path& casePath, const std::optiona
     std::size_t scanned = 0;
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
         const std::string name = it->path().filename().string();
-        if (!name.ends_with(".dat.h5") || !it->is_regular_file(ec)) continue;
+        std::error_code statError;  // apart from ec, which reports the listing's own errors
+        if (!name.ends_with(".dat.h5") || !it->is_regular_file(statError)) continue;
         if (++scanned > kMaxDataFiles) throw FileError(casePath, "has more than " + std::to_string(kMaxDataFiles) + " data files (*.dat.h5) beside it");
         const fs::path path = casePath.parent_path() / name;
         if (given && path == *given) continue;
@@ -144,7 +145,7 @@ std::vector<fs::path> caseDataFiles(const fs::path& casePath, const std::optiona
             continue;
         }
         const std::string namedCase = named ? fs::path(*named).filename().string() : std::string();
-        if (namedCase == caseName || (byName && (namedCase.empty() || !fs::is_regular_file(folder / namedCase, ec)))) out.push_back(path);
+        if (namedCase == caseName || (byName && (namedCase.empty() || !fs::is_regular_file(folder / namedCase, statError)))) out.push_back(path);
     }
     if (ec) throw FileError(folder, "cannot list the folder of the case for its data files: " + ec.message());
     if (given) out.push_back(*given);
@@ -805,6 +806,12 @@ void checkSeriesField(const FluentSeries& series, const VtkArrayInfo& field, std
 UnstructuredField cellField(const FluentSeries& series, const VtkArrayInfo& field, std::uint64_t cells) {
     const auto components = static_cast<std::uint64_t>(field.components);
     UnstructuredField out{field.name, FieldLocation::Cell, field.components, {}};
+    // Every step is held at once: the cap applies to all of them together.
+    io::namingLimits(series.steps.front().path, [&] {
+        const std::uint64_t perStep = checkedMultiply(checkedMultiply(cells, components, field.name), sizeof(float), field.name);
+        checkAllocation(checkedMultiply(perStep, series.steps.size(), field.name), "field " + quoteForMessage(field.name) + " at " +
+                                                                                       std::to_string(series.steps.size()) + " time step(s)");
+    });
     for (const DataStep& step : series.steps) {
         const fs::path& file = step.path;
         const Hid data = openFile(file);
@@ -812,9 +819,6 @@ UnstructuredField cellField(const FluentSeries& series, const VtkArrayInfo& fiel
             out.steps.emplace_back();
             continue;
         }
-        io::namingLimits(file, [&] {
-            checkAllocation(checkedMultiply(checkedMultiply(cells, components, field.name), sizeof(float), field.name), "field " + quoteForMessage(field.name));
-        });
         std::vector<float> values(static_cast<std::size_t>(cells * components), std::numeric_limits<float>::quiet_NaN());
         for (const Section& s : sections(file, data.get(), fieldGroup(field.name), cells)) {
             if (columnsOf(file, data.get(), s.path) != field.components) throw FileError(file, s.path + ": another number of components than section 1");
