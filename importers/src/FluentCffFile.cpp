@@ -153,13 +153,12 @@ std::vector<fs::path> caseDataFiles(const fs::path& casePath, const std::optiona
     return out;
 }
 
-/// The case @p file is or belongs to, with its data files ordered by flow time. A lone data file
-/// without a flow time is at time 0; in a series of several each must have one, all different.
-FluentSeries openSeries(const fs::path& file) {
+/// The case @p file is or belongs to, open, with no data files yet; @p given is set to @p file
+/// when it is a data file.
+FluentSeries openCase(const fs::path& file, std::optional<fs::path>& given) {
     Hid handle = openFile(file);
     if (!isFluent(handle.get())) throw FileError(file, "not an ANSYS Fluent CFF file (no /settings/Origin naming ANSYS_FLUENT)");
     FluentSeries series;
-    std::optional<fs::path> given;
     std::error_code ec;
     if (exists(handle.get(), kMesh)) {
         series.casePath = file;
@@ -195,6 +194,14 @@ FluentSeries openSeries(const fs::path& file) {
     } else {
         throw FileError(file, "Fluent CFF file with neither a mesh (" + std::string(kMesh) + ") nor cell results (" + kCells + ")");
     }
+    return series;
+}
+
+/// The case @p file is or belongs to, with its data files ordered by flow time. A lone data file
+/// without a flow time is at time 0; in a series of several each must have one, all different.
+FluentSeries openSeries(const fs::path& file) {
+    std::optional<fs::path> given;
+    FluentSeries series = openCase(file, given);
     const std::vector<fs::path> dataFiles = caseDataFiles(series.casePath, given);
     if (dataFiles.empty()) {
         const fs::path expected = replaceSuffix(file, ".cas.h5", ".dat.h5");
@@ -1163,7 +1170,8 @@ std::vector<VtkArrayInfo> listFluentFields(const fs::path& file) {
 std::vector<CellZoneInfo> listFluentZones(const fs::path& file) {
     return io::namingLimits(file, [&] {
         silenceHdf5();
-        const FluentSeries series = openSeries(file);
+        std::optional<fs::path> given;
+        const FluentSeries series = openCase(file, given);  // the case alone: zones need no data file
         const MeshHeader header = readHeader(series.casePath, series.caseFile.get());
         std::vector<CellZoneInfo> out;
         for (const CellZone& z : readCellZones(series.casePath, series.caseFile.get(), header.cells)) out.push_back({z.name, z.id, z.maxId - z.minId + 1});

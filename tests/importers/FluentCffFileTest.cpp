@@ -525,6 +525,11 @@ TEST(FluentCffFile, ZonesAreListedAndReadAlone) {
     EXPECT_EQ(zones[0].cells, 8u);
     EXPECT_EQ(zones[1].name, "upper");
     EXPECT_EQ(zones[1].id, 9);
+    // The case alone lists them too (reading needs the data file).
+    fs::create_directory(dir / "alone");
+    fs::copy_file(cas, dir / "alone" / "zones.cas.h5");
+    EXPECT_EQ(listFluentZones(dir / "alone" / "zones.cas.h5").size(), 2u);
+    test::expectFileError([&] { readFluentCff(dir / "alone" / "zones.cas.h5"); }, dir / "alone" / "zones.cas.h5", "its data file zones.dat.h5 with the cell fields is not beside it");
 
     // Samples at cell quarters over the whole box: the zone read has its cell's value, the other is NaN.
     const Box3 grid{glm::dvec3(0.125), glm::dvec3(1.875, 0.875, 0.875)};

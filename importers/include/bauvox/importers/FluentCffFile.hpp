@@ -65,7 +65,8 @@ std::shared_ptr<Volume> readFluentCff(const std::filesystem::path& file, const F
 std::vector<VtkArrayInfo> listFluentFields(const std::filesystem::path& file);
 
 /// The cell zones of a Fluent case (either file): /meshes/1/cells/zoneTopology, or one zone `all`
-/// of every cell when the case has none. @throws FileError.
+/// of every cell when the case has none. A case file needs no data file for this.
+/// @throws FileError.
 std::vector<CellZoneInfo> listFluentZones(const std::filesystem::path& file);
 
 /// The mesh of a 3-D Fluent case (either file of the pair) with every cell field of its data file
