@@ -106,6 +106,13 @@ std::optional<double> flowTime(hid_t data) {
     return std::nullopt;
 }
 
+/// The file name of a `/settings/Case File` entry, which Fluent writes as given, possibly with a
+/// folder of the machine that ran it (also a Windows one, with backslashes).
+std::string baseName(std::string_view named) {
+    const std::size_t slash = named.find_last_of("/\\");
+    return std::string(slash == std::string_view::npos ? named : named.substr(slash + 1));
+}
+
 /// True for `<stem>.dat.h5` and Fluent's autosave names `<stem>-<digits and dashes>.dat.h5`.
 bool autosaveName(const std::string& name, const std::string& stem) {
     if (stem.empty()) return false;
@@ -144,7 +151,7 @@ std::vector<fs::path> caseDataFiles(const fs::path& casePath, const std::optiona
             if (byName) throw;  // named as the case's own: a damaged step, not another file
             continue;
         }
-        const std::string namedCase = named ? fs::path(*named).filename().string() : std::string();
+        const std::string namedCase = named ? baseName(*named) : std::string();
         if (namedCase == caseName || (byName && (namedCase.empty() || !fs::is_regular_file(folder / namedCase, statError)))) out.push_back(path);
     }
     if (ec) throw FileError(folder, "cannot list the folder of the case for its data files: " + ec.message());
@@ -167,7 +174,7 @@ FluentSeries openCase(const fs::path& file, std::optional<fs::path>& given) {
         given = file;
         std::vector<fs::path> candidates;
         if (auto named = stringDataset(handle.get(), "/settings/Case File")) {
-            candidates.push_back(file.parent_path() / fs::path(*named).filename());
+            candidates.push_back(file.parent_path() / baseName(*named));
         }
         if (auto sibling = replaceSuffix(file, ".dat.h5", ".cas.h5"); !sibling.empty()) candidates.push_back(sibling);
         // An autosaved step `<stem>-<digits and dashes>.dat.h5`: the case `<stem>.cas.h5`, the

@@ -731,6 +731,12 @@ TEST(FluentCffFile, DataFilesBesideACaseAreATimeSeriesByFlowTime) {
     }
     test::expectFileError([&] { readFluentCff(dir / "run.cas.h5", {.field = "", .spacing = 0.5, .progress = {}, .interpolation = {}, .box = {}, .timeStep = 3}); },
                           dir / "run.cas.h5", "the case has 3 data files (flow times 0.1, 0.25, 0.5); time step 3 does not exist");
+    // Fluent writes the case's name as it was given, with a folder of the machine that ran it.
+    fs::create_directory(dir / "windows");
+    fl::writeCase(c, dir / "windows", "run");
+    fl::writeData(8, fieldsAt(c, 0.75), dir / "windows" / "step.dat.h5", "D:\\cfd\\run.cas.h5", 0.75);
+    EXPECT_EQ(readFluentCff(dir / "windows" / "step.dat.h5", {.field = "", .spacing = 0.5, .progress = {}})->times(), std::vector<double>{0.75});
+
     const UnstructuredMesh mesh = readFluentMesh(dir / "run.cas.h5");
     EXPECT_EQ(mesh.times, (std::vector<double>{0.1, 0.25, 0.5}));
     ASSERT_EQ(mesh.fields.size(), 2u);
