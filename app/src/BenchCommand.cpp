@@ -42,6 +42,10 @@ nearest bounded hit) per second at the median frame time.
   --warmup K      untimed frames first (default 2)
   --azimuth DEG   orbit per frame, degrees (default 1)
   --no-skipping   turn empty-space skipping off (the picture is the same; for comparisons)
+  --coarse-skipping
+                  skip empty space by the coarse level of 4^3 blocks too, not only by 8^3 blocks
+                  (dense layers; the picture is the same; off by default: on llvmpipe it cost more
+                  than it saved, see docs/performance.md)
   --bricked       draw every layer from bricks (a brick pool through a page table), not only those
                   longer than the GPU's 3D texture size (the picture is the same; for comparisons)
 
@@ -152,6 +156,7 @@ int runBench(std::vector<std::string> raw) {
     const int warmup = parseCount(args.option("warmup"), 2, "--warmup", 1);
     const auto azimuthText = args.option("azimuth");
     const bool noSkipping = args.flag("no-skipping");
+    const bool coarseSkipping = args.flag("coarse-skipping");
     const bool bricked = args.flag("bricked");
     const bool timeSeries = args.flag("time-series");
     const bool noPrefetch = args.flag("no-prefetch");
@@ -178,6 +183,7 @@ int runBench(std::vector<std::string> raw) {
     render::GlRenderer renderer;
     renderer.setTimingEnabled(true);
     renderer.setEmptySpaceSkipping(!noSkipping);
+    renderer.setCoarseSkipping(coarseSkipping);
     if (bricked) renderer.setBricking(render::Bricking::Always);
     using Clock = std::chrono::steady_clock;
     double firstMs = 0.0;

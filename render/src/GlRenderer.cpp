@@ -143,6 +143,7 @@ struct GlRenderer::Impl {
     RaycastPass raycast;
     VolumeTextureCache textures;
     bool emptySpaceSkipping = true;
+    bool coarseSkipping = false;
     /// Per layer of the last frame synced: drawn from bricks.
     std::vector<bool> bricked;
 
@@ -345,7 +346,7 @@ struct GlRenderer::Impl {
         glViewport(0, 0, width, height);
         raycast.draw(frame, textures,
                      {meshColour.id(), meshDistance.id(), translucentColours.id(), translucentDistances.id(), translucentLayers},
-                     emptySpaceSkipping);
+                     emptySpaceSkipping, coarseSkipping);
     }
 };
 
@@ -496,6 +497,10 @@ unsigned GlRenderer::resultFramebuffer() const noexcept { return impl_->resultTa
 const std::vector<bool>& GlRenderer::lastEmptySpaceSkipping() const noexcept { return impl_->raycast.lastSkipping(); }
 
 void GlRenderer::setEmptySpaceSkipping(bool enabled) noexcept { impl_->emptySpaceSkipping = enabled; }
+
+void GlRenderer::setCoarseSkipping(bool enabled) noexcept { impl_->coarseSkipping = enabled; }
+
+const std::vector<bool>& GlRenderer::lastCoarseSkipping() const noexcept { return impl_->raycast.lastCoarseSkipping(); }
 
 void GlRenderer::setBricking(Bricking bricking) { impl_->textures.setBricking(bricking); }
 

@@ -189,7 +189,8 @@ void RaycastPass::uploadClipping(const FrameSetup& frame) {
     glBindBufferBase(GL_UNIFORM_BUFFER, shader::kBindingClip, clipBlock_.id());
 }
 
-void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textures, const MeshTargets& mesh, bool skipping) {
+void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textures, const MeshTargets& mesh, bool skipping,
+                       bool coarseSkipping) {
     std::array<GlLayer, kMaxLayers> block{};
     std::array<GlCondition, kMaxConditions> conditions{};
     std::vector<glm::vec4> tables(static_cast<std::size_t>(kTransferTableSize * kMaxLayers), glm::vec4(0.0f));
@@ -260,9 +261,16 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_ALWAYS);
     std::vector<bool> bricked(frame.layers.size(), false);
-    for (std::size_t i = 0; i < frame.layers.size(); ++i) bricked[i] = textures.at(frame.layers[i]).bricked;
-    const RaycastPassProgram& program = programs_.get(generateLayerCode(frame, skipEmptySpace, bricked));
+    std::vector<bool> coarse(frame.layers.size(), false);
+    for (std::size_t i = 0; i < frame.layers.size(); ++i) {
+        const VolumeTexture& tex = textures.at(frame.layers[i]);
+        bricked[i] = tex.bricked;
+        // The coarse level is a dense texture's (the page table of a bricked one has none yet).
+        coarse[i] = coarseSkipping && skipEmptySpace[i] && !tex.bricked && tex.skipLevels > shader::kSkipCoarseLevel;
+    }
+    const RaycastPassProgram& program = programs_.get(generateLayerCode(frame, skipEmptySpace, bricked, coarse));
     skippingUsed_ = std::move(skipEmptySpace);
+    coarseUsed_ = std::move(coarse);
     glUseProgram(program.id());
     program.setRays(frame.rays, frame.width, frame.height, frame.viewProjection);
     program.setStep(frame.stepSize);

@@ -30,11 +30,14 @@ public:
     };
 
     /// Draws @p frame's layers into the bound framebuffer over the mesh pass's @p mesh targets;
-    /// @p skipping allows empty-space skipping where it pays.
-    void draw(const FrameSetup& frame, const VolumeTextureCache& textures, const MeshTargets& mesh, bool skipping);
+    /// @p skipping allows empty-space skipping where it pays; @p coarseSkipping lets those layers use
+    /// the coarse level of their block ranges too.
+    void draw(const FrameSetup& frame, const VolumeTextureCache& textures, const MeshTargets& mesh, bool skipping, bool coarseSkipping);
 
     /// Per layer of the last frame drawn: whether it was compiled with empty-space skipping.
     const std::vector<bool>& lastSkipping() const noexcept { return skippingUsed_; }
+    /// Per layer of the last frame drawn: whether its skipping used the coarse level too.
+    const std::vector<bool>& lastCoarseSkipping() const noexcept { return coarseUsed_; }
 
 private:
     RaycastProgramCache programs_;
@@ -45,6 +48,7 @@ private:
     /// Bound to the gradient and block samplers of layers without them (every sampler needs a texture).
     gl::Texture dummyTexture_;
     std::vector<bool> skippingUsed_;
+    std::vector<bool> coarseUsed_;
 };
 
 }  // namespace bauvox::render

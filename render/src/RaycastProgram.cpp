@@ -151,9 +151,20 @@ std::string brickedLayers(const FrameSetup& frame, const std::vector<bool>& bric
     return "bool layerIsBricked(int i) { return " + isBricked + "; }\n\n";
 }
 
+/// layerSkipsCoarse (raycast/layers.glsl declares it): constant for a literal index, so a layer
+/// without the coarse skipping level compiles without its checks.
+std::string coarseSkippingLayers(const FrameSetup& frame, const std::vector<bool>& coarse) {
+    std::string skips = "false";
+    for (std::size_t k = 0; k < frame.layers.size() && k < coarse.size(); ++k) {
+        if (coarse[k]) skips += " || i == " + std::to_string(k);
+    }
+    return "bool layerSkipsCoarse(int i) { return " + skips + "; }\n\n";
+}
+
 }  // namespace
 
-std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace, const std::vector<bool>& bricked) {
+std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace, const std::vector<bool>& bricked,
+                              const std::vector<bool>& coarseSkipping) {
     // The along-ray projections span the whole ray and count in the first segment only; the
     // depth-ordered contributions are marched per segment between translucent surfaces
     // (raycast.frag's main). Each is composed with the layers below it by its operator.
@@ -207,7 +218,7 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
                 break;
         }
     }
-    std::string code = brickedLayers(frame, bricked) + derivedLayers(frame) + contourLayers(frame);
+    std::string code = brickedLayers(frame, bricked) + coarseSkippingLayers(frame, coarseSkipping) + derivedLayers(frame) + contourLayers(frame);
     if (!interleaved.empty()) code += interleavedClouds(frame, interleaved);
     code += "void boundedLayers(vec3 direction, inout float tEnd, inout vec3 behind) {\n" + bounded + "}\n\n";
     code += "void segmentLayers(vec3 direction, float tStart, float tStop, float tEnd, bool wholeRay, inout Merge m) {\n" +

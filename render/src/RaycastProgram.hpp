@@ -19,7 +19,11 @@ namespace bauvox::render {
 ///
 /// @p bricked[k] (missing: false): layer k is drawn from a brick pool through its page table
 /// (VolumeTexture::bricked), so its samples go through layerIsBricked's branch of the sampling.
+///
+/// @p coarseSkipping[k] (missing: false; only with skipEmptySpace[k]): layer k's skipping also checks
+/// the coarse level of its block ranges (4^3 blocks, shader::kSkipCoarseLevel) and leaps a coarse
+/// cell in one step where none of its samples can matter.
 std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace = {},
-                              const std::vector<bool>& bricked = {});
+                              const std::vector<bool>& bricked = {}, const std::vector<bool>& coarseSkipping = {});
 
 }  // namespace bauvox::render

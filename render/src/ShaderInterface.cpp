@@ -80,6 +80,7 @@ constexpr std::pair<std::string_view, int> kIntegerConstants[] = {
     {"LAYER_DRAWN", kLayerDrawn},
     {"LAYER_LIGHTING", kLayerLighting},
     {"LAYER_SUBSET", kLayerSubset},
+    {"SKIP_COARSE_LEVEL", kSkipCoarseLevel},
     {"BRICK_SIZE", kBrickCells},
     {"BRICK_BORDER", kBrickBorderCells},
     {"STORED_BRICK_SIZE", kStoredBrickCells},

@@ -83,6 +83,11 @@ inline constexpr int kLayerSubset = 4;
 /// Side of the blocks, in grid cells, whose value ranges let the maximum and minimum modes skip
 /// samples that cannot change the result (SKIP_BLOCK in the shaders).
 inline constexpr int kSkipBlock = 8;
+/// The coarse skipping level of a dense layer's block ranges (SKIP_COARSE_LEVEL in the shaders): mip
+/// level kSkipCoarseLevel of the block-range texture, each texel the range of 2^kSkipCoarseLevel
+/// blocks per axis (4^3 blocks, 32^3 cells); the last texel along an axis also covers the blocks
+/// that GL's rounded-down level size leaves over (uploadBlocks in VolumeTextureCache.cpp).
+inline constexpr int kSkipCoarseLevel = 2;
 
 /// A bricked layer's bricks (core's BrickedVolume: kBrickSize cells plus kBrickBorder on each side,
 /// kStoredBrickSize stored): BRICK_SIZE, BRICK_BORDER and STORED_BRICK_SIZE in the shaders.

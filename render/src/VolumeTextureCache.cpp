@@ -194,13 +194,53 @@ StagedTexture stage(const LayerSetup& layer, bool bricked) {
     return out;
 }
 
-/// The block value ranges as an RG32F texture (texelFetch only).
-gl::Texture uploadBlocks(const Volume& volume, const std::vector<glm::vec2>& ranges) {
-    const std::array<int, 3> blocks = blockGrid(volume);
+/// The next coarser level of block ranges @p fine (a grid of @p grid, updated to the coarser grid):
+/// GL's mip sizes, max(1, n / 2) per axis, each texel the union of its 2^3 finer texels; the last one
+/// along an axis also takes the finer texel an odd size leaves over, so every fine block is covered.
+std::vector<glm::vec2> coarserRanges(const std::vector<glm::vec2>& fine, std::array<int, 3>& grid) {
+    std::array<int, 3> coarse{};
+    for (std::size_t a = 0; a < 3; ++a) coarse[a] = std::max(1, grid[a] / 2);
+    std::vector<glm::vec2> out(static_cast<std::size_t>(coarse[0]) * static_cast<std::size_t>(coarse[1]) *
+                                   static_cast<std::size_t>(coarse[2]),
+                               glm::vec2(std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()));
+    const auto coarseOf = [](int b, int n) { return std::min(b / 2, n - 1); };
+    for (int z = 0; z < grid[2]; ++z) {
+        for (int y = 0; y < grid[1]; ++y) {
+            for (int x = 0; x < grid[0]; ++x) {
+                const glm::vec2 r = fine[(static_cast<std::size_t>(z) * static_cast<std::size_t>(grid[1]) + static_cast<std::size_t>(y)) *
+                                             static_cast<std::size_t>(grid[0]) + static_cast<std::size_t>(x)];
+                glm::vec2& c = out[(static_cast<std::size_t>(coarseOf(z, coarse[2])) * static_cast<std::size_t>(coarse[1]) +
+                                    static_cast<std::size_t>(coarseOf(y, coarse[1]))) * static_cast<std::size_t>(coarse[0]) +
+                                   static_cast<std::size_t>(coarseOf(x, coarse[0]))];
+                c = glm::vec2(std::min(c.x, r.x), std::max(c.y, r.y));
+            }
+        }
+    }
+    grid = coarse;
+    return out;
+}
+
+/// The block value ranges as an RG32F texture (texelFetch only) with the coarser levels down to
+/// shader::kSkipCoarseLevel (coarserRanges) where the grid is large enough for GL to have them;
+/// @p levels: how many it has.
+gl::Texture uploadBlocks(const Volume& volume, const std::vector<glm::vec2>& ranges, int& levels, std::uint64_t& bytes) {
+    std::array<int, 3> grid = blockGrid(volume);
+    const int largest = std::max({grid[0], grid[1], grid[2]});
+    levels = 1;
+    while (levels <= shader::kSkipCoarseLevel && (largest >> levels) >= 1) ++levels;
     gl::Texture tex = gl::createTexture(GL_TEXTURE_3D);
-    glTextureStorage3D(tex.id(), 1, GL_RG32F, blocks[0], blocks[1], blocks[2]);
+    glTextureStorage3D(tex.id(), levels, GL_RG32F, grid[0], grid[1], grid[2]);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTextureSubImage3D(tex.id(), 0, 0, 0, 0, blocks[0], blocks[1], blocks[2], GL_RG, GL_FLOAT, ranges.data());
+    glTextureSubImage3D(tex.id(), 0, 0, 0, 0, grid[0], grid[1], grid[2], GL_RG, GL_FLOAT, ranges.data());
+    bytes = ranges.size() * sizeof(glm::vec2);
+    std::vector<glm::vec2> level = ranges;
+    for (int l = 1; l < levels; ++l) {
+        level = coarserRanges(level, grid);
+        glTextureSubImage3D(tex.id(), l, 0, 0, 0, grid[0], grid[1], grid[2], GL_RG, GL_FLOAT, level.data());
+        bytes += level.size() * sizeof(glm::vec2);
+    }
+    glTextureParameteri(tex.id(), GL_TEXTURE_BASE_LEVEL, 0);
+    glTextureParameteri(tex.id(), GL_TEXTURE_MAX_LEVEL, levels - 1);
     glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     gl::checkGlError("uploading block value ranges");
@@ -486,9 +526,10 @@ VolumeTexture upload(StagedTexture staged, int maxSize) {
         out.gradientBytes = volume.voxelCount() * 8;  // RGBA16F
     }
     if (staged.blocks) {
-        out.blocks = uploadBlocks(volume, *staged.blocks);
+        std::uint64_t bytes = 0;
+        out.blocks = uploadBlocks(volume, *staged.blocks, out.skipLevels, bytes);
         out.blockValues = std::move(*staged.blocks);
-        out.gpuBytes += out.blockValues.size() * sizeof(glm::vec2);
+        out.gpuBytes += bytes;
     }
     return out;
 }
@@ -581,8 +622,9 @@ void VolumeTextureCache::sync(const FrameSetup& frame) {
         const bool skips = traits(layer.mode).skipping != EmptySpaceSkipping::None;
         if (skips && !tex.blocks) {  // (a bricked texture always has its page table and ranges)
             tex.blockValues = keyBlockRanges(*layer.volume, textureKey(layer));
-            tex.blocks = uploadBlocks(*layer.volume, tex.blockValues);
-            tex.gpuBytes += tex.blockValues.size() * sizeof(glm::vec2);
+            std::uint64_t bytes = 0;
+            tex.blocks = uploadBlocks(*layer.volume, tex.blockValues, tex.skipLevels, bytes);
+            tex.gpuBytes += bytes;
         }
     }
     textures_ = std::move(kept);

@@ -63,6 +63,9 @@ struct VolumeTexture {
     /// The same ranges on the CPU (to decide whether skipping pays under a transfer function).
     /// Bricked: per brick (the union of both steps' ranges when blending).
     std::vector<glm::vec2> blockValues;
+    /// Dense: the levels of `blocks` (mip levels; level shader::kSkipCoarseLevel, where present, holds
+    /// the ranges of 4^3 blocks for the coarse skipping level). Bricked: 1 (the page table).
+    int skipLevels = 1;
 
     bool bricked = false;
     /// Bricked: the page table's texels as uploaded (kept to add the gradient's entries later).

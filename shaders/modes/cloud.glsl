@@ -30,6 +30,24 @@ vec4 cloudSample(int i, Segment s, vec3 direction, float t, float w, bool masked
     return vec4(c * a, a);
 }
 
+/// One sample k < n - 1 of the cloud march (see integrateCloud): with `skipEmpty`, past the block
+/// holding it (k: its last sample) when the transfer function makes the block transparent.
+void cloudWalkStep(int i, Segment s, vec3 direction, bool masked, bool lighting, bool skipEmpty, vec3 inverseDirection, ivec3 blocks,
+                   int n, inout int k, inout vec3 sum, inout float transmittance) {
+    float t = fullStepSample(s.t0, k);
+    // Empty-space skipping: blocks the transfer function makes transparent add nothing.
+    if (skipEmpty) {
+        ivec3 block = skipBlockAt(i, s, blocks, t);
+        if (transparentRange(i, skipRange(i, block))) {
+            k = lastSampleInBlock(i, s, inverseDirection, block, k, n);
+            return;
+        }
+    }
+    vec4 c = cloudSample(i, s, direction, t, u_step, masked, lighting, true);
+    sum += transmittance * c.rgb;
+    transmittance *= 1.0 - c.a;
+}
+
 /// `skipEmpty` (a literal): leave out blocks the transfer function makes transparent.
 vec4 integrateCloud(int i, Segment s, vec3 direction, bool masked, bool lighting, bool skipEmpty) {
     float len = s.t1 - s.t0;
@@ -39,19 +57,26 @@ vec4 integrateCloud(int i, Segment s, vec3 direction, bool masked, bool lighting
     vec3 inverseDirection = 1.0 / safeDirection(s.direction);
     ivec3 blocks = skipEmpty ? skipGrid(i) : ivec3(1);
     // Every sample but the last spans a whole step (sampleLayout); the last one follows the loop.
-    for (int k = 0; k < n - 1 && transmittance > 1.0 - CLOUD_OPAQUE; ++k) {
-        float t = fullStepSample(s.t0, k);
-        // Empty-space skipping: blocks the transfer function makes transparent add nothing.
-        if (skipEmpty) {
-            ivec3 block = skipBlockAt(i, s, blocks, t);
-            if (transparentRange(i, skipRange(i, block))) {
-                k = lastSampleInBlock(i, s, inverseDirection, block, k, n);
+    if (skipEmpty && layerSkipsCoarse(i)) {
+        // The coarse level: the march goes per coarse cell (its samples k..kEnd); a cell the
+        // transfer function makes transparent is left in one leap, the blocks of the others walked.
+        int k = 0;
+        while (k < n - 1 && transmittance > 1.0 - CLOUD_OPAQUE) {
+            vec3 lo, hi;
+            ivec3 cell = coarseCellAt(i, skipBlockAt(i, s, blocks, fullStepSample(s.t0, k)), blocks, lo, hi);
+            int kEnd = lastSampleInBox(s, inverseDirection, lo, hi, k, n);
+            if (transparentRange(i, coarseRange(i, cell))) {
+                k = kEnd + 1;
                 continue;
             }
+            for (; k <= kEnd && transmittance > 1.0 - CLOUD_OPAQUE; ++k) {
+                cloudWalkStep(i, s, direction, masked, lighting, true, inverseDirection, blocks, n, k, sum, transmittance);
+            }
         }
-        vec4 c = cloudSample(i, s, direction, t, u_step, masked, lighting, true);
-        sum += transmittance * c.rgb;
-        transmittance *= 1.0 - c.a;
+    } else {
+        for (int k = 0; k < n - 1 && transmittance > 1.0 - CLOUD_OPAQUE; ++k) {
+            cloudWalkStep(i, s, direction, masked, lighting, skipEmpty, inverseDirection, blocks, n, k, sum, transmittance);
+        }
     }
     if (transmittance > 1.0 - CLOUD_OPAQUE) {
         float t, w;

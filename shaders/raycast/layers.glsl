@@ -340,16 +340,47 @@ ivec3 skipBlockAt(int i, Segment s, ivec3 blocks, float t) {
     return clamp(ivec3((s.origin + t * s.direction) * (1.0 / skipBlockSize(i))), ivec3(0), blocks - 1);
 }
 
-/// The index of the last sample before the first one beyond @p block's exit, for a loop that
-/// continues with k + 1. Samples sit at t0 + (k + 0.5) step; the last one of the segment (its
-/// step is shorter) is always taken, and the loop always moves on by at least one sample.
-int lastSampleInBlock(int i, Segment s, vec3 inverseDirection, ivec3 block, int k, int n) {
-    float size = skipBlockSize(i);
-    vec3 lo = vec3(block) * size;
-    vec3 far = max((lo - s.origin) * inverseDirection, (lo + size - s.origin) * inverseDirection);
+/// The index of the last sample before the first one beyond the exit from the index-space box
+/// [lo, hi], for a loop that continues with k + 1. Samples sit at t0 + (k + 0.5) step; the last one
+/// of the segment (its step is shorter) is always taken, and the loop always moves on by at least
+/// one sample.
+int lastSampleInBox(Segment s, vec3 inverseDirection, vec3 lo, vec3 hi, int k, int n) {
+    vec3 far = max((lo - s.origin) * inverseDirection, (hi - s.origin) * inverseDirection);
     float tExit = min(min(far.x, far.y), far.z);
     int next = int(floor((tExit - s.t0) * (1.0 / u_step) - 0.5)) + 1;
     return max(k, min(next, n - 1) - 1);
+}
+
+/// lastSampleInBox for skipping block @p block of layer i.
+int lastSampleInBlock(int i, Segment s, vec3 inverseDirection, ivec3 block, int k, int n) {
+    float size = skipBlockSize(i);
+    vec3 lo = vec3(block) * size;
+    return lastSampleInBox(s, inverseDirection, lo, lo + size, k, n);
+}
+
+// The coarse skipping level (dense layers, where layerSkipsCoarse): mip level SKIP_COARSE_LEVEL of
+// the block ranges, each texel the range of 4^3 blocks; the last texel along an axis also holds the
+// blocks that GL's rounded-down level size leaves over (uploadBlocks in VolumeTextureCache.cpp).
+// Generated per frame (RaycastProgram.cpp), constant for a literal i.
+bool layerSkipsCoarse(int i);
+
+/// The coarse cell of layer i holding skipping block @p block (`blocks`: skipGrid(i)), and its box
+/// [lo, hi] in index space.
+ivec3 coarseCellAt(int i, ivec3 block, ivec3 blocks, out vec3 lo, out vec3 hi) {
+    ivec3 cells = textureSize(u_blockRanges[i], SKIP_COARSE_LEVEL);
+    ivec3 cell = min(block >> SKIP_COARSE_LEVEL, cells - 1);
+    ivec3 first = cell << SKIP_COARSE_LEVEL;
+    ivec3 end = first + (1 << SKIP_COARSE_LEVEL);
+    end = ivec3(cell.x == cells.x - 1 ? blocks.x : end.x, cell.y == cells.y - 1 ? blocks.y : end.y,
+                cell.z == cells.z - 1 ? blocks.z : end.z);
+    lo = vec3(first) * SKIP_BLOCK;
+    hi = vec3(end) * SKIP_BLOCK;
+    return cell;
+}
+
+/// The value range (min, max) of layer i's coarse cell @p cell.
+vec2 coarseRange(int i, ivec3 cell) {
+    return texelFetch(u_blockRanges[i], cell, SKIP_COARSE_LEVEL).xy;
 }
 
 /// True if layer i's transfer function is fully transparent over the data values [range.x, range.y]

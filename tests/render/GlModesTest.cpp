@@ -162,6 +162,59 @@ TEST_F(GlRendererTest, EmptySpaceSkippingChangesNothing) {
     }
 }
 
+TEST_F(GlRendererTest, CoarseSkippingLevelChangesNothing) {
+    // 169 x 121 x 105 voxels (2.1 million: maximum and minimum skip): 21 x 15 x 13 blocks, so the
+    // coarse level (4^3 blocks a cell) is 5 x 3 x 3 cells whose last ones along each axis also hold
+    // the 1, 3 and 1 blocks left over. A dim smooth background; a bright spot, a dark dip and a
+    // cloud's only opaque data lie in those left-over blocks, and a wall of data starts two voxels
+    // past the first coarse cell (index 32 -> 34, outside the cell's range widened by one voxel),
+    // so a ray leaping a coarse cell too far, or a coarse range missing a left-over block, loses them.
+    const Dims3 dims{169, 121, 105};
+    const double spacing = 2.0 / 168.0;
+    auto field = test::constantVolume(dims, 0.0f, spacing, glm::dvec3(-1.0, -60.0 * spacing, -52.0 * spacing));
+    {
+        auto values = field->mutableValues<float>();
+        const glm::dvec3 spot(150, 110, 100), dip(160, 100, 98);
+        for (std::uint64_t z = 0; z < dims[2]; ++z)
+            for (std::uint64_t y = 0; y < dims[1]; ++y)
+                for (std::uint64_t x = 0; x < dims[0]; ++x) {
+                    const glm::dvec3 q(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z));
+                    const glm::dvec3 a = (q - spot) * spacing, b = (q - dip) * spacing;
+                    double v = 0.3 * std::exp(-2.0 * glm::dot((q - 84.0) * spacing, (q - 84.0) * spacing)) +
+                               0.95 * std::exp(-300.0 * glm::dot(a, a)) - 0.4 * std::exp(-300.0 * glm::dot(b, b));
+                    if (x >= 34 && x <= 37 && y >= 20 && y <= 100) v = 0.8;
+                    values[field->linearIndex(x, y, z)] = static_cast<float>(v);
+                }
+    }
+    const auto withCoarse = [&](const FrameSetup& f) {
+        renderer_->setCoarseSkipping(true);
+        Image image = renderGl(f);
+        renderer_->setCoarseSkipping(false);
+        return image;
+    };
+    for (RenderMode mode : {RenderMode::Maximum, RenderMode::Minimum, RenderMode::Cloud}) {
+        VolumeLayer layer = test::probeLayer("field", mode, -0.4, 1.1);
+        layer.transferFunction = TransferFunction::preset("jet");
+        if (mode == RenderMode::Cloud) layer.transferFunction.setOpacityKnots({{0.0, 0.0}, {0.65, 0.0}, {0.66, 0.5}, {1.0, 0.6}});
+        for (double step : {0.01, 0.023}) {
+            SceneData s = sphereScene(layer, field);
+            s.scene.render.stepSize = step;
+            const FrameSetup f = prepareFrame(s);
+            const Image gl = withCoarse(f);
+            const std::string what = std::string(renderModeName(mode)) + ", step " + std::to_string(step);
+            ASSERT_TRUE(renderer_->lastEmptySpaceSkipping().at(0)) << what;
+            EXPECT_TRUE(renderer_->lastCoarseSkipping().at(0)) << what << ": the coarse level is used";
+            const Image blocksOnly = renderGl(f);
+            EXPECT_FALSE(renderer_->lastCoarseSkipping().at(0)) << what << ": off by default";
+            EXPECT_EQ(gl.rgba, blocksOnly.rgba) << what << ": the coarse level leaves out only samples the blocks would";
+            EXPECT_EQ(gl.rgba, renderGlWithoutSkipping(f).rgba) << what;
+            test::expectModeMatchesReference(gl, f, mode, what);
+            EXPECT_GT(test::distinctColours(gl), 20u) << what;
+            test::keepImage(gl, "coarse-skipping-" + std::string(renderModeName(mode)));
+        }
+    }
+}
+
 TEST_F(GlRendererTest, ConditionsAndClippingMatchTheReference) {
     auto a = test::sphereVolume();
     auto b = test::fieldVolume([](const glm::dvec3& q) { return q.z; }, "height");

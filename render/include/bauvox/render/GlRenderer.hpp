@@ -125,6 +125,13 @@ public:
     /// at least a quarter of the blocks are). The picture is the same either way; off is for
     /// comparisons.
     void setEmptySpaceSkipping(bool enabled) noexcept;
+    /// The coarse level of empty-space skipping (off by default): dense layers that skip also leap
+    /// cells of 4^3 blocks (32^3 cells) in one step where none of their samples can matter. The
+    /// picture is the same either way. Off by default because on llvmpipe the walk per coarse cell
+    /// cost more than it saved (docs/performance.md); kept to be measured on a GPU.
+    void setCoarseSkipping(bool enabled) noexcept;
+    /// Per layer of the last frame: whether its empty-space skipping used the coarse level.
+    const std::vector<bool>& lastCoarseSkipping() const noexcept;
     /// Per layer of the last frame: whether it was drawn with empty-space skipping.
     const std::vector<bool>& lastEmptySpaceSkipping() const noexcept;
 
