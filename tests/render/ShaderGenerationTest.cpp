@@ -115,6 +115,12 @@ TEST(RaycastProgram, RgbaOperatorsAreCompiledBottomLayerFirst) {
 
 TEST(RaycastProgram, SkippingMaskingAndInterleavingAreCompiledIn) {
     EXPECT_NE(generateLayerCode(frameOf({RenderMode::Maximum}), {true}).find("REDUCE_MAXIMUM, false, true)"), std::string::npos);
+    EXPECT_NE(generateLayerCode(frameOf({RenderMode::Maximum}), {true}).find("bool layerSkipsCoarse(int i) { return false; }"), std::string::npos)
+        << "no coarse level unless asked for";
+    EXPECT_NE(generateLayerCode(frameOf({RenderMode::Cloud, RenderMode::Maximum}), {true, true}, {}, {false, true})
+                  .find("bool layerSkipsCoarse(int i) { return false || i == 1; }"),
+              std::string::npos)
+        << "the coarse level per layer, a constant for a literal index";
 
     SceneData s = test::slabScene(RenderMode::Maximum, 1.0, 0.05);
     s.scene.clipping.planes.push_back(ClipPlane{true, {0, 0, 0}, {1, 0, 0}, false, {"*"}});
