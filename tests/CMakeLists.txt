@@ -164,6 +164,7 @@ bauvox_add_test(NAME render_gl_tests LABELS gl
         render/GlModesTest.cpp
         render/GlRgbaOperatorsTest.cpp
         render/GlRendererTest.cpp
+        render/GlStreamingTest.cpp
         render/GlTranslucentTest.cpp
     # GlBrickedTest writes its sparse grid through OpenVDB.
     LIBS bauvox::render bauvox::importers bauvox::samples OpenVDB::openvdb)

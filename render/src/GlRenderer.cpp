@@ -136,6 +136,34 @@ struct PartRanges {
     }
 };
 
+/// Whether the current context offers extension @p name.
+bool hasExtension(const char* name) {
+    GLint count = 0;
+    glGetIntegerv(GL_NUM_EXTENSIONS, &count);
+    for (GLint i = 0; i < count; ++i) {
+        const auto* e = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
+        if (e && std::strcmp(e, name) == 0) return true;
+    }
+    return false;
+}
+
+/// Half the dedicated video memory the driver reports (GL_NVX_gpu_memory_info), else half the free
+/// texture memory (GL_ATI_meminfo); 0 (no budget) when it reports neither, as llvmpipe does. Half:
+/// the rest is for dense layers, framebuffers, meshes and other programs.
+std::uint64_t reportedBudget() {
+    constexpr GLenum kDedicatedVideoMemoryNvx = 0x9047;  // GL_GPU_MEMORY_INFO_DEDICATED_VIDMEM_NVX, KiB
+    constexpr GLenum kTextureFreeMemoryAti = 0x87FC;     // GL_TEXTURE_FREE_MEMORY_ATI, KiB (4 values)
+    GLint kib[4] = {0, 0, 0, 0};
+    if (hasExtension("GL_NVX_gpu_memory_info")) {
+        glGetIntegerv(kDedicatedVideoMemoryNvx, kib);
+    } else if (hasExtension("GL_ATI_meminfo")) {
+        glGetIntegerv(kTextureFreeMemoryAti, kib);
+    }
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    return kib[0] > 0 ? static_cast<std::uint64_t>(kib[0]) * 1024 / 2 : 0;
+}
+
 }  // namespace
 
 struct GlRenderer::Impl {
@@ -145,6 +173,8 @@ struct GlRenderer::Impl {
     bool emptySpaceSkipping = true;
     /// Per layer of the last frame synced: drawn from bricks.
     std::vector<bool> bricked;
+    BrickStreaming streaming;
+    std::uint64_t driverBudget = 0;
 
     // Off-screen targets, recreated when the frame size changes.
     int width = 0, height = 0;
@@ -172,6 +202,8 @@ struct GlRenderer::Impl {
     Impl() {
         for (gl::Query& q : queries) q = gl::createQuery(GL_TIME_ELAPSED);
         peelQuery = gl::createQuery(GL_ANY_SAMPLES_PASSED);
+        driverBudget = reportedBudget();
+        textures.setGpuMemoryBudget(driverBudget);
         gl::checkGlError("creating the renderer");
     }
 
@@ -222,6 +254,7 @@ struct GlRenderer::Impl {
         if (frame.mesh && mesh.keepAlive != frame.mesh) mesh = uploadMesh(frame.mesh);
         if (!frame.mesh) mesh = {};
         textures.sync(frame);
+        textures.bindFeedback();
         bricked.assign(frame.layers.size(), false);
         for (std::size_t i = 0; i < frame.layers.size(); ++i) bricked[i] = textures.at(frame.layers[i]).bricked;
     }
@@ -380,6 +413,7 @@ void GlRenderer::renderRows(const FrameSetup& frame, int firstRow, int rowCount)
         glBeginQuery(GL_TIME_ELAPSED, r.queries[1].id());
     }
     r.drawVolumes(frame);
+    r.streaming = r.textures.collectFeedback();
     if (r.timing) {
         glEndQuery(GL_TIME_ELAPSED);
         GLuint64 ns[2] = {0, 0};
@@ -505,6 +539,25 @@ int GlRenderer::max3dTextureSize() const {
     return size;
 }
 
+void GlRenderer::setGpuMemoryBudget(std::uint64_t bytes) { impl_->textures.setGpuMemoryBudget(bytes); }
+
+std::uint64_t GlRenderer::gpuMemoryBudget() const noexcept { return impl_->textures.gpuMemoryBudget(); }
+
+std::uint64_t GlRenderer::driverGpuMemoryBudget() const { return impl_->driverBudget; }
+
+const BrickStreaming& GlRenderer::lastStreaming() const noexcept { return impl_->streaming; }
+
+int GlRenderer::renderExact(const FrameSetup& frame, int maxFrames) {
+    for (int k = 1; k <= maxFrames; ++k) {
+        render(frame);
+        const BrickStreaming& s = impl_->streaming;
+        if (s.exact) return k;
+        if (!s.shortfall.empty()) throw Error(s.shortfall + ": no exact frame (a larger --gpu-memory, or a smaller image, may help)");
+    }
+    throw Error("the frame still drew stand-ins for " + std::to_string(impl_->streaming.wanted) + " bricks after " + std::to_string(maxFrames) +
+                " draws under the GPU memory budget (bricks kept being evicted): no exact frame");
+}
+
 std::vector<bool> GlRenderer::lastBricked() const { return impl_->bricked; }
 
 std::uint64_t GlRenderer::residentVolumeBytes() const noexcept { return impl_->textures.residentBytes(); }
@@ -519,7 +572,7 @@ Image renderHeadless(const FrameSetup& frame) {
     EglContext context;
     GlRenderer renderer;
     renderer.setPartIdsEnabled(false);  // nothing picks in a one-off render
-    renderer.render(frame);
+    renderer.renderExact(frame);
     return renderer.readImage();
 }
 

@@ -224,7 +224,7 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
         g.time = glm::vec4(l.blended() ? l.timeBlend : 0.0f, l.timeBack, 0.0f, 0.0f);
         g.indexToBuilding = l.indexToBuilding;
         g.bricks = glm::vec4(tex.poolScale, 0.0f);
-        g.pages = glm::ivec4(tex.pageTexelsPerBrick, 0, 0, 0);
+        g.pages = tex.stream ? glm::ivec4(tex.pageTexelsPerBrick, tex.feedbackOffset, tex.gridX, tex.gridXY) : glm::ivec4(tex.pageTexelsPerBrick, 0, 0, 0);
         g.contourLevels = glm::vec4(l.contours.base, l.contours.step, l.contours.widthPx, l.contours.spacing);
         g.contourColour = l.contours.colour;
         std::copy(l.transferTable.begin(), l.transferTable.end(), tables.begin() + static_cast<std::ptrdiff_t>(i * kTransferTableSize));
@@ -259,9 +259,12 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
     // The pass writes every pixel's depth (gl_FragDepth); the test must be on for the write.
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_ALWAYS);
-    std::vector<bool> bricked(frame.layers.size(), false);
-    for (std::size_t i = 0; i < frame.layers.size(); ++i) bricked[i] = textures.at(frame.layers[i]).bricked;
-    const RaycastPassProgram& program = programs_.get(generateLayerCode(frame, skipEmptySpace, bricked));
+    std::vector<bool> bricked(frame.layers.size(), false), streamed(frame.layers.size(), false);
+    for (std::size_t i = 0; i < frame.layers.size(); ++i) {
+        bricked[i] = textures.at(frame.layers[i]).bricked;
+        streamed[i] = textures.at(frame.layers[i]).stream != nullptr;
+    }
+    const RaycastPassProgram& program = programs_.get(generateLayerCode(frame, skipEmptySpace, bricked, streamed));
     skippingUsed_ = std::move(skipEmptySpace);
     glUseProgram(program.id());
     program.setRays(frame.rays, frame.width, frame.height, frame.viewProjection);

@@ -143,17 +143,20 @@ std::string contourLayers(const FrameSetup& frame) {
 
 /// layerIsBricked (raycast/layers.glsl declares it): constant for a literal index, so a dense
 /// layer's sampling compiles to its one texture fetch.
-std::string brickedLayers(const FrameSetup& frame, const std::vector<bool>& bricked) {
-    std::string isBricked = "false";
+/// layerStreams likewise: only a streamed layer's samples record their bricks.
+std::string brickedLayers(const FrameSetup& frame, const std::vector<bool>& bricked, const std::vector<bool>& streamed) {
+    std::string isBricked = "false", streams = "false";
     for (std::size_t k = 0; k < frame.layers.size() && k < bricked.size(); ++k) {
         if (bricked[k]) isBricked += " || i == " + std::to_string(k);
+        if (bricked[k] && k < streamed.size() && streamed[k]) streams += " || i == " + std::to_string(k);
     }
-    return "bool layerIsBricked(int i) { return " + isBricked + "; }\n\n";
+    return "bool layerIsBricked(int i) { return " + isBricked + "; }\n" + "bool layerStreams(int i) { return " + streams + "; }\n\n";
 }
 
 }  // namespace
 
-std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace, const std::vector<bool>& bricked) {
+std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace, const std::vector<bool>& bricked,
+                              const std::vector<bool>& streamed) {
     // The along-ray projections span the whole ray and count in the first segment only; the
     // depth-ordered contributions are marched per segment between translucent surfaces
     // (raycast.frag's main). Each is composed with the layers below it by its operator.
@@ -207,7 +210,7 @@ std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& 
                 break;
         }
     }
-    std::string code = brickedLayers(frame, bricked) + derivedLayers(frame) + contourLayers(frame);
+    std::string code = brickedLayers(frame, bricked, streamed) + derivedLayers(frame) + contourLayers(frame);
     if (!interleaved.empty()) code += interleavedClouds(frame, interleaved);
     code += "void boundedLayers(vec3 direction, inout float tEnd, inout vec3 behind) {\n" + bounded + "}\n\n";
     code += "void segmentLayers(vec3 direction, float tStart, float tStop, float tEnd, bool wholeRay, inout Merge m) {\n" +

@@ -19,7 +19,9 @@ namespace bauvox::render {
 ///
 /// @p bricked[k] (missing: false): layer k is drawn from a brick pool through its page table
 /// (VolumeTexture::bricked), so its samples go through layerIsBricked's branch of the sampling.
+/// @p streamed[k] (missing: false): bricked layer k streams (VolumeTexture::stream), so its samples
+/// record the bricks they read in the feedback buffer (layerStreams).
 std::string generateLayerCode(const FrameSetup& frame, const std::vector<bool>& skipEmptySpace = {},
-                              const std::vector<bool>& bricked = {});
+                              const std::vector<bool>& bricked = {}, const std::vector<bool>& streamed = {});
 
 }  // namespace bauvox::render

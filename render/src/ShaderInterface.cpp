@@ -77,6 +77,7 @@ constexpr std::pair<std::string_view, int> kIntegerConstants[] = {
     {"BINDING_LAYERS", kBindingLayers},
     {"BINDING_CLIP", kBindingClip},
     {"BINDING_CONDITIONS", kBindingConditions},
+    {"BINDING_BRICK_FEEDBACK", kBindingBrickFeedback},
     {"LAYER_DRAWN", kLayerDrawn},
     {"LAYER_LIGHTING", kLayerLighting},
     {"LAYER_SUBSET", kLayerSubset},

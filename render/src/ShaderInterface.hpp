@@ -74,6 +74,9 @@ inline constexpr int kUnitPeelDistances = 1;       ///< the layers peeled so far
 inline constexpr int kBindingLayers = 0;      ///< LayerBlock (raycast/layers.glsl), GlLayer[kMaxLayers]
 inline constexpr int kBindingClip = 1;        ///< ClipBlock (raycast/masks.glsl), GlClip
 inline constexpr int kBindingConditions = 2;  ///< ConditionBlock (raycast/masks.glsl), GlCondition[kMaxConditions]
+/// Shader-storage binding of the streamed layers' brick feedback (BrickFeedback, raycast/layers.glsl):
+/// per brick two uints, "a stand-in was sampled" and "the resident brick was sampled".
+inline constexpr int kBindingBrickFeedback = 0;
 
 // Bits of Layer.info.y.
 inline constexpr int kLayerDrawn = 1;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <set>
 #include <limits>
 #include <string>
@@ -364,15 +366,252 @@ void uploadBrickedGradient(VolumeTexture& tex, const BrickedGradient& gradient, 
     tex.gradientBytes = poolBytes(slots, 8);  // RGBA16F
 }
 
+}  // namespace
+
+/// The streaming state of a bricked layer whose bricks exceed its share of the GPU memory budget
+/// (docs/design.md, "Streaming under a GPU memory budget"). A brick that needs a slot (its value or,
+/// lit, its gradient is stored) is resident in one slot of both pools, or not resident: then its
+/// page-table slot is kNotResident and the shader draws its stand-in, which page-table texel 0's
+/// value (its mean) and texel 2 (its mean gradient) always hold for such a brick. The range in
+/// texel 0 stays the brick's true one, so skipping is what it is unbudgeted.
+struct BrickStream {
+    std::shared_ptr<const BrickedVolume> bricks;
+    /// Lit: the gradient's bricks, uploaded with the value brick into the same slot of the gradient pool.
+    std::shared_ptr<const BrickedGradient> gradient;
+    PoolSlots slots;
+    std::size_t slotCount = 0;
+    TexelFormat format{};
+    std::string name;
+    /// Per slot: the brick it holds (-1: free) and the last frame that sampled it (LRU).
+    std::vector<std::int64_t> slotBrick;
+    std::vector<std::uint64_t> slotUsed;
+    /// Per brick: its slot (-1: not resident), and whether it needs one at all.
+    std::vector<std::int64_t> brickSlot;
+    std::vector<std::uint8_t> needsSlot;
+    std::size_t needing = 0;
+    /// Scratch for bricks of types the pool holds as float.
+    std::vector<float> converted;
+    /// Bricks uploaded and evicted since the texture was made.
+    std::size_t uploads = 0, evictions = 0;
+};
+
+namespace {
+
+/// A page-table slot that names no pool cell: the brick is stored but not resident (-1: uniform).
+constexpr float kNotResident = -2.0f;
+
+std::string mebibytes(std::uint64_t bytes) {
+    char text[48];
+    std::snprintf(text, sizeof text, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+    return text;
+}
+
+/// What a bricked layer needs on the GPU with every brick resident: its stored bricks (of both steps),
+/// its gradient's, and its page table (spare pool slots aside).
+std::uint64_t brickedBytes(const StagedTexture& staged) {
+    const BrickedVolume& a = *staged.bricks;
+    const Dims3& grid = a.brickGrid();
+    const bool full = staged.blendBricks || staged.brickedGradient;
+    const std::uint64_t pages = grid[0] * grid[1] * grid[2] * static_cast<std::uint64_t>(full ? shader::kPageTexelsFull : shader::kPageTexelsOneStep) *
+                                sizeof(glm::vec4);
+    const std::uint64_t values = (a.storedBrickCount() + (staged.blendBricks ? staged.blendBricks->storedBrickCount() : 0)) *
+                                 static_cast<std::uint64_t>(kStoredBrickVoxels) * texelFormat(a.scalarType(), 1).bytesPerChannel;
+    const std::uint64_t gradients = staged.brickedGradient ? staged.brickedGradient->bricks.size() * static_cast<std::uint64_t>(kStoredBrickVoxels) * 8 : 0;
+    return pages + values + gradients;
+}
+
+/// The mean of stored brick @p k's finite voxels in texel units (NaN when it has none): its stand-in.
+float meanTexel(const BrickedVolume& bricks, std::uint32_t k, float valueScale) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    visitScalarType(bricks.scalarType(), [&]<class T>(T) {
+        const T* in = reinterpret_cast<const T*>(bricks.storedBrick(k).data());
+        for (std::size_t v = 0; v < kStoredBrickVoxels; ++v) {
+            const auto x = static_cast<double>(in[v]);
+            if (std::isfinite(x)) {
+                sum += x;
+                ++n;
+            }
+        }
+    });
+    return n > 0 ? static_cast<float>(sum / static_cast<double>(n) / static_cast<double>(valueScale)) : std::numeric_limits<float>::quiet_NaN();
+}
+
+/// The mean of a stored gradient brick, rounded to half as the pool's texels are: its stand-in.
+glm::vec3 meanGradient(const std::vector<glm::vec3>& brick) {
+    glm::dvec3 sum(0.0);
+    std::size_t n = 0;
+    for (const glm::vec3& g : brick) {
+        if (std::isfinite(g.x) && std::isfinite(g.y) && std::isfinite(g.z)) {
+            sum += glm::dvec3(g);
+            ++n;
+        }
+    }
+    const glm::vec3 mean = n > 0 ? glm::vec3(sum / static_cast<double>(n)) : glm::vec3(0.0f);
+    const auto half = [](float v) { return glm::unpackHalf1x16(glm::packHalf1x16(v)); };
+    return {half(mean.x), half(mean.y), half(mean.z)};
+}
+
+/// Uploads brick @p brick's page-table texels (after its slot changed).
+void writePageTexels(const VolumeTexture& tex, std::size_t brick) {
+    const Dims3& grid = tex.stream->bricks->brickGrid();
+    const auto x = static_cast<GLint>(brick % grid[0]), y = static_cast<GLint>(brick / grid[0] % grid[1]),
+               z = static_cast<GLint>(brick / (grid[0] * grid[1]));
+    const int per = tex.pageTexelsPerBrick;
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage3D(tex.blocks.id(), 0, x * per, y, z, per, 1, 1, GL_RGBA, GL_FLOAT, &tex.pageTable[brick * static_cast<std::size_t>(per)]);
+}
+
+/// Marks the brick in @p slot not resident (its stand-in is drawn) and frees the slot.
+void evictSlot(VolumeTexture& tex, std::size_t slot) {
+    BrickStream& s = *tex.stream;
+    const std::int64_t brick = s.slotBrick[slot];
+    if (brick < 0) return;
+    const auto t = static_cast<std::size_t>(brick) * static_cast<std::size_t>(tex.pageTexelsPerBrick);
+    if (BrickedVolume::isStored(s.bricks->pageTable()[static_cast<std::size_t>(brick)])) tex.pageTable[t].x = kNotResident;
+    if (s.gradient && s.gradient->stored[static_cast<std::size_t>(brick)] >= 0) tex.pageTable[t + 1].z = kNotResident;
+    s.brickSlot[static_cast<std::size_t>(brick)] = -1;
+    s.slotBrick[slot] = -1;
+    ++s.evictions;
+}
+
+/// Copies brick @p brick's value (and gradient) brick into free slot @p slot and names the slot in its
+/// page-table texels (tex.pageTable; writePageTexels uploads them).
+void loadBrick(VolumeTexture& tex, std::size_t brick, std::size_t slot) {
+    BrickStream& s = *tex.stream;
+    const auto edge = static_cast<GLsizei>(kStoredBrickSize);
+    const auto o = slotOrigin(slot, s.slots);
+    const std::size_t t = brick * static_cast<std::size_t>(tex.pageTexelsPerBrick);
+    const std::uint32_t e = s.bricks->pageTable()[brick];
+    if (BrickedVolume::isStored(e)) {
+        const std::span<const std::byte> bytes = s.bricks->storedBrick(e);
+        const void* texels = bytes.data();
+        if (!uploadsAsStored(s.bricks->scalarType(), 1)) {
+            s.converted.resize(kStoredBrickVoxels);
+            visitScalarType(s.bricks->scalarType(), [&]<class T>(T) {
+                const T* in = reinterpret_cast<const T*>(bytes.data());
+                for (std::size_t v = 0; v < s.converted.size(); ++v) s.converted[v] = static_cast<float>(in[v]);
+            });
+            texels = s.converted.data();
+        }
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glTextureSubImage3D(tex.texture.id(), 0, o[0], o[1], o[2], edge, edge, edge, s.format.format, s.format.type, texels);
+        tex.pageTable[t].x = packedSlot(slot, s.slots);
+    }
+    if (s.gradient && s.gradient->stored[brick] >= 0) {
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        glTextureSubImage3D(tex.gradient.id(), 0, o[0], o[1], o[2], edge, edge, edge, GL_RGB, GL_FLOAT,
+                            s.gradient->bricks[static_cast<std::size_t>(s.gradient->stored[brick])].data());
+        tex.pageTable[t + 1].z = packedSlot(slot, s.slots);
+    }
+    s.slotBrick[slot] = static_cast<std::int64_t>(brick);
+    s.brickSlot[brick] = static_cast<std::int64_t>(slot);
+    ++s.uploads;
+}
+
+/// A bricked layer (one step) whose bricks exceed @p budget: pools of as many slots as fit beside the
+/// page table, filled with the first bricks in brick order; every other brick stands in by its mean
+/// (and mean gradient) until a frame wants it (VolumeTextureCache::collectFeedback).
+/// @throws Error when the budget cannot hold one brick beside the page table.
+VolumeTexture uploadStreamed(StagedTexture staged, int maxSize, std::uint64_t budget) {
+    const BrickedVolume& a = *staged.bricks;
+    const std::string name = volumeName(staged.volume ? staged.volume->name() : a.name());
+    auto s = std::make_shared<BrickStream>();
+    s->bricks = staged.bricks;
+    if (staged.brickedGradient) s->gradient = std::make_shared<const BrickedGradient>(std::move(*staged.brickedGradient));
+    s->format = texelFormat(a.scalarType(), 1);
+    s->name = name;
+    const Dims3& grid = a.brickGrid();
+    const auto bricks = static_cast<std::size_t>(grid[0] * grid[1] * grid[2]);
+    VolumeTexture out;
+    out.keepAlive = staged.volume;
+    out.keepBricks = staged.bricks;
+    out.bricked = true;
+    out.valueScale = s->format.valueScale;
+    out.pageTexelsPerBrick = s->gradient ? shader::kPageTexelsFull : shader::kPageTexelsOneStep;
+    const std::uint64_t pageBytes = static_cast<std::uint64_t>(bricks) * static_cast<std::uint64_t>(out.pageTexelsPerBrick) * sizeof(glm::vec4);
+    const std::uint64_t slotBytes = static_cast<std::uint64_t>(kStoredBrickVoxels) * (s->format.bytesPerChannel + (s->gradient ? 8u : 0u));
+    if (budget < pageBytes + slotBytes) {
+        throw Error(name + ": the GPU memory budget of " + mebibytes(budget) + " cannot hold one brick (" + mebibytes(slotBytes) +
+                    (s->gradient ? " with its gradient" : "") + ") beside the page table (" + mebibytes(pageBytes) + ")");
+    }
+    s->needsSlot.assign(bricks, 0);
+    for (std::size_t b = 0; b < bricks; ++b) {
+        const bool value = BrickedVolume::isStored(a.pageTable()[b]);
+        const bool gradient = s->gradient && s->gradient->stored[b] >= 0;
+        s->needsSlot[b] = value || gradient ? 1 : 0;
+        s->needing += s->needsSlot[b];
+    }
+    // As many slots as the budget holds, counting the pool's spare cells (poolSlots rounds up).
+    const std::size_t perAxis = std::min<std::size_t>(static_cast<std::size_t>(maxSize) / kStoredBrickSize, kMaxSlotsPerAxis);
+    std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>((budget - pageBytes) / slotBytes, s->needing));
+    n = std::max<std::size_t>(1, std::min(n, perAxis * perAxis * perAxis));
+    PoolSlots slots = poolSlots(n, maxSize, name);
+    while (n > 1 && static_cast<std::uint64_t>(slots.x * slots.y * slots.z) * slotBytes > budget - pageBytes) slots = poolSlots(--n, maxSize, name);
+    s->slots = slots;
+    s->slotCount = std::min(slots.x * slots.y * slots.z, std::max<std::size_t>(s->needing, 1));
+    s->slotBrick.assign(s->slotCount, -1);
+    s->slotUsed.assign(s->slotCount, 0);
+    s->brickSlot.assign(bricks, -1);
+    out.texture = createPool(slots, s->format.internal);
+    out.poolScale = poolScale(slots);
+    if (s->gradient) out.gradient = createPool(slots, GL_RGBA16F);
+    out.gradientStep = staged.gradientStep;
+    // Page table: stored bricks not resident (their stand-ins), uniform ones as unbudgeted.
+    out.pageTable.assign(bricks * static_cast<std::size_t>(out.pageTexelsPerBrick), glm::vec4(0.0f));
+    out.blockValues.resize(bricks);
+    const float inf = std::numeric_limits<float>::infinity();
+    for (std::size_t b = 0; b < bricks; ++b) {
+        const std::uint32_t e = a.pageTable()[b];
+        const glm::vec2 first = BrickedVolume::isStored(e)
+                                    ? glm::vec2(kNotResident, meanTexel(a, e, s->format.valueScale))
+                                    : glm::vec2(-1.0f, static_cast<float>(a.uniformValue(e & ~BrickedVolume::kUniformBrick) /
+                                                                          static_cast<double>(s->format.valueScale)));
+        const ValueRange r = a.brickRange(b % grid[0], b / grid[0] % grid[1], b / (grid[0] * grid[1]));
+        const glm::vec2 range = r.valid() ? glm::vec2(static_cast<float>(r.min), static_cast<float>(r.max)) : glm::vec2(inf, -inf);
+        const std::size_t t = b * static_cast<std::size_t>(out.pageTexelsPerBrick);
+        out.pageTable[t] = glm::vec4(first, range);
+        out.blockValues[b] = range;
+        if (s->gradient) {
+            const std::int32_t g = s->gradient->stored[b];
+            const auto half = [](float v) { return glm::unpackHalf1x16(glm::packHalf1x16(v)); };
+            const glm::vec3& u = s->gradient->uniform[b];
+            out.pageTable[t + 1] = glm::vec4(-1.0f, 0.0f, g >= 0 ? kNotResident : -1.0f, 0.0f);
+            out.pageTable[t + 2] = g >= 0 ? glm::vec4(meanGradient(s->gradient->bricks[static_cast<std::size_t>(g)]), 0.0f)
+                                          : glm::vec4(half(u.x), half(u.y), half(u.z), 0.0f);
+        }
+    }
+    out.stream = s;
+    for (std::size_t b = 0, slot = 0; b < bricks && slot < s->slotCount; ++b) {
+        if (s->needsSlot[b]) loadBrick(out, b, slot++);
+    }
+    s->uploads = 0;  // (the first fill is not streaming)
+    gl::checkGlError("uploading a streamed brick pool");
+    out.blocks = uploadPageTable(grid, out.pageTexelsPerBrick, out.pageTable, maxSize, name);
+    out.valueBytes = poolBytes(slots, s->format.bytesPerChannel);
+    out.gpuBytes = out.valueBytes + pageBytes;
+    out.gradientBytes = s->gradient ? poolBytes(slots, 8) : 0;
+    out.gridX = static_cast<int>(grid[0]);
+    out.gridXY = static_cast<int>(grid[0] * grid[1]);
+    return out;
+}
+
 /// The GL half of a bricked layer: every stored brick of @p staged's step (and blended step) copied
 /// into one pool as it is (8- and 16-bit integers and float32 keep their bytes; other types become
 /// float, as the dense texture's do), the page table (per brick: slot or uniform value of each
 /// step, its range, its gradient's slot), and the bricked gradient when staged.
-VolumeTexture uploadBricked(StagedTexture staged, int maxSize) {
+VolumeTexture uploadBricked(StagedTexture staged, int maxSize, std::uint64_t budget) {
     const BrickedVolume& a = *staged.bricks;
     const BrickedVolume* b = staged.blendBricks.get();
     const std::string name = volumeName(staged.volume ? staged.volume->name() : a.name());
     const TexelFormat f = texelFormat(a.scalarType(), 1);
+    if (budget > 0 && brickedBytes(staged) > budget) {
+        if (b) {
+            throw Error(name + ": two blended time steps of bricks (" + mebibytes(brickedBytes(staged)) + ") exceed the GPU memory budget of " +
+                        mebibytes(budget) + ", and blended steps are not streamed");
+        }
+        return uploadStreamed(std::move(staged), maxSize, budget);
+    }
     VolumeTexture out;
     out.keepAlive = staged.volume;
     out.keepBricks = staged.bricks;
@@ -448,10 +687,11 @@ VolumeTexture uploadBricked(StagedTexture staged, int maxSize) {
 }
 
 /// The GL half: the texture of @p staged's step (one channel) or steps (red and green), with its
-/// gradient and block ranges when staged; bricked when staged so. @throws Error when a dense volume
-/// exceeds the GPU's 3D texture size @p maxSize (the cache bricks those) or a brick pool does not fit.
-VolumeTexture upload(StagedTexture staged, int maxSize) {
-    if (staged.bricks) return uploadBricked(std::move(staged), maxSize);
+/// gradient and block ranges when staged; bricked when staged so, streamed when its bricks exceed
+/// @p budget (0: none). @throws Error when a dense volume exceeds the GPU's 3D texture size
+/// @p maxSize (the cache bricks those) or a brick pool does not fit.
+VolumeTexture upload(StagedTexture staged, int maxSize, std::uint64_t budget) {
+    if (staged.bricks) return uploadBricked(std::move(staged), maxSize, budget);
     const Volume& volume = *staged.volume;
     const Dims3& d = volume.dims();
     for (std::uint64_t n : d) {
@@ -542,9 +782,30 @@ VolumeTextureCache::~VolumeTextureCache() {
     }
 }
 
+namespace {
+
+/// Bytes of the brick pools and page tables in @p textures, but the one of @p except.
+std::uint64_t bricksHeld(const std::map<VolumeTextureKey, VolumeTexture>& textures, const VolumeTextureKey* except = nullptr) {
+    std::uint64_t bytes = 0;
+    for (const auto& [key, tex] : textures) {
+        if (tex.bricked && (!except || key != *except)) bytes += tex.gpuBytes + tex.gradientBytes;
+    }
+    return bytes;
+}
+
+}  // namespace
+
+std::uint64_t VolumeTextureCache::budgetLeft(const std::map<VolumeTextureKey, VolumeTexture>& kept, const VolumeTextureKey* except) const {
+    if (budget_ == 0) return 0;
+    const std::uint64_t held = bricksHeld(kept, except);
+    // (1 byte, not 0: 0 means no budget; the upload then says it cannot hold a brick.)
+    return held < budget_ ? budget_ - held : 1;
+}
+
 void VolumeTextureCache::sync(const FrameSetup& frame) {
     // Keep the textures of the volumes this frame shows (already resident, or uploaded ahead);
-    // upload the missing ones; drop the rest, so only this frame's steps stay on the GPU.
+    // upload the missing ones; drop the rest, so only this frame's steps stay on the GPU. The
+    // missing ones come second, so each bricked one gets what the kept ones leave of the budget.
     std::map<VolumeTextureKey, VolumeTexture> kept;
     for (const LayerSetup& layer : frame.layers) {
         const VolumeTextureKey key = textureKey(layer);
@@ -555,21 +816,29 @@ void VolumeTextureCache::sync(const FrameSetup& frame) {
             kept.emplace(key, std::move(ahead->second));
             ahead_.erase(ahead);
             ++aheadHits_;
-        } else if (auto job = pending_.find(key); job != pending_.end()) {
+        }
+    }
+    for (const LayerSetup& layer : frame.layers) {
+        const VolumeTextureKey key = textureKey(layer);
+        if (kept.count(key)) continue;
+        if (auto job = pending_.find(key); job != pending_.end()) {
             // Staged on the worker: at most the rest of its work is waited for, then only the upload.
-            kept.emplace(key, upload(job->second.get(), maxTextureSize()));
+            kept.emplace(key, upload(job->second.get(), maxTextureSize(), budgetLeft(kept)));
             pending_.erase(job);
             ++aheadHits_;
         } else {
-            kept.emplace(key, upload(stage(layer, bricks(layer)), maxTextureSize()));
+            kept.emplace(key, upload(stage(layer, bricks(layer)), maxTextureSize(), budgetLeft(kept)));
             ++misses_;
         }
     }
     for (const LayerSetup& layer : frame.layers) {
-        VolumeTexture& tex = kept.at(textureKey(layer));
+        const VolumeTextureKey key = textureKey(layer);
+        VolumeTexture& tex = kept.at(key);
         // A texture staged for another mode (or weight) may lack what this layer needs.
         if (layer.needsGradient && (!tex.gradient || tex.gradientStep != layer.gradientStep)) {
-            if (tex.bricked) {
+            if (tex.stream) {  // its slots hold both pools' bricks: made anew with the gradient
+                tex = upload(stage(layer, true), maxTextureSize(), budgetLeft(kept, &key));
+            } else if (tex.bricked) {
                 uploadBrickedGradient(tex, layerBrickedGradient(layer), volumeName(layer.volume ? layer.volume->name() : layer.bricks->name()),
                                       maxTextureSize());
             } else {
@@ -586,6 +855,97 @@ void VolumeTextureCache::sync(const FrameSetup& frame) {
         }
     }
     textures_ = std::move(kept);
+}
+
+void VolumeTextureCache::setGpuMemoryBudget(std::uint64_t bytes) {
+    if (bytes == budget_) return;
+    budget_ = bytes;
+    for (auto& [key, job] : pending_) {
+        if (job.valid()) job.wait();
+    }
+    pending_.clear();
+    ahead_.clear();
+    textures_.clear();
+}
+
+void VolumeTextureCache::bindFeedback() {
+    std::size_t total = 0;
+    for (auto& [key, tex] : textures_) {
+        if (!tex.stream) continue;
+        tex.feedbackOffset = static_cast<int>(total);
+        total += 2 * tex.stream->brickSlot.size();
+    }
+    feedbackUsed_ = total;
+    if (total == 0) return;
+    if (total > feedbackSize_) {
+        feedback_ = gl::createBuffer();
+        glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(total * sizeof(std::uint32_t)), nullptr, GL_DYNAMIC_STORAGE_BIT);
+        feedbackSize_ = total;
+    }
+    const GLuint zero = 0;
+    glClearNamedBufferSubData(feedback_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(total * sizeof(std::uint32_t)), GL_RED_INTEGER, GL_UNSIGNED_INT,
+                              &zero);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, shader::kBindingBrickFeedback, feedback_.id());
+    gl::checkGlError("clearing the brick feedback");
+}
+
+BrickStreaming VolumeTextureCache::collectFeedback() {
+    BrickStreaming out;
+    if (feedbackUsed_ == 0) return out;
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    std::vector<std::uint32_t> flags(feedbackUsed_);
+    glGetNamedBufferSubData(feedback_.id(), 0, static_cast<GLsizeiptr>(flags.size() * sizeof(std::uint32_t)), flags.data());
+    ++frameNumber_;
+    for (auto& [key, tex] : textures_) {
+        if (!tex.stream) continue;
+        BrickStream& s = *tex.stream;
+        ++out.layers;
+        out.slotCount += s.slotCount;
+        out.bricks += s.needing;
+        const std::uint32_t* f = flags.data() + tex.feedbackOffset;
+        std::vector<std::size_t> wanted;
+        std::size_t used = 0;
+        for (std::size_t b = 0; b < s.brickSlot.size(); ++b) {
+            const std::int64_t slot = s.brickSlot[b];
+            if (slot >= 0 && f[2 * b + 1] != 0) {
+                s.slotUsed[static_cast<std::size_t>(slot)] = frameNumber_;
+                ++used;
+            }
+            if (slot < 0 && s.needsSlot[b] && f[2 * b] != 0) wanted.push_back(b);
+        }
+        // Slots for the wanted bricks: free ones, then those this frame did not sample, least recently used first.
+        std::vector<std::size_t> slots, idle;
+        for (std::size_t k = 0; k < s.slotCount; ++k) {
+            if (s.slotBrick[k] < 0) {
+                slots.push_back(k);
+            } else if (s.slotUsed[k] != frameNumber_) {
+                idle.push_back(k);
+            }
+        }
+        std::stable_sort(idle.begin(), idle.end(), [&](std::size_t x, std::size_t y) { return s.slotUsed[x] < s.slotUsed[y]; });
+        slots.insert(slots.end(), idle.begin(), idle.end());
+        const std::size_t count = std::min(wanted.size(), slots.size());
+        for (std::size_t k = 0; k < count; ++k) {
+            const std::int64_t old = s.slotBrick[slots[k]];
+            if (old >= 0) {
+                evictSlot(tex, slots[k]);
+                writePageTexels(tex, static_cast<std::size_t>(old));
+                ++out.evicted;
+            }
+            loadBrick(tex, wanted[k], slots[k]);
+            writePageTexels(tex, wanted[k]);
+        }
+        out.wanted += wanted.size();
+        out.used += used;
+        out.uploaded += count;
+        if (count < wanted.size() && out.shortfall.empty()) {
+            out.shortfall = "the frame needs at least " + std::to_string(used + wanted.size()) + " bricks of " + s.name +
+                            " at once, the GPU memory budget of " + mebibytes(budget_) + " holds " + std::to_string(s.slotCount);
+        }
+    }
+    gl::checkGlError("streaming bricks");
+    out.exact = out.wanted == 0;
+    return out;
 }
 
 void VolumeTextureCache::prefetch(const FrameSetup& next) {
@@ -606,7 +966,7 @@ void VolumeTextureCache::prefetch(const FrameSetup& next) {
             it = pending_.erase(it);
         } else if (it->second.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
             // Staged: upload it now, between frames, so the frame that needs it does not wait.
-            ahead_.emplace(it->first, upload(it->second.get(), maxTextureSize()));
+            ahead_.emplace(it->first, upload(it->second.get(), maxTextureSize(), budget_));
             it = pending_.erase(it);
         } else {
             ++it;

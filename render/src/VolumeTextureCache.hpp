@@ -38,6 +38,8 @@ struct VolumeTextureKey {
 VolumeTextureKey textureKey(const LayerSetup& layer) noexcept;
 
 
+struct BrickStream;
+
 /// The GPU copy of one time step of a volume (or of the two steps a layer blends, red and green),
 /// with what the modes that draw it need besides.
 ///
@@ -74,6 +76,12 @@ struct VolumeTexture {
     std::uint64_t gpuBytes = 0, gradientBytes = 0;
     /// Bricked: the brick pool's bytes alone (gpuBytes adds the page table).
     std::uint64_t valueBytes = 0;
+    /// Streamed (a bricked layer over its share of the GPU memory budget): which brick each pool
+    /// slot holds, the stand-ins, LRU ages (VolumeTextureCache.cpp); null when every brick is resident.
+    std::shared_ptr<BrickStream> stream;
+    /// Streamed: the first of this layer's uints in the frame's feedback buffer (two per brick), and
+    /// the brick grid's x and x * y (the shader's flat brick index).
+    int feedbackOffset = 0, gridX = 0, gridXY = 0;
 };
 
 /// The CPU half of a volume texture: everything but the GL calls, so it can be made on a worker
@@ -122,12 +130,23 @@ public:
     Bricking bricking() const noexcept { return bricking_; }
     /// GPU bytes of the resident textures (what the last sync kept).
     std::uint64_t residentBytes() const noexcept;
+    /// The budget of the brick pools (0: none); a change drops every bricked texture.
+    void setGpuMemoryBudget(std::uint64_t bytes);
+    std::uint64_t gpuMemoryBudget() const noexcept { return budget_; }
+    /// Before drawing a frame synced with streamed layers: clears their feedback buffer and binds it
+    /// (shader::kBindingBrickFeedback).
+    void bindFeedback();
+    /// After drawing: reads which bricks the frame sampled, uploads the wanted ones (into free or
+    /// least-recently-used slots the frame did not sample) and says what happened.
+    BrickStreaming collectFeedback();
 
 private:
     /// Whether @p layer goes bricked: kept only as bricks, or by the policy (queries the GL limit once).
     bool bricks(const LayerSetup& layer);
     /// GL_MAX_3D_TEXTURE_SIZE, queried on first use (on the GL thread).
     int maxTextureSize();
+    /// What the bricked textures of @p kept (but @p except) leave of the budget; 0 when there is none.
+    std::uint64_t budgetLeft(const std::map<VolumeTextureKey, VolumeTexture>& kept, const VolumeTextureKey* except = nullptr) const;
     Bricking bricking_ = Bricking::WhereNeeded;
     int max3dTextureSize_ = 0;
     std::map<VolumeTextureKey, VolumeTexture> textures_;
@@ -136,6 +155,11 @@ private:
     /// Being staged on a worker.
     std::map<VolumeTextureKey, std::future<StagedTexture>> pending_;
     std::size_t aheadHits_ = 0, misses_ = 0;
+    std::uint64_t budget_ = 0;
+    /// The streamed layers' feedback (two uints per brick) and its size in uints.
+    gl::Buffer feedback_;
+    std::size_t feedbackSize_ = 0, feedbackUsed_ = 0;
+    std::uint64_t frameNumber_ = 0;
 };
 
 }  // namespace bauvox::render

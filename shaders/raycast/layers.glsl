@@ -23,7 +23,8 @@ struct Layer {
                            // y: a copy at an earlier step (prev, rate): the time back, NaN if there is no such step
     mat4 indexToBuilding;  // continuous grid index -> building position (derived layers' sample points)
     vec4 bricks;           // bricked layers: xyz: 1 / the brick pool's size in texels
-    ivec4 pages;           // bricked layers: x: page-table texels per brick (1: one unlit step, 3)
+    ivec4 pages;           // bricked layers: x: page-table texels per brick (1: one unlit step, 3);
+                           // streamed: y: the first of its uints in BrickFeedback, z: brick grid x, w: x * y
     vec4 contourLevels;    // contours (modes/contours.glsl): base, step, width in pixels, difference spacing (m)
     vec4 contourColour;    // rgba
 };
@@ -138,8 +139,25 @@ vec3 poolCoordinate(float slot, vec3 inBrick, vec3 scale) {
     return (slotCell(slot) * float(STORED_BRICK_SIZE) + inBrick) * scale;
 }
 
+// Streamed layers (bricks beyond the GPU memory budget, VolumeTextureCache.cpp: a stored brick that
+// is not resident has the slot -2 and its mean as its value): generated per frame like layerIsBricked.
+bool layerStreams(int i);
+// Per brick of each streamed layer two flags, cleared before the frame: [0] a stand-in was sampled
+// (the brick is wanted), [1] the resident brick was sampled (LRU). Plain stores: every writer writes 1.
+layout(std430, binding = BINDING_BRICK_FEEDBACK) buffer BrickFeedback {
+    uint u_brickFeedback[];
+};
+
+/// Records that a sample of streamed layer i read brick b through the page-table slot `slot`
+/// (nothing for a uniform brick, -1).
+void noteBrick(int i, ivec3 b, float slot) {
+    if (slot > -1.5 && slot < 0.0) return;
+    int k = u_layers[i].pages.y + 2 * (b.x + b.y * u_layers[i].pages.z + b.z * u_layers[i].pages.w);
+    u_brickFeedback[slot < 0.0 ? k : k + 1] = 1u;
+}
+
 /// One step's filtered texel of a bricked layer: the pool's where the brick is stored (slot >= 0),
-/// else the brick's one value.
+/// else the brick's one value (streamed: a stand-in for a brick not resident).
 float brickTexel(int i, float slot, float uniformValue, vec3 inBrick) {
     if (slot < 0.0) return uniformValue;
     return texture(u_volumes[i], poolCoordinate(slot, inBrick, u_layers[i].bricks.xyz)).r;
@@ -150,6 +168,7 @@ float brickedTexel(int i, vec3 q) {
     vec3 inBrick;
     ivec3 b = brickAt(i, q, inBrick);
     vec4 e = pageEntry(i, b, 0);
+    if (layerStreams(i)) noteBrick(i, b, e.x);  // (streamed layers have one step)
     float first = brickTexel(i, e.x, e.y, inBrick);
     float w = u_layers[i].time.x;
     if (w == 0.0) return first;  // one step (as the dense texture's r * 1 + 0 * 0)
@@ -162,7 +181,8 @@ vec3 brickedGradient(int i, vec3 q) {
     vec3 inBrick;
     ivec3 b = brickAt(i, q, inBrick);
     float slot = pageEntry(i, b, 1).z;
-    if (slot < 0.0) return pageEntry(i, b, 2).xyz;
+    if (layerStreams(i)) noteBrick(i, b, slot);
+    if (slot < 0.0) return pageEntry(i, b, 2).xyz;  // uniform, or streamed and not resident: the mean
     return texture(u_gradients[i], poolCoordinate(slot, inBrick, 1.0 / vec3(textureSize(u_gradients[i], 0)))).xyz;
 }
 

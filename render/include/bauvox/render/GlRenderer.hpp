@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "bauvox/core/Image.hpp"
@@ -19,6 +20,27 @@ enum class Bricking {
     /// Every file layer (for comparisons: the picture is the same either way).
     Always,
 };
+/// Brick streaming in the last frame: the bricked layers whose bricks exceed the GPU memory budget
+/// (GlRenderer::setGpuMemoryBudget) hold only as many bricks as fit; a brick that is not resident
+/// is drawn from a stand-in (its mean value; its mean gradient) until it is uploaded after a frame
+/// that sampled it (docs/design.md, "Streaming under a GPU memory budget").
+struct BrickStreaming {
+    /// Layers of the frame drawn streamed (0: everything was resident, the rest is zero too).
+    std::size_t layers = 0;
+    /// True when the frame sampled no stand-in: its picture is what an unlimited budget draws.
+    bool exact = true;
+    /// Bricks the frame sampled that were not resident (it drew their stand-ins) / that were.
+    std::size_t wanted = 0, used = 0;
+    /// Bricks uploaded after the frame (for the next one), and how many of those evicted another
+    /// (the least recently used of the slots the frame did not sample).
+    std::size_t uploaded = 0, evicted = 0;
+    /// Pool slots of the streamed layers, and their bricks that need a slot (a stored value or gradient).
+    std::size_t slotCount = 0, bricks = 0;
+    /// Non-empty when wanted bricks could not be uploaded because the frame sampled every slot:
+    /// "the frame needs at least N bricks of volume ..., the GPU memory budget holds M".
+    std::string shortfall;
+};
+
 /// GPU time of the two passes of the last frame, in milliseconds (0 when timing is off).
 struct PassTimings {
     double meshMs = 0.0;
@@ -137,6 +159,25 @@ public:
     /// GPU bytes of the volume textures the last frame kept resident (dense textures, or brick pools
     /// and page tables, with gradients and block ranges).
     std::uint64_t residentVolumeBytes() const noexcept;
+
+    /// The GPU memory budget of the brick pools, in bytes (0: none). A bricked layer whose pool,
+    /// gradient pool and page table exceed what is left of it (layers in frame order) holds only as
+    /// many bricks as fit and streams the rest (BrickStreaming); dense textures are not counted.
+    /// Default: half the dedicated video memory the driver reports (GL_NVX_gpu_memory_info, or the
+    /// free texture memory of GL_ATI_meminfo), none when it reports nothing (llvmpipe). A change
+    /// uploads the bricked layers anew.
+    void setGpuMemoryBudget(std::uint64_t bytes);
+    std::uint64_t gpuMemoryBudget() const noexcept;
+    /// The budget the driver's report gives (see setGpuMemoryBudget), 0 when it reports nothing.
+    std::uint64_t driverGpuMemoryBudget() const;
+    /// The last frame's brick streaming (after render / renderRows: the bricks it wanted are
+    /// already uploaded for the next frame).
+    const BrickStreaming& lastStreaming() const noexcept;
+    /// Draws @p frame again until it samples no stand-in (at most @p maxFrames draws) and returns
+    /// the draws it took (1 when nothing streams or everything needed was resident).
+    /// @throws Error when the frame needs more bricks at once than the budget holds, or it does not
+    /// converge within @p maxFrames.
+    int renderExact(const FrameSetup& frame, int maxFrames = 64);
 
     /// Whether the mesh passes write the part-id targets (on by default; partsAt and readPartIds
     /// need them). Headless renders that never pick turn them off: the id writes are not free
