@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 
+#include "bauvox/core/SceneSchema.hpp"
+
 namespace bauvox::app {
 
 bool Arguments::flag(std::string_view name) {
@@ -64,6 +66,23 @@ std::pair<int, int> parseSize(const std::string& text) {
         throw UsageError("--size wants WIDTHxHEIGHT with each side 1..16384, got \"" + text + "\"");
     }
     return {w, h};
+}
+
+std::optional<std::uint64_t> gpuMemoryBudget(const std::optional<std::string>& option, const Scene& scene) {
+    constexpr std::uint64_t kMiB = 1024 * 1024;
+    const auto& field = schema::kRenderGpuMemory;
+    if (option) {
+        long long mb = 0;
+        auto [p, ec] = std::from_chars(option->data(), option->data() + option->size(), mb);
+        if (ec != std::errc{} || p != option->data() + option->size() || mb < static_cast<long long>(field.min) ||
+            mb > static_cast<long long>(field.max)) {
+            throw UsageError("--gpu-memory wants a whole number of MiB, " + std::to_string(static_cast<long long>(field.min)) + ".." +
+                             std::to_string(static_cast<long long>(field.max)) + ", got \"" + *option + "\"");
+        }
+        return static_cast<std::uint64_t>(mb) * kMiB;
+    }
+    if (scene.render.gpuMemoryMb) return static_cast<std::uint64_t>(*scene.render.gpuMemoryMb) * kMiB;
+    return std::nullopt;
 }
 
 }  // namespace bauvox::app

@@ -1,11 +1,13 @@
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "bauvox/core/Error.hpp"
+#include "bauvox/core/Scene.hpp"
 
 namespace bauvox::app {
 
@@ -39,5 +41,10 @@ private:
 
 /// Parses "WxH" (e.g. "128x128"), each side 1..16384. @throws UsageError.
 std::pair<int, int> parseSize(const std::string& text);
+
+/// The GPU memory budget of brick pools in bytes: `--gpu-memory MB` (@p option: its text), else the
+/// scene's render.gpu_memory_mb, else nullopt (the renderer's default: the driver's report).
+/// @throws UsageError unless the option is a whole number of MiB in render.gpu_memory_mb's range.
+std::optional<std::uint64_t> gpuMemoryBudget(const std::optional<std::string>& option, const Scene& scene);
 
 }  // namespace bauvox::app

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,16 @@ nearest bounded hit) per second at the median frame time.
 
 "empty_space_skipping" lists, per layer, whether its rays skipped empty blocks in the last frame;
 "bricked", whether it was drawn from bricks; "gpu_volume_bytes" the volume textures held on the GPU.
+
+  --gpu-memory MB the GPU memory budget of brick pools (default: render.gpu_memory_mb, else half what
+                  the driver reports, else none). With layers streamed under it, the first view is
+                  drawn again until exact (counted in the warm-up) and the line has
+                  {"streaming":{"budget_bytes":..,"slots":..,"bricks":..,"frames_until_exact":..,
+                   "uploads_per_frame_median":..,"uploads_per_frame_max":..,"uploads":..,"evictions":..,
+                   "inexact_frames":..}}: the timed frames are drawn once each, as the viewer shows
+                  them while bricks stream (a frame's time includes its uploads); frames_until_exact
+                  is null, with "shortfall" saying why, when the first view needs more bricks at
+                  once than the budget holds
 
   --time-series   play the scene's time line instead of orbiting: frame k shows the k-th scene time
                   at which a visible layer reaches one of its steps (in a loop), with the next
@@ -155,6 +166,7 @@ int runBench(std::vector<std::string> raw) {
     const bool bricked = args.flag("bricked");
     const bool timeSeries = args.flag("time-series");
     const bool noPrefetch = args.flag("no-prefetch");
+    const auto gpuMemory = args.option("gpu-memory");
     const SceneOverrides overrides = SceneOverrides::parse(args);
     const auto positional = args.positionals(1, "SCENE argument");
     double azimuth = 1.0;
@@ -170,6 +182,7 @@ int runBench(std::vector<std::string> raw) {
 
     Scene description = readSceneFile(positional[0]);
     overrides.apply(description);
+    const std::optional<std::uint64_t> budget = gpuMemoryBudget(gpuMemory, description);
     SceneData scene = importers::loadSceneData(description);
     const render::FrameSetup base = render::prepareFrame(scene, width, height);
     scene.scene.camera = base.camera;  // a framed camera stays fixed while orbiting
@@ -179,6 +192,7 @@ int runBench(std::vector<std::string> raw) {
     renderer.setTimingEnabled(true);
     renderer.setEmptySpaceSkipping(!noSkipping);
     if (bricked) renderer.setBricking(render::Bricking::Always);
+    if (budget) renderer.setGpuMemoryBudget(*budget);
     using Clock = std::chrono::steady_clock;
     double firstMs = 0.0;
     for (int k = 0; k < warmup; ++k) {
@@ -187,9 +201,24 @@ int runBench(std::vector<std::string> raw) {
         renderer.readImage();  // waits for the GPU
         if (k == 0) firstMs = std::chrono::duration<double, std::milli>(Clock::now() - t).count();
     }
+    // Streamed: the first view drawn until exact, from the draws the warm-up made (at least one).
+    int framesUntilExact = 0;
+    std::string shortfall;  // why the first view has no exact frame under the budget
+    if (renderer.lastStreaming().layers > 0 && renderer.lastStreaming().exact) {
+        framesUntilExact = warmup;
+    } else if (renderer.lastStreaming().layers > 0) {
+        try {
+            framesUntilExact = warmup + renderer.renderExact(base);
+        } catch (const Error& e) {
+            framesUntilExact = -1;
+            shortfall = e.what();
+        }
+    }
     if (timeSeries) return benchTimeSeries(scene, base, renderer, context, frames, !noPrefetch);
-    std::vector<double> wall, mesh, volume;
+    std::vector<double> wall, mesh, volume, uploads;
     std::uint64_t samples = 0;
+    std::size_t evictions = 0, inexact = 0;
+    render::BrickStreaming streaming;
     for (int k = 0; k < frames; ++k) {
         scene.scene.camera = orbited(base.camera, azimuth * (k + 1));
         const render::FrameSetup frame = render::prepareFrame(scene, base.width, base.height);
@@ -198,6 +227,10 @@ int runBench(std::vector<std::string> raw) {
         wall.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
         mesh.push_back(renderer.lastTimings().meshMs);
         volume.push_back(renderer.lastTimings().volumeMs);
+        streaming = renderer.lastStreaming();
+        uploads.push_back(static_cast<double>(streaming.uploaded));
+        evictions += streaming.evicted;
+        if (!streaming.exact) ++inexact;
         samples += render::countRaySamples(frame, renderer.readDistances());
     }
     const double msMedian = median(wall);
@@ -214,6 +247,18 @@ int runBench(std::vector<std::string> raw) {
     out["empty_space_skipping"] = renderer.lastEmptySpaceSkipping();
     out["bricked"] = renderer.lastBricked();
     out["gpu_volume_bytes"] = renderer.residentVolumeBytes();
+    if (streaming.layers > 0) {
+        out["streaming"] = {{"budget_bytes", renderer.gpuMemoryBudget()},
+                            {"slots", streaming.slotCount},
+                            {"bricks", streaming.bricks},
+                            {"frames_until_exact", framesUntilExact >= 0 ? nlohmann::ordered_json(framesUntilExact) : nlohmann::ordered_json()},
+                            {"uploads_per_frame_median", median(uploads)},
+                            {"uploads_per_frame_max", *std::max_element(uploads.begin(), uploads.end())},
+                            {"uploads", std::accumulate(uploads.begin(), uploads.end(), 0.0)},
+                            {"evictions", evictions},
+                            {"inexact_frames", inexact}};
+        if (!shortfall.empty()) out["streaming"]["shortfall"] = shortfall;
+    }
     out["renderer"] = context.description();
     std::printf("%s\n", out.dump().c_str());
     return 0;

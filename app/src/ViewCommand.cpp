@@ -19,13 +19,15 @@ namespace bauvox::app {
 
 namespace {
 
-constexpr const char* kViewHelp = R"(usage: bauvox view [SCENE.json] [--screenshot FILE.png] [--size WxH]
+constexpr const char* kViewHelp = R"(usage: bauvox view [SCENE.json] [--screenshot FILE.png] [--size WxH] [--gpu-memory MB]
 
 Opens the viewer (needs a display; `bauvox render` makes images without one).
 
   --screenshot FILE   open the window, load the scene, render it once at full quality, save a
                       picture of the whole window as FILE (PNG) and exit
   --size WxH          the window's size (default 1280x800)
+  --gpu-memory MB     the GPU memory budget of brick pools (default: the scene's render.gpu_memory_mb,
+                      else half what the driver reports, else none); bricks beyond it stream
   --trusted           read the files in this process, not in the limited reader process
                       (for files you trust; docs/design.md, "The reader process")
 )";
@@ -50,6 +52,7 @@ int runView(std::vector<std::string> raw) {
     }
     const auto screenshot = args.option("screenshot");
     const auto size = args.option("size");
+    const std::optional<std::uint64_t> gpuMemory = gpuMemoryBudget(args.option("gpu-memory"), Scene{});
     importers::setTrustedReads(args.flag("trusted"));
     const auto positional = args.positionals(0, 1, "SCENE argument");
     int width = 0, height = 0;
@@ -76,6 +79,7 @@ int runView(std::vector<std::string> raw) {
     QApplication application(argc, argv);
 
     MainWindow window;
+    if (gpuMemory) window.view()->setGpuMemoryOverride(gpuMemory);
     bool failed = false;
     if (screenshot) {
         window.setErrorReporter([&](const QString& title, const QString& message) {

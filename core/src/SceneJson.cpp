@@ -532,7 +532,7 @@ Light parseLight(const Node& node) {
 }
 
 RenderSettings parseRender(const Node& node) {
-    node.allowOnly({"size", "step", "background", "compositing"});
+    node.allowOnly({"size", "step", "background", "compositing", "gpu_memory_mb"});
     RenderSettings render;
     if (auto n = node.find("size")) {
         const auto items = n->elements();
@@ -552,6 +552,7 @@ RenderSettings parseRender(const Node& node) {
         if (what != "merge" && what != "interleaved") n->fail("must be \"merge\" or \"interleaved\", got \"" + what + "\"");
         render.compositing = what == "merge" ? Compositing::Merge : Compositing::Interleaved;
     }
+    if (auto n = node.find("gpu_memory_mb")) render.gpuMemoryMb = static_cast<int>(readField(*n, schema::kRenderGpuMemory));
     return render;
 }
 
@@ -919,6 +920,7 @@ std::string sceneToJson(const Scene& scene, const fs::path& baseDirectory) {
     out["render"] = {{"size", {scene.render.width, scene.render.height}}, {"step", scene.render.stepSize},
                      {"background", toJson(scene.render.background)},
                      {"compositing", scene.render.compositing == Compositing::Merge ? "merge" : "interleaved"}};
+    if (scene.render.gpuMemoryMb) out["render"]["gpu_memory_mb"] = *scene.render.gpuMemoryMb;
     if (scene.time != SceneTime{}) {
         out["time"] = {{"current", scene.time.current},
                        {"interpolation", scene.time.interpolation == TimeInterpolation::Nearest ? "nearest" : "linear"}};

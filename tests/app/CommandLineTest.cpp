@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "TestSupport.hpp"
 #include "bauvox/core/Image.hpp"
@@ -91,6 +92,22 @@ TEST(CommandLine, ErrorsSayWhatAndExitNonZero) {
     const auto badSize = test::runBauvox({"render", "scene.json", "-o", "x.png", "--size", "12by4"});
     EXPECT_EQ(badSize.exitCode, 2);
     EXPECT_NE(badSize.err.find("--size"), std::string::npos) << badSize.err;
+
+    {
+        std::ofstream(dir / "empty.json") << R"({"bauvox_scene": 1})";
+        for (const char* command : {"render", "bench"}) {
+            for (const char* bad : {"lots", "0", "1.5", "16777217"}) {
+                SCOPED_TRACE(std::string(command) + " --gpu-memory " + bad);
+                std::vector<std::string> args{command, (dir / "empty.json").string(), "--gpu-memory", bad};
+                if (std::string(command) == "render") args.insert(args.end(), {"-o", (dir / "x.png").string()});
+                const auto badBudget = test::runBauvox(args);
+                EXPECT_EQ(badBudget.exitCode, 2);
+                EXPECT_NE(badBudget.err.find(std::string("--gpu-memory wants a whole number of MiB, 1..16777216, got \"") + bad + "\""),
+                          std::string::npos)
+                    << badBudget.err;
+            }
+        }
+    }
 
     const auto unknownOption = test::runBauvox({"samples", dir.path().string(), "--frobnicate"});
     EXPECT_EQ(unknownOption.exitCode, 2);

@@ -100,6 +100,31 @@ TEST_F(ViewerBricksTest, ASparseVdbLayerOpensAsBricksAndDrawsAsTheReference) {
     EXPECT_GT(probe->layers[0].value, 0.5);
 }
 
+TEST_F(ViewerBricksTest, UnderAGpuBudgetBelowItsBricksTheViewShowsFramesWhileBricksStreamAndTheLastIsExact) {
+    // The far ball seen alone under a budget of 9 slots (and the page table) for the 12 stored
+    // bricks, filled first in brick order (the near ball's first), so the first frames draw
+    // stand-ins for the far ball's bricks until they are uploaded.
+    test::TempDir dir;
+    writeTwoFarBalls(dir.path() / "balls.vdb", 220);
+    std::ofstream(dir.path() / "scene.json") << R"({"bauvox_scene": 1, "camera": {"position": [290, 160, 270], "target": [220, 220, 220]},
+        "render": {"step": 1.0, "background": [0, 0, 0]},
+        "volumes": [{"name": "balls", "file": "balls.vdb", "mode": "maximum", "value_range": [0, 1]}]})";
+    auto cap = std::make_unique<ScopedMemoryLimit>(std::uint64_t{24} << 20);  // kept only as bricks
+    ASSERT_TRUE(window_->openScene(dir.path() / "scene.json"));
+    waitUntilIdle();
+    ASSERT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+    cap.reset();
+    ASSERT_EQ(document().layerVolume(0), nullptr);
+    ASSERT_EQ(document().layerBricks(0)->storedBrickCount(), 12u);
+    view()->setGpuMemoryOverride(std::uint64_t{8 * 8 * 8 * 16 + 9 * 34 * 34 * 34 * 4});
+    ASSERT_TRUE(QTest::qWaitFor([&] { return view()->lastFrameFullQuality(); }, 60000)) << view()->renderError().toStdString();
+    EXPECT_GE(view()->streamedFrames(), 1) << "a frame with stand-ins was shown while its bricks streamed";
+    EXPECT_TRUE(view()->renderError().isEmpty()) << view()->renderError().toStdString();
+    const Image shown = expectViewMatchesReference();
+    EXPECT_GT(distinctColours(shown), 8u) << "the far ball shows";
+    if (const char* keep = std::getenv("BAUVOX_KEEP_IMAGES")) writePng(shown, fs::path(keep) / "viewer-bricks-streamed.png");
+}
+
 TEST_F(ViewerBricksTest, LitModesDrawALayerKeptOnlyAsBricks) {
     // The gradient is computed from the bricks: every mode is offered, and a lit one draws as the
     // reference does, from the bricks alone.

@@ -56,6 +56,7 @@ Scene fullScene(const fs::path& base) {
                          ClipPlane{false, {0, 0, 1.5}, {0, 0, -1}, false, {"temperature"}}};
     s.clipping.box = ClipBox{true, {0, 0, 0}, {2, 2, 3}, false, true, {"air velocity"}};
     s.render.compositing = Compositing::Interleaved;
+    s.render.gpuMemoryMb = 512;
     Camera camera;
     camera.position = {1, 2, 3};
     camera.target = {4, 5, 1};
@@ -216,6 +217,10 @@ TEST(SceneJson, ReportsErrorsInModeParametersClippingAndConditions) {
               R"(clipping.box.remove: must be "inside" or "outside", got "all")");
     EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "render": {"compositing": "over"}})"),
               R"(render.compositing: must be "merge" or "interleaved", got "over")");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "render": {"gpu_memory_mb": 0}})").rfind("render.gpu_memory_mb: ", 0), 0u)
+        << errorOf(R"({"bauvox_scene": 1, "render": {"gpu_memory_mb": 0}})");
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "render": {"gpu_memory_mb": "lots"}})").rfind("render.gpu_memory_mb: ", 0), 0u);
+    EXPECT_EQ(errorOf(R"({"bauvox_scene": 1, "render": {"gpu_memory_mb": 1.5}})").rfind("render.gpu_memory_mb: ", 0), 0u);
 }
 
 TEST(SceneJson, ContoursAreReadWithDefaultsAndChecked) {

@@ -204,6 +204,12 @@ void RenderView::setProgressive(bool on) {
 
 void RenderView::setBandTargetMs(double ms) { bandTargetMs_ = std::max(1.0, ms); }
 
+void RenderView::setGpuMemoryOverride(std::optional<std::uint64_t> bytes) {
+    gpuMemoryOverride_ = bytes;
+    invalidateFrame();
+    update();
+}
+
 QImage RenderView::grabCompleteFrame() {
     completeNextPaint_ = true;
     QImage image = grabFramebuffer();  // paints (all remaining bands) before it reads
@@ -220,6 +226,8 @@ bool RenderView::renderBands(const render::FrameSetup& frame, bool complete, dou
         const double estimate = lastFullFrameMs_ > 0.0 ? lastFullFrameMs_ : 4.0 * bandTargetMs_;
         bandCount_ = progressive_ ? std::clamp(static_cast<int>(std::ceil(estimate / bandTargetMs_)), 1, std::clamp(h, 1, 64)) : 1;
         progressMs_ = 0.0;
+        bandsStreamed_ = false;
+        streamShortfall_.clear();
     }
     QOpenGLExtraFunctions* gl = context()->extraFunctions();
     do {
@@ -228,6 +236,8 @@ bool RenderView::renderBands(const render::FrameSetup& frame, bool complete, dou
         const int bottom = h - h * (nextBand_ + 1) / bandCount_;
         const auto start = std::chrono::steady_clock::now();
         renderer_->renderRows(frame, bottom, top - bottom);
+        bandsStreamed_ = bandsStreamed_ || !renderer_->lastStreaming().exact;
+        if (streamShortfall_.empty()) streamShortfall_ = renderer_->lastStreaming().shortfall;
         gl->glFinish();  // honest band times (the band count depends on them)
         progressMs_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, renderer_->resultFramebuffer());
@@ -238,6 +248,11 @@ bool RenderView::renderBands(const render::FrameSetup& frame, bool complete, dou
     renderMs = progressMs_;
     if (nextBand_ < bandCount_) return false;
     nextBand_ = 0;
+    // A band drew stand-ins for bricks still streaming (their uploads are done now): a complete
+    // frame (a screenshot) is drawn again until exact; otherwise paintGL shows it and paints again.
+    if (complete && bandsStreamed_ && streamShortfall_.empty() && ++streamedRedraws_ < kMaxStreamedRedraws) {
+        return renderBands(frame, complete, renderMs);
+    }
     pickRays_ = frame.rays;
     pickFrameSize_ = QSize(w, h);
     return true;
@@ -270,6 +285,10 @@ void RenderView::paintGL() {
                 gl->glClear(GL_COLOR_BUFFER_BIT);
                 invalidateFrame();
             }
+            const std::optional<int> sceneBudget = document_.scene().render.gpuMemoryMb;
+            renderer_->setGpuMemoryBudget(gpuMemoryOverride_ ? *gpuMemoryOverride_
+                                          : sceneBudget       ? static_cast<std::uint64_t>(*sceneBudget) * 1024 * 1024
+                                                              : renderer_->driverGpuMemoryBudget());
             SceneData sceneData = document_.renderData();
             if (animationFrame_) applyFrameState(*animationFrame_, sceneData.scene);
             frame = render::prepareFrame(sceneData, std::max(1, w / factor), std::max(1, h / factor));
@@ -289,8 +308,14 @@ void RenderView::paintGL() {
                 complete = true;  // nothing the renderer sees changed: show the frame again
             } else {
                 complete = renderBands(*frame, completeNextPaint_, renderMs);
+                // A frame that drew stand-ins is shown, and drawn again with the bricks it wanted
+                // (unless it needs more than the budget holds, or keeps needing others: then it stays).
+                if (complete && bandsStreamed_) ++streamedFrames_;
+                const bool again = complete && bandsStreamed_ && streamShortfall_.empty() && ++streamedRedraws_ < kMaxStreamedRedraws;
+                if (complete && !again) streamedRedraws_ = 0;
+                complete = complete && !again;
                 compositeComplete_ = complete;
-                // The next band after the events that queued up meanwhile.
+                // The next band (or the frame again) after the events that queued up meanwhile.
                 if (!complete) QTimer::singleShot(0, this, [this] { update(); });
             }
             // The renderer uploads tightly packed rows; Qt's own uploads (glyphs) expect GL's default.
@@ -307,6 +332,7 @@ void RenderView::paintGL() {
                 gl->glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
             }
             renderError_.clear();
+            if (!streamShortfall_.empty()) renderError_ = QString::fromStdString(streamShortfall_ + " (the view shows stand-ins)");
         } catch (const Error& e) {
             frame.reset();
             invalidateFrame();

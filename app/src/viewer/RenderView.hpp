@@ -119,6 +119,12 @@ public:
     /// and whether the view now shows the complete full-quality frame.
     double lastFrameMs() const noexcept { return lastFrameMs_; }
     bool lastFrameFullQuality() const noexcept { return lastFrameFull_; }
+    /// The GPU memory budget of brick pools in bytes (`bauvox view --gpu-memory`), over the scene's
+    /// render.gpu_memory_mb and the driver's report; nullopt: those. Bricks beyond it stream: a
+    /// frame that drew stand-ins is shown and drawn again once the bricks it wanted are uploaded.
+    void setGpuMemoryOverride(std::optional<std::uint64_t> bytes);
+    /// Full-resolution frames shown that drew stand-ins for bricks still streaming (for tests).
+    int streamedFrames() const noexcept { return streamedFrames_; }
     /// True while frames are drawn at reduced quality (an interaction and a moment after it).
     bool isInteracting() const noexcept { return interacting_ && reducedWhileInteracting_; }
     /// Number of frames drawn since creation (tests wait on it).
@@ -219,6 +225,12 @@ private:
     // it and a progressive frame can be finished band by band over the reduced one.
     std::unique_ptr<QOpenGLFramebufferObject> composite_;
     bool compositeComplete_ = false;  // holds the finished full-quality frame of the current scene
+    bool bandsStreamed_ = false;      // a band of the frame in progress drew stand-ins for streaming bricks
+    int streamedRedraws_ = 0;         // a complete frame drawn again while bricks streamed
+    int streamedFrames_ = 0;
+    std::string streamShortfall_;     // a band of the frame needed more bricks at once than the budget holds
+    static constexpr int kMaxStreamedRedraws = 64;
+    std::optional<std::uint64_t> gpuMemoryOverride_;
     bool progressive_ = true;
     double bandTargetMs_ = kProgressiveBandMs;
     int bandCount_ = 1;

@@ -278,6 +278,9 @@ struct RenderSettings {
     /// Colour where no mesh is hit, RGB in [0, 1].
     glm::dvec3 background{1.0, 1.0, 1.0};
     Compositing compositing = Compositing::Merge;
+    /// The GPU memory budget of brick pools in MiB (render.gpu_memory_mb; `--gpu-memory` overrides);
+    /// nullopt: what the driver reports (docs/design.md, "Streaming under a GPU memory budget").
+    std::optional<int> gpuMemoryMb;
     bool operator==(const RenderSettings&) const = default;
 };
 

@@ -64,6 +64,8 @@ inline constexpr NumberField kRenderWidth{"render", "size", 640, 1, 16384, false
 inline constexpr NumberField kRenderHeight{"render", "size", 480, 1, 16384, false, true, "pixels"};
 /// 0: half the smallest voxel spacing of the visible layers.
 inline constexpr NumberField kRenderStep{"render", "step", 0, 0, 1e6, false, false, "m", kSmallestStep};
+/// The GPU memory budget of brick pools (GlRenderer::setGpuMemoryBudget); derived: the driver's report.
+inline constexpr NumberField kRenderGpuMemory{"render", "gpu_memory_mb", kDerived, 1, 16'777'216, false, true, "MiB"};
 // The animation (`bauvox animate`). Durations and times are seconds of video.
 inline constexpr NumberField kAnimationFps{"animation", "fps", 25, 1, 240, false, true, "frames/s"};
 /// Either this or frames; duration x fps must be a whole number of frames.
@@ -86,9 +88,9 @@ inline constexpr NumberField kContourWidth{"volumes[i].contours", "width_px", 1.
 inline constexpr double kMaxContourLevels = 1000;
 
 /// Every field above (the docs test walks them).
-inline constexpr std::array<const NumberField*, 24> kNumberFields{
+inline constexpr std::array<const NumberField*, 25> kNumberFields{
     &kTimeStep,    &kTimeOffset,      &kFrozenStep,        &kTimeCurrent,    &kMaxHits,         &kAccumulationScale, &kCloudReferenceStep, &kFovY,
-    &kLightAmbient, &kLightDiffuse,   &kRenderWidth,       &kRenderHeight,       &kRenderStep,
+    &kLightAmbient, &kLightDiffuse,   &kRenderWidth,       &kRenderHeight,       &kRenderStep,        &kRenderGpuMemory,
     &kMaterialOpacity, &kMaterialAmbient, &kMaterialDiffuse, &kMaterialSpecular, &kMaterialShininess,
     &kAnimationFps, &kAnimationDuration, &kAnimationFrames, &kKeyframeTime,
     &kContourStep, &kContourWidth,
