@@ -166,8 +166,8 @@ bauvox_add_test(NAME render_gl_tests LABELS gl
         render/GlRendererTest.cpp
         render/GlStreamingTest.cpp
         render/GlTranslucentTest.cpp
-    # GlBrickedTest writes its sparse grid through OpenVDB.
-    LIBS bauvox::render bauvox::importers bauvox::samples OpenVDB::openvdb)
+    # GlBrickedTest and GlStreamingTest write sparse grids through OpenVDB; GlStreamingTest reads bench lines.
+    LIBS bauvox::render bauvox::importers bauvox::samples OpenVDB::openvdb nlohmann_json::nlohmann_json)
 # GlBrickedTest renders a sparse scene with the bauvox executable too.
 add_dependencies(render_gl_tests bauvox)
 

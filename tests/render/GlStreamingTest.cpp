@@ -11,10 +11,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "GlTestFixture.hpp"
 #include "RenderTestScenes.hpp"
+#include "VdbTestGrids.hpp"
 
 #include "bauvox/core/BrickedVolume.hpp"
 #include "bauvox/core/Error.hpp"
@@ -191,4 +196,39 @@ TEST_F(GlStreamingTest, ABudgetBelowOneBrickIsRefusedNamingTheVolume) {
         const std::string what = e.what();
         EXPECT_NE(what.find("volume \"balls\": the GPU memory budget of 0.1 MiB cannot hold one brick"), std::string::npos) << what;
     }
+}
+
+TEST_F(GlStreamingTest, RenderAndBenchStreamASceneUnderGpuMemoryAndSayWhenAViewNeedsMore) {
+    // Two balls 200 voxels apart, kept only as bricks under a 24 MiB cap (12 stored bricks), the far
+    // ball seen alone: 2 MiB holds them all, 1 MiB 6 slots, fewer than the far ball's view needs.
+    test::TempDir dir;
+    test::writeTwoFarBalls(dir.path() / "balls.vdb", 220);
+    const auto scene = dir.path() / "scene.json";
+    std::ofstream(scene) << R"({"bauvox_scene": 1, "camera": {"position": [290, 160, 270], "target": [220, 220, 220]},
+        "render": {"size": [64, 64], "step": 1.0, "background": [0, 0, 0], "gpu_memory_mb": 1},
+        "volumes": [{"name": "balls", "file": "balls.vdb", "mode": "maximum", "value_range": [0, 1]}]})";
+    ::setenv("BAUVOX_MEMORY_LIMIT_MB", "24", 1);
+    const auto fits = test::runBauvox({"render", scene.string(), "-o", (dir.path() / "fits.png").string(), "--gpu-memory", "2"});
+    const auto unlimited = test::runBauvox({"render", scene.string(), "-o", (dir.path() / "all.png").string(), "--gpu-memory", "16777216"});
+    const auto short1 = test::runBauvox({"render", scene.string(), "-o", (dir.path() / "short.png").string()});
+    const auto bench = test::runBauvox({"bench", scene.string(), "--frames", "2", "--warmup", "1"});
+    ::unsetenv("BAUVOX_MEMORY_LIMIT_MB");
+    ASSERT_EQ(fits.exitCode, 0) << fits.err;
+    ASSERT_EQ(unlimited.exitCode, 0) << unlimited.err;
+    EXPECT_EQ(test::compareImages(readPng(dir.path() / "fits.png"), readPng(dir.path() / "all.png")).maxAbs, 0);
+    // The scene's 1 MiB: the frame needs more bricks than fit, and render says so instead of writing an inexact picture.
+    EXPECT_EQ(short1.exitCode, 1);
+    EXPECT_NE(short1.err.find("bricks of volume \"balls\" at once, the GPU memory budget of 1.0 MiB holds 6"), std::string::npos) << short1.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "short.png"));
+    ASSERT_EQ(bench.exitCode, 0) << bench.err;
+    const nlohmann::json line = nlohmann::json::parse(bench.out);
+    ASSERT_TRUE(line.contains("streaming")) << bench.out;
+    const nlohmann::json& s = line["streaming"];
+    EXPECT_EQ(s["budget_bytes"], 1024 * 1024);
+    EXPECT_EQ(s["slots"], 6);
+    EXPECT_EQ(s["bricks"], 12);
+    EXPECT_TRUE(s["frames_until_exact"].is_null());
+    EXPECT_NE(s["shortfall"].get<std::string>().find("holds 6"), std::string::npos);
+    EXPECT_EQ(s["inexact_frames"], 2);
+    EXPECT_LE(line["gpu_volume_bytes"].get<std::uint64_t>(), 1024u * 1024u);
 }
