@@ -391,8 +391,6 @@ struct BrickStream {
     std::size_t needing = 0;
     /// Scratch for bricks of types the pool holds as float.
     std::vector<float> converted;
-    /// Bricks uploaded and evicted since the texture was made.
-    std::size_t uploads = 0, evictions = 0;
 };
 
 namespace {
@@ -472,7 +470,6 @@ void evictSlot(VolumeTexture& tex, std::size_t slot) {
     if (s.gradient && s.gradient->stored[static_cast<std::size_t>(brick)] >= 0) tex.pageTable[t + 1].z = kNotResident;
     s.brickSlot[static_cast<std::size_t>(brick)] = -1;
     s.slotBrick[slot] = -1;
-    ++s.evictions;
 }
 
 /// Copies brick @p brick's value (and gradient) brick into free slot @p slot and names the slot in its
@@ -506,7 +503,6 @@ void loadBrick(VolumeTexture& tex, std::size_t brick, std::size_t slot) {
     }
     s.slotBrick[slot] = static_cast<std::int64_t>(brick);
     s.brickSlot[brick] = static_cast<std::int64_t>(slot);
-    ++s.uploads;
 }
 
 /// A bricked layer (one step) whose bricks exceed @p budget: pools of as many slots as fit beside the
@@ -585,7 +581,6 @@ VolumeTexture uploadStreamed(StagedTexture staged, int maxSize, std::uint64_t bu
     for (std::size_t b = 0, slot = 0; b < bricks && slot < s->slotCount; ++b) {
         if (s->needsSlot[b]) loadBrick(out, b, slot++);
     }
-    s->uploads = 0;  // (the first fill is not streaming)
     gl::checkGlError("uploading a streamed brick pool");
     out.blocks = uploadPageTable(grid, out.pageTexelsPerBrick, out.pageTable, maxSize, name);
     out.valueBytes = poolBytes(slots, s->format.bytesPerChannel);
