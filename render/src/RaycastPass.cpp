@@ -225,7 +225,7 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
         g.time = glm::vec4(l.blended() ? l.timeBlend : 0.0f, l.timeBack, 0.0f, 0.0f);
         g.indexToBuilding = l.indexToBuilding;
         g.bricks = glm::vec4(tex.poolScale, 0.0f);
-        g.pages = glm::ivec4(tex.pageTexelsPerBrick, 0, 0, 0);
+        g.pages = tex.stream ? glm::ivec4(tex.pageTexelsPerBrick, tex.feedbackOffset, tex.gridX, tex.gridXY) : glm::ivec4(tex.pageTexelsPerBrick, 0, 0, 0);
         g.contourLevels = glm::vec4(l.contours.base, l.contours.step, l.contours.widthPx, l.contours.spacing);
         g.contourColour = l.contours.colour;
         std::copy(l.transferTable.begin(), l.transferTable.end(), tables.begin() + static_cast<std::ptrdiff_t>(i * kTransferTableSize));
@@ -260,15 +260,16 @@ void RaycastPass::draw(const FrameSetup& frame, const VolumeTextureCache& textur
     // The pass writes every pixel's depth (gl_FragDepth); the test must be on for the write.
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_ALWAYS);
-    std::vector<bool> bricked(frame.layers.size(), false);
+    std::vector<bool> bricked(frame.layers.size(), false), streamed(frame.layers.size(), false);
     std::vector<bool> coarse(frame.layers.size(), false);
     for (std::size_t i = 0; i < frame.layers.size(); ++i) {
         const VolumeTexture& tex = textures.at(frame.layers[i]);
         bricked[i] = tex.bricked;
+        streamed[i] = tex.stream != nullptr;
         // The coarse level is a dense texture's (the page table of a bricked one has none yet).
         coarse[i] = coarseSkipping && skipEmptySpace[i] && !tex.bricked && tex.skipLevels > shader::kSkipCoarseLevel;
     }
-    const RaycastPassProgram& program = programs_.get(generateLayerCode(frame, skipEmptySpace, bricked, coarse));
+    const RaycastPassProgram& program = programs_.get(generateLayerCode(frame, skipEmptySpace, bricked, streamed, coarse));
     skippingUsed_ = std::move(skipEmptySpace);
     coarseUsed_ = std::move(coarse);
     glUseProgram(program.id());

@@ -117,7 +117,7 @@ TEST(RaycastProgram, SkippingMaskingAndInterleavingAreCompiledIn) {
     EXPECT_NE(generateLayerCode(frameOf({RenderMode::Maximum}), {true}).find("REDUCE_MAXIMUM, false, true)"), std::string::npos);
     EXPECT_NE(generateLayerCode(frameOf({RenderMode::Maximum}), {true}).find("bool layerSkipsCoarse(int i) { return false; }"), std::string::npos)
         << "no coarse level unless asked for";
-    EXPECT_NE(generateLayerCode(frameOf({RenderMode::Cloud, RenderMode::Maximum}), {true, true}, {}, {false, true})
+    EXPECT_NE(generateLayerCode(frameOf({RenderMode::Cloud, RenderMode::Maximum}), {true, true}, {}, {}, {false, true})
                   .find("bool layerSkipsCoarse(int i) { return false || i == 1; }"),
               std::string::npos)
         << "the coarse level per layer, a constant for a literal index";
