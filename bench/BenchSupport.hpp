@@ -16,6 +16,11 @@ inline double seconds(const std::function<void()>& f) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+/// Milliseconds from @p start until now (steady clock).
+inline double msSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
 /// The median of @p v (the mean of the middle two for an even count); 0 for none, so a table
 /// row of a case that ran no time reads 0 rather than crashing the bench.
 inline double median(std::vector<double> v) {

@@ -36,12 +36,12 @@ using namespace bauvox;
 using namespace bauvox::render;
 
 using bauvox::bench::median;
+using bauvox::bench::msSince;
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 /// An N^3 float32 volume over the box [-1, 1]^3, value f(p).
 template <class F> std::shared_ptr<Volume> field(std::uint64_t n, F&& f) {

@@ -61,12 +61,12 @@ using namespace bauvox;
 using namespace bauvox::render;
 
 using bauvox::bench::median;
+using bauvox::bench::msSince;
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 /// The cloud mode's transfer function: transparent up to 0.15 of the value range (what "empty" means
 /// in the non-empty share).
